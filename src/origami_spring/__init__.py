@@ -1,0 +1,46 @@
+"""origami-spring: design, simulate and build interleaved origami springs (IOS/RIOS).
+
+Public API. The pipeline is design -> kinematics -> folded geometry; everything else consumes it.
+"""
+
+from __future__ import annotations
+
+from .design import PAPER, PAPER_TYPES, Design, Material, geometric_lambda, paper_lambda, parse_type, type_name
+from .errors import ConvergenceError, InvalidParameterError
+from .export.mesh import write_mesh
+from .folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
+from .kinematics import Kinematics, kinematics, radius_ratio
+from .pattern import FlatPattern, flat_pattern
+from .tables import curve_columns, shape_record
+from .topology import Topology, topology
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "PAPER",
+    "PAPER_TYPES",
+    "ConvergenceError",
+    "Design",
+    "FlatPattern",
+    "FoldAngles",
+    "FoldedSpring",
+    "InvalidParameterError",
+    "Kinematics",
+    "Material",
+    "Topology",
+    "__version__",
+    "curve_columns",
+    "flat_pattern",
+    "fold",
+    "folding_angle_derivatives",
+    "folding_angles",
+    "geometric_lambda",
+    "kinematics",
+    "paper_lambda",
+    "parse_type",
+    "radius_ratio",
+    "shape_record",
+    "topology",
+    "type_name",
+    "write_mesh",
+]

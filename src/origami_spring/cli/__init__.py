@@ -1,0 +1,45 @@
+"""Command-line interface: ``origami-spring COMMAND ...``, a thin layer over the library.
+
+Bad input prints one line ``origami-spring: error: ...`` and exits with status 2 (never a
+traceback); a solver that did not converge exits with :data:`EXIT_NOT_CONVERGED`.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from ..errors import ConvergenceError, InvalidParameterError
+from .app import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, app
+
+# Command modules register themselves on ``app`` when imported.
+from . import geometry  # noqa: F401  isort: skip
+
+__all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "main"]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``origami-spring`` console script; returns the exit status."""
+    try:
+        app(args=argv, prog_name="origami-spring")  # standalone: usage errors exit 2 in Typer's form
+    except SystemExit as exc:
+        code = exc.code
+        return code if isinstance(code, int) else (0 if code is None else 1)
+    except InvalidParameterError as exc:
+        print(f"origami-spring: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except ConvergenceError as exc:
+        print(f"origami-spring: not converged: {exc}", file=sys.stderr)
+        return EXIT_NOT_CONVERGED
+    except OSError as exc:
+        where = f" ({exc.filename})" if exc.filename else ""
+        print(f"origami-spring: error: {exc.strerror or exc}{where}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    return 0
+
+
+def _console() -> None:  # pragma: no cover - exercised through the installed script
+    sys.exit(main())
+
+
+if __name__ == "__main__":  # pragma: no cover
+    _console()

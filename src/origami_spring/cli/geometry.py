@@ -1,0 +1,110 @@
+"""Geometry commands: ``shape``, ``curve``, ``mesh`` and ``demo``."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from ..export.mesh import MESH_FORMATS, write_mesh
+from ..folded import fold
+from ..io import atomic_write_text, check_output_path
+from ..plots import plot_quantities
+from ..tables import curve_columns, shape_record
+from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z, parse_z_range
+
+
+def _columns_to_csv(cols: dict[str, np.ndarray]) -> str:
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    names = list(cols)
+    writer.writerow(names)
+    for row in zip(*(cols[n] for n in names), strict=True):
+        writer.writerow(["" if (isinstance(v, float) and np.isnan(v)) else f"{float(v):.12g}" for v in row])
+    return buf.getvalue()
+
+
+@app.command()
+def shape(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+) -> None:
+    """Shape of the folded spring at one extension ratio (radius, angles, twist, length)."""
+    design = design_from_options(type_name, r0, side, cells)
+    rec = shape_record(design, parse_z(z))
+    if as_json:
+        typer.echo(json.dumps(rec, indent=2))
+        return
+    width = max(len(k) for k in rec)
+    for key, value in rec.items():
+        if isinstance(value, dict):
+            text = "  ".join(f"{k}={_fmt(v)}" for k, v in value.items())
+        else:
+            text = _fmt(value)
+        typer.echo(f"{key:<{width}}  {text}")
+
+
+def _fmt(v: object) -> str:
+    return f"{v:.6g}" if isinstance(v, float) else str(v)
+
+
+@app.command()
+def curve(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    z: str = typer.Option("0:0.9:46", "--z", help="START:STOP:COUNT (inclusive) or one value."),
+    csv_path: Path | None = typer.Option(None, "--csv", help="Write CSV here (default: standard output)."),
+) -> None:
+    """Every quantity over a range of z~ as CSV (twist and length in both descriptions)."""
+    design = design_from_options(type_name, r0, side, cells)
+    zs = parse_z_range(z)
+    if csv_path is not None:
+        check_output_path(csv_path, (".csv",))
+    text = _columns_to_csv(curve_columns(design, zs))
+    if csv_path is None:
+        sys.stdout.write(text)
+    else:
+        atomic_write_text(csv_path, text)
+        typer.echo(f"wrote {csv_path} ({len(zs)} rows)", err=True)
+
+
+@app.command()
+def mesh(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    output: Path = typer.Option(..., "-o", "--output", help="Output file: " + ", ".join(MESH_FORMATS)),
+) -> None:
+    """3D mesh of the folded spring (format from the suffix)."""
+    design = design_from_options(type_name, r0, side, cells)
+    zz = parse_z(z)
+    check_output_path(output, tuple(MESH_FORMATS))
+    write_mesh(fold(design, zz), output)
+    typer.echo(f"wrote {output}", err=True)
+
+
+@app.command()
+def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder.")) -> None:
+    """The default job: shape curves of IOS-4/6/8 (CSV + plot) into a folder."""
+    from ..design import Design
+
+    out.mkdir(parents=True, exist_ok=True)
+    designs = [Design.from_type(n, r0_mm=10.0, cells=8) for n in ("IOS-4", "IOS-6", "IOS-8")]
+    zs = np.linspace(0.0, 0.95, 96)
+    for d in designs:
+        atomic_write_text(out / f"{d.name}_curve.csv", _columns_to_csv(curve_columns(d, zs)))
+    png = plot_quantities(designs, ["radius", "twist", "omega_b"], out / "shape_curves.png")
+    typer.echo(f"demo output: {out.resolve()} (plot: {png.resolve()})")

@@ -1,0 +1,15 @@
+"""Named tolerances and physical constants, defined once (trimesh ``constants.py`` style)."""
+
+from __future__ import annotations
+
+#: Newton iterations of the circumference condition (fixed count keeps it vectorised and
+#: complex-step safe; convergence is quadratic from the z~ = 0 solution).
+RADIUS_NEWTON_ITERATIONS: int = 12
+#: Largest accepted residual of the circumference condition, rad.
+RADIUS_RESIDUAL_TOL: float = 1e-11
+#: Relative tolerance used when comparing edge lengths to the side a.
+ISOMETRY_RTOL: float = 1e-9
+#: Complex-step size used for derivatives d/dz~ (exact to round-off for analytic functions).
+COMPLEX_STEP: float = 1e-30
+#: Gravitational acceleration, mm/s^2.
+GRAVITY_MM_S2: float = 9806.65

@@ -1,0 +1,261 @@
+"""The design: a frozen description of one interleaved origami spring (IOS or RIOS).
+
+A spring of the family IOS-2k is folded from ``k`` ribbons, each a chain of ``2 n`` regular
+``2k``-gons of side ``a`` (circumradius ``r0 = a / (2 sin(pi / 2k))``), interleaved around a common
+axis (paper, "Construction of the origami spring", Note S1). RIOS adds the secondary creases of the
+origami rigidization method (Fig. 3a). Everything else in the package is derived from a
+:class:`Design`.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+from .errors import invalid
+
+__all__ = [
+    "PAPER",
+    "PAPER_TYPES",
+    "Design",
+    "Material",
+    "geometric_lambda",
+    "paper_lambda",
+    "parse_type",
+    "type_name",
+]
+
+#: Table S1, lambda (Eq. 5) for the three polygon families of the paper, keyed by k.
+_PAPER_LAMBDA: dict[int, float] = {2: 1.205, 3: 1.110, 4: 1.007}
+
+#: The six types of the paper, in its order.
+PAPER_TYPES: tuple[str, ...] = ("IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "RIOS-8")
+
+_TYPE_RE = re.compile(r"^\s*(R?)IOS-?(\d+)\s*$", re.IGNORECASE)
+
+
+def _positive(name: str, value: float) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise invalid(name, value, "a positive finite number")
+    if not (math.isfinite(value) and value > 0):
+        raise invalid(name, value, "a positive finite number")
+
+
+@dataclass(frozen=True)
+class Material:
+    """Sheet material.
+
+    Attributes
+    ----------
+    youngs_modulus_MPa : float
+        Young's modulus E, MPa (= N/mm^2). Default 1738.3 MPa, paper Note S3.
+    poisson : float
+        Poisson's ratio nu. Default 0.3, Note S4.
+    thickness_mm : float
+        Sheet thickness t, mm. Default 0.1 mm, Note S4.
+    density_g_per_mm3 : float
+        Mass density, g/mm^3. Default 6.09e-4 g/mm^3 (61 g/m^2 at 0.1 mm): the least-squares fit
+        of Table S3's masses of IOS-4/6/8 (r0 = 10 mm, n = 8) to density x thickness x pattern
+        area (each within 5 %).
+    name : str
+        Label.
+    """
+
+    youngs_modulus_MPa: float = 1738.3
+    poisson: float = 0.3
+    thickness_mm: float = 0.1
+    density_g_per_mm3: float = 6.09e-4
+    name: str = "paper (Note S3/S4)"
+
+    def __post_init__(self) -> None:
+        _positive("youngs_modulus_MPa", self.youngs_modulus_MPa)
+        _positive("thickness_mm", self.thickness_mm)
+        _positive("density_g_per_mm3", self.density_g_per_mm3)
+        if not (math.isfinite(self.poisson) and -1.0 < self.poisson < 0.5):
+            raise invalid("poisson", self.poisson, "a finite number in (-1, 0.5)")
+
+
+#: The paper's sheet (Notes S3, S4).
+PAPER = Material()
+
+
+def parse_type(name: str) -> tuple[int, bool]:
+    """Parse a type name into ``(k, rigidized)``.
+
+    ``"IOS-4"`` -> (2, False); ``"rios-6"`` -> (3, True); ``"IOS-10"`` -> (5, False).
+    The number is the polygon's side count 2k: even and at least 4.
+    """
+    if not isinstance(name, str):
+        raise invalid("type", name, "a name like IOS-4, RIOS-6, IOS-10 (polygon sides even, >= 4)")
+    m = _TYPE_RE.match(name)
+    if m is None:
+        raise invalid("type", name, "a name like IOS-4, RIOS-6, IOS-10 (polygon sides even, >= 4)")
+    sides = int(m.group(2))
+    if sides < 4 or sides % 2:
+        raise invalid("type", name, "polygon sides even and >= 4 (IOS-4, IOS-6, IOS-8, IOS-10, ...)")
+    return sides // 2, bool(m.group(1))
+
+
+def type_name(k: int, rigidized: bool) -> str:
+    """Inverse of :func:`parse_type`: ``(2, True)`` -> ``"RIOS-4"``."""
+    return f"{'R' if rigidized else ''}IOS-{2 * k}"
+
+
+def paper_lambda(k: int) -> float | None:
+    """Table S1's lambda for k = 2, 3, 4; ``None`` for other k (the paper does not give it)."""
+    return _PAPER_LAMBDA.get(k)
+
+
+def geometric_lambda(k: int) -> float:
+    """lambda implied by the vertex lattice (ERRATA 6): cell rise at z~ -> 1 over l_f per cell.
+
+    ``lambda_geo = 2k (k-1)/(k+1) a / (2 a cot(pi/2k)) = k (k-1) tan(pi/2k) / (k+1)``:
+    2/3, sqrt(3)/2, 0.994 for k = 2, 3, 4.
+    """
+    return k * (k - 1) * math.tan(math.pi / (2 * k)) / (k + 1)
+
+
+LambdaSource = Literal["paper", "geometric"]
+
+
+@dataclass(frozen=True)
+class Design:
+    """One interleaved origami spring.
+
+    Attributes
+    ----------
+    k : int
+        Number of ribbons (>= 2); the facets are regular 2k-gons. IOS-4: k = 2.
+    side_mm : float
+        Polygon side a, mm.
+    cells : int
+        Number of unit cells n (>= 1); each ribbon has 2n polygons, the spring 2kn layers.
+    rigidized : bool
+        True for RIOS (secondary creases along one long diagonal of each facet, Fig. 3a).
+    material : Material
+        Sheet material.
+    """
+
+    k: int
+    side_mm: float
+    cells: int = 8
+    rigidized: bool = False
+    material: Material = field(default=PAPER)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.k, bool) or not isinstance(self.k, int) or self.k < 2:
+            raise invalid("k", self.k, "an integer >= 2 (polygon sides 2k >= 4)")
+        _positive("side", self.side_mm)
+        if isinstance(self.cells, bool) or not isinstance(self.cells, int) or self.cells < 1:
+            raise invalid("cells", self.cells, "an integer >= 1")
+
+    # --- construction ---------------------------------------------------------------------
+    @classmethod
+    def from_type(
+        cls,
+        name: str,
+        *,
+        r0_mm: float | None = None,
+        side_mm: float | None = None,
+        cells: int = 8,
+        material: Material = PAPER,
+    ) -> Design:
+        """Build from a type name and one size (``r0_mm`` circumradius or ``side_mm``).
+
+        With neither size given, ``r0_mm = 10`` (the paper's springs, Figs 3-5).
+        """
+        k, rigidized = parse_type(name)
+        if r0_mm is not None and side_mm is not None:
+            raise invalid("r0/side", (r0_mm, side_mm), "give only one of r0 and side")
+        if side_mm is None:
+            r0 = 10.0 if r0_mm is None else r0_mm
+            _positive("r0", r0)
+            side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))
+        return cls(k=k, side_mm=float(side_mm), cells=cells, rigidized=rigidized, material=material)
+
+    def with_cells(self, cells: int) -> Design:
+        """Same spring with another number of unit cells."""
+        return replace(self, cells=cells)
+
+    # --- derived quantities (Table S1) ----------------------------------------------------
+    @property
+    def sides(self) -> int:
+        """Polygon side count 2k."""
+        return 2 * self.k
+
+    @property
+    def ribbons(self) -> int:
+        """Number of ribbons n_pr = k."""
+        return self.k
+
+    @property
+    def name(self) -> str:
+        """Type name, e.g. ``"RIOS-6"``."""
+        return type_name(self.k, self.rigidized)
+
+    @property
+    def r0_mm(self) -> float:
+        """Circumradius r0 = a / (2 sin(pi/2k)), mm (Table S1 row a: a = sqrt(2) r0 for k = 2)."""
+        return self.side_mm / (2.0 * math.sin(math.pi / (2 * self.k)))
+
+    @property
+    def apothem_mm(self) -> float:
+        """Inradius a / (2 tan(pi/2k)), mm: half the distance between a facet's two creases."""
+        return self.side_mm / (2.0 * math.tan(math.pi / (2 * self.k)))
+
+    @property
+    def layers(self) -> int:
+        """Number of stacked facets 2kn."""
+        return 2 * self.k * self.cells
+
+    @property
+    def l_f_mm(self) -> float:
+        """l_f: ribbon length when fully unfolded, 2 n a cot(pi/2k), mm (Eq. 5, Table S1).
+
+        2an, 2 sqrt(3) an, 2 (sqrt(2)+1) an for k = 2, 3, 4.
+        """
+        return 2.0 * self.cells * 2.0 * self.apothem_mm
+
+    @property
+    def primary_crease_length_mm(self) -> float:
+        """Total primary-crease length used to normalise force, 2 a n n_pr, mm (F~, Fig. 3c)."""
+        return 2.0 * self.side_mm * self.cells * self.ribbons
+
+    @property
+    def lambda_paper(self) -> float | None:
+        """Table S1's lambda, or ``None`` where the paper does not give one."""
+        return paper_lambda(self.k)
+
+    @property
+    def lambda_geometric(self) -> float:
+        """The vertex lattice's lambda (ERRATA 6)."""
+        return geometric_lambda(self.k)
+
+    @property
+    def lambda_for_paper_description(self) -> tuple[float, LambdaSource]:
+        """lambda used by the ``paper`` description and where it comes from.
+
+        Table S1 for k = 2, 3, 4; otherwise the geometric value, labelled ``"geometric"`` because
+        the paper does not know lambda for that polygon.
+        """
+        lam = paper_lambda(self.k)
+        if lam is None:
+            return self.lambda_geometric, "geometric"
+        return lam, "paper"
+
+    @property
+    def facet_area_mm2(self) -> float:
+        """Area of one regular 2k-gon, mm^2."""
+        return 0.5 * 2 * self.k * self.side_mm * self.apothem_mm
+
+    @property
+    def sheet_area_mm2(self) -> float:
+        """Total area of all ribbons (2kn polygons), mm^2."""
+        return self.layers * self.facet_area_mm2
+
+    @property
+    def mass_g(self) -> float:
+        """Mass from material density, thickness and pattern area, g."""
+        return self.sheet_area_mm2 * self.material.thickness_mm * self.material.density_g_per_mm3

@@ -1,0 +1,101 @@
+"""3D mesh export of the folded spring: OBJ (polygon facets kept whole), STL, GLB, PLY.
+
+Format dispatch goes through one table, ``MESH_FORMATS`` (trimesh ``_mesh_exporters`` style).
+Triangulated formats split each facet into a fan from its first vertex; GLB and PLY carry a colour
+per ribbon. Every file is written atomically.
+"""
+
+from __future__ import annotations
+
+import io as _io
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+
+from ..folded import FoldedSpring
+from ..io import atomic_write_bytes, check_output_path
+
+__all__ = ["MESH_FORMATS", "ribbon_colors", "to_trimesh", "triangulate", "write_mesh"]
+
+#: Per-ribbon RGBA colours (cycled for k > 8).
+_PALETTE = np.array(
+    [
+        [31, 119, 180, 255],
+        [255, 127, 14, 255],
+        [44, 160, 44, 255],
+        [214, 39, 40, 255],
+        [148, 103, 189, 255],
+        [140, 86, 75, 255],
+        [227, 119, 194, 255],
+        [127, 127, 127, 255],
+    ],
+    dtype=np.uint8,
+)
+
+
+def ribbon_colors(k: int) -> NDArray[np.uint8]:
+    """(k, 4) uint8 RGBA colour of each ribbon."""
+    return _PALETTE[np.arange(k) % len(_PALETTE)]
+
+
+def triangulate(faces: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Fan-triangulate polygon faces (F, p) -> triangles (F (p-2), 3) and their facet ids."""
+    f, p = faces.shape
+    j = np.arange(1, p - 1)
+    tris = np.stack([np.repeat(faces[:, :1], p - 2, axis=1), faces[:, j], faces[:, j + 1]], axis=-1)
+    return tris.reshape(-1, 3), np.repeat(np.arange(f), p - 2)
+
+
+def to_trimesh(folded: FoldedSpring, index: int = 0) -> trimesh.Trimesh:
+    """A triangulated :class:`trimesh.Trimesh` of the spring at ``folded.z[index]``, coloured by ribbon."""
+    tris, owner = triangulate(np.asarray(folded.topology.faces))
+    colors = ribbon_colors(folded.design.k)[folded.topology.face_ribbon[owner]]
+    return trimesh.Trimesh(vertices=folded.vertices[index], faces=tris, face_colors=colors, process=False)
+
+
+def _obj(folded: FoldedSpring, index: int) -> bytes:
+    d = folded.design
+    lines = [
+        f"# origami-spring {d.name} r0={d.r0_mm:.6g} mm side={d.side_mm:.6g} mm cells={d.cells} "
+        f"z={folded.z[index]:.6g}; units mm; one polygon face per facet",
+    ]
+    lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in folded.vertices[index]]
+    top = folded.topology
+    for ribbon in range(d.k):
+        lines.append(f"g ribbon_{ribbon}")
+        for face in top.faces[top.face_ribbon == ribbon]:
+            lines.append("f " + " ".join(str(int(v) + 1) for v in face))
+    return ("\n".join(lines) + "\n").encode()
+
+
+def _via_trimesh(file_type: str) -> Callable[[FoldedSpring, int], bytes]:
+    def export(folded: FoldedSpring, index: int) -> bytes:
+        mesh = to_trimesh(folded, index)
+        if file_type == "glb":
+            return bytes(trimesh.Scene(mesh).export(file_type="glb"))
+        buf = _io.BytesIO()
+        mesh.export(buf, file_type=file_type)
+        return buf.getvalue()
+
+    return export
+
+
+#: Suffix -> exporter(folded, index) -> bytes.
+MESH_FORMATS: dict[str, Callable[[FoldedSpring, int], bytes]] = {
+    ".obj": _obj,
+    ".stl": _via_trimesh("stl"),
+    ".glb": _via_trimesh("glb"),
+    ".ply": _via_trimesh("ply"),
+}
+
+
+def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0) -> Path:
+    """Write the spring at ``folded.z[index]`` to ``path``; the suffix picks the format.
+
+    Supported: ``.obj`` (polygon faces, one group per ribbon), ``.stl``, ``.glb``, ``.ply``.
+    """
+    p = check_output_path(path, tuple(MESH_FORMATS))
+    return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index))

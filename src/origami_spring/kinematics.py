@@ -1,0 +1,268 @@
+"""Continuum stretch-twist kinematics of IOS-2k, vectorised over arrays of z~.
+
+Model (paper, "Shape morphing modeling", Note S2; ERRATA 1-6). Every vertex lies on a cylinder of
+radius r; a facet wraps the cylinder once with (k-1) large-pitch edges (helix angle phi) and (k+1)
+small-pitch edges (helix angle phi'), each of length a:
+
+* ``z~ = sin(phi)`` (Eq. 2), ``sin(phi') = (k-1)/(k+1) z~`` (S2, S8, S12; ERRATA 1);
+* arc angle of a large-pitch edge ``alpha = 2 asin(a cos(phi) / (2 r))`` and of a small-pitch
+  edge ``beta = 2 asin(a cos(phi') / (2 r))`` (S3, S4 written with half angles);
+* circumference condition ``(k-1) alpha + (k+1) beta = 2 pi`` (S5, S9, S13; ERRATA 1).
+
+Two descriptions of twist and length are offered and always named (ERRATA 5-6):
+
+``paper``
+    Eq. 4 / Table S1 generalised, twist per cell ``2k (beta - alpha)``, and Eq. 5,
+    ``z = lambda l_f z~`` with Table S1's lambda (the geometric lambda, labelled, for other k).
+``geometric``
+    The 3D vertex lattice's own values: each layer is the one below rotated by beta, so a cell of
+    2k layers twists ``2k beta - 2 pi = (k-1)(beta - alpha)`` and rises ``2k a sin(phi')``.
+
+The root solve is written with complex-safe operations so that :func:`origami_spring.numerics.
+complex_step` differentiates everything downstream exactly.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
+from .design import Design, LambdaSource
+from .errors import ConvergenceError, invalid
+
+__all__ = [
+    "Kinematics",
+    "arc_angles",
+    "check_z",
+    "kinematics",
+    "paper_PQ",
+    "paper_PQ_printed",
+    "radius_ratio",
+    "radius_ratio_closed_form",
+    "sin_phi_prime",
+    "twist_per_cell_paper_closed_form",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> FloatArray:
+    """Validate extension ratios and return them as a 1-D float array.
+
+    Parameters
+    ----------
+    z : float or (m,) array
+        Extension ratio z~ = sin(phi), dimensionless, in [0, 1).
+    """
+    try:
+        arr = np.atleast_1d(np.asarray(z, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise invalid(name, z, "real numbers in [0, 1)") from None
+    if arr.ndim != 1:
+        raise invalid(name, z, "a number or a 1-D array of numbers in [0, 1)")
+    bad = ~np.isfinite(arr) | (arr < 0) | ((arr > 1) if upper_inclusive else (arr >= 1))
+    if bad.any():
+        first = arr[np.flatnonzero(bad)[0]]
+        raise invalid(name, float(first), "finite numbers in [0, 1]" if upper_inclusive else "finite numbers in [0, 1)")
+    return arr
+
+
+def sin_phi_prime(k: int, z: ArrayLike) -> NDArray[Any]:
+    """sin(phi') = (k-1)/(k+1) z~ (S2, S8, S12; ERRATA 1)."""
+    return (k - 1) / (k + 1) * np.asarray(z)
+
+
+def arc_angles(k: int, z: ArrayLike) -> tuple[NDArray[Any], NDArray[Any], NDArray[Any]]:
+    """Solve the circumference condition; complex-safe.
+
+    Parameters
+    ----------
+    k : int
+        Ribbons (polygon sides 2k).
+    z : (m,) float or complex
+        Extension ratio z~.
+
+    Returns
+    -------
+    alpha, beta : (m,) rad
+        Arc angles of a large- and a small-pitch edge seen from the axis.
+    r_over_a : (m,)
+        Cylinder radius over the side a.
+
+    Notes
+    -----
+    With ``psi = beta/2`` and ``rho = cos(phi)/cos(phi')`` the condition reads
+    ``h(psi) = (k-1) asin(rho sin psi) + (k+1) psi - pi = 0``; ``h' >= k+1`` so Newton from
+    the flat solution ``psi = pi/2k`` converges quadratically for every z~ in [0, 1].
+    """
+    z = np.asarray(z)
+    c = np.sqrt(1.0 - z * z)
+    sp = sin_phi_prime(k, z)
+    cp = np.sqrt(1.0 - sp * sp)
+    rho = c / cp
+    psi = np.full_like(z, math.pi / (2 * k), dtype=np.result_type(z, np.float64))
+    for _ in range(RADIUS_NEWTON_ITERATIONS):
+        s = rho * np.sin(psi)
+        h = (k - 1) * np.arcsin(s) + (k + 1) * psi - math.pi
+        dh = (k - 1) * rho * np.cos(psi) / np.sqrt(1.0 - s * s) + (k + 1)
+        psi = psi - h / dh
+    res = (k - 1) * np.arcsin(rho * np.sin(psi)) + (k + 1) * psi - math.pi
+    if np.any(np.abs(res) > RADIUS_RESIDUAL_TOL):
+        raise ConvergenceError(f"circumference condition not solved: max residual {np.max(np.abs(res)):.3e} rad")
+    beta = 2.0 * psi
+    alpha = 2.0 * np.arcsin(rho * np.sin(psi))
+    r_over_a = cp / (2.0 * np.sin(psi))
+    return alpha, beta, r_over_a
+
+
+def radius_ratio(k: int, z: ArrayLike) -> FloatArray:
+    """r / r0 from the circumference condition for any k (Fig. S6)."""
+    _, _, r_over_a = arc_angles(k, check_z(z))
+    return np.asarray(r_over_a * 2.0 * math.sin(math.pi / (2 * k)), dtype=np.float64)
+
+
+def radius_ratio_closed_form(k: int, z: ArrayLike) -> FloatArray:
+    """The printed closed forms of r / r0: Eq. (3)/(S6) k=2, (S10) k=3, (S14) k=4."""
+    z = check_z(z)
+    if k == 2:
+        m, n = np.sqrt(1 - z**2), np.sqrt(9 - z**2)
+        return np.asarray(n / 6 * np.sqrt(n * (m + n) / 3))
+    if k == 3:
+        m, n = np.sqrt(3 - 3 * z**2), np.sqrt(3 - z**2)
+        return np.asarray(0.5 * np.sqrt((n * (m + 2 * n) - 1) / 2))
+    if k == 4:
+        m, n = 5 * np.sqrt(1 - z**2), np.sqrt(25 - 9 * z**2)
+        lmn = m / n
+        smn = 5 - lmn**3 - (1 + lmn - lmn**2) * np.sqrt(5 + 2 * lmn + lmn**2)
+        return np.asarray(n / 5 * np.sqrt(2 * (2 - math.sqrt(2)) / smn))
+    raise invalid("k", k, "2, 3 or 4 (the paper prints closed forms only for IOS-4, -6, -8)")
+
+
+def paper_PQ(k: int, z: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """Corrected P = cos(alpha), Q = cos(beta) of Eq. (4) / Table S1 (ERRATA 2-4).
+
+    k = 2: main-text Q4 = 1 - 12/[N4 (M4 + N4)]; k = 3: P6 = 1 - 4 M6^2/(3X), Q6 = 1 - (N6^2+1)/X
+    with X = N6 (M6 + 2 N6) - 1; k = 4 as printed.
+    """
+    z = check_z(z)
+    if k == 2:
+        m, n = np.sqrt(1 - z**2), np.sqrt(9 - z**2)
+        return 1 - 108 * m**2 / (n**3 * (m + n)), 1 - 12 / (n * (m + n))
+    if k == 3:
+        m, n = np.sqrt(3 - 3 * z**2), np.sqrt(3 - z**2)
+        x = n * (m + 2 * n) - 1
+        return 1 - 4 * m**2 / (3 * x), 1 - (n**2 + 1) / x
+    if k == 4:
+        m, n = 5 * np.sqrt(1 - z**2), np.sqrt(25 - 9 * z**2)
+        lmn = m / n
+        smn = 5 - lmn**3 - (1 + lmn - lmn**2) * np.sqrt(5 + 2 * lmn + lmn**2)
+        return 1 - lmn**2 * smn / 4, 1 - smn / 4
+    raise invalid("k", k, "2, 3 or 4 (Table S1 gives P, Q only for IOS-4, -6, -8)")
+
+
+def paper_PQ_printed(k: int, z: ArrayLike) -> tuple[FloatArray, FloatArray]:
+    """P, Q exactly as printed in Table S1, misprints included (ERRATA 2-3). Not used by the model.
+
+    Kept so the misprints can be demonstrated: printed Q4(0) = 2/3 and P6(0) = -5.
+    """
+    z = check_z(z)
+    if k == 2:
+        m, n = np.sqrt(1 - z**2), np.sqrt(9 - z**2)
+        return 1 - 108 * m**2 / (n**3 * (m + n)), 1 - 4 * m**2 / (n * (m + n))
+    if k == 3:
+        m, n = np.sqrt(3 - 3 * z**2), np.sqrt(3 - z**2)
+        x = n * (m + 2 * n) - 1
+        return 1 - (3 * n * (m + 2 * n) - 3) / (n**2 + 1), 1 - 4 * m**2 / x
+    return paper_PQ(k, z)
+
+
+def twist_per_cell_paper_closed_form(k: int, z: ArrayLike, *, printed: bool = False) -> FloatArray:
+    """Eq. (4) / Table S1: theta~ = 2k arccos(PQ + sqrt(1-P^2) sqrt(1-Q^2)), rad per cell.
+
+    With ``printed=True`` the misprinted Table S1 P, Q are used (values outside [-1, 1] give NaN).
+    """
+    p, q = (paper_PQ_printed if printed else paper_PQ)(k, z)
+    with np.errstate(invalid="ignore"):
+        arg = p * q + np.sqrt(1 - p**2) * np.sqrt(1 - q**2)
+        return np.asarray(2 * k * np.arccos(np.clip(arg, -1.0, 1.0) if not printed else arg))
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """Stretch-twist state of a spring at m extension ratios. All arrays have shape (m,).
+
+    Attributes
+    ----------
+    z : extension ratio z~ = sin(phi), dimensionless.
+    phi, phi_prime : helix angles of the large- and small-pitch helices, rad.
+    radius_mm : cylinder radius r, mm.
+    alpha, beta : arc angles of a large- and a small-pitch edge, rad.
+    twist_per_cell_paper, twist_per_cell_geometric : twist of one unit cell, rad (ERRATA 5).
+    twist_paper, twist_geometric : total twist theta = n theta~, rad (Eq. 1).
+    length_paper_mm : z = lambda l_f z~ with the preset lambda (Eq. 5), mm.
+    length_geometric_mm : rise of the n cells, 2kn a sin(phi'), mm (ERRATA 6).
+    lambda_paper : lambda used by ``paper``; lambda_source says whether it is Table S1's.
+    lambda_geometric : lattice lambda.
+    """
+
+    z: FloatArray
+    phi: FloatArray
+    phi_prime: FloatArray
+    radius_mm: FloatArray
+    alpha: FloatArray
+    beta: FloatArray
+    twist_per_cell_paper: FloatArray
+    twist_per_cell_geometric: FloatArray
+    twist_paper: FloatArray
+    twist_geometric: FloatArray
+    length_paper_mm: FloatArray
+    length_geometric_mm: FloatArray
+    lambda_paper: float
+    lambda_source: LambdaSource
+    lambda_geometric: float
+
+
+def kinematics(design: Design, z: ArrayLike) -> Kinematics:
+    """Evaluate the continuum kinematics of ``design`` at extension ratios ``z``.
+
+    Parameters
+    ----------
+    design : Design
+    z : float or (m,) float
+        Extension ratio z~ in [0, 1).
+
+    Returns
+    -------
+    Kinematics
+        Arrays of shape (m,).
+    """
+    zz = check_z(z)
+    k, a, n = design.k, design.side_mm, design.cells
+    alpha, beta, r_over_a = arc_angles(k, zz)
+    alpha, beta = np.asarray(alpha, float), np.asarray(beta, float)
+    lam, source = design.lambda_for_paper_description
+    tpc_paper = 2 * k * (beta - alpha)
+    tpc_geo = 2 * k * beta - 2 * math.pi
+    sp = sin_phi_prime(k, zz)
+    return Kinematics(
+        z=zz,
+        phi=np.arcsin(zz),
+        phi_prime=np.asarray(np.arcsin(sp), float),
+        radius_mm=np.asarray(a * r_over_a, float),
+        alpha=alpha,
+        beta=beta,
+        twist_per_cell_paper=tpc_paper,
+        twist_per_cell_geometric=tpc_geo,
+        twist_paper=n * tpc_paper,
+        twist_geometric=n * tpc_geo,
+        length_paper_mm=lam * design.l_f_mm * zz,
+        length_geometric_mm=np.asarray(2 * k * n * a * sp, float),
+        lambda_paper=lam,
+        lambda_source=source,
+        lambda_geometric=design.lambda_geometric,
+    )

@@ -1,0 +1,74 @@
+"""Matplotlib plots of per-z~ quantities (Figs 2c/f/i, S6, S10, S11 style), units on the axes.
+
+All curves come from :func:`~origami_spring.tables.curve_columns`; files are written atomically.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from .design import Design
+from .errors import invalid
+from .io import atomic_path, check_output_path
+from .tables import curve_columns
+
+__all__ = ["QUANTITIES", "plot_quantities", "save_figure"]
+
+#: quantity name -> (columns plotted, y label). Twist per cell is shown in both descriptions.
+QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
+    "radius": (("r_over_r0",), "r / r0"),
+    "twist": (("twist_per_cell_rad_paper", "twist_per_cell_rad_geometric"), "twist per cell θ~ (rad)"),
+    "omega_b": (("omega_b_rad",), "ω_B (rad)"),
+    "omega2": (("omega2_rad",), "ω_2 (rad)"),
+    "omega1": (("omega1_rad", "omega1_dihedral_rad"), "ω_1 (rad)"),
+    "length": (("length_mm_paper", "length_mm_geometric"), "length z (mm)"),
+}
+
+_STYLE = {"paper": "-", "geometric": "--", "dihedral": ":"}
+
+
+def save_figure(fig: plt.Figure, path: str | Path, dpi: int = 150) -> Path:
+    """Save a figure atomically (format from the suffix) and close it."""
+    p = check_output_path(path, (".png", ".pdf", ".svg"))
+    with atomic_path(p) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=p.suffix.lstrip(".").lower(), bbox_inches="tight")
+    plt.close(fig)
+    return p
+
+
+def plot_quantities(
+    designs: Sequence[Design],
+    quantities: Sequence[str],
+    path: str | Path,
+    *,
+    z_max: float = 0.95,
+    points: int = 191,
+) -> Path:
+    """One panel per quantity, one curve per design (and per description), saved to ``path``."""
+    for q in quantities:
+        if q not in QUANTITIES:
+            raise invalid("--quantity", q, ", ".join(QUANTITIES))
+    z = np.linspace(0.0, z_max, points)
+    fig, axes = plt.subplots(1, len(quantities), figsize=(4.6 * len(quantities), 3.8), squeeze=False)
+    for ax, q in zip(axes[0], quantities, strict=True):
+        columns, ylabel = QUANTITIES[q]
+        for idx, d in enumerate(designs):
+            cols = curve_columns(d, z)
+            color = f"C{idx}"
+            for c in columns:
+                tag = next((t for t in _STYLE if c.endswith(t) or t in c), "paper")
+                label = d.name if len(columns) == 1 else f"{d.name} ({tag if tag != 'paper' else c.split('_')[-1]})"
+                ax.plot(cols["z"], cols[c], _STYLE.get(tag, "-"), color=color, label=label)
+        ax.set_xlabel("extension ratio z~")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return save_figure(fig, path)

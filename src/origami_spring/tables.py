@@ -1,0 +1,99 @@
+"""Tabular views of a design's state: the ``shape`` JSON record and the ``curve`` CSV columns.
+
+Both are built from :func:`~origami_spring.kinematics.kinematics` and
+:func:`~origami_spring.folded.folding_angles`; nothing here re-derives geometry. Other modules
+add columns through :data:`CURVE_COLUMN_PROVIDERS` (the mechanics model adds forces).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .design import Design
+from .folded import folding_angles
+from .kinematics import check_z, kinematics
+
+__all__ = ["CURVE_COLUMN_PROVIDERS", "curve_columns", "shape_record"]
+
+Columns = dict[str, NDArray[np.float64]]
+
+#: Functions (design, z) -> extra columns appended to :func:`curve_columns`, in order.
+CURVE_COLUMN_PROVIDERS: list[Callable[[Design, NDArray[np.float64]], Columns]] = []
+
+
+def curve_columns(design: Design, z: ArrayLike) -> Columns:
+    """Every per-z~ quantity as named columns of shape (m,); angles rad, lengths mm."""
+    zz = check_z(z)
+    kin = kinematics(design, zz)
+    ang = folding_angles(design, zz)
+    cols: Columns = {
+        "z": kin.z,
+        "phi_rad": kin.phi,
+        "phi_prime_rad": kin.phi_prime,
+        "radius_mm": kin.radius_mm,
+        "r_over_r0": kin.radius_mm / design.r0_mm,
+        "alpha_rad": kin.alpha,
+        "beta_rad": kin.beta,
+        "omega1_rad": ang.omega1,
+        "omega1_dihedral_rad": ang.omega1_dihedral,
+        "omega_b_rad": ang.omega_b,
+        "omega2_rad": ang.omega2,
+        "twist_per_cell_rad_paper": kin.twist_per_cell_paper,
+        "twist_per_cell_rad_geometric": kin.twist_per_cell_geometric,
+        "twist_rad_paper": kin.twist_paper,
+        "twist_rad_geometric": kin.twist_geometric,
+        "length_mm_paper": kin.length_paper_mm,
+        "length_mm_geometric": kin.length_geometric_mm,
+    }
+    for provider in CURVE_COLUMN_PROVIDERS:
+        cols.update(provider(design, zz))
+    return cols
+
+
+def shape_record(design: Design, z: float) -> dict[str, Any]:
+    """The ``origami-spring shape --json`` object at one z~ (angles rad, lengths mm).
+
+    ``twist_per_cell_rad``, ``twist_rad``, ``length_mm`` and ``lambda`` are objects
+    ``{"paper": ..., "geometric": ...}`` (ERRATA 5-6); ``lambda_source`` says whether the paper
+    value is Table S1's or, for k outside 2-4, the geometric fallback.
+    """
+    zz = check_z(z)
+    if zz.size != 1:
+        raise ValueError("shape_record takes a single z")
+    kin = kinematics(design, zz)
+    ang = folding_angles(design, zz)
+
+    def f(x: NDArray[np.float64]) -> float:
+        return float(x[0])
+
+    return {
+        "type": design.name,
+        "sides": design.sides,
+        "ribbons": design.ribbons,
+        "rigidized": design.rigidized,
+        "r0_mm": design.r0_mm,
+        "side_mm": design.side_mm,
+        "cells": design.cells,
+        "z": f(kin.z),
+        "phi_rad": f(kin.phi),
+        "phi_prime_rad": f(kin.phi_prime),
+        "radius_mm": f(kin.radius_mm),
+        "alpha_rad": f(kin.alpha),
+        "beta_rad": f(kin.beta),
+        "omega1_rad": f(ang.omega1),
+        "omega1_dihedral_rad": f(ang.omega1_dihedral),
+        "omega_b_rad": f(ang.omega_b),
+        "omega2_rad": f(ang.omega2),
+        "twist_per_cell_rad": {"paper": f(kin.twist_per_cell_paper), "geometric": f(kin.twist_per_cell_geometric)},
+        "twist_rad": {"paper": f(kin.twist_paper), "geometric": f(kin.twist_geometric)},
+        "length_mm": {"paper": f(kin.length_paper_mm), "geometric": f(kin.length_geometric_mm)},
+        "lambda": {"paper": kin.lambda_paper, "geometric": kin.lambda_geometric},
+        "lambda_source": "Table S1"
+        if kin.lambda_source == "paper"
+        else "geometric (not given by the paper for this k)",
+        "l_f_mm": design.l_f_mm,
+    }

@@ -1,0 +1,197 @@
+"""Identities of a spring: vertices, facets, creases and free edges, independent of z~.
+
+Assembly (ERRATA, "How the whole spring is assembled"): layer t = 0 ... 2kn-1 (bottom to top)
+is one facet, of ribbon ``t mod k`` and index ``t // k`` along that ribbon. The small-pitch
+lattice vertices ``H_s`` (s = 0 ... 2kn+k) are shared by the k+1 facets s-k ... s that touch
+them; each facet also has k-2 large-pitch vertices of its own.
+
+Facet t lists its vertices counter-clockwise seen from +z (the folded spring's axis)::
+
+    w_m = H_{t+m}           m = 0 ... k+1      (small-pitch side)
+    w_{k+1+j} = L_{t,k-1-j} j = 1 ... k-2      (large-pitch side, free edges)
+
+Its edge m joins w_m and w_{m+1}. Edge 0 (H_t, H_{t+1}) is the primary crease shared with the
+previous facet of the ribbon (t-k); edge k (H_{t+k}, H_{t+k+1}) is the crease with the next (t+k).
+Opposite edges of the polygon, as in a zig-zag ribbon. Edges 1 ... k-1 lie along the creases of
+the other ribbons (where the FEA tied them); the k-1 large-pitch edges are free. The RIOS
+secondary crease is the long diagonal w_0 - w_k; the diagonals of successive facets of a ribbon
+meet at H_{t+k} and form the zig-zag of Fig. 3a.
+
+Mountain/valley: seen from the printed (front) side of a ribbon whose polygon 0 has its front
+facing +z, the crease after polygon j and the secondary crease in polygon j are both valleys for
+even j and mountains for odd j (checked against the folded 3D geometry in the tests).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .design import Design
+
+__all__ = ["EDGE_KINDS", "FREE", "LARGE_PITCH", "LATTICE", "PRIMARY", "SECONDARY", "Topology", "topology"]
+
+IntArray = NDArray[np.int64]
+
+#: Edge kind codes (``Topology.edge_kind``) and their names.
+FREE, PRIMARY, SECONDARY = 0, 1, 2
+EDGE_KINDS: tuple[str, str, str] = ("free", "primary", "secondary")
+#: Vertex kind codes (``Topology.vertex_kind``).
+LATTICE, LARGE_PITCH = 0, 1
+
+
+@dataclass(frozen=True)
+class Topology:
+    """Combinatorics of a spring; shared by the folded model, the flat pattern and the solver.
+
+    Attributes
+    ----------
+    k, cells, rigidized : the design's.
+    n_lattice : int, number of small-pitch lattice vertices H_s (2kn + k + 1).
+    vertex_kind : (V,) int, LATTICE or LARGE_PITCH.
+    vertex_lattice_index : (V,) int, s for H_s, -1 for large-pitch vertices.
+    vertex_facet : (V,) int, owning facet of a large-pitch vertex, -1 for lattice vertices.
+    vertex_step : (V,) int, j of L_{t,j} (large-pitch steps from H_t), 0 for lattice vertices.
+    faces : (F, 2k) int, vertex ids of each facet, counter-clockwise seen from +z; F = 2kn.
+    face_ribbon : (F,) int, ribbon of each facet (t mod k).
+    face_index : (F,) int, position j of the facet along its ribbon (t // k).
+    face_edges : (F, 2k) int, edge id of polygon edge m (w_m, w_{m+1}) of each facet.
+    face_secondary : (F,) int, edge id of the facet's secondary crease, -1 for IOS.
+    edges : (E, 2) int, vertex ids; one row per ribbon edge (a lattice segment that is the crease
+        of one ribbon is also a free edge of the k-1 facets of other ribbons between, so it appears
+        once per ribbon that has it).
+    edge_kind : (E,) int, FREE, PRIMARY or SECONDARY.
+    edge_assignment : (E,) str, "M", "V" (creases) or "B" (free edges, the cut outline).
+    edge_ribbon : (E,) int.
+    edge_faces : (E, 2) int, the facets on either side (second -1 for free edges; both the same
+        facet for a secondary crease).
+    edge_index : (E,) int, for a primary crease the j of "after polygon j", for a secondary crease
+        the polygon j, -1 for free edges.
+    """
+
+    k: int
+    cells: int
+    rigidized: bool
+    n_lattice: int
+    vertex_kind: IntArray
+    vertex_lattice_index: IntArray
+    vertex_facet: IntArray
+    vertex_step: IntArray
+    faces: IntArray
+    face_ribbon: IntArray
+    face_index: IntArray
+    face_edges: IntArray
+    face_secondary: IntArray
+    edges: IntArray
+    edge_kind: IntArray
+    edge_assignment: NDArray[np.str_]
+    edge_ribbon: IntArray
+    edge_faces: IntArray
+    edge_index: IntArray
+
+    @property
+    def n_vertices(self) -> int:
+        return int(self.vertex_kind.shape[0])
+
+    @property
+    def n_faces(self) -> int:
+        return int(self.faces.shape[0])
+
+    @property
+    def n_edges(self) -> int:
+        return int(self.edges.shape[0])
+
+    def edges_of(self, kind: int) -> IntArray:
+        """Ids of the edges of one kind (FREE, PRIMARY, SECONDARY)."""
+        return np.flatnonzero(self.edge_kind == kind)
+
+
+def topology(design: Design) -> Topology:
+    """Build (and cache) the topology of ``design``; depends only on k, cells and rigidization."""
+    return _topology(design.k, design.cells, design.rigidized)
+
+
+@lru_cache(maxsize=64)
+def _topology(k: int, cells: int, rigidized: bool) -> Topology:
+    n_layers = 2 * k * cells
+    n_lat = n_layers + k + 1
+    n_large = n_layers * (k - 2)
+    t = np.arange(n_layers)
+    faces = np.empty((n_layers, 2 * k), dtype=np.int64)
+    faces[:, : k + 2] = t[:, None] + np.arange(k + 2)[None, :]
+    if k > 2:
+        # w_{k+1+j} = L_{t, k-1-j}; L_{t,j} has id n_lat + t (k-2) + (j-1)
+        js = k - 1 - np.arange(1, k - 1)
+        faces[:, k + 2 :] = n_lat + t[:, None] * (k - 2) + (js[None, :] - 1)
+    vertex_kind = np.r_[np.full(n_lat, LATTICE), np.full(n_large, LARGE_PITCH)].astype(np.int64)
+    vertex_lattice_index = np.r_[np.arange(n_lat), np.full(n_large, -1)].astype(np.int64)
+    vertex_facet = np.r_[np.full(n_lat, -1), np.repeat(t, k - 2)].astype(np.int64)
+    vertex_step = np.r_[np.zeros(n_lat, dtype=np.int64), np.tile(np.arange(1, k - 1), n_layers)].astype(np.int64)
+
+    edges: list[tuple[int, int]] = []
+    kinds: list[int] = []
+    assign: list[str] = []
+    ribbon_of: list[int] = []
+    efaces: list[tuple[int, int]] = []
+    eindex: list[int] = []
+    face_edges = np.full((n_layers, 2 * k), -1, dtype=np.int64)
+    face_secondary = np.full(n_layers, -1, dtype=np.int64)
+    per_ribbon = 2 * cells
+    for i in range(k):
+        for j in range(per_ribbon):
+            f = i + j * k
+            w = faces[f]
+            for m in range(2 * k):
+                if m == 0 and j > 0:
+                    face_edges[f, 0] = face_edges[f - k, k]
+                    continue
+                is_crease = m == k and j < per_ribbon - 1
+                face_edges[f, m] = len(edges)
+                edges.append((int(w[m]), int(w[(m + 1) % (2 * k)])))
+                ribbon_of.append(i)
+                if is_crease:
+                    kinds.append(PRIMARY)
+                    assign.append("V" if j % 2 == 0 else "M")
+                    efaces.append((f, f + k))
+                    eindex.append(j)
+                else:
+                    kinds.append(FREE)
+                    assign.append("B")
+                    efaces.append((f, -1))
+                    eindex.append(-1)
+            if rigidized:
+                face_secondary[f] = len(edges)
+                edges.append((int(w[0]), int(w[k])))
+                ribbon_of.append(i)
+                kinds.append(SECONDARY)
+                assign.append("V" if j % 2 == 0 else "M")
+                efaces.append((f, f))
+                eindex.append(j)
+    topo = Topology(
+        k=k,
+        cells=cells,
+        rigidized=rigidized,
+        n_lattice=n_lat,
+        vertex_kind=vertex_kind,
+        vertex_lattice_index=vertex_lattice_index,
+        vertex_facet=vertex_facet,
+        vertex_step=vertex_step,
+        faces=faces,
+        face_ribbon=t % k,
+        face_index=t // k,
+        face_edges=face_edges,
+        face_secondary=face_secondary,
+        edges=np.asarray(edges, dtype=np.int64),
+        edge_kind=np.asarray(kinds, dtype=np.int64),
+        edge_assignment=np.asarray(assign, dtype="<U1"),
+        edge_ribbon=np.asarray(ribbon_of, dtype=np.int64),
+        edge_faces=np.asarray(efaces, dtype=np.int64),
+        edge_index=np.asarray(eindex, dtype=np.int64),
+    )
+    for value in vars(topo).values():
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)  # cached and shared: keep it immutable
+    return topo

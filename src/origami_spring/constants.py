@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 #: Newton iterations of the circumference condition (fixed count keeps it vectorised and
-#: complex-step safe; convergence is quadratic from the z~ = 0 solution).
-RADIUS_NEWTON_ITERATIONS: int = 12
+#: complex-step safe). From the end-exact initial guess the step after the third is < 1e-15 rad for
+#: every k >= 2 and z~ in [0, 1]; the residual is checked after the loop.
+RADIUS_NEWTON_ITERATIONS: int = 3
 #: Largest accepted residual of the circumference condition, rad.
 RADIUS_RESIDUAL_TOL: float = 1e-11
 #: Relative tolerance used when comparing edge lengths to the side a.

@@ -96,27 +96,30 @@ def arc_angles(k: int, z: ArrayLike) -> tuple[NDArray[Any], NDArray[Any], NDArra
 
     Notes
     -----
-    With ``psi = beta/2`` and ``rho = cos(phi)/cos(phi')`` the condition reads
-    ``h(psi) = (k-1) asin(rho sin psi) + (k+1) psi - pi = 0``; ``h' >= k+1`` so Newton from
-    the flat solution ``psi = pi/2k`` converges quadratically for every z~ in [0, 1].
+    With ``x = sin(beta/2)`` and ``rho = cos(phi)/cos(phi')`` the condition reads
+    ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi = 0``, increasing and smooth for x <= sin(pi/3);
+    Newton from
+    ``x0 = sin(pi / ((k-1) rho + k + 1))`` (exact at z~ = 0 and 1) converges to round-off in three steps
+    for every z~ in [0, 1] and k >= 2.
     """
     z = np.asarray(z)
-    c = np.sqrt(1.0 - z * z)
-    sp = sin_phi_prime(k, z)
-    cp = np.sqrt(1.0 - sp * sp)
-    rho = c / cp
-    psi = np.full_like(z, math.pi / (2 * k), dtype=np.result_type(z, np.float64))
+    zz = z * z
+    cp2 = 1.0 - ((k - 1) / (k + 1)) ** 2 * zz  # cos^2(phi')
+    rho = np.sqrt((1.0 - zz) / cp2)  # cos(phi) / cos(phi')
+    # Unknown x = sin(psi) = a cos(phi') / (2 r). Initial guess exact at both ends
+    # (rho = 1: psi = pi/2k; rho = 0: psi = pi/(k+1)), from asin(rho sin psi) ~ rho psi.
+    x = np.sin(math.pi / ((k - 1) * rho + (k + 1)))
     for _ in range(RADIUS_NEWTON_ITERATIONS):
-        s = rho * np.sin(psi)
-        h = (k - 1) * np.arcsin(s) + (k + 1) * psi - math.pi
-        dh = (k - 1) * rho * np.cos(psi) / np.sqrt(1.0 - s * s) + (k + 1)
-        psi = psi - h / dh
-    res = (k - 1) * np.arcsin(rho * np.sin(psi)) + (k + 1) * psi - math.pi
+        y = rho * x
+        h = (k - 1) * np.arcsin(y) + (k + 1) * np.arcsin(x) - math.pi
+        dh = (k - 1) * rho / np.sqrt(1.0 - y * y) + (k + 1) / np.sqrt(1.0 - x * x)
+        x = x - h / dh
+    half_alpha, half_beta = np.arcsin(rho * x), np.arcsin(x)
+    res = (k - 1) * half_alpha + (k + 1) * half_beta - math.pi
     if np.any(np.abs(res) > RADIUS_RESIDUAL_TOL):
         raise ConvergenceError(f"circumference condition not solved: max residual {np.max(np.abs(res)):.3e} rad")
-    beta = 2.0 * psi
-    alpha = 2.0 * np.arcsin(rho * np.sin(psi))
-    r_over_a = cp / (2.0 * np.sin(psi))
+    alpha, beta = 2.0 * half_alpha, 2.0 * half_beta
+    r_over_a = np.sqrt(cp2) / (2.0 * x)
     return alpha, beta, r_over_a
 
 

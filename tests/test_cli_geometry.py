@@ -1,0 +1,113 @@
+"""CLI contract of `shape`, `curve`, `mesh`, and its handling of bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from origami_spring import Design, kinematics
+from origami_spring.cli import main
+
+SHAPE_KEYS = (
+    "type sides ribbons rigidized r0_mm side_mm cells z phi_rad phi_prime_rad radius_mm alpha_rad beta_rad "
+    "omega1_rad omega1_dihedral_rad omega_b_rad omega2_rad twist_per_cell_rad twist_rad length_mm lambda"
+).split()
+
+
+def run(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
+    code = main(argv)
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_shape_json_contract(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["shape", "IOS-4", "--r0", "10", "--cells", "8", "--z", "0.5", "--json"], capsys)
+    assert code == 0
+    rec = json.loads(out)
+    for key in SHAPE_KEYS:
+        assert key in rec, key
+    for key in ("twist_per_cell_rad", "twist_rad", "length_mm", "lambda"):
+        assert set(rec[key]) == {"paper", "geometric"}
+    kin = kinematics(Design.from_type("IOS-4", r0_mm=10, cells=8), 0.5)
+    assert rec["twist_rad"]["geometric"] == pytest.approx(kin.twist_geometric[0])
+    assert rec["length_mm"]["paper"] == pytest.approx(1.205 * 2 * rec["side_mm"] * 8 * 0.5)
+    assert rec["lambda"]["paper"] == 1.205 and rec["type"] == "IOS-4" and rec["ribbons"] == 2
+
+
+def test_shape_table(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(["shape", "RIOS-10", "--side", "5", "--z", "0.3"], capsys)
+    assert code == 0 and "lambda_source" in out and "geometric (not given by the paper" in out
+
+
+def test_curve_csv(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "out.csv"
+    code, _, _ = run(["curve", "RIOS-6", "--r0", "10", "--cells", "8", "--z", "0:0.9:46", "--csv", str(path)], capsys)
+    assert code == 0
+    rows = list(csv.DictReader(path.open()))
+    assert len(rows) == 46
+    assert {"twist_rad_paper", "twist_rad_geometric", "length_mm_paper", "length_mm_geometric"} <= set(rows[0])
+    z = np.array([float(r["z"]) for r in rows])
+    np.testing.assert_allclose(z, np.linspace(0, 0.9, 46), atol=1e-12)
+    kin = kinematics(Design.from_type("RIOS-6", r0_mm=10, cells=8), z)
+    np.testing.assert_allclose([float(r["radius_mm"]) for r in rows], kin.radius_mm, rtol=1e-10)
+
+
+def test_mesh_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "spring.obj"
+    code, _, _ = run(["mesh", "IOS-8", "--r0", "10", "--cells", "8", "--z", "0.5", "-o", str(path)], capsys)
+    assert code == 0 and path.read_text().count("\nf ") == 2 * 4 * 8
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["shape", "IOS-4", "--z", "1.0"], "--z"),
+        (["shape", "IOS-4", "--z", "-0.1"], "--z"),
+        (["shape", "IOS-4", "--z", "nan"], "--z"),
+        (["shape", "IOS-4", "--z", "inf"], "--z"),
+        (["shape", "IOS-5", "--z", "0.5"], "type"),
+        (["shape", "IOS-2", "--z", "0.5"], "type"),
+        (["shape", "FOO", "--z", "0.5"], "type"),
+        (["shape", "IOS-4", "--z", "0.5", "--r0", "0"], "--r0"),
+        (["shape", "IOS-4", "--z", "0.5", "--side", "-2"], "--side"),
+        (["shape", "IOS-4", "--z", "0.5", "--r0", "5", "--side", "5"], "--r0"),
+        (["shape", "IOS-4", "--z", "0.5", "--cells", "0"], "--cells"),
+        (["curve", "IOS-4", "--z", "0:2:5"], "--z"),
+        (["curve", "IOS-4", "--z", "0:0.5"], "--z"),
+        (["curve", "IOS-4", "--z", "0:0.5:x"], "--z"),
+    ],
+)
+def test_bad_input_exit_2_one_line(argv: list[str], needle: str, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, err = run(argv, capsys)
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and needle in err and "Traceback" not in err
+
+
+def test_bad_output_paths_leave_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(["mesh", "IOS-4", "--z", "0.5", "-o", str(tmp_path / "x.xyz")], capsys)
+    assert code == 2 and "output" in err
+    code, _, err = run(["mesh", "IOS-4", "--z", "0.5", "-o", str(tmp_path / "missing" / "x.obj")], capsys)
+    assert code == 2 and "output" in err
+    code, _, err = run(["curve", "IOS-4", "--csv", str(tmp_path / "x.txt")], capsys)
+    assert code == 2
+    assert not list(tmp_path.iterdir())
+
+
+def test_non_integer_cells_is_a_usage_error_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(["shape", "IOS-4", "--z", "0.5", "--cells", "2.5"], capsys)
+    assert code == 2 and "--cells" in err and "Traceback" not in err
+
+
+def test_console_script_exits_2_without_traceback() -> None:
+    exe = Path(sys.executable).with_name("origami-spring")
+    proc = subprocess.run([str(exe), "shape", "IOS-4", "--z", "1.5"], capture_output=True, text=True, check=False)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [
+        "origami-spring: error: invalid --z: got 1.5; allowed: finite numbers in [0, 1)"
+    ]

@@ -1,0 +1,143 @@
+"""The whole folded spring: isometry, the flat stack at z~ = 0, identities, folding angles."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from origami_spring import Design, fold, folding_angle_derivatives, folding_angles, topology
+from origami_spring.topology import FREE, PRIMARY, SECONDARY
+
+TYPES = [f"{p}IOS-{2 * k}" for k in range(2, 7) for p in ("", "R")]
+
+
+@given(name=st.sampled_from(TYPES), z=st.floats(0.0, 0.99), cells=st.integers(1, 4))
+def test_every_polygon_edge_has_length_a(name: str, z: float, cells: int) -> None:
+    d = Design.from_type(name, r0_mm=10.0, cells=cells)
+    f = fold(d, z)
+    lengths = f.edge_lengths()[0]
+    polygon = f.topology.edge_kind != SECONDARY
+    np.testing.assert_allclose(lengths[polygon], d.side_mm, rtol=1e-9)
+
+
+@pytest.mark.parametrize("name", TYPES)
+def test_zero_extension_is_flat_stack_of_regular_polygons(name: str) -> None:
+    d = Design.from_type(name, r0_mm=10.0, cells=2)
+    f = fold(d, 0.0)
+    facets = f.facet_vertices(0)
+    assert np.all(facets[..., 2] == 0.0)
+    np.testing.assert_allclose(np.linalg.norm(facets[..., :2], axis=-1), d.r0_mm, rtol=1e-12)
+    # consecutive vertices of every facet are a/r0 apart and turn the same way (convex regular polygon)
+    ang = np.unwrap(np.arctan2(facets[..., 1], facets[..., 0]), axis=1)
+    np.testing.assert_allclose(np.diff(ang, axis=1), math.pi / d.k, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", TYPES)
+def test_identities(name: str) -> None:
+    d = Design.from_type(name, r0_mm=10.0, cells=3)
+    t = topology(d)
+    assert t.n_faces == 2 * d.k * d.cells
+    for ribbon in range(d.k):
+        faces = np.flatnonzero(t.face_ribbon == ribbon)
+        assert faces.size == 2 * d.cells
+        np.testing.assert_array_equal(t.face_index[faces], np.arange(2 * d.cells))
+        e = t.edge_ribbon == ribbon
+        assert np.count_nonzero(e & (t.edge_kind == PRIMARY)) == 2 * d.cells - 1
+        assert np.count_nonzero(e & (t.edge_kind == SECONDARY)) == (2 * d.cells if d.rigidized else 0)
+    # a primary crease joins facets t and t+k of the same ribbon and lies on the k-1 facets between
+    for e in t.edges_of(PRIMARY):
+        f0, f1 = t.edge_faces[e]
+        assert f1 == f0 + d.k and t.face_ribbon[f0] == t.face_ribbon[f1]
+        u, v = t.edges[e]
+        for between in range(f0 + 1, f1):
+            ring = np.r_[t.faces[between], t.faces[between][:1]]
+            pairs = set(zip(ring[:-1], ring[1:], strict=True))
+            assert (u, v) in pairs
+    assert set(np.unique(t.edge_assignment[t.edge_kind == FREE])) == {"B"}
+    assert set(np.unique(t.edge_assignment[t.edge_kind != FREE])) <= {"M", "V"}
+
+
+def _front_normal(points: np.ndarray, face_index: int) -> np.ndarray:
+    n = np.sum(np.cross(points, np.roll(points, -1, axis=0)), axis=0)
+    n = n / np.linalg.norm(n)
+    return n if face_index % 2 == 0 else -n  # odd polygons are flipped in the sheet
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "RIOS-4", "RIOS-6", "RIOS-8", "RIOS-10"])
+def test_mountain_valley_follow_from_the_3d_geometry(name: str) -> None:
+    """Valley = the crease folds the printed (front) sides towards each other."""
+    d = Design.from_type(name, r0_mm=10.0, cells=2)
+    f = fold(d, 0.5)
+    t = f.topology
+    x = f.vertices[0]
+    for e in t.edges_of(PRIMARY):
+        fa, fb = t.edge_faces[e]
+        na = _front_normal(x[t.faces[fa]], int(t.face_index[fa]))
+        cb = x[t.faces[fb]].mean(axis=0) - x[t.edges[e]].mean(axis=0)
+        valley = float(na @ cb) > 0  # the next facet lies on the front side of this one
+        assert t.edge_assignment[e] == ("V" if valley else "M")
+    for e in t.edges_of(SECONDARY):
+        face = int(t.edge_faces[e, 0])
+        pts = x[t.faces[face]]
+        k = d.k
+        mid = 0.5 * (pts[0] + pts[k])
+        sides = 0.5 * (pts[1:k].mean(axis=0) + pts[k + 1 :].mean(axis=0))
+        valley = float(_front_normal(pts, int(t.face_index[face])) @ (sides - mid)) > 0
+        assert t.edge_assignment[e] == ("V" if valley else "M")
+
+
+def test_errata8_omega1_dihedral_ios4() -> None:
+    a = folding_angles(Design.from_type("IOS-4"), 0.5)
+    assert a.omega1[0] == pytest.approx(0.691, abs=5e-4)
+    assert a.omega1_dihedral[0] == pytest.approx(0.701, abs=5e-4)
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "IOS-6", "IOS-8", "IOS-10", "IOS-12"])
+def test_folding_angles_increase_fig_S10_S11(name: str) -> None:
+    z = np.linspace(0.0, 0.95, 200)
+    a = folding_angles(Design.from_type(name), z)
+    for field in ("omega1", "omega1_dihedral", "omega_b", "omega2"):
+        assert np.all(np.diff(getattr(a, field)) > 0), field
+        assert getattr(a, field)[0] == pytest.approx(0.0, abs=1e-7)
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "RIOS-6", "IOS-8", "RIOS-12"])
+def test_angle_derivatives_match_finite_differences(name: str) -> None:
+    d = Design.from_type(name)
+    z = np.linspace(0.05, 0.9, 12)
+    h = 1e-6
+    exact = folding_angle_derivatives(d, z)
+    plus, minus = folding_angles(d, z + h), folding_angles(d, z - h)
+    for field in ("omega1", "omega1_dihedral", "omega_b", "omega2", "omega2_dihedral"):
+        fd = (getattr(plus, field) - getattr(minus, field)) / (2 * h)
+        np.testing.assert_allclose(getattr(exact, field), fd, rtol=1e-6, atol=1e-8)
+
+
+def test_omega_paper_definitions_match_unit_cell_of_S15() -> None:
+    """S15-S17 written out for IOS-4 from the printed coordinates (with ERRATA 4's reading)."""
+    d = Design.from_type("IOS-4", r0_mm=10.0)
+    z = 0.6
+    from origami_spring.kinematics import paper_PQ
+
+    p4, q4 = paper_PQ(2, z)
+    r = fold(d, z).kinematics.radius_mm[0]
+    a = d.side_mm
+    bb, bc, bd = 2 * math.pi - math.acos(p4[0]), 2 * math.acos(q4[0]), math.acos(q4[0])
+    A = np.array([r, 0, 0])
+    B = np.array([r * math.cos(bb), r * math.sin(bb), a * z])
+    C = np.array([r * math.cos(bc), r * math.sin(bc), 2 / 3 * a * z])
+    D = np.array([r * math.cos(bd), r * math.sin(bd), 1 / 3 * a * z])
+    O = (A + B + C + D) / 4
+
+    def ang(u: np.ndarray, v: np.ndarray) -> float:
+        return math.acos(float(u @ v / np.linalg.norm(u) / np.linalg.norm(v)))
+
+    omega_b = math.pi - ang(A - O, C - O)
+    omega2 = math.pi - ang(B - (A + C) / 2, D - (A + C) / 2)
+    got = folding_angles(d, z)
+    assert got.omega_b[0] == pytest.approx(omega_b, abs=1e-12)
+    assert got.omega2[0] == pytest.approx(omega2, abs=1e-12)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -55,7 +56,7 @@ def test_identities(name: str) -> None:
         u, v = t.edges[e]
         for between in range(f0 + 1, f1):
             ring = np.r_[t.faces[between], t.faces[between][:1]]
-            pairs = set(zip(ring[:-1], ring[1:], strict=True))
+            pairs = set(itertools.pairwise(ring))
             assert (u, v) in pairs
     assert set(np.unique(t.edge_assignment[t.edge_kind == FREE])) == {"B"}
     assert set(np.unique(t.edge_assignment[t.edge_kind != FREE])) <= {"M", "V"}

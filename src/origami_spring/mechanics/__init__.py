@@ -1,0 +1,57 @@
+"""Mechanics of IOS/RIOS: the force-extension model (Eqs. 6-8), Table S2, and curve fitting.
+
+Modules: :mod:`.geometry` (A1 ... C2 and the energy's angle terms from the folded geometry),
+:mod:`.params` (Table S2/S3 presets, xi from z~0), :mod:`.model` (force, stiffness, energy),
+:mod:`.fit` (least-squares fits of measured curves).
+"""
+
+from __future__ import annotations
+
+from .geometry import ANGLE_MODELS, Coefficients, ShapeTerms, coefficients, diagonal_crease_length_mm, shape_terms
+from .model import (
+    DESCRIPTIONS,
+    compression_work_mJ,
+    energy_mJ,
+    extension_mm,
+    force_N,
+    force_per_crease_length,
+    length_scale_mm,
+    reduced_energy,
+    region,
+    stiffness_N_per_mm,
+)
+from .params import (
+    TABLE_S2,
+    TABLE_S3_MASS_G,
+    MechanicsParams,
+    paper_mass_g,
+    params_for,
+    preset_params,
+    xi_from_z0,
+)
+
+__all__ = [
+    "ANGLE_MODELS",
+    "DESCRIPTIONS",
+    "TABLE_S2",
+    "TABLE_S3_MASS_G",
+    "Coefficients",
+    "MechanicsParams",
+    "ShapeTerms",
+    "coefficients",
+    "compression_work_mJ",
+    "diagonal_crease_length_mm",
+    "energy_mJ",
+    "extension_mm",
+    "force_N",
+    "force_per_crease_length",
+    "length_scale_mm",
+    "paper_mass_g",
+    "params_for",
+    "preset_params",
+    "reduced_energy",
+    "region",
+    "shape_terms",
+    "stiffness_N_per_mm",
+    "xi_from_z0",
+]

@@ -1,0 +1,214 @@
+"""Mechanical parameters: Table S2 presets, Table S3 masses, and the exponents xi from z~0.
+
+The exponents follow from the free state, F~(z~0) = 0 (text after Eq. 8, ERRATA 10)::
+
+    xi_F(IOS)  = -A1(z~0) / A2(z~0)
+    xi_B(IOS)  = -B1(z~0) / B2(z~0)
+    xi_F(RIOS) = -(A1(z~0) + C1(z~0)) / (A2(z~0) + C2(z~0))
+
+The model always uses the computed exponents (so the force is continuous at z~0); the printed
+Table S2 values are kept beside them in ``xi_F_paper`` / ``xi_B_paper``. Seven of the nine
+printed values reproduce from the printed z~0; RIOS-4 and RIOS-6 xi_F do not (docs/mechanics.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..design import Design
+from ..errors import invalid
+from .geometry import AngleModel, check_angle_model, coefficients
+
+__all__ = [
+    "TABLE_S2",
+    "TABLE_S3_MASS_G",
+    "MechanicsParams",
+    "as_design",
+    "paper_mass_g",
+    "params_for",
+    "preset_params",
+    "xi_from_z0",
+]
+
+
+@dataclass(frozen=True)
+class _TableS2Row:
+    z0: float
+    xi_F: float
+    xi_B: float | None
+    k_c: float
+    k_F: float
+    k_B: float | None
+
+
+#: Table S2 as printed (z~0, xi_F, xi_B, k_c N/mm, k_F N/rad, k_B N/rad); r0 = 10 mm, n = 8.
+TABLE_S2: dict[str, _TableS2Row] = {
+    "IOS-4": _TableS2Row(0.242, -2.031, -2.062, 0.013, 2.045, 1.363),
+    "RIOS-4": _TableS2Row(0.385, -2.110, None, 0.009, 0.4508, None),
+    "IOS-6": _TableS2Row(0.241, -2.030, -1.997, 0.016, 3.091, 1.476),
+    "RIOS-6": _TableS2Row(0.319, -2.081, None, 0.012, 1.092, None),
+    "IOS-8": _TableS2Row(0.239, -2.030, -1.942, 0.020, 4.577, 1.488),
+    "RIOS-8": _TableS2Row(0.302, -2.080, None, 0.015, 1.100, None),
+}
+
+#: Table S3: mass of the paper's springs (r0 = 10 mm, n = 8), g; IOS and RIOS share a value.
+TABLE_S3_MASS_G: dict[str, float] = {
+    "IOS-4": 0.398,
+    "RIOS-4": 0.398,
+    "IOS-6": 0.795,
+    "RIOS-6": 0.795,
+    "IOS-8": 1.075,
+    "RIOS-8": 1.075,
+    "POS": 0.198,
+}
+
+
+@dataclass(frozen=True)
+class MechanicsParams:
+    """Constants of the force-extension model (Eqs. 6-8, Table S2).
+
+    Attributes
+    ----------
+    z0 : float
+        Free extension ratio z~0 in (0, 1), dimensionless.
+    k_c_N_per_mm : float
+        Compression constant of Eq. (6), N/mm (F~ in N/mm per unit z~); NaN when unknown.
+    k_F_N_per_rad, k_B_N_per_rad : float or None
+        Crease-folding and facet-buckling constants of Eq. (7), N/rad. ``k_B`` is None for RIOS
+        (no buckling energy); either is None when unknown (the tension force is then NaN).
+    xi_F, xi_B : float or None
+        Exponents computed from z~0 (ERRATA 10); ``xi_B`` None for RIOS.
+    xi_F_paper, xi_B_paper : float or None
+        Table S2's printed exponents (None for types not in the paper / not applicable).
+    source : str
+        Where the numbers come from.
+    angles : "paper" | "dihedral"
+        Folding angles used (default ``paper``: omega1 = phi + phi', as the paper's model).
+    """
+
+    z0: float
+    k_c_N_per_mm: float
+    k_F_N_per_rad: float | None
+    k_B_N_per_rad: float | None
+    xi_F: float | None
+    xi_B: float | None
+    xi_F_paper: float | None
+    xi_B_paper: float | None
+    source: str
+    angles: AngleModel = "paper"
+
+
+def as_design(design: Design | str) -> Design:
+    """A :class:`Design` from a design or a type name (r0 = 10 mm, n = 8, the paper's springs)."""
+    if isinstance(design, Design):
+        return design
+    return Design.from_type(design)
+
+
+def xi_from_z0(design: Design | str, z0: float, angles: str = "paper") -> tuple[float, float | None]:
+    """Exponents ``(xi_F, xi_B)`` from F~(z~0) = 0 (Eq. 8, ERRATA 10); xi_B None for RIOS."""
+    d = as_design(design)
+    _check_z0(z0)
+    c = coefficients(d, np.array([z0]), angles)
+    if d.rigidized:
+        return float(-(c.A1[0] + c.C1[0]) / (c.A2[0] + c.C2[0])), None
+    return float(-c.A1[0] / c.A2[0]), float(-c.B1[0] / c.B2[0])
+
+
+def _check_z0(z0: float) -> None:
+    if isinstance(z0, bool) or not isinstance(z0, (int, float)) or not (math.isfinite(z0) and 0.0 < z0 < 1.0):
+        raise invalid("z0", z0, "a free extension ratio z~0 in (0, 1)")
+
+
+def _check_constant(name: str, value: float | None) -> None:
+    if value is None:
+        return
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= 0):
+        raise invalid(name, value, "a finite number >= 0")
+
+
+def preset_params(design: Design | str, angles: str = "paper") -> MechanicsParams:
+    """Table S2's constants for one of the six paper types, xi computed from the printed z~0.
+
+    The constants are those fitted for r0 = 10 mm, n = 8; they are used unchanged for other sizes
+    (F~ is a force per crease length). Raises :class:`InvalidParameterError` for other types.
+    """
+    d = as_design(design)
+    row = TABLE_S2.get(d.name)
+    if row is None:
+        raise invalid("type", d.name, "a type of Table S2: " + ", ".join(TABLE_S2))
+    model = check_angle_model(angles)
+    xi_f, xi_b = xi_from_z0(d, row.z0, model)
+    return MechanicsParams(
+        z0=row.z0,
+        k_c_N_per_mm=row.k_c,
+        k_F_N_per_rad=row.k_F,
+        k_B_N_per_rad=row.k_B,
+        xi_F=xi_f,
+        xi_B=xi_b,
+        xi_F_paper=row.xi_F,
+        xi_B_paper=row.xi_B,
+        source="Table S2 (r0 = 10 mm, n = 8); xi computed from z0",
+        angles=model,
+    )
+
+
+def params_for(
+    design: Design | str,
+    z0: float | None = None,
+    k_c: float | None = None,
+    k_F: float | None = None,
+    k_B: float | None = None,
+    angles: str = "paper",
+) -> MechanicsParams:
+    """Parameters for any type: Table S2 where the paper has them, overridden by what is given.
+
+    For types outside Table S2, ``z0`` is required (there is no published value); constants not
+    given are unknown (``k_c`` NaN, ``k_F``/``k_B`` None). xi is always computed from z~0.
+    ``k_B`` for a RIOS is rejected (Eq. 7 has no buckling energy for RIOS).
+    """
+    d = as_design(design)
+    model = check_angle_model(angles)
+    for name, value in (("k_c", k_c), ("k_F", k_F), ("k_B", k_B)):
+        _check_constant(name, value)
+    if d.rigidized and k_B is not None:
+        raise invalid("k_B", k_B, "nothing for a RIOS (no facet buckling, Eq. 7)")
+    row = TABLE_S2.get(d.name)
+    if z0 is not None:
+        _check_z0(z0)
+        z0_v = float(z0)
+    elif row is not None:
+        z0_v = row.z0
+    else:
+        raise invalid("z0", None, f"a free extension ratio in (0, 1): {d.name} is not in Table S2")
+    xi_f, xi_b = xi_from_z0(d, z0_v, model)
+    given = [n for n, v in (("z0", z0), ("k_c", k_c), ("k_F", k_F), ("k_B", k_B)) if v is not None]
+    if row is not None:
+        source = "Table S2 (r0 = 10 mm, n = 8)" + (f" with {', '.join(given)} given" if given else "")
+        kc: float = row.k_c if k_c is None else k_c
+        kf: float | None = row.k_F if k_F is None else k_F
+        kb: float | None = row.k_B if k_B is None else k_B
+    else:
+        source = "given: " + ", ".join(given)
+        kc = math.nan if k_c is None else k_c
+        kf, kb = k_F, k_B
+    return MechanicsParams(
+        z0=z0_v,
+        k_c_N_per_mm=float(kc),
+        k_F_N_per_rad=None if kf is None else float(kf),
+        k_B_N_per_rad=None if (kb is None or d.rigidized) else float(kb),
+        xi_F=xi_f,
+        xi_B=xi_b,
+        xi_F_paper=None if row is None else row.xi_F,
+        xi_B_paper=None if row is None else row.xi_B,
+        source=source + "; xi computed from z0",
+        angles=model,
+    )
+
+
+def paper_mass_g(design: Design | str) -> float | None:
+    """Table S3 mass, g (the paper's r0 = 10 mm, n = 8 springs); None for other types."""
+    return TABLE_S3_MASS_G.get(as_design(design).name)

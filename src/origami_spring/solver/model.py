@@ -1,0 +1,345 @@
+"""The bar-and-hinge model of a whole spring, built from the design.
+
+Discretisation (N5B8 generalised to 2k-gon panels; Filipov et al. 2017, "Bar and hinge models for
+scalable analysis of origami", IJSS 124, Sec. 3; Liu & Paulino 2017 MERLIN, n-gon panels):
+
+* nodes: the polygon vertices plus one centre node per facet;
+* bars: every polygon edge and a fan centre -> vertex (2k triangles per facet);
+* fold hinges on the primary creases (wings: the centres of the two facets);
+* on RIOS, fold hinges on the secondary crease w_0 - w_k: the fan bars centre -> w_0 and
+  centre -> w_k lie on that long diagonal (it passes through the centre of the regular polygon),
+  so the fan already triangulates the facet along it;
+* bending hinges on all other fan bars (wings: the neighbouring vertices), where IOS facets buckle.
+
+Geometry: rest lengths from :func:`~origami_spring.pattern.flat_pattern` (the cut sheet does not
+stretch); start coordinates from :func:`~origami_spring.folded.fold` at the free state z~0 (Table S2
+via :func:`origami_spring.mechanics.preset_params`, or a given value). The lattice facets are not
+flat (ERRATA 7), so the start is not in equilibrium with the flat rest lengths: the solver relaxes
+it first (:func:`origami_spring.solver.newton.relax`). Rest fold angles are the lattice's dihedral
+angles at z~0.
+
+Stiffness (Filipov et al. 2017, Eqs. 8-12; Liu & Paulino 2017), plate rigidity
+``D = E t^3 / (12 (1 - nu^2))`` (N mm):
+
+* bar ``EA = E t A_T / L0 * L0 = E t sum(A_T) / L0`` with ``sum(A_T)`` the area of the (one or two)
+  fan triangles on the bar: on an equilateral lattice this gives the sheet's in-plane modulus
+  ``E t`` exactly (a triangular truss of EA/L = sqrt(3)/2 E t has 2D modulus E t, nu = 1/3);
+* crease ``kappa_F = D / L*`` per unit crease length, ``L*`` the crease length scale
+  (Filipov 2017 Eq. 12; default ``L* = 5 t``, set it or calibrate ``kappa_F`` to a force curve);
+* panel bending ``k_B = C_B D (D_p / t)^(1/3)`` with ``C_B = 0.55`` and ``D_p`` the panel
+  diagonal (Filipov 2017 Eq. 11), spread along the fan: ``kappa_B = k_B / D_p`` per unit length, so
+  the two fan hinges along one diagonal (length r0 each) add up to ``k_B``.
+
+Tie models (how the k ribbons are joined; Note S4: "the boundaries of facets and the creases in
+contact were tied together"):
+
+``vertices``
+    one node per lattice vertex H_s, shared by every facet that touches it (the continuum model's
+    assumption; :class:`~origami_spring.topology.Topology` ids).
+``creases``
+    each ribbon has its own copy of every vertex (the flat pattern's vertices); the copies are merged
+    only at the two ends of each primary crease, with the facets of the other ribbons whose polygon
+    edge lies along that crease. In the interior every lattice vertex is an end of some crease, so
+    this differs from ``vertices`` only near the two end facets, where vertices that lie on no
+    crease stay separate (the end facets can open away from each other).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design import Design
+from ..errors import invalid
+from ..folded import fold
+from ..pattern import flat_pattern
+from ..topology import PRIMARY, SECONDARY
+from .elements import BarSet, HingeSet, dihedral_angles
+
+__all__ = [
+    "BENDING",
+    "C_B",
+    "HINGE_KINDS",
+    "PRIMARY_FOLD",
+    "SECONDARY_FOLD",
+    "TIE_MODELS",
+    "SpringModel",
+    "Stiffness",
+    "build_model",
+    "free_state_z",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+TieModel = Literal["vertices", "creases"]
+TIE_MODELS: tuple[str, ...] = ("vertices", "creases")
+
+#: Hinge kind codes (``SpringModel.hinge_kind``).
+PRIMARY_FOLD, SECONDARY_FOLD, BENDING = 0, 1, 2
+HINGE_KINDS: tuple[str, str, str] = ("primary", "secondary", "bending")
+#: Filipov et al. 2017 panel-bending coefficient (Eq. 11).
+C_B: float = 0.55
+
+
+@dataclass(frozen=True)
+class Stiffness:
+    """Stiffness of the bar-and-hinge model.
+
+    Attributes
+    ----------
+    crease_N_per_rad : float, kappa_F, crease stiffness per unit length, N mm / rad / mm.
+    bending_N_per_rad : float, kappa_B, panel bending stiffness per unit fan-hinge length.
+    membrane_N_per_mm : float, E t, in-plane rigidity of the sheet, N/mm.
+    source : str, how the values were obtained.
+    """
+
+    crease_N_per_rad: float
+    bending_N_per_rad: float
+    membrane_N_per_mm: float
+    source: str
+
+    @classmethod
+    def from_material(cls, design: Design, *, crease_length_scale_mm: float | None = None) -> Stiffness:
+        """Filipov et al. 2017 (Eqs. 11-12) from the design's E, nu, t; ``L*`` defaults to 5 t."""
+        mat = design.material
+        t = mat.thickness_mm
+        lstar = 5.0 * t if crease_length_scale_mm is None else crease_length_scale_mm
+        if not (math.isfinite(lstar) and lstar > 0):
+            raise invalid("crease_length_scale_mm", lstar, "a positive finite length, mm")
+        plate = mat.youngs_modulus_MPa * t**3 / (12.0 * (1.0 - mat.poisson**2))
+        diag = 2.0 * design.r0_mm
+        k_b = C_B * plate * (diag / t) ** (1.0 / 3.0)
+        return cls(
+            crease_N_per_rad=plate / lstar,
+            bending_N_per_rad=k_b / diag,
+            membrane_N_per_mm=mat.youngs_modulus_MPa * t,
+            source=f"Filipov et al. 2017 Eqs. 11-12, L* = {lstar:g} mm, C_B = {C_B}",
+        )
+
+    def with_crease(self, crease_N_per_rad: float, source: str) -> Stiffness:
+        """Same model with another crease stiffness (a calibration)."""
+        if not (math.isfinite(crease_N_per_rad) and crease_N_per_rad > 0):
+            raise invalid("crease_stiffness", crease_N_per_rad, "a positive finite number, N/rad")
+        return Stiffness(crease_N_per_rad, self.bending_N_per_rad, self.membrane_N_per_mm, source)
+
+
+@dataclass(frozen=True)
+class SpringModel:
+    """Nodes, bars and hinges of one spring, with its supports.
+
+    Attributes
+    ----------
+    design : Design
+    tie : "vertices" or "creases"
+    z0 : float, free-state extension ratio z~0 of the start geometry.
+    z0_source : str
+    stiffness : Stiffness
+    x0 : (N, 3) float, start (lattice) node coordinates at z~0, mm.
+    bars : BarSet, rest lengths from the flat pattern.
+    bar_kind : (B,) int, 0 polygon edge, 1 fan bar.
+    bar_facet : (B,) int, facet of the bar (the first one for a crease bar).
+    lattice_length_mm : (B,) float, bar lengths in the start (lattice) geometry, mm.
+    hinges : HingeSet, rest angles from the start geometry.
+    hinge_kind : (H,) int, PRIMARY_FOLD, SECONDARY_FOLD or BENDING.
+    facet_nodes : (F, 2k) int, node ids of each facet's vertices.
+    facet_centre : (F,) int, centre node of each facet.
+    bottom_centre, top_centre : int, centre nodes of the end facets (layers 0 and 2kn-1).
+    bottom_anchor, top_anchor : int, vertex w_0 of each end facet (locks rotation about the axis).
+    """
+
+    design: Design
+    tie: str
+    z0: float
+    z0_source: str
+    stiffness: Stiffness
+    x0: FloatArray
+    bars: BarSet
+    bar_kind: IntArray
+    bar_facet: IntArray
+    lattice_length_mm: FloatArray
+    hinges: HingeSet
+    hinge_kind: IntArray
+    facet_nodes: IntArray
+    facet_centre: IntArray
+    bottom_centre: int
+    top_centre: int
+    bottom_anchor: int
+    top_anchor: int
+
+    @property
+    def n_nodes(self) -> int:
+        return int(self.x0.shape[0])
+
+    @property
+    def n_dofs(self) -> int:
+        return 3 * self.n_nodes
+
+    def with_bars(self, bars: BarSet) -> SpringModel:
+        """Same model with other bars (used to ramp rest lengths while relaxing the start)."""
+        return _replace(self, bars=bars)
+
+
+def _replace(model: SpringModel, **changes: object) -> SpringModel:
+    from dataclasses import replace
+
+    return replace(model, **changes)  # type: ignore[arg-type]
+
+
+def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
+    """The free state z~0: ``z0`` if given, else Table S2 through the mechanics module."""
+    if z0 is not None:
+        if not (math.isfinite(z0) and 0.0 < z0 < 1.0):
+            raise invalid("z0", z0, "a number in (0, 1)")
+        return float(z0), "given"
+    from ..mechanics import preset_params
+
+    try:
+        return float(preset_params(design).z0), "Table S2 (mechanics.preset_params)"
+    except ValueError:
+        raise invalid("z0", None, f"a free state z~0 in (0, 1) (Table S2 has none for {design.name})") from None
+
+
+def _union_find_roots(n: int, pairs: list[tuple[int, int]]) -> IntArray:
+    parent = list(range(n))
+
+    def find(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for a, b in pairs:
+        ra, rb = find(a), find(b)
+        if ra != rb:
+            parent[max(ra, rb)] = min(ra, rb)
+    return np.asarray([find(a) for a in range(n)], dtype=np.int64)
+
+
+def build_model(
+    design: Design,
+    *,
+    tie: str = "vertices",
+    z0: float | None = None,
+    stiffness: Stiffness | None = None,
+) -> SpringModel:
+    """Build the bar-and-hinge model of ``design`` (see the module docstring).
+
+    Parameters
+    ----------
+    design : Design
+    tie : "vertices" or "creases"
+    z0 : float or None, free-state extension ratio; None takes Table S2's.
+    stiffness : Stiffness or None, default :meth:`Stiffness.from_material`.
+    """
+    if tie not in TIE_MODELS:
+        raise invalid("tie", tie, "one of " + ", ".join(TIE_MODELS))
+    z_start, z_source = free_state_z(design, z0)
+    stiff = Stiffness.from_material(design) if stiffness is None else stiffness
+    pat = flat_pattern(design)
+    top = pat.topology
+    k = design.k
+    folded = fold(design, z_start).vertices[0]  # (V, 3)
+    nf = top.n_faces
+    vf = pat.vertices_mm.shape[0]
+
+    # flat vertex -> node id
+    if tie == "vertices":
+        flat_to_node = pat.vertex_folded.copy()
+        n_vertex_nodes = top.n_vertices
+        node_folded = np.arange(top.n_vertices)
+    else:
+        lookup: dict[tuple[int, int], int] = {}
+        for f in range(nf):
+            for flat_id, fold_id in zip(pat.faces[f], top.faces[f], strict=True):
+                lookup[(int(top.face_ribbon[f]), int(fold_id))] = int(flat_id)
+        pairs: list[tuple[int, int]] = []
+        for e in top.edges_of(PRIMARY):
+            f, g = (int(v) for v in top.edge_faces[e])
+            r = int(top.edge_ribbon[e])
+            for t in range(f + 1, g):
+                for p in top.edges[e]:
+                    pairs.append((lookup[(r, int(p))], lookup[(int(top.face_ribbon[t]), int(p))]))
+        roots = _union_find_roots(vf, pairs)
+        uniq, flat_to_node = np.unique(roots, return_inverse=True)
+        n_vertex_nodes = int(uniq.size)
+        node_folded = pat.vertex_folded[uniq]
+    flat_to_node = np.asarray(flat_to_node, dtype=np.int64)
+    centre = n_vertex_nodes + np.arange(nf, dtype=np.int64)
+    facet_nodes = flat_to_node[pat.faces]  # (F, 2k)
+    x0 = np.empty((n_vertex_nodes + nf, 3))
+    x0[:n_vertex_nodes] = folded[node_folded]
+    x0[n_vertex_nodes:] = x0[facet_nodes].mean(axis=1)
+
+    # flat geometry (2D) of every node of every facet, for rest lengths
+    flat_xy = pat.vertices_mm[pat.faces]  # (F, 2k, 2)
+    flat_c = flat_xy.mean(axis=1)  # (F, 2)
+
+    # --- bars ----------------------------------------------------------------------------
+    tri_area = 0.5 * design.side_mm * design.apothem_mm  # each fan triangle of a regular 2k-gon
+    poly_edges = np.flatnonzero(top.edge_kind != SECONDARY)
+    e_nodes = flat_to_node[pat.edges[poly_edges]]
+    e_xy = pat.vertices_mm[pat.edges[poly_edges]]
+    e_len = np.linalg.norm(e_xy[:, 1] - e_xy[:, 0], axis=1)
+    e_tris = np.where(top.edge_kind[poly_edges] == PRIMARY, 2.0, 1.0)
+    fan_nodes = np.stack([np.repeat(centre, 2 * k), facet_nodes.ravel()], axis=1)
+    fan_len = np.linalg.norm(flat_xy - flat_c[:, None, :], axis=-1).ravel()
+    bar_nodes = np.concatenate([e_nodes, fan_nodes]).astype(np.int64)
+    rest = np.concatenate([e_len, fan_len])
+    n_tris = np.concatenate([e_tris, np.full(fan_len.size, 2.0)])
+    ea = stiff.membrane_N_per_mm * n_tris * tri_area / rest
+    bar_kind = np.r_[np.zeros(e_len.size), np.ones(fan_len.size)].astype(np.int64)
+    bar_facet = np.r_[top.edge_faces[poly_edges, 0], np.repeat(np.arange(nf), 2 * k)].astype(np.int64)
+    bars = BarSet(nodes=bar_nodes, rest_length_mm=rest, ea_N=ea)
+    lat_len = np.linalg.norm(x0[bar_nodes[:, 1]] - x0[bar_nodes[:, 0]], axis=1)
+
+    # --- hinges --------------------------------------------------------------------------
+    prim = top.edges_of(PRIMARY)
+    pf = top.edge_faces[prim]
+    h_prim = np.stack(
+        [centre[pf[:, 0]], flat_to_node[pat.edges[prim, 0]], flat_to_node[pat.edges[prim, 1]], centre[pf[:, 1]]], axis=1
+    )
+    m = np.arange(2 * k)
+    h_fan = np.stack(
+        [
+            facet_nodes[:, (m - 1) % (2 * k)].ravel(),
+            np.repeat(centre, 2 * k),
+            facet_nodes[:, m].ravel(),
+            facet_nodes[:, (m + 1) % (2 * k)].ravel(),
+        ],
+        axis=1,
+    )
+    fan_kind = np.full((nf, 2 * k), BENDING, dtype=np.int64)
+    if design.rigidized:
+        fan_kind[:, 0] = SECONDARY_FOLD
+        fan_kind[:, k] = SECONDARY_FOLD
+    hinge_nodes = np.concatenate([h_prim, h_fan]).astype(np.int64)
+    hinge_kind = np.r_[np.full(prim.size, PRIMARY_FOLD), fan_kind.ravel()].astype(np.int64)
+    length = np.r_[np.full(prim.size, design.side_mm), fan_len]
+    kappa = np.where(hinge_kind == BENDING, stiff.bending_N_per_rad, stiff.crease_N_per_rad)
+    hinges = HingeSet(
+        nodes=hinge_nodes, rest_angle=dihedral_angles(x0, hinge_nodes), length_mm=length, stiffness_per_length=kappa
+    )
+    return SpringModel(
+        design=design,
+        tie=tie,
+        z0=z_start,
+        z0_source=z_source,
+        stiffness=stiff,
+        x0=x0,
+        bars=bars,
+        bar_kind=bar_kind,
+        bar_facet=bar_facet,
+        lattice_length_mm=lat_len,
+        hinges=hinges,
+        hinge_kind=hinge_kind,
+        facet_nodes=facet_nodes,
+        facet_centre=centre,
+        bottom_centre=int(centre[0]),
+        top_centre=int(centre[-1]),
+        bottom_anchor=int(facet_nodes[0, 0]),
+        top_anchor=int(facet_nodes[-1, 0]),
+    )

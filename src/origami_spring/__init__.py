@@ -10,6 +10,17 @@ from .errors import ConvergenceError, InvalidParameterError
 from .export.mesh import write_mesh
 from .folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
 from .kinematics import Kinematics, kinematics, radius_ratio
+from .mechanics import (
+    MechanicsParams,
+    energy_mJ,
+    extension_mm,
+    fit_curve,
+    force_N,
+    force_per_crease_length,
+    params_for,
+    preset_params,
+    stiffness_N_per_mm,
+)
 from .pattern import FlatPattern, flat_pattern
 from .tables import curve_columns, shape_record
 from .topology import Topology, topology
@@ -27,19 +38,28 @@ __all__ = [
     "InvalidParameterError",
     "Kinematics",
     "Material",
+    "MechanicsParams",
     "Topology",
     "__version__",
     "curve_columns",
+    "energy_mJ",
+    "extension_mm",
+    "fit_curve",
     "flat_pattern",
     "fold",
     "folding_angle_derivatives",
     "folding_angles",
+    "force_N",
+    "force_per_crease_length",
     "geometric_lambda",
     "kinematics",
     "paper_lambda",
+    "params_for",
     "parse_type",
+    "preset_params",
     "radius_ratio",
     "shape_record",
+    "stiffness_N_per_mm",
     "topology",
     "type_name",
     "write_mesh",

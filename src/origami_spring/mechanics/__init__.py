@@ -2,11 +2,14 @@
 
 Modules: :mod:`.geometry` (A1 ... C2 and the energy's angle terms from the folded geometry),
 :mod:`.params` (Table S2/S3 presets, xi from z~0), :mod:`.model` (force, stiffness, energy),
-:mod:`.fit` (least-squares fits of measured curves).
+:mod:`.fit` (least-squares fits of measured curves), :mod:`.columns` (force columns of
+``origami-spring curve``, registered on import).
 """
 
 from __future__ import annotations
 
+from .columns import FORCE_COLUMNS, force_columns, register
+from .fit import FIT_PARAMETERS, FitResult, fit_curve, read_curve_csv
 from .geometry import ANGLE_MODELS, Coefficients, ShapeTerms, coefficients, diagonal_crease_length_mm, shape_terms
 from .model import (
     DESCRIPTIONS,
@@ -33,9 +36,12 @@ from .params import (
 __all__ = [
     "ANGLE_MODELS",
     "DESCRIPTIONS",
+    "FIT_PARAMETERS",
+    "FORCE_COLUMNS",
     "TABLE_S2",
     "TABLE_S3_MASS_G",
     "Coefficients",
+    "FitResult",
     "MechanicsParams",
     "ShapeTerms",
     "coefficients",
@@ -43,15 +49,20 @@ __all__ = [
     "diagonal_crease_length_mm",
     "energy_mJ",
     "extension_mm",
+    "fit_curve",
     "force_N",
+    "force_columns",
     "force_per_crease_length",
     "length_scale_mm",
     "paper_mass_g",
     "params_for",
     "preset_params",
+    "read_curve_csv",
     "reduced_energy",
     "region",
     "shape_terms",
     "stiffness_N_per_mm",
     "xi_from_z0",
 ]
+
+register()

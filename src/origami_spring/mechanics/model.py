@@ -119,7 +119,7 @@ def reduced_energy(
     zz = check_z(z)
     scale = length_scale_mm(d, description)
     out = 0.5 * params.k_c_N_per_mm * scale * (zz - params.z0) ** 2
-    ten = zz >= params.z0
+    ten = zz > params.z0  # at z~0 itself the energy is 0 by definition (even with unknown k_F)
     if ten.any():
         e0 = _tension_energy(d, params, np.array([params.z0]))[0]
         out[ten] = _tension_energy(d, params, zz[ten]) - e0

@@ -1,0 +1,41 @@
+"""Force columns for ``origami-spring curve`` (registered in :data:`~origami_spring.tables.CURVE_COLUMN_PROVIDERS`).
+
+Types of Table S2 use its preset constants (``paper`` description). For other types the paper has
+no z~0, k_c, k_F or k_B, so the columns are NaN (written as empty CSV cells) rather than invented;
+``origami-spring force TYPE --z0 ... --k-c ... --k-f ...`` computes them from given constants.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design import Design
+from ..tables import CURVE_COLUMN_PROVIDERS
+from .model import force_per_crease_length, stiffness_N_per_mm
+from .params import TABLE_S2, preset_params
+
+__all__ = ["FORCE_COLUMNS", "force_columns", "register"]
+
+#: Column names added to the curve CSV.
+FORCE_COLUMNS: tuple[str, ...] = ("force_N", "force_per_crease_length_N_per_mm", "stiffness_N_per_mm")
+
+
+def force_columns(design: Design, z: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
+    """``force_N`` (N), ``force_per_crease_length_N_per_mm`` (N/mm), ``stiffness_N_per_mm`` (N/mm), (m,) each."""
+    if design.name not in TABLE_S2:
+        nan = np.full(np.shape(z), np.nan)
+        return dict.fromkeys(FORCE_COLUMNS, nan)
+    p = preset_params(design)
+    ft = force_per_crease_length(design, p, z)
+    return {
+        "force_N": ft * design.primary_crease_length_mm,
+        "force_per_crease_length_N_per_mm": ft,
+        "stiffness_N_per_mm": stiffness_N_per_mm(design, p, z),
+    }
+
+
+def register() -> None:
+    """Append :func:`force_columns` to the curve providers once."""
+    if force_columns not in CURVE_COLUMN_PROVIDERS:
+        CURVE_COLUMN_PROVIDERS.append(force_columns)

@@ -1,0 +1,315 @@
+"""FOLD 1.2 export: the crease pattern of every ribbon, each ribbon alone, and the folded form.
+
+Layout of the file (built for Origami Simulator, whose importer reads only the top level):
+
+* top level: the complete crease pattern of the ribbons asked for (all by default), laid out side
+  by side as :func:`~origami_spring.pattern.flat_pattern` places them, 2D coordinates in mm, with
+  ``vertices_coords, edges_vertices, edges_assignment, edges_foldAngle, faces_vertices`` (faces
+  counter-clockwise) and ``vertices_vertices, vertices_edges`` (counter-clockwise round each
+  vertex, so that ``C`` edges could be added and imported);
+* ``file_frames``: one ``creasePattern`` frame per ribbon alone, then a ``foldedForm`` frame
+  whose vertices are the 3D coordinates of :func:`~origami_spring.folded.fold` at z~ (the same
+  vertices, edges and faces as the top level: vertex v of the sheet sits at its folded vertex).
+
+Assignments are upper case M, V, B (F is not needed; no J, no C). ``edges_foldAngle`` is in
+DEGREES (the only place degrees appear) with the FOLD sign convention: valley positive, mountain
+negative, 0 for boundary edges. Its magnitude is the fold angle at z~ from the 3D model: primary
+creases ``180 - omega1_dihedral``, secondary creases ``omega2_dihedral`` (ERRATA 8; ``folding_angles``),
+a glue-tab fold -180 (flat under the base polygon). At z~ = 0 (the default) the spring is folded
+flat: primary creases are +-180, secondary creases 0. Mountain/valley are as seen from the printed
+side, which faces +z in the sheet frame. Custom data sit under ``ospring:`` keys.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design import Design
+from ..errors import invalid
+from ..folded import fold as fold_spring
+from ..folded import folding_angles
+from ..io import atomic_write_text, check_output_path
+from ..kinematics import check_z
+from ..pattern import FlatPattern, flat_pattern
+from ..topology import EDGE_KINDS, PRIMARY, SECONDARY
+from .sheet import GlueTabs, check_ribbons, glue_tabs
+
+__all__ = ["FOLD_SPEC", "fold_document", "write_fold"]
+
+#: FOLD specification version written.
+FOLD_SPEC = 1.2
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+def _version() -> str:
+    from .. import __version__
+
+    return __version__
+
+
+def _vertex_rings(coords: FloatArray, edges: IntArray) -> tuple[list[list[int]], list[list[int]]]:
+    """vertices_vertices and vertices_edges, each vertex's neighbours sorted counter-clockwise."""
+    nv = coords.shape[0]
+    ends = np.concatenate([edges, edges[:, ::-1]])
+    eid = np.r_[np.arange(edges.shape[0]), np.arange(edges.shape[0])]
+    d = coords[ends[:, 1]] - coords[ends[:, 0]]
+    order = np.lexsort((np.arctan2(d[:, 1], d[:, 0]), ends[:, 0]))
+    vv: list[list[int]] = [[] for _ in range(nv)]
+    ve: list[list[int]] = [[] for _ in range(nv)]
+    for row in order:
+        vv[int(ends[row, 0])].append(int(ends[row, 1]))
+        ve[int(ends[row, 0])].append(int(eid[row]))
+    return vv, ve
+
+
+def _frame(
+    coords: FloatArray,
+    edges: IntArray,
+    assignment: list[str],
+    angles_deg: FloatArray,
+    faces: list[list[int]],
+    *,
+    classes: list[str],
+    attributes: list[str],
+    title: str,
+) -> dict[str, Any]:
+    vv, ve = _vertex_rings(coords[:, :2], edges)
+    return {
+        "frame_title": title,
+        "frame_classes": classes,
+        "frame_attributes": attributes,
+        "frame_unit": "mm",
+        "vertices_coords": [[round(float(c), 9) for c in row] for row in coords],
+        "vertices_vertices": vv,
+        "vertices_edges": ve,
+        "edges_vertices": edges.tolist(),
+        "edges_assignment": assignment,
+        "edges_foldAngle": [round(float(a), 9) for a in angles_deg],
+        "faces_vertices": faces,
+    }
+
+
+def _edge_fold_angles_deg(pattern: FlatPattern, z: float) -> FloatArray:
+    """(E,) float, degrees, FOLD sign: every topology edge's fold angle at z~."""
+    top = pattern.topology
+    ang = folding_angles(pattern.design, z)
+    primary = 180.0 - math.degrees(float(ang.omega1_dihedral[0]))
+    secondary = math.degrees(float(ang.omega2_dihedral[0]))
+    mag = np.where(top.edge_kind == PRIMARY, primary, np.where(top.edge_kind == SECONDARY, secondary, 0.0))
+    sign = np.where(top.edge_assignment == "V", 1.0, np.where(top.edge_assignment == "M", -1.0, 0.0))
+    return np.asarray(mag * sign, dtype=np.float64)
+
+
+def _tab_coords_3d(pattern: FlatPattern, tabs: GlueTabs, folded_xyz: FloatArray) -> FloatArray:
+    """(T, 2, 3) float, mm: tab corners T1, T2 folded 180 deg onto their base facet.
+
+    With P, Q the fold line's folded ends and C the facet's centroid, a point at (s along P->Q,
+    d out of the polygon) in the sheet goes to P + s e + d n, e = (Q-P)/|Q-P| and n the unit
+    vector from the line towards C, perpendicular to it: the tab lies flat against the facet.
+    """
+    top = pattern.topology
+    out = np.empty((tabs.ribbon.size, 2, 3))
+    for n, ribbon in enumerate(tabs.ribbon):
+        p = folded_xyz[pattern.vertex_folded[tabs.flat_vertices[n, 0]]]
+        q = folded_xyz[pattern.vertex_folded[tabs.flat_vertices[n, 1]]]
+        c = folded_xyz[top.faces[int(ribbon)]].mean(axis=0)  # facet t = i: polygon 0 of ribbon i
+        e = (q - p) / np.linalg.norm(q - p)
+        w = (c - p) - np.dot(c - p, e) * e
+        nrm = w / np.linalg.norm(w)
+        for m in range(2):
+            s, d = tabs.offsets_mm[n, m]
+            out[n, m] = p + s * e + d * nrm
+    return out
+
+
+def fold_document(
+    design: Design,
+    *,
+    z: float = 0.0,
+    ribbon: int | None = None,
+    glue_tab_mm: float | None = None,
+    gap_mm: float = 5.0,
+) -> dict[str, Any]:
+    """The FOLD 1.2 document (a JSON-ready dict) of ``design``; see the module docstring.
+
+    Parameters
+    ----------
+    design : Design
+    z : float
+        Extension ratio z~ in [0, 1) of the ``foldedForm`` frame and of ``edges_foldAngle``.
+    ribbon : int or None
+        Export only this ribbon (0-based) at the top level; ``None`` for all.
+    glue_tab_mm : float or None
+        Glue-tab depth, mm (0 < depth < a/2), or ``None``.
+    gap_mm : float
+        Space between ribbons in the sheet, mm.
+    """
+    zz = float(check_z(z, "z")[0])
+    pattern = flat_pattern(design, gap_mm=gap_mm)
+    top = pattern.topology
+    ribbons = check_ribbons(pattern, ribbon)
+    tabs = None if glue_tab_mm is None else glue_tabs(pattern, glue_tab_mm)
+    if tabs is not None:
+        keep = np.isin(tabs.ribbon, ribbons)
+        tabs = GlueTabs(
+            ribbon=tabs.ribbon[keep],
+            edge=tabs.edge[keep],
+            flat_vertices=tabs.flat_vertices[keep],
+            corners_mm=tabs.corners_mm[keep],
+            offsets_mm=tabs.offsets_mm[keep],
+            depth_mm=tabs.depth_mm,
+        )
+    folded_xyz = fold_spring(design, zz).vertices[0]
+
+    # --- vertices: the selected ribbons' flat vertices, then 2 per tab ---------------------
+    vids = np.flatnonzero(np.isin(pattern.vertex_ribbon, ribbons))
+    remap = np.full(pattern.vertices_mm.shape[0], -1, dtype=np.int64)
+    remap[vids] = np.arange(vids.size)
+    xy = pattern.vertices_mm[vids]
+    xyz = folded_xyz[pattern.vertex_folded[vids]]
+    v_ribbon = pattern.vertex_ribbon[vids]
+    v_folded = pattern.vertex_folded[vids]
+    # --- edges ----------------------------------------------------------------------------
+    eids = np.flatnonzero(np.isin(top.edge_ribbon, ribbons))
+    edges = remap[pattern.edges[eids]]
+    assignment = [str(s) for s in top.edge_assignment[eids]]
+    angles = _edge_fold_angles_deg(pattern, zz)[eids]
+    kinds = [EDGE_KINDS[int(c)] for c in top.edge_kind[eids]]
+    e_ribbon = top.edge_ribbon[eids]
+    topo_id = eids.copy()
+    # --- faces ----------------------------------------------------------------------------
+    fids = np.flatnonzero(np.isin(top.face_ribbon, ribbons))
+    faces = remap[pattern.faces_ccw()[fids]].tolist()
+    f_ribbon = top.face_ribbon[fids].tolist()
+    f_index = top.face_index[fids].tolist()
+    f_layer = fids.tolist()
+
+    if tabs is not None and tabs.ribbon.size:
+        t3 = _tab_coords_3d(pattern, tabs, folded_xyz)
+        new_edges, new_ang, new_assign, new_kind, new_rib, new_topo = [], [], [], [], [], []
+        for n, rib in enumerate(tabs.ribbon):
+            base = xy.shape[0]
+            xy = np.vstack([xy, tabs.corners_mm[n, 1:3]])
+            xyz = np.vstack([xyz, t3[n]])
+            v_ribbon = np.r_[v_ribbon, rib, rib]
+            v_folded = np.r_[v_folded, -1, -1]
+            p, q = (int(remap[v]) for v in tabs.flat_vertices[n])
+            t1, t2 = base, base + 1
+            # the fold line was a free edge: it becomes a mountain fold
+            at = int(np.flatnonzero(eids == tabs.edge[n])[0])
+            assignment[at], angles[at], kinds[at] = "M", -180.0, "glue-fold"
+            for u, v in ((p, t1), (t1, t2), (t2, q)):
+                new_edges.append((u, v))
+                new_ang.append(0.0)
+                new_assign.append("B")
+                new_kind.append("glue-tab")
+                new_rib.append(int(rib))
+                new_topo.append(-1)
+            faces.append([p, t1, t2, q])
+            f_ribbon.append(int(rib))
+            f_index.append(-1)
+            f_layer.append(-1)
+        edges = np.vstack([edges, np.asarray(new_edges, dtype=np.int64)])
+        angles = np.r_[angles, new_ang]
+        assignment += new_assign
+        kinds += new_kind
+        e_ribbon = np.r_[e_ribbon, new_rib]
+        topo_id = np.r_[topo_id, new_topo]
+
+    name = f"{design.name} r0={design.r0_mm:.4g} mm n={design.cells}"
+    top_frame = _frame(
+        xy,
+        edges,
+        assignment,
+        angles,
+        faces,
+        classes=["creasePattern"],
+        attributes=["2D", "manifold", "orientable", "nonSelfTouching"],
+        title=f"{name}: crease pattern" + ("" if ribbon is None else f", ribbon {ribbon}"),
+    )
+    frames: list[dict[str, Any]] = []
+    for i in ribbons:
+        vsel = np.flatnonzero(v_ribbon == i)
+        local = np.full(xy.shape[0], -1, dtype=np.int64)
+        local[vsel] = np.arange(vsel.size)
+        esel = np.flatnonzero(e_ribbon == i)
+        fsel = [n for n, r in enumerate(f_ribbon) if r == i]
+        frame = _frame(
+            xy[vsel],
+            local[edges[esel]],
+            [assignment[e] for e in esel],
+            angles[esel],
+            [[int(local[v]) for v in faces[f]] for f in fsel],
+            classes=["creasePattern"],
+            attributes=["2D", "manifold", "orientable", "nonSelfTouching"],
+            title=f"{name}: ribbon {int(i)} alone",
+        )
+        frame["ospring:ribbon"] = int(i)
+        frame["ospring:vertices_parent"] = vsel.tolist()
+        frames.append(frame)
+    folded_frame = _frame(
+        xyz,
+        edges,
+        assignment,
+        angles,
+        faces,
+        classes=["foldedForm"],
+        attributes=["3D", "selfTouching"],
+        title=f"{name}: folded at z~ = {zz:g}",
+    )
+    folded_frame["vertices_vertices"] = top_frame["vertices_vertices"]  # combinatorial: same as the sheet
+    folded_frame["vertices_edges"] = top_frame["vertices_edges"]
+    folded_frame["ospring:z"] = zz
+    frames.append(folded_frame)
+
+    doc: dict[str, Any] = {
+        "file_spec": FOLD_SPEC,
+        "file_creator": f"origami-spring {_version()}",
+        "file_title": name,
+        "file_classes": ["singleModel"],
+        **top_frame,
+        "ospring:design": {
+            "type": design.name,
+            "k": design.k,
+            "ribbons": design.ribbons,
+            "cells": design.cells,
+            "side_mm": design.side_mm,
+            "r0_mm": design.r0_mm,
+            "rigidized": design.rigidized,
+        },
+        "ospring:z": zz,
+        "ospring:edges_kind": kinds,
+        "ospring:edges_topology_id": topo_id.tolist(),
+        "ospring:vertices_folded": v_folded.tolist(),
+        "ospring:vertices_ribbon": v_ribbon.tolist(),
+        "ospring:faces_ribbon": f_ribbon,
+        "ospring:faces_index": f_index,
+        "ospring:faces_layer": f_layer,
+        "ospring:glue_tab_mm": None if tabs is None else tabs.depth_mm,
+        "file_frames": frames,
+    }
+    return doc
+
+
+def write_fold(
+    design: Design,
+    path: str | Path,
+    *,
+    z: float = 0.0,
+    ribbon: int | None = None,
+    glue_tab_mm: float | None = None,
+) -> Path:
+    """Write :func:`fold_document` to ``path`` (suffix ``.fold``, lower case), atomically."""
+    p = check_output_path(path, (".fold",))
+    if p.suffix != ".fold":
+        raise invalid("output", str(path), "a file name ending in .fold (lower case, for Origami Simulator)")
+    doc = fold_document(design, z=z, ribbon=ribbon, glue_tab_mm=glue_tab_mm)
+    return atomic_write_text(p, json.dumps(doc, indent=1) + "\n")

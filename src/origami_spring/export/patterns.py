@@ -1,0 +1,120 @@
+"""Crease-pattern files: one entry point, :func:`write_pattern`, dispatching on the suffix.
+
+``PATTERN_FORMATS`` maps a suffix to its writer (trimesh ``_mesh_exporters`` style): ``.svg``,
+``.dxf``, ``.pdf`` draw a :class:`~origami_spring.export.sheet.PatternSheet`; ``.fold`` writes
+FOLD 1.2 (:mod:`origami_spring.export.fold`). All writers are atomic.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..design import Design
+from ..errors import invalid
+from ..io import atomic_write_text, check_output_path
+from ..kinematics import check_z
+from ..pattern import flat_pattern
+from .dxf import sheet_to_dxf
+from .fold import write_fold
+from .pdf import PAPER_SIZES_MM, write_sheet_pdf
+from .sheet import RIBBON_GAP_MM, PatternSheet, pattern_sheet
+from .svg import sheet_to_svg
+
+__all__ = [
+    "GLUE_TAB_FRACTION",
+    "PATTERN_FORMATS",
+    "PatternOptions",
+    "build_sheet",
+    "default_glue_tab_mm",
+    "write_pattern",
+]
+
+#: Default glue-tab depth as a fraction of the side a (must stay below 1/2).
+GLUE_TAB_FRACTION = 0.4
+
+
+def default_glue_tab_mm(design: Design) -> float:
+    """Default glue-tab depth, mm: ``GLUE_TAB_FRACTION * a``."""
+    return GLUE_TAB_FRACTION * design.side_mm
+
+
+@dataclass(frozen=True)
+class PatternOptions:
+    """Options of :func:`write_pattern`.
+
+    Attributes
+    ----------
+    paper : "a4" or "letter" (PDF only).
+    glue_tab_mm : glue-tab depth, mm, or None for no tabs.
+    z : extension ratio z~ of the FOLD ``foldedForm`` frame and fold angles (FOLD only).
+    ribbon : one ribbon (0-based) instead of all.
+    """
+
+    paper: str = "a4"
+    glue_tab_mm: float | None = None
+    z: float = 0.0
+    ribbon: int | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.paper, str) or self.paper.lower() not in PAPER_SIZES_MM:
+            raise invalid("paper", self.paper, " or ".join(PAPER_SIZES_MM))
+        check_z(self.z, "z")
+
+
+def build_sheet(design: Design, options: PatternOptions) -> PatternSheet:
+    """The drawing of ``design`` (labels between ribbons need :data:`RIBBON_GAP_MM`)."""
+    return pattern_sheet(
+        flat_pattern(design, gap_mm=RIBBON_GAP_MM), ribbon=options.ribbon, glue_tab_mm=options.glue_tab_mm
+    )
+
+
+def _svg(design: Design, path: Path, options: PatternOptions) -> Path:
+    return atomic_write_text(path, sheet_to_svg(build_sheet(design, options)))
+
+
+def _dxf(design: Design, path: Path, options: PatternOptions) -> Path:
+    return atomic_write_text(path, sheet_to_dxf(build_sheet(design, options)))
+
+
+def _pdf(design: Design, path: Path, options: PatternOptions) -> Path:
+    return write_sheet_pdf(build_sheet(design, options), path, options.paper.lower())
+
+
+def _fold(design: Design, path: Path, options: PatternOptions) -> Path:
+    return write_fold(design, path, z=options.z, ribbon=options.ribbon, glue_tab_mm=options.glue_tab_mm)
+
+
+#: Suffix -> writer(design, path, options) -> path.
+PATTERN_FORMATS: dict[str, Callable[[Design, Path, PatternOptions], Path]] = {
+    ".svg": _svg,
+    ".dxf": _dxf,
+    ".pdf": _pdf,
+    ".fold": _fold,
+}
+
+
+def write_pattern(
+    design: Design,
+    path: str | Path,
+    *,
+    paper: str = "a4",
+    glue_tab_mm: float | None = None,
+    z: float = 0.0,
+    ribbon: int | None = None,
+) -> Path:
+    """Write the crease pattern of ``design`` to ``path``; the suffix picks the format.
+
+    Parameters
+    ----------
+    design : Design
+    path : output file ending in .svg, .dxf, .pdf or .fold
+    paper : "a4" or "letter" (PDF page size; the pattern is tiled when larger)
+    glue_tab_mm : glue-tab depth, mm (0 < depth < a/2), or None
+    z : z~ in [0, 1) of the FOLD folded frame and fold angles
+    ribbon : export one ribbon (0-based) instead of all
+    """
+    p = check_output_path(path, tuple(PATTERN_FORMATS))
+    options = PatternOptions(paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon)
+    return PATTERN_FORMATS[p.suffix.lower()](design, p, options)

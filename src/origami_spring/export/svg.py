@@ -1,0 +1,73 @@
+"""SVG crease pattern at true scale (1 user unit = 1 mm; ``width``/``height`` in mm).
+
+Every line carries its class (``cut``, ``mountain``, ``valley``, ``secondary-mountain``,
+``secondary-valley``, ``glue-fold``) and the colour convention of crease patterns (cut #000000,
+mountain #ff0000, valley #0000ff, secondaries dashed); primary and secondary creases also carry
+``data-edge``, the topology edge id. Each ribbon's cut outline is one closed ``<polygon>``.
+"""
+
+from __future__ import annotations
+
+from xml.sax.saxutils import escape
+
+import numpy as np
+
+from .sheet import CUT, LINE_CLASSES, LINE_COLORS, LINE_DASHES_MM, PatternSheet
+
+__all__ = ["STROKE_WIDTH_MM", "sheet_to_svg"]
+
+#: Stroke width of every line, mm (hairline for cutters, visible in print).
+STROKE_WIDTH_MM = 0.25
+
+
+def _style(code: int) -> str:
+    dash = LINE_DASHES_MM[code]
+    extra = f' stroke-dasharray="{",".join(f"{d:g}" for d in dash)}"' if dash else ""
+    return f'stroke="{LINE_COLORS[code]}" stroke-width="{STROKE_WIDTH_MM:g}" fill="none"{extra}'
+
+
+def sheet_to_svg(sheet: PatternSheet) -> str:
+    """The SVG document of ``sheet``; sheet y (up) becomes SVG y (down) by ``y' = ymax - y``."""
+    xmin, ymin, xmax, ymax = (float(v) for v in sheet.bounds_mm)
+    w, h = xmax - xmin, ymax - ymin
+
+    def xy(p: np.ndarray) -> tuple[float, float]:
+        return float(p[0] - xmin), float(ymax - p[1])
+
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.4f}mm" height="{h:.4f}mm" '
+        f'viewBox="0 0 {w:.4f} {h:.4f}">',
+        f"<title>{escape(sheet.title())} crease pattern, 1 unit = 1 mm</title>",
+        '<g id="cut">',
+    ]
+    for i, loop in zip(sheet.ribbons, sheet.outlines_mm, strict=True):
+        pts = " ".join(f"{x:.4f},{y:.4f}" for x, y in (xy(p) for p in loop))
+        out.append(f'<polygon class="cut" data-ribbon="{int(i)}" points="{pts}" {_style(CUT)}/>')
+    out.append("</g>")
+    out.append('<g id="creases">')
+    for seg, code, edge in zip(sheet.crease_segments_mm, sheet.crease_class, sheet.crease_edge, strict=True):
+        (x1, y1), (x2, y2) = xy(seg[0]), xy(seg[1])
+        out.append(
+            f'<line class="{LINE_CLASSES[code]}" data-edge="{int(edge)}" x1="{x1:.4f}" y1="{y1:.4f}" '
+            f'x2="{x2:.4f}" y2="{y2:.4f}" {_style(int(code))}/>'
+        )
+    out.append("</g>")
+    out.append('<g id="annotations" font-family="Helvetica, Arial, sans-serif" fill="#000000">')
+    (bx1, by1), (bx2, by2) = xy(sheet.scale_bar_mm[0]), xy(sheet.scale_bar_mm[1])
+    out.append(
+        f'<line id="scale-bar" x1="{bx1:.4f}" y1="{by1:.4f}" x2="{bx2:.4f}" y2="{by2:.4f}" '
+        'stroke="#000000" stroke-width="0.5"/>'
+    )
+    for code, seg in sheet.legend:
+        (x1, y1), (x2, y2) = xy(seg[0]), xy(seg[1])
+        out.append(
+            f'<line class="legend {LINE_CLASSES[code]}" x1="{x1:.4f}" y1="{y1:.4f}" x2="{x2:.4f}" '
+            f'y2="{y2:.4f}" {_style(code)}/>'
+        )
+    for lab in sheet.labels:
+        x, y = xy(np.array([lab.x_mm, lab.y_mm]))
+        out.append(f'<text x="{x:.4f}" y="{y:.4f}" font-size="{lab.height_mm:g}">{escape(lab.text)}</text>')
+    out.append("</g>")
+    out.append("</svg>")
+    return "\n".join(out) + "\n"

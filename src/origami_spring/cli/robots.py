@@ -1,0 +1,233 @@
+"""Robot commands: ``eject``, ``crawl`` and ``transform`` (paper Figs 4-6)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from ..design import PAPER_TYPES, Design
+from ..errors import invalid
+from ..io import check_output_path
+from ..mechanics import MechanicsParams, params_for, preset_params
+from ..robots import (
+    cliff_crossing,
+    crawl,
+    eject,
+    ejection_ranking,
+    ejector_spring,
+    fit_recovery_ratio,
+    paper_pos,
+    transformer_design,
+    transformer_motion,
+)
+from ..robots.crawler import Description
+from ..robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G, Ejection
+from ..robots.figures import plot_crawl, plot_transformer
+from ..robots.pos import ParallelOrigamiSpring
+from ..robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
+from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z, parse_z_range
+
+DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
+_PLOT_SUFFIXES = (".png", ".pdf", ".svg")
+
+
+def _description(text: str) -> Description:
+    if text == "paper":
+        return "paper"
+    if text == "geometric":
+        return "geometric"
+    raise invalid("--description", text, "'paper' or 'geometric'")
+
+
+def _params(design: Design, z0: float | None, kc: float | None) -> MechanicsParams:
+    """Table S2 for the paper types, overridden by what is given (``--z0``, ``--kc``)."""
+    if z0 is None and kc is None and design.name in PAPER_TYPES:
+        return preset_params(design)
+    return params_for(design, z0=z0, k_c=kc)
+
+
+def _eject_line(e: Ejection) -> str:
+    return (
+        f"{e.spring.name:<7} z0 {e.spring.z0_mm:8.2f} mm  M {e.spring.mass_g:6.3f} g  "
+        f"W {e.spring.stored_energy_mJ:8.3f} mJ  x/z0 eq9 {e.ratio_eq9:9.2f}  energy {e.ratio_energy:9.2f}"
+    )
+
+
+@app.command("eject")
+def eject_cmd(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP + " Also POS, or ALL for the ranking."),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    mu: float = typer.Option(DEFAULT_MU, "--mu", help="Friction coefficient (the paper gives none; 0.3 assumed)."),
+    projectile_g: float = typer.Option(DEFAULT_PROJECTILE_G, "--projectile-g", help="Projectile mass m, g."),
+    efficiency: float = typer.Option(1.0, "--efficiency", help="Efficiency eta of the energy variant, (0, 1]."),
+    spring_mass_g: float | None = typer.Option(None, "--spring-mass-g", help="Spring mass M, g (default S3/sheet)."),
+    z0: float | None = typer.Option(None, "--z0", help="Free extension z~0 (default Table S2)."),
+    kc: float | None = typer.Option(None, "--kc", help="Compression constant k_c, N/mm (default Table S2)."),
+    description: str = typer.Option("paper", "--description", help=DESC_HELP),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+) -> None:
+    """Ejection distance x_ej and x_ej/z0 by Eq. 9 as printed and by a consistent energy balance."""
+    desc = _description(description)
+    if type_name.strip().upper() == "ALL":
+        ranking = ejection_ranking(projectile_g=projectile_g, mu=mu, efficiency=efficiency, description=desc)
+        if as_json:
+            out = {v: [e.to_record() for e in ranking[v]] for v in ranking}
+            typer.echo(json.dumps({"ranking": out, "mu": mu, "projectile_g": projectile_g}, indent=2))
+            return
+        for v, title in (("eq9", "Eq. 9 as printed"), ("energy", "energy balance (ERRATA 13)")):
+            typer.echo(f"ranking by {title}:")
+            for e in ranking[v]:
+                typer.echo("  " + _eject_line(e))
+        return
+    if type_name.strip().upper() == "POS":
+        spring = paper_pos(side_mm=side, cells=cells) if side is not None else paper_pos(cells=cells)
+        if z0 is not None or kc is not None:
+            base = spring
+            spring = ParallelOrigamiSpring(
+                side_mm=base.side_mm,
+                cells=base.cells,
+                z0=base.z0 if z0 is None else z0,
+                k_c_N_per_mm=base.k_c_N_per_mm if kc is None else kc,
+                params_source="given" if (z0 is not None and kc is not None) else base.params_source + " (part given)",
+                mass_g_given=base.mass_g_given,
+            )
+        es = ejector_spring(spring, description=desc, mass_g=spring_mass_g)
+    else:
+        design = design_from_options(type_name, r0, side, cells)
+        params = _params(design, z0, kc)
+        es = ejector_spring(design, params=params, description=desc, mass_g=spring_mass_g)
+    e = eject(es, projectile_g=projectile_g, mu=mu, efficiency=efficiency)
+    if as_json:
+        typer.echo(json.dumps(e.to_record(), indent=2))
+        return
+    typer.echo(_eject_line(e))
+    typer.echo(f"  eq9:    x_ej = {e.x_eq9_mm:.1f} mm  (mu for x/z0 = 3: {e.mu_for_ratio_eq9:.3g})")
+    typer.echo(f"  energy: x_ej = {e.x_energy_mm:.1f} mm  (mu for x/z0 = 3: {e.mu_for_ratio_energy:.3g})")
+
+
+@app.command("crawl")
+def crawl_cmd(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    cycles: int = typer.Option(5, "--cycles", help="Number of crawl cycles N >= 1."),
+    target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio reached by each stretch."),
+    z0: float | None = typer.Option(None, "--z0", help="Free extension z~0 (default Table S2)."),
+    recovery_ratio: float = typer.Option(1.0, "--recovery-ratio", help="Recovery ratio rho in [0, 1]."),
+    fit_free: str | None = typer.Option(
+        None, "--fit-free", help="Measured free extensions 'f0,f1,...' (Fig. 5a) to fit rho instead."
+    ),
+    support: float = typer.Option(0.0, "--support-mm", help="Support length needed on each ledge, mm."),
+    description: str = typer.Option("paper", "--description", help=DESC_HELP),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    plot: Path | None = typer.Option(None, "--plot", help="Write the u/z0 plot (Fig. 5b) here (.png/.pdf/.svg)."),
+) -> None:
+    """Crawl cycles (Fig. 5b): head, tail and centre displacement, energy per cycle, cliff crossing."""
+    desc = _description(description)
+    design = design_from_options(type_name, r0, side, cells)
+    zt = parse_z(target_z, "--target-z")
+    params = _params(design, z0, None)
+    rho = recovery_ratio
+    if fit_free is not None:
+        try:
+            values = [float(v) for v in fit_free.split(",")]
+        except ValueError:
+            raise invalid(
+                "--fit-free", fit_free, "comma-separated free extension ratios, e.g. 0.24,0.25,0.26"
+            ) from None
+        rho = fit_recovery_ratio(values, zt)
+    if plot is not None:
+        check_output_path(plot, _PLOT_SUFFIXES)
+    p = params
+    known = p.k_F_N_per_rad is not None and np.isfinite(p.k_c_N_per_mm)
+    res = crawl(
+        design,
+        z_free=p.z0,
+        cycles=cycles,
+        target_z=zt,
+        recovery_ratio=rho,
+        description=desc,
+        params=p if known else None,
+    )
+    cliff = cliff_crossing(design, z_free=p.z0, target_z=zt, support_mm=support, description=desc)
+    rec = res.to_record()
+    rec["recovery_ratio_source"] = "fitted to --fit-free" if fit_free is not None else "given"
+    rec["cliff"] = cliff.to_record()
+    if plot is not None:
+        plot_crawl([res], plot)
+        rec["plot"] = str(plot)
+    if as_json:
+        typer.echo(json.dumps(rec, indent=2))
+        return
+    typer.echo(f"{design.name}: z0 = {res.z0_mm:.2f} mm, stretched {res.stretched_length_mm:.2f} mm, rho = {rho:.4g}")
+    for i in range(cycles + 1):
+        u = res.u_over_z0
+        e = "" if res.energy_per_cycle_mJ is None or i == 0 else f"  energy {res.energy_per_cycle_mJ[i - 1]:.3f} mJ"
+        typer.echo(
+            f"  cycle {i}: head {u['head'][i]:7.3f}  tail {u['tail'][i]:7.3f}  centre {u['centre'][i]:7.3f} (u/z0){e}"
+        )
+    typer.echo(
+        f"  cliff: reach {cliff.gap_reach_ratio:.2f} L0, balance {cliff.gap_balance_ratio:.2f} L0 "
+        f"(paper Fig. 5c: 1.3 L0 step by step)"
+    )
+    if plot is not None:
+        typer.echo(f"wrote {plot}", err=True)
+
+
+@app.command("transform")
+def transform_cmd(
+    r0: float | None = typer.Option(None, "--r0", help="Circumradius r0 of each IOS-4, mm (instead of --side)."),
+    side: float | None = typer.Option(None, "--side", help="Square side a, mm (default 10: z = 96.4 z~)."),
+    cells: int = typer.Option(4, "--cells", "-n", help="Unit cells n of each half (4 in the paper)."),
+    wheel_radius: float = typer.Option(20.0, "--wheel-radius", help="Wheel radius R, mm."),
+    z: str = typer.Option("0:0.9:10", "--z", help="START:STOP:COUNT (inclusive) or one value."),
+    box_until_z: float = typer.Option(DEFAULT_BOX_UNTIL_Z, "--box-until-z", help="Closed box up to this z~."),
+    car_from_z: float = typer.Option(DEFAULT_CAR_FROM_Z, "--car-from-z", help="Car from this z~ on."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    plot: Path | None = typer.Option(None, "--plot", help="Write the rotation plot (Fig. 6) here."),
+) -> None:
+    """Transformer (Fig. 6): rotation of the middle vs extension, rolling distance, configurations."""
+    for name, value in (("--r0", r0), ("--side", side)):
+        if value is not None and not (np.isfinite(value) and value > 0):
+            raise invalid(name, value, "a positive finite number of mm")
+    if r0 is not None and side is not None:
+        raise invalid("--r0/--side", f"--r0 {r0} --side {side}", "only one of --r0 and --side")
+    if cells < 1:
+        raise invalid("--cells", cells, "an integer >= 1")
+    if plot is not None:
+        check_output_path(plot, _PLOT_SUFFIXES)
+    design = transformer_design(side_mm=side, r0_mm=r0, cells=cells)
+    m = transformer_motion(
+        design, parse_z_range(z), wheel_radius_mm=wheel_radius, box_until_z=box_until_z, car_from_z=car_from_z
+    )
+    rec = m.to_record()
+    if plot is not None:
+        plot_transformer(
+            transformer_motion(
+                design,
+                np.linspace(0, 0.95, 96),
+                wheel_radius_mm=wheel_radius,
+                box_until_z=box_until_z,
+                car_from_z=car_from_z,
+            ),
+            plot,
+        )
+        rec["plot"] = str(plot)
+    if as_json:
+        typer.echo(json.dumps(rec, indent=2))
+        return
+    typer.echo(f"transformer: 2 x IOS-4, a = {design.side_mm:.4g} mm, n = {cells}; z = {m.lambda_lf_mm:.2f} z~ mm")
+    for i in range(m.z.size):
+        typer.echo(
+            f"  z~ {m.z[i]:.3f}  z {m.extension_mm_paper[i]:7.2f} mm  theta {m.theta_rad_paper[i]:7.3f} rad (paper)"
+            f"  {m.theta_rad_geometric[i]:7.3f} rad (geometric)  rolling {m.rolling_mm_paper[i]:7.1f} mm"
+            f"  {m.configuration[i]}"
+        )
+    if plot is not None:
+        typer.echo(f"wrote {plot}", err=True)

@@ -1,0 +1,488 @@
+"""Newton-Raphson path following under displacement control, with line search and adaptive steps.
+
+Loading (Note S4): the bottom end facet is held at its centre node (3 dofs) and its rotation about
+the axis is locked (its vertex w_0 may move only in the half-plane through the axis); the top end
+facet's centre node is moved along the axis (x, y held, z prescribed). ``twist="free"`` lets the
+top facet rotate about the axis (twist emerges); ``twist="locked"`` holds its vertex w_0 in its
+half-plane too, and the reaction there gives the torque. Both ends are otherwise free to deform.
+
+Constraints are imposed by elimination: ``x = x_ref + T q + e_top w``, T a sparse (3N, n_q) basis
+of the free motions (identity columns, or the two in-plane directions of an anchor), ``w`` the
+prescribed axial displacement. Each Newton iteration solves ``(T^T K T) dq = -T^T g`` with
+``scipy.sparse.linalg.splu(..., permc_spec="MMD_AT_PLUS_A")`` (or dense LU as a baseline), then a
+backtracking line search on the energy (Armijo) accepts a step. Where the reduced tangent is not
+positive definite (an unstable state, e.g. at a snap) the step is regularised with a diagonal shift
+until it descends, so the iteration settles on a stable equilibrium, as a displacement-controlled
+test machine would.
+
+An increment that does not converge in ``max_iterations`` is cut in half and retried; when an
+increment of ``min_increment_ratio`` times the nominal one fails, the run stops with
+:class:`~origami_spring.errors.ConvergenceError` carrying the converged increments only.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numpy.typing import NDArray
+
+from ..errors import ConvergenceError, invalid
+from .assembly import Assembler, EnergyParts
+from .elements import BarSet, dihedral_angles
+from .model import SpringModel
+
+__all__ = [
+    "LINEAR_SOLVERS",
+    "TWIST_MODES",
+    "Increment",
+    "PathConvergenceError",
+    "PathResult",
+    "SolverOptions",
+    "Supports",
+    "relax",
+    "stretch",
+    "supports",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+TWIST_MODES: tuple[str, ...] = ("free", "locked")
+LINEAR_SOLVERS: tuple[str, ...] = ("splu", "dense")
+#: Largest reduced system whose stability (smallest eigenvalue) is checked after relaxing.
+STABILITY_CHECK_MAX_DOFS: int = 2500
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """Options of the path-following solver.
+
+    Attributes
+    ----------
+    steps : int, nominal number of increments of the stretch (>= 1).
+    twist : "free" or "locked".
+    max_iterations : int, Newton iterations per increment before it is cut.
+    residual_tol_N : float, convergence: max |reduced residual| <= this, N.
+    min_increment_ratio : float, smallest increment / nominal increment before giving up.
+    linear_solver : "splu" (sparse, MMD_AT_PLUS_A ordering) or "dense" (LAPACK LU; baseline).
+    relax_steps : int, nominal increments of the rest-length ramp that relaxes the start.
+    """
+
+    steps: int = 50
+    twist: str = "free"
+    max_iterations: int = 30
+    residual_tol_N: float = 1e-7
+    min_increment_ratio: float = 1.0 / 256.0
+    linear_solver: str = "splu"
+    relax_steps: int = 4
+
+    def __post_init__(self) -> None:
+        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 1:
+            raise invalid("steps", self.steps, "an integer >= 1")
+        if self.twist not in TWIST_MODES:
+            raise invalid("twist", self.twist, "one of " + ", ".join(TWIST_MODES))
+        if self.linear_solver not in LINEAR_SOLVERS:
+            raise invalid("linear_solver", self.linear_solver, "one of " + ", ".join(LINEAR_SOLVERS))
+        if not (math.isfinite(self.residual_tol_N) and self.residual_tol_N > 0):
+            raise invalid("residual_tol_N", self.residual_tol_N, "a positive number of N")
+        if not (0 < self.min_increment_ratio <= 1):
+            raise invalid("min_increment_ratio", self.min_increment_ratio, "a number in (0, 1]")
+        if self.max_iterations < 1 or self.relax_steps < 1:
+            raise invalid("max_iterations/relax_steps", (self.max_iterations, self.relax_steps), "integers >= 1")
+
+
+@dataclass(frozen=True)
+class Supports:
+    """Eliminated constraints: ``x = x_ref + T q + e_top w``.
+
+    Attributes
+    ----------
+    basis : (3N, n_q) CSR, free motions.
+    prescribed_dof : int, the top centre's z dof (None while relaxing: then it is free).
+    twist : "free" or "locked" (the top anchor held in its half-plane through the axis).
+    """
+
+    basis: sp.csr_matrix
+    prescribed_dof: int | None
+    twist: str
+
+
+def _anchor_frame(x: FloatArray, anchor: int, centre: int) -> tuple[FloatArray, FloatArray]:
+    rho = x[anchor] - x[centre]
+    rho[2] = 0.0
+    rho /= np.linalg.norm(rho)
+    tangent = np.cross([0.0, 0.0, 1.0], rho)
+    return rho, tangent
+
+
+def supports(model: SpringModel, x: FloatArray, twist: str, *, axial_free: bool = False) -> Supports:
+    """Build the constraint basis of Note S4's loading at configuration ``x`` (N, 3) mm."""
+    n = model.n_nodes
+    rows_i: list[int] = []
+    cols_i: list[int] = []
+    vals: list[float] = []
+    col = 0
+    rho_b, _ = _anchor_frame(x, model.bottom_anchor, model.bottom_centre)
+    rho_t, _ = _anchor_frame(x, model.top_anchor, model.top_centre)
+    ez = np.array([0.0, 0.0, 1.0])
+    for node in range(n):
+        if node == model.bottom_centre:
+            continue
+        dirs: list[FloatArray]
+        if node == model.top_centre:
+            dirs = [ez] if axial_free else []
+        elif node == model.bottom_anchor:
+            dirs = [rho_b, ez]
+        elif node == model.top_anchor and twist == "locked":
+            dirs = [rho_t, ez]
+        else:
+            dirs = [np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), ez]
+        for d in dirs:
+            for c in range(3):
+                if d[c] != 0.0:
+                    rows_i.append(3 * node + c)
+                    cols_i.append(col)
+                    vals.append(float(d[c]))
+            col += 1
+    basis = sp.csr_matrix((vals, (rows_i, cols_i)), shape=(3 * n, col))
+    return Supports(basis, None if axial_free else 3 * model.top_centre + 2, twist)
+
+
+@dataclass(frozen=True)
+class Increment:
+    """One converged increment (a result record; unconverged states are never recorded).
+
+    Attributes
+    ----------
+    step : int, 0 for the relaxed free state.
+    stretch_mm : float, prescribed displacement of the top centre from the free state, mm.
+    length_mm : float, axial distance between the end facets' centres, mm.
+    twist_rad : float, rotation of the top facet about the axis from the free state, rad.
+    force_N : float, axial force at the top centre (positive in tension), N.
+    torque_Nmm : float, torque about the axis at the top facet (0 when twist is free), N mm.
+    energy : EnergyParts, mJ.
+    iterations : int, Newton iterations of this increment.
+    residual_N : float, final max |reduced residual|, N.
+    converged : bool, always True for a recorded increment.
+    interpenetrations : int, hinges whose panels have passed through each other (angle left
+        (0, 2 pi) along the path).
+    max_strain : float, largest |bar strain| (L - L0) / L0.
+    x : (N, 3) float, node coordinates, mm.
+    """
+
+    step: int
+    stretch_mm: float
+    length_mm: float
+    twist_rad: float
+    force_N: float
+    torque_Nmm: float
+    energy: EnergyParts
+    iterations: int
+    residual_N: float
+    converged: bool
+    interpenetrations: int
+    max_strain: float
+    x: FloatArray = field(repr=False)
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Wall time split, s."""
+
+    assembly_s: float = 0.0
+    solve_s: float = 0.0
+    total_s: float = 0.0
+
+
+@dataclass(frozen=True)
+class PathResult:
+    """A traced equilibrium path.
+
+    Attributes
+    ----------
+    model : SpringModel
+    options : SolverOptions
+    increments : tuple of Increment (step 0 = relaxed free state)
+    relaxed_x : (N, 3) float, the relaxed free state, mm.
+    relax_iterations : int, Newton iterations spent relaxing the start.
+    cuts : int, increments cut after a failed attempt.
+    newton_iterations : int, all Newton iterations of the stretch (including failed attempts).
+    timing : Timing
+    complete : bool, whether the requested stretch was reached.
+    """
+
+    model: SpringModel
+    options: SolverOptions
+    increments: tuple[Increment, ...]
+    relaxed_x: FloatArray
+    relax_iterations: int
+    cuts: int
+    newton_iterations: int
+    timing: Timing
+    complete: bool
+
+
+class PathConvergenceError(ConvergenceError):
+    """The path could not be continued; ``partial`` holds the converged increments."""
+
+    def __init__(self, message: str, partial: PathResult | None) -> None:
+        super().__init__(message)
+        self.partial = partial
+
+
+@dataclass
+class _Clock:
+    assembly: float = 0.0
+    solve: float = 0.0
+
+
+def _linear_solve(k: sp.csr_matrix, rhs: FloatArray, method: str) -> FloatArray:
+    if method == "dense":
+        return np.asarray(sla.lu_solve(sla.lu_factor(k.toarray()), rhs))
+    return np.asarray(spla.splu(k.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(rhs))
+
+
+def _newton(
+    asm: Assembler,
+    sup: Supports,
+    x_start: FloatArray,
+    bars: BarSet,
+    opts: SolverOptions,
+    clock: _Clock,
+) -> tuple[FloatArray, int, float, bool]:
+    """Solve T^T g(x) = 0 from ``x_start`` (which already carries the prescribed value)."""
+    t = sup.basis
+    tt = t.T.tocsr()
+    x = x_start.copy()
+    res = math.inf
+    for it in range(1, opts.max_iterations + 1):
+        t0 = time.perf_counter()
+        energy, g, k = asm.gradient_and_tangent(x, bars)
+        r = tt @ g
+        kr = (tt @ k @ t).tocsc()
+        clock.assembly += time.perf_counter() - t0
+        res = float(np.abs(r).max()) if r.size else 0.0
+        if not math.isfinite(res):
+            return x, it, res, False
+        if res <= opts.residual_tol_N:
+            return x, it - 1, res, True
+        t0 = time.perf_counter()
+        try:
+            dq = _linear_solve(kr, -r, opts.linear_solver)
+        except RuntimeError:  # singular factor
+            dq = np.full_like(r, np.nan)
+        shift = 1e-6 * float(np.abs(kr.diagonal()).max())
+        while not (np.all(np.isfinite(dq)) and float(r @ dq) < 0.0):
+            if shift > 1e12:
+                clock.solve += time.perf_counter() - t0
+                return x, it, res, False
+            dq = _linear_solve((kr + shift * sp.identity(kr.shape[0], format="csc")).tocsc(), -r, opts.linear_solver)
+            shift *= 10.0
+        clock.solve += time.perf_counter() - t0
+        dx = (t @ dq).reshape(x.shape)
+        slope = float(r @ dq)
+        alpha = 1.0
+        t0 = time.perf_counter()
+        for _ in range(12):
+            trial = x + alpha * dx
+            e_trial = asm.total_energy(trial, bars)
+            if math.isfinite(e_trial) and e_trial <= energy + 1e-4 * alpha * slope + 1e-12 * abs(energy):
+                break
+            alpha *= 0.5
+        clock.assembly += time.perf_counter() - t0
+        x = trial
+    t0 = time.perf_counter()
+    g = asm.gradient(x, bars)
+    clock.assembly += time.perf_counter() - t0
+    res = float(np.abs(tt @ g).max())
+    return x, opts.max_iterations, res, res <= opts.residual_tol_N
+
+
+def relax(model: SpringModel, options: SolverOptions | None = None) -> tuple[FloatArray, int]:
+    """Relax the lattice start (non-flat facets, ERRATA 7) to equilibrium with the flat rest lengths.
+
+    The rest lengths are ramped from the lattice's own lengths to the flat pattern's in adaptive
+    increments, with the top end free axially (zero end force). Returns the relaxed coordinates
+    (N, 3) mm and the Newton iterations used. Raises :class:`ConvergenceError` if it fails.
+    """
+    opts = SolverOptions() if options is None else options
+    asm = Assembler.of(model)
+    sup = supports(model, model.x0, opts.twist, axial_free=True)
+    clock = _Clock()
+    lat, flat = model.lattice_length_mm, model.bars.rest_length_mm
+    s, ds, x, total = 0.0, 1.0 / opts.relax_steps, model.x0.copy(), 0
+    ds_min = opts.min_increment_ratio / opts.relax_steps
+    while s < 1.0:
+        s_new = min(1.0, s + ds)
+        bars = BarSet(model.bars.nodes, lat + s_new * (flat - lat), model.bars.ea_N)
+        x_new, its, res, ok = _newton(asm, sup, x, bars, opts, clock)
+        total += its
+        if ok:
+            s, x = s_new, x_new
+            ds = min(2.0 * ds, 1.0)
+        else:
+            ds *= 0.5
+            if ds < ds_min:
+                raise ConvergenceError(
+                    f"relaxing the start of {model.design.name} failed at rest-length ramp {s:.4f}: "
+                    f"residual {res:.3g} N after {its} iterations"
+                )
+    # the ramp may end on an unstable (saddle) equilibrium: push along a negative mode and settle
+    for _ in range(5):
+        _, _, kfull = asm.gradient_and_tangent(x)
+        kr = (sup.basis.T @ kfull @ sup.basis).toarray()
+        if kr.shape[0] > STABILITY_CHECK_MAX_DOFS:
+            break
+        vals, vecs = np.linalg.eigh(kr)
+        if vals[0] >= -1e-9 * abs(vals[-1]):
+            break
+        mode = (sup.basis @ vecs[:, 0]).reshape(x.shape)
+        x_new, its, res, ok = _newton(asm, sup, x + 0.5 * mode / np.abs(mode).max(), model.bars, opts, clock)
+        total += its
+        if not ok:
+            break
+        x = x_new
+    return x, total
+
+
+def _twist(model: SpringModel, x: FloatArray, x_ref: FloatArray) -> float:
+    """Mean rotation about the axis of the top facet's vertices about its centre, rad."""
+    top = model.facet_nodes[-1]
+    c, c0 = x[model.top_centre], x_ref[model.top_centre]
+    a = x[top] - c
+    b = x_ref[top] - c0
+    za = a[:, 0] + 1j * a[:, 1]
+    zb = b[:, 0] + 1j * b[:, 1]
+    return float(np.angle(np.sum(za * np.conj(zb) / np.abs(zb) ** 2)))
+
+
+def _record(
+    asm: Assembler,
+    sup: Supports,
+    x: FloatArray,
+    x_ref: FloatArray,
+    step: int,
+    stretch_mm: float,
+    iterations: int,
+    residual: float,
+    unwrapped: FloatArray,
+    twist_prev: float,
+) -> Increment:
+    model = asm.model
+    g = asm.gradient(x).reshape(-1, 3)
+    force = float(g[model.top_centre, 2])
+    torque = 0.0
+    if sup.twist == "locked":
+        p = model.top_anchor
+        torque = float(np.cross(x[p] - x[model.top_centre], g[p])[2])
+    lengths = np.linalg.norm(x[model.bars.nodes[:, 1]] - x[model.bars.nodes[:, 0]], axis=1)
+    strain = float(np.abs(lengths / model.bars.rest_length_mm - 1.0).max())
+    tw = _twist(model, x, x_ref)
+    tw = twist_prev + float(np.angle(np.exp(1j * (tw - twist_prev))))  # unwrap
+    return Increment(
+        step=step,
+        stretch_mm=stretch_mm,
+        length_mm=float(x[model.top_centre, 2] - x[model.bottom_centre, 2]),
+        twist_rad=tw,
+        force_N=force,
+        torque_Nmm=torque,
+        energy=asm.energy(x),
+        iterations=iterations,
+        residual_N=residual,
+        converged=True,
+        interpenetrations=int(np.count_nonzero((unwrapped <= 0.0) | (unwrapped >= 2.0 * np.pi))),
+        max_strain=strain,
+        x=x,
+    )
+
+
+def stretch(
+    model: SpringModel,
+    stretch_mm: float,
+    options: SolverOptions | None = None,
+    *,
+    progress: Callable[[float], None] | None = None,
+) -> PathResult:
+    """Trace the equilibrium path from the relaxed free state to ``stretch_mm`` of end displacement.
+
+    Parameters
+    ----------
+    model : SpringModel
+    stretch_mm : float, axial displacement of the top centre (negative compresses), mm.
+    options : SolverOptions
+    progress : called with the fraction done after each converged increment.
+
+    Returns
+    -------
+    PathResult with every converged increment. Raises :class:`PathConvergenceError` (a
+    :class:`ConvergenceError`, its ``partial`` holding the converged increments) when the minimum
+    increment fails.
+    """
+    opts = SolverOptions() if options is None else options
+    if not math.isfinite(stretch_mm) or stretch_mm == 0.0:
+        raise invalid("stretch", stretch_mm, "a finite non-zero displacement, mm")
+    limit = model.design.l_f_mm
+    if stretch_mm > limit:
+        raise invalid(
+            "stretch", stretch_mm, f"at most the unfolded ribbon length l_f = {limit:.1f} mm (full extension)"
+        )
+    t_begin = time.perf_counter()
+    clock = _Clock()
+    x_free, relax_its = relax(model, opts)
+    asm = Assembler.of(model)
+    sup = supports(model, x_free, opts.twist)
+    assert sup.prescribed_dof is not None
+    pd = sup.prescribed_dof
+    unwrapped = dihedral_angles(x_free, model.hinges.nodes)
+    increments = [_record(asm, sup, x_free, x_free, 0, 0.0, relax_its, 0.0, unwrapped, 0.0)]
+    nominal = stretch_mm / opts.steps
+    dw, w, x, x_prev, dw_prev = nominal, 0.0, x_free.copy(), None, 0.0
+    cuts, total_its = 0, 0
+
+    def result(complete: bool) -> PathResult:
+        timing = Timing(clock.assembly, clock.solve, time.perf_counter() - t_begin)
+        return PathResult(model, opts, tuple(increments), x_free, relax_its, cuts, total_its, timing, complete)
+
+    while abs(w) < abs(stretch_mm) * (1 - 1e-12):
+        dw = math.copysign(min(abs(dw), abs(stretch_mm) - abs(w)), stretch_mm)
+        guess = x.copy()
+        if x_prev is not None and dw_prev != 0.0:
+            guess = x + (x - x_prev) * (dw / dw_prev)
+        guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
+        x_new, its, res, ok = _newton(asm, sup, guess, model.bars, opts, clock)
+        total_its += its
+        if not ok and x_prev is not None:  # retry without the extrapolated predictor
+            guess = x.copy()
+            guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
+            x_new, its2, res, ok = _newton(asm, sup, guess, model.bars, opts, clock)
+            its += its2
+            total_its += its2
+        if not ok:
+            cuts += 1
+            dw *= 0.5
+            if abs(dw) < abs(nominal) * opts.min_increment_ratio:
+                raise PathConvergenceError(
+                    f"{model.design.name}: increment at {w:.4f} mm of {stretch_mm:.4f} mm did not converge "
+                    f"(residual {res:.3g} N) even at the minimum increment {abs(dw) * 2:.3g} mm; "
+                    f"{len(increments)} converged increments kept",
+                    result(False),
+                )
+            continue
+        theta = dihedral_angles(x_new, model.hinges.nodes)
+        unwrapped = unwrapped + np.angle(np.exp(1j * (theta - np.mod(unwrapped, 2 * np.pi))))
+        x_prev, dw_prev = x, dw
+        x, w = x_new, w + dw
+        increments.append(
+            _record(asm, sup, x, x_free, len(increments), w, its, res, unwrapped, increments[-1].twist_rad)
+        )
+        if progress is not None:
+            progress(abs(w) / abs(stretch_mm))
+        if its <= 4:
+            dw = math.copysign(min(abs(dw) * 1.5, abs(nominal)), stretch_mm)
+    return result(True)

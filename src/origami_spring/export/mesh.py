@@ -1,8 +1,8 @@
-"""3D mesh export of the folded spring: OBJ (polygon facets kept whole), STL, GLB, PLY.
+"""3D mesh export of the folded spring: OBJ (polygon facets kept whole), STL, GLB/glTF, PLY.
 
 Format dispatch goes through one table, ``MESH_FORMATS`` (trimesh ``_mesh_exporters`` style).
 Triangulated formats split each facet into a fan from its first vertex; GLB and PLY carry a colour
-per ribbon. Every file is written atomically.
+per ribbon (glTF/GLB: one mesh and material per ribbon). Every file is written atomically.
 """
 
 from __future__ import annotations
@@ -13,12 +13,15 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
+import trimesh.exchange.gltf
 from numpy.typing import NDArray
+from trimesh.visual import TextureVisuals
+from trimesh.visual.material import PBRMaterial
 
 from ..folded import FoldedSpring
 from ..io import atomic_write_bytes, check_output_path
 
-__all__ = ["MESH_FORMATS", "ribbon_colors", "to_trimesh", "triangulate", "write_mesh"]
+__all__ = ["MESH_FORMATS", "ribbon_colors", "ribbon_scene", "to_trimesh", "triangulate", "write_mesh"]
 
 #: Per-ribbon RGBA colours (cycled for k > 8).
 _PALETTE = np.array(
@@ -71,11 +74,41 @@ def _obj(folded: FoldedSpring, index: int) -> bytes:
     return ("\n".join(lines) + "\n").encode()
 
 
+def ribbon_scene(folded: FoldedSpring, index: int = 0) -> trimesh.Scene:
+    """A :class:`trimesh.Scene` with one mesh per ribbon (``ribbon_<i>``), each its own PBR colour.
+
+    glTF has no per-face colours, and vertices shared by ribbons would blend per-vertex ones, so
+    each ribbon is a separate triangulated mesh with a double-sided material of its colour.
+    """
+    top = folded.topology
+    colors = ribbon_colors(folded.design.k)
+    scene = trimesh.Scene()
+    for ribbon in range(folded.design.k):
+        tris, _ = triangulate(np.asarray(top.faces[top.face_ribbon == ribbon]))
+        used = np.unique(tris)
+        remap = np.full(top.n_vertices, -1, dtype=np.int64)
+        remap[used] = np.arange(used.size)
+        material = PBRMaterial(name=f"ribbon_{ribbon}", baseColorFactor=colors[ribbon], doubleSided=True)
+        mesh = trimesh.Trimesh(
+            vertices=folded.vertices[index][used],
+            faces=remap[tris],
+            visual=TextureVisuals(material=material),
+            process=False,
+        )
+        scene.add_geometry(mesh, node_name=f"ribbon_{ribbon}", geom_name=f"ribbon_{ribbon}")
+    return scene
+
+
+def _gltf(folded: FoldedSpring, index: int) -> bytes:
+    files = trimesh.exchange.gltf.export_gltf(ribbon_scene(folded, index), embed_buffers=True)
+    return bytes(files["model.gltf"])
+
+
 def _via_trimesh(file_type: str) -> Callable[[FoldedSpring, int], bytes]:
     def export(folded: FoldedSpring, index: int) -> bytes:
-        mesh = to_trimesh(folded, index)
         if file_type == "glb":
-            return bytes(trimesh.Scene(mesh).export(file_type="glb"))
+            return bytes(ribbon_scene(folded, index).export(file_type="glb"))
+        mesh = to_trimesh(folded, index)
         buf = _io.BytesIO()
         mesh.export(buf, file_type=file_type)
         return buf.getvalue()
@@ -88,6 +121,7 @@ MESH_FORMATS: dict[str, Callable[[FoldedSpring, int], bytes]] = {
     ".obj": _obj,
     ".stl": _via_trimesh("stl"),
     ".glb": _via_trimesh("glb"),
+    ".gltf": _gltf,
     ".ply": _via_trimesh("ply"),
 }
 
@@ -95,7 +129,8 @@ MESH_FORMATS: dict[str, Callable[[FoldedSpring, int], bytes]] = {
 def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0) -> Path:
     """Write the spring at ``folded.z[index]`` to ``path``; the suffix picks the format.
 
-    Supported: ``.obj`` (polygon faces, one group per ribbon), ``.stl``, ``.glb``, ``.ply``.
+    Supported: ``.obj`` (polygon faces, one group per ribbon), ``.stl``, ``.glb`` and ``.gltf``
+    (embedded buffers; one mesh and colour per ribbon), ``.ply``.
     """
     p = check_output_path(path, tuple(MESH_FORMATS))
     return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index))

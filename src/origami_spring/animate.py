@@ -1,0 +1,136 @@
+"""Animations of the stretch-twist motion: GIF (Pillow), MP4 where ffmpeg is on the PATH.
+
+Frames are drawn by :func:`~origami_spring.render.draw_spring` from one call of
+:func:`~origami_spring.folded.fold` over all frame z~ values (the same geometry as every other
+picture), with fixed axes so that the extension and the twist of the top facet (the black radius
+lines) are seen. By default the spring stretches from z~ = 0 to the chosen z~ and returns.
+"""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from numpy.typing import NDArray
+from PIL import Image
+
+from .design import Design
+from .errors import invalid
+from .folded import fold
+from .io import atomic_path, check_output_path
+from .kinematics import check_z
+from .render import _check_size, _check_views, caption, draw_spring, spring_bounds
+
+__all__ = ["ANIMATION_FORMATS", "animation_z", "iter_frames", "write_animation"]
+
+#: Supported suffixes.
+ANIMATION_FORMATS: tuple[str, ...] = (".gif", ".mp4")
+
+
+def animation_z(to_z: float, frames: int, *, bounce: bool = True, from_z: float = 0.0) -> NDArray[np.float64]:
+    """(m,) float: z~ of each frame, ``from_z`` -> ``to_z`` (and back when ``bounce``)."""
+    lo, hi = (float(v) for v in check_z([from_z, to_z], "to"))
+    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or not 2 <= frames <= 1000:
+        raise invalid("frames", frames, "an integer in [2, 1000]")
+    up = np.linspace(lo, hi, int(frames))
+    return np.concatenate([up, up[-2:0:-1]]) if bounce else up
+
+
+def iter_frames(
+    design: Design,
+    z: Sequence[float] | NDArray[np.float64],
+    *,
+    views: Sequence[str] = ("iso", "top"),
+    size_px: tuple[int, int] = (960, 540),
+) -> Iterator[NDArray[np.uint8]]:
+    """Yield each frame as an (height, width, 3) uint8 RGB array, exactly ``size_px`` pixels."""
+    _check_views(views)
+    w, h = _check_size(size_px)
+    folded = fold(design, np.asarray(z, dtype=np.float64))
+    bounds = spring_bounds(folded)
+    dpi = 100
+    fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    try:
+        for i in range(folded.z.size):
+            fig.clf()
+            for n, view in enumerate(views):
+                ax = fig.add_subplot(1, len(views), n + 1, projection="3d")
+                draw_spring(ax, folded, i, view=view, bounds=bounds)
+            fig.suptitle(caption(folded, i), fontsize=8)
+            fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
+            fig.canvas.draw()
+            rgba = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]
+            yield np.ascontiguousarray(rgba[:, :, :3])
+    finally:
+        plt.close(fig)
+
+
+def write_animation(
+    design: Design,
+    to_z: float,
+    path: str | Path,
+    *,
+    frames: int = 30,
+    fps: float = 15.0,
+    bounce: bool = True,
+    views: Sequence[str] = ("iso", "top"),
+    size_px: tuple[int, int] = (960, 540),
+) -> Path:
+    """Write the stretch from z~ = 0 to ``to_z`` as ``.gif`` or ``.mp4`` (ffmpeg needed), atomically.
+
+    Parameters
+    ----------
+    frames : frames on the way up (the way back adds ``frames - 2`` when ``bounce``).
+    fps : frames per second (0.5 ... 60).
+    """
+    p = check_output_path(path, ANIMATION_FORMATS)
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0.5 <= fps <= 60:
+        raise invalid("fps", fps, "a number of frames per second in [0.5, 60]")
+    ffmpeg = shutil.which("ffmpeg")
+    if p.suffix.lower() == ".mp4" and ffmpeg is None:
+        raise invalid("output", str(path), "a .gif file (ffmpeg is not on the PATH, so .mp4 cannot be written)")
+    zs = animation_z(to_z, frames, bounce=bounce)
+    images = iter_frames(design, zs, views=views, size_px=size_px)
+    if p.suffix.lower() == ".gif":
+        pics = [Image.fromarray(rgb).convert("P", palette=Image.Palette.ADAPTIVE, colors=255) for rgb in images]
+        with atomic_path(p) as tmp:
+            pics[0].save(
+                tmp,
+                format="GIF",
+                save_all=True,
+                append_images=pics[1:],
+                duration=round(1000.0 / fps),
+                loop=0,
+                disposal=1,
+            )
+        return p
+    return _write_mp4(images, p, fps, size_px, str(ffmpeg))
+
+
+def _write_mp4(
+    images: Iterator[NDArray[np.uint8]], path: Path, fps: float, size_px: tuple[int, int], ffmpeg: str
+) -> Path:
+    """Pipe raw RGB frames to ffmpeg (H.264, yuv420p so that every player opens it)."""
+    import subprocess
+
+    w, h = size_px
+    with atomic_path(path) as tmp:
+        cmd = [
+            ffmpeg, "-y", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}",
+            "-r", f"{fps:g}", "-i", "-", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p",
+            "-vcodec", "libx264", "-f", "mp4", str(tmp),
+        ]  # fmt: skip
+        proc = subprocess.Popen(cmd, stdin=subprocess.PIPE)
+        assert proc.stdin is not None
+        for rgb in images:
+            proc.stdin.write(rgb.tobytes())
+        proc.stdin.close()
+        if proc.wait() != 0:
+            raise OSError(f"ffmpeg failed with status {proc.returncode}")
+    return path

@@ -180,7 +180,7 @@ def test_fit_cli_bad_csv_exit_2_one_line(case: str, tmp_path: Path, capsys: pyte
 def test_fit_cli_missing_file_and_bad_fix(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(["fit", str(tmp_path / "nope.csv"), "IOS-6"], capsys)
     assert code == 2 and len(err.strip().splitlines()) == 1
-    d, z, f = synthetic("IOS-6", 1, points=20)
+    _, z, f = synthetic("IOS-6", 1, points=20)
     data = write_csv(tmp_path / "ok.csv", ["z", "force_N"], [[a, b] for a, b in zip(z, f, strict=True)])
     code, _, err = run(["fit", str(data), "IOS-6", "--fix", "k_q=1"], capsys)
     assert code == 2 and "--fix" in err

@@ -82,7 +82,13 @@ def test_params_for_any_type_needs_z0_and_computes_xi() -> None:
 
 @pytest.mark.parametrize(
     ("kwargs", "name"),
-    [({"z0": 1.2}, "z0"), ({"z0": 0.0}, "z0"), ({"k_F": -1.0}, "k_F"), ({"k_c": math.nan}, "k_c"), ({"k_B": 1.0}, "k_B")],
+    [
+        ({"z0": 1.2}, "z0"),
+        ({"z0": 0.0}, "z0"),
+        ({"k_F": -1.0}, "k_F"),
+        ({"k_c": math.nan}, "k_c"),
+        ({"k_B": 1.0}, "k_B"),
+    ],
 )
 def test_params_for_rejects_bad_values(kwargs: dict[str, float], name: str) -> None:
     with pytest.raises(InvalidParameterError, match=name):
@@ -163,6 +169,7 @@ def test_table_s2_printed_prefactors_errata_9() -> None:
 def test_dihedral_angle_model_changes_xi_but_keeps_continuity() -> None:
     p = preset_params("IOS-4")
     q = preset_params("IOS-4", angles="dihedral")
-    assert q.angles == "dihedral" and abs(q.xi_F - p.xi_F) > 1e-3  # type: ignore[operator]
+    assert q.angles == "dihedral" and q.xi_F is not None and p.xi_F is not None
+    assert abs(q.xi_F - p.xi_F) > 1e-3
     with pytest.raises(InvalidParameterError, match="angles"):
         preset_params("IOS-4", angles="true")

@@ -1,0 +1,131 @@
+"""Fabrication and picture commands: ``pattern``, ``render``, ``animate`` and ``plot``."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import typer
+
+from ..animate import ANIMATION_FORMATS, write_animation
+from ..errors import invalid
+from ..export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
+from ..export.pdf import PAPER_SIZES_MM
+from ..io import check_output_path
+from ..plots import QUANTITIES, plot_quantities
+from ..render import VIEWS, render_png
+from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+
+
+def _size(text: str) -> tuple[int, int]:
+    parts = text.lower().split("x")
+    try:
+        w, h = (int(p) for p in parts)
+    except ValueError:
+        raise invalid("--size", text, "WIDTHxHEIGHT in pixels, e.g. 1800x720") from None
+    return w, h
+
+
+def _views(text: str) -> list[str]:
+    views = [v.strip() for v in text.split(",") if v.strip()]
+    for v in views or [text]:
+        if v not in VIEWS:
+            raise invalid("--views", text, "comma-separated names from " + ", ".join(VIEWS))
+    return views
+
+
+@app.command()
+def pattern(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    output: Path = typer.Option(..., "-o", "--output", help="Output file: " + ", ".join(PATTERN_FORMATS)),
+    paper: str = typer.Option("a4", "--paper", help="PDF paper: a4 or letter (tiled when the pattern is larger)."),
+    glue_tab: bool = typer.Option(False, "--glue-tab", help="Add glue tabs on the base polygons (ribbons 1..k-1)."),
+    tab_depth: float | None = typer.Option(None, "--tab-depth", help="Glue-tab depth, mm (default 0.4 a; < a/2)."),
+    z: str = typer.Option("0", "--z", help="z~ of the FOLD folded frame and fold angles (0 = folded flat)."),
+    ribbon: int | None = typer.Option(None, "--ribbon", help="Export only this ribbon (0-based)."),
+) -> None:
+    """True-scale crease pattern of every ribbon (SVG, DXF, PDF on A4/Letter, FOLD 1.2)."""
+    design = design_from_options(type_name, r0, side, cells)
+    zz = parse_z(z)
+    check_output_path(output, tuple(PATTERN_FORMATS))
+    if tab_depth is not None and not glue_tab:
+        raise invalid("--tab-depth", tab_depth, "only together with --glue-tab")
+    if paper.lower() not in PAPER_SIZES_MM:
+        raise invalid("--paper", paper, " or ".join(PAPER_SIZES_MM))
+    depth = None
+    if glue_tab:
+        depth = default_glue_tab_mm(design) if tab_depth is None else tab_depth
+        if not (math.isfinite(depth) and 0 < depth < design.side_mm / 2):
+            raise invalid("--tab-depth", depth, f"a number of mm in (0, {design.side_mm / 2:.4g}) (below a/2)")
+    if ribbon is not None and not 0 <= ribbon < design.ribbons:
+        raise invalid("--ribbon", ribbon, f"an integer in [0, {design.ribbons - 1}]")
+    write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon)
+    typer.echo(f"wrote {output}", err=True)
+
+
+@app.command()
+def render(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    output: Path = typer.Option(..., "-o", "--output", help="Output PNG file."),
+    views: str = typer.Option("iso,side,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
+    size: str = typer.Option("1800x720", "--size", help="Image size WIDTHxHEIGHT, pixels."),
+) -> None:
+    """PNG of the folded spring at z~ (several views, a colour per ribbon, creases drawn)."""
+    design = design_from_options(type_name, r0, side, cells)
+    zz = parse_z(z)
+    check_output_path(output, (".png",))
+    render_png(design, zz, output, views=_views(views), size_px=_size(size))
+    typer.echo(f"wrote {output}", err=True)
+
+
+@app.command()
+def animate(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    to: str = typer.Option(..., "--to", help="Final extension ratio z~ in [0, 1) (the stretch starts at 0)."),
+    output: Path = typer.Option(..., "-o", "--output", help="Output file: .gif, or .mp4 when ffmpeg is installed."),
+    frames: int = typer.Option(30, "--frames", help="Frames from z~ = 0 to --to (2 ... 1000)."),
+    fps: float = typer.Option(15.0, "--fps", help="Frames per second."),
+    no_return: bool = typer.Option(False, "--no-return", help="Stop at --to instead of returning to 0."),
+    views: str = typer.Option("iso,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
+    size: str = typer.Option("960x540", "--size", help="Frame size WIDTHxHEIGHT, pixels."),
+) -> None:
+    """Animation of the stretch from z~ = 0 to --to, showing the twist (GIF; MP4 with ffmpeg)."""
+    design = design_from_options(type_name, r0, side, cells)
+    zz = parse_z(to, "--to")
+    check_output_path(output, ANIMATION_FORMATS)
+    write_animation(
+        design, zz, output, frames=frames, fps=fps, bounce=not no_return, views=_views(views), size_px=_size(size)
+    )
+    typer.echo(f"wrote {output}", err=True)
+
+
+@app.command()
+def plot(
+    type_names: list[str] = typer.Argument(..., metavar="TYPE...", help="One or more spring types."),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    quantity: list[str] = typer.Option(
+        ["radius", "twist", "omega1"], "--quantity", "-q", help="Repeatable: " + ", ".join(QUANTITIES)
+    ),
+    z_max: str = typer.Option("0.95", "--z-max", help="Largest z~ on the x axis."),
+    output: Path = typer.Option(..., "-o", "--output", help="Output file: .png, .pdf or .svg."),
+) -> None:
+    """Curves vs z~ (r/r0, twist in both descriptions, folding angles), one panel per quantity."""
+    designs = [design_from_options(t, r0, side, cells) for t in type_names]
+    zmax = parse_z(z_max, "--z-max")
+    if zmax <= 0:
+        raise invalid("--z-max", z_max, "a number in (0, 1)")
+    check_output_path(output, (".png", ".pdf", ".svg"))
+    plot_quantities(designs, quantity, output, z_max=zmax)
+    typer.echo(f"wrote {output}", err=True)

@@ -92,10 +92,12 @@ class Assembler:
         """(3N,) float, N: internal force dU/dx."""
         b = bar_energy(x, self.model.bars if bars is None else bars, hessian=False)
         h = hinge_energy(x, self.model.hinges, hessian=False)
-        g = np.zeros(self.model.n_dofs)
-        np.add.at(g, self.bar_dofs.ravel(), b.gradient.ravel())
-        np.add.at(g, self.hinge_dofs.ravel(), h.gradient.ravel())
-        return g
+        n = self.model.n_dofs
+        return np.asarray(
+            np.bincount(self.bar_dofs.ravel(), b.gradient.ravel(), minlength=n)
+            + np.bincount(self.hinge_dofs.ravel(), h.gradient.ravel(), minlength=n),
+            dtype=np.float64,
+        )
 
     def gradient_and_tangent(
         self, x: FloatArray, bars: BarSet | None = None
@@ -105,8 +107,10 @@ class Assembler:
         h = hinge_energy(x, self.model.hinges)
         assert b.hessian is not None and h.hessian is not None
         n = self.model.n_dofs
-        g = np.bincount(self.bar_dofs.ravel(), b.gradient.ravel(), minlength=n) + np.bincount(
-            self.hinge_dofs.ravel(), h.gradient.ravel(), minlength=n
+        g = np.asarray(
+            np.bincount(self.bar_dofs.ravel(), b.gradient.ravel(), minlength=n)
+            + np.bincount(self.hinge_dofs.ravel(), h.gradient.ravel(), minlength=n),
+            dtype=np.float64,
         )
         data = np.concatenate([b.hessian.ravel(), h.hessian.ravel()])
         k = sp.coo_matrix((data, (self.rows, self.cols)), shape=(n, n)).tocsr()

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.linalg as sla
@@ -57,6 +57,10 @@ TWIST_MODES: tuple[str, ...] = ("free", "locked")
 LINEAR_SOLVERS: tuple[str, ...] = ("splu", "dense")
 #: Largest reduced system whose stability (smallest eigenvalue) is checked after relaxing.
 STABILITY_CHECK_MAX_DOFS: int = 2500
+#: Iteration budget multiplier of the last-resort attempt at the minimum increment.
+SNAP_ITERATION_FACTOR: int = 10
+#: Newton iterations per step of the rest-length ramp that relaxes the start (at least).
+RELAX_MAX_ITERATIONS: int = 30
 
 
 @dataclass(frozen=True)
@@ -312,8 +316,9 @@ def relax(model: SpringModel, options: SolverOptions | None = None) -> tuple[Flo
     (N, 3) mm and the Newton iterations used. Raises :class:`ConvergenceError` if it fails.
     """
     opts = SolverOptions() if options is None else options
+    opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))
     asm = Assembler.of(model)
-    sup = supports(model, model.x0, opts.twist, axial_free=True)
+    sup = supports(model, model.x0, "free", axial_free=True)  # the free state carries no torque
     clock = _Clock()
     lat, flat = model.lattice_length_mm, model.bars.rest_length_mm
     s, ds, x, total = 0.0, 1.0 / opts.relax_steps, model.x0.copy(), 0
@@ -463,6 +468,15 @@ def stretch(
             x_new, its2, res, ok = _newton(asm, sup, guess, model.bars, opts, clock)
             its += its2
             total_its += its2
+        if not ok and abs(dw) * 0.5 < abs(nominal) * opts.min_increment_ratio:
+            # last resort before giving up: a long regularised iteration from the last state lets a
+            # snap-through settle on the next stable branch (as under a testing machine's crosshead)
+            guess = x.copy()
+            guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
+            long_opts = replace(opts, max_iterations=SNAP_ITERATION_FACTOR * opts.max_iterations)
+            x_new, its3, res, ok = _newton(asm, sup, guess, model.bars, long_opts, clock)
+            its += its3
+            total_its += its3
         if not ok:
             cuts += 1
             dw *= 0.5

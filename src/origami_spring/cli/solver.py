@@ -1,0 +1,134 @@
+"""``origami-spring simulate``: the open bar-and-hinge solver from the command line (issue 5)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import typer
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from ..design import Material
+from ..errors import invalid
+from ..io import check_output_path
+from ..solver.model import TIE_MODELS, Stiffness, build_model
+from ..solver.newton import TWIST_MODES, PathConvergenceError, PathResult, SolverOptions, stretch
+from ..solver.results import MESH_SUFFIXES, snap_throughs, write_deformed_mesh, write_path_csv, write_summary
+from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+
+__all__ = ["simulate"]
+
+
+def _write_outputs(result: PathResult, output: Path, summary_path: Path | None, mesh_path: Path | None) -> None:
+    write_path_csv(result, output)
+    if summary_path is not None:
+        write_summary(result, summary_path)
+    if mesh_path is not None:
+        write_deformed_mesh(result, mesh_path)
+
+
+@app.command()
+def simulate(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    to: str | None = typer.Option(
+        None, "--to", help="Target paper extension ratio z~ (Eq. 5, preset lambda); default 0.8."
+    ),
+    stretch_mm: float | None = typer.Option(None, "--stretch", help="End displacement from the free state, mm."),
+    steps: int = typer.Option(50, "--steps", help="Nominal number of increments (cut adaptively)."),
+    twist: str = typer.Option("free", "--twist", help="Rotation of the top end: free (twist) or locked (torque)."),
+    tie: str = typer.Option("vertices", "--tie", help="How ribbons are joined: vertices or creases."),
+    z0: float | None = typer.Option(None, "--z0", help="Free state z~0 (default Table S2)."),
+    youngs: float | None = typer.Option(None, "--youngs-modulus", help="E, MPa (default 1738.3, Note S3)."),
+    poisson: float | None = typer.Option(None, "--poisson", help="Poisson ratio (default 0.3)."),
+    thickness: float | None = typer.Option(None, "--thickness", help="Sheet thickness t, mm (default 0.1)."),
+    crease_scale: float | None = typer.Option(
+        None, "--crease-length-scale", help="Crease length scale L*, mm (Filipov 2017; default 5 t)."
+    ),
+    crease_stiffness: float | None = typer.Option(
+        None, "--crease-stiffness", help="Crease stiffness per unit length, N/rad (overrides L*)."
+    ),
+    output: Path = typer.Option(..., "-o", "--output", help="Per-increment CSV."),
+    summary_path: Path | None = typer.Option(None, "--summary", help="JSON summary."),
+    mesh_path: Path | None = typer.Option(None, "--mesh", help="Deformed mesh with per-facet energy colours."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+) -> None:
+    """Stretch a spring with the bar-and-hinge solver (Newton, displacement control) and tabulate it.
+
+    Exits 3 when an increment does not converge at the minimum step; the files then hold the
+    converged increments only.
+    """
+    design = design_from_options(type_name, r0, side, cells)
+    if twist not in TWIST_MODES:
+        raise invalid("--twist", twist, "one of " + ", ".join(TWIST_MODES))
+    if tie not in TIE_MODELS:
+        raise invalid("--tie", tie, "one of " + ", ".join(TIE_MODELS))
+    if steps < 1:
+        raise invalid("--steps", steps, "an integer >= 1")
+    if to is not None and stretch_mm is not None:
+        raise invalid("--to/--stretch", f"--to {to} --stretch {stretch_mm}", "only one of --to and --stretch")
+    mat = design.material
+    changes = {
+        k: v
+        for k, v in (("youngs_modulus_MPa", youngs), ("poisson", poisson), ("thickness_mm", thickness))
+        if v is not None
+    }
+    if changes:
+        design = replace(design, material=replace(mat, name="command line", **changes))
+        Material.__post_init__(design.material)
+    check_output_path(output, (".csv",))
+    if summary_path is not None:
+        check_output_path(summary_path, (".json",))
+    if mesh_path is not None:
+        check_output_path(mesh_path, MESH_SUFFIXES)
+    if crease_scale is not None and not (math.isfinite(crease_scale) and crease_scale > 0):
+        raise invalid("--crease-length-scale", crease_scale, "a positive length, mm")
+    stiff = Stiffness.from_material(design, crease_length_scale_mm=crease_scale)
+    if crease_stiffness is not None:
+        if not (math.isfinite(crease_stiffness) and crease_stiffness > 0):
+            raise invalid("--crease-stiffness", crease_stiffness, "a positive finite number, N/rad")
+        stiff = stiff.with_crease(crease_stiffness, "--crease-stiffness (command line)")
+    model = build_model(design, tie=tie, z0=z0, stiffness=stiff)
+    if stretch_mm is None:
+        target = parse_z(to, "--to") if to is not None else 0.8
+        lam, _ = design.lambda_for_paper_description
+        displacement = (target - model.z0) * lam * design.l_f_mm
+        if displacement == 0.0:
+            raise invalid("--to", to, f"a z~ different from the free state z~0 = {model.z0:g}")
+    else:
+        displacement = stretch_mm
+        if not math.isfinite(displacement) or displacement == 0.0:
+            raise invalid("--stretch", stretch_mm, "a finite non-zero displacement, mm")
+    if displacement > design.l_f_mm:
+        raise invalid(
+            "--to/--stretch",
+            f"{displacement:.1f} mm",
+            f"at most the unfolded ribbon length l_f = {design.l_f_mm:.1f} mm (full extension)",
+        )
+    opts = SolverOptions(steps=steps, twist=twist)
+    with Progress(
+        TextColumn(f"{design.name} {tie}"),
+        BarColumn(),
+        TextColumn("{task.percentage:>5.1f}%"),
+        TimeElapsedColumn(),
+        disable=quiet,
+        transient=True,
+    ) as bar:
+        task = bar.add_task("stretch", total=1.0)
+        try:
+            result = stretch(model, displacement, opts, progress=lambda f: bar.update(task, completed=f))
+        except PathConvergenceError as exc:
+            if exc.partial is not None:
+                _write_outputs(exc.partial, output, summary_path, mesh_path)
+            raise
+    _write_outputs(result, output, summary_path, mesh_path)
+    snaps = snap_throughs(result)
+    last = result.increments[-1]
+    typer.echo(
+        f"wrote {output}: {len(result.increments) - 1} increments, all converged; final force {last.force_N:.4g} N, "
+        f"twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs, {result.timing.total_s:.2f} s",
+        err=True,
+    )

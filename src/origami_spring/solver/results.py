@@ -1,0 +1,286 @@
+"""Tables, summaries, snap-through events and deformed meshes from a traced path.
+
+Extension ratios (issue 5, section 7): ``z`` is the paper's extension ratio, Eq. 5 with the
+preset lambda, counted from the free state: ``z = z~0 + (L - L_free) / (lambda l_f)`` (the FEA
+reached z~ = 0.8 with 150 mm of stretch, ERRATA 6). ``z_geometric`` is the lattice's own value,
+``z~0 + (L - L_free) / (2 k n a (k-1)/(k+1))`` (the lattice's rise per unit z~, ERRATA 6), left
+empty (NaN) where it reaches 1: beyond that no lattice state has the simulated length.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from numpy.typing import NDArray
+
+from ..export.mesh import triangulate
+from ..io import atomic_write_bytes, atomic_write_text, check_output_path
+from .elements import bar_energy, hinge_energy
+from .model import HINGE_KINDS, SpringModel
+from .newton import PathResult
+
+__all__ = [
+    "CSV_COLUMNS",
+    "MESH_SUFFIXES",
+    "SnapThrough",
+    "facet_fields",
+    "path_table",
+    "snap_throughs",
+    "summary",
+    "write_deformed_mesh",
+    "write_path_csv",
+    "write_summary",
+    "z_from_length",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Per-increment CSV columns (issue 5 contract), then ``z_geometric``.
+CSV_COLUMNS: tuple[str, ...] = (
+    "step",
+    "z",
+    "length_mm",
+    "twist_rad",
+    "force_N",
+    "torque_Nmm",
+    "energy_fold_mJ",
+    "energy_bend_mJ",
+    "energy_stretch_mJ",
+    "iterations",
+    "residual",
+    "converged",
+    "interpenetrations",
+    "z_geometric",
+)
+MESH_SUFFIXES: tuple[str, ...] = (".glb", ".ply")
+
+
+def z_from_length(model: SpringModel, length_mm: FloatArray, free_length_mm: float) -> tuple[FloatArray, FloatArray]:
+    """(z paper, z geometric) for simulated lengths (m,) mm; geometric NaN where >= 1."""
+    d = model.design
+    lam, _ = d.lambda_for_paper_description
+    dl = np.asarray(length_mm) - free_length_mm
+    z_paper = model.z0 + dl / (lam * d.l_f_mm)
+    rise = 2 * d.k * d.cells * d.side_mm * (d.k - 1) / (d.k + 1)
+    z_geo = model.z0 + dl / rise
+    return z_paper, np.where(z_geo < 1.0, z_geo, np.nan)
+
+
+def path_table(result: PathResult) -> dict[str, FloatArray]:
+    """Columns of :data:`CSV_COLUMNS`, each (m,) over the converged increments."""
+    inc = result.increments
+    length = np.array([i.length_mm for i in inc])
+    z_p, z_g = z_from_length(result.model, length, inc[0].length_mm)
+    return {
+        "step": np.array([i.step for i in inc], dtype=float),
+        "z": z_p,
+        "length_mm": length,
+        "twist_rad": np.array([i.twist_rad for i in inc]),
+        "force_N": np.array([i.force_N for i in inc]),
+        "torque_Nmm": np.array([i.torque_Nmm for i in inc]),
+        "energy_fold_mJ": np.array([i.energy.fold_mJ for i in inc]),
+        "energy_bend_mJ": np.array([i.energy.bend_mJ for i in inc]),
+        "energy_stretch_mJ": np.array([i.energy.stretch_mJ for i in inc]),
+        "iterations": np.array([i.iterations for i in inc], dtype=float),
+        "residual": np.array([i.residual_N for i in inc]),
+        "converged": np.array([1.0 if i.converged else 0.0 for i in inc]),
+        "interpenetrations": np.array([i.interpenetrations for i in inc], dtype=float),
+        "z_geometric": z_g,
+    }
+
+
+def _csv_text(cols: dict[str, FloatArray]) -> str:
+    ints = {"step", "iterations", "interpenetrations"}
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(CSV_COLUMNS)
+    m = len(cols["step"])
+    for r in range(m):
+        row: list[str] = []
+        for name in CSV_COLUMNS:
+            v = float(cols[name][r])
+            if name == "converged":
+                row.append("true" if v else "false")
+            elif name in ints:
+                row.append(str(int(v)))
+            elif math.isnan(v):
+                row.append("")
+            else:
+                row.append(f"{v:.10g}")
+        w.writerow(row)
+    return buf.getvalue()
+
+
+def write_path_csv(result: PathResult, path: str | Path) -> Path:
+    """Write the per-increment CSV atomically."""
+    p = check_output_path(path, (".csv",))
+    return atomic_write_text(p, _csv_text(path_table(result)))
+
+
+@dataclass(frozen=True)
+class SnapThrough:
+    """A force drop along the path.
+
+    Attributes
+    ----------
+    step : int, the increment after the drop.
+    stretch_mm : float, end displacement where it happened, mm.
+    z : float, paper extension ratio there.
+    force_before_N, force_after_N : float, N.
+    """
+
+    step: int
+    stretch_mm: float
+    z: float
+    force_before_N: float
+    force_after_N: float
+
+    @property
+    def drop_N(self) -> float:
+        return self.force_before_N - self.force_after_N
+
+
+def snap_throughs(result: PathResult, *, min_drop_N: float | None = None) -> list[SnapThrough]:
+    """Force drops while stretching (tension increasing): each is one snap-through.
+
+    ``min_drop_N`` defaults to 1 % of the largest |force| on the path.
+    """
+    cols = path_table(result)
+    f = cols["force_N"]
+    sign = 1.0 if result.increments[-1].stretch_mm >= 0 else -1.0
+    tol = 0.01 * float(np.abs(f).max()) if min_drop_N is None else min_drop_N
+    out: list[SnapThrough] = []
+    for i in range(1, f.size):
+        drop = sign * (f[i - 1] - f[i])
+        if drop > tol:
+            inc = result.increments[i]
+            out.append(SnapThrough(inc.step, inc.stretch_mm, float(cols["z"][i]), float(f[i - 1]), float(f[i])))
+    return out
+
+
+def facet_fields(model: SpringModel, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Per-facet max |bar strain| (F,) and strain-energy density (F,) mJ/mm^2 at ``x`` (N, 3) mm.
+
+    Bar and bending-hinge energy goes to the facet of the element; crease energy is split between
+    the two facets of the crease.
+    """
+    nf = model.facet_nodes.shape[0]
+    lengths = np.linalg.norm(x[model.bars.nodes[:, 1]] - x[model.bars.nodes[:, 0]], axis=1)
+    strain = np.abs(lengths / model.bars.rest_length_mm - 1.0)
+    fs = np.zeros(nf)
+    np.maximum.at(fs, model.bar_facet, strain)
+    energy = np.zeros(nf)
+    np.add.at(energy, model.bar_facet, bar_energy(x, model.bars, hessian=False).energy_mJ)
+    he = hinge_energy(x, model.hinges, hessian=False).energy_mJ
+    owner = np.full(model.hinges.nodes.shape[0], -1)
+    centre_to_facet = {int(c): f for f, c in enumerate(model.facet_centre)}
+    for h, nodes in enumerate(model.hinges.nodes):
+        if model.hinge_kind[h] == 0:  # primary crease: wings are the two centres
+            np.add.at(energy, [centre_to_facet[int(nodes[0])], centre_to_facet[int(nodes[3])]], 0.5 * he[h])
+        else:
+            owner[h] = centre_to_facet[int(nodes[1])]
+    fan = owner >= 0
+    np.add.at(energy, owner[fan], he[fan])
+    return fs, energy / model.design.facet_area_mm2
+
+
+def _colormap(values: FloatArray) -> NDArray[np.uint8]:
+    from matplotlib import colormaps
+
+    v = np.asarray(values, dtype=float)
+    top = float(v.max()) if v.size and v.max() > 0 else 1.0
+    rgba = colormaps["viridis"](np.clip(v / top, 0.0, 1.0))
+    return np.asarray(np.round(rgba * 255), dtype=np.uint8)
+
+
+def deformed_trimesh(model: SpringModel, x: FloatArray, field: str = "energy") -> trimesh.Trimesh:
+    """Triangulated deformed spring, each facet coloured by ``field`` ("energy" density or "strain")."""
+    strain, density = facet_fields(model, x)
+    values = density if field == "energy" else strain
+    tris, owner = triangulate(model.facet_nodes)
+    return trimesh.Trimesh(vertices=x, faces=tris, face_colors=_colormap(values)[owner], process=False)
+
+
+def write_deformed_mesh(result: PathResult, path: str | Path, *, field: str = "energy", index: int = -1) -> Path:
+    """Write the deformed mesh of increment ``index`` (GLB or PLY, per-facet colours)."""
+    p = check_output_path(path, MESH_SUFFIXES)
+    mesh = deformed_trimesh(result.model, result.increments[index].x, field)
+    if p.suffix.lower() == ".glb":
+        data = bytes(trimesh.Scene(mesh).export(file_type="glb"))
+    else:
+        buf = io.BytesIO()
+        mesh.export(buf, file_type="ply")
+        data = buf.getvalue()
+    return atomic_write_bytes(p, data)
+
+
+def summary(result: PathResult) -> dict[str, object]:
+    """JSON-ready summary: sizes, timings, convergence, max strain and where, snaps."""
+    m = result.model
+    last = result.increments[-1]
+    lengths = np.linalg.norm(last.x[m.bars.nodes[:, 1]] - last.x[m.bars.nodes[:, 0]], axis=1)
+    strain = lengths / m.bars.rest_length_mm - 1.0
+    b = int(np.argmax(np.abs(strain)))
+    t = result.timing
+    cols = path_table(result)
+    counts = {name: int(np.count_nonzero(m.hinge_kind == i)) for i, name in enumerate(HINGE_KINDS)}
+    return {
+        "type": m.design.name,
+        "r0_mm": m.design.r0_mm,
+        "cells": m.design.cells,
+        "tie": m.tie,
+        "twist": result.options.twist,
+        "z0": m.z0,
+        "z0_source": m.z0_source,
+        "stiffness": {
+            "crease_N_per_rad": m.stiffness.crease_N_per_rad,
+            "bending_N_per_rad": m.stiffness.bending_N_per_rad,
+            "membrane_N_per_mm": m.stiffness.membrane_N_per_mm,
+            "source": m.stiffness.source,
+        },
+        "nodes": m.n_nodes,
+        "dofs": m.n_dofs,
+        "elements": {"bars": int(m.bars.nodes.shape[0]), "hinges": counts},
+        "increments": len(result.increments) - 1,
+        "complete": result.complete,
+        "all_converged": all(i.converged for i in result.increments),
+        "cuts": result.cuts,
+        "newton_iterations": result.newton_iterations,
+        "relax_iterations": result.relax_iterations,
+        "wall_time_s": t.total_s,
+        "assembly_s": t.assembly_s,
+        "solve_s": t.solve_s,
+        "assembly_share": t.assembly_s / t.total_s if t.total_s > 0 else 0.0,
+        "solve_share": t.solve_s / t.total_s if t.total_s > 0 else 0.0,
+        "free_length_mm": result.increments[0].length_mm,
+        "final": {
+            "stretch_mm": last.stretch_mm,
+            "z": float(cols["z"][-1]),
+            "force_N": last.force_N,
+            "twist_rad": last.twist_rad,
+        },
+        "max_bar_strain": {
+            "value": float(strain[b]),
+            "bar": b,
+            "facet": int(m.bar_facet[b]),
+            "kind": "fan" if m.bar_kind[b] else "polygon edge",
+        },
+        "max_interpenetrations": int(cols["interpenetrations"].max()),
+        "snap_throughs": [
+            {"step": s.step, "stretch_mm": s.stretch_mm, "z": s.z, "force_drop_N": s.drop_N}
+            for s in snap_throughs(result)
+        ],
+    }
+
+
+def write_summary(result: PathResult, path: str | Path) -> Path:
+    """Write :func:`summary` as JSON atomically."""
+    p = check_output_path(path, (".json",))
+    return atomic_write_text(p, json.dumps(summary(result), indent=2) + "\n")

@@ -1,0 +1,141 @@
+"""The bar-and-hinge model and the path-following solver on small whole springs."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from origami_spring import Design
+from origami_spring.cli import EXIT_BAD_INPUT, main
+from origami_spring.errors import InvalidParameterError
+from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, Stiffness, build_model
+from origami_spring.solver.newton import PathConvergenceError, SolverOptions, relax, stretch, supports
+from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "RIOS-4", "IOS-6", "RIOS-8"])
+@pytest.mark.parametrize("tie", ["vertices", "creases"])
+def test_model_counts_and_rest_lengths_from_flat_pattern(name: str, tie: str) -> None:
+    d = Design.from_type(name, cells=2)
+    m = build_model(d, tie=tie)
+    k, nf = d.k, d.layers
+    # every polygon edge and fan bar has the flat sheet's length: a and r0
+    assert np.allclose(m.bars.rest_length_mm[m.bar_kind == 0], d.side_mm)
+    assert np.allclose(m.bars.rest_length_mm[m.bar_kind == 1], d.r0_mm)
+    assert np.count_nonzero(m.hinge_kind == PRIMARY_FOLD) == k * (2 * d.cells - 1)
+    n_secondary = 2 * nf if d.rigidized else 0
+    assert np.count_nonzero(m.hinge_kind == SECONDARY_FOLD) == n_secondary
+    assert np.count_nonzero(m.hinge_kind == BENDING) == 2 * k * nf - n_secondary
+    # the start is the lattice at z~0 (Table S2), within ERRATA 7's small in-plane misfit
+    strain = m.lattice_length_mm / m.bars.rest_length_mm - 1
+    assert np.abs(strain).max() < 0.05
+    assert 0 < m.z0 < 1 and "Table S2" in m.z0_source
+
+
+def test_creases_tie_separates_only_vertices_off_every_crease() -> None:
+    d = Design.from_type("IOS-6", cells=2)
+    mv, mc = build_model(d, tie="vertices"), build_model(d, tie="creases")
+    assert mc.n_nodes > mv.n_nodes
+    # the extra nodes are copies of end vertices H_0..H_{k-1} and H_{2kn+1}..H_{2kn+k}
+    assert mc.n_nodes - mv.n_nodes <= 2 * d.k * (d.k - 1)
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "RIOS-6"])
+def test_assembled_tangent_matches_finite_differences(name: str) -> None:
+    m = build_model(Design.from_type(name, cells=1))
+    asm = Assembler.of(m)
+    rng = np.random.default_rng(1)
+    x = m.x0 + 0.05 * rng.normal(size=m.x0.shape)
+    _, g, k = asm.gradient_and_tangent(x)
+    kd = k.toarray()
+    assert np.allclose(kd, kd.T, atol=1e-8 * np.abs(kd).max())
+    eps = 1e-6
+    cols = rng.choice(x.size, size=12, replace=False)
+    for c in cols:
+        xp, xm = x.copy().ravel(), x.copy().ravel()
+        xp[c] += eps
+        xm[c] -= eps
+        fd = (asm.gradient(xp.reshape(x.shape)) - asm.gradient(xm.reshape(x.shape))) / (2 * eps)
+        assert np.abs(fd - kd[:, c]).max() <= 1e-5 * np.abs(kd).max()
+    # gradient against the energy
+    d = rng.normal(size=x.shape)
+    e = (asm.total_energy(x + eps * d) - asm.total_energy(x - eps * d)) / (2 * eps)
+    assert e == pytest.approx(float(g @ d.ravel()), rel=1e-5)
+
+
+def test_relaxed_start_is_a_stable_zero_force_equilibrium() -> None:
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    x, _ = relax(m)
+    sup = supports(m, x, "free", axial_free=True)
+    asm = Assembler.of(m)
+    _, g, k = asm.gradient_and_tangent(x)
+    assert np.abs(sup.basis.T @ g).max() < 1e-6
+    assert np.linalg.eigvalsh((sup.basis.T @ k @ sup.basis).toarray())[0] > 0
+
+
+def test_energy_balance_end_work_equals_stored_energy_within_1_percent() -> None:
+    """The work of the end force along the path equals the stored energy gained (conservative)."""
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    r = stretch(m, 16.0, SolverOptions(steps=64))
+    cols = path_table(r)
+    assert len(snap_throughs(r)) == 0  # a smooth stretch, so the trapezoid rule applies
+    w = np.r_[0.0, [i.stretch_mm for i in r.increments[1:]]]
+    work = float(np.trapezoid(cols["force_N"], w))
+    stored = [i.energy.total_mJ for i in r.increments]
+    assert work == pytest.approx(stored[-1] - stored[0], rel=0.01)
+    assert all(i.converged for i in r.increments)
+
+
+def test_locked_twist_reports_torque_and_no_rotation() -> None:
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    free = stretch(m, 6.0, SolverOptions(steps=6))
+    locked = stretch(m, 6.0, SolverOptions(steps=6, twist="locked"))
+    assert abs(free.increments[-1].twist_rad) > 0.05 and free.increments[-1].torque_Nmm == 0.0
+    assert abs(locked.increments[-1].twist_rad) < 0.2 * abs(free.increments[-1].twist_rad)
+    assert abs(locked.increments[-1].torque_Nmm) > 0.0
+    assert locked.increments[-1].force_N > free.increments[-1].force_N  # a held end is stiffer
+
+
+def test_ios4_n2_stretches_to_z08_every_increment_converged(tmp_path) -> None:
+    out, js = tmp_path / "run.csv", tmp_path / "run.json"
+    code = main(["simulate", "IOS-4", "--cells", "2", "--to", "0.8", "-o", str(out), "--summary", str(js), "-q"])
+    assert code == 0
+    rows = list(csv.DictReader(out.open()))
+    assert tuple(rows[0]) == CSV_COLUMNS
+    assert all(r["converged"] == "true" for r in rows)
+    assert float(rows[-1]["z"]) == pytest.approx(0.8, abs=1e-9)
+    assert float(rows[0]["z"]) == pytest.approx(0.242)  # Table S2 z~0 of IOS-4
+    forces = [float(r["force_N"]) for r in rows]
+    assert forces[-1] > 10 * max(forces[: len(forces) // 4])  # it locks: the force rises steeply
+    s = json.loads(js.read_text())
+    assert s["all_converged"] and s["complete"] and s["dofs"] == 3 * s["nodes"]
+
+
+def test_impossible_requests_fail_cleanly(tmp_path, capsys) -> None:
+    out = tmp_path / "x.csv"
+    # past full extension: longer than the unfolded ribbon
+    assert main(["simulate", "IOS-4", "--cells", "2", "--stretch", "500", "-o", str(out), "-q"]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert "origami-spring: error: invalid --to/--stretch" in err and "full extension" in err
+    assert main(["simulate", "IOS-4", "--to", "1.2", "-o", str(out), "-q"]) == EXIT_BAD_INPUT
+    # a zero stiffness
+    assert main(["simulate", "IOS-4", "--crease-stiffness", "0", "-o", str(out), "-q"]) == EXIT_BAD_INPUT
+    assert "invalid --crease-stiffness" in capsys.readouterr().err
+    assert not out.exists()
+    with pytest.raises(InvalidParameterError):
+        Stiffness.from_material(Design.from_type("IOS-4")).with_crease(0.0, "zero")
+
+
+def test_nonconvergence_keeps_only_converged_increments() -> None:
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    opts = SolverOptions(steps=2, max_iterations=2, min_increment_ratio=0.25)
+    with pytest.raises(PathConvergenceError, match="did not converge") as info:
+        stretch(m, 30.0, opts)
+    partial = info.value.partial
+    assert partial is not None and not partial.complete
+    assert all(i.converged for i in partial.increments)
+    assert summary(partial)["complete"] is False

@@ -122,14 +122,14 @@ def test_coefficients_match_finite_differences_of_the_energy_errata_9(name: str)
     up, dn = terms(z + h), terms(z - h)
     fd = [(u - v) / (2 * h) for u, v in zip(up, dn, strict=True)]
     np.testing.assert_allclose(c.A1, fd[0], rtol=1e-7)
-    np.testing.assert_allclose(c.A2, 0.5 * ang.omega1**2 / z, rtol=1e-14)
+    np.testing.assert_allclose(c.A2, 0.5 * ang.omega1**2 / z, rtol=1e-13)
     if d.rigidized:
         np.testing.assert_allclose(c.C1, fd[2], rtol=1e-7)
-        np.testing.assert_allclose(c.C2, ra * ang.omega2**2 / z, rtol=1e-14)
+        np.testing.assert_allclose(c.C2, ra * ang.omega2**2 / z, rtol=1e-13)
         assert not c.B1.any() and not c.B2.any()
     else:
         np.testing.assert_allclose(c.B1, fd[1], rtol=1e-7)
-        np.testing.assert_allclose(c.B2, 2 * ra * ang.omega_b**2 / z, rtol=1e-14)
+        np.testing.assert_allclose(c.B2, 2 * ra * ang.omega_b**2 / z, rtol=1e-13)
         assert not c.C1.any() and not c.C2.any()
 
 

@@ -33,9 +33,10 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ..constants import COMPLEX_STEP
 from ..design import Design
 from ..errors import invalid
-from ..folded import folding_angle_derivatives, folding_angles
+from ..folded import FoldAngles, _fold_angles_raw
 from ..kinematics import check_z
 
 __all__ = [
@@ -93,13 +94,25 @@ _CHUNK = 65536
 _SECOND_DERIVATIVE_STEP = 1e-5
 
 
+def _values_and_derivatives(design: Design, z: FloatArray) -> tuple[FoldAngles, FoldAngles]:
+    """Folding angles and their exact d/dz~ from ONE complex-step evaluation of the folded kernel.
+
+    ``f(z + i h) = f(z) + i h f'(z) + O(h^2)`` with h = 1e-30, so the real part is the value and
+    the imaginary part over h the derivative, both to round-off; identical to
+    :func:`~origami_spring.folded.folding_angles` / :func:`~origami_spring.folded.folding_angle_derivatives`
+    (checked in tests) at half their combined cost.
+    """
+    raw = _fold_angles_raw(design.k, design.side_mm, z + 1j * COMPLEX_STEP)
+    val = FoldAngles(*(np.asarray(np.real(v), dtype=np.float64) for v in raw))
+    der = FoldAngles(*(np.asarray(np.imag(v) / COMPLEX_STEP, dtype=np.float64) for v in raw))
+    return val, der
+
+
 def _angles(design: Design, z: FloatArray, angles: AngleModel) -> tuple[FloatArray, ...]:
     """(omega1, omega1', omega_b, omega_b', omega2, omega2') at z, rad and rad per unit z~."""
     parts: list[tuple[FloatArray, ...]] = []
     for start in range(0, max(z.size, 1), _CHUNK):
-        zc = z[start : start + _CHUNK]
-        val = folding_angles(design, zc)
-        der = folding_angle_derivatives(design, zc)
+        val, der = _values_and_derivatives(design, z[start : start + _CHUNK])
         if angles == "paper":
             parts.append((val.omega1, der.omega1, val.omega_b, der.omega_b, val.omega2, der.omega2))
         else:

@@ -54,14 +54,16 @@ class Assembler:
     ----------
     model : SpringModel
     bar_dofs : (B, 6) int; hinge_dofs : (H, 12) int
-    rows, cols : (B*36 + H*144,) int, COO indices of the stiffness entries.
+    slot : (B*36 + H*144,) int, CSR slot of each element-stiffness entry (COO -> CSR map, built once).
+    indptr, indices : the CSR pattern of the tangent.
     """
 
     model: SpringModel
     bar_dofs: IntArray
     hinge_dofs: IntArray
-    rows: IntArray
-    cols: IntArray
+    slot: IntArray
+    indptr: IntArray
+    indices: IntArray
 
     @classmethod
     def of(cls, model: SpringModel) -> Assembler:
@@ -69,7 +71,11 @@ class Assembler:
         hd = _dofs(model.hinges.nodes)
         rows = np.concatenate([np.repeat(bd, 6, axis=1).ravel(), np.repeat(hd, 12, axis=1).ravel()])
         cols = np.concatenate([np.tile(bd, (1, 6)).ravel(), np.tile(hd, (1, 12)).ravel()])
-        return cls(model, bd, hd, rows.astype(np.int64), cols.astype(np.int64))
+        n = model.n_dofs
+        keys, slot = np.unique(rows.astype(np.int64) * n + cols, return_inverse=True)
+        r, c = keys // n, keys % n
+        indptr = np.searchsorted(r, np.arange(n + 1)).astype(np.int64)
+        return cls(model, bd, hd, slot.astype(np.int64), indptr, c.astype(np.int64))
 
     def energy(self, x: FloatArray, bars: BarSet | None = None) -> EnergyParts:
         """Energy split of configuration ``x`` (N, 3) mm."""
@@ -113,5 +119,6 @@ class Assembler:
             dtype=np.float64,
         )
         data = np.concatenate([b.hessian.ravel(), h.hessian.ravel()])
-        k = sp.coo_matrix((data, (self.rows, self.cols)), shape=(n, n)).tocsr()
+        values = np.bincount(self.slot, data, minlength=self.indices.size)
+        k = sp.csr_matrix((values, self.indices, self.indptr), shape=(n, n))
         return float(b.energy_mJ.sum() + h.energy_mJ.sum()), g, k

@@ -61,6 +61,8 @@ STABILITY_CHECK_MAX_DOFS: int = 2500
 SNAP_ITERATION_FACTOR: int = 10
 #: Newton iterations per step of the rest-length ramp that relaxes the start (at least).
 RELAX_MAX_ITERATIONS: int = 30
+#: Relative residual accepted from the unpivoted (symmetric-mode) sparse LU before falling back.
+LINEAR_RESIDUAL_RTOL: float = 1e-8
 
 
 @dataclass(frozen=True)
@@ -247,9 +249,17 @@ class _Clock:
 
 
 def _linear_solve(k: sp.csr_matrix, rhs: FloatArray, method: str) -> FloatArray:
+    """Solve k x = rhs; sparse LU in symmetric mode (no pivoting, 3x faster), checked, else pivoted."""
     if method == "dense":
         return np.asarray(sla.lu_solve(sla.lu_factor(k.toarray()), rhs))
-    return np.asarray(spla.splu(k.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(rhs))
+    kc = k.tocsc()
+    x = np.asarray(
+        spla.splu(kc, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True}).solve(rhs)
+    )
+    scale = float(np.abs(rhs).max())
+    if np.all(np.isfinite(x)) and float(np.abs(kc @ x - rhs).max()) <= LINEAR_RESIDUAL_RTOL * max(scale, 1e-300):
+        return x
+    return np.asarray(spla.splu(kc, permc_spec="MMD_AT_PLUS_A").solve(rhs))
 
 
 def _newton(

@@ -17,6 +17,7 @@ from . import solver  # noqa: E402, F401
 from . import fabrication  # noqa: E402, F401
 from . import mechanics  # noqa: F401
 from . import robots  # noqa: E402, F401
+from . import report  # noqa: E402, F401
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "main"]
 

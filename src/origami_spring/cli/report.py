@@ -1,0 +1,55 @@
+"""``origami-spring reproduce --out DIR``: the paper reproduced in one command, with a progress display."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+from ..report import STEPS, reproduce
+from .app import app
+
+
+@app.command("reproduce")
+def reproduce_cmd(
+    out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder (created if missing)."),
+    cycles: int = typer.Option(5, "--crawl-cycles", help="Crawler cycles shown in Fig. 5b (>= 1)."),
+    quiet: bool = typer.Option(False, "--quiet", help="No progress display; print only the path of index.html."),
+) -> None:
+    """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""
+    from ..errors import invalid
+
+    if cycles < 1:
+        raise invalid("--crawl-cycles", cycles, "an integer >= 1")
+    console = Console(stderr=True)
+    if quiet:
+        result = reproduce(out, crawl_cycles=cycles)
+    else:
+        with Progress(
+            TextColumn("[bold]reproduce[/bold]"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total}"),
+            TextColumn("{task.description}"),
+            TimeElapsedColumn(),
+            console=console,
+            transient=False,
+        ) as bar:
+            task = bar.add_task("start", total=len(STEPS))
+            seen: list[str] = []
+
+            def progress(name: str) -> None:
+                if seen:
+                    bar.advance(task)
+                seen.append(name)
+                bar.update(task, description=name)
+
+            result = reproduce(out, progress=progress, crawl_cycles=cycles)
+            bar.update(task, completed=len(STEPS), description="done")
+        for name, status in result.optional.items():
+            console.print(f"{name}: {status}")
+        console.print(
+            f"{len(result.tables)} tables, {len(result.figures)} figures in {result.seconds:.1f} s -> {result.out}"
+        )
+    typer.echo(str(result.index_html.resolve()))

@@ -1,0 +1,106 @@
+"""The report's figures (PNG): Figs 2c/f/i, S6, S10, S11, 3c, 4a, 5b, 6, and optional extras.
+
+Curves come from the library (kinematics, folded angles, mechanics presets, robots). Optional
+figures from modules other engineers own (the 3D renderer, the structural solver) are drawn only
+when those modules import and expose what is needed; otherwise the report says "not available".
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..design import PAPER_TYPES, Design
+from ..kinematics import kinematics, twist_per_cell_paper_closed_form
+from ..mechanics import force_per_crease_length, preset_params
+from ..plots import plot_quantities, save_figure
+
+__all__ = ["fig2_twist", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "optional_render"]
+
+
+def fig2_twist(path: Path, solver_points: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> Path:
+    """Fig. 2c/f/i: θ~ vs z~ for IOS-4/6/8 — paper description, geometric, Eq. 4 markers, solver points."""
+    z = np.linspace(0.0, 0.95, 191)
+    zm = np.linspace(0.05, 0.95, 10)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for ax, (k, panel) in zip(axes, ((2, "c"), (3, "f"), (4, "i")), strict=True):
+        d = Design.from_type(f"IOS-{2 * k}")
+        kin = kinematics(d, z)
+        ax.plot(z, kin.twist_per_cell_paper, "-", label="paper description (Eq. 4)")
+        ax.plot(z, kin.twist_per_cell_geometric, "--", label="geometric (lattice, ERRATA 5)")
+        ax.plot(zm, twist_per_cell_paper_closed_form(k, zm), "o", ms=4, mfc="none", label="Eq. 4 closed form")
+        if solver_points and d.name in solver_points:
+            sz, st = solver_points[d.name]
+            ax.plot(sz, st, "s", ms=4, label="solver")
+        ax.set_title(f"Fig. 2{panel}: {d.name}", fontsize=10)
+        ax.set_xlabel("extension ratio z~")
+        ax.set_ylabel("twist per cell θ~ (rad)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def fig_s6(path: Path) -> Path:
+    """Fig. S6: r / r0 vs z~ for IOS-4 … IOS-12 (k = 5, 6 ours)."""
+    return plot_quantities([Design.from_type(f"IOS-{2 * k}") for k in range(2, 7)], ["radius"], path)
+
+
+def fig_s10(path: Path) -> Path:
+    """Fig. S10: ω_B vs z~ for IOS-4/6/8."""
+    return plot_quantities([Design.from_type(n) for n in ("IOS-4", "IOS-6", "IOS-8")], ["omega_b"], path)
+
+
+def fig_s11(path: Path) -> Path:
+    """Fig. S11: ω_2 vs z~ for RIOS-4/6/8."""
+    return plot_quantities([Design.from_type(n) for n in ("RIOS-4", "RIOS-6", "RIOS-8")], ["omega2"], path)
+
+
+def fig3c_force(path: Path) -> Path:
+    """Fig. 3c: F~ vs z~ of the six types from Table S2 presets; right panel the compression region."""
+    z = np.linspace(0.0, 0.85, 171)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for i, name in enumerate(PAPER_TYPES):
+        d = Design.from_type(name)
+        p = preset_params(d)
+        f = force_per_crease_length(d, p, z)
+        style = "--" if d.rigidized else "-"
+        axes[0].plot(z, f, style, color=f"C{i // 2}", label=name)
+        zc = np.linspace(0.0, p.z0, 20)
+        axes[1].plot(zc, force_per_crease_length(d, p, zc), style, color=f"C{i // 2}", label=f"{name} (z~0 = {p.z0})")
+    axes[0].set_title("Fig. 3c (left): tension and compression, Eqs. 6, 8", fontsize=10)
+    axes[1].set_title("Fig. 3c (right): compression region, Eq. 6", fontsize=10)
+    for ax in axes:
+        ax.axhline(0, color="k", lw=0.5)
+        ax.set_xlabel("extension ratio z~")
+        ax.set_ylabel("F~ = F / (2 a n n_pr) (N/mm)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def optional_render(path: Path) -> tuple[Path | None, str]:
+    """3D pictures of IOS-4/RIOS-4 at z~ = 0.5 from :mod:`origami_spring.render`, if that module exists.
+
+    Returns ``(path or None, status text)``.
+    """
+    try:
+        mod = importlib.import_module("origami_spring.render")
+    except Exception as exc:
+        return None, f"not available (origami_spring.render did not import: {type(exc).__name__})"
+    render: Callable[..., Path] | None = getattr(mod, "render_png", None)
+    if render is None:
+        return None, "not available (origami_spring.render has no render_png)"
+    try:
+        out = render(Design.from_type("RIOS-4"), 0.5, path, views=("iso", "side", "top"), size_px=(1500, 560))
+    except Exception as exc:
+        return None, f"not available (render_png failed: {exc})"
+    return Path(out), "3D render of RIOS-4 at z~ = 0.5 by origami_spring.render (fabrication outputs, issue 6)"

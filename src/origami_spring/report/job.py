@@ -1,0 +1,325 @@
+"""``reproduce``: every table and figure of the paper that a model can produce, into one folder.
+
+Layout of ``out``::
+
+    index.html            self-contained page (figures embedded)
+    report.json           every table, the summary, timings, optional-module status
+    tables/<id>.csv       one CSV per table (paper and computed columns side by side)
+    figures/<name>.png    the figures
+
+Run it with :func:`reproduce`; ``progress`` is called with the name of each step before it runs
+(the CLI shows a rich progress bar). Without the structural solver it takes a few seconds.
+"""
+
+from __future__ import annotations
+
+import json
+import platform
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import __version__
+from ..design import Design
+from ..errors import invalid
+from ..io import atomic_write_text
+from ..mechanics import preset_params
+from ..robots import (
+    CrawlResult,
+    Ejection,
+    crawl,
+    ejection_ranking,
+    transformer_design,
+    transformer_motion,
+)
+from ..robots.figures import plot_crawl, plot_ejection_ranking, plot_transformer
+from . import figures as figs
+from .errata import errata_table
+from .geometry_tables import fig2_table, fold_angle_table, radius_table, table_s1
+from .mechanics_tables import fig3c_table, table_s2, table_s3
+from .page import FigureEntry, Section, render_page
+from .robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
+from .table import ReportTable
+
+__all__ = ["STEPS", "ReproduceResult", "reproduce"]
+
+#: Names of the steps, in order (for progress displays).
+STEPS: tuple[str, ...] = (
+    "Table S1",
+    "Fig. 2c/f/i",
+    "Figs S6, S10, S11",
+    "Tables S2, S3",
+    "Fig. 3c",
+    "Fig. 4a ejector",
+    "Fig. 5b crawler",
+    "Fig. 6 transformer",
+    "optional: 3D render",
+    "optional: solver",
+    "errata",
+    "write CSV/JSON/HTML",
+)
+
+
+@dataclass(frozen=True)
+class ReproduceResult:
+    """What :func:`reproduce` wrote.
+
+    Attributes
+    ----------
+    out : the output folder.
+    index_html : path of the page.
+    tables : every table, by id.
+    figures : figure file paths (existing files only).
+    optional : status text of each optional part (render, solver).
+    seconds : wall time, s.
+    """
+
+    out: Path
+    index_html: Path
+    tables: dict[str, ReportTable]
+    figures: list[Path]
+    optional: dict[str, str]
+    seconds: float
+    step_seconds: dict[str, float] = field(default_factory=dict)
+
+
+def _solver_status() -> str:
+    """Whether the structural solver (issue 5) offers a path solve; it is not run by default."""
+    try:
+        from ..solver import newton  # noqa: F401
+    except Exception as exc:
+        return f"not available (origami_spring.solver.newton did not import: {type(exc).__name__})"
+    return (
+        "not available in this report: the solver package exists but no results/table API was published "
+        "when this report was written; Fig. 2 solver points and the Fig. 3b analogue are omitted"
+    )
+
+
+def _summary(
+    tables: dict[str, ReportTable],
+    ranking: dict[str, list[Ejection]],
+    crawls: list[CrawlResult],
+    optional: dict[str, str],
+) -> list[str]:
+    s1 = tables["table_s1"]
+    misprint = [r for r in s1.rows if str(r[0]).startswith(("P =", "Q =")) and r[2] != r[3]]
+    mis_txt = ", ".join(f"{r[1]} {str(r[0])[0]}(0) printed {r[2]:.3g} vs {r[3]:.3g}" for r in misprint)
+    err = {str(r[0]).split()[0]: r for r in tables["errata"].rows}
+    s3 = tables["table_s3"]
+    mass_dev = max(abs(float(r[3])) for r in s3.rows[:6])  # type: ignore[arg-type]
+    r9 = [e.spring.name for e in ranking["eq9"]]
+    re_ = [e.spring.name for e in ranking["energy"]]
+    rios4 = next(e for e in ranking["eq9"] if e.spring.name == "RIOS-4")
+    c = crawls[0]
+    cliff = tables["fig5c_cliff"].rows[-1]
+    tr = tables["fig6_transformer"].rows[0]
+    return [
+        "Kinematics: the printed closed forms of r/r0 (Eq. 3, S6, S10, S14) agree with the general-k "
+        f"circumference solve ({err['1'][3]}); Table S1 misprints confirmed: {mis_txt}.",
+        f"Twist: Eq. 4 is larger than the 3D lattice's twist by 2k/(k-1) ({err['5'][3]}); λ of Table S1 is "
+        f"empirical ({err['6'][3]}). Both descriptions are reported everywhere, never mixed.",
+        f"Facets of the continuum model are not flat ({err['7'][3]}); ω1 = φ + φ' vs true dihedral: {err['8'][3]}.",
+        f"Table S2: {err['10'][3]}. Octagon prefactor: {err['9'][3]}.",
+        f"Table S3: sheet-area masses within {100 * mass_dev:.1f}% of the printed IOS/RIOS masses; the printed POS "
+        "mass (0.198 g) is half of two 16-square ribbons.",
+        f"Ejector (Fig. 4a): Eq. 9 as printed ranks {', '.join(r9)}; the energy balance ranks {', '.join(re_)}. "
+        f"Neither reproduces the paper (RIOS-4 best at x/z0 ≈ 3): RIOS-4 gives x/z0 = {rios4.ratio_eq9:.0f} "
+        f"(Eq. 9) / {rios4.ratio_energy:.0f} (energy) at μ = {rios4.mu:g}; x/z0 = 3 would need μ = "
+        f"{rios4.mu_for_ratio_eq9:.0f} / {rios4.mu_for_ratio_energy:.0f}.",
+        f"Crawler (Fig. 5b): {c.design.name} with perfect recovery advances {c.step_mm[0]:.1f} mm = "
+        f"{c.step_mm[0] / c.z0_mm:.2f} z0 per cycle (= extension gained from z~0 to 0.8); cliff bounds "
+        f"{cliff[5]:.2f}–{cliff[4]:.2f} body lengths bracket the paper's 1.3.",
+        f"Transformer (Fig. 6): λ l_f = {tr[4]:.1f} mm for a = 10 mm (the paper's 96.4), {tr[5]:.1f} mm if r0 = 10 mm "
+        "(ERRATA 12).",
+        "Optional parts: " + "; ".join(f"{k}: {v}" for k, v in optional.items()) + ".",
+    ]
+
+
+def reproduce(
+    out: str | Path, *, progress: Callable[[str], None] | None = None, crawl_cycles: int = 5
+) -> ReproduceResult:
+    """Regenerate the paper's tables and figures into ``out`` (created if missing).
+
+    Parameters
+    ----------
+    out : folder path; existing files of the same names are replaced atomically.
+    progress : called with each step name from :data:`STEPS` before it runs.
+    crawl_cycles : crawler cycles shown (Fig. 5b), >= 1.
+    """
+    t_start = time.perf_counter()
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise invalid("--out", str(out), "a folder path (it exists and is a file)")
+    fig_dir, tab_dir = out / "figures", out / "tables"
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    tab_dir.mkdir(parents=True, exist_ok=True)
+    step_seconds: dict[str, float] = {}
+    tables: dict[str, ReportTable] = {}
+    figures: dict[str, FigureEntry] = {}
+    optional: dict[str, str] = {}
+    clock = [time.perf_counter()]
+
+    def step(name: str) -> None:
+        now = time.perf_counter()
+        if step_seconds or name != STEPS[0]:
+            step_seconds[_current[0]] = now - clock[0]
+        clock[0] = now
+        _current[0] = name
+        if progress is not None:
+            progress(name)
+
+    _current = [STEPS[0]]
+
+    def fig(key: str, path: Path, caption: str) -> None:
+        figures[key] = FigureEntry(path, caption)
+
+    step("Table S1")
+    tables["table_s1"] = table_s1()
+    step("Fig. 2c/f/i")
+    tables["fig2_twist"] = fig2_table()
+    fig("fig2", figs.fig2_twist(fig_dir / "fig2_twist.png"), "Fig. 2c/f/i — θ~ vs z~, both descriptions")
+    step("Figs S6, S10, S11")
+    tables["fig_s6_radius"] = radius_table()
+    tables["fig_s10_s11_angles"] = fold_angle_table()
+    fig("s6", figs.fig_s6(fig_dir / "fig_s6_radius.png"), "Fig. S6 — r / r0 vs z~ (IOS-10, IOS-12 ours)")
+    fig("s10", figs.fig_s10(fig_dir / "fig_s10_omega_b.png"), "Fig. S10 — ω_B vs z~ (IOS)")
+    fig("s11", figs.fig_s11(fig_dir / "fig_s11_omega2.png"), "Fig. S11 — ω_2 vs z~ (RIOS)")
+    step("Tables S2, S3")
+    tables["table_s2"] = table_s2()
+    tables["table_s3"] = table_s3()
+    step("Fig. 3c")
+    tables["fig3c_force"] = fig3c_table()
+    fig("3c", figs.fig3c_force(fig_dir / "fig3c_force.png"), "Fig. 3c — F~ vs z~ from the Table S2 presets")
+    step("Fig. 4a ejector")
+    ranking = ejection_ranking()
+    tables["fig4a_ejection"] = ejection_table(ranking)
+    fig(
+        "4a",
+        plot_ejection_ranking(ranking, fig_dir / "fig4a_ejection.png"),
+        "Fig. 4a — x_ej / z0, both variants (log scale); dashed: the paper's ≈ 3",
+    )
+    step("Fig. 5b crawler")
+    ios8 = Design.from_type("IOS-8")
+    p8 = preset_params(ios8)
+    crawls = [
+        crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8),
+        crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8, recovery_ratio=0.95),
+    ]
+    tables["fig5b_crawler"] = crawl_table(crawls)
+    tables["fig5c_cliff"] = cliff_table()
+    fig(
+        "5b",
+        plot_crawl(crawls, fig_dir / "fig5b_crawler.png"),
+        "Fig. 5b — u / z0 of centre (solid), head (dashed), tail (dotted); ρ = 1 and an illustrative ρ = 0.95",
+    )
+    step("Fig. 6 transformer")
+    tdesign = transformer_design()
+    tables["fig6_transformer"] = transformer_table(transformer_motion(tdesign, np.linspace(0.1, 0.9, 9)))
+    fig(
+        "6",
+        plot_transformer(transformer_motion(tdesign, np.linspace(0.0, 0.95, 96)), fig_dir / "fig6_transformer.png"),
+        "Fig. 6 — rotation of the middle vs extension and rolling distance (a = 10 mm, n = 4, R = 20 mm)",
+    )
+    step("optional: 3D render")
+    rpath, status = figs.optional_render(fig_dir / "render_rios4.png")
+    optional["3D render (issue 6)"] = status
+    figures["render"] = FigureEntry(rpath, status)
+    step("optional: solver")
+    optional["structural solver (issue 5)"] = _solver_status()
+    step("errata")
+    tables["errata"] = errata_table(ranking)
+    step("write CSV/JSON/HTML")
+    for t in tables.values():
+        atomic_write_text(tab_dir / f"{t.id}.csv", t.to_csv())
+    summary = _summary(tables, ranking, crawls, optional)
+    sections = _sections(tables, figures, optional)
+    seconds = time.perf_counter() - t_start
+    meta = (
+        f"origami-spring {__version__} · generated {datetime.now(UTC).strftime('%Y-%m-%d %H:%M UTC')} · "
+        f"Python {platform.python_version()} · {seconds:.1f} s without the solver · "
+        "paper: Chen, Feng, Lv, Duan, 'Origami spring-inspired shape morphing for flexible robotics'"
+    )
+    page = render_page("Origami springs — the paper reproduced", meta, summary, sections)
+    index = atomic_write_text(out / "index.html", page)
+    step_seconds[_current[0]] = time.perf_counter() - clock[0]
+    seconds = time.perf_counter() - t_start
+    record: dict[str, Any] = {
+        "version": __version__,
+        "seconds": seconds,
+        "step_seconds": step_seconds,
+        "summary": summary,
+        "optional": optional,
+        "figures": {k: (None if f.path is None else f"figures/{f.path.name}") for k, f in figures.items()},
+        "tables": {k: t.to_record() for k, t in tables.items()},
+    }
+    atomic_write_text(out / "report.json", json.dumps(record, indent=1, allow_nan=False, default=_json_default))
+    return ReproduceResult(
+        out=out,
+        index_html=index,
+        tables=tables,
+        figures=[f.path for f in figures.values() if f.path is not None],
+        optional=optional,
+        seconds=seconds,
+        step_seconds=step_seconds,
+    )
+
+
+def _json_default(o: object) -> object:
+    if isinstance(o, np.generic):
+        return o.item()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
+
+
+def _sections(tables: dict[str, ReportTable], f: dict[str, FigureEntry], optional: dict[str, str]) -> list[Section]:
+    t = tables
+    return [
+        Section(
+            "kinematics",
+            "Kinematics: Table S1, Fig. 2, Figs S6/S10/S11",
+            "Continuum stretch-twist model for general k. 'paper' = Eq. 4 and Table S1 λ; 'geometric' = the 3D "
+            "vertex lattice (ERRATA 5-6).",
+            (t["table_s1"], t["fig2_twist"], t["fig_s6_radius"], t["fig_s10_s11_angles"]),
+            (f["fig2"], f["s6"], f["s10"], f["s11"]),
+        ),
+        Section(
+            "mechanics",
+            "Mechanics: Tables S2, S3, Fig. 3c",
+            "Force model Eqs. 6-8 with the Table S2 presets; exponents ξ computed from z~0 (ERRATA 9-11).",
+            (t["table_s2"], t["table_s3"], t["fig3c_force"]),
+            (f["3c"],),
+        ),
+        Section(
+            "ejector",
+            "Ejector: Fig. 4a",
+            "Eq. 9 as printed and a dimensionally consistent energy balance (ERRATA 13), six springs plus POS.",
+            (t["fig4a_ejection"],),
+            (f["4a"],),
+        ),
+        Section(
+            "crawler",
+            "Crawler: Fig. 5b, 5c",
+            "Stretch to z~ = 0.8 with the tail fixed, recover with the head fixed; energy per cycle from Eqs. 6-8.",
+            (t["fig5b_crawler"], t["fig5c_cliff"]),
+            (f["5b"],),
+        ),
+        Section(
+            "transformer",
+            "Transformer: Fig. 6",
+            "Two IOS-4 of opposite chirality; θ = n θ~, z = λ l_f z~ (ERRATA 12).",
+            (t["fig6_transformer"],),
+            (f["6"],),
+        ),
+        Section(
+            "optional",
+            "Solver and fabrication outputs",
+            " ".join(f"{k}: {v}." for k, v in optional.items()),
+            (),
+            (f["render"],),
+        ),
+        Section("errata", "Errata with computed evidence", "", (t["errata"],), ()),
+    ]

@@ -15,6 +15,7 @@ from ..errors import invalid
 from ..mechanics import (
     FIT_PARAMETERS,
     MechanicsParams,
+    compression_work_mJ,
     energy_mJ,
     extension_mm,
     fit_curve,
@@ -102,7 +103,7 @@ def force(
     angles: str = typer.Option("paper", "--angles", help=ANGLES_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print JSON (an object for one z, a list for a range)."),
 ) -> None:
-    """Force, force per crease length, stiffness and stored energy at z~ (Eqs. 6-8)."""
+    """Force, force per crease length, stiffness, stored energy (from z~0) and full-compression work (Eqs. 6-8)."""
     design = design_from_options(type_name, r0, side, cells)
     p = params_for(design, z0=z0, k_c=k_c, k_F=k_f, k_B=k_b, angles=angles)
     zs = np.asarray(parse_z_range(z), dtype=np.float64)
@@ -111,6 +112,7 @@ def force(
     kk = stiffness_N_per_mm(design, p, zs, description)
     ln = extension_mm(design, zs, description)
     reg = region(p, zs)
+    work = compression_work_mJ(design, p, description)
     rows = [
         {
             "type": design.name,
@@ -121,6 +123,7 @@ def force(
             "stiffness_N_per_mm": _num(float(kk[i])),
             "extension_mm": float(ln[i]),
             "energy_mJ": _num(energy_mJ(design, p, p.z0, float(zs[i]), description)),
+            "compression_work_mJ": _num(work),
             "z0": p.z0,
             "description": description,
         }

@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/origami-spring demo --out demo-output
+	$(BIN)/origami-spring reproduce --out demo-output
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests examples benchmarks

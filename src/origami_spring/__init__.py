@@ -22,6 +22,18 @@ from .mechanics import (
     stiffness_N_per_mm,
 )
 from .pattern import FlatPattern, flat_pattern
+from .report import reproduce
+from .robots import (
+    ParallelOrigamiSpring,
+    cliff_crossing,
+    crawl,
+    eject,
+    ejection_ranking,
+    ejector_spring,
+    paper_pos,
+    transformer_design,
+    transformer_motion,
+)
 from .tables import curve_columns, shape_record
 from .topology import Topology, topology
 
@@ -39,9 +51,15 @@ __all__ = [
     "Kinematics",
     "Material",
     "MechanicsParams",
+    "ParallelOrigamiSpring",
     "Topology",
     "__version__",
+    "cliff_crossing",
+    "crawl",
     "curve_columns",
+    "eject",
+    "ejection_ranking",
+    "ejector_spring",
     "energy_mJ",
     "extension_mm",
     "fit_curve",
@@ -54,13 +72,17 @@ __all__ = [
     "geometric_lambda",
     "kinematics",
     "paper_lambda",
+    "paper_pos",
     "params_for",
     "parse_type",
     "preset_params",
     "radius_ratio",
+    "reproduce",
     "shape_record",
     "stiffness_N_per_mm",
     "topology",
+    "transformer_design",
+    "transformer_motion",
     "type_name",
     "write_mesh",
 ]

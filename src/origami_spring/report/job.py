@@ -24,7 +24,6 @@ from typing import Any
 
 import numpy as np
 
-from .. import __version__
 from ..design import Design
 from ..errors import invalid
 from ..io import atomic_write_text
@@ -239,6 +238,8 @@ def reproduce(
     summary = _summary(tables, ranking, crawls, optional)
     sections = _sections(tables, figures, optional)
     seconds = time.perf_counter() - t_start
+    from .. import __version__
+
     meta = (
         f"origami-spring {__version__} · generated {datetime.now(UTC).strftime('%Y-%m-%d %H:%M UTC')} · "
         f"Python {platform.python_version()} · {seconds:.1f} s without the solver · "

@@ -81,13 +81,14 @@ def _frame(
     attributes: list[str],
     title: str,
 ) -> dict[str, Any]:
+    coords = np.round(coords, 9)  # as written, so the ring order is that of the file's numbers
     vv, ve = _vertex_rings(coords[:, :2], edges)
     return {
         "frame_title": title,
         "frame_classes": classes,
         "frame_attributes": attributes,
         "frame_unit": "mm",
-        "vertices_coords": [[round(float(c), 9) for c in row] for row in coords],
+        "vertices_coords": coords.tolist(),
         "vertices_vertices": vv,
         "vertices_edges": ve,
         "edges_vertices": edges.tolist(),

@@ -36,38 +36,38 @@ def sheet_to_svg(sheet: PatternSheet) -> str:
 
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
-        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.4f}mm" height="{h:.4f}mm" '
-        f'viewBox="0 0 {w:.4f} {h:.4f}">',
+        f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.6f}mm" height="{h:.6f}mm" '
+        f'viewBox="0 0 {w:.6f} {h:.6f}">',
         f"<title>{escape(sheet.title())} crease pattern, 1 unit = 1 mm</title>",
         '<g id="cut">',
     ]
     for i, loop in zip(sheet.ribbons, sheet.outlines_mm, strict=True):
-        pts = " ".join(f"{x:.4f},{y:.4f}" for x, y in (xy(p) for p in loop))
+        pts = " ".join(f"{x:.6f},{y:.6f}" for x, y in (xy(p) for p in loop))
         out.append(f'<polygon class="cut" data-ribbon="{int(i)}" points="{pts}" {_style(CUT)}/>')
     out.append("</g>")
     out.append('<g id="creases">')
     for seg, code, edge in zip(sheet.crease_segments_mm, sheet.crease_class, sheet.crease_edge, strict=True):
         (x1, y1), (x2, y2) = xy(seg[0]), xy(seg[1])
         out.append(
-            f'<line class="{LINE_CLASSES[code]}" data-edge="{int(edge)}" x1="{x1:.4f}" y1="{y1:.4f}" '
-            f'x2="{x2:.4f}" y2="{y2:.4f}" {_style(int(code))}/>'
+            f'<line class="{LINE_CLASSES[code]}" data-edge="{int(edge)}" x1="{x1:.6f}" y1="{y1:.6f}" '
+            f'x2="{x2:.6f}" y2="{y2:.6f}" {_style(int(code))}/>'
         )
     out.append("</g>")
     out.append('<g id="annotations" font-family="Helvetica, Arial, sans-serif" fill="#000000">')
     (bx1, by1), (bx2, by2) = xy(sheet.scale_bar_mm[0]), xy(sheet.scale_bar_mm[1])
     out.append(
-        f'<line id="scale-bar" x1="{bx1:.4f}" y1="{by1:.4f}" x2="{bx2:.4f}" y2="{by2:.4f}" '
+        f'<line id="scale-bar" x1="{bx1:.6f}" y1="{by1:.6f}" x2="{bx2:.6f}" y2="{by2:.6f}" '
         'stroke="#000000" stroke-width="0.5"/>'
     )
     for code, seg in sheet.legend:
         (x1, y1), (x2, y2) = xy(seg[0]), xy(seg[1])
         out.append(
-            f'<line class="legend {LINE_CLASSES[code]}" x1="{x1:.4f}" y1="{y1:.4f}" x2="{x2:.4f}" '
-            f'y2="{y2:.4f}" {_style(code)}/>'
+            f'<line class="legend {LINE_CLASSES[code]}" x1="{x1:.6f}" y1="{y1:.6f}" x2="{x2:.6f}" '
+            f'y2="{y2:.6f}" {_style(code)}/>'
         )
     for lab in sheet.labels:
         x, y = xy(np.array([lab.x_mm, lab.y_mm]))
-        out.append(f'<text x="{x:.4f}" y="{y:.4f}" font-size="{lab.height_mm:g}">{escape(lab.text)}</text>')
+        out.append(f'<text x="{x:.6f}" y="{y:.6f}" font-size="{lab.height_mm:g}">{escape(lab.text)}</text>')
     out.append("</g>")
     out.append("</svg>")
     return "\n".join(out) + "\n"

@@ -12,12 +12,7 @@ from ..errors import ConvergenceError, InvalidParameterError
 from .app import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, app
 
 # Command modules register themselves on ``app`` when imported.
-from . import geometry  # noqa: F401  isort: skip
-from . import solver  # noqa: E402, F401
-from . import fabrication  # noqa: E402, F401
-from . import mechanics  # noqa: F401
-from . import robots  # noqa: E402, F401
-from . import report  # noqa: E402, F401
+from . import fabrication, geometry, mechanics, report, robots, solver  # noqa: F401  isort: skip
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "main"]
 

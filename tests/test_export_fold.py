@@ -209,3 +209,44 @@ def test_fold_document_invariants(k: int, rigid: bool, cells: int, z: float) -> 
     lengths = np.linalg.norm(p[ev[:, 1]] - p[ev[:, 0]], axis=1)
     np.testing.assert_allclose(lengths[kind != "secondary"], d.side_mm, rtol=1e-8)
     assert len(doc["faces_vertices"]) == 2 * k * cells
+
+
+def _newell(p: np.ndarray) -> np.ndarray:
+    q = np.roll(p, -1, axis=0)
+    n = np.array(
+        [
+            np.sum((p[:, 1] - q[:, 1]) * (p[:, 2] + q[:, 2])),
+            np.sum((p[:, 2] - q[:, 2]) * (p[:, 0] + q[:, 0])),
+            np.sum((p[:, 0] - q[:, 0]) * (p[:, 1] + q[:, 1])),
+        ]
+    )
+    return n / np.linalg.norm(n)
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "RIOS-6", "IOS-8", "IOS-10"])
+def test_fold_angle_sign_matches_the_folded_geometry(name: str) -> None:
+    """Valley (+) means the faces turn their printed (front) sides towards each other in 3D.
+
+    For edge u->v with face L on its left in the sheet and R on its right, front normals n_L, n_R
+    (faces are counter-clockwise in the sheet, so Newell normals of the 3D frame are the front
+    normals): valley <=> (n_L x n_R) . (v - u) < 0.
+    """
+    d = Design.from_type(name, r0_mm=10.0, cells=2)
+    doc = fold_document(d, z=0.5)
+    folded = doc["file_frames"][-1]
+    p = np.asarray(folded["vertices_coords"], dtype=float)
+    faces = doc["faces_vertices"]
+    kind = np.asarray(doc["ospring:edges_kind"])
+    ang = np.asarray(doc["edges_foldAngle"])
+    for e in np.flatnonzero(kind == "primary"):
+        u, v = doc["edges_vertices"][e]
+        left = right = None
+        for f in faces:
+            for a, b in zip(f, f[1:] + f[:1], strict=True):
+                if (a, b) == (u, v):
+                    left = f
+                elif (a, b) == (v, u):
+                    right = f
+        assert left is not None and right is not None
+        s = np.dot(np.cross(_newell(p[left]), _newell(p[right])), p[v] - p[u])
+        assert np.sign(ang[e]) == -np.sign(s)

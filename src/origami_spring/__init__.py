@@ -5,9 +5,12 @@ Public API. The pipeline is design -> kinematics -> folded geometry; everything 
 
 from __future__ import annotations
 
+from .animate import write_animation
 from .design import PAPER, PAPER_TYPES, Design, Material, geometric_lambda, paper_lambda, parse_type, type_name
 from .errors import ConvergenceError, InvalidParameterError
+from .export.fold import fold_document
 from .export.mesh import write_mesh
+from .export.patterns import write_pattern
 from .folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
 from .kinematics import Kinematics, kinematics, radius_ratio
 from .mechanics import (
@@ -22,6 +25,7 @@ from .mechanics import (
     stiffness_N_per_mm,
 )
 from .pattern import FlatPattern, flat_pattern
+from .render import render_png
 from .report import reproduce
 from .robots import (
     ParallelOrigamiSpring,
@@ -65,6 +69,7 @@ __all__ = [
     "fit_curve",
     "flat_pattern",
     "fold",
+    "fold_document",
     "folding_angle_derivatives",
     "folding_angles",
     "force_N",
@@ -77,6 +82,7 @@ __all__ = [
     "parse_type",
     "preset_params",
     "radius_ratio",
+    "render_png",
     "reproduce",
     "shape_record",
     "stiffness_N_per_mm",
@@ -84,5 +90,7 @@ __all__ = [
     "transformer_design",
     "transformer_motion",
     "type_name",
+    "write_animation",
     "write_mesh",
+    "write_pattern",
 ]

@@ -13,19 +13,29 @@ from origami_spring.export.mesh import triangulate
 
 
 @pytest.mark.parametrize("name", ["IOS-4", "RIOS-6", "IOS-8"])
-@pytest.mark.parametrize("suffix", [".obj", ".stl", ".glb", ".ply"])
+@pytest.mark.parametrize("suffix", [".obj", ".stl", ".glb", ".gltf", ".ply"])
 def test_mesh_round_trip(tmp_path: Path, name: str, suffix: str) -> None:
     d = Design.from_type(name, r0_mm=10.0, cells=2)
     f = fold(d, 0.5)
     path = write_mesh(f, tmp_path / f"spring{suffix}")
-    loaded = trimesh.load(path, process=False, force="mesh")
-    n_tri = f.topology.n_faces * (2 * d.k - 2)
-    assert len(loaded.faces) == n_tri
-    if suffix == ".stl":  # STL stores a triangle soup (float32): compare the corners of every triangle
-        tris, _ = triangulate(np.asarray(f.topology.faces))
-        np.testing.assert_allclose(loaded.vertices.reshape(-1, 3, 3), f.vertices[0][tris], atol=1e-4)
+    top = f.topology
+    if suffix in (".glb", ".gltf"):  # one mesh per ribbon: its own vertices and the ribbon's triangles
+        scene = trimesh.load(path, process=False, force="scene")
+        assert len(scene.geometry) == d.k
+        for ribbon in range(d.k):
+            tris, _ = triangulate(np.asarray(top.faces[top.face_ribbon == ribbon]))
+            used = np.unique(tris)
+            mesh = scene.geometry[f"ribbon_{ribbon}"]
+            np.testing.assert_allclose(mesh.vertices, f.vertices[0][used], atol=1e-5)
+            np.testing.assert_allclose(mesh.vertices[mesh.faces], f.vertices[0][tris], atol=1e-5)
     else:
-        np.testing.assert_allclose(loaded.vertices, f.vertices[0], atol=1e-5)
+        loaded = trimesh.load(path, process=False, force="mesh")
+        tris, _ = triangulate(np.asarray(top.faces))
+        assert len(loaded.faces) == len(tris)
+        if suffix == ".stl":  # a triangle soup (float32): compare the corners of every triangle
+            np.testing.assert_allclose(loaded.vertices.reshape(-1, 3, 3), f.vertices[0][tris], atol=1e-4)
+        else:
+            np.testing.assert_allclose(loaded.vertices, f.vertices[0], atol=1e-5)
     assert not list(tmp_path.glob(".*"))  # no temporary file left behind
 
 

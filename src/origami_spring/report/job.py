@@ -14,6 +14,7 @@ Run it with :func:`reproduce`; ``progress`` is called with the name of each step
 from __future__ import annotations
 
 import json
+import os
 import platform
 import time
 from collections.abc import Callable
@@ -259,6 +260,11 @@ def reproduce(
         "tables": {k: t.to_record() for k, t in tables.items()},
     }
     atomic_write_text(out / "report.json", json.dumps(record, indent=1, allow_nan=False, default=_json_default))
+    # atomic writes create 0600 temporary files; the report is meant to be opened by anyone
+    for written in [index, out / "report.json", *(tab_dir / f"{t.id}.csv" for t in tables.values())] + [
+        f.path for f in figures.values() if f.path is not None
+    ]:
+        os.chmod(written, 0o644)
     return ReproduceResult(
         out=out,
         index_html=index,

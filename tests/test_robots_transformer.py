@@ -30,7 +30,8 @@ def test_r0_10_reading_gives_136_3_mm_ERRATA_12() -> None:
 def test_theta_is_n_times_eq4_twist_per_cell(z: float) -> None:
     m = transformer_motion(transformer_design(), z)
     theta_tilde = twist_per_cell_paper_closed_form(2, z)
-    assert m.theta_rad_paper[0] == pytest.approx(4 * theta_tilde[0], abs=1e-9)
+    # arccos of the closed form loses half the digits near z~ = 0: abs 1e-6 rad
+    assert m.theta_rad_paper[0] == pytest.approx(4 * theta_tilde[0], rel=1e-7, abs=1e-6)
     # geometric description: (k-1)(beta-alpha) per cell, 1/4 of Eq. 4 for k = 2 (ERRATA 5)
     assert m.theta_rad_geometric[0] == pytest.approx(m.theta_rad_paper[0] / 4, abs=1e-9)
 

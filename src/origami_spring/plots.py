@@ -32,6 +32,8 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
 }
 
 _STYLE = {"paper": "-", "geometric": "--", "dihedral": ":"}
+#: Legend names of columns whose name does not end in their description.
+_CURVE_NAMES = {"omega1_rad": "φ+φ′, paper", "omega1_dihedral_rad": "dihedral"}
 
 
 def save_figure(fig: plt.Figure, path: str | Path, dpi: int = 150) -> Path:
@@ -64,7 +66,8 @@ def plot_quantities(
             color = f"C{idx}"
             for c in columns:
                 tag = next((t for t in _STYLE if c.endswith(t) or t in c), "paper")
-                label = d.name if len(columns) == 1 else f"{d.name} ({tag if tag != 'paper' else c.split('_')[-1]})"
+                name = _CURVE_NAMES.get(c, tag if tag != "paper" else c.split("_")[-1])
+                label = d.name if len(columns) == 1 else f"{d.name} ({name})"
                 ax.plot(cols["z"], cols[c], _STYLE.get(tag, "-"), color=color, label=label)
         ax.set_xlabel("extension ratio z~")
         ax.set_ylabel(ylabel)

@@ -139,3 +139,18 @@ def test_nonconvergence_keeps_only_converged_increments() -> None:
     assert partial is not None and not partial.complete
     assert all(i.converged for i in partial.increments)
     assert summary(partial)["complete"] is False
+
+
+def test_outputs_mesh_and_energy_map_are_written(tmp_path) -> None:
+    import trimesh
+
+    from origami_spring.solver.results import write_deformed_mesh, write_energy_map_png
+
+    rs = [stretch(build_model(Design.from_type(n, cells=1)), 3.0, SolverOptions(steps=3)) for n in ("IOS-4", "RIOS-4")]
+    glb = write_deformed_mesh(rs[0], tmp_path / "final.glb")
+    ply = write_deformed_mesh(rs[1], tmp_path / "final.ply", field="strain")
+    mesh = trimesh.load(ply, process=False)
+    assert mesh.faces.shape[0] == rs[1].model.facet_nodes.shape[0] * 2  # squares in two fan triangles
+    assert glb.stat().st_size > 0
+    png = write_energy_map_png(rs, tmp_path / "map.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -35,6 +35,7 @@ __all__ = [
     "snap_throughs",
     "summary",
     "write_deformed_mesh",
+    "write_energy_map_png",
     "write_path_csv",
     "write_summary",
     "z_from_length",
@@ -284,3 +285,45 @@ def write_summary(result: PathResult, path: str | Path) -> Path:
     """Write :func:`summary` as JSON atomically."""
     p = check_output_path(path, (".json",))
     return atomic_write_text(p, json.dumps(summary(result), indent=2) + "\n")
+
+
+def write_energy_map_png(results: list[PathResult], path: str | Path, *, field: str = "energy") -> Path:
+    """PNG of the deformed springs side by side, facets coloured by energy density (or strain).
+
+    The open analogue of Fig. 3b's Mises nephogram: one panel per result (e.g. IOS-4 and RIOS-4 at
+    z~ = 0.8), a common colour scale, mJ/mm^2 for ``field="energy"``, |strain| for ``"strain"``.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import colormaps
+    from matplotlib.colors import Normalize
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    p = check_output_path(path, (".png",))
+    values = []
+    for r in results:
+        strain, density = facet_fields(r.model, r.increments[-1].x)
+        values.append(density if field == "energy" else strain)
+    norm = Normalize(0.0, max(float(v.max()) for v in values) or 1.0)
+    cmap = colormaps["viridis"]
+    fig = plt.figure(figsize=(3.0 * len(results) + 1.0, 8.0))
+    for i, (r, v) in enumerate(zip(results, values, strict=True)):
+        ax = fig.add_subplot(1, len(results), i + 1, projection="3d")
+        x = r.increments[-1].x
+        polys = x[r.model.facet_nodes]
+        ax.add_collection3d(Poly3DCollection(list(polys), facecolors=cmap(norm(v)), edgecolors="k", linewidths=0.2))
+        lo, hi = x.min(axis=0), x.max(axis=0)
+        ax.set(xlim=(lo[0], hi[0]), ylim=(lo[1], hi[1]))
+        ax.set_zlim(lo[2], hi[2])
+        ax.set_box_aspect(tuple(float(v) for v in np.maximum(hi - lo, 1e-9)), zoom=1.4)
+        z_end = float(path_table(r)["z"][-1])
+        ax.set_title(f"{r.model.design.name} z~={z_end:.2f}\nmax {v.max():.3g}", fontsize=9)
+        ax.set_axis_off()
+    label = "energy density, mJ/mm^2" if field == "energy" else "max |bar strain|"
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=fig.axes, shrink=0.5, label=label)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    return atomic_write_bytes(p, buf.getvalue())

@@ -140,7 +140,11 @@ def caption(folded: FoldedSpring, index: int = 0) -> str:
 
 
 def render_figure(
-    design: Design, z: float, *, views: Sequence[str] = ("iso", "side", "top"), size_px: tuple[int, int] = (1800, 720)
+    design: Design,
+    z: float,
+    *,
+    views: Sequence[str] = ("iso", "side", "top"),
+    size_px: tuple[int, int] = (1800, 720),
 ) -> Figure:
     """A figure with one 3D panel per view of ``design`` folded at ``z`` (z~ in [0, 1))."""
     _check_views(views)

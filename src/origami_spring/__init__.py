@@ -38,6 +38,7 @@ from .robots import (
     transformer_design,
     transformer_motion,
 )
+from .solver import SolverOptions, SpringModel, Stiffness, build_model, simulate_stretch
 from .tables import curve_columns, shape_record
 from .topology import Topology, topology
 
@@ -56,8 +57,12 @@ __all__ = [
     "Material",
     "MechanicsParams",
     "ParallelOrigamiSpring",
+    "SolverOptions",
+    "SpringModel",
+    "Stiffness",
     "Topology",
     "__version__",
+    "build_model",
     "cliff_crossing",
     "crawl",
     "curve_columns",
@@ -85,6 +90,7 @@ __all__ = [
     "render_png",
     "reproduce",
     "shape_record",
+    "simulate_stretch",
     "stiffness_N_per_mm",
     "topology",
     "transformer_design",

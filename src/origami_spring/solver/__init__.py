@@ -8,12 +8,21 @@ from __future__ import annotations
 
 from .elements import BarSet, ElementValues, HingeSet, bar_energy, dihedral_angles, hinge_energy
 from .model import TIE_MODELS, SpringModel, Stiffness, build_model, free_state_z
+from .newton import Increment, PathConvergenceError, PathResult, SolverOptions, relax, stretch
+from .results import CSV_COLUMNS, path_table, snap_throughs, summary, write_deformed_mesh, write_path_csv
+
+simulate_stretch = stretch  # public alias: ``origami_spring.simulate_stretch(model, stretch_mm, options)``
 
 __all__ = [
+    "CSV_COLUMNS",
     "TIE_MODELS",
     "BarSet",
     "ElementValues",
     "HingeSet",
+    "Increment",
+    "PathConvergenceError",
+    "PathResult",
+    "SolverOptions",
     "SpringModel",
     "Stiffness",
     "bar_energy",
@@ -21,4 +30,12 @@ __all__ = [
     "dihedral_angles",
     "free_state_z",
     "hinge_energy",
+    "path_table",
+    "relax",
+    "simulate_stretch",
+    "snap_throughs",
+    "stretch",
+    "summary",
+    "write_deformed_mesh",
+    "write_path_csv",
 ]

@@ -279,7 +279,7 @@ def pattern_sheet(pattern: FlatPattern, *, ribbon: int | None = None, glue_tab_m
     for code in codes:
         legend.append((code, np.array([[x, y_bar], [x + 8.0, y_bar]])))
         labels.append(Label(x + 9.5, y_bar - 0.9, names[code], 2.5))
-        x += 9.5 + 1.35 * len(names[code]) + 4.0
+        x += 9.5 + 1.45 * len(names[code]) + 4.0
     labels.append(Label(float(xmin), y_bar - 6.0, "mountain/valley as seen from the printed side", 2.5))
 
     text_right = max(lab.x_mm + 0.62 * lab.height_mm * len(lab.text) for lab in labels)

@@ -27,6 +27,18 @@ def report(tmp_path_factory: pytest.TempPathFactory) -> ReproduceResult:
     return r
 
 
+def test_solver_part_when_installed(tmp_path: Path) -> None:
+    pytest.importorskip("origami_spring.solver.newton")
+    seen: list[str] = []
+    r = reproduce(tmp_path, progress=seen.append, solver=True, solver_types=("RIOS-4",))
+    assert "solver RIOS-4" in seen
+    t = r.tables["solver_fig2_fig3b"]
+    assert t.column("type") == ["RIOS-4"]
+    assert t.column("computed complete") == [True]
+    assert (tmp_path / "figures" / "solver_fig2_twist.png").is_file()
+    assert "solver_fig2_fig3b" in (tmp_path / "index.html").read_text(encoding="utf-8")
+
+
 def _csv(report: ReproduceResult, table_id: str) -> list[dict[str, str]]:
     with open(report.out / "tables" / f"{table_id}.csv", newline="", encoding="utf-8") as fh:
         return list(csv.DictReader(fh))
@@ -145,6 +157,7 @@ def test_json_and_timing(report: ReproduceResult) -> None:
     assert len(rec["summary"]) >= 8
     assert report.seconds < 120
     assert set(rec["optional"]) == {"3D render (issue 6)", "structural solver (issue 5)"}
+    assert rec["optional"]["structural solver (issue 5)"].startswith("not run")
 
 
 def test_table_requires_paper_and_computed_columns() -> None:
@@ -155,8 +168,8 @@ def test_table_requires_paper_and_computed_columns() -> None:
 
 
 def test_cli_reproduce_prints_index_path(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["reproduce", "--out", str(tmp_path / "o"), "--quiet"]) == 0
+    assert main(["reproduce", "--out", str(tmp_path / "o"), "--quiet", "--no-solver"]) == 0
     out = capsys.readouterr().out.strip()
     assert out.endswith("index.html") and Path(out).is_file()
     (tmp_path / "f").write_text("x")
-    assert main(["reproduce", "--out", str(tmp_path / "f"), "--quiet"]) == 2
+    assert main(["reproduce", "--out", str(tmp_path / "f"), "--quiet", "--no-solver"]) == 2

@@ -17,6 +17,9 @@ def reproduce_cmd(
     out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder (created if missing)."),
     cycles: int = typer.Option(5, "--crawl-cycles", help="Crawler cycles shown in Fig. 5b (>= 1)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display; print only the path of index.html."),
+    solver: bool = typer.Option(
+        True, "--solver/--no-solver", help="Include the structural solver's results if it is installed (~30 s)."
+    ),
 ) -> None:
     """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""
     from ..errors import invalid
@@ -25,7 +28,7 @@ def reproduce_cmd(
         raise invalid("--crawl-cycles", cycles, "an integer >= 1")
     console = Console(stderr=True)
     if quiet:
-        result = reproduce(out, crawl_cycles=cycles)
+        result = reproduce(out, crawl_cycles=cycles, solver=solver)
     else:
         with Progress(
             TextColumn("[bold]reproduce[/bold]"),
@@ -40,12 +43,15 @@ def reproduce_cmd(
             seen: list[str] = []
 
             def progress(name: str) -> None:
+                if name not in STEPS:  # detail inside a long step
+                    bar.update(task, description=f"{seen[-1] if seen else ''}: {name}")
+                    return
                 if seen:
                     bar.advance(task)
                 seen.append(name)
                 bar.update(task, description=name)
 
-            result = reproduce(out, progress=progress, crawl_cycles=cycles)
+            result = reproduce(out, progress=progress, crawl_cycles=cycles, solver=solver)
             bar.update(task, completed=len(STEPS), description="done")
         for name, status in result.optional.items():
             console.print(f"{name}: {status}")

@@ -14,7 +14,6 @@ Run it with :func:`reproduce`; ``progress`` is called with the name of each step
 from __future__ import annotations
 
 import json
-import os
 import platform
 import time
 from collections.abc import Callable
@@ -25,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from ..design import Design
+from ..design import PAPER_TYPES, Design
 from ..errors import invalid
 from ..io import atomic_write_text
 from ..mechanics import preset_params
@@ -44,6 +43,7 @@ from .geometry_tables import fig2_table, fold_angle_table, radius_table, table_s
 from .mechanics_tables import fig3c_table, table_s2, table_s3
 from .page import FigureEntry, Section, render_page
 from .robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
+from .solver_part import run_solver, solver_figures, solver_table
 from .table import ReportTable
 
 __all__ = ["STEPS", "ReproduceResult", "reproduce"]
@@ -88,18 +88,6 @@ class ReproduceResult:
     step_seconds: dict[str, float] = field(default_factory=dict)
 
 
-def _solver_status() -> str:
-    """Whether the structural solver (issue 5) offers a path solve; it is not run by default."""
-    try:
-        from ..solver import newton  # noqa: F401
-    except Exception as exc:
-        return f"not available (origami_spring.solver.newton did not import: {type(exc).__name__})"
-    return (
-        "not available in this report: the solver package exists but no results/table API was published "
-        "when this report was written; Fig. 2 solver points and the Fig. 3b analogue are omitted"
-    )
-
-
 def _summary(
     tables: dict[str, ReportTable],
     ranking: dict[str, list[Ejection]],
@@ -137,19 +125,49 @@ def _summary(
         f"Transformer (Fig. 6): λ l_f = {tr[4]:.1f} mm for a = 10 mm (the paper's 96.4), {tr[5]:.1f} mm if r0 = 10 mm "
         "(ERRATA 12).",
         "Optional parts: " + "; ".join(f"{k}: {v}" for k, v in optional.items()) + ".",
+        *_solver_summary(tables),
+    ]
+
+
+def _solver_summary(tables: dict[str, ReportTable]) -> list[str]:
+    t = tables.get("solver_fig2_fig3b")
+    if t is None:
+        return []
+    rows = {str(r[0]): r for r in t.rows}
+    parts = [
+        f"{n}: solver {float(r[4]):.2f} vs Eq. 4 {float(r[5]):.2f} / lattice {float(r[6]):.2f} rad/cell"  # type: ignore[arg-type]
+        for n, r in rows.items()
+    ]
+    strain = [f"{n} {abs(float(r[9])):.3f}" for n, r in rows.items()]  # type: ignore[arg-type]
+    force = [f"{n} {float(r[7]):.0f} N vs {float(r[8]):.1f} N" for n, r in rows.items()]  # type: ignore[arg-type]
+    return [
+        "Solver (issue 5), twist gained from z~0 to 0.8: " + "; ".join(parts) + ".",
+        "Solver max bar strain (Fig. 3b analogue): "
+        + ", ".join(strain)
+        + "; end force solver vs Table S2 model: "
+        + ", ".join(force)
+        + ".",
     ]
 
 
 def reproduce(
-    out: str | Path, *, progress: Callable[[str], None] | None = None, crawl_cycles: int = 5
+    out: str | Path,
+    *,
+    progress: Callable[[str], None] | None = None,
+    crawl_cycles: int = 5,
+    solver: bool = False,
+    solver_types: tuple[str, ...] = PAPER_TYPES,
 ) -> ReproduceResult:
     """Regenerate the paper's tables and figures into ``out`` (created if missing).
 
     Parameters
     ----------
     out : folder path; existing files of the same names are replaced atomically.
-    progress : called with each step name from :data:`STEPS` before it runs.
+    progress : called with each step name from :data:`STEPS` before it runs, and with detail
+        messages (not in :data:`STEPS`, e.g. ``"solver IOS-4"``) inside long steps.
     crawl_cycles : crawler cycles shown (Fig. 5b), >= 1.
+    solver : run the structural solver (issue 5) for ``solver_types`` when it is installed
+        (about 30 s for the six paper types); otherwise its part says "not run".
     """
     t_start = time.perf_counter()
     out = Path(out)
@@ -230,7 +248,18 @@ def reproduce(
     optional["3D render (issue 6)"] = status
     figures["render"] = FigureEntry(rpath, status)
     step("optional: solver")
-    optional["structural solver (issue 5)"] = _solver_status()
+    if solver:
+        runs, status = run_solver(solver_types, progress=progress)
+        if runs:
+            tables["solver_fig2_fig3b"] = solver_table(runs)
+            tw, f3b = solver_figures(runs, fig_dir / "solver_fig2_twist.png", fig_dir / "solver_fig3b.png")
+            fig(
+                "solver_twist", tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver, issue 5)"
+            )
+            fig("solver_3b", f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)")
+    else:
+        status = "not run (pass --solver; about 30 s for the six paper types)"
+    optional["structural solver (issue 5)"] = status
     step("errata")
     tables["errata"] = errata_table(ranking)
     step("write CSV/JSON/HTML")
@@ -260,11 +289,6 @@ def reproduce(
         "tables": {k: t.to_record() for k, t in tables.items()},
     }
     atomic_write_text(out / "report.json", json.dumps(record, indent=1, allow_nan=False, default=_json_default))
-    # atomic writes create 0600 temporary files; the report is meant to be opened by anyone
-    for written in [index, out / "report.json", *(tab_dir / f"{t.id}.csv" for t in tables.values())] + [
-        f.path for f in figures.values() if f.path is not None
-    ]:
-        os.chmod(written, 0o644)
     return ReproduceResult(
         out=out,
         index_html=index,
@@ -325,8 +349,8 @@ def _sections(tables: dict[str, ReportTable], f: dict[str, FigureEntry], optiona
             "optional",
             "Solver and fabrication outputs",
             " ".join(f"{k}: {v}." for k, v in optional.items()),
-            (),
-            (f["render"],),
+            tuple(t[k] for k in ("solver_fig2_fig3b",) if k in t),
+            tuple(f[k] for k in ("solver_twist", "solver_3b", "render") if k in f),
         ),
         Section("errata", "Errata with computed evidence", "", (t["errata"],), ()),
     ]

@@ -1,0 +1,231 @@
+"""Optional part of the report: the structural solver (issue 5), when it is installed.
+
+For each paper type (r0 = 10 mm, n = 8) the bar-and-hinge solver stretches the spring from its free
+state z~0 to z~ = 0.8 (paper lambda, as the FEA's 150 mm, ERRATA 6). The report compares the twist it
+finds with both kinematic descriptions (Fig. 2 solver points, as twist gained from the free state,
+Δθ~ = θ~(z~) − θ~(z~0), so that no description's offset is mixed in), its force with the mechanics
+model, and -- as the Fig. 3b analogue -- the largest bar strain and the energy split at the end.
+
+Nothing here is faked: if the solver does not import, or a run fails, the table says so.
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from numpy.typing import NDArray
+
+from ..design import PAPER_TYPES, Design
+from ..kinematics import kinematics
+from ..mechanics import force_N, preset_params
+from ..plots import save_figure
+from .table import Cell, ReportTable
+
+__all__ = ["SolverRun", "run_solver", "solver_figures", "solver_table"]
+
+FloatArray = NDArray[np.float64]
+
+#: Fig. 3b, in words (the paper prints no numbers).
+_FIG3B_PAPER = "RIOS: lower maximal stress than IOS (Fig. 3b, Mises)"
+
+
+@dataclass(frozen=True)
+class SolverRun:
+    """One traced stretch. Arrays (m,) over converged increments.
+
+    Attributes
+    ----------
+    design : Design.  complete : whether z~ = 0.8 was reached.  seconds : wall time, s.
+    z : paper extension ratio of each increment (Eq. 5, preset lambda).
+    twist_rad : rotation of the top end from the free state, rad.
+    force_N : axial force, N.
+    summary : the solver's own JSON summary (max strain, energy, timings).
+    energy_mJ : (fold, bend, stretch) at the last increment, mJ.
+    """
+
+    design: Design
+    complete: bool
+    seconds: float
+    z: FloatArray
+    twist_rad: FloatArray
+    force_N: FloatArray
+    summary: dict[str, Any]
+    energy_mJ: tuple[float, float, float]
+
+
+def _solver_api() -> tuple[Any, Any, Any, Any, Any, type[Exception]] | str:
+    try:
+        model = importlib.import_module("origami_spring.solver.model")
+        newton = importlib.import_module("origami_spring.solver.newton")
+        results = importlib.import_module("origami_spring.solver.results")
+        return (
+            model.build_model,
+            newton.stretch,
+            newton.SolverOptions,
+            results.path_table,
+            results.summary,
+            newton.PathConvergenceError,
+        )
+    except Exception as exc:
+        return f"not available (solver did not import: {type(exc).__name__}: {exc})"
+
+
+def run_solver(
+    types: tuple[str, ...] = PAPER_TYPES,
+    *,
+    target_z: float = 0.8,
+    steps: int = 20,
+    progress: Callable[[str], None] | None = None,
+) -> tuple[list[SolverRun], str]:
+    """Run the solver for each type; returns the runs and a status text."""
+    api = _solver_api()
+    if isinstance(api, str):
+        return [], api
+    build_model, stretch, options, path_table, summary, path_error = api
+    runs: list[SolverRun] = []
+    failed: list[str] = []
+    t_all = time.perf_counter()
+    for name in types:
+        if progress is not None:
+            progress(f"solver {name}")
+        d = Design.from_type(name)
+        t0 = time.perf_counter()
+        try:
+            model = build_model(d)
+            lam, _ = d.lambda_for_paper_description
+            result = stretch(model, (target_z - model.z0) * lam * d.l_f_mm, options(steps=steps))
+        except path_error as exc:  # partial path: keep what converged
+            result = getattr(exc, "partial", None)
+            if result is None:
+                failed.append(f"{name}: {exc}")
+                continue
+        except Exception as exc:
+            failed.append(f"{name}: {type(exc).__name__}: {exc}")
+            continue
+        cols = path_table(result)
+        last = result.increments[-1].energy
+        runs.append(
+            SolverRun(
+                design=d,
+                complete=bool(result.complete),
+                seconds=time.perf_counter() - t0,
+                z=np.asarray(cols["z"], float),
+                twist_rad=np.asarray(cols["twist_rad"], float),
+                force_N=np.asarray(cols["force_N"], float),
+                summary=summary(result),
+                energy_mJ=(float(last.fold_mJ), float(last.bend_mJ), float(last.stretch_mJ)),
+            )
+        )
+    status = f"bar-and-hinge solver run for {len(runs)} types in {time.perf_counter() - t_all:.1f} s"
+    if failed:
+        status += "; failed: " + "; ".join(failed)
+    return runs, status
+
+
+def _delta_twist_model(d: Design, z: FloatArray, z0: float) -> tuple[FloatArray, FloatArray]:
+    """Δθ~ = θ~(z) − θ~(z0) per cell, (paper, geometric), rad."""
+    kin, kin0 = kinematics(d, z), kinematics(d, z0)
+    return (
+        kin.twist_per_cell_paper - kin0.twist_per_cell_paper[0],
+        kin.twist_per_cell_geometric - kin0.twist_per_cell_geometric[0],
+    )
+
+
+def solver_table(runs: list[SolverRun]) -> ReportTable:
+    """Fig. 2 solver points and Fig. 3b analogue at the last converged increment of each run."""
+    rows: list[tuple[Cell, ...]] = []
+    for r in runs:
+        d = r.design
+        p = preset_params(d)
+        z_end = float(min(r.z[-1], 0.999))
+        dp, dg = _delta_twist_model(d, np.array([z_end]), p.z0)
+        fold_e, bend_e, stretch_e = r.energy_mJ
+        total = fold_e + bend_e + stretch_e
+        rows.append(
+            (
+                d.name,
+                _FIG3B_PAPER,
+                z_end,
+                r.complete,
+                float(r.twist_rad[-1]) / d.cells,
+                float(dp[0]),
+                float(dg[0]),
+                float(r.force_N[-1]),
+                float(force_N(d, p, z_end)[0]),
+                float(r.summary["max_bar_strain"]["value"]),
+                stretch_e / total if total > 0 else None,
+                r.seconds,
+            )
+        )
+    return ReportTable(
+        id="solver_fig2_fig3b",
+        title="Solver (issue 5): twist gained from z~0, force, and the Fig. 3b analogue at z~ = 0.8",
+        columns=(
+            "type",
+            "paper (Fig. 3b)",
+            "computed z~ reached (paper λ)",
+            "computed complete",
+            "computed solver Δθ~ (rad/cell)",
+            "computed model Δθ~ paper (Eq. 4)",
+            "computed model Δθ~ geometric",
+            "computed solver force (N)",
+            "computed mechanics force (N, Table S2)",
+            "computed solver max bar strain",
+            "computed solver stretch-energy share",
+            "computed solver time (s)",
+        ),
+        rows=tuple(rows),
+        notes="Bar-and-hinge model, stiffness from the sheet (Filipov et al. 2017), r0 = 10 mm, n = 8, twist free. "
+        "Δθ~ is twist gained from the free state per cell. The paper's FEA (Abaqus C3D8R) is not reproduced.",
+    )
+
+
+def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) -> tuple[Path, Path]:
+    """Fig. 2 with solver points (Δθ~ from the free state) and a Fig. 3b analogue bar chart."""
+    by = {r.design.name: r for r in runs}
+    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    for ax, k in zip(axes, (2, 3, 4), strict=True):
+        for j, prefix in enumerate(("", "R")):
+            name = f"{prefix}IOS-{2 * k}"
+            d = Design.from_type(name)
+            z0 = preset_params(d).z0
+            z = np.linspace(z0, 0.85, 80)
+            dp, dg = _delta_twist_model(d, z, z0)
+            ax.plot(z, dp, "-", color=f"C{j}", label=f"{name} paper (Eq. 4)")
+            ax.plot(z, dg, "--", color=f"C{j}", label=f"{name} geometric")
+            if name in by:
+                r = by[name]
+                ax.plot(r.z, r.twist_rad / d.cells, "o", ms=3, color=f"C{j}", label=f"{name} solver")
+        ax.set_xlabel("extension ratio z~ (paper λ)")
+        ax.set_ylabel("Δθ~ from the free state (rad/cell)")
+        ax.set_title(f"Fig. 2{'cfi'[k - 2]} with solver points", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
+    fig.tight_layout()
+    save_figure(fig, twist_path)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    names = [r.design.name for r in runs]
+    colors = ["C1" if n.startswith("R") else "C0" for n in names]
+    axes[0].bar(names, [abs(float(r.summary["max_bar_strain"]["value"])) for r in runs], color=colors)
+    axes[0].set_ylabel("max |bar strain| at the end")
+    axes[0].set_yscale("log")
+    axes[0].set_title("Fig. 3b analogue: strain concentration (IOS blue, RIOS orange)", fontsize=9)
+    axes[1].bar(names, [r.energy_mJ[2] / max(sum(r.energy_mJ), 1e-300) for r in runs], color=colors)
+    axes[1].set_ylabel("stretch-energy share")
+    axes[1].set_title("share of membrane (stretch) energy", fontsize=9)
+    for ax in axes:
+        ax.tick_params(axis="x", rotation=45, labelsize=8)
+        ax.grid(alpha=0.3, axis="y")
+    fig.tight_layout()
+    save_figure(fig, fig3b_path)
+    return twist_path, fig3b_path

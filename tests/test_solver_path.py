@@ -154,3 +154,17 @@ def test_outputs_mesh_and_energy_map_are_written(tmp_path) -> None:
     assert glb.stat().st_size > 0
     png = write_energy_map_png(rs, tmp_path / "map.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_calibration_to_table_s2_force_curve_reduces_the_misfit() -> None:
+    """Crease stiffness fitted to Eq. 8 with Table S2's constants (RIOS-4, n = 2 for speed)."""
+    from origami_spring.solver.calibrate import calibrate_crease_stiffness, table_s2_force
+
+    d = Design.from_type("RIOS-4", cells=2)
+    cal = calibrate_crease_stiffness(d, iterations=1, steps=15)
+    ref = table_s2_force(d)(cal.z)
+    start = build_model(d)
+    r0 = stretch(start, (0.6 - start.z0) * 1.205 * d.l_f_mm, SolverOptions(steps=15))
+    f0 = np.interp(cal.z, path_table(r0)["z"], path_table(r0)["force_N"])
+    assert cal.rms_N < float(np.sqrt(np.mean((f0 - ref) ** 2)))
+    assert "calibrated" in cal.stiffness.source

@@ -51,6 +51,9 @@ def simulate(
     crease_stiffness: float | None = typer.Option(
         None, "--crease-stiffness", help="Crease stiffness per unit length, N/rad (overrides L*)."
     ),
+    calibrate: bool = typer.Option(
+        False, "--calibrate", help="Fit the crease stiffness to Table S2's Eq. 8 force curve on [z~0, 0.6] first."
+    ),
     output: Path = typer.Option(..., "-o", "--output", help="Per-increment CSV."),
     summary_path: Path | None = typer.Option(None, "--summary", help="JSON summary."),
     mesh_path: Path | None = typer.Option(None, "--mesh", help="Deformed mesh with per-facet energy colours."),
@@ -91,6 +94,12 @@ def simulate(
         if not (math.isfinite(crease_stiffness) and crease_stiffness > 0):
             raise invalid("--crease-stiffness", crease_stiffness, "a positive finite number, N/rad")
         stiff = stiff.with_crease(crease_stiffness, "--crease-stiffness (command line)")
+    if calibrate:
+        from ..solver.calibrate import calibrate_crease_stiffness
+
+        cal = calibrate_crease_stiffness(design, tie=tie)
+        stiff = cal.stiffness
+        typer.echo(f"calibrated crease stiffness {stiff.crease_N_per_rad:.4g} N/rad (RMS {cal.rms_N:.3g} N)", err=True)
     model = build_model(design, tie=tie, z0=z0, stiffness=stiff)
     if stretch_mm is None:
         target = parse_z(to, "--to") if to is not None else 0.8

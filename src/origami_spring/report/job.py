@@ -270,9 +270,10 @@ def reproduce(
     seconds = time.perf_counter() - t_start
     from .. import __version__
 
+    timing = _timing_text(seconds, step_seconds.get("optional: solver", 0.0), solver)
     meta = (
         f"origami-spring {__version__} · generated {datetime.now(UTC).strftime('%Y-%m-%d %H:%M UTC')} · "
-        f"Python {platform.python_version()} · {seconds:.1f} s without the solver · "
+        f"Python {platform.python_version()} · {timing} · "
         "paper: Chen, Feng, Lv, Duan, 'Origami spring-inspired shape morphing for flexible robotics'"
     )
     page = render_page("Origami springs — the paper reproduced", meta, summary, sections)
@@ -298,6 +299,12 @@ def reproduce(
         seconds=seconds,
         step_seconds=step_seconds,
     )
+
+
+def _timing_text(seconds: float, solver_s: float, solver: bool) -> str:
+    if not solver:
+        return f"{seconds:.1f} s (solver not run)"
+    return f"{seconds:.1f} s with the solver, {seconds - solver_s:.1f} s without it"
 
 
 def _json_default(o: object) -> object:

@@ -7,6 +7,7 @@ secondary creases (2n per ribbon) only for RIOS; primary creases have length a, 
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 import xml.etree.ElementTree as ET
@@ -20,7 +21,7 @@ import pytest
 
 from origami_spring import Design, InvalidParameterError, flat_pattern
 from origami_spring.export.patterns import PATTERN_FORMATS, PatternOptions, build_sheet, write_pattern
-from origami_spring.export.pdf import PAPER_SIZES_MM, TILE_OVERLAP_MM, tile_layout
+from origami_spring.export.pdf import PAPER_SIZES_MM, TILE_OVERLAP_MM, _alignment_marks, tile_layout
 from origami_spring.export.sheet import RIBBON_GAP_MM, pattern_sheet
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
@@ -191,18 +192,56 @@ def test_pdf_pages_size_and_true_scale(tmp_path: Path, paper: str) -> None:
 
 
 def test_pdf_tiles_a_long_ribbon_with_marks(tmp_path: Path) -> None:
-    d = _design("RIOS-8", cells=8)  # ribbon about 296 mm: longer than an A4 page
+    d = _design("IOS-12", cells=8)  # 6 ribbons about 310 mm long: two strips, too high to share a page
     opts = PatternOptions()
     sheet = build_sheet(d, opts)
     layout = tile_layout(sheet, "a4")
-    assert layout.pages >= 2
+    assert layout.pages == 2 and layout.columns == 2
     assert layout.columns * (layout.area_mm[0] - TILE_OVERLAP_MM) + TILE_OVERLAP_MM >= sheet.width_mm
+    assert {t.page for t in layout.tiles} == set(range(layout.pages))
+    marks = _alignment_marks(layout, sheet)
+    assert marks.shape == (2, 2)  # two marks in the one overlap
+    overlap_x = layout.tiles[1].origin_mm[0]
+    assert np.all((marks[:, 0] > overlap_x) & (marks[:, 0] < overlap_x + TILE_OVERLAP_MM))
     out = write_pattern(d, tmp_path / "long.pdf")
     pages, boxes, streams = _pdf_pages(out.read_bytes())
     assert pages == layout.pages == len(boxes)
     # every primary crease appears at true length on some page
     lengths = np.array(_segments_pt(streams))
     assert np.sum(np.isclose(lengths, d.side_mm * PT_PER_MM, atol=0.02)) >= d.k * (2 * d.cells - 1)
+
+
+def test_pdf_stacks_strips_of_a_long_low_pattern_on_one_page(tmp_path: Path) -> None:
+    d = _design("IOS-4", cells=20)  # 2 ribbons, 566 mm long, 58 mm high
+    sheet = build_sheet(d, PatternOptions())
+    layout = tile_layout(sheet, "letter")
+    assert layout.rows == 1 and layout.columns >= 3 and layout.pages == 1
+    tiles = sorted(layout.tiles, key=lambda t: t.column)
+    for a, b in itertools.pairwise(tiles):
+        assert b.origin_mm[0] - a.origin_mm[0] == pytest.approx(a.size_mm[0] - TILE_OVERLAP_MM)  # overlap
+        assert a.at_mm[1] - (b.at_mm[1] + b.size_mm[1]) > 0  # stacked, not overlapping on the page
+    pw, ph = layout.page_mm
+    for t in tiles:
+        assert t.at_mm[0] >= 10.0 - 1e-9 and t.at_mm[0] + t.size_mm[0] <= pw - 10.0 + 1e-9
+        assert t.at_mm[1] >= 10.0 and t.at_mm[1] + t.size_mm[1] <= ph - 10.0 + 1e-9
+    out = write_pattern(d, tmp_path / "strips.pdf", paper="letter")
+    pages, _, streams = _pdf_pages(out.read_bytes())
+    assert pages == 1
+    lengths = np.array(_segments_pt(streams))
+    assert np.sum(np.isclose(lengths, d.side_mm * PT_PER_MM, atol=0.02)) >= d.k * (2 * d.cells - 1)
+
+
+def test_pdf_grid_of_tiles_for_a_tall_pattern(tmp_path: Path) -> None:
+    d = Design.from_type("IOS-20", r0_mm=12.0, cells=1)  # 10 ribbons stacked: taller than a page
+    sheet = build_sheet(d, PatternOptions())
+    layout = tile_layout(sheet, "a4")
+    assert layout.rows >= 2 and layout.pages == layout.rows * layout.columns
+    assert (
+        len(_alignment_marks(layout, sheet))
+        == 2 * (layout.rows - 1) * layout.columns + 2 * (layout.columns - 1) * layout.rows
+    )
+    pages, boxes, _ = _pdf_pages(write_pattern(d, tmp_path / "tall.pdf").read_bytes())
+    assert pages == layout.pages == len(boxes)
 
 
 def test_pattern_rejects_bad_paths_and_paper(tmp_path: Path) -> None:

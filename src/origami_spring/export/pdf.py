@@ -1,11 +1,13 @@
 """PDF crease pattern on A4 or Letter at true scale (1 mm of pattern = 1 mm of paper).
 
-Each page is a matplotlib figure of exactly the paper size; the pattern is drawn in an axes whose
-data limits span as many mm as the axes is wide and tall, so the scale is exact. A pattern larger
-than the printable area is tiled over pages (the orientation that needs fewer pages wins); tiles
-overlap by :data:`TILE_OVERLAP_MM` and numbered alignment marks (cross and circle) are drawn in the
-overlaps, so a mark printed on two pages is laid over itself when the pages are taped together.
-Every page carries its position (row, column), a 10 mm check bar and "print at 100 %".
+Each page is a matplotlib figure of exactly the paper size; the pattern is drawn in axes whose
+data limits span as many mm as the axes are wide and tall, so the scale is exact. A pattern
+larger than the printable area is cut into windows (:class:`TileLayout`): a pattern that fits the
+page height but is too long is cut into strips across the ribbons, stacked several to a page;
+otherwise into page-sized tiles. Neighbouring windows overlap by :data:`TILE_OVERLAP_MM` and
+numbered alignment marks (cross and circle) are drawn in the overlaps, so a mark printed on two
+windows is laid over itself when they are taped together. The orientation needing fewer pages
+wins. Every page carries its number, a 10 mm check bar and "print at 100 %".
 """
 
 from __future__ import annotations
@@ -27,7 +29,16 @@ from ..errors import invalid
 from ..io import atomic_path
 from .sheet import CUT, LINE_COLORS, LINE_DASHES_MM, SCALE_BAR_MM, PatternSheet
 
-__all__ = ["MARGIN_MM", "PAPER_SIZES_MM", "TILE_OVERLAP_MM", "TileLayout", "tile_layout", "write_sheet_pdf"]
+__all__ = [
+    "MARGIN_MM",
+    "PAPER_SIZES_MM",
+    "STRIP_GAP_MM",
+    "TILE_OVERLAP_MM",
+    "Tile",
+    "TileLayout",
+    "tile_layout",
+    "write_sheet_pdf",
+]
 
 #: Paper name -> (width, height) in mm, portrait.
 PAPER_SIZES_MM: dict[str, tuple[float, float]] = {"a4": (210.0, 297.0), "letter": (215.9, 279.4)}
@@ -43,26 +54,55 @@ _LINE_PT = 0.6
 
 
 @dataclass(frozen=True)
+class Tile:
+    """One window of the sheet placed on one page.
+
+    Attributes
+    ----------
+    row, column : position in the tiling (row 0 at the top of the pattern).
+    origin_mm : (x, y) sheet coordinates of the window's lower-left corner, mm.
+    size_mm : (width, height) of the window, mm (the same on paper).
+    page : 0-based page number.
+    at_mm : (x, y) of the window's lower-left corner on the page, mm.
+    """
+
+    row: int
+    column: int
+    origin_mm: tuple[float, float]
+    size_mm: tuple[float, float]
+    page: int
+    at_mm: tuple[float, float]
+
+
+@dataclass(frozen=True)
 class TileLayout:
     """How a sheet is split over pages.
+
+    A pattern that fits the page height but not its width (a long ribbon) is cut into strips
+    across the ribbons, and as many strips as fit are stacked on each page; otherwise the sheet is
+    cut into page-sized tiles, one per page.
 
     Attributes
     ----------
     page_mm : (width, height) of the page in its chosen orientation, mm.
-    area_mm : (width, height) of the pattern window on each page, mm.
-    columns, rows : number of tiles across and down.
-    origins_mm : (rows, columns, 2) float, mm: sheet coordinates of each tile's lower-left corner.
+    area_mm : (width, height) of the printable area left for the pattern, mm.
+    columns, rows : number of tiles across and down the sheet.
+    tiles : every tile, in reading order.
     """
 
     page_mm: tuple[float, float]
     area_mm: tuple[float, float]
     columns: int
     rows: int
-    origins_mm: np.ndarray
+    tiles: tuple[Tile, ...]
 
     @property
     def pages(self) -> int:
-        return self.columns * self.rows
+        return max(t.page for t in self.tiles) + 1
+
+
+#: Gap between strips stacked on one page, mm.
+STRIP_GAP_MM = 6.0
 
 
 def _count(length: float, window: float) -> int:
@@ -71,27 +111,42 @@ def _count(length: float, window: float) -> int:
     return math.ceil((length - TILE_OVERLAP_MM) / (window - TILE_OVERLAP_MM))
 
 
+def _layout(sheet: PatternSheet, page: tuple[float, float]) -> TileLayout:
+    aw, ah = page[0] - 2 * MARGIN_MM, page[1] - 2 * MARGIN_MM - CAPTION_MM
+    x0, y0, _, y1 = (float(v) for v in sheet.bounds_mm)
+    cols, rows = _count(sheet.width_mm, aw), _count(sheet.height_mm, ah)
+    ox = [x0 + c * (aw - TILE_OVERLAP_MM) for c in range(cols)]
+    top = MARGIN_MM + CAPTION_MM + ah
+    tiles: list[Tile] = []
+    if rows == 1:  # strips of the full sheet height, stacked on pages
+        hgt = sheet.height_mm
+        per_page = max(1, int((ah + STRIP_GAP_MM) // (hgt + STRIP_GAP_MM)))
+        for c in range(cols):
+            slot = c % per_page
+            at = (MARGIN_MM, top - (slot + 1) * hgt - slot * STRIP_GAP_MM)
+            tiles.append(Tile(0, c, (ox[c], y0), (aw, hgt), c // per_page, at))
+    else:
+        for r in range(rows):
+            oy = y1 - ah - r * (ah - TILE_OVERLAP_MM)  # row 0 holds the top of the pattern
+            for c in range(cols):
+                tiles.append(Tile(r, c, (ox[c], oy), (aw, ah), r * cols + c, (MARGIN_MM, MARGIN_MM + CAPTION_MM)))
+    return TileLayout(page_mm=page, area_mm=(aw, ah), columns=cols, rows=rows, tiles=tuple(tiles))
+
+
 def tile_layout(sheet: PatternSheet, paper: str = "a4") -> TileLayout:
-    """Choose orientation and tiles for ``sheet`` on ``paper`` (``"a4"`` or ``"letter"``)."""
+    """Choose orientation and tiles for ``sheet`` on ``paper`` (``"a4"`` or ``"letter"``): fewest pages,
+    then fewest tiles (fewer joins), landscape on a tie for a wide sheet."""
     key = paper.lower() if isinstance(paper, str) else paper
     if key not in PAPER_SIZES_MM:
         raise invalid("paper", paper, " or ".join(PAPER_SIZES_MM))
     w, h = PAPER_SIZES_MM[key]
-    best: TileLayout | None = None
-    for page in ((w, h), (h, w)):
-        aw, ah = page[0] - 2 * MARGIN_MM, page[1] - 2 * MARGIN_MM - CAPTION_MM
-        cols, rows = _count(sheet.width_mm, aw), _count(sheet.height_mm, ah)
-        x0, _, _, y1 = sheet.bounds_mm
-        ox = x0 + np.arange(cols) * (aw - TILE_OVERLAP_MM)
-        # rows run top to bottom, so page 1 holds the top-left of the pattern
-        oy = y1 - ah - np.arange(rows) * (ah - TILE_OVERLAP_MM)
-        origins = np.stack(np.broadcast_arrays(ox[None, :], oy[:, None]), axis=-1)
-        cand = TileLayout(page_mm=page, area_mm=(aw, ah), columns=cols, rows=rows, origins_mm=origins)
-        wider = sheet.width_mm >= sheet.height_mm
-        if best is None or cand.pages < best.pages or (cand.pages == best.pages and wider):
-            best = cand
-    assert best is not None
-    return best
+    portrait, landscape = _layout(sheet, (w, h)), _layout(sheet, (h, w))
+    wide = sheet.width_mm >= sheet.height_mm
+
+    def cost(lay: TileLayout, prefer: bool) -> tuple[int, int, int]:
+        return lay.pages, len(lay.tiles), 0 if prefer else 1
+
+    return min((portrait, landscape), key=lambda lay: cost(lay, (lay is landscape) == wide))
 
 
 def _alignment_marks(layout: TileLayout, sheet: PatternSheet) -> np.ndarray:
@@ -99,18 +154,18 @@ def _alignment_marks(layout: TileLayout, sheet: PatternSheet) -> np.ndarray:
 
     Two marks per shared tile edge, at 1/4 and 3/4 of the part of that edge the pattern covers.
     """
-    aw, ah = layout.area_mm
     x0, y0, x1, y1 = (float(v) for v in sheet.bounds_mm)
+    grid = {(t.row, t.column): t for t in layout.tiles}
     marks = []
-    for c in range(1, layout.columns):
-        x = layout.origins_mm[0, c, 0] + TILE_OVERLAP_MM / 2
-        for r in range(layout.rows):
-            lo, hi = max(layout.origins_mm[r, 0, 1], y0), min(layout.origins_mm[r, 0, 1] + ah, y1)
+    for (r, c), t in grid.items():
+        (ox, oy), (tw, th) = t.origin_mm, t.size_mm
+        if (r, c + 1) in grid:  # shared vertical edge
+            x = grid[(r, c + 1)].origin_mm[0] + TILE_OVERLAP_MM / 2
+            lo, hi = max(oy, y0), min(oy + th, y1)
             marks += [(x, lo + 0.25 * (hi - lo)), (x, lo + 0.75 * (hi - lo))]
-    for r in range(1, layout.rows):
-        y = layout.origins_mm[r - 1, 0, 1] + TILE_OVERLAP_MM / 2
-        for c in range(layout.columns):
-            lo, hi = max(layout.origins_mm[0, c, 0], x0), min(layout.origins_mm[0, c, 0] + aw, x1)
+        if (r + 1, c) in grid:  # shared horizontal edge (row r + 1 is below)
+            y = oy + TILE_OVERLAP_MM / 2
+            lo, hi = max(ox, x0), min(ox + tw, x1)
             marks += [(lo + 0.25 * (hi - lo), y), (lo + 0.75 * (hi - lo), y)]
     return np.asarray(marks, dtype=float).reshape(-1, 2)
 
@@ -147,38 +202,45 @@ def _draw_sheet(ax: plt.Axes, sheet: PatternSheet, marks: np.ndarray) -> None:
         ax.text(x + 2.0, y + 2.0, str(n + 1), fontsize=5, color="0.35")
 
 
-def _page(sheet: PatternSheet, layout: TileLayout, row: int, col: int, marks: np.ndarray) -> Figure:
+def _page(sheet: PatternSheet, layout: TileLayout, page: int, marks: np.ndarray) -> Figure:
     pw, ph = layout.page_mm
-    aw, ah = layout.area_mm
     fig = plt.figure(figsize=(pw / _MM_PER_INCH, ph / _MM_PER_INCH))
-    # the pattern window: exactly aw x ah mm of paper showing exactly aw x ah mm of sheet
-    ax = fig.add_axes((MARGIN_MM / pw, (MARGIN_MM + CAPTION_MM) / ph, aw / pw, ah / ph))
-    ox, oy = layout.origins_mm[row, col]
-    ax.set_xlim(ox, ox + aw)
-    ax.set_ylim(oy, oy + ah)
-    ax.set_axis_off()
-    _draw_sheet(ax, sheet, marks)
-    # page furniture in page mm
-    cap = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    tiles = [t for t in layout.tiles if t.page == page]
+    cap = fig.add_axes((0.0, 0.0, 1.0, 1.0))  # page furniture in page mm
     cap.set_xlim(0, pw)
     cap.set_ylim(0, ph)
     cap.set_axis_off()
     cap.patch.set_alpha(0.0)
+    several = len(layout.tiles) > 1
+    strips = layout.rows == 1 and several
+    for t in tiles:
+        (ox, oy), (tw, th), (ax0, ay0) = t.origin_mm, t.size_mm, t.at_mm
+        # the window: exactly tw x th mm of paper showing exactly tw x th mm of sheet
+        ax = fig.add_axes((ax0 / pw, ay0 / ph, tw / pw, th / ph))
+        ax.set_xlim(ox, ox + tw)
+        ax.set_ylim(oy, oy + th)
+        ax.set_axis_off()
+        _draw_sheet(ax, sheet, marks)
+        if several:
+            cap.add_patch(plt.Rectangle((ax0, ay0), tw, th, fill=False, color="0.7", lw=0.3))
+            name = f"strip {t.column + 1}" if strips else f"tile row {t.row + 1}, column {t.column + 1}"
+            cap.text(ax0 + tw, ay0 + th + 0.8, name, fontsize=5.5, color="0.4", ha="right")
     y = MARGIN_MM + 2.0
     cap.plot([MARGIN_MM, MARGIN_MM + SCALE_BAR_MM], [y, y], color="black", lw=1.2, solid_capstyle="butt")
-    where = f"page {row * layout.columns + col + 1} of {layout.pages}"
-    if layout.pages > 1:
-        where += f" (row {row + 1}, column {col + 1}; overlap {TILE_OVERLAP_MM:g} mm, align the numbered marks)"
-    cap.text(MARGIN_MM + SCALE_BAR_MM + 3.0, y + 0.6, f"{sheet.title()}  |  {where}", fontsize=6.5)
-    cap.text(
-        MARGIN_MM + SCALE_BAR_MM + 3.0,
-        y - 2.6,
-        f"print at 100 % (no fit-to-page): the bar on the left must measure {SCALE_BAR_MM:g} mm",
-        fontsize=6.5,
-    )
-    if layout.pages > 1:
-        border = plt.Rectangle((MARGIN_MM, MARGIN_MM + CAPTION_MM), aw, ah, fill=False, color="0.75", lw=0.3)
-        cap.add_patch(border)
+    lines = [f"{sheet.title()}  |  page {page + 1} of {layout.pages}"]
+    if strips:
+        lines.append(
+            f"{layout.columns} strips, left to right, each overlapping the next by {TILE_OVERLAP_MM:g} mm: "
+            "cut along the grey frames, lay the numbered marks on each other and tape"
+        )
+    elif several:
+        lines.append(
+            f"tiles overlap by {TILE_OVERLAP_MM:g} mm: cut along the grey frames, lay the numbered marks on "
+            "each other and tape"
+        )
+    lines.append(f"print at 100 % (no fit-to-page): the bar on the left must measure {SCALE_BAR_MM:g} mm")
+    for n, text in enumerate(lines):
+        cap.text(MARGIN_MM + SCALE_BAR_MM + 3.0, y + 4.2 - 3.0 * n, text, fontsize=6.0)
     return fig
 
 
@@ -191,9 +253,8 @@ def write_sheet_pdf(sheet: PatternSheet, path: str | Path, paper: str = "a4") ->
         atomic_path(path) as tmp,
         PdfPages(tmp, metadata={"Title": sheet.title() + " crease pattern", "Creator": "origami-spring"}) as pdf,
     ):
-        for row in range(layout.rows):
-            for col in range(layout.columns):
-                fig = _page(sheet, layout, row, col, marks)
-                pdf.savefig(fig)
-                plt.close(fig)
+        for page in range(layout.pages):
+            fig = _page(sheet, layout, page, marks)
+            pdf.savefig(fig)
+            plt.close(fig)
     return Path(path)

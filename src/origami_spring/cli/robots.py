@@ -85,7 +85,8 @@ def eject_cmd(
                 typer.echo("  " + _eject_line(e))
         return
     if type_name.strip().upper() == "POS":
-        spring = paper_pos(side_mm=side, cells=cells) if side is not None else paper_pos(cells=cells)
+        pos_design = design_from_options("IOS-4", r0, side, cells)  # same squares as IOS-4; validates sizes
+        spring = paper_pos(side_mm=pos_design.side_mm, cells=cells)
         if z0 is not None or kc is not None:
             base = spring
             spring = ParallelOrigamiSpring(

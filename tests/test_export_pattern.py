@@ -18,6 +18,8 @@ from pathlib import Path
 import ezdxf
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from origami_spring import Design, InvalidParameterError, flat_pattern
 from origami_spring.export.patterns import PATTERN_FORMATS, PatternOptions, build_sheet, write_pattern
@@ -253,3 +255,25 @@ def test_pattern_rejects_bad_paths_and_paper(tmp_path: Path) -> None:
     with pytest.raises(InvalidParameterError, match="output"):
         write_pattern(d, tmp_path / "missing" / "p.svg")
     assert set(PATTERN_FORMATS) == {".svg", ".dxf", ".pdf", ".fold"}
+
+
+@settings(max_examples=15)
+@given(
+    k=st.integers(2, 7),
+    rigid=st.booleans(),
+    cells=st.integers(1, 4),
+    frac=st.floats(0.05, 0.45),
+)
+def test_outline_encloses_the_facets_and_tabs(k: int, rigid: bool, cells: int, frac: float) -> None:
+    """Each cut loop is counter-clockwise and encloses 2n facets plus its tab (trapezoid) exactly."""
+    d = Design.from_type(("R" if rigid else "") + f"IOS-{2 * k}", side_mm=6.0, cells=cells)
+    depth = frac * d.side_mm
+    sheet = pattern_sheet(flat_pattern(d, gap_mm=RIBBON_GAP_MM), glue_tab_mm=depth)
+    tab_area = depth * (d.side_mm - depth)  # parallel sides a and a - 2 depth, height depth
+    for i, loop in zip(sheet.ribbons, sheet.outlines_mm, strict=True):
+        area = 0.5 * float(np.sum(loop[:, 0] * np.roll(loop[:, 1], -1) - np.roll(loop[:, 0], -1) * loop[:, 1]))
+        expected = 2 * cells * d.facet_area_mm2 + (tab_area if i > 0 else 0.0)
+        assert area == pytest.approx(expected, rel=1e-9)
+    lo, hi = sheet.bounds_mm[:2], sheet.bounds_mm[2:]
+    pts = np.concatenate([*sheet.outlines_mm, sheet.crease_segments_mm.reshape(-1, 2)])
+    assert np.all(pts >= lo) and np.all(pts <= hi)

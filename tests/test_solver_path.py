@@ -168,3 +168,19 @@ def test_calibration_to_table_s2_force_curve_reduces_the_misfit() -> None:
     f0 = np.interp(cal.z, path_table(r0)["z"], path_table(r0)["force_N"])
     assert cal.rms_N < float(np.sqrt(np.mean((f0 - ref) ** 2)))
     assert "calibrated" in cal.stiffness.source
+
+
+def test_negative_pivots_count_negative_eigenvalues() -> None:
+    import scipy.sparse as sp
+
+    from origami_spring.solver.newton import negative_pivots
+
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    asm = Assembler.of(m)
+    sup = supports(m, m.x0, "free")
+    _, _, k = asm.gradient_and_tangent(m.x0 + 0.3 * np.random.default_rng(2).normal(size=m.x0.shape))
+    kr = (sup.basis.T @ k @ sup.basis).tocsc()
+    for shift in (0.0, 1.0, 50.0):
+        a = (kr - shift * sp.identity(kr.shape[0], format="csc")).tocsc()
+        expected = int(np.count_nonzero(np.linalg.eigvalsh(a.toarray()) < 0))
+        assert negative_pivots(a) == expected

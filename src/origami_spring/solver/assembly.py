@@ -12,7 +12,7 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from .elements import BarSet, bar_energy, hinge_energy
+from .elements import BarSet, bar_energy, bar_lengths, dihedral_angles, hinge_energy
 from .model import BENDING, SpringModel
 
 __all__ = ["Assembler", "EnergyParts"]
@@ -89,10 +89,15 @@ class Assembler:
         )
 
     def total_energy(self, x: FloatArray, bars: BarSet | None = None) -> float:
-        """Total stored energy, mJ."""
-        b = bar_energy(x, self.model.bars if bars is None else bars, hessian=False)
-        h = hinge_energy(x, self.model.hinges, hessian=False)
-        return float(b.energy_mJ.sum() + h.energy_mJ.sum())
+        """Total stored energy, mJ (energies only: the line search's merit function)."""
+        bs = self.model.bars if bars is None else bars
+        hs = self.model.hinges
+        stretch = bar_lengths(x, bs) - bs.rest_length_mm
+        dtheta = dihedral_angles(x, hs.nodes) - hs.rest_angle
+        return float(
+            0.5 * np.sum(bs.ea_N / bs.rest_length_mm * stretch**2)
+            + 0.5 * np.sum(hs.stiffness_per_length * hs.length_mm * dtheta**2)
+        )
 
     def gradient(self, x: FloatArray, bars: BarSet | None = None) -> FloatArray:
         """(3N,) float, N: internal force dU/dx."""

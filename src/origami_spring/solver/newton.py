@@ -46,6 +46,7 @@ __all__ = [
     "PathResult",
     "SolverOptions",
     "Supports",
+    "negative_pivots",
     "relax",
     "stretch",
     "supports",
@@ -55,7 +56,7 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 TWIST_MODES: tuple[str, ...] = ("free", "locked")
 LINEAR_SOLVERS: tuple[str, ...] = ("splu", "dense")
-#: Largest reduced system whose stability (smallest eigenvalue) is checked after relaxing.
+#: Largest reduced system whose lowest mode is found densely after relaxing (Lanczos above).
 STABILITY_CHECK_MAX_DOFS: int = 2500
 #: Iteration budget multiplier of the last-resort attempt at the minimum increment.
 SNAP_ITERATION_FACTOR: int = 10
@@ -318,7 +319,9 @@ def _newton(
     return x, opts.max_iterations, res, res <= opts.residual_tol_N
 
 
-def relax(model: SpringModel, options: SolverOptions | None = None) -> tuple[FloatArray, int]:
+def relax(
+    model: SpringModel, options: SolverOptions | None = None, *, clock: _Clock | None = None
+) -> tuple[FloatArray, int]:
     """Relax the lattice start (non-flat facets, ERRATA 7) to equilibrium with the flat rest lengths.
 
     The rest lengths are ramped from the lattice's own lengths to the flat pattern's in adaptive
@@ -329,7 +332,7 @@ def relax(model: SpringModel, options: SolverOptions | None = None) -> tuple[Flo
     opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))
     asm = Assembler.of(model)
     sup = supports(model, model.x0, "free", axial_free=True)  # the free state carries no torque
-    clock = _Clock()
+    clock = _Clock() if clock is None else clock
     lat, flat = model.lattice_length_mm, model.bars.rest_length_mm
     s, ds, x, total = 0.0, 1.0 / opts.relax_steps, model.x0.copy(), 0
     ds_min = opts.min_increment_ratio / opts.relax_steps
@@ -351,19 +354,49 @@ def relax(model: SpringModel, options: SolverOptions | None = None) -> tuple[Flo
     # the ramp may end on an unstable (saddle) equilibrium: push along a negative mode and settle
     for _ in range(5):
         _, _, kfull = asm.gradient_and_tangent(x)
-        kr = (sup.basis.T @ kfull @ sup.basis).toarray()
-        if kr.shape[0] > STABILITY_CHECK_MAX_DOFS:
+        kr = (sup.basis.T @ kfull @ sup.basis).tocsc()
+        if negative_pivots(kr) == 0:
             break
-        vals, vecs = np.linalg.eigh(kr)
-        if vals[0] >= -1e-9 * abs(vals[-1]):
+        mode_q = _lowest_mode(kr)
+        if mode_q is None:
             break
-        mode = (sup.basis @ vecs[:, 0]).reshape(x.shape)
+        mode = (sup.basis @ mode_q).reshape(x.shape)
         x_new, its, res, ok = _newton(asm, sup, x + 0.5 * mode / np.abs(mode).max(), model.bars, opts, clock)
         total += its
         if not ok:
             break
         x = x_new
     return x, total
+
+
+def negative_pivots(k: sp.csc_matrix) -> int:
+    """Number of negative eigenvalues of a symmetric sparse matrix (Sylvester's law of inertia).
+
+    SuperLU in symmetric mode without pivoting factors P K P^T = L U with U's diagonal the D of
+    L D L^T, so its negative entries count the negative eigenvalues. Falls back to a dense
+    eigenvalue count if the unpivoted factorisation breaks down.
+    """
+    try:
+        lu = spla.splu(k, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        d = lu.U.diagonal()
+        if np.all(np.isfinite(d)) and np.array_equal(lu.perm_r, lu.perm_c):
+            return int(np.count_nonzero(d < 0.0))
+    except RuntimeError:
+        pass
+    vals = np.linalg.eigvalsh(k.toarray())
+    return int(np.count_nonzero(vals < -1e-9 * np.abs(vals).max()))
+
+
+def _lowest_mode(k: sp.csc_matrix) -> FloatArray | None:
+    """Eigenvector of the lowest eigenvalue (dense below STABILITY_CHECK_MAX_DOFS, else Lanczos)."""
+    if k.shape[0] <= STABILITY_CHECK_MAX_DOFS:
+        _, vecs = np.linalg.eigh(k.toarray())
+        return np.asarray(vecs[:, 0])
+    try:
+        _, vecs = spla.eigsh(k, k=1, which="SA", tol=1e-6, maxiter=5000)
+    except spla.ArpackNoConvergence:
+        return None
+    return np.asarray(vecs[:, 0])
 
 
 def _twist(model: SpringModel, x: FloatArray, x_ref: FloatArray) -> float:
@@ -449,7 +482,7 @@ def stretch(
         )
     t_begin = time.perf_counter()
     clock = _Clock()
-    x_free, relax_its = relax(model, opts)
+    x_free, relax_its = relax(model, opts, clock=clock)
     asm = Assembler.of(model)
     sup = supports(model, x_free, opts.twist)
     assert sup.prescribed_dof is not None

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -36,8 +36,11 @@ from .design import Design, LambdaSource
 from .errors import ConvergenceError, invalid
 
 __all__ = [
+    "DESCRIPTIONS",
+    "Description",
     "Kinematics",
     "arc_angles",
+    "check_description",
     "check_z",
     "kinematics",
     "paper_PQ",
@@ -49,6 +52,18 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+#: The two named descriptions of twist and length (ERRATA 5-6).
+Description = Literal["paper", "geometric"]
+DESCRIPTIONS: tuple[Description, ...] = ("paper", "geometric")
+
+
+def check_description(description: str, name: str = "description") -> Description:
+    """Validate a description name (``"paper"`` or ``"geometric"``) and return it typed."""
+    for d in DESCRIPTIONS:
+        if description == d:
+            return d
+    raise invalid(name, description, "one of " + ", ".join(DESCRIPTIONS))
 
 
 def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> FloatArray:
@@ -228,6 +243,14 @@ class Kinematics:
     lambda_paper: float
     lambda_source: LambdaSource
     lambda_geometric: float
+
+    def length_mm(self, description: str = "paper") -> FloatArray:
+        """Length z in one description, (m,) mm."""
+        return self.length_paper_mm if check_description(description) == "paper" else self.length_geometric_mm
+
+    def twist_rad(self, description: str = "paper") -> FloatArray:
+        """Total twist in one description, (m,) rad."""
+        return self.twist_paper if check_description(description) == "paper" else self.twist_geometric
 
 
 def kinematics(design: Design, z: ArrayLike) -> Kinematics:

@@ -11,6 +11,7 @@ import typer
 from ..design import PAPER_TYPES, Design
 from ..errors import invalid
 from ..io import check_output_path
+from ..kinematics import Description, check_description
 from ..mechanics import MechanicsParams, params_for, preset_params
 from ..robots import (
     cliff_crossing,
@@ -23,7 +24,6 @@ from ..robots import (
     transformer_design,
     transformer_motion,
 )
-from ..robots.crawler import Description
 from ..robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G, Ejection
 from ..robots.figures import plot_crawl, plot_transformer
 from ..robots.pos import ParallelOrigamiSpring
@@ -35,11 +35,7 @@ _PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
 
 def _description(text: str) -> Description:
-    if text == "paper":
-        return "paper"
-    if text == "geometric":
-        return "geometric"
-    raise invalid("--description", text, "'paper' or 'geometric'")
+    return check_description(text, "--description")
 
 
 def _params(design: Design, z0: float | None, kc: float | None) -> MechanicsParams:

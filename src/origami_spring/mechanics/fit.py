@@ -22,9 +22,9 @@ from scipy.optimize import least_squares
 
 from ..design import Design
 from ..errors import ConvergenceError, invalid
-from ..kinematics import check_z
+from ..kinematics import check_description, check_z
 from .geometry import check_angle_model, shape_terms
-from .model import _check_description, length_scale_mm
+from .model import length_scale_mm
 from .params import MechanicsParams, xi_from_z0
 
 __all__ = ["FIT_PARAMETERS", "FitResult", "fit_curve", "read_curve_csv"]
@@ -95,7 +95,7 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
     Every problem raises :class:`InvalidParameterError` naming the file, row and column.
     """
     p = Path(path)
-    desc = _check_description(description)
+    desc = check_description(description)
     try:
         text = p.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError:
@@ -200,7 +200,7 @@ def fit_curve(
     angles : "paper" | "dihedral"
         Folding angles of the model (default the paper's omega1 = phi + phi').
     """
-    desc = _check_description(description)
+    desc = check_description(description)
     model = check_angle_model(angles)
     zz = check_z(z, "data z")
     ff = np.asarray(force_N, dtype=np.float64).ravel()

@@ -21,14 +21,12 @@ arrays; constants that are unknown (None/NaN in :class:`MechanicsParams`) give N
 from __future__ import annotations
 
 import math
-from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..design import Design
-from ..errors import invalid
-from ..kinematics import check_z, kinematics
+from ..kinematics import DESCRIPTIONS, Description, check_description, check_z, kinematics
 from .geometry import shape_terms
 from .params import MechanicsParams, as_design
 
@@ -47,17 +45,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-Description = Literal["paper", "geometric"]
-#: Kinematic descriptions of the length z (ERRATA 6).
-DESCRIPTIONS: tuple[str, ...] = ("paper", "geometric")
-
-
-def _check_description(description: str) -> Description:
-    if description == "paper":
-        return "paper"
-    if description == "geometric":
-        return "geometric"
-    raise invalid("description", description, "one of " + ", ".join(DESCRIPTIONS))
 
 
 def length_scale_mm(design: Design, description: str = "paper") -> float:
@@ -66,7 +53,7 @@ def length_scale_mm(design: Design, description: str = "paper") -> float:
     ``paper``: Table S1 lambda (geometric fallback for k outside 2-4, as the kinematics does);
     ``geometric``: the lattice lambda, so that z = 2kn a sin(phi').
     """
-    desc = _check_description(description)
+    desc = check_description(description)
     lam = design.lambda_for_paper_description[0] if desc == "paper" else design.lambda_geometric
     return lam * design.l_f_mm
 
@@ -74,9 +61,8 @@ def length_scale_mm(design: Design, description: str = "paper") -> float:
 def extension_mm(design: Design | str, z: ArrayLike, description: str = "paper") -> FloatArray:
     """Spring length z (mm), (m,), from :func:`~origami_spring.kinematics.kinematics`."""
     d = as_design(design)
-    desc = _check_description(description)
-    kin = kinematics(d, z)
-    return kin.length_paper_mm if desc == "paper" else kin.length_geometric_mm
+    desc = check_description(description)
+    return kinematics(d, z).length_mm(desc)
 
 
 def region(params: MechanicsParams, z: ArrayLike) -> NDArray[np.str_]:

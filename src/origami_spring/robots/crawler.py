@@ -31,14 +31,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..design import Design
 from ..errors import invalid
-from ..kinematics import check_z, kinematics
+from ..kinematics import Description, check_description, check_z, kinematics
 from ..mechanics import MechanicsParams, energy_mJ
 
 __all__ = [
@@ -53,20 +53,12 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-Description = Literal["paper", "geometric"]
-_DESCRIPTIONS: tuple[str, ...] = ("paper", "geometric")
-
-
-def _check_description(description: str) -> Description:
-    if description not in _DESCRIPTIONS:
-        raise invalid("description", description, "'paper' or 'geometric'")
-    return description  # type: ignore[return-value]
 
 
 def body_length_mm(design: Design, z: ArrayLike, description: Description = "paper") -> FloatArray:
     """Body length L(z~) of the spring, mm, shape (m,): Eq. 5 (``paper``) or the lattice rise (``geometric``)."""
     kin = kinematics(design, z)
-    return kin.length_paper_mm if _check_description(description) == "paper" else kin.length_geometric_mm
+    return kin.length_mm(description)
 
 
 def free_extensions(z_free0: float, target_z: float, cycles: int, recovery_ratio: float) -> FloatArray:
@@ -209,7 +201,7 @@ def crawl(
     params : MechanicsParams, optional
         When given, ``energy_per_cycle_mJ`` is filled from ``mechanics.energy_mJ``.
     """
-    desc = _check_description(description)
+    desc = check_description(description)
     free = free_extensions(z_free, target_z, cycles, recovery_ratio)
     lengths = body_length_mm(design, free, desc)
     l_t = float(body_length_mm(design, target_z, desc)[0])

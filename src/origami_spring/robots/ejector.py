@@ -28,11 +28,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 from ..constants import GRAVITY_MM_S2
 from ..design import PAPER, PAPER_TYPES, Design
 from ..errors import invalid
+from ..kinematics import Description, check_description
 from ..mechanics import (
     MechanicsParams,
     compression_work_mJ,
@@ -64,8 +65,6 @@ DEFAULT_MU: float = 0.3
 VARIANTS: tuple[str, str] = ("eq9", "energy")
 #: Gravitational acceleration, N per g of mass (9.80665e-3 N/g).
 _G_N_PER_G: float = GRAVITY_MM_S2 * 1e-6
-
-Description = Literal["paper", "geometric"]
 
 
 def _paper_size(design: Design) -> bool:
@@ -115,14 +114,6 @@ class EjectorSpring:
     params_source: str
 
 
-def _check_desc(description: str) -> Description:
-    if description == "paper":
-        return "paper"
-    if description == "geometric":
-        return "geometric"
-    raise invalid("description", description, "'paper' or 'geometric'")
-
-
 def ejector_spring(
     spring: Design | ParallelOrigamiSpring,
     *,
@@ -135,7 +126,7 @@ def ejector_spring(
     ``params`` defaults to Table S2 (:func:`~origami_spring.mechanics.preset_params`); ``mass_g``
     overrides the mass (Table S3 / sheet otherwise).
     """
-    desc = _check_desc(description)
+    desc = check_description(description)
     if mass_g is not None and not (math.isfinite(mass_g) and mass_g > 0):
         raise invalid("spring_mass", mass_g, "a positive finite number of g")
     if isinstance(spring, ParallelOrigamiSpring):

@@ -102,6 +102,9 @@ class FoldAngles:
         (S17, S20, S23 generalised; meaningful for RIOS).
     omega2_dihedral : pi minus the angle between the half-planes from the diagonal to the centroids
         of the two half-polygons.
+
+    Computed from coordinates, so the absolute accuracy is ~1e-15 rad: below z~ ~ 1e-8 the relative
+    accuracy of the small angles degrades (they vanish linearly at z~ = 0).
     """
 
     omega1: FloatArray
@@ -117,10 +120,11 @@ def _angle(u: NDArray[Any], w: NDArray[Any]) -> NDArray[Any]:
     ``2 atan(|u^ - w^| / |u^ + w^|)`` keeps full precision where ``arccos`` of a dot product
     loses half the digits.
     """
-    un = u / np.sqrt(np.sum(u * u, axis=-1))[..., None]
-    wn = w / np.sqrt(np.sum(w * w, axis=-1))[..., None]
-    d, s = un - wn, un + wn
-    with np.errstate(divide="ignore"):  # s = 0 means the angle is exactly pi: arctan(inf)
+    # divide/over: s = 0 means the angle is exactly pi (arctan(inf)); subnormal lengths near z~ = 0
+    with np.errstate(divide="ignore", over="ignore"):
+        un = u / np.sqrt(np.sum(u * u, axis=-1))[..., None]
+        wn = w / np.sqrt(np.sum(w * w, axis=-1))[..., None]
+        d, s = un - wn, un + wn
         return 2.0 * np.arctan(np.sqrt(np.sum(d * d, axis=-1) / np.sum(s * s, axis=-1)))
 
 

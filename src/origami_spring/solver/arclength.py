@@ -1,0 +1,585 @@
+"""Arc-length path following by the Modified Generalized Displacement Control Method (MGDCM).
+
+Under displacement control (:func:`~origami_spring.solver.newton.stretch`) the end displacement is
+prescribed, so a snap-back (the end displacement turning back along the path) cannot be followed.
+Here the end displacement is an unknown and the load is a factor ``lambda`` times a reference load
+vector ``p``: an axial force on the top facet centre (tension positive, N). Equilibrium of the
+reduced system (constraints eliminated as in :mod:`.newton`, ``x = x_ref + T q``)::
+
+    r(q, lambda) = f_int(q) - lambda p = 0,      f_int = T^T dU/dx,  K = T^T (d2U/dx2) T
+
+MGDCM (Yang & Shieh 1990 GDCM, as modified by Leon, Paulino, Pereira, Menezes & Lages 2011,
+"A unified library of nonlinear solution schemes", Appl. Mech. Rev. 64, 040803; used in MERLIN2,
+Liu & Paulino 2017/2018). In increment i, iteration j, solve with the current tangent::
+
+    K du_p^j = p,      K du_r^j = -r^j                                      (two right-hand sides)
+
+predictor (j = 1, du_r = 0)::
+
+    GSP_i  = (du_p^1_1 . du_p^1_1) / (du_p^1_i . du_p^1_i)               (generalized stiffness)
+    s_i    = s_{i-1} sign(du_p^1_{i-1} . du_p^1_i),   s_1 = +1              (load direction)
+    dlambda^1_i = s_i |dlambda_1| sqrt(GSP_i) c_i
+
+with ``dlambda_1`` the first increment's load step and ``c_i`` the adaptive step ratio (halved after
+a failed increment, grown back after easy ones, in [min_increment_ratio, 1]); the sign flips where
+the predictor direction reverses, i.e. past a limit point, and GSP shrinks the load step where the
+structure softens. Corrector (j >= 2; the iterative change stays orthogonal to the first
+predictor of the increment, the "modified" constraint of Leon et al. 2011)::
+
+    dlambda^j = -(du_p^1_i . du_r^j) / (du_p^1_i . du_p^j)
+    dq^j = dlambda^j du_p^j + du_r^j
+
+The first load step is chosen so that the first increment moves the end by ``target / steps``:
+``dlambda_1 = (target / steps) / (e . K^{-1} p)`` at the free state, ``e`` the end-displacement
+functional. The run stops at the first converged increment past the target end displacement; the
+crossing is then landed exactly on the target by a displacement-constrained corrector
+(``dlambda = (target - e.q - e.du_r) / (e.du_p)``), so the last row sits at the target.
+
+Only converged increments are recorded; an increment that fails at the minimum step ratio, or a
+path that has not reached the target within ``max_increments``, raises
+:class:`~origami_spring.solver.newton.PathConvergenceError` carrying the converged increments.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from ..errors import invalid
+from .assembly import Assembler
+from .elements import dihedral_angles
+from .model import SpringModel
+from .newton import (
+    LINEAR_SOLVERS,
+    SNAP_ITERATION_FACTOR,
+    TWIST_MODES,
+    PathConvergenceError,
+    PathResult,
+    SolverOptions,
+    Timing,
+    _Clock,
+    _linear_solve,
+    _newton,
+    _record,
+    relax,
+    supports,
+)
+
+__all__ = [
+    "TURN_BACK_MODES",
+    "ArcLengthOptions",
+    "ArcLengthPoint",
+    "ArcLengthResult",
+    "ArcLengthTrace",
+    "Jump",
+    "LimitPoint",
+    "ReducedSystem",
+    "TraceError",
+    "arclength_stretch",
+    "limit_points",
+    "trace_mgdcm",
+]
+
+FloatArray = NDArray[np.float64]
+TURN_BACK_MODES: tuple[str, ...] = ("jump", "trace")
+#: Reduced internal force (n,) N and tangent (n, n) N/mm at reduced coordinates q (n,) mm.
+ReducedSystem = Callable[[FloatArray], tuple[FloatArray, sp.csr_matrix]]
+
+
+@dataclass(frozen=True)
+class ArcLengthOptions:
+    """Options of the MGDCM arc-length solver.
+
+    Attributes
+    ----------
+    steps : int, nominal number of arc-length increments to the target (the first increment moves
+        the end by target / steps; GSP then keeps the predictor's size).
+    twist : "free" or "locked" (top facet rotation about the axis, as in :class:`SolverOptions`).
+    max_iterations : int, corrector iterations per increment before it is cut.
+    residual_tol_N : float, convergence: max |r| <= residual_tol_N + 1e-10 |lambda| max|p|, N.
+    min_increment_ratio : float, smallest step ratio c_i before giving up.
+    max_increments : int or None, increments allowed before giving up (default 20 * steps).
+    linear_solver : "splu" or "dense".
+    turn_back : "jump" or "trace". When the traced path turns back in end displacement (a
+        snap-back) and has returned by more than one nominal step (target / steps) below the
+        furthest end displacement reached, "jump" drops the returning (unstable) points, jumps at
+        that furthest point to a stable state half a nominal step beyond it (the energy-minimising
+        Newton of displacement control: what a testing machine's crosshead does) and resumes
+        MGDCM there, recording the jump; "trace" keeps following the returning branch (which may
+        never reach the target: then ``max_increments`` ends the run).
+    """
+
+    steps: int = 50
+    twist: str = "free"
+    max_iterations: int = 25
+    residual_tol_N: float = 1e-7
+    min_increment_ratio: float = 1.0 / 256.0
+    max_increments: int | None = None
+    linear_solver: str = "splu"
+    turn_back: str = "jump"
+
+    def __post_init__(self) -> None:
+        if self.turn_back not in TURN_BACK_MODES:
+            raise invalid("turn_back", self.turn_back, "one of " + ", ".join(TURN_BACK_MODES))
+        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 1:
+            raise invalid("steps", self.steps, "an integer >= 1")
+        if self.twist not in TWIST_MODES:
+            raise invalid("twist", self.twist, "one of " + ", ".join(TWIST_MODES))
+        if self.linear_solver not in LINEAR_SOLVERS:
+            raise invalid("linear_solver", self.linear_solver, "one of " + ", ".join(LINEAR_SOLVERS))
+        if not (math.isfinite(self.residual_tol_N) and self.residual_tol_N > 0):
+            raise invalid("residual_tol_N", self.residual_tol_N, "a positive number of N")
+        if not (0 < self.min_increment_ratio <= 1):
+            raise invalid("min_increment_ratio", self.min_increment_ratio, "a number in (0, 1]")
+        if self.max_iterations < 2:
+            raise invalid("max_iterations", self.max_iterations, "an integer >= 2")
+        if self.max_increments is not None and self.max_increments < 1:
+            raise invalid("max_increments", self.max_increments, "an integer >= 1 or None")
+
+    @property
+    def increment_limit(self) -> int:
+        return 20 * self.steps if self.max_increments is None else self.max_increments
+
+    def solver_options(self) -> SolverOptions:
+        """The equivalent :class:`SolverOptions` (relaxation of the start, PathResult records)."""
+        return SolverOptions(
+            steps=self.steps,
+            twist=self.twist,
+            max_iterations=self.max_iterations,
+            residual_tol_N=self.residual_tol_N,
+            min_increment_ratio=self.min_increment_ratio,
+            linear_solver=self.linear_solver,
+        )
+
+
+@dataclass(frozen=True)
+class ArcLengthPoint:
+    """One converged equilibrium point of :func:`trace_mgdcm`.
+
+    Attributes
+    ----------
+    q : (n,) float, reduced coordinates, mm.
+    load_factor : float, lambda (the load is lambda p; N for a unit force p).
+    monitor_mm : float, e . q, the monitored (end) displacement, mm.
+    iterations : int, corrector iterations of the increment.
+    residual_N : float, final max |r|, N.
+    """
+
+    q: FloatArray = field(repr=False)
+    load_factor: float
+    monitor_mm: float
+    iterations: int
+    residual_N: float
+
+
+@dataclass(frozen=True)
+class Jump:
+    """A jump of :func:`trace_mgdcm` across a snap-back (``turn_back="jump"``).
+
+    Attributes
+    ----------
+    index : int, the point after the jump (the point before it is ``index - 1``).
+    monitor_before_mm, monitor_after_mm : float, end displacement before / after, mm.
+    load_before, load_after : float, load factor before / after (N for the spring's end force).
+    """
+
+    index: int
+    monitor_before_mm: float
+    monitor_after_mm: float
+    load_before: float
+    load_after: float
+
+
+@dataclass(frozen=True)
+class ArcLengthTrace:
+    """Converged points of :func:`trace_mgdcm` (point 0 = the start), jumps and effort.
+
+    Attributes
+    ----------
+    points : tuple of ArcLengthPoint, in path order.
+    jumps : tuple of Jump.
+    iterations : int, all corrector iterations (failed attempts count ``max_iterations``).
+    cuts : int, increments cut after a failed attempt.
+    landed : bool, whether the last point lies exactly on the target (else just past it).
+    """
+
+    points: tuple[ArcLengthPoint, ...]
+    jumps: tuple[Jump, ...]
+    iterations: int
+    cuts: int
+    landed: bool
+
+
+class _Diverged(Exception):
+    pass
+
+
+class TraceError(PathConvergenceError):
+    """:func:`trace_mgdcm` could not continue; ``trace`` holds the converged points (in path order)."""
+
+    def __init__(self, message: str, trace: ArcLengthTrace) -> None:
+        super().__init__(message, None)
+        self.trace = trace
+
+
+#: Stable state at a prescribed end displacement: (q at the jump start (n,), prescribed monitor
+#: value, mm) -> (q (n,), load factor) or None when it fails.
+JumpSolver = Callable[[FloatArray, float], tuple[FloatArray, float] | None]
+
+
+def _solve2(k: sp.csr_matrix, p: FloatArray, r: FloatArray, method: str) -> tuple[FloatArray, FloatArray]:
+    """du_p = K^-1 p and du_r = -K^-1 r with one factorisation (pivoted fallback as in newton)."""
+    sol = _linear_solve(k, np.column_stack([p, -r]), method)
+    if not np.all(np.isfinite(sol)):
+        raise _Diverged
+    return sol[:, 0], sol[:, 1]
+
+
+def trace_mgdcm(
+    system: ReducedSystem,
+    q0: FloatArray,
+    p: FloatArray,
+    monitor: FloatArray,
+    target_mm: float,
+    options: ArcLengthOptions,
+    *,
+    lambda0: float = 0.0,
+    jump_solver: JumpSolver | None = None,
+    on_point: Callable[[ArcLengthPoint], None] | None = None,
+) -> ArcLengthTrace:
+    """Trace r(q, lambda) = f_int(q) - lambda p = 0 by MGDCM until ``monitor . q`` reaches the target.
+
+    Parameters
+    ----------
+    system : q (n,) mm -> (f_int (n,) N, K (n, n) CSR N/mm).
+    q0 : (n,) float, an equilibrium at ``lambda0``, mm.
+    p : (n,) float, reference load vector (N per unit lambda).
+    monitor : (n,) float, e: the displacement that is stopped at the target (e . q), mm.
+    target_mm : float, non-zero, relative to ``monitor . q0``.
+    options : ArcLengthOptions
+    lambda0 : float, load factor of q0.
+    jump_solver : the stable solve used by ``turn_back="jump"`` (without it the path is traced).
+    on_point : called with every converged point (progress).
+
+    Returns
+    -------
+    ArcLengthTrace. Raises :class:`TraceError` (a :class:`PathConvergenceError` whose ``trace``
+    holds the converged points) when the minimum step fails, a jump fails, or ``max_increments`` is exhausted.
+    """
+    opts = options
+    if not (math.isfinite(target_mm) and target_mm != 0.0):
+        raise invalid("target", target_mm, "a finite non-zero end displacement, mm")
+    pmax = float(np.abs(p).max())
+    w0 = float(monitor @ q0)
+    target = w0 + target_mm
+    sgn = 1.0 if target_mm > 0 else -1.0
+    nominal = abs(target_mm) / opts.steps
+
+    def residual(f: FloatArray, lam: float) -> tuple[FloatArray, float, float]:
+        r = f - lam * p
+        res = float(np.abs(r).max()) if r.size else 0.0
+        return r, res, opts.residual_tol_N + 1e-10 * abs(lam) * pmax
+
+    def predictor(q: FloatArray, lam: float) -> FloatArray:
+        f, k = system(q)
+        up, _ = _solve2(k, p, f - lam * p, opts.linear_solver)
+        return up
+
+    up0 = predictor(q0, lambda0)
+    compliance = float(monitor @ up0)
+    if not (math.isfinite(compliance) and compliance != 0.0):
+        raise TraceError(
+            "arc-length start: the reference load does not move the monitored end",
+            ArcLengthTrace((ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0),), (), 0, 0, False),
+        )
+    dlam1 = (target_mm / opts.steps) / compliance  # first load step: the end moves by target / steps
+    gsp_num = float(up0 @ up0)
+    points = [ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0)]
+    jumps: list[Jump] = []
+    q, lam, up_prev, sign = q0.copy(), lambda0, up0, 1.0
+    ratio, total_its, cuts = 1.0, 0, 0
+    best = 0  # index of the furthest point along the target direction
+
+    def attempt(c: float) -> tuple[FloatArray, float, int, float, FloatArray, float]:
+        """One increment with step ratio c from (q, lam): (q, lam, its, res, du_p^1, sign)."""
+        f, k = system(q)
+        r, _, _ = residual(f, lam)
+        up1, _ = _solve2(k, p, r, opts.linear_solver)
+        s = sign * (1.0 if float(up_prev @ up1) >= 0.0 else -1.0)  # GSP sign: flips past a limit point
+        dl = s * dlam1 * math.sqrt(gsp_num / float(up1 @ up1)) * c
+        qn, ln = q + dl * up1, lam + dl
+        its = 1
+        for j in range(2, opts.max_iterations + 1):
+            f, k = system(qn)
+            r, res, tol = residual(f, ln)
+            if not math.isfinite(res):
+                raise _Diverged
+            if res <= tol:
+                return qn, ln, its, res, up1, s
+            up, ur = _solve2(k, p, r, opts.linear_solver)
+            denom = float(up1 @ up)
+            if denom == 0.0 or not math.isfinite(denom):
+                raise _Diverged
+            dl = -float(up1 @ ur) / denom  # MGDCM corrector: dq orthogonal to du_p^1
+            qn, ln = qn + dl * up + ur, ln + dl
+            its = j
+        f, _ = system(qn)
+        _, res, tol = residual(f, ln)
+        if res <= tol:
+            return qn, ln, its, res, up1, s
+        raise _Diverged
+
+    def land(a: ArcLengthPoint, qb: FloatArray, lb: float, wb: float) -> ArcLengthPoint | None:
+        """Displacement-constrained corrector onto e . q = target from the interpolated crossing."""
+        t = (target - a.monitor_mm) / (wb - a.monitor_mm)
+        qn, ln = a.q + t * (qb - a.q), a.load_factor + t * (lb - a.load_factor)
+        for j in range(1, opts.max_iterations + 1):
+            f, k = system(qn)
+            r, res, tol = residual(f, ln)
+            if res <= tol and abs(float(monitor @ qn) - target) <= 1e-9 * max(1.0, abs(target)):
+                return ArcLengthPoint(qn, ln, float(monitor @ qn), j - 1, res)
+            try:
+                up, ur = _solve2(k, p, r, opts.linear_solver)
+            except (_Diverged, RuntimeError):
+                return None
+            eu = float(monitor @ up)
+            if eu == 0.0:
+                return None
+            dl = (target - float(monitor @ qn) - float(monitor @ ur)) / eu
+            qn, ln = qn + dl * up + ur, ln + dl
+        return None
+
+    def failure(message: str) -> TraceError:
+        trace = ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, False)
+        return TraceError(f"{message}; {len(points)} converged points kept", trace)
+
+    while len(points) <= opts.increment_limit:
+        try:
+            qn, ln, its, res, up1, s = attempt(ratio)
+        except (_Diverged, RuntimeError, ZeroDivisionError):
+            total_its += opts.max_iterations
+            cuts += 1
+            ratio *= 0.5
+            if ratio < opts.min_increment_ratio:
+                raise failure(
+                    f"arc-length increment {len(points)} from end displacement {points[-1].monitor_mm - w0:.4f} mm "
+                    f"(load factor {lam:.4g}) did not converge even at the minimum step ratio {2 * ratio:.3g}"
+                ) from None
+            continue
+        total_its += its
+        wn = float(monitor @ qn)
+        if sgn * (wn - target) >= 0.0:  # crossed the target: land on it exactly
+            landed = land(points[-1], qn, ln, wn)
+            final = landed if landed is not None else ArcLengthPoint(qn, ln, wn, its, res)
+            if landed is not None:
+                total_its += landed.iterations
+            points.append(final)
+            if on_point is not None:
+                on_point(final)
+            return ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, landed is not None)
+        pt = ArcLengthPoint(qn, ln, wn, its, res)
+        points.append(pt)
+        if on_point is not None:
+            on_point(pt)
+        q, lam, up_prev, sign = qn, ln, up1, s
+        if its <= 4:
+            ratio = min(1.0, 1.5 * ratio)
+        if sgn * (wn - points[best].monitor_mm) > 0.0:
+            best = len(points) - 1
+        elif opts.turn_back == "jump" and jump_solver is not None and sgn * (points[best].monitor_mm - wn) > nominal:
+            # snap-back that does not come back within a nominal step: jump across it
+            b = points[best]
+            del points[best + 1 :]
+            w_jump = b.monitor_mm + 0.5 * sgn * nominal
+            jumped = jump_solver(b.q, w_jump)
+            if jumped is None:
+                raise failure(
+                    f"jump across the snap-back at end displacement {b.monitor_mm - w0:.4f} mm "
+                    f"(load factor {b.load_factor:.4g}) found no stable state"
+                )
+            q, lam = jumped
+            f, _ = system(q)
+            _, res, _ = residual(f, lam)
+            jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
+            points.append(jp)
+            jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam))
+            if on_point is not None:
+                on_point(jp)
+            best = len(points) - 1
+            up_prev = predictor(q, lam)
+            sign = 1.0 if sgn * dlam1 * float(monitor @ up_prev) > 0.0 else -1.0  # resume towards the target
+            ratio = 1.0
+    raise failure(
+        f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
+        f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)"
+    )
+
+
+@dataclass(frozen=True)
+class ArcLengthResult:
+    """A path traced by :func:`arclength_stretch`.
+
+    Attributes
+    ----------
+    path : PathResult, one :class:`Increment` per retained converged point (row 0 the relaxed
+        free state); ``path_table``/``write_path_csv``/``summary`` apply unchanged.
+    options : ArcLengthOptions
+    jumps : tuple of Jump, snap-backs jumped across (``index`` = increment step after the jump;
+        monitor = end displacement, mm; load = end force, N).
+    landed : bool, whether the last increment lies exactly on the target end displacement.
+    """
+
+    path: PathResult
+    options: ArcLengthOptions
+    jumps: tuple[Jump, ...]
+    landed: bool
+
+
+def arclength_stretch(
+    model: SpringModel,
+    stretch_mm: float,
+    options: ArcLengthOptions | None = None,
+    *,
+    progress: Callable[[float], None] | None = None,
+) -> ArcLengthResult:
+    """Trace the path of an axial end force on the top facet centre by MGDCM up to ``stretch_mm``.
+
+    Loading as Note S4 (:func:`~origami_spring.solver.newton.supports`) with the top centre's axial
+    dof free: the load factor is the end force (N, tension positive), the end displacement an
+    unknown; ``twist`` free or locked. The relaxed free state is row 0 (as under displacement
+    control); ``stretch_mm`` of each :class:`Increment` is the traced end displacement and
+    ``force_N`` the load factor. Raises :class:`PathConvergenceError` with ``partial`` holding the
+    converged increments.
+    """
+    opts = ArcLengthOptions() if options is None else options
+    if not math.isfinite(stretch_mm) or stretch_mm == 0.0:
+        raise invalid("stretch", stretch_mm, "a finite non-zero displacement, mm")
+    limit = model.design.l_f_mm
+    if stretch_mm > limit:
+        raise invalid(
+            "stretch", stretch_mm, f"at most the unfolded ribbon length l_f = {limit:.1f} mm (full extension)"
+        )
+    t_begin = time.perf_counter()
+    sopts = opts.solver_options()
+    clock = _Clock()
+    x_free, relax_its = relax(model, sopts, clock=clock)
+    asm = Assembler.of(model)
+    sup = supports(model, x_free, opts.twist, axial_free=True)
+    sup_fixed = supports(model, x_free, opts.twist)
+    t = sup.basis
+    tt = t.T.tocsr()
+    pd = 3 * model.top_centre + 2
+    e_full = np.zeros(model.n_dofs)
+    e_full[pd] = 1.0
+    p = np.asarray(tt @ e_full)  # unit axial force on the top centre; also the end-displacement functional
+    jump_its = [0]
+
+    def to_x(q: FloatArray) -> FloatArray:
+        return np.asarray(x_free + (t @ q).reshape(x_free.shape))
+
+    def system(q: FloatArray) -> tuple[FloatArray, sp.csr_matrix]:
+        t0 = time.perf_counter()
+        _, g, k = asm.gradient_and_tangent(to_x(q))
+        out = np.asarray(tt @ g), (tt @ k @ t).tocsr()
+        clock.assembly += time.perf_counter() - t0
+        return out
+
+    def jump_solver(q: FloatArray, w: float) -> tuple[FloatArray, float] | None:
+        """Displacement control's energy-minimising Newton at end displacement w (long budget)."""
+        x = to_x(q)
+        x.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w
+        long_opts = replace(sopts, max_iterations=SNAP_ITERATION_FACTOR * sopts.max_iterations)
+        x_new, its, _, ok = _newton(asm, sup_fixed, x, model.bars, long_opts, clock)
+        jump_its[0] += its
+        if not ok:
+            return None
+        q_new = np.asarray(tt @ (x_new - x_free).reshape(-1))  # the basis columns are orthonormal
+        return q_new, float(asm.gradient(x_new)[pd])
+
+    def on_point(pt: ArcLengthPoint) -> None:
+        if progress is not None:
+            progress(min(1.0, max(0.0, pt.monitor_mm / stretch_mm)))
+
+    unwrapped = dihedral_angles(x_free, model.hinges.nodes)
+    increments = [_record(asm, sup, x_free, x_free, 0, 0.0, relax_its, 0.0, unwrapped, 0.0)]
+
+    def build(points: tuple[ArcLengthPoint, ...]) -> None:
+        nonlocal unwrapped
+        for pt in points[1:]:
+            x = to_x(pt.q)
+            theta = dihedral_angles(x, model.hinges.nodes)
+            unwrapped = unwrapped + np.angle(np.exp(1j * (theta - np.mod(unwrapped, 2 * np.pi))))
+            w = float(x[model.top_centre, 2] - x_free[model.top_centre, 2])
+            prev = increments[-1].twist_rad
+            increments.append(
+                _record(asm, sup, x, x_free, len(increments), w, pt.iterations, pt.residual_N, unwrapped, prev)
+            )
+
+    def path(its: int, cuts: int, complete: bool) -> PathResult:
+        timing = Timing(clock.assembly, clock.solve, time.perf_counter() - t_begin)
+        return PathResult(model, sopts, tuple(increments), x_free, relax_its, cuts, its + jump_its[0], timing, complete)
+
+    try:
+        trace = trace_mgdcm(
+            system, np.zeros(t.shape[1]), p, p, stretch_mm, opts, jump_solver=jump_solver, on_point=on_point
+        )
+    except TraceError as exc:
+        build(exc.trace.points)
+        raise PathConvergenceError(
+            f"{model.design.name}: {exc}", path(exc.trace.iterations, exc.trace.cuts, False)
+        ) from None
+    build(trace.points)
+    return ArcLengthResult(path(trace.iterations, trace.cuts, True), opts, trace.jumps, trace.landed)
+
+
+@dataclass(frozen=True)
+class LimitPoint:
+    """A turning point of a traced path.
+
+    Attributes
+    ----------
+    kind : "force maximum" / "force minimum" (a snap-through under force control), or
+        "snap-back" / "snap-back end" (the end displacement turns back / forward again: displacement
+        control must jump here).
+    step : int, the increment at the turning point.
+    stretch_mm : float, end displacement there, mm.
+    force_N : float, end force there, N.
+    """
+
+    kind: str
+    step: int
+    stretch_mm: float
+    force_N: float
+
+
+def limit_points(result: PathResult, *, rel_tol: float = 1e-6) -> list[LimitPoint]:
+    """Turning points of force and of end displacement along a traced path (interior increments).
+
+    A force maximum followed by a minimum is a snap-through under force control; an end-displacement
+    maximum (the path turning back in extension) is a snap-back, which displacement control cannot
+    follow. Changes smaller than ``rel_tol`` times the range are ignored (numerical noise).
+    """
+    inc = result.increments
+    f = np.array([i.force_N for i in inc])
+    w = np.array([i.stretch_mm for i in inc])
+    out: list[LimitPoint] = []
+    sign_w = 1.0 if w[-1] >= 0 else -1.0
+    for values, names in ((f, ("force maximum", "force minimum")), (sign_w * w, ("snap-back", "snap-back end"))):
+        tol = rel_tol * max(float(np.ptp(values)), 1e-300)
+        d = np.diff(values)
+        direction = 0
+        for i, di in enumerate(d):
+            if abs(di) <= tol:
+                continue
+            now = 1 if di > 0 else -1
+            if direction != 0 and now != direction:
+                kind = names[0] if direction > 0 else names[1]
+                out.append(LimitPoint(kind, inc[i].step, inc[i].stretch_mm, inc[i].force_N))
+            direction = now
+    return sorted(out, key=lambda lp: lp.step)

@@ -14,3 +14,7 @@ ISOMETRY_RTOL: float = 1e-9
 COMPLEX_STEP: float = 1e-30
 #: Gravitational acceleration, mm/s^2.
 GRAVITY_MM_S2: float = 9806.65
+#: Triangle-triangle intersection tolerance, mm (solver contact check): signed vertex-plane
+#: distances within it count as "on the plane", and intersection segments / coplanar overlaps must
+#: be longer than it, so touching, shared-edge and shared-vertex contacts are not interpenetration.
+TRIANGLE_INTERSECTION_TOL_MM: float = 1e-6

@@ -30,15 +30,17 @@ class EnergyParts:
     fold_mJ : primary and (RIOS) secondary crease hinges.
     bend_mJ : panel bending hinges.
     stretch_mJ : bars.
+    contact_mJ : penalty contact (:mod:`.contact`; 0 when contact is off).
     """
 
     fold_mJ: float
     bend_mJ: float
     stretch_mJ: float
+    contact_mJ: float = 0.0
 
     @property
     def total_mJ(self) -> float:
-        return self.fold_mJ + self.bend_mJ + self.stretch_mJ
+        return self.fold_mJ + self.bend_mJ + self.stretch_mJ + self.contact_mJ
 
 
 def _dofs(nodes: IntArray) -> IntArray:

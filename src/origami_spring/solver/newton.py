@@ -35,6 +35,7 @@ from numpy.typing import NDArray
 
 from ..errors import ConvergenceError, invalid
 from .assembly import Assembler, EnergyParts
+from .contact import CONTACT_REFRESHES, ContactAssembler, interpenetrations
 from .elements import BarSet, dihedral_angles
 from .model import SpringModel
 
@@ -50,6 +51,7 @@ __all__ = [
     "relax",
     "stretch",
     "supports",
+    "with_contact",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -79,6 +81,7 @@ class SolverOptions:
     min_increment_ratio : float, smallest increment / nominal increment before giving up.
     linear_solver : "splu" (sparse, MMD_AT_PLUS_A ordering) or "dense" (LAPACK LU; baseline).
     relax_steps : int, nominal increments of the rest-length ramp that relaxes the start.
+    contact : bool, add the node-triangle penalty contact of :mod:`.contact` (default off).
     """
 
     steps: int = 50
@@ -88,6 +91,7 @@ class SolverOptions:
     min_increment_ratio: float = 1.0 / 256.0
     linear_solver: str = "splu"
     relax_steps: int = 4
+    contact: bool = False
 
     def __post_init__(self) -> None:
         if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 1:
@@ -177,10 +181,12 @@ class Increment:
     iterations : int, Newton iterations of this increment.
     residual_N : float, final max |reduced residual|, N.
     converged : bool, always True for a recorded increment.
-    interpenetrations : int, hinges whose panels have passed through each other (angle left
-        (0, 2 pi) along the path).
+    interpenetrations : int, pairs of fan triangles (sharing no node) that intersect
+        (:func:`.contact.interpenetrations`).
     max_strain : float, largest |bar strain| (L - L0) / L0.
     x : (N, 3) float, node coordinates, mm.
+    hinge_pass_through : int, hinges whose panels have passed through each other (angle left
+        (0, 2 pi) along the path).
     """
 
     step: int
@@ -196,6 +202,7 @@ class Increment:
     interpenetrations: int
     max_strain: float
     x: FloatArray = field(repr=False)
+    hinge_pass_through: int = 0
 
 
 @dataclass(frozen=True)
@@ -369,6 +376,25 @@ def relax(
     return x, total
 
 
+def with_contact(
+    asm: Assembler, x_free: FloatArray, opts: SolverOptions, clock: _Clock | None = None
+) -> tuple[ContactAssembler, FloatArray, int]:
+    """Add penalty contact to ``asm`` and re-settle the relaxed free state with it (top axially free).
+
+    Returns the contact assembler, the free state (N, 3) mm and the Newton iterations used.
+    """
+    casm = ContactAssembler.wrap(asm)
+    casm.contact.rebuild(x_free, x_free, margin_mm=casm.contact.law.d0_mm)
+    sup = supports(asm.model, x_free, "free", axial_free=True)
+    relax_opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))
+    x_new, its, res, ok = _newton(casm, sup, x_free, asm.model.bars, relax_opts, _Clock() if clock is None else clock)
+    if not ok:
+        raise ConvergenceError(
+            f"settling the free state of {asm.model.design.name} with contact failed: residual {res:.3g} N"
+        )
+    return casm, x_new, its
+
+
 def negative_pivots(k: sp.csc_matrix) -> int:
     """Number of negative eigenvalues of a symmetric sparse matrix (Sylvester's law of inertia).
 
@@ -444,9 +470,10 @@ def _record(
         iterations=iterations,
         residual_N=residual,
         converged=True,
-        interpenetrations=int(np.count_nonzero((unwrapped <= 0.0) | (unwrapped >= 2.0 * np.pi))),
+        interpenetrations=interpenetrations(model, x).count,
         max_strain=strain,
         x=x,
+        hinge_pass_through=int(np.count_nonzero((unwrapped <= 0.0) | (unwrapped >= 2.0 * np.pi))),
     )
 
 
@@ -484,6 +511,9 @@ def stretch(
     clock = _Clock()
     x_free, relax_its = relax(model, opts, clock=clock)
     asm = Assembler.of(model)
+    if opts.contact:
+        asm, x_free, its_c = with_contact(asm, x_free, opts, clock)
+        relax_its += its_c
     sup = supports(model, x_free, opts.twist)
     assert sup.prescribed_dof is not None
     pd = sup.prescribed_dof
@@ -499,6 +529,8 @@ def stretch(
 
     while abs(w) < abs(stretch_mm) * (1 - 1e-12):
         dw = math.copysign(min(abs(dw), abs(stretch_mm) - abs(w)), stretch_mm)
+        if isinstance(asm, ContactAssembler):  # active set from the broad phase at the last state
+            asm.contact.rebuild(x, x, margin_mm=2.0 * abs(dw))
         guess = x.copy()
         if x_prev is not None and dw_prev != 0.0:
             guess = x + (x - x_prev) * (dw / dw_prev)
@@ -520,6 +552,12 @@ def stretch(
             x_new, its3, res, ok = _newton(asm, sup, guess, model.bars, long_opts, clock)
             its += its3
             total_its += its3
+        for _ in range(CONTACT_REFRESHES):  # a contact the increment moved into: solve again with it
+            if not (ok and isinstance(asm, ContactAssembler) and asm.contact.rebuild(x_new, x, 2.0 * abs(dw))):
+                break
+            x_new, its4, res, ok = _newton(asm, sup, x_new, model.bars, opts, clock)
+            its += its4
+            total_its += its4
         if not ok:
             cuts += 1
             dw *= 0.5

@@ -43,7 +43,9 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-#: Per-increment CSV columns (issue 5 contract), then ``z_geometric``.
+#: Per-increment CSV columns (issue 5 contract), then ``z_geometric``, ``hinge_pass_through`` (hinges
+#: whose panels passed through each other) and ``energy_contact_mJ`` (penalty contact, 0 when off).
+#: ``interpenetrations`` counts intersecting fan-triangle pairs (:func:`.contact.interpenetrations`).
 CSV_COLUMNS: tuple[str, ...] = (
     "step",
     "z",
@@ -59,6 +61,8 @@ CSV_COLUMNS: tuple[str, ...] = (
     "converged",
     "interpenetrations",
     "z_geometric",
+    "hinge_pass_through",
+    "energy_contact_mJ",
 )
 MESH_SUFFIXES: tuple[str, ...] = (".glb", ".ply")
 
@@ -94,11 +98,13 @@ def path_table(result: PathResult) -> dict[str, FloatArray]:
         "converged": np.array([1.0 if i.converged else 0.0 for i in inc]),
         "interpenetrations": np.array([i.interpenetrations for i in inc], dtype=float),
         "z_geometric": z_g,
+        "hinge_pass_through": np.array([i.hinge_pass_through for i in inc], dtype=float),
+        "energy_contact_mJ": np.array([i.energy.contact_mJ for i in inc]),
     }
 
 
 def _csv_text(cols: dict[str, FloatArray]) -> str:
-    ints = {"step", "iterations", "interpenetrations"}
+    ints = {"step", "iterations", "interpenetrations", "hinge_pass_through"}
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(CSV_COLUMNS)
@@ -274,10 +280,36 @@ def summary(result: PathResult) -> dict[str, object]:
             "kind": "fan" if m.bar_kind[b] else "polygon edge",
         },
         "max_interpenetrations": int(cols["interpenetrations"].max()),
+        "interpenetration": _interpenetration_summary(result, cols),
+        "contact": result.options.contact,
+        "max_hinge_pass_through": int(cols["hinge_pass_through"].max()),
         "snap_throughs": [
             {"step": s.step, "stretch_mm": s.stretch_mm, "z": s.z, "force_drop_N": s.drop_N}
             for s in snap_throughs(result)
         ],
+    }
+
+
+def _interpenetration_summary(result: PathResult, cols: dict[str, FloatArray]) -> dict[str, object]:
+    """Where facets interpenetrate: increments affected and the worst pairs at the worst increment."""
+    from .contact import interpenetrations
+
+    counts = cols["interpenetrations"]
+    worst = int(np.argmax(counts))
+    ip = interpenetrations(result.model, result.increments[worst].x)
+    fn = result.model.facet_nodes
+    shared = np.array([bool(set(fn[f].tolist()) & set(fn[g].tolist())) for f, g in ip.facets], dtype=bool).reshape(-1)
+    hit = np.flatnonzero(counts > 0)
+    return {
+        "increments_with_interpenetration": int(hit.size),
+        "z_range": [float(cols["z"][hit].min()), float(cols["z"][hit].max())] if hit.size else None,
+        "worst_step": int(result.increments[worst].step),
+        "worst_z": float(cols["z"][worst]),
+        "pairs_at_worst": ip.count,
+        "pairs_of_facets_sharing_a_vertex": int(np.count_nonzero(shared)),
+        "pairs_of_non_adjacent_facets": int(np.count_nonzero(~shared)),
+        "facet_pairs": sorted({(int(f), int(g)) for f, g in ip.facets})[:20],
+        "worst_pairs": ip.worst(5),
     }
 
 

@@ -1,0 +1,594 @@
+"""Facet interpenetration check and node-triangle penalty contact (issue 5, item 5).
+
+Triangles are the model's fan triangles ``(centre, w_m, w_{m+1})`` of every facet (2k per facet).
+
+**Check** (every increment): a broad phase (axis-aligned boxes, sort and sweep along the axis of
+largest spread, numpy) gives the candidate pairs; pairs of triangles that share a node are dropped
+(they meet at that node or along an edge by construction; the two panels of a hinge passing
+through flat are counted separately, ``hinge_pass_through``). Each remaining pair gets an exact
+triangle-triangle test after Moller (1997, "A fast triangle-triangle intersection test", JGT 2(2)):
+
+* signed distances ``d`` of each triangle's vertices to the other's plane (unit normal, mm); a
+  distance within ``TRIANGLE_INTERSECTION_TOL_MM`` counts as on the plane;
+* non-coplanar: both triangles must straddle the other's plane (a vertex below ``-tol`` and one
+  above ``+tol``; a triangle touching the other's plane with a vertex or an edge does not
+  penetrate); each triangle's crossing of the other plane is a segment on the line
+  ``L = n_A x n_B``; the triangles interpenetrate when the two segments overlap by more than tol;
+* coplanar (every ``|d| <= tol``): the separating-axis test in the common plane on the six edge
+  normals; they interpenetrate when every projected overlap exceeds tol (touching or side by side
+  along a shared edge does not count).
+
+**Penalty contact** (in the spirit of SWOMPS, Zhu & Filipov, node-to-panel penalty): for a node
+``p`` and a triangle ``(a, b, c)`` of another facet, with ``n = (b - a) x (c - a)``, the gap is the
+signed distance to the triangle's plane on the side the node was on when the pair entered the
+active set, ``g = s (p - a).n / |n|``, and the barycentric coordinates of the node's projection
+``lambda_b = n.((p - a) x (c - a)) / |n|^2``, ``lambda_c = n.((b - a) x (p - a)) / |n|^2``,
+``lambda_a = 1 - lambda_b - lambda_c``. The energy (mJ) is::
+
+    U = kappa W(lambda) phi(g),     phi(g) = (d0 - g)^3 / (3 d0)  for g < d0,  0 otherwise,
+    W = S(lambda_a) S(lambda_b) S(lambda_c),   S(l) = smootherstep((l + delta) / (2 delta))
+
+``phi`` is C2 at ``g = d0`` (force and stiffness start from zero); the node is pushed off with
+force ``kappa d0`` at zero gap and ``2 kappa`` N/mm of stiffness there, and harder if it goes
+through (``phi`` keeps growing for g < 0, so a node that was pushed through is pushed back, not
+further). ``W`` fades the penalty out smoothly over ``delta`` (barycentric) around the triangle's
+edges, so the energy stays C2 when a node slides off a triangle (neighbouring fan triangles
+overlap in their fades). Defaults: ``d0 = 0.5 t`` (:data:`CONTACT_DISTANCE_FRACTION`; the
+mid-surfaces of two sheets in contact are t apart, half of it is the onset chosen so that the
+relaxed free states carry no contact force), ``kappa = E t`` N/mm
+(:data:`CONTACT_STIFFNESS_FACTOR`; the sheet's membrane rigidity: 174 N/mm for the paper's
+material, a force of 8.7 N per node at zero gap), ``delta = 0.05``.
+
+Gradient (12,) and Hessian (12, 12) per pair are exact: the closed-form energy above is evaluated
+once, in second-order forward mode (value, gradient and Hessian carried through every product,
+quotient and square root by the chain rule, vectorised over pairs; the hand-written analogue of
+``jax.hessian``); the tests check them against finite differences, including at the threshold.
+Pairs (node, triangle) are excluded when the node belongs to the triangle's facet. The active set
+is rebuilt each increment from the broad phase (triangle boxes grown by ``d0`` plus a margin of
+the increment's size); pairs already in the set keep their side ``s``, new ones take it from the
+last converged state, and a converged increment is re-solved if the rebuilt set has a new pair with
+energy (a contact the increment moved into).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+
+from ..constants import TRIANGLE_INTERSECTION_TOL_MM
+from .assembly import Assembler, EnergyParts
+from .elements import BarSet
+from .model import SpringModel
+
+__all__ = [
+    "CONTACT_DISTANCE_FRACTION",
+    "CONTACT_EDGE_FADE",
+    "CONTACT_STIFFNESS_FACTOR",
+    "ContactAssembler",
+    "ContactLaw",
+    "ContactSet",
+    "Interpenetration",
+    "box_pairs",
+    "contact_energy",
+    "facet_triangles",
+    "interpenetrations",
+    "triangle_candidate_pairs",
+    "triangles_intersect",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
+
+#: Contact onset distance d0 as a fraction of the sheet thickness t.
+CONTACT_DISTANCE_FRACTION: float = 0.5
+#: Penalty stiffness kappa as a multiple of the membrane rigidity E t, N/mm.
+CONTACT_STIFFNESS_FACTOR: float = 1.0
+#: Barycentric half-width delta of the smooth fade of the penalty around a triangle's edges.
+CONTACT_EDGE_FADE: float = 0.05
+#: Rebuilds of the active set (and re-solves) allowed per increment.
+CONTACT_REFRESHES: int = 3
+
+
+# --------------------------------------------------------------------------------------------
+# triangles and broad phase
+
+
+def facet_triangles(model: SpringModel) -> tuple[IntArray, IntArray]:
+    """The model's fan triangles: node ids (T, 3) ``(centre, w_m, w_{m+1})`` and facet ids (T,)."""
+    fn = model.facet_nodes
+    nf, p = fn.shape
+    m = np.arange(p)
+    tris = np.stack([np.repeat(model.facet_centre[:, None], p, axis=1), fn[:, m], fn[:, (m + 1) % p]], axis=-1)
+    return tris.reshape(-1, 3).astype(np.int64), np.repeat(np.arange(nf, dtype=np.int64), p)
+
+
+def box_pairs(lo: FloatArray, hi: FloatArray) -> IntArray:
+    """All pairs (i < j) of overlapping closed boxes (B, 3) ``[lo, hi]``, mm: sort and sweep.
+
+    Boxes are sorted by their lower bound on the axis of largest spread of the box centres; box i
+    is swept against the boxes whose lower bound lies in ``[lo_i, hi_i]`` (``searchsorted``), then
+    the other two axes are tested. Returns (P, 2) int, rows sorted, i < j.
+    """
+    n = lo.shape[0]
+    if n < 2:
+        return np.zeros((0, 2), dtype=np.int64)
+    axis = int(np.argmax(np.ptp(lo + hi, axis=0)))
+    order = np.argsort(lo[:, axis], kind="stable")
+    slo, shi = lo[order, axis], hi[order, axis]
+    end = np.searchsorted(slo, shi, side="right")
+    count = np.maximum(end - np.arange(n) - 1, 0)
+    i = np.repeat(np.arange(n), count)
+    start = np.repeat(np.cumsum(count) - count, count)
+    j = i + 1 + (np.arange(i.size) - start)
+    a, b = order[i], order[j]
+    keep = np.all((lo[a] <= hi[b]) & (lo[b] <= hi[a]), axis=1)
+    pairs = np.sort(np.stack([a[keep], b[keep]], axis=1), axis=1)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].astype(np.int64)
+
+
+def _share_node(tris: IntArray, a: IntArray, b: IntArray) -> BoolArray:
+    ta, tb = tris[a], tris[b]
+    return np.asarray(np.any(ta[:, :, None] == tb[:, None, :], axis=(1, 2)))
+
+
+def triangle_candidate_pairs(x: FloatArray, tris: IntArray, margin_mm: float = 0.0) -> IntArray:
+    """Broad phase: triangle pairs (P, 2) whose boxes (grown by ``margin_mm``) overlap, no shared node."""
+    v = x[tris]
+    pairs = box_pairs(v.min(axis=1) - margin_mm, v.max(axis=1) + margin_mm)
+    return pairs[~_share_node(tris, pairs[:, 0], pairs[:, 1])]
+
+
+# --------------------------------------------------------------------------------------------
+# exact triangle-triangle test
+
+
+def _unit_normals(t: FloatArray) -> tuple[FloatArray, FloatArray]:
+    n = np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0])
+    norm = np.linalg.norm(n, axis=1)
+    return n / np.where(norm > 0, norm, 1.0)[:, None], norm
+
+
+def _crossing_interval(t: FloatArray, d: FloatArray, line: FloatArray, tol: float) -> tuple[FloatArray, FloatArray]:
+    """Projection on ``line`` (P, 3) of the part of triangles t (P, 3, 3) on the other plane."""
+    proj = np.einsum("pvi,pi->pv", t, line)  # (P, 3)
+    on = np.abs(d) <= tol
+    lo = np.where(on, proj, np.inf).min(axis=1)
+    hi = np.where(on, proj, -np.inf).max(axis=1)
+    for i, j in ((0, 1), (1, 2), (2, 0)):
+        di, dj = d[:, i], d[:, j]
+        cross = ((di > tol) & (dj < -tol)) | ((di < -tol) & (dj > tol))
+        s = np.where(cross, di / np.where(cross, di - dj, 1.0), 0.0)
+        q = proj[:, i] + s * (proj[:, j] - proj[:, i])
+        lo = np.where(cross, np.minimum(lo, q), lo)
+        hi = np.where(cross, np.maximum(hi, q), hi)
+    return lo, hi
+
+
+def _coplanar_overlap(a: FloatArray, b: FloatArray, normal: FloatArray) -> FloatArray:
+    """Smallest separating-axis overlap (P,) mm of coplanar triangles, on their six edge normals."""
+    tris = (a, b)
+    overlap = np.full(a.shape[0], np.inf)
+    for t in tris:
+        for i in range(3):
+            e = t[:, (i + 1) % 3] - t[:, i]
+            u = np.cross(normal, e)
+            un = np.linalg.norm(u, axis=1)
+            ok = un > 0
+            u = u / np.where(ok, un, 1.0)[:, None]
+            pa = np.einsum("pvi,pi->pv", a, u)
+            pb = np.einsum("pvi,pi->pv", b, u)
+            o = np.minimum(pa.max(axis=1), pb.max(axis=1)) - np.maximum(pa.min(axis=1), pb.min(axis=1))
+            overlap = np.where(ok, np.minimum(overlap, o), overlap)
+    return overlap
+
+
+def triangles_intersect(
+    a: FloatArray, b: FloatArray, tol: float = TRIANGLE_INTERSECTION_TOL_MM
+) -> tuple[BoolArray, FloatArray, FloatArray]:
+    """Exact interpenetration test of triangle pairs (Moller 1997 with a tolerance; module docstring).
+
+    Parameters
+    ----------
+    a, b : (P, 3, 3) float, vertex coordinates, mm.
+    tol : float, mm (``constants.TRIANGLE_INTERSECTION_TOL_MM``).
+
+    Returns
+    -------
+    hit : (P,) bool, the triangles' interiors intersect.
+    length_mm : (P,) float, length of the intersection segment (non-coplanar) or smallest in-plane
+        overlap (coplanar), mm; 0 where ``hit`` is False.
+    depth_mm : (P,) float, how far the shallower of the two pokes through the other's plane, mm.
+    """
+    a = np.asarray(a, dtype=float).reshape(-1, 3, 3)
+    b = np.asarray(b, dtype=float).reshape(-1, 3, 3)
+    na, area_a = _unit_normals(a)
+    nb, area_b = _unit_normals(b)
+    scale = np.maximum(np.abs(a).max(axis=(1, 2)), np.abs(b).max(axis=(1, 2))) + 1.0
+    proper = (area_a > 1e-14 * scale**2) & (area_b > 1e-14 * scale**2)  # degenerate triangles never hit
+    da = np.einsum("pvi,pi->pv", a - b[:, :1], nb)  # A's vertices to B's plane
+    db = np.einsum("pvi,pi->pv", b - a[:, :1], na)
+    coplanar = proper & (np.all(np.abs(da) <= tol, axis=1) | np.all(np.abs(db) <= tol, axis=1))
+    straddle = (da.min(axis=1) < -tol) & (da.max(axis=1) > tol) & (db.min(axis=1) < -tol) & (db.max(axis=1) > tol)
+    line = np.cross(na, nb)
+    ln = np.linalg.norm(line, axis=1)
+    general = proper & ~coplanar & straddle & (ln > 1e-12)
+    line = line / np.where(ln > 0, ln, 1.0)[:, None]
+    lo_a, hi_a = _crossing_interval(a, da, line, tol)
+    lo_b, hi_b = _crossing_interval(b, db, line, tol)
+    seg = np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)
+    cop = _coplanar_overlap(a, b, na)
+    length = np.where(general, seg, np.where(coplanar, cop, 0.0))
+    hit = (general | coplanar) & (length > tol)
+    poke_a = np.minimum(da.max(axis=1), -da.min(axis=1))
+    poke_b = np.minimum(db.max(axis=1), -db.min(axis=1))
+    depth = np.where(hit & general, np.minimum(poke_a, poke_b), 0.0)
+    return hit, np.where(hit, length, 0.0), depth
+
+
+@dataclass(frozen=True)
+class Interpenetration:
+    """Interpenetrating triangle pairs of one configuration.
+
+    Attributes
+    ----------
+    triangles : (P, 2) int, fan-triangle ids (rows of :func:`facet_triangles`).
+    facets : (P, 2) int, their facet ids.
+    length_mm : (P,) float, intersection segment length (or coplanar overlap), mm.
+    depth_mm : (P,) float, penetration depth through the other's plane, mm.
+    candidates : int, pairs tested exactly after the broad phase.
+    """
+
+    triangles: IntArray
+    facets: IntArray
+    length_mm: FloatArray
+    depth_mm: FloatArray
+    candidates: int
+
+    @property
+    def count(self) -> int:
+        return int(self.triangles.shape[0])
+
+    def worst(self, n: int = 5) -> list[dict[str, Any]]:
+        """The ``n`` deepest pairs (then longest), JSON-ready."""
+        order = np.lexsort((-self.length_mm, -self.depth_mm))[:n]
+        return [
+            {
+                "triangles": [int(t) for t in self.triangles[i]],
+                "facets": [int(f) for f in self.facets[i]],
+                "depth_mm": float(self.depth_mm[i]),
+                "length_mm": float(self.length_mm[i]),
+            }
+            for i in order
+        ]
+
+
+def interpenetrations(model: SpringModel, x: FloatArray, tol: float = TRIANGLE_INTERSECTION_TOL_MM) -> Interpenetration:
+    """Interpenetrating pairs of fan triangles (no shared node) at ``x`` (N, 3) mm."""
+    tris, facet = facet_triangles(model)
+    pairs = triangle_candidate_pairs(x, tris, margin_mm=tol)
+    hit, length, depth = triangles_intersect(x[tris[pairs[:, 0]]], x[tris[pairs[:, 1]]], tol)
+    p = pairs[hit]
+    return Interpenetration(p, facet[p], length[hit], depth[hit], int(pairs.shape[0]))
+
+
+# --------------------------------------------------------------------------------------------
+# penalty energy, second-order forward mode
+
+
+class _J:
+    """A scalar per pair with its gradient (P, 12) and Hessian (P, 12, 12) over the pair's dofs."""
+
+    __slots__ = ("g", "h", "v")
+
+    def __init__(self, v: FloatArray, g: FloatArray, h: FloatArray) -> None:
+        self.v, self.g, self.h = v, g, h
+
+    def __add__(self, o: _J | float) -> _J:
+        if isinstance(o, _J):
+            return _J(self.v + o.v, self.g + o.g, self.h + o.h)
+        return _J(self.v + o, self.g, self.h)
+
+    __radd__ = __add__
+
+    def __neg__(self) -> _J:
+        return _J(-self.v, -self.g, -self.h)
+
+    def __sub__(self, o: _J | float) -> _J:
+        return self + (-o)
+
+    def __rsub__(self, o: float) -> _J:
+        return (-self) + o
+
+    def __mul__(self, o: _J | float | FloatArray) -> _J:
+        if isinstance(o, _J):
+            outer = self.g[:, :, None] * o.g[:, None, :]
+            return _J(
+                self.v * o.v,
+                self.g * o.v[:, None] + o.g * self.v[:, None],
+                self.h * o.v[:, None, None] + o.h * self.v[:, None, None] + outer + outer.transpose(0, 2, 1),
+            )
+        c = np.asarray(o, dtype=float)
+        cv = c if c.ndim == 0 else c[:, None]
+        return _J(self.v * c, self.g * cv, self.h * (c if c.ndim == 0 else c[:, None, None]))
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o: _J) -> _J:
+        return self * _chain(o, 1.0 / o.v, -1.0 / o.v**2, 2.0 / o.v**3)
+
+
+Num = Any  # FloatArray or _J: the energy law below is written once for both
+
+
+def _chain(a: _J, f: FloatArray, f1: FloatArray, f2: FloatArray) -> _J:
+    """f(a) with f' and f'' given at a.v (chain rule to second order)."""
+    return _J(
+        f,
+        a.g * f1[:, None],
+        a.h * f1[:, None, None] + f2[:, None, None] * a.g[:, :, None] * a.g[:, None, :],
+    )
+
+
+def _apply(a: Num, f: Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]) -> Num:
+    if isinstance(a, _J):
+        return _chain(a, *f(a.v))
+    return f(np.asarray(a))[0]
+
+
+def _sqrt(v: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    s = np.sqrt(v)
+    return s, 0.5 / s, -0.25 / (s * v)
+
+
+def _fade(delta: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """S(l) = smootherstep((l + delta) / (2 delta)) clamped to [0, 1], with S', S''."""
+
+    def f(lam: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        u = np.clip((lam + delta) / (2.0 * delta), 0.0, 1.0)
+        inside = (u > 0.0) & (u < 1.0)
+        s = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+        s1 = np.where(inside, 30.0 * u**2 * (1.0 - u) ** 2, 0.0) / (2.0 * delta)
+        s2 = np.where(inside, 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u), 0.0) / (2.0 * delta) ** 2
+        return s, s1, s2
+
+    return f
+
+
+def _penalty(d0: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0, with phi', phi''."""
+
+    def f(g: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        r = np.maximum(d0 - g, 0.0)
+        return r**3 / (3.0 * d0), -(r**2) / d0, 2.0 * r / d0
+
+    return f
+
+
+def _cross(u: list[Num], w: list[Num]) -> list[Num]:
+    return [u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]]
+
+
+def _dot(u: list[Num], w: list[Num]) -> Num:
+    return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """Parameters of the node-triangle penalty (module docstring).
+
+    Attributes
+    ----------
+    d0_mm : float, onset gap d0, mm.
+    stiffness_N_per_mm : float, kappa, N/mm.
+    fade : float, barycentric half-width delta of the edge fade.
+    """
+
+    d0_mm: float
+    stiffness_N_per_mm: float
+    fade: float = CONTACT_EDGE_FADE
+
+    @classmethod
+    def for_model(cls, model: SpringModel) -> ContactLaw:
+        """Defaults: d0 = 0.5 t, kappa = E t (:data:`CONTACT_DISTANCE_FRACTION`, ...FACTOR)."""
+        t = model.design.material.thickness_mm
+        return cls(CONTACT_DISTANCE_FRACTION * t, CONTACT_STIFFNESS_FACTOR * model.stiffness.membrane_N_per_mm)
+
+
+def _pair_law(xs: list[list[Num]], side: FloatArray, law: ContactLaw) -> Num:
+    """U (mJ) of pairs from coordinates [p, a, b, c] (each a list of 3 components)."""
+    p, a, b, c = xs
+    e1 = [b[i] - a[i] for i in range(3)]
+    e2 = [c[i] - a[i] for i in range(3)]
+    r = [p[i] - a[i] for i in range(3)]
+    n = _cross(e1, e2)
+    nn = _dot(n, n)
+    gap = _dot(r, n) / _apply(nn, _sqrt) * side
+    lam_b = _dot(n, _cross(r, e2)) / nn
+    lam_c = _dot(n, _cross(e1, r)) / nn
+    lam_a = 1.0 - lam_b - lam_c
+    fade = _fade(law.fade)
+    w = _apply(lam_a, fade) * _apply(lam_b, fade) * _apply(lam_c, fade)
+    return w * _apply(gap, _penalty(law.d0_mm)) * law.stiffness_N_per_mm
+
+
+def contact_energy(
+    x: FloatArray, pairs: IntArray, side: FloatArray, law: ContactLaw, *, order: int = 2
+) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
+    """Penalty energy of node-triangle pairs, vectorised.
+
+    Parameters
+    ----------
+    x : (N, 3) float, node coordinates, mm.
+    pairs : (P, 4) int, node ids (p, a, b, c): the node and the triangle.
+    side : (P,) float, +1 or -1, the side of the triangle the node belongs on.
+    law : ContactLaw
+    order : 0 energy only, 2 also gradient and Hessian.
+
+    Returns
+    -------
+    energy (P,) mJ; gradient (P, 12) N and Hessian (P, 12, 12) N/mm over (p, a, b, c) xyz, or None.
+    """
+    pts = x[pairs]  # (P, 4, 3)
+    if order == 0:
+        return np.asarray(_pair_law([[pts[:, v, i] for i in range(3)] for v in range(4)], side, law)), None, None
+    m = pts.shape[0]
+    eye = np.eye(12)
+    xs = [
+        [_J(pts[:, v, i], np.broadcast_to(eye[3 * v + i], (m, 12)), np.zeros((m, 12, 12))) for i in range(3)]
+        for v in range(4)
+    ]
+    u = _pair_law(xs, side, law)
+    return u.v, u.g, u.h
+
+
+# --------------------------------------------------------------------------------------------
+# active set and assembly
+
+
+@dataclass
+class ContactSet:
+    """The active node-triangle pairs of the penalty, rebuilt each increment (mutable).
+
+    Attributes
+    ----------
+    model : SpringModel
+    law : ContactLaw
+    triangles : (T, 3) int, fan triangles; triangle_facet : (T,) int, their facets.
+    pairs : (P, 4) int, (node, a, b, c); keys : (P,) int, node * T + triangle, sorted.
+    side : (P,) float, +-1.
+    """
+
+    model: SpringModel
+    law: ContactLaw
+    triangles: IntArray = field(init=False)
+    triangle_facet: IntArray = field(init=False)
+    keys: IntArray = field(init=False)
+    pairs: IntArray = field(init=False)
+    side: FloatArray = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.triangles, self.triangle_facet = facet_triangles(self.model)
+        fn = self.model.facet_nodes
+        inc = np.concatenate(
+            [
+                np.stack([fn.ravel(), np.repeat(np.arange(fn.shape[0]), fn.shape[1])], axis=1),
+                np.stack([self.model.facet_centre, np.arange(fn.shape[0])], axis=1),
+            ]
+        )
+        self._incidence_keys = np.unique(inc[:, 0] * fn.shape[0] + inc[:, 1])
+        self.keys = np.zeros(0, dtype=np.int64)
+        self.pairs = np.zeros((0, 4), dtype=np.int64)
+        self.side = np.zeros(0)
+
+    def candidates(self, x: FloatArray, margin_mm: float) -> IntArray:
+        """(Q, 2) int (node, triangle) pairs within d0 + margin of the triangle's grown box."""
+        v = x[self.triangles]
+        span = np.linalg.norm(v[:, 1:] - v[:, :1], axis=2).max(axis=1)
+        grow = (self.law.d0_mm + margin_mm + 2.0 * self.law.fade * span)[:, None]
+        n_nodes = x.shape[0]
+        lo = np.concatenate([x, v.min(axis=1) - grow])
+        hi = np.concatenate([x, v.max(axis=1) + grow])
+        pr = box_pairs(lo, hi)
+        cross = (pr[:, 0] < n_nodes) & (pr[:, 1] >= n_nodes)
+        node, tri = pr[cross, 0], pr[cross, 1] - n_nodes
+        nf = self.model.facet_nodes.shape[0]
+        own = np.isin(node * nf + self.triangle_facet[tri], self._incidence_keys)
+        return np.stack([node[~own], tri[~own]], axis=1).astype(np.int64)
+
+    def _signs(self, x: FloatArray, pairs: IntArray) -> FloatArray:
+        p, a, b, c = (x[pairs[:, i]] for i in range(4))
+        d = np.einsum("pi,pi->p", p - a, np.cross(b - a, c - a))
+        return np.where(d < 0.0, -1.0, 1.0)
+
+    def rebuild(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
+        """Rebuild the set at ``x``; new pairs take their side at ``x_side`` (last converged state).
+
+        Returns True when a new pair already carries energy at ``x`` (the solve must be repeated).
+        """
+        cand = self.candidates(x, margin_mm)
+        n_tri = self.triangles.shape[0]
+        keys = cand[:, 0] * n_tri + cand[:, 1]
+        order = np.argsort(keys)
+        keys, cand = keys[order], cand[order]
+        pairs = np.concatenate([cand[:, :1], self.triangles[cand[:, 1]]], axis=1)
+        side = self._signs(x_side, pairs)
+        old = np.zeros(keys.size, dtype=bool)
+        if self.keys.size:
+            pos = np.minimum(np.searchsorted(self.keys, keys), self.keys.size - 1)
+            old = self.keys[pos] == keys
+            side = np.where(old, self.side[pos], side)
+        self.keys, self.pairs, self.side = keys, pairs, side
+        new = ~old
+        if not np.any(new):
+            return False
+        e, _, _ = contact_energy(x, pairs[new], side[new], self.law, order=0)
+        return bool(np.any(e > 0.0))
+
+    def energy(self, x: FloatArray) -> float:
+        if self.keys.size == 0:
+            return 0.0
+        e, _, _ = contact_energy(x, self.pairs, self.side, self.law, order=0)
+        return float(e.sum())
+
+    def _live(self, x: FloatArray) -> BoolArray:
+        e, _, _ = contact_energy(x, self.pairs, self.side, self.law, order=0)
+        return np.asarray(e > 0.0)
+
+    def gradient_and_hessian(self, x: FloatArray, n_dofs: int) -> tuple[float, FloatArray, sp.csr_matrix | None]:
+        """Energy (mJ), gradient (3N,) N and Hessian (3N, 3N) N/mm (None when no pair is active)."""
+        g = np.zeros(n_dofs)
+        if self.keys.size == 0:
+            return 0.0, g, None
+        live = self._live(x)
+        if not np.any(live):
+            return 0.0, g, None
+        pr = self.pairs[live]
+        e, ge, he = contact_energy(x, pr, self.side[live], self.law)
+        assert ge is not None and he is not None
+        dofs = (3 * pr[:, :, None] + np.arange(3)).reshape(-1, 12)
+        g += np.bincount(dofs.ravel(), ge.ravel(), minlength=n_dofs)
+        rows = np.repeat(dofs, 12, axis=1).ravel()
+        cols = np.tile(dofs, (1, 12)).ravel()
+        k = sp.csr_matrix((he.ravel(), (rows, cols)), shape=(n_dofs, n_dofs))
+        return float(e.sum()), g, k
+
+    @property
+    def size(self) -> int:
+        return int(self.keys.size)
+
+
+@dataclass(frozen=True)
+class ContactAssembler(Assembler):
+    """An :class:`Assembler` whose energy includes the penalty contact of ``contact``'s active set."""
+
+    contact: ContactSet
+
+    @classmethod
+    def wrap(cls, asm: Assembler, law: ContactLaw | None = None) -> ContactAssembler:
+        model = asm.model
+        cset = ContactSet(model, ContactLaw.for_model(model) if law is None else law)
+        return cls(**{f.name: getattr(asm, f.name) for f in fields(Assembler)}, contact=cset)
+
+    def energy(self, x: FloatArray, bars: BarSet | None = None) -> EnergyParts:
+        e = super().energy(x, bars)
+        return EnergyParts(e.fold_mJ, e.bend_mJ, e.stretch_mJ, contact_mJ=self.contact.energy(x))
+
+    def total_energy(self, x: FloatArray, bars: BarSet | None = None) -> float:
+        return super().total_energy(x, bars) + self.contact.energy(x)
+
+    def gradient(self, x: FloatArray, bars: BarSet | None = None) -> FloatArray:
+        _, g, _ = self.contact.gradient_and_hessian(x, self.model.n_dofs)
+        return super().gradient(x, bars) + g
+
+    def gradient_and_tangent(
+        self, x: FloatArray, bars: BarSet | None = None
+    ) -> tuple[float, FloatArray, sp.csr_matrix]:
+        e, g, k = super().gradient_and_tangent(x, bars)
+        ec, gc, kc = self.contact.gradient_and_hessian(x, self.model.n_dofs)
+        return e + ec, g + gc, k if kc is None else (k + kc).tocsr()

@@ -12,12 +12,16 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from ..design import Material
 from ..errors import invalid
 from ..io import check_output_path
+from ..solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
 from ..solver.model import TIE_MODELS, Stiffness, build_model
 from ..solver.newton import TWIST_MODES, PathConvergenceError, PathResult, SolverOptions, stretch
 from ..solver.results import MESH_SUFFIXES, snap_throughs, write_deformed_mesh, write_path_csv, write_summary
 from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
 
-__all__ = ["simulate"]
+__all__ = ["CONTROL_MODES", "simulate"]
+
+#: Path-following modes of ``simulate --control``.
+CONTROL_MODES: tuple[str, ...] = ("displacement", "arclength")
 
 
 def _write_outputs(result: PathResult, output: Path, summary_path: Path | None, mesh_path: Path | None) -> None:
@@ -38,7 +42,20 @@ def simulate(
         None, "--to", help="Target paper extension ratio z~ (Eq. 5, preset lambda); default 0.8."
     ),
     stretch_mm: float | None = typer.Option(None, "--stretch", help="End displacement from the free state, mm."),
-    steps: int = typer.Option(50, "--steps", help="Nominal number of increments (cut adaptively)."),
+    steps: int = typer.Option(
+        50,
+        "--steps",
+        help="Nominal number of increments (cut adaptively); with --control arclength the number of "
+        "arc-length increments (the first moves the end by target/steps).",
+    ),
+    control: str = typer.Option(
+        "displacement",
+        "--control",
+        help="displacement: the end displacement is prescribed (a snap-back stops the run, exit 3); "
+        "arclength: MGDCM arc-length with the end force as load factor, traced through limit points "
+        "(snap-backs that do not return are jumped and reported); --to/--stretch is then the target "
+        "end extension at which to stop.",
+    ),
     twist: str = typer.Option("free", "--twist", help="Rotation of the top end: free (twist) or locked (torque)."),
     tie: str = typer.Option("vertices", "--tie", help="How ribbons are joined: vertices or creases."),
     z0: float | None = typer.Option(None, "--z0", help="Free state z~0 (default Table S2)."),
@@ -59,12 +76,14 @@ def simulate(
     mesh_path: Path | None = typer.Option(None, "--mesh", help="Deformed mesh with per-facet energy colours."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
 ) -> None:
-    """Stretch a spring with the bar-and-hinge solver (Newton, displacement control) and tabulate it.
+    """Stretch a spring with the bar-and-hinge solver (Newton; displacement or arc-length control).
 
     Exits 3 when an increment does not converge at the minimum step; the files then hold the
     converged increments only.
     """
     design = design_from_options(type_name, r0, side, cells)
+    if control not in CONTROL_MODES:
+        raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))
     if twist not in TWIST_MODES:
         raise invalid("--twist", twist, "one of " + ", ".join(TWIST_MODES))
     if tie not in TIE_MODELS:
@@ -118,6 +137,7 @@ def simulate(
             f"at most the unfolded ribbon length l_f = {design.l_f_mm:.1f} mm (full extension)",
         )
     opts = SolverOptions(steps=steps, twist=twist)
+    jumps_text = ""
     with Progress(
         TextColumn(f"{design.name} {tie}"),
         BarColumn(),
@@ -128,7 +148,22 @@ def simulate(
     ) as bar:
         task = bar.add_task("stretch", total=1.0)
         try:
-            result = stretch(model, displacement, opts, progress=lambda f: bar.update(task, completed=f))
+            if control == "arclength":
+                arc = arclength_stretch(
+                    model,
+                    displacement,
+                    ArcLengthOptions(steps=steps, twist=twist),
+                    progress=lambda f: bar.update(task, completed=f),
+                )
+                result = arc.path
+                turns = limit_points(result)
+                n_max = sum(1 for lp in turns if lp.kind == "force maximum")
+                jumps_text = f", {n_max} force limit points, {len(arc.jumps)} snap-backs jumped" + "".join(
+                    f" (at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
+                    for j in arc.jumps
+                )
+            else:
+                result = stretch(model, displacement, opts, progress=lambda f: bar.update(task, completed=f))
         except PathConvergenceError as exc:
             if exc.partial is not None:
                 _write_outputs(exc.partial, output, summary_path, mesh_path)
@@ -138,6 +173,6 @@ def simulate(
     last = result.increments[-1]
     typer.echo(
         f"wrote {output}: {len(result.increments) - 1} increments, all converged; final force {last.force_N:.4g} N, "
-        f"twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs, {result.timing.total_s:.2f} s",
+        f"twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs{jumps_text}, {result.timing.total_s:.2f} s",
         err=True,
     )

@@ -171,7 +171,8 @@ def test_arclength_failures_are_clean() -> None:
 
 def test_cli_simulate_control_arclength(tmp_path) -> None:  # type: ignore[no-untyped-def]
     out = tmp_path / "arc.csv"
-    code = main(["simulate", "IOS-4", "--cells", "2", "--control", "arclength", "--stretch", "20", "-o", str(out), "-q"])
+    args = ["simulate", "IOS-4", "--cells", "2", "--control", "arclength", "--stretch", "20", "-o", str(out), "-q"]
+    code = main(args)
     assert code == 0
     with out.open() as fh:
         rows = list(csv.DictReader(fh))

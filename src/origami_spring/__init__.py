@@ -38,7 +38,15 @@ from .robots import (
     transformer_design,
     transformer_motion,
 )
-from .solver import SolverOptions, SpringModel, Stiffness, build_model, simulate_stretch
+from .solver import (
+    ArcLengthOptions,
+    SolverOptions,
+    SpringModel,
+    Stiffness,
+    arclength_stretch,
+    build_model,
+    simulate_stretch,
+)
 from .tables import curve_columns, shape_record
 from .topology import Topology, topology
 
@@ -47,6 +55,7 @@ __version__ = "0.1.0"
 __all__ = [
     "PAPER",
     "PAPER_TYPES",
+    "ArcLengthOptions",
     "ConvergenceError",
     "Design",
     "FlatPattern",
@@ -62,6 +71,7 @@ __all__ = [
     "Stiffness",
     "Topology",
     "__version__",
+    "arclength_stretch",
     "build_model",
     "cliff_crossing",
     "crawl",

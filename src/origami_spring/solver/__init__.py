@@ -1,11 +1,13 @@
 """Open structural solver: bar-and-hinge simulation of whole springs (issue 5).
 
 ``elements`` holds the element laws, ``model`` builds nodes/bars/hinges from a design, ``newton``
-traces the equilibrium path under displacement control, ``results`` turns it into tables.
+traces the equilibrium path under displacement control, ``arclength`` by MGDCM arc-length control
+(through limit points and snap-backs), ``results`` turns it into tables.
 """
 
 from __future__ import annotations
 
+from .arclength import ArcLengthOptions, ArcLengthResult, arclength_stretch, limit_points
 from .elements import BarSet, ElementValues, HingeSet, bar_energy, dihedral_angles, hinge_energy
 from .model import TIE_MODELS, SpringModel, Stiffness, build_model, free_state_z
 from .newton import Increment, PathConvergenceError, PathResult, SolverOptions, relax, stretch
@@ -16,6 +18,8 @@ simulate_stretch = stretch  # public alias: ``origami_spring.simulate_stretch(mo
 __all__ = [
     "CSV_COLUMNS",
     "TIE_MODELS",
+    "ArcLengthOptions",
+    "ArcLengthResult",
     "BarSet",
     "ElementValues",
     "HingeSet",
@@ -25,11 +29,13 @@ __all__ = [
     "SolverOptions",
     "SpringModel",
     "Stiffness",
+    "arclength_stretch",
     "bar_energy",
     "build_model",
     "dihedral_angles",
     "free_state_z",
     "hinge_energy",
+    "limit_points",
     "path_table",
     "relax",
     "simulate_stretch",

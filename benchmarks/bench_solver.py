@@ -7,6 +7,8 @@ Run: ``.venv/bin/python benchmarks/bench_solver.py [--quick]``
    dofs, Newton iterations, wall time, time per iteration; sparse LU against the dense LU baseline
    in the same run.
 3. Scaling of the time per Newton iteration with n = 4, 8, 16, 32, 64 (IOS-4, 10 % stretch).
+4. Arc-length (MGDCM): IOS-4 n = 8 to z~ = 0.8 in 50 nominal arc-length increments: increments,
+   iterations, cuts, snap-backs jumped, wall time.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import sys
 import time
 
 from origami_spring import Design
+from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
 from origami_spring.solver.model import build_model
 from origami_spring.solver.newton import PathConvergenceError, PathResult, SolverOptions, stretch
 from origami_spring.solver.results import snap_throughs
@@ -79,6 +82,22 @@ def main(quick: bool = False) -> None:
             f"{n:3d} {r.model.n_dofs:6d} {its:5d} {wall:7.2f} {1e3 * wall / its:7.2f} "
             f"{100 * t.assembly_s / t.total_s:9.1f} {100 * t.solve_s / t.total_s:7.1f}"
         )
+
+    print("\n# 4. arc-length (MGDCM): IOS-4 r0=10 n=8 to z~ 0.8, 50 nominal increments")
+    d = Design.from_type("IOS-4", r0_mm=10.0, cells=8)
+    model = build_model(d)
+    t0 = time.perf_counter()
+    arc = arclength_stretch(model, _full_stretch_mm(d), ArcLengthOptions(steps=50))
+    wall = time.perf_counter() - t0
+    p = arc.path
+    n_max = sum(1 for lp in limit_points(p) if lp.kind == "force maximum")
+    print(
+        f"increments {len(p.increments) - 1} newton_its {p.newton_iterations} relax_its {p.relax_iterations} "
+        f"cuts {p.cuts} wall {wall:.2f} s  force limit points {n_max}  jumps {len(arc.jumps)}  "
+        f"final {p.increments[-1].stretch_mm:.2f} mm {p.increments[-1].force_N:.2f} N"
+    )
+    for j in arc.jumps:
+        print(f"  snap-back jumped at {j.monitor_before_mm:7.2f} mm: force {j.load_before:.3f} -> {j.load_after:.3f} N")
 
 
 if __name__ == "__main__":

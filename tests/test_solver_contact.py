@@ -1,0 +1,259 @@
+"""Facet interpenetration check and penalty contact of the structural solver (issue 5, item 5)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from origami_spring import Design
+from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
+from origami_spring.solver.contact import (
+    ContactLaw,
+    box_pairs,
+    contact_energy,
+    facet_triangles,
+    interpenetrations,
+    triangle_candidate_pairs,
+    triangles_intersect,
+)
+from origami_spring.solver.model import build_model
+from origami_spring.solver.newton import SolverOptions, stretch
+from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
+
+UNIT = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+
+
+def _hit(a: list[list[float]], b: list[list[float]]) -> bool:
+    h1, _, _ = triangles_intersect(np.array([a]), np.array([b]))
+    h2, _, _ = triangles_intersect(np.array([b]), np.array([a]))
+    assert h1[0] == h2[0]  # symmetric
+    return bool(h1[0])
+
+
+@pytest.mark.parametrize(
+    ("other", "expected"),
+    [
+        ([[0.2, 0.2, -1.0], [0.2, 0.2, 1.0], [0.3, 0.3, 1.0]], True),  # crossing: pierces the interior
+        ([[0.3, -0.5, -1.0], [0.3, -0.5, 1.0], [0.3, 2.0, -1.0]], True),  # crossing through two edges
+        ([[0.2, 0.2, 0.0], [0.2, 0.2, 1.0], [0.3, 0.3, 1.0]], False),  # touching with a vertex
+        ([[0.1, 0.1, 0.0], [0.4, 0.1, 0.0], [0.2, 0.2, 1.0]], False),  # touching with an edge (lies on it)
+        ([[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]], False),  # disjoint, parallel
+        ([[2.0, 2.0, -1.0], [2.0, 2.0, 1.0], [3.0, 3.0, 1.0]], False),  # disjoint, crossing the plane outside
+        ([[0.1, 0.1, 0.0], [1.0, 0.1, 0.0], [0.1, 1.0, 0.0]], True),  # coplanar overlap
+        ([[0.1, 0.1, 0.0], [0.3, 0.1, 0.0], [0.1, 0.3, 0.0]], True),  # coplanar, contained
+        ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]], False),  # coplanar, side by side (shared edge)
+        ([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]], False),  # shared edge, folded at 90 deg
+        ([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 1e-9]], True),  # shared edge, folded shut onto it
+        ([[0.0, 0.0, 0.0], [-1.0, 0.0, 0.5], [0.0, -1.0, -0.5]], False),  # shared vertex only
+        ([[0.2, 0.2, -1.0], [0.2, 0.2, 1.0], [0.2, 0.2, 0.5]], False),  # degenerate (a segment)
+    ],
+)
+def test_triangle_intersection_hand_cases(other: list[list[float]], expected: bool) -> None:
+    assert _hit(UNIT, other) is expected
+
+
+def test_intersection_tolerance_separates_touching_from_crossing() -> None:
+    tol = TRIANGLE_INTERSECTION_TOL_MM
+    dipped = [[0.2, 0.2, -10 * tol], [0.2, 0.2, 1.0], [0.3, 0.3, 1.0]]
+    grazing = [[0.2, 0.2, -0.1 * tol], [0.2, 0.2, 1.0], [0.3, 0.3, 1.0]]
+    assert _hit(UNIT, dipped) and not _hit(UNIT, grazing)
+    _, length, depth = triangles_intersect(np.array([UNIT]), np.array([dipped]))
+    assert depth[0] == pytest.approx(10 * tol, rel=1e-3) and length[0] > 0
+
+
+def _segment_hits_triangle(p: np.ndarray, q: np.ndarray, t: np.ndarray) -> bool:
+    """Reference: does the open segment p-q cross the triangle t (Moller-Trumbore)?"""
+    e1, e2, d = t[1] - t[0], t[2] - t[0], q - p
+    h = np.cross(d, e2)
+    a = float(e1 @ h)
+    if abs(a) < 1e-12:
+        return False
+    s = p - t[0]
+    u = float(s @ h) / a
+    qv = np.cross(s, e1)
+    v = float(d @ qv) / a
+    w = float(e2 @ qv) / a
+    return 0 < u < 1 and 0 < v < 1 - u and 0 < w < 1
+
+
+def _reference_hit(a: np.ndarray, b: np.ndarray) -> bool:
+    edges = ((0, 1), (1, 2), (2, 0))
+    return any(_segment_hits_triangle(a[i], a[j], b) for i, j in edges) or any(
+        _segment_hits_triangle(b[i], b[j], a) for i, j in edges
+    )
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_intersection_matches_edge_piercing_reference_on_random_pairs(seed: int) -> None:
+    """In general position two triangles intersect iff an edge of one pierces the other."""
+    rng = np.random.default_rng(seed)
+    a = rng.normal(size=(60, 3, 3))
+    b = rng.normal(size=(60, 3, 3)) * 0.8 + rng.normal(size=(60, 1, 3)) * 0.5
+    hit, _, _ = triangles_intersect(a, b)
+    ref = np.array([_reference_hit(a[i], b[i]) for i in range(60)])
+    np.testing.assert_array_equal(hit, ref)
+
+
+def _brute_box_pairs(lo: np.ndarray, hi: np.ndarray) -> set[tuple[int, int]]:
+    n = lo.shape[0]
+    return {
+        (i, j) for i in range(n) for j in range(i + 1, n) if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i])
+    }
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 60), st.booleans())
+def test_sweep_broad_phase_equals_brute_force(seed: int, n: int, snap: bool) -> None:
+    rng = np.random.default_rng(seed)
+    lo = rng.uniform(0, 10, size=(n, 3))
+    hi = lo + rng.uniform(0, 3, size=(n, 3))
+    if snap:  # integer boxes: many exactly touching faces and duplicates
+        lo, hi = np.round(lo), np.round(hi)
+    pairs = box_pairs(lo, hi)
+    assert {(int(i), int(j)) for i, j in pairs} == _brute_box_pairs(lo, hi)
+    assert len({(int(i), int(j)) for i, j in pairs}) == pairs.shape[0]
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_broad_plus_exact_phase_equals_brute_force_on_triangle_soups(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    x = rng.uniform(0, 6, size=(45, 3))
+    tris = np.array([rng.choice(45, size=3, replace=False) for _ in range(40)], dtype=np.int64)
+    cand = triangle_candidate_pairs(x, tris)
+    hit, _, _ = triangles_intersect(x[tris[cand[:, 0]]], x[tris[cand[:, 1]]])
+    fast = {(int(i), int(j)) for i, j in cand[hit]}
+    i, j = np.triu_indices(tris.shape[0], 1)
+    share = np.any(tris[i][:, :, None] == tris[j][:, None, :], axis=(1, 2))
+    i, j = i[~share], j[~share]
+    brute_hit, _, _ = triangles_intersect(x[tris[i]], x[tris[j]])
+    assert fast == {(int(a), int(b)) for a, b in zip(i[brute_hit], j[brute_hit], strict=True)}
+
+
+def _fd_check(x: np.ndarray, pairs: np.ndarray, side: np.ndarray, law: ContactLaw) -> None:
+    e, g, h = contact_energy(x, pairs, side, law)
+    assert g is not None and h is not None
+    eps = 1e-6
+    g_fd, h_fd = np.zeros_like(g), np.zeros_like(h)
+    for k in range(12):
+        v, i = divmod(k, 3)
+        xp, xm = x.copy(), x.copy()
+        xp[pairs[:, v], i] += eps
+        xm[pairs[:, v], i] -= eps
+        ep, gp, _ = contact_energy(xp, pairs, side, law)
+        em, gm, _ = contact_energy(xm, pairs, side, law)
+        assert gp is not None and gm is not None
+        g_fd[:, k] = (ep - em) / (2 * eps)
+        h_fd[:, :, k] = (gp - gm) / (2 * eps)
+    gs = max(float(np.abs(g).max()), 1e-12)
+    hs = max(float(np.abs(h).max()), 1e-12)
+    # central differences err by ~ eps^2 kappa / d0 (phi''' = -2 kappa / d0): an absolute floor
+    floor = 10 * eps**2 * law.stiffness_N_per_mm / law.d0_mm
+    assert np.abs(g - g_fd).max() <= 1e-5 * gs + floor
+    assert np.abs(h - h_fd).max() <= 1e-4 * hs + floor / eps**0.5
+    np.testing.assert_allclose(h, h.transpose(0, 2, 1), atol=1e-9 * hs)
+
+
+def _node_over_triangles(rng: np.random.Generator, m: int, gap: np.ndarray, bary_lo: float) -> tuple:
+    tri = rng.normal(size=(m, 3, 3))
+    w = rng.dirichlet([1, 1, 1], size=m) * (1 - 3 * bary_lo) + bary_lo
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    side = rng.choice([-1.0, 1.0], size=m)
+    p = np.einsum("pv,pvi->pi", w, tri) + (side * gap)[:, None] * n
+    x = np.empty((4 * m, 3))
+    x[0::4], x[1::4], x[2::4], x[3::4] = p, tri[:, 0], tri[:, 1], tri[:, 2]
+    return x, np.arange(4 * m).reshape(m, 4), side
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_contact_gradient_and_hessian_match_finite_differences(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    law = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=170.0)
+    # inside, in the edge fade (barycentric within +-delta of 0), and through the plane (g < 0)
+    x, pairs, side = _node_over_triangles(rng, 40, rng.uniform(-0.03, 0.045, size=40), -0.06)
+    _fd_check(x, pairs, side, law)
+
+
+def test_contact_derivatives_near_the_threshold() -> None:
+    """phi is C2 at g = d0: FD agrees on both sides and energy, force and stiffness vanish there."""
+    rng = np.random.default_rng(7)
+    law = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=170.0)
+    for gap in (0.05 - 2e-4, 0.05 - 1e-5):
+        x, pairs, side = _node_over_triangles(rng, 20, np.full(20, gap), 0.1)
+        _fd_check(x, pairs, side, law)
+    x, pairs, side = _node_over_triangles(rng, 20, np.full(20, 0.05 - 1e-4), 0.1)
+    e, g, h = contact_energy(x, pairs, side, law)
+    assert g is not None and h is not None
+    assert np.all(e > 0) and np.all(e < 170 * 1e-12 / 0.15 * 1.01)  # kappa (d0-g)^3 / (3 d0)
+    x_out, pairs, side = _node_over_triangles(rng, 20, np.full(20, 0.05 + 1e-6), 0.1)
+    e, g, h = contact_energy(x_out, pairs, side, law)
+    assert g is not None and h is not None
+    assert np.all(e == 0) and np.all(g == 0) and np.all(h == 0)
+
+
+def test_contact_force_at_zero_gap_is_kappa_d0_along_the_normal() -> None:
+    law = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=200.0)
+    x = np.array([[0.25, 0.25, 0.0], *UNIT])
+    e, g, _ = contact_energy(x, np.array([[0, 1, 2, 3]]), np.array([1.0]), law)
+    assert g is not None
+    assert e[0] == pytest.approx(200.0 * 0.05**2 / 3)
+    np.testing.assert_allclose(g[0, :3], [0.0, 0.0, -200.0 * 0.05], atol=1e-12)  # dU/dz: pushes up
+    np.testing.assert_allclose(g.reshape(4, 3).sum(axis=0), 0.0, atol=1e-12)  # no net force
+
+
+def test_free_state_and_stretch_counts_are_recorded_per_increment() -> None:
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    tris, facet = facet_triangles(m)
+    assert tris.shape == (m.facet_nodes.size, 3) and facet.max() == m.facet_nodes.shape[0] - 1
+    r = stretch(m, 8.0, SolverOptions(steps=8))
+    cols = path_table(r)
+    assert CSV_COLUMNS[-2:] == ("hinge_pass_through", "energy_contact_mJ")
+    assert CSV_COLUMNS[CSV_COLUMNS.index("converged") + 1] == "interpenetrations"
+    for inc, count in zip(r.increments, cols["interpenetrations"], strict=True):
+        assert interpenetrations(m, inc.x).count == count
+    s = summary(r)
+    json.dumps(s)
+    assert {"worst_pairs", "pairs_of_non_adjacent_facets", "z_range"} <= set(s["interpenetration"])  # type: ignore[arg-type]
+
+
+def _compress_to_half_z0(contact: bool) -> tuple:
+    d = Design.from_type("IOS-4", cells=2)
+    m = build_model(d)
+    lam, _ = d.lambda_for_paper_description
+    return stretch(m, -0.5 * m.z0 * lam * d.l_f_mm, SolverOptions(steps=20, contact=contact)), m
+
+
+def test_ios4_n2_compressed_to_half_z0_with_contact_never_interpenetrates() -> None:
+    r, m = _compress_to_half_z0(True)
+    cols = path_table(r)
+    assert r.complete and all(i.converged for i in r.increments)
+    assert cols["z"][-1] == pytest.approx(0.5 * m.z0, abs=1e-9)
+    assert cols["interpenetrations"].max() == 0 and cols["hinge_pass_through"].max() == 0
+    assert cols["energy_contact_mJ"].max() > 0  # contact did work
+
+
+def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None:
+    """Measured: without contact the facets pass through each other (> 30 fan-triangle pairs)."""
+    r, _ = _compress_to_half_z0(False)
+    cols = path_table(r)
+    assert cols["interpenetrations"].max() > 30 and cols["hinge_pass_through"].max() > 0
+
+
+def test_energy_balance_with_contact_on_within_1_percent() -> None:
+    """Work of the end force = stored energy gained, contact included (compression into contact)."""
+    d = Design.from_type("IOS-4", cells=2)
+    m = build_model(d)
+    r = stretch(m, -3.0, SolverOptions(steps=60, contact=True))
+    cols = path_table(r)
+    assert len(snap_throughs(r)) == 0 and cols["energy_contact_mJ"][-1] > 0
+    w = np.r_[0.0, [i.stretch_mm for i in r.increments[1:]]]
+    work = float(np.trapezoid(cols["force_N"], w))
+    stored = [i.energy.total_mJ for i in r.increments]
+    assert work == pytest.approx(stored[-1] - stored[0], rel=0.01)

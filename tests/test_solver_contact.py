@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import csv
 import json
 
 import numpy as np
@@ -10,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from origami_spring import Design
+from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
 from origami_spring.solver.contact import (
     ContactLaw,
@@ -101,9 +103,7 @@ def test_intersection_matches_edge_piercing_reference_on_random_pairs(seed: int)
 
 def _brute_box_pairs(lo: np.ndarray, hi: np.ndarray) -> set[tuple[int, int]]:
     n = lo.shape[0]
-    return {
-        (i, j) for i in range(n) for j in range(i + 1, n) if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i])
-    }
+    return {(i, j) for i in range(n) for j in range(i + 1, n) if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i])}
 
 
 @settings(max_examples=40, deadline=None)
@@ -136,7 +136,7 @@ def test_broad_plus_exact_phase_equals_brute_force_on_triangle_soups(seed: int) 
 
 
 def _fd_check(x: np.ndarray, pairs: np.ndarray, side: np.ndarray, law: ContactLaw) -> None:
-    e, g, h = contact_energy(x, pairs, side, law)
+    _, g, h = contact_energy(x, pairs, side, law)
     assert g is not None and h is not None
     eps = 1e-6
     g_fd, h_fd = np.zeros_like(g), np.zeros_like(h)
@@ -198,6 +198,13 @@ def test_contact_derivatives_near_the_threshold() -> None:
     assert np.all(e == 0) and np.all(g == 0) and np.all(h == 0)
 
 
+def test_contact_distance_option_is_validated() -> None:
+    from origami_spring.errors import InvalidParameterError
+
+    with pytest.raises(InvalidParameterError, match="contact_distance_mm"):
+        SolverOptions(contact=True, contact_distance_mm=-1.0)
+
+
 def test_contact_force_at_zero_gap_is_kappa_d0_along_the_normal() -> None:
     law = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=200.0)
     x = np.array([[0.25, 0.25, 0.0], *UNIT])
@@ -230,13 +237,27 @@ def _compress_to_half_z0(contact: bool) -> tuple:
     return stretch(m, -0.5 * m.z0 * lam * d.l_f_mm, SolverOptions(steps=20, contact=contact)), m
 
 
-def test_ios4_n2_compressed_to_half_z0_with_contact_never_interpenetrates() -> None:
-    r, m = _compress_to_half_z0(True)
-    cols = path_table(r)
-    assert r.complete and all(i.converged for i in r.increments)
-    assert cols["z"][-1] == pytest.approx(0.5 * m.z0, abs=1e-9)
-    assert cols["interpenetrations"].max() == 0 and cols["hinge_pass_through"].max() == 0
-    assert cols["energy_contact_mJ"].max() > 0  # contact did work
+def test_cli_ios4_n2_compressed_to_half_z0_with_contact_never_interpenetrates(tmp_path) -> None:
+    """IOS-4 n = 2 from z~0 = 0.242 (Table S2) to z~0/2 with --contact: every increment converged, no
+    intersecting fan triangles and no hinge through flat; the penalty did work."""
+    out, js = tmp_path / "c.csv", tmp_path / "c.json"
+    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.121", "--steps", "20", "--contact", "-q"]
+    assert main([*args, "-o", str(out), "--summary", str(js)]) == 0
+    rows = list(csv.DictReader(out.open()))
+    assert tuple(rows[0]) == CSV_COLUMNS and all(r["converged"] == "true" for r in rows)
+    assert float(rows[-1]["z"]) == pytest.approx(0.121, abs=1e-9)
+    assert all(r["interpenetrations"] == "0" and r["hinge_pass_through"] == "0" for r in rows)
+    assert max(float(r["energy_contact_mJ"]) for r in rows) > 0
+    s = json.loads(js.read_text())
+    assert s["contact"] is True and s["interpenetration"]["increments_with_interpenetration"] == 0
+
+
+def test_cli_contact_options_are_validated(tmp_path, capsys) -> None:
+    out = tmp_path / "x.csv"
+    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.2", "-q", "-o", str(out)]
+    assert main([*args, "--contact", "--contact-distance", "0"]) == EXIT_BAD_INPUT
+    assert "invalid --contact-distance" in capsys.readouterr().err
+    assert not out.exists()
 
 
 def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None:
@@ -247,9 +268,20 @@ def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None
 
 
 def test_energy_balance_with_contact_on_within_1_percent() -> None:
-    """Work of the end force = stored energy gained, contact included (compression into contact)."""
-    d = Design.from_type("IOS-4", cells=2)
-    m = build_model(d)
+    """Work of the end force = stored energy gained, contact included (compression into contact).
+
+    d0 = 1 mm so that the penalty carries most of the energy (> 80 %); the default 0.5 t case is
+    checked too (there contact stores < 0.1 % of the energy before the first snap).
+    """
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    r = stretch(m, -1.5, SolverOptions(steps=30, contact=True, contact_distance_mm=1.0))
+    cols = path_table(r)
+    assert len(snap_throughs(r)) == 0
+    assert cols["energy_contact_mJ"][-1] > 0.8 * r.increments[-1].energy.total_mJ
+    w = np.r_[0.0, [i.stretch_mm for i in r.increments[1:]]]
+    work = float(np.trapezoid(cols["force_N"], w))
+    stored = [i.energy.total_mJ for i in r.increments]
+    assert work == pytest.approx(stored[-1] - stored[0], rel=0.01)
     r = stretch(m, -3.0, SolverOptions(steps=60, contact=True))
     cols = path_table(r)
     assert len(snap_throughs(r)) == 0 and cols["energy_contact_mJ"][-1] > 0

@@ -75,6 +75,14 @@ def simulate(
     summary_path: Path | None = typer.Option(None, "--summary", help="JSON summary."),
     mesh_path: Path | None = typer.Option(None, "--mesh", help="Deformed mesh with per-facet energy colours."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
+    contact: bool = typer.Option(
+        False,
+        "--contact/--no-contact",
+        help="Node-triangle penalty contact between facets (needed to compress below z~0); default off.",
+    ),
+    contact_distance: float | None = typer.Option(
+        None, "--contact-distance", help="Onset gap d0 of the penalty contact, mm (default 0.5 t)."
+    ),
 ) -> None:
     """Stretch a spring with the bar-and-hinge solver (Newton; displacement or arc-length control).
 
@@ -136,7 +144,11 @@ def simulate(
             f"{displacement:.1f} mm",
             f"at most the unfolded ribbon length l_f = {design.l_f_mm:.1f} mm (full extension)",
         )
-    opts = SolverOptions(steps=steps, twist=twist)
+    if contact and control == "arclength":
+        raise invalid("--contact", "--control arclength", "--contact with --control displacement only")
+    if contact_distance is not None and not (math.isfinite(contact_distance) and contact_distance > 0):
+        raise invalid("--contact-distance", contact_distance, "a positive length, mm")
+    opts = SolverOptions(steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance)
     jumps_text = ""
     with Progress(
         TextColumn(f"{design.name} {tie}"),

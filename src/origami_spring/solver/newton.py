@@ -35,7 +35,7 @@ from numpy.typing import NDArray
 
 from ..errors import ConvergenceError, invalid
 from .assembly import Assembler, EnergyParts
-from .contact import CONTACT_REFRESHES, ContactAssembler, interpenetrations
+from .contact import CONTACT_REFRESHES, ContactAssembler, ContactLaw, interpenetrations
 from .elements import BarSet, dihedral_angles
 from .model import SpringModel
 
@@ -82,6 +82,7 @@ class SolverOptions:
     linear_solver : "splu" (sparse, MMD_AT_PLUS_A ordering) or "dense" (LAPACK LU; baseline).
     relax_steps : int, nominal increments of the rest-length ramp that relaxes the start.
     contact : bool, add the node-triangle penalty contact of :mod:`.contact` (default off).
+    contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
     """
 
     steps: int = 50
@@ -92,6 +93,7 @@ class SolverOptions:
     linear_solver: str = "splu"
     relax_steps: int = 4
     contact: bool = False
+    contact_distance_mm: float | None = None
 
     def __post_init__(self) -> None:
         if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 1:
@@ -104,6 +106,10 @@ class SolverOptions:
             raise invalid("residual_tol_N", self.residual_tol_N, "a positive number of N")
         if not (0 < self.min_increment_ratio <= 1):
             raise invalid("min_increment_ratio", self.min_increment_ratio, "a number in (0, 1]")
+        if self.contact_distance_mm is not None and not (
+            math.isfinite(self.contact_distance_mm) and self.contact_distance_mm > 0
+        ):
+            raise invalid("contact_distance_mm", self.contact_distance_mm, "a positive length, mm, or None (0.5 t)")
         if self.max_iterations < 1 or self.relax_steps < 1:
             raise invalid("max_iterations/relax_steps", (self.max_iterations, self.relax_steps), "integers >= 1")
 
@@ -383,7 +389,10 @@ def with_contact(
 
     Returns the contact assembler, the free state (N, 3) mm and the Newton iterations used.
     """
-    casm = ContactAssembler.wrap(asm)
+    law = ContactLaw.for_model(asm.model)
+    if opts.contact_distance_mm is not None:
+        law = replace(law, d0_mm=opts.contact_distance_mm)
+    casm = ContactAssembler.wrap(asm, law)
     casm.contact.rebuild(x_free, x_free, margin_mm=casm.contact.law.d0_mm)
     sup = supports(asm.model, x_free, "free", axial_free=True)
     relax_opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))

@@ -63,7 +63,9 @@ def curve(
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str = typer.Option("0:0.9:46", "--z", help="START:STOP:COUNT (inclusive) or one value."),
+    z: str = typer.Option(
+        "0:0.9:46", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
+    ),
     csv_path: Path | None = typer.Option(None, "--csv", help="Write CSV here (default: standard output)."),
 ) -> None:
     """Every quantity over a range of z~ as CSV (twist and length in both descriptions)."""
@@ -98,7 +100,7 @@ def mesh(
 
 @app.command()
 def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder.")) -> None:
-    """The default job: shape curves of IOS-4/6/8 (CSV + plot) into a folder."""
+    """Shape curves of IOS-4/6/8 (CSV + plot) into a folder (`make demo` runs `reproduce`)."""
     from ..design import Design
 
     out.mkdir(parents=True, exist_ok=True)

@@ -30,6 +30,7 @@ from ..robots.pos import ParallelOrigamiSpring
 from ..robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
 from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z, parse_z_range
 
+Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
 _PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
@@ -54,16 +55,28 @@ def _eject_line(e: Ejection) -> str:
 
 @app.command("eject")
 def eject_cmd(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP + " Also POS, or ALL for the ranking."),
+    type_name: str = typer.Argument(
+        ...,
+        metavar="TYPE",
+        help=TYPE_HELP + " Also POS, or ALL for the ranking (the paper's springs, r0 = 10 mm, n = 8).",
+    ),
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    mu: float = typer.Option(DEFAULT_MU, "--mu", help="Friction coefficient (the paper gives none; 0.3 assumed)."),
+    mu: float = typer.Option(
+        DEFAULT_MU, "--mu", help="Friction coefficient mu, dimensionless (the paper gives none; 0.3 assumed)."
+    ),
     projectile_g: float = typer.Option(DEFAULT_PROJECTILE_G, "--projectile-g", help="Projectile mass m, g."),
     efficiency: float = typer.Option(1.0, "--efficiency", help="Efficiency eta of the energy variant, (0, 1]."),
-    spring_mass_g: float | None = typer.Option(None, "--spring-mass-g", help="Spring mass M, g (default S3/sheet)."),
-    z0: float | None = typer.Option(None, "--z0", help="Free extension z~0 (default Table S2)."),
-    kc: float | None = typer.Option(None, "--kc", help="Compression constant k_c, N/mm (default Table S2)."),
+    spring_mass_g: float | None = typer.Option(
+        None,
+        "--spring-mass-g",
+        help="Spring mass M, g (default Table S3 for the paper's springs, else the sheet mass).",
+    ),
+    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
+    kc: float | None = typer.Option(
+        None, "--k-c", "--kc", help="Compression constant k_c of Eq. (6), N/mm (default Table S2)."
+    ),
     description: str = typer.Option("paper", "--description", help=DESC_HELP),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
 ) -> None:
@@ -114,8 +127,8 @@ def crawl_cmd(
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
     cycles: int = typer.Option(5, "--cycles", help="Number of crawl cycles N >= 1."),
-    target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio reached by each stretch."),
-    z0: float | None = typer.Option(None, "--z0", help="Free extension z~0 (default Table S2)."),
+    target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio z~ reached by each stretch, in (z~0, 1)."),
+    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
     recovery_ratio: float = typer.Option(1.0, "--recovery-ratio", help="Recovery ratio rho in [0, 1]."),
     fit_free: str | None = typer.Option(
         None, "--fit-free", help="Measured free extensions 'f0,f1,...' (Fig. 5a) to fit rho instead."
@@ -183,11 +196,17 @@ def transform_cmd(
     side: float | None = typer.Option(None, "--side", help="Square side a, mm (default 10: z = 96.4 z~)."),
     cells: int = typer.Option(4, "--cells", "-n", help="Unit cells n of each half (4 in the paper)."),
     wheel_radius: float = typer.Option(20.0, "--wheel-radius", help="Wheel radius R, mm."),
-    z: str = typer.Option("0:0.9:10", "--z", help="START:STOP:COUNT (inclusive) or one value."),
-    box_until_z: float = typer.Option(DEFAULT_BOX_UNTIL_Z, "--box-until-z", help="Closed box up to this z~."),
-    car_from_z: float = typer.Option(DEFAULT_CAR_FROM_Z, "--car-from-z", help="Car from this z~ on."),
+    z: str = typer.Option(
+        "0:0.9:10", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
+    ),
+    box_until_z: float = typer.Option(
+        DEFAULT_BOX_UNTIL_Z, "--box-until-z", help="Closed box up to this z~ (an assumption: Fig. 6c gives no number)."
+    ),
+    car_from_z: float = typer.Option(
+        DEFAULT_CAR_FROM_Z, "--car-from-z", help="Car from this z~ on (an assumption: Fig. 6c gives no number)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
-    plot: Path | None = typer.Option(None, "--plot", help="Write the rotation plot (Fig. 6) here."),
+    plot: Path | None = typer.Option(None, "--plot", help="Write the rotation plot (Fig. 6) here (.png/.pdf/.svg)."),
 ) -> None:
     """Transformer (Fig. 6): rotation of the middle vs extension, rolling distance, configurations."""
     for name, value in (("--r0", r0), ("--side", side)):

@@ -58,7 +58,7 @@ def simulate(
     ),
     twist: str = typer.Option("free", "--twist", help="Rotation of the top end: free (twist) or locked (torque)."),
     tie: str = typer.Option("vertices", "--tie", help="How ribbons are joined: vertices or creases."),
-    z0: float | None = typer.Option(None, "--z0", help="Free state z~0 (default Table S2)."),
+    z0: float | None = typer.Option(None, "--z0", help="Free extension ratio z~0 in (0, 1) (default Table S2)."),
     youngs: float | None = typer.Option(None, "--youngs-modulus", help="E, MPa (default 1738.3, Note S3)."),
     poisson: float | None = typer.Option(None, "--poisson", help="Poisson ratio (default 0.3)."),
     thickness: float | None = typer.Option(None, "--thickness", help="Sheet thickness t, mm (default 0.1)."),
@@ -69,7 +69,9 @@ def simulate(
         None, "--crease-stiffness", help="Crease stiffness per unit length, N/rad (overrides L*)."
     ),
     calibrate: bool = typer.Option(
-        False, "--calibrate", help="Fit the crease stiffness to Table S2's Eq. 8 force curve on [z~0, 0.6] first."
+        False,
+        "--calibrate",
+        help="Fit the crease stiffness to Table S2's Eq. 8 force curve for z~ from z~0 to 0.6 first.",
     ),
     output: Path = typer.Option(..., "-o", "--output", help="Per-increment CSV."),
     summary_path: Path | None = typer.Option(None, "--summary", help="JSON summary."),

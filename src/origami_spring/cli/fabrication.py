@@ -45,7 +45,7 @@ def pattern(
     glue_tab: bool = typer.Option(False, "--glue-tab", help="Add glue tabs on the base polygons (ribbons 1..k-1)."),
     tab_depth: float | None = typer.Option(None, "--tab-depth", help="Glue-tab depth, mm (default 0.4 a; < a/2)."),
     z: str = typer.Option("0", "--z", help="z~ of the FOLD folded frame and fold angles (0 = folded flat)."),
-    ribbon: int | None = typer.Option(None, "--ribbon", help="Export only this ribbon (0-based)."),
+    ribbon: int | None = typer.Option(None, "--ribbon", help="Export only this ribbon (0-based: 0 ... k-1)."),
 ) -> None:
     """True-scale crease pattern of every ribbon (SVG, DXF, PDF on A4/Letter, FOLD 1.2)."""
     design = design_from_options(type_name, r0, side, cells)
@@ -94,7 +94,7 @@ def animate(
     to: str = typer.Option(..., "--to", help="Final extension ratio z~ in [0, 1) (the stretch starts at 0)."),
     output: Path = typer.Option(..., "-o", "--output", help="Output file: .gif, or .mp4 when ffmpeg is installed."),
     frames: int = typer.Option(30, "--frames", help="Frames from z~ = 0 to --to (2 ... 1000)."),
-    fps: float = typer.Option(15.0, "--fps", help="Frames per second."),
+    fps: float = typer.Option(15.0, "--fps", help="Frames per second, 0.5 ... 60."),
     no_return: bool = typer.Option(False, "--no-return", help="Stop at --to instead of returning to 0."),
     views: str = typer.Option("iso,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
     size: str = typer.Option("960x540", "--size", help="Frame size WIDTHxHEIGHT, pixels."),
@@ -118,7 +118,7 @@ def plot(
     quantity: list[str] = typer.Option(
         ["radius", "twist", "omega1"], "--quantity", "-q", help="Repeatable: " + ", ".join(QUANTITIES)
     ),
-    z_max: str = typer.Option("0.95", "--z-max", help="Largest z~ on the x axis."),
+    z_max: str = typer.Option("0.95", "--z-max", help="Largest z~ on the x axis, in (0, 1)."),
     output: Path = typer.Option(..., "-o", "--output", help="Output file: .png, .pdf or .svg."),
 ) -> None:
     """Curves vs z~ (r/r0, twist in both descriptions, folding angles), one panel per quantity."""

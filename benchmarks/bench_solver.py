@@ -97,7 +97,7 @@ def main(quick: bool = False) -> None:
         f"final {p.increments[-1].stretch_mm:.2f} mm {p.increments[-1].force_N:.2f} N"
     )
     for j in arc.jumps:
-        print(f"  snap-back jumped at {j.monitor_before_mm:7.2f} mm: force {j.load_before:.3f} -> {j.load_after:.3f} N")
+        print(f"  jump ({j.reason}) at {j.monitor_before_mm:7.2f} mm: {j.load_before:.3f} -> {j.load_after:.3f} N")
 
 
 if __name__ == "__main__":

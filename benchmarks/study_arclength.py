@@ -73,7 +73,7 @@ def main() -> None:
             _, _, k = asm.gradient_and_tangent(x)
             neg = negative_pivots((sup.basis.T @ k @ sup.basis).tocsc())
             print(
-                f"  jump at {j.monitor_before_mm:7.2f} mm: {j.load_before:8.3f} -> {j.load_after:8.3f} N "
+                f"  jump ({j.reason}) at {j.monitor_before_mm:7.2f} mm: {j.load_before:8.3f} -> {j.load_after:8.3f} N "
                 f"(to {j.monitor_after_mm:.2f} mm; negative eigenvalues before: {neg})"
             )
         w_a = np.array([i.stretch_mm for i in arc.increments])

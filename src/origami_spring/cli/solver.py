@@ -172,8 +172,8 @@ def simulate(
                 result = arc.path
                 turns = limit_points(result)
                 n_max = sum(1 for lp in turns if lp.kind == "force maximum")
-                jumps_text = f", {n_max} force limit points, {len(arc.jumps)} snap-backs jumped" + "".join(
-                    f" (at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
+                jumps_text = f", {n_max} force limit points, {len(arc.jumps)} jumps" + "".join(
+                    f" ({j.reason} at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
                     for j in arc.jumps
                 )
             else:

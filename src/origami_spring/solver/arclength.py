@@ -21,7 +21,9 @@ predictor (j = 1, du_r = 0)::
     dlambda^1_i = s_i |dlambda_1| sqrt(GSP_i) c_i
 
 with ``dlambda_1`` the first increment's load step and ``c_i`` the adaptive step ratio (halved after
-a failed increment, grown back after easy ones, in [min_increment_ratio, 1]); the sign flips where
+a failed increment or one whose corrector moved further than the predictor step (it has wandered,
+e.g. onto another branch near a bifurcation), grown back after easy ones, in
+[min_increment_ratio, 1]); the sign flips where
 the predictor direction reverses, i.e. past a limit point, and GSP shrinks the load step where the
 structure softens. Corrector (j >= 2; the iterative change stays orthogonal to the first
 predictor of the increment, the "modified" constraint of Leon et al. 2011)::
@@ -31,12 +33,22 @@ predictor of the increment, the "modified" constraint of Leon et al. 2011)::
 
 The first load step is chosen so that the first increment moves the end by ``target / steps``:
 ``dlambda_1 = (target / steps) / (e . K^{-1} p)`` at the free state, ``e`` the end-displacement
-functional. The run stops at the first converged increment past the target end displacement; the
-crossing is then landed exactly on the target by a displacement-constrained corrector
+functional; if the first converged increment moves the end by less than half or more than twice
+that (a near-singular start: K^{-1} p is dominated by a soft mode the corrector removes),
+``dlambda_1`` is rescaled once by the ratio (at most 10x). With ``turn_back="jump"`` (default), a
+path that turns back in end displacement by more than one nominal step (a snap-back or a branch
+returning towards the start), or an increment that fails at the minimum step ratio (a critical
+point MGDCM cannot pass), is left by a jump: displacement control's energy-minimising Newton finds
+a stable state half a nominal step beyond the furthest point, the returning points are dropped,
+the jump is recorded (:class:`Jump`) and MGDCM restarts there (calibrated afresh).
+
+The run stops at the first converged increment past the target end displacement; the crossing is
+then landed exactly on the target by a displacement-constrained corrector
 (``dlambda = (target - e.q - e.du_r) / (e.du_p)``), so the last row sits at the target.
 
-Only converged increments are recorded; an increment that fails at the minimum step ratio, or a
-path that has not reached the target within ``max_increments``, raises
+Only converged increments are recorded; an increment that fails at the minimum step ratio (with
+``turn_back="trace"`` or without a jump solver), a jump that finds no stable state, or a path that
+has not reached the target within ``max_increments``, raises
 :class:`~origami_spring.solver.newton.PathConvergenceError` carrying the converged increments.
 """
 
@@ -88,6 +100,12 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 TURN_BACK_MODES: tuple[str, ...] = ("jump", "trace")
+#: An increment whose corrector moved further than this times the predictor step is cut.
+WANDER_FACTOR: float = 1.0
+#: The first increment after a (re)start should move the end by ratio * nominal; outside this band
+#: of moved / expected the arc length is rescaled (by at most CALIBRATION_CLIP either way).
+CALIBRATION_BAND: tuple[float, float] = (0.5, 2.0)
+CALIBRATION_CLIP: float = 10.0
 #: Reduced internal force (n,) N and tangent (n, n) N/mm at reduced coordinates q (n,) mm.
 ReducedSystem = Callable[[FloatArray], tuple[FloatArray, sp.csr_matrix]]
 
@@ -187,6 +205,8 @@ class Jump:
     index : int, the point after the jump (the point before it is ``index - 1``).
     monitor_before_mm, monitor_after_mm : float, end displacement before / after, mm.
     load_before, load_after : float, load factor before / after (N for the spring's end force).
+    reason : "snap-back" (the path turned back by more than a nominal step) or "stall" (MGDCM
+        failed at the minimum step ratio: a critical point it cannot pass).
     """
 
     index: int
@@ -194,6 +214,7 @@ class Jump:
     monitor_after_mm: float
     load_before: float
     load_after: float
+    reason: str
 
 
 @dataclass(frozen=True)
@@ -270,7 +291,8 @@ def trace_mgdcm(
     Returns
     -------
     ArcLengthTrace. Raises :class:`TraceError` (a :class:`PathConvergenceError` whose ``trace``
-    holds the converged points) when the minimum step fails, a jump fails, or ``max_increments`` is exhausted.
+    holds the converged points) when the minimum step fails (without a jump), a jump fails, or
+    ``max_increments`` is exhausted.
     """
     opts = options
     if not (math.isfinite(target_mm) and target_mm != 0.0):
@@ -291,20 +313,28 @@ def trace_mgdcm(
         up, _ = _solve2(k, p, f - lam * p, opts.linear_solver)
         return up
 
-    up0 = predictor(q0, lambda0)
-    compliance = float(monitor @ up0)
-    if not (math.isfinite(compliance) and compliance != 0.0):
-        raise TraceError(
-            "arc-length start: the reference load does not move the monitored end",
-            ArcLengthTrace((ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0),), (), 0, 0, False),
-        )
-    dlam1 = (target_mm / opts.steps) / compliance  # first load step: the end moves by target / steps
-    gsp_num = float(up0 @ up0)
     points = [ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0)]
     jumps: list[Jump] = []
-    q, lam, up_prev, sign = q0.copy(), lambda0, up0, 1.0
+    q, lam = q0.copy(), lambda0
+    dlam1, gsp_num, up_prev, sign = 0.0, 0.0, np.zeros_like(q0), 1.0
     ratio, total_its, cuts = 1.0, 0, 0
     best = 0  # index of the furthest point along the target direction
+
+    def failure(message: str) -> TraceError:
+        trace = ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, False)
+        return TraceError(f"{message}; {len(points)} converged points kept", trace)
+
+    def calibrate(qs: FloatArray, ls: float) -> None:
+        """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
+        nonlocal dlam1, gsp_num, up_prev, sign
+        up = predictor(qs, ls)
+        compliance = float(monitor @ up)
+        if not (math.isfinite(compliance) and compliance != 0.0):
+            raise failure("arc-length (re)start: the reference load does not move the monitored end")
+        dlam1 = sgn * nominal / compliance
+        gsp_num, up_prev, sign = float(up @ up), up, 1.0
+
+    calibrate(q0, lambda0)
 
     def attempt(c: float) -> tuple[FloatArray, float, int, float, FloatArray, float]:
         """One increment with step ratio c from (q, lam): (q, lam, its, res, du_p^1, sign)."""
@@ -314,6 +344,16 @@ def trace_mgdcm(
         s = sign * (1.0 if float(up_prev @ up1) >= 0.0 else -1.0)  # GSP sign: flips past a limit point
         dl = s * dlam1 * math.sqrt(gsp_num / float(up1 @ up1)) * c
         qn, ln = q + dl * up1, lam + dl
+        q_pred, step = qn.copy(), abs(dl) * float(np.linalg.norm(up1))
+        guarded = c > 2.0 * opts.min_increment_ratio
+
+        def accept(its: int, res: float) -> tuple[FloatArray, float, int, float, FloatArray, float]:
+            # the corrector wandered further than the step itself (e.g. onto another branch near a
+            # bifurcation): reject, the increment is cut (accepted at the smallest ratios)
+            if guarded and float(np.linalg.norm(qn - q_pred)) > WANDER_FACTOR * step:
+                raise _Diverged
+            return qn, ln, its, res, up1, s
+
         its = 1
         for j in range(2, opts.max_iterations + 1):
             f, k = system(qn)
@@ -321,7 +361,7 @@ def trace_mgdcm(
             if not math.isfinite(res):
                 raise _Diverged
             if res <= tol:
-                return qn, ln, its, res, up1, s
+                return accept(its, res)
             up, ur = _solve2(k, p, r, opts.linear_solver)
             denom = float(up1 @ up)
             if denom == 0.0 or not math.isfinite(denom):
@@ -332,7 +372,7 @@ def trace_mgdcm(
         f, _ = system(qn)
         _, res, tol = residual(f, ln)
         if res <= tol:
-            return qn, ln, its, res, up1, s
+            return accept(its, res)
         raise _Diverged
 
     def land(a: ArcLengthPoint, qb: FloatArray, lb: float, wb: float) -> ArcLengthPoint | None:
@@ -355,9 +395,31 @@ def trace_mgdcm(
             qn, ln = qn + dl * up + ur, ln + dl
         return None
 
-    def failure(message: str) -> TraceError:
-        trace = ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, False)
-        return TraceError(f"{message}; {len(points)} converged points kept", trace)
+    since_restart = 0  # converged increments since the (re)start
+
+    def jump_from(index: int, reason: str) -> None:
+        """Jump from points[index] to a stable state half a nominal step further; restart MGDCM there."""
+        nonlocal q, lam, best, ratio, since_restart
+        assert jump_solver is not None
+        b = points[index]
+        del points[index + 1 :]
+        jumped = jump_solver(b.q, b.monitor_mm + 0.5 * sgn * nominal)
+        if jumped is None:
+            raise failure(
+                f"jump across the {reason} at end displacement {b.monitor_mm - w0:.4f} mm "
+                f"(load factor {b.load_factor:.4g}) found no stable state"
+            )
+        q, lam = jumped
+        f, _ = system(q)
+        _, res, _ = residual(f, lam)
+        jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
+        points.append(jp)
+        jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam, reason))
+        if on_point is not None:
+            on_point(jp)
+        best = len(points) - 1
+        calibrate(q, lam)
+        ratio, since_restart = 1.0, 0
 
     while len(points) <= opts.increment_limit:
         try:
@@ -367,6 +429,9 @@ def trace_mgdcm(
             cuts += 1
             ratio *= 0.5
             if ratio < opts.min_increment_ratio:
+                if opts.turn_back == "jump" and jump_solver is not None:
+                    jump_from(len(points) - 1, "stall")  # a critical point MGDCM cannot pass
+                    continue
                 raise failure(
                     f"arc-length increment {len(points)} from end displacement {points[-1].monitor_mm - w0:.4f} mm "
                     f"(load factor {lam:.4g}) did not converge even at the minimum step ratio {2 * ratio:.3g}"
@@ -383,38 +448,26 @@ def trace_mgdcm(
             if on_point is not None:
                 on_point(final)
             return ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, landed is not None)
+        moved = abs(wn - points[-1].monitor_mm)
         pt = ArcLengthPoint(qn, ln, wn, its, res)
         points.append(pt)
         if on_point is not None:
             on_point(pt)
         q, lam, up_prev, sign = qn, ln, up1, s
+        since_restart += 1
+        if (
+            since_restart == 1
+            and moved > 0.0
+            and not (CALIBRATION_BAND[0] <= moved / (ratio * nominal) <= CALIBRATION_BAND[1])
+        ):
+            # calibrate the arc length on the first increment: it should move the end by ratio * nominal
+            dlam1 *= min(CALIBRATION_CLIP, max(1.0 / CALIBRATION_CLIP, ratio * nominal / moved))
         if its <= 4:
             ratio = min(1.0, 1.5 * ratio)
         if sgn * (wn - points[best].monitor_mm) > 0.0:
             best = len(points) - 1
         elif opts.turn_back == "jump" and jump_solver is not None and sgn * (points[best].monitor_mm - wn) > nominal:
-            # snap-back that does not come back within a nominal step: jump across it
-            b = points[best]
-            del points[best + 1 :]
-            w_jump = b.monitor_mm + 0.5 * sgn * nominal
-            jumped = jump_solver(b.q, w_jump)
-            if jumped is None:
-                raise failure(
-                    f"jump across the snap-back at end displacement {b.monitor_mm - w0:.4f} mm "
-                    f"(load factor {b.load_factor:.4g}) found no stable state"
-                )
-            q, lam = jumped
-            f, _ = system(q)
-            _, res, _ = residual(f, lam)
-            jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
-            points.append(jp)
-            jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam))
-            if on_point is not None:
-                on_point(jp)
-            best = len(points) - 1
-            up_prev = predictor(q, lam)
-            sign = 1.0 if sgn * dlam1 * float(monitor @ up_prev) > 0.0 else -1.0  # resume towards the target
-            ratio = 1.0
+            jump_from(best, "snap-back")  # a snap-back that does not come back within a nominal step
     raise failure(
         f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
         f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)"

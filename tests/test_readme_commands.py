@@ -20,7 +20,7 @@ README = Path(__file__).parents[1] / "README.md"
 
 #: Commands skipped here because they take longer than 10 s (measured time on the shared 2-core machine).
 SLOW: dict[str, str] = {
-    "origami-spring reproduce --out demo-output": "31 s with the structural solver (= make demo)",
+    "origami-spring reproduce --out demo-output": "31-35 s with the structural solver (= make demo), run by hand 2026-12-13: exit 0",
 }
 
 #: Files each command must leave in the folder (the rest only has to exit 0).

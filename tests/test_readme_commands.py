@@ -20,7 +20,8 @@ README = Path(__file__).parents[1] / "README.md"
 
 #: Commands skipped here because they take longer than 10 s (measured time on the shared 2-core machine).
 SLOW: dict[str, str] = {
-    "origami-spring reproduce --out demo-output": "31-35 s with the structural solver (= make demo), run by hand 2026-12-13: exit 0",
+    # run by hand on 2026-12-13: exit 0, "13 tables, 11 figures in 33.4 s"
+    "origami-spring reproduce --out demo-output": "31-35 s with the structural solver (= make demo)",
 }
 
 #: Files each command must leave in the folder (the rest only has to exit 0).
@@ -87,3 +88,19 @@ def test_every_readme_command_runs(
             assert out.lstrip().startswith(("{", "[")), command
         ran.append(command)
     assert len(ran) == len(COMMANDS) - len(SLOW)
+
+
+def test_readme_python_blocks_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The ``python`` fenced blocks of README.md run as written (the quick start writes rios6.obj)."""
+    blocks = re.findall(r"^```python\n(.*?)^```", README.read_text(encoding="utf-8"), flags=re.S | re.M)
+    assert blocks
+    monkeypatch.chdir(tmp_path)
+    for block in blocks:
+        exec(compile(block, str(README), "exec"), {})
+    assert (tmp_path / "rios6.obj").stat().st_size > 0
+
+
+@pytest.mark.parametrize("command", sorted(SLOW))
+def test_slow_readme_command_is_skipped(command: str) -> None:
+    """Reported as skipped (with its measured time) so that it shows in every test run."""
+    pytest.skip(f"{command!r} takes {SLOW[command]}: run by hand, not in the suite")

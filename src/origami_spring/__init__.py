@@ -45,6 +45,7 @@ from .solver import (
     Stiffness,
     arclength_stretch,
     build_model,
+    interpenetrations,
     simulate_stretch,
 )
 from .tables import curve_columns, shape_record
@@ -90,6 +91,7 @@ __all__ = [
     "force_N",
     "force_per_crease_length",
     "geometric_lambda",
+    "interpenetrations",
     "kinematics",
     "paper_lambda",
     "paper_pos",

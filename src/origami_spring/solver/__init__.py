@@ -2,12 +2,14 @@
 
 ``elements`` holds the element laws, ``model`` builds nodes/bars/hinges from a design, ``newton``
 traces the equilibrium path under displacement control, ``arclength`` by MGDCM arc-length control
-(through limit points and snap-backs), ``results`` turns it into tables.
+(through limit points and snap-backs), ``contact`` checks facet interpenetration and adds penalty
+contact, ``results`` turns it into tables.
 """
 
 from __future__ import annotations
 
 from .arclength import ArcLengthOptions, ArcLengthResult, arclength_stretch, limit_points
+from .contact import ContactLaw, Interpenetration, interpenetrations, triangles_intersect
 from .elements import BarSet, ElementValues, HingeSet, bar_energy, dihedral_angles, hinge_energy
 from .model import TIE_MODELS, SpringModel, Stiffness, build_model, free_state_z
 from .newton import Increment, PathConvergenceError, PathResult, SolverOptions, relax, stretch
@@ -21,9 +23,11 @@ __all__ = [
     "ArcLengthOptions",
     "ArcLengthResult",
     "BarSet",
+    "ContactLaw",
     "ElementValues",
     "HingeSet",
     "Increment",
+    "Interpenetration",
     "PathConvergenceError",
     "PathResult",
     "SolverOptions",
@@ -35,6 +39,7 @@ __all__ = [
     "dihedral_angles",
     "free_state_z",
     "hinge_energy",
+    "interpenetrations",
     "limit_points",
     "path_table",
     "relax",
@@ -42,6 +47,7 @@ __all__ = [
     "snap_throughs",
     "stretch",
     "summary",
+    "triangles_intersect",
     "write_deformed_mesh",
     "write_path_csv",
 ]

@@ -338,12 +338,15 @@ def relax(
     """Relax the lattice start (non-flat facets, ERRATA 7) to equilibrium with the flat rest lengths.
 
     The rest lengths are ramped from the lattice's own lengths to the flat pattern's in adaptive
-    increments, with the top end free axially (zero end force). Returns the relaxed coordinates
+    increments, with the top end free axially (zero end force); with ``options.contact`` the penalty
+    contact acts during the ramp too (active set rebuilt each ramp step). Returns the relaxed coordinates
     (N, 3) mm and the Newton iterations used. Raises :class:`ConvergenceError` if it fails.
     """
     opts = SolverOptions() if options is None else options
     opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))
-    asm = Assembler.of(model)
+    asm: Assembler = Assembler.of(model)
+    if opts.contact:  # facets may not pass through each other while they flatten either
+        asm = ContactAssembler.wrap(asm, _contact_law(model, opts))
     sup = supports(model, model.x0, "free", axial_free=True)  # the free state carries no torque
     clock = _Clock() if clock is None else clock
     lat, flat = model.lattice_length_mm, model.bars.rest_length_mm
@@ -352,8 +355,17 @@ def relax(
     while s < 1.0:
         s_new = min(1.0, s + ds)
         bars = BarSet(model.bars.nodes, lat + s_new * (flat - lat), model.bars.ea_N)
+        margin = float(np.abs(flat - lat).max()) * ds
+        if isinstance(asm, ContactAssembler):
+            margin += asm.contact.law.d0_mm
+            asm.contact.rebuild(x, x, margin_mm=margin)
         x_new, its, res, ok = _newton(asm, sup, x, bars, opts, clock)
         total += its
+        for _ in range(CONTACT_REFRESHES):
+            if not (ok and isinstance(asm, ContactAssembler) and asm.contact.rebuild(x_new, x, margin)):
+                break
+            x_new, its_c, res, ok = _newton(asm, sup, x_new, bars, opts, clock)
+            total += its_c
         if ok:
             s, x = s_new, x_new
             ds = min(2.0 * ds, 1.0)
@@ -382,6 +394,11 @@ def relax(
     return x, total
 
 
+def _contact_law(model: SpringModel, opts: SolverOptions) -> ContactLaw:
+    law = ContactLaw.for_model(model)
+    return law if opts.contact_distance_mm is None else replace(law, d0_mm=opts.contact_distance_mm)
+
+
 def with_contact(
     asm: Assembler, x_free: FloatArray, opts: SolverOptions, clock: _Clock | None = None
 ) -> tuple[ContactAssembler, FloatArray, int]:
@@ -389,10 +406,7 @@ def with_contact(
 
     Returns the contact assembler, the free state (N, 3) mm and the Newton iterations used.
     """
-    law = ContactLaw.for_model(asm.model)
-    if opts.contact_distance_mm is not None:
-        law = replace(law, d0_mm=opts.contact_distance_mm)
-    casm = ContactAssembler.wrap(asm, law)
+    casm = ContactAssembler.wrap(asm, _contact_law(asm.model, opts))
     casm.contact.rebuild(x_free, x_free, margin_mm=casm.contact.law.d0_mm)
     sup = supports(asm.model, x_free, "free", axial_free=True)
     relax_opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))

@@ -7,9 +7,9 @@ from the free state to z~ = 0.8 under displacement control and under arc-length 
 the force drops of displacement control (``snap_throughs``), the force limit points traced by
 arc-length (``limit_points``), the snap-backs jumped (end displacement and force before/after),
 the negative eigenvalues of the load-controlled tangent at the point where each jump starts (0: a
-stable state, the path turned back at a limit point of the end displacement; >= 1: the traced path
-had already passed a limit point or bifurcation), and the largest force difference between the two
-controls on the stretch before the first limit point.
+state stable under load control; >= 1: the traced path had already passed a force limit point or a
+bifurcation), the largest force difference between the two controls on the stretch before the
+first limit point, and over the whole path away from jumps and drops.
 """
 
 from __future__ import annotations
@@ -86,6 +86,17 @@ def main() -> None:
         if sel.any():
             rel = np.abs(np.interp(w_d[sel], w_a, f_a) / f_d[sel] - 1.0)
             print(f"  before the first limit ({first:.2f} mm): max |F_arc/F_disp - 1| = {rel.max():.2e} ({sel.sum()})")
+        events = [j.monitor_before_mm for j in jumps] + [j.monitor_after_mm for j in jumps]
+        events += [x.stretch_mm for x in snap_throughs(disp)]
+        away = (w_d > 0.02 * target) & (w_d <= w_a[-1])
+        for e in events:
+            away &= np.abs(w_d - e) > 2.0
+        if away.any():
+            rel = np.abs(np.interp(w_d[away], w_a, f_a) / f_d[away] - 1.0)
+            print(
+                f"  whole path, >2 mm from jumps/drops: |F_arc/F_disp - 1| median {np.median(rel):.2e} "
+                f"max {rel.max():.2e} at {w_d[away][rel.argmax()]:.1f} mm ({away.sum()})"
+            )
         print(f"  final force: disp {f_d[-1]:.3f} N at {w_d[-1]:.2f} mm, arc {f_a[-1]:.3f} N at {w_a[-1]:.2f} mm")
 
 

@@ -9,6 +9,8 @@ Run: ``.venv/bin/python benchmarks/bench_solver.py [--quick]``
 3. Scaling of the time per Newton iteration with n = 4, 8, 16, 32, 64 (IOS-4, 10 % stretch).
 4. Arc-length (MGDCM): IOS-4 n = 8 to z~ = 0.8 in 50 nominal arc-length increments: increments,
    iterations, cuts, snap-backs jumped, wall time.
+5. Contact: the same full stretches with the penalty contact off and on (cost), the largest number
+   of interpenetrating fan-triangle pairs on each path, and the cost of the check per increment.
 """
 
 from __future__ import annotations
@@ -18,16 +20,19 @@ import time
 
 from origami_spring import Design
 from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
+from origami_spring.solver.contact import interpenetrations
 from origami_spring.solver.model import build_model
 from origami_spring.solver.newton import PathConvergenceError, PathResult, SolverOptions, stretch
 from origami_spring.solver.results import snap_throughs
 
 
-def _run(design: Design, stretch_mm: float, steps: int, solver: str = "splu") -> tuple[PathResult, float, bool]:
+def _run(
+    design: Design, stretch_mm: float, steps: int, solver: str = "splu", *, contact: bool = False
+) -> tuple[PathResult, float, bool]:
     model = build_model(design)
     t0 = time.perf_counter()
     try:
-        r = stretch(model, stretch_mm, SolverOptions(steps=steps, linear_solver=solver))
+        r = stretch(model, stretch_mm, SolverOptions(steps=steps, linear_solver=solver, contact=contact))
         ok = True
     except PathConvergenceError as exc:
         assert exc.partial is not None
@@ -98,6 +103,27 @@ def main(quick: bool = False) -> None:
     )
     for j in arc.jumps:
         print(f"  jump ({j.reason}) at {j.monitor_before_mm:7.2f} mm: {j.load_before:.3f} -> {j.load_after:.3f} N")
+
+    print("\n# 5. contact: full stretch z~0 -> 0.8, 50 increments, n = 8, penalty contact off vs on")
+    print(
+        f"{'type':8} {'off_s':>6} {'on_s':>6} {'cost%':>6} {'its_off':>7} {'its_on':>6} "
+        f"{'ip_off':>6} {'ip_on':>6} {'check_ms':>8} done"
+    )
+    for name in ("IOS-4", "RIOS-4") if quick else ("IOS-4", "RIOS-4", "IOS-8", "RIOS-8"):
+        d = Design.from_type(name, r0_mm=10.0, cells=8)
+        s_mm = _full_stretch_mm(d)
+        off, wall_off, _ = _run(d, s_mm, 50)
+        on, wall_on, ok_on = _run(d, s_mm, 50, contact=True)
+        t0 = time.perf_counter()
+        for inc in off.increments:
+            interpenetrations(off.model, inc.x)
+        check_ms = 1e3 * (time.perf_counter() - t0) / len(off.increments)
+        ip_off = max(i.interpenetrations for i in off.increments)
+        ip_on = max(i.interpenetrations for i in on.increments)
+        print(
+            f"{name:8} {wall_off:6.2f} {wall_on:6.2f} {100 * (wall_on / wall_off - 1):6.0f} "
+            f"{off.newton_iterations:7d} {on.newton_iterations:6d} {ip_off:6d} {ip_on:6d} {check_ms:8.2f} {ok_on}"
+        )
 
 
 if __name__ == "__main__":

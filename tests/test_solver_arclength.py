@@ -8,6 +8,8 @@ import math
 import numpy as np
 import pytest
 import scipy.sparse as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
@@ -27,7 +29,7 @@ from origami_spring.solver.results import CSV_COLUMNS
 B_MM, H_MM, EA_N = 10.0, 1.0, 1000.0
 
 
-def _von_mises(spring_N_per_mm: float | None = None, kappa: float = 0.0):  # type: ignore[no-untyped-def]
+def _von_mises(spring_N_per_mm: float | None = None, kappa: float = 0.0, h_mm: float = H_MM):  # type: ignore[no-untyped-def]
     """Shallow two-bar (von Mises) truss from the solver's bar (and hinge) elements, planar.
 
     Supports at (-b, 0, 0), (b, 0, 0), apex (0, 0, h), downward load lambda at the apex or, with a
@@ -36,11 +38,11 @@ def _von_mises(spring_N_per_mm: float | None = None, kappa: float = 0.0):  # typ
     z (the hinge axis node moves with it) and the load point's z; the monitor is the downward
     displacement of the loaded node.
     """
-    x = [[-B_MM, 0, 0], [B_MM, 0, 0], [0, 0, H_MM], [0, 1, H_MM]]
+    x = [[-B_MM, 0, 0], [B_MM, 0, 0], [0, 0, h_mm], [0, 1, h_mm]]
     bars = [[0, 2], [1, 2]]
     ea = [EA_N, EA_N]
     if spring_N_per_mm is not None:
-        x.append([0, 0, H_MM + 5.0])
+        x.append([0, 0, h_mm + 5.0])
         bars.append([2, 4])
         ea.append(spring_N_per_mm * 5.0)
     xa = np.array(x, dtype=float)
@@ -70,16 +72,16 @@ def _von_mises(spring_N_per_mm: float | None = None, kappa: float = 0.0):  # typ
     return system, p
 
 
-def _closed_form_load(d: np.ndarray, kappa: float = 0.0) -> np.ndarray:
+def _closed_form_load(d: np.ndarray, kappa: float = 0.0, h_mm: float = H_MM) -> np.ndarray:
     """lambda(d) = dU/dd, U = 2 * EA/(2 L0) (L - L0)^2 + 1/2 kappa L_h (2 (alpha - alpha0))^2.
 
     L = sqrt(b^2 + (h - d)^2), alpha = atan((h - d) / b): the hinge's dihedral angle is pi -/+ 2 alpha.
     """
-    l0 = math.hypot(B_MM, H_MM)
-    a0 = math.atan2(H_MM, B_MM)
-    length = np.hypot(B_MM, H_MM - d)
-    alpha = np.arctan2(H_MM - d, B_MM)
-    bars = 2.0 * EA_N / l0 * (length - l0) * (-(H_MM - d) / length)
+    l0 = math.hypot(B_MM, h_mm)
+    a0 = math.atan2(h_mm, B_MM)
+    length = np.hypot(B_MM, h_mm - d)
+    alpha = np.arctan2(h_mm - d, B_MM)
+    bars = 2.0 * EA_N / l0 * (length - l0) * (-(h_mm - d) / length)
     hinge = 4.0 * kappa * 1.0 * (alpha - a0) * (-B_MM / length**2)
     return np.asarray(bars + hinge)
 
@@ -98,6 +100,19 @@ def test_von_mises_truss_traced_through_both_limit_points_matches_closed_form(ka
     assert turns.size == 2
     assert lam[turns[0] + 1] > 0.3 and lam[turns[1] + 1] < 0.0  # force maximum, then a negative minimum
     assert np.all(np.diff(d) > 0)  # a snap-through only: the apex moves down throughout
+
+
+@settings(max_examples=10, deadline=None)
+@given(h=st.floats(0.4, 2.5), kappa=st.floats(0.0, 3.0), steps=st.integers(12, 60))
+def test_von_mises_closed_form_for_any_rise_hinge_and_step_count(h: float, kappa: float, steps: int) -> None:
+    system, p = _von_mises(kappa=kappa, h_mm=h)
+    tr = trace_mgdcm(system, np.zeros(1), p, p, 2.2 * h, ArcLengthOptions(steps=steps))
+    d = np.array([pt.monitor_mm for pt in tr.points])
+    lam = np.array([pt.load_factor for pt in tr.points])
+    exact = _closed_form_load(d, kappa, h)
+    assert np.abs(lam - exact).max() <= 1e-7 * max(1.0, np.abs(exact).max())
+    assert d[-1] == pytest.approx(2.2 * h, abs=1e-9)
+    assert np.all(np.diff(d) > 0)
 
 
 def test_von_mises_with_soft_series_spring_snap_back_traced_matches_closed_form() -> None:

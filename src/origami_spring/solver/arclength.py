@@ -483,8 +483,9 @@ class ArcLengthResult:
     path : PathResult, one :class:`Increment` per retained converged point (row 0 the relaxed
         free state); ``path_table``/``write_path_csv``/``summary`` apply unchanged.
     options : ArcLengthOptions
-    jumps : tuple of Jump, snap-backs jumped across (``index`` = increment step after the jump;
-        monitor = end displacement, mm; load = end force, N).
+    jumps : tuple of Jump, snap-backs and stalls jumped across (``index`` = increment step after
+        the jump, whose record shows 0 iterations: the jump's Newton iterations are counted in
+        ``path.newton_iterations``; monitor = end displacement, mm; load = end force, N).
     landed : bool, whether the last increment lies exactly on the target end displacement.
     """
 

@@ -501,6 +501,26 @@ class ContactSet:
         own = np.isin(node * nf + self.triangle_facet[tri], self._incidence_keys)
         return np.stack([node[~own], tri[~own]], axis=1).astype(np.int64)
 
+    def _near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
+        """Narrow filter of the broad phase: pairs the node can reach within ``margin_mm``.
+
+        Kept when the gap on the pair's side is below d0 + margin (a node through the plane is
+        always kept) and each barycentric coordinate of its projection is above
+        ``-(delta + margin / h_i)``, h_i the triangle's height over the edge opposite vertex i.
+        """
+        p, a, b, c = (x[pairs[:, i]] for i in range(4))
+        n = np.cross(b - a, c - a)
+        nn = np.einsum("pi,pi->p", n, n)
+        gap = side * np.einsum("pi,pi->p", p - a, n) / np.sqrt(nn)
+        r = p - a
+        lam_b = np.einsum("pi,pi->p", n, np.cross(r, c - a)) / nn
+        lam_c = np.einsum("pi,pi->p", n, np.cross(b - a, r)) / nn
+        lam = np.stack([1.0 - lam_b - lam_c, lam_b, lam_c], axis=1)
+        opposite = np.stack([c - b, a - c, b - a], axis=1)  # (P, 3, 3): edge opposite vertex i
+        height = np.sqrt(nn)[:, None] / np.linalg.norm(opposite, axis=2)
+        reach = np.all(lam >= -(self.law.fade + margin_mm / height), axis=1)
+        return np.asarray((gap <= self.law.d0_mm + margin_mm) & reach)
+
     def _signs(self, x: FloatArray, pairs: IntArray) -> FloatArray:
         p, a, b, c = (x[pairs[:, i]] for i in range(4))
         d = np.einsum("pi,pi->p", p - a, np.cross(b - a, c - a))
@@ -523,6 +543,8 @@ class ContactSet:
             pos = np.minimum(np.searchsorted(self.keys, keys), self.keys.size - 1)
             old = self.keys[pos] == keys
             side = np.where(old, self.side[pos], side)
+        near = self._near(x, pairs, side, margin_mm)
+        keys, pairs, side, old = keys[near], pairs[near], side[near], old[near]
         self.keys, self.pairs, self.side = keys, pairs, side
         new = ~old
         if not np.any(new):

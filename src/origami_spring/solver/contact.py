@@ -222,7 +222,9 @@ def triangles_intersect(
     lo_a, hi_a = _crossing_interval(a, da, line, tol)
     lo_b, hi_b = _crossing_interval(b, db, line, tol)
     seg = np.minimum(hi_a, hi_b) - np.maximum(lo_a, lo_b)
-    cop = _coplanar_overlap(a, b, na)
+    cop = np.zeros(a.shape[0])
+    if np.any(coplanar):
+        cop[coplanar] = _coplanar_overlap(a[coplanar], b[coplanar], na[coplanar])
     length = np.where(general, seg, np.where(coplanar, cop, 0.0))
     hit = (general | coplanar) & (length > tol)
     poke_a = np.minimum(da.max(axis=1), -da.min(axis=1))

@@ -221,7 +221,7 @@ def test_free_state_and_stretch_counts_are_recorded_per_increment() -> None:
     assert tris.shape == (m.facet_nodes.size, 3) and facet.max() == m.facet_nodes.shape[0] - 1
     r = stretch(m, 8.0, SolverOptions(steps=8))
     cols = path_table(r)
-    assert CSV_COLUMNS[-2:] == ("hinge_pass_through", "energy_contact_mJ")
+    assert CSV_COLUMNS[-2:] == ("energy_contact_mJ", "hinge_pass_through")
     assert CSV_COLUMNS[CSV_COLUMNS.index("converged") + 1] == "interpenetrations"
     for inc, count in zip(r.increments, cols["interpenetrations"], strict=True):
         assert interpenetrations(m, inc.x).count == count

@@ -43,8 +43,8 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-#: Per-increment CSV columns (issue 5 contract), then ``z_geometric``, ``hinge_pass_through`` (hinges
-#: whose panels passed through each other) and ``energy_contact_mJ`` (penalty contact, 0 when off).
+#: Per-increment CSV columns (issue 5 contract), then ``z_geometric``, ``energy_contact_mJ`` (penalty
+#: contact, 0 when off) and ``hinge_pass_through`` (hinges whose panels passed through each other).
 #: ``interpenetrations`` counts intersecting fan-triangle pairs (:func:`.contact.interpenetrations`).
 CSV_COLUMNS: tuple[str, ...] = (
     "step",
@@ -61,8 +61,8 @@ CSV_COLUMNS: tuple[str, ...] = (
     "converged",
     "interpenetrations",
     "z_geometric",
-    "hinge_pass_through",
     "energy_contact_mJ",
+    "hinge_pass_through",
 )
 MESH_SUFFIXES: tuple[str, ...] = (".glb", ".ply")
 

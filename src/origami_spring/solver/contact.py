@@ -283,23 +283,35 @@ def interpenetrations(model: SpringModel, x: FloatArray, tol: float = TRIANGLE_I
 # penalty energy, second-order forward mode
 
 
+def _hadd(a: FloatArray | None, b: FloatArray | None) -> FloatArray | None:
+    if a is None:
+        return b
+    return a if b is None else a + b
+
+
 class _J:
-    """A scalar per pair with its gradient (P, 12) and Hessian (P, 12, 12) over the pair's dofs."""
+    """A scalar per pair with its gradient (P, 12) and Hessian (P, 12, 12) over the pair's dofs.
+
+    ``h is None`` marks a quantity linear in the coordinates (zero Hessian), which skips work.
+    """
 
     __slots__ = ("g", "h", "v")
 
-    def __init__(self, v: FloatArray, g: FloatArray, h: FloatArray) -> None:
+    def __init__(self, v: FloatArray, g: FloatArray, h: FloatArray | None) -> None:
         self.v, self.g, self.h = v, g, h
+
+    def hessian(self) -> FloatArray:
+        return np.zeros((*self.g.shape, self.g.shape[1])) if self.h is None else self.h
 
     def __add__(self, o: _J | float) -> _J:
         if isinstance(o, _J):
-            return _J(self.v + o.v, self.g + o.g, self.h + o.h)
+            return _J(self.v + o.v, self.g + o.g, _hadd(self.h, o.h))
         return _J(self.v + o, self.g, self.h)
 
     __radd__ = __add__
 
     def __neg__(self) -> _J:
-        return _J(-self.v, -self.g, -self.h)
+        return _J(-self.v, -self.g, None if self.h is None else -self.h)
 
     def __sub__(self, o: _J | float) -> _J:
         return self + (-o)
@@ -310,14 +322,16 @@ class _J:
     def __mul__(self, o: _J | float | FloatArray) -> _J:
         if isinstance(o, _J):
             outer = self.g[:, :, None] * o.g[:, None, :]
-            return _J(
-                self.v * o.v,
-                self.g * o.v[:, None] + o.g * self.v[:, None],
-                self.h * o.v[:, None, None] + o.h * self.v[:, None, None] + outer + outer.transpose(0, 2, 1),
-            )
+            h = outer + outer.transpose(0, 2, 1)
+            if self.h is not None:
+                h += self.h * o.v[:, None, None]
+            if o.h is not None:
+                h += o.h * self.v[:, None, None]
+            return _J(self.v * o.v, self.g * o.v[:, None] + o.g * self.v[:, None], h)
         c = np.asarray(o, dtype=float)
         cv = c if c.ndim == 0 else c[:, None]
-        return _J(self.v * c, self.g * cv, self.h * (c if c.ndim == 0 else c[:, None, None]))
+        ch = c if c.ndim == 0 else c[:, None, None]
+        return _J(self.v * c, self.g * cv, None if self.h is None else self.h * ch)
 
     __rmul__ = __mul__
 
@@ -330,11 +344,10 @@ Num = Any  # FloatArray or _J: the energy law below is written once for both
 
 def _chain(a: _J, f: FloatArray, f1: FloatArray, f2: FloatArray) -> _J:
     """f(a) with f' and f'' given at a.v (chain rule to second order)."""
-    return _J(
-        f,
-        a.g * f1[:, None],
-        a.h * f1[:, None, None] + f2[:, None, None] * a.g[:, :, None] * a.g[:, None, :],
-    )
+    h = f2[:, None, None] * a.g[:, :, None] * a.g[:, None, :]
+    if a.h is not None:
+        h += a.h * f1[:, None, None]
+    return _J(f, a.g * f1[:, None], h)
 
 
 def _apply(a: Num, f: Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]) -> Num:
@@ -441,12 +454,9 @@ def contact_energy(
         return np.asarray(_pair_law([[pts[:, v, i] for i in range(3)] for v in range(4)], side, law)), None, None
     m = pts.shape[0]
     eye = np.eye(12)
-    xs = [
-        [_J(pts[:, v, i], np.broadcast_to(eye[3 * v + i], (m, 12)), np.zeros((m, 12, 12))) for i in range(3)]
-        for v in range(4)
-    ]
+    xs = [[_J(pts[:, v, i], np.broadcast_to(eye[3 * v + i], (m, 12)), None) for i in range(3)] for v in range(4)]
     u = _pair_law(xs, side, law)
-    return u.v, u.g, u.h
+    return u.v, u.g, u.hessian()
 
 
 # --------------------------------------------------------------------------------------------

@@ -134,14 +134,20 @@ def _solver_summary(tables: dict[str, ReportTable]) -> list[str]:
     if t is None:
         return []
     rows = {str(r[0]): r for r in t.rows}
+
+    def num(x: object) -> str:
+        return "—" if x is None else f"{float(x):.2f}"  # type: ignore[arg-type]
+
     parts = [
-        f"{n}: solver {float(r[4]):.2f} vs Eq. 4 {float(r[5]):.2f} / lattice {float(r[6]):.2f} rad/cell"  # type: ignore[arg-type]
+        f"{n}: RMS vs Eq. 4 {num(r[12])}, vs lattice {num(r[13])} rad/cell (lattice up to {num(r[14])} mm)"
         for n, r in rows.items()
     ]
     strain = [f"{n} {abs(float(r[9])):.3f}" for n, r in rows.items()]  # type: ignore[arg-type]
     force = [f"{n} {float(r[7]):.0f} N vs {float(r[8]):.1f} N" for n, r in rows.items()]  # type: ignore[arg-type]
     return [
-        "Solver (issue 5), twist gained from z~0 to 0.8: " + "; ".join(parts) + ".",
+        "Solver (issue 5), twist gained from the free state compared at the same stretch with each description: "
+        + "; ".join(parts)
+        + ".",
         "Solver max bar strain (Fig. 3b analogue): "
         + ", ".join(strain)
         + "; end force solver vs Table S2 model: "

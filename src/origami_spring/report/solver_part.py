@@ -2,9 +2,12 @@
 
 For each paper type (r0 = 10 mm, n = 8) the bar-and-hinge solver stretches the spring from its free
 state z~0 to z~ = 0.8 (paper lambda, as the FEA's 150 mm, ERRATA 6). The report compares the twist it
-finds with both kinematic descriptions (Fig. 2 solver points, as twist gained from the free state,
-Δθ~ = θ~(z~) − θ~(z~0), so that no description's offset is mixed in), its force with the mechanics
-model, and -- as the Fig. 3b analogue -- the largest bar strain and the energy split at the end.
+finds with both kinematic descriptions at the same physical stretch from the free state (each
+description maps the stretch to its own z~ through its own lambda: ``z_paper`` and ``z_geometric``
+of the solver CSV; the geometric description ends where z_geometric reaches 1), as twist gained from
+the free state, Δθ~ = θ~(z~) − θ~(z~0), so that no description's offset is mixed in. It also compares
+the force with the mechanics model and gives, as the Fig. 3b analogue, the largest bar strain and the
+energy split at the end.
 
 Nothing here is faked: if the solver does not import, or a run fails, the table says so.
 """
@@ -47,6 +50,8 @@ class SolverRun:
     ----------
     design : Design.  complete : whether z~ = 0.8 was reached.  seconds : wall time, s.
     z : paper extension ratio of each increment (Eq. 5, preset lambda).
+    z_geometric : the lattice's extension ratio at the same length (NaN beyond the lattice).
+    stretch_mm : length gained from the free state, mm.
     twist_rad : rotation of the top end from the free state, rad.
     force_N : axial force, N.
     summary : the solver's own JSON summary (max strain, energy, timings).
@@ -57,6 +62,8 @@ class SolverRun:
     complete: bool
     seconds: float
     z: FloatArray
+    z_geometric: FloatArray
+    stretch_mm: FloatArray
     twist_rad: FloatArray
     force_N: FloatArray
     summary: dict[str, Any]
@@ -120,6 +127,8 @@ def run_solver(
                 complete=bool(result.complete),
                 seconds=time.perf_counter() - t0,
                 z=np.asarray(cols["z"], float),
+                z_geometric=np.asarray(cols["z_geometric"], float),
+                stretch_mm=(np.asarray(cols["z"], float) - model.z0) * lam * d.l_f_mm,
                 twist_rad=np.asarray(cols["twist_rad"], float),
                 force_N=np.asarray(cols["force_N"], float),
                 summary=summary(result),
@@ -132,13 +141,24 @@ def run_solver(
     return runs, status
 
 
-def _delta_twist_model(d: Design, z: FloatArray, z0: float) -> tuple[FloatArray, FloatArray]:
-    """Δθ~ = θ~(z) − θ~(z0) per cell, (paper, geometric), rad."""
-    kin, kin0 = kinematics(d, z), kinematics(d, z0)
-    return (
-        kin.twist_per_cell_paper - kin0.twist_per_cell_paper[0],
-        kin.twist_per_cell_geometric - kin0.twist_per_cell_geometric[0],
-    )
+def _delta_twist_paper(d: Design, z: FloatArray, z0: float) -> FloatArray:
+    """Δθ~ = θ~(z) − θ~(z0) per cell in the paper description (Eq. 4), rad."""
+    return kinematics(d, z).twist_per_cell_paper - kinematics(d, z0).twist_per_cell_paper[0]
+
+
+def _delta_twist_geometric(d: Design, z_geometric: FloatArray, z0: float) -> FloatArray:
+    """Δθ~ per cell in the geometric description at the lattice's own z~ (NaN where it is >= 1), rad."""
+    out = np.full(z_geometric.shape, np.nan)
+    ok = np.isfinite(z_geometric) & (z_geometric < 1.0)
+    if ok.any():
+        kin, kin0 = kinematics(d, z_geometric[ok]), kinematics(d, z0)
+        out[ok] = kin.twist_per_cell_geometric - kin0.twist_per_cell_geometric[0]
+    return out
+
+
+def _rms(a: FloatArray, b: FloatArray) -> float | None:
+    ok = np.isfinite(a) & np.isfinite(b)
+    return float(np.sqrt(np.mean((a[ok] - b[ok]) ** 2))) if ok.any() else None
 
 
 def solver_table(runs: list[SolverRun]) -> ReportTable:
@@ -148,7 +168,9 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
         d = r.design
         p = preset_params(d)
         z_end = float(min(r.z[-1], 0.999))
-        dp, dg = _delta_twist_model(d, np.array([z_end]), p.z0)
+        solver_dt = r.twist_rad / d.cells
+        dp = _delta_twist_paper(d, np.minimum(r.z, 0.999), p.z0)
+        dg = _delta_twist_geometric(d, r.z_geometric, p.z0)
         fold_e, bend_e, stretch_e = r.energy_mJ
         total = fold_e + bend_e + stretch_e
         rows.append(
@@ -157,14 +179,17 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
                 _FIG3B_PAPER,
                 z_end,
                 r.complete,
-                float(r.twist_rad[-1]) / d.cells,
-                float(dp[0]),
-                float(dg[0]),
+                float(solver_dt[-1]),
+                float(dp[-1]),
+                float(dg[-1]) if np.isfinite(dg[-1]) else None,
                 float(r.force_N[-1]),
                 float(force_N(d, p, z_end)[0]),
                 float(r.summary["max_bar_strain"]["value"]),
                 stretch_e / total if total > 0 else None,
                 r.seconds,
+                _rms(solver_dt, dp),
+                _rms(solver_dt, dg),
+                float(r.stretch_mm[np.isfinite(dg)][-1]) if np.isfinite(dg).any() else None,
             )
         )
     return ReportTable(
@@ -176,17 +201,21 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
             "computed z~ reached (paper λ)",
             "computed complete",
             "computed solver Δθ~ (rad/cell)",
-            "computed model Δθ~ paper (Eq. 4)",
-            "computed model Δθ~ geometric",
+            "computed model Δθ~ paper (Eq. 4, same stretch)",
+            "computed model Δθ~ geometric (same stretch; empty beyond the lattice)",
             "computed solver force (N)",
             "computed mechanics force (N, Table S2)",
             "computed solver max bar strain",
             "computed solver stretch-energy share",
             "computed solver time (s)",
+            "computed RMS solver − paper (rad/cell, whole path)",
+            "computed RMS solver − geometric (rad/cell, within the lattice)",
+            "computed stretch the lattice describes (mm)",
         ),
         rows=tuple(rows),
         notes="Bar-and-hinge model, stiffness from the sheet (Filipov et al. 2017), r0 = 10 mm, n = 8, twist free. "
-        "Δθ~ is twist gained from the free state per cell. The paper's FEA (Abaqus C3D8R) is not reproduced.",
+        "Δθ~ is twist gained from the free state per cell; each description is evaluated at the same physical "
+        "stretch (its own lambda maps the stretch to its z~). The paper's FEA (Abaqus C3D8R) is not reproduced.",
     )
 
 
@@ -199,14 +228,16 @@ def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) ->
             name = f"{prefix}IOS-{2 * k}"
             d = Design.from_type(name)
             z0 = preset_params(d).z0
-            z = np.linspace(z0, 0.85, 80)
-            dp, dg = _delta_twist_model(d, z, z0)
-            ax.plot(z, dp, "-", color=f"C{j}", label=f"{name} paper (Eq. 4)")
-            ax.plot(z, dg, "--", color=f"C{j}", label=f"{name} geometric")
+            lam, _ = d.lambda_for_paper_description
+            stretch = np.linspace(0.0, (0.85 - z0) * lam * d.l_f_mm, 120)
+            dp = _delta_twist_paper(d, z0 + stretch / (lam * d.l_f_mm), z0)
+            dg = _delta_twist_geometric(d, z0 + stretch / (d.lambda_geometric * d.l_f_mm), z0)
+            ax.plot(stretch, dp, "-", color=f"C{j}", label=f"{name} paper (Eq. 4, Table S1 λ)")
+            ax.plot(stretch, dg, "--", color=f"C{j}", label=f"{name} geometric (lattice)")
             if name in by:
                 r = by[name]
-                ax.plot(r.z, r.twist_rad / d.cells, "o", ms=3, color=f"C{j}", label=f"{name} solver")
-        ax.set_xlabel("extension ratio z~ (paper λ)")
+                ax.plot(r.stretch_mm, r.twist_rad / d.cells, "o", ms=3, color=f"C{j}", label=f"{name} solver")
+        ax.set_xlabel("stretch from the free state (mm)")
         ax.set_ylabel("Δθ~ from the free state (rad/cell)")
         ax.set_title(f"Fig. 2{'cfi'[k - 2]} with solver points", fontsize=10)
         ax.grid(alpha=0.3)

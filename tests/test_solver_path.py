@@ -184,3 +184,31 @@ def test_negative_pivots_count_negative_eigenvalues() -> None:
         a = (kr - shift * sp.identity(kr.shape[0], format="csc")).tocsc()
         expected = int(np.count_nonzero(np.linalg.eigvalsh(a.toarray()) < 0))
         assert negative_pivots(a) == expected
+
+
+def test_stretch_and_back_returns_to_the_free_state_and_dissipates_only_at_snaps(tmp_path) -> None:
+    """Note S4 loading "and back": unloading retraces loading until the first snap; the loop work >= 0."""
+    path = tmp_path / "back.csv"
+    code = main(["simulate", "IOS-4", "--cells", "2", "--to", "0.8", "--steps", "40", "--back", "-q", "-o", str(path)])
+    assert code == 0
+    rows = list(csv.DictReader(path.open()))
+    stretch_mm = np.array([float(r["length_mm"]) for r in rows]) - float(rows[0]["length_mm"])
+    force = np.array([float(r["force_N"]) for r in rows])
+    assert all(r["converged"] in ("True", "true", "1") for r in rows)
+    peak = int(np.argmax(stretch_mm))
+    assert 0 < peak < len(rows) - 1
+    assert stretch_mm[-1] == pytest.approx(0.0, abs=1e-9)
+    assert abs(force[-1]) < 0.01 * force.max()  # back at (a) free state
+    up_s, up_f = stretch_mm[: peak + 1], force[: peak + 1]
+    down_s, down_f = stretch_mm[peak:][::-1], force[peak:][::-1]
+    early = down_s < 0.25 * up_s[-1]  # well before the locking region and its snaps
+    np.testing.assert_allclose(np.interp(down_s[early], up_s, up_f), down_f[early], atol=0.02 * force.max())
+    loop_work = float(np.trapezoid(force, stretch_mm))  # closed path: work put in = energy dissipated
+    assert loop_work > -1e-3 * float(np.trapezoid(up_f, up_s))
+
+
+def test_back_is_for_displacement_control_only(tmp_path, capsys) -> None:
+    code = main(
+        ["simulate", "IOS-4", "--cells", "1", "--control", "arclength", "--back", "-o", str(tmp_path / "a.csv")]
+    )
+    assert code == EXIT_BAD_INPUT and "--back" in capsys.readouterr().err

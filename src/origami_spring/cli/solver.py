@@ -85,6 +85,12 @@ def simulate(
     contact_distance: float | None = typer.Option(
         None, "--contact-distance", help="Onset gap d0 of the penalty contact, mm (default 0.5 t)."
     ),
+    back: bool = typer.Option(
+        False,
+        "--back",
+        help="After reaching the target, unload back to the free state (displacement control; the CSV "
+        "runs out and back, so snap-through hysteresis shows).",
+    ),
 ) -> None:
     """Stretch a spring with the bar-and-hinge solver (Newton; displacement or arc-length control).
 
@@ -146,6 +152,8 @@ def simulate(
             f"{displacement:.1f} mm",
             f"at most the unfolded ribbon length l_f = {design.l_f_mm:.1f} mm (full extension)",
         )
+    if back and control == "arclength":
+        raise invalid("--back", "--control arclength", "--back with --control displacement only")
     if contact and control == "arclength":
         raise invalid("--contact", "--control arclength", "--contact with --control displacement only")
     if contact_distance is not None and not (math.isfinite(contact_distance) and contact_distance > 0):
@@ -177,7 +185,7 @@ def simulate(
                     for j in arc.jumps
                 )
             else:
-                result = stretch(model, displacement, opts, progress=lambda f: bar.update(task, completed=f))
+                result = stretch(model, displacement, opts, progress=lambda f: bar.update(task, completed=f), back=back)
         except PathConvergenceError as exc:
             if exc.partial is not None:
                 _write_outputs(exc.partial, output, summary_path, mesh_path)

@@ -506,6 +506,7 @@ def stretch(
     options: SolverOptions | None = None,
     *,
     progress: Callable[[float], None] | None = None,
+    back: bool = False,
 ) -> PathResult:
     """Trace the equilibrium path from the relaxed free state to ``stretch_mm`` of end displacement.
 
@@ -515,6 +516,10 @@ def stretch(
     stretch_mm : float, axial displacement of the top centre (negative compresses), mm.
     options : SolverOptions
     progress : called with the fraction done after each converged increment.
+    back : after reaching ``stretch_mm``, unload along the same displacement control back to the
+        free state (zero end displacement), ``options.steps`` nominal increments each way; the
+        increments then run out and back (``Increment.stretch_mm`` rises, then falls), so a
+        loading/unloading hysteresis left by snap-throughs shows in the force.
 
     Returns
     -------
@@ -542,65 +547,70 @@ def stretch(
     pd = sup.prescribed_dof
     unwrapped = dihedral_angles(x_free, model.hinges.nodes)
     increments = [_record(asm, sup, x_free, x_free, 0, 0.0, relax_its, 0.0, unwrapped, 0.0)]
-    nominal = stretch_mm / opts.steps
-    dw, w, x, x_prev, dw_prev = nominal, 0.0, x_free.copy(), None, 0.0
+    w, x, x_prev, dw_prev = 0.0, x_free.copy(), None, 0.0
     cuts, total_its = 0, 0
+    travel = abs(stretch_mm) * (2.0 if back else 1.0)
+    done = 0.0
 
     def result(complete: bool) -> PathResult:
         timing = Timing(clock.assembly, clock.solve, time.perf_counter() - t_begin)
         return PathResult(model, opts, tuple(increments), x_free, relax_its, cuts, total_its, timing, complete)
 
-    while abs(w) < abs(stretch_mm) * (1 - 1e-12):
-        dw = math.copysign(min(abs(dw), abs(stretch_mm) - abs(w)), stretch_mm)
-        if isinstance(asm, ContactAssembler):  # active set from the broad phase at the last state
-            asm.contact.rebuild(x, x, margin_mm=2.0 * abs(dw))
-        guess = x.copy()
-        if x_prev is not None and dw_prev != 0.0:
-            guess = x + (x - x_prev) * (dw / dw_prev)
-        guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
-        x_new, its, res, ok = _newton(asm, sup, guess, model.bars, opts, clock)
-        total_its += its
-        if not ok and x_prev is not None:  # retry without the extrapolated predictor
+    for target in (stretch_mm, 0.0) if back else (stretch_mm,):
+        nominal = (target - w) / opts.steps
+        dw = nominal
+        while abs(target - w) > abs(stretch_mm) * 1e-12:
+            dw = math.copysign(min(abs(dw), abs(target - w)), target - w)
+            if isinstance(asm, ContactAssembler):  # active set from the broad phase at the last state
+                asm.contact.rebuild(x, x, margin_mm=2.0 * abs(dw))
             guess = x.copy()
+            if x_prev is not None and dw_prev != 0.0:
+                guess = x + (x - x_prev) * (dw / dw_prev)
             guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
-            x_new, its2, res, ok = _newton(asm, sup, guess, model.bars, opts, clock)
-            its += its2
-            total_its += its2
-        if not ok and abs(dw) * 0.5 < abs(nominal) * opts.min_increment_ratio:
-            # last resort before giving up: a long regularised iteration from the last state lets a
-            # snap-through settle on the next stable branch (as under a testing machine's crosshead)
-            guess = x.copy()
-            guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
-            long_opts = replace(opts, max_iterations=SNAP_ITERATION_FACTOR * opts.max_iterations)
-            x_new, its3, res, ok = _newton(asm, sup, guess, model.bars, long_opts, clock)
-            its += its3
-            total_its += its3
-        for _ in range(CONTACT_REFRESHES):  # a contact the increment moved into: solve again with it
-            if not (ok and isinstance(asm, ContactAssembler) and asm.contact.rebuild(x_new, x, 2.0 * abs(dw))):
-                break
-            x_new, its4, res, ok = _newton(asm, sup, x_new, model.bars, opts, clock)
-            its += its4
-            total_its += its4
-        if not ok:
-            cuts += 1
-            dw *= 0.5
-            if abs(dw) < abs(nominal) * opts.min_increment_ratio:
-                raise PathConvergenceError(
-                    f"{model.design.name}: increment at {w:.4f} mm of {stretch_mm:.4f} mm did not converge "
-                    f"(residual {res:.3g} N) even at the minimum increment {abs(dw) * 2:.3g} mm; "
-                    f"{len(increments)} converged increments kept",
-                    result(False),
-                )
-            continue
-        theta = dihedral_angles(x_new, model.hinges.nodes)
-        unwrapped = unwrapped + np.angle(np.exp(1j * (theta - np.mod(unwrapped, 2 * np.pi))))
-        x_prev, dw_prev = x, dw
-        x, w = x_new, w + dw
-        increments.append(
-            _record(asm, sup, x, x_free, len(increments), w, its, res, unwrapped, increments[-1].twist_rad)
-        )
-        if progress is not None:
-            progress(abs(w) / abs(stretch_mm))
-        if its <= 4:
-            dw = math.copysign(min(abs(dw) * 1.5, abs(nominal)), stretch_mm)
+            x_new, its, res, ok = _newton(asm, sup, guess, model.bars, opts, clock)
+            total_its += its
+            if not ok and x_prev is not None:  # retry without the extrapolated predictor
+                guess = x.copy()
+                guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
+                x_new, its2, res, ok = _newton(asm, sup, guess, model.bars, opts, clock)
+                its += its2
+                total_its += its2
+            if not ok and abs(dw) * 0.5 < abs(nominal) * opts.min_increment_ratio:
+                # last resort before giving up: a long regularised iteration from the last state lets a
+                # snap-through settle on the next stable branch (as under a testing machine's crosshead)
+                guess = x.copy()
+                guess.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w + dw
+                long_opts = replace(opts, max_iterations=SNAP_ITERATION_FACTOR * opts.max_iterations)
+                x_new, its3, res, ok = _newton(asm, sup, guess, model.bars, long_opts, clock)
+                its += its3
+                total_its += its3
+            for _ in range(CONTACT_REFRESHES):  # a contact the increment moved into: solve again with it
+                if not (ok and isinstance(asm, ContactAssembler) and asm.contact.rebuild(x_new, x, 2.0 * abs(dw))):
+                    break
+                x_new, its4, res, ok = _newton(asm, sup, x_new, model.bars, opts, clock)
+                its += its4
+                total_its += its4
+            if not ok:
+                cuts += 1
+                dw *= 0.5
+                if abs(dw) < abs(nominal) * opts.min_increment_ratio:
+                    raise PathConvergenceError(
+                        f"{model.design.name}: increment at {w:.4f} mm of {stretch_mm:.4f} mm did not converge "
+                        f"(residual {res:.3g} N) even at the minimum increment {abs(dw) * 2:.3g} mm; "
+                        f"{len(increments)} converged increments kept",
+                        result(False),
+                    )
+                continue
+            theta = dihedral_angles(x_new, model.hinges.nodes)
+            unwrapped = unwrapped + np.angle(np.exp(1j * (theta - np.mod(unwrapped, 2 * np.pi))))
+            x_prev, dw_prev = x, dw
+            x, w = x_new, w + dw
+            done += abs(dw)
+            increments.append(
+                _record(asm, sup, x, x_free, len(increments), w, its, res, unwrapped, increments[-1].twist_rad)
+            )
+            if progress is not None:
+                progress(min(done / travel, 1.0))
+            if its <= 4:
+                dw = math.copysign(min(abs(dw) * 1.5, abs(nominal)), target - w)
     return result(True)

@@ -232,7 +232,9 @@ def summary(result: PathResult) -> dict[str, object]:
     """JSON-ready summary: sizes, timings, convergence, max strain and where, snaps."""
     m = result.model
     last = result.increments[-1]
-    lengths = np.linalg.norm(last.x[m.bars.nodes[:, 1]] - last.x[m.bars.nodes[:, 0]], axis=1)
+    # the largest bar strain over the whole path (the end of loading for an out-and-back run)
+    worst = max(result.increments, key=lambda inc: inc.max_strain)
+    lengths = np.linalg.norm(worst.x[m.bars.nodes[:, 1]] - worst.x[m.bars.nodes[:, 0]], axis=1)
     strain = lengths / m.bars.rest_length_mm - 1.0
     b = int(np.argmax(np.abs(strain)))
     t = result.timing
@@ -278,6 +280,8 @@ def summary(result: PathResult) -> dict[str, object]:
             "bar": b,
             "facet": int(m.bar_facet[b]),
             "kind": "fan" if m.bar_kind[b] else "polygon edge",
+            "step": worst.step,
+            "stretch_mm": worst.stretch_mm,
         },
         "max_interpenetrations": int(cols["interpenetrations"].max()),
         "interpenetration": _interpenetration_summary(result, cols),

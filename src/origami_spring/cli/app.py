@@ -10,7 +10,15 @@ from ..design import Design
 from ..errors import invalid
 from ..kinematics import check_z
 
-__all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "design_from_options", "parse_z", "parse_z_range"]
+__all__ = [
+    "EXIT_BAD_INPUT",
+    "EXIT_NOT_CONVERGED",
+    "app",
+    "check_size_options",
+    "design_from_options",
+    "parse_z",
+    "parse_z_range",
+]
 
 EXIT_BAD_INPUT = 2
 EXIT_NOT_CONVERGED = 3
@@ -29,8 +37,8 @@ SIDE_HELP = "Facet side a, mm (instead of --r0)."
 CELLS_HELP = "Number of unit cells n (integer >= 1)."
 
 
-def design_from_options(type_name: str, r0: float | None, side: float | None, cells: int) -> Design:
-    """Build a :class:`Design` from the common CLI options, with CLI-named errors."""
+def check_size_options(r0: float | None, side: float | None, cells: int) -> None:
+    """Validate ``--r0``/``--side``/``--cells`` with CLI-named errors."""
     for name, value in (("--r0", r0), ("--side", side)):
         if value is not None and not (math.isfinite(value) and value > 0):
             raise invalid(name, value, "a positive finite number of mm")
@@ -38,6 +46,11 @@ def design_from_options(type_name: str, r0: float | None, side: float | None, ce
         raise invalid("--r0/--side", f"--r0 {r0} --side {side}", "only one of --r0 and --side")
     if cells < 1:
         raise invalid("--cells", cells, "an integer >= 1")
+
+
+def design_from_options(type_name: str, r0: float | None, side: float | None, cells: int) -> Design:
+    """Build a :class:`Design` from the common CLI options, with CLI-named errors."""
+    check_size_options(r0, side, cells)
     return Design.from_type(type_name, r0_mm=r0, side_mm=side, cells=cells)
 
 

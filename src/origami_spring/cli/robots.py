@@ -28,7 +28,17 @@ from ..robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G, Ejection
 from ..robots.figures import plot_crawl, plot_transformer
 from ..robots.pos import ParallelOrigamiSpring
 from ..robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
-from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z, parse_z_range
+from .app import (
+    CELLS_HELP,
+    R0_HELP,
+    SIDE_HELP,
+    TYPE_HELP,
+    app,
+    check_size_options,
+    design_from_options,
+    parse_z,
+    parse_z_range,
+)
 
 Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
@@ -209,13 +219,7 @@ def transform_cmd(
     plot: Path | None = typer.Option(None, "--plot", help="Write the rotation plot (Fig. 6) here (.png/.pdf/.svg)."),
 ) -> None:
     """Transformer (Fig. 6): rotation of the middle vs extension, rolling distance, configurations."""
-    for name, value in (("--r0", r0), ("--side", side)):
-        if value is not None and not (np.isfinite(value) and value > 0):
-            raise invalid(name, value, "a positive finite number of mm")
-    if r0 is not None and side is not None:
-        raise invalid("--r0/--side", f"--r0 {r0} --side {side}", "only one of --r0 and --side")
-    if cells < 1:
-        raise invalid("--cells", cells, "an integer >= 1")
+    check_size_options(r0, side, cells)
     if plot is not None:
         check_output_path(plot, _PLOT_SUFFIXES)
     design = transformer_design(side_mm=side, r0_mm=r0, cells=cells)

@@ -42,7 +42,8 @@ material, a force of 8.7 N per node at zero gap), ``delta = 0.05``.
 Gradient (12,) and Hessian (12, 12) per pair are exact: the closed-form energy above is evaluated
 once, in second-order forward mode (value, gradient and Hessian carried through every product,
 quotient and square root by the chain rule, vectorised over pairs; the hand-written analogue of
-``jax.hessian``); the tests check them against finite differences, including at the threshold.
+``jax.hessian``) over the six invariants it depends on (:func:`contact_energy`), then chained to
+the 12 coordinates; the tests check them against finite differences, including at the threshold.
 Pairs (node, triangle) are excluded when the node belongs to the triangle's facet. The active set
 is rebuilt each increment from the broad phase (triangle boxes grown by ``d0`` plus a margin of
 the increment's size); pairs already in the set keep their side ``s``, new ones take it from the
@@ -432,6 +433,47 @@ def _pair_law(xs: list[list[Num]], side: FloatArray, law: ContactLaw) -> Num:
     return w * _apply(gap, _penalty(law.d0_mm)) * law.stiffness_N_per_mm
 
 
+#: Levi-Civita symbol (3, 3, 3): the triple product r.(e1 x e2) = eps_ijk r_i e1_j e2_k.
+_EPS = np.zeros((3, 3, 3))
+for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    _EPS[_i, _j, _k], _EPS[_i, _k, _j] = 1.0, -1.0
+
+#: (9, 12): the edge variables v = (r, e1, e2) = (p - a, b - a, c - a) from the pair dofs (p, a, b, c).
+_EDGE_MAP = np.zeros((9, 12))
+for _blk, _col in ((0, 0), (1, 6), (2, 9)):
+    _EDGE_MAP[3 * _blk : 3 * _blk + 3, _col : _col + 3] = np.eye(3)
+    _EDGE_MAP[3 * _blk : 3 * _blk + 3, 3:6] = -np.eye(3)
+
+
+def _dot_hessians() -> FloatArray:
+    """Constant Hessians (5, 9, 9) over v of A = e1.e1, B = e2.e2, C = e1.e2, E = r.e1, F = r.e2."""
+    h = np.zeros((5, 9, 9))
+    i3 = np.eye(3)
+    r, e1, e2 = slice(0, 3), slice(3, 6), slice(6, 9)
+    h[0, e1, e1] = 2.0 * i3
+    h[1, e2, e2] = 2.0 * i3
+    for k, (u, w) in ((2, (e1, e2)), (3, (r, e1)), (4, (r, e2))):
+        h[k, u, w] = i3
+        h[k, w, u] = i3
+    return h
+
+
+_DOT_HESSIANS = _dot_hessians()
+
+
+def _reduced_law(y: list[Num], side: FloatArray, law: ContactLaw) -> Num:
+    """U (mJ) from the six invariants y = (D, A, B, C, E, F) of :func:`contact_energy`."""
+    d, a, b, c, e, f = y
+    nn = a * b - c * c  # |n|^2 = |e1|^2 |e2|^2 - (e1.e2)^2
+    gap = d / _apply(nn, _sqrt) * side
+    lam_b = (e * b - c * f) / nn  # n.(r x e2) = (e1.r)(e2.e2) - (e1.e2)(e2.r)
+    lam_c = (a * f - e * c) / nn  # n.(e1 x r) = (e1.e1)(e2.r) - (e1.r)(e1.e2)
+    lam_a = 1.0 - lam_b - lam_c
+    fade = _fade(law.fade)
+    w = _apply(lam_a, fade) * _apply(lam_b, fade) * _apply(lam_c, fade)
+    return w * _apply(gap, _penalty(law.d0_mm)) * law.stiffness_N_per_mm
+
+
 def contact_energy(
     x: FloatArray, pairs: IntArray, side: FloatArray, law: ContactLaw, *, order: int = 2
 ) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
@@ -443,20 +485,55 @@ def contact_energy(
     pairs : (P, 4) int, node ids (p, a, b, c): the node and the triangle.
     side : (P,) float, +1 or -1, the side of the triangle the node belongs on.
     law : ContactLaw
-    order : 0 energy only, 2 also gradient and Hessian.
+    order : 0 energy only, 1 also the gradient, 2 also the Hessian.
 
     Returns
     -------
-    energy (P,) mJ; gradient (P, 12) N and Hessian (P, 12, 12) N/mm over (p, a, b, c) xyz, or None.
+    energy (P,) mJ; gradient (P, 12) N (order >= 1) and Hessian (P, 12, 12) N/mm (order 2) over
+    (p, a, b, c) xyz, else None.
+
+    The energy (module docstring) depends on the coordinates only through the edge variables
+    v = (r, e1, e2) = (p - a, b - a, c - a) and, through them, through six invariants
+    y = (D, A, B, C, E, F) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2): |n|^2 = AB - C^2,
+    g = s D / |n|, lambda_b = (EB - CF) / |n|^2, lambda_c = (AF - EC) / |n|^2. Second-order forward
+    mode runs over the 6 invariants only (6x6 instead of 12x12 per operation); the chain rule then
+    gives dU/dv = U_y J and d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2 (J = dy/dv (6, 9); the
+    d2y_k/dv2 are constant except D's, which is linear in v), and the pair dofs by the constant map
+    v = M (p, a, b, c).
     """
     pts = x[pairs]  # (P, 4, 3)
     if order == 0:
         return np.asarray(_pair_law([[pts[:, v, i] for i in range(3)] for v in range(4)], side, law)), None, None
     m = pts.shape[0]
-    eye = np.eye(12)
-    xs = [[_J(pts[:, v, i], np.broadcast_to(eye[3 * v + i], (m, 12)), None) for i in range(3)] for v in range(4)]
-    u = _pair_law(xs, side, law)
-    return u.v, u.g, u.hessian()
+    r, e1, e2 = pts[:, 0] - pts[:, 1], pts[:, 2] - pts[:, 1], pts[:, 3] - pts[:, 1]
+    n = np.cross(e1, e2)
+    dot = _rowdot
+    jac = np.zeros((m, 6, 9))  # dy/dv
+    jac[:, 0, 0:3], jac[:, 0, 3:6], jac[:, 0, 6:9] = n, np.cross(e2, r), np.cross(r, e1)
+    jac[:, 1, 3:6] = 2.0 * e1
+    jac[:, 2, 6:9] = 2.0 * e2
+    jac[:, 3, 3:6], jac[:, 3, 6:9] = e2, e1
+    jac[:, 4, 0:3], jac[:, 4, 3:6] = e1, r
+    jac[:, 5, 0:3], jac[:, 5, 6:9] = e2, r
+    vals = (dot(r, n), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2))
+    eye = np.eye(6)
+    u = _reduced_law([_J(v, np.broadcast_to(eye[k], (m, 6)), None) for k, v in enumerate(vals)], side, law)
+    grad = (u.g[:, None, :] @ jac)[:, 0, :] @ _EDGE_MAP  # (P, 12)
+    if order == 1:
+        return u.v, grad, None
+    hv = jac.transpose(0, 2, 1) @ u.hessian() @ jac
+    hv += np.tensordot(u.g[:, 1:], _DOT_HESSIANS, axes=(1, 0))
+    hd = np.zeros((m, 9, 9))  # d2D/dv2: (r, e1) eps_ijk e2_k, (r, e2) eps_ijk e1_j, (e1, e2) eps_ijk r_i
+    hd[:, 0:3, 3:6] = np.einsum("ijk,pk->pij", _EPS, e2)
+    hd[:, 0:3, 6:9] = np.einsum("ijk,pj->pik", _EPS, e1)
+    hd[:, 3:6, 6:9] = np.einsum("ijk,pi->pjk", _EPS, r)
+    hd += hd.transpose(0, 2, 1)
+    hv += u.g[:, 0, None, None] * hd
+    return u.v, grad, _EDGE_MAP.T @ hv @ _EDGE_MAP
+
+
+def _rowdot(u: FloatArray, w: FloatArray) -> FloatArray:
+    return np.asarray(np.einsum("pi,pi->p", u, w))
 
 
 # --------------------------------------------------------------------------------------------
@@ -592,6 +669,21 @@ class ContactSet:
         k = sp.csr_matrix((he.ravel(), (rows, cols)), shape=(n_dofs, n_dofs))
         return float(e.sum()), g, k
 
+    def gradient(self, x: FloatArray, n_dofs: int) -> FloatArray:
+        """Gradient (3N,) N of the penalty (no Hessian)."""
+        g = np.zeros(n_dofs)
+        if self.keys.size == 0:
+            return g
+        live = self._live(x)
+        if not np.any(live):
+            return g
+        pr = self.pairs[live]
+        _, ge, _ = contact_energy(x, pr, self.side[live], self.law, order=1)
+        assert ge is not None
+        dofs = (3 * pr[:, :, None] + np.arange(3)).reshape(-1, 12)
+        g += np.bincount(dofs.ravel(), ge.ravel(), minlength=n_dofs)
+        return g
+
     @property
     def size(self) -> int:
         return int(self.keys.size)
@@ -617,8 +709,7 @@ class ContactAssembler(Assembler):
         return super().total_energy(x, bars) + self.contact.energy(x)
 
     def gradient(self, x: FloatArray, bars: BarSet | None = None) -> FloatArray:
-        _, g, _ = self.contact.gradient_and_hessian(x, self.model.n_dofs)
-        return super().gradient(x, bars) + g
+        return super().gradient(x, bars) + self.contact.gradient(x, self.model.n_dofs)
 
     def gradient_and_tangent(
         self, x: FloatArray, bars: BarSet | None = None

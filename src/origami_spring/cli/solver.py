@@ -154,8 +154,6 @@ def simulate(
         )
     if back and control == "arclength":
         raise invalid("--back", "--control arclength", "--back with --control displacement only")
-    if contact and control == "arclength":
-        raise invalid("--contact", "--control arclength", "--contact with --control displacement only")
     if contact_distance is not None and not (math.isfinite(contact_distance) and contact_distance > 0):
         raise invalid("--contact-distance", contact_distance, "a positive length, mm")
     opts = SolverOptions(steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance)
@@ -174,7 +172,7 @@ def simulate(
                 arc = arclength_stretch(
                     model,
                     displacement,
-                    ArcLengthOptions(steps=steps, twist=twist),
+                    ArcLengthOptions(steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance),
                     progress=lambda f: bar.update(task, completed=f),
                 )
                 result = arc.path

@@ -65,6 +65,7 @@ from numpy.typing import NDArray
 
 from ..errors import invalid
 from .assembly import Assembler
+from .contact import CONTACT_REFRESHES, ContactAssembler
 from .elements import dihedral_angles
 from .model import SpringModel
 from .newton import (
@@ -81,6 +82,7 @@ from .newton import (
     _record,
     relax,
     supports,
+    with_contact,
 )
 
 __all__ = [
@@ -131,6 +133,11 @@ class ArcLengthOptions:
         Newton of displacement control: what a testing machine's crosshead does) and resumes
         MGDCM there, recording the jump; "trace" keeps following the returning branch (which may
         never reach the target: then ``max_increments`` ends the run).
+    contact : bool, add the node-triangle penalty contact (:mod:`.contact`; default off), as in
+        :class:`SolverOptions`: the relaxation ramp runs with it, the free state is re-settled
+        with it and the active set is rebuilt before every increment (and after a converged one,
+        which is repeated when a new pair already carries energy).
+    contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
     """
 
     steps: int = 50
@@ -141,6 +148,8 @@ class ArcLengthOptions:
     max_increments: int | None = None
     linear_solver: str = "splu"
     turn_back: str = "jump"
+    contact: bool = False
+    contact_distance_mm: float | None = None
 
     def __post_init__(self) -> None:
         if self.turn_back not in TURN_BACK_MODES:
@@ -173,6 +182,8 @@ class ArcLengthOptions:
             residual_tol_N=self.residual_tol_N,
             min_increment_ratio=self.min_increment_ratio,
             linear_solver=self.linear_solver,
+            contact=self.contact,
+            contact_distance_mm=self.contact_distance_mm,
         )
 
 
@@ -252,6 +263,12 @@ class TraceError(PathConvergenceError):
 #: Stable state at a prescribed end displacement: (q at the jump start (n,), prescribed monitor
 #: value, mm) -> (q (n,), load factor) or None when it fails.
 JumpSolver = Callable[[FloatArray, float], tuple[FloatArray, float] | None]
+#: Called before each increment from the converged q (n,) mm with the nominal end step, mm
+#: (e.g. to rebuild a contact active set).
+BeforeIncrement = Callable[[FloatArray, float], None]
+#: Called after a converged increment with (q_new, q_old) (n,) mm; True repeats the increment from
+#: q_old (e.g. the rebuilt contact set has a new pair that already carries energy).
+AfterIncrement = Callable[[FloatArray, FloatArray], bool]
 
 
 def _solve2(k: sp.csr_matrix, p: FloatArray, r: FloatArray, method: str) -> tuple[FloatArray, FloatArray]:
@@ -273,6 +290,9 @@ def trace_mgdcm(
     lambda0: float = 0.0,
     jump_solver: JumpSolver | None = None,
     on_point: Callable[[ArcLengthPoint], None] | None = None,
+    before_increment: BeforeIncrement | None = None,
+    after_increment: AfterIncrement | None = None,
+    max_repeats: int = CONTACT_REFRESHES,
 ) -> ArcLengthTrace:
     """Trace r(q, lambda) = f_int(q) - lambda p = 0 by MGDCM until ``monitor . q`` reaches the target.
 
@@ -287,6 +307,8 @@ def trace_mgdcm(
     lambda0 : float, load factor of q0.
     jump_solver : the stable solve used by ``turn_back="jump"`` (without it the path is traced).
     on_point : called with every converged point (progress).
+    before_increment, after_increment : hooks around each increment (contact active set); an
+        increment is repeated at most ``max_repeats`` times when ``after_increment`` asks for it.
 
     Returns
     -------
@@ -422,8 +444,15 @@ def trace_mgdcm(
         ratio, since_restart = 1.0, 0
 
     while len(points) <= opts.increment_limit:
+        if before_increment is not None:
+            before_increment(q, ratio * nominal)
         try:
             qn, ln, its, res, up1, s = attempt(ratio)
+            for _ in range(max_repeats):
+                if after_increment is None or not after_increment(qn, q):
+                    break
+                total_its += its
+                qn, ln, its, res, up1, s = attempt(ratio)
         except (_Diverged, RuntimeError, ZeroDivisionError):
             total_its += opts.max_iterations
             cuts += 1
@@ -523,7 +552,10 @@ def arclength_stretch(
     sopts = opts.solver_options()
     clock = _Clock()
     x_free, relax_its = relax(model, sopts, clock=clock)
-    asm = Assembler.of(model)
+    asm: Assembler = Assembler.of(model)
+    if opts.contact:
+        asm, x_free, its_c = with_contact(asm, x_free, sopts, clock)
+        relax_its += its_c
     sup = supports(model, x_free, opts.twist, axial_free=True)
     sup_fixed = supports(model, x_free, opts.twist)
     t = sup.basis
@@ -549,12 +581,38 @@ def arclength_stretch(
         x = to_x(q)
         x.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w
         long_opts = replace(sopts, max_iterations=SNAP_ITERATION_FACTOR * sopts.max_iterations)
+        x_start = to_x(q)
+        margin = 2.0 * abs(w - float(p @ q))
+        if isinstance(asm, ContactAssembler):
+            asm.contact.rebuild(x_start, x_start, margin_mm=margin)
         x_new, its, _, ok = _newton(asm, sup_fixed, x, model.bars, long_opts, clock)
         jump_its[0] += its
+        for _ in range(CONTACT_REFRESHES):  # a contact the jump moved into: solve again with it
+            if not (ok and isinstance(asm, ContactAssembler) and asm.contact.rebuild(x_new, x_start, margin)):
+                break
+            x_new, its, _, ok = _newton(asm, sup_fixed, x_new, model.bars, sopts, clock)
+            jump_its[0] += its
         if not ok:
             return None
         q_new = np.asarray(tt @ (x_new - x_free).reshape(-1))  # the basis columns are orthonormal
         return q_new, float(asm.gradient(x_new)[pd])
+
+    last_move = [0.0]  # largest node displacement of the last converged increment, mm
+
+    def before_increment(q: FloatArray, step_mm: float) -> None:
+        """Contact: rebuild the active set at the converged state (margin: twice the expected move)."""
+        if isinstance(asm, ContactAssembler):
+            x = to_x(q)
+            asm.contact.rebuild(x, x, margin_mm=2.0 * max(step_mm, last_move[0]))
+
+    def after_increment(q_new: FloatArray, q_old: FloatArray) -> bool:
+        """Contact: rebuild at the new state; True (repeat) when a new pair already carries energy."""
+        if not isinstance(asm, ContactAssembler):
+            return False
+        x_new, x_old = to_x(q_new), to_x(q_old)
+        move = float(np.abs(x_new - x_old).max())
+        last_move[0] = move
+        return asm.contact.rebuild(x_new, x_old, margin_mm=2.0 * move)
 
     def on_point(pt: ArcLengthPoint) -> None:
         if progress is not None:
@@ -581,7 +639,16 @@ def arclength_stretch(
 
     try:
         trace = trace_mgdcm(
-            system, np.zeros(t.shape[1]), p, p, stretch_mm, opts, jump_solver=jump_solver, on_point=on_point
+            system,
+            np.zeros(t.shape[1]),
+            p,
+            p,
+            stretch_mm,
+            opts,
+            jump_solver=jump_solver,
+            on_point=on_point,
+            before_increment=before_increment if opts.contact else None,
+            after_increment=after_increment if opts.contact else None,
         )
     except TraceError as exc:
         build(exc.trace.points)

@@ -1,0 +1,60 @@
+"""Penalty contact in the MGDCM arc-length mode (issue 5 follow-up)."""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+
+from origami_spring import Design
+from origami_spring.cli import main
+from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch
+from origami_spring.solver.contact import interpenetrations
+from origami_spring.solver.model import build_model
+from origami_spring.solver.newton import SolverOptions, stretch
+
+
+def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_control() -> None:
+    """IOS-4 n = 2 from z~0 = 0.242 (Table S2) towards z~0/2 under arc-length with contact: no
+    intersecting fan triangles and no hinge through flat at any increment, the end lands on the target,
+    and the force agrees with displacement control + contact at the same end displacement.
+
+    Agreement: at every displacement-control increment, |F_arc - F_disp| <= 1 % of max |F| (the
+    arc-length force linearly interpolated between its neighbouring points; the interpolation error
+    dominates where the force turns over 0.2 mm near the contact snap), and within 1 % of the local
+    force at 90 % of the increments.
+    """
+    d = Design.from_type("IOS-4", cells=2)
+    m = build_model(d)
+    lam, _ = d.lambda_for_paper_description
+    target = -0.5 * m.z0 * lam * d.l_f_mm
+    arc = arclength_stretch(m, target, ArcLengthOptions(steps=20, contact=True))
+    disp = stretch(m, target, SolverOptions(steps=20, contact=True))
+    assert arc.landed and arc.path.complete
+    assert abs(arc.path.increments[-1].stretch_mm - target) < 1e-6
+    for inc in arc.path.increments:
+        assert inc.interpenetrations == 0 and inc.hinge_pass_through == 0
+        assert interpenetrations(m, inc.x).count == 0
+    assert max(i.energy.contact_mJ for i in arc.path.increments) > 0
+    w_arc = np.array([i.stretch_mm for i in arc.path.increments])
+    f_arc = np.array([i.force_N for i in arc.path.increments])
+    assert np.all(np.diff(w_arc) < 0)  # compression traced monotonically (no snap-back)
+    w_d = np.array([i.stretch_mm for i in disp.increments])
+    f_d = np.array([i.force_N for i in disp.increments])
+    f_i = np.interp(w_d, w_arc[::-1], f_arc[::-1])
+    scale = float(np.abs(f_d).max())
+    assert np.all(np.abs(f_i - f_d) <= 0.01 * scale)
+    rel = np.abs(f_i - f_d) / np.maximum(np.abs(f_d), 1e-12)
+    assert np.mean(rel[1:] <= 0.01) >= 0.9
+    assert abs(f_arc[-1] - f_d[-1]) <= 0.01 * abs(f_d[-1])
+
+
+def test_cli_arclength_accepts_contact(tmp_path) -> None:
+    """`--control arclength --contact` is no longer refused: the CSV records contact energy."""
+    out = tmp_path / "a.csv"
+    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.16", "--steps", "8", "--contact"]
+    assert main([*args, "--control", "arclength", "-q", "-o", str(out)]) == 0
+    rows = list(csv.DictReader(out.open()))
+    assert abs(float(rows[-1]["z"]) - 0.16) < 1e-9
+    assert all(r["interpenetrations"] == "0" for r in rows)
+    assert max(float(r["energy_contact_mJ"]) for r in rows) > 0

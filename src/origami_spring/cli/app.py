@@ -34,18 +34,25 @@ app = typer.Typer(
 TYPE_HELP = "Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, >= 4)."
 R0_HELP = "Facet circumradius r0, mm (default 10 when --side is not given)."
 SIDE_HELP = "Facet side a, mm (instead of --r0)."
-CELLS_HELP = "Number of unit cells n (integer >= 1)."
+CELLS_HELP = "Number of unit cells n (integer, 1 ... 10000)."
+
+#: Largest --r0/--side accepted, mm (1 km): beyond it squares of lengths overflow in the geometry.
+MAX_SIZE_MM = 1e6
+#: Largest --cells accepted: bounds the memory of the folded lattice (2kn facets) and of the meshes.
+MAX_CELLS = 10_000
+#: Largest COUNT of a START:STOP:COUNT range of z~.
+MAX_Z_COUNT = 100_000
 
 
 def check_size_options(r0: float | None, side: float | None, cells: int) -> None:
     """Validate ``--r0``/``--side``/``--cells`` with CLI-named errors."""
     for name, value in (("--r0", r0), ("--side", side)):
-        if value is not None and not (math.isfinite(value) and value > 0):
-            raise invalid(name, value, "a positive finite number of mm")
+        if value is not None and not (math.isfinite(value) and 0 < value <= MAX_SIZE_MM):
+            raise invalid(name, value, f"a positive finite number of mm, at most {MAX_SIZE_MM:g}")
     if r0 is not None and side is not None:
         raise invalid("--r0/--side", f"--r0 {r0} --side {side}", "only one of --r0 and --side")
-    if cells < 1:
-        raise invalid("--cells", cells, "an integer >= 1")
+    if not 1 <= cells <= MAX_CELLS:
+        raise invalid("--cells", cells, f"an integer in [1, {MAX_CELLS}]")
 
 
 def design_from_options(type_name: str, r0: float | None, side: float | None, cells: int) -> Design:
@@ -75,8 +82,8 @@ def parse_z_range(text: str, name: str = "--z") -> list[float]:
         count = int(parts[2])
     except ValueError:
         raise invalid(name, text, "START:STOP:COUNT with an integer COUNT >= 1") from None
-    if count < 1:
-        raise invalid(name, text, "START:STOP:COUNT with COUNT >= 1")
+    if not 1 <= count <= MAX_Z_COUNT:
+        raise invalid(name, text, f"START:STOP:COUNT with COUNT in [1, {MAX_Z_COUNT}]")
     if count == 1:
         return [start]
     return [start + (stop - start) * i / (count - 1) for i in range(count)]

@@ -146,11 +146,11 @@ def simulate(
         displacement = stretch_mm
         if not math.isfinite(displacement) or displacement == 0.0:
             raise invalid("--stretch", stretch_mm, "a finite non-zero displacement, mm")
-    if displacement > design.l_f_mm:
+    if abs(displacement) > design.l_f_mm:
         raise invalid(
             "--to/--stretch",
             f"{displacement:.1f} mm",
-            f"at most the unfolded ribbon length l_f = {design.l_f_mm:.1f} mm (full extension)",
+            f"at most the unfolded ribbon length l_f = {design.l_f_mm:.1f} mm either way (full extension)",
         )
     if back and control == "arclength":
         raise invalid("--back", "--control arclength", "--back with --control displacement only")

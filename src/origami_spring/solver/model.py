@@ -107,6 +107,8 @@ class Stiffness:
         """Filipov et al. 2017 (Eqs. 11-12) from the design's E, nu, t; ``L*`` defaults to 5 t."""
         mat = design.material
         t = mat.thickness_mm
+        if not t < design.side_mm:  # a thin sheet; also keeps t**3 finite (thickness 1e300 overflowed)
+            raise invalid("thickness_mm", t, f"a sheet thickness below the facet side a = {design.side_mm:g} mm")
         lstar = 5.0 * t if crease_length_scale_mm is None else crease_length_scale_mm
         if not (math.isfinite(lstar) and lstar > 0):
             raise invalid("crease_length_scale_mm", lstar, "a positive finite length, mm")

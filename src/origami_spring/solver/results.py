@@ -73,8 +73,7 @@ def z_from_length(model: SpringModel, length_mm: FloatArray, free_length_mm: flo
     lam, _ = d.lambda_for_paper_description
     dl = np.asarray(length_mm) - free_length_mm
     z_paper = model.z0 + dl / (lam * d.l_f_mm)
-    rise = 2 * d.k * d.cells * d.side_mm * (d.k - 1) / (d.k + 1)
-    z_geo = model.z0 + dl / rise
+    z_geo = model.z0 + dl / (d.lambda_geometric * d.l_f_mm)  # lattice rise per unit z~, 2kn a (k-1)/(k+1)
     return z_paper, np.where(z_geo < 1.0, z_geo, np.nan)
 
 

@@ -1,0 +1,85 @@
+"""Review regressions: hostile CLI values give one line and exit 2 (no traceback, no file), and the
+solver's geometric z~ is the kinematics' own (one source of truth)."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from origami_spring import Design, kinematics
+from origami_spring.cli import EXIT_BAD_INPUT, main
+
+
+def _one_line_error(capsys: pytest.CaptureFixture[str], argv: list[str], needle: str) -> None:
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == EXIT_BAD_INPUT, (argv, code, err)
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err, err
+    assert err.startswith("origami-spring: error:") and needle in err, err
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["shape", "IOS-4", "--r0", "abc", "--z", "0.3"], "--r0"),  # a float option given a word
+        (["curve", "IOS-4", "-n", "nan"], "--cells"),  # an int option given nan
+        (["eject", "IOS-4", "--mu", ""], "--mu"),  # empty string
+        (["shape", "IOS-4", "--bogus", "1"], "--bogus"),  # unknown option
+        (["shape"], "TYPE"),  # missing argument
+    ],
+)
+def test_typer_usage_errors_are_one_line(capsys: pytest.CaptureFixture[str], argv: list[str], needle: str) -> None:
+    # Before the review these were Typer's 6-line boxed messages.
+    _one_line_error(capsys, argv, needle)
+
+
+def test_help_still_exits_zero(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["shape", "--help"]) == 0
+    assert "Usage" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("command", [["curve", "IOS-4"], ["force", "IOS-4"], ["eject", "IOS-4"]])
+def test_huge_size_is_rejected_not_overflowed(capsys: pytest.CaptureFixture[str], command: list[str]) -> None:
+    # --r0 1e300 raised OverflowError in curve/force/plot/render and gave inf/nan in eject.
+    argv = [*command, "--r0", "1e300"] + (["--z", "0.5"] if command[0] == "force" else [])
+    _one_line_error(capsys, argv, "--r0")
+
+
+def test_huge_cell_count_is_rejected(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    # -n 100000000 tried to allocate 12 GiB and died with a MemoryError traceback.
+    out = tmp_path / "m.obj"
+    _one_line_error(capsys, ["mesh", "IOS-4", "-n", "100000000", "--z", "0.3", "-o", str(out)], "--cells")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("command", [["curve", "IOS-4"], ["force", "IOS-4"], ["transform"]])
+def test_huge_z_count_is_rejected_fast(capsys: pytest.CaptureFixture[str], command: list[str]) -> None:
+    # START:STOP:COUNT with COUNT = 1e9 built a billion-element list (hung).
+    t0 = time.perf_counter()
+    _one_line_error(capsys, [*command, "--z", "0:0.5:1000000000"], "--z")
+    assert time.perf_counter() - t0 < 5.0
+
+
+def test_simulate_absurd_thickness_and_stretch(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "s.csv"
+    base = ["simulate", "IOS-4", "-n", "1", "--steps", "1", "-q", "-o", str(out)]
+    _one_line_error(capsys, [*base, "--to", "0.3", "--thickness", "1e300"], "thickness")  # was OverflowError
+    _one_line_error(capsys, [*base, "--stretch", "-1e300"], "--to/--stretch")  # was a NaN solve, exit 3
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "RIOS-6", "IOS-8"])
+def test_solver_z_geometric_inverts_the_lattice_length(name: str) -> None:
+    """z_geometric of a length equals the z~ at which kinematics' lattice has that length (ERRATA 6)."""
+    from origami_spring.solver import build_model
+    from origami_spring.solver.results import z_from_length
+
+    d = Design.from_type(name, cells=2)
+    model = build_model(d)
+    z = np.array([model.z0, 0.5, 0.7, 0.9])
+    lengths = kinematics(d, z).length_geometric_mm
+    _, z_geo = z_from_length(model, lengths, float(lengths[0]))
+    np.testing.assert_allclose(z_geo, z, rtol=0, atol=1e-12)

@@ -39,11 +39,11 @@ relaxed free states carry no contact force), ``kappa = E t`` N/mm
 (:data:`CONTACT_STIFFNESS_FACTOR`; the sheet's membrane rigidity: 174 N/mm for the paper's
 material, a force of 8.7 N per node at zero gap), ``delta = 0.05``.
 
-Gradient (12,) and Hessian (12, 12) per pair are exact: the closed-form energy above is evaluated
-once, in second-order forward mode (value, gradient and Hessian carried through every product,
-quotient and square root by the chain rule, vectorised over pairs; the hand-written analogue of
-``jax.hessian``) over the six invariants it depends on (:func:`contact_energy`), then chained to
-the 12 coordinates; the tests check them against finite differences, including at the threshold.
+Gradient (12,) and Hessian (12, 12) per pair are exact: the energy depends on the coordinates only
+through six invariants of the edge vectors (:func:`contact_energy`); its first and second
+derivatives in those are written out by the chain and quotient rules (vectorised over pairs) and
+chained to the 12 coordinates; the tests check them against finite differences, including at the
+threshold.
 Pairs (node, triangle) are excluded when the node belongs to the triangle's facet. The active set
 is rebuilt each increment from the broad phase (triangle boxes grown by ``d0`` plus a margin of
 the increment's size); pairs already in the set keep their side ``s``, new ones take it from the
@@ -281,79 +281,13 @@ def interpenetrations(model: SpringModel, x: FloatArray, tol: float = TRIANGLE_I
 
 
 # --------------------------------------------------------------------------------------------
-# penalty energy, second-order forward mode
+# penalty energy, gradient and Hessian
 
 
-def _hadd(a: FloatArray | None, b: FloatArray | None) -> FloatArray | None:
-    if a is None:
-        return b
-    return a if b is None else a + b
-
-
-class _J:
-    """A scalar per pair with its gradient (P, 12) and Hessian (P, 12, 12) over the pair's dofs.
-
-    ``h is None`` marks a quantity linear in the coordinates (zero Hessian), which skips work.
-    """
-
-    __slots__ = ("g", "h", "v")
-
-    def __init__(self, v: FloatArray, g: FloatArray, h: FloatArray | None) -> None:
-        self.v, self.g, self.h = v, g, h
-
-    def hessian(self) -> FloatArray:
-        return np.zeros((*self.g.shape, self.g.shape[1])) if self.h is None else self.h
-
-    def __add__(self, o: _J | float) -> _J:
-        if isinstance(o, _J):
-            return _J(self.v + o.v, self.g + o.g, _hadd(self.h, o.h))
-        return _J(self.v + o, self.g, self.h)
-
-    __radd__ = __add__
-
-    def __neg__(self) -> _J:
-        return _J(-self.v, -self.g, None if self.h is None else -self.h)
-
-    def __sub__(self, o: _J | float) -> _J:
-        return self + (-o)
-
-    def __rsub__(self, o: float) -> _J:
-        return (-self) + o
-
-    def __mul__(self, o: _J | float | FloatArray) -> _J:
-        if isinstance(o, _J):
-            outer = self.g[:, :, None] * o.g[:, None, :]
-            h = outer + outer.transpose(0, 2, 1)
-            if self.h is not None:
-                h += self.h * o.v[:, None, None]
-            if o.h is not None:
-                h += o.h * self.v[:, None, None]
-            return _J(self.v * o.v, self.g * o.v[:, None] + o.g * self.v[:, None], h)
-        c = np.asarray(o, dtype=float)
-        cv = c if c.ndim == 0 else c[:, None]
-        ch = c if c.ndim == 0 else c[:, None, None]
-        return _J(self.v * c, self.g * cv, None if self.h is None else self.h * ch)
-
-    __rmul__ = __mul__
-
-    def __truediv__(self, o: _J) -> _J:
-        return self * _chain(o, 1.0 / o.v, -1.0 / o.v**2, 2.0 / o.v**3)
-
-
-Num = Any  # FloatArray or _J: the energy law below is written once for both
-
-
-def _chain(a: _J, f: FloatArray, f1: FloatArray, f2: FloatArray) -> _J:
-    """f(a) with f' and f'' given at a.v (chain rule to second order)."""
-    h = f2[:, None, None] * a.g[:, :, None] * a.g[:, None, :]
-    if a.h is not None:
-        h += a.h * f1[:, None, None]
-    return _J(f, a.g * f1[:, None], h)
+Num = Any  # FloatArray (or a float): the component-wise energy law below
 
 
 def _apply(a: Num, f: Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]) -> Num:
-    if isinstance(a, _J):
-        return _chain(a, *f(a.v))
     return f(np.asarray(a))[0]
 
 
@@ -461,17 +395,87 @@ def _dot_hessians() -> FloatArray:
 _DOT_HESSIANS = _dot_hessians()
 
 
-def _reduced_law(y: list[Num], side: FloatArray, law: ContactLaw) -> Num:
-    """U (mJ) from the six invariants y = (D, A, B, C, E, F) of :func:`contact_energy`."""
-    d, a, b, c, e, f = y
-    nn = a * b - c * c  # |n|^2 = |e1|^2 |e2|^2 - (e1.e2)^2
-    gap = d / _apply(nn, _sqrt) * side
-    lam_b = (e * b - c * f) / nn  # n.(r x e2) = (e1.r)(e2.e2) - (e1.e2)(e2.r)
-    lam_c = (a * f - e * c) / nn  # n.(e1 x r) = (e1.e1)(e2.r) - (e1.r)(e1.e2)
-    lam_a = 1.0 - lam_b - lam_c
+def _dyadic(u: FloatArray, w: FloatArray) -> FloatArray:
+    """Symmetrised outer products u w^T + w u^T of (P, 6) rows, (P, 6, 6)."""
+    o = u[:, :, None] * w[:, None, :]
+    return np.asarray(o + o.transpose(0, 2, 1))
+
+
+#: Constant Hessians (6, 6) over y = (D, A, B, C, E, F) of |n|^2 = AB - C^2, N_b = EB - CF and
+#: N_c = AF - EC (the numerators of lambda_b, lambda_c).
+_H_NN = np.zeros((6, 6))
+_H_NN[1, 2] = _H_NN[2, 1] = 1.0
+_H_NN[3, 3] = -2.0
+_H_NB = np.zeros((6, 6))
+_H_NB[2, 4] = _H_NB[4, 2] = 1.0
+_H_NB[3, 5] = _H_NB[5, 3] = -1.0
+_H_NC = np.zeros((6, 6))
+_H_NC[1, 5] = _H_NC[5, 1] = 1.0
+_H_NC[3, 4] = _H_NC[4, 3] = -1.0
+
+
+def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """U (P,) mJ, dU/dy (P, 6) and d2U/dy2 (P, 6, 6) from the invariants y (P, 6) = (D, A, B, C, E, F).
+
+    Closed-form chain rule (:func:`contact_energy`): |n|^2, N_b, N_c are quadratic in y (constant
+    Hessians); g = s D |n|^-1, lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 by the quotient rule;
+    U = kappa S(lambda_a) S(lambda_b) S(lambda_c) phi(g) with lambda_a = 1 - lambda_b - lambda_c.
+    """
+    m = y.shape[0]
+    d, a, b, c, e, f = y.T
+    z = np.zeros(m)
+    nn, nb, nc = a * b - c * c, e * b - c * f, a * f - e * c
+    g_nn = np.stack([z, b, a, -2.0 * c, z, z], axis=1)
+    g_nb = np.stack([z, z, e, -f, b, -c], axis=1)
+    g_nc = np.stack([z, f, z, -e, -c, a], axis=1)
+    g_d = np.zeros((m, 6))
+    g_d[:, 0] = 1.0
+    inv = 1.0 / nn
+    rs = np.sqrt(inv)
+    # q = (g, lambda_b, lambda_c): gradients (P, 3, 6) and Hessians (P, 3, 6, 6) over y
+    gap = side * d * rs
+    gap_d, gap_n = side * rs, -0.5 * side * d * rs * inv
+    gap_dn, gap_nn = -0.5 * side * rs * inv, 0.75 * side * d * rs * inv * inv
+    oo = g_nn[:, :, None] * g_nn[:, None, :]
+    grads = [gap_d[:, None] * g_d + gap_n[:, None] * g_nn]
+    hessians = [gap_dn[:, None, None] * _dyadic(g_d, g_nn) + gap_nn[:, None, None] * oo + gap_n[:, None, None] * _H_NN]
+    lams = []
+    for num, g_num, h_num in ((nb, g_nb, _H_NB), (nc, g_nc, _H_NC)):
+        lam = num * inv
+        l_n = -lam * inv  # d/d|n|^2
+        grads.append(inv[:, None] * g_num + l_n[:, None] * g_nn)
+        hessians.append(
+            -(inv * inv)[:, None, None] * _dyadic(g_num, g_nn)
+            + (2.0 * lam * inv * inv)[:, None, None] * oo
+            + inv[:, None, None] * h_num
+            + l_n[:, None, None] * _H_NN
+        )
+        lams.append(lam)
     fade = _fade(law.fade)
-    w = _apply(lam_a, fade) * _apply(lam_b, fade) * _apply(lam_c, fade)
-    return w * _apply(gap, _penalty(law.d0_mm)) * law.stiffness_N_per_mm
+    sa, sa1, sa2 = fade(1.0 - lams[0] - lams[1])
+    sb, sb1, sb2 = fade(lams[0])
+    sc, sc1, sc2 = fade(lams[1])
+    ph, ph1, ph2 = _penalty(law.d0_mm)(gap)
+    k = law.stiffness_N_per_mm
+    w = sa * sb * sc
+    w_b = (sa * sb1 - sa1 * sb) * sc
+    w_c = (sa * sc1 - sa1 * sc) * sb
+    w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
+    w_cc = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
+    w_bc = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
+    f1 = k * np.stack([w * ph1, w_b * ph, w_c * ph], axis=1)  # dU/dq (P, 3)
+    f2 = k * np.stack(
+        [
+            np.stack([w * ph2, w_b * ph1, w_c * ph1], axis=1),
+            np.stack([w_b * ph1, w_bb * ph, w_bc * ph], axis=1),
+            np.stack([w_c * ph1, w_bc * ph, w_cc * ph], axis=1),
+        ],
+        axis=1,
+    )  # d2U/dq2 (P, 3, 3)
+    qg = np.stack(grads, axis=1)  # (P, 3, 6)
+    u_y = np.einsum("pk,pki->pi", f1, qg)
+    u_yy = qg.transpose(0, 2, 1) @ f2 @ qg + np.einsum("pk,pkij->pij", f1, np.stack(hessians, axis=1))
+    return k * w * ph, u_y, u_yy
 
 
 def contact_energy(
@@ -495,11 +499,11 @@ def contact_energy(
     The energy (module docstring) depends on the coordinates only through the edge variables
     v = (r, e1, e2) = (p - a, b - a, c - a) and, through them, through six invariants
     y = (D, A, B, C, E, F) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2): |n|^2 = AB - C^2,
-    g = s D / |n|, lambda_b = (EB - CF) / |n|^2, lambda_c = (AF - EC) / |n|^2. Second-order forward
-    mode runs over the 6 invariants only (6x6 instead of 12x12 per operation); the chain rule then
-    gives dU/dv = U_y J and d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2 (J = dy/dv (6, 9); the
-    d2y_k/dv2 are constant except D's, which is linear in v), and the pair dofs by the constant map
-    v = M (p, a, b, c).
+    g = s D / |n|, lambda_b = (EB - CF) / |n|^2, lambda_c = (AF - EC) / |n|^2. U_y (P, 6) and
+    U_yy (P, 6, 6) are written out in :func:`_reduced_law`; the chain rule then gives
+    dU/dv = U_y J and d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2 (J = dy/dv (6, 9); the
+    d2y_k/dv2 are constant except D's, which is linear in v), and the pair dofs by the constant
+    map v = M (p, a, b, c).
     """
     pts = x[pairs]  # (P, 4, 3)
     if order == 0:
@@ -515,21 +519,20 @@ def contact_energy(
     jac[:, 3, 3:6], jac[:, 3, 6:9] = e2, e1
     jac[:, 4, 0:3], jac[:, 4, 3:6] = e1, r
     jac[:, 5, 0:3], jac[:, 5, 6:9] = e2, r
-    vals = (dot(r, n), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2))
-    eye = np.eye(6)
-    u = _reduced_law([_J(v, np.broadcast_to(eye[k], (m, 6)), None) for k, v in enumerate(vals)], side, law)
-    grad = (u.g[:, None, :] @ jac)[:, 0, :] @ _EDGE_MAP  # (P, 12)
+    y = np.stack([dot(r, n), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2)], axis=1)
+    energy, u_y, u_yy = _reduced_law(y, np.asarray(side, dtype=float), law)
+    grad = (u_y[:, None, :] @ jac)[:, 0, :] @ _EDGE_MAP  # (P, 12)
     if order == 1:
-        return u.v, grad, None
-    hv = jac.transpose(0, 2, 1) @ u.hessian() @ jac
-    hv += np.tensordot(u.g[:, 1:], _DOT_HESSIANS, axes=(1, 0))
+        return energy, grad, None
+    hv = jac.transpose(0, 2, 1) @ u_yy @ jac
+    hv += np.tensordot(u_y[:, 1:], _DOT_HESSIANS, axes=(1, 0))
     hd = np.zeros((m, 9, 9))  # d2D/dv2: (r, e1) eps_ijk e2_k, (r, e2) eps_ijk e1_j, (e1, e2) eps_ijk r_i
     hd[:, 0:3, 3:6] = np.einsum("ijk,pk->pij", _EPS, e2)
     hd[:, 0:3, 6:9] = np.einsum("ijk,pj->pik", _EPS, e1)
     hd[:, 3:6, 6:9] = np.einsum("ijk,pi->pjk", _EPS, r)
     hd += hd.transpose(0, 2, 1)
-    hv += u.g[:, 0, None, None] * hd
-    return u.v, grad, _EDGE_MAP.T @ hv @ _EDGE_MAP
+    hv += u_y[:, 0, None, None] * hd
+    return energy, grad, _EDGE_MAP.T @ hv @ _EDGE_MAP
 
 
 def _rowdot(u: FloatArray, w: FloatArray) -> FloatArray:

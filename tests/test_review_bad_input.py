@@ -83,3 +83,31 @@ def test_solver_z_geometric_inverts_the_lattice_length(name: str) -> None:
     lengths = kinematics(d, z).length_geometric_mm
     _, z_geo = z_from_length(model, lengths, float(lengths[0]))
     np.testing.assert_allclose(z_geo, z, rtol=0, atol=1e-12)
+
+
+def test_huge_counts_are_rejected_before_any_work(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    # --cycles / --crawl-cycles 1e9 died with a MemoryError traceback; --steps 1e9 hung.
+    _one_line_error(capsys, ["crawl", "IOS-4", "--cycles", "1000000000"], "cycles")
+    out = tmp_path / "rp"
+    _one_line_error(
+        capsys, ["reproduce", "--out", str(out), "--crawl-cycles", "1000000000", "--no-solver", "--quiet"], "cycles"
+    )
+    assert not out.exists()  # validated before the folders are made
+    csv = tmp_path / "s.csv"
+    for control in ("displacement", "arclength"):
+        argv = ["simulate", "IOS-4", "-n", "1", "--to", "0.3", "--steps", "1000000000", "-q", "-o", str(csv)]
+        _one_line_error(capsys, [*argv, "--control", control], "steps")
+    assert not csv.exists()
+
+
+def test_library_caps_name_the_parameter() -> None:
+    from origami_spring import InvalidParameterError
+    from origami_spring.robots.crawler import MAX_CYCLES, free_extensions
+    from origami_spring.solver import ArcLengthOptions, SolverOptions
+
+    assert free_extensions(0.2, 0.8, MAX_CYCLES, 1.0).shape == (MAX_CYCLES + 1,)
+    with pytest.raises(InvalidParameterError, match="cycles"):
+        free_extensions(0.2, 0.8, MAX_CYCLES + 1, 1.0)
+    for cls in (SolverOptions, ArcLengthOptions):
+        with pytest.raises(InvalidParameterError, match="steps"):
+            cls(steps=10**9)

@@ -36,6 +36,7 @@ from ..robots import (
     transformer_design,
     transformer_motion,
 )
+from ..robots.crawler import MAX_CYCLES
 from ..robots.figures import plot_crawl, plot_ejection_ranking, plot_transformer
 from . import figures as figs
 from .errata import errata_table
@@ -179,6 +180,8 @@ def reproduce(
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise invalid("--out", str(out), "a folder path (it exists and is a file)")
+    if isinstance(crawl_cycles, bool) or not isinstance(crawl_cycles, int) or not 1 <= crawl_cycles <= MAX_CYCLES:
+        raise invalid("--crawl-cycles", crawl_cycles, f"an integer in [1, {MAX_CYCLES}]")  # before any mkdir
     fig_dir, tab_dir = out / "figures", out / "tables"
     fig_dir.mkdir(parents=True, exist_ok=True)
     tab_dir.mkdir(parents=True, exist_ok=True)

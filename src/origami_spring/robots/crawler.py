@@ -42,6 +42,7 @@ from ..kinematics import Description, check_description, check_z, kinematics
 from ..mechanics import MechanicsParams, energy_mJ
 
 __all__ = [
+    "MAX_CYCLES",
     "CliffCrossing",
     "CrawlResult",
     "Description",
@@ -53,6 +54,9 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+#: Most crawl cycles computed (bounds the (cycles + 1,) position arrays).
+MAX_CYCLES = 100_000
 
 
 def body_length_mm(design: Design, z: ArrayLike, description: Description = "paper") -> FloatArray:
@@ -66,8 +70,8 @@ def free_extensions(z_free0: float, target_z: float, cycles: int, recovery_ratio
 
     ``f_0 = z_free0``, ``f_{i+1} = target_z - recovery_ratio (target_z - f_i)``.
     """
-    if isinstance(cycles, bool) or not isinstance(cycles, int) or cycles < 1:
-        raise invalid("cycles", cycles, "an integer >= 1")
+    if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= MAX_CYCLES:
+        raise invalid("cycles", cycles, f"an integer in [1, {MAX_CYCLES}]")
     if not (math.isfinite(recovery_ratio) and 0.0 <= recovery_ratio <= 1.0):
         raise invalid("recovery_ratio", recovery_ratio, "a number in [0, 1] (1 = perfect recovery)")
     f0 = float(check_z(z_free0, "z_free")[0])

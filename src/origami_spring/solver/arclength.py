@@ -70,6 +70,7 @@ from .elements import dihedral_angles
 from .model import SpringModel
 from .newton import (
     LINEAR_SOLVERS,
+    MAX_STEPS,
     SNAP_ITERATION_FACTOR,
     TWIST_MODES,
     PathConvergenceError,
@@ -154,8 +155,8 @@ class ArcLengthOptions:
     def __post_init__(self) -> None:
         if self.turn_back not in TURN_BACK_MODES:
             raise invalid("turn_back", self.turn_back, "one of " + ", ".join(TURN_BACK_MODES))
-        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 1:
-            raise invalid("steps", self.steps, "an integer >= 1")
+        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or not 1 <= self.steps <= MAX_STEPS:
+            raise invalid("steps", self.steps, f"an integer in [1, {MAX_STEPS}]")
         if self.twist not in TWIST_MODES:
             raise invalid("twist", self.twist, "one of " + ", ".join(TWIST_MODES))
         if self.linear_solver not in LINEAR_SOLVERS:

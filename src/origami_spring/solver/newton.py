@@ -55,6 +55,9 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
+
+#: Most nominal increments of a stretch (``SolverOptions.steps``).
+MAX_STEPS = 100_000
 IntArray = NDArray[np.int64]
 TWIST_MODES: tuple[str, ...] = ("free", "locked")
 LINEAR_SOLVERS: tuple[str, ...] = ("splu", "dense")
@@ -96,8 +99,8 @@ class SolverOptions:
     contact_distance_mm: float | None = None
 
     def __post_init__(self) -> None:
-        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or self.steps < 1:
-            raise invalid("steps", self.steps, "an integer >= 1")
+        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or not 1 <= self.steps <= MAX_STEPS:
+            raise invalid("steps", self.steps, f"an integer in [1, {MAX_STEPS}]")
         if self.twist not in TWIST_MODES:
             raise invalid("twist", self.twist, "one of " + ", ".join(TWIST_MODES))
         if self.linear_solver not in LINEAR_SOLVERS:

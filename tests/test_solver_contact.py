@@ -19,6 +19,7 @@ from origami_spring.solver.contact import (
     contact_energy,
     facet_triangles,
     interpenetrations,
+    point_box_pairs,
     triangle_candidate_pairs,
     triangles_intersect,
 )
@@ -117,6 +118,22 @@ def test_sweep_broad_phase_equals_brute_force(seed: int, n: int, snap: bool) -> 
     pairs = box_pairs(lo, hi)
     assert {(int(i), int(j)) for i, j in pairs} == _brute_box_pairs(lo, hi)
     assert len({(int(i), int(j)) for i, j in pairs}) == pairs.shape[0]
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 40), st.integers(0, 30), st.booleans())
+def test_point_box_sweep_equals_brute_force(seed: int, n_points: int, n_boxes: int, snap: bool) -> None:
+    """The contact active set's node-in-grown-box search = every (point, box) pair tested directly."""
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(0, 10, size=(n_points, 3))
+    lo = rng.uniform(0, 10, size=(n_boxes, 3))
+    hi = lo + rng.uniform(0, 3, size=(n_boxes, 3))
+    if snap:  # points exactly on box faces and duplicates
+        pts, lo, hi = np.round(pts), np.round(lo), np.round(hi)
+    point, box = point_box_pairs(pts, lo, hi)
+    found = {(int(p), int(b)) for p, b in zip(point, box, strict=True)}
+    brute = {(p, b) for p in range(n_points) for b in range(n_boxes) if np.all((lo[b] <= pts[p]) & (pts[p] <= hi[b]))}
+    assert found == brute and len(found) == point.size
 
 
 @settings(max_examples=25, deadline=None)

@@ -78,6 +78,7 @@ __all__ = [
     "contact_energy",
     "facet_triangles",
     "interpenetrations",
+    "point_box_pairs",
     "triangle_candidate_pairs",
     "triangles_intersect",
 ]
@@ -131,6 +132,27 @@ def box_pairs(lo: FloatArray, hi: FloatArray) -> IntArray:
     keep = np.all((lo[a] <= hi[b]) & (lo[b] <= hi[a]), axis=1)
     pairs = np.sort(np.stack([a[keep], b[keep]], axis=1), axis=1)
     return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].astype(np.int64)
+
+
+def point_box_pairs(points: FloatArray, lo: FloatArray, hi: FloatArray) -> tuple[IntArray, IntArray]:
+    """All (point, box) pairs with the point (N, 3) mm inside the closed box (B, 3) ``[lo, hi]``.
+
+    Points sorted along their axis of largest spread; each box takes the points whose coordinate
+    lies in its interval on that axis (``searchsorted``), then the other two axes are tested.
+    Returns point ids (Q,) and box ids (Q,), int, in no particular order.
+    """
+    if points.shape[0] == 0 or lo.shape[0] == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    axis = int(np.argmax(np.ptp(points, axis=0)))
+    order = np.argsort(points[:, axis], kind="stable")
+    coord = points[order, axis]
+    start = np.searchsorted(coord, lo[:, axis], side="left")
+    count = np.maximum(np.searchsorted(coord, hi[:, axis], side="right") - start, 0)
+    box = np.repeat(np.arange(lo.shape[0]), count)
+    first = np.repeat(np.cumsum(count) - count, count)
+    point = order[np.repeat(start, count) + (np.arange(box.size) - first)]
+    keep = np.all((points[point] >= lo[box]) & (points[point] <= hi[box]), axis=1)
+    return point[keep].astype(np.int64), box[keep].astype(np.int64)
 
 
 def _share_node(tris: IntArray, a: IntArray, b: IntArray) -> BoolArray:
@@ -577,18 +599,23 @@ class ContactSet:
         self.keys = np.zeros(0, dtype=np.int64)
         self.pairs = np.zeros((0, 4), dtype=np.int64)
         self.side = np.zeros(0)
+        self._cache: tuple[FloatArray, FloatArray] | None = None
+
+    def pair_energies(self, x: FloatArray) -> FloatArray:
+        """Energy (P,) mJ of each active pair at ``x`` (N, 3) mm; the last evaluation is cached (the
+        Newton iteration asks for the energy of the accepted line-search point, then its tangent)."""
+        if self._cache is not None and np.array_equal(self._cache[0], x):
+            return self._cache[1]
+        e, _, _ = contact_energy(x, self.pairs, self.side, self.law, order=0)
+        self._cache = (x.copy(), e)
+        return e
 
     def candidates(self, x: FloatArray, margin_mm: float) -> IntArray:
         """(Q, 2) int (node, triangle) pairs within d0 + margin of the triangle's grown box."""
         v = x[self.triangles]
         span = np.linalg.norm(v[:, 1:] - v[:, :1], axis=2).max(axis=1)
         grow = (self.law.d0_mm + margin_mm + 2.0 * self.law.fade * span)[:, None]
-        n_nodes = x.shape[0]
-        lo = np.concatenate([x, v.min(axis=1) - grow])
-        hi = np.concatenate([x, v.max(axis=1) + grow])
-        pr = box_pairs(lo, hi)
-        cross = (pr[:, 0] < n_nodes) & (pr[:, 1] >= n_nodes)
-        node, tri = pr[cross, 0], pr[cross, 1] - n_nodes
+        node, tri = point_box_pairs(x, v.min(axis=1) - grow, v.max(axis=1) + grow)
         nf = self.model.facet_nodes.shape[0]
         own = np.isin(node * nf + self.triangle_facet[tri], self._incidence_keys)
         return np.stack([node[~own], tri[~own]], axis=1).astype(np.int64)
@@ -638,6 +665,7 @@ class ContactSet:
         near = self._near(x, pairs, side, margin_mm)
         keys, pairs, side, old = keys[near], pairs[near], side[near], old[near]
         self.keys, self.pairs, self.side = keys, pairs, side
+        self._cache = None
         new = ~old
         if not np.any(new):
             return False
@@ -647,12 +675,10 @@ class ContactSet:
     def energy(self, x: FloatArray) -> float:
         if self.keys.size == 0:
             return 0.0
-        e, _, _ = contact_energy(x, self.pairs, self.side, self.law, order=0)
-        return float(e.sum())
+        return float(self.pair_energies(x).sum())
 
     def _live(self, x: FloatArray) -> BoolArray:
-        e, _, _ = contact_energy(x, self.pairs, self.side, self.law, order=0)
-        return np.asarray(e > 0.0)
+        return np.asarray(self.pair_energies(x) > 0.0)
 
     def gradient_and_hessian(self, x: FloatArray, n_dofs: int) -> tuple[float, FloatArray, sp.csr_matrix | None]:
         """Energy (mJ), gradient (3N,) N and Hessian (3N, 3N) N/mm (None when no pair is active)."""

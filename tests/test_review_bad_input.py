@@ -111,3 +111,10 @@ def test_library_caps_name_the_parameter() -> None:
     for cls in (SolverOptions, ArcLengthOptions):
         with pytest.raises(InvalidParameterError, match="steps"):
             cls(steps=10**9)
+
+
+def test_eject_all_rejects_options_it_would_ignore(capsys: pytest.CaptureFixture[str]) -> None:
+    # The ranking is of the paper's springs; --r0 20 used to be dropped silently.
+    _one_line_error(capsys, ["eject", "ALL", "--r0", "20"], "--r0 20")
+    _one_line_error(capsys, ["eject", "ALL", "-n", "4", "--k-c", "0.1"], "--cells 4 --k-c 0.1")
+    assert main(["eject", "ALL", "--mu", "0.5"]) == 0

@@ -93,6 +93,22 @@ def eject_cmd(
     """Ejection distance x_ej and x_ej/z0 by Eq. 9 as printed and by a consistent energy balance."""
     desc = _description(description)
     if type_name.strip().upper() == "ALL":
+        given = [
+            f"{name} {value}"
+            for name, value in (
+                ("--r0", r0),
+                ("--side", side),
+                ("--cells", None if cells == 8 else cells),
+                ("--z0", z0),
+                ("--k-c", kc),
+                ("--spring-mass-g", spring_mass_g),
+            )
+            if value is not None
+        ]
+        if given:  # the ranking is of the paper's springs; these options would be silently ignored
+            raise invalid(
+                "TYPE ALL", " ".join(given), "no size/constant options with ALL (r0 = 10 mm, n = 8, Table S2/S3)"
+            )
         ranking = ejection_ranking(projectile_g=projectile_g, mu=mu, efficiency=efficiency, description=desc)
         if as_json:
             out = {v: [e.to_record() for e in ranking[v]] for v in ranking}

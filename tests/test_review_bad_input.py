@@ -118,3 +118,11 @@ def test_eject_all_rejects_options_it_would_ignore(capsys: pytest.CaptureFixture
     _one_line_error(capsys, ["eject", "ALL", "--r0", "20"], "--r0 20")
     _one_line_error(capsys, ["eject", "ALL", "-n", "4", "--k-c", "0.1"], "--cells 4 --k-c 0.1")
     assert main(["eject", "ALL", "--mu", "0.5"]) == 0
+
+
+def test_shape_record_rejects_several_z_with_the_package_error() -> None:
+    from origami_spring import InvalidParameterError
+    from origami_spring.tables import shape_record
+
+    with pytest.raises(InvalidParameterError, match="single extension ratio"):  # was a bare ValueError
+        shape_record(Design.from_type("IOS-4"), [0.1, 0.2])  # type: ignore[arg-type]

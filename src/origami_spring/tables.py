@@ -14,6 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .design import Design
+from .errors import invalid
 from .folded import folding_angles
 from .kinematics import check_z, kinematics
 
@@ -63,7 +64,7 @@ def shape_record(design: Design, z: float) -> dict[str, Any]:
     """
     zz = check_z(z)
     if zz.size != 1:
-        raise ValueError("shape_record takes a single z")
+        raise invalid("z", zz.tolist(), "a single extension ratio z~ in [0, 1)")
     kin = kinematics(design, zz)
     ang = folding_angles(design, zz)
 

@@ -1,6 +1,6 @@
 """Benchmark of the bar-and-hinge solver (issue 5). Prints figures; not a timed test.
 
-Run: ``.venv/bin/python benchmarks/bench_solver.py [--quick]``
+Run: ``.venv/bin/python benchmarks/bench_solver.py [--quick] [--contact]`` (``--contact``: section 5 only)
 
 1. Fine path: IOS-4, r0 = 10 mm, n = 8, pulled 130 mm in 0.25 mm increments (520).
 2. Full stretch z~0 -> 0.8 in 50 nominal increments for IOS-4, RIOS-4, IOS-8, RIOS-8 (n = 8):
@@ -104,6 +104,11 @@ def main(quick: bool = False) -> None:
     for j in arc.jumps:
         print(f"  jump ({j.reason}) at {j.monitor_before_mm:7.2f} mm: {j.load_before:.3f} -> {j.load_after:.3f} N")
 
+    contact_section(quick)
+
+
+def contact_section(quick: bool = False) -> None:
+    """Section 5 alone (``--contact``)."""
     print("\n# 5. contact: full stretch z~0 -> 0.8, 50 increments, n = 8, penalty contact off vs on")
     print(
         f"{'type':8} {'off_s':>6} {'on_s':>6} {'cost%':>6} {'its_off':>7} {'its_on':>6} "
@@ -127,4 +132,7 @@ def main(quick: bool = False) -> None:
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    if "--contact" in sys.argv:
+        contact_section(quick="--quick" in sys.argv)
+    else:
+        main(quick="--quick" in sys.argv)

@@ -196,3 +196,16 @@ def test_octagon_springs_have_the_biggest_slope() -> None:
     for fam in ("IOS", "RIOS"):
         k = {s: stiffness_N_per_mm(Design.from_type(f"{fam}-{s}"), preset_params(f"{fam}-{s}"), z) for s in (4, 6, 8)}
         assert np.all(k[8] > k[6]) and np.all(k[8] > k[4])
+
+
+def test_curve_force_columns_in_both_descriptions_eq8_eq6() -> None:
+    """Eq. 8 scales with 1/(lambda l_f); Eq. 6 (F~ = k_c (z~ - z~0)) does not depend on the description."""
+    d = Design.from_type("IOS-4")
+    z = np.linspace(0.05, 0.9, 40)
+    cols = curve_columns(d, z)
+    z0 = preset_params(d).z0
+    ten, comp = z > z0, z < z0
+    ratio = d.lambda_for_paper_description[0] / d.lambda_geometric
+    np.testing.assert_allclose(cols["force_N_geometric"][ten], ratio * cols["force_N"][ten], rtol=1e-12)
+    np.testing.assert_allclose(cols["force_N_geometric"][comp], cols["force_N"][comp], rtol=1e-12)
+    assert np.all(np.isfinite(cols["stiffness_N_per_mm_geometric"]))

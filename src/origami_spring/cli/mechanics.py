@@ -32,7 +32,10 @@ Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for ot
 KC_HELP = "Compression constant k_c of Eq. (6), N/mm (default Table S2)."
 KF_HELP = "Crease-folding constant k_F of Eq. (7), N/rad (default Table S2)."
 KB_HELP = "Facet-buckling constant k_B of Eq. (7), N/rad, IOS only (default Table S2)."
-DESC_HELP = "Length description for z and the Eq. (8) prefactor: paper (Table S1 lambda) or geometric."
+DESC_HELP = (
+    "Length description for z and the Eq. (8) prefactor: paper (Table S1 lambda, the one Table S2 was fitted "
+    "with) or geometric (lattice lambda; z~ and z~0 keep their values, so the free length is shorter)."
+)
 ANGLES_HELP = "Folding angles: paper (omega1 = phi + phi', the paper's model) or dihedral (true angles)."
 
 

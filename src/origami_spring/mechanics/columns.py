@@ -1,6 +1,9 @@
 """Force columns for ``origami-spring curve`` (registered in :data:`~origami_spring.tables.CURVE_COLUMN_PROVIDERS`).
 
-Types of Table S2 use its preset constants (``paper`` description). For other types the paper has
+Types of Table S2 use its preset constants. The unsuffixed columns are in the ``paper`` description
+(z = lambda l_f z~ with Table S1's lambda, the one Table S2 was fitted with); F = dE/dz depends on the
+length scale, so the same columns in the ``geometric`` description (lattice lambda, same z~ and z~0)
+follow with the suffix ``_geometric``. For other types the paper has
 no z~0, k_c, k_F or k_B, so the columns are NaN (written as empty CSV cells) rather than invented;
 ``origami-spring force TYPE --z0 ... --k-c ... --k-f ...`` computes them from given constants.
 """
@@ -18,20 +21,32 @@ from .params import TABLE_S2, preset_params
 __all__ = ["FORCE_COLUMNS", "force_columns", "register"]
 
 #: Column names added to the curve CSV.
-FORCE_COLUMNS: tuple[str, ...] = ("force_N", "force_per_crease_length_N_per_mm", "stiffness_N_per_mm")
+FORCE_COLUMNS: tuple[str, ...] = (
+    "force_N",
+    "force_per_crease_length_N_per_mm",
+    "stiffness_N_per_mm",
+    "force_N_geometric",
+    "stiffness_N_per_mm_geometric",
+)
 
 
 def force_columns(design: Design, z: NDArray[np.float64]) -> dict[str, NDArray[np.float64]]:
-    """``force_N`` (N), ``force_per_crease_length_N_per_mm`` (N/mm), ``stiffness_N_per_mm`` (N/mm), (m,) each."""
+    """``force_N`` (N), ``force_per_crease_length_N_per_mm`` (N/mm), ``stiffness_N_per_mm`` (N/mm), (m,) each.
+
+    Paper description; ``force_N_geometric`` and ``stiffness_N_per_mm_geometric`` in the geometric one.
+    """
     if design.name not in TABLE_S2:
         nan = np.full(np.shape(z), np.nan)
         return dict.fromkeys(FORCE_COLUMNS, nan)
     p = preset_params(design)
     ft = force_per_crease_length(design, p, z)
+    ft_geo = force_per_crease_length(design, p, z, "geometric")
     return {
         "force_N": ft * design.primary_crease_length_mm,
         "force_per_crease_length_N_per_mm": ft,
         "stiffness_N_per_mm": stiffness_N_per_mm(design, p, z),
+        "force_N_geometric": ft_geo * design.primary_crease_length_mm,
+        "stiffness_N_per_mm_geometric": stiffness_N_per_mm(design, p, z, "geometric"),
     }
 
 

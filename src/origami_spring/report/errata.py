@@ -10,6 +10,7 @@ from ..design import PAPER_TYPES, Design
 from ..folded import fold, folding_angles
 from ..kinematics import kinematics, paper_PQ, paper_PQ_printed, radius_ratio, radius_ratio_closed_form
 from ..mechanics import TABLE_S2, length_scale_mm, xi_from_z0
+from ..pattern import regular_polygon
 from ..robots import Ejection, transformer_design, transformer_motion
 from .table import Cell, ReportTable
 
@@ -23,7 +24,8 @@ def facet_flatness_deviation(design: Design, z: float) -> float:
     n = w.shape[1]
     i, j = np.triu_indices(n, 1)
     d = np.linalg.norm(w[:, i] - w[:, j], axis=-1)
-    flat = 2 * design.r0_mm * np.sin(np.pi * (j - i) / n)
+    poly = regular_polygon(design.k, design.side_mm)  # the flat facet of the sheet
+    flat = np.linalg.norm(poly[i] - poly[j], axis=-1)
     return float(np.max(np.abs(d - flat)) / design.side_mm)
 
 

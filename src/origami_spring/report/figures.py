@@ -25,8 +25,11 @@ from ..plots import plot_quantities, save_figure
 __all__ = ["fig2_twist", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "optional_render"]
 
 
-def fig2_twist(path: Path, solver_points: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> Path:
-    """Fig. 2c/f/i: θ~ vs z~ for IOS-4/6/8 — paper description, geometric, Eq. 4 markers, solver points."""
+def fig2_twist(path: Path) -> Path:
+    """Fig. 2c/f/i: θ~ vs z~ for IOS-4/6/8 — paper description, geometric, Eq. 4 markers.
+
+    Solver points are drawn separately (``solver_part.solver_figures``), against the physical stretch.
+    """
     z = np.linspace(0.0, 0.95, 191)
     zm = np.linspace(0.05, 0.95, 10)
     fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
@@ -36,9 +39,6 @@ def fig2_twist(path: Path, solver_points: dict[str, tuple[np.ndarray, np.ndarray
         ax.plot(z, kin.twist_per_cell_paper, "-", label="paper description (Eq. 4)")
         ax.plot(z, kin.twist_per_cell_geometric, "--", label="geometric (lattice, ERRATA 5)")
         ax.plot(zm, twist_per_cell_paper_closed_form(k, zm), "o", ms=4, mfc="none", label="Eq. 4 closed form")
-        if solver_points and d.name in solver_points:
-            sz, st = solver_points[d.name]
-            ax.plot(sz, st, "s", ms=4, label="solver")
         ax.set_title(f"Fig. 2{panel}: {d.name}", fontsize=10)
         ax.set_xlabel("extension ratio z~")
         ax.set_ylabel("twist per cell θ~ (rad)")

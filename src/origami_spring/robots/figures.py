@@ -66,7 +66,11 @@ def plot_crawl(results: list[CrawlResult], path: str | Path) -> Path:
 
 
 def plot_transformer(motion: TransformerMotion, path: str | Path) -> Path:
-    """Fig. 6 analogue: rotation of the middle vs extension (both descriptions), configurations shaded."""
+    """Fig. 6 analogue: rotation of the middle vs extension (both descriptions), configurations shaded.
+
+    The configuration bands are z~ ranges drawn at the paper's z = lambda l_f z~ (they belong to the
+    solid curve; the geometric curve reaches the same z~ at a shorter length).
+    """
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
     ax = axes[0]
     ax.plot(motion.extension_mm_paper, motion.theta_rad_paper, "-", label="paper (Eq. 4, z = λ l_f z~)")
@@ -78,7 +82,7 @@ def plot_transformer(motion: TransformerMotion, path: str | Path) -> Path:
             ax.text(
                 0.5 * (lo + hi) * motion.lambda_lf_mm,
                 0.02,
-                ("box", "upright", "car")[i],
+                ("box", "upright", "car")[i] + " (paper z)",
                 transform=ax.get_xaxis_transform(),
                 ha="center",
                 fontsize=7,

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 
 import numpy as np
+import pytest
 
 from origami_spring import Design
 from origami_spring.cli import main
@@ -17,7 +18,8 @@ from origami_spring.solver.newton import SolverOptions, stretch
 def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_control() -> None:
     """IOS-4 n = 2 from z~0 = 0.242 (Table S2) towards z~0/2 under arc-length with contact: no
     intersecting fan triangles and no hinge through flat at any increment, the end lands on the target,
-    and the force agrees with displacement control + contact at the same end displacement.
+    the force agrees with displacement control + contact at the same end displacement, and the
+    work of the end force equals the stored energy gained (contact included) within 1 %.
 
     Agreement: at every displacement-control increment, |F_arc - F_disp| <= 1 % of max |F| (the
     arc-length force linearly interpolated between its neighbouring points; the interpolation error
@@ -47,6 +49,12 @@ def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_
     rel = np.abs(f_i - f_d) / np.maximum(np.abs(f_d), 1e-12)
     assert np.mean(rel[1:] <= 0.01) >= 0.9
     assert abs(f_arc[-1] - f_d[-1]) <= 0.01 * abs(f_d[-1])
+    # each point is recorded with its own active set: work of the end force = stored energy gained,
+    # contact included (no jump on this path; displacement control's snaps dissipate, so only arc)
+    u = np.array([i.energy.total_mJ for i in arc.path.increments])
+    assert float(np.trapezoid(f_arc, w_arc)) == pytest.approx(u[-1] - u[0], rel=0.01)
+    e_c = max(i.energy.contact_mJ for i in disp.increments)
+    assert max(i.energy.contact_mJ for i in arc.path.increments) < 2.0 * e_c
 
 
 def test_cli_arclength_accepts_contact(tmp_path) -> None:

@@ -615,7 +615,11 @@ def arclength_stretch(
         last_move[0] = move
         return asm.contact.rebuild(x_new, x_old, margin_mm=2.0 * move)
 
+    active_sets: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}  # id(point) -> its active set
+
     def on_point(pt: ArcLengthPoint) -> None:
+        if isinstance(asm, ContactAssembler):  # the point is recorded after the trace, with its own set
+            active_sets[id(pt)] = asm.contact.snapshot()
         if progress is not None:
             progress(min(1.0, max(0.0, pt.monitor_mm / stretch_mm)))
 
@@ -625,6 +629,8 @@ def arclength_stretch(
     def build(points: tuple[ArcLengthPoint, ...]) -> None:
         nonlocal unwrapped
         for pt in points[1:]:
+            if isinstance(asm, ContactAssembler):
+                asm.contact.restore(active_sets[id(pt)])
             x = to_x(pt.q)
             theta = dihedral_angles(x, model.hinges.nodes)
             unwrapped = unwrapped + np.angle(np.exp(1j * (theta - np.mod(unwrapped, 2 * np.pi))))

@@ -713,6 +713,15 @@ class ContactSet:
         g += np.bincount(dofs.ravel(), ge.ravel(), minlength=n_dofs)
         return g
 
+    def snapshot(self) -> tuple[IntArray, IntArray, FloatArray]:
+        """The active set (keys, pairs, side), to be put back by :meth:`restore`."""
+        return self.keys, self.pairs, self.side
+
+    def restore(self, state: tuple[IntArray, IntArray, FloatArray]) -> None:
+        """Put back an active set taken by :meth:`snapshot` (e.g. to record a point later)."""
+        self.keys, self.pairs, self.side = state
+        self._cache = None
+
     @property
     def size(self) -> int:
         return int(self.keys.size)

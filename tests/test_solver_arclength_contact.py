@@ -66,3 +66,19 @@ def test_cli_arclength_accepts_contact(tmp_path) -> None:
     assert abs(float(rows[-1]["z"]) - 0.16) < 1e-9
     assert all(r["interpenetrations"] == "0" for r in rows)
     assert max(float(r["energy_contact_mJ"]) for r in rows) > 0
+
+
+def test_arclength_contact_records_each_point_with_its_own_active_set() -> None:
+    """IOS-4 n = 2 stretched to z~ = 0.7 with contact: the recorded contact energy (evaluated after the
+    trace) stays at displacement control's scale at every increment. Recording every point with the
+    final active set gave 2.9e5 mJ here (pairs whose side was taken at the far end of the path)."""
+    d = Design.from_type("IOS-4", cells=2)
+    m = build_model(d)
+    lam, _ = d.lambda_for_paper_description
+    target = (0.7 - m.z0) * lam * d.l_f_mm
+    arc = arclength_stretch(m, target, ArcLengthOptions(steps=20, contact=True)).path
+    disp = stretch(m, target, SolverOptions(steps=20, contact=True))
+    e_arc = max(i.energy.contact_mJ for i in arc.increments)
+    e_disp = max(i.energy.contact_mJ for i in disp.increments)
+    assert 0.0 < e_arc < 2.0 * e_disp
+    assert all(i.interpenetrations == 0 for i in arc.increments)

@@ -81,6 +81,7 @@ from .newton import (
     _linear_solve,
     _newton,
     _record,
+    check_stretch,
     relax,
     supports,
     with_contact,
@@ -542,13 +543,7 @@ def arclength_stretch(
     converged increments.
     """
     opts = ArcLengthOptions() if options is None else options
-    if not math.isfinite(stretch_mm) or stretch_mm == 0.0:
-        raise invalid("stretch", stretch_mm, "a finite non-zero displacement, mm")
-    limit = model.design.l_f_mm
-    if stretch_mm > limit:
-        raise invalid(
-            "stretch", stretch_mm, f"at most the unfolded ribbon length l_f = {limit:.1f} mm (full extension)"
-        )
+    check_stretch(model, stretch_mm)
     t_begin = time.perf_counter()
     sopts = opts.solver_options()
     clock = _Clock()

@@ -503,6 +503,17 @@ def _record(
     )
 
 
+def check_stretch(model: SpringModel, stretch_mm: float) -> None:
+    """Validate an end displacement: finite, non-zero, |stretch| <= l_f (the unfolded ribbon), mm."""
+    if not math.isfinite(stretch_mm) or stretch_mm == 0.0:
+        raise invalid("stretch", stretch_mm, "a finite non-zero displacement, mm")
+    limit = model.design.l_f_mm
+    if abs(stretch_mm) > limit:
+        raise invalid(
+            "stretch", stretch_mm, f"|stretch| at most the unfolded ribbon length l_f = {limit:.1f} mm (full extension)"
+        )
+
+
 def stretch(
     model: SpringModel,
     stretch_mm: float,
@@ -531,13 +542,7 @@ def stretch(
     increment fails.
     """
     opts = SolverOptions() if options is None else options
-    if not math.isfinite(stretch_mm) or stretch_mm == 0.0:
-        raise invalid("stretch", stretch_mm, "a finite non-zero displacement, mm")
-    limit = model.design.l_f_mm
-    if stretch_mm > limit:
-        raise invalid(
-            "stretch", stretch_mm, f"at most the unfolded ribbon length l_f = {limit:.1f} mm (full extension)"
-        )
+    check_stretch(model, stretch_mm)
     t_begin = time.perf_counter()
     clock = _Clock()
     x_free, relax_its = relax(model, opts, clock=clock)

@@ -69,10 +69,7 @@ from .contact import CONTACT_REFRESHES, ContactAssembler
 from .elements import dihedral_angles
 from .model import SpringModel
 from .newton import (
-    LINEAR_SOLVERS,
-    MAX_STEPS,
     SNAP_ITERATION_FACTOR,
-    TWIST_MODES,
     PathConvergenceError,
     PathResult,
     SolverOptions,
@@ -156,16 +153,7 @@ class ArcLengthOptions:
     def __post_init__(self) -> None:
         if self.turn_back not in TURN_BACK_MODES:
             raise invalid("turn_back", self.turn_back, "one of " + ", ".join(TURN_BACK_MODES))
-        if isinstance(self.steps, bool) or not isinstance(self.steps, int) or not 1 <= self.steps <= MAX_STEPS:
-            raise invalid("steps", self.steps, f"an integer in [1, {MAX_STEPS}]")
-        if self.twist not in TWIST_MODES:
-            raise invalid("twist", self.twist, "one of " + ", ".join(TWIST_MODES))
-        if self.linear_solver not in LINEAR_SOLVERS:
-            raise invalid("linear_solver", self.linear_solver, "one of " + ", ".join(LINEAR_SOLVERS))
-        if not (math.isfinite(self.residual_tol_N) and self.residual_tol_N > 0):
-            raise invalid("residual_tol_N", self.residual_tol_N, "a positive number of N")
-        if not (0 < self.min_increment_ratio <= 1):
-            raise invalid("min_increment_ratio", self.min_increment_ratio, "a number in (0, 1]")
+        self.solver_options()  # the fields shared with SolverOptions are validated there, once
         if self.max_iterations < 2:
             raise invalid("max_iterations", self.max_iterations, "an integer >= 2")
         if self.max_increments is not None and self.max_increments < 1:

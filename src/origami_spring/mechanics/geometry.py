@@ -33,11 +33,11 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..constants import COMPLEX_STEP
 from ..design import Design
 from ..errors import invalid
-from ..folded import FoldAngles, _fold_angles_raw
+from ..folded import FoldAngles
 from ..kinematics import check_z
+from .angle_kernel import angles_and_derivatives
 
 __all__ = [
     "ANGLE_MODELS",
@@ -88,44 +88,46 @@ class Coefficients:
     C2: FloatArray
 
 
-#: z~ values processed per call of the geometry kernel (bounds memory: (chunk, 2k, 3) complex arrays).
-_CHUNK = 65536
+#: z~ values processed per call of the geometry kernel (bounds memory: a few dozen (chunk,) float
+#: arrays; 16384 measured fastest, cache-resident, in benchmarks/bench_mechanics.py).
+_CHUNK = 16384
 #: Step of the central difference of the exact first derivatives used for second derivatives.
 _SECOND_DERIVATIVE_STEP = 1e-5
+_FIELDS = ("omega1", "omega1_dihedral", "omega_b", "omega2", "omega2_dihedral")
 
 
 def _values_and_derivatives(design: Design, z: FloatArray) -> tuple[FoldAngles, FoldAngles]:
-    """Folding angles and their exact d/dz~ from ONE complex-step evaluation of the folded kernel.
+    """Folding angles and their exact d/dz~ from ONE evaluation of the forward-mode kernel.
 
-    ``f(z + i h) = f(z) + i h f'(z) + O(h^2)`` with h = 1e-30, so the real part is the value and
-    the imaginary part over h the derivative, both to round-off; identical to
+    :func:`~origami_spring.mechanics.angle_kernel.angles_and_derivatives` carries (value, d/dz~)
+    pairs in real arithmetic through the same geometry as the complex step
+    ``f(z + i h) = f(z) + i h f'(z)``; both agree with
     :func:`~origami_spring.folded.folding_angles` / :func:`~origami_spring.folded.folding_angle_derivatives`
-    (checked in tests) at half their combined cost.
+    to round-off (checked in tests).
     """
-    raw = _fold_angles_raw(design.k, design.side_mm, z + 1j * COMPLEX_STEP)
-    val = FoldAngles(*(np.asarray(np.real(v), dtype=np.float64) for v in raw))
-    der = FoldAngles(*(np.asarray(np.imag(v) / COMPLEX_STEP, dtype=np.float64) for v in raw))
-    return val, der
+    out = angles_and_derivatives(design.k, design.side_mm, z, _FIELDS)
+    return FoldAngles(*(out[n][0] for n in _FIELDS)), FoldAngles(*(out[n][1] for n in _FIELDS))
 
 
 def _angles(design: Design, z: FloatArray, angles: AngleModel) -> tuple[FloatArray, ...]:
-    """(omega1, omega1', omega_b, omega_b', omega2, omega2') at z, rad and rad per unit z~."""
+    """(omega1, omega1', omega_b, omega_b', omega2, omega2') at z, rad and rad per unit z~.
+
+    Only the three angles of the model (and, for IOS / RIOS, only the ones Eq. 7 uses) are formed.
+    """
+    if angles == "paper":
+        names = ("omega1", "omega_b", "omega2")
+    else:
+        names = ("omega1_dihedral", "omega_b", "omega2_dihedral")
+    needed = (names[0], names[2]) if design.rigidized else (names[0], names[1])
+    zero = np.zeros_like(z)
     parts: list[tuple[FloatArray, ...]] = []
     for start in range(0, max(z.size, 1), _CHUNK):
-        val, der = _values_and_derivatives(design, z[start : start + _CHUNK])
-        if angles == "paper":
-            parts.append((val.omega1, der.omega1, val.omega_b, der.omega_b, val.omega2, der.omega2))
-        else:
-            parts.append(
-                (
-                    val.omega1_dihedral,
-                    der.omega1_dihedral,
-                    val.omega_b,
-                    der.omega_b,
-                    val.omega2_dihedral,
-                    der.omega2_dihedral,
-                )
-            )
+        zc = z[start : start + _CHUNK]
+        got = angles_and_derivatives(design.k, design.side_mm, zc, needed)
+        part: list[FloatArray] = []
+        for n in names:
+            part.extend(got[n] if n in got else (zero[start : start + _CHUNK], zero[start : start + _CHUNK]))
+        parts.append(tuple(part))
     return tuple(np.concatenate([p[i] for p in parts]) for i in range(6))
 
 

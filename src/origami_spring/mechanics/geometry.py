@@ -1,8 +1,10 @@
 """Geometric coefficients A1 ... C2 of Eq. (8) and the reduced energy shapes of Eq. (7).
 
-Everything here is built from :func:`~origami_spring.folded.folding_angles` and
-:func:`~origami_spring.folded.folding_angle_derivatives` (exact by the complex step); nothing
-re-derives the geometry.
+Everything here is built from the folding angles of :mod:`origami_spring.folded` and their exact
+d/dz~, evaluated by the forward-mode kernel :mod:`~origami_spring.mechanics.angle_kernel` (the
+same vertex formulas and angle operations as ``folded._fold_angles_raw``, about 8x faster than its
+complex step); tests pin it to :func:`~origami_spring.folded.folding_angles` and
+:func:`~origami_spring.folded.folding_angle_derivatives` to 1e-12 relative.
 
 Crease lengths for the 2k-gon (ERRATA 9, derived from Eq. 7 for general k):
 
@@ -137,7 +139,7 @@ class ShapeTerms:
 
     ``E~ = k_F z~^xi_F g_F + k_B z~^xi_B g_B`` (Eq. 7 / (2 a n n_pr)), with
     ``g_F = omega1^2/2 [+ (r0/a) omega2^2 for RIOS]`` and ``g_B = (2 r0/a) omega_B^2`` (IOS; 0 for
-    RIOS), rad^2. ``dg_*`` are exact (complex step); ``d2g_*`` (only with ``second=True``) are
+    RIOS), rad^2. ``dg_*`` are exact (forward mode); ``d2g_*`` (only with ``second=True``) are
     central differences of the exact first derivatives (relative error ~1e-9).
     """
 

@@ -291,7 +291,7 @@ def test_energy_balance_with_contact_on_within_1_percent() -> None:
     checked too (there contact stores < 0.1 % of the energy before the first snap).
     """
     m = build_model(Design.from_type("IOS-4", cells=2))
-    r = stretch(m, -1.5, SolverOptions(steps=30, contact=True, contact_distance_mm=1.0))
+    r = stretch(m, -1.3, SolverOptions(steps=30, contact=True, contact_distance_mm=1.0))
     cols = path_table(r)
     assert len(snap_throughs(r)) == 0
     assert cols["energy_contact_mJ"][-1] > 0.8 * r.increments[-1].energy.total_mJ

@@ -65,7 +65,7 @@ from numpy.typing import NDArray
 
 from ..errors import invalid
 from .assembly import Assembler
-from .contact import CONTACT_REFRESHES, ContactAssembler
+from .contact import CONTACT_REFRESHES, ContactAssembler, ContactSnapshot
 from .elements import dihedral_angles
 from .model import SpringModel
 from .newton import (
@@ -137,6 +137,7 @@ class ArcLengthOptions:
         with it and the active set is rebuilt before every increment (and after a converged one,
         which is repeated when a new pair already carries energy).
     contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
+    contact_edges : bool, with ``contact``, also the edge-edge penalty (default True).
     """
 
     steps: int = 50
@@ -149,6 +150,7 @@ class ArcLengthOptions:
     turn_back: str = "jump"
     contact: bool = False
     contact_distance_mm: float | None = None
+    contact_edges: bool = True
 
     def __post_init__(self) -> None:
         if self.turn_back not in TURN_BACK_MODES:
@@ -174,6 +176,7 @@ class ArcLengthOptions:
             linear_solver=self.linear_solver,
             contact=self.contact,
             contact_distance_mm=self.contact_distance_mm,
+            contact_edges=self.contact_edges,
         )
 
 
@@ -598,7 +601,7 @@ def arclength_stretch(
         last_move[0] = move
         return asm.contact.rebuild(x_new, x_old, margin_mm=2.0 * move)
 
-    active_sets: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}  # id(point) -> its active set
+    active_sets: dict[int, ContactSnapshot] = {}  # id(point) -> its active set
 
     def on_point(pt: ArcLengthPoint) -> None:
         if isinstance(asm, ContactAssembler):  # the point is recorded after the trace, with its own set

@@ -69,13 +69,16 @@ from .model import SpringModel
 __all__ = [
     "CONTACT_DISTANCE_FRACTION",
     "CONTACT_EDGE_FADE",
+    "CONTACT_PARALLEL_FADE",
     "CONTACT_STIFFNESS_FACTOR",
     "ContactAssembler",
     "ContactLaw",
     "ContactSet",
+    "ContactSnapshot",
     "Interpenetration",
     "box_pairs",
     "contact_energy",
+    "edge_contact_energy",
     "facet_triangles",
     "interpenetrations",
     "point_box_pairs",
@@ -93,6 +96,8 @@ CONTACT_DISTANCE_FRACTION: float = 0.5
 CONTACT_STIFFNESS_FACTOR: float = 1.0
 #: Barycentric half-width delta of the smooth fade of the penalty around a triangle's edges.
 CONTACT_EDGE_FADE: float = 0.05
+#: sin^2 of the angle below which the edge-edge penalty is off (fully on above twice this).
+CONTACT_PARALLEL_FADE: float = 0.01
 #: Rebuilds of the active set (and re-solves) allowed per increment.
 CONTACT_REFRESHES: int = 3
 
@@ -358,12 +363,14 @@ class ContactLaw:
     ----------
     d0_mm : float, onset gap d0, mm.
     stiffness_N_per_mm : float, kappa, N/mm.
-    fade : float, barycentric half-width delta of the edge fade.
+    fade : float, barycentric half-width delta of the edge fade (also of the edge-edge parameters).
+    parallel : float, eps of the edge-edge parallel fade (sin^2 of the angle from eps to 2 eps).
     """
 
     d0_mm: float
     stiffness_N_per_mm: float
     fade: float = CONTACT_EDGE_FADE
+    parallel: float = CONTACT_PARALLEL_FADE
 
     @classmethod
     def for_model(cls, model: SpringModel) -> ContactLaw:
@@ -436,13 +443,12 @@ _H_NC[1, 5] = _H_NC[5, 1] = 1.0
 _H_NC[3, 4] = _H_NC[4, 3] = -1.0
 
 
-def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """U (P,) mJ, dU/dy (P, 6) and d2U/dy2 (P, 6, 6) from the invariants y (P, 6) = (D, A, B, C, E, F).
-
-    Closed-form chain rule (:func:`contact_energy`): |n|^2, N_b, N_c are quadratic in y (constant
-    Hessians); g = s D |n|^-1, lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 by the quotient rule;
-    U = kappa S(lambda_a) S(lambda_b) S(lambda_c) phi(g) with lambda_a = 1 - lambda_b - lambda_c.
-    """
+def _plane_coordinates(
+    y: FloatArray, side: FloatArray
+) -> tuple[FloatArray, list[FloatArray], list[FloatArray], list[FloatArray]]:
+    """q = (g, lambda_b, lambda_c) from the invariants y (P, 6): g = s D / |n|, lambda_b = N_b / |n|^2,
+    lambda_c = N_c / |n|^2 (|n|^2 = AB - C^2, N_b = EB - CF, N_c = AF - EC). Returns g (P,),
+    [lambda_b, lambda_c], their gradients [(P, 6)] * 3 and Hessians [(P, 6, 6)] * 3 over y."""
     m = y.shape[0]
     d, a, b, c, e, f = y.T
     z = np.zeros(m)
@@ -473,6 +479,17 @@ def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[Floa
             + l_n[:, None, None] * _H_NN
         )
         lams.append(lam)
+    return gap, lams, grads, hessians
+
+
+def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """U (P,) mJ, dU/dy (P, 6) and d2U/dy2 (P, 6, 6) from the invariants y (P, 6) = (D, A, B, C, E, F).
+
+    Closed-form chain rule (:func:`contact_energy`): |n|^2, N_b, N_c are quadratic in y (constant
+    Hessians); g = s D |n|^-1, lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 by the quotient rule;
+    U = kappa S(lambda_a) S(lambda_b) S(lambda_c) phi(g) with lambda_a = 1 - lambda_b - lambda_c.
+    """
+    gap, lams, grads, hessians = _plane_coordinates(y, side)
     fade = _fade(law.fade)
     sa, sa1, sa2 = fade(1.0 - lams[0] - lams[1])
     sb, sb1, sb2 = fade(lams[0])
@@ -530,8 +547,15 @@ def contact_energy(
     pts = x[pairs]  # (P, 4, 3)
     if order == 0:
         return np.asarray(_pair_law([[pts[:, v, i] for i in range(3)] for v in range(4)], side, law)), None, None
-    m = pts.shape[0]
     r, e1, e2 = pts[:, 0] - pts[:, 1], pts[:, 2] - pts[:, 1], pts[:, 3] - pts[:, 1]
+    y, jac = _invariants(r, e1, e2)
+    energy, u_y, u_yy = _reduced_law(y, np.asarray(side, dtype=float), law)
+    return (energy, *_chain(r, e1, e2, jac, u_y, u_yy if order == 2 else None, _EDGE_MAP))
+
+
+def _invariants(r: FloatArray, e1: FloatArray, e2: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """y (P, 6) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2) and J = dy/dv (P, 6, 9), v = (r, e1, e2)."""
+    m = r.shape[0]
     n = np.cross(e1, e2)
     dot = _rowdot
     jac = np.zeros((m, 6, 9))  # dy/dv
@@ -542,10 +566,25 @@ def contact_energy(
     jac[:, 4, 0:3], jac[:, 4, 3:6] = e1, r
     jac[:, 5, 0:3], jac[:, 5, 6:9] = e2, r
     y = np.stack([dot(r, n), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2)], axis=1)
-    energy, u_y, u_yy = _reduced_law(y, np.asarray(side, dtype=float), law)
-    grad = (u_y[:, None, :] @ jac)[:, 0, :] @ _EDGE_MAP  # (P, 12)
-    if order == 1:
-        return energy, grad, None
+    return y, jac
+
+
+def _chain(
+    r: FloatArray,
+    e1: FloatArray,
+    e2: FloatArray,
+    jac: FloatArray,
+    u_y: FloatArray,
+    u_yy: FloatArray | None,
+    dof_map: FloatArray,
+) -> tuple[FloatArray, FloatArray | None]:
+    """Gradient (P, 12) and Hessian (P, 12, 12) (None if ``u_yy`` is None) over the pair dofs from
+    U_y (P, 6), U_yy (P, 6, 6): dU/dv = U_y J, d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2, then
+    through the constant map v = ``dof_map`` (9, 12) @ dofs."""
+    grad = (u_y[:, None, :] @ jac)[:, 0, :] @ dof_map  # (P, 12)
+    if u_yy is None:
+        return grad, None
+    m = r.shape[0]
     hv = jac.transpose(0, 2, 1) @ u_yy @ jac
     hv += np.tensordot(u_y[:, 1:], _DOT_HESSIANS, axes=(1, 0))
     hd = np.zeros((m, 9, 9))  # d2D/dv2: (r, e1) eps_ijk e2_k, (r, e2) eps_ijk e1_j, (e1, e2) eps_ijk r_i
@@ -554,7 +593,133 @@ def contact_energy(
     hd[:, 3:6, 6:9] = np.einsum("ijk,pi->pjk", _EPS, r)
     hd += hd.transpose(0, 2, 1)
     hv += u_y[:, 0, None, None] * hd
-    return energy, grad, _EDGE_MAP.T @ hv @ _EDGE_MAP
+    return grad, dof_map.T @ hv @ dof_map
+
+
+#: (9, 12): the variables v = (r, e1, e2) = (p0 - q0, p0 - p1, q1 - q0) of an edge pair from its dofs
+#: (p0, p1, q0, q1): the closest points p0 + s (p1 - p0) and q0 + t (q1 - q0) of the two lines are
+#: the projection of r on span(e1, e2), so s = lambda_b and t = lambda_c of :func:`_plane_coordinates`
+#: and the line-line distance is the plane gap D / |n|.
+_SEGMENT_MAP = np.zeros((9, 12))
+_SEGMENT_MAP[0:3, 0:3], _SEGMENT_MAP[0:3, 6:9] = np.eye(3), -np.eye(3)
+_SEGMENT_MAP[3:6, 0:3], _SEGMENT_MAP[3:6, 3:6] = np.eye(3), -np.eye(3)
+_SEGMENT_MAP[6:9, 9:12], _SEGMENT_MAP[6:9, 6:9] = np.eye(3), -np.eye(3)
+
+
+def _segment_factor(delta: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """F(l) = S(l) S(1 - l) (S of :func:`_fade`): 1 inside [delta, 1 - delta], 0 outside [-delta, 1 + delta]."""
+    fade = _fade(delta)
+
+    def f(lam: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        s, s1, s2 = fade(lam)
+        t, t1, t2 = fade(1.0 - lam)
+        return s * t, s1 * t - s * t1, s2 * t - 2.0 * s1 * t1 + s * t2
+
+    return f
+
+
+def _parallel_factor(eps: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """P(q) = smootherstep((q - eps) / eps) on q = sin^2 of the edges' angle: 0 below eps, 1 above 2 eps."""
+    fade = _fade(0.5 * eps)
+    return lambda q: fade(q - 1.5 * eps)
+
+
+def _segment_values(y: FloatArray, side: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(g, s, t, sin^2) (each (P,)) of edge pairs from the invariants y (P, 6); |n| > 0 assumed."""
+    d, a, b, c, e, f = y.T
+    nn = a * b - c * c
+    return side * d / np.sqrt(nn), (e * b - c * f) / nn, (a * f - e * c) / nn, nn / (a * b)
+
+
+def _segment_law(
+    y: FloatArray, side: FloatArray, law: ContactLaw, order: int
+) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
+    """U (P,) mJ, dU/dy (P, 6), d2U/dy2 (P, 6, 6) of edge pairs: U = kappa phi(g) F(s) F(t) P(sin^2).
+
+    Pairs below the parallel fade (sin^2 <= eps, where U and its derivatives vanish identically)
+    are not evaluated (their line parameters are ill-conditioned there)."""
+    m = y.shape[0]
+    a, b, c = y[:, 1], y[:, 2], y[:, 3]
+    prod = a * b
+    sin2 = np.where(prod > 0.0, (prod - c * c) / np.where(prod > 0.0, prod, 1.0), 0.0)
+    ok = sin2 > law.parallel
+    energy = np.zeros(m)
+    u_y = np.zeros((m, 6)) if order >= 1 else None
+    u_yy = np.zeros((m, 6, 6)) if order >= 2 else None
+    if not np.any(ok):
+        return energy, u_y, u_yy
+    yk, sk = y[ok], side[ok]
+    seg, par, pen = _segment_factor(law.fade), _parallel_factor(law.parallel), _penalty(law.d0_mm)
+    k = law.stiffness_N_per_mm
+    if order == 0:
+        g, s, t, q = _segment_values(yk, sk)
+        energy[ok] = k * pen(g)[0] * seg(s)[0] * seg(t)[0] * par(q)[0]
+        return energy, None, None
+    gap, lams, grads, hessians = _plane_coordinates(yk, sk)
+    # q4 = sin^2 = |n|^2 h, h = 1 / (A B)
+    n = yk.shape[0]
+    a, b, c = yk[:, 1], yk[:, 2], yk[:, 3]
+    z = np.zeros(n)
+    nn, h = a * b - c * c, 1.0 / (a * b)
+    g_nn = np.stack([z, b, a, -2.0 * c, z, z], axis=1)
+    g_h = np.stack([z, -h / a, -h / b, z, z, z], axis=1)
+    h_h = np.zeros((n, 6, 6))
+    h_h[:, 1, 1], h_h[:, 2, 2] = 2.0 * h / a**2, 2.0 * h / b**2
+    h_h[:, 1, 2] = h_h[:, 2, 1] = h * h
+    grads.append(h[:, None] * g_nn + nn[:, None] * g_h)
+    hessians.append(h[:, None, None] * _H_NN + _dyadic(g_nn, g_h) + nn[:, None, None] * h_h)
+    vals = [pen(gap), seg(lams[0]), seg(lams[1]), par(nn * h)]
+    v0 = np.stack([v[0] for v in vals], axis=1)  # (P, 4) factor values, first and second derivatives
+    v1 = np.stack([v[1] for v in vals], axis=1)
+    v2 = np.stack([v[2] for v in vals], axis=1)
+    f1 = np.zeros((n, 4))
+    f2 = np.zeros((n, 4, 4))
+    for i in range(4):
+        rest_i = np.prod(np.delete(v0, i, axis=1), axis=1)
+        f1[:, i] = k * v1[:, i] * rest_i
+        f2[:, i, i] = k * v2[:, i] * rest_i
+        for j in range(i + 1, 4):
+            rest_ij = np.prod(np.delete(v0, [i, j], axis=1), axis=1)
+            f2[:, i, j] = f2[:, j, i] = k * v1[:, i] * v1[:, j] * rest_ij
+    qg = np.stack(grads, axis=1)  # (P, 4, 6)
+    energy[ok] = k * np.prod(v0, axis=1)
+    assert u_y is not None
+    u_y[ok] = np.einsum("pk,pki->pi", f1, qg)
+    if u_yy is not None:
+        u_yy[ok] = qg.transpose(0, 2, 1) @ f2 @ qg + np.einsum("pk,pkij->pij", f1, np.stack(hessians, axis=1))
+    return energy, u_y, u_yy
+
+
+def edge_contact_energy(
+    x: FloatArray, pairs: IntArray, side: FloatArray, law: ContactLaw, *, order: int = 2
+) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
+    """Penalty energy of edge-edge pairs, vectorised (module docstring, "edge-edge").
+
+    Parameters
+    ----------
+    x : (N, 3) float, node coordinates, mm.
+    pairs : (P, 4) int, node ids (p0, p1, q0, q1): the two edges.
+    side : (P,) float, +1 or -1, the sign of (p0 - q0).((p0 - p1) x (q1 - q0)) the pair belongs at.
+    law : ContactLaw
+    order : 0 energy only, 1 also the gradient, 2 also the Hessian.
+
+    Returns
+    -------
+    energy (P,) mJ; gradient (P, 12) N (order >= 1) and Hessian (P, 12, 12) N/mm (order 2) over
+    (p0, p1, q0, q1) xyz, else None.
+
+    U = kappa phi(g) F(s) F(t) P(sin^2 theta): g = s_side r.(e1 x e2) / |e1 x e2| the signed
+    distance of the two lines, s, t the parameters of their closest points on each edge, theta
+    the angle of the edges; (r, e1, e2) = (p0 - q0, p0 - p1, q1 - q0), so the invariants, their
+    derivatives and the chain rule are those of :func:`contact_energy` (:data:`_SEGMENT_MAP`).
+    """
+    pts = x[pairs]  # (P, 4, 3)
+    r, e1, e2 = pts[:, 0] - pts[:, 2], pts[:, 0] - pts[:, 1], pts[:, 3] - pts[:, 2]
+    y, jac = _invariants(r, e1, e2)
+    energy, u_y, u_yy = _segment_law(y, np.asarray(side, dtype=float), law, order)
+    if order == 0 or u_y is None:
+        return energy, None, None
+    return (energy, *_chain(r, e1, e2, jac, u_y, u_yy, _SEGMENT_MAP))
 
 
 def _rowdot(u: FloatArray, w: FloatArray) -> FloatArray:
@@ -563,6 +728,10 @@ def _rowdot(u: FloatArray, w: FloatArray) -> FloatArray:
 
 # --------------------------------------------------------------------------------------------
 # active set and assembly
+
+
+#: An active set as taken by :meth:`ContactSet.snapshot`: node-triangle (keys, pairs, side), then edge-edge.
+ContactSnapshot = tuple[IntArray, IntArray, FloatArray, IntArray, IntArray, FloatArray]
 
 
 @dataclass
@@ -576,10 +745,19 @@ class ContactSet:
     triangles : (T, 3) int, fan triangles; triangle_facet : (T,) int, their facets.
     pairs : (P, 4) int, (node, a, b, c); keys : (P,) int, node * T + triangle, sorted.
     side : (P,) float, +-1.
+    edges : bool, also the edge-edge pairs (:func:`edge_contact_energy`; default True).
+    segments : (S, 2) int, the fan triangles' edges (boundary and spokes), sorted node ids.
+    segment_pairs : (Q, 4) int, (p0, p1, q0, q1); segment_keys : (Q,) int, i * S + j (i < j), sorted.
+    segment_side : (Q,) float, +-1.
     """
 
     model: SpringModel
     law: ContactLaw
+    edges: bool = True
+    segments: IntArray = field(init=False)
+    segment_keys: IntArray = field(init=False)
+    segment_pairs: IntArray = field(init=False)
+    segment_side: FloatArray = field(init=False)
     triangles: IntArray = field(init=False)
     triangle_facet: IntArray = field(init=False)
     keys: IntArray = field(init=False)
@@ -599,7 +777,14 @@ class ContactSet:
         self.keys = np.zeros(0, dtype=np.int64)
         self.pairs = np.zeros((0, 4), dtype=np.int64)
         self.side = np.zeros(0)
+        t = self.triangles
+        segs = np.sort(np.concatenate([t[:, [0, 1]], t[:, [1, 2]], t[:, [2, 0]]]), axis=1)
+        self.segments = np.unique(segs, axis=0).astype(np.int64)
+        self.segment_keys = np.zeros(0, dtype=np.int64)
+        self.segment_pairs = np.zeros((0, 4), dtype=np.int64)
+        self.segment_side = np.zeros(0)
         self._cache: tuple[FloatArray, FloatArray] | None = None
+        self._segment_cache: tuple[FloatArray, FloatArray] | None = None
 
     def pair_energies(self, x: FloatArray) -> FloatArray:
         """Energy (P,) mJ of each active pair at ``x`` (N, 3) mm; the last evaluation is cached (the
@@ -609,6 +794,70 @@ class ContactSet:
         e, _, _ = contact_energy(x, self.pairs, self.side, self.law, order=0)
         self._cache = (x.copy(), e)
         return e
+
+    def segment_energies(self, x: FloatArray) -> FloatArray:
+        """Energy (Q,) mJ of each active edge pair at ``x`` (N, 3) mm (last evaluation cached)."""
+        if self._segment_cache is not None and np.array_equal(self._segment_cache[0], x):
+            return self._segment_cache[1]
+        e, _, _ = edge_contact_energy(x, self.segment_pairs, self.segment_side, self.law, order=0)
+        self._segment_cache = (x.copy(), e)
+        return e
+
+    def segment_candidates(self, x: FloatArray, margin_mm: float) -> IntArray:
+        """(Q, 2) int edge pairs (i < j, rows of ``segments``) whose boxes, grown by d0 + margin and
+        the parameter fade, overlap (the broad phase :func:`box_pairs`); pairs sharing a node dropped."""
+        v = x[self.segments]  # (S, 2, 3)
+        span = np.linalg.norm(v[:, 1] - v[:, 0], axis=1)
+        grow = (self.law.d0_mm + margin_mm + self.law.fade * span)[:, None]
+        pairs = box_pairs(v.min(axis=1) - grow, v.max(axis=1) + grow)
+        sa, sb = self.segments[pairs[:, 0]], self.segments[pairs[:, 1]]
+        shared = np.any(sa[:, :, None] == sb[:, None, :], axis=(1, 2))
+        return pairs[~shared]
+
+    def _segment_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
+        """Narrow filter: edge pairs whose line gap (on their side) is below d0 + margin and whose closest
+        points lie within ``delta + margin / length`` of each edge; near-parallel pairs (sin^2 below
+        twice the parallel fade, ill-conditioned parameters) are kept on the broad phase alone."""
+        p0, p1, q0, q1 = (x[pairs[:, i]] for i in range(4))
+        r, e1, e2 = p0 - q0, p0 - p1, q1 - q0
+        y, _ = _invariants(r, e1, e2)
+        a, b, c = y[:, 1], y[:, 2], y[:, 3]
+        sin2 = (a * b - c * c) / (a * b)
+        par = sin2 <= 2.0 * self.law.parallel
+        safe = np.where(par[:, None], np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), y)
+        g, s, t, _ = _segment_values(safe, side)
+        ls, lt = np.sqrt(a), np.sqrt(b)
+        reach = (np.abs(s - 0.5) <= 0.5 + self.law.fade + margin_mm / ls) & (
+            np.abs(t - 0.5) <= 0.5 + self.law.fade + margin_mm / lt
+        )
+        return np.asarray(par | ((g <= self.law.d0_mm + margin_mm) & reach))
+
+    def _rebuild_segments(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
+        cand = self.segment_candidates(x, margin_mm)
+        keys = cand[:, 0] * self.segments.shape[0] + cand[:, 1]
+        order = np.argsort(keys)
+        keys, cand = keys[order], cand[order]
+        pairs = np.concatenate([self.segments[cand[:, 0]], self.segments[cand[:, 1]]], axis=1)
+        p0, p1, q0, q1 = (x_side[pairs[:, i]] for i in range(4))
+        u, v = p0 - p1, q1 - q0  # e1, e2 of edge_contact_energy
+        n = np.cross(u, v)
+        side = np.where(np.einsum("pi,pi->p", p0 - q0, n) < 0.0, -1.0, 1.0)
+        # an old pair keeps its side unless it was (near) parallel at x_side, where the sign is noise
+        sin2 = np.einsum("pi,pi->p", n, n) / (np.einsum("pi,pi->p", u, u) * np.einsum("pi,pi->p", v, v))
+        old = np.zeros(keys.size, dtype=bool)
+        if self.segment_keys.size:
+            pos = np.minimum(np.searchsorted(self.segment_keys, keys), self.segment_keys.size - 1)
+            old = (self.segment_keys[pos] == keys) & (sin2 > self.law.parallel)
+            side = np.where(old, self.segment_side[pos], side)
+        near = self._segment_near(x, pairs, side, margin_mm)
+        keys, pairs, side, old = keys[near], pairs[near], side[near], old[near]
+        self.segment_keys, self.segment_pairs, self.segment_side = keys, pairs, side
+        self._segment_cache = None
+        new = ~old
+        if not np.any(new):
+            return False
+        e, _, _ = edge_contact_energy(x, pairs[new], side[new], self.law, order=0)
+        return bool(np.any(e > 0.0))
 
     def candidates(self, x: FloatArray, margin_mm: float) -> IntArray:
         """(Q, 2) int (node, triangle) pairs within d0 + margin of the triangle's grown box."""
@@ -648,8 +897,10 @@ class ContactSet:
     def rebuild(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
         """Rebuild the set at ``x``; new pairs take their side at ``x_side`` (last converged state).
 
-        Returns True when a new pair already carries energy at ``x`` (the solve must be repeated).
+        Returns True when a new pair (node-triangle or edge-edge) already carries energy at ``x``
+        (the solve must be repeated).
         """
+        moved = self._rebuild_segments(x, x_side, margin_mm) if self.edges else False
         cand = self.candidates(x, margin_mm)
         n_tri = self.triangles.shape[0]
         keys = cand[:, 0] * n_tri + cand[:, 1]
@@ -668,63 +919,74 @@ class ContactSet:
         self._cache = None
         new = ~old
         if not np.any(new):
-            return False
+            return moved
         e, _, _ = contact_energy(x, pairs[new], side[new], self.law, order=0)
-        return bool(np.any(e > 0.0))
+        return moved or bool(np.any(e > 0.0))
 
     def energy(self, x: FloatArray) -> float:
-        if self.keys.size == 0:
-            return 0.0
-        return float(self.pair_energies(x).sum())
+        """Penalty energy (mJ) of the active set: node-triangle plus edge-edge pairs."""
+        e = float(self.pair_energies(x).sum()) if self.keys.size else 0.0
+        if self.segment_keys.size:
+            e += float(self.segment_energies(x).sum())
+        return e
 
-    def _live(self, x: FloatArray) -> BoolArray:
-        return np.asarray(self.pair_energies(x) > 0.0)
+    def _live_pairs(self, x: FloatArray, order: int) -> list[tuple[IntArray, FloatArray, FloatArray | None]]:
+        """(dofs (P, 12), gradients (P, 12), Hessians (P, 12, 12) or None) of the pairs with energy:
+        node-triangle then edge-edge; the energy of each group is added to ``self._live_energy``."""
+        out: list[tuple[IntArray, FloatArray, FloatArray | None]] = []
+        self._live_energy = 0.0
+        groups = [(self.pairs, self.side, self.pair_energies, contact_energy)]
+        if self.segment_keys.size:
+            groups.append((self.segment_pairs, self.segment_side, self.segment_energies, edge_contact_energy))
+        for pairs, side, energies, law in groups:
+            if pairs.shape[0] == 0:
+                continue
+            live = energies(x) > 0.0
+            if not np.any(live):
+                continue
+            pr = pairs[live]
+            e, ge, he = law(x, pr, side[live], self.law, order=order)
+            assert ge is not None
+            self._live_energy += float(e.sum())
+            out.append(((3 * pr[:, :, None] + np.arange(3)).reshape(-1, 12), ge, he))
+        return out
 
     def gradient_and_hessian(self, x: FloatArray, n_dofs: int) -> tuple[float, FloatArray, sp.csr_matrix | None]:
         """Energy (mJ), gradient (3N,) N and Hessian (3N, 3N) N/mm (None when no pair is active)."""
         g = np.zeros(n_dofs)
-        if self.keys.size == 0:
+        live = self._live_pairs(x, 2)
+        if not live:
             return 0.0, g, None
-        live = self._live(x)
-        if not np.any(live):
-            return 0.0, g, None
-        pr = self.pairs[live]
-        e, ge, he = contact_energy(x, pr, self.side[live], self.law)
-        assert ge is not None and he is not None
-        dofs = (3 * pr[:, :, None] + np.arange(3)).reshape(-1, 12)
+        dofs = np.concatenate([d for d, _, _ in live])
+        ge = np.concatenate([v for _, v, _ in live])
+        he = np.concatenate([h for _, _, h in live if h is not None])
         g += np.bincount(dofs.ravel(), ge.ravel(), minlength=n_dofs)
         rows = np.repeat(dofs, 12, axis=1).ravel()
         cols = np.tile(dofs, (1, 12)).ravel()
         k = sp.csr_matrix((he.ravel(), (rows, cols)), shape=(n_dofs, n_dofs))
-        return float(e.sum()), g, k
+        return self._live_energy, g, k
 
     def gradient(self, x: FloatArray, n_dofs: int) -> FloatArray:
         """Gradient (3N,) N of the penalty (no Hessian)."""
         g = np.zeros(n_dofs)
-        if self.keys.size == 0:
-            return g
-        live = self._live(x)
-        if not np.any(live):
-            return g
-        pr = self.pairs[live]
-        _, ge, _ = contact_energy(x, pr, self.side[live], self.law, order=1)
-        assert ge is not None
-        dofs = (3 * pr[:, :, None] + np.arange(3)).reshape(-1, 12)
-        g += np.bincount(dofs.ravel(), ge.ravel(), minlength=n_dofs)
+        for dofs, ge, _ in self._live_pairs(x, 1):
+            g += np.bincount(dofs.ravel(), ge.ravel(), minlength=n_dofs)
         return g
 
-    def snapshot(self) -> tuple[IntArray, IntArray, FloatArray]:
-        """The active set (keys, pairs, side), to be put back by :meth:`restore`."""
-        return self.keys, self.pairs, self.side
+    def snapshot(self) -> ContactSnapshot:
+        """The active set (keys, pairs, side of both kinds), to be put back by :meth:`restore`."""
+        return (self.keys, self.pairs, self.side, self.segment_keys, self.segment_pairs, self.segment_side)
 
-    def restore(self, state: tuple[IntArray, IntArray, FloatArray]) -> None:
+    def restore(self, state: ContactSnapshot) -> None:
         """Put back an active set taken by :meth:`snapshot` (e.g. to record a point later)."""
-        self.keys, self.pairs, self.side = state
+        self.keys, self.pairs, self.side, self.segment_keys, self.segment_pairs, self.segment_side = state
         self._cache = None
+        self._segment_cache = None
 
     @property
     def size(self) -> int:
-        return int(self.keys.size)
+        """Active pairs, node-triangle plus edge-edge."""
+        return int(self.keys.size + self.segment_keys.size)
 
 
 @dataclass(frozen=True)
@@ -734,9 +996,9 @@ class ContactAssembler(Assembler):
     contact: ContactSet
 
     @classmethod
-    def wrap(cls, asm: Assembler, law: ContactLaw | None = None) -> ContactAssembler:
+    def wrap(cls, asm: Assembler, law: ContactLaw | None = None, *, edges: bool = True) -> ContactAssembler:
         model = asm.model
-        cset = ContactSet(model, ContactLaw.for_model(model) if law is None else law)
+        cset = ContactSet(model, ContactLaw.for_model(model) if law is None else law, edges=edges)
         return cls(**{f.name: getattr(asm, f.name) for f in fields(Assembler)}, contact=cset)
 
     def energy(self, x: FloatArray, bars: BarSet | None = None) -> EnergyParts:

@@ -86,6 +86,8 @@ class SolverOptions:
     relax_steps : int, nominal increments of the rest-length ramp that relaxes the start.
     contact : bool, add the node-triangle penalty contact of :mod:`.contact` (default off).
     contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
+    contact_edges : bool, with ``contact``, also the edge-edge penalty (default True; False: the
+        node-triangle term alone).
     """
 
     steps: int = 50
@@ -97,6 +99,7 @@ class SolverOptions:
     relax_steps: int = 4
     contact: bool = False
     contact_distance_mm: float | None = None
+    contact_edges: bool = True
 
     def __post_init__(self) -> None:
         if isinstance(self.steps, bool) or not isinstance(self.steps, int) or not 1 <= self.steps <= MAX_STEPS:
@@ -349,7 +352,7 @@ def relax(
     opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))
     asm: Assembler = Assembler.of(model)
     if opts.contact:  # facets may not pass through each other while they flatten either
-        asm = ContactAssembler.wrap(asm, _contact_law(model, opts))
+        asm = ContactAssembler.wrap(asm, _contact_law(model, opts), edges=opts.contact_edges)
     sup = supports(model, model.x0, "free", axial_free=True)  # the free state carries no torque
     clock = _Clock() if clock is None else clock
     lat, flat = model.lattice_length_mm, model.bars.rest_length_mm
@@ -409,7 +412,7 @@ def with_contact(
 
     Returns the contact assembler, the free state (N, 3) mm and the Newton iterations used.
     """
-    casm = ContactAssembler.wrap(asm, _contact_law(asm.model, opts))
+    casm = ContactAssembler.wrap(asm, _contact_law(asm.model, opts), edges=opts.contact_edges)
     casm.contact.rebuild(x_free, x_free, margin_mm=casm.contact.law.d0_mm)
     sup = supports(asm.model, x_free, "free", axial_free=True)
     relax_opts = replace(opts, max_iterations=max(opts.max_iterations, RELAX_MAX_ITERATIONS))

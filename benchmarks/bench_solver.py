@@ -27,12 +27,13 @@ from origami_spring.solver.results import snap_throughs
 
 
 def _run(
-    design: Design, stretch_mm: float, steps: int, solver: str = "splu", *, contact: bool = False
+    design: Design, stretch_mm: float, steps: int, solver: str = "splu", *, contact: bool = False, edges: bool = True
 ) -> tuple[PathResult, float, bool]:
     model = build_model(design)
     t0 = time.perf_counter()
     try:
-        r = stretch(model, stretch_mm, SolverOptions(steps=steps, linear_solver=solver, contact=contact))
+        opts = SolverOptions(steps=steps, linear_solver=solver, contact=contact, contact_edges=edges)
+        r = stretch(model, stretch_mm, opts)
         ok = True
     except PathConvergenceError as exc:
         assert exc.partial is not None
@@ -110,24 +111,28 @@ def main(quick: bool = False) -> None:
 def contact_section(quick: bool = False) -> None:
     """Section 5 alone (``--contact``)."""
     print("\n# 5. contact: full stretch z~0 -> 0.8, 50 increments, n = 8, penalty contact off vs on")
+    print("#    (nt_*: node-triangle term alone, contact_edges=False; on_*: with the edge-edge term)")
     print(
-        f"{'type':8} {'off_s':>6} {'on_s':>6} {'cost%':>6} {'its_off':>7} {'its_on':>6} "
-        f"{'ip_off':>6} {'ip_on':>6} {'check_ms':>8} done"
+        f"{'type':8} {'off_s':>6} {'nt_s':>6} {'on_s':>6} {'cost%':>6} {'its_off':>7} {'its_nt':>6} {'its_on':>6} "
+        f"{'ip_off':>6} {'ip_nt':>5} {'ip_on':>5} {'check_ms':>8} done"
     )
     for name in ("IOS-4", "RIOS-4") if quick else ("IOS-4", "RIOS-4", "IOS-8", "RIOS-8"):
         d = Design.from_type(name, r0_mm=10.0, cells=8)
         s_mm = _full_stretch_mm(d)
         off, wall_off, _ = _run(d, s_mm, 50)
+        nt, wall_nt, _ = _run(d, s_mm, 50, contact=True, edges=False)
         on, wall_on, ok_on = _run(d, s_mm, 50, contact=True)
         t0 = time.perf_counter()
         for inc in off.increments:
             interpenetrations(off.model, inc.x)
         check_ms = 1e3 * (time.perf_counter() - t0) / len(off.increments)
         ip_off = max(i.interpenetrations for i in off.increments)
+        ip_nt = max(i.interpenetrations for i in nt.increments)
         ip_on = max(i.interpenetrations for i in on.increments)
         print(
-            f"{name:8} {wall_off:6.2f} {wall_on:6.2f} {100 * (wall_on / wall_off - 1):6.0f} "
-            f"{off.newton_iterations:7d} {on.newton_iterations:6d} {ip_off:6d} {ip_on:6d} {check_ms:8.2f} {ok_on}"
+            f"{name:8} {wall_off:6.2f} {wall_nt:6.2f} {wall_on:6.2f} {100 * (wall_on / wall_off - 1):6.0f} "
+            f"{off.newton_iterations:7d} {nt.newton_iterations:6d} {on.newton_iterations:6d} "
+            f"{ip_off:6d} {ip_nt:5d} {ip_on:5d} {check_ms:8.2f} {ok_on}"
         )
 
 

@@ -132,7 +132,7 @@ class ArcLengthOptions:
         Newton of displacement control: what a testing machine's crosshead does) and resumes
         MGDCM there, recording the jump; "trace" keeps following the returning branch (which may
         never reach the target: then ``max_increments`` ends the run).
-    contact : bool, add the node-triangle penalty contact (:mod:`.contact`; default off), as in
+    contact : bool, add the node-triangle (and edge-edge) penalty contact (:mod:`.contact`; default off), as in
         :class:`SolverOptions`: the relaxation ramp runs with it, the free state is re-settled
         with it and the active set is rebuilt before every increment (and after a converged one,
         which is repeated when a new pair already carries energy).

@@ -1,4 +1,4 @@
-"""Facet interpenetration check and node-triangle penalty contact (issue 5, item 5).
+"""Facet interpenetration check and node-triangle and edge-edge penalty contact (issue 5, item 5).
 
 Triangles are the model's fan triangles ``(centre, w_m, w_{m+1})`` of every facet (2k per facet).
 
@@ -38,6 +38,27 @@ mid-surfaces of two sheets in contact are t apart, half of it is the onset chose
 relaxed free states carry no contact force), ``kappa = E t`` N/mm
 (:data:`CONTACT_STIFFNESS_FACTOR`; the sheet's membrane rigidity: 174 N/mm for the paper's
 material, a force of 8.7 N per node at zero gap), ``delta = 0.05``.
+
+**Edge-edge** (``ContactSet(edges=True)``, the default with contact): an edge of one facet can
+cut through a neighbouring facet with no node entering it; generically that happens only by an
+edge passing through an edge, so every pair of fan-triangle edges (facet boundary and spokes)
+sharing no node gets the same law on the distance of the two lines. For edges (p0, p1), (q0, q1),
+with ``r = p0 - q0``, ``e1 = p0 - p1``, ``e2 = q1 - q0`` and ``n = e1 x e2``, the closest points
+``p0 + s (p1 - p0)`` and ``q0 + t (q1 - q0)`` are the projection of r on span(e1, e2), so
+``s = lambda_b``, ``t = lambda_c`` and the signed line distance ``g = s_side r.n / |n|`` are the
+node-triangle formulas with (r, e1, e2) relabelled (:func:`edge_contact_energy`)::
+
+    U = kappa phi(g) F(s) F(t) P(sin^2 theta),   F(l) = S(l) S(1 - l),
+    P(q) = smootherstep((q - eps) / eps),        sin^2 theta = |n|^2 / (|e1|^2 |e2|^2)
+
+``F`` fades the penalty out as a closest point leaves its edge (over ``delta`` of the edge's
+length beyond each end: edges meeting end to end overlap in their fades), ``P`` as the edges turn
+parallel (``eps = 0.01``: off below 5.7 deg, full above 8.1 deg), where the line distance and
+s, t are ill-conditioned; parallel edges are left to the node-triangle term of their end nodes.
+The side ``s_side`` is taken when the pair enters the active set (retaken while the pair is
+below the parallel fade, where the sign is noise), as for nodes. Candidates: the edges' boxes,
+grown by d0 + margin + delta |e|, through :func:`box_pairs`; narrow filter on the line gap and the
+parameters s, t (near-parallel pairs kept on the boxes alone).
 
 Gradient (12,) and Hessian (12, 12) per pair are exact: the energy depends on the coordinates only
 through six invariants of the edge vectors (:func:`contact_energy`); its first and second
@@ -553,6 +574,12 @@ def contact_energy(
     return (energy, *_chain(r, e1, e2, jac, u_y, u_yy if order == 2 else None, _EDGE_MAP))
 
 
+def _invariant_values(r: FloatArray, e1: FloatArray, e2: FloatArray) -> FloatArray:
+    """y (P, 6) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2) alone (no Jacobian)."""
+    dot = _rowdot
+    return np.stack([dot(r, np.cross(e1, e2)), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2)], axis=1)
+
+
 def _invariants(r: FloatArray, e1: FloatArray, e2: FloatArray) -> tuple[FloatArray, FloatArray]:
     """y (P, 6) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2) and J = dy/dv (P, 6, 9), v = (r, e1, e2)."""
     m = r.shape[0]
@@ -715,9 +742,11 @@ def edge_contact_energy(
     """
     pts = x[pairs]  # (P, 4, 3)
     r, e1, e2 = pts[:, 0] - pts[:, 2], pts[:, 0] - pts[:, 1], pts[:, 3] - pts[:, 2]
+    if order == 0:
+        return _segment_law(_invariant_values(r, e1, e2), np.asarray(side, dtype=float), law, 0)
     y, jac = _invariants(r, e1, e2)
     energy, u_y, u_yy = _segment_law(y, np.asarray(side, dtype=float), law, order)
-    if order == 0 or u_y is None:
+    if u_y is None:
         return energy, None, None
     return (energy, *_chain(r, e1, e2, jac, u_y, u_yy, _SEGMENT_MAP))
 
@@ -817,10 +846,11 @@ class ContactSet:
     def _segment_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: edge pairs whose line gap (on their side) is below d0 + margin and whose closest
         points lie within ``delta + margin / length`` of each edge; near-parallel pairs (sin^2 below
-        twice the parallel fade, ill-conditioned parameters) are kept on the broad phase alone."""
+        twice the parallel fade, ill-conditioned parameters) are kept on the broad phase alone,
+        those below half of it dropped (a pair turning into the fade during an increment enters at
+        the rebuild after it and has the increment re-solved)."""
         p0, p1, q0, q1 = (x[pairs[:, i]] for i in range(4))
-        r, e1, e2 = p0 - q0, p0 - p1, q1 - q0
-        y, _ = _invariants(r, e1, e2)
+        y = _invariant_values(p0 - q0, p0 - p1, q1 - q0)
         a, b, c = y[:, 1], y[:, 2], y[:, 3]
         sin2 = (a * b - c * c) / (a * b)
         par = sin2 <= 2.0 * self.law.parallel
@@ -830,7 +860,8 @@ class ContactSet:
         reach = (np.abs(s - 0.5) <= 0.5 + self.law.fade + margin_mm / ls) & (
             np.abs(t - 0.5) <= 0.5 + self.law.fade + margin_mm / lt
         )
-        return np.asarray(par | ((g <= self.law.d0_mm + margin_mm) & reach))
+        turning = sin2 > 0.5 * self.law.parallel  # well below the fade: no energy within an increment
+        return np.asarray(turning & (par | ((g <= self.law.d0_mm + margin_mm) & reach)))
 
     def _rebuild_segments(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
         cand = self.segment_candidates(x, margin_mm)

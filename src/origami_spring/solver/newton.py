@@ -84,7 +84,7 @@ class SolverOptions:
     min_increment_ratio : float, smallest increment / nominal increment before giving up.
     linear_solver : "splu" (sparse, MMD_AT_PLUS_A ordering) or "dense" (LAPACK LU; baseline).
     relax_steps : int, nominal increments of the rest-length ramp that relaxes the start.
-    contact : bool, add the node-triangle penalty contact of :mod:`.contact` (default off).
+    contact : bool, add the node-triangle (and edge-edge) penalty contact of :mod:`.contact` (default off).
     contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
     contact_edges : bool, with ``contact``, also the edge-edge penalty (default True; False: the
         node-triangle term alone).

@@ -80,7 +80,7 @@ def simulate(
     contact: bool = typer.Option(
         False,
         "--contact/--no-contact",
-        help="Node-triangle penalty contact between facets (needed to compress below z~0); default off.",
+        help="Node-triangle and edge-edge penalty contact between facets (needed to compress below z~0); default off.",
     ),
     contact_distance: float | None = typer.Option(
         None, "--contact-distance", help="Onset gap d0 of the penalty contact, mm (default 0.5 t)."

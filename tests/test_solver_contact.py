@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fd_pairs import check_pair_derivatives
 from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
@@ -153,27 +154,7 @@ def test_broad_plus_exact_phase_equals_brute_force_on_triangle_soups(seed: int) 
 
 
 def _fd_check(x: np.ndarray, pairs: np.ndarray, side: np.ndarray, law: ContactLaw) -> None:
-    _, g, h = contact_energy(x, pairs, side, law)
-    assert g is not None and h is not None
-    eps = 1e-6
-    g_fd, h_fd = np.zeros_like(g), np.zeros_like(h)
-    for k in range(12):
-        v, i = divmod(k, 3)
-        xp, xm = x.copy(), x.copy()
-        xp[pairs[:, v], i] += eps
-        xm[pairs[:, v], i] -= eps
-        ep, gp, _ = contact_energy(xp, pairs, side, law)
-        em, gm, _ = contact_energy(xm, pairs, side, law)
-        assert gp is not None and gm is not None
-        g_fd[:, k] = (ep - em) / (2 * eps)
-        h_fd[:, :, k] = (gp - gm) / (2 * eps)
-    gs = max(float(np.abs(g).max()), 1e-12)
-    hs = max(float(np.abs(h).max()), 1e-12)
-    # central differences err by ~ eps^2 kappa / d0 (phi''' = -2 kappa / d0): an absolute floor
-    floor = 10 * eps**2 * law.stiffness_N_per_mm / law.d0_mm
-    assert np.abs(g - g_fd).max() <= 1e-5 * gs + floor
-    assert np.abs(h - h_fd).max() <= 1e-4 * hs + floor / eps**0.5
-    np.testing.assert_allclose(h, h.transpose(0, 2, 1), atol=1e-9 * hs)
+    check_pair_derivatives(lambda y: contact_energy(y, pairs, side, law), x, pairs, law.stiffness_N_per_mm, law.d0_mm)
 
 
 def _node_over_triangles(rng: np.random.Generator, m: int, gap: np.ndarray, bary_lo: float) -> tuple:

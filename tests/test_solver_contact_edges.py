@@ -9,6 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fd_pairs import check_pair_derivatives
 from origami_spring import Design
 from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.contact import ContactLaw, ContactSet, box_pairs, edge_contact_energy
@@ -45,24 +46,14 @@ def _fd_check(x: np.ndarray, pairs: np.ndarray, side: np.ndarray, law: ContactLa
     assert g is not None and h is not None
     e0, _, _ = edge_contact_energy(x, pairs, side, law, order=0)
     np.testing.assert_allclose(e0, e, rtol=1e-12, atol=1e-15)
-    eps = 1e-6
-    g_fd, h_fd = np.zeros_like(g), np.zeros_like(h)
-    for k in range(12):
-        v, i = divmod(k, 3)
-        xp, xm = x.copy(), x.copy()
-        xp[pairs[:, v], i] += eps
-        xm[pairs[:, v], i] -= eps
-        ep, gp, _ = edge_contact_energy(xp, pairs, side, law, order=1)
-        em, gm, _ = edge_contact_energy(xm, pairs, side, law, order=1)
-        assert gp is not None and gm is not None
-        g_fd[:, k] = (ep - em) / (2 * eps)
-        h_fd[:, :, k] = (gp - gm) / (2 * eps)
-    gs = max(float(np.abs(g).max()), 1e-12)
-    hs = max(float(np.abs(h).max()), 1e-12)
-    floor = 10 * eps**2 * law.stiffness_N_per_mm / law.d0_mm
-    assert np.abs(g - g_fd).max() <= 1e-5 * gs + floor
-    assert np.abs(h - h_fd).max() <= 1e-4 * hs + floor / eps**0.5
-    np.testing.assert_allclose(h, h.transpose(0, 2, 1), atol=1e-9 * hs)
+    check_pair_derivatives(
+        lambda y: edge_contact_energy(y, pairs, side, law),
+        x,
+        pairs,
+        law.stiffness_N_per_mm,
+        law.d0_mm,
+        differenced=lambda y: edge_contact_energy(y, pairs, side, law, order=1),
+    )
 
 
 @settings(max_examples=15, deadline=None)

@@ -18,7 +18,7 @@ import numpy as np
 from origami_spring import Design
 from origami_spring.solver.contact import interpenetrations
 from origami_spring.solver.model import build_model
-from origami_spring.solver.newton import PathConvergenceError, SolverOptions, stretch
+from origami_spring.solver.newton import SolverOptions, stretch_to
 from origami_spring.solver.results import path_table
 from origami_spring.topology import topology
 
@@ -32,15 +32,10 @@ def main(types: list[str]) -> None:
         d = Design.from_type(name, r0_mm=10.0, cells=8)
         m = build_model(d)
         top = topology(d)
-        lam, _ = d.lambda_for_paper_description
         for contact in (False, True):
             t0 = time.perf_counter()
-            try:
-                r = stretch(m, (0.8 - m.z0) * lam * d.l_f_mm, SolverOptions(steps=50, contact=contact))
-                ok = True
-            except PathConvergenceError as exc:
-                assert exc.partial is not None
-                r, ok = exc.partial, False
+            r = stretch_to(m, 0.8, SolverOptions(steps=50, contact=contact))
+            ok = r.complete
             wall = time.perf_counter() - t0
             c = path_table(r)
             n = c["interpenetrations"]

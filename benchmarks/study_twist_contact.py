@@ -18,7 +18,7 @@ import numpy as np
 from origami_spring import PAPER_TYPES, Design
 from origami_spring.report.solver_part import _delta_twist_geometric, _delta_twist_paper, _rms
 from origami_spring.solver.model import build_model
-from origami_spring.solver.newton import PathConvergenceError, SolverOptions, stretch
+from origami_spring.solver.newton import SolverOptions, stretch_to
 from origami_spring.solver.results import path_table
 
 
@@ -27,16 +27,10 @@ def main() -> None:
     for name in PAPER_TYPES:
         d = Design.from_type(name)
         model = build_model(d)
-        lam, _ = d.lambda_for_paper_description
         for contact in (False, True):
             t0 = time.perf_counter()
-            try:
-                result = stretch(model, (0.8 - model.z0) * lam * d.l_f_mm, SolverOptions(steps=50, contact=contact))
-                complete = True
-            except PathConvergenceError as exc:
-                if exc.partial is None:
-                    raise
-                result, complete = exc.partial, False
+            result = stretch_to(model, 0.8, SolverOptions(steps=50, contact=contact))
+            complete = result.complete
             cols = path_table(result)
             z, zg = np.asarray(cols["z"], float), np.asarray(cols["z_geometric"], float)
             solver = np.asarray(cols["twist_rad"], float) / d.cells

@@ -13,7 +13,7 @@ from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
 from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, Stiffness, build_model
-from origami_spring.solver.newton import PathConvergenceError, SolverOptions, relax, stretch, supports
+from origami_spring.solver.newton import PathConvergenceError, SolverOptions, relax, stretch, stretch_to, supports
 from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
 
 
@@ -212,3 +212,17 @@ def test_back_is_for_displacement_control_only(tmp_path, capsys) -> None:
         ["simulate", "IOS-4", "--cells", "1", "--control", "arclength", "--back", "-o", str(tmp_path / "a.csv")]
     )
     assert code == EXIT_BAD_INPUT and "--back" in capsys.readouterr().err
+
+
+def test_stretch_to_returns_the_converged_part_instead_of_raising() -> None:
+    model = build_model(Design.from_type("IOS-4", cells=1))
+    full = stretch_to(model, 0.5, SolverOptions(steps=10))
+    lam, _ = model.design.lambda_for_paper_description
+    assert full.complete
+    assert full.increments[-1].stretch_mm == pytest.approx((0.5 - model.z0) * lam * model.design.l_f_mm)
+    m2 = build_model(Design.from_type("IOS-4", cells=2))  # the failing case of the test above, via stretch_to
+    lam2, _ = m2.design.lambda_for_paper_description
+    cut = stretch_to(
+        m2, m2.z0 + 30.0 / (lam2 * m2.design.l_f_mm), SolverOptions(steps=2, max_iterations=2, min_increment_ratio=0.25)
+    )
+    assert not cut.complete and all(i.converged for i in cut.increments)

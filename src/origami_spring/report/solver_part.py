@@ -77,7 +77,7 @@ def _solver_api() -> tuple[Any, Any, Any, Any, Any, type[Exception]] | str:
         results = importlib.import_module("origami_spring.solver.results")
         return (
             model.build_model,
-            newton.stretch,
+            newton.stretch_to,
             newton.SolverOptions,
             results.path_table,
             results.summary,
@@ -98,7 +98,7 @@ def run_solver(
     api = _solver_api()
     if isinstance(api, str):
         return [], api
-    build_model, stretch, options, path_table, summary, path_error = api
+    build_model, stretch_to, options, path_table, summary, path_error = api
     runs: list[SolverRun] = []
     failed: list[str] = []
     t_all = time.perf_counter()
@@ -110,12 +110,10 @@ def run_solver(
         try:
             model = build_model(d)
             lam, _ = d.lambda_for_paper_description
-            result = stretch(model, (target_z - model.z0) * lam * d.l_f_mm, options(steps=steps))
-        except path_error as exc:  # partial path: keep what converged
-            result = getattr(exc, "partial", None)
-            if result is None:
-                failed.append(f"{name}: {exc}")
-                continue
+            result = stretch_to(model, target_z, options(steps=steps))  # a partial path keeps what converged
+        except path_error as exc:
+            failed.append(f"{name}: {exc}")
+            continue
         except Exception as exc:
             failed.append(f"{name}: {type(exc).__name__}: {exc}")
             continue

@@ -625,3 +625,19 @@ def stretch(
             if its <= 4:
                 dw = math.copysign(min(abs(dw) * 1.5, abs(nominal)), target - w)
     return result(True)
+
+
+def stretch_to(model: SpringModel, z_target: float, options: SolverOptions | None = None) -> PathResult:
+    """Stretch from the free state to the paper extension ratio ``z_target`` (Eq. 5, preset lambda).
+
+    The end displacement is ``(z_target - z~0) lambda l_f``. A run that stops at the minimum increment
+    returns its converged increments with ``complete=False`` instead of raising (for studies that
+    report how far each spring got); bad input still raises.
+    """
+    lam, _ = model.design.lambda_for_paper_description
+    try:
+        return stretch(model, (z_target - model.z0) * lam * model.design.l_f_mm, options)
+    except PathConvergenceError as exc:
+        if exc.partial is None:
+            raise
+        return exc.partial

@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from origami_spring import Design, fold
-from origami_spring.kinematics import arc_angles, paper_PQ, radius_ratio_closed_form
+from origami_spring.geometry.kinematics import arc_angles, paper_PQ, radius_ratio_closed_form
 
 
 def best_of(fn: Callable[[], object], repeat: int = 5) -> float:

@@ -16,11 +16,11 @@ import time
 import numpy as np
 
 from origami_spring import Design
+from origami_spring.geometry.topology import topology
 from origami_spring.solver.contact import interpenetrations
 from origami_spring.solver.model import build_model
 from origami_spring.solver.newton import SolverOptions, stretch_to
 from origami_spring.solver.results import path_table
-from origami_spring.topology import topology
 
 
 def main(types: list[str]) -> None:

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 
 import origami_spring as osp
-from origami_spring.plots import plot_quantities
+from origami_spring.viz.plots import plot_quantities
 
 
 def main(out: Path) -> dict[str, float]:

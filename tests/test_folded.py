@@ -11,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from origami_spring import Design, fold, folding_angle_derivatives, folding_angles, topology
-from origami_spring.topology import FREE, PRIMARY, SECONDARY
+from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
 
 TYPES = [f"{p}IOS-{2 * k}" for k in range(2, 7) for p in ("", "R")]
 
@@ -122,7 +122,7 @@ def test_omega_paper_definitions_match_unit_cell_of_S15() -> None:
     """S15-S17 written out for IOS-4 from the printed coordinates (with ERRATA 4's reading)."""
     d = Design.from_type("IOS-4", r0_mm=10.0)
     z = 0.6
-    from origami_spring.kinematics import paper_PQ
+    from origami_spring.geometry.kinematics import paper_PQ
 
     p4, q4 = paper_PQ(2, z)
     r = fold(d, z).kinematics.radius_mm[0]

@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from origami_spring import Design, InvalidParameterError, kinematics
-from origami_spring.kinematics import (
+from origami_spring.geometry.kinematics import (
     arc_angles,
     check_z,
     paper_PQ,

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from origami_spring import Design, folding_angle_derivatives, folding_angles
-from origami_spring.folded import _fold_angles_raw
+from origami_spring.geometry.folded import _fold_angles_raw
 from origami_spring.mechanics.angle_kernel import angles_and_derivatives
 from origami_spring.mechanics.geometry import _angles
 

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from origami_spring import Design, InvalidParameterError, flat_pattern, fold
-from origami_spring.topology import FREE, PRIMARY, SECONDARY
+from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
 
 TYPES = [f"{p}IOS-{2 * k}" for k in range(2, 7) for p in ("", "R")]
 

@@ -13,10 +13,10 @@ import trimesh
 from PIL import Image
 
 from origami_spring import Design, InvalidParameterError, fold
-from origami_spring.animate import animation_z, write_animation
 from origami_spring.cli import main
 from origami_spring.export.mesh import ribbon_colors, write_mesh
-from origami_spring.render import render_png
+from origami_spring.viz.animate import animation_z, write_animation
+from origami_spring.viz.render import render_png
 
 
 def _rgb(path: Path) -> np.ndarray:

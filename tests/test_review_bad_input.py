@@ -122,7 +122,7 @@ def test_eject_all_rejects_options_it_would_ignore(capsys: pytest.CaptureFixture
 
 def test_shape_record_rejects_several_z_with_the_package_error() -> None:
     from origami_spring import InvalidParameterError
-    from origami_spring.tables import shape_record
+    from origami_spring.geometry.records import shape_record
 
     with pytest.raises(InvalidParameterError, match="single extension ratio"):  # was a bare ValueError
         shape_record(Design.from_type("IOS-4"), [0.1, 0.2])  # type: ignore[arg-type]

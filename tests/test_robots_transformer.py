@@ -10,7 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from origami_spring import Design, InvalidParameterError
-from origami_spring.kinematics import twist_per_cell_paper_closed_form
+from origami_spring.geometry.kinematics import twist_per_cell_paper_closed_form
 from origami_spring.robots import CONFIGURATIONS, transformer_design, transformer_motion
 
 

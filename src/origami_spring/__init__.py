@@ -5,15 +5,26 @@ Public API. The pipeline is design -> kinematics -> folded geometry; everything 
 
 from __future__ import annotations
 
-from .animate import write_animation
-from .design import PAPER, PAPER_TYPES, Design, Material, geometric_lambda, paper_lambda, parse_type, type_name
-from .errors import ConvergenceError, InvalidParameterError
-from .export.fold import fold_document
-from .export.mesh import write_mesh
-from .export.patterns import write_pattern
-from .folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
-from .kinematics import Kinematics, kinematics, radius_ratio
-from .mechanics import (
+from origami_spring.errors import ConvergenceError, InvalidParameterError
+from origami_spring.export.fold import fold_document
+from origami_spring.export.mesh import write_mesh
+from origami_spring.export.patterns import write_pattern
+from origami_spring.geometry.design import (
+    PAPER,
+    PAPER_TYPES,
+    Design,
+    Material,
+    geometric_lambda,
+    paper_lambda,
+    parse_type,
+    type_name,
+)
+from origami_spring.geometry.folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
+from origami_spring.geometry.kinematics import Kinematics, kinematics, radius_ratio
+from origami_spring.geometry.pattern import FlatPattern, flat_pattern
+from origami_spring.geometry.records import curve_columns, shape_record
+from origami_spring.geometry.topology import Topology, topology
+from origami_spring.mechanics import (
     MechanicsParams,
     energy_mJ,
     extension_mm,
@@ -24,10 +35,8 @@ from .mechanics import (
     preset_params,
     stiffness_N_per_mm,
 )
-from .pattern import FlatPattern, flat_pattern
-from .render import render_png
-from .report import reproduce
-from .robots import (
+from origami_spring.report import reproduce
+from origami_spring.robots import (
     ParallelOrigamiSpring,
     cliff_crossing,
     crawl,
@@ -38,7 +47,7 @@ from .robots import (
     transformer_design,
     transformer_motion,
 )
-from .solver import (
+from origami_spring.solver import (
     ArcLengthOptions,
     SolverOptions,
     SpringModel,
@@ -48,8 +57,8 @@ from .solver import (
     interpenetrations,
     simulate_stretch,
 )
-from .tables import curve_columns, shape_record
-from .topology import Topology, topology
+from origami_spring.viz.animate import write_animation
+from origami_spring.viz.render import render_png
 
 __version__ = "0.1.0"
 

@@ -8,7 +8,7 @@ import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 
-from .errors import invalid
+from origami_spring.errors import invalid
 
 __all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "check_output_path"]
 

@@ -6,9 +6,9 @@ import math
 
 import typer
 
-from ..design import Design
-from ..errors import invalid
-from ..kinematics import check_z
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import check_z
 
 __all__ = [
     "EXIT_BAD_INPUT",

@@ -7,14 +7,14 @@ from pathlib import Path
 
 import typer
 
-from ..animate import ANIMATION_FORMATS, write_animation
-from ..errors import invalid
-from ..export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
-from ..export.pdf import PAPER_SIZES_MM
-from ..io import check_output_path
-from ..plots import QUANTITIES, plot_quantities
-from ..render import VIEWS, render_png
-from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.errors import invalid
+from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
+from origami_spring.export.pdf import PAPER_SIZES_MM
+from origami_spring.io import check_output_path
+from origami_spring.viz.animate import ANIMATION_FORMATS, write_animation
+from origami_spring.viz.plots import QUANTITIES, plot_quantities
+from origami_spring.viz.render import VIEWS, render_png
 
 
 def _size(text: str) -> tuple[int, int]:

@@ -11,12 +11,21 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from ..export.mesh import MESH_FORMATS, write_mesh
-from ..folded import fold
-from ..io import atomic_write_text, check_output_path
-from ..plots import plot_quantities
-from ..tables import curve_columns, shape_record
-from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z, parse_z_range
+from origami_spring.cli.app import (
+    CELLS_HELP,
+    R0_HELP,
+    SIDE_HELP,
+    TYPE_HELP,
+    app,
+    design_from_options,
+    parse_z,
+    parse_z_range,
+)
+from origami_spring.export.mesh import MESH_FORMATS, write_mesh
+from origami_spring.geometry.folded import fold
+from origami_spring.geometry.records import curve_columns, shape_record
+from origami_spring.io import atomic_write_text, check_output_path
+from origami_spring.viz.plots import plot_quantities
 
 
 def _columns_to_csv(cols: dict[str, np.ndarray]) -> str:
@@ -101,7 +110,7 @@ def mesh(
 @app.command()
 def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder.")) -> None:
     """Shape curves of IOS-4/6/8 (CSV + plot) into a folder (`make demo` runs `reproduce`)."""
-    from ..design import Design
+    from origami_spring.geometry.design import Design
 
     out.mkdir(parents=True, exist_ok=True)
     designs = [Design.from_type(n, r0_mm=10.0, cells=8) for n in ("IOS-4", "IOS-6", "IOS-8")]

@@ -10,9 +10,10 @@ from typing import Any
 import numpy as np
 import typer
 
-from ..design import Design
-from ..errors import invalid
-from ..mechanics import (
+from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z_range
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.mechanics import (
     FIT_PARAMETERS,
     MechanicsParams,
     compression_work_mJ,
@@ -26,7 +27,6 @@ from ..mechanics import (
     region,
     stiffness_N_per_mm,
 )
-from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z_range
 
 Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 KC_HELP = "Compression constant k_c of Eq. (6), N/mm (default Table S2)."
@@ -173,7 +173,7 @@ def fit(
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object (with residuals_N)."),
 ) -> None:
     """Fit z~0, k_c, k_F (and k_B for IOS) to a measured force-extension curve by least squares."""
-    from ..io import check_output_path
+    from origami_spring.io import check_output_path
 
     design = design_from_options(type_name, r0, side, cells)
     if plot is not None:
@@ -198,7 +198,7 @@ def fit(
         "angles": p.angles,
     }
     if plot is not None:
-        from ..mechanics.plotting import plot_fit
+        from origami_spring.mechanics.plotting import plot_fit
 
         plot_fit(res, design, plot)
         typer.echo(f"wrote {plot}", err=True)

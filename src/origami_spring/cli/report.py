@@ -8,8 +8,8 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from ..report import STEPS, reproduce
-from .app import app
+from origami_spring.cli.app import app
+from origami_spring.report import STEPS, reproduce
 
 
 @app.command("reproduce")
@@ -22,7 +22,7 @@ def reproduce_cmd(
     ),
 ) -> None:
     """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""
-    from ..errors import invalid
+    from origami_spring.errors import invalid
 
     if cycles < 1:
         raise invalid("--crawl-cycles", cycles, "an integer >= 1")

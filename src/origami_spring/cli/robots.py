@@ -8,27 +8,7 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from ..design import PAPER_TYPES, Design
-from ..errors import invalid
-from ..io import check_output_path
-from ..kinematics import Description, check_description
-from ..mechanics import MechanicsParams, params_for, preset_params
-from ..robots import (
-    cliff_crossing,
-    crawl,
-    eject,
-    ejection_ranking,
-    ejector_spring,
-    fit_recovery_ratio,
-    paper_pos,
-    transformer_design,
-    transformer_motion,
-)
-from ..robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G, Ejection
-from ..robots.figures import plot_crawl, plot_transformer
-from ..robots.pos import ParallelOrigamiSpring
-from ..robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
-from .app import (
+from origami_spring.cli.app import (
     CELLS_HELP,
     R0_HELP,
     SIDE_HELP,
@@ -39,6 +19,26 @@ from .app import (
     parse_z,
     parse_z_range,
 )
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import PAPER_TYPES, Design
+from origami_spring.geometry.kinematics import Description, check_description
+from origami_spring.io import check_output_path
+from origami_spring.mechanics import MechanicsParams, params_for, preset_params
+from origami_spring.robots import (
+    cliff_crossing,
+    crawl,
+    eject,
+    ejection_ranking,
+    ejector_spring,
+    fit_recovery_ratio,
+    paper_pos,
+    transformer_design,
+    transformer_motion,
+)
+from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G, Ejection
+from origami_spring.robots.figures import plot_crawl, plot_transformer
+from origami_spring.robots.pos import ParallelOrigamiSpring
+from origami_spring.robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
 
 Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."

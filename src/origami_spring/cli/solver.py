@@ -9,14 +9,20 @@ from pathlib import Path
 import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from ..design import Material
-from ..errors import invalid
-from ..io import check_output_path
-from ..solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
-from ..solver.model import TIE_MODELS, Stiffness, build_model
-from ..solver.newton import TWIST_MODES, PathConvergenceError, PathResult, SolverOptions, stretch
-from ..solver.results import MESH_SUFFIXES, snap_throughs, write_deformed_mesh, write_path_csv, write_summary
-from .app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Material
+from origami_spring.io import check_output_path
+from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
+from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
+from origami_spring.solver.newton import TWIST_MODES, PathConvergenceError, PathResult, SolverOptions, stretch
+from origami_spring.solver.results import (
+    MESH_SUFFIXES,
+    snap_throughs,
+    write_deformed_mesh,
+    write_path_csv,
+    write_summary,
+)
 
 __all__ = ["CONTROL_MODES", "simulate"]
 
@@ -130,7 +136,7 @@ def simulate(
             raise invalid("--crease-stiffness", crease_stiffness, "a positive finite number, N/rad")
         stiff = stiff.with_crease(crease_stiffness, "--crease-stiffness (command line)")
     if calibrate:
-        from ..solver.calibrate import calibrate_crease_stiffness
+        from origami_spring.solver.calibrate import calibrate_crease_stiffness
 
         cal = calibrate_crease_stiffness(design, tie=tie)
         stiff = cal.stiffness

@@ -1,5 +1,5 @@
 """Exporters: meshes (this module's ``mesh``) and fabrication files."""
 
-from .mesh import MESH_FORMATS, write_mesh
+from origami_spring.export.mesh import MESH_FORMATS, write_mesh
 
 __all__ = ["MESH_FORMATS", "write_mesh"]

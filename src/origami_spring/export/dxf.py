@@ -14,7 +14,7 @@ import io as _io
 import ezdxf
 from ezdxf import units
 
-from .sheet import (
+from origami_spring.export.sheet import (
     CUT,
     GLUE_FOLD,
     LINE_COLORS,

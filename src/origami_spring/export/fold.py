@@ -3,12 +3,12 @@
 Layout of the file (built for Origami Simulator, whose importer reads only the top level):
 
 * top level: the complete crease pattern of the ribbons asked for (all by default), laid out side
-  by side as :func:`~origami_spring.pattern.flat_pattern` places them, 2D coordinates in mm, with
+  by side as :func:`~origami_spring.geometry.pattern.flat_pattern` places them, 2D coordinates in mm, with
   ``vertices_coords, edges_vertices, edges_assignment, edges_foldAngle, faces_vertices`` (faces
   counter-clockwise) and ``vertices_vertices, vertices_edges`` (counter-clockwise round each
   vertex, so that ``C`` edges could be added and imported);
 * ``file_frames``: one ``creasePattern`` frame per ribbon alone, then a ``foldedForm`` frame
-  whose vertices are the 3D coordinates of :func:`~origami_spring.folded.fold` at z~ (the same
+  whose vertices are the 3D coordinates of :func:`~origami_spring.geometry.folded.fold` at z~ (the same
   vertices, edges and faces as the top level: vertex v of the sheet sits at its folded vertex).
 
 Assignments are upper case M, V, B (F is not needed; no J, no C). ``edges_foldAngle`` is in
@@ -30,15 +30,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..design import Design
-from ..errors import invalid
-from ..folded import fold as fold_spring
-from ..folded import folding_angles
-from ..io import atomic_write_text, check_output_path
-from ..kinematics import check_z
-from ..pattern import FlatPattern, flat_pattern
-from ..topology import EDGE_KINDS, PRIMARY, SECONDARY
-from .sheet import GlueTabs, check_ribbons, glue_tabs
+from origami_spring.errors import invalid
+from origami_spring.export.sheet import GlueTabs, check_ribbons, glue_tabs
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.folded import fold as fold_spring
+from origami_spring.geometry.folded import folding_angles
+from origami_spring.geometry.kinematics import check_z
+from origami_spring.geometry.pattern import FlatPattern, flat_pattern
+from origami_spring.geometry.topology import EDGE_KINDS, PRIMARY, SECONDARY
+from origami_spring.io import atomic_write_text, check_output_path
 
 __all__ = ["FOLD_SPEC", "fold_document", "write_fold"]
 
@@ -50,7 +50,7 @@ IntArray = NDArray[np.int64]
 
 
 def _version() -> str:
-    from .. import __version__
+    from origami_spring import __version__
 
     return __version__
 

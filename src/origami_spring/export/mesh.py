@@ -18,8 +18,8 @@ from numpy.typing import NDArray
 from trimesh.visual import TextureVisuals
 from trimesh.visual.material import PBRMaterial
 
-from ..folded import FoldedSpring
-from ..io import atomic_write_bytes, check_output_path
+from origami_spring.geometry.folded import FoldedSpring
+from origami_spring.io import atomic_write_bytes, check_output_path
 
 __all__ = ["MESH_FORMATS", "ribbon_colors", "ribbon_scene", "to_trimesh", "triangulate", "write_mesh"]
 

@@ -11,16 +11,16 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..design import Design
-from ..errors import invalid
-from ..io import atomic_write_text, check_output_path
-from ..kinematics import check_z
-from ..pattern import flat_pattern
-from .dxf import sheet_to_dxf
-from .fold import write_fold
-from .pdf import PAPER_SIZES_MM, write_sheet_pdf
-from .sheet import RIBBON_GAP_MM, PatternSheet, pattern_sheet
-from .svg import sheet_to_svg
+from origami_spring.errors import invalid
+from origami_spring.export.dxf import sheet_to_dxf
+from origami_spring.export.fold import write_fold
+from origami_spring.export.pdf import PAPER_SIZES_MM, write_sheet_pdf
+from origami_spring.export.sheet import RIBBON_GAP_MM, PatternSheet, pattern_sheet
+from origami_spring.export.svg import sheet_to_svg
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import check_z
+from origami_spring.geometry.pattern import flat_pattern
+from origami_spring.io import atomic_write_text, check_output_path
 
 __all__ = [
     "GLUE_TAB_FRACTION",

@@ -25,9 +25,9 @@ from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
-from ..errors import invalid
-from ..io import atomic_path
-from .sheet import CUT, LINE_COLORS, LINE_DASHES_MM, SCALE_BAR_MM, PatternSheet
+from origami_spring.errors import invalid
+from origami_spring.export.sheet import CUT, LINE_COLORS, LINE_DASHES_MM, SCALE_BAR_MM, PatternSheet
+from origami_spring.io import atomic_path
 
 __all__ = [
     "MARGIN_MM",

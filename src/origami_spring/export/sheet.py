@@ -1,8 +1,8 @@
 """The printable crease pattern: every line, label and mark of a design's ribbons, at true scale.
 
 A :class:`PatternSheet` is the one drawing that the SVG, DXF and PDF writers render; it is built
-from :func:`~origami_spring.pattern.flat_pattern` only (vertex positions in mm, edge ids shared
-with :func:`~origami_spring.topology.topology`), so nothing here re-derives geometry. Coordinates
+from :func:`~origami_spring.geometry.pattern.flat_pattern` only (vertex positions in mm, edge ids shared
+with :func:`~origami_spring.geometry.topology.topology`), so nothing here re-derives geometry. Coordinates
 are sheet millimetres with +y up, the printed (front) side of every ribbon facing the reader;
 mountain and valley are as seen from that side.
 
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..errors import invalid
-from ..pattern import FlatPattern
-from ..topology import FREE, PRIMARY, SECONDARY
+from origami_spring.errors import invalid
+from origami_spring.geometry.pattern import FlatPattern
+from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
 
 __all__ = [
     "CUT",

@@ -12,7 +12,7 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
-from .sheet import CUT, LINE_CLASSES, LINE_COLORS, LINE_DASHES_MM, PatternSheet
+from origami_spring.export.sheet import CUT, LINE_CLASSES, LINE_COLORS, LINE_DASHES_MM, PatternSheet
 
 __all__ = ["STROKE_WIDTH_MM", "sheet_to_svg"]
 

@@ -8,10 +8,17 @@ Modules: :mod:`.geometry` (A1 ... C2 and the energy's angle terms from the folde
 
 from __future__ import annotations
 
-from .columns import FORCE_COLUMNS, force_columns, register
-from .fit import FIT_PARAMETERS, FitResult, fit_curve, read_curve_csv
-from .geometry import ANGLE_MODELS, Coefficients, ShapeTerms, coefficients, diagonal_crease_length_mm, shape_terms
-from .model import (
+from origami_spring.mechanics.columns import FORCE_COLUMNS, force_columns, register
+from origami_spring.mechanics.fit import FIT_PARAMETERS, FitResult, fit_curve, read_curve_csv
+from origami_spring.mechanics.geometry import (
+    ANGLE_MODELS,
+    Coefficients,
+    ShapeTerms,
+    coefficients,
+    diagonal_crease_length_mm,
+    shape_terms,
+)
+from origami_spring.mechanics.model import (
     DESCRIPTIONS,
     compression_work_mJ,
     energy_mJ,
@@ -23,7 +30,7 @@ from .model import (
     region,
     stiffness_N_per_mm,
 )
-from .params import (
+from origami_spring.mechanics.params import (
     TABLE_S2,
     TABLE_S3_MASS_G,
     MechanicsParams,

@@ -1,6 +1,6 @@
 """Fast kernel: folding angles and their exact d/dz~ in real forward-mode arithmetic (issue 3).
 
-Same geometry and the same operations as :func:`origami_spring.folded._fold_angles_raw` (vertex
+Same geometry and the same operations as :func:`origami_spring.geometry.folded._fold_angles_raw` (vertex
 positions of the ERRATA assembly, S15-S23 generalised, ERRATA 8), but
 
 * every quantity is a dual number ``(value, d/dz~)`` of real (m,) arrays instead of a complex
@@ -14,7 +14,7 @@ positions of the ERRATA assembly, S15-S23 generalised, ERRATA 8), but
   ``dx/dz~ = -(dh/drho) (drho/dz~) / (dh/dx)``.
 
 Values and first derivatives agree with the complex-step path of
-:func:`~origami_spring.folded.folding_angles` / :func:`~origami_spring.folded.folding_angle_derivatives`
+:func:`~folded.folding_angles` / :func:`~folded.folding_angle_derivatives`
 to round-off (tests/test_mechanics_angle_kernel.py). At z~ below :data:`_SMALL_Z` (where several
 angles have a square-root point at z~ = 0 and the dual ``0/0`` of the complex step's limit is not
 reproduced) the entries are taken from the complex-step kernel itself.
@@ -28,8 +28,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..constants import COMPLEX_STEP, RADIUS_NEWTON_ITERATIONS
-from ..folded import _fold_angles_raw
+from origami_spring.constants import COMPLEX_STEP, RADIUS_NEWTON_ITERATIONS
+from origami_spring.geometry.folded import _fold_angles_raw
 
 FloatArray = NDArray[np.float64]
 
@@ -230,7 +230,7 @@ def angles_and_derivatives(
 ) -> dict[str, tuple[FloatArray, FloatArray]]:
     """Requested folding angles (rad) and their d/dz~ at z~ of shape (m,), as (value, derivative).
 
-    ``names`` are :class:`~origami_spring.folded.FoldAngles` field names; ``a`` is the side, mm.
+    ``names`` are :class:`~origami_spring.geometry.folded.FoldAngles` field names; ``a`` is the side, mm.
     Identical to round-off to the complex-step kernel, which it falls back to for z~ < 1e-6.
     """
     z = np.asarray(z, dtype=np.float64)

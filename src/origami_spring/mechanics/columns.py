@@ -1,4 +1,4 @@
-"""Force columns for ``origami-spring curve`` (registered in :data:`~origami_spring.tables.CURVE_COLUMN_PROVIDERS`).
+"""Force columns for ``origami-spring curve`` (registered in :data:`~records.CURVE_COLUMN_PROVIDERS`).
 
 Types of Table S2 use its preset constants. The unsuffixed columns are in the ``paper`` description
 (z = lambda l_f z~ with Table S1's lambda, the one Table S2 was fitted with); F = dE/dz depends on the
@@ -13,10 +13,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from ..design import Design
-from ..tables import CURVE_COLUMN_PROVIDERS
-from .model import force_per_crease_length, stiffness_N_per_mm
-from .params import TABLE_S2, preset_params
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.records import CURVE_COLUMN_PROVIDERS
+from origami_spring.mechanics.model import force_per_crease_length, stiffness_N_per_mm
+from origami_spring.mechanics.params import TABLE_S2, preset_params
 
 __all__ = ["FORCE_COLUMNS", "force_columns", "register"]
 

@@ -20,12 +20,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import least_squares
 
-from ..design import Design
-from ..errors import ConvergenceError, invalid
-from ..kinematics import check_description, check_z
-from .geometry import check_angle_model, shape_terms
-from .model import length_scale_mm
-from .params import MechanicsParams, xi_from_z0
+from origami_spring.errors import ConvergenceError, invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import check_description, check_z
+from origami_spring.mechanics.geometry import check_angle_model, shape_terms
+from origami_spring.mechanics.model import length_scale_mm
+from origami_spring.mechanics.params import MechanicsParams, xi_from_z0
 
 __all__ = ["FIT_PARAMETERS", "FitResult", "fit_curve", "read_curve_csv"]
 

@@ -1,10 +1,10 @@
 """Geometric coefficients A1 ... C2 of Eq. (8) and the reduced energy shapes of Eq. (7).
 
-Everything here is built from the folding angles of :mod:`origami_spring.folded` and their exact
+Everything here is built from the folding angles of :mod:`origami_spring.geometry.folded` and their exact
 d/dz~, evaluated by the forward-mode kernel :mod:`~origami_spring.mechanics.angle_kernel` (the
 same vertex formulas and angle operations as ``folded._fold_angles_raw``, about 8x faster than its
-complex step); tests pin it to :func:`~origami_spring.folded.folding_angles` and
-:func:`~origami_spring.folded.folding_angle_derivatives` to 1e-12 relative.
+complex step); tests pin it to :func:`~origami_spring.geometry.folded.folding_angles` and
+:func:`~origami_spring.geometry.folded.folding_angle_derivatives` to 1e-12 relative.
 
 Crease lengths for the 2k-gon (ERRATA 9, derived from Eq. 7 for general k):
 
@@ -35,11 +35,11 @@ from typing import Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..design import Design
-from ..errors import invalid
-from ..folded import FoldAngles
-from ..kinematics import check_z
-from .angle_kernel import angles_and_derivatives
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.folded import FoldAngles
+from origami_spring.geometry.kinematics import check_z
+from origami_spring.mechanics.angle_kernel import angles_and_derivatives
 
 __all__ = [
     "ANGLE_MODELS",
@@ -104,7 +104,7 @@ def _values_and_derivatives(design: Design, z: FloatArray) -> tuple[FoldAngles, 
     :func:`~origami_spring.mechanics.angle_kernel.angles_and_derivatives` carries (value, d/dz~)
     pairs in real arithmetic through the same geometry as the complex step
     ``f(z + i h) = f(z) + i h f'(z)``; both agree with
-    :func:`~origami_spring.folded.folding_angles` / :func:`~origami_spring.folded.folding_angle_derivatives`
+    :func:`~folded.folding_angles` / :func:`~folded.folding_angle_derivatives`
     to round-off (checked in tests).
     """
     out = angles_and_derivatives(design.k, design.side_mm, z, _FIELDS)

@@ -25,10 +25,10 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..design import Design
-from ..kinematics import DESCRIPTIONS, Description, check_description, check_z, kinematics
-from .geometry import shape_terms
-from .params import MechanicsParams, as_design
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import DESCRIPTIONS, Description, check_description, check_z, kinematics
+from origami_spring.mechanics.geometry import shape_terms
+from origami_spring.mechanics.params import MechanicsParams, as_design
 
 __all__ = [
     "DESCRIPTIONS",
@@ -59,7 +59,7 @@ def length_scale_mm(design: Design, description: str = "paper") -> float:
 
 
 def extension_mm(design: Design | str, z: ArrayLike, description: str = "paper") -> FloatArray:
-    """Spring length z (mm), (m,), from :func:`~origami_spring.kinematics.kinematics`."""
+    """Spring length z (mm), (m,), from :func:`~origami_spring.geometry.kinematics.kinematics`."""
     d = as_design(design)
     desc = check_description(description)
     return kinematics(d, z).length_mm(desc)

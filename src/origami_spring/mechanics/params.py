@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..design import Design
-from ..errors import invalid
-from .geometry import AngleModel, check_angle_model, coefficients
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.mechanics.geometry import AngleModel, check_angle_model, coefficients
 
 __all__ = [
     "TABLE_S2",

@@ -10,10 +10,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..design import Design
-from ..plots import save_figure
-from .fit import FitResult
-from .model import force_N
+from origami_spring.geometry.design import Design
+from origami_spring.mechanics.fit import FitResult
+from origami_spring.mechanics.model import force_N
+from origami_spring.viz.plots import save_figure
 
 __all__ = ["plot_fit"]
 

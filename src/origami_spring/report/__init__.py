@@ -6,7 +6,7 @@ CSV/JSON (module :mod:`.job`; tables in :mod:`.geometry_tables`, :mod:`.mechanic
 
 from __future__ import annotations
 
-from .job import STEPS, ReproduceResult, reproduce
-from .table import ReportTable
+from origami_spring.report.job import STEPS, ReproduceResult, reproduce
+from origami_spring.report.table import ReportTable
 
 __all__ = ["STEPS", "ReportTable", "ReproduceResult", "reproduce"]

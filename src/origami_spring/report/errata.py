@@ -6,13 +6,19 @@ import math
 
 import numpy as np
 
-from ..design import PAPER_TYPES, Design
-from ..folded import fold, folding_angles
-from ..kinematics import kinematics, paper_PQ, paper_PQ_printed, radius_ratio, radius_ratio_closed_form
-from ..mechanics import TABLE_S2, length_scale_mm, xi_from_z0
-from ..pattern import regular_polygon
-from ..robots import Ejection, transformer_design, transformer_motion
-from .table import Cell, ReportTable
+from origami_spring.geometry.design import PAPER_TYPES, Design
+from origami_spring.geometry.folded import fold, folding_angles
+from origami_spring.geometry.kinematics import (
+    kinematics,
+    paper_PQ,
+    paper_PQ_printed,
+    radius_ratio,
+    radius_ratio_closed_form,
+)
+from origami_spring.geometry.pattern import regular_polygon
+from origami_spring.mechanics import TABLE_S2, length_scale_mm, xi_from_z0
+from origami_spring.report.table import Cell, ReportTable
+from origami_spring.robots import Ejection, transformer_design, transformer_motion
 
 __all__ = ["errata_table", "facet_flatness_deviation"]
 

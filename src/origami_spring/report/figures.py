@@ -17,10 +17,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..design import PAPER_TYPES, Design
-from ..kinematics import kinematics, twist_per_cell_paper_closed_form
-from ..mechanics import force_per_crease_length, preset_params
-from ..plots import plot_quantities, save_figure
+from origami_spring.geometry.design import PAPER_TYPES, Design
+from origami_spring.geometry.kinematics import kinematics, twist_per_cell_paper_closed_form
+from origami_spring.mechanics import force_per_crease_length, preset_params
+from origami_spring.viz.plots import plot_quantities, save_figure
 
 __all__ = ["fig2_twist", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "optional_render"]
 
@@ -88,19 +88,19 @@ def fig3c_force(path: Path) -> Path:
 
 
 def optional_render(path: Path) -> tuple[Path | None, str]:
-    """3D pictures of IOS-4/RIOS-4 at z~ = 0.5 from :mod:`origami_spring.render`, if that module exists.
+    """3D pictures of IOS-4/RIOS-4 at z~ = 0.5 from :mod:`origami_spring.viz.render`, if that module exists.
 
     Returns ``(path or None, status text)``.
     """
     try:
-        mod = importlib.import_module("origami_spring.render")
+        mod = importlib.import_module("origami_spring.viz.render")
     except Exception as exc:
-        return None, f"not available (origami_spring.render did not import: {type(exc).__name__})"
+        return None, f"not available (origami_spring.viz.render did not import: {type(exc).__name__})"
     render: Callable[..., Path] | None = getattr(mod, "render_png", None)
     if render is None:
-        return None, "not available (origami_spring.render has no render_png)"
+        return None, "not available (origami_spring.viz.render has no render_png)"
     try:
         out = render(Design.from_type("RIOS-4"), 0.5, path, views=("iso", "side", "top"), size_px=(1500, 560))
     except Exception as exc:
         return None, f"not available (render_png failed: {exc})"
-    return Path(out), "3D render of RIOS-4 at z~ = 0.5 by origami_spring.render (fabrication outputs, issue 6)"
+    return Path(out), "3D render of RIOS-4 at z~ = 0.5 by origami_spring.viz.render (fabrication outputs, issue 6)"

@@ -1,6 +1,6 @@
 """Report tables of the geometry: Table S1 (k = 2-4, plus k = 5, 6 as ours), Fig. 2c/f/i, S6, S10, S11.
 
-Every number comes from :mod:`origami_spring.kinematics` / :mod:`origami_spring.folded`; the
+Every number comes from :mod:`origami_spring.geometry.kinematics` / :mod:`origami_spring.geometry.folded`; the
 "paper" columns evaluate the formulas exactly as printed (Table S1, Eq. 3/S6/S10/S14, Eq. 4) and,
 where ERRATA 2-3 correct a misprint, also the corrected formula.
 """
@@ -11,9 +11,9 @@ import math
 
 import numpy as np
 
-from ..design import Design, paper_lambda
-from ..folded import folding_angles
-from ..kinematics import (
+from origami_spring.geometry.design import Design, paper_lambda
+from origami_spring.geometry.folded import folding_angles
+from origami_spring.geometry.kinematics import (
     kinematics,
     paper_PQ,
     paper_PQ_printed,
@@ -21,7 +21,7 @@ from ..kinematics import (
     radius_ratio_closed_form,
     twist_per_cell_paper_closed_form,
 )
-from .table import Cell, ReportTable
+from origami_spring.report.table import Cell, ReportTable
 
 __all__ = ["FIG2_Z", "TABLE_S1_Z", "fig2_table", "fold_angle_table", "radius_table", "table_s1"]
 

@@ -24,11 +24,19 @@ from typing import Any
 
 import numpy as np
 
-from ..design import PAPER_TYPES, Design
-from ..errors import invalid
-from ..io import atomic_write_text
-from ..mechanics import preset_params
-from ..robots import (
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import PAPER_TYPES, Design
+from origami_spring.io import atomic_write_text
+from origami_spring.mechanics import preset_params
+from origami_spring.report import figures as figs
+from origami_spring.report.errata import errata_table
+from origami_spring.report.geometry_tables import fig2_table, fold_angle_table, radius_table, table_s1
+from origami_spring.report.mechanics_tables import fig3c_table, table_s2, table_s3
+from origami_spring.report.page import FigureEntry, Section, render_page
+from origami_spring.report.robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
+from origami_spring.report.solver_part import run_solver, solver_figures, solver_table
+from origami_spring.report.table import ReportTable
+from origami_spring.robots import (
     CrawlResult,
     Ejection,
     crawl,
@@ -36,16 +44,8 @@ from ..robots import (
     transformer_design,
     transformer_motion,
 )
-from ..robots.crawler import MAX_CYCLES
-from ..robots.figures import plot_crawl, plot_ejection_ranking, plot_transformer
-from . import figures as figs
-from .errata import errata_table
-from .geometry_tables import fig2_table, fold_angle_table, radius_table, table_s1
-from .mechanics_tables import fig3c_table, table_s2, table_s3
-from .page import FigureEntry, Section, render_page
-from .robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
-from .solver_part import run_solver, solver_figures, solver_table
-from .table import ReportTable
+from origami_spring.robots.crawler import MAX_CYCLES
+from origami_spring.robots.figures import plot_crawl, plot_ejection_ranking, plot_transformer
 
 __all__ = ["STEPS", "ReproduceResult", "reproduce"]
 
@@ -277,7 +277,7 @@ def reproduce(
     summary = _summary(tables, ranking, crawls, optional)
     sections = _sections(tables, figures, optional)
     seconds = time.perf_counter() - t_start
-    from .. import __version__
+    from origami_spring import __version__
 
     timing = _timing_text(seconds, step_seconds.get("optional: solver", 0.0), solver)
     meta = (

@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..design import PAPER_TYPES, Design
-from ..mechanics import TABLE_S2, force_per_crease_length, preset_params, xi_from_z0
-from ..robots.ejector import spring_mass_g
-from ..robots.pos import TABLE_S3_POS_MASS_G, paper_pos
-from .table import Cell, ReportTable
+from origami_spring.geometry.design import PAPER_TYPES, Design
+from origami_spring.mechanics import TABLE_S2, force_per_crease_length, preset_params, xi_from_z0
+from origami_spring.report.table import Cell, ReportTable
+from origami_spring.robots.ejector import spring_mass_g
+from origami_spring.robots.pos import TABLE_S3_POS_MASS_G, paper_pos
 
 __all__ = ["FIG3C_Z", "fig3c_table", "table_s2", "table_s3"]
 

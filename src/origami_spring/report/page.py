@@ -11,7 +11,7 @@ import html
 from dataclasses import dataclass
 from pathlib import Path
 
-from .table import ReportTable
+from origami_spring.report.table import ReportTable
 
 __all__ = ["FigureEntry", "Section", "render_page"]
 

@@ -4,11 +4,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..design import Design
-from ..kinematics import twist_per_cell_paper_closed_form
-from ..mechanics import preset_params
-from ..robots import CrawlResult, Ejection, TransformerMotion, cliff_crossing, transformer_design, transformer_motion
-from .table import Cell, ReportTable
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import twist_per_cell_paper_closed_form
+from origami_spring.mechanics import preset_params
+from origami_spring.report.table import Cell, ReportTable
+from origami_spring.robots import (
+    CrawlResult,
+    Ejection,
+    TransformerMotion,
+    cliff_crossing,
+    transformer_design,
+    transformer_motion,
+)
 
 __all__ = ["cliff_table", "crawl_table", "ejection_table", "transformer_table"]
 

@@ -28,11 +28,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 from numpy.typing import NDArray
 
-from ..design import PAPER_TYPES, Design
-from ..kinematics import kinematics
-from ..mechanics import force_N, preset_params
-from ..plots import save_figure
-from .table import Cell, ReportTable
+from origami_spring.geometry.design import PAPER_TYPES, Design
+from origami_spring.geometry.kinematics import kinematics
+from origami_spring.mechanics import force_N, preset_params
+from origami_spring.report.table import Cell, ReportTable
+from origami_spring.viz.plots import save_figure
 
 __all__ = ["SolverRun", "run_solver", "solver_figures", "solver_table"]
 

@@ -7,8 +7,15 @@ Modules: :mod:`.ejector` (Fig. 4, Eq. 9 and a consistent energy balance, ERRATA 
 
 from __future__ import annotations
 
-from .crawler import CliffCrossing, CrawlResult, body_length_mm, cliff_crossing, crawl, fit_recovery_ratio
-from .ejector import (
+from origami_spring.robots.crawler import (
+    CliffCrossing,
+    CrawlResult,
+    body_length_mm,
+    cliff_crossing,
+    crawl,
+    fit_recovery_ratio,
+)
+from origami_spring.robots.ejector import (
     DEFAULT_MU,
     DEFAULT_PROJECTILE_G,
     Ejection,
@@ -18,8 +25,8 @@ from .ejector import (
     ejector_spring,
     spring_mass_g,
 )
-from .pos import ParallelOrigamiSpring, paper_pos
-from .transformer import CONFIGURATIONS, TransformerMotion, transformer_design, transformer_motion
+from origami_spring.robots.pos import ParallelOrigamiSpring, paper_pos
+from origami_spring.robots.transformer import CONFIGURATIONS, TransformerMotion, transformer_design, transformer_motion
 
 __all__ = [
     "CONFIGURATIONS",

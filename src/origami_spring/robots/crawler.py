@@ -36,10 +36,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..design import Design
-from ..errors import invalid
-from ..kinematics import Description, check_description, check_z, kinematics
-from ..mechanics import MechanicsParams, energy_mJ
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import Description, check_description, check_z, kinematics
+from origami_spring.mechanics import MechanicsParams, energy_mJ
 
 __all__ = [
     "MAX_CYCLES",

@@ -30,11 +30,11 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from ..constants import GRAVITY_MM_S2
-from ..design import PAPER, PAPER_TYPES, Design
-from ..errors import invalid
-from ..kinematics import Description, check_description
-from ..mechanics import (
+from origami_spring.constants import GRAVITY_MM_S2
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import PAPER, PAPER_TYPES, Design
+from origami_spring.geometry.kinematics import Description, check_description
+from origami_spring.mechanics import (
     MechanicsParams,
     compression_work_mJ,
     extension_mm,
@@ -42,7 +42,7 @@ from ..mechanics import (
     preset_params,
     stiffness_N_per_mm,
 )
-from .pos import ParallelOrigamiSpring, paper_pos
+from origami_spring.robots.pos import ParallelOrigamiSpring, paper_pos
 
 __all__ = [
     "DEFAULT_MU",

@@ -1,7 +1,7 @@
 """Matplotlib figures of the robots: Fig. 4a (ejection ranking), Fig. 5b (crawl), Fig. 6 (transformer).
 
 Each function takes the library's result objects, draws them and saves atomically through
-:func:`origami_spring.plots.save_figure` (format from the suffix: .png, .pdf, .svg).
+:func:`origami_spring.viz.plots.save_figure` (format from the suffix: .png, .pdf, .svg).
 """
 
 from __future__ import annotations
@@ -15,10 +15,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..plots import save_figure
-from .crawler import CrawlResult
-from .ejector import Ejection
-from .transformer import TransformerMotion
+from origami_spring.robots.crawler import CrawlResult
+from origami_spring.robots.ejector import Ejection
+from origami_spring.robots.transformer import TransformerMotion
+from origami_spring.viz.plots import save_figure
 
 __all__ = ["plot_crawl", "plot_ejection_ranking", "plot_transformer"]
 

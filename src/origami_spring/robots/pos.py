@@ -19,9 +19,9 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..design import PAPER, Material
-from ..errors import invalid
-from ..mechanics import preset_params
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import PAPER, Material
+from origami_spring.mechanics import preset_params
 
 __all__ = ["POS_NAME", "TABLE_S3_POS_MASS_G", "ParallelOrigamiSpring", "paper_pos"]
 

@@ -6,7 +6,7 @@ half relative to both wheels, ``theta = n theta~`` (Eq. 1), while each half exte
 ``z = lambda l_f z~`` (Eq. 5). For the paper's transformer (a = 10 mm side, n = 4 cells)
 ``lambda l_f = 1.205 * 2 * 10 * 4 = 96.4 mm`` (ERRATA 12; r0 = 10 mm would give 136.3 mm).
 
-Both twist/length descriptions of :mod:`origami_spring.kinematics` are reported, never mixed:
+Both twist/length descriptions of :mod:`origami_spring.geometry.kinematics` are reported, never mixed:
 ``paper`` (Eq. 4, twist per cell 2k(beta - alpha), Table S1 lambda) and ``geometric`` (the vertex
 lattice, twist per cell (k-1)(beta - alpha), cell rise 2k a sin(phi'); ERRATA 5-6).
 
@@ -29,9 +29,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..design import Design
-from ..errors import invalid
-from ..kinematics import check_z, kinematics
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import check_z, kinematics
 
 __all__ = [
     "CONFIGURATIONS",

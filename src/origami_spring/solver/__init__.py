@@ -8,12 +8,19 @@ contact, ``results`` turns it into tables.
 
 from __future__ import annotations
 
-from .arclength import ArcLengthOptions, ArcLengthResult, arclength_stretch, limit_points
-from .contact import ContactLaw, Interpenetration, interpenetrations, triangles_intersect
-from .elements import BarSet, ElementValues, HingeSet, bar_energy, dihedral_angles, hinge_energy
-from .model import TIE_MODELS, SpringModel, Stiffness, build_model, free_state_z
-from .newton import Increment, PathConvergenceError, PathResult, SolverOptions, relax, stretch
-from .results import CSV_COLUMNS, path_table, snap_throughs, summary, write_deformed_mesh, write_path_csv
+from origami_spring.solver.arclength import ArcLengthOptions, ArcLengthResult, arclength_stretch, limit_points
+from origami_spring.solver.contact import ContactLaw, Interpenetration, interpenetrations, triangles_intersect
+from origami_spring.solver.elements import BarSet, ElementValues, HingeSet, bar_energy, dihedral_angles, hinge_energy
+from origami_spring.solver.model import TIE_MODELS, SpringModel, Stiffness, build_model, free_state_z
+from origami_spring.solver.newton import Increment, PathConvergenceError, PathResult, SolverOptions, relax, stretch
+from origami_spring.solver.results import (
+    CSV_COLUMNS,
+    path_table,
+    snap_throughs,
+    summary,
+    write_deformed_mesh,
+    write_path_csv,
+)
 
 simulate_stretch = stretch  # public alias: ``origami_spring.simulate_stretch(model, stretch_mm, options)``
 

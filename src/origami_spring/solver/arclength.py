@@ -63,12 +63,12 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from ..errors import invalid
-from .assembly import Assembler
-from .contact import CONTACT_REFRESHES, ContactAssembler, ContactSnapshot
-from .elements import dihedral_angles
-from .model import SpringModel
-from .newton import (
+from origami_spring.errors import invalid
+from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.contact import CONTACT_REFRESHES, ContactAssembler, ContactSnapshot
+from origami_spring.solver.elements import dihedral_angles
+from origami_spring.solver.model import SpringModel
+from origami_spring.solver.newton import (
     SNAP_ITERATION_FACTOR,
     PathConvergenceError,
     PathResult,

@@ -12,8 +12,8 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from .elements import BarSet, bar_energy, bar_lengths, dihedral_angles, hinge_energy
-from .model import BENDING, SpringModel
+from origami_spring.solver.elements import BarSet, bar_energy, bar_lengths, dihedral_angles, hinge_energy
+from origami_spring.solver.model import BENDING, SpringModel
 
 __all__ = ["Assembler", "EnergyParts"]
 

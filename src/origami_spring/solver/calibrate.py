@@ -16,11 +16,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from ..design import Design
-from ..errors import invalid
-from .model import Stiffness, build_model
-from .newton import SolverOptions, stretch
-from .results import path_table
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.solver.model import Stiffness, build_model
+from origami_spring.solver.newton import SolverOptions, stretch
+from origami_spring.solver.results import path_table
 
 __all__ = ["Calibration", "calibrate_crease_stiffness", "table_s2_force"]
 
@@ -49,7 +49,7 @@ class Calibration:
 
 def table_s2_force(design: Design) -> Callable[[FloatArray], FloatArray]:
     """The preset force curve F(z~) in N (Eq. 8 with Table S2's constants, mechanics module)."""
-    from ..mechanics import force_N, preset_params
+    from origami_spring.mechanics import force_N, preset_params
 
     params = preset_params(design)
     return lambda z: force_N(design, params, z)

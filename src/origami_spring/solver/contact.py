@@ -82,10 +82,10 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from ..constants import TRIANGLE_INTERSECTION_TOL_MM
-from .assembly import Assembler, EnergyParts
-from .elements import BarSet
-from .model import SpringModel
+from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
+from origami_spring.solver.assembly import Assembler, EnergyParts
+from origami_spring.solver.elements import BarSet
+from origami_spring.solver.model import SpringModel
 
 __all__ = [
     "CONTACT_DISTANCE_FRACTION",

@@ -11,8 +11,8 @@ scalable analysis of origami", IJSS 124, Sec. 3; Liu & Paulino 2017 MERLIN, n-go
   so the fan already triangulates the facet along it;
 * bending hinges on all other fan bars (wings: the neighbouring vertices), where IOS facets buckle.
 
-Geometry: rest lengths from :func:`~origami_spring.pattern.flat_pattern` (the cut sheet does not
-stretch); start coordinates from :func:`~origami_spring.folded.fold` at the free state z~0 (Table S2
+Geometry: rest lengths from :func:`~origami_spring.geometry.pattern.flat_pattern` (the cut sheet does not
+stretch); start coordinates from :func:`~origami_spring.geometry.folded.fold` at the free state z~0 (Table S2
 via :func:`origami_spring.mechanics.preset_params`, or a given value). The lattice facets are not
 flat (ERRATA 7), so the start is not in equilibrium with the flat rest lengths: the solver relaxes
 it first (:func:`origami_spring.solver.newton.relax`). Rest fold angles are the lattice's dihedral
@@ -35,7 +35,7 @@ contact were tied together"):
 
 ``vertices``
     one node per lattice vertex H_s, shared by every facet that touches it (the continuum model's
-    assumption; :class:`~origami_spring.topology.Topology` ids).
+    assumption; :class:`~origami_spring.geometry.topology.Topology` ids).
 ``creases``
     each ribbon has its own copy of every vertex (the flat pattern's vertices); the copies are merged
     only at the two ends of each primary crease, with the facets of the other ribbons whose polygon
@@ -53,12 +53,12 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from ..design import Design
-from ..errors import invalid
-from ..folded import fold
-from ..pattern import flat_pattern
-from ..topology import PRIMARY, SECONDARY
-from .elements import BarSet, HingeSet, dihedral_angles
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.folded import fold
+from origami_spring.geometry.pattern import flat_pattern
+from origami_spring.geometry.topology import PRIMARY, SECONDARY
+from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
 
 __all__ = [
     "BENDING",
@@ -197,7 +197,7 @@ def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
         if not (math.isfinite(z0) and 0.0 < z0 < 1.0):
             raise invalid("z0", z0, "a number in (0, 1)")
         return float(z0), "given"
-    from ..mechanics import preset_params
+    from origami_spring.mechanics import preset_params
 
     try:
         return float(preset_params(design).z0), "Table S2 (mechanics.preset_params)"

@@ -33,11 +33,11 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numpy.typing import NDArray
 
-from ..errors import ConvergenceError, invalid
-from .assembly import Assembler, EnergyParts
-from .contact import CONTACT_REFRESHES, ContactAssembler, ContactLaw, interpenetrations
-from .elements import BarSet, dihedral_angles
-from .model import SpringModel
+from origami_spring.errors import ConvergenceError, invalid
+from origami_spring.solver.assembly import Assembler, EnergyParts
+from origami_spring.solver.contact import CONTACT_REFRESHES, ContactAssembler, ContactLaw, interpenetrations
+from origami_spring.solver.elements import BarSet, dihedral_angles
+from origami_spring.solver.model import SpringModel
 
 __all__ = [
     "LINEAR_SOLVERS",

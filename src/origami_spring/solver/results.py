@@ -20,11 +20,11 @@ import numpy as np
 import trimesh
 from numpy.typing import NDArray
 
-from ..export.mesh import triangulate
-from ..io import atomic_write_bytes, atomic_write_text, check_output_path
-from .elements import bar_energy, hinge_energy
-from .model import HINGE_KINDS, SpringModel
-from .newton import PathResult
+from origami_spring.export.mesh import triangulate
+from origami_spring.io import atomic_write_bytes, atomic_write_text, check_output_path
+from origami_spring.solver.elements import bar_energy, hinge_energy
+from origami_spring.solver.model import HINGE_KINDS, SpringModel
+from origami_spring.solver.newton import PathResult
 
 __all__ = [
     "CSV_COLUMNS",
@@ -295,7 +295,7 @@ def summary(result: PathResult) -> dict[str, object]:
 
 def _interpenetration_summary(result: PathResult, cols: dict[str, FloatArray]) -> dict[str, object]:
     """Where facets interpenetrate: increments affected and the worst pairs at the worst increment."""
-    from .contact import interpenetrations
+    from origami_spring.solver.contact import interpenetrations
 
     counts = cols["interpenetrations"]
     worst = int(np.argmax(counts))

@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .constants import COMPLEX_STEP
-from .design import Design
-from .kinematics import Kinematics, arc_angles, check_z, kinematics, sin_phi_prime
-from .topology import Topology, topology
+from origami_spring.constants import COMPLEX_STEP
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import Kinematics, arc_angles, check_z, kinematics, sin_phi_prime
+from origami_spring.geometry.topology import Topology, topology
 
 __all__ = ["FoldAngles", "FoldedSpring", "fold", "folding_angle_derivatives", "folding_angles"]
 

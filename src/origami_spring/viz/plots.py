@@ -1,6 +1,6 @@
 """Matplotlib plots of per-z~ quantities (Figs 2c/f/i, S6, S10, S11 style), units on the axes.
 
-All curves come from :func:`~origami_spring.tables.curve_columns`; files are written atomically.
+All curves come from :func:`~origami_spring.geometry.records.curve_columns`; files are written atomically.
 """
 
 from __future__ import annotations
@@ -14,10 +14,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from .design import Design
-from .errors import invalid
-from .io import atomic_path, check_output_path
-from .tables import curve_columns
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.records import curve_columns
+from origami_spring.io import atomic_path, check_output_path
 
 __all__ = ["QUANTITIES", "plot_quantities", "save_figure"]
 

@@ -1,7 +1,7 @@
 """Animations of the stretch-twist motion: GIF (Pillow), MP4 where ffmpeg is on the PATH.
 
-Frames are drawn by :func:`~origami_spring.render.draw_spring` from one call of
-:func:`~origami_spring.folded.fold` over all frame z~ values (the same geometry as every other
+Frames are drawn by :func:`~origami_spring.viz.render.draw_spring` from one call of
+:func:`~origami_spring.geometry.folded.fold` over all frame z~ values (the same geometry as every other
 picture), with fixed axes so that the extension and the twist of the top facet (the black radius
 lines) are seen. By default the spring stretches from z~ = 0 to the chosen z~ and returns.
 """
@@ -20,12 +20,12 @@ import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
 
-from .design import Design
-from .errors import invalid
-from .folded import fold
-from .io import atomic_path, check_output_path
-from .kinematics import check_z
-from .render import _check_size, _check_views, caption, draw_spring, spring_bounds
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.folded import fold
+from origami_spring.geometry.kinematics import check_z
+from origami_spring.io import atomic_path, check_output_path
+from origami_spring.viz.render import _check_size, _check_views, caption, draw_spring, spring_bounds
 
 __all__ = ["ANIMATION_FORMATS", "animation_z", "iter_frames", "write_animation"]
 

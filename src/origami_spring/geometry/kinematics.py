@@ -18,7 +18,7 @@ Two descriptions of twist and length are offered and always named (ERRATA 5-6):
     The 3D vertex lattice's own values: each layer is the one below rotated by beta, so a cell of
     2k layers twists ``2k beta - 2 pi = (k-1)(beta - alpha)`` and rises ``2k a sin(phi')``.
 
-The root solve is written with complex-safe operations so that :func:`origami_spring.numerics.
+The root solve is written with complex-safe operations so that :func:`origami_spring.geometry.numerics.
 complex_step` differentiates everything downstream exactly.
 """
 
@@ -31,9 +31,9 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
-from .design import Design, LambdaSource
-from .errors import ConvergenceError, invalid
+from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
+from origami_spring.errors import ConvergenceError, invalid
+from origami_spring.geometry.design import Design, LambdaSource
 
 __all__ = [
     "DESCRIPTIONS",

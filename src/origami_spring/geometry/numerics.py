@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .constants import COMPLEX_STEP
+from origami_spring.constants import COMPLEX_STEP
 
 __all__ = ["complex_step"]
 

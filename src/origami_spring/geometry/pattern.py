@@ -1,6 +1,6 @@
 """The flat crease pattern: each ribbon as a chain of 2n regular 2k-gons, at true scale (mm).
 
-Facet and edge ids are those of :class:`~origami_spring.topology.Topology`, so a crease can be
+Facet and edge ids are those of :class:`~origami_spring.geometry.topology.Topology`, so a crease can be
 followed from the sheet to the folded spring: ``FlatPattern.edges[e]`` and
 ``Topology.edges[e]`` are the same crease, and ``vertex_folded`` maps every flat vertex to the
 folded vertex it becomes.
@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from .design import Design
-from .errors import invalid
-from .topology import FREE, Topology, topology
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.topology import FREE, Topology, topology
 
 __all__ = ["FlatPattern", "flat_pattern", "regular_polygon"]
 

@@ -30,7 +30,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from .design import Design
+from origami_spring.geometry.design import Design
 
 __all__ = ["EDGE_KINDS", "FREE", "LARGE_PITCH", "LATTICE", "PRIMARY", "SECONDARY", "Topology", "topology"]
 

@@ -14,7 +14,7 @@ import re
 from dataclasses import dataclass, field, replace
 from typing import Literal
 
-from .errors import invalid
+from origami_spring.errors import invalid
 
 __all__ = [
     "PAPER",

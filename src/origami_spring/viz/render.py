@@ -1,6 +1,6 @@
 """PNG pictures of the folded spring (matplotlib 3D): several views, a colour per ribbon, creases drawn.
 
-Everything drawn comes from :func:`~origami_spring.folded.fold` (vertex positions, mm) and its
+Everything drawn comes from :func:`~origami_spring.geometry.folded.fold` (vertex positions, mm) and its
 topology (facets, edge kinds and M/V assignments): facets are filled with the ribbon colours of
 :func:`~origami_spring.export.mesh.ribbon_colors`; primary creases are drawn in the crease-pattern
 colours (mountain red, valley blue, as seen from each ribbon's printed side), secondary creases
@@ -26,12 +26,12 @@ from mpl_toolkits.mplot3d import Axes3D
 from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 from numpy.typing import NDArray
 
-from .design import Design
-from .errors import invalid
-from .export.mesh import ribbon_colors
-from .folded import FoldedSpring, fold
-from .io import atomic_path, check_output_path
-from .topology import FREE, PRIMARY, SECONDARY
+from origami_spring.errors import invalid
+from origami_spring.export.mesh import ribbon_colors
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.folded import FoldedSpring, fold
+from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
+from origami_spring.io import atomic_path, check_output_path
 
 __all__ = ["VIEWS", "Bounds", "draw_spring", "render_png", "spring_bounds"]
 

@@ -1,7 +1,7 @@
 """Tabular views of a design's state: the ``shape`` JSON record and the ``curve`` CSV columns.
 
-Both are built from :func:`~origami_spring.kinematics.kinematics` and
-:func:`~origami_spring.folded.folding_angles`; nothing here re-derives geometry. Other modules
+Both are built from :func:`~origami_spring.geometry.kinematics.kinematics` and
+:func:`~origami_spring.geometry.folded.folding_angles`; nothing here re-derives geometry. Other modules
 add columns through :data:`CURVE_COLUMN_PROVIDERS` (the mechanics model adds forces).
 """
 
@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .design import Design
-from .errors import invalid
-from .folded import folding_angles
-from .kinematics import check_z, kinematics
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.folded import folding_angles
+from origami_spring.geometry.kinematics import check_z, kinematics
 
 __all__ = ["CURVE_COLUMN_PROVIDERS", "curve_columns", "shape_record"]
 

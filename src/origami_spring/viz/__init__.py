@@ -1,0 +1,1 @@
+"""Pictures: static renders, animations and curve plots (matplotlib, loaded on first use)."""

@@ -12,20 +12,38 @@ from __future__ import annotations
 import math
 import re
 from dataclasses import dataclass, field, replace
-from typing import Literal
+from typing import Any, Literal
+
+import numpy as np
 
 from origami_spring.errors import invalid
 
 __all__ = [
+    "DESCRIPTIONS",
     "PAPER",
     "PAPER_TYPES",
+    "Description",
     "Design",
     "Material",
+    "check_description",
     "geometric_lambda",
     "paper_lambda",
     "parse_type",
     "type_name",
 ]
+
+#: The two named descriptions of twist and length (ERRATA 5-6).
+Description = Literal["paper", "geometric"]
+DESCRIPTIONS: tuple[Description, ...] = ("paper", "geometric")
+
+
+def check_description(description: str, name: str = "description") -> Description:
+    """Validate a description name (``"paper"`` or ``"geometric"``) and return it typed."""
+    for d in DESCRIPTIONS:
+        if description == d:
+            return d
+    raise invalid(name, description, "one of " + ", ".join(DESCRIPTIONS))
+
 
 #: Table S1, lambda (Eq. 5) for the three polygon families of the paper, keyed by k.
 _PAPER_LAMBDA: dict[int, float] = {2: 1.205, 3: 1.110, 4: 1.007}
@@ -259,3 +277,33 @@ class Design:
     def mass_g(self) -> float:
         """Mass from material density, thickness and pattern area, g."""
         return self.sheet_area_mm2 * self.material.thickness_mm * self.material.density_g_per_mm3
+
+    # -- the one z~ <-> mm map (Eq. 5; ERRATA 6, 11) ------------------------------------------
+
+    def length_scale_mm(self, description: str = "paper") -> float:
+        """dz/dz~ = lambda l_f of the whole spring, mm (Eq. 5, ERRATA 6).
+
+        ``paper``: Table S1 lambda (the geometric value for k outside 2-4, as labelled by
+        :attr:`lambda_for_paper_description`); ``geometric``: the lattice lambda, so that
+        z = 2kn a sin(phi').
+        """
+        desc = check_description(description)
+        lam = self.lambda_for_paper_description[0] if desc == "paper" else self.lambda_geometric
+        return lam * self.l_f_mm
+
+    def stretch_mm(self, z: Any, z0: float = 0.0, description: str = "paper") -> Any:
+        """Stretch from the state z~0, mm: (z~ - z~0) lambda l_f (Eq. 5).
+
+        ``z`` a float (returns a float) or an array of any shape (returns a float array).
+        """
+        scale = self.length_scale_mm(description)
+        if np.ndim(z) == 0:
+            return (float(z) - z0) * scale
+        return (np.asarray(z, dtype=np.float64) - z0) * scale
+
+    def z_from_stretch(self, stretch_mm: Any, z0: float = 0.0, description: str = "paper") -> Any:
+        """Inverse of :meth:`stretch_mm`: z~ = z~0 + stretch / (lambda l_f); ``stretch_mm`` in mm."""
+        scale = self.length_scale_mm(description)
+        if np.ndim(stretch_mm) == 0:
+            return z0 + float(stretch_mm) / scale
+        return z0 + np.asarray(stretch_mm, dtype=np.float64) / scale

@@ -26,14 +26,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
 from origami_spring.errors import ConvergenceError, invalid
-from origami_spring.geometry.design import Design, LambdaSource
+from origami_spring.geometry.design import DESCRIPTIONS, Description, Design, LambdaSource, check_description
 
 __all__ = [
     "DESCRIPTIONS",
@@ -52,18 +52,6 @@ __all__ = [
 ]
 
 FloatArray = NDArray[np.float64]
-
-#: The two named descriptions of twist and length (ERRATA 5-6).
-Description = Literal["paper", "geometric"]
-DESCRIPTIONS: tuple[Description, ...] = ("paper", "geometric")
-
-
-def check_description(description: str, name: str = "description") -> Description:
-    """Validate a description name (``"paper"`` or ``"geometric"``) and return it typed."""
-    for d in DESCRIPTIONS:
-        if description == d:
-            return d
-    raise invalid(name, description, "one of " + ", ".join(DESCRIPTIONS))
 
 
 def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> FloatArray:

@@ -45,7 +45,7 @@ def main() -> dict[str, float]:
     d = Design.from_type("IOS-8", r0_mm=10.0, cells=64)
     fold(d, 0.5)  # warm the topology cache (built once per design)
     t_fold = best_of(lambda: fold(d, 0.5), repeat=50)
-    n_vertices = fold(d, 0.5).vertices.shape[1]
+    n_vertices = fold(d, 0.5).vertices_coords.shape[1]
     print(f"whole spring IOS-8 n=64 ({n_vertices} vertices): {t_fold * 1e3:.2f} ms per call (target < 10 ms)")
     return {"closed_s": t_closed, "general_s": t_general, "ratio": ratio, "fold_ms": t_fold * 1e3}
 

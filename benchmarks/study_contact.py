@@ -45,7 +45,7 @@ def main(types: list[str]) -> None:
             fn = m.facet_nodes
             shared = np.array([bool(set(fn[f]) & set(fn[g])) for f, g in ip.facets], dtype=bool)
             layers = sorted({int(f) for pair in ip.facets for f in pair})
-            rib = sorted({(int(top.face_ribbon[f]), int(top.face_ribbon[g])) for f, g in ip.facets})
+            rib = sorted({(int(top.faces_ribbon[f]), int(top.faces_ribbon[g])) for f, g in ip.facets})
             dz = [abs(int(f) - int(g)) for f, g in ip.facets]
             zr = f"{c['z'][hit].min():.3f}-{c['z'][hit].max():.3f}" if hit.size else "-"
             f05 = float(np.interp(0.5, c["z"], c["force_N"]))

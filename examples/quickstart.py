@@ -24,7 +24,9 @@ def main(out: Path) -> dict[str, float]:
     spring = osp.fold(design, 0.5)  # every vertex and facet of every ribbon
     mesh = osp.write_mesh(spring, out / "rios6.obj")
     pattern = osp.flat_pattern(design)  # ids shared with `spring.topology`
-    print(f"wrote {mesh}; sheet: {pattern.vertices_mm.shape[0]} vertices, {pattern.faces.shape[0]} polygons")
+    print(
+        f"wrote {mesh}; sheet: {pattern.vertices_coords.shape[0]} vertices, {pattern.faces_vertices.shape[0]} polygons"
+    )
     angles = osp.folding_angles(design, 0.5)
     return {"radius_mm": float(kin.radius_mm[5]), "omega2_rad": float(angles.omega2[0])}
 

@@ -106,7 +106,7 @@ def test_fold_file_round_trip(tmp_path: Path, name: str) -> None:
         p = np.asarray(coords, dtype=float)
         np.testing.assert_allclose(np.linalg.norm(p[ev[:, 1]] - p[ev[:, 0]], axis=1)[polygon], d.side_mm, rtol=1e-8)
     # the folded frame is fold(design, z): each sheet vertex sits at its folded vertex
-    xyz = fold(d, z).vertices[0][np.asarray(doc["ospring:vertices_folded"])]
+    xyz = fold(d, z).vertices_coords[0][np.asarray(doc["ospring:vertices_folded"])]
     np.testing.assert_allclose(np.asarray(folded["vertices_coords"]), xyz, atol=1e-8)
     # one frame per ribbon alone
     ribbon_frames = [f for f in frames if "ospring:ribbon" in f]

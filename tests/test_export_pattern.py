@@ -104,8 +104,8 @@ def test_sheet_uses_pattern_coordinates_and_edge_ids() -> None:
     d = _design("RIOS-4")
     pat = flat_pattern(d, gap_mm=RIBBON_GAP_MM)
     sheet = pattern_sheet(pat)
-    np.testing.assert_array_equal(sheet.crease_segments_mm, pat.vertices_mm[pat.edges[sheet.crease_edge]])
-    assert set(pat.topology.edge_kind[sheet.crease_edge]) == {1, 2}
+    np.testing.assert_array_equal(sheet.crease_segments_mm, pat.vertices_coords[pat.edges_vertices[sheet.crease_edge]])
+    assert set(pat.topology.edges_kind[sheet.crease_edge]) == {1, 2}
 
 
 def test_glue_tab_depth_is_validated() -> None:

@@ -21,7 +21,7 @@ def test_every_polygon_edge_has_length_a(name: str, z: float, cells: int) -> Non
     d = Design.from_type(name, r0_mm=10.0, cells=cells)
     f = fold(d, z)
     lengths = f.edge_lengths()[0]
-    polygon = f.topology.edge_kind != SECONDARY
+    polygon = f.topology.edges_kind != SECONDARY
     np.testing.assert_allclose(lengths[polygon], d.side_mm, rtol=1e-9)
 
 
@@ -29,7 +29,7 @@ def test_every_polygon_edge_has_length_a(name: str, z: float, cells: int) -> Non
 def test_zero_extension_is_flat_stack_of_regular_polygons(name: str) -> None:
     d = Design.from_type(name, r0_mm=10.0, cells=2)
     f = fold(d, 0.0)
-    facets = f.facet_vertices(0)
+    facets = f.faces_coords(0)
     assert np.all(facets[..., 2] == 0.0)
     np.testing.assert_allclose(np.linalg.norm(facets[..., :2], axis=-1), d.r0_mm, rtol=1e-12)
     # consecutive vertices of every facet are a/r0 apart and turn the same way (convex regular polygon)
@@ -43,23 +43,23 @@ def test_identities(name: str) -> None:
     t = topology(d)
     assert t.n_faces == 2 * d.k * d.cells
     for ribbon in range(d.k):
-        faces = np.flatnonzero(t.face_ribbon == ribbon)
+        faces = np.flatnonzero(t.faces_ribbon == ribbon)
         assert faces.size == 2 * d.cells
-        np.testing.assert_array_equal(t.face_index[faces], np.arange(2 * d.cells))
-        e = t.edge_ribbon == ribbon
-        assert np.count_nonzero(e & (t.edge_kind == PRIMARY)) == 2 * d.cells - 1
-        assert np.count_nonzero(e & (t.edge_kind == SECONDARY)) == (2 * d.cells if d.rigidized else 0)
+        np.testing.assert_array_equal(t.faces_index[faces], np.arange(2 * d.cells))
+        e = t.edges_ribbon == ribbon
+        assert np.count_nonzero(e & (t.edges_kind == PRIMARY)) == 2 * d.cells - 1
+        assert np.count_nonzero(e & (t.edges_kind == SECONDARY)) == (2 * d.cells if d.rigidized else 0)
     # a primary crease joins facets t and t+k of the same ribbon and lies on the k-1 facets between
     for e in t.edges_of(PRIMARY):
-        f0, f1 = t.edge_faces[e]
-        assert f1 == f0 + d.k and t.face_ribbon[f0] == t.face_ribbon[f1]
-        u, v = t.edges[e]
+        f0, f1 = t.edges_faces[e]
+        assert f1 == f0 + d.k and t.faces_ribbon[f0] == t.faces_ribbon[f1]
+        u, v = t.edges_vertices[e]
         for between in range(f0 + 1, f1):
-            ring = np.r_[t.faces[between], t.faces[between][:1]]
+            ring = np.r_[t.faces_vertices[between], t.faces_vertices[between][:1]]
             pairs = set(itertools.pairwise(ring))
             assert (u, v) in pairs
-    assert set(np.unique(t.edge_assignment[t.edge_kind == FREE])) == {"B"}
-    assert set(np.unique(t.edge_assignment[t.edge_kind != FREE])) <= {"M", "V"}
+    assert set(np.unique(t.edges_assignment[t.edges_kind == FREE])) == {"B"}
+    assert set(np.unique(t.edges_assignment[t.edges_kind != FREE])) <= {"M", "V"}
 
 
 def _front_normal(points: np.ndarray, face_index: int) -> np.ndarray:
@@ -74,21 +74,21 @@ def test_mountain_valley_follow_from_the_3d_geometry(name: str) -> None:
     d = Design.from_type(name, r0_mm=10.0, cells=2)
     f = fold(d, 0.5)
     t = f.topology
-    x = f.vertices[0]
+    x = f.vertices_coords[0]
     for e in t.edges_of(PRIMARY):
-        fa, fb = t.edge_faces[e]
-        na = _front_normal(x[t.faces[fa]], int(t.face_index[fa]))
-        cb = x[t.faces[fb]].mean(axis=0) - x[t.edges[e]].mean(axis=0)
+        fa, fb = t.edges_faces[e]
+        na = _front_normal(x[t.faces_vertices[fa]], int(t.faces_index[fa]))
+        cb = x[t.faces_vertices[fb]].mean(axis=0) - x[t.edges_vertices[e]].mean(axis=0)
         valley = float(na @ cb) > 0  # the next facet lies on the front side of this one
-        assert t.edge_assignment[e] == ("V" if valley else "M")
+        assert t.edges_assignment[e] == ("V" if valley else "M")
     for e in t.edges_of(SECONDARY):
-        face = int(t.edge_faces[e, 0])
-        pts = x[t.faces[face]]
+        face = int(t.edges_faces[e, 0])
+        pts = x[t.faces_vertices[face]]
         k = d.k
         mid = 0.5 * (pts[0] + pts[k])
         sides = 0.5 * (pts[1:k].mean(axis=0) + pts[k + 1 :].mean(axis=0))
-        valley = float(_front_normal(pts, int(t.face_index[face])) @ (sides - mid)) > 0
-        assert t.edge_assignment[e] == ("V" if valley else "M")
+        valley = float(_front_normal(pts, int(t.faces_index[face])) @ (sides - mid)) > 0
+        assert t.edges_assignment[e] == ("V" if valley else "M")
 
 
 def test_errata8_omega1_dihedral_ios4() -> None:

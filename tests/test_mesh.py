@@ -23,19 +23,19 @@ def test_mesh_round_trip(tmp_path: Path, name: str, suffix: str) -> None:
         scene = trimesh.load(path, process=False, force="scene")
         assert len(scene.geometry) == d.k
         for ribbon in range(d.k):
-            tris, _ = triangulate(np.asarray(top.faces[top.face_ribbon == ribbon]))
+            tris, _ = triangulate(np.asarray(top.faces_vertices[top.faces_ribbon == ribbon]))
             used = np.unique(tris)
             mesh = scene.geometry[f"ribbon_{ribbon}"]
-            np.testing.assert_allclose(mesh.vertices, f.vertices[0][used], atol=1e-5)
-            np.testing.assert_allclose(mesh.vertices[mesh.faces], f.vertices[0][tris], atol=1e-5)
+            np.testing.assert_allclose(mesh.vertices, f.vertices_coords[0][used], atol=1e-5)
+            np.testing.assert_allclose(mesh.vertices[mesh.faces], f.vertices_coords[0][tris], atol=1e-5)
     else:
         loaded = trimesh.load(path, process=False, force="mesh")
-        tris, _ = triangulate(np.asarray(top.faces))
+        tris, _ = triangulate(np.asarray(top.faces_vertices))
         assert len(loaded.faces) == len(tris)
         if suffix == ".stl":  # a triangle soup (float32): compare the corners of every triangle
-            np.testing.assert_allclose(loaded.vertices.reshape(-1, 3, 3), f.vertices[0][tris], atol=1e-4)
+            np.testing.assert_allclose(loaded.vertices.reshape(-1, 3, 3), f.vertices_coords[0][tris], atol=1e-4)
         else:
-            np.testing.assert_allclose(loaded.vertices, f.vertices[0], atol=1e-5)
+            np.testing.assert_allclose(loaded.vertices, f.vertices_coords[0], atol=1e-5)
     assert not list(tmp_path.glob(".*"))  # no temporary file left behind
 
 
@@ -47,7 +47,7 @@ def test_obj_keeps_polygon_facets_whole(tmp_path: Path) -> None:
     assert len(faces) == f.topology.n_faces
     assert all(len(face) == 8 for face in faces)
     np.testing.assert_array_equal(
-        np.array(faces, dtype=int) - 1, f.topology.faces[np.argsort(f.topology.face_ribbon, kind="stable")]
+        np.array(faces, dtype=int) - 1, f.topology.faces_vertices[np.argsort(f.topology.faces_ribbon, kind="stable")]
     )
 
 

@@ -17,7 +17,7 @@ TYPES = [f"{p}IOS-{2 * k}" for k in range(2, 7) for p in ("", "R")]
 def test_polygons_have_side_a_and_are_regular(name: str, cells: int, r0: float) -> None:
     d = Design.from_type(name, r0_mm=r0, cells=cells)
     p = flat_pattern(d)
-    poly = p.vertices_mm[p.faces_ccw()]
+    poly = p.vertices_coords[p.faces_ccw()]
     sides = np.linalg.norm(np.roll(poly, -1, axis=1) - poly, axis=-1)
     np.testing.assert_allclose(sides, d.side_mm, rtol=1e-9)
     area = 0.5 * np.sum(poly[..., 0] * np.roll(poly[..., 1], -1, 1) - np.roll(poly[..., 0], -1, 1) * poly[..., 1], 1)
@@ -31,19 +31,23 @@ def test_creases_map_one_to_one_onto_folded_creases(name: str) -> None:
     d = Design.from_type(name, r0_mm=10.0, cells=3)
     p = flat_pattern(d)
     t = p.topology
-    folded_edges = p.vertex_folded[p.edges]
-    np.testing.assert_array_equal(folded_edges, t.edges)
-    creases = t.edge_kind != FREE
-    keys = {(int(r), *sorted(map(int, e))) for r, e in zip(t.edge_ribbon[creases], t.edges[creases], strict=True)}
+    folded_edges = p.vertices_folded[p.edges_vertices]
+    np.testing.assert_array_equal(folded_edges, t.edges_vertices)
+    creases = t.edges_kind != FREE
+    keys = {
+        (int(r), *sorted(map(int, e))) for r, e in zip(t.edges_ribbon[creases], t.edges_vertices[creases], strict=True)
+    }
     assert len(keys) == np.count_nonzero(creases)
     # within a ribbon a folded vertex is one flat vertex
     for ribbon in range(d.k):
-        ids = p.vertex_folded[p.vertex_ribbon == ribbon]
+        ids = p.vertices_folded[p.vertices_ribbon == ribbon]
         assert ids.size == np.unique(ids).size
     # secondary creases are long diagonals (2 r0); primary creases have length a
-    length = np.linalg.norm(p.vertices_mm[p.edges[:, 1]] - p.vertices_mm[p.edges[:, 0]], axis=1)
-    np.testing.assert_allclose(length[t.edge_kind == PRIMARY], d.side_mm, rtol=1e-12)
-    np.testing.assert_allclose(length[t.edge_kind == SECONDARY], 2 * d.r0_mm, rtol=1e-12)
+    length = np.linalg.norm(
+        p.vertices_coords[p.edges_vertices[:, 1]] - p.vertices_coords[p.edges_vertices[:, 0]], axis=1
+    )
+    np.testing.assert_allclose(length[t.edges_kind == PRIMARY], d.side_mm, rtol=1e-12)
+    np.testing.assert_allclose(length[t.edges_kind == SECONDARY], 2 * d.r0_mm, rtol=1e-12)
 
 
 @pytest.mark.parametrize("name", ["IOS-4", "RIOS-6", "IOS-8"])
@@ -51,10 +55,12 @@ def test_flat_and_folded_faces_correspond(name: str) -> None:
     d = Design.from_type(name, r0_mm=10.0, cells=2)
     p = flat_pattern(d)
     f = fold(d, 0.4)
-    np.testing.assert_array_equal(p.vertex_folded[p.faces], f.topology.faces)
+    np.testing.assert_array_equal(p.vertices_folded[p.faces_vertices], f.topology.faces_vertices)
     # every edge keeps its length from sheet to fold (isometric edges)
-    flat_len = np.linalg.norm(p.vertices_mm[p.edges[:, 1]] - p.vertices_mm[p.edges[:, 0]], axis=1)
-    polygon = f.topology.edge_kind != SECONDARY
+    flat_len = np.linalg.norm(
+        p.vertices_coords[p.edges_vertices[:, 1]] - p.vertices_coords[p.edges_vertices[:, 0]], axis=1
+    )
+    polygon = f.topology.edges_kind != SECONDARY
     np.testing.assert_allclose(f.edge_lengths()[0][polygon], flat_len[polygon], rtol=1e-9)
 
 
@@ -65,7 +71,7 @@ def test_outline_is_the_cut_boundary(name: str) -> None:
     for ribbon in range(d.k):
         loop = p.outline(ribbon)
         assert loop.size == 2 * d.cells * (2 * d.k - 2) + 2
-        pts = p.vertices_mm[loop]
+        pts = p.vertices_coords[loop]
         area = 0.5 * np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1])
         assert area == pytest.approx(2 * d.cells * d.facet_area_mm2, rel=1e-9)
     b = p.ribbon_bounds_mm

@@ -93,7 +93,7 @@ def test_gltf_one_mesh_and_colour_per_ribbon(tmp_path: Path, suffix: str) -> Non
     assert colours == {tuple(int(v) for v in c[:3]) for c in ribbon_colors(d.k)}
     # every mesh vertex is a vertex of the folded spring (the same geometry, not re-derived)
     verts = np.concatenate([g.vertices for g in scene.geometry.values()])
-    gap = np.min(np.linalg.norm(verts[:, None, :] - folded.vertices[0][None, :, :], axis=-1), axis=1)
+    gap = np.min(np.linalg.norm(verts[:, None, :] - folded.vertices_coords[0][None, :, :], axis=-1), axis=1)
     assert np.max(gap) < 1e-4
     total = sum(len(g.faces) for g in scene.geometry.values())
     assert total == folded.topology.n_faces * (2 * d.k - 2)

@@ -104,8 +104,8 @@ def _edge_fold_angles_deg(pattern: FlatPattern, z: float) -> FloatArray:
     ang = folding_angles(pattern.design, z)
     primary = 180.0 - math.degrees(float(ang.omega1_dihedral[0]))
     secondary = math.degrees(float(ang.omega2_dihedral[0]))
-    mag = np.where(top.edge_kind == PRIMARY, primary, np.where(top.edge_kind == SECONDARY, secondary, 0.0))
-    sign = np.where(top.edge_assignment == "V", 1.0, np.where(top.edge_assignment == "M", -1.0, 0.0))
+    mag = np.where(top.edges_kind == PRIMARY, primary, np.where(top.edges_kind == SECONDARY, secondary, 0.0))
+    sign = np.where(top.edges_assignment == "V", 1.0, np.where(top.edges_assignment == "M", -1.0, 0.0))
     return np.asarray(mag * sign, dtype=np.float64)
 
 
@@ -119,9 +119,9 @@ def _tab_coords_3d(pattern: FlatPattern, tabs: GlueTabs, folded_xyz: FloatArray)
     top = pattern.topology
     out = np.empty((tabs.ribbon.size, 2, 3))
     for n, ribbon in enumerate(tabs.ribbon):
-        p = folded_xyz[pattern.vertex_folded[tabs.flat_vertices[n, 0]]]
-        q = folded_xyz[pattern.vertex_folded[tabs.flat_vertices[n, 1]]]
-        c = folded_xyz[top.faces[int(ribbon)]].mean(axis=0)  # facet t = i: polygon 0 of ribbon i
+        p = folded_xyz[pattern.vertices_folded[tabs.flat_vertices[n, 0]]]
+        q = folded_xyz[pattern.vertices_folded[tabs.flat_vertices[n, 1]]]
+        c = folded_xyz[top.faces_vertices[int(ribbon)]].mean(axis=0)  # facet t = i: polygon 0 of ribbon i
         e = (q - p) / np.linalg.norm(q - p)
         w = (c - p) - np.dot(c - p, e) * e
         nrm = w / np.linalg.norm(w)
@@ -168,29 +168,29 @@ def fold_document(
             offsets_mm=tabs.offsets_mm[keep],
             depth_mm=tabs.depth_mm,
         )
-    folded_xyz = fold_spring(design, zz).vertices[0]
+    folded_xyz = fold_spring(design, zz).vertices_coords[0]
 
     # --- vertices: the selected ribbons' flat vertices, then 2 per tab ---------------------
-    vids = np.flatnonzero(np.isin(pattern.vertex_ribbon, ribbons))
-    remap = np.full(pattern.vertices_mm.shape[0], -1, dtype=np.int64)
+    vids = np.flatnonzero(np.isin(pattern.vertices_ribbon, ribbons))
+    remap = np.full(pattern.vertices_coords.shape[0], -1, dtype=np.int64)
     remap[vids] = np.arange(vids.size)
-    xy = pattern.vertices_mm[vids]
-    xyz = folded_xyz[pattern.vertex_folded[vids]]
-    v_ribbon = pattern.vertex_ribbon[vids]
-    v_folded = pattern.vertex_folded[vids]
+    xy = pattern.vertices_coords[vids]
+    xyz = folded_xyz[pattern.vertices_folded[vids]]
+    v_ribbon = pattern.vertices_ribbon[vids]
+    v_folded = pattern.vertices_folded[vids]
     # --- edges ----------------------------------------------------------------------------
-    eids = np.flatnonzero(np.isin(top.edge_ribbon, ribbons))
-    edges = remap[pattern.edges[eids]]
-    assignment = [str(s) for s in top.edge_assignment[eids]]
+    eids = np.flatnonzero(np.isin(top.edges_ribbon, ribbons))
+    edges = remap[pattern.edges_vertices[eids]]
+    assignment = [str(s) for s in top.edges_assignment[eids]]
     angles = _edge_fold_angles_deg(pattern, zz)[eids]
-    kinds = [EDGE_KINDS[int(c)] for c in top.edge_kind[eids]]
-    e_ribbon = top.edge_ribbon[eids]
+    kinds = [EDGE_KINDS[int(c)] for c in top.edges_kind[eids]]
+    e_ribbon = top.edges_ribbon[eids]
     topo_id = eids.copy()
     # --- faces ----------------------------------------------------------------------------
-    fids = np.flatnonzero(np.isin(top.face_ribbon, ribbons))
+    fids = np.flatnonzero(np.isin(top.faces_ribbon, ribbons))
     faces = remap[pattern.faces_ccw()[fids]].tolist()
-    f_ribbon = top.face_ribbon[fids].tolist()
-    f_index = top.face_index[fids].tolist()
+    f_ribbon = top.faces_ribbon[fids].tolist()
+    f_index = top.faces_index[fids].tolist()
     f_layer = fids.tolist()
 
     if tabs is not None and tabs.ribbon.size:

@@ -54,9 +54,9 @@ def triangulate(faces: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np
 
 def to_trimesh(folded: FoldedSpring, index: int = 0) -> trimesh.Trimesh:
     """A triangulated :class:`trimesh.Trimesh` of the spring at ``folded.z[index]``, coloured by ribbon."""
-    tris, owner = triangulate(np.asarray(folded.topology.faces))
-    colors = ribbon_colors(folded.design.k)[folded.topology.face_ribbon[owner]]
-    return trimesh.Trimesh(vertices=folded.vertices[index], faces=tris, face_colors=colors, process=False)
+    tris, owner = triangulate(np.asarray(folded.topology.faces_vertices))
+    colors = ribbon_colors(folded.design.k)[folded.topology.faces_ribbon[owner]]
+    return trimesh.Trimesh(vertices=folded.vertices_coords[index], faces=tris, face_colors=colors, process=False)
 
 
 def _obj(folded: FoldedSpring, index: int) -> bytes:
@@ -65,11 +65,11 @@ def _obj(folded: FoldedSpring, index: int) -> bytes:
         f"# origami-spring {d.name} r0={d.r0_mm:.6g} mm side={d.side_mm:.6g} mm cells={d.cells} "
         f"z={folded.z[index]:.6g}; units mm; one polygon face per facet",
     ]
-    lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in folded.vertices[index]]
+    lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in folded.vertices_coords[index]]
     top = folded.topology
     for ribbon in range(d.k):
         lines.append(f"g ribbon_{ribbon}")
-        for face in top.faces[top.face_ribbon == ribbon]:
+        for face in top.faces_vertices[top.faces_ribbon == ribbon]:
             lines.append("f " + " ".join(str(int(v) + 1) for v in face))
     return ("\n".join(lines) + "\n").encode()
 
@@ -84,13 +84,13 @@ def ribbon_scene(folded: FoldedSpring, index: int = 0) -> trimesh.Scene:
     colors = ribbon_colors(folded.design.k)
     scene = trimesh.Scene()
     for ribbon in range(folded.design.k):
-        tris, _ = triangulate(np.asarray(top.faces[top.face_ribbon == ribbon]))
+        tris, _ = triangulate(np.asarray(top.faces_vertices[top.faces_ribbon == ribbon]))
         used = np.unique(tris)
         remap = np.full(top.n_vertices, -1, dtype=np.int64)
         remap[used] = np.arange(used.size)
         material = PBRMaterial(name=f"ribbon_{ribbon}", baseColorFactor=colors[ribbon], doubleSided=True)
         mesh = trimesh.Trimesh(
-            vertices=folded.vertices[index][used],
+            vertices=folded.vertices_coords[index][used],
             faces=remap[tris],
             visual=TextureVisuals(material=material),
             process=False,

@@ -171,17 +171,17 @@ def glue_tabs(pattern: FlatPattern, depth_mm: float) -> GlueTabs:
     top = pattern.topology
     k = pattern.design.k
     ribbons = np.arange(1, k, dtype=np.int64)
-    edges = top.face_edges[ribbons, 0]  # facet t = i is polygon 0 of ribbon i; its edge 0 is free
+    edges = top.faces_edges[ribbons, 0]  # facet t = i is polygon 0 of ribbon i; its edge 0 is free
     flat_pairs = np.empty((ribbons.size, 2), dtype=np.int64)
     corners = np.empty((ribbons.size, 4, 2))
     offsets = np.array([[depth_mm, depth_mm], [a - depth_mm, depth_mm]])
     for n, (i, e) in enumerate(zip(ribbons, edges, strict=True)):
         loop = pattern.outline(int(i))
-        u, v = (int(x) for x in pattern.edges[e])
+        u, v = (int(x) for x in pattern.edges_vertices[e])
         nxt = np.roll(loop, -1)
         hit = np.flatnonzero(((loop == u) & (nxt == v)) | ((loop == v) & (nxt == u)))
         p_id, q_id = int(loop[hit[0]]), int(nxt[hit[0]])
-        p, q = pattern.vertices_mm[p_id], pattern.vertices_mm[q_id]
+        p, q = pattern.vertices_coords[p_id], pattern.vertices_coords[q_id]
         d = (q - p) / np.linalg.norm(q - p)
         out = np.array([d[1], -d[0]])  # right of P->Q: outside a counter-clockwise loop
         flat_pairs[n] = (p_id, q_id)
@@ -200,7 +200,7 @@ def glue_tabs(pattern: FlatPattern, depth_mm: float) -> GlueTabs:
 
 def _outline_with_tab(pattern: FlatPattern, ribbon: int, tabs: GlueTabs | None) -> FloatArray:
     loop = pattern.outline(ribbon)
-    pts = pattern.vertices_mm[loop]
+    pts = pattern.vertices_coords[loop]
     if tabs is None or ribbon not in tabs.ribbon:
         return pts
     n = int(np.flatnonzero(tabs.ribbon == ribbon)[0])
@@ -225,8 +225,8 @@ def pattern_sheet(pattern: FlatPattern, *, ribbon: int | None = None, glue_tab_m
     design, top = pattern.design, pattern.topology
     tabs = None if glue_tab_mm is None else glue_tabs(pattern, glue_tab_mm)
 
-    selected = np.isin(top.edge_ribbon, ribbons)
-    kinds, assign = top.edge_kind, top.edge_assignment
+    selected = np.isin(top.edges_ribbon, ribbons)
+    kinds, assign = top.edges_kind, top.edges_assignment
     crease_ids = np.flatnonzero(selected & (kinds != FREE))
     cls = np.where(
         kinds[crease_ids] == PRIMARY,
@@ -234,13 +234,13 @@ def pattern_sheet(pattern: FlatPattern, *, ribbon: int | None = None, glue_tab_m
         np.where(assign[crease_ids] == "M", SECONDARY_MOUNTAIN, SECONDARY_VALLEY),
     )
     assert np.all((kinds[crease_ids] == PRIMARY) | (kinds[crease_ids] == SECONDARY))
-    segs = pattern.vertices_mm[pattern.edges[crease_ids]]
+    segs = pattern.vertices_coords[pattern.edges_vertices[crease_ids]]
     if tabs is not None:
         keep = np.isin(tabs.ribbon, ribbons)
         tab_edges = tabs.edge[keep]
         crease_ids = np.r_[crease_ids, tab_edges]
         cls = np.r_[cls, np.full(tab_edges.size, GLUE_FOLD)]
-        segs = np.concatenate([segs, pattern.vertices_mm[pattern.edges[tab_edges]]])
+        segs = np.concatenate([segs, pattern.vertices_coords[pattern.edges_vertices[tab_edges]]])
     outlines = tuple(_outline_with_tab(pattern, int(i), tabs) for i in ribbons)
 
     labels: list[Label] = []

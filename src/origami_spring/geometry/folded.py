@@ -37,26 +37,27 @@ class FoldedSpring:
     design : Design
     topology : Topology
     kinematics : Kinematics, arrays of shape (m,)
-    vertices : (m, V, 3) float, mm; axis along +z, bottom lattice vertex H_0 at (r, 0, 0).
+    vertices_coords : (m, V, 3) float, mm (FOLD's name, one frame per z~); axis along +z, bottom
+        lattice vertex H_0 at (r, 0, 0).
     """
 
     design: Design
     topology: Topology
     kinematics: Kinematics
-    vertices: FloatArray
+    vertices_coords: FloatArray
 
     @property
     def z(self) -> FloatArray:
         return self.kinematics.z
 
-    def facet_vertices(self, i: int = 0) -> FloatArray:
+    def faces_coords(self, i: int = 0) -> FloatArray:
         """(F, 2k, 3) float, mm: each facet's vertices at the i-th extension."""
-        return self.vertices[i][self.topology.faces]
+        return self.vertices_coords[i][self.topology.faces_vertices]
 
     def edge_lengths(self) -> FloatArray:
         """(m, E) float, mm: length of every edge (= a for polygon edges)."""
-        e = self.topology.edges
-        return np.asarray(np.linalg.norm(self.vertices[:, e[:, 1]] - self.vertices[:, e[:, 0]], axis=-1))
+        e = self.topology.edges_vertices
+        return np.asarray(np.linalg.norm(self.vertices_coords[:, e[:, 1]] - self.vertices_coords[:, e[:, 0]], axis=-1))
 
 
 def _vertices(top: Topology, a: float, z: NDArray[Any]) -> NDArray[Any]:
@@ -65,8 +66,8 @@ def _vertices(top: Topology, a: float, z: NDArray[Any]) -> NDArray[Any]:
     alpha, beta, r_over_a = arc_angles(k, z)
     r = a * r_over_a
     sp = sin_phi_prime(k, z)
-    s = np.where(top.vertex_kind == 0, top.vertex_lattice_index, top.vertex_facet)
-    j = top.vertex_step
+    s = np.where(top.vertices_kind == 0, top.vertices_lattice_index, top.vertices_face)
+    j = top.vertices_step
     ang = s[None, :] * beta[:, None] - j[None, :] * alpha[:, None]
     height = a * (s[None, :] * sp[:, None] + j[None, :] * np.asarray(z)[:, None])
     return np.stack([r[:, None] * np.cos(ang), r[:, None] * np.sin(ang), height], axis=-1)
@@ -83,7 +84,7 @@ def fold(design: Design, z: ArrayLike) -> FoldedSpring:
     zz = check_z(z)
     top = topology(design)
     verts = np.asarray(_vertices(top, design.side_mm, zz), dtype=np.float64)
-    return FoldedSpring(design=design, topology=top, kinematics=kinematics(design, zz), vertices=verts)
+    return FoldedSpring(design=design, topology=top, kinematics=kinematics(design, zz), vertices_coords=verts)
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,8 @@
 """The flat crease pattern: each ribbon as a chain of 2n regular 2k-gons, at true scale (mm).
 
 Facet and edge ids are those of :class:`~origami_spring.geometry.topology.Topology`, so a crease can be
-followed from the sheet to the folded spring: ``FlatPattern.edges[e]`` and
-``Topology.edges[e]`` are the same crease, and ``vertex_folded`` maps every flat vertex to the
+followed from the sheet to the folded spring: ``FlatPattern.edges_vertices[e]`` and
+``Topology.edges_vertices[e]`` are the same crease, and ``vertices_folded`` maps every flat vertex to the
 folded vertex it becomes.
 
 Layout: ribbon i runs along +x with polygon 0 (the base, layer t = i of the folded spring) at the
@@ -50,47 +50,47 @@ class FlatPattern:
     ----------
     design : Design
     topology : Topology (ids shared with the folded model)
-    vertices_mm : (Vf, 2) float, mm, laid out as described in the module docstring.
-    vertex_ribbon : (Vf,) int.
-    vertex_folded : (Vf,) int, id of the folded vertex this flat vertex becomes.
-    faces : (F, 2k) int, flat vertex ids in the folded facet's order (odd polygons clockwise).
-    edges : (E, 2) int, flat vertex ids; edge e is topology edge e.
+    vertices_coords : (Vf, 2) float, mm, laid out as described in the module docstring.
+    vertices_ribbon : (Vf,) int.
+    vertices_folded : (Vf,) int, id of the folded vertex this flat vertex becomes.
+    faces_vertices : (F, 2k) int, flat vertex ids in the folded facet's order (odd polygons clockwise).
+    edges_vertices : (E, 2) int, flat vertex ids; edge e is topology edge e.
     ribbon_bounds_mm : (k, 4) float, xmin, ymin, xmax, ymax of each ribbon.
     gap_mm : float, spacing between ribbons.
     """
 
     design: Design
     topology: Topology
-    vertices_mm: FloatArray
-    vertex_ribbon: IntArray
-    vertex_folded: IntArray
-    faces: IntArray
-    edges: IntArray
+    vertices_coords: FloatArray
+    vertices_ribbon: IntArray
+    vertices_folded: IntArray
+    faces_vertices: IntArray
+    edges_vertices: IntArray
     ribbon_bounds_mm: FloatArray
     gap_mm: float
 
     def faces_ccw(self) -> IntArray:
         """(F, 2k) int: faces with every polygon counter-clockwise in the sheet."""
-        out = self.faces.copy()
-        odd = self.topology.face_index % 2 == 1
+        out = self.faces_vertices.copy()
+        odd = self.topology.faces_index % 2 == 1
         out[odd] = out[odd, ::-1]
         return out
 
     def ribbon_vertices(self, ribbon: int) -> IntArray:
         """Flat vertex ids of one ribbon."""
         self._check_ribbon(ribbon)
-        return np.flatnonzero(self.vertex_ribbon == ribbon)
+        return np.flatnonzero(self.vertices_ribbon == ribbon)
 
     def ribbon_edges(self, ribbon: int) -> IntArray:
         """Edge ids of one ribbon."""
         self._check_ribbon(ribbon)
-        return np.flatnonzero(self.topology.edge_ribbon == ribbon)
+        return np.flatnonzero(self.topology.edges_ribbon == ribbon)
 
     def outline(self, ribbon: int) -> IntArray:
         """Flat vertex ids of the ribbon's cut outline, one closed loop, counter-clockwise."""
         e = self.ribbon_edges(ribbon)
-        e = e[self.topology.edge_kind[e] == FREE]
-        seg = self.edges[e]
+        e = e[self.topology.edges_kind[e] == FREE]
+        seg = self.edges_vertices[e]
         adj: dict[int, list[int]] = {}
         for u, v in seg:
             adj.setdefault(int(u), []).append(int(v))
@@ -106,7 +106,7 @@ class FlatPattern:
             loop.append(step)
             prev, cur = cur, step
         ids = np.asarray(loop, dtype=np.int64)
-        p = self.vertices_mm[ids]
+        p = self.vertices_coords[ids]
         area2 = np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1])
         return ids if area2 > 0 else ids[::-1]
 
@@ -131,22 +131,22 @@ def flat_pattern(design: Design, *, gap_mm: float = 5.0) -> FlatPattern:
     base = regular_polygon(k, design.side_mm)
     h = design.apothem_mm
     height = 2.0 * float(np.max(np.abs(base[:, 1])))
-    j = top.face_index
+    j = top.faces_index
     pts = np.empty((top.n_faces, 2 * k, 2))
     pts[:, :, 0] = 2.0 * h * j[:, None] + base[None, :, 0]
     sign = np.where(j % 2 == 0, 1.0, -1.0)
     pts[:, :, 1] = sign[:, None] * base[None, :, 1]
     # shift so each ribbon starts at x = 0, y = ribbon * (height + gap)
     pts[:, :, 0] += h
-    pts[:, :, 1] += height / 2 + (top.face_ribbon * (height + gap_mm))[:, None]
-    key = top.face_ribbon[:, None] * top.n_vertices + top.faces
+    pts[:, :, 1] += height / 2 + (top.faces_ribbon * (height + gap_mm))[:, None]
+    key = top.faces_ribbon[:, None] * top.n_vertices + top.faces_vertices
     uniq, inverse = np.unique(key.ravel(), return_inverse=True)
-    faces = inverse.reshape(top.faces.shape).astype(np.int64)
+    faces = inverse.reshape(top.faces_vertices.shape).astype(np.int64)
     verts = np.zeros((uniq.size, 2))
     verts[faces.ravel()] = pts.reshape(-1, 2)
     vertex_ribbon = (uniq // top.n_vertices).astype(np.int64)
     vertex_folded = (uniq % top.n_vertices).astype(np.int64)
-    edge_keys = top.edge_ribbon[:, None] * top.n_vertices + top.edges
+    edge_keys = top.edges_ribbon[:, None] * top.n_vertices + top.edges_vertices
     edges = np.searchsorted(uniq, edge_keys).astype(np.int64)
     bounds = np.array(
         [[*verts[vertex_ribbon == i].min(axis=0), *verts[vertex_ribbon == i].max(axis=0)] for i in range(k)]
@@ -154,11 +154,11 @@ def flat_pattern(design: Design, *, gap_mm: float = 5.0) -> FlatPattern:
     return FlatPattern(
         design=design,
         topology=top,
-        vertices_mm=verts,
-        vertex_ribbon=vertex_ribbon,
-        vertex_folded=vertex_folded,
-        faces=faces,
-        edges=edges,
+        vertices_coords=verts,
+        vertices_ribbon=vertex_ribbon,
+        vertices_folded=vertex_folded,
+        faces_vertices=faces,
+        edges_vertices=edges,
         ribbon_bounds_mm=bounds,
         gap_mm=float(gap_mm),
     )

@@ -36,7 +36,7 @@ __all__ = ["EDGE_KINDS", "FREE", "LARGE_PITCH", "LATTICE", "PRIMARY", "SECONDARY
 
 IntArray = NDArray[np.int64]
 
-#: Edge kind codes (``Topology.edge_kind``) and their names.
+#: Edge kind codes (``Topology.edges_kind``) and their names.
 FREE, PRIMARY, SECONDARY = 0, 1, 2
 EDGE_KINDS: tuple[str, str, str] = ("free", "primary", "secondary")
 #: Vertex kind codes (``Topology.vertex_kind``).
@@ -51,24 +51,24 @@ class Topology:
     ----------
     k, cells, rigidized : the design's.
     n_lattice : int, number of small-pitch lattice vertices H_s (2kn + k + 1).
-    vertex_kind : (V,) int, LATTICE or LARGE_PITCH.
-    vertex_lattice_index : (V,) int, s for H_s, -1 for large-pitch vertices.
-    vertex_facet : (V,) int, owning facet of a large-pitch vertex, -1 for lattice vertices.
-    vertex_step : (V,) int, j of L_{t,j} (large-pitch steps from H_t), 0 for lattice vertices.
-    faces : (F, 2k) int, vertex ids of each facet, counter-clockwise seen from +z; F = 2kn.
-    face_ribbon : (F,) int, ribbon of each facet (t mod k).
-    face_index : (F,) int, position j of the facet along its ribbon (t // k).
-    face_edges : (F, 2k) int, edge id of polygon edge m (w_m, w_{m+1}) of each facet.
-    face_secondary : (F,) int, edge id of the facet's secondary crease, -1 for IOS.
-    edges : (E, 2) int, vertex ids; one row per ribbon edge (a lattice segment that is the crease
+    vertices_kind : (V,) int, LATTICE or LARGE_PITCH.
+    vertices_lattice_index : (V,) int, s for H_s, -1 for large-pitch vertices.
+    vertices_face : (V,) int, owning facet of a large-pitch vertex, -1 for lattice vertices.
+    vertices_step : (V,) int, j of L_{t,j} (large-pitch steps from H_t), 0 for lattice vertices.
+    faces_vertices : (F, 2k) int, vertex ids of each facet, counter-clockwise seen from +z; F = 2kn.
+    faces_ribbon : (F,) int, ribbon of each facet (t mod k).
+    faces_index : (F,) int, position j of the facet along its ribbon (t // k).
+    faces_edges : (F, 2k) int, edge id of polygon edge m (w_m, w_{m+1}) of each facet.
+    faces_secondary : (F,) int, edge id of the facet's secondary crease, -1 for IOS.
+    edges_vertices : (E, 2) int, vertex ids; one row per ribbon edge (a lattice segment that is the crease
         of one ribbon is also a free edge of the k-1 facets of other ribbons between, so it appears
         once per ribbon that has it).
-    edge_kind : (E,) int, FREE, PRIMARY or SECONDARY.
-    edge_assignment : (E,) str, "M", "V" (creases) or "B" (free edges, the cut outline).
-    edge_ribbon : (E,) int.
-    edge_faces : (E, 2) int, the facets on either side (second -1 for free edges; both the same
+    edges_kind : (E,) int, FREE, PRIMARY or SECONDARY.
+    edges_assignment : (E,) str, "M", "V" (creases) or "B" (free edges, the cut outline).
+    edges_ribbon : (E,) int.
+    edges_faces : (E, 2) int, the facets on either side (second -1 for free edges; both the same
         facet for a secondary crease).
-    edge_index : (E,) int, for a primary crease the j of "after polygon j", for a secondary crease
+    edges_index : (E,) int, for a primary crease the j of "after polygon j", for a secondary crease
         the polygon j, -1 for free edges.
     """
 
@@ -76,37 +76,37 @@ class Topology:
     cells: int
     rigidized: bool
     n_lattice: int
-    vertex_kind: IntArray
-    vertex_lattice_index: IntArray
-    vertex_facet: IntArray
-    vertex_step: IntArray
-    faces: IntArray
-    face_ribbon: IntArray
-    face_index: IntArray
-    face_edges: IntArray
-    face_secondary: IntArray
-    edges: IntArray
-    edge_kind: IntArray
-    edge_assignment: NDArray[np.str_]
-    edge_ribbon: IntArray
-    edge_faces: IntArray
-    edge_index: IntArray
+    vertices_kind: IntArray
+    vertices_lattice_index: IntArray
+    vertices_face: IntArray
+    vertices_step: IntArray
+    faces_vertices: IntArray
+    faces_ribbon: IntArray
+    faces_index: IntArray
+    faces_edges: IntArray
+    faces_secondary: IntArray
+    edges_vertices: IntArray
+    edges_kind: IntArray
+    edges_assignment: NDArray[np.str_]
+    edges_ribbon: IntArray
+    edges_faces: IntArray
+    edges_index: IntArray
 
     @property
     def n_vertices(self) -> int:
-        return int(self.vertex_kind.shape[0])
+        return int(self.vertices_kind.shape[0])
 
     @property
     def n_faces(self) -> int:
-        return int(self.faces.shape[0])
+        return int(self.faces_vertices.shape[0])
 
     @property
     def n_edges(self) -> int:
-        return int(self.edges.shape[0])
+        return int(self.edges_vertices.shape[0])
 
     def edges_of(self, kind: int) -> IntArray:
         """Ids of the edges of one kind (FREE, PRIMARY, SECONDARY)."""
-        return np.flatnonzero(self.edge_kind == kind)
+        return np.flatnonzero(self.edges_kind == kind)
 
 
 def topology(design: Design) -> Topology:
@@ -175,21 +175,21 @@ def _topology(k: int, cells: int, rigidized: bool) -> Topology:
         cells=cells,
         rigidized=rigidized,
         n_lattice=n_lat,
-        vertex_kind=vertex_kind,
-        vertex_lattice_index=vertex_lattice_index,
-        vertex_facet=vertex_facet,
-        vertex_step=vertex_step,
-        faces=faces,
-        face_ribbon=t % k,
-        face_index=t // k,
-        face_edges=face_edges,
-        face_secondary=face_secondary,
-        edges=np.asarray(edges, dtype=np.int64),
-        edge_kind=np.asarray(kinds, dtype=np.int64),
-        edge_assignment=np.asarray(assign, dtype="<U1"),
-        edge_ribbon=np.asarray(ribbon_of, dtype=np.int64),
-        edge_faces=np.asarray(efaces, dtype=np.int64),
-        edge_index=np.asarray(eindex, dtype=np.int64),
+        vertices_kind=vertex_kind,
+        vertices_lattice_index=vertex_lattice_index,
+        vertices_face=vertex_facet,
+        vertices_step=vertex_step,
+        faces_vertices=faces,
+        faces_ribbon=t % k,
+        faces_index=t // k,
+        faces_edges=face_edges,
+        faces_secondary=face_secondary,
+        edges_vertices=np.asarray(edges, dtype=np.int64),
+        edges_kind=np.asarray(kinds, dtype=np.int64),
+        edges_assignment=np.asarray(assign, dtype="<U1"),
+        edges_ribbon=np.asarray(ribbon_of, dtype=np.int64),
+        edges_faces=np.asarray(efaces, dtype=np.int64),
+        edges_index=np.asarray(eindex, dtype=np.int64),
     )
     for value in vars(topo).values():
         if isinstance(value, np.ndarray):

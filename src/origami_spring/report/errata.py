@@ -26,7 +26,7 @@ __all__ = ["errata_table", "facet_flatness_deviation"]
 def facet_flatness_deviation(design: Design, z: float) -> float:
     """Largest |distance between two vertices of a facet - same distance in the flat polygon| / a (ERRATA 7)."""
     f = fold(design, z)
-    w = f.facet_vertices(0)  # (F, 2k, 3)
+    w = f.faces_coords(0)  # (F, 2k, 3)
     n = w.shape[1]
     i, j = np.triu_indices(n, 1)
     d = np.linalg.norm(w[:, i] - w[:, j], axis=-1)

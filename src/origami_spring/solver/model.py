@@ -244,49 +244,49 @@ def build_model(
     pat = flat_pattern(design)
     top = pat.topology
     k = design.k
-    folded = fold(design, z_start).vertices[0]  # (V, 3)
+    folded = fold(design, z_start).vertices_coords[0]  # (V, 3)
     nf = top.n_faces
-    vf = pat.vertices_mm.shape[0]
+    vf = pat.vertices_coords.shape[0]
 
     # flat vertex -> node id
     if tie == "vertices":
-        flat_to_node = pat.vertex_folded.copy()
+        flat_to_node = pat.vertices_folded.copy()
         n_vertex_nodes = top.n_vertices
         node_folded = np.arange(top.n_vertices)
     else:
         lookup: dict[tuple[int, int], int] = {}
         for f in range(nf):
-            for flat_id, fold_id in zip(pat.faces[f], top.faces[f], strict=True):
-                lookup[(int(top.face_ribbon[f]), int(fold_id))] = int(flat_id)
+            for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
+                lookup[(int(top.faces_ribbon[f]), int(fold_id))] = int(flat_id)
         pairs: list[tuple[int, int]] = []
         for e in top.edges_of(PRIMARY):
-            f, g = (int(v) for v in top.edge_faces[e])
-            r = int(top.edge_ribbon[e])
+            f, g = (int(v) for v in top.edges_faces[e])
+            r = int(top.edges_ribbon[e])
             for t in range(f + 1, g):
-                for p in top.edges[e]:
-                    pairs.append((lookup[(r, int(p))], lookup[(int(top.face_ribbon[t]), int(p))]))
+                for p in top.edges_vertices[e]:
+                    pairs.append((lookup[(r, int(p))], lookup[(int(top.faces_ribbon[t]), int(p))]))
         roots = _union_find_roots(vf, pairs)
         uniq, flat_to_node = np.unique(roots, return_inverse=True)
         n_vertex_nodes = int(uniq.size)
-        node_folded = pat.vertex_folded[uniq]
+        node_folded = pat.vertices_folded[uniq]
     flat_to_node = np.asarray(flat_to_node, dtype=np.int64)
     centre = n_vertex_nodes + np.arange(nf, dtype=np.int64)
-    facet_nodes = flat_to_node[pat.faces]  # (F, 2k)
+    facet_nodes = flat_to_node[pat.faces_vertices]  # (F, 2k)
     x0 = np.empty((n_vertex_nodes + nf, 3))
     x0[:n_vertex_nodes] = folded[node_folded]
     x0[n_vertex_nodes:] = x0[facet_nodes].mean(axis=1)
 
     # flat geometry (2D) of every node of every facet, for rest lengths
-    flat_xy = pat.vertices_mm[pat.faces]  # (F, 2k, 2)
+    flat_xy = pat.vertices_coords[pat.faces_vertices]  # (F, 2k, 2)
     flat_c = flat_xy.mean(axis=1)  # (F, 2)
 
     # --- bars ----------------------------------------------------------------------------
     tri_area = 0.5 * design.side_mm * design.apothem_mm  # each fan triangle of a regular 2k-gon
-    poly_edges = np.flatnonzero(top.edge_kind != SECONDARY)
-    e_nodes = flat_to_node[pat.edges[poly_edges]]
-    e_xy = pat.vertices_mm[pat.edges[poly_edges]]
+    poly_edges = np.flatnonzero(top.edges_kind != SECONDARY)
+    e_nodes = flat_to_node[pat.edges_vertices[poly_edges]]
+    e_xy = pat.vertices_coords[pat.edges_vertices[poly_edges]]
     e_len = np.linalg.norm(e_xy[:, 1] - e_xy[:, 0], axis=1)
-    e_tris = np.where(top.edge_kind[poly_edges] == PRIMARY, 2.0, 1.0)
+    e_tris = np.where(top.edges_kind[poly_edges] == PRIMARY, 2.0, 1.0)
     fan_nodes = np.stack([np.repeat(centre, 2 * k), facet_nodes.ravel()], axis=1)
     fan_len = np.linalg.norm(flat_xy - flat_c[:, None, :], axis=-1).ravel()
     bar_nodes = np.concatenate([e_nodes, fan_nodes]).astype(np.int64)
@@ -294,15 +294,21 @@ def build_model(
     n_tris = np.concatenate([e_tris, np.full(fan_len.size, 2.0)])
     ea = stiff.membrane_N_per_mm * n_tris * tri_area / rest
     bar_kind = np.r_[np.zeros(e_len.size), np.ones(fan_len.size)].astype(np.int64)
-    bar_facet = np.r_[top.edge_faces[poly_edges, 0], np.repeat(np.arange(nf), 2 * k)].astype(np.int64)
+    bar_facet = np.r_[top.edges_faces[poly_edges, 0], np.repeat(np.arange(nf), 2 * k)].astype(np.int64)
     bars = BarSet(nodes=bar_nodes, rest_length_mm=rest, ea_N=ea)
     lat_len = np.linalg.norm(x0[bar_nodes[:, 1]] - x0[bar_nodes[:, 0]], axis=1)
 
     # --- hinges --------------------------------------------------------------------------
     prim = top.edges_of(PRIMARY)
-    pf = top.edge_faces[prim]
+    pf = top.edges_faces[prim]
     h_prim = np.stack(
-        [centre[pf[:, 0]], flat_to_node[pat.edges[prim, 0]], flat_to_node[pat.edges[prim, 1]], centre[pf[:, 1]]], axis=1
+        [
+            centre[pf[:, 0]],
+            flat_to_node[pat.edges_vertices[prim, 0]],
+            flat_to_node[pat.edges_vertices[prim, 1]],
+            centre[pf[:, 1]],
+        ],
+        axis=1,
     )
     m = np.arange(2 * k)
     h_fan = np.stack(

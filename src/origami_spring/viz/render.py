@@ -56,7 +56,7 @@ class Bounds:
 
 def spring_bounds(folded: FoldedSpring) -> Bounds:
     """Box containing the spring at every z~ of ``folded`` (fixed axes for animations)."""
-    v = folded.vertices.reshape(-1, 3)
+    v = folded.vertices_coords.reshape(-1, 3)
     r = float(np.max(np.hypot(v[:, 0], v[:, 1])))
     return Bounds(lower=np.array([-r, -r, float(v[:, 2].min())]), upper=np.array([r, r, float(v[:, 2].max())]))
 
@@ -81,16 +81,16 @@ def draw_spring(
     """Draw the spring at ``folded.z[index]`` on a 3D axes, equal scale on x, y, z (mm)."""
     _check_views([view])
     top = folded.topology
-    xyz = folded.vertices[index]
+    xyz = folded.vertices_coords[index]
     colors = ribbon_colors(folded.design.k).astype(float) / 255.0
-    polys = xyz[top.faces]
+    polys = xyz[top.faces_vertices]
     # mplot3d sorts collections as wholes; faces first, then every line on top (all creases shown)
     ax.computed_zorder = False
     ax.add_collection3d(
-        Poly3DCollection(list(polys), facecolors=colors[top.face_ribbon], edgecolors="none", alpha=alpha, zorder=1)
+        Poly3DCollection(list(polys), facecolors=colors[top.faces_ribbon], edgecolors="none", alpha=alpha, zorder=1)
     )
-    seg = xyz[top.edges]
-    kind, assign = top.edge_kind, top.edge_assignment
+    seg = xyz[top.edges_vertices]
+    kind, assign = top.edges_kind, top.edges_assignment
     free = kind == FREE
     ax.add_collection3d(Line3DCollection(list(seg[free]), colors="0.15", linewidths=0.35, zorder=2))
     for k_code, style, width in ((PRIMARY, "solid", 1.1), (SECONDARY, "dashed", 0.8)):

@@ -1,4 +1,5 @@
-"""Fabrication and picture commands: ``pattern``, ``render``, ``animate`` and ``plot``."""
+"""Fabrication and picture commands: ``mesh``, ``pattern``, ``instructions``, ``inspect``, ``render``, ``animate``,
+``plot``."""
 
 from __future__ import annotations
 
@@ -32,6 +33,48 @@ def _views(text: str) -> list[str]:
         if v not in VIEWS:
             raise invalid("--views", text, "comma-separated names from " + ", ".join(VIEWS))
     return views
+
+
+@app.command()
+def mesh(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    output: Path = typer.Option(
+        ..., "-o", "--output", help="Output file: .obj .stl .glb .gltf .ply (surface); .stl .3mf .glb with --thickness."
+    ),
+    weld: str = typer.Option(
+        "ribbon",
+        "--weld",
+        help="Vertex sharing: ribbon (shared within a ribbon: manifold strips), none (per facet), "
+        "all (shared between ribbons: not manifold).",
+    ),
+    thickness: float | None = typer.Option(
+        None, "--thickness", help="Printable solid: plate thickness, mm (each facet half a closed mitred plate)."
+    ),
+    gap: float | None = typer.Option(None, "--gap", help="With --thickness: clearance at creases, mm (default 0.2)."),
+) -> None:
+    """3D mesh of the folded spring (format from the suffix), or a printable solid with --thickness."""
+    from origami_spring.export.mesh import MESH_FORMATS, check_weld, write_mesh
+    from origami_spring.export.solid import DEFAULT_GAP_MM, SOLID_FORMATS, write_solid
+    from origami_spring.geometry.folded import fold
+
+    design = design_from_options(type_name, r0, side, cells)
+    zz = parse_z(z)
+    check_weld(weld)
+    if thickness is None:
+        if gap is not None:
+            raise invalid("--gap", gap, "only together with --thickness")
+        check_output_path(output, tuple(MESH_FORMATS))
+        write_mesh(fold(design, zz), output, weld=weld)
+    else:
+        if weld != "ribbon":
+            raise invalid("--weld", weld, "ribbon (the default) with --thickness: plates are separate bodies")
+        check_output_path(output, tuple(SOLID_FORMATS))
+        write_solid(fold(design, zz), output, thickness_mm=thickness, gap_mm=DEFAULT_GAP_MM if gap is None else gap)
+    typer.echo(f"wrote {output}", err=True)
 
 
 @app.command()

@@ -21,8 +21,6 @@ from origami_spring.cli.app import (
     parse_z,
     parse_z_range,
 )
-from origami_spring.export.mesh import MESH_FORMATS, write_mesh
-from origami_spring.geometry.folded import fold
 from origami_spring.geometry.records import curve_columns, shape_record
 from origami_spring.io import atomic_write_text, check_output_path
 from origami_spring.viz.plots import plot_quantities
@@ -88,23 +86,6 @@ def curve(
     else:
         atomic_write_text(csv_path, text)
         typer.echo(f"wrote {csv_path} ({len(zs)} rows)", err=True)
-
-
-@app.command()
-def mesh(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
-    output: Path = typer.Option(..., "-o", "--output", help="Output file: " + ", ".join(MESH_FORMATS)),
-) -> None:
-    """3D mesh of the folded spring (format from the suffix)."""
-    design = design_from_options(type_name, r0, side, cells)
-    zz = parse_z(z)
-    check_output_path(output, tuple(MESH_FORMATS))
-    write_mesh(fold(design, zz), output)
-    typer.echo(f"wrote {output}", err=True)
 
 
 @app.command()

@@ -1,27 +1,73 @@
 """3D mesh export of the folded spring: OBJ (polygon facets kept whole), STL, GLB/glTF, PLY.
 
-Format dispatch goes through one table, ``MESH_FORMATS`` (trimesh ``_mesh_exporters`` style).
-Triangulated formats split each facet into a fan from its first vertex; GLB and PLY carry a colour
-per ribbon (glTF/GLB: one mesh and material per ribbon). Every file is written atomically.
+Winding: every facet is oriented as in the flat pattern (counter-clockwise seen from the printed
+side, :meth:`~origami_spring.geometry.pattern.FlatPattern.faces_ccw`), so within a ribbon the two
+facets at a crease traverse it in opposite directions and every normal points out of the printed
+side. (The topology lists facets counter-clockwise seen from +z; the odd facets of a ribbon are
+mirrored in the sheet, so their order is reversed here, keeping w_0 first so the fan keeps the RIOS
+diagonal w_0 w_k as a triangle edge.)
+
+Vertex sharing (``weld``, :data:`WELDS`):
+
+* ``"ribbon"`` (default): one vertex per vertex of the flat sheet: shared by the facets of one
+  ribbon, duplicated between ribbons. Each ribbon is an orientable two-manifold strip with boundary;
+  mesh tools (slicers, repair tools) accept it.
+* ``"none"``: every facet has its own vertices (flat shading; no edge is shared).
+* ``"all"``: one vertex per lattice vertex of the topology, shared by the k+1 facets of different
+  ribbons that meet there. Not two-manifold (an edge where ribbons meet carries more than two
+  faces); for analysis only.
+
+Parts: GLB/glTF hold one mesh and material per ribbon (``ribbon_<i>``); OBJ one ``o ribbon_<i>``
+object per ribbon; STL and PLY one mesh whose triangles are grouped by ribbon in ribbon order
+(``ribbon_triangle_counts`` tells where each ribbon starts). Triangulated formats split each facet
+into a fan from w_0; degenerate triangles (area below ``DEGENERATE_AREA_FRACTION a^2``) are never
+written (a fan of a facet of the folded spring has none; the check raises if one appears). Format
+dispatch goes through one table, ``MESH_FORMATS`` (trimesh ``_mesh_exporters`` style); every file
+is written atomically. trimesh is imported inside the functions that need it.
 """
 
 from __future__ import annotations
 
 import io as _io
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
-import trimesh.exchange.gltf
 from numpy.typing import NDArray
-from trimesh.visual import TextureVisuals
-from trimesh.visual.material import PBRMaterial
 
+from origami_spring.errors import invalid
 from origami_spring.geometry.folded import FoldedSpring
+from origami_spring.geometry.pattern import flat_pattern
 from origami_spring.io import atomic_write_bytes, check_output_path
 
-__all__ = ["MESH_FORMATS", "ribbon_colors", "ribbon_scene", "to_trimesh", "triangulate", "write_mesh"]
+if TYPE_CHECKING:
+    import trimesh
+
+__all__ = [
+    "DEGENERATE_AREA_FRACTION",
+    "MESH_FORMATS",
+    "WELDS",
+    "RibbonMesh",
+    "check_weld",
+    "oriented_faces",
+    "ribbon_colors",
+    "ribbon_meshes",
+    "ribbon_scene",
+    "ribbon_triangle_counts",
+    "to_trimesh",
+    "triangulate",
+    "write_mesh",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Vertex-sharing choices (module docstring).
+WELDS: tuple[str, ...] = ("ribbon", "none", "all")
+#: A triangle whose area is below this fraction of a^2 counts as degenerate and is never written.
+DEGENERATE_AREA_FRACTION: float = 1e-9
 
 #: Per-ribbon RGBA colours (cycled for k > 8).
 _PALETTE = np.array(
@@ -52,85 +98,194 @@ def triangulate(faces: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np
     return tris.reshape(-1, 3), np.repeat(np.arange(f), p - 2)
 
 
-def to_trimesh(folded: FoldedSpring, index: int = 0) -> trimesh.Trimesh:
-    """A triangulated :class:`trimesh.Trimesh` of the spring at ``folded.z[index]``, coloured by ribbon."""
-    tris, owner = triangulate(np.asarray(folded.topology.faces_vertices))
-    colors = ribbon_colors(folded.design.k)[folded.topology.faces_ribbon[owner]]
-    return trimesh.Trimesh(vertices=folded.vertices_coords[index], faces=tris, face_colors=colors, process=False)
+def oriented_faces(faces: IntArray, faces_index: IntArray) -> IntArray:
+    """(F, p) int: facets in the flat pattern's orientation, w_0 first.
+
+    ``faces`` lists each facet counter-clockwise seen from +z (topology order); facets with an odd
+    index along their ribbon are mirrored in the sheet, so their order is reversed
+    (w_0, w_{p-1}, ..., w_1).
+    """
+    out = np.array(faces, dtype=np.int64, copy=True)
+    odd = np.asarray(faces_index) % 2 == 1
+    out[odd, 1:] = out[odd, :0:-1]
+    return out
 
 
-def _obj(folded: FoldedSpring, index: int) -> bytes:
+@dataclass(frozen=True)
+class RibbonMesh:
+    """One ribbon of the folded spring as an indexed polygon mesh.
+
+    Attributes
+    ----------
+    ribbon : int, 0-based.
+    vertices_coords : (V, 3) float, mm.
+    faces_vertices : (F, 2k) int, oriented as in the flat pattern (module docstring).
+    faces_topology : (F,) int, topology facet id of each face.
+    """
+
+    ribbon: int
+    vertices_coords: FloatArray
+    faces_vertices: IntArray
+    faces_topology: IntArray
+
+    def triangles(self) -> IntArray:
+        """(F (2k-2), 3) int: the fan triangles, facet by facet."""
+        return triangulate(self.faces_vertices)[0]
+
+
+def check_weld(weld: str) -> str:
+    """Validate a :data:`WELDS` choice."""
+    if weld not in WELDS:
+        raise invalid("weld", weld, ", ".join(WELDS))
+    return weld
+
+
+def ribbon_meshes(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") -> list[RibbonMesh]:
+    """One :class:`RibbonMesh` per ribbon at ``folded.z[index]``; ``weld`` from :data:`WELDS`."""
+    check_weld(weld)
+    top = folded.topology
+    xyz = folded.vertices_coords[index]
+    faces = oriented_faces(top.faces_vertices, top.faces_index)  # topology vertex ids
+    out: list[RibbonMesh] = []
+    if weld == "ribbon":
+        pattern = flat_pattern(folded.design)
+        flat_faces = oriented_faces(pattern.faces_vertices, top.faces_index)  # sheet vertex ids
+    for ribbon in range(folded.design.k):
+        fids = np.flatnonzero(top.faces_ribbon == ribbon)
+        if weld == "all":
+            verts, fv = xyz, faces[fids]
+        elif weld == "ribbon":
+            used = pattern.ribbon_vertices(ribbon)
+            remap = np.full(pattern.vertices_coords.shape[0], -1, dtype=np.int64)
+            remap[used] = np.arange(used.size)
+            verts, fv = xyz[pattern.vertices_folded[used]], remap[flat_faces[fids]]
+        else:
+            p = faces.shape[1]
+            verts = xyz[faces[fids].ravel()]
+            fv = np.arange(fids.size * p, dtype=np.int64).reshape(fids.size, p)
+        out.append(RibbonMesh(ribbon, np.asarray(verts, dtype=np.float64), np.asarray(fv), fids))
+    _check_not_degenerate(out, folded.design.side_mm)
+    return out
+
+
+def _check_not_degenerate(parts: list[RibbonMesh], side_mm: float) -> None:
+    for part in parts:
+        t = part.vertices_coords[part.triangles()]
+        area = 0.5 * np.linalg.norm(np.cross(t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]), axis=1)
+        if np.any(area < DEGENERATE_AREA_FRACTION * side_mm**2):
+            raise ValueError(f"ribbon {part.ribbon}: a degenerate fan triangle (area {area.min():.3g} mm^2)")
+
+
+def ribbon_triangle_counts(folded: FoldedSpring) -> IntArray:
+    """(k,) int: triangles of each ribbon in the STL/PLY files (written in ribbon order)."""
+    top = folded.topology
+    per_facet = top.faces_vertices.shape[1] - 2
+    return np.bincount(top.faces_ribbon, minlength=folded.design.k).astype(np.int64) * per_facet
+
+
+def to_trimesh(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") -> trimesh.Trimesh:
+    """One triangulated :class:`trimesh.Trimesh` of the whole spring, coloured and grouped by ribbon."""
+    import trimesh
+
+    colors = ribbon_colors(folded.design.k)
+    parts = ribbon_meshes(folded, index, weld)
+    tri_colors = np.concatenate([np.repeat(colors[p.ribbon][None, :], p.triangles().shape[0], axis=0) for p in parts])
+    if weld == "all":  # the parts share the vertex array: keep one copy
+        verts, faces = parts[0].vertices_coords, np.concatenate([p.triangles() for p in parts])
+    else:
+        offsets = np.cumsum([0] + [p.vertices_coords.shape[0] for p in parts])
+        verts = np.concatenate([p.vertices_coords for p in parts])
+        faces = np.concatenate([p.triangles() + o for p, o in zip(parts, offsets, strict=False)])
+    return trimesh.Trimesh(vertices=verts, faces=faces, face_colors=tri_colors, process=False)
+
+
+def _obj(folded: FoldedSpring, index: int, weld: str) -> bytes:
     d = folded.design
     lines = [
         f"# origami-spring {d.name} r0={d.r0_mm:.6g} mm side={d.side_mm:.6g} mm cells={d.cells} "
-        f"z={folded.z[index]:.6g}; units mm; one polygon face per facet",
+        f"z={folded.z[index]:.6g}; units mm; one polygon face per facet, one object per ribbon; weld={weld}",
     ]
-    lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in folded.vertices_coords[index]]
-    top = folded.topology
-    for ribbon in range(d.k):
-        lines.append(f"g ribbon_{ribbon}")
-        for face in top.faces_vertices[top.faces_ribbon == ribbon]:
-            lines.append("f " + " ".join(str(int(v) + 1) for v in face))
+    parts = ribbon_meshes(folded, index, weld)
+    offset = 0
+    if weld == "all":
+        lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in parts[0].vertices_coords]
+    for part in parts:
+        lines.append(f"o ribbon_{part.ribbon}")
+        if weld != "all":
+            lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in part.vertices_coords]
+        for face in part.faces_vertices:
+            lines.append("f " + " ".join(str(int(v) + 1 + offset) for v in face))
+        if weld != "all":
+            offset += part.vertices_coords.shape[0]
     return ("\n".join(lines) + "\n").encode()
 
 
-def ribbon_scene(folded: FoldedSpring, index: int = 0) -> trimesh.Scene:
+def ribbon_scene(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") -> trimesh.Scene:
     """A :class:`trimesh.Scene` with one mesh per ribbon (``ribbon_<i>``), each its own PBR colour.
 
     glTF has no per-face colours, and vertices shared by ribbons would blend per-vertex ones, so
     each ribbon is a separate triangulated mesh with a double-sided material of its colour.
     """
-    top = folded.topology
+    import trimesh
+    from trimesh.visual import TextureVisuals
+    from trimesh.visual.material import PBRMaterial
+
     colors = ribbon_colors(folded.design.k)
     scene = trimesh.Scene()
-    for ribbon in range(folded.design.k):
-        tris, _ = triangulate(np.asarray(top.faces_vertices[top.faces_ribbon == ribbon]))
+    for part in ribbon_meshes(folded, index, weld):
+        tris = part.triangles()
         used = np.unique(tris)
-        remap = np.full(top.n_vertices, -1, dtype=np.int64)
+        remap = np.full(part.vertices_coords.shape[0], -1, dtype=np.int64)
         remap[used] = np.arange(used.size)
-        material = PBRMaterial(name=f"ribbon_{ribbon}", baseColorFactor=colors[ribbon], doubleSided=True)
+        name = f"ribbon_{part.ribbon}"
+        material = PBRMaterial(name=name, baseColorFactor=colors[part.ribbon], doubleSided=True)
         mesh = trimesh.Trimesh(
-            vertices=folded.vertices_coords[index][used],
+            vertices=part.vertices_coords[used],
             faces=remap[tris],
             visual=TextureVisuals(material=material),
             process=False,
         )
-        scene.add_geometry(mesh, node_name=f"ribbon_{ribbon}", geom_name=f"ribbon_{ribbon}")
+        scene.add_geometry(mesh, node_name=name, geom_name=name)
     return scene
 
 
-def _gltf(folded: FoldedSpring, index: int) -> bytes:
-    files = trimesh.exchange.gltf.export_gltf(ribbon_scene(folded, index), embed_buffers=True)
+def _gltf(folded: FoldedSpring, index: int, weld: str) -> bytes:
+    import trimesh.exchange.gltf
+
+    files = trimesh.exchange.gltf.export_gltf(ribbon_scene(folded, index, weld), embed_buffers=True)
     return bytes(files["model.gltf"])
 
 
-def _via_trimesh(file_type: str) -> Callable[[FoldedSpring, int], bytes]:
-    def export(folded: FoldedSpring, index: int) -> bytes:
-        if file_type == "glb":
-            return bytes(ribbon_scene(folded, index).export(file_type="glb"))
-        mesh = to_trimesh(folded, index)
+def _glb(folded: FoldedSpring, index: int, weld: str) -> bytes:
+    return bytes(ribbon_scene(folded, index, weld).export(file_type="glb"))
+
+
+def _via_trimesh(file_type: str) -> Callable[[FoldedSpring, int, str], bytes]:
+    def export(folded: FoldedSpring, index: int, weld: str) -> bytes:
         buf = _io.BytesIO()
-        mesh.export(buf, file_type=file_type)
+        to_trimesh(folded, index, weld).export(buf, file_type=file_type)
         return buf.getvalue()
 
     return export
 
 
-#: Suffix -> exporter(folded, index) -> bytes.
-MESH_FORMATS: dict[str, Callable[[FoldedSpring, int], bytes]] = {
+#: Suffix -> exporter(folded, index, weld) -> bytes.
+MESH_FORMATS: dict[str, Callable[[FoldedSpring, int, str], bytes]] = {
     ".obj": _obj,
     ".stl": _via_trimesh("stl"),
-    ".glb": _via_trimesh("glb"),
+    ".glb": _glb,
     ".gltf": _gltf,
     ".ply": _via_trimesh("ply"),
 }
 
 
-def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0) -> Path:
+def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0, weld: str = "ribbon") -> Path:
     """Write the spring at ``folded.z[index]`` to ``path``; the suffix picks the format.
 
-    Supported: ``.obj`` (polygon faces, one group per ribbon), ``.stl``, ``.glb`` and ``.gltf``
-    (embedded buffers; one mesh and colour per ribbon), ``.ply``.
+    Supported: ``.obj`` (polygon faces, one object per ribbon), ``.stl``, ``.glb`` and ``.gltf``
+    (embedded buffers; one mesh and colour per ribbon), ``.ply``. ``weld`` from :data:`WELDS`
+    (module docstring); the winding follows the flat pattern.
     """
+    check_weld(weld)
     p = check_output_path(path, tuple(MESH_FORMATS))
-    return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index))
+    return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index, weld))

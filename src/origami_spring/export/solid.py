@@ -19,7 +19,8 @@ Each corner is the intersection of the two face planes with the planes of its tw
 solve per corner). The plates of a ribbon are separate closed bodies (watertight, outward
 normals, positive volume), grouped in one mesh per ribbon. Limits: the mitre at a crease folded to
 the interior angle w recesses the inner face by ``(t/2)/tan(w/2) + gap/(2 sin(w/2))``; when that
-exceeds the facet the plate would turn inside out and :func:`thicken` refuses the thickness. At
+moves a corner more than ``MAX_MITRE_FRACTION`` a, or would turn a plate inside out, :func:`thicken` refuses
+the thickness. At
 z~ = 0 the spring is folded flat (w = 0) and no thickness is possible. Plates of different
 ribbons that lie closer than t at the chosen z~ interpenetrate; :func:`plate_intersections`
 counts the pairs (docs/fabrication.md gives the figures at the free state).
@@ -58,6 +59,8 @@ DEFAULT_GAP_MM: float = 0.2
 #: Largest thickness and gap accepted, as fractions of the side a.
 MAX_THICKNESS_FRACTION: float = 0.5
 MAX_GAP_FRACTION: float = 0.25
+#: Largest distance a plate corner may move from its facet vertex (mitres at tight creases), x a.
+MAX_MITRE_FRACTION: float = 1.0
 #: Two facets whose inward crease perpendiculars differ by less than this (|u - u'|) are folded flat.
 _FLAT_FOLD: float = 1e-6
 
@@ -197,6 +200,14 @@ def thicken(
     for h in (0.5 * thickness_mm, -0.5 * thickness_mm):
         rhs = np.stack([np.broadcast_to(base + h, offset.shape), prev_o, offset], axis=-1)
         faces_xyz.append(np.linalg.solve(mat, rhs[..., None])[..., 0])
+    reach = max(float(np.max(np.linalg.norm(c - pts, axis=-1))) for c in faces_xyz)
+    if reach > MAX_MITRE_FRACTION * folded.design.side_mm:
+        raise invalid(
+            "thickness",
+            thickness_mm,
+            f"a thinner plate or a larger z~ than {z:g}: the mitres at the creases would move a plate corner "
+            f"{reach:.3g} mm, more than {MAX_MITRE_FRACTION:g} a = {MAX_MITRE_FRACTION * folded.design.side_mm:.3g} mm",
+        )
     _check_convex(faces_xyz, normal, thickness_mm, gap_mm, z)
     verts = np.concatenate(faces_xyz, axis=1).reshape(-1, 3)  # plate q: p top corners then p bottom
     tri = _prism_triangles(p)

@@ -21,7 +21,9 @@ from hypothesis import strategies as st
 
 from origami_spring import Design, InvalidParameterError, fold, folding_angles
 from origami_spring.export.fold import fold_document, write_fold
+from origami_spring.export.fold_reader import resolve_frame
 from origami_spring.export.patterns import write_pattern
+from origami_spring.mechanics.params import TABLE_S2
 
 REQUIRED = [
     "file_spec",
@@ -95,7 +97,10 @@ def test_fold_file_round_trip(tmp_path: Path, name: str) -> None:
     assert set(asg[kind == "free"]) == {"B"} and set(asg[kind != "free"]) <= {"M", "V"}
     # edge lengths in the sheet and in the folded frame are a; same vertices/edges/faces
     frames = doc["file_frames"]
-    folded = next(f for f in frames if "foldedForm" in f["frame_classes"])
+    at = next(i for i, f in enumerate(frames) if "foldedForm" in f["frame_classes"])
+    assert frames[at]["frame_parent"] == 0 and frames[at]["frame_inherit"] is True
+    assert "edges_vertices" not in frames[at]  # shared with the sheet through inheritance
+    folded = resolve_frame(doc, at + 1)
     _check_frame(folded, planar=False)
     assert folded["edges_vertices"] == doc["edges_vertices"]
     assert folded["faces_vertices"] == doc["faces_vertices"]
@@ -123,7 +128,7 @@ def test_fold_angles_are_the_3d_dihedrals_in_degrees() -> None:
     doc = fold_document(d, z=z)
     folded = next(f for f in doc["file_frames"] if "foldedForm" in f["frame_classes"])
     p = np.asarray(folded["vertices_coords"], dtype=float)
-    faces = [np.asarray(f) for f in folded["faces_vertices"]]
+    faces = [np.asarray(f) for f in doc["faces_vertices"]]
     ev = np.asarray(doc["edges_vertices"])
     kind = np.asarray(doc["ospring:edges_kind"])
     ang = np.asarray(doc["edges_foldAngle"])
@@ -143,9 +148,25 @@ def test_fold_angles_are_the_3d_dihedrals_in_degrees() -> None:
     np.testing.assert_allclose(np.abs(ang[kind == "secondary"]), expected, rtol=1e-9)
 
 
-def test_fold_flat_folded_default_is_plus_minus_180() -> None:
+def test_fold_default_angles_are_the_free_state_table_s2() -> None:
+    """Top-level edges_foldAngle at the free state z~0 (Table S2: RIOS-4 0.385), not the flat +-180."""
     d = Design.from_type("RIOS-4", r0_mm=10.0, cells=2)
     doc = fold_document(d)
+    z0 = TABLE_S2["RIOS-4"].z0
+    assert doc["ospring:z"] == z0
+    kind = np.asarray(doc["ospring:edges_kind"])
+    ang = np.asarray(doc["edges_foldAngle"])
+    fa = folding_angles(d, z0)
+    np.testing.assert_allclose(np.abs(ang[kind == "primary"]), 180.0 - math.degrees(fa.omega1_dihedral[0]), rtol=1e-9)
+    np.testing.assert_allclose(np.abs(ang[kind == "secondary"]), math.degrees(fa.omega2_dihedral[0]), rtol=1e-9)
+    assert np.all(np.abs(ang[kind == "primary"]) < 179.0)
+    with pytest.raises(InvalidParameterError, match="Table S2"):
+        fold_document(Design.from_type("IOS-10", cells=1))  # no published free state: z must be given
+
+
+def test_fold_flat_folded_at_zero_is_plus_minus_180() -> None:
+    d = Design.from_type("RIOS-4", r0_mm=10.0, cells=2)
+    doc = fold_document(d, z=0.0)
     kind = np.asarray(doc["ospring:edges_kind"])
     ang = np.asarray(doc["edges_foldAngle"])
     asg = np.asarray(doc["edges_assignment"])
@@ -174,7 +195,7 @@ def test_fold_glue_tabs_and_single_ribbon() -> None:
         tabs = d.k - 1  # shoulders depth*sqrt(2), top a - 2 depth, fold line a: the same folded
         expected = np.sort([depth * math.sqrt(2)] * 2 * tabs + [d.side_mm - 2 * depth] * tabs + [d.side_mm] * tabs)
         np.testing.assert_allclose(np.sort(lengths), expected, rtol=1e-9)
-    one = fold_document(d, ribbon=2, glue_tab_mm=depth)
+    one = fold_document(d, z=0.3, ribbon=2, glue_tab_mm=depth)
     assert set(one["ospring:faces_ribbon"]) == {2}
     assert len(one["faces_vertices"]) == 2 * d.cells + 1
     assert len(one["file_frames"]) == 2  # the ribbon alone, the folded form
@@ -182,6 +203,10 @@ def test_fold_glue_tabs_and_single_ribbon() -> None:
 
 def test_fold_suffix_and_inputs(tmp_path: Path) -> None:
     d = Design.from_type("IOS-4", cells=1)
+    with pytest.raises(InvalidParameterError, match="frames"):
+        fold_document(d, frames=[0.2, 1.5])
+    with pytest.raises(InvalidParameterError, match="frames"):
+        fold_document(d, frames=[])
     with pytest.raises(InvalidParameterError, match="fold"):
         write_fold(d, tmp_path / "x.FOLD")
     with pytest.raises(InvalidParameterError, match="z"):
@@ -250,3 +275,31 @@ def test_fold_angle_sign_matches_the_folded_geometry(name: str) -> None:
         assert left is not None and right is not None
         s = np.dot(np.cross(_newell(p[left]), _newell(p[right])), p[v] - p[u])
         assert np.sign(ang[e]) == -np.sign(s)
+
+
+@pytest.mark.parametrize("name", ["IOS-6", "RIOS-8"])
+def test_fold_frames_along_the_stretch(tmp_path: Path, name: str) -> None:
+    """--frames A:B:N: one inheriting foldedForm frame per z~; every edge keeps length a in every frame,
+    the frames share the sheet's vertices, edges and faces, and each frame's angles are its z~'s."""
+    from origami_spring.cli import main
+
+    d = Design.from_type(name, r0_mm=10.0, cells=2)
+    out = tmp_path / "s.fold"
+    assert main(["pattern", name, "--r0", "10", "--cells", "2", "-o", str(out), "--frames", "0.1:0.9:5"]) == 0
+    doc = json.loads(out.read_text())
+    zs = [0.1, 0.3, 0.5, 0.7, 0.9]
+    folded = [i + 1 for i, f in enumerate(doc["file_frames"]) if "foldedForm" in f["frame_classes"]]
+    assert len(folded) == len(zs) and doc["ospring:frames_z"] == pytest.approx(zs)
+    ev = np.asarray(doc["edges_vertices"])
+    kind = np.asarray(doc["ospring:edges_kind"])
+    for index, z in zip(folded, zs, strict=True):
+        frame = resolve_frame(doc, index)
+        assert frame["ospring:z"] == pytest.approx(z)
+        assert frame["edges_vertices"] == doc["edges_vertices"] and frame["faces_vertices"] == doc["faces_vertices"]
+        p = np.asarray(frame["vertices_coords"], dtype=float)
+        assert p.shape == (len(doc["vertices_coords"]), 3)
+        lengths = np.linalg.norm(p[ev[:, 1]] - p[ev[:, 0]], axis=1)
+        np.testing.assert_allclose(lengths[kind != "secondary"], d.side_mm, rtol=1e-8)
+        expected = 180.0 - math.degrees(float(folding_angles(d, z).omega1_dihedral[0]))
+        np.testing.assert_allclose(np.abs(np.asarray(frame["edges_foldAngle"])[kind == "primary"]), expected)
+        _check_frame(frame, planar=False)

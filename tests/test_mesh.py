@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import numpy as np
@@ -25,7 +26,7 @@ def _ribbon_parts(path: Path, suffix: str, counts: np.ndarray) -> list[trimesh.T
     tri = loaded.vertices[loaded.faces]
     return [
         trimesh.Trimesh(vertices=tri[a:b].reshape(-1, 3), faces=np.arange(3 * (b - a)).reshape(-1, 3), process=True)
-        for a, b in zip(starts[:-1], starts[1:], strict=True)
+        for a, b in itertools.pairwise(starts)
     ]
 
 

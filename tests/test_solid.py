@@ -43,7 +43,7 @@ def test_each_ribbon_is_a_closed_oriented_solid(free_state: tuple) -> None:
 def test_plates_at_a_crease_never_overlap_and_contacts_are_local(free_state: tuple) -> None:
     """Free state: the mitred neighbours of a crease are apart; any interpenetration is between plates
     whose facets already meet at zero thickness (a shared lattice vertex), never between distant parts."""
-    d, f = free_state
+    _d, f = free_state
     solid = thicken(f, thickness_mm=0.5, gap_mm=0.2)
     pairs = plate_intersections(solid)
     polys, _ = _plate_polygons(f)

@@ -8,7 +8,16 @@ from pathlib import Path
 
 import typer
 
-from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.cli.app import (
+    CELLS_HELP,
+    R0_HELP,
+    SIDE_HELP,
+    TYPE_HELP,
+    app,
+    design_from_options,
+    parse_z,
+    parse_z_range,
+)
 from origami_spring.errors import invalid
 from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
 from origami_spring.export.pdf import PAPER_SIZES_MM
@@ -33,6 +42,16 @@ def _views(text: str) -> list[str]:
         if v not in VIEWS:
             raise invalid("--views", text, "comma-separated names from " + ", ".join(VIEWS))
     return views
+
+
+def _frames(text: str) -> tuple[float, ...]:
+    """``--frames``: ``Z1,Z2,...`` or ``START:STOP:COUNT``."""
+    if ":" in text:
+        return tuple(parse_z_range(text, "--frames"))
+    parts = [p.strip() for p in text.split(",")]
+    if not all(parts):
+        raise invalid("--frames", text, "Z1,Z2,... or START:STOP:COUNT, e.g. 0.2,0.5,0.8 or 0:0.9:10")
+    return tuple(parse_z(p, "--frames") for p in parts)
 
 
 @app.command()
@@ -87,12 +106,20 @@ def pattern(
     paper: str = typer.Option("a4", "--paper", help="PDF paper: a4 or letter (tiled when the pattern is larger)."),
     glue_tab: bool = typer.Option(False, "--glue-tab", help="Add glue tabs on the base polygons (ribbons 1..k-1)."),
     tab_depth: float | None = typer.Option(None, "--tab-depth", help="Glue-tab depth, mm (default 0.4 a; < a/2)."),
-    z: str = typer.Option("0", "--z", help="z~ of the FOLD folded frame and fold angles (0 = folded flat)."),
+    z: str | None = typer.Option(
+        None, "--z", help="FOLD: z~ of the top-level fold angles (default: the free state z~0, Table S2; 0 = flat)."
+    ),
     ribbon: int | None = typer.Option(None, "--ribbon", help="Export only this ribbon (0-based: 0 ... k-1)."),
+    frames: str | None = typer.Option(
+        None, "--frames", help="FOLD: one folded frame per z~: Z1,Z2,... or START:STOP:COUNT (the stretch)."
+    ),
 ) -> None:
     """True-scale crease pattern of every ribbon (SVG, DXF, PDF on A4/Letter, FOLD 1.2)."""
     design = design_from_options(type_name, r0, side, cells)
-    zz = parse_z(z)
+    zz = None if z is None else parse_z(z)
+    frame_z = None if frames is None else _frames(frames)
+    if frame_z is not None and output.suffix.lower() != ".fold":
+        raise invalid("--frames", frames, "only with a .fold output")
     check_output_path(output, tuple(PATTERN_FORMATS))
     if tab_depth is not None and not glue_tab:
         raise invalid("--tab-depth", tab_depth, "only together with --glue-tab")
@@ -105,7 +132,7 @@ def pattern(
             raise invalid("--tab-depth", depth, f"a number of mm in (0, {design.side_mm / 2:.4g}) (below a/2)")
     if ribbon is not None and not 0 <= ribbon < design.ribbons:
         raise invalid("--ribbon", ribbon, f"an integer in [0, {design.ribbons - 1}]")
-    write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon)
+    write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z)
     typer.echo(f"wrote {output}", err=True)
 
 
@@ -172,3 +199,14 @@ def plot(
     check_output_path(output, (".png", ".pdf", ".svg"))
     plot_quantities(designs, quantity, output, z_max=zmax)
     typer.echo(f"wrote {output}", err=True)
+
+
+@app.command()
+def inspect(
+    path: Path = typer.Argument(..., metavar="FILE.fold", help="A FOLD file (written by this toolkit or another)."),
+) -> None:
+    """Read a FOLD file: counts, assignments, frames, the design it came from, what a simulator needs."""
+    from origami_spring.export.fold_reader import read_fold
+
+    summary = read_fold(path)
+    typer.echo("\n".join(summary.lines()))

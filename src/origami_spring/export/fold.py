@@ -7,16 +7,21 @@ Layout of the file (built for Origami Simulator, whose importer reads only the t
   ``vertices_coords, edges_vertices, edges_assignment, edges_foldAngle, faces_vertices`` (faces
   counter-clockwise) and ``vertices_vertices, vertices_edges`` (counter-clockwise round each
   vertex, so that ``C`` edges could be added and imported);
-* ``file_frames``: one ``creasePattern`` frame per ribbon alone, then a ``foldedForm`` frame
-  whose vertices are the 3D coordinates of :func:`~origami_spring.geometry.folded.fold` at z~ (the same
-  vertices, edges and faces as the top level: vertex v of the sheet sits at its folded vertex).
+* ``file_frames``: one ``creasePattern`` frame per ribbon alone, then one ``foldedForm`` frame
+  per z~ of the stretch (``frames``; one at z~ by default), each with ``frame_parent: 0`` (the top
+  level) and ``frame_inherit: true`` (FOLD 1.2): it restates only ``vertices_coords`` (the 3D
+  coordinates of :func:`~origami_spring.geometry.folded.fold`; vertex v of the sheet sits at its
+  folded vertex) and ``edges_foldAngle``, and inherits the vertices' order, edges, assignments and
+  faces of the sheet, so a viewer can play the stretch frame by frame.
 
 Assignments are upper case M, V, B (F is not needed; no J, no C). ``edges_foldAngle`` is in
 DEGREES (the only place degrees appear) with the FOLD sign convention: valley positive, mountain
 negative, 0 for boundary edges. Its magnitude is the fold angle at z~ from the 3D model: primary
 creases ``180 - omega1_dihedral``, secondary creases ``omega2_dihedral`` (ERRATA 8; ``folding_angles``),
-a glue-tab fold -180 (flat under the base polygon). At z~ = 0 (the default) the spring is folded
-flat: primary creases are +-180, secondary creases 0. Mountain/valley are as seen from the printed
+a glue-tab fold -180 (flat under the base polygon). The top level's angles are those of the free
+state z~0 (Table S2) unless ``z`` is given, so a FOLD simulator folds each ribbon into the
+spring's zig-zag; at z~ = 0 the spring is folded flat (primary creases +-180, secondary 0).
+Mountain/valley are as seen from the printed
 side, which faces +z in the sheet frame. Custom data sit under ``ospring:`` keys.
 """
 
@@ -40,10 +45,12 @@ from origami_spring.geometry.pattern import FlatPattern, flat_pattern
 from origami_spring.geometry.topology import EDGE_KINDS, PRIMARY, SECONDARY
 from origami_spring.io import atomic_write_text, check_output_path
 
-__all__ = ["FOLD_SPEC", "fold_document", "write_fold"]
+__all__ = ["FOLD_SPEC", "MAX_FOLD_FRAMES", "fold_document", "free_state_z", "write_fold"]
 
 #: FOLD specification version written.
 FOLD_SPEC = 1.2
+#: Most ``foldedForm`` frames in one file: each costs ~60 bytes per vertex (IOS-8, n = 8: ~40 kB).
+MAX_FOLD_FRAMES = 1000
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -109,6 +116,23 @@ def _edge_fold_angles_deg(pattern: FlatPattern, z: float) -> FloatArray:
     return np.asarray(mag * sign, dtype=np.float64)
 
 
+def free_state_z(design: Design) -> float:
+    """The free state z~0 of ``design``'s type (Table S2, r0 = 10 mm, n = 8)."""
+    from origami_spring.mechanics.params import TABLE_S2
+
+    row = TABLE_S2.get(design.name)
+    if row is None:
+        raise invalid("z", None, f"a z~ in [0, 1): Table S2 gives the free state only for {', '.join(TABLE_S2)}")
+    return float(row.z0)
+
+
+def _check_frames(frames: tuple[float, ...] | list[float]) -> list[float]:
+    values = list(frames)
+    if not 1 <= len(values) <= MAX_FOLD_FRAMES:
+        raise invalid("frames", len(values), f"between 1 and {MAX_FOLD_FRAMES} values of z~")
+    return [float(v) for v in check_z(np.asarray(values, dtype=np.float64), "frames")]
+
+
 def _tab_coords_3d(pattern: FlatPattern, tabs: GlueTabs, folded_xyz: FloatArray) -> FloatArray:
     """(T, 2, 3) float, mm: tab corners T1, T2 folded 180 deg onto their base facet.
 
@@ -134,7 +158,8 @@ def _tab_coords_3d(pattern: FlatPattern, tabs: GlueTabs, folded_xyz: FloatArray)
 def fold_document(
     design: Design,
     *,
-    z: float = 0.0,
+    z: float | None = None,
+    frames: tuple[float, ...] | list[float] | None = None,
     ribbon: int | None = None,
     glue_tab_mm: float | None = None,
     gap_mm: float = 5.0,
@@ -144,8 +169,11 @@ def fold_document(
     Parameters
     ----------
     design : Design
-    z : float
-        Extension ratio z~ in [0, 1) of the ``foldedForm`` frame and of ``edges_foldAngle``.
+    z : float or None
+        Extension ratio z~ in [0, 1) of the top level's ``edges_foldAngle`` (and of the one
+        ``foldedForm`` frame when ``frames`` is None); None = the free state z~0 (Table S2).
+    frames : sequence of float or None
+        z~ of each ``foldedForm`` frame (1 ... ``MAX_FOLD_FRAMES`` values in [0, 1)).
     ribbon : int or None
         Export only this ribbon (0-based) at the top level; ``None`` for all.
     glue_tab_mm : float or None
@@ -153,7 +181,8 @@ def fold_document(
     gap_mm : float
         Space between ribbons in the sheet, mm.
     """
-    zz = float(check_z(z, "z")[0])
+    zz = free_state_z(design) if z is None else float(check_z(z, "z")[0])
+    frame_z = [zz] if frames is None else _check_frames(frames)
     pattern = flat_pattern(design, gap_mm=gap_mm)
     top = pattern.topology
     ribbons = check_ribbons(pattern, ribbon)
@@ -168,14 +197,12 @@ def fold_document(
             offsets_mm=tabs.offsets_mm[keep],
             depth_mm=tabs.depth_mm,
         )
-    folded_xyz = fold_spring(design, zz).vertices_coords[0]
 
     # --- vertices: the selected ribbons' flat vertices, then 2 per tab ---------------------
     vids = np.flatnonzero(np.isin(pattern.vertices_ribbon, ribbons))
     remap = np.full(pattern.vertices_coords.shape[0], -1, dtype=np.int64)
     remap[vids] = np.arange(vids.size)
     xy = pattern.vertices_coords[vids]
-    xyz = folded_xyz[pattern.vertices_folded[vids]]
     v_ribbon = pattern.vertices_ribbon[vids]
     v_folded = pattern.vertices_folded[vids]
     # --- edges ----------------------------------------------------------------------------
@@ -193,13 +220,12 @@ def fold_document(
     f_index = top.faces_index[fids].tolist()
     f_layer = fids.tolist()
 
+    tab_folds: list[int] = []
     if tabs is not None and tabs.ribbon.size:
-        t3 = _tab_coords_3d(pattern, tabs, folded_xyz)
         new_edges, new_ang, new_assign, new_kind, new_rib, new_topo = [], [], [], [], [], []
         for n, rib in enumerate(tabs.ribbon):
             base = xy.shape[0]
             xy = np.vstack([xy, tabs.corners_mm[n, 1:3]])
-            xyz = np.vstack([xyz, t3[n]])
             v_ribbon = np.r_[v_ribbon, rib, rib]
             v_folded = np.r_[v_folded, -1, -1]
             p, q = (int(remap[v]) for v in tabs.flat_vertices[n])
@@ -207,6 +233,7 @@ def fold_document(
             # the fold line was a free edge: it becomes a mountain fold
             at = int(np.flatnonzero(eids == tabs.edge[n])[0])
             assignment[at], angles[at], kinds[at] = "M", -180.0, "glue-fold"
+            tab_folds.append(at)
             for u, v in ((p, t1), (t1, t2), (t2, q)):
                 new_edges.append((u, v))
                 new_ang.append(0.0)
@@ -236,7 +263,7 @@ def fold_document(
         attributes=["2D", "manifold", "orientable", "nonSelfTouching"],
         title=f"{name}: crease pattern" + ("" if ribbon is None else f", ribbon {ribbon}"),
     )
-    frames: list[dict[str, Any]] = []
+    frame_list: list[dict[str, Any]] = []
     for i in ribbons:
         vsel = np.flatnonzero(v_ribbon == i)
         local = np.full(xy.shape[0], -1, dtype=np.int64)
@@ -255,21 +282,27 @@ def fold_document(
         )
         frame["ospring:ribbon"] = int(i)
         frame["ospring:vertices_parent"] = vsel.tolist()
-        frames.append(frame)
-    folded_frame = _frame(
-        xyz,
-        edges,
-        assignment,
-        angles,
-        faces,
-        classes=["foldedForm"],
-        attributes=["3D", "selfTouching"],
-        title=f"{name}: folded at z~ = {zz:g}",
-    )
-    folded_frame["vertices_vertices"] = top_frame["vertices_vertices"]  # combinatorial: same as the sheet
-    folded_frame["vertices_edges"] = top_frame["vertices_edges"]
-    folded_frame["ospring:z"] = zz
-    frames.append(folded_frame)
+        frame_list.append(frame)
+    sheet_vertices = v_folded[v_folded >= 0]
+    for zf in frame_z:
+        xyz_f = fold_spring(design, zf).vertices_coords[0]
+        coords = xyz_f[sheet_vertices]
+        ang_f = _edge_fold_angles_deg(pattern, zf)[eids]
+        ang_f[tab_folds] = -180.0
+        if tabs is not None and tabs.ribbon.size:
+            coords = np.vstack([coords, _tab_coords_3d(pattern, tabs, xyz_f).reshape(-1, 3)])
+            ang_f = np.r_[ang_f, np.zeros(edges.shape[0] - eids.size)]
+        frames_out = {
+            "frame_title": f"{name}: folded at z~ = {zf:g}",
+            "frame_classes": ["foldedForm"],
+            "frame_attributes": ["3D", "selfTouching"],
+            "frame_parent": 0,
+            "frame_inherit": True,
+            "vertices_coords": np.round(coords, 9).tolist(),
+            "edges_foldAngle": [round(float(a), 9) for a in ang_f],
+            "ospring:z": zf,
+        }
+        frame_list.append(frames_out)
 
     doc: dict[str, Any] = {
         "file_spec": FOLD_SPEC,
@@ -295,7 +328,8 @@ def fold_document(
         "ospring:faces_index": f_index,
         "ospring:faces_layer": f_layer,
         "ospring:glue_tab_mm": None if tabs is None else tabs.depth_mm,
-        "file_frames": frames,
+        "ospring:frames_z": frame_z,
+        "file_frames": frame_list,
     }
     return doc
 
@@ -304,7 +338,8 @@ def write_fold(
     design: Design,
     path: str | Path,
     *,
-    z: float = 0.0,
+    z: float | None = None,
+    frames: tuple[float, ...] | list[float] | None = None,
     ribbon: int | None = None,
     glue_tab_mm: float | None = None,
 ) -> Path:
@@ -312,5 +347,5 @@ def write_fold(
     p = check_output_path(path, (".fold",))
     if p.suffix != ".fold":
         raise invalid("output", str(path), "a file name ending in .fold (lower case, for Origami Simulator)")
-    doc = fold_document(design, z=z, ribbon=ribbon, glue_tab_mm=glue_tab_mm)
+    doc = fold_document(design, z=z, frames=frames, ribbon=ribbon, glue_tab_mm=glue_tab_mm)
     return atomic_write_text(p, json.dumps(doc, indent=1) + "\n")

@@ -48,19 +48,23 @@ class PatternOptions:
     ----------
     paper : "a4" or "letter" (PDF only).
     glue_tab_mm : glue-tab depth, mm, or None for no tabs.
-    z : extension ratio z~ of the FOLD ``foldedForm`` frame and fold angles (FOLD only).
+    z : extension ratio z~ of the FOLD top-level fold angles (and of the ``foldedForm`` frame when
+        ``frames`` is None); None = the free state z~0 of Table S2 (FOLD only).
+    frames : z~ of each ``foldedForm`` frame (FOLD only), or None for one frame at ``z``.
     ribbon : one ribbon (0-based) instead of all.
     """
 
     paper: str = "a4"
     glue_tab_mm: float | None = None
-    z: float = 0.0
+    z: float | None = None
     ribbon: int | None = None
+    frames: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.paper, str) or self.paper.lower() not in PAPER_SIZES_MM:
             raise invalid("paper", self.paper, " or ".join(PAPER_SIZES_MM))
-        check_z(self.z, "z")
+        if self.z is not None:
+            check_z(self.z, "z")
 
 
 def build_sheet(design: Design, options: PatternOptions) -> PatternSheet:
@@ -83,7 +87,9 @@ def _pdf(design: Design, path: Path, options: PatternOptions) -> Path:
 
 
 def _fold(design: Design, path: Path, options: PatternOptions) -> Path:
-    return write_fold(design, path, z=options.z, ribbon=options.ribbon, glue_tab_mm=options.glue_tab_mm)
+    return write_fold(
+        design, path, z=options.z, frames=options.frames, ribbon=options.ribbon, glue_tab_mm=options.glue_tab_mm
+    )
 
 
 #: Suffix -> writer(design, path, options) -> path.
@@ -101,8 +107,9 @@ def write_pattern(
     *,
     paper: str = "a4",
     glue_tab_mm: float | None = None,
-    z: float = 0.0,
+    z: float | None = None,
     ribbon: int | None = None,
+    frames: tuple[float, ...] | None = None,
 ) -> Path:
     """Write the crease pattern of ``design`` to ``path``; the suffix picks the format.
 
@@ -112,9 +119,10 @@ def write_pattern(
     path : output file ending in .svg, .dxf, .pdf or .fold
     paper : "a4" or "letter" (PDF page size; the pattern is tiled when larger)
     glue_tab_mm : glue-tab depth, mm (0 < depth < a/2), or None
-    z : z~ in [0, 1) of the FOLD folded frame and fold angles
+    z : z~ in [0, 1) of the FOLD top-level fold angles; None = the free state z~0 (Table S2)
     ribbon : export one ribbon (0-based) instead of all
+    frames : z~ of each FOLD ``foldedForm`` frame (the stretch), or None for one at ``z``
     """
     p = check_output_path(path, tuple(PATTERN_FORMATS))
-    options = PatternOptions(paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon)
+    options = PatternOptions(paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon, frames=frames)
     return PATTERN_FORMATS[p.suffix.lower()](design, p, options)

@@ -202,6 +202,27 @@ def plot(
 
 
 @app.command()
+def instructions(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP + " At most 40 here."),
+    output: Path = typer.Option(..., "-o", "--output", help="Output file: guide.pdf or guide.html (self-contained)."),
+    paper: str = typer.Option("a4", "--paper", help="PDF pages and the pattern they refer to: a4 or letter."),
+) -> None:
+    """Step-by-step folding guide (print, score, pre-fold, stack, interleave, glue), a picture per step."""
+    from origami_spring.export.guide import GUIDE_FORMATS, guide_pages, write_guide
+    from origami_spring.export.instructions import folding_guide
+
+    design = design_from_options(type_name, r0, side, cells)
+    check_output_path(output, GUIDE_FORMATS)
+    guide = folding_guide(design, paper.lower())
+    write_guide(design, output, paper=paper.lower())
+    pages = f", {guide_pages(guide)} pages" if output.suffix.lower() == ".pdf" else ""
+    typer.echo(f"wrote {output} ({len(guide.steps)} steps{pages}, about {guide.minutes:.0f} min)", err=True)
+
+
+@app.command()
 def inspect(
     path: Path = typer.Argument(..., metavar="FILE.fold", help="A FOLD file (written by this toolkit or another)."),
 ) -> None:

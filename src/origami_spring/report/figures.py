@@ -10,6 +10,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import matplotlib
 
@@ -22,7 +23,10 @@ from origami_spring.geometry.kinematics import kinematics, twist_per_cell_paper_
 from origami_spring.mechanics import force_per_crease_length, preset_params
 from origami_spring.viz.plots import plot_quantities, save_figure
 
-__all__ = ["fig2_twist", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "optional_render"]
+if TYPE_CHECKING:
+    from origami_spring.solver.results import PathResult
+
+__all__ = ["fig2_twist", "fig3b_energy_map", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "optional_render"]
 
 
 def fig2_twist(path: Path) -> Path:
@@ -104,3 +108,22 @@ def optional_render(path: Path) -> tuple[Path | None, str]:
     except Exception as exc:
         return None, f"not available (render_png failed: {exc})"
     return Path(out), "3D render of RIOS-4 at z~ = 0.5 by origami_spring.viz.render (fabrication outputs, issue 6)"
+
+
+def fig3b_energy_map(path: Path, target_z: float = 0.8, steps: int = 20) -> Path:
+    """Fig. 3b style: IOS-4 and RIOS-4 stretched to z~ = ``target_z``, side by side, each facet coloured by
+    its strain-energy density (mJ/mm^2, one colour scale; ``solver.results.write_energy_map_png``).
+
+    A run that stops short of ``target_z`` is drawn at the last converged z~, which the panel title states.
+    """
+    from origami_spring.solver.results import write_energy_map_png
+
+    return write_energy_map_png([_stretched(Design.from_type(n), target_z, steps) for n in ("IOS-4", "RIOS-4")], path)
+
+
+def _stretched(design: Design, target_z: float, steps: int) -> PathResult:
+    """The solver path of ``design`` stretched from its free state to ``target_z`` (the map's one solver call)."""
+    from origami_spring.solver.model import build_model
+    from origami_spring.solver.newton import SolverOptions, stretch_to
+
+    return stretch_to(build_model(design), target_z, SolverOptions(steps=steps))

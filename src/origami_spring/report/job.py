@@ -266,6 +266,8 @@ def reproduce(
                 "solver_twist", tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver, issue 5)"
             )
             fig("solver_3b", f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)")
+            emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png")
+            fig("solver_3b_map", emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, facets coloured by energy density")
     else:
         status = "not run (pass --solver; about 30 s for the six paper types)"
     optional["structural solver (issue 5)"] = status
@@ -366,7 +368,7 @@ def _sections(tables: dict[str, ReportTable], f: dict[str, FigureEntry], optiona
             "Solver and fabrication outputs",
             " ".join(f"{k}: {v}." for k, v in optional.items()),
             tuple(t[k] for k in ("solver_fig2_fig3b",) if k in t),
-            tuple(f[k] for k in ("solver_twist", "solver_3b", "render") if k in f),
+            tuple(f[k] for k in ("solver_twist", "solver_3b", "solver_3b_map", "render") if k in f),
         ),
         Section("errata", "Errata with computed evidence", "", (t["errata"],), ()),
     ]

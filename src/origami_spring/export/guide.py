@@ -3,7 +3,8 @@
 The steps come from :func:`~origami_spring.export.instructions.folding_guide`; every picture is drawn
 from :func:`~origami_spring.geometry.folded.fold` at the free state z~0 (Table S2; 0.3 for types
 outside it) so that the layers can be told apart: facets already placed grey, the facets of the
-step in their ribbon's colour, and for a fold the ribbon's polygon where it was before the fold
+step in their ribbon's colour (a fold's picture shows the top ``WINDOW_CELLS`` cells of the stack), and
+for a fold the ribbon's polygon where it was before the fold
 (the previous polygon turned half a turn about the crease, as it lies in the flat zig-zag) dashed,
 with an arrow to where it goes. The print and pre-fold steps show the ribbons' crease pattern
 (mountain red, valley blue, secondary dashed). The release step is a shaded render of the whole
@@ -47,6 +48,8 @@ STEPS_PER_PAGE = 4
 _PAGE_IN: dict[str, tuple[float, float]] = {"a4": (210 / 25.4, 297 / 25.4), "letter": (8.5, 11.0)}
 #: Suffixes written.
 GUIDE_FORMATS: tuple[str, ...] = (".pdf", ".html")
+#: A step's picture shows the stack's top this many unit cells (2k layers each), older layers cut off.
+WINDOW_CELLS = 1
 #: z~ of the pictures for types without a Table S2 free state.
 _FALLBACK_Z = 0.3
 _LIGHT = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
@@ -77,16 +80,16 @@ def _shaded(color: FloatArray, polys: FloatArray) -> FloatArray:
     return np.clip(color * lit[:, None], 0.0, 1.0)
 
 
-def _frame_axes(ax: Any, folded: FoldedSpring) -> None:
-    v = folded.vertices_coords[0]
-    r = float(np.max(np.hypot(v[:, 0], v[:, 1]))) * 1.15
-    z0, z1 = float(v[:, 2].min()), float(v[:, 2].max())
+def _frame_axes(ax: Any, points: FloatArray) -> None:
+    """Equal-aspect axes around ``points`` (P, 3) mm, centred on the spring's axis."""
+    r = float(np.max(np.hypot(points[:, 0], points[:, 1]))) * 1.1
+    z0, z1 = float(points[:, 2].min()), float(points[:, 2].max())
     half = max(r, (z1 - z0) / 2)
     mid = (z0 + z1) / 2
     ax.set_xlim(-half, half)
     ax.set_ylim(-half, half)
     ax.set_zlim(mid - half, mid + half)
-    ax.set_box_aspect((1, 1, 1))
+    ax.set_box_aspect((1, 1, 1), zoom=1.35)
     ax.view_init(elev=28, azim=-60)
     ax.set_axis_off()
 
@@ -105,9 +108,10 @@ def _draw_spring(ax: Any, guide: Guide, folded: FoldedSpring, step: Step) -> Non
     elif step.kind == "top":
         moving = np.arange(n_layers - design.k, n_layers)
         grey = np.arange(n_layers - design.k)
-    else:
-        grey = np.arange(step.placed_before)
+    else:  # the stack so far, cut to the top WINDOW_CELLS cells so the fold stays readable
+        grey = np.arange(max(0, step.placed_before - 2 * WINDOW_CELLS * design.k), step.placed_before)
         moving = np.asarray(step.facets, dtype=int)
+    shown = [polys[grey].reshape(-1, 3), polys[moving].reshape(-1, 3)]
     if grey.size:
         ax.add_collection3d(
             Poly3DCollection(
@@ -129,7 +133,8 @@ def _draw_spring(ax: Any, guide: Guide, folded: FoldedSpring, step: Step) -> Non
         a, b = ghost.mean(axis=0), polys[t].mean(axis=0)
         d = b - a
         ax.quiver(a[0], a[1], a[2], d[0], d[1], d[2], color="k", linewidth=1.4, arrow_length_ratio=0.25)
-    _frame_axes(ax, folded)
+        shown.append(ghost)
+    _frame_axes(ax, np.concatenate(shown))
 
 
 def _draw_pattern(ax: Axes, guide: Guide) -> None:

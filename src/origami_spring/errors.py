@@ -1,7 +1,8 @@
 """Error types shared by the library, the CLI and the studio.
 
-Every bad input raises :class:`InvalidParameterError`, a :class:`ValueError` subclass whose
-message names the parameter, the value received and what is allowed. The CLI prints that one line
+Every bad input raises :class:`InvalidParameterError`, a :class:`ValueError` and :class:`TypeError`
+subclass (so both ``except ValueError`` and ``except TypeError`` catch a wrong value or a wrong type)
+whose message names the parameter, the value received and what is allowed. The CLI prints that one line
 and exits with status 2; web endpoints answer 4xx with the same text.
 """
 
@@ -12,7 +13,7 @@ from typing import Any
 __all__ = ["ConvergenceError", "InvalidParameterError", "invalid"]
 
 
-class InvalidParameterError(ValueError):
+class InvalidParameterError(ValueError, TypeError):
     """A parameter is outside what is allowed.
 
     Attributes

@@ -1,30 +1,79 @@
-"""File-edge helpers: atomic writes and output-path validation."""
+"""File-edge helpers: output-path validation, atomic writes, strict JSON and report folders.
+
+Rules kept here once for every writer: an empty path is bad input; an output never replaces an
+input of the same run; a file appears under its final name only when complete; an error names the
+path the user typed, never the hidden temporary file.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import json
 import os
-import tempfile
-from collections.abc import Iterator
+import secrets
+from collections.abc import Iterable, Iterator
 from pathlib import Path
+from typing import Any
 
 from origami_spring.errors import invalid
 
-__all__ = ["atomic_path", "atomic_write_bytes", "atomic_write_text", "check_output_path"]
+__all__ = [
+    "atomic_path",
+    "atomic_write_bytes",
+    "atomic_write_text",
+    "check_output_path",
+    "json_text",
+    "prepare_output_folder",
+    "same_file",
+]
 
 
-def check_output_path(path: str | os.PathLike[str], suffixes: tuple[str, ...] | None = None) -> Path:
-    """Validate an output path: a supported suffix (case-insensitive) and a writable folder."""
-    p = Path(path)
+def same_file(a: str | os.PathLike[str], b: str | os.PathLike[str]) -> bool:
+    """True when two paths name the same file (after resolving links and relative parts)."""
+    pa, pb = Path(a), Path(b)
+    with contextlib.suppress(OSError):
+        if pa.exists() and pb.exists():
+            return os.path.samefile(pa, pb)
+    return pa.resolve() == pb.resolve()
+
+
+def check_output_path(
+    path: str | os.PathLike[str],
+    suffixes: tuple[str, ...] | None = None,
+    *,
+    name: str = "output",
+    inputs: Iterable[str | os.PathLike[str] | None] = (),
+) -> Path:
+    """Validate an output path and return it.
+
+    Parameters
+    ----------
+    path : the file to write.
+    suffixes : allowed suffixes (case-insensitive), or None for any.
+    name : the parameter as the user typed it (``"-o"``, ``"--plot"``), named in errors.
+    inputs : paths this run reads; the output may not be any of them.
+
+    Raises
+    ------
+    InvalidParameterError
+        Empty path, wrong suffix, missing or read-only folder, a folder, or an input of the run.
+    """
+    text = os.fspath(path)
+    if not text.strip():
+        raise invalid(name, text, "a file path (got an empty path)")
+    p = Path(text)
     if suffixes is not None and p.suffix.lower() not in suffixes:
-        raise invalid("output", str(path), "a file name ending in " + ", ".join(suffixes))
+        raise invalid(name, text, "a file name ending in " + ", ".join(suffixes))
     folder = p.parent if str(p.parent) else Path(".")
     if not folder.is_dir():
-        raise invalid("output", str(path), "a path inside an existing folder")
+        raise invalid(name, text, "a path inside an existing folder")
     if not os.access(folder, os.W_OK):
-        raise invalid("output", str(path), "a path inside a writable folder")
+        raise invalid(name, text, "a path inside a writable folder")
     if p.is_dir():
-        raise invalid("output", str(path), "a file path, not a folder")
+        raise invalid(name, text, "a file path, not a folder")
+    for source in inputs:
+        if source is not None and os.fspath(source) and same_file(p, source):
+            raise invalid(name, text, f"a path other than the input {os.fspath(source)!r} (it would be overwritten)")
     return p
 
 
@@ -37,19 +86,26 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path beside ``path``; on success it replaces ``path`` atomically.
 
     On any exception the temporary file is removed and ``path`` is left untouched, so no partial
-    file is ever visible under the final name.
+    file is ever visible under the final name. The temporary name is short (``.osp-XXXXXXXX.tmp``),
+    so any legal file name can be written, and an ``OSError`` names ``path``, not the temporary file.
     """
     target = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=target.parent or ".")
-    os.close(fd)
-    tmp_path = Path(tmp)
+    folder = target.parent if str(target.parent) else Path(".")
+    tmp_path = folder / f".osp-{secrets.token_hex(4)}.tmp"
+    try:
+        fd = os.open(tmp_path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+        os.close(fd)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, os.fspath(path)) from None
     try:
         yield tmp_path
-        os.chmod(tmp_path, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual new-file mode
+        os.chmod(tmp_path, 0o666 & ~_UMASK)  # created 0600; give the usual new-file mode
         os.replace(tmp_path, target)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
+        if isinstance(exc, OSError) and exc.filename == os.fspath(tmp_path):
+            raise OSError(exc.errno, exc.strerror, os.fspath(path)) from None
         raise
 
 
@@ -63,3 +119,49 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write UTF-8 text atomically; returns the final path."""
     return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def json_text(obj: Any, *, indent: int | None = 2, name: str = "result") -> str:
+    """Strict JSON (RFC 8259): a non-finite number raises instead of printing a bare ``NaN``.
+
+    Raises
+    ------
+    InvalidParameterError
+        ``obj`` holds NaN or infinity (named ``name``; the inputs gave a non-finite result).
+    """
+    try:
+        return json.dumps(obj, indent=indent, allow_nan=False)
+    except ValueError:
+        raise invalid(name, "a non-finite number", "inputs that give finite results") from None
+
+
+#: Name of the marker file a report folder carries, so a later run recognises its own output.
+REPORT_MARKER = ".origami-spring-output"
+
+
+def prepare_output_folder(path: str | os.PathLike[str], *, force: bool = False, name: str = "--out") -> Path:
+    """Create or reuse an output folder without ever clobbering someone else's files.
+
+    Allowed: a new folder, an empty one, or one this toolkit wrote before (it holds
+    :data:`REPORT_MARKER`). Any other non-empty folder needs ``force=True``. The marker is written
+    on return.
+    """
+    text = os.fspath(path)
+    if not text.strip():
+        raise invalid(name, text, "a folder path (got an empty path)")
+    folder = Path(text)
+    if folder.exists() and not folder.is_dir():
+        raise invalid(name, text, "a folder, not a file")
+    if folder.is_dir():
+        ours = (folder / REPORT_MARKER).is_file()
+        if not ours and any(folder.iterdir()) and not force:
+            raise invalid(
+                name, text, "a new or empty folder, or one written by origami-spring before (or pass --force)"
+            )
+    else:
+        parent = folder.parent if str(folder.parent) else Path(".")
+        if not parent.is_dir():
+            raise invalid(name, text, "a folder inside an existing folder")
+        folder.mkdir()
+    atomic_write_text(folder / REPORT_MARKER, "written by origami-spring; safe to reuse as an output folder\n")
+    return folder

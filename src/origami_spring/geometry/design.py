@@ -20,8 +20,12 @@ from origami_spring.errors import invalid
 
 __all__ = [
     "DESCRIPTIONS",
+    "MAX_CELLS",
+    "MAX_SIDES",
+    "MAX_VERTICES",
     "PAPER",
     "PAPER_TYPES",
+    "SIZE_RANGE_MM",
     "Description",
     "Design",
     "Material",
@@ -54,11 +58,39 @@ PAPER_TYPES: tuple[str, ...] = ("IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "
 _TYPE_RE = re.compile(r"^\s*(R?)IOS-?(\d+)\s*$", re.IGNORECASE)
 
 
-def _positive(name: str, value: float) -> None:
+#: Polygon sides 2k accepted, [4, MAX_SIDES]. The folded lattice has ~2k^2 n vertices; IOS-200 with
+#: n = 8 folds in about 1 s. Beyond that the facets are indistinguishable from circles.
+MAX_SIDES = 200
+#: Unit cells n accepted, [1, MAX_CELLS] (also bounded by :data:`MAX_VERTICES`).
+MAX_CELLS = 10_000
+#: Largest folded lattice, vertices 2kn(k-1) + k + 1: about 0.3 s and 50 MB per z~ at the limit.
+MAX_VERTICES = 2_000_000
+#: Sizes r0 and a accepted, mm: 1 micrometre to 1 km (squares of lengths stay far from overflow).
+SIZE_RANGE_MM: tuple[float, float] = (1e-3, 1e6)
+#: Young's modulus, MPa: soft foams to diamond.
+MODULUS_RANGE_MPA: tuple[float, float] = (1e-3, 1e7)
+#: Sheet thickness, mm.
+THICKNESS_RANGE_MM: tuple[float, float] = (1e-4, 100.0)
+#: Mass density, g/mm^3 (aerogels to osmium).
+DENSITY_RANGE_G_MM3: tuple[float, float] = (1e-7, 0.03)
+
+
+def _number(name: str, value: object, bounds: tuple[float, float], unit: str) -> float:
+    """``value`` as a float in the closed range ``bounds``, else :class:`InvalidParameterError`."""
+    allowed = f"a number of {unit} in [{bounds[0]:g}, {bounds[1]:g}]"
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise invalid(name, value, "a positive finite number")
-    if not (math.isfinite(value) and value > 0):
-        raise invalid(name, value, "a positive finite number")
+        raise invalid(name, value, allowed)
+    x = float(value)
+    if not (math.isfinite(x) and bounds[0] <= x <= bounds[1]):
+        raise invalid(name, value, allowed)
+    return x
+
+
+def _count(name: str, value: object, lo: int, hi: int) -> int:
+    """``value`` as an int in [lo, hi] (no bools, no floats like 2.5), else :class:`InvalidParameterError`."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= int(value) <= hi:
+        raise invalid(name, value, f"an integer in [{lo}, {hi}]")
+    return int(value)
 
 
 @dataclass(frozen=True)
@@ -88,11 +120,14 @@ class Material:
     name: str = "paper (Note S3/S4)"
 
     def __post_init__(self) -> None:
-        _positive("youngs_modulus_MPa", self.youngs_modulus_MPa)
-        _positive("thickness_mm", self.thickness_mm)
-        _positive("density_g_per_mm3", self.density_g_per_mm3)
-        if not (math.isfinite(self.poisson) and -1.0 < self.poisson < 0.5):
-            raise invalid("poisson", self.poisson, "a finite number in (-1, 0.5)")
+        _number("youngs_modulus_MPa", self.youngs_modulus_MPa, MODULUS_RANGE_MPA, "MPa")
+        _number("thickness_mm", self.thickness_mm, THICKNESS_RANGE_MM, "mm")
+        _number("density_g_per_mm3", self.density_g_per_mm3, DENSITY_RANGE_G_MM3, "g/mm^3")
+        nu = self.poisson
+        if isinstance(nu, bool) or not isinstance(nu, (int, float)) or not (math.isfinite(nu) and -1.0 < nu < 0.5):
+            raise invalid("poisson", nu, "a finite number in (-1, 0.5)")
+        if not isinstance(self.name, str):
+            raise invalid("name", self.name, "a string")
 
 
 #: The paper's sheet (Notes S3, S4).
@@ -111,8 +146,8 @@ def parse_type(name: str) -> tuple[int, bool]:
     if m is None:
         raise invalid("type", name, "a name like IOS-4, RIOS-6, IOS-10 (polygon sides even, >= 4)")
     sides = int(m.group(2))
-    if sides < 4 or sides % 2:
-        raise invalid("type", name, "polygon sides even and >= 4 (IOS-4, IOS-6, IOS-8, IOS-10, ...)")
+    if sides < 4 or sides % 2 or sides > MAX_SIDES:
+        raise invalid("type", name, f"polygon sides even, 4 ... {MAX_SIDES} (IOS-4, IOS-6, IOS-8, IOS-10, ...)")
     return sides // 2, bool(m.group(1))
 
 
@@ -163,11 +198,25 @@ class Design:
     material: Material = field(default=PAPER)
 
     def __post_init__(self) -> None:
-        if isinstance(self.k, bool) or not isinstance(self.k, int) or self.k < 2:
-            raise invalid("k", self.k, "an integer >= 2 (polygon sides 2k >= 4)")
-        _positive("side", self.side_mm)
-        if isinstance(self.cells, bool) or not isinstance(self.cells, int) or self.cells < 1:
-            raise invalid("cells", self.cells, "an integer >= 1")
+        _count("k", self.k, 2, MAX_SIDES // 2)
+        _number("side", self.side_mm, SIZE_RANGE_MM, "mm")
+        _count("cells", self.cells, 1, MAX_CELLS)
+        if not isinstance(self.rigidized, bool):
+            raise invalid("rigidized", self.rigidized, "True or False")
+        if not isinstance(self.material, Material):
+            raise invalid("material", self.material, "a Material")
+        k, n = int(self.k), int(self.cells)
+        vertices = 2 * k * n * (k - 1) + k + 1
+        if vertices > MAX_VERTICES:
+            raise invalid(
+                "cells",
+                n,
+                f"at most {max(1, (MAX_VERTICES - k - 1) // (2 * k * (k - 1)))} for IOS-{2 * k} "
+                f"(the folded lattice is limited to {MAX_VERTICES:,} vertices)",
+            )
+        object.__setattr__(self, "k", k)
+        object.__setattr__(self, "cells", n)
+        object.__setattr__(self, "side_mm", float(self.side_mm))
 
     # --- construction ---------------------------------------------------------------------
     @classmethod
@@ -188,8 +237,7 @@ class Design:
         if r0_mm is not None and side_mm is not None:
             raise invalid("r0/side", (r0_mm, side_mm), "give only one of r0 and side")
         if side_mm is None:
-            r0 = 10.0 if r0_mm is None else r0_mm
-            _positive("r0", r0)
+            r0 = _number("r0", 10.0 if r0_mm is None else r0_mm, SIZE_RANGE_MM, "mm")
             side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))
         return cls(k=k, side_mm=float(side_mm), cells=cells, rigidized=rigidized, material=material)
 

@@ -1,0 +1,367 @@
+"""The folded 3D spring of a :class:`~origami_spring.geometry.segments.SpringDesign`, composed from ``fold``.
+
+Nothing here re-derives a segment's geometry: every segment is :func:`~origami_spring.geometry.folded.fold`
+of its own :class:`Design` at its own z~, placed by a rigid motion (a rotation about the axis and a
+rise along it), and mirrored for the left chirality.
+
+Runs and joints (:meth:`SpringDesign.runs`):
+
+* Inside a *run* (consecutive segments of one chirality) the ribbons are continuous: segment i+1's
+  lattice vertices H_0 ... H_k are segment i's H_M ... H_{M+k} (M = 2k n_i), its first facet of
+  every ribbon is creased to segment i's last one, and the run's combinatorics are exactly those of
+  the uniform spring of the run's total cells (``topology``), with the secondary creases kept only
+  in the faces of RIOS segments. Segment i+1 is rotated and raised so that its H_0 lands on segment
+  i's H_M; at equal z~ the other k shared vertices then coincide too (to round-off), and where the
+  segments sit at different z~ (a series equilibrium of IOS and RIOS) each shared vertex takes the
+  mean of the two segments' positions; the largest gap is reported in :class:`Joint`.
+* Between runs the chirality flips; the two end polygons (the last facet of the lower run and the
+  first of the upper) are separate sheets glued face to face, as the paper's transformer is built
+  (Fig. 6a). The upper run is mirrored (y -> -y, every face's vertex order reversed so faces stay
+  counter-clockwise seen from +z), rotated so that its H_0 sits at the polar angle of the lower end
+  polygon's first vertex w_0, and raised so that the two glued polygons' centroids are at one
+  height. At z~ = 0 the two polygons coincide vertex for vertex (w_m on w'_{-m}); at z~ > 0 the
+  lattice facets are not flat (ERRATA 7) and the mirror image of one is not the other, so the
+  glued vertices are kept apart and their largest gap is reported.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.folded import FoldedSpring, fold
+from origami_spring.geometry.kinematics import check_z, kinematics
+from origami_spring.geometry.segments import SpringDesign
+from origami_spring.geometry.topology import LATTICE, SECONDARY, Topology, topology
+
+__all__ = ["Joint", "SegmentedFold", "fold_segments", "run_topology"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@dataclass(frozen=True)
+class Joint:
+    """The joint between segment ``below`` and segment ``below + 1``.
+
+    Attributes
+    ----------
+    below : int, index of the lower segment.
+    kind : "ribbon" (same chirality: ribbons continue, vertices shared) or "glued" (chirality flips:
+        the two end polygons are glued face to face).
+    vertex_pairs : (p, 2) int, global vertex ids (lower, upper) that are one point at z~ = 0: for a
+        ribbon joint the k+1 shared lattice vertices (both columns equal), for a glued joint the 2k
+        vertices of the two end polygons, w_m of the lower with w'_{-m} of the upper.
+    faces : (2,) int, for a glued joint the two glued facets (lower end, upper end); (-1, -1) otherwise.
+    gap_mm : (m,) float, largest distance between the two segments' own positions of a pair, mm.
+    """
+
+    below: int
+    kind: str
+    vertex_pairs: IntArray
+    faces: IntArray
+    gap_mm: FloatArray
+
+
+@dataclass(frozen=True)
+class SegmentedFold:
+    """A segmented spring folded at m states.
+
+    Attributes
+    ----------
+    spring : SpringDesign
+    z : (m, S) float, z~ of every segment.
+    topology : Topology, the whole spring's combinatorics with FOLD's names (faces_vertices, edges_vertices,
+        edges_assignment, edges_kind, edges_faces, faces_ribbon, faces_index, ...). ``faces_index`` counts
+        along the ribbon within a run; ``faces_ribbon`` is in [0, k) (a run's ribbons are new sheets).
+    vertices_coords : (m, V, 3) float, mm; axis along +z, the bottom H_0 at (r, 0, 0).
+    faces_segment : (F,) int, segment of every facet.
+    faces_run : (F,) int, run (sheet set) of every facet.
+    edges_segment : (E,) int, segment of every edge (the lower one for a crease across a ribbon joint).
+    joints : tuple of Joint, one per pair of consecutive segments.
+    segments : tuple of FoldedSpring, each segment's own fold (own frame, right-handed, unplaced).
+    """
+
+    spring: SpringDesign
+    z: FloatArray
+    topology: Topology
+    vertices_coords: FloatArray
+    faces_segment: IntArray
+    faces_run: IntArray
+    edges_segment: IntArray
+    joints: tuple[Joint, ...]
+    segments: tuple[FoldedSpring, ...]
+
+    def carrier_design(self) -> Design:
+        """A uniform :class:`Design` with the spring's k, a and total cells, for exporters' labels."""
+        rigid = any(s.rigidized for s in self.spring.segments)
+        return Design(k=self.spring.k, side_mm=self.spring.side_mm, cells=self.spring.cells, rigidized=rigid)
+
+    def folded(self) -> FoldedSpring:
+        """This spring as a :class:`FoldedSpring` for the mesh and picture exporters.
+
+        ``vertices_coords`` and ``topology`` are the whole spring's; ``design`` is
+        :meth:`carrier_design` and ``kinematics`` is the carrier's at the first segment's z~, so
+        use :class:`~origami_spring.mechanics.series.SeriesState` for whole-spring twist and length.
+        """
+        design = self.carrier_design()
+        return FoldedSpring(
+            design=design,
+            topology=self.topology,
+            kinematics=kinematics(design, self.z[:, 0]),
+            vertices_coords=self.vertices_coords,
+        )
+
+
+def _freeze(top: Topology) -> Topology:
+    for value in vars(top).values():
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    return top
+
+
+def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology, IntArray]:
+    """Topology of the run of segments ``first ... stop-1`` and each face's segment, (F,) int.
+
+    The uniform topology of the run's total cells (RIOS when any segment is), keeping secondary
+    creases only in the faces of RIOS segments.
+    """
+    segs = spring.segments[first:stop]
+    k = spring.k
+    cells = sum(s.cells for s in segs)
+    any_rigid = any(s.rigidized for s in segs)
+    base = topology(Design(k=k, side_mm=spring.side_mm, cells=cells, rigidized=any_rigid))
+    layer_seg = np.repeat(np.arange(first, stop), [2 * k * s.cells for s in segs]).astype(np.int64)
+    if not any_rigid or all(s.rigidized for s in segs):
+        return base, layer_seg
+    rigid_face = np.asarray([spring.segments[i].rigidized for i in layer_seg])
+    keep = np.ones(base.n_edges, dtype=bool)
+    sec = base.edges_kind == SECONDARY
+    keep[sec] = rigid_face[base.edges_faces[sec, 0]]
+    new_id = np.cumsum(keep) - 1
+    faces_secondary = np.where(rigid_face, new_id[np.maximum(base.faces_secondary, 0)], -1)
+    top = Topology(
+        k=k,
+        cells=cells,
+        rigidized=True,
+        n_lattice=base.n_lattice,
+        vertices_kind=base.vertices_kind.copy(),
+        vertices_lattice_index=base.vertices_lattice_index.copy(),
+        vertices_face=base.vertices_face.copy(),
+        vertices_step=base.vertices_step.copy(),
+        faces_vertices=base.faces_vertices.copy(),
+        faces_ribbon=base.faces_ribbon.copy(),
+        faces_index=base.faces_index.copy(),
+        faces_edges=new_id[base.faces_edges].astype(np.int64),
+        faces_secondary=faces_secondary.astype(np.int64),
+        edges_vertices=base.edges_vertices[keep],
+        edges_kind=base.edges_kind[keep],
+        edges_assignment=base.edges_assignment[keep],
+        edges_ribbon=base.edges_ribbon[keep],
+        edges_faces=base.edges_faces[keep],
+        edges_index=base.edges_index[keep],
+    )
+    return _freeze(top), layer_seg
+
+
+def _rotate(xyz: FloatArray, angle: FloatArray, rise: FloatArray) -> FloatArray:
+    """Rotate (m, V, 3) about the z axis by ``angle`` (m,) rad and raise by ``rise`` (m,) mm."""
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    x, y = xyz[..., 0], xyz[..., 1]
+    return np.stack([c * x - s * y, s * x + c * y, xyz[..., 2] + rise[:, None]], axis=-1)
+
+
+def _check_segment_z(spring: SpringDesign, z: ArrayLike) -> FloatArray:
+    arr = np.asarray(z, dtype=np.float64)
+    n_seg = len(spring.segments)
+    if arr.ndim <= 1:
+        zz = check_z(arr)
+        return np.repeat(zz[:, None], n_seg, axis=1)
+    if arr.ndim != 2 or arr.shape[1] != n_seg:
+        raise invalid("z", list(arr.shape), f"(m,) or (m, {n_seg}) extension ratios, one column per segment")
+    check_z(arr.ravel())
+    return arr
+
+
+def _fold_run(
+    spring: SpringDesign, first: int, stop: int, z: FloatArray
+) -> tuple[FloatArray, list[FoldedSpring], list[Joint]]:
+    """Coordinates (m, V_run, 3) of a run in its own right-handed frame, the segment folds, the ribbon joints."""
+    k = spring.k
+    top, _ = run_topology(spring, first, stop)
+    m = z.shape[0]
+    acc = np.zeros((m, top.n_vertices, 3))
+    count = np.zeros(top.n_vertices)
+    folds: list[FoldedSpring] = []
+    joints: list[Joint] = []
+    layer0 = 0
+    angle, rise = np.zeros(m), np.zeros(m)
+    prev_top: FloatArray | None = None
+    for i in range(first, stop):
+        f = fold(spring.design(i), z[:, i])
+        folds.append(f)
+        st = f.topology
+        # local vertex id -> run vertex id
+        lat = st.vertices_kind == LATTICE
+        ids = np.where(
+            lat,
+            st.vertices_lattice_index + layer0,
+            top.n_lattice + (st.vertices_face + layer0) * (k - 2) + (st.vertices_step - 1),
+        ).astype(np.int64)
+        placed = _rotate(f.vertices_coords, angle, rise)
+        if prev_top is not None:
+            shared = ids[: k + 1]
+            gap = np.max(np.linalg.norm(placed[:, : k + 1] - prev_top, axis=-1), axis=1)
+            pairs = np.stack([shared, shared], axis=1)
+            joints.append(Joint(i - 1, "ribbon", pairs, np.array([-1, -1], dtype=np.int64), gap))
+        np.add.at(acc, (slice(None), ids), placed)
+        np.add.at(count, ids, 1.0)
+        top_s = st.n_lattice - 1 - k  # H_M, M = 2k n_i: the next segment's H_0
+        prev_top = placed[:, top_s : top_s + k + 1]
+        h_m = placed[:, top_s]
+        angle, rise = np.arctan2(h_m[:, 1], h_m[:, 0]), h_m[:, 2].copy()
+        layer0 += st.n_faces
+    return acc / count[None, :, None], folds, joints
+
+
+def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
+    """Fold ``spring`` with every segment at its z~ (module docstring).
+
+    Parameters
+    ----------
+    spring : SpringDesign
+    z : (m,) float, one z~ for every segment (a kinematic state), or (m, S) float, one column per
+        segment (e.g. ``SeriesState.z``); z~ in [0, 1).
+    """
+    zz = _check_segment_z(spring, z)
+    m, k = zz.shape[0], spring.k
+    runs = spring.runs()
+    run_tops: list[Topology] = []
+    run_layer_seg: list[IntArray] = []
+    run_coords: list[FloatArray] = []
+    folds: list[FoldedSpring] = []
+    joints: list[Joint] = []
+    for first, stop in runs:
+        top, layer_seg = run_topology(spring, first, stop)
+        xyz, f, jn = _fold_run(spring, first, stop, zz)
+        if spring.segments[first].chirality == "left":
+            xyz = xyz * np.array([1.0, -1.0, 1.0])
+        run_tops.append(top)
+        run_layer_seg.append(layer_seg)
+        run_coords.append(xyz)
+        folds.extend(f)
+        joints.extend(jn)
+    # global vertex ids: every run's lattice vertices first (bottom to top), then the large-pitch ones
+    n_lat = [t.n_lattice for t in run_tops]
+    n_large = [t.n_vertices - t.n_lattice for t in run_tops]
+    lat_off = np.r_[0, np.cumsum(n_lat)].astype(np.int64)
+    large_off = int(lat_off[-1]) + np.r_[0, np.cumsum(n_large)].astype(np.int64)
+    face_off = np.r_[0, np.cumsum([t.n_faces for t in run_tops])].astype(np.int64)
+    edge_off = np.r_[0, np.cumsum([t.n_edges for t in run_tops])].astype(np.int64)
+    n_vertices = int(large_off[-1])
+    coords = np.empty((m, n_vertices, 3))
+    vmaps: list[IntArray] = []
+    parts: dict[str, list[Any]] = {key: [] for key in _CONCAT}
+    angle, rise = np.zeros(m), np.zeros(m)
+    for r, (top, xyz) in enumerate(zip(run_tops, run_coords, strict=True)):
+        vid = np.arange(top.n_vertices)
+        vmap = np.where(vid < top.n_lattice, lat_off[r] + vid, large_off[r] + vid - top.n_lattice).astype(np.int64)
+        vmaps.append(vmap)
+        faces = top.faces_vertices
+        faces_edges = top.faces_edges
+        mirrored = spring.segments[runs[r][0]].chirality == "left"
+        if mirrored:  # keep w_0 first, reverse the winding; edge m is then the old edge -m-1
+            mm = np.arange(2 * k)
+            faces = faces[:, (-mm) % (2 * k)]
+            faces_edges = faces_edges[:, (-mm - 1) % (2 * k)]
+        if r > 0:
+            lower = coords[:, vmaps[r - 1][run_tops[r - 1].faces_vertices[-1]]]  # (m, 2k, 3) lower end polygon
+            upper_own = xyz[:, faces[0]]
+            angle = np.arctan2(lower[:, 0, 1], lower[:, 0, 0])
+            rise = lower[..., 2].mean(axis=1) - upper_own[..., 2].mean(axis=1)
+            xyz = _rotate(xyz, angle, rise)
+            upper = xyz[:, faces[0]]
+            mm = np.arange(2 * k)
+            pairs = np.stack([vmaps[r - 1][run_tops[r - 1].faces_vertices[-1]], vmap[faces[0]][mm]], axis=1)
+            # w'_{-m} of the upper (in the original order) is the reversed list's w'_m: pairs row m
+            gap = np.max(np.linalg.norm(upper - lower, axis=-1), axis=1)
+            glued = np.array([face_off[r] - 1, face_off[r]], dtype=np.int64)
+            joints.append(Joint(runs[r][0] - 1, "glued", pairs.astype(np.int64), glued, gap))
+        coords[:, vmap] = xyz
+        parts["faces_vertices"].append(vmap[faces])
+        parts["faces_edges"].append(faces_edges + edge_off[r])
+        parts["faces_secondary"].append(np.where(top.faces_secondary >= 0, top.faces_secondary + edge_off[r], -1))
+        parts["faces_ribbon"].append(top.faces_ribbon)
+        parts["faces_index"].append(top.faces_index)
+        parts["edges_vertices"].append(vmap[top.edges_vertices])
+        parts["edges_kind"].append(top.edges_kind)
+        parts["edges_assignment"].append(top.edges_assignment)
+        parts["edges_ribbon"].append(top.edges_ribbon)
+        parts["edges_faces"].append(np.where(top.edges_faces >= 0, top.edges_faces + face_off[r], -1))
+        parts["edges_index"].append(top.edges_index)
+        parts["vertices_face"].append(np.where(top.vertices_face >= 0, top.vertices_face + face_off[r], -1))
+    joints.sort(key=lambda j: j.below)
+    order = np.argsort(np.concatenate(vmaps))
+    cat = {key: np.concatenate(v) for key, v in parts.items()}
+    kinds = np.concatenate([t.vertices_kind for t in run_tops])[order]
+    lat_index = np.concatenate([np.where(t.vertices_lattice_index >= 0, t.vertices_lattice_index + lat_off[r], -1)
+                                for r, t in enumerate(run_tops)])[order]  # fmt: skip
+    steps = np.concatenate([t.vertices_step for t in run_tops])[order]
+    combined = Topology(
+        k=k,
+        cells=spring.cells,
+        rigidized=any(s.rigidized for s in spring.segments),
+        n_lattice=int(lat_off[-1]),
+        vertices_kind=kinds.astype(np.int64),
+        vertices_lattice_index=lat_index.astype(np.int64),
+        vertices_face=cat["vertices_face"][order].astype(np.int64),
+        vertices_step=steps.astype(np.int64),
+        faces_vertices=cat["faces_vertices"].astype(np.int64),
+        faces_ribbon=cat["faces_ribbon"].astype(np.int64),
+        faces_index=cat["faces_index"].astype(np.int64),
+        faces_edges=cat["faces_edges"].astype(np.int64),
+        faces_secondary=cat["faces_secondary"].astype(np.int64),
+        edges_vertices=cat["edges_vertices"].astype(np.int64),
+        edges_kind=cat["edges_kind"].astype(np.int64),
+        edges_assignment=cat["edges_assignment"],
+        edges_ribbon=cat["edges_ribbon"].astype(np.int64),
+        edges_faces=cat["edges_faces"].astype(np.int64),
+        edges_index=cat["edges_index"].astype(np.int64),
+    )
+    faces_segment = np.concatenate(run_layer_seg).astype(np.int64)
+    faces_run = np.repeat(np.arange(len(runs)), [t.n_faces for t in run_tops]).astype(np.int64)
+    edges_segment = faces_segment[combined.edges_faces[:, 0]]
+    for arr in (coords, faces_segment, faces_run, edges_segment):
+        arr.setflags(write=False)
+    return SegmentedFold(
+        spring=spring,
+        z=zz,
+        topology=_freeze(combined),
+        vertices_coords=coords,
+        faces_segment=faces_segment,
+        faces_run=faces_run,
+        edges_segment=edges_segment,
+        joints=tuple(joints),
+        segments=tuple(folds),
+    )
+
+
+_CONCAT = (
+    "faces_vertices",
+    "faces_edges",
+    "faces_secondary",
+    "faces_ribbon",
+    "faces_index",
+    "edges_vertices",
+    "edges_kind",
+    "edges_assignment",
+    "edges_ribbon",
+    "edges_faces",
+    "edges_index",
+    "vertices_face",
+)

@@ -8,6 +8,14 @@ from pathlib import Path
 import typer
 
 from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.cli.segments import (
+    FORCE_HELP,
+    SEGMENTS_HELP,
+    SPEC_HELP,
+    require_type,
+    spring_from_options,
+    state_for_options,
+)
 from origami_spring.errors import invalid
 from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
 from origami_spring.export.pdf import PAPER_SIZES_MM
@@ -68,17 +76,29 @@ def pattern(
 
 @app.command()
 def render(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    z: str | None = typer.Option(None, "--z", help="Extension ratio z~ in [0, 1)."),
     output: Path = typer.Option(..., "-o", "--output", help="Output PNG file."),
     views: str = typer.Option("iso,side,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
     size: str = typer.Option("1800x720", "--size", help="Image size WIDTHxHEIGHT, pixels."),
+    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
+    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    force: str | None = typer.Option(None, "--force", help=FORCE_HELP),
 ) -> None:
     """PNG of the folded spring at z~ (several views, a colour per ribbon, creases drawn)."""
-    design = design_from_options(type_name, r0, side, cells)
+    if segments is not None or spec is not None or force is not None:
+        from origami_spring.viz.segmented import render_segments_png
+
+        state = state_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
+        check_output_path(output, (".png",))
+        render_segments_png(state, output, views=_views(views), size_px=_size(size))
+        typer.echo(f"wrote {output}", err=True)
+        return
+    design = design_from_options(require_type(type_name), r0, side, cells)
+    z = z if z is not None else ""
     zz = parse_z(z)
     check_output_path(output, (".png",))
     render_png(design, zz, output, views=_views(views), size_px=_size(size))
@@ -87,7 +107,7 @@ def render(
 
 @app.command()
 def animate(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
@@ -98,9 +118,22 @@ def animate(
     no_return: bool = typer.Option(False, "--no-return", help="Stop at --to instead of returning to 0."),
     views: str = typer.Option("iso,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
     size: str = typer.Option("960x540", "--size", help="Frame size WIDTHxHEIGHT, pixels."),
+    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP + " Every segment at one z~."),
+    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
 ) -> None:
     """Animation of the stretch from z~ = 0 to --to, showing the twist (GIF; MP4 with ffmpeg)."""
-    design = design_from_options(type_name, r0, side, cells)
+    if segments is not None or spec is not None:
+        from origami_spring.viz.segmented import write_segments_animation
+
+        spring = spring_from_options(type_name, r0, side, cells, segments, spec)
+        check_output_path(output, (".gif",))
+        write_segments_animation(
+            spring, parse_z(to, "--to"), output, frames=frames, fps=fps, bounce=not no_return,
+            views=_views(views), size_px=_size(size),
+        )  # fmt: skip
+        typer.echo(f"wrote {output}", err=True)
+        return
+    design = design_from_options(require_type(type_name), r0, side, cells)
     zz = parse_z(to, "--to")
     check_output_path(output, ANIMATION_FORMATS)
     write_animation(

@@ -21,9 +21,19 @@ from origami_spring.cli.app import (
     parse_z,
     parse_z_range,
 )
+from origami_spring.cli.segments import (
+    FORCE_HELP,
+    SEGMENTS_HELP,
+    SPEC_HELP,
+    curve_columns_for_options,
+    require_type,
+    shape_for_options,
+    spring_from_options,
+    state_for_options,
+)
 from origami_spring.export.mesh import MESH_FORMATS, write_mesh
 from origami_spring.geometry.folded import fold
-from origami_spring.geometry.records import curve_columns, shape_record
+from origami_spring.geometry.records import curve_columns
 from origami_spring.io import atomic_write_text, check_output_path
 from origami_spring.viz.plots import plot_quantities
 
@@ -40,23 +50,27 @@ def _columns_to_csv(cols: dict[str, np.ndarray]) -> str:
 
 @app.command()
 def shape(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    z: str | None = typer.Option(None, "--z", help="Extension ratio z~ in [0, 1)."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
+    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    force: str | None = typer.Option(None, "--force", help=FORCE_HELP),
 ) -> None:
     """Shape of the folded spring at one extension ratio (radius, angles, twist, length)."""
-    design = design_from_options(type_name, r0, side, cells)
-    rec = shape_record(design, parse_z(z))
+    rec = shape_for_options(type_name, r0, side, cells, z, force, segments, spec)
     if as_json:
-        typer.echo(json.dumps(rec, indent=2))
+        typer.echo(json.dumps(rec, indent=2, allow_nan=False))
         return
     width = max(len(k) for k in rec)
     for key, value in rec.items():
         if isinstance(value, dict):
             text = "  ".join(f"{k}={_fmt(v)}" for k, v in value.items())
+        elif isinstance(value, list):  # segments: one compact JSON object each
+            text = "; ".join(json.dumps(v, allow_nan=False) for v in value)
         else:
             text = _fmt(value)
         typer.echo(f"{key:<{width}}  {text}")
@@ -68,7 +82,7 @@ def _fmt(v: object) -> str:
 
 @app.command()
 def curve(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
@@ -76,13 +90,20 @@ def curve(
         "0:0.9:46", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
     ),
     csv_path: Path | None = typer.Option(None, "--csv", help="Write CSV here (default: standard output)."),
+    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
+    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    force: str | None = typer.Option(None, "--force", help=FORCE_HELP + " START:STOP:COUNT for a range."),
 ) -> None:
     """Every quantity over a range of z~ as CSV (twist and length in both descriptions)."""
-    design = design_from_options(type_name, r0, side, cells)
-    zs = parse_z_range(z)
     if csv_path is not None:
         check_output_path(csv_path, (".csv",))
-    text = _columns_to_csv(curve_columns(design, zs))
+    if segments is None and spec is None and force is None:
+        zs = parse_z_range(z)
+        text = _columns_to_csv(curve_columns(design_from_options(require_type(type_name), r0, side, cells), zs))
+    else:
+        cols = curve_columns_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
+        zs = list(cols["z"])
+        text = _columns_to_csv(cols)
     if csv_path is None:
         sys.stdout.write(text)
     else:
@@ -92,18 +113,28 @@ def curve(
 
 @app.command()
 def mesh(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    z: str | None = typer.Option(None, "--z", help="Extension ratio z~ in [0, 1)."),
     output: Path = typer.Option(..., "-o", "--output", help="Output file: " + ", ".join(MESH_FORMATS)),
+    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
+    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    force: str | None = typer.Option(None, "--force", help=FORCE_HELP),
 ) -> None:
     """3D mesh of the folded spring (format from the suffix)."""
-    design = design_from_options(type_name, r0, side, cells)
-    zz = parse_z(z)
-    check_output_path(output, tuple(MESH_FORMATS))
-    write_mesh(fold(design, zz), output)
+    if segments is None and spec is None and force is None:
+        design = design_from_options(require_type(type_name), r0, side, cells)
+        zz = parse_z(z if z is not None else "")
+        check_output_path(output, tuple(MESH_FORMATS))
+        write_mesh(fold(design, zz), output)
+    else:
+        from origami_spring.geometry.segmented import fold_segments
+
+        state = state_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
+        check_output_path(output, tuple(MESH_FORMATS))
+        write_mesh(fold_segments(state.spring, state.z).folded(), output)
     typer.echo(f"wrote {output}", err=True)
 
 

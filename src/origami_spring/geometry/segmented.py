@@ -219,7 +219,7 @@ def _fold_run(
             gap = np.max(np.linalg.norm(placed[:, : k + 1] - prev_top, axis=-1), axis=1)
             pairs = np.stack([shared, shared], axis=1)
             joints.append(Joint(i - 1, "ribbon", pairs, np.array([-1, -1], dtype=np.int64), gap))
-        np.add.at(acc, (slice(None), ids), placed)
+        acc[:, ids] += placed  # ids are distinct within one segment
         np.add.at(count, ids, 1.0)
         top_s = st.n_lattice - 1 - k  # H_M, M = 2k n_i: the next segment's H_0
         prev_top = placed[:, top_s : top_s + k + 1]

@@ -1,0 +1,125 @@
+"""``--segments SPEC`` / ``--spec FILE.toml`` / ``--force N`` for the geometry and picture commands.
+
+The commands ``shape``, ``curve``, ``mesh``, ``render`` and ``animate`` call these helpers; a uniform
+spring (TYPE, no segment options) keeps its own path unchanged. Heavy modules load lazily.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from origami_spring.cli.app import check_size_options, design_from_options, parse_z, parse_z_range
+from origami_spring.errors import invalid
+from origami_spring.geometry.segments import SpringDesign, load_spec
+
+__all__ = [
+    "FORCE_HELP",
+    "SEGMENTS_HELP",
+    "SPEC_HELP",
+    "curve_columns_for_options",
+    "require_type",
+    "shape_for_options",
+    "spring_from_options",
+    "state_for_options",
+]
+
+SEGMENTS_HELP = (
+    "A spring of segments, bottom first: TYPE:CELLS[:right|left] items separated by commas, e.g. "
+    "IOS-4:4:right,IOS-4:4:left (one polygon; --r0/--side set the size; replaces TYPE and --cells)."
+)
+SPEC_HELP = "A TOML spec file with [[segment]] tables (type, cells, chirality) and r0_mm or side_mm."
+FORCE_HELP = (
+    "End force, N: every segment at the z~ that carries it (series equilibrium, Table S2 presets); instead of --z."
+)
+
+
+def require_type(type_name: str | None) -> str:
+    """TYPE of a uniform spring, or the error that says what is missing."""
+    if type_name is None:
+        raise invalid("TYPE", None, "a spring type like IOS-4 or RIOS-6, or --segments SPEC, or --spec FILE.toml")
+    return type_name
+
+
+def spring_from_options(
+    type_name: str | None, r0: float | None, side: float | None, cells: int, segments: str | None, spec: Path | None
+) -> SpringDesign:
+    """The spring the options describe: TYPE (uniform), ``--segments`` or ``--spec``, exactly one."""
+    given = [n for n, v in (("TYPE", type_name), ("--segments", segments), ("--spec", spec)) if v is not None]
+    if len(given) != 1:
+        raise invalid("TYPE/--segments/--spec", " ".join(given) or "none", "exactly one of TYPE, --segments, --spec")
+    if type_name is not None:
+        return SpringDesign.uniform(design_from_options(type_name, r0, side, cells))
+    check_size_options(r0, side, 1)
+    if segments is not None:
+        return SpringDesign.from_spec(segments, r0_mm=r0, side_mm=side)
+    assert spec is not None
+    if r0 is not None or side is not None:
+        raise invalid("--r0/--side", r0 if r0 is not None else side, "the size from the spec file (r0_mm or side_mm)")
+    return load_spec(spec)
+
+
+def state_for_options(spring: SpringDesign, z: str | None, force: str | None, *, ranges: bool = False) -> Any:
+    """A :class:`~origami_spring.mechanics.series.SeriesState` from ``--z`` (kinematic) or ``--force``."""
+    from origami_spring.mechanics.series import kinematic_state, series_equilibrium
+
+    if (z is None) == (force is None):
+        raise invalid("--z/--force", f"--z {z} --force {force}", "exactly one of --z and --force")
+    if z is not None:
+        return kinematic_state(spring, parse_z_range(z) if ranges else parse_z(z))
+    assert force is not None
+    try:
+        if ranges:
+            parts = force.split(":")
+            if len(parts) == 3:
+                lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
+                if not 1 <= n <= 100_000:
+                    raise ValueError
+                values = [lo + (hi - lo) * i / max(n - 1, 1) for i in range(n)]
+            elif len(parts) == 1:
+                values = [float(force)]
+            else:
+                raise ValueError
+        else:
+            values = [float(force)]
+    except ValueError:
+        allowed = "a force in N, or START:STOP:COUNT (COUNT 1 ... 100000)" if ranges else "a force in N"
+        raise invalid("--force", force, allowed) from None
+    return series_equilibrium(spring, values)
+
+
+def shape_for_options(
+    type_name: str | None,
+    r0: float | None,
+    side: float | None,
+    cells: int,
+    z: str | None,
+    force: str | None,
+    segments: str | None,
+    spec: Path | None,
+) -> dict[str, Any]:
+    """The ``shape`` record: the uniform ``shape_record`` or, with segments/--force, the series record."""
+    if segments is None and spec is None and force is None:
+        from origami_spring.geometry.records import shape_record
+
+        if z is None:
+            raise invalid("--z", None, "an extension ratio z~ in [0, 1) (or --force N)")
+        return shape_record(design_from_options(require_type(type_name), r0, side, cells), parse_z(z))
+    from origami_spring.mechanics.series_records import series_record
+
+    spring = spring_from_options(type_name, r0, side, cells, segments, spec)
+    return series_record(state_for_options(spring, z, force))
+
+
+def curve_columns_for_options(spring: SpringDesign, z: str, force: str | None) -> Any:
+    """The ``curve --segments`` columns over ``--z`` (kinematic) or ``--force`` (series) ranges."""
+    from origami_spring.mechanics.series_records import series_columns
+
+    return series_columns(state_for_options(spring, None if force is not None else z, force, ranges=True))
+
+
+def echo_written(path: Path) -> None:
+    """The one-line note every writing command prints."""
+    typer.echo(f"wrote {path}", err=True)

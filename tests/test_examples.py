@@ -35,3 +35,8 @@ def test_quickstart_numbers(tmp_path: Path) -> None:
 def test_twist_descriptions_ratio_errata5(tmp_path: Path) -> None:
     res = _load(EXAMPLES[[p.stem for p in EXAMPLES].index("twist_descriptions")]).main(tmp_path)
     assert res == pytest.approx({"IOS-4": 4.0, "IOS-6": 3.0, "IOS-8": 8 / 3}, rel=1e-9)
+
+
+def test_programmable_spring_twist_reverses(tmp_path: Path) -> None:
+    res = _load(EXAMPLES[[p.stem for p in EXAMPLES].index("programmable_spring")]).main(tmp_path)
+    assert res["peak_twist_rad"] > 3.0 and res["final_twist_rad"] < -5.0 and 5.0 < res["reversal_force_N"] < 8.0

@@ -1,7 +1,9 @@
 """The origami spring transformer (paper Fig. 6, ERRATA 12).
 
 Two IOS-4 of opposite chirality are joined at the middle ("muscle"); a wheel is mounted at each
-free end. Because the two halves twist in opposite senses, the middle rotates by the twist of ONE
+free end. The muscle is the two-segment spring ``IOS-4:n:right,IOS-4:n:left``
+(:func:`transformer_spring`, :mod:`origami_spring.geometry.segments`), evaluated by the series model
+(:func:`origami_spring.mechanics.series.kinematic_state`): both halves at the same z~. Because the two halves twist in opposite senses, the middle rotates by the twist of ONE
 half relative to both wheels, ``theta = n theta~`` (Eq. 1), while each half extends by
 ``z = lambda l_f z~`` (Eq. 5). For the paper's transformer (a = 10 mm side, n = 4 cells)
 ``lambda l_f = 1.205 * 2 * 10 * 4 = 96.4 mm`` (ERRATA 12; r0 = 10 mm would give 136.3 mm).
@@ -32,6 +34,8 @@ from numpy.typing import ArrayLike, NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import check_z, kinematics
+from origami_spring.geometry.segments import SegmentSpec, SpringDesign
+from origami_spring.mechanics.series import kinematic_state
 
 __all__ = [
     "CONFIGURATIONS",
@@ -40,6 +44,7 @@ __all__ = [
     "TransformerMotion",
     "transformer_design",
     "transformer_motion",
+    "transformer_spring",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -61,6 +66,12 @@ def transformer_design(*, side_mm: float | None = None, r0_mm: float | None = No
     if side_mm is None and r0_mm is None:
         side_mm = 10.0
     return Design.from_type("IOS-4", side_mm=side_mm, r0_mm=r0_mm, cells=cells)
+
+
+def transformer_spring(half: Design) -> SpringDesign:
+    """The muscle as one spring: ``half`` (right-handed) below its mirror image (left-handed)."""
+    right = SegmentSpec(half.k, half.cells, half.rigidized, "right")
+    return SpringDesign((right, SegmentSpec(half.k, half.cells, half.rigidized, "left")), half.side_mm)
 
 
 @dataclass(frozen=True)
@@ -124,6 +135,7 @@ class TransformerMotion:
         d = self.design
         return {
             "type": "transformer (2 x IOS-4, opposite chirality)",
+            "segments": transformer_spring(d).spec,
             "half": {"type": d.name, "side_mm": d.side_mm, "r0_mm": d.r0_mm, "cells": d.cells},
             "lambda": d.lambda_paper,
             "l_f_mm": d.l_f_mm,
@@ -177,8 +189,8 @@ def transformer_motion(
         raise invalid("wheel_radius", wheel_radius_mm, "a positive finite number of mm")
     if not (0.0 <= box_until_z <= car_from_z < 1.0):
         raise invalid("box_until_z/car_from_z", (box_until_z, car_from_z), "0 <= box_until_z <= car_from_z < 1")
-    kin = kinematics(design, zz)
-    lam_lf = kin.lambda_paper * design.l_f_mm
+    state = kinematic_state(transformer_spring(design), zz)
+    lam_lf = design.length_scale_mm("paper")
     config = np.where(
         zz <= box_until_z, CONFIGURATIONS[0], np.where(zz < car_from_z, CONFIGURATIONS[1], CONFIGURATIONS[2])
     )
@@ -186,14 +198,16 @@ def transformer_motion(
         design=design,
         z=zz,
         lambda_lf_mm=lam_lf,
-        extension_mm_paper=kin.length_paper_mm,
-        extension_mm_geometric=kin.length_geometric_mm,
-        muscle_length_mm_paper=2.0 * kin.length_paper_mm,
-        muscle_length_mm_geometric=2.0 * kin.length_geometric_mm,
-        theta_rad_paper=kin.twist_paper,
-        theta_rad_geometric=kin.twist_geometric,
-        rolling_mm_paper=wheel_radius_mm * kin.twist_paper,
-        rolling_mm_geometric=wheel_radius_mm * kin.twist_geometric,
+        # one half's extension; the muscle is the series sum of both halves
+        extension_mm_paper=state.length_mm_paper[:, 0],
+        extension_mm_geometric=state.length_mm_geometric[:, 0],
+        muscle_length_mm_paper=state.length_mm("paper"),
+        muscle_length_mm_geometric=state.length_mm("geometric"),
+        # the middle turns against both wheels by the (signed) twist of the lower, right-handed half
+        theta_rad_paper=state.twist_rad_paper[:, 0],
+        theta_rad_geometric=state.twist_rad_geometric[:, 0],
+        rolling_mm_paper=wheel_radius_mm * state.twist_rad_paper[:, 0],
+        rolling_mm_geometric=wheel_radius_mm * state.twist_rad_geometric[:, 0],
         wheel_radius_mm=float(wheel_radius_mm),
         configuration=config,
         box_until_z=float(box_until_z),

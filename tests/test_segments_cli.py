@@ -45,7 +45,8 @@ def test_shape_one_segment_equals_type(capsys: pytest.CaptureFixture[str]) -> No
 def test_spec_file_matches_spec_string(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     spec = tmp_path / "spring.toml"
     spec.write_text(
-        'r0_mm = 10.0\n[[segment]]\ntype = "RIOS-4"\ncells = 2\n[[segment]]\ntype = "IOS-4"\ncells = 3\nchirality = "left"\n'
+        'r0_mm = 10.0\n[[segment]]\ntype = "RIOS-4"\ncells = 2\n'
+        '[[segment]]\ntype = "IOS-4"\ncells = 3\nchirality = "left"\n'
     )
     _, a, _ = run(["shape", "--spec", str(spec), "--force", "1", "--json"], capsys)
     _, b, _ = run(["shape", "--segments", "RIOS-4:2,IOS-4:3:left", "--force", "1", "--json"], capsys)

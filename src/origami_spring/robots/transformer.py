@@ -3,8 +3,9 @@
 Two IOS-4 of opposite chirality are joined at the middle ("muscle"); a wheel is mounted at each
 free end. The muscle is the two-segment spring ``IOS-4:n:right,IOS-4:n:left``
 (:func:`transformer_spring`, :mod:`origami_spring.geometry.segments`), evaluated by the series model
-(:func:`origami_spring.mechanics.series.kinematic_state`): both halves at the same z~. Because the two halves twist in opposite senses, the middle rotates by the twist of ONE
-half relative to both wheels, ``theta = n theta~`` (Eq. 1), while each half extends by
+(:func:`origami_spring.mechanics.series.kinematic_state`): both halves at the same z~.
+Because the two halves twist in opposite senses, the middle rotates by the twist of ONE half
+relative to both wheels, ``theta = n theta~`` (Eq. 1), while each half extends by
 ``z = lambda l_f z~`` (Eq. 5). For the paper's transformer (a = 10 mm side, n = 4 cells)
 ``lambda l_f = 1.205 * 2 * 10 * 4 = 96.4 mm`` (ERRATA 12; r0 = 10 mm would give 136.3 mm).
 

@@ -104,9 +104,10 @@ def shape_for_options(
     if segments is None and spec is None and force is None:
         from origami_spring.geometry.records import shape_record
 
+        design = design_from_options(require_type(type_name), r0, side, cells)
         if z is None:
             raise invalid("--z", None, "an extension ratio z~ in [0, 1) (or --force N)")
-        return shape_record(design_from_options(require_type(type_name), r0, side, cells), parse_z(z))
+        return shape_record(design, parse_z(z))
     from origami_spring.mechanics.series_records import series_record
 
     spring = spring_from_options(type_name, r0, side, cells, segments, spec)

@@ -315,6 +315,10 @@ def inverse_design(req: DesignRequest) -> InverseResult:
             f"{req.length_mm:g} mm ({req.description} description, z~ <= {Z_MAX}); {reach}"
         )
         return InverseResult(False, None, [], [], obj, reason, c.n, searched, time.perf_counter() - t0, notes)
+    stated = req.max_force_N is not None or req.max_diameter_mm is not None or req.min_stroke_mm is not None
+    if not stated and any(r["force_N"] is None for r in recs):
+        obj = {"diameter_mm": "min"}  # default objectives: force only when every candidate has one
+        notes.append("ranked by diameter only: some candidates have no force")
     feasible = [r for r in recs if not _violations(r, req) and all(r[k] is not None for k in obj)]
     if not feasible:
         parts = []

@@ -1,0 +1,189 @@
+"""Sweeps on real Dask clusters: equal to serial, a killed worker costs a retry, interrupt + resume, refusals."""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+import tomllib
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from origami_spring.cli import main
+from origami_spring.errors import InvalidParameterError
+from origami_spring.sweep import parse_spec, run_sweep
+
+pytest.importorskip("dask.distributed")
+from dask.distributed import Client, LocalCluster  # noqa: E402
+
+MODEL = """
+[sweep]
+sampler = "lhs"
+samples = 60
+seed = 11
+batch_rows = 100
+[parameters]
+type = ["IOS-4", "RIOS-4", "IOS-6", "RIOS-8", "IOS-12"]
+r0_mm = { min = 4.0, max = 30.0 }
+cells = { min = 1, max = 12 }
+[states]
+z = { start = 0.05, stop = 0.9, count = 10 }
+"""
+SIMULATE = """
+[sweep]
+evaluator = "simulate"
+[parameters]
+type = ["IOS-4", "RIOS-4"]
+r0_mm = [8.0, 10.0, 12.0]
+cells = [1]
+[states]
+z = [0.3, 0.5]
+[simulate]
+steps = 4
+"""
+
+
+@pytest.fixture(scope="module")
+def client() -> Iterator[Client]:
+    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40)
+    c = Client(cluster)
+    try:
+        yield c
+    finally:
+        c.close()
+        cluster.close()
+
+
+def _spec(text: str) -> Any:
+    return parse_spec(tomllib.loads(text))
+
+
+def test_cluster_sweep_equals_serial_model(client: Client, tmp_path: Path) -> None:
+    spec = _spec(MODEL)
+    serial = run_sweep(spec)
+    on_cluster = run_sweep(spec, tmp_path / "out", client=client)
+    assert len(serial) == 600
+    assert serial.equals(on_cluster)
+
+
+def test_killed_worker_costs_a_retry_every_row_once(client: Client, tmp_path: Path) -> None:
+    spec = _spec(SIMULATE)
+    pids = client.run(os.getpid)
+    killed: list[int] = []
+
+    def progress(done: int, total: int) -> None:
+        if done > 0 and not killed:  # first design written: kill one worker process mid-sweep
+            pid = next(iter(pids.values()))
+            os.kill(pid, signal.SIGKILL)
+            killed.append(pid)
+
+    df = run_sweep(spec, tmp_path / "out", client=client, progress=progress)
+    assert killed
+    assert len(df) == 12 and not df.duplicated(["design_id", "state_id"]).any()
+    assert set(df["design_id"]) == set(range(6))
+    assert set(df["outcome"]) <= {"converged", "not_converged"} and (df["outcome"] == "converged").any()
+    client.wait_for_workers(2, timeout=60)
+    serial = run_sweep(spec)
+    assert serial.drop(columns="message").equals(df.drop(columns="message"))
+
+
+def test_interrupted_sweep_resumes_to_the_uninterrupted_table(client: Client, tmp_path: Path) -> None:
+    spec = _spec(MODEL)
+    out = tmp_path / "out"
+    calls: list[int] = []
+
+    def stop_after_two(done: int, total: int) -> None:
+        calls.append(done)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, out, client=client, progress=stop_after_two)
+    parts = sorted(p.name for p in out.glob("part-*.parquet"))
+    assert 1 <= len(parts) < 6
+    resumed_from: list[int] = []
+    df = run_sweep(spec, out, progress=lambda d, t: resumed_from.append(d))
+    assert resumed_from[0] == 100 * len(parts)  # the written batches are not evaluated again
+    assert df.equals(run_sweep(spec))
+
+
+def test_foreign_or_corrupt_output_is_refused_not_overwritten(tmp_path: Path) -> None:
+    spec = _spec(MODEL)
+    foreign = tmp_path / "notes.parquet"
+    foreign.write_text("mine", encoding="utf-8")
+    with pytest.raises(InvalidParameterError, match="file"):
+        run_sweep(spec, foreign)
+    assert foreign.read_text(encoding="utf-8") == "mine"
+    out = tmp_path / "out"
+    run_sweep(spec, out)
+    (out / "_manifest.json").write_text("{not json", encoding="utf-8")
+    with pytest.raises(InvalidParameterError, match="manifest"):
+        run_sweep(spec, out)
+    assert (out / "_manifest.json").read_text(encoding="utf-8") == "{not json"
+    other = tmp_path / "other"
+    run_sweep(_spec(MODEL.replace("seed = 11", "seed = 12")), other)
+    with pytest.raises(InvalidParameterError, match="another spec"):
+        run_sweep(spec, other)
+    (other / "part-000000.parquet").write_bytes(b"garbage")
+    with pytest.raises(InvalidParameterError):
+        run_sweep(_spec(MODEL.replace("seed = 11", "seed = 12")), other)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+def test_sweep_against_dask_scheduler_and_worker_processes(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    dask = str(Path(sys.executable).parent / "dask")
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    procs = []
+    try:
+        procs.append(
+            subprocess.Popen(
+                [dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
+        for _ in range(1):  # one worker process keeps the suite lean (the LocalCluster tests use two)
+            procs.append(
+                subprocess.Popen(
+                    [dask, "worker", addr, "--nthreads", "1", "--no-dashboard", "--no-nanny"],
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                )
+            )
+        with Client(addr, timeout="30s") as c:
+            c.wait_for_workers(1, timeout=60)
+        spec_path = tmp_path / "s.toml"
+        spec_path.write_text(MODEL, encoding="utf-8")
+        out = tmp_path / "out"
+        assert main(["sweep", str(spec_path), "-o", str(out), "--scheduler", addr, "--no-plot"]) == 0
+        assert "600 rows (60 designs)" in capsys.readouterr().out
+        import pandas as pd
+
+        assert (
+            pd.read_parquet(out)
+            .sort_values(["design_id", "state_id"])
+            .reset_index(drop=True)
+            .equals(run_sweep(_spec(MODEL)))
+        )
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        deadline = time.monotonic() + 20
+        for p in procs:
+            try:
+                p.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()

@@ -20,7 +20,7 @@ from origami_spring.errors import InvalidParameterError
 from origami_spring.sweep import parse_spec, run_sweep
 
 pytest.importorskip("dask.distributed")
-from dask.distributed import Client, LocalCluster  # noqa: E402
+from dask.distributed import Client, LocalCluster
 
 MODEL = """
 [sweep]

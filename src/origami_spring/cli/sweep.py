@@ -20,7 +20,6 @@ from origami_spring.io import atomic_write_text
 MAX_WORKERS = 256
 
 
-
 def _example_text() -> str:
     from importlib.resources import files
 
@@ -94,8 +93,10 @@ def sweep(
     outcomes = ", ".join(f"{k} {v}" for k, v in summary["outcomes"].items())
     typer.echo(f"{summary['rows']} rows ({summary['designs']} designs): {outcomes} -> {output}")
     if "pareto" in summary:
-        typer.echo(f"Pareto set ({', '.join(f'{k} {v}' for k, v in summary['pareto']['objectives'].items())}): "
-                   f"{summary['pareto']['size']} rows; see {output / '_summary.json'}")
+        typer.echo(
+            f"Pareto set ({', '.join(f'{k} {v}' for k, v in summary['pareto']['objectives'].items())}): "
+            f"{summary['pareto']['size']} rows; see {output / '_summary.json'}"
+        )
 
 
 def _check_output(output: Path) -> None:
@@ -197,8 +198,10 @@ def design(
     if not res.feasible:
         typer.echo(f"infeasible: {res.reason}")
         return
-    typer.echo(f"{len(res.pareto)} Pareto designs over {', '.join(f'{k} ({v})' for k, v in res.objectives.items())}; "
-               f"{res.evaluations} model evaluations in {res.wall_time_s:.2f} s")
+    typer.echo(
+        f"{len(res.pareto)} Pareto designs over {', '.join(f'{k} ({v})' for k, v in res.objectives.items())}; "
+        f"{res.evaluations} model evaluations in {res.wall_time_s:.2f} s"
+    )
     for rec in res.candidates:
         force = "unknown" if rec["force_N"] is None else f"{rec['force_N']:.4g} N"
         typer.echo(
@@ -207,5 +210,7 @@ def design(
             f"diameter {rec['diameter_mm']:.4g} mm  ({rec['description']})"
         )
     for v in out.get("verify", []):
-        typer.echo(f"  verify {v['type']} r0 {v['r0_mm']:.3f} cells {v['cells']}: {v['outcome']} "
-                   f"force model {v.get('model_force_N')} solver {v.get('solver_force_N')}")
+        typer.echo(
+            f"  verify {v['type']} r0 {v['r0_mm']:.3f} cells {v['cells']}: {v['outcome']} "
+            f"force model {v.get('model_force_N')} solver {v.get('solver_force_N')}"
+        )

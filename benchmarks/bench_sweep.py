@@ -1,16 +1,20 @@
 """Sweep scaling: model sweep of 1e6 design x state points serial vs LocalCluster(2); solver sweep of 16
 small designs serial vs cluster; inverse design of the README request (wall time, evaluations).
 
-Run: .venv/bin/python benchmarks/bench_sweep.py [--repeats 3]. Serial and cluster runs are interleaved and
-the minimum of the repeats is taken; the baseline of the ratio is the serial run of the same code in the
-same process (v0.1.0 has no sweeps). The cluster is started once, warmed up (workers import the package)
-and its start-up time is printed separately.
+Run: .venv/bin/python benchmarks/bench_sweep.py [--repeats 3] [--no-solver]. Serial and cluster runs are
+interleaved and the minimum of the repeats is taken; the baseline of the ratio is the serial run of the same
+code in the same process (v0.1.0 has no sweeps). The model sweep is timed two ways: rows kept in memory
+(returned to the caller) and written to an output folder (the CLI path: parts written where the batch was
+evaluated, then read back into the returned DataFrame, summary written). The cluster is started once, warmed
+up (workers import the package) and its start-up time is printed separately.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+import shutil
+import tempfile
 import time
 import tomllib
 from pathlib import Path
@@ -39,6 +43,7 @@ def timed(fn):  # type: ignore[no-untyped-def]
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--no-solver", action="store_true", help="skip the solver sweep (minutes)")
     args = ap.parse_args()
     from dask.distributed import Client, LocalCluster
 
@@ -49,34 +54,51 @@ def main() -> None:
     try:
         client.run(lambda: __import__("origami_spring.sweep.run"))
         print(f"LocalCluster(2) start + warm-up: {time.perf_counter() - t_start:.1f} s")
-        ser, clu = [], []
-        for _ in range(args.repeats):
-            dt, df = timed(lambda: run_sweep(spec))
-            ser.append(dt)
-            dt, df2 = timed(lambda: run_sweep(spec, client=client))
-            clu.append(dt)
-        rows = len(df)
-        assert rows == 1_000_000 and df.equals(df2)
-        rs, rc = rows / min(ser), rows / min(clu)
-        print(
-            f"model sweep {rows} rows: serial {rs:,.0f} rows/s ({min(ser):.2f} s) | LocalCluster(2) "
-            f"{rc:,.0f} rows/s ({min(clu):.2f} s) | ratio {rc / rs:.2f} (ideal 2.00; {rc / rs / 2:.0%} of ideal)"
-        )
-        sspec = load_spec(ROOT / "examples" / "sweep_solver.toml")
-        ser, clu = [], []
-        for _ in range(max(1, args.repeats - 1)):
-            ser.append(timed(lambda: run_sweep(sspec))[0])
-            clu.append(timed(lambda: run_sweep(sspec, client=client))[0])
-        print(
-            f"solver sweep 16 designs x 3 states: serial {min(ser):.2f} s | LocalCluster(2) {min(clu):.2f} s | "
-            f"speed-up {min(ser) / min(clu):.2f}"
-        )
+        for mode in ("memory", "folder"):
+            ser, clu = [], []
+            for _ in range(args.repeats):
+                dt, df = timed(lambda m=mode: run_folder(spec, None, m))
+                ser.append(dt)
+                dt, df2 = timed(lambda m=mode: run_folder(spec, client, m))
+                clu.append(dt)
+            rows = len(df)
+            assert rows == 1_000_000 and df.equals(df2)
+            rs, rc = rows / min(ser), rows / min(clu)
+            print(
+                f"model sweep {rows} rows ({mode}): serial {rs:,.0f} rows/s ({min(ser):.2f} s) | LocalCluster(2) "
+                f"{rc:,.0f} rows/s ({min(clu):.2f} s) | ratio {rc / rs:.2f} (ideal 2.00; {rc / rs / 2:.0%} of ideal)"
+            )
+        if not args.no_solver:
+            sspec = load_spec(ROOT / "examples" / "sweep_solver.toml")
+            ser, clu = [], []
+            for _ in range(max(1, args.repeats - 1)):
+                ser.append(timed(lambda: run_sweep(sspec))[0])
+                clu.append(timed(lambda: run_sweep(sspec, client=client))[0])
+            print(
+                f"solver sweep 16 designs x 3 states: serial {min(ser):.2f} s | LocalCluster(2) {min(clu):.2f} s | "
+                f"speed-up {min(ser) / min(clu):.2f}"
+            )
     finally:
         client.close()
         cluster.close()
+    inverse(args.repeats)
+
+
+def run_folder(spec, client, mode):  # type: ignore[no-untyped-def]
+    """run_sweep in memory, or into a fresh output folder (removed afterwards)."""
+    if mode == "memory":
+        return run_sweep(spec, client=client)
+    tmp = Path(tempfile.mkdtemp(prefix="bench-sweep-"))
+    try:
+        return run_sweep(spec, tmp / "out", client=client)
+    finally:
+        shutil.rmtree(tmp)
+
+
+def inverse(repeats: int) -> None:
     req = DesignRequest(twist_rad=math.radians(90), length_mm=60.0, max_force_N=1.0, max_diameter_mm=25.0)
     times = []
-    for _ in range(args.repeats):
+    for _ in range(repeats):
         dt, res = timed(lambda: inverse_design(req))
         times.append(dt)
     print(

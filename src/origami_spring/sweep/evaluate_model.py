@@ -30,13 +30,28 @@ from origami_spring.geometry.design import Design, Material, parse_type
 from origami_spring.geometry.kinematics import kinematics
 from origami_spring.mechanics import force_N, params_for, preset_params, reduced_energy, stiffness_N_per_mm
 from origami_spring.mechanics.params import TABLE_S2, MechanicsParams
+from origami_spring.sweep.columns import Columns, Labels
 from origami_spring.sweep.samplers import DesignTable
-from origami_spring.sweep.spec import MechanicsSpec, SweepSpec
+from origami_spring.sweep.spec import MODEL_OUTPUTS, MechanicsSpec, SweepSpec
 
-__all__ = ["Mechanics", "evaluate_model_batch", "mechanics_for", "model_rows", "side_mm_of"]
+__all__ = ["CHUNK_ROWS", "OUTCOMES", "Mechanics", "evaluate_model_batch", "mechanics_for", "model_rows", "side_mm_of"]
 
 FloatArray = NDArray[np.float64]
-Columns = dict[str, np.ndarray]
+#: Columns of numbers, (m,) each.
+Arrays = dict[str, np.ndarray]
+
+#: Outcomes of a model row (codes 0, 1, 2).
+OUTCOMES: tuple[str, ...] = ("ok", "out_of_range", "no_mechanics")
+OK, OUT_OF_RANGE, NO_MECHANICS = 0, 1, 2
+
+#: Rows evaluated per call of the kernels. The mechanics kernel makes ~100 temporary arrays per call;
+#: at 8192 rows each is 64 KiB, below glibc's 128 KiB mmap threshold and cache-resident. Whole 50 000-row
+#: batches were 2.5x slower in-process and 7x slower on Dask workers, whose ``MALLOC_TRIM_THRESHOLD_``
+#: (set by the nanny) makes every larger temporary a fresh mmap; measured 2048-50 000 rows,
+#: benchmarks/bench_sweep.py.
+CHUNK_ROWS: int = 8192
+#: Outputs that need the force model (the rest are geometry).
+_FORCE_OUTPUTS = frozenset({"twist_from_free_rad", "stretch_mm", "force_N", "stiffness_N_per_mm", "energy_mJ"})
 
 
 @dataclass(frozen=True)
@@ -89,7 +104,8 @@ def model_rows(
     z: FloatArray,
     description: str,
     material: Material | None = None,
-) -> Columns:
+    outputs: frozenset[str] | None = None,
+) -> Arrays:
     """Model outputs of rows (side, cells, z~), all (m,) arrays; see the module docstring.
 
     Parameters
@@ -98,43 +114,79 @@ def model_rows(
     side_mm : (m,) polygon side a, mm; cells : (m,) cells n; z : (m,) extension ratio z~ in [0, 1).
     description : "paper" | "geometric" (twist and length, ERRATA 5-6).
     material : for the mass (default the paper's sheet).
+    outputs : names of the columns wanted (None: all); stiffness and energy cost most and are
+        computed only when asked for.
 
     Returns
     -------
     Columns radius_mm, diameter_mm, twist_rad, length_mm (mm; twist rad), mass_g (g), and
     twist_from_free_rad, stretch_mm, force_N (N), stiffness_N_per_mm, energy_mJ (mJ from the free
-    state z~0) — NaN where the mechanics constants are unknown.
+    state z~0) — NaN where the mechanics constants are unknown; only ``outputs`` when given.
+    Evaluated in chunks of :data:`CHUNK_ROWS` rows (the values do not depend on the chunking).
     """
+    m = int(np.shape(z)[0])
+    wanted = frozenset(MODEL_OUTPUTS) if outputs is None else outputs
+    if m <= CHUNK_ROWS:
+        return _model_chunk(type_name, mech, side_mm, cells, z, description, material, wanted)
+    parts = [
+        _model_chunk(
+            type_name,
+            mech,
+            side_mm[i : i + CHUNK_ROWS],
+            cells[i : i + CHUNK_ROWS],
+            z[i : i + CHUNK_ROWS],
+            description,
+            material,
+            wanted,
+        )
+        for i in range(0, m, CHUNK_ROWS)
+    ]
+    return {name: np.concatenate([p[name] for p in parts]) for name in parts[0]}
+
+
+def _model_chunk(
+    type_name: str,
+    mech: Mechanics,
+    side_mm: FloatArray,
+    cells: NDArray[np.int64],
+    z: FloatArray,
+    description: str,
+    material: Material | None,
+    wanted: frozenset[str],
+) -> Arrays:
     k, rigidized = parse_type(type_name)
     unit = Design(k=k, side_mm=1.0, cells=1, rigidized=rigidized, material=material or Material())
     a = np.asarray(side_mm, dtype=np.float64)
     n = np.asarray(cells, dtype=np.float64)
     s = n * a
     kin = kinematics(unit, z)
-    out: Columns = {
+    out: Arrays = {
         "radius_mm": kin.radius_mm * a,
         "diameter_mm": 2.0 * kin.radius_mm * a,
         "twist_rad": kin.twist_rad(description) * n,
         "length_mm": unit.stretch_mm(z, 0.0, description) * s,
         "mass_g": np.full_like(z, unit.mass_g) * n * a * a,
     }
-    nan = np.full_like(z, np.nan)
     p = mech.params
-    if p is None:
-        out.update(twist_from_free_rad=nan, stretch_mm=nan, force_N=nan, stiffness_N_per_mm=nan, energy_mJ=nan)
-        return out
+    if p is None or not wanted & _FORCE_OUTPUTS:
+        nan = np.full_like(z, np.nan)
+        out.update({name: nan for name in _FORCE_OUTPUTS & wanted})
+        return {name: v for name, v in out.items() if name in wanted}
     twist0 = float(kinematics(unit, [p.z0]).twist_rad(description)[0])
     below = z < p.z0
     out["twist_from_free_rad"] = (kin.twist_rad(description) - twist0) * n
     out["stretch_mm"] = unit.stretch_mm(z, p.z0, description) * s
     with np.errstate(invalid="ignore"):
-        f = force_N(unit, p, z, description)
-        out["force_N"] = np.where(below, f * s, f)
-        kz = stiffness_N_per_mm(unit, p, z, description)
-        out["stiffness_N_per_mm"] = np.where(below, kz, kz / s)
-        e = reduced_energy(unit, p, z, description) * unit.primary_crease_length_mm
-        out["energy_mJ"] = np.where(below, e * s * s, e * s)
-    return out
+        if "force_N" in wanted:
+            f = force_N(unit, p, z, description)
+            out["force_N"] = np.where(below, f * s, f)
+        if "stiffness_N_per_mm" in wanted:
+            kz = stiffness_N_per_mm(unit, p, z, description)
+            out["stiffness_N_per_mm"] = np.where(below, kz, kz / s)
+        if "energy_mJ" in wanted:
+            e = reduced_energy(unit, p, z, description) * unit.primary_crease_length_mm
+            out["energy_mJ"] = np.where(below, e * s * s, e * s)
+    return {name: v for name, v in out.items() if name in wanted}
 
 
 def state_z(
@@ -168,10 +220,11 @@ def evaluate_model_batch(spec: SweepSpec, designs: DesignTable) -> Columns:
     """
     d, ns = len(designs), len(spec.states)
     m = d * ns
-    cols: Columns = {name: np.full(m, np.nan) for name in spec.outputs}
+    cols: dict[str, FloatArray] = {name: np.full(m, np.nan) for name in spec.outputs}
     z_all = np.full(m, np.nan)
-    outcome = np.full(m, "ok", dtype=object)
-    message = np.full(m, "", dtype=object)
+    outcome = np.zeros(m, dtype=np.int32)  # codes into OUTCOMES
+    messages = _Messages()
+    message = np.zeros(m, dtype=np.int32)  # codes into messages.labels ("" first)
     side_all = np.empty(d)
     for tname in np.unique(designs.types):
         mech = mechanics_for(str(tname), spec.mechanics.get(str(tname)))
@@ -186,11 +239,14 @@ def evaluate_model_batch(spec: SweepSpec, designs: DesignTable) -> Columns:
             z_all[rows] = zf
             ok = np.isfinite(zf) & (zf >= 0.0) & (zf < 1.0)
             if why:
-                outcome[rows[~ok]] = "no_mechanics"
-                message[rows[~ok]] = why
+                outcome[rows[~ok]] = NO_MECHANICS
+                message[rows[~ok]] = messages.code(why)
             bad = ~ok & np.isfinite(zf)
-            outcome[rows[bad]] = "out_of_range"
-            message[rows[bad]] = [f"z~ = {v:.6g} is outside [0, 1) for this design" for v in zf[bad]]
+            if bad.any():
+                outcome[rows[bad]] = OUT_OF_RANGE
+                vals, inv = np.unique(zf[bad], return_inverse=True)
+                codes = [messages.code(f"z~ = {v:.6g} is outside [0, 1) for this design") for v in vals]
+                message[rows[bad]] = np.asarray(codes, dtype=np.int32)[inv]
             if not ok.any():
                 continue
             res = model_rows(
@@ -201,6 +257,7 @@ def evaluate_model_batch(spec: SweepSpec, designs: DesignTable) -> Columns:
                 zf[ok],
                 spec.description,
                 spec.material(str(mat)),
+                frozenset(spec.outputs),
             )
             good_rows = rows[ok]
             lacking = np.zeros(good_rows.shape[0], dtype=bool)
@@ -208,24 +265,37 @@ def evaluate_model_batch(spec: SweepSpec, designs: DesignTable) -> Columns:
                 cols[name][good_rows] = res[name]
                 lacking |= ~np.isfinite(res[name])
             if lacking.any():
-                outcome[good_rows[lacking]] = "no_mechanics"
-                message[good_rows[lacking]] = mech.reason or "the force model is undefined here"
-    ids = np.repeat(designs.ids, ns)
+                outcome[good_rows[lacking]] = NO_MECHANICS
+                message[good_rows[lacking]] = messages.code(mech.reason or "the force model is undefined here")
     base: Columns = {
-        "design_id": ids,
+        "design_id": np.repeat(designs.ids, ns),
         "state_id": np.tile(np.arange(ns, dtype=np.int64), d),
-        "type": np.repeat(designs.types, ns).astype(object),
+        "type": Labels.of(designs.types).repeat(ns),
         "r0_mm": np.repeat(_r0(designs, side_all), ns),
         "side_mm": np.repeat(side_all, ns),
         "cells": np.repeat(designs.cells, ns),
-        "material": np.repeat(designs.materials, ns).astype(object),
+        "material": Labels.of(designs.materials).repeat(ns),
         "state": np.tile(np.asarray(spec.states, dtype=np.float64), d),
         "z": z_all,
     }
     base.update(cols)
-    base["outcome"] = outcome
-    base["message"] = message
+    base["outcome"] = Labels(outcome, OUTCOMES)
+    base["message"] = Labels(message, tuple(messages.labels))
     return base
+
+
+class _Messages:
+    """Distinct messages of a batch, coded in order of first use ("" is code 0)."""
+
+    def __init__(self) -> None:
+        self.labels: list[str] = [""]
+        self._index: dict[str, int] = {"": 0}
+
+    def code(self, text: str) -> int:
+        if text not in self._index:
+            self._index[text] = len(self.labels)
+            self.labels.append(text)
+        return self._index[text]
 
 
 def _r0(designs: DesignTable, side: FloatArray) -> FloatArray:

@@ -31,7 +31,7 @@ def plot_tradeoff(spec: SweepSpec, df: Any, path: str | Path) -> Path | None:
     ok = df[df["outcome"].isin(["ok", "converged"]) & df[c1].notna() & df[c2].notna()]
     fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=110)
     rng = np.random.default_rng(0)
-    for tname, g in ok.groupby("type"):
+    for tname, g in ok.groupby("type", observed=True):
         if len(g) > MAX_PLOTTED_POINTS:
             g = g.iloc[np.sort(rng.choice(len(g), MAX_PLOTTED_POINTS, replace=False))]
         ax.scatter(np.degrees(g[c1]), g[c2], s=4, alpha=0.4, label=str(tname))

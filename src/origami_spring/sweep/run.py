@@ -4,8 +4,11 @@ The design table (:func:`~origami_spring.sweep.samplers.sample`) is cut into bat
 designs — about ``batch_rows`` rows each for the ``model`` evaluator (so the ~2 ms overhead of a
 Dask task is small against its work), one design per batch for ``simulate``. With a
 ``dask.distributed.Client`` each batch is a task (retried if its worker dies); without one the
-batches run in this process. Results reach the client, which writes each as a Parquet part
-(:mod:`.store`), so an interrupted sweep resumes with the batches it lacks.
+batches run in this process. A worker that sees the output folder writes its batch's Parquet part
+there itself (atomic rename) and returns only the row count; otherwise (no output folder, or a
+worker on another machine) the rows travel back and the client writes them (:mod:`.store`). The
+client records which batches are done, so an interrupted sweep resumes with the batches it lacks.
+Workers are warmed (the evaluators and pyarrow imported) before the first task.
 """
 
 from __future__ import annotations
@@ -14,13 +17,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from origami_spring.sweep.columns import columns_to_arrow
 from origami_spring.sweep.evaluate_model import evaluate_model_batch
 from origami_spring.sweep.evaluate_simulate import evaluate_simulate_batch
 from origami_spring.sweep.samplers import DesignTable, sample
 from origami_spring.sweep.spec import SweepSpec
-from origami_spring.sweep.store import Store, columns_to_arrow, open_store
+from origami_spring.sweep.store import Store, open_store, ordered, write_part_if_visible
 
-__all__ = ["TASK_RETRIES", "evaluate_batch", "plan", "run_sweep"]
+__all__ = ["TASK_RETRIES", "evaluate_and_write", "evaluate_batch", "plan", "run_sweep", "warm_up"]
 
 #: Retries of a batch whose task raised (a killed worker is rescheduled by Dask on its own).
 TASK_RETRIES: int = 3
@@ -39,8 +43,25 @@ def plan(spec: SweepSpec, designs: DesignTable) -> list[tuple[int, int]]:
 
 def evaluate_batch(spec: SweepSpec, designs: DesignTable) -> Any:
     """Rows of one batch as a pyarrow Table (runs on a worker or in-process)."""
-    fn = evaluate_model_batch if spec.evaluator == "model" else evaluate_simulate_batch
-    return columns_to_arrow(fn(spec, designs))
+    if spec.evaluator == "model":
+        return columns_to_arrow(evaluate_model_batch(spec, designs))
+    return columns_to_arrow(evaluate_simulate_batch(spec, designs))
+
+
+def evaluate_and_write(spec: SweepSpec, designs: DesignTable, folder: str | None, digest: str, batch: int) -> Any:
+    """A task: evaluate one batch; write its part when ``folder`` is visible here and return its row
+    count (int), else return the rows (a pyarrow Table) for the client to keep or write."""
+    table = evaluate_batch(spec, designs)
+    if folder is not None and write_part_if_visible(folder, digest, batch, table):
+        return int(table.num_rows)
+    return table
+
+
+def warm_up() -> None:
+    """Import what a task needs (run once on every worker before the first task)."""
+    import pyarrow.parquet  # noqa: F401
+
+    import origami_spring.sweep.evaluate_model  # noqa: F401
 
 
 def run_sweep(
@@ -74,13 +95,18 @@ def run_sweep(
     if progress is not None:
         progress(rows_done, total)
 
-    def accept(b: int, table: Any) -> None:
+    def accept(b: int, result: Any) -> None:
+        """Record a finished batch: a row count (a worker wrote the part) or its rows."""
         nonlocal rows_done
-        if store is not None:
-            store.write_part(b, table)
+        if isinstance(result, int) and store is not None:
+            store.written(b)
+            rows_done += result
+        elif store is not None:
+            store.write_part(b, result)
+            rows_done += result.num_rows
         else:
-            memory[b] = table
-        rows_done += table.num_rows
+            memory[b] = result
+            rows_done += result.num_rows
         if progress is not None:
             progress(rows_done, total)
 
@@ -90,7 +116,7 @@ def run_sweep(
             a, c = batches[b]
             accept(b, evaluate_batch(spec, designs.slice(a, c)))
     else:
-        _run_on_client(client, spec, designs, batches, todo, accept)
+        _run_on_client(client, spec, designs, batches, todo, accept, None if store is None else str(store.path))
     if store is not None:
         df = store.read()
         from origami_spring.sweep.summary import summarize
@@ -99,8 +125,7 @@ def run_sweep(
         return df
     if not memory:
         return pd.DataFrame()
-    df = pa.concat_tables([memory[b] for b in sorted(memory)]).to_pandas()
-    return df.sort_values(["design_id", "state_id"], kind="stable").reset_index(drop=True)
+    return ordered(pa.concat_tables([memory[b] for b in sorted(memory)]).to_pandas())
 
 
 def _run_on_client(
@@ -110,12 +135,14 @@ def _run_on_client(
     batches: list[tuple[int, int]],
     todo: list[int],
     accept: Callable[[int, Any], None],
+    folder: str | None,
 ) -> None:
     from dask.distributed import as_completed
 
     workers = max(1, len(client.scheduler_info().get("workers", {})))
     limit = IN_FLIGHT_PER_WORKER * workers
-    digest = spec.digest()[:12]
+    digest = spec.digest()
+    client.run(warm_up, on_error="ignore")  # a worker lost meanwhile just imports on its first task
     spec_future = client.scatter(spec, broadcast=True)
     pending = iter(todo)
     keys: dict[str, int] = {}
@@ -127,10 +154,13 @@ def _run_on_client(
             return None
         a, c = batches[b]
         fut = client.submit(
-            evaluate_batch,
+            evaluate_and_write,
             spec_future,
             designs.slice(a, c),
-            key=f"sweep-{digest}-{b}",
+            folder,
+            digest,
+            b,
+            key=f"sweep-{digest[:12]}-{b}",
             retries=TASK_RETRIES,
             pure=False,
         )
@@ -142,8 +172,7 @@ def _run_on_client(
     queue = as_completed(first)
     try:
         for fut in queue:
-            table = fut.result()
-            accept(keys.pop(fut.key), table)
+            accept(keys.pop(fut.key), fut.result())
             live.pop(fut.key).release()
             nxt = submit()
             if nxt is not None:

@@ -4,8 +4,11 @@
 ``OUT/part-NNNNNN.parquet`` holds the rows of batch NNNNNN and, in its Parquet metadata, the spec
 digest and the batch number. A part is written to a temporary name and renamed, so a part either
 exists complete or not at all: on a rerun the batches that have a valid part are skipped and the
-others evaluated, so no row is lost or duplicated. The folder is a Parquet dataset
-(``pandas.read_parquet(OUT)`` reads it; names starting with ``_`` or ``.`` are ignored by readers).
+others evaluated, so no row is lost or duplicated. A part is written by whoever evaluated it — a
+Dask worker that sees the folder (:func:`write_part_if_visible`), else the client — and written
+again, identically, if its task is retried; the client only records which batches are done. The
+folder is a Parquet dataset (``pandas.read_parquet(OUT)`` reads it; names starting with ``_`` or ``.``
+are ignored by readers).
 
 Anything else at the output path — a file, a folder that is not a sweep output, a manifest that
 does not parse, a sweep of another spec, a part that does not read — is refused, never overwritten.
@@ -25,7 +28,7 @@ from origami_spring.errors import invalid
 from origami_spring.io import atomic_path, atomic_write_text
 from origami_spring.sweep.spec import SweepSpec
 
-__all__ = ["FORMAT", "Store", "columns_to_arrow", "open_store"]
+__all__ = ["FORMAT", "Store", "open_store", "ordered", "write_part", "write_part_if_visible"]
 
 FORMAT = "origami-spring sweep 1"
 MANIFEST = "_manifest.json"
@@ -33,21 +36,49 @@ _PART_RE = re.compile(r"^part-(\d{6})\.parquet$")
 #: files of ours besides the parts (summary and plot written at the end).
 _OWN = {MANIFEST, "_summary.json", "_tradeoff.png"}
 _META_KEY = b"origami_spring.sweep"
+#: temporaries of :func:`origami_spring.io.atomic_path` (a writer killed before its rename leaves one).
+_TMP_RE = re.compile(r"^\.osp-[0-9a-f]{8}\.tmp$")
 
 
-def columns_to_arrow(cols: dict[str, np.ndarray]) -> Any:
-    """A pyarrow Table of the columns; NaN floats become nulls (JSON and Parquet never hold NaN)."""
-    import pyarrow as pa
+def part_path(folder: Path, batch: int) -> Path:
+    """The part file of a batch."""
+    return folder / f"part-{batch:06d}.parquet"
 
-    arrays = {}
-    for name, v in cols.items():
-        if v.dtype == object:
-            arrays[name] = pa.array(v.tolist(), type=pa.string())
-        elif v.dtype.kind == "f":
-            arrays[name] = pa.array(v, type=pa.float64(), from_pandas=True)
-        else:
-            arrays[name] = pa.array(v)
-    return pa.table(arrays)
+
+def write_part(folder: Path, digest: str, batch: int, table: Any) -> None:
+    """Write one batch's rows atomically (the rename commits the batch; a rewrite replaces it identically)."""
+    import pyarrow.parquet as pq
+
+    meta = dict(table.schema.metadata or {})
+    meta[_META_KEY] = json.dumps({"digest": digest, "batch": batch, "rows": table.num_rows}).encode()
+    table = table.replace_schema_metadata(meta)
+    with atomic_path(part_path(folder, batch)) as tmp:
+        pq.write_table(table, tmp)
+
+
+def write_part_if_visible(folder: str, digest: str, batch: int, table: Any) -> bool:
+    """On a worker: write the part when ``folder`` holds this sweep's manifest (shared file system).
+
+    Returns False (nothing written) when the folder is not visible here — a worker on another
+    machine — so the caller returns the rows to the client instead.
+    """
+    try:
+        m = json.loads((Path(folder) / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError):
+        return False
+    if not isinstance(m, dict) or m.get("format") != FORMAT or m.get("spec_digest") != digest:
+        return False
+    write_part(Path(folder), digest, batch, table)
+    return True
+
+
+def ordered(df: Any) -> Any:
+    """Rows ordered by (design_id, state_id) with a fresh index (no sort when already in order)."""
+    d = df["design_id"].to_numpy()
+    st = df["state_id"].to_numpy()
+    if len(df) < 2 or bool(np.all((d[1:] > d[:-1]) | ((d[1:] == d[:-1]) & (st[1:] > st[:-1])))):
+        return df.reset_index(drop=True)
+    return df.sort_values(["design_id", "state_id"], kind="stable").reset_index(drop=True)
 
 
 def _refuse(path: Path, why: str) -> Exception:
@@ -66,17 +97,17 @@ class Store:
     done: set[int]
 
     def part_path(self, batch: int) -> Path:
-        return self.path / f"part-{batch:06d}.parquet"
+        return part_path(self.path, batch)
 
     def write_part(self, batch: int, table: Any) -> None:
-        """Write one batch's rows atomically (the rename commits the batch)."""
-        import pyarrow.parquet as pq
+        """Write one batch's rows atomically and record it done."""
+        write_part(self.path, self.digest, batch, table)
+        self.done.add(batch)
 
-        meta = dict(table.schema.metadata or {})
-        meta[_META_KEY] = json.dumps({"digest": self.digest, "batch": batch, "rows": table.num_rows}).encode()
-        table = table.replace_schema_metadata(meta)
-        with atomic_path(self.part_path(batch)) as tmp:
-            pq.write_table(table, tmp)
+    def written(self, batch: int) -> None:
+        """Record a batch whose part a worker wrote (checked: it exists under its final name)."""
+        if not self.part_path(batch).is_file():
+            raise OSError(f"part of batch {batch} missing after its task reported it written")
         self.done.add(batch)
 
     def read(self) -> Any:
@@ -85,11 +116,10 @@ class Store:
         import pyarrow as pa
         import pyarrow.parquet as pq
 
-        tables = [pq.read_table(self.part_path(b)) for b in sorted(self.done)]
+        tables = [pq.read_table(self.part_path(b), use_threads=False) for b in sorted(self.done)]
         if not tables:
             return pd.DataFrame()
-        df = pa.concat_tables([t.replace_schema_metadata(None) for t in tables]).to_pandas()
-        return df.sort_values(["design_id", "state_id"], kind="stable").reset_index(drop=True)
+        return ordered(pa.concat_tables([t.replace_schema_metadata(None) for t in tables]).to_pandas())
 
     def finish(self, summary: dict[str, Any]) -> None:
         """Mark complete and write the summary (both atomically)."""
@@ -137,7 +167,7 @@ def open_store(path: str | Path, spec: SweepSpec, batches: int, rows: int) -> St
     done: set[int] = set()
     for name in sorted(names - _OWN):
         match = _PART_RE.match(name)
-        if name.startswith(".part-"):  # a temporary part of a run killed while writing: ours, never committed
+        if name.startswith(".part-") or _TMP_RE.match(name):  # a temporary of a writer killed before its rename
             (p / name).unlink(missing_ok=True)
             continue
         if match is None:

@@ -62,10 +62,10 @@ def summarize(spec: SweepSpec, df: Any) -> dict[str, Any]:
         "description": spec.description,
         "rows": len(df),
         "designs": int(df["design_id"].nunique()) if len(df) else 0,
-        "outcomes": {str(k): int(v) for k, v in df["outcome"].value_counts().items()} if len(df) else {},
+        "outcomes": {str(k): int(v) for k, v in df["outcome"].value_counts().items() if v > 0} if len(df) else {},
     }
     ranges: dict[str, Any] = {}
-    for tname, g in df.groupby("type") if len(df) else []:
+    for tname, g in df.groupby("type", observed=True) if len(df) else []:
         ranges[str(tname)] = {
             c: {"min": _finite_or_none(float(g[c].min())), "max": _finite_or_none(float(g[c].max()))}
             for c in spec.outputs

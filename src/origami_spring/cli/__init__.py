@@ -14,7 +14,7 @@ from origami_spring.cli.app import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, app
 from origami_spring.errors import ConvergenceError, InvalidParameterError
 
 # Command modules register themselves on ``app`` when imported.
-from origami_spring.cli import fabrication, geometry, mechanics, report, robots, solver  # noqa: F401  isort: skip
+from origami_spring.cli import fabrication, geometry, mechanics, report, robots, solver, studio  # noqa: F401  isort: skip
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "main"]
 

@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint typecheck bench clean install
+.PHONY: demo test lint typecheck bench clean install chromium
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -24,7 +24,18 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy src
 
-test: $(STAMP) lint typecheck
+# The studio's browser tests drive Debian's Chromium; install it when missing and we are root.
+# Without it they skip loudly (ORIGAMI_SPRING_REQUIRE_BROWSER=1, set by .ci/run, makes that a failure).
+chromium:
+	@if [ ! -x /usr/bin/chromium ]; then \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; \
+	  else \
+	    echo "!!! /usr/bin/chromium missing and not root: the studio browser tests will skip"; \
+	  fi; \
+	fi
+
+test: $(STAMP) lint typecheck chromium
 	$(BIN)/python -m pytest -n 2 tests
 
 bench: $(STAMP)

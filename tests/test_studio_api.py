@@ -12,11 +12,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from studio_support import studio_server
 
 from origami_spring import Design, InvalidParameterError, fold, force_N, preset_params, shape_record
 from origami_spring.cli import main
 from origami_spring.studio.packing import unpack
+from studio_support import studio_server
 
 CLIENT = "test-client-0001"
 
@@ -124,7 +124,7 @@ def test_a_run_streams_resumes_and_is_private(http: httpx.Client) -> None:
     ) as s:
         ids = [int(line[4:]) for line in s.iter_lines() if line.startswith("id: ")]
     assert ids == list(range(3, len(events)))
-    header, frame = unpack(http.get(f"/api/runs/{run_id}/frames/{len(points) - 1}", params={"client": CLIENT}).content)
+    _, frame = unpack(http.get(f"/api/runs/{run_id}/frames/{len(points) - 1}", params={"client": CLIENT}).content)
     assert frame["x"].shape[1] == 3 and frame["energy"].shape == (4,) and frame["facet_nodes"].shape == (4, 4)
     other = {"client": "someone-else-01"}
     assert http.get(f"/api/runs/{run_id}/events", params=other).status_code == 404
@@ -173,7 +173,9 @@ def test_page_and_schema(http: httpx.Client) -> None:
 # --- fuzz over the OpenAPI schema: no input gives a 5xx ----------------------------------------
 _TEXT = st.text(alphabet=st.characters(codec="utf-8", exclude_categories=("Cs",)), max_size=12)
 _NUMBER = st.one_of(
-    st.floats(allow_nan=True, allow_infinity=True), st.integers(-(10**12), 10**12), st.sampled_from(["nan", "-inf", "1e400"])
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**12), 10**12),
+    st.sampled_from(["nan", "-inf", "1e400"]),
 )
 _VALUES = {
     "type": st.one_of(st.sampled_from(["IOS-4", "RIOS-6", "IOS-8", "ios-24", "RIOS-26", "IOS-3"]), _TEXT),
@@ -246,6 +248,18 @@ def test_cli_rejects_a_bad_port(capsys: pytest.CaptureFixture[str]) -> None:
     assert capsys.readouterr().err.strip() == (
         "origami-spring: error: invalid --port: got 70000; allowed: an integer in [0, 65535] (0: a free port)"
     )
+
+
+def test_listening_socket_is_tcp_so_responses_are_not_delayed() -> None:
+    import socket
+
+    from origami_spring.studio.server import free_socket
+
+    sock = free_socket("127.0.0.1", 0)  # proto IPPROTO_TCP: asyncio sets TCP_NODELAY on its connections
+    try:
+        assert sock.proto == socket.IPPROTO_TCP and sock.getsockname()[1] > 0
+    finally:
+        sock.close()
 
 
 def test_library_raises_the_same_error_in_process() -> None:

@@ -16,9 +16,9 @@ import ezdxf
 import numpy as np
 import pytest
 import trimesh
-from studio_support import ARTIFACTS, chromium, studio_server
 
 from origami_spring import Design, kinematics
+from studio_support import ARTIFACTS, chromium, studio_server
 
 
 @pytest.fixture(scope="module")

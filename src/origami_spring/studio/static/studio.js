@@ -403,19 +403,22 @@ async function moveSlider(t0) {
   const seq = ++S.seq, p = designParams();
   S.pendingInput.set(seq, t0);
   updateSliderLabel();
+  // the geometry is drawn as soon as its frame arrives; the readouts follow with their own request
+  const readouts = fetchChecked(`/api/state?${p}`).then((r) => r.json());
   try {
-    const [frameR, stateR] = await Promise.all([fetchChecked(`/api/frame?${p}`), fetchChecked(`/api/state?${p}`)]);
-    const [buf, st] = [await frameR.arrayBuffer(), await stateR.json()];
+    const fr = unpack(await (await fetchChecked(`/api/frame?${p}`)).arrayBuffer());
     if (seq !== S.seq) { S.pendingInput.delete(seq); return; }
-    showError(null);
-    const fr = unpack(buf);
-    S.state = st;
     showModelFrame(fr.arrays.vertices_coords.data);
     S.drawnSeq = seq;
     requestDraw();
+    const st = await readouts;
+    if (seq !== S.seq) return;
+    showError(null);
+    S.state = st;
     showReadouts(st); drawPlots(); updateDownloads();
   } catch (e) {
     S.pendingInput.delete(seq);
+    readouts.catch(() => null);
     if (seq === S.seq) showError(e.message);
   }
 }
@@ -437,6 +440,7 @@ function simEnded(text) {
 
 async function simulate() {
   if (S.sim.source) S.sim.source.close();
+  $("sim-status").textContent = "starting…";
   S.sim = { runId: null, source: null, points: [], z0: null, frame: null, started: performance.now(), firstProgress: null, firstPoint: null };
   $("scrub").disabled = true; $("sim-progress").value = 0;
   drawPlots();

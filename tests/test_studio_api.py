@@ -68,7 +68,7 @@ def test_mesh_and_frame_are_binary_with_topology_ids(http: httpx.Client) -> None
     [
         ({"r0": -1}, "invalid r0: got -1.0; allowed: a positive finite number of mm, at most 1000"),
         ({"z": 1.5}, "invalid z: got 1.5; allowed: finite numbers in [0, 1)"),
-        ({"type": "IOS-5"}, "invalid type: got 'IOS-5'; allowed: polygon sides even and >= 4"),
+        ({"type": "IOS-5"}, "invalid type: got 'IOS-5'; allowed: polygon sides even"),
         ({"poisson": 0.7}, "invalid poisson: got 0.7; allowed: a finite number in (-1, 0.5)"),
         ({"description": "other"}, "invalid description: got 'other'; allowed: one of paper, geometric"),
         ({"cells": "many"}, "invalid cells: got 'many'; allowed: Input should be a valid integer"),

@@ -192,13 +192,21 @@ function showModelFrame(coords) {
   paintSurface();
 }
 
-function fitCamera() {
-  const c = S.mesh.arrays.vertices_coords.data;
+function springHeight(c) {
   let zmax = 0, rmax = 0;
   for (let i = 0; i < c.length; i += 3) { zmax = Math.max(zmax, c[i + 2]); rmax = Math.max(rmax, Math.hypot(c[i], c[i + 1])); }
+  return [zmax, rmax];
+}
+
+// Fit the view to the spring; on a slider move (keep = true) only when it outgrew or shrank a lot, keeping the view direction.
+function fitCamera(coords, keep) {
+  const [zmax, rmax] = springHeight(coords);
+  if (keep && S.fitHeight && zmax < S.fitHeight * 1.2 && zmax > S.fitHeight * 0.5) return;
+  S.fitHeight = Math.max(zmax, 1e-6);
   const size = Math.max(zmax * 1.05, rmax * 3, 30);
+  const dir = keep ? camera.position.clone().sub(controls.target).normalize() : new THREE.Vector3(0.9, -1.3, 0.6).normalize();
   controls.target.set(0, 0, zmax / 2);
-  camera.position.set(size * 0.9, -size * 1.3, zmax / 2 + size * 0.6);
+  camera.position.copy(controls.target).addScaledVector(dir, size * 1.68);
   camera.near = size / 100; camera.far = size * 20;
   camera.updateProjectionMatrix();
 }
@@ -389,7 +397,7 @@ async function loadDesign() {
     S.mesh = unpack(buf); S.curves = curves; S.state = st; S.hovered = -1;
     buildSurface(S.mesh);
     showModelFrame(S.mesh.arrays.vertices_coords.data);
-    fitCamera();
+    fitCamera(S.mesh.arrays.vertices_coords.data, false);
     S.drawnSeq = seq;
     showReadouts(st); drawFlat(); drawPlots(); updateSliderLabel(); updateDownloads();
     requestDraw();
@@ -409,6 +417,7 @@ async function moveSlider(t0) {
     const fr = unpack(await (await fetchChecked(`/api/frame?${p}`)).arrayBuffer());
     if (seq !== S.seq) { S.pendingInput.delete(seq); return; }
     showModelFrame(fr.arrays.vertices_coords.data);
+    fitCamera(fr.arrays.vertices_coords.data, true);
     S.drawnSeq = seq;
     requestDraw();
     const st = await readouts;

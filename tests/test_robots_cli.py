@@ -49,10 +49,10 @@ def test_transform_json_lambda_lf_mm(capsys: pytest.CaptureFixture[str]) -> None
     ("argv", "word"),
     [
         (["eject", "IOS-4", "--mu", "-1"], "mu"),
-        (["eject", "IOS-5"], "type"),
+        (["eject", "IOS-5"], "TYPE"),
         (["crawl", "IOS-8", "--cycles", "0"], "cycles"),
         (["crawl", "IOS-10"], "z0"),
-        (["transform", "--wheel-radius", "0"], "wheel_radius"),
+        (["transform", "--wheel-radius", "0"], "--wheel-radius"),
         (["transform", "--r0", "10", "--side", "10"], "--r0/--side"),
         (["eject", "IOS-4", "--description", "fea"], "--description"),
     ],

@@ -1,7 +1,9 @@
 """Command-line interface: ``origami-spring COMMAND ...``, a thin layer over the library.
 
-Bad input prints one line ``origami-spring: error: ...`` and exits with status 2 (never a
-traceback); a solver that did not converge exits with :data:`EXIT_NOT_CONVERGED`.
+Bad input prints one line ``origami-spring: error: ...`` naming the flag (the library's parameter
+name mapped by :data:`~origami_spring.cli.app.FLAGS`) and exits with status 2 (never a traceback);
+a solver that did not converge exits with :data:`EXIT_NOT_CONVERGED`. Command modules import
+nothing heavy at import time, so ``origami-spring shape ...`` loads no plotting, mesh or solver code.
 """
 
 from __future__ import annotations
@@ -10,11 +12,11 @@ import sys
 
 import typer
 
-from origami_spring.cli.app import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, app
+from origami_spring.cli.app import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, app, cli_message
 from origami_spring.errors import ConvergenceError, InvalidParameterError
 
-# Command modules register themselves on ``app`` when imported.
-from origami_spring.cli import fabrication, geometry, mechanics, report, robots, solver  # noqa: F401  isort: skip
+# Each module registers its commands on ``app``; this order is the order of ``--help`` (the user's path).
+from origami_spring.cli import geometry, fabrication, mechanics, solver, robots, report  # noqa: F401  isort: skip
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "main"]
 
@@ -39,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"origami-spring: error: {message} (see --help)", file=sys.stderr)
         return EXIT_BAD_INPUT
     except InvalidParameterError as exc:
-        print(f"origami-spring: error: {exc}", file=sys.stderr)
+        print(f"origami-spring: error: {cli_message(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except ConvergenceError as exc:
         print(f"origami-spring: not converged: {exc}", file=sys.stderr)

@@ -1,21 +1,33 @@
-"""The Typer application and the options shared by every command."""
+"""The Typer application, the options shared by every command, and the parameter -> flag table.
+
+The library validates every value once and names the parameter as the library calls it
+(``invalid("cells", ...)``); :data:`FLAGS` maps those names to the flags a user types, so the CLI
+prints ``invalid --cells: ...``. This module and the command modules import only the light core
+(geometry, errors, io); each command imports what else it needs inside its function.
+"""
 
 from __future__ import annotations
 
-import math
+from typing import Annotated
 
 import typer
 
-from origami_spring.errors import invalid
-from origami_spring.geometry.design import Design
+from origami_spring.errors import InvalidParameterError, invalid
+from origami_spring.geometry.design import MAX_CELLS, Design
 from origami_spring.geometry.kinematics import check_z
 
 __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_NOT_CONVERGED",
+    "FLAGS",
+    "R0",
+    "Cells",
+    "Json",
+    "Side",
+    "TypeName",
+    "Z",
     "app",
-    "check_size_options",
-    "design_from_options",
+    "cli_message",
     "parse_z",
     "parse_z_range",
 ]
@@ -32,37 +44,91 @@ app = typer.Typer(
 )
 
 TYPE_HELP = "Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, >= 4)."
-R0_HELP = "Facet circumradius r0, mm (default 10 when --side is not given)."
-SIDE_HELP = "Facet side a, mm (instead of --r0)."
-CELLS_HELP = "Number of unit cells n (integer, 1 ... 10000)."
 
-#: Largest --r0/--side accepted, mm (1 km): beyond it squares of lengths overflow in the geometry.
-MAX_SIZE_MM = 1e6
-#: Largest --cells accepted: bounds the memory of the folded lattice (2kn facets) and of the meshes.
-MAX_CELLS = 10_000
-#: Largest COUNT of a START:STOP:COUNT range of z~.
-MAX_Z_COUNT = 100_000
+#: Options declared once and shared by the commands (Typer reads them from the annotations).
+TypeName = Annotated[str, typer.Argument(metavar="TYPE", help=TYPE_HELP)]
+R0 = Annotated[
+    float | None, typer.Option("--r0", help="Facet circumradius r0, mm (default 10 when --side is not given).")
+]
+Side = Annotated[float | None, typer.Option("--side", help="Facet side a, mm (instead of --r0).")]
+Cells = Annotated[int, typer.Option("--cells", "-n", help=f"Number of unit cells n (integer, 1 ... {MAX_CELLS}).")]
+Z = Annotated[str, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
+Json = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
+
+#: Library parameter name -> the command-line flag that sets it (used when an error is printed).
+FLAGS: dict[str, str] = {
+    "type": "TYPE",
+    "r0": "--r0",
+    "side": "--side",
+    "r0/side": "--r0/--side",
+    "cells": "--cells",
+    "z": "--z",
+    "to": "--to",
+    "output": "-o/--output",
+    "views": "--views",
+    "size": "--size",
+    "frames": "--frames",
+    "fps": "--fps",
+    "quantities": "--quantity",
+    "z_max": "--z-max",
+    "paper": "--paper",
+    "glue_tab_mm": "--tab-depth",
+    "ribbon": "--ribbon",
+    "z0": "--z0",
+    "k_c": "--k-c",
+    "k_F": "--k-f",
+    "k_B": "--k-b",
+    "angles": "--angles",
+    "description": "--description",
+    "fixed": "--fix",
+    "fixed z0": "--fix z0",
+    "fixed k_c": "--fix k_c",
+    "fixed k_F": "--fix k_F",
+    "fixed k_B": "--fix k_B",
+    "data": "DATA.csv",
+    "mu": "--mu",
+    "projectile": "--projectile-g",
+    "efficiency": "--efficiency",
+    "spring_mass": "--spring-mass-g",
+    "cycles": "--cycles",
+    "target_z": "--target-z",
+    "recovery_ratio": "--recovery-ratio",
+    "measured_free_z": "--fit-free",
+    "support": "--support-mm",
+    "wheel_radius": "--wheel-radius",
+    "box_until_z/car_from_z": "--box-until-z/--car-from-z",
+    "crawl_cycles": "--crawl-cycles",
+    "out": "--out",
+    "steps": "--steps",
+    "twist": "--twist",
+    "tie": "--tie",
+    "youngs_modulus_MPa": "--youngs-modulus",
+    "poisson": "--poisson",
+    "thickness_mm": "--thickness",
+    "crease_length_scale_mm": "--crease-length-scale",
+    "crease_stiffness": "--crease-stiffness",
+    "contact_distance_mm": "--contact-distance",
+    "stretch": "--to/--stretch",
+}
 
 
-def check_size_options(r0: float | None, side: float | None, cells: int) -> None:
-    """Validate ``--r0``/``--side``/``--cells`` with CLI-named errors."""
-    for name, value in (("--r0", r0), ("--side", side)):
-        if value is not None and not (math.isfinite(value) and 0 < value <= MAX_SIZE_MM):
-            raise invalid(name, value, f"a positive finite number of mm, at most {MAX_SIZE_MM:g}")
-    if r0 is not None and side is not None:
-        raise invalid("--r0/--side", f"--r0 {r0} --side {side}", "only one of --r0 and --side")
-    if not 1 <= cells <= MAX_CELLS:
-        raise invalid("--cells", cells, f"an integer in [1, {MAX_CELLS}]")
+def cli_message(exc: InvalidParameterError) -> str:
+    """The error line with the library's parameter name replaced by its flag (:data:`FLAGS`)."""
+    flag = FLAGS.get(exc.parameter, exc.parameter)
+    return f"invalid {flag}: got {exc.value!r}; allowed: {exc.allowed}"
 
 
 def design_from_options(type_name: str, r0: float | None, side: float | None, cells: int) -> Design:
-    """Build a :class:`Design` from the common CLI options, with CLI-named errors."""
-    check_size_options(r0, side, cells)
+    """The :class:`Design` of the shared options (validated by :meth:`Design.from_type`)."""
     return Design.from_type(type_name, r0_mm=r0, side_mm=side, cells=cells)
 
 
-def parse_z(text: str, name: str = "--z") -> float:
-    """One extension ratio from the command line."""
+#: Largest COUNT of a START:STOP:COUNT range of z~ (a list of that many floats, ~1 MB).
+MAX_Z_COUNT = 100_000
+
+
+def parse_z(text: str, name: str = "z") -> float:
+    """One extension ratio typed on the command line (``name`` is the library name of the option)."""
     try:
         value = float(text)
     except ValueError:
@@ -70,7 +136,7 @@ def parse_z(text: str, name: str = "--z") -> float:
     return float(check_z(value, name)[0])
 
 
-def parse_z_range(text: str, name: str = "--z") -> list[float]:
+def parse_z_range(text: str, name: str = "z") -> list[float]:
     """``START:STOP:COUNT`` (inclusive, COUNT >= 1) or a single number."""
     parts = text.split(":")
     if len(parts) == 1:
@@ -87,6 +153,3 @@ def parse_z_range(text: str, name: str = "--z") -> list[float]:
     if count == 1:
         return [start]
     return [start + (stop - start) * i / (count - 1) for i in range(count)]
-
-
-CellsOption = typer.Option(8, "--cells", "-n", help=CELLS_HELP)

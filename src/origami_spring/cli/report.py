@@ -1,15 +1,14 @@
-"""``origami-spring reproduce --out DIR``: the paper reproduced in one command, with a progress display."""
+"""``origami-spring reproduce --out DIR`` (the paper reproduced, with a progress display) and ``demo``."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import typer
-from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from origami_spring.cli.app import app
-from origami_spring.report import STEPS, reproduce
+
+__all__ = ["demo", "reproduce_cmd"]
 
 
 @app.command("reproduce")
@@ -18,14 +17,15 @@ def reproduce_cmd(
     cycles: int = typer.Option(5, "--crawl-cycles", help="Crawler cycles shown in Fig. 5b (>= 1)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display; print only the path of index.html."),
     solver: bool = typer.Option(
-        True, "--solver/--no-solver", help="Include the structural solver's results if it is installed (~30 s)."
+        True, "--solver/--no-solver", help="Include the structural solver's results (~30 s for the six paper types)."
     ),
 ) -> None:
     """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""
-    from origami_spring.errors import invalid
+    from rich.console import Console
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    if cycles < 1:
-        raise invalid("--crawl-cycles", cycles, "an integer >= 1")
+    from origami_spring.report import STEPS, reproduce
+
     console = Console(stderr=True)
     if quiet:
         result = reproduce(out, crawl_cycles=cycles, solver=solver)
@@ -59,3 +59,24 @@ def reproduce_cmd(
             f"{len(result.tables)} tables, {len(result.figures)} figures in {result.seconds:.1f} s -> {result.out}"
         )
     typer.echo(str(result.index_html.resolve()))
+
+
+@app.command()
+def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder.")) -> None:
+    """Shape curves of IOS-4/6/8 (CSV + plot) into a folder (`make demo` runs `reproduce`)."""
+    import numpy as np
+
+    from origami_spring.cli.geometry import columns_to_csv
+    from origami_spring.geometry.design import Design
+    from origami_spring.geometry.records import curve_columns
+    from origami_spring.io import atomic_write_text
+    from origami_spring.mechanics import columns  # noqa: F401  the force columns of the curve CSV
+    from origami_spring.viz.plots import plot_quantities
+
+    out.mkdir(parents=True, exist_ok=True)
+    designs = [Design.from_type(n, r0_mm=10.0, cells=8) for n in ("IOS-4", "IOS-6", "IOS-8")]
+    zs = np.linspace(0.0, 0.95, 96)
+    for d in designs:
+        atomic_write_text(out / f"{d.name}_curve.csv", columns_to_csv(curve_columns(d, zs)))
+    png = plot_quantities(designs, ["radius", "twist", "omega_b"], out / "shape_curves.png")
+    typer.echo(f"demo output: {out.resolve()} (plot: {png.resolve()})")

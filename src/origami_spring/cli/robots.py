@@ -9,19 +9,19 @@ import numpy as np
 import typer
 
 from origami_spring.cli.app import (
-    CELLS_HELP,
-    R0_HELP,
-    SIDE_HELP,
+    R0,
     TYPE_HELP,
+    Cells,
+    Json,
+    Side,
+    TypeName,
     app,
-    check_size_options,
     design_from_options,
     parse_z,
     parse_z_range,
 )
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import PAPER_TYPES, Design
-from origami_spring.geometry.kinematics import Description, check_description
+from origami_spring.geometry.design import PAPER_TYPES, Design, check_description
 from origami_spring.io import check_output_path
 from origami_spring.mechanics import MechanicsParams, params_for, preset_params
 from origami_spring.robots import (
@@ -36,17 +36,12 @@ from origami_spring.robots import (
     transformer_motion,
 )
 from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G, Ejection
-from origami_spring.robots.figures import plot_crawl, plot_transformer
 from origami_spring.robots.pos import ParallelOrigamiSpring
 from origami_spring.robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
 
 Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
 _PLOT_SUFFIXES = (".png", ".pdf", ".svg")
-
-
-def _description(text: str) -> Description:
-    return check_description(text, "--description")
 
 
 def _params(design: Design, z0: float | None, kc: float | None) -> MechanicsParams:
@@ -70,9 +65,9 @@ def eject_cmd(
         metavar="TYPE",
         help=TYPE_HELP + " Also POS, or ALL for the ranking (the paper's springs, r0 = 10 mm, n = 8).",
     ),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
     mu: float = typer.Option(
         DEFAULT_MU, "--mu", help="Friction coefficient mu, dimensionless (the paper gives none; 0.3 assumed)."
     ),
@@ -88,10 +83,10 @@ def eject_cmd(
         None, "--k-c", "--kc", help="Compression constant k_c of Eq. (6), N/mm (default Table S2)."
     ),
     description: str = typer.Option("paper", "--description", help=DESC_HELP),
-    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    as_json: Json = False,
 ) -> None:
     """Ejection distance x_ej and x_ej/z0 by Eq. 9 as printed and by a consistent energy balance."""
-    desc = _description(description)
+    desc = check_description(description)
     if type_name.strip().upper() == "ALL":
         given = [
             f"{name} {value}"
@@ -148,10 +143,10 @@ def eject_cmd(
 
 @app.command("crawl")
 def crawl_cmd(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    type_name: TypeName,
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
     cycles: int = typer.Option(5, "--cycles", help="Number of crawl cycles N >= 1."),
     target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio z~ reached by each stretch, in (z~0, 1)."),
     z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
@@ -161,11 +156,11 @@ def crawl_cmd(
     ),
     support: float = typer.Option(0.0, "--support-mm", help="Support length needed on each ledge, mm."),
     description: str = typer.Option("paper", "--description", help=DESC_HELP),
-    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    as_json: Json = False,
     plot: Path | None = typer.Option(None, "--plot", help="Write the u/z0 plot (Fig. 5b) here (.png/.pdf/.svg)."),
 ) -> None:
     """Crawl cycles (Fig. 5b): head, tail and centre displacement, energy per cycle, cliff crossing."""
-    desc = _description(description)
+    desc = check_description(description)
     design = design_from_options(type_name, r0, side, cells)
     zt = parse_z(target_z, "--target-z")
     params = _params(design, z0, None)
@@ -179,7 +174,7 @@ def crawl_cmd(
             ) from None
         rho = fit_recovery_ratio(values, zt)
     if plot is not None:
-        check_output_path(plot, _PLOT_SUFFIXES)
+        check_output_path(plot, _PLOT_SUFFIXES, name="--plot")
     p = params
     known = p.k_F_N_per_rad is not None and np.isfinite(p.k_c_N_per_mm)
     res = crawl(
@@ -196,6 +191,8 @@ def crawl_cmd(
     rec["recovery_ratio_source"] = "fitted to --fit-free" if fit_free is not None else "given"
     rec["cliff"] = cliff.to_record()
     if plot is not None:
+        from origami_spring.robots.figures import plot_crawl
+
         plot_crawl([res], plot)
         rec["plot"] = str(plot)
     if as_json:
@@ -231,19 +228,20 @@ def transform_cmd(
     car_from_z: float = typer.Option(
         DEFAULT_CAR_FROM_Z, "--car-from-z", help="Car from this z~ on (an assumption: Fig. 6c gives no number)."
     ),
-    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    as_json: Json = False,
     plot: Path | None = typer.Option(None, "--plot", help="Write the rotation plot (Fig. 6) here (.png/.pdf/.svg)."),
 ) -> None:
     """Transformer (Fig. 6): rotation of the middle vs extension, rolling distance, configurations."""
-    check_size_options(r0, side, cells)
     if plot is not None:
-        check_output_path(plot, _PLOT_SUFFIXES)
+        check_output_path(plot, _PLOT_SUFFIXES, name="--plot")
     design = transformer_design(side_mm=side, r0_mm=r0, cells=cells)
     m = transformer_motion(
         design, parse_z_range(z), wheel_radius_mm=wheel_radius, box_until_z=box_until_z, car_from_z=car_from_z
     )
     rec = m.to_record()
     if plot is not None:
+        from origami_spring.robots.figures import plot_transformer
+
         plot_transformer(
             transformer_motion(
                 design,

@@ -1,28 +1,21 @@
-"""``origami-spring simulate``: the open bar-and-hinge solver from the command line (issue 5)."""
+"""``origami-spring simulate``: the bar-and-hinge solver from the command line (loaded when the command runs)."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.cli.app import R0, Cells, Side, TypeName, app, design_from_options, parse_z
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Material
 from origami_spring.io import check_output_path
-from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
-from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
-from origami_spring.solver.newton import TWIST_MODES, PathConvergenceError, PathResult, SolverOptions, stretch
-from origami_spring.solver.results import (
-    MESH_SUFFIXES,
-    snap_throughs,
-    write_deformed_mesh,
-    write_path_csv,
-    write_summary,
-)
+
+if TYPE_CHECKING:
+    from origami_spring.solver.newton import PathResult
 
 __all__ = ["CONTROL_MODES", "simulate"]
 
@@ -31,6 +24,8 @@ CONTROL_MODES: tuple[str, ...] = ("displacement", "arclength")
 
 
 def _write_outputs(result: PathResult, output: Path, summary_path: Path | None, mesh_path: Path | None) -> None:
+    from origami_spring.solver.results import write_deformed_mesh, write_path_csv, write_summary
+
     write_path_csv(result, output)
     if summary_path is not None:
         write_summary(result, summary_path)
@@ -40,10 +35,11 @@ def _write_outputs(result: PathResult, output: Path, summary_path: Path | None, 
 
 @app.command()
 def simulate(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    type_name: TypeName,
+    output: Path = typer.Option(..., "-o", "--output", help="Per-increment CSV."),
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
     to: str | None = typer.Option(
         None, "--to", help="Target paper extension ratio z~ (Eq. 5, preset lambda); default 0.8."
     ),
@@ -79,7 +75,6 @@ def simulate(
         "--calibrate",
         help="Fit the crease stiffness to Table S2's Eq. 8 force curve for z~ from z~0 to 0.6 first.",
     ),
-    output: Path = typer.Option(..., "-o", "--output", help="Per-increment CSV."),
     summary_path: Path | None = typer.Option(None, "--summary", help="JSON summary."),
     mesh_path: Path | None = typer.Option(None, "--mesh", help="Deformed mesh with per-facet energy colours."),
     quiet: bool = typer.Option(False, "--quiet", "-q", help="No progress bar."),
@@ -103,6 +98,13 @@ def simulate(
     Exits 3 when an increment does not converge at the minimum step; the files then hold the
     converged increments only.
     """
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
+    from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
+    from origami_spring.solver.newton import TWIST_MODES, PathConvergenceError, SolverOptions, stretch
+    from origami_spring.solver.results import MESH_SUFFIXES, snap_throughs
+
     design = design_from_options(type_name, r0, side, cells)
     if control not in CONTROL_MODES:
         raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))

@@ -11,9 +11,6 @@ from __future__ import annotations
 
 import io as _io
 
-import ezdxf
-from ezdxf import units
-
 from origami_spring.export.sheet import (
     CUT,
     GLUE_FOLD,
@@ -47,6 +44,9 @@ def _rgb(hex_colour: str) -> tuple[int, int, int]:
 
 def sheet_to_dxf(sheet: PatternSheet) -> str:
     """The DXF (R2010) text of ``sheet``; coordinates are the sheet's mm."""
+    import ezdxf  # ~0.3 s: loaded when a DXF is written
+    from ezdxf import units
+
     doc = ezdxf.new("R2010", setup=True)
     doc.units = units.MM
     doc.header["$MEASUREMENT"] = 1  # metric

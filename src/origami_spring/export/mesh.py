@@ -10,16 +10,16 @@ from __future__ import annotations
 import io as _io
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
-import trimesh.exchange.gltf
 from numpy.typing import NDArray
-from trimesh.visual import TextureVisuals
-from trimesh.visual.material import PBRMaterial
 
 from origami_spring.geometry.folded import FoldedSpring
 from origami_spring.io import atomic_write_bytes, check_output_path
+
+if TYPE_CHECKING:  # trimesh (and scipy.spatial under it, ~0.8 s) loads in the exporters that need it
+    import trimesh
 
 __all__ = ["MESH_FORMATS", "ribbon_colors", "ribbon_scene", "to_trimesh", "triangulate", "write_mesh"]
 
@@ -54,6 +54,8 @@ def triangulate(faces: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np
 
 def to_trimesh(folded: FoldedSpring, index: int = 0) -> trimesh.Trimesh:
     """A triangulated :class:`trimesh.Trimesh` of the spring at ``folded.z[index]``, coloured by ribbon."""
+    import trimesh
+
     tris, owner = triangulate(np.asarray(folded.topology.faces_vertices))
     colors = ribbon_colors(folded.design.k)[folded.topology.faces_ribbon[owner]]
     return trimesh.Trimesh(vertices=folded.vertices_coords[index], faces=tris, face_colors=colors, process=False)
@@ -80,6 +82,10 @@ def ribbon_scene(folded: FoldedSpring, index: int = 0) -> trimesh.Scene:
     glTF has no per-face colours, and vertices shared by ribbons would blend per-vertex ones, so
     each ribbon is a separate triangulated mesh with a double-sided material of its colour.
     """
+    import trimesh
+    from trimesh.visual import TextureVisuals
+    from trimesh.visual.material import PBRMaterial
+
     top = folded.topology
     colors = ribbon_colors(folded.design.k)
     scene = trimesh.Scene()
@@ -100,6 +106,8 @@ def ribbon_scene(folded: FoldedSpring, index: int = 0) -> trimesh.Scene:
 
 
 def _gltf(folded: FoldedSpring, index: int) -> bytes:
+    import trimesh.exchange.gltf
+
     files = trimesh.exchange.gltf.export_gltf(ribbon_scene(folded, index), embed_buffers=True)
     return bytes(files["model.gltf"])
 

@@ -15,19 +15,18 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.backends.backend_pdf import PdfPages
-from matplotlib.collections import LineCollection
-from matplotlib.figure import Figure
 
 from origami_spring.errors import invalid
 from origami_spring.export.sheet import CUT, LINE_COLORS, LINE_DASHES_MM, SCALE_BAR_MM, PatternSheet
 from origami_spring.io import atomic_path
+from origami_spring.viz.backend import pyplot
+
+if TYPE_CHECKING:  # matplotlib loads when a PDF is written
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 __all__ = [
     "MARGIN_MM",
@@ -177,7 +176,10 @@ def _dashes(code: int) -> tuple[float, tuple[float, ...]] | str:
     return (0.0, tuple(d * _PT_PER_MM / _LINE_PT for d in dash))  # matplotlib dashes scale with line width
 
 
-def _draw_sheet(ax: plt.Axes, sheet: PatternSheet, marks: np.ndarray) -> None:
+def _draw_sheet(ax: Axes, sheet: PatternSheet, marks: np.ndarray) -> None:
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Circle
+
     for loop in sheet.outlines_mm:
         closed = np.vstack([loop, loop[:1]])
         ax.plot(closed[:, 0], closed[:, 1], color=LINE_COLORS[CUT], lw=_LINE_PT, solid_joinstyle="miter")
@@ -198,13 +200,15 @@ def _draw_sheet(ax: plt.Axes, sheet: PatternSheet, marks: np.ndarray) -> None:
     for n, (x, y) in enumerate(marks):
         ax.plot([x - 3, x + 3], [y, y], color="0.35", lw=0.4)
         ax.plot([x, x], [y - 3, y + 3], color="0.35", lw=0.4)
-        ax.add_patch(plt.Circle((x, y), 1.5, fill=False, color="0.35", lw=0.4))
+        ax.add_patch(Circle((x, y), 1.5, fill=False, color="0.35", lw=0.4))
         ax.text(x + 2.0, y + 2.0, str(n + 1), fontsize=5, color="0.35")
 
 
 def _page(sheet: PatternSheet, layout: TileLayout, page: int, marks: np.ndarray) -> Figure:
+    from matplotlib.patches import Rectangle
+
     pw, ph = layout.page_mm
-    fig = plt.figure(figsize=(pw / _MM_PER_INCH, ph / _MM_PER_INCH))
+    fig = pyplot().figure(figsize=(pw / _MM_PER_INCH, ph / _MM_PER_INCH))
     tiles = [t for t in layout.tiles if t.page == page]
     cap = fig.add_axes((0.0, 0.0, 1.0, 1.0))  # page furniture in page mm
     cap.set_xlim(0, pw)
@@ -222,7 +226,7 @@ def _page(sheet: PatternSheet, layout: TileLayout, page: int, marks: np.ndarray)
         ax.set_axis_off()
         _draw_sheet(ax, sheet, marks)
         if several:
-            cap.add_patch(plt.Rectangle((ax0, ay0), tw, th, fill=False, color="0.7", lw=0.3))
+            cap.add_patch(Rectangle((ax0, ay0), tw, th, fill=False, color="0.7", lw=0.3))
             name = f"strip {t.column + 1}" if strips else f"tile row {t.row + 1}, column {t.column + 1}"
             cap.text(ax0 + tw, ay0 + th + 0.8, name, fontsize=5.5, color="0.4", ha="right")
     y = MARGIN_MM + 2.0
@@ -246,6 +250,10 @@ def _page(sheet: PatternSheet, layout: TileLayout, page: int, marks: np.ndarray)
 
 def write_sheet_pdf(sheet: PatternSheet, path: str | Path, paper: str = "a4") -> Path:
     """Write ``sheet`` to a PDF at true scale on ``paper``, tiled when needed (atomic)."""
+    import matplotlib
+    from matplotlib.backends.backend_pdf import PdfPages
+
+    plt = pyplot()
     layout = tile_layout(sheet, paper)
     marks = _alignment_marks(layout, sheet)
     with (

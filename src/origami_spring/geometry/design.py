@@ -20,6 +20,8 @@ from origami_spring.errors import invalid
 
 __all__ = [
     "DESCRIPTIONS",
+    "MAX_CELLS",
+    "MAX_SIZE_MM",
     "PAPER",
     "PAPER_TYPES",
     "Description",
@@ -52,6 +54,13 @@ _PAPER_LAMBDA: dict[int, float] = {2: 1.205, 3: 1.110, 4: 1.007}
 PAPER_TYPES: tuple[str, ...] = ("IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "RIOS-8")
 
 _TYPE_RE = re.compile(r"^\s*(R?)IOS-?(\d+)\s*$", re.IGNORECASE)
+
+
+#: Largest facet circumradius r0 accepted, mm (1 km): beyond it squares of lengths overflow in the geometry.
+MAX_SIZE_MM: float = 1e6
+#: Largest number of unit cells n: bounds the memory of the folded lattice (2kn facets) and of the meshes
+#: (IOS-4 with n = 10 000 folds in ~1 s into ~10 MB of vertices).
+MAX_CELLS: int = 10_000
 
 
 def _positive(name: str, value: float) -> None:
@@ -166,8 +175,10 @@ class Design:
         if isinstance(self.k, bool) or not isinstance(self.k, int) or self.k < 2:
             raise invalid("k", self.k, "an integer >= 2 (polygon sides 2k >= 4)")
         _positive("side", self.side_mm)
-        if isinstance(self.cells, bool) or not isinstance(self.cells, int) or self.cells < 1:
-            raise invalid("cells", self.cells, "an integer >= 1")
+        if self.side_mm / (2.0 * math.sin(math.pi / (2 * self.k))) > MAX_SIZE_MM:
+            raise invalid("side", self.side_mm, f"a positive number of mm with circumradius r0 <= {MAX_SIZE_MM:g} mm")
+        if isinstance(self.cells, bool) or not isinstance(self.cells, int) or not 1 <= self.cells <= MAX_CELLS:
+            raise invalid("cells", self.cells, f"an integer in [1, {MAX_CELLS}]")
 
     # --- construction ---------------------------------------------------------------------
     @classmethod
@@ -186,10 +197,12 @@ class Design:
         """
         k, rigidized = parse_type(name)
         if r0_mm is not None and side_mm is not None:
-            raise invalid("r0/side", (r0_mm, side_mm), "give only one of r0 and side")
+            raise invalid("r0/side", f"r0 {r0_mm} side {side_mm}", "only one of r0 and side")
         if side_mm is None:
             r0 = 10.0 if r0_mm is None else r0_mm
             _positive("r0", r0)
+            if r0 > MAX_SIZE_MM:
+                raise invalid("r0", r0, f"a positive finite number of mm, at most {MAX_SIZE_MM:g}")
             side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))
         return cls(k=k, side_mm=float(side_mm), cells=cells, rigidized=rigidized, material=material)
 

@@ -18,7 +18,6 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import least_squares
 
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Design
@@ -270,6 +269,8 @@ def fit_curve(
     lower = np.array([_Z0_BOUNDS[0] if n == "z0" else -np.inf for n in free])
     upper = np.array([_Z0_BOUNDS[1] if n == "z0" else np.inf for n in free])
     x0 = np.clip(x0, lower + 1e-12, upper - 1e-12)
+    from scipy.optimize import least_squares  # ~0.5 s: loaded by the fit only
+
     sol = least_squares(residual, x0, jac="3-point", bounds=(lower, upper), x_scale="jac", method="trf")
     if sol.status <= 0:
         raise ConvergenceError(f"least squares did not converge: {sol.message}")

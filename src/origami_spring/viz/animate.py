@@ -12,19 +12,15 @@ import shutil
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from numpy.typing import NDArray
-from PIL import Image
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import fold
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.io import atomic_path, check_output_path
+from origami_spring.viz.backend import pyplot
 from origami_spring.viz.render import _check_size, _check_views, caption, draw_spring, spring_bounds
 
 __all__ = ["ANIMATION_FORMATS", "animation_z", "iter_frames", "write_animation"]
@@ -55,6 +51,7 @@ def iter_frames(
     folded = fold(design, np.asarray(z, dtype=np.float64))
     bounds = spring_bounds(folded)
     dpi = 100
+    plt = pyplot()
     fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
     try:
         for i in range(folded.z.size):
@@ -65,7 +62,7 @@ def iter_frames(
             fig.suptitle(caption(folded, i), fontsize=8)
             fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
             fig.canvas.draw()
-            rgba = np.asarray(fig.canvas.buffer_rgba())  # type: ignore[attr-defined]
+            rgba = np.asarray(fig.canvas.buffer_rgba())
             yield np.ascontiguousarray(rgba[:, :, :3])
     finally:
         plt.close(fig)
@@ -98,6 +95,8 @@ def write_animation(
     zs = animation_z(to_z, frames, bounce=bounce)
     images = iter_frames(design, zs, views=views, size_px=size_px)
     if p.suffix.lower() == ".gif":
+        from PIL import Image
+
         pics = [Image.fromarray(rgb).convert("P", palette=Image.Palette.ADAPTIVE, colors=255) for rgb in images]
         with atomic_path(p) as tmp:
             pics[0].save(

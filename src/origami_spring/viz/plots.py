@@ -7,17 +7,18 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.records import curve_columns
 from origami_spring.io import atomic_path, check_output_path
+from origami_spring.viz.backend import pyplot
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["QUANTITIES", "plot_quantities", "save_figure"]
 
@@ -36,12 +37,12 @@ _STYLE = {"paper": "-", "geometric": "--", "dihedral": ":"}
 _CURVE_NAMES = {"omega1_rad": "φ+φ′, paper", "omega1_dihedral_rad": "dihedral"}
 
 
-def save_figure(fig: plt.Figure, path: str | Path, dpi: int = 150) -> Path:
+def save_figure(fig: Figure, path: str | Path, dpi: int = 150) -> Path:
     """Save a figure atomically (format from the suffix) and close it."""
     p = check_output_path(path, (".png", ".pdf", ".svg"))
     with atomic_path(p) as tmp:
         fig.savefig(tmp, dpi=dpi, format=p.suffix.lstrip(".").lower(), bbox_inches="tight")
-    plt.close(fig)
+    pyplot().close(fig)
     return p
 
 
@@ -56,9 +57,11 @@ def plot_quantities(
     """One panel per quantity, one curve per design (and per description), saved to ``path``."""
     for q in quantities:
         if q not in QUANTITIES:
-            raise invalid("--quantity", q, ", ".join(QUANTITIES))
+            raise invalid("quantities", q, ", ".join(QUANTITIES))
+    if isinstance(z_max, bool) or not isinstance(z_max, (int, float)) or not 0 < z_max < 1:
+        raise invalid("z_max", z_max, "a number in (0, 1)")
     z = np.linspace(0.0, z_max, points)
-    fig, axes = plt.subplots(1, len(quantities), figsize=(4.6 * len(quantities), 3.8), squeeze=False)
+    fig, axes = pyplot().subplots(1, len(quantities), figsize=(4.6 * len(quantities), 3.8), squeeze=False)
     for ax, q in zip(axes[0], quantities, strict=True):
         columns, ylabel = QUANTITIES[q]
         for idx, d in enumerate(designs):

@@ -14,16 +14,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.figure import Figure
-from matplotlib.ticker import MaxNLocator
-from mpl_toolkits.mplot3d import Axes3D
-from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
@@ -32,6 +25,11 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
 from origami_spring.io import atomic_path, check_output_path
+from origami_spring.viz.backend import pyplot
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+    from mpl_toolkits.mplot3d import Axes3D
 
 __all__ = ["VIEWS", "Bounds", "draw_spring", "render_png", "spring_bounds"]
 
@@ -79,6 +77,9 @@ def draw_spring(
     alpha: float = 0.92,
 ) -> None:
     """Draw the spring at ``folded.z[index]`` on a 3D axes, equal scale on x, y, z (mm)."""
+    from matplotlib.ticker import MaxNLocator
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+
     _check_views([view])
     top = folded.topology
     xyz = folded.vertices_coords[index]
@@ -151,7 +152,7 @@ def render_figure(
     w, h = _check_size(size_px)
     folded = fold(design, z)
     dpi = 100
-    fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    fig = pyplot().figure(figsize=(w / dpi, h / dpi), dpi=dpi)
     for n, view in enumerate(views):
         ax = fig.add_subplot(1, len(views), n + 1, projection="3d")
         draw_spring(ax, folded, 0, view=view)
@@ -185,5 +186,5 @@ def render_png(
         with atomic_path(p) as tmp:
             fig.savefig(tmp, format="png", dpi=100)
     finally:
-        plt.close(fig)
+        pyplot().close(fig)
     return p

@@ -1,13 +1,16 @@
 """Every fenced ``origami-spring ...`` command in README.md runs as written (so the README never rots).
 
 The commands are taken from the fenced code blocks in README order, the trailing ``# comment``
-removed, and run through :func:`origami_spring.cli.main` in one temporary folder (later commands
-may read files that earlier ones wrote, e.g. ``fit ios4.csv``). Commands slower than 10 s are
-listed in :data:`SLOW` with their measured time and skipped here; they were run by hand.
+removed, and run in-process through :func:`origami_spring.cli.main`, one test per code block (so
+pytest-xdist spreads them), each block in its own temporary folder (later commands of a block may
+read files that earlier ones wrote, e.g. ``fit ios4.csv``). The one command in :data:`SLOW` is
+``reproduce`` with the solver: the same command with ``--no-solver`` runs here, and the solver part
+of the report is run by ``tests/test_report_reproduce.py`` (for RIOS-4).
 """
 
 from __future__ import annotations
 
+import json
 import re
 import shlex
 from pathlib import Path
@@ -18,10 +21,10 @@ from origami_spring.cli import main
 
 README = Path(__file__).parents[1] / "README.md"
 
-#: Commands skipped here because they take longer than 10 s (measured time on the shared 2-core machine).
+#: Commands not run here (measured time on the shared 2-core machine) -> the command run instead.
 SLOW: dict[str, str] = {
-    # run by hand on 2026-12-13: exit 0, "13 tables, 11 figures in 33.4 s"
-    "origami-spring reproduce --out demo-output": "31-35 s with the structural solver (= make demo)",
+    # 31-35 s with the structural solver for the six paper types (= make demo)
+    "origami-spring reproduce --out demo-output": "origami-spring reproduce --out demo-output --no-solver",
 }
 
 #: Files each command must leave in the folder (the rest only has to exit 0).
@@ -40,17 +43,23 @@ WRITES: dict[str, tuple[str, ...]] = {
 }
 
 
-def readme_commands(text: str) -> list[str]:
-    """The ``origami-spring ...`` lines of the fenced code blocks of ``text``, comments removed, in order."""
-    commands: list[str] = []
+def readme_blocks(text: str) -> list[list[str]]:
+    """The ``origami-spring ...`` lines of each fenced code block of ``text``, comments removed, in order."""
+    blocks: list[list[str]] = []
     for block in re.findall(r"^```[^\n]*\n(.*?)^```", text, flags=re.S | re.M):
-        for line in block.splitlines():
-            line = line.strip()
-            if line.startswith("origami-spring"):
-                commands.append(line.split(" #", 1)[0].strip())
-    return commands
+        lines = [line.strip() for line in block.splitlines()]
+        commands = [line.split(" #", 1)[0].strip() for line in lines if line.startswith("origami-spring")]
+        if commands:
+            blocks.append(commands)
+    return blocks
 
 
+def readme_commands(text: str) -> list[str]:
+    """Every README command in order."""
+    return [c for block in readme_blocks(text) for c in block]
+
+
+BLOCKS = readme_blocks(README.read_text(encoding="utf-8"))
 COMMANDS = readme_commands(README.read_text(encoding="utf-8"))
 
 
@@ -59,7 +68,7 @@ def test_readme_has_the_tour_commands() -> None:
     verbs = {shlex.split(c)[1] for c in COMMANDS}
     expected = {"shape", "curve", "mesh", "params", "force", "fit", "pattern", "render", "animate", "plot"}
     assert expected | {"simulate", "eject", "crawl", "transform", "reproduce"} <= verbs
-    assert set(SLOW) <= set(COMMANDS)
+    assert set(SLOW) <= set(COMMANDS) and set(SLOW.values()) <= set(COMMANDS)
     assert README.read_text(encoding="utf-8").startswith("# origami-spring\n\n```\nmake demo ")
 
 
@@ -68,15 +77,13 @@ def test_readme_command_extraction_strips_comments() -> None:
     assert readme_commands(text) == ["origami-spring shape IOS-4 --z 0.5"]
 
 
+@pytest.mark.parametrize("block", BLOCKS, ids=[f"block{i}-{shlex.split(b[0])[1]}" for i, b in enumerate(BLOCKS)])
 def test_every_readme_command_runs(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+    block: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """All README commands in order in one folder: exit 0 and the files they promise exist."""
+    """The commands of one README block in order in one folder: exit 0 and the files they promise exist."""
     monkeypatch.chdir(tmp_path)
-    ran: list[str] = []
-    for command in COMMANDS:
-        if command in SLOW:
-            continue
+    for command in (SLOW.get(c, c) for c in block):
         argv = shlex.split(command)[1:]
         code = main(argv)
         out, err = capsys.readouterr()
@@ -86,8 +93,10 @@ def test_every_readme_command_runs(
                 assert (tmp_path / name).stat().st_size > 0, (command, name)
         if "--json" in argv:
             assert out.lstrip().startswith(("{", "[")), command
-        ran.append(command)
-    assert len(ran) == len(COMMANDS) - len(SLOW)
+        if argv[0] == "reproduce":  # prints the page's path; says the solver was not run
+            assert Path(out.strip().splitlines()[-1]) == (tmp_path / "demo-output" / "index.html").resolve()
+            report = json.loads((tmp_path / "demo-output" / "report.json").read_text(encoding="utf-8"))
+            assert report["optional"]["structural solver"].startswith("not run")
 
 
 def test_readme_python_blocks_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -98,9 +107,3 @@ def test_readme_python_blocks_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     for block in blocks:
         exec(compile(block, str(README), "exec"), {})
     assert (tmp_path / "rios6.obj").stat().st_size > 0
-
-
-@pytest.mark.parametrize("command", sorted(SLOW))
-def test_slow_readme_command_is_skipped(command: str) -> None:
-    """Reported as skipped (with its measured time) so that it shows in every test run."""
-    pytest.skip(f"{command!r} takes {SLOW[command]}: run by hand, not in the suite")

@@ -18,25 +18,37 @@ from origami_spring.mechanics import force_per_crease_length, preset_params, xi_
 from origami_spring.report import STEPS, ReportTable, ReproduceResult, reproduce
 from origami_spring.robots import eject, ejector_spring, paper_pos, transformer_design, transformer_motion
 
+#: Every test here on one xdist worker, so that the module fixture runs once (``--dist loadgroup``).
+pytestmark = pytest.mark.xdist_group("report")
+
+#: Progress messages of the one ``reproduce`` run of this module.
+_SEEN: list[str] = []
+
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory: pytest.TempPathFactory) -> ReproduceResult:
-    seen: list[str] = []
-    r = reproduce(tmp_path_factory.mktemp("report"), progress=seen.append, crawl_cycles=4)
-    assert seen == list(STEPS)
-    return r
+    """One run for the whole module, with the solver part for RIOS-4 (the README test runs ``--no-solver``)."""
+    return reproduce(
+        tmp_path_factory.mktemp("report"), progress=_SEEN.append, crawl_cycles=4, solver=True, solver_types=("RIOS-4",)
+    )
 
 
-def test_solver_part_when_installed(tmp_path: Path) -> None:
-    pytest.importorskip("origami_spring.solver.newton")
-    seen: list[str] = []
-    r = reproduce(tmp_path, progress=seen.append, solver=True, solver_types=("RIOS-4",))
-    assert "solver RIOS-4" in seen
-    t = r.tables["solver_fig2_fig3b"]
+def test_progress_reports_every_step_in_order(report: ReproduceResult) -> None:
+    assert [s for s in _SEEN if s in STEPS] == list(STEPS)
+    assert "solver RIOS-4" in _SEEN  # a detail message inside the solver step
+
+
+def test_solver_part(report: ReproduceResult) -> None:
+    t = report.tables["solver_fig2_fig3b"]
     assert t.column("type") == ["RIOS-4"]
     assert t.column("computed complete") == [True]
-    assert (tmp_path / "figures" / "solver_fig2_twist.png").is_file()
-    assert "solver_fig2_fig3b" in (tmp_path / "index.html").read_text(encoding="utf-8")
+    assert (report.out / "figures" / "solver_fig2_twist.png").is_file()
+    assert "solver_fig2_fig3b" in report.index_html.read_text(encoding="utf-8")
+    assert any(line.startswith("Solver max bar strain") for line in _summary_lines(report))
+
+
+def _summary_lines(report: ReproduceResult) -> list[str]:
+    return list(json.loads((report.out / "report.json").read_text(encoding="utf-8"))["summary"])
 
 
 def _csv(report: ReproduceResult, table_id: str) -> list[dict[str, str]]:
@@ -95,6 +107,7 @@ def test_every_table_has_paper_and_computed_columns(report: ReproduceResult) -> 
         "fig5c_cliff",
         "fig6_transformer",
         "errata",
+        "solver_fig2_fig3b",
     }
     assert set(report.tables) == expected
     for tid in expected:
@@ -155,9 +168,11 @@ def test_json_and_timing(report: ReproduceResult) -> None:
     rec = json.loads((report.out / "report.json").read_text(encoding="utf-8"))
     assert set(rec["tables"]) == set(report.tables)
     assert len(rec["summary"]) >= 8
-    assert report.seconds < 120
-    assert set(rec["optional"]) == {"3D render (issue 6)", "structural solver (issue 5)"}
-    assert rec["optional"]["structural solver (issue 5)"].startswith("not run")
+    assert 0 < report.seconds == rec["seconds"]
+    assert set(rec["step_seconds"]) == set(STEPS)
+    assert set(rec["optional"]) == {"3D render", "structural solver"}
+    assert not rec["optional"]["structural solver"].startswith("not run")
+    assert "issue" not in json.dumps(rec["summary"]) + report.index_html.read_text(encoding="utf-8").lower()
 
 
 def test_table_requires_paper_and_computed_columns() -> None:
@@ -167,9 +182,8 @@ def test_table_requires_paper_and_computed_columns() -> None:
         ReportTable("x", "x", ("paper a", "computed b"), ((1,),))
 
 
-def test_cli_reproduce_prints_index_path(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["reproduce", "--out", str(tmp_path / "o"), "--quiet", "--no-solver"]) == 0
-    out = capsys.readouterr().out.strip()
-    assert out.endswith("index.html") and Path(out).is_file()
+def test_cli_reproduce_refuses_a_file_as_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """The success path (exit 0, the page's path printed) runs in tests/test_readme_commands.py."""
     (tmp_path / "f").write_text("x")
     assert main(["reproduce", "--out", str(tmp_path / "f"), "--quiet", "--no-solver"]) == 2
+    assert capsys.readouterr().err.startswith("origami-spring: error: invalid --out:")

@@ -1,28 +1,22 @@
-"""The report's figures (PNG): Figs 2c/f/i, S6, S10, S11, 3c, 4a, 5b, 6, and optional extras.
+"""The report's figures (PNG): Figs 2c/f/i, S6, S10, S11, 3c, 4a, 5b, 6 and the 3D render.
 
-Curves come from the library (kinematics, folded angles, mechanics presets, robots). Optional
-figures from modules other engineers own (the 3D renderer, the structural solver) are drawn only
-when those modules import and expose what is needed; otherwise the report says "not available".
+Curves come from the library (kinematics, folded angles, mechanics presets, robots); the 3D picture
+from :mod:`origami_spring.viz.render`. Solver figures are drawn by :mod:`.solver_part`.
 """
 
 from __future__ import annotations
 
-import importlib
-from collections.abc import Callable
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.geometry.kinematics import kinematics, twist_per_cell_paper_closed_form
 from origami_spring.mechanics import force_per_crease_length, preset_params
+from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import plot_quantities, save_figure
 
-__all__ = ["fig2_twist", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "optional_render"]
+__all__ = ["fig2_twist", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "render_rios4"]
 
 
 def fig2_twist(path: Path) -> Path:
@@ -32,7 +26,7 @@ def fig2_twist(path: Path) -> Path:
     """
     z = np.linspace(0.0, 0.95, 191)
     zm = np.linspace(0.05, 0.95, 10)
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = pyplot().subplots(1, 3, figsize=(13, 3.8))
     for ax, (k, panel) in zip(axes, ((2, "c"), (3, "f"), (4, "i")), strict=True):
         d = Design.from_type(f"IOS-{2 * k}")
         kin = kinematics(d, z)
@@ -66,7 +60,7 @@ def fig_s11(path: Path) -> Path:
 def fig3c_force(path: Path) -> Path:
     """Fig. 3c: F~ vs z~ of the six types from Table S2 presets; right panel the compression region."""
     z = np.linspace(0.0, 0.85, 171)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    fig, axes = pyplot().subplots(1, 2, figsize=(11, 4))
     for i, name in enumerate(PAPER_TYPES):
         d = Design.from_type(name)
         p = preset_params(d)
@@ -87,20 +81,8 @@ def fig3c_force(path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def optional_render(path: Path) -> tuple[Path | None, str]:
-    """3D pictures of IOS-4/RIOS-4 at z~ = 0.5 from :mod:`origami_spring.viz.render`, if that module exists.
+def render_rios4(path: Path) -> Path:
+    """3D pictures of RIOS-4 (r0 = 10 mm, n = 8) at z~ = 0.5 by :func:`~origami_spring.viz.render.render_png`."""
+    from origami_spring.viz.render import render_png
 
-    Returns ``(path or None, status text)``.
-    """
-    try:
-        mod = importlib.import_module("origami_spring.viz.render")
-    except Exception as exc:
-        return None, f"not available (origami_spring.viz.render did not import: {type(exc).__name__})"
-    render: Callable[..., Path] | None = getattr(mod, "render_png", None)
-    if render is None:
-        return None, "not available (origami_spring.viz.render has no render_png)"
-    try:
-        out = render(Design.from_type("RIOS-4"), 0.5, path, views=("iso", "side", "top"), size_px=(1500, 560))
-    except Exception as exc:
-        return None, f"not available (render_png failed: {exc})"
-    return Path(out), "3D render of RIOS-4 at z~ = 0.5 by origami_spring.viz.render (fabrication outputs, issue 6)"
+    return render_png(Design.from_type("RIOS-4"), 0.5, path, views=("iso", "side", "top"), size_px=(1500, 560))

@@ -3,7 +3,7 @@
 Layout of ``out``::
 
     index.html            self-contained page (figures embedded)
-    report.json           every table, the summary, timings, optional-module status
+    report.json           every table, the summary, timings, status of the solver and render parts
     tables/<id>.csv       one CSV per table (paper and computed columns side by side)
     figures/<name>.png    the figures
 
@@ -35,7 +35,7 @@ from origami_spring.report.mechanics_tables import fig3c_table, table_s2, table_
 from origami_spring.report.page import FigureEntry, Section, render_page
 from origami_spring.report.robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
 from origami_spring.report.solver_part import run_solver, solver_figures, solver_table
-from origami_spring.report.table import ReportTable
+from origami_spring.report.table import Cell, ReportTable, number
 from origami_spring.robots import (
     CrawlResult,
     Ejection,
@@ -59,8 +59,8 @@ STEPS: tuple[str, ...] = (
     "Fig. 4a ejector",
     "Fig. 5b crawler",
     "Fig. 6 transformer",
-    "optional: 3D render",
-    "optional: solver",
+    "3D render",
+    "structural solver",
     "errata",
     "write CSV/JSON/HTML",
 )
@@ -76,7 +76,7 @@ class ReproduceResult:
     index_html : path of the page.
     tables : every table, by id.
     figures : figure file paths (existing files only).
-    optional : status text of each optional part (render, solver).
+    optional : status text of the 3D render and of the solver part (run or not).
     seconds : wall time, s.
     """
 
@@ -95,25 +95,33 @@ def _summary(
     crawls: list[CrawlResult],
     optional: dict[str, str],
 ) -> list[str]:
-    s1 = tables["table_s1"]
-    misprint = [r for r in s1.rows if str(r[0]).startswith(("P =", "Q =")) and r[2] != r[3]]
-    mis_txt = ", ".join(f"{r[1]} {str(r[0])[0]}(0) printed {r[2]:.3g} vs {r[3]:.3g}" for r in misprint)
-    err = {str(r[0]).split()[0]: r for r in tables["errata"].rows}
-    s3 = tables["table_s3"]
-    mass_dev = max(abs(float(r[3])) for r in s3.rows[:6])  # type: ignore[arg-type]
+    """The findings paragraph: each number read by column name from the tables just built."""
+    printed, corrected = "paper (Table S1 as printed)", "paper (corrected, ERRATA 2-3)"
+    misprint = [
+        r
+        for r in tables["table_s1"].records()
+        if str(r["quantity"]).startswith(("P =", "Q =")) and r[printed] != r[corrected]
+    ]
+    mis_txt = ", ".join(
+        f"{r['type']} {str(r['quantity'])[0]}(0) printed {number(r[printed]):.3g} vs {number(r[corrected]):.3g}"
+        for r in misprint
+    )
+    evidence = {str(r["erratum"]).split()[0]: str(r["computed evidence"]) for r in tables["errata"].records()}
+    masses = [r for r in tables["table_s3"].records() if str(r["structure"]) in PAPER_TYPES]
+    mass_dev = max(abs(number(r["computed / paper − 1"])) for r in masses)
     r9 = [e.spring.name for e in ranking["eq9"]]
     re_ = [e.spring.name for e in ranking["energy"]]
     rios4 = next(e for e in ranking["eq9"] if e.spring.name == "RIOS-4")
     c = crawls[0]
-    cliff = tables["fig5c_cliff"].rows[-1]
-    tr = tables["fig6_transformer"].rows[0]
+    cliff = tables["fig5c_cliff"].records()[-1]
+    tr = tables["fig6_transformer"].records()[0]
     return [
         "Kinematics: the printed closed forms of r/r0 (Eq. 3, S6, S10, S14) agree with the general-k "
-        f"circumference solve ({err['1'][3]}); Table S1 misprints confirmed: {mis_txt}.",
-        f"Twist: Eq. 4 is larger than the 3D lattice's twist by 2k/(k-1) ({err['5'][3]}); λ of Table S1 is "
-        f"empirical ({err['6'][3]}). Both descriptions are reported everywhere, never mixed.",
-        f"Facets of the continuum model are not flat ({err['7'][3]}); ω1 = φ + φ' vs true dihedral: {err['8'][3]}.",
-        f"Table S2: {err['10'][3]}. Octagon prefactor: {err['9'][3]}.",
+        f"circumference solve ({evidence['1']}); Table S1 misprints confirmed: {mis_txt}.",
+        f"Twist: Eq. 4 is larger than the 3D lattice's twist by 2k/(k-1) ({evidence['5']}); λ of Table S1 is "
+        f"empirical ({evidence['6']}). Both descriptions are reported everywhere, never mixed.",
+        f"Facets of the continuum model are not flat ({evidence['7']}); ω1 = φ + φ' vs true dihedral: {evidence['8']}.",
+        f"Table S2: {evidence['10']}. Octagon prefactor: {evidence['9']}.",
         f"Table S3: sheet-area masses within {100 * mass_dev:.1f}% of the printed IOS/RIOS masses; the printed POS "
         "mass (0.198 g) is half of two 16-square ribbons.",
         f"Ejector (Fig. 4a): Eq. 9 as printed ranks {', '.join(r9)}; the energy balance ranks {', '.join(re_)}. "
@@ -122,10 +130,11 @@ def _summary(
         f"{rios4.mu_for_ratio_eq9:.0f} / {rios4.mu_for_ratio_energy:.0f}.",
         f"Crawler (Fig. 5b): {c.design.name} with perfect recovery advances {c.step_mm[0]:.1f} mm = "
         f"{c.step_mm[0] / c.z0_mm:.2f} z0 per cycle (= extension gained from z~0 to 0.8); cliff bounds "
-        f"{cliff[5]:.2f}–{cliff[4]:.2f} body lengths bracket the paper's 1.3.",
-        f"Transformer (Fig. 6): λ l_f = {tr[4]:.1f} mm for a = 10 mm (the paper's 96.4), {tr[5]:.1f} mm if r0 = 10 mm "
-        "(ERRATA 12).",
-        "Optional parts: " + "; ".join(f"{k}: {v}" for k, v in optional.items()) + ".",
+        f"{number(cliff['computed balance bound (gap / L0)']):.2f}–"
+        f"{number(cliff['computed reach bound (gap / L0)']):.2f} body lengths bracket the paper's 1.3.",
+        f"Transformer (Fig. 6): λ l_f = {number(tr['computed z (a = 10 mm)']):.1f} mm for a = 10 mm (the paper's "
+        f"96.4), {number(tr['computed z (r0 = 10 mm reading)']):.1f} mm if r0 = 10 mm (ERRATA 12).",
+        "Solver and 3D render: " + "; ".join(f"{k}: {v}" for k, v in optional.items()) + ".",
         *_solver_summary(tables),
     ]
 
@@ -134,19 +143,25 @@ def _solver_summary(tables: dict[str, ReportTable]) -> list[str]:
     t = tables.get("solver_fig2_fig3b")
     if t is None:
         return []
-    rows = {str(r[0]): r for r in t.rows}
+    rows = t.records()
 
-    def num(x: object) -> str:
-        return "—" if x is None else f"{float(x):.2f}"  # type: ignore[arg-type]
+    def num(x: Cell) -> str:
+        return "—" if x is None else f"{number(x):.2f}"
 
     parts = [
-        f"{n}: RMS vs Eq. 4 {num(r[12])}, vs lattice {num(r[13])} rad/cell (lattice up to {num(r[14])} mm)"
-        for n, r in rows.items()
+        f"{r['type']}: RMS vs Eq. 4 {num(r['computed RMS solver − paper (rad/cell, whole path)'])}, vs lattice "
+        f"{num(r['computed RMS solver − geometric (rad/cell, within the lattice)'])} rad/cell (lattice up to "
+        f"{num(r['computed stretch the lattice describes (mm)'])} mm)"
+        for r in rows
     ]
-    strain = [f"{n} {abs(float(r[9])):.3f}" for n, r in rows.items()]  # type: ignore[arg-type]
-    force = [f"{n} {float(r[7]):.0f} N vs {float(r[8]):.1f} N" for n, r in rows.items()]  # type: ignore[arg-type]
+    strain = [f"{r['type']} {abs(number(r['computed solver max bar strain'])):.3f}" for r in rows]
+    force = [
+        f"{r['type']} {number(r['computed solver force (N)']):.0f} N vs "
+        f"{number(r['computed mechanics force (N, Table S2)']):.1f} N"
+        for r in rows
+    ]
     return [
-        "Solver (issue 5), twist gained from the free state compared at the same stretch with each description: "
+        "Solver, twist gained from the free state compared at the same stretch with each description: "
         + "; ".join(parts)
         + ".",
         "Solver max bar strain (Fig. 3b analogue): "
@@ -173,15 +188,15 @@ def reproduce(
     progress : called with each step name from :data:`STEPS` before it runs, and with detail
         messages (not in :data:`STEPS`, e.g. ``"solver IOS-4"``) inside long steps.
     crawl_cycles : crawler cycles shown (Fig. 5b), >= 1.
-    solver : run the structural solver (issue 5) for ``solver_types`` when it is installed
-        (about 30 s for the six paper types); otherwise its part says "not run".
+    solver : run the structural solver for ``solver_types`` (about 30 s for the six paper types);
+        otherwise its part says "not run".
     """
     t_start = time.perf_counter()
     out = Path(out)
     if out.exists() and not out.is_dir():
-        raise invalid("--out", str(out), "a folder path (it exists and is a file)")
+        raise invalid("out", str(out), "a folder path (it exists and is a file)")
     if isinstance(crawl_cycles, bool) or not isinstance(crawl_cycles, int) or not 1 <= crawl_cycles <= MAX_CYCLES:
-        raise invalid("--crawl-cycles", crawl_cycles, f"an integer in [1, {MAX_CYCLES}]")  # before any mkdir
+        raise invalid("crawl_cycles", crawl_cycles, f"an integer in [1, {MAX_CYCLES}]")  # before any mkdir
     fig_dir, tab_dir = out / "figures", out / "tables"
     fig_dir.mkdir(parents=True, exist_ok=True)
     tab_dir.mkdir(parents=True, exist_ok=True)
@@ -252,23 +267,21 @@ def reproduce(
         plot_transformer(transformer_motion(tdesign, np.linspace(0.0, 0.95, 96)), fig_dir / "fig6_transformer.png"),
         "Fig. 6 — rotation of the middle vs extension and rolling distance (a = 10 mm, n = 4, R = 20 mm)",
     )
-    step("optional: 3D render")
-    rpath, status = figs.optional_render(fig_dir / "render_rios4.png")
-    optional["3D render (issue 6)"] = status
-    figures["render"] = FigureEntry(rpath, status)
-    step("optional: solver")
+    step("3D render")
+    caption = "3D render of RIOS-4 at z~ = 0.5: iso, side and top views"
+    fig("render", figs.render_rios4(fig_dir / "render_rios4.png"), caption)
+    optional["3D render"] = caption
+    step("structural solver")
     if solver:
         runs, status = run_solver(solver_types, progress=progress)
         if runs:
             tables["solver_fig2_fig3b"] = solver_table(runs)
             tw, f3b = solver_figures(runs, fig_dir / "solver_fig2_twist.png", fig_dir / "solver_fig3b.png")
-            fig(
-                "solver_twist", tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver, issue 5)"
-            )
+            fig("solver_twist", tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver)")
             fig("solver_3b", f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)")
     else:
         status = "not run (pass --solver; about 30 s for the six paper types)"
-    optional["structural solver (issue 5)"] = status
+    optional["structural solver"] = status
     step("errata")
     tables["errata"] = errata_table(ranking)
     step("write CSV/JSON/HTML")
@@ -279,7 +292,7 @@ def reproduce(
     seconds = time.perf_counter() - t_start
     from origami_spring import __version__
 
-    timing = _timing_text(seconds, step_seconds.get("optional: solver", 0.0), solver)
+    timing = _timing_text(seconds, step_seconds.get("structural solver", 0.0), solver)
     meta = (
         f"origami-spring {__version__} · generated {datetime.now(UTC).strftime('%Y-%m-%d %H:%M UTC')} · "
         f"Python {platform.python_version()} · {timing} · "

@@ -1,4 +1,4 @@
-"""Optional part of the report: the structural solver (issue 5), when it is installed.
+"""Part of the report: the structural solver.
 
 For each paper type (r0 = 10 mm, n = 8) the bar-and-hinge solver stretches the spring from its free
 state z~0 to z~ = 0.8 (paper lambda, as the FEA's 150 mm, ERRATA 6). The report compares the twist it
@@ -192,7 +192,7 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
         )
     return ReportTable(
         id="solver_fig2_fig3b",
-        title="Solver (issue 5): twist gained from z~0, force, and the Fig. 3b analogue at z~ = 0.8",
+        title="Solver: twist gained from z~0, force, and the Fig. 3b analogue at z~ = 0.8",
         columns=(
             "type",
             "paper (Fig. 3b)",

@@ -9,10 +9,17 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Cell", "ReportTable", "format_cell"]
+__all__ = ["Cell", "ReportTable", "format_cell", "number"]
 
 #: One table cell: a number, a text, or None (nothing printed / not applicable).
 Cell = float | int | str | bool | None
+
+
+def number(v: Cell) -> float:
+    """A numeric cell as a float (a text, a bool or an empty cell is an error: the table is not what was read)."""
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise TypeError(f"expected a number in the report table, got {v!r}")
+    return float(v)
 
 
 def format_cell(v: Cell, digits: int = 5) -> str:
@@ -64,6 +71,10 @@ class ReportTable:
         """All cells of one column."""
         i = self.columns.index(name)
         return [r[i] for r in self.rows]
+
+    def records(self) -> list[dict[str, Cell]]:
+        """The rows as column name -> cell mappings (cells are read by name, never by position)."""
+        return [dict(zip(self.columns, r, strict=True)) for r in self.rows]
 
     def to_csv(self) -> str:
         """CSV text; floats with 12 significant digits, None as an empty field."""

@@ -111,3 +111,23 @@ def test_console_script_exits_2_without_traceback() -> None:
     assert proc.stderr.strip().splitlines() == [
         "origami-spring: error: invalid --z: got 1.5; allowed: finite numbers in [0, 1)"
     ]
+
+
+def test_shape_loads_no_heavy_module_and_python_m_runs_the_cli() -> None:
+    """``shape --json`` imports none of matplotlib, trimesh, ezdxf, scipy, PIL, the solver or the report."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from origami_spring.cli import main; rc = main(['shape', 'IOS-4', '--z', '0.5', '--json']); "
+        "heavy = ('matplotlib', 'trimesh', 'ezdxf', 'scipy', 'PIL', 'origami_spring.solver', 'origami_spring.report'); "
+        "print('LOADED', [m for m in heavy if m in sys.modules], rc)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "LOADED [] 0"
+    m = subprocess.run(
+        [sys.executable, "-m", "origami_spring", "shape", "IOS-4", "--z", "0.5", "--json"],
+        capture_output=True,
+        text=True,
+    )
+    assert m.returncode == 0 and json.loads(m.stdout)["type"] == "IOS-4"

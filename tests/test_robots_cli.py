@@ -61,3 +61,18 @@ def test_bad_input_one_line_exit_2(capsys: pytest.CaptureFixture[str], argv: lis
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and word in err[0]
+
+
+def test_help_states_the_library_defaults(capsys: pytest.CaptureFixture[str]) -> None:
+    """The CLI leaves these options unset (None) and the library supplies them; the help names their values."""
+    from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G
+    from origami_spring.robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
+
+    for command, values in (
+        ("eject", (DEFAULT_MU, DEFAULT_PROJECTILE_G)),
+        ("transform", (DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z)),
+    ):
+        assert main([command, "--help"]) == 0
+        text = " ".join(capsys.readouterr().out.replace("│", " ").split())
+        for v in values:
+            assert f"default {v:g}" in text, (command, v)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import typer
@@ -23,21 +24,10 @@ from origami_spring.cli.app import (
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design, check_description
 from origami_spring.io import check_output_path
-from origami_spring.mechanics import MechanicsParams, params_for, preset_params
-from origami_spring.robots import (
-    cliff_crossing,
-    crawl,
-    eject,
-    ejection_ranking,
-    ejector_spring,
-    fit_recovery_ratio,
-    paper_pos,
-    transformer_design,
-    transformer_motion,
-)
-from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G, Ejection
-from origami_spring.robots.pos import ParallelOrigamiSpring
-from origami_spring.robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
+
+if TYPE_CHECKING:
+    from origami_spring.mechanics import MechanicsParams
+    from origami_spring.robots.ejector import Ejection
 
 Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
@@ -46,6 +36,8 @@ _PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
 def _params(design: Design, z0: float | None, kc: float | None) -> MechanicsParams:
     """Table S2 for the paper types, overridden by what is given (``--z0``, ``--kc``)."""
+    from origami_spring.mechanics import params_for, preset_params
+
     if z0 is None and kc is None and design.name in PAPER_TYPES:
         return preset_params(design)
     return params_for(design, z0=z0, k_c=kc)
@@ -68,10 +60,12 @@ def eject_cmd(
     r0: R0 = None,
     side: Side = None,
     cells: Cells = 8,
-    mu: float = typer.Option(
-        DEFAULT_MU, "--mu", help="Friction coefficient mu, dimensionless (the paper gives none; 0.3 assumed)."
+    mu: float | None = typer.Option(
+        None, "--mu", help="Friction coefficient mu, dimensionless (default 0.3 assumed: the paper gives none)."
     ),
-    projectile_g: float = typer.Option(DEFAULT_PROJECTILE_G, "--projectile-g", help="Projectile mass m, g."),
+    projectile_g: float | None = typer.Option(
+        None, "--projectile-g", help="Projectile mass m, g (default 0.362, the hexagram of Table S3)."
+    ),
     efficiency: float = typer.Option(1.0, "--efficiency", help="Efficiency eta of the energy variant, (0, 1]."),
     spring_mass_g: float | None = typer.Option(
         None,
@@ -86,6 +80,12 @@ def eject_cmd(
     as_json: Json = False,
 ) -> None:
     """Ejection distance x_ej and x_ej/z0 by Eq. 9 as printed and by a consistent energy balance."""
+    from origami_spring.robots import eject, ejection_ranking, ejector_spring, paper_pos
+    from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G
+    from origami_spring.robots.pos import ParallelOrigamiSpring
+
+    mu = DEFAULT_MU if mu is None else mu
+    projectile_g = DEFAULT_PROJECTILE_G if projectile_g is None else projectile_g
     desc = check_description(description)
     if type_name.strip().upper() == "ALL":
         given = [
@@ -160,6 +160,8 @@ def crawl_cmd(
     plot: Path | None = typer.Option(None, "--plot", help="Write the u/z0 plot (Fig. 5b) here (.png/.pdf/.svg)."),
 ) -> None:
     """Crawl cycles (Fig. 5b): head, tail and centre displacement, energy per cycle, cliff crossing."""
+    from origami_spring.robots import cliff_crossing, crawl, fit_recovery_ratio
+
     desc = check_description(description)
     design = design_from_options(type_name, r0, side, cells)
     zt = parse_z(target_z, "--target-z")
@@ -222,16 +224,21 @@ def transform_cmd(
     z: str = typer.Option(
         "0:0.9:10", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
     ),
-    box_until_z: float = typer.Option(
-        DEFAULT_BOX_UNTIL_Z, "--box-until-z", help="Closed box up to this z~ (an assumption: Fig. 6c gives no number)."
+    box_until_z: float | None = typer.Option(
+        None, "--box-until-z", help="Closed box up to this z~ (default 0.242, an assumption: Fig. 6c gives no number)."
     ),
-    car_from_z: float = typer.Option(
-        DEFAULT_CAR_FROM_Z, "--car-from-z", help="Car from this z~ on (an assumption: Fig. 6c gives no number)."
+    car_from_z: float | None = typer.Option(
+        None, "--car-from-z", help="Car from this z~ on (default 0.5, an assumption: Fig. 6c gives no number)."
     ),
     as_json: Json = False,
     plot: Path | None = typer.Option(None, "--plot", help="Write the rotation plot (Fig. 6) here (.png/.pdf/.svg)."),
 ) -> None:
     """Transformer (Fig. 6): rotation of the middle vs extension, rolling distance, configurations."""
+    from origami_spring.robots import transformer_design, transformer_motion
+    from origami_spring.robots.transformer import DEFAULT_BOX_UNTIL_Z, DEFAULT_CAR_FROM_Z
+
+    box_until_z = DEFAULT_BOX_UNTIL_Z if box_until_z is None else box_until_z
+    car_from_z = DEFAULT_CAR_FROM_Z if car_from_z is None else car_from_z
     if plot is not None:
         check_output_path(plot, _PLOT_SUFFIXES, name="--plot")
     design = transformer_design(side_mm=side, r0_mm=r0, cells=cells)

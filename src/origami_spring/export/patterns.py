@@ -12,11 +12,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from origami_spring.errors import invalid
-from origami_spring.export.dxf import sheet_to_dxf
-from origami_spring.export.fold import write_fold
-from origami_spring.export.pdf import PAPER_SIZES_MM, write_sheet_pdf
+from origami_spring.export.pdf import PAPER_SIZES_MM
 from origami_spring.export.sheet import RIBBON_GAP_MM, PatternSheet, pattern_sheet
-from origami_spring.export.svg import sheet_to_svg
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.geometry.pattern import flat_pattern
@@ -71,18 +68,26 @@ def build_sheet(design: Design, options: PatternOptions) -> PatternSheet:
 
 
 def _svg(design: Design, path: Path, options: PatternOptions) -> Path:
+    from origami_spring.export.svg import sheet_to_svg
+
     return atomic_write_text(path, sheet_to_svg(build_sheet(design, options)))
 
 
 def _dxf(design: Design, path: Path, options: PatternOptions) -> Path:
+    from origami_spring.export.dxf import sheet_to_dxf
+
     return atomic_write_text(path, sheet_to_dxf(build_sheet(design, options)))
 
 
 def _pdf(design: Design, path: Path, options: PatternOptions) -> Path:
+    from origami_spring.export.pdf import write_sheet_pdf
+
     return write_sheet_pdf(build_sheet(design, options), path, options.paper.lower())
 
 
 def _fold(design: Design, path: Path, options: PatternOptions) -> Path:
+    from origami_spring.export.fold import write_fold
+
     return write_fold(design, path, z=options.z, ribbon=options.ribbon, glue_tab_mm=options.glue_tab_mm)
 
 

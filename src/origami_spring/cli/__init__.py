@@ -16,7 +16,7 @@ from origami_spring.cli.app import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, app, cli_
 from origami_spring.errors import ConvergenceError, InvalidParameterError
 
 # Each module registers its commands on ``app``; this order is the order of ``--help`` (the user's path).
-from origami_spring.cli import geometry, fabrication, mechanics, solver, robots, report  # noqa: F401  isort: skip
+from origami_spring.cli import geometry, fabrication, mechanics, solver, robots, report, sweep  # noqa: F401  isort: skip
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "main"]
 

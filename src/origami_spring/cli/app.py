@@ -8,12 +8,13 @@ prints ``invalid --cells: ...``. This module and the command modules import only
 
 from __future__ import annotations
 
+import math
 from typing import Annotated
 
 import typer
 
 from origami_spring.errors import InvalidParameterError, invalid
-from origami_spring.geometry.design import MAX_CELLS, Design
+from origami_spring.geometry.design import MAX_CELLS, SIZE_RANGE_MM, Design
 from origami_spring.geometry.kinematics import check_z
 
 __all__ = [
@@ -27,6 +28,7 @@ __all__ = [
     "TypeName",
     "Z",
     "app",
+    "check_size_options",
     "cli_message",
     "parse_z",
     "parse_z_range",
@@ -44,14 +46,15 @@ app = typer.Typer(
 )
 
 TYPE_HELP = "Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, >= 4)."
+R0_HELP = "Facet circumradius r0, mm (default 10 when --side is not given)."
+SIDE_HELP = "Facet side a, mm (instead of --r0)."
+CELLS_HELP = f"Number of unit cells n (integer, 1 ... {MAX_CELLS})."
 
 #: Options declared once and shared by the commands (Typer reads them from the annotations).
 TypeName = Annotated[str, typer.Argument(metavar="TYPE", help=TYPE_HELP)]
-R0 = Annotated[
-    float | None, typer.Option("--r0", help="Facet circumradius r0, mm (default 10 when --side is not given).")
-]
-Side = Annotated[float | None, typer.Option("--side", help="Facet side a, mm (instead of --r0).")]
-Cells = Annotated[int, typer.Option("--cells", "-n", help=f"Number of unit cells n (integer, 1 ... {MAX_CELLS}).")]
+R0 = Annotated[float | None, typer.Option("--r0", help=R0_HELP)]
+Side = Annotated[float | None, typer.Option("--side", help=SIDE_HELP)]
+Cells = Annotated[int, typer.Option("--cells", "-n", help=CELLS_HELP)]
 Z = Annotated[str, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 Json = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
 
@@ -116,6 +119,18 @@ def cli_message(exc: InvalidParameterError) -> str:
     """The error line with the library's parameter name replaced by its flag (:data:`FLAGS`)."""
     flag = FLAGS.get(exc.parameter, exc.parameter)
     return f"invalid {flag}: got {exc.value!r}; allowed: {exc.allowed}"
+
+
+def check_size_options(r0: float | None, side: float | None, cells: int) -> None:
+    """The shared size options without a type (segment specs): the ranges of :class:`Design`, library names."""
+    lo, hi = SIZE_RANGE_MM
+    for name, value in (("r0", r0), ("side", side)):
+        if value is not None and not (math.isfinite(value) and lo <= value <= hi):
+            raise invalid(name, value, f"a number of mm in [{lo:g}, {hi:g}]")
+    if r0 is not None and side is not None:
+        raise invalid("r0/side", f"r0 {r0} side {side}", "only one of r0 and side")
+    if isinstance(cells, bool) or not 1 <= cells <= MAX_CELLS:
+        raise invalid("cells", cells, f"an integer in [1, {MAX_CELLS}]")
 
 
 def design_from_options(type_name: str, r0: float | None, side: float | None, cells: int) -> Design:

@@ -66,7 +66,7 @@ def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output fol
     """Shape curves of IOS-4/6/8 (CSV + plot) into a folder (`make demo` runs `reproduce`)."""
     import numpy as np
 
-    from origami_spring.cli.geometry import columns_to_csv
+    from origami_spring.cli.geometry import _columns_to_csv as columns_to_csv
     from origami_spring.geometry.design import Design
     from origami_spring.geometry.records import curve_columns
     from origami_spring.io import atomic_write_text

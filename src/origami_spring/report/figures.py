@@ -1,12 +1,13 @@
-"""The report's figures (PNG): Figs 2c/f/i, S6, S10, S11, 3c, 4a, 5b, 6 and the 3D render.
+"""The report's figures (PNG): Figs 2c/f/i, S6, S10, S11, 3c, 4a, 5b, 6, the 3D render and the Fig. 3b-style map.
 
 Curves come from the library (kinematics, folded angles, mechanics presets, robots); the 3D picture
-from :mod:`origami_spring.viz.render`. Solver figures are drawn by :mod:`.solver_part`.
+from :mod:`origami_spring.viz.render`; the energy map from the solver (with ``--solver``).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -16,7 +17,10 @@ from origami_spring.mechanics import force_per_crease_length, preset_params
 from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import plot_quantities, save_figure
 
-__all__ = ["fig2_twist", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "render_rios4"]
+if TYPE_CHECKING:
+    from origami_spring.solver.results import PathResult
+
+__all__ = ["fig2_twist", "fig3b_energy_map", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "render_rios4"]
 
 
 def fig2_twist(path: Path) -> Path:
@@ -86,3 +90,22 @@ def render_rios4(path: Path) -> Path:
     from origami_spring.viz.render import render_png
 
     return render_png(Design.from_type("RIOS-4"), 0.5, path, views=("iso", "side", "top"), size_px=(1500, 560))
+
+
+def fig3b_energy_map(path: Path, target_z: float = 0.8, steps: int = 20) -> Path:
+    """Fig. 3b style: IOS-4 and RIOS-4 stretched to z~ = ``target_z``, side by side, each facet coloured by
+    its strain-energy density (mJ/mm^2, one colour scale; ``solver.results.write_energy_map_png``).
+
+    A run that stops short of ``target_z`` is drawn at the last converged z~, which the panel title states.
+    """
+    from origami_spring.solver.results import write_energy_map_png
+
+    return write_energy_map_png([_stretched(Design.from_type(n), target_z, steps) for n in ("IOS-4", "RIOS-4")], path)
+
+
+def _stretched(design: Design, target_z: float, steps: int) -> PathResult:
+    """The solver path of ``design`` stretched from its free state to ``target_z`` (the map's one solver call)."""
+    from origami_spring.solver.model import build_model
+    from origami_spring.solver.newton import SolverOptions, stretch_to
+
+    return stretch_to(build_model(design), target_z, SolverOptions(steps=steps))

@@ -71,9 +71,9 @@ def test_mesh_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> Non
         (["shape", "IOS-4", "--z", "-0.1"], "--z"),
         (["shape", "IOS-4", "--z", "nan"], "--z"),
         (["shape", "IOS-4", "--z", "inf"], "--z"),
-        (["shape", "IOS-5", "--z", "0.5"], "type"),
-        (["shape", "IOS-2", "--z", "0.5"], "type"),
-        (["shape", "FOO", "--z", "0.5"], "type"),
+        (["shape", "IOS-5", "--z", "0.5"], "TYPE"),
+        (["shape", "IOS-2", "--z", "0.5"], "TYPE"),
+        (["shape", "FOO", "--z", "0.5"], "TYPE"),
         (["shape", "IOS-4", "--z", "0.5", "--r0", "0"], "--r0"),
         (["shape", "IOS-4", "--z", "0.5", "--side", "-2"], "--side"),
         (["shape", "IOS-4", "--z", "0.5", "--r0", "5", "--side", "5"], "--r0"),
@@ -111,3 +111,23 @@ def test_console_script_exits_2_without_traceback() -> None:
     assert proc.stderr.strip().splitlines() == [
         "origami-spring: error: invalid --z: got 1.5; allowed: finite numbers in [0, 1)"
     ]
+
+
+def test_shape_loads_no_heavy_module_and_python_m_runs_the_cli() -> None:
+    """``shape --json`` imports none of matplotlib, trimesh, ezdxf, scipy, PIL, the solver or the report."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from origami_spring.cli import main; rc = main(['shape', 'IOS-4', '--z', '0.5', '--json']); "
+        "heavy = ('matplotlib', 'trimesh', 'ezdxf', 'scipy', 'PIL', 'origami_spring.solver', 'origami_spring.report'); "
+        "print('LOADED', [m for m in heavy if m in sys.modules], rc)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "LOADED [] 0"
+    m = subprocess.run(
+        [sys.executable, "-m", "origami_spring", "shape", "IOS-4", "--z", "0.5", "--json"],
+        capture_output=True,
+        text=True,
+    )
+    assert m.returncode == 0 and json.loads(m.stdout)["type"] == "IOS-4"

@@ -112,6 +112,19 @@ FLAGS: dict[str, str] = {
     "crease_stiffness": "--crease-stiffness",
     "contact_distance_mm": "--contact-distance",
     "stretch": "--to/--stretch",
+    "twist_rad": "--twist",
+    "length_mm": "--at-length",
+    "max_force_N": "--max-force",
+    "max_diameter_mm": "--max-diameter",
+    "min_stroke_mm": "--min-stroke",
+    "sides": "--sides",
+    "rigidized": "--rigidized",
+    "cells_max": "--cells-max",
+    "r0_min_mm": "--r0-min",
+    "r0_max_mm": "--r0-max",
+    "r0_min_mm/r0_max_mm": "--r0-min/--r0-max",
+    "segments_max": "--segments-max",
+    "top": "--top",
 }
 
 

@@ -161,7 +161,9 @@ def design(
     cells_max: int = typer.Option(40, "--cells-max", help="Most unit cells searched."),
     r0_min: float = typer.Option(2.0, "--r0-min", help="Smallest circumradius r0, mm."),
     r0_max: float = typer.Option(100.0, "--r0-max", help="Largest circumradius r0, mm."),
-    segments_max: int = typer.Option(1, "--segments-max", help="Segments of a programmable spring (only 1 today)."),
+    segments_max: int = typer.Option(
+        1, "--segments-max", help="Most segments of a programmable spring searched (1 ... 4; series model, tension)."
+    ),
     description: str = typer.Option("paper", "--description", help="Twist/length description: paper or geometric."),
     top: int = typer.Option(5, "--top", help="Designs listed as candidates."),
     verify: bool = typer.Option(False, "--verify", help="Re-run the best designs through the solver."),
@@ -171,7 +173,7 @@ def design(
     from origami_spring.sweep.inverse import DesignRequest, inverse_design
     from origami_spring.sweep.inverse import verify as run_verify
 
-    if not math.isfinite(twist):
+    if not (math.isfinite(twist) and twist > 0):  # checked here: the library sees radians
         raise invalid("--twist", twist, "a positive finite number of degrees")
     req = DesignRequest(
         twist_rad=math.radians(twist),

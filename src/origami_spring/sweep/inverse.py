@@ -14,7 +14,9 @@ state z~0 and the target; stroke = |stretch from z~0| at the target) and filtere
 quantities limited in the request (force and diameter minimised, stroke maximised), or force and
 diameter when none is. An infeasible request is explained: the closest reachable twist when no size
 reaches it, otherwise the best value of each violated limit among the designs that reach it.
-Programmable (multi-segment) springs are not modelled yet: ``segments_max`` must be 1.
+With ``segments_max`` > 1 programmable springs of 2 ... segments_max segments (IOS/RIOS, either
+chirality) are searched too, through the series model (:mod:`.inverse_segments`); every design
+carries its ``segments`` (as ``shape --segments ... --json``).
 """
 
 from __future__ import annotations
@@ -31,6 +33,12 @@ from origami_spring.errors import invalid
 from origami_spring.geometry.design import DESCRIPTIONS, Design, type_name
 from origami_spring.geometry.kinematics import kinematics
 from origami_spring.sweep.evaluate_model import Mechanics, mechanics_for, model_rows
+from origami_spring.sweep.inverse_segments import (
+    MAX_SEARCH_CELLS,
+    MAX_SEARCH_SEGMENTS,
+    segmented_candidates,
+    segmented_curves,
+)
 from origami_spring.sweep.summary import pareto_mask
 
 __all__ = ["MAX_CELLS", "Z_MAX", "DesignRequest", "InverseResult", "inverse_design"]
@@ -63,7 +71,8 @@ class DesignRequest:
     sides : polygon side counts searched (even, 4 ... MAX_SIDES); rigidized : kinds (False IOS, True RIOS).
     cells_max : cells searched 1 ... cells_max; r0_min_mm, r0_max_mm : circumradius limits, mm.
     description : "paper" | "geometric" (ERRATA 5-6).
-    segments_max : 1 (programmable multi-segment springs are not modelled yet).
+    segments_max : most segments of a programmable spring (1: uniform springs only; at most
+        MAX_SEARCH_SEGMENTS; above 1, cells_max at most MAX_SEARCH_CELLS).
     top : designs listed in ``candidates``.
     """
 
@@ -86,26 +95,35 @@ class DesignRequest:
             if v is not None and (isinstance(v, bool) or not math.isfinite(v) or v <= 0):
                 raise invalid(name, v, "a positive finite number")
 
-        pos("twist", self.twist_rad)
-        pos("at-length", self.length_mm)
-        pos("max-force", self.max_force_N)
-        pos("max-diameter", self.max_diameter_mm)
-        pos("min-stroke", self.min_stroke_mm)
-        pos("r0-min", self.r0_min_mm)
-        pos("r0-max", self.r0_max_mm)
+        pos("twist_rad", self.twist_rad)
+        pos("length_mm", self.length_mm)
+        pos("max_force_N", self.max_force_N)
+        pos("max_diameter_mm", self.max_diameter_mm)
+        pos("min_stroke_mm", self.min_stroke_mm)
+        pos("r0_min_mm", self.r0_min_mm)
+        pos("r0_max_mm", self.r0_max_mm)
         if self.r0_min_mm > self.r0_max_mm:
-            raise invalid("r0-min/r0-max", (self.r0_min_mm, self.r0_max_mm), "r0-min <= r0-max")
+            raise invalid("r0_min_mm/r0_max_mm", (self.r0_min_mm, self.r0_max_mm), "r0_min_mm <= r0_max_mm")
         if not self.sides or any(s % 2 or not 4 <= s <= MAX_SIDES for s in self.sides):
             raise invalid("sides", list(self.sides), f"even side counts in [4, {MAX_SIDES}], e.g. 4,6,8")
         if not self.rigidized:
             raise invalid("rigidized", list(self.rigidized), "at least one of no (IOS), yes (RIOS)")
         if not 1 <= self.cells_max <= MAX_CELLS:
-            raise invalid("cells-max", self.cells_max, f"an integer in [1, {MAX_CELLS}]")
+            raise invalid("cells_max", self.cells_max, f"an integer in [1, {MAX_CELLS}]")
         if self.description not in DESCRIPTIONS:
             raise invalid("description", self.description, "one of " + ", ".join(DESCRIPTIONS))
-        if self.segments_max != 1:
+        if isinstance(self.segments_max, bool) or not 1 <= self.segments_max <= MAX_SEARCH_SEGMENTS:
             raise invalid(
-                "segments-max", self.segments_max, "1 (programmable multi-segment springs are not modelled yet)"
+                "segments_max",
+                self.segments_max,
+                f"an integer in [1, {MAX_SEARCH_SEGMENTS}] (more segments give no new series state: "
+                "order and splitting do not change it, and there are four kinds of segment)",
+            )
+        if self.segments_max > 1 and self.cells_max > MAX_SEARCH_CELLS:
+            raise invalid(
+                "cells_max",
+                self.cells_max,
+                f"at most {MAX_SEARCH_CELLS} with segments_max > 1 (the springs searched grow as cells^4)",
             )
         if not 1 <= self.top <= 100:
             raise invalid("top", self.top, "an integer in [1, 100]")
@@ -231,7 +249,21 @@ def _candidates(
 
 
 def with_curves(rec: dict[str, Any], c: _Counter | None = None) -> dict[str, Any]:
-    """The record with its predicted curves over z~ in [0, Z_MAX] (length mm, twist rad, force N)."""
+    """The record with its predicted curves over z~ in [0, Z_MAX] (length mm, twist rad, force N).
+
+    A uniform design also gets its ``segments`` (one right-handed segment, as ``shape --segments``);
+    a multi-segment design's curves run over the tension forces (:func:`segmented_curves`).
+    """
+    if "spec" in rec:
+        if c is not None:
+            c.n += CURVE_POINTS
+        return {**rec, "curves": segmented_curves(rec)}
+    from origami_spring.geometry.segments import SpringDesign
+    from origami_spring.mechanics.series import kinematic_state
+    from origami_spring.mechanics.series_records import series_record
+
+    d = Design.from_type(rec["type"], side_mm=rec["side_mm"], cells=rec["cells"])
+    rec = {**rec, "segments": series_record(kinematic_state(SpringDesign.uniform(d), [rec["z"]]))["segments"]}
     mech = mechanics_for(rec["type"], None)
     zc = np.linspace(0.0, Z_MAX, CURVE_POINTS)
     cur = model_rows(
@@ -300,6 +332,10 @@ def inverse_design(req: DesignRequest) -> InverseResult:
             inside = good & (r0 >= req.r0_min_mm) & (r0 <= req.r0_max_mm)
             if inside.any():
                 recs.extend(_candidates(tname, mech, a[inside], n[inside], z[inside], req, c))
+    if req.segments_max > 1:
+        seg_recs, seg_searched = segmented_candidates(req, c)
+        recs.extend(seg_recs)
+        searched += seg_searched
     objectives = req.objectives()
     obj = {k: s for k, s in objectives}
     notes = []
@@ -371,6 +407,10 @@ def verify(designs: list[dict[str, Any]], steps: int = 10) -> list[dict[str, Any
     out = []
     for rec in designs[:VERIFY_MAX]:
         entry: dict[str, Any] = {"type": rec["type"], "r0_mm": rec["r0_mm"], "cells": rec["cells"], "z": rec["z"]}
+        if "spec" in rec:
+            entry.update(outcome="skipped", message="the solver has no multi-segment spring model yet")
+            out.append(entry)
+            continue
         if rec["cells"] > MAX_SIMULATE_CELLS:
             entry.update(outcome="skipped", message=f"more than {MAX_SIMULATE_CELLS} cells: too costly for the solver")
             out.append(entry)

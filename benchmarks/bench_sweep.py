@@ -45,11 +45,13 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--no-solver", action="store_true", help="skip the solver sweep (minutes)")
     args = ap.parse_args()
-    from dask.distributed import Client, LocalCluster
+    from dask.distributed import Client
+
+    from origami_spring.sweep.cluster import local_cluster
 
     spec = parse_spec(tomllib.loads(MODEL_SPEC))
     t_start = time.perf_counter()
-    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40)
+    cluster = local_cluster(2)
     client = Client(cluster)
     try:
         client.run(lambda: __import__("origami_spring.sweep.run"))

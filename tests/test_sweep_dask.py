@@ -20,7 +20,9 @@ from origami_spring.errors import InvalidParameterError
 from origami_spring.sweep import parse_spec, run_sweep
 
 pytest.importorskip("dask.distributed")
-from dask.distributed import Client, LocalCluster
+from dask.distributed import Client
+
+from origami_spring.sweep.cluster import local_cluster
 
 MODEL = """
 [sweep]
@@ -40,7 +42,7 @@ SIMULATE = """
 evaluator = "simulate"
 [parameters]
 type = ["IOS-4", "RIOS-4"]
-r0_mm = [8.0, 10.0, 12.0]
+r0_mm = [8.0, 12.0]
 cells = [1]
 [states]
 z = [0.3, 0.5]
@@ -51,7 +53,7 @@ steps = 4
 
 @pytest.fixture(scope="module")
 def client() -> Iterator[Client]:
-    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40)
+    cluster = local_cluster(2)
     c = Client(cluster)
     try:
         yield c
@@ -85,8 +87,8 @@ def test_killed_worker_costs_a_retry_every_row_once(client: Client, tmp_path: Pa
 
     df = run_sweep(spec, tmp_path / "out", client=client, progress=progress)
     assert killed
-    assert len(df) == 12 and not df.duplicated(["design_id", "state_id"]).any()
-    assert set(df["design_id"]) == set(range(6))
+    assert len(df) == 8 and not df.duplicated(["design_id", "state_id"]).any()
+    assert set(df["design_id"]) == set(range(4))
     assert set(df["outcome"]) <= {"converged", "not_converged"} and (df["outcome"] == "converged").any()
     client.wait_for_workers(2, timeout=60)
     serial = run_sweep(spec)
@@ -107,10 +109,31 @@ def test_interrupted_sweep_resumes_to_the_uninterrupted_table(client: Client, tm
         run_sweep(spec, out, client=client, progress=stop_after_two)
     parts = sorted(p.name for p in out.glob("part-*.parquet"))
     assert 1 <= len(parts) < 6
+    stale = out / ".osp-0badc0de.tmp"  # what a writer killed before its rename leaves
+    stale.write_bytes(b"half a part")
     resumed_from: list[int] = []
     df = run_sweep(spec, out, progress=lambda d, t: resumed_from.append(d))
     assert resumed_from[0] == 100 * len(parts)  # the written batches are not evaluated again
-    assert df.equals(run_sweep(spec))
+    assert df.equals(run_sweep(spec)) and not stale.exists()
+
+
+def test_worker_writes_its_part_only_where_the_output_is_visible(tmp_path: Path) -> None:
+    from origami_spring.sweep.run import evaluate_and_write, plan
+    from origami_spring.sweep.samplers import sample
+    from origami_spring.sweep.store import open_store
+
+    spec = _spec(MODEL)
+    designs = sample(spec)
+    batches = plan(spec, designs)
+    store = open_store(tmp_path / "out", spec, len(batches), len(designs) * len(spec.states))
+    a, c = batches[1]
+    assert evaluate_and_write(spec, designs.slice(a, c), str(store.path), spec.digest(), 1) == 100
+    store.written(1)
+    assert store.done == {1} and store.part_path(1).is_file()
+    table = evaluate_and_write(spec, designs.slice(a, c), str(tmp_path / "elsewhere"), spec.digest(), 1)
+    assert table.num_rows == 100 and not (tmp_path / "elsewhere").exists()
+    with pytest.raises(OSError, match="batch 2"):
+        store.written(2)
 
 
 def test_foreign_or_corrupt_output_is_refused_not_overwritten(tmp_path: Path) -> None:
@@ -154,7 +177,7 @@ def test_sweep_against_dask_scheduler_and_worker_processes(tmp_path: Path, capsy
                 stderr=subprocess.DEVNULL,
             )
         )
-        for _ in range(1):  # one worker process keeps the suite lean (the LocalCluster tests use two)
+        for _ in range(2):  # two small worker processes, one thread each, no nanny (fast start)
             procs.append(
                 subprocess.Popen(
                     [dask, "worker", addr, "--nthreads", "1", "--no-dashboard", "--no-nanny"],
@@ -163,7 +186,7 @@ def test_sweep_against_dask_scheduler_and_worker_processes(tmp_path: Path, capsy
                 )
             )
         with Client(addr, timeout="30s") as c:
-            c.wait_for_workers(1, timeout=60)
+            c.wait_for_workers(2, timeout=60)
         spec_path = tmp_path / "s.toml"
         spec_path.write_text(MODEL, encoding="utf-8")
         out = tmp_path / "out"

@@ -70,12 +70,11 @@ def sweep(
             except OSError as exc:
                 raise invalid("--scheduler", scheduler, f"a reachable Dask scheduler ({exc})") from None
         elif workers != 0:
-            from dask.distributed import Client, LocalCluster
+            from dask.distributed import Client
 
-            n = workers or os.cpu_count() or 1
-            cluster = LocalCluster(
-                n_workers=n, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40
-            )
+            from origami_spring.sweep.cluster import local_cluster
+
+            cluster = local_cluster(workers or os.cpu_count() or 1)
             client = Client(cluster)
         df = _run_with_progress(run_sweep, spec, output, client)
     finally:

@@ -32,6 +32,46 @@ z = { start = 0.02, stop = 0.95, count = 200 }
 [outputs]
 columns = ["diameter_mm", "twist_rad", "length_mm", "force_N"]
 """
+#: the same sweep with all ten model outputs (stiffness and energy are the costly ones).
+MODEL_SPEC_ALL = MODEL_SPEC.replace('columns = ["diameter_mm", "twist_rad", "length_mm", "force_N"]', "")
+
+
+def _batches(text: str, idx: list[int]) -> float:
+    """Evaluate the given batches of a spec in this process (after one warm-up batch); seconds."""
+    from origami_spring.sweep.run import evaluate_batch, plan
+    from origami_spring.sweep.samplers import sample
+
+    spec = parse_spec(tomllib.loads(text))
+    designs = sample(spec)
+    plan_ = plan(spec, designs)
+    evaluate_batch(spec, designs.slice(*plan_[0]))
+    t = time.perf_counter()
+    for i in idx:
+        evaluate_batch(spec, designs.slice(*plan_[i]))
+    return time.perf_counter() - t
+
+
+def machine_scaling(repeats: int) -> None:
+    """What two plain processes gain on this machine right now (no Dask): the ceiling of the ratio."""
+    from multiprocessing import get_context
+
+    ctx = get_context("spawn")
+    one, two = [], []
+    for _ in range(repeats):
+        with ctx.Pool(1) as p:
+            one.append(p.apply(_batches, (MODEL_SPEC_ALL, list(range(20)))))
+        with ctx.Pool(2) as p:
+            two.append(
+                max(
+                    p.starmap(
+                        _batches, [(MODEL_SPEC_ALL, list(range(0, 20, 2))), (MODEL_SPEC_ALL, list(range(1, 20, 2)))]
+                    )
+                )
+            )
+    print(
+        f"machine check, 20 batches (all outputs) in 1 vs 2 plain processes: {min(one):.2f} s | {min(two):.2f} s | "
+        f"ratio {min(one) / min(two):.2f}"
+    )
 
 
 def timed(fn):  # type: ignore[no-untyped-def]
@@ -49,27 +89,29 @@ def main() -> None:
 
     from origami_spring.sweep.cluster import local_cluster
 
-    spec = parse_spec(tomllib.loads(MODEL_SPEC))
+    machine_scaling(args.repeats)
     t_start = time.perf_counter()
     cluster = local_cluster(2)
     client = Client(cluster)
     try:
         client.run(lambda: __import__("origami_spring.sweep.run"))
         print(f"LocalCluster(2) start + warm-up: {time.perf_counter() - t_start:.1f} s")
-        for mode in ("memory", "folder"):
-            ser, clu = [], []
-            for _ in range(args.repeats):
-                dt, df = timed(lambda m=mode: run_folder(spec, None, m))
-                ser.append(dt)
-                dt, df2 = timed(lambda m=mode: run_folder(spec, client, m))
-                clu.append(dt)
-            rows = len(df)
-            assert rows == 1_000_000 and df.equals(df2)
-            rs, rc = rows / min(ser), rows / min(clu)
-            print(
-                f"model sweep {rows} rows ({mode}): serial {rs:,.0f} rows/s ({min(ser):.2f} s) | LocalCluster(2) "
-                f"{rc:,.0f} rows/s ({min(clu):.2f} s) | ratio {rc / rs:.2f} (ideal 2.00; {rc / rs / 2:.0%} of ideal)"
-            )
+        for label, text in (("4 outputs", MODEL_SPEC), ("all outputs", MODEL_SPEC_ALL)):
+            spec = parse_spec(tomllib.loads(text))
+            for mode in ("memory", "folder"):
+                ser, clu = [], []
+                for _ in range(args.repeats):
+                    dt, df = timed(lambda m=mode, sp=spec: run_folder(sp, None, m))
+                    ser.append(dt)
+                    dt, df2 = timed(lambda m=mode, sp=spec: run_folder(sp, client, m))
+                    clu.append(dt)
+                rows = len(df)
+                assert rows == 1_000_000 and df.equals(df2)
+                rs, rc = rows / min(ser), rows / min(clu)
+                print(
+                    f"model sweep {rows} rows, {label} ({mode}): serial {rs:,.0f} rows/s ({min(ser):.2f} s) | "
+                    f"LocalCluster(2) {rc:,.0f} rows/s ({min(clu):.2f} s) | ratio {rc / rs:.2f} (ideal 2.00)"
+                )
         if not args.no_solver:
             sspec = load_spec(ROOT / "examples" / "sweep_solver.toml")
             ser, clu = [], []

@@ -142,3 +142,61 @@ def test_omega_paper_definitions_match_unit_cell_of_S15() -> None:
     got = folding_angles(d, z)
     assert got.omega_b[0] == pytest.approx(omega_b, abs=1e-12)
     assert got.omega2[0] == pytest.approx(omega2, abs=1e-12)
+
+
+KERNEL_TYPES = ["IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "RIOS-8", "IOS-12"]
+
+
+@pytest.mark.parametrize("name", KERNEL_TYPES)
+def test_forward_mode_and_complex_step_of_the_one_kernel_agree(name: str) -> None:
+    """The same kernel code evaluated with duals and with z~ + i h gives the same d/dz~ (and values)."""
+    from origami_spring.geometry.kernel import ANGLE_NAMES, cell_angles
+    from origami_spring.geometry.numerics import Dual
+
+    d = Design.from_type(name)
+    z = np.r_[1e-9, 1e-6, np.linspace(1e-4, 0.999, 301)]
+    dual = cell_angles(d.k, d.side_mm, Dual(z, np.ones_like(z)))
+    cs = cell_angles(d.k, d.side_mm, z + 1e-30j)
+    val = folding_angles(d, z)
+    for f in ANGLE_NAMES:
+        np.testing.assert_allclose(dual[f].d, np.imag(cs[f]) / 1e-30, rtol=1e-11, atol=1e-14, err_msg=f)
+        np.testing.assert_allclose(dual[f].v, getattr(val, f), rtol=1e-13, atol=1e-15, err_msg=f)
+        np.testing.assert_allclose(np.real(cs[f]), getattr(val, f), rtol=1e-13, atol=1e-15, err_msg=f)
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "IOS-8", "IOS-12"])
+def test_angle_derivative_at_zero_is_the_one_sided_limit(name: str) -> None:
+    d = Design.from_type(name)
+    a, der = folding_angles(d, [0.0, 1e-7]), folding_angle_derivatives(d, [0.0])
+    for f in ("omega1", "omega1_dihedral", "omega_b", "omega2", "omega2_dihedral"):
+        slope = (getattr(a, f)[1] - getattr(a, f)[0]) / 1e-7
+        assert getattr(der, f)[0] == pytest.approx(slope, rel=1e-5), f
+        assert getattr(der, f)[0] > 0.1, f  # every angle opens linearly from the flat stack
+
+
+@pytest.mark.parametrize("name", ["IOS-6", "RIOS-8"])
+def test_second_derivative_complex_step_over_dual_is_the_slope_of_the_first(name: str) -> None:
+    from origami_spring.mechanics import shape_terms
+
+    d = Design.from_type(name)
+    z, h = np.linspace(0.05, 0.9, 12), 1e-5
+    t = shape_terms(d, z, second=True)
+    lo, hi = shape_terms(d, z - h), shape_terms(d, z + h)
+    assert t.d2g_F is not None and t.d2g_B is not None
+    np.testing.assert_allclose(t.d2g_F, (hi.dg_F - lo.dg_F) / (2 * h), rtol=1e-7)
+    np.testing.assert_allclose(t.d2g_B, (hi.dg_B - lo.dg_B) / (2 * h), rtol=1e-7, atol=1e-12)
+
+
+def test_radius_solve_checks_its_residual_for_every_number_type(monkeypatch: pytest.MonkeyPatch) -> None:
+    """With a tolerance no residual can meet, the float, complex-step and dual paths all raise."""
+    from origami_spring.errors import ConvergenceError
+    from origami_spring.geometry import kernel
+    from origami_spring.geometry.numerics import Dual
+
+    z = np.array([0.5])
+    for x in (z, z + 1e-30j, Dual(z, np.ones(1))):
+        kernel.arc_angles(3, x)  # converges with the default count
+    monkeypatch.setattr(kernel, "RADIUS_RESIDUAL_TOL", -1.0)
+    for x in (z, z + 1e-30j, Dual(z, np.ones(1)), Dual(z + 1e-30j, np.ones(1, complex))):
+        with pytest.raises(ConvergenceError, match="circumference"):
+            kernel.arc_angles(3, x)

@@ -177,16 +177,3 @@ def test_dihedral_angle_model_changes_xi_but_keeps_continuity() -> None:
     assert f[0] < 0 and abs(f[1]) < 1e-15 and 0 < f[2] < 1e-7 and f[3] > 0
     with pytest.raises(InvalidParameterError, match="angles"):
         preset_params("IOS-4", angles="true")
-
-
-@pytest.mark.parametrize("name", ["IOS-4", "RIOS-6", "IOS-12"])
-def test_single_complex_step_matches_public_angle_functions(name: str) -> None:
-    from origami_spring.mechanics.geometry import _values_and_derivatives
-
-    d = Design.from_type(name)
-    z = np.linspace(0.01, 0.95, 40)
-    val, der = _values_and_derivatives(d, z)
-    ref_v, ref_d = folding_angles(d, z), folding_angle_derivatives(d, z)
-    for field in ("omega1", "omega1_dihedral", "omega_b", "omega2", "omega2_dihedral"):
-        np.testing.assert_allclose(getattr(val, field), getattr(ref_v, field), rtol=1e-13, atol=1e-15)
-        np.testing.assert_allclose(getattr(der, field), getattr(ref_d, field), rtol=1e-13, atol=1e-15)

@@ -22,10 +22,11 @@ from origami_spring.geometry.design import (
 from origami_spring.geometry.folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
 from origami_spring.geometry.kinematics import Kinematics, kinematics, radius_ratio
 from origami_spring.geometry.pattern import FlatPattern, flat_pattern
-from origami_spring.geometry.records import curve_columns, shape_record
+from origami_spring.geometry.records import shape_record
 from origami_spring.geometry.topology import Topology, topology
 from origami_spring.mechanics import (
     MechanicsParams,
+    curve_columns,
     energy_mJ,
     extension_mm,
     fit_curve,

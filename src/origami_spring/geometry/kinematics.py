@@ -18,22 +18,20 @@ Two descriptions of twist and length are offered and always named (ERRATA 5-6):
     The 3D vertex lattice's own values: each layer is the one below rotated by beta, so a cell of
     2k layers twists ``2k beta - 2 pi = (k-1)(beta - alpha)`` and rises ``2k a sin(phi')``.
 
-The root solve is written with complex-safe operations so that :func:`origami_spring.geometry.numerics.
-complex_step` differentiates everything downstream exactly.
+The radius solve and the vertex formula live in :mod:`origami_spring.geometry.kernel`, generic over
+the number type, so that everything downstream is differentiated exactly.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
-from origami_spring.errors import ConvergenceError, invalid
+from origami_spring.errors import invalid
 from origami_spring.geometry.design import DESCRIPTIONS, Description, Design, LambdaSource, check_description
+from origami_spring.geometry.kernel import arc_angles, sin_phi_prime
 
 __all__ = [
     "DESCRIPTIONS",
@@ -73,57 +71,6 @@ def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> 
         first = arr[np.flatnonzero(bad)[0]]
         raise invalid(name, float(first), "finite numbers in [0, 1]" if upper_inclusive else "finite numbers in [0, 1)")
     return arr
-
-
-def sin_phi_prime(k: int, z: ArrayLike) -> NDArray[Any]:
-    """sin(phi') = (k-1)/(k+1) z~ (S2, S8, S12; ERRATA 1)."""
-    return (k - 1) / (k + 1) * np.asarray(z)
-
-
-def arc_angles(k: int, z: ArrayLike) -> tuple[NDArray[Any], NDArray[Any], NDArray[Any]]:
-    """Solve the circumference condition; complex-safe.
-
-    Parameters
-    ----------
-    k : int
-        Ribbons (polygon sides 2k).
-    z : (m,) float or complex
-        Extension ratio z~.
-
-    Returns
-    -------
-    alpha, beta : (m,) rad
-        Arc angles of a large- and a small-pitch edge seen from the axis.
-    r_over_a : (m,)
-        Cylinder radius over the side a.
-
-    Notes
-    -----
-    With ``x = sin(beta/2)`` and ``rho = cos(phi)/cos(phi')`` the condition reads
-    ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi = 0``, increasing and smooth for x <= sin(pi/3);
-    Newton from
-    ``x0 = sin(pi / ((k-1) rho + k + 1))`` (exact at z~ = 0 and 1) converges to round-off in three steps
-    for every z~ in [0, 1] and k >= 2.
-    """
-    z = np.asarray(z)
-    zz = z * z
-    cp2 = 1.0 - ((k - 1) / (k + 1)) ** 2 * zz  # cos^2(phi')
-    rho = np.sqrt((1.0 - zz) / cp2)  # cos(phi) / cos(phi')
-    # Unknown x = sin(psi) = a cos(phi') / (2 r). Initial guess exact at both ends
-    # (rho = 1: psi = pi/2k; rho = 0: psi = pi/(k+1)), from asin(rho sin psi) ~ rho psi.
-    x = np.sin(math.pi / ((k - 1) * rho + (k + 1)))
-    for _ in range(RADIUS_NEWTON_ITERATIONS):
-        y = rho * x
-        h = (k - 1) * np.arcsin(y) + (k + 1) * np.arcsin(x) - math.pi
-        dh = (k - 1) * rho / np.sqrt(1.0 - y * y) + (k + 1) / np.sqrt(1.0 - x * x)
-        x = x - h / dh
-    half_alpha, half_beta = np.arcsin(rho * x), np.arcsin(x)
-    res = (k - 1) * half_alpha + (k + 1) * half_beta - math.pi
-    if np.any(np.abs(res) > RADIUS_RESIDUAL_TOL):
-        raise ConvergenceError(f"circumference condition not solved: max residual {np.max(np.abs(res)):.3e} rad")
-    alpha, beta = 2.0 * half_alpha, 2.0 * half_beta
-    r_over_a = np.sqrt(cp2) / (2.0 * x)
-    return alpha, beta, r_over_a
 
 
 def radius_ratio(k: int, z: ArrayLike) -> FloatArray:
@@ -274,7 +221,7 @@ def kinematics(design: Design, z: ArrayLike) -> Kinematics:
         twist_per_cell_geometric=tpc_geo,
         twist_paper=n * tpc_paper,
         twist_geometric=n * tpc_geo,
-        length_paper_mm=lam * design.l_f_mm * zz,
+        length_paper_mm=np.asarray(design.stretch_mm(zz, 0.0, "paper")),
         length_geometric_mm=np.asarray(2 * k * n * a * sp, float),
         lambda_paper=lam,
         lambda_source=source,

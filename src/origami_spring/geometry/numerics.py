@@ -1,4 +1,17 @@
-"""Small numerical helpers: complex-step derivatives of z~-functions."""
+"""Number types for exact derivatives d/dz~: a forward-mode dual number and the complex step.
+
+The geometry kernel (:mod:`origami_spring.geometry.kernel`) and the mechanics energy are written
+once with arithmetic and the few functions of :data:`_UNARY`; evaluated at
+
+* a float array: values;
+* a :class:`Dual` ``(z~, 1)``: values and exact first derivatives (forward mode, real arithmetic);
+* a complex array ``z~ + i h``: values and exact first derivatives by the complex step
+  ``f'(z) = Im f(z + i h) / h`` (no cancellation for h = 1e-30);
+* a :class:`Dual` of complex arrays ``(z~ + i h, 1)``: values, first derivatives (real part of the
+  dual part) and exact second derivatives (its imaginary part over h).
+
+:func:`derivatives` chooses among them and is the only entry point the rest of the package uses.
+"""
 
 from __future__ import annotations
 
@@ -8,29 +21,188 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from origami_spring.constants import COMPLEX_STEP
+from origami_spring.constants import COMPLEX_STEP, DERIVATIVE_CHUNK, DERIVATIVE_Z_FLOOR
 
-__all__ = ["complex_step"]
+__all__ = ["Dual", "derivative_order", "derivatives", "real_part"]
+
+FloatArray = NDArray[np.float64]
 
 
-def complex_step(fn: Callable[[NDArray[Any]], NDArray[Any]], z: ArrayLike) -> NDArray[np.float64]:
-    """Derivative of a real-analytic, complex-safe function by the complex step.
+class Dual:
+    """A value and its d/dz~, arrays of one shape (float, or complex for second derivatives).
 
-    ``f'(z) = Im f(z + i h) / h`` with ``h = 1e-30``: no subtractive cancellation, accurate to
-    round-off (far better than the 1e-8 the mechanics model requires).
+    Supports ``+ - * /``, ``**`` with a constant exponent, indexing, and through numpy's
+    ``__array_ufunc__`` the ufuncs ``sin, cos, sqrt, arcsin, arctan`` and the four arithmetic ones
+    (so ``ndarray * Dual`` works). Anything else raises ``TypeError``.
+    """
+
+    __slots__ = ("d", "v")
+
+    def __init__(self, v: Any, d: Any) -> None:
+        self.v = v
+        self.d = d
+
+    def __getitem__(self, idx: Any) -> Dual:
+        return Dual(self.v[idx], self.d[idx])
+
+    def __add__(self, o: Any) -> Dual:
+        if isinstance(o, Dual):
+            return Dual(self.v + o.v, self.d + o.d)
+        return Dual(self.v + o, self.d)
+
+    __radd__ = __add__
+
+    def __sub__(self, o: Any) -> Dual:
+        if isinstance(o, Dual):
+            return Dual(self.v - o.v, self.d - o.d)
+        return Dual(self.v - o, self.d)
+
+    def __rsub__(self, o: Any) -> Dual:
+        return Dual(o - self.v, -self.d)
+
+    def __neg__(self) -> Dual:
+        return Dual(-self.v, -self.d)
+
+    def __mul__(self, o: Any) -> Dual:
+        if isinstance(o, Dual):
+            return Dual(self.v * o.v, self.d * o.v + self.v * o.d)
+        return Dual(self.v * o, self.d * o)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o: Any) -> Dual:
+        if isinstance(o, Dual):
+            q = self.v / o.v
+            return Dual(q, (self.d - q * o.d) / o.v)
+        return Dual(self.v / o, self.d / o)
+
+    def __rtruediv__(self, o: Any) -> Dual:
+        q = o / self.v
+        return Dual(q, -q * self.d / self.v)
+
+    def __pow__(self, p: Any) -> Dual:
+        """``self ** p`` for a constant (float or complex) exponent p."""
+        vp = self.v**p
+        return Dual(vp, p * vp / self.v * self.d)
+
+    def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
+        if method != "__call__" or kwargs:
+            return NotImplemented
+        if ufunc in _UNARY:
+            (x,) = inputs
+            return _UNARY[ufunc](x)
+        if ufunc in _BINARY:
+            a, b = inputs
+            return _BINARY[ufunc](a, b) if isinstance(a, Dual) else _REFLECTED[ufunc](b, a)
+        return NotImplemented
+
+
+def _sqrt(x: Dual) -> Dual:
+    s = np.sqrt(x.v)
+    return Dual(s, 0.5 * x.d / s)
+
+
+def _sin(x: Dual) -> Dual:
+    return Dual(np.sin(x.v), np.cos(x.v) * x.d)
+
+
+def _cos(x: Dual) -> Dual:
+    return Dual(np.cos(x.v), -np.sin(x.v) * x.d)
+
+
+def _arcsin(x: Dual) -> Dual:
+    return Dual(np.arcsin(x.v), x.d / np.sqrt(1.0 - x.v * x.v))
+
+
+def _arctan(x: Dual) -> Dual:
+    return Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v))
+
+
+_UNARY: dict[Any, Callable[[Dual], Dual]] = {
+    np.sqrt: _sqrt,
+    np.sin: _sin,
+    np.cos: _cos,
+    np.arcsin: _arcsin,
+    np.arctan: _arctan,
+    np.negative: Dual.__neg__,
+}
+_BINARY: dict[Any, Callable[[Dual, Any], Dual]] = {
+    np.add: Dual.__add__,
+    np.subtract: Dual.__sub__,
+    np.multiply: Dual.__mul__,
+    np.true_divide: Dual.__truediv__,
+}
+_REFLECTED: dict[Any, Callable[[Dual, Any], Dual]] = {
+    np.add: Dual.__radd__,
+    np.subtract: Dual.__rsub__,
+    np.multiply: Dual.__rmul__,
+    np.true_divide: Dual.__rtruediv__,
+}
+
+
+def real_part(x: Any) -> Any:
+    """The real value carried by a float, complex or :class:`Dual` number (array)."""
+    if isinstance(x, Dual):
+        return real_part(x.v)
+    return np.real(x)
+
+
+def derivative_order(x: Any) -> int:
+    """Highest derivative a number carries: 0 real, 1 complex or real :class:`Dual`, 2 complex Dual."""
+    if isinstance(x, Dual):
+        return 1 + derivative_order(x.v)
+    return 1 if np.iscomplexobj(x) else 0
+
+
+def _evaluate(fn: Callable[[Any], tuple[Any, ...]], z: FloatArray, order: int, floor: float) -> list[list[FloatArray]]:
+    """Per output of ``fn``, ``[f, f', f'']`` up to ``order`` at z (m,), through the number type that gives them."""
+    if order == 0:
+        return [[np.asarray(real_part(x), dtype=np.float64)] for x in fn(z)]
+    h = COMPLEX_STEP
+    zd = np.maximum(z, floor)
+    if order == 1:
+        res = [[np.asarray(x.v, dtype=np.float64), np.asarray(x.d, dtype=np.float64)] for x in fn(Dual(zd, np.ones_like(z)))]
+    else:
+        res = [[np.real(x.v), np.real(x.d), np.imag(x.d) / h] for x in fn(Dual(zd + 1j * h, np.ones(z.shape, complex)))]
+    low = z < floor
+    if low.any():
+        for r, v in zip(res, fn(z[low]), strict=True):
+            r[0][low] = v
+    return res
+
+
+def derivatives(
+    fn: Callable[[Any], tuple[Any, ...]], z: ArrayLike, order: int = 1, *, floor: float = DERIVATIVE_Z_FLOOR
+) -> list[list[FloatArray]]:
+    """Values and derivatives up to ``order`` (0, 1 or 2) of a function of z~ written generically.
 
     Parameters
     ----------
     fn : callable
-        Maps a complex array of z~ values to a complex array of the same leading shape. It must be
-        written with complex-safe operations (no ``abs``, ``np.linalg.norm``, comparisons).
+        Maps z~ (float array, complex array or :class:`Dual`, shape (m,)) to a tuple of results of
+        the same type and shape, using only arithmetic and the functions :class:`Dual` supports
+        (no ``abs``, comparisons or ``np.linalg``).
     z : (m,) float
-        Points, dimensionless.
+        Points z~ >= 0.
+    order : int
+        Highest derivative wanted.
+    floor : float
+        Derivatives at z~ below it are taken at it (values are not). Several folding angles have a
+        square-root point at z~ = 0, where forward mode gives 0/0; the default
+        :data:`~origami_spring.constants.DERIVATIVE_Z_FLOOR` = 1e-9 gives the one-sided limit to
+        within 1e-9 |f''|. Pass 0 for a function smooth at 0.
 
     Returns
     -------
-    (m, ...) float
-        ``d fn / d z~`` at each point.
+    list (one per output of ``fn``) of lists ``[f, f', f'']`` of (m,) float
+        Exact to round-off: forward mode for d/dz~, the complex step over forward mode for
+        d2/dz~2 (derivatives below ``floor`` taken at it). Evaluated in chunks of
+        :data:`~origami_spring.constants.DERIVATIVE_CHUNK` points (cache-resident).
     """
-    zc = np.asarray(z, dtype=np.float64) + 1j * COMPLEX_STEP
-    return np.asarray(np.imag(fn(zc)) / COMPLEX_STEP, dtype=np.float64)
+    if order not in (0, 1, 2):
+        raise ValueError(f"order must be 0, 1 or 2, got {order}")
+    zz = np.atleast_1d(np.asarray(z, dtype=np.float64))
+    if zz.size <= DERIVATIVE_CHUNK:
+        return _evaluate(fn, zz, order, floor)
+    parts = [_evaluate(fn, zz[i : i + DERIVATIVE_CHUNK], order, floor) for i in range(0, zz.size, DERIVATIVE_CHUNK)]
+    return [[np.concatenate([p[o][j] for p in parts]) for j in range(order + 1)] for o in range(len(parts[0]))]

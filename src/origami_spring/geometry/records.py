@@ -1,13 +1,13 @@
 """Tabular views of a design's state: the ``shape`` JSON record and the ``curve`` CSV columns.
 
 Both are built from :func:`~origami_spring.geometry.kinematics.kinematics` and
-:func:`~origami_spring.geometry.folded.folding_angles`; nothing here re-derives geometry. Other modules
-add columns through :data:`CURVE_COLUMN_PROVIDERS` (the mechanics model adds forces).
+:func:`~origami_spring.geometry.folded.folding_angles`; nothing here re-derives geometry. The
+``curve`` CSV is these columns followed by the force columns,
+:func:`origami_spring.mechanics.columns.curve_columns`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -18,16 +18,13 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import folding_angles
 from origami_spring.geometry.kinematics import check_z, kinematics
 
-__all__ = ["CURVE_COLUMN_PROVIDERS", "curve_columns", "shape_record"]
+__all__ = ["geometry_columns", "shape_record"]
 
 Columns = dict[str, NDArray[np.float64]]
 
-#: Functions (design, z) -> extra columns appended to :func:`curve_columns`, in order.
-CURVE_COLUMN_PROVIDERS: list[Callable[[Design, NDArray[np.float64]], Columns]] = []
 
-
-def curve_columns(design: Design, z: ArrayLike) -> Columns:
-    """Every per-z~ quantity as named columns of shape (m,); angles rad, lengths mm."""
+def geometry_columns(design: Design, z: ArrayLike) -> Columns:
+    """Every geometric per-z~ quantity as named columns of shape (m,); angles rad, lengths mm."""
     zz = check_z(z)
     kin = kinematics(design, zz)
     ang = folding_angles(design, zz)
@@ -50,8 +47,6 @@ def curve_columns(design: Design, z: ArrayLike) -> Columns:
         "length_mm_paper": kin.length_paper_mm,
         "length_mm_geometric": kin.length_geometric_mm,
     }
-    for provider in CURVE_COLUMN_PROVIDERS:
-        cols.update(provider(design, zz))
     return cols
 
 

@@ -2,13 +2,13 @@
 
 Modules: :mod:`.geometry` (A1 ... C2 and the energy's angle terms from the folded geometry),
 :mod:`.params` (Table S2/S3 presets, xi from z~0), :mod:`.model` (force, stiffness, energy),
-:mod:`.fit` (least-squares fits of measured curves), :mod:`.columns` (force columns of
-``origami-spring curve``, registered on import).
+:mod:`.fit` (least-squares fits of measured curves), :mod:`.columns` (the columns of
+``origami-spring curve``: geometry and forces).
 """
 
 from __future__ import annotations
 
-from origami_spring.mechanics.columns import FORCE_COLUMNS, force_columns, register
+from origami_spring.mechanics.columns import FORCE_COLUMNS, curve_columns, force_columns
 from origami_spring.mechanics.fit import FIT_PARAMETERS, FitResult, fit_curve, read_curve_csv
 from origami_spring.mechanics.geometry import (
     ANGLE_MODELS,
@@ -53,6 +53,7 @@ __all__ = [
     "ShapeTerms",
     "coefficients",
     "compression_work_mJ",
+    "curve_columns",
     "diagonal_crease_length_mm",
     "energy_mJ",
     "extension_mm",
@@ -71,5 +72,3 @@ __all__ = [
     "stiffness_N_per_mm",
     "xi_from_z0",
 ]
-
-register()

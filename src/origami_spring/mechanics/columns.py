@@ -1,4 +1,4 @@
-"""Force columns for ``origami-spring curve`` (registered in :data:`~records.CURVE_COLUMN_PROVIDERS`).
+"""The ``origami-spring curve`` columns: the geometry's, then the forces of the model.
 
 Types of Table S2 use its preset constants. The unsuffixed columns are in the ``paper`` description
 (z = lambda l_f z~ with Table S1's lambda, the one Table S2 was fitted with); F = dE/dz depends on the
@@ -14,11 +14,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.geometry.design import Design
-from origami_spring.geometry.records import CURVE_COLUMN_PROVIDERS
+from numpy.typing import ArrayLike
+
+from origami_spring.geometry.kinematics import check_z
+from origami_spring.geometry.records import geometry_columns
 from origami_spring.mechanics.model import force_per_crease_length, stiffness_N_per_mm
 from origami_spring.mechanics.params import TABLE_S2, preset_params
 
-__all__ = ["FORCE_COLUMNS", "force_columns", "register"]
+__all__ = ["FORCE_COLUMNS", "curve_columns", "force_columns"]
 
 #: Column names added to the curve CSV.
 FORCE_COLUMNS: tuple[str, ...] = (
@@ -50,7 +53,7 @@ def force_columns(design: Design, z: NDArray[np.float64]) -> dict[str, NDArray[n
     }
 
 
-def register() -> None:
-    """Append :func:`force_columns` to the curve providers once."""
-    if force_columns not in CURVE_COLUMN_PROVIDERS:
-        CURVE_COLUMN_PROVIDERS.append(force_columns)
+def curve_columns(design: Design, z: ArrayLike) -> dict[str, NDArray[np.float64]]:
+    """Every per-z~ quantity of the ``curve`` CSV, (m,) each: :func:`geometry_columns` then :data:`FORCE_COLUMNS`."""
+    zz = check_z(z)
+    return {**geometry_columns(design, zz), **force_columns(design, zz)}

@@ -18,13 +18,13 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import least_squares
 
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import check_description, check_z
+from origami_spring.geometry.numerics import Dual
 from origami_spring.mechanics.geometry import check_angle_model, shape_terms
-from origami_spring.mechanics.model import length_scale_mm
+from origami_spring.mechanics.model import compression_energy_part, energy_parts
 from origami_spring.mechanics.params import MechanicsParams, xi_from_z0
 
 __all__ = ["FIT_PARAMETERS", "FitResult", "fit_curve", "read_curve_csv"]
@@ -131,7 +131,7 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
         ys.append(vals[1])
     x = np.asarray(xs, dtype=np.float64)
     if xcol == "length_mm":
-        x = x / length_scale_mm(design, desc)
+        x = design.z_from_stretch(x, 0.0, desc)
     z = check_z(x, "data z" if xcol == "z" else "data length_mm / (lambda l_f)")
     return z, np.asarray(ys, dtype=np.float64)
 
@@ -141,26 +141,29 @@ class _Problem:
     design: Design
     z: FloatArray
     force: FloatArray
-    g_F: FloatArray
-    dg_F: FloatArray
-    g_B: FloatArray
-    dg_B: FloatArray
-    scale: float  # 2 a n n_pr / (lambda l_f), mm/mm
+    g_F: Dual  # angle parts of the tension energy and their d/dz~ at every point (0 at z~ = 0)
+    g_B: Dual
+    length_scale: float  # lambda l_f, mm
     crease: float  # 2 a n n_pr, mm
     angles: str
 
     def columns(self, z0: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Force per unit k_c, k_F, k_B at every point (N per unit constant) for this z~0."""
+        """Force per unit k_c, k_F, k_B at every point (N per unit constant) for this z~0.
+
+        Each is ``2 a n n_pr / (lambda l_f)`` times the z~-derivative of the energy per unit
+        constant (:func:`~origami_spring.mechanics.model.compression_energy_part`,
+        :func:`~origami_spring.mechanics.model.energy_parts`): the Jacobian of the model force with
+        respect to the linear constants.
+        """
         xi_f, xi_b = xi_from_z0(self.design, z0, self.angles)
         ten = self.z >= z0
-        zt = np.where(ten, self.z, 1.0)
-        comp = np.where(ten, 0.0, self.crease * (self.z - z0))
-        cf = np.where(ten, self.scale * zt**xi_f * (self.dg_F + xi_f * self.g_F / zt), 0.0)
-        if xi_b is None:
-            cb = np.zeros_like(self.z)
-        else:
-            cb = np.where(ten, self.scale * zt**xi_b * (self.dg_B + xi_b * self.g_B / zt), 0.0)
-        return comp, cf, cb
+        zd = Dual(np.where(ten, self.z, 1.0), np.ones_like(self.z))
+        factor = self.crease / self.length_scale
+        e_f, e_b = energy_parts(zd, self.g_F, self.g_B, xi_f, 0.0 if xi_b is None else xi_b)
+        comp = compression_energy_part(Dual(self.z, np.ones_like(self.z)), z0, self.length_scale)
+        cf = np.where(ten, factor * e_f.d, 0.0)
+        cb = np.zeros_like(self.z) if xi_b is None else np.where(ten, factor * e_b.d, 0.0)
+        return np.where(ten, 0.0, factor * comp.d), cf, cb
 
 
 def _problem(design: Design, z: FloatArray, force: FloatArray, description: str, angles: str) -> _Problem:
@@ -169,9 +172,16 @@ def _problem(design: Design, z: FloatArray, force: FloatArray, description: str,
     if pos.any():
         t = shape_terms(design, z[pos], angles)
         g_f[pos], dg_f[pos], g_b[pos], dg_b[pos] = t.g_F, t.dg_F, t.g_B, t.dg_B
-    crease = design.primary_crease_length_mm
-    scale = crease / length_scale_mm(design, description)
-    return _Problem(design, z, force, g_f, dg_f, g_b, dg_b, scale, crease, angles)
+    return _Problem(
+        design,
+        z,
+        force,
+        Dual(g_f, dg_f),
+        Dual(g_b, dg_b),
+        design.length_scale_mm(description),
+        design.primary_crease_length_mm,
+        angles,
+    )
 
 
 def fit_curve(
@@ -200,6 +210,8 @@ def fit_curve(
     angles : "paper" | "dihedral"
         Folding angles of the model (default the paper's omega1 = phi + phi').
     """
+    from scipy.optimize import least_squares
+
     desc = check_description(description)
     model = check_angle_model(angles)
     zz = check_z(z, "data z")

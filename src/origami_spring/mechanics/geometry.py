@@ -1,10 +1,10 @@
 """Geometric coefficients A1 ... C2 of Eq. (8) and the reduced energy shapes of Eq. (7).
 
-Everything here is built from the folding angles of :mod:`origami_spring.geometry.folded` and their exact
-d/dz~, evaluated by the forward-mode kernel :mod:`~origami_spring.mechanics.angle_kernel` (the
-same vertex formulas and angle operations as ``folded._fold_angles_raw``, about 8x faster than its
-complex step); tests pin it to :func:`~origami_spring.geometry.folded.folding_angles` and
-:func:`~origami_spring.geometry.folded.folding_angle_derivatives` to 1e-12 relative.
+Everything here is built from the folding angles of the one geometry kernel
+(:func:`origami_spring.geometry.kernel.cell_angles`), written once for any number type; the angle
+terms of the energy are formed in that number type and differentiated by
+:func:`origami_spring.geometry.numerics.derivatives` (forward mode for d/dz~, complex step over
+forward mode for d2/dz~2), so no derivative is written by hand.
 
 Crease lengths for the 2k-gon (ERRATA 9, derived from Eq. 7 for general k):
 
@@ -30,25 +30,27 @@ and ``dE~/dz~ = z~^xi_F k_F (A1 + A2 xi_F [+ C1 + C2 xi_F]) + z~^xi_B k_B (B1 + 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
-from origami_spring.geometry.folded import FoldAngles
+from origami_spring.geometry.kernel import cell_angles
 from origami_spring.geometry.kinematics import check_z
-from origami_spring.mechanics.angle_kernel import angles_and_derivatives
+from origami_spring.geometry.numerics import derivatives
 
 __all__ = [
     "ANGLE_MODELS",
     "AngleModel",
     "Coefficients",
     "ShapeTerms",
+    "angle_energy_parts",
     "check_angle_model",
     "coefficients",
     "diagonal_crease_length_mm",
+    "shape_parts",
     "shape_terms",
 ]
 
@@ -90,47 +92,28 @@ class Coefficients:
     C2: FloatArray
 
 
-#: z~ values processed per call of the geometry kernel (bounds memory: a few dozen (chunk,) float
-#: arrays; 16384 measured fastest, cache-resident, in benchmarks/bench_mechanics.py).
-_CHUNK = 16384
-#: Step of the central difference of the exact first derivatives used for second derivatives.
-_SECOND_DERIVATIVE_STEP = 1e-5
-_FIELDS = ("omega1", "omega1_dihedral", "omega_b", "omega2", "omega2_dihedral")
+def angle_energy_parts(design: Design, z: Any, angles: AngleModel = "paper") -> tuple[Any, Any, Any]:
+    """The angle terms of Eq. (7) over 2 a n n_pr: ``omega1^2/2``, ``(2 r0/a) omega_B^2``, ``(r0/a) omega2^2``.
 
-
-def _values_and_derivatives(design: Design, z: FloatArray) -> tuple[FoldAngles, FoldAngles]:
-    """Folding angles and their exact d/dz~ from ONE evaluation of the forward-mode kernel.
-
-    :func:`~origami_spring.mechanics.angle_kernel.angles_and_derivatives` carries (value, d/dz~)
-    pairs in real arithmetic through the same geometry as the complex step
-    ``f(z + i h) = f(z) + i h f'(z)``; both agree with
-    :func:`~folded.folding_angles` / :func:`~folded.folding_angle_derivatives`
-    to round-off (checked in tests).
+    ``z`` any number type of :mod:`~origami_spring.geometry.numerics` (shape (m,)); the result has
+    that type, rad^2. Only the terms of the spring's energy are formed (IOS: primary creases and
+    buckling; RIOS: primary and secondary creases), the other is zero.
     """
-    out = angles_and_derivatives(design.k, design.side_mm, z, _FIELDS)
-    return FoldAngles(*(out[n][0] for n in _FIELDS)), FoldAngles(*(out[n][1] for n in _FIELDS))
+    names = ("omega1", "omega_b", "omega2") if angles == "paper" else ("omega1_dihedral", "omega_b", "omega2_dihedral")
+    w1, wb, w2 = names
+    got = cell_angles(design.k, design.side_mm, z, (w1, w2) if design.rigidized else (w1, wb))
+    ra = design.r0_mm / design.side_mm
+    zero = 0.0 * got[w1]
+    e1 = 0.5 * got[w1] * got[w1]
+    if design.rigidized:
+        return e1, zero, ra * got[w2] * got[w2]
+    return e1, 2.0 * ra * got[wb] * got[wb], zero
 
 
-def _angles(design: Design, z: FloatArray, angles: AngleModel) -> tuple[FloatArray, ...]:
-    """(omega1, omega1', omega_b, omega_b', omega2, omega2') at z, rad and rad per unit z~.
-
-    Only the three angles of the model (and, for IOS / RIOS, only the ones Eq. 7 uses) are formed.
-    """
-    if angles == "paper":
-        names = ("omega1", "omega_b", "omega2")
-    else:
-        names = ("omega1_dihedral", "omega_b", "omega2_dihedral")
-    needed = (names[0], names[2]) if design.rigidized else (names[0], names[1])
-    zero = np.zeros_like(z)
-    parts: list[tuple[FloatArray, ...]] = []
-    for start in range(0, max(z.size, 1), _CHUNK):
-        zc = z[start : start + _CHUNK]
-        got = angles_and_derivatives(design.k, design.side_mm, zc, needed)
-        part: list[FloatArray] = []
-        for n in names:
-            part.extend(got[n] if n in got else (zero[start : start + _CHUNK], zero[start : start + _CHUNK]))
-        parts.append(tuple(part))
-    return tuple(np.concatenate([p[i] for p in parts]) for i in range(6))
+def shape_parts(design: Design, z: Any, angles: AngleModel = "paper") -> tuple[Any, Any]:
+    """``(g_F, g_B)`` of :class:`ShapeTerms` at z~ of any number type: ``E~ = k_F z~^xi_F g_F + k_B z~^xi_B g_B``."""
+    e1, eb, e2 = angle_energy_parts(design, z, angles)
+    return (e1 + e2, eb) if design.rigidized else (e1, eb)
 
 
 @dataclass(frozen=True)
@@ -139,8 +122,8 @@ class ShapeTerms:
 
     ``E~ = k_F z~^xi_F g_F + k_B z~^xi_B g_B`` (Eq. 7 / (2 a n n_pr)), with
     ``g_F = omega1^2/2 [+ (r0/a) omega2^2 for RIOS]`` and ``g_B = (2 r0/a) omega_B^2`` (IOS; 0 for
-    RIOS), rad^2. ``dg_*`` are exact (forward mode); ``d2g_*`` (only with ``second=True``) are
-    central differences of the exact first derivatives (relative error ~1e-9).
+    RIOS), rad^2. ``dg_*`` and (only with ``second=True``) ``d2g_*`` are exact to round-off
+    (:func:`~origami_spring.geometry.numerics.derivatives`).
     """
 
     g_F: FloatArray
@@ -151,32 +134,19 @@ class ShapeTerms:
     d2g_B: FloatArray | None = None
 
 
-def _first(design: Design, z: FloatArray, angles: AngleModel) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    w1, dw1, wb, dwb, w2, dw2 = _angles(design, z, angles)
-    ra = design.r0_mm / design.side_mm
-    if design.rigidized:
-        zero = np.zeros_like(z)
-        return 0.5 * w1**2 + ra * w2**2, w1 * dw1 + 2.0 * ra * w2 * dw2, zero, zero
-    return 0.5 * w1**2, w1 * dw1, 2.0 * ra * wb**2, 4.0 * ra * wb * dwb
-
-
 def shape_terms(design: Design, z: ArrayLike, angles: str = "paper", *, second: bool = False) -> ShapeTerms:
     """:class:`ShapeTerms` at z~ in [0, 1) (shape (m,)); see the module docstring for Eq. (7)."""
     model = check_angle_model(angles)
     zz = check_z(z)
-    g_f, dg_f, g_b, dg_b = _first(design, zz, model)
-    if not second:
-        return ShapeTerms(g_f, dg_f, g_b, dg_b)
-    h = np.minimum(_SECOND_DERIVATIVE_STEP, 0.5 * np.minimum(zz, 1.0 - zz))
-    h = np.where(h > 0, h, _SECOND_DERIVATIVE_STEP)
-    lo, hi = np.clip(zz - h, 0.0, None), zz + h
-    _, dfl, _, dbl = _first(design, lo, model)
-    _, dfh, _, dbh = _first(design, hi, model)
-    return ShapeTerms(g_f, dg_f, g_b, dg_b, (dfh - dfl) / (hi - lo), (dbh - dbl) / (hi - lo))
+    (gf, gb) = derivatives(lambda x: shape_parts(design, x, model), zz, 2 if second else 1)
+    return ShapeTerms(*gf[:2], *gb[:2], *((gf[2], gb[2]) if second else ()))
 
 
 def coefficients(design: Design, z: ArrayLike, angles: str = "paper") -> Coefficients:
     """A1 ... C2 of Eq. (8) at extension ratios z~ in (0, 1), shape (m,) each (ERRATA 9).
+
+    Each pair is the derivative and the value over z~ of one angle term of the energy
+    (:func:`angle_energy_parts`): A from omega1^2/2, B from (2 r0/a) omega_B^2, C from (r0/a) omega2^2.
 
     Parameters
     ----------
@@ -190,16 +160,5 @@ def coefficients(design: Design, z: ArrayLike, angles: str = "paper") -> Coeffic
     zz = check_z(z)
     if np.any(zz <= 0):
         raise invalid("z", float(zz[zz <= 0][0]), "z~ > 0 for the tension coefficients (A2, B2, C2 carry 1/z~)")
-    w1, dw1, wb, dwb, w2, dw2 = _angles(design, zz, model)
-    ra = design.r0_mm / design.side_mm
-    zero = np.zeros_like(zz)
-    ios = not design.rigidized
-    return Coefficients(
-        z=zz,
-        A1=w1 * dw1,
-        A2=w1**2 / (2.0 * zz),
-        B1=4.0 * ra * wb * dwb if ios else zero,
-        B2=2.0 * ra * wb**2 / zz if ios else zero,
-        C1=zero if ios else 2.0 * ra * w2 * dw2,
-        C2=zero if ios else ra * w2**2 / zz,
-    )
+    (e1, de1), (eb, deb), (e2, de2) = derivatives(lambda x: angle_energy_parts(design, x, model), zz)
+    return Coefficients(z=zz, A1=de1, A2=e1 / zz, B1=deb, B2=eb / zz, C1=de2, C2=e2 / zz)

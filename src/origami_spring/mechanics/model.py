@@ -1,6 +1,8 @@
 """Force-extension model of IOS/RIOS: Eq. (6) below z~0, Eqs. (7)-(8) above (ERRATA 9-11).
 
-Energy is the single source of truth. With ``E~ = E / (2 a n n_pr)`` (N mm per mm of primary
+Energy is the single source of truth: it is written once (:func:`energy_parts`,
+:func:`compression_energy_part`) and force, stiffness and the fit's columns are its derivatives
+(:func:`origami_spring.geometry.numerics.derivatives`). With ``E~ = E / (2 a n n_pr)`` (N mm per mm of primary
 crease) and the physical length ``z = lambda l_f z~`` (mm; ``lambda`` of the chosen description,
 ``paper`` = Table S1, ``geometric`` = the vertex lattice, ERRATA 6)::
 
@@ -21,20 +23,25 @@ arrays; constants that are unknown (None/NaN in :class:`MechanicsParams`) give N
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from origami_spring.constants import DERIVATIVE_Z_FLOOR
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import DESCRIPTIONS, Description, check_description, check_z, kinematics
-from origami_spring.mechanics.geometry import shape_terms
+from origami_spring.geometry.numerics import derivatives
+from origami_spring.mechanics.geometry import shape_parts
 from origami_spring.mechanics.params import MechanicsParams, as_design
 
 __all__ = [
     "DESCRIPTIONS",
     "Description",
+    "compression_energy_part",
     "compression_work_mJ",
     "energy_mJ",
+    "energy_parts",
     "extension_mm",
     "force_N",
     "force_per_crease_length",
@@ -48,14 +55,8 @@ FloatArray = NDArray[np.float64]
 
 
 def length_scale_mm(design: Design, description: str = "paper") -> float:
-    """dz/dz~ = lambda l_f of the whole spring, mm (Eq. 5 / ERRATA 6, 11).
-
-    ``paper``: Table S1 lambda (geometric fallback for k outside 2-4, as the kinematics does);
-    ``geometric``: the lattice lambda, so that z = 2kn a sin(phi').
-    """
-    desc = check_description(description)
-    lam = design.lambda_for_paper_description[0] if desc == "paper" else design.lambda_geometric
-    return lam * design.l_f_mm
+    """dz/dz~ = lambda l_f of the whole spring, mm: an alias of :meth:`Design.length_scale_mm` (Eq. 5)."""
+    return design.length_scale_mm(description)
 
 
 def extension_mm(design: Design | str, z: ArrayLike, description: str = "paper") -> FloatArray:
@@ -83,14 +84,49 @@ def _tension_constants(design: Design, params: MechanicsParams) -> tuple[float, 
     return k_f, xi_f, _nan_if_none(params.k_B_N_per_rad), _nan_if_none(params.xi_B)
 
 
-def _tension_energy(design: Design, params: MechanicsParams, z: FloatArray) -> FloatArray:
-    """k_F z^xi_F g_F + k_B z^xi_B g_B, N (E~ before subtracting the free state), z > 0."""
-    t = shape_terms(design, z, params.angles)
+def energy_parts(z: Any, g_F: Any, g_B: Any, xi_F: float, xi_B: float) -> tuple[Any, Any]:
+    """Tension energy per unit constant, ``(z~^xi_F g_F, z~^xi_B g_B)``: E~ = k_F (first) + k_B (second).
+
+    Eq. (7) over 2 a n n_pr with f_k = k z~^xi (ERRATA 9); any number type of
+    :mod:`~origami_spring.geometry.numerics` (so F~ and the fit's Jacobian columns are its
+    derivatives, never written out). N mm/mm per N/rad.
+    """
+    return z**xi_F * g_F, z**xi_B * g_B
+
+
+def compression_energy_part(z: Any, z0: float, length_scale_mm: float) -> Any:
+    """Compression energy per unit k_c, ``1/2 lambda l_f (z~ - z~0)^2`` (Eq. 6 integrated), N mm/mm per N/mm."""
+    return 0.5 * length_scale_mm * (z - z0) * (z - z0)
+
+
+def _energy_jet(
+    design: Design, params: MechanicsParams, z: ArrayLike, description: str, order: int
+) -> list[FloatArray]:
+    """``[E~, dE~/dz~, d2E~/dz~2]`` up to ``order``, (m,) each, N mm/mm (Eqs. 6-7, relative to z~0).
+
+    Compression below z~0, tension from z~0 on (at z~0 itself the energy is 0 by definition, even
+    with unknown k_F, and the derivatives are the tension branch's).
+    """
+    zz = check_z(z)
+    scale = design.length_scale_mm(description)
     k_f, xi_f, k_b, xi_b = _tension_constants(design, params)
-    out = k_f * z**xi_f * t.g_F
-    if not design.rigidized:
-        out = out + k_b * z**xi_b * t.g_B
-    return np.asarray(out, dtype=np.float64)
+
+    def compression(x: Any) -> tuple[Any]:
+        return (params.k_c_N_per_mm * compression_energy_part(x, params.z0, scale),)
+
+    def tension(x: Any) -> tuple[Any]:
+        e_f, e_b = energy_parts(x, *shape_parts(design, x, params.angles), xi_f, xi_b)
+        return (k_f * e_f + k_b * e_b,)
+
+    ten = zz > params.z0 if order == 0 else zz >= params.z0
+    out = [np.empty_like(zz) for _ in range(order + 1)]
+    for mask, fn, floor in ((~ten, compression, 0.0), (ten, tension, DERIVATIVE_Z_FLOOR)):
+        if mask.any():
+            for o, v in zip(out, derivatives(fn, zz[mask], order, floor=floor)[0], strict=True):
+                o[mask] = v
+    if order == 0 and ten.any():
+        out[0][ten] -= derivatives(tension, np.array([params.z0]), 0)[0][0][0]
+    return out
 
 
 def reduced_energy(
@@ -101,37 +137,19 @@ def reduced_energy(
     Zero at z~0 and positive on both sides. Only the compression branch depends on the
     description (through lambda l_f); the tension energy is intrinsic.
     """
-    d = as_design(design)
-    zz = check_z(z)
-    scale = length_scale_mm(d, description)
-    out = 0.5 * params.k_c_N_per_mm * scale * (zz - params.z0) ** 2
-    ten = zz > params.z0  # at z~0 itself the energy is 0 by definition (even with unknown k_F)
-    if ten.any():
-        e0 = _tension_energy(d, params, np.array([params.z0]))[0]
-        out[ten] = _tension_energy(d, params, zz[ten]) - e0
-    return np.asarray(out, dtype=np.float64)
+    return _energy_jet(as_design(design), params, z, description, 0)[0]
 
 
 def force_per_crease_length(
     design: Design | str, params: MechanicsParams, z: ArrayLike, description: str = "paper"
 ) -> FloatArray:
-    """F~ = F / (2 a n n_pr), (m,), N/mm: Eq. (6) for z~ < z~0, Eq. (8) for z~ >= z~0.
+    """F~ = dE~/dz = F / (2 a n n_pr), (m,), N/mm: Eq. (6) for z~ < z~0, Eq. (8) for z~ >= z~0.
 
-    Positive in tension (force needed to hold the spring stretched), negative in compression.
+    The derivative of :func:`reduced_energy` (forward mode) over dz/dz~ = lambda l_f. Positive in
+    tension (force needed to hold the spring stretched), negative in compression.
     """
     d = as_design(design)
-    zz = check_z(z)
-    out = params.k_c_N_per_mm * (zz - params.z0)
-    ten = zz >= params.z0
-    if ten.any():
-        zt = zz[ten]
-        t = shape_terms(d, zt, params.angles)
-        k_f, xi_f, k_b, xi_b = _tension_constants(d, params)
-        bracket = k_f * zt**xi_f * (t.dg_F + xi_f * t.g_F / zt)
-        if not d.rigidized:
-            bracket = bracket + k_b * zt**xi_b * (t.dg_B + xi_b * t.g_B / zt)
-        out[ten] = bracket / length_scale_mm(d, description)
-    return np.asarray(out, dtype=np.float64)
+    return _energy_jet(d, params, z, description, 1)[1] / d.length_scale_mm(description)
 
 
 def force_N(design: Design | str, params: MechanicsParams, z: ArrayLike, description: str = "paper") -> FloatArray:
@@ -145,29 +163,12 @@ def stiffness_N_per_mm(
 ) -> FloatArray:
     """dF/dz with z the length in mm (:func:`extension_mm`), (m,), N/mm.
 
-    Compression: ``2 a n n_pr k_c / (lambda l_f)`` (ERRATA 13). Tension: the z~-derivative of
-    Eq. (8), ``k z^xi [g'' + 2 xi g'/z + xi (xi - 1) g / z^2]`` per term, with g'' a central
-    difference of the exact g' (relative error ~1e-9). At z~0 the tension value is returned.
+    ``2 a n n_pr d2E~/dz~2 / (lambda l_f)^2``, exact (complex step over forward mode). Compression:
+    ``2 a n n_pr k_c / (lambda l_f)`` (ERRATA 13). At z~0 the tension value is returned.
     """
     d = as_design(design)
-    zz = check_z(z)
-    scale = length_scale_mm(d, description)
-    out = np.full_like(zz, params.k_c_N_per_mm / scale)
-    ten = zz >= params.z0
-    if ten.any():
-        zt = zz[ten]
-        t = shape_terms(d, zt, params.angles, second=True)
-        assert t.d2g_F is not None and t.d2g_B is not None
-        k_f, xi_f, k_b, xi_b = _tension_constants(d, params)
-
-        def term(k: float, xi: float, g: FloatArray, dg: FloatArray, d2g: FloatArray) -> FloatArray:
-            return np.asarray(k * zt**xi * (d2g + 2 * xi * dg / zt + xi * (xi - 1) * g / zt**2))
-
-        dfd = term(k_f, xi_f, t.g_F, t.dg_F, t.d2g_F)
-        if not d.rigidized:
-            dfd = dfd + term(k_b, xi_b, t.g_B, t.dg_B, t.d2g_B)
-        out[ten] = dfd / scale**2
-    return np.asarray(out * d.primary_crease_length_mm, dtype=np.float64)
+    scale = d.length_scale_mm(description)
+    return _energy_jet(d, params, z, description, 2)[2] * (d.primary_crease_length_mm / scale**2)
 
 
 def energy_mJ(

@@ -178,7 +178,7 @@ def transformer_motion(
     if not (0.0 <= box_until_z <= car_from_z < 1.0):
         raise invalid("box_until_z/car_from_z", (box_until_z, car_from_z), "0 <= box_until_z <= car_from_z < 1")
     kin = kinematics(design, zz)
-    lam_lf = kin.lambda_paper * design.l_f_mm
+    lam_lf = design.length_scale_mm("paper")
     config = np.where(
         zz <= box_until_z, CONFIGURATIONS[0], np.where(zz < car_from_z, CONFIGURATIONS[1], CONFIGURATIONS[2])
     )

@@ -1,6 +1,6 @@
 """Matplotlib plots of per-z~ quantities (Figs 2c/f/i, S6, S10, S11 style), units on the axes.
 
-All curves come from :func:`~origami_spring.geometry.records.curve_columns`; files are written atomically.
+All curves come from :func:`~origami_spring.geometry.records.geometry_columns`; files are written atomically.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import numpy as np
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
-from origami_spring.geometry.records import curve_columns
+from origami_spring.geometry.records import geometry_columns
 from origami_spring.io import atomic_path, check_output_path
 
 __all__ = ["QUANTITIES", "plot_quantities", "save_figure"]
@@ -62,7 +62,7 @@ def plot_quantities(
     for ax, q in zip(axes[0], quantities, strict=True):
         columns, ylabel = QUANTITIES[q]
         for idx, d in enumerate(designs):
-            cols = curve_columns(d, z)
+            cols = geometry_columns(d, z)
             color = f"C{idx}"
             for c in columns:
                 tag = next((t for t in _STYLE if c.endswith(t) or t in c), "paper")

@@ -1,0 +1,231 @@
+"""The geometry kernel, written once and generic over the number type: radius solve, vertices, angles.
+
+Every function here takes z~ as a float array, a complex array (complex step) or a
+:class:`~origami_spring.geometry.numerics.Dual` (forward mode) and returns the same type, so values
+and exact derivatives d/dz~ (and d2/dz~2) all come from this one code
+(:func:`~origami_spring.geometry.numerics.derivatives`).
+
+* Circumference condition (S5, S9, S13; ERRATA 1): ``(k-1) alpha + (k+1) beta = 2 pi`` with
+  ``alpha = 2 asin(a cos(phi) / 2r)``, ``beta = 2 asin(a cos(phi') / 2r)``,
+  ``sin(phi') = (k-1)/(k+1) z~``.
+* Vertex lattice (ERRATA, "How the whole spring is assembled"; S15, S18, S21 generalised)::
+
+      P(s, j) = (r cos(s beta - j alpha), r sin(s beta - j alpha), s a sin(phi') + j a sin(phi))
+
+  ``s`` counts small-pitch steps (H_s = P(s, 0)), ``j`` large-pitch steps up from H_s.
+* Folding angles of the unit cell (Notes S2.4-S2.6 generalised, ERRATA 8), see :func:`cell_angles`.
+
+Vectors are tuples of three coordinate arrays so that only elementwise operations are used.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
+from origami_spring.errors import ConvergenceError
+from origami_spring.geometry.numerics import Dual, derivative_order, real_part
+
+__all__ = ["ANGLE_NAMES", "Lattice", "arc_angles", "cell_angles", "lattice", "lattice_point", "sin_phi_prime"]
+
+Num = Any  # float/complex ndarray or Dual, one shape throughout a computation
+Vec = tuple[Num, Num, Num]
+
+#: The folding angles :func:`cell_angles` can form (fields of ``folded.FoldAngles``).
+ANGLE_NAMES: tuple[str, ...] = ("omega1", "omega1_dihedral", "omega_b", "omega2", "omega2_dihedral")
+
+
+def _num(z: Any) -> Num:
+    return z if isinstance(z, Dual) else np.asarray(z)
+
+
+def sin_phi_prime(k: int, z: Any) -> Num:
+    """sin(phi') = (k-1)/(k+1) z~ (S2, S8, S12; ERRATA 1)."""
+    return (k - 1) / (k + 1) * _num(z)
+
+
+def _newton_step(k: int, x: Num, rho: Num) -> Num:
+    """One Newton step on ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi``."""
+    y = rho * x
+    h = (k - 1) * np.arcsin(y) + (k + 1) * np.arcsin(x) - math.pi
+    dh = (k - 1) * rho / np.sqrt(1.0 - y * y) + (k + 1) / np.sqrt(1.0 - x * x)
+    return x - h / dh
+
+
+def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
+    """Solve the circumference condition for the arc angles and the radius.
+
+    Parameters
+    ----------
+    k : int
+        Ribbons (polygon sides 2k).
+    z : (m,) float, complex or Dual
+        Extension ratio z~.
+
+    Returns
+    -------
+    alpha, beta : (m,) rad
+        Arc angles of a large- and a small-pitch edge seen from the axis.
+    r_over_a : (m,)
+        Cylinder radius over the side a.
+
+    Notes
+    -----
+    With ``x = sin(beta/2)`` and ``rho = cos(phi)/cos(phi')`` the condition reads
+    ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi = 0``, increasing and smooth for x <= sin(pi/3).
+    Newton in real arithmetic from ``x0 = sin(pi / ((k-1) rho + k + 1))`` (exact at z~ = 0 and 1)
+    converges to round-off in three steps for every z~ in [0, 1] and k >= 2. For a number carrying
+    derivatives, Newton steps in that number type follow, one per derivative order (each step
+    doubles the order to which the root is right: the first gives the implicit function theorem's
+    ``dx = -h_rho drho / h_x`` at the real root, the second the exact second derivative). The
+    residual is checked in every case.
+    """
+    z = _num(z)
+    zz = z * z
+    cp2 = 1.0 - ((k - 1) / (k + 1)) ** 2 * zz  # cos^2(phi')
+    rho = np.sqrt((1.0 - zz) / cp2)  # cos(phi) / cos(phi')
+    rho_v = real_part(rho)
+    x = np.sin(math.pi / ((k - 1) * rho_v + (k + 1)))
+    for _ in range(RADIUS_NEWTON_ITERATIONS):
+        x = _newton_step(k, x, rho_v)
+    for _ in range(derivative_order(z)):
+        x = _newton_step(k, x, rho)
+    half_alpha, half_beta = np.arcsin(rho * x), np.arcsin(x)
+    res = (k - 1) * real_part(half_alpha) + (k + 1) * real_part(half_beta) - math.pi
+    if not np.all(np.abs(res) <= RADIUS_RESIDUAL_TOL):  # NaN fails too
+        raise ConvergenceError(f"circumference condition not solved: max residual {np.max(np.abs(res)):.3e} rad")
+    return 2.0 * half_alpha, 2.0 * half_beta, np.sqrt(cp2) / (2.0 * x)
+
+
+class Lattice:
+    """The vertex lattice at z~: arc angles, radius (mm), sin(phi') and sin(phi), one number type."""
+
+    __slots__ = ("a", "alpha", "beta", "k", "r", "sp", "z")
+
+    def __init__(self, k: int, a: float, z: Any) -> None:
+        self.k, self.a, self.z = k, a, _num(z)
+        self.alpha, self.beta, r_over_a = arc_angles(k, self.z)
+        self.r = a * r_over_a
+        self.sp = sin_phi_prime(k, self.z)
+
+
+def lattice(k: int, a: float, z: Any) -> Lattice:
+    """:class:`Lattice` of a 2k-gon spring of side ``a`` (mm) at z~ (any number type)."""
+    return Lattice(k, a, z)
+
+
+def _cos_sin(t: Num) -> tuple[Num, Num]:
+    if isinstance(t, Dual):
+        c, s = np.cos(t.v), np.sin(t.v)
+        return Dual(c, -s * t.d), Dual(s, c * t.d)
+    return np.cos(t), np.sin(t)
+
+
+def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
+    """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~."""
+    c, si = _cos_sin(s * lat.beta - j * lat.alpha)
+    return lat.r * c, lat.r * si, lat.a * (s * lat.sp + j * lat.z)
+
+
+# --- vectors as coordinate tuples ---------------------------------------------------------------
+
+
+def _sub(u: Vec, w: Vec) -> Vec:
+    return u[0] - w[0], u[1] - w[1], u[2] - w[2]
+
+
+def _add(u: Vec, w: Vec) -> Vec:
+    return u[0] + w[0], u[1] + w[1], u[2] + w[2]
+
+
+def _scale(u: Vec, c: Num) -> Vec:
+    return u[0] * c, u[1] * c, u[2] * c
+
+
+def _dot(u: Vec, w: Vec) -> Num:
+    return u[0] * w[0] + u[1] * w[1] + u[2] * w[2]
+
+
+def _mean(points: list[Vec]) -> Vec:
+    sx, sy, sz = points[0]
+    for p in points[1:]:
+        sx, sy, sz = sx + p[0], sy + p[1], sz + p[2]
+    n = float(len(points))
+    return sx / n, sy / n, sz / n
+
+
+def _angle(u: Vec, w: Vec) -> Num:
+    """Angle in [0, pi] between u and w as ``2 atan(|u^ - w^| / |u^ + w^|)``.
+
+    Keeps full precision where ``arccos`` of a dot product loses half the digits; uses no ``abs``
+    so that it is complex-step safe.
+    """
+    # divide/over: s = 0 means the angle is exactly pi (arctan(inf)); subnormal lengths near z~ = 0
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        un = _scale(u, 1.0 / np.sqrt(_dot(u, u)))
+        wn = _scale(w, 1.0 / np.sqrt(_dot(w, w)))
+        d, s = _sub(un, wn), _add(un, wn)
+        return 2.0 * np.arctan(np.sqrt(_dot(d, d) / _dot(s, s)))
+
+
+def _half_plane_angle(p: Vec, q: Vec, x: Vec, y: Vec) -> Num:
+    """Dihedral angle at the line pq between the half-planes through x and through y."""
+    e = _sub(q, p)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = _scale(e, 1.0 / np.sqrt(_dot(e, e)))
+    u, w = _sub(x, p), _sub(y, p)
+    return _angle(_sub(u, _scale(e, _dot(u, e))), _sub(w, _scale(e, _dot(w, e))))
+
+
+def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) -> dict[str, Num]:
+    """The requested folding angles (rad) at z~ (any number type), from the lattice vertices.
+
+    Facet 0 has vertices ``w_i = P(i, 0)`` for i = 0 … k+1 and ``P(0, 2k - i)`` for i = k+2 … 2k-1
+    (k-1 large-pitch steps up from H_0, then k+1 small-pitch steps); facet k, the next facet of
+    ribbon 0, has the same vertices with s shifted by k. They share the primary crease w_k w_{k+1}.
+    (Its centroid is formed from its own vertices, not by rotating facet 0's: at z~ = 0 the rotation's
+    round-off, 1e-16, would swamp the complex step's 1e-30.)
+
+    * ``omega1 = phi + phi'``, the paper's approximation (Fig. S3);
+    * ``omega1_dihedral``: angle at the crease between the half-planes to the two facets' centroids
+      (0 folded flat, pi unfolded; ERRATA 8);
+    * ``omega_b = pi - angle(w_0, O, w_k)``, O the centroid of w_0 w_1 w_k w_{k+1} (S16, S19, S22);
+    * ``omega2 = pi - angle(p_{k/2}, O_d, p_{3k/2})``, O_d the midpoint of the diagonal w_0 w_k and
+      p_s the vertex (or edge midpoint) s steps round (S17, S20, S23);
+    * ``omega2_dihedral``: pi minus the angle at w_0 w_k between the half-planes to the centroids of
+      the two half-polygons.
+    """
+    lat = lattice(k, a, z)
+    cache: dict[int, Vec] = {}
+
+    def w(i: int) -> Vec:
+        i %= 2 * k
+        if i not in cache:
+            cache[i] = lattice_point(lat, i, 0) if i <= k + 1 else lattice_point(lat, 0, 2 * k - i)
+        return cache[i]
+
+    def point(s2: int) -> Vec:
+        return w(s2 // 2) if s2 % 2 == 0 else _scale(_add(w(s2 // 2), w(s2 // 2 + 1)), 0.5)
+
+    out: dict[str, Num] = {}
+    if "omega1" in names:
+        out["omega1"] = np.arcsin(lat.z) + np.arcsin(lat.sp)
+    if "omega1_dihedral" in names:
+        m0 = _mean([w(i) for i in range(2 * k)])
+        facet_k = [lattice_point(lat, k + i, 0) for i in range(k + 2)]
+        facet_k += [lattice_point(lat, k, 2 * k - i) for i in range(k + 2, 2 * k)]
+        out["omega1_dihedral"] = _half_plane_angle(w(k), w(k + 1), m0, _mean(facet_k))
+    if "omega_b" in names:
+        o = _mean([w(0), w(1), w(k), w(k + 1)])
+        out["omega_b"] = math.pi - _angle(_sub(w(0), o), _sub(w(k), o))
+    if "omega2" in names:
+        od = _scale(_add(w(0), w(k)), 0.5)
+        out["omega2"] = math.pi - _angle(_sub(point(k), od), _sub(point(3 * k), od))
+    if "omega2_dihedral" in names:
+        half_small = _mean([w(i) for i in range(k + 1)])
+        half_large = _mean([w(i) for i in range(k, 2 * k)] + [w(0)])
+        out["omega2_dihedral"] = math.pi - _half_plane_angle(w(0), w(k), half_small, half_large)
+    return out

@@ -150,16 +150,17 @@ KERNEL_TYPES = ["IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "RIOS-8", "IOS-12
 @pytest.mark.parametrize("name", KERNEL_TYPES)
 def test_forward_mode_and_complex_step_of_the_one_kernel_agree(name: str) -> None:
     """The same kernel code evaluated with duals and with z~ + i h gives the same d/dz~ (and values)."""
+    from origami_spring.constants import COMPLEX_STEP
     from origami_spring.geometry.kernel import ANGLE_NAMES, cell_angles
     from origami_spring.geometry.numerics import Dual
 
     d = Design.from_type(name)
     z = np.r_[1e-9, 1e-6, np.linspace(1e-4, 0.999, 301)]
     dual = cell_angles(d.k, d.side_mm, Dual(z, np.ones_like(z)))
-    cs = cell_angles(d.k, d.side_mm, z + 1e-30j)
+    cs = cell_angles(d.k, d.side_mm, z + 1j * COMPLEX_STEP)
     val = folding_angles(d, z)
     for f in ANGLE_NAMES:
-        np.testing.assert_allclose(dual[f].d, np.imag(cs[f]) / 1e-30, rtol=1e-11, atol=1e-14, err_msg=f)
+        np.testing.assert_allclose(dual[f].d, np.imag(cs[f]) / COMPLEX_STEP, rtol=1e-11, atol=1e-14, err_msg=f)
         np.testing.assert_allclose(dual[f].v, getattr(val, f), rtol=1e-13, atol=1e-15, err_msg=f)
         np.testing.assert_allclose(np.real(cs[f]), getattr(val, f), rtol=1e-13, atol=1e-15, err_msg=f)
 
@@ -175,7 +176,7 @@ def test_angle_derivative_at_zero_is_the_one_sided_limit(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", ["IOS-6", "RIOS-8"])
-def test_second_derivative_complex_step_over_dual_is_the_slope_of_the_first(name: str) -> None:
+def test_second_derivative_dual_of_duals_is_the_slope_of_the_first(name: str) -> None:
     from origami_spring.mechanics import shape_terms
 
     d = Design.from_type(name)

@@ -163,7 +163,7 @@ def stiffness_N_per_mm(
 ) -> FloatArray:
     """dF/dz with z the length in mm (:func:`extension_mm`), (m,), N/mm.
 
-    ``2 a n n_pr d2E~/dz~2 / (lambda l_f)^2``, exact (complex step over forward mode). Compression:
+    ``2 a n n_pr d2E~/dz~2 / (lambda l_f)^2``, exact (second-order forward mode). Compression:
     ``2 a n n_pr k_c / (lambda l_f)`` (ERRATA 13). At z~0 the tension value is returned.
     """
     d = as_design(design)

@@ -1,24 +1,35 @@
-"""Benchmark of the geometry kernel (issue "Foundation ...").
+"""Geometry kernel throughput against v0.1.0, measured in one run (issue "One geometry kernel ...").
 
-1. Kinematics for 10^6 z~ values: the printed closed form for k = 2 (Eq. 3 + corrected P, Q)
-   against the general-k Newton path, same run; target: general within 3x of the closed form.
-2. Whole-spring geometry for IOS-8, n = 64 (one z~): time per call; target < 10 ms (60 fps viewer).
+Workloads (each timed as the min of several repeats inside a child process, children of the two
+versions interleaved, min over rounds):
 
-Run: ``python benchmarks/bench_geometry.py``.
+1. kinematics for 10^6 z~: the printed closed form for k = 2 (Eq. 3 + corrected P, Q) and the
+   general Newton radius solve for k = 2, 3, 4, 8;
+2. whole-spring vertices for IOS-8, n = 64, one z~ (``fold``);
+3. folding angles and their d/dz~ for 10^5 z~ (IOS-6, RIOS-8).
+
+The v0.1.0 code runs with its own interpreter (``/tmp/v010/.venv``; created from commit 441ed73
+with ``git worktree add`` when absent). Run: ``.venv/bin/python benchmarks/bench_geometry.py``.
 """
 
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 
-import numpy as np
+BASELINE_COMMIT = "441ed73"
+BASELINE_DIR = Path("/tmp/v010")
+ROUNDS = 3
 
-from origami_spring import Design, fold
-from origami_spring.geometry.kinematics import arc_angles, paper_PQ, radius_ratio_closed_form
 
-
-def best_of(fn: Callable[[], object], repeat: int = 5) -> float:
+def best_of(fn: Callable[[], object], repeat: int) -> float:
+    """Min wall time of ``repeat`` calls, s."""
     times = []
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -27,27 +38,99 @@ def best_of(fn: Callable[[], object], repeat: int = 5) -> float:
     return min(times)
 
 
-def closed_form_k2(z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    r = radius_ratio_closed_form(2, z)
-    p, q = paper_PQ(2, z)
-    return np.arccos(p), np.arccos(q), r
+def baseline_python() -> str:
+    """Interpreter of v0.1.0 with the package installed; built in a temp worktree when /tmp/v010 is absent."""
+    py = BASELINE_DIR / ".venv" / "bin" / "python"
+    if py.exists():
+        return str(py)
+    repo = Path(__file__).resolve().parents[1]
+    where = Path(tempfile.mkdtemp(prefix="origami-v010-")) / "v010"
+    subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(where), BASELINE_COMMIT], check=True)
+    subprocess.run([sys.executable, "-m", "venv", str(where / ".venv")], check=True)
+    subprocess.run([str(where / ".venv/bin/pip"), "install", "-q", "-e", str(where)], check=True)
+    return str(where / ".venv" / "bin" / "python")
 
 
-def main() -> dict[str, float]:
+def compare(script: str, rounds: int = ROUNDS) -> tuple[dict[str, float], dict[str, float]]:
+    """Run ``script --child`` with this and the v0.1.0 interpreter, interleaved; min per figure."""
+    old_py = baseline_python()
+    runs: dict[str, list[dict[str, float]]] = {"new": [], "old": []}
+    env = {**os.environ, "PYTHONHASHSEED": "0"}
+    for _ in range(rounds):
+        for tag, py in (("new", sys.executable), ("old", old_py)):
+            out = subprocess.run([py, script, "--child"], check=True, capture_output=True, text=True, env=env)
+            runs[tag].append(json.loads(out.stdout.strip().splitlines()[-1]))
+    new, old = ({k: min(r[k] for r in runs[t]) for k in runs[t][0]} for t in ("new", "old"))
+    return new, old
+
+
+def report(new: dict[str, float], old: dict[str, float], labels: dict[str, str]) -> None:
+    """Print each figure beside its v0.1.0 baseline with the speed-up."""
+    print(f"{'workload':<52} {'v0.1.0':>10} {'now':>10} {'speed-up':>9}")
+    for key, label in labels.items():
+        if key.endswith("_check"):
+            print(f"{label:<52} {old[key]:>10.6g} {new[key]:>10.6g}")
+        else:
+            print(f"{label:<52} {old[key] * 1e3:>8.1f}ms {new[key] * 1e3:>8.1f}ms {old[key] / new[key]:>8.2f}x")
+
+
+def child() -> dict[str, float]:
+    """The workloads, written against the API common to v0.1.0 and now."""
+    import numpy as np
+
+    from origami_spring import Design, fold, folding_angle_derivatives, folding_angles
+
+    try:
+        from origami_spring.geometry.kinematics import arc_angles, paper_PQ, radius_ratio_closed_form
+    except ImportError:  # v0.1.0 layout
+        from origami_spring.kinematics import arc_angles, paper_PQ, radius_ratio_closed_form  # type: ignore[no-redef]
+
     z = np.random.default_rng(0).uniform(0.0, 0.999, 1_000_000)
-    t_closed = best_of(lambda: closed_form_k2(z))
-    t_general = best_of(lambda: arc_angles(2, z))
-    ratio = t_general / t_closed
-    print(f"kinematics, 1e6 z~, k=2: closed form {t_closed * 1e3:.1f} ms, general Newton {t_general * 1e3:.1f} ms")
-    print(f"  ratio general/closed = {ratio:.2f} (target <= 3)")
-    for k in (3, 4, 8):
-        print(f"  general path k={k}: {best_of(lambda k=k: arc_angles(k, z)) * 1e3:.1f} ms")
-    d = Design.from_type("IOS-8", r0_mm=10.0, cells=64)
-    fold(d, 0.5)  # warm the topology cache (built once per design)
-    t_fold = best_of(lambda: fold(d, 0.5), repeat=50)
-    n_vertices = fold(d, 0.5).vertices_coords.shape[1]
-    print(f"whole spring IOS-8 n=64 ({n_vertices} vertices): {t_fold * 1e3:.2f} ms per call (target < 10 ms)")
-    return {"closed_s": t_closed, "general_s": t_general, "ratio": ratio, "fold_ms": t_fold * 1e3}
+
+    def closed_form() -> None:
+        radius_ratio_closed_form(2, z)
+        p, q = paper_PQ(2, z)
+        np.arccos(p), np.arccos(q)
+
+    out = {"closed_k2": best_of(closed_form, 3)}
+    for k in (2, 3, 4, 8):
+        out[f"newton_k{k}"] = best_of(lambda k=k: arc_angles(k, z), 3)
+    d8 = Design.from_type("IOS-8", r0_mm=10.0, cells=64)
+    fold(d8, 0.5)
+    out["fold"] = best_of(lambda: fold(d8, 0.5), 30)
+    za = np.linspace(1e-3, 0.95, 100_000)
+    for name in ("IOS-6", "RIOS-8"):
+        d = Design.from_type(name)
+        out[f"angles_{name}"] = best_of(lambda d=d: folding_angles(d, za), 3)
+        out[f"dangles_{name}"] = best_of(lambda d=d: folding_angle_derivatives(d, za), 3)
+    d6 = Design.from_type("IOS-6")
+    out["omega_b_check"] = float(folding_angles(d6, 0.5).omega_b[0])
+    out["domega_b_check"] = float(folding_angle_derivatives(d6, 0.5).omega_b[0])
+    return out
+
+
+LABELS = {
+    "closed_k2": "kinematics 1e6 z~, k=2 closed form (Eq. 3)",
+    "newton_k2": "kinematics 1e6 z~, k=2 Newton radius solve",
+    "newton_k3": "kinematics 1e6 z~, k=3 Newton radius solve",
+    "newton_k4": "kinematics 1e6 z~, k=4 Newton radius solve",
+    "newton_k8": "kinematics 1e6 z~, k=8 Newton radius solve",
+    "fold": "fold IOS-8 n=64 (one z~)",
+    "angles_IOS-6": "folding_angles 1e5 z~, IOS-6",
+    "dangles_IOS-6": "folding_angle_derivatives 1e5 z~, IOS-6",
+    "angles_RIOS-8": "folding_angles 1e5 z~, RIOS-8",
+    "dangles_RIOS-8": "folding_angle_derivatives 1e5 z~, RIOS-8",
+    "omega_b_check": "check: omega_b(0.5), IOS-6, rad",
+    "domega_b_check": "check: d omega_b/dz~(0.5), IOS-6, rad",
+}
+
+
+def main() -> None:
+    if "--child" in sys.argv:
+        print(json.dumps(child()))
+        return
+    new, old = compare(__file__)
+    report(new, old, LABELS)
 
 
 if __name__ == "__main__":

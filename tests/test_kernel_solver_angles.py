@@ -20,7 +20,12 @@ from origami_spring.solver.model import PRIMARY_FOLD
 
 @pytest.mark.parametrize(
     ("name", "z0", "tie"),
-    [("IOS-4", 0.242, "vertices"), ("RIOS-6", 0.319, "creases"), ("IOS-8", 0.6, "vertices"), ("RIOS-4", 0.385, "vertices")],
+    [
+        ("IOS-4", 0.242, "vertices"),
+        ("RIOS-6", 0.319, "creases"),
+        ("IOS-8", 0.6, "vertices"),
+        ("RIOS-4", 0.385, "vertices"),
+    ],
 )
 def test_primary_rest_angles_are_omega1_dihedral_errata_8(name: str, z0: float, tie: str) -> None:
     d = Design.from_type(name, cells=2)

@@ -112,7 +112,7 @@ def test_circumference_condition_and_total_twist(k: int, z: float, cells: int) -
     kin = kinematics(d, z)
     assert (k - 1) * kin.alpha[0] + (k + 1) * kin.beta[0] == pytest.approx(2 * math.pi, abs=1e-12)
     assert kin.twist_geometric[0] == pytest.approx(cells * kin.twist_per_cell_geometric[0], rel=1e-12, abs=1e-12)
-    assert kin.length_geometric_mm[0] == pytest.approx(d.lambda_geometric * d.l_f_mm * z, rel=1e-12, abs=1e-12)
+    assert kin.length_geometric_mm[0] == pytest.approx(d.stretch_mm(z, 0.0, "geometric"), rel=1e-12, abs=1e-12)
 
 
 @pytest.mark.parametrize("k", [2, 3, 4, 5, 6])

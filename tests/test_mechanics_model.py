@@ -103,12 +103,12 @@ def test_force_is_derivative_of_energy_property(
     p = params_for(d, z0=z0, k_c=kc, k_F=kf, k_B=None if d.rigidized else kb)
     h = 1e-6
     e = reduced_energy(d, p, [z - h, z + h], desc)
-    dedz = (e[1] - e[0]) / (2 * h) / length_scale_mm(d, desc)
+    dedz = (e[1] - e[0]) / (2 * h) / d.length_scale_mm(desc)
     f = force_per_crease_length(d, p, z, desc)[0]
     assert f == pytest.approx(dedz, rel=1e-6, abs=1e-10)
     k = stiffness_N_per_mm(d, p, z, desc)[0]
     fz = force_N(d, p, [z - h, z + h], desc)
-    assert k == pytest.approx((fz[1] - fz[0]) / (2 * h) / length_scale_mm(d, desc), rel=1e-5, abs=1e-10)
+    assert k == pytest.approx((fz[1] - fz[0]) / (2 * h) / d.length_scale_mm(desc), rel=1e-5, abs=1e-10)
 
 
 @pytest.mark.parametrize("desc", ["paper", "geometric"])
@@ -125,13 +125,13 @@ def test_energy_is_integral_of_force_over_extension(desc: str) -> None:
     np.testing.assert_allclose(x, kin.length_paper_mm if desc == "paper" else kin.length_geometric_mm)
 
 
-def test_compression_work_closed_form() -> None:
+def test_compression_work_closed_form_eq6_table_s2() -> None:
     d = Design.from_type("IOS-4")
     p = preset_params(d)
-    expected = 0.5 * 0.013 * 1.205 * d.l_f_mm * 0.242**2 * d.primary_crease_length_mm
+    expected = 0.5 * 0.013 * d.length_scale_mm() * 0.242**2 * d.primary_crease_length_mm
     assert compression_work_mJ(d, p) == pytest.approx(expected, rel=1e-12)
     assert stiffness_N_per_mm(d, p, 0.1)[0] == pytest.approx(
-        0.013 * d.primary_crease_length_mm / (1.205 * d.l_f_mm), rel=1e-12
+        0.013 * d.primary_crease_length_mm / d.length_scale_mm(), rel=1e-12
     )
 
 

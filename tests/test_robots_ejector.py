@@ -19,7 +19,7 @@ G = 9.80665e-3  # N per g
 def test_eq9_hand_computed_RIOS4_TableS2_S3() -> None:
     d = Design.from_type("RIOS-4")
     s = ejector_spring(d)
-    z0 = 1.205 * 2 * d.side_mm * 8 * 0.385  # Eq. 5, Table S1 lambda, Table S2 z~0
+    z0 = d.stretch_mm(0.385)  # Eq. 5 from the flat state with Table S1 lambda, Table S2 z~0
     assert s.z0_mm == pytest.approx(z0)
     assert s.mass_g == 0.398 and s.mass_source == "Table S3"
     e = eject(s, mu=0.3, projectile_g=0.362)
@@ -31,7 +31,7 @@ def test_eq9_hand_computed_RIOS4_TableS2_S3() -> None:
 def test_stiffness_and_stored_energy_ERRATA_13(name: str) -> None:
     d = Design.from_type(name)
     s = ejector_spring(d)
-    lam_lf = d.lambda_paper * d.l_f_mm  # type: ignore[operator]
+    lam_lf = d.length_scale_mm("paper")
     assert s.stiffness_N_per_mm == pytest.approx(s.k_c_N_per_mm * d.primary_crease_length_mm / lam_lf)
     assert s.stored_energy_mJ == pytest.approx(0.5 * s.stiffness_N_per_mm * s.z0_mm**2)
     # independent: integrate the mechanics force over the compression branch (trapezoid)

@@ -24,8 +24,8 @@ from origami_spring.cli.app import (
 from origami_spring.export.mesh import MESH_FORMATS, write_mesh
 from origami_spring.geometry.folded import fold
 from origami_spring.geometry.records import shape_record
-from origami_spring.mechanics.columns import curve_columns
 from origami_spring.io import atomic_write_text, check_output_path
+from origami_spring.mechanics.columns import curve_columns
 from origami_spring.viz.plots import plot_quantities
 
 

@@ -162,7 +162,10 @@ def _evaluate(fn: Callable[[Any], tuple[Any, ...]], z: FloatArray, order: int, f
         return [[np.asarray(real_part(x), dtype=np.float64)] for x in fn(z)]
     zd = np.maximum(z, floor)
     if order == 1:
-        res = [[np.asarray(x.v, dtype=np.float64), np.asarray(x.d, dtype=np.float64)] for x in fn(Dual(zd, np.ones_like(z)))]
+        res = [
+            [np.asarray(x.v, dtype=np.float64), np.asarray(x.d, dtype=np.float64)]
+            for x in fn(Dual(zd, np.ones_like(z)))
+        ]
     else:
         one, zero = np.ones_like(z), np.zeros_like(z)
         res = [[x.v.v, x.v.d, x.d.d] for x in fn(Dual(Dual(zd, one), Dual(one, zero)))]

@@ -11,11 +11,9 @@ no z~0, k_c, k_F or k_B, so the columns are NaN (written as empty CSV cells) rat
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.geometry.design import Design
-from numpy.typing import ArrayLike
-
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.geometry.records import geometry_columns
 from origami_spring.mechanics.model import force_per_crease_length, stiffness_N_per_mm

@@ -1,10 +1,7 @@
 """The whole folded spring in 3D, and its folding angles, from the kinematics.
 
-Vertex positions (ERRATA, "How the whole spring is assembled"; S15, S18, S21 generalised)::
-
-    H_s     = (r cos(s beta),          r sin(s beta),          s a sin(phi'))
-    L_{t,j} = (r cos(t beta - j alpha), r sin(t beta - j alpha), t a sin(phi') + j a sin(phi))
-
+Vertex positions: the lattice P(s, j) of :mod:`origami_spring.geometry.kernel` (ERRATA, "How the
+whole spring is assembled"), H_s = P(s, 0) and the large-pitch vertex j steps up from H_t = P(t, j).
 Every edge has length a at every z~ (the continuum model's first assumption); the facets are not
 flat (ERRATA 7). All functions broadcast over an array of z~ values; the formulas are those of the
 one generic kernel :mod:`origami_spring.geometry.kernel`, which also gives the exact derivatives.
@@ -19,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.geometry.design import Design
-from origami_spring.geometry.kernel import ANGLE_NAMES, cell_angles, lattice, lattice_point
+from origami_spring.geometry.kernel import ANGLE_NAMES, Lattice, cell_angles, lattice_point
 from origami_spring.geometry.kinematics import Kinematics, check_z, kinematics
 from origami_spring.geometry.numerics import derivatives
 from origami_spring.geometry.topology import Topology, topology
@@ -71,7 +68,7 @@ def fold(design: Design, z: ArrayLike) -> FoldedSpring:
     """
     zz = check_z(z)
     top = topology(design)
-    lat = lattice(design.k, design.side_mm, zz[:, None])
+    lat = Lattice(design.k, design.side_mm, zz[:, None])
     s = np.where(top.vertices_kind == 0, top.vertices_lattice_index, top.vertices_face)
     verts = np.stack(lattice_point(lat, s, top.vertices_step), axis=-1)
     return FoldedSpring(design=design, topology=top, kinematics=kinematics(design, zz), vertices_coords=verts)

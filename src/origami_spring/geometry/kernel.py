@@ -29,7 +29,7 @@ from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_T
 from origami_spring.errors import ConvergenceError
 from origami_spring.geometry.numerics import Dual, derivative_order, real_part
 
-__all__ = ["ANGLE_NAMES", "Lattice", "arc_angles", "cell_angles", "lattice", "lattice_point", "sin_phi_prime"]
+__all__ = ["ANGLE_NAMES", "Lattice", "arc_angles", "cell_angles", "lattice_point", "sin_phi_prime"]
 
 Num = Any  # float/complex ndarray or Dual, one shape throughout a computation
 Vec = tuple[Num, Num, Num]
@@ -101,7 +101,10 @@ def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
 
 
 class Lattice:
-    """The vertex lattice at z~: arc angles, radius (mm), sin(phi') and sin(phi), one number type."""
+    """Vertex lattice of a 2k-gon spring of side ``a`` (mm) at z~ (any number type).
+
+    Holds alpha, beta (rad), the radius r (mm) and sin(phi') in that number type.
+    """
 
     __slots__ = ("a", "alpha", "beta", "k", "r", "sp", "z")
 
@@ -110,11 +113,6 @@ class Lattice:
         self.alpha, self.beta, r_over_a = arc_angles(k, self.z)
         self.r = a * r_over_a
         self.sp = sin_phi_prime(k, self.z)
-
-
-def lattice(k: int, a: float, z: Any) -> Lattice:
-    """:class:`Lattice` of a 2k-gon spring of side ``a`` (mm) at z~ (any number type)."""
-    return Lattice(k, a, z)
 
 
 def _cos_sin(t: Num) -> tuple[Num, Num]:
@@ -198,7 +196,7 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
     * ``omega2_dihedral``: pi minus the angle at w_0 w_k between the half-planes to the centroids of
       the two half-polygons.
     """
-    lat = lattice(k, a, z)
+    lat = Lattice(k, a, z)
     cache: dict[int, Vec] = {}
 
     def w(i: int) -> Vec:

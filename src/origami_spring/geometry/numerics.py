@@ -30,10 +30,10 @@ FloatArray = NDArray[np.float64]
 
 
 class Dual:
-    """A value and its d/dz~, arrays of one shape (float, or complex for second derivatives).
+    """A value and its d/dz~, arrays of one shape (float or complex).
 
     Its parts may themselves be duals (second derivatives). Supports ``+ - * /``, ``**`` with a
-    constant exponent, indexing, and through numpy's
+    constant exponent, and through numpy's
     ``__array_ufunc__`` the ufuncs ``sin, cos, sqrt, arcsin, arctan`` and the four arithmetic ones
     (so ``ndarray * Dual`` works). Anything else raises ``TypeError``.
     """
@@ -43,9 +43,6 @@ class Dual:
     def __init__(self, v: Any, d: Any) -> None:
         self.v = v
         self.d = d
-
-    def __getitem__(self, idx: Any) -> Dual:
-        return Dual(self.v[idx], self.d[idx])
 
     def __add__(self, o: Any) -> Dual:
         if isinstance(o, Dual):
@@ -120,26 +117,11 @@ def _arctan(x: Dual) -> Dual:
     return Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v))
 
 
-_UNARY: dict[Any, Callable[[Dual], Dual]] = {
-    np.sqrt: _sqrt,
-    np.sin: _sin,
-    np.cos: _cos,
-    np.arcsin: _arcsin,
-    np.arctan: _arctan,
-    np.negative: Dual.__neg__,
-}
-_BINARY: dict[Any, Callable[[Dual, Any], Dual]] = {
-    np.add: Dual.__add__,
-    np.subtract: Dual.__sub__,
-    np.multiply: Dual.__mul__,
-    np.true_divide: Dual.__truediv__,
-}
-_REFLECTED: dict[Any, Callable[[Dual, Any], Dual]] = {
-    np.add: Dual.__radd__,
-    np.subtract: Dual.__rsub__,
-    np.multiply: Dual.__rmul__,
-    np.true_divide: Dual.__rtruediv__,
-}
+_UNARY: dict[Any, Callable[[Dual], Dual]] = {np.sqrt: _sqrt, np.sin: _sin, np.cos: _cos, np.arcsin: _arcsin}
+_UNARY.update({np.arctan: _arctan, np.negative: Dual.__neg__})
+_BINARY = {np.add: Dual.__add__, np.subtract: Dual.__sub__, np.multiply: Dual.__mul__, np.true_divide: Dual.__truediv__}
+_REFLECTED = {np.add: Dual.__radd__, np.subtract: Dual.__rsub__, np.multiply: Dual.__rmul__}
+_REFLECTED[np.true_divide] = Dual.__rtruediv__
 
 
 def real_part(x: Any) -> Any:

@@ -1,4 +1,5 @@
-"""Fabrication and picture commands: ``pattern``, ``render``, ``animate`` and ``plot``."""
+"""Fabrication and picture commands: ``mesh``, ``pattern``, ``instructions``, ``inspect``, ``render``, ``animate``,
+``plot``."""
 
 from __future__ import annotations
 
@@ -7,7 +8,16 @@ from pathlib import Path
 
 import typer
 
-from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
+from origami_spring.cli.app import (
+    CELLS_HELP,
+    R0_HELP,
+    SIDE_HELP,
+    TYPE_HELP,
+    app,
+    design_from_options,
+    parse_z,
+    parse_z_range,
+)
 from origami_spring.errors import invalid
 from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
 from origami_spring.export.pdf import PAPER_SIZES_MM
@@ -34,6 +44,58 @@ def _views(text: str) -> list[str]:
     return views
 
 
+def _frames(text: str) -> tuple[float, ...]:
+    """``--frames``: ``Z1,Z2,...`` or ``START:STOP:COUNT``."""
+    if ":" in text:
+        return tuple(parse_z_range(text, "--frames"))
+    parts = [p.strip() for p in text.split(",")]
+    if not all(parts):
+        raise invalid("--frames", text, "Z1,Z2,... or START:STOP:COUNT, e.g. 0.2,0.5,0.8 or 0:0.9:10")
+    return tuple(parse_z(p, "--frames") for p in parts)
+
+
+@app.command()
+def mesh(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1)."),
+    output: Path = typer.Option(
+        ..., "-o", "--output", help="Output file: .obj .stl .glb .gltf .ply (surface); .stl .3mf .glb with --thickness."
+    ),
+    weld: str = typer.Option(
+        "ribbon",
+        "--weld",
+        help="Vertex sharing: ribbon (shared within a ribbon: manifold strips), none (per facet), "
+        "all (shared between ribbons: not manifold).",
+    ),
+    thickness: float | None = typer.Option(
+        None, "--thickness", help="Printable solid: plate thickness, mm (each facet half a closed mitred plate)."
+    ),
+    gap: float | None = typer.Option(None, "--gap", help="With --thickness: clearance at creases, mm (default 0.2)."),
+) -> None:
+    """3D mesh of the folded spring (format from the suffix), or a printable solid with --thickness."""
+    from origami_spring.export.mesh import MESH_FORMATS, check_weld, write_mesh
+    from origami_spring.export.solid import DEFAULT_GAP_MM, SOLID_FORMATS, write_solid
+    from origami_spring.geometry.folded import fold
+
+    design = design_from_options(type_name, r0, side, cells)
+    zz = parse_z(z)
+    check_weld(weld)
+    if thickness is None:
+        if gap is not None:
+            raise invalid("--gap", gap, "only together with --thickness")
+        check_output_path(output, tuple(MESH_FORMATS))
+        write_mesh(fold(design, zz), output, weld=weld)
+    else:
+        if weld != "ribbon":
+            raise invalid("--weld", weld, "ribbon (the default) with --thickness: plates are separate bodies")
+        check_output_path(output, tuple(SOLID_FORMATS))
+        write_solid(fold(design, zz), output, thickness_mm=thickness, gap_mm=DEFAULT_GAP_MM if gap is None else gap)
+    typer.echo(f"wrote {output}", err=True)
+
+
 @app.command()
 def pattern(
     type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
@@ -44,12 +106,20 @@ def pattern(
     paper: str = typer.Option("a4", "--paper", help="PDF paper: a4 or letter (tiled when the pattern is larger)."),
     glue_tab: bool = typer.Option(False, "--glue-tab", help="Add glue tabs on the base polygons (ribbons 1..k-1)."),
     tab_depth: float | None = typer.Option(None, "--tab-depth", help="Glue-tab depth, mm (default 0.4 a; < a/2)."),
-    z: str = typer.Option("0", "--z", help="z~ of the FOLD folded frame and fold angles (0 = folded flat)."),
+    z: str | None = typer.Option(
+        None, "--z", help="FOLD: z~ of the top-level fold angles (default: the free state z~0, Table S2; 0 = flat)."
+    ),
     ribbon: int | None = typer.Option(None, "--ribbon", help="Export only this ribbon (0-based: 0 ... k-1)."),
+    frames: str | None = typer.Option(
+        None, "--frames", help="FOLD: one folded frame per z~: Z1,Z2,... or START:STOP:COUNT (the stretch)."
+    ),
 ) -> None:
     """True-scale crease pattern of every ribbon (SVG, DXF, PDF on A4/Letter, FOLD 1.2)."""
     design = design_from_options(type_name, r0, side, cells)
-    zz = parse_z(z)
+    zz = None if z is None else parse_z(z)
+    frame_z = None if frames is None else _frames(frames)
+    if frame_z is not None and output.suffix.lower() != ".fold":
+        raise invalid("--frames", frames, "only with a .fold output")
     check_output_path(output, tuple(PATTERN_FORMATS))
     if tab_depth is not None and not glue_tab:
         raise invalid("--tab-depth", tab_depth, "only together with --glue-tab")
@@ -62,7 +132,7 @@ def pattern(
             raise invalid("--tab-depth", depth, f"a number of mm in (0, {design.side_mm / 2:.4g}) (below a/2)")
     if ribbon is not None and not 0 <= ribbon < design.ribbons:
         raise invalid("--ribbon", ribbon, f"an integer in [0, {design.ribbons - 1}]")
-    write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon)
+    write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z)
     typer.echo(f"wrote {output}", err=True)
 
 
@@ -129,3 +199,35 @@ def plot(
     check_output_path(output, (".png", ".pdf", ".svg"))
     plot_quantities(designs, quantity, output, z_max=zmax)
     typer.echo(f"wrote {output}", err=True)
+
+
+@app.command()
+def instructions(
+    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
+    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP + " At most 40 here."),
+    output: Path = typer.Option(..., "-o", "--output", help="Output file: guide.pdf or guide.html (self-contained)."),
+    paper: str = typer.Option("a4", "--paper", help="PDF pages and the pattern they refer to: a4 or letter."),
+) -> None:
+    """Step-by-step folding guide (print, score, pre-fold, stack, interleave, glue), a picture per step."""
+    from origami_spring.export.guide import GUIDE_FORMATS, guide_pages, write_guide
+    from origami_spring.export.instructions import folding_guide
+
+    design = design_from_options(type_name, r0, side, cells)
+    check_output_path(output, GUIDE_FORMATS)
+    guide = folding_guide(design, paper.lower())
+    write_guide(design, output, paper=paper.lower())
+    pages = f", {guide_pages(guide)} pages" if output.suffix.lower() == ".pdf" else ""
+    typer.echo(f"wrote {output} ({len(guide.steps)} steps{pages}, about {guide.minutes:.0f} min)", err=True)
+
+
+@app.command()
+def inspect(
+    path: Path = typer.Argument(..., metavar="FILE.fold", help="A FOLD file (written by this toolkit or another)."),
+) -> None:
+    """Read a FOLD file: counts, assignments, frames, the design it came from, what a simulator needs."""
+    from origami_spring.export.fold_reader import read_fold
+
+    summary = read_fold(path)
+    typer.echo("\n".join(summary.lines()))

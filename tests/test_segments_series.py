@@ -8,8 +8,8 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from origami_spring import Design, force_N, kinematics, preset_params, shape_record, stiffness_N_per_mm
-from origami_spring.geometry.records import curve_columns
 from origami_spring.geometry.segments import SegmentSpec, SpringDesign
+from origami_spring.mechanics.columns import curve_columns
 from origami_spring.mechanics.series import kinematic_state, segment_z_at_force, series_equilibrium
 from origami_spring.mechanics.series_records import series_columns, series_record
 

@@ -30,8 +30,6 @@ from origami_spring.cli.segments import (
     spring_from_options,
 )
 from origami_spring.io import atomic_write_text, check_output_path
-from origami_spring.mechanics.columns import curve_columns
-from origami_spring.viz.plots import plot_quantities
 
 
 def _columns_to_csv(cols: dict[str, np.ndarray]) -> str:
@@ -94,6 +92,8 @@ def curve(
     if csv_path is not None:
         check_output_path(csv_path, (".csv",))
     if segments is None and spec is None and force is None:
+        from origami_spring.mechanics.columns import curve_columns
+
         zs = parse_z_range(z)
         text = _columns_to_csv(curve_columns(design_from_options(require_type(type_name), r0, side, cells), zs))
     else:
@@ -105,17 +105,3 @@ def curve(
     else:
         atomic_write_text(csv_path, text)
         typer.echo(f"wrote {csv_path} ({len(zs)} rows)", err=True)
-
-
-@app.command()
-def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder.")) -> None:
-    """Shape curves of IOS-4/6/8 (CSV + plot) into a folder (`make demo` runs `reproduce`)."""
-    from origami_spring.geometry.design import Design
-
-    out.mkdir(parents=True, exist_ok=True)
-    designs = [Design.from_type(n, r0_mm=10.0, cells=8) for n in ("IOS-4", "IOS-6", "IOS-8")]
-    zs = np.linspace(0.0, 0.95, 96)
-    for d in designs:
-        atomic_write_text(out / f"{d.name}_curve.csv", _columns_to_csv(curve_columns(d, zs)))
-    png = plot_quantities(designs, ["radius", "twist", "omega_b"], out / "shape_curves.png")
-    typer.echo(f"demo output: {out.resolve()} (plot: {png.resolve()})")

@@ -235,7 +235,7 @@ class Design:
         """
         k, rigidized = parse_type(name)
         if r0_mm is not None and side_mm is not None:
-            raise invalid("r0/side", (r0_mm, side_mm), "give only one of r0 and side")
+            raise invalid("r0/side", f"r0 {r0_mm} side {side_mm}", "only one of r0 and side")
         if side_mm is None:
             r0 = _number("r0", 10.0 if r0_mm is None else r0_mm, SIZE_RANGE_MM, "mm")
             side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))

@@ -81,9 +81,13 @@ def test_bad_input_is_422_with_the_library_message(http: httpx.Client, params: d
 
 
 def test_a_type_message_is_the_one_the_cli_prints(http: httpx.Client, capsys: pytest.CaptureFixture[str]) -> None:
+    # Each names what its user typed (the query field ``type``, the CLI argument ``TYPE``); the rest is one text.
     assert main(["shape", "IOS-5", "--z", "0.3"]) == 2
     detail = http.get("/api/state", params={"type": "IOS-5"}).json()["detail"]
-    assert capsys.readouterr().err.strip() == f"origami-spring: error: {detail}"
+    assert detail.startswith("invalid type: got 'IOS-5'; allowed: ")
+    assert capsys.readouterr().err.strip() == "origami-spring: error: " + detail.replace(
+        "invalid type:", "invalid TYPE:"
+    )
 
 
 @pytest.mark.parametrize("fmt", ["svg", "dxf", "pdf", "fold", "glb", "stl", "csv"])

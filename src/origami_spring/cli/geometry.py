@@ -29,7 +29,6 @@ from origami_spring.cli.segments import (
     shape_for_options,
     spring_from_options,
 )
-from origami_spring.geometry.records import curve_columns
 from origami_spring.io import atomic_write_text, check_output_path
 
 
@@ -93,6 +92,8 @@ def curve(
     if csv_path is not None:
         check_output_path(csv_path, (".csv",))
     if segments is None and spec is None and force is None:
+        from origami_spring.mechanics.columns import curve_columns
+
         zs = parse_z_range(z)
         text = _columns_to_csv(curve_columns(design_from_options(require_type(type_name), r0, side, cells), zs))
     else:

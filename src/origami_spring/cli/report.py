@@ -68,9 +68,8 @@ def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output fol
 
     from origami_spring.cli.geometry import _columns_to_csv as columns_to_csv
     from origami_spring.geometry.design import Design
-    from origami_spring.geometry.records import curve_columns
     from origami_spring.io import atomic_write_text
-    from origami_spring.mechanics import columns  # noqa: F401  the force columns of the curve CSV
+    from origami_spring.mechanics.columns import curve_columns
     from origami_spring.viz.plots import plot_quantities
 
     out.mkdir(parents=True, exist_ok=True)

@@ -80,3 +80,18 @@ def test_pareto_mask_against_brute_force() -> None:
         s = v * np.array([1 if x == "min" else -1 for x in senses])
         brute = np.array([not np.any(np.all(s <= s[i], axis=1) & np.any(s < s[i], axis=1)) for i in range(len(s))])
         assert np.array_equal(pareto_mask(v, senses), brute)
+
+
+def test_chunked_kernels_give_the_same_bits(monkeypatch: pytest.MonkeyPatch) -> None:
+    from origami_spring.sweep.evaluate_model import CHUNK_ROWS, mechanics_for, model_rows
+
+    rng = np.random.default_rng(3)
+    m = 2 * CHUNK_ROWS + 17
+    side, cells, z = rng.uniform(3, 30, m), rng.integers(1, 10, m), rng.uniform(0.02, 0.95, m)
+    mech = mechanics_for("RIOS-6", None)
+    monkeypatch.delenv("MALLOC_TRIM_THRESHOLD_", raising=False)
+    whole = model_rows("RIOS-6", mech, side, cells, z, "paper")
+    monkeypatch.setenv("MALLOC_TRIM_THRESHOLD_", "65536")  # as on a Dask nanny's worker: chunked
+    chunked = model_rows("RIOS-6", mech, side, cells, z, "paper")
+    assert whole.keys() == chunked.keys()
+    assert all(np.array_equal(whole[k], chunked[k], equal_nan=True) for k in whole)

@@ -20,6 +20,7 @@ to its own size. The scalings follow from the equations, with ``s = n a`` (mm) o
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,11 +45,12 @@ Arrays = dict[str, np.ndarray]
 OUTCOMES: tuple[str, ...] = ("ok", "out_of_range", "no_mechanics")
 OK, OUT_OF_RANGE, NO_MECHANICS = 0, 1, 2
 
-#: Rows evaluated per call of the kernels. The mechanics kernel makes ~100 temporary arrays per call;
-#: at 8192 rows each is 64 KiB, below glibc's 128 KiB mmap threshold and cache-resident. Whole 50 000-row
-#: batches were 2.5x slower in-process and 7x slower on Dask workers, whose ``MALLOC_TRIM_THRESHOLD_``
-#: (set by the nanny) makes every larger temporary a fresh mmap; measured 2048-50 000 rows,
-#: benchmarks/bench_sweep.py.
+#: Rows evaluated per call of the kernels in a process started with ``MALLOC_TRIM_THRESHOLD_`` set (as
+#: Dask's nanny sets it for its workers): glibc then serves every allocation above 128 KiB by a fresh
+#: mmap, so each of the kernels' temporaries of a 50 000-row batch is page-faulted anew; in 8192-row
+#: chunks each is 64 KiB. Measured on one batch of all outputs (benchmarks/bench_sweep.py batches):
+#: on such a worker 0.19-0.28 s chunked against 0.27-0.64 s whole; in a process without the variable
+#: whole batches are faster (0.10-0.13 s against 0.16-0.20 s chunked), so they are not chunked.
 CHUNK_ROWS: int = 8192
 #: Outputs that need the force model (the rest are geometry).
 _FORCE_OUTPUTS = frozenset({"twist_from_free_rad", "stretch_mm", "force_N", "stiffness_N_per_mm", "energy_mJ"})
@@ -122,11 +124,11 @@ def model_rows(
     Columns radius_mm, diameter_mm, twist_rad, length_mm (mm; twist rad), mass_g (g), and
     twist_from_free_rad, stretch_mm, force_N (N), stiffness_N_per_mm, energy_mJ (mJ from the free
     state z~0) — NaN where the mechanics constants are unknown; only ``outputs`` when given.
-    Evaluated in chunks of :data:`CHUNK_ROWS` rows (the values do not depend on the chunking).
+    Evaluated in chunks of :data:`CHUNK_ROWS` rows where that is faster (the values do not depend on it).
     """
     m = int(np.shape(z)[0])
     wanted = frozenset(MODEL_OUTPUTS) if outputs is None else outputs
-    if m <= CHUNK_ROWS:
+    if m <= CHUNK_ROWS or not os.environ.get("MALLOC_TRIM_THRESHOLD_"):
         return _model_chunk(type_name, mech, side_mm, cells, z, description, material, wanted)
     parts = [
         _model_chunk(

@@ -98,7 +98,7 @@ def mesh(
         if thickness is not None or gap is not None:
             raise invalid("--thickness", thickness, "none with --segments/--spec/--force (uniform springs only)")
         state = state_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
-        check_output_path(output, tuple(MESH_FORMATS))
+        check_output_path(output, tuple(MESH_FORMATS), inputs=(spec,))
         write_mesh(fold_segments(state.spring, state.z).folded(), output, weld=weld)
         typer.echo(f"wrote {output}", err=True)
         return
@@ -107,12 +107,12 @@ def mesh(
     if thickness is None:
         if gap is not None:
             raise invalid("--gap", gap, "only together with --thickness")
-        check_output_path(output, tuple(MESH_FORMATS))
+        check_output_path(output, tuple(MESH_FORMATS), inputs=(spec,))
         write_mesh(fold(design, zz), output, weld=weld)
     else:
         if weld != "ribbon":
             raise invalid("--weld", weld, "ribbon (the default) with --thickness: plates are separate bodies")
-        check_output_path(output, tuple(SOLID_FORMATS))
+        check_output_path(output, tuple(SOLID_FORMATS), inputs=(spec,))
         write_solid(fold(design, zz), output, thickness_mm=thickness, gap_mm=DEFAULT_GAP_MM if gap is None else gap)
     typer.echo(f"wrote {output}", err=True)
 
@@ -176,14 +176,14 @@ def render(
         from origami_spring.viz.segmented import render_segments_png
 
         state = state_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
-        check_output_path(output, (".png",))
+        check_output_path(output, (".png",), inputs=(spec,))
         render_segments_png(state, output, views=_views(views), size_px=_size(size))
         typer.echo(f"wrote {output}", err=True)
         return
     design = design_from_options(require_type(type_name), r0, side, cells)
     z = z if z is not None else ""
     zz = parse_z(z)
-    check_output_path(output, (".png",))
+    check_output_path(output, (".png",), inputs=(spec,))
     render_png(design, zz, output, views=_views(views), size_px=_size(size))
     typer.echo(f"wrote {output}", err=True)
 
@@ -209,7 +209,7 @@ def animate(
         from origami_spring.viz.segmented import write_segments_animation
 
         spring = spring_from_options(type_name, r0, side, cells, segments, spec)
-        check_output_path(output, (".gif",))
+        check_output_path(output, (".gif",), inputs=(spec,))
         write_segments_animation(
             spring, parse_z(to, "--to"), output, frames=frames, fps=fps, bounce=not no_return,
             views=_views(views), size_px=_size(size),
@@ -218,7 +218,7 @@ def animate(
         return
     design = design_from_options(require_type(type_name), r0, side, cells)
     zz = parse_z(to, "--to")
-    check_output_path(output, ANIMATION_FORMATS)
+    check_output_path(output, ANIMATION_FORMATS, inputs=(spec,))
     write_animation(
         design, zz, output, frames=frames, fps=fps, bounce=not no_return, views=_views(views), size_px=_size(size)
     )

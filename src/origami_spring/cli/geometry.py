@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import sys
 from pathlib import Path
 
@@ -30,7 +29,7 @@ from origami_spring.cli.segments import (
     spring_from_options,
 )
 from origami_spring.geometry.records import curve_columns
-from origami_spring.io import atomic_write_text, check_output_path
+from origami_spring.io import atomic_write_text, check_output_path, json_text
 
 
 def _columns_to_csv(cols: dict[str, np.ndarray]) -> str:
@@ -58,14 +57,14 @@ def shape(
     """Shape of the folded spring at one extension ratio (radius, angles, twist, length)."""
     rec = shape_for_options(type_name, r0, side, cells, z, force, segments, spec)
     if as_json:
-        typer.echo(json.dumps(rec, indent=2, allow_nan=False))
+        typer.echo(json_text(rec))
         return
     width = max(len(k) for k in rec)
     for key, value in rec.items():
         if isinstance(value, dict):
             text = "  ".join(f"{k}={_fmt(v)}" for k, v in value.items())
         elif isinstance(value, list):  # segments: one compact JSON object each
-            text = "; ".join(json.dumps(v, allow_nan=False) for v in value)
+            text = "; ".join(json_text(v, indent=None) for v in value)
         else:
             text = _fmt(value)
         typer.echo(f"{key:<{width}}  {text}")
@@ -91,7 +90,7 @@ def curve(
 ) -> None:
     """Every quantity over a range of z~ as CSV (twist and length in both descriptions)."""
     if csv_path is not None:
-        check_output_path(csv_path, (".csv",))
+        check_output_path(csv_path, (".csv",), name="--csv", inputs=(spec,))
     if segments is None and spec is None and force is None:
         zs = parse_z_range(z)
         text = _columns_to_csv(curve_columns(design_from_options(require_type(type_name), r0, side, cells), zs))

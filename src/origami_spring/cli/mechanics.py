@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import typer
@@ -10,6 +9,7 @@ import typer
 from origami_spring.cli.app import R0, TYPE_HELP, Cells, Json, Side, TypeName, app, design_from_options, parse_z_range
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
+from origami_spring.io import json_text
 
 __all__ = ["fit", "force", "params"]
 
@@ -47,7 +47,7 @@ def params(
     design = Design.from_type(type_name)
     rec = params_record(design, params_for(design, z0=z0, k_c=k_c, k_F=k_f, k_B=k_b, angles=angles))
     if as_json:
-        typer.echo(json.dumps(rec, indent=2, allow_nan=False))
+        typer.echo(json_text(rec))
         return
     for key, value in rec.items():
         text = "  ".join(f"{k}={_fmt(v)}" for k, v in value.items()) if isinstance(value, dict) else _fmt(value)
@@ -77,7 +77,7 @@ def force(
     p = params_for(design, z0=z0, k_c=k_c, k_F=k_f, k_B=k_b, angles=angles)
     rows = force_records(design, p, parse_z_range(z), description)
     if as_json:
-        typer.echo(json.dumps(rows[0] if len(rows) == 1 else rows, indent=2, allow_nan=False))
+        typer.echo(json_text(rows[0] if len(rows) == 1 else rows))
         return
     typer.echo(f"{design.name}  z0={p.z0:.4g}  ({p.source}; {description} description)")
     typer.echo(f"{'z':>8} {'region':>11} {'force_N':>12} {'F~ N/mm':>12} {'dF/dz N/mm':>12} {'energy_mJ':>11}")
@@ -133,7 +133,7 @@ def fit(
         plot_fit(res, design, plot)
         typer.echo(f"wrote {plot}", err=True)
     if as_json:
-        typer.echo(json.dumps(rec, indent=2, allow_nan=False))
+        typer.echo(json_text(rec))
         return
     for key in ("z0", "k_c_N_per_mm", "k_F_N_per_rad", "k_B_N_per_rad", "xi_F", "xi_B"):
         se = rec["stderr"].get(key)

@@ -13,7 +13,12 @@ __all__ = ["demo", "reproduce_cmd"]
 
 @app.command("reproduce")
 def reproduce_cmd(
-    out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder (created if missing)."),
+    out: Path = typer.Option(
+        Path("demo-output"),
+        "--out",
+        help="Output folder: new, empty, or one written by origami-spring before (else --force).",
+    ),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty folder origami-spring did not write."),
     cycles: int = typer.Option(5, "--crawl-cycles", help="Crawler cycles shown in Fig. 5b (>= 1)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display; print only the path of index.html."),
     solver: bool = typer.Option(
@@ -28,7 +33,7 @@ def reproduce_cmd(
 
     console = Console(stderr=True)
     if quiet:
-        result = reproduce(out, crawl_cycles=cycles, solver=solver)
+        result = reproduce(out, crawl_cycles=cycles, solver=solver, force=force)
     else:
         with Progress(
             TextColumn("[bold]reproduce[/bold]"),
@@ -51,7 +56,7 @@ def reproduce_cmd(
                 seen.append(name)
                 bar.update(task, description=name)
 
-            result = reproduce(out, progress=progress, crawl_cycles=cycles, solver=solver)
+            result = reproduce(out, progress=progress, crawl_cycles=cycles, solver=solver, force=force)
             bar.update(task, completed=len(STEPS), description="done")
         for name, status in result.optional.items():
             console.print(f"{name}: {status}")
@@ -62,18 +67,23 @@ def reproduce_cmd(
 
 
 @app.command()
-def demo(out: Path = typer.Option(Path("demo-output"), "--out", help="Output folder.")) -> None:
+def demo(
+    out: Path = typer.Option(
+        Path("demo-output"), "--out", help="Output folder: new, empty, or one written by origami-spring before."
+    ),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty folder origami-spring did not write."),
+) -> None:
     """Shape curves of IOS-4/6/8 (CSV + plot) into a folder (`make demo` runs `reproduce`)."""
     import numpy as np
 
     from origami_spring.cli.geometry import _columns_to_csv as columns_to_csv
     from origami_spring.geometry.design import Design
     from origami_spring.geometry.records import curve_columns
-    from origami_spring.io import atomic_write_text
+    from origami_spring.io import atomic_write_text, prepare_output_folder
     from origami_spring.mechanics import columns  # noqa: F401  the force columns of the curve CSV
     from origami_spring.viz.plots import plot_quantities
 
-    out.mkdir(parents=True, exist_ok=True)
+    out = prepare_output_folder(out, force=force)
     designs = [Design.from_type(n, r0_mm=10.0, cells=8) for n in ("IOS-4", "IOS-6", "IOS-8")]
     zs = np.linspace(0.0, 0.95, 96)
     for d in designs:

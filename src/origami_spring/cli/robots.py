@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -23,7 +22,7 @@ from origami_spring.cli.app import (
 )
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design, check_description
-from origami_spring.io import check_output_path
+from origami_spring.io import check_output_path, json_text
 
 if TYPE_CHECKING:
     from origami_spring.mechanics import MechanicsParams
@@ -107,7 +106,7 @@ def eject_cmd(
         ranking = ejection_ranking(projectile_g=projectile_g, mu=mu, efficiency=efficiency, description=desc)
         if as_json:
             out = {v: [e.to_record() for e in ranking[v]] for v in ranking}
-            typer.echo(json.dumps({"ranking": out, "mu": mu, "projectile_g": projectile_g}, indent=2))
+            typer.echo(json_text({"ranking": out, "mu": mu, "projectile_g": projectile_g}))
             return
         for v, title in (("eq9", "Eq. 9 as printed"), ("energy", "energy balance (ERRATA 13)")):
             typer.echo(f"ranking by {title}:")
@@ -134,7 +133,7 @@ def eject_cmd(
         es = ejector_spring(design, params=params, description=desc, mass_g=spring_mass_g)
     e = eject(es, projectile_g=projectile_g, mu=mu, efficiency=efficiency)
     if as_json:
-        typer.echo(json.dumps(e.to_record(), indent=2))
+        typer.echo(json_text(e.to_record()))
         return
     typer.echo(_eject_line(e))
     typer.echo(f"  eq9:    x_ej = {e.x_eq9_mm:.1f} mm  (mu for x/z0 = 3: {e.mu_for_ratio_eq9:.3g})")
@@ -198,7 +197,7 @@ def crawl_cmd(
         plot_crawl([res], plot)
         rec["plot"] = str(plot)
     if as_json:
-        typer.echo(json.dumps(rec, indent=2))
+        typer.echo(json_text(rec))
         return
     typer.echo(f"{design.name}: z0 = {res.z0_mm:.2f} mm, stretched {res.stretched_length_mm:.2f} mm, rho = {rho:.4g}")
     for i in range(cycles + 1):
@@ -261,7 +260,7 @@ def transform_cmd(
         )
         rec["plot"] = str(plot)
     if as_json:
-        typer.echo(json.dumps(rec, indent=2))
+        typer.echo(json_text(rec))
         return
     typer.echo(f"transformer: 2 x IOS-4, a = {design.side_mm:.4g} mm, n = {cells}; z = {m.lambda_lf_mm:.2f} z~ mm")
     for i in range(m.z.size):

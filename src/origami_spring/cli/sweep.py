@@ -14,7 +14,7 @@ import typer
 
 from origami_spring.cli.app import app
 from origami_spring.errors import invalid
-from origami_spring.io import atomic_write_text
+from origami_spring.io import atomic_write_text, json_text
 
 #: Largest --workers of the embedded LocalCluster.
 MAX_WORKERS = 256
@@ -193,7 +193,7 @@ def design(
     if verify and res.best is not None:
         out["verify"] = run_verify([res.best, *[p for p in res.pareto if p is not res.best]])
     if as_json:
-        typer.echo(json.dumps(out, indent=2, allow_nan=False))
+        typer.echo(json_text(out))
         return
     if not res.feasible:
         typer.echo(f"infeasible: {res.reason}")

@@ -14,6 +14,7 @@ Run it with :func:`reproduce`; ``progress`` is called with the name of each step
 from __future__ import annotations
 
 import json
+import os
 import platform
 import time
 from collections.abc import Callable
@@ -26,7 +27,7 @@ import numpy as np
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design
-from origami_spring.io import atomic_write_text
+from origami_spring.io import atomic_write_text, prepare_output_folder
 from origami_spring.mechanics import preset_params
 from origami_spring.report import figures as figs
 from origami_spring.report.errata import errata_table
@@ -179,24 +180,28 @@ def reproduce(
     crawl_cycles: int = 5,
     solver: bool = False,
     solver_types: tuple[str, ...] = PAPER_TYPES,
+    force: bool = False,
 ) -> ReproduceResult:
     """Regenerate the paper's tables and figures into ``out`` (created if missing).
 
     Parameters
     ----------
-    out : folder path; existing files of the same names are replaced atomically.
+    out : folder path: a new or empty folder, or one this toolkit wrote before (it holds its marker
+        file); its files of the same names are replaced atomically. Any other non-empty folder
+        needs ``force=True`` (so a report never silently replaces someone's ``index.html``).
     progress : called with each step name from :data:`STEPS` before it runs, and with detail
         messages (not in :data:`STEPS`, e.g. ``"solver IOS-4"``) inside long steps.
     crawl_cycles : crawler cycles shown (Fig. 5b), >= 1.
     solver : run the structural solver for ``solver_types`` (about 30 s for the six paper types);
         otherwise its part says "not run".
+    force : write into a non-empty folder this toolkit did not write.
     """
     t_start = time.perf_counter()
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise invalid("out", str(out), "a folder path (it exists and is a file)")
+    if not isinstance(out, (str, os.PathLike)):
+        raise invalid("out", out, "a folder path")
     if isinstance(crawl_cycles, bool) or not isinstance(crawl_cycles, int) or not 1 <= crawl_cycles <= MAX_CYCLES:
         raise invalid("crawl_cycles", crawl_cycles, f"an integer in [1, {MAX_CYCLES}]")  # before any mkdir
+    out = prepare_output_folder(out, force=force, name="out")
     fig_dir, tab_dir = out / "figures", out / "tables"
     fig_dir.mkdir(parents=True, exist_ok=True)
     tab_dir.mkdir(parents=True, exist_ok=True)

@@ -8,7 +8,9 @@ prints ``invalid --cells: ...``. This module and the command modules import only
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Callable, Iterator
 from typing import Annotated
 
 import typer
@@ -32,6 +34,7 @@ __all__ = [
     "cli_message",
     "parse_z",
     "parse_z_range",
+    "progress_bar",
 ]
 
 EXIT_BAD_INPUT = 2
@@ -121,6 +124,23 @@ def cli_message(exc: InvalidParameterError) -> str:
     return f"invalid {flag}: got {exc.value!r}; allowed: {exc.allowed}"
 
 
+@contextlib.contextmanager
+def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
+    """A rich progress bar on stderr for work that takes more than a few seconds; yields
+    ``update(done, total)`` (the bar disappears when the work ends)."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    columns = (TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+        task = bar.add_task(label, total=None)
+
+        def update(done: int, total: int) -> None:
+            bar.update(task, completed=done, total=total)
+
+        yield update
+
+
 def check_size_options(r0: float | None, side: float | None, cells: int) -> None:
     """The shared size options without a type (segment specs): the ranges of :class:`Design`, library names."""
     lo, hi = SIZE_RANGE_MM
@@ -138,7 +158,8 @@ def design_from_options(type_name: str, r0: float | None, side: float | None, ce
     return Design.from_type(type_name, r0_mm=r0, side_mm=side, cells=cells)
 
 
-#: Largest COUNT of a START:STOP:COUNT range of z~ (a list of that many floats, ~1 MB).
+#: Largest COUNT of a START:STOP:COUNT range of z~: ``force`` evaluates 10^5 points in one array
+#: operation (~0.3 s) and prints them in ~2 s (benchmarks/bench_limits.py).
 MAX_Z_COUNT = 100_000
 
 
@@ -153,6 +174,8 @@ def parse_z(text: str, name: str = "z") -> float:
 
 def parse_z_range(text: str, name: str = "z") -> list[float]:
     """``START:STOP:COUNT`` (inclusive, COUNT >= 1) or a single number."""
+    import numpy as np
+
     parts = text.split(":")
     if len(parts) == 1:
         return [parse_z(text, name)]
@@ -167,4 +190,4 @@ def parse_z_range(text: str, name: str = "z") -> list[float]:
         raise invalid(name, text, f"START:STOP:COUNT with COUNT in [1, {MAX_Z_COUNT}]")
     if count == 1:
         return [start]
-    return [start + (stop - start) * i / (count - 1) for i in range(count)]
+    return [float(v) for v in np.linspace(start, stop, count)]  # inclusive, exact ends

@@ -17,6 +17,7 @@ from origami_spring.cli.app import (
     design_from_options,
     parse_z,
     parse_z_range,
+    progress_bar,
 )
 from origami_spring.cli.segments import (
     FORCE_HELP,
@@ -28,9 +29,9 @@ from origami_spring.cli.segments import (
 )
 from origami_spring.errors import invalid
 from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
-from origami_spring.export.pdf import PAPER_SIZES_MM
+from origami_spring.export.pdf import MAX_PDF_PAGES, PAPER_SIZES_MM
 from origami_spring.io import check_output_path
-from origami_spring.viz.animate import ANIMATION_FORMATS, write_animation
+from origami_spring.viz.animate import ANIMATION_FORMATS, MAX_FRAMES, write_animation
 from origami_spring.viz.plots import QUANTITIES, plot_quantities
 from origami_spring.viz.render import VIEWS, render_png
 
@@ -123,7 +124,12 @@ def pattern(
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    output: Path = typer.Option(..., "-o", "--output", help="Output file: " + ", ".join(PATTERN_FORMATS)),
+    output: Path = typer.Option(
+        ...,
+        "-o",
+        "--output",
+        help="Output file: " + ", ".join(PATTERN_FORMATS) + f" (a PDF has at most {MAX_PDF_PAGES} pages, ~1.5 s each).",
+    ),
     paper: str = typer.Option("a4", "--paper", help="PDF paper: a4 or letter (tiled when the pattern is larger)."),
     glue_tab: bool = typer.Option(False, "--glue-tab", help="Add glue tabs on the base polygons (ribbons 1..k-1)."),
     tab_depth: float | None = typer.Option(None, "--tab-depth", help="Glue-tab depth, mm (default 0.4 a; < a/2)."),
@@ -153,7 +159,10 @@ def pattern(
             raise invalid("--tab-depth", depth, f"a number of mm in (0, {design.side_mm / 2:.4g}) (below a/2)")
     if ribbon is not None and not 0 <= ribbon < design.ribbons:
         raise invalid("--ribbon", ribbon, f"an integer in [0, {design.ribbons - 1}]")
-    write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z)
+    with progress_bar("pattern pages") as update:
+        write_pattern(
+            design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z, progress=update
+        )
     typer.echo(f"wrote {output}", err=True)
 
 
@@ -196,7 +205,11 @@ def animate(
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
     to: str = typer.Option(..., "--to", help="Final extension ratio z~ in [0, 1) (the stretch starts at 0)."),
     output: Path = typer.Option(..., "-o", "--output", help="Output file: .gif, or .mp4 when ffmpeg is installed."),
-    frames: int = typer.Option(30, "--frames", help="Frames from z~ = 0 to --to (2 ... 1000)."),
+    frames: int = typer.Option(
+        30,
+        "--frames",
+        help=f"Frames from z~ = 0 to --to (2 ... {MAX_FRAMES}; ~0.2 s each at 960x540, streamed to the file).",
+    ),
     fps: float = typer.Option(15.0, "--fps", help="Frames per second, 0.5 ... 60."),
     no_return: bool = typer.Option(False, "--no-return", help="Stop at --to instead of returning to 0."),
     views: str = typer.Option("iso,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
@@ -210,18 +223,21 @@ def animate(
 
         spring = spring_from_options(type_name, r0, side, cells, segments, spec)
         check_output_path(output, (".gif",), inputs=(spec,))
-        write_segments_animation(
-            spring, parse_z(to, "--to"), output, frames=frames, fps=fps, bounce=not no_return,
-            views=_views(views), size_px=_size(size),
-        )  # fmt: skip
+        with progress_bar("animate frames") as update:
+            write_segments_animation(
+                spring, parse_z(to, "--to"), output, frames=frames, fps=fps, bounce=not no_return,
+                views=_views(views), size_px=_size(size), progress=update,
+            )  # fmt: skip
         typer.echo(f"wrote {output}", err=True)
         return
     design = design_from_options(require_type(type_name), r0, side, cells)
     zz = parse_z(to, "--to")
     check_output_path(output, ANIMATION_FORMATS, inputs=(spec,))
-    write_animation(
-        design, zz, output, frames=frames, fps=fps, bounce=not no_return, views=_views(views), size_px=_size(size)
-    )
+    with progress_bar("animate frames") as update:
+        write_animation(
+            design, zz, output, frames=frames, fps=fps, bounce=not no_return, views=_views(views),
+            size_px=_size(size), progress=update,
+        )  # fmt: skip
     typer.echo(f"wrote {output}", err=True)
 
 

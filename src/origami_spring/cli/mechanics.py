@@ -6,7 +6,18 @@ from pathlib import Path
 
 import typer
 
-from origami_spring.cli.app import R0, TYPE_HELP, Cells, Json, Side, TypeName, app, design_from_options, parse_z_range
+from origami_spring.cli.app import (
+    MAX_Z_COUNT,
+    R0,
+    TYPE_HELP,
+    Cells,
+    Json,
+    Side,
+    TypeName,
+    app,
+    design_from_options,
+    parse_z_range,
+)
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.io import json_text
@@ -57,7 +68,11 @@ def params(
 @app.command()
 def force(
     type_name: TypeName,
-    z: str = typer.Option(..., "--z", help="Extension ratio z~ in [0, 1), or START:STOP:COUNT."),
+    z: str = typer.Option(
+        ...,
+        "--z",
+        help=f"Extension ratio z~ in [0, 1), or START:STOP:COUNT (COUNT 1 ... {MAX_Z_COUNT}, ~2 s at the limit).",
+    ),
     r0: R0 = None,
     side: Side = None,
     cells: Cells = 8,
@@ -77,7 +92,8 @@ def force(
     p = params_for(design, z0=z0, k_c=k_c, k_F=k_f, k_B=k_b, angles=angles)
     rows = force_records(design, p, parse_z_range(z), description)
     if as_json:
-        typer.echo(json_text(rows[0] if len(rows) == 1 else rows))
+        # long lists print compact (the indenting encoder is ~10x slower than the C one)
+        typer.echo(json_text(rows[0] if len(rows) == 1 else rows, indent=2 if len(rows) <= 1000 else None))
         return
     typer.echo(f"{design.name}  z0={p.z0:.4g}  ({p.source}; {description} description)")
     typer.echo(f"{'z':>8} {'region':>11} {'force_N':>12} {'F~ N/mm':>12} {'dF/dz N/mm':>12} {'energy_mJ':>11}")

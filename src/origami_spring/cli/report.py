@@ -19,7 +19,7 @@ def reproduce_cmd(
         help="Output folder: new, empty, or one written by origami-spring before (else --force).",
     ),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty folder origami-spring did not write."),
-    cycles: int = typer.Option(5, "--crawl-cycles", help="Crawler cycles shown in Fig. 5b (>= 1)."),
+    cycles: int = typer.Option(5, "--crawl-cycles", help="Crawler cycles shown in Fig. 5b (1 ... 100000)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display; print only the path of index.html."),
     solver: bool = typer.Option(
         True, "--solver/--no-solver", help="Include the structural solver's results (~30 s for the six paper types)."

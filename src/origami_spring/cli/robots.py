@@ -23,6 +23,7 @@ from origami_spring.cli.app import (
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design, check_description
 from origami_spring.io import check_output_path, json_text
+from origami_spring.robots.crawler import MAX_CYCLES
 
 if TYPE_CHECKING:
     from origami_spring.mechanics import MechanicsParams
@@ -146,7 +147,9 @@ def crawl_cmd(
     r0: R0 = None,
     side: Side = None,
     cells: Cells = 8,
-    cycles: int = typer.Option(5, "--cycles", help="Number of crawl cycles N >= 1."),
+    cycles: int = typer.Option(
+        5, "--cycles", help=f"Number of crawl cycles N, 1 ... {MAX_CYCLES} (~2 s at the limit)."
+    ),
     target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio z~ reached by each stretch, in (z~0, 1)."),
     z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
     recovery_ratio: float = typer.Option(1.0, "--recovery-ratio", help="Recovery ratio rho in [0, 1]."),
@@ -200,8 +203,8 @@ def crawl_cmd(
         typer.echo(json_text(rec))
         return
     typer.echo(f"{design.name}: z0 = {res.z0_mm:.2f} mm, stretched {res.stretched_length_mm:.2f} mm, rho = {rho:.4g}")
+    u = res.u_over_z0  # a property computing three arrays: once, not per printed line
     for i in range(cycles + 1):
-        u = res.u_over_z0
         e = "" if res.energy_per_cycle_mJ is None or i == 0 else f"  energy {res.energy_per_cycle_mJ[i - 1]:.3f} mJ"
         typer.echo(
             f"  cycle {i}: head {u['head'][i]:7.3f}  tail {u['tail'][i]:7.3f}  centre {u['centre'][i]:7.3f} (u/z0){e}"

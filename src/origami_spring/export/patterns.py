@@ -8,7 +8,7 @@ FOLD 1.2 (:mod:`origami_spring.export.fold`). All writers are atomic.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from origami_spring.errors import invalid
@@ -52,6 +52,7 @@ class PatternOptions:
         ``frames`` is None); None = the free state z~0 of Table S2 (FOLD only).
     frames : z~ of each ``foldedForm`` frame (FOLD only), or None for one frame at ``z``.
     ribbon : one ribbon (0-based) instead of all.
+    progress : ``progress(done, total)`` after each PDF page (PDF only).
     """
 
     paper: str = "a4"
@@ -59,6 +60,7 @@ class PatternOptions:
     z: float | None = None
     ribbon: int | None = None
     frames: tuple[float, ...] | None = None
+    progress: Callable[[int, int], None] | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.paper, str) or self.paper.lower() not in PAPER_SIZES_MM:
@@ -83,7 +85,7 @@ def _dxf(design: Design, path: Path, options: PatternOptions) -> Path:
 
 
 def _pdf(design: Design, path: Path, options: PatternOptions) -> Path:
-    return write_sheet_pdf(build_sheet(design, options), path, options.paper.lower())
+    return write_sheet_pdf(build_sheet(design, options), path, options.paper.lower(), progress=options.progress)
 
 
 def _fold(design: Design, path: Path, options: PatternOptions) -> Path:
@@ -110,6 +112,7 @@ def write_pattern(
     z: float | None = None,
     ribbon: int | None = None,
     frames: tuple[float, ...] | None = None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
     """Write the crease pattern of ``design`` to ``path``; the suffix picks the format.
 
@@ -122,7 +125,8 @@ def write_pattern(
     z : z~ in [0, 1) of the FOLD top-level fold angles; None = the free state z~0 (Table S2)
     ribbon : export one ribbon (0-based) instead of all
     frames : z~ of each FOLD ``foldedForm`` frame (the stretch), or None for one at ``z``
+    progress : ``progress(done, total)`` after each PDF page (a PDF has at most ``MAX_PDF_PAGES``)
     """
     p = check_output_path(path, tuple(PATTERN_FORMATS))
-    options = PatternOptions(paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon, frames=frames)
+    options = PatternOptions(paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon, frames=frames, progress=progress)
     return PATTERN_FORMATS[p.suffix.lower()](design, p, options)

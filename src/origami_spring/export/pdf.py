@@ -13,6 +13,7 @@ wins. Every page carries its number, a 10 mm check bar and "print at 100 %".
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -30,6 +31,7 @@ if TYPE_CHECKING:  # matplotlib loads when a PDF is written
 
 __all__ = [
     "MARGIN_MM",
+    "MAX_PDF_PAGES",
     "PAPER_SIZES_MM",
     "STRIP_GAP_MM",
     "TILE_OVERLAP_MM",
@@ -45,6 +47,10 @@ PAPER_SIZES_MM: dict[str, tuple[float, float]] = {"a4": (210.0, 297.0), "letter"
 MARGIN_MM = 10.0
 #: Band at the bottom of the printable area for the page caption and the check bar, mm.
 CAPTION_MM = 9.0
+#: Most pages of one PDF: a page costs about 1.5 s (IOS-4 with n = 200 cells fills 8 A4 pages in ~12 s,
+#: benchmarks/bench_limits.py); larger sheets belong in SVG or DXF (seconds for 10 000 cells).
+MAX_PDF_PAGES = 8
+
 #: Overlap between neighbouring tiles, mm.
 TILE_OVERLAP_MM = 12.0
 _MM_PER_INCH = 25.4
@@ -176,15 +182,31 @@ def _dashes(code: int) -> tuple[float, tuple[float, ...]] | str:
     return (0.0, tuple(d * _PT_PER_MM / _LINE_PT for d in dash))  # matplotlib dashes scale with line width
 
 
-def _draw_sheet(ax: Axes, sheet: PatternSheet, marks: np.ndarray) -> None:
+def _in_window(points: np.ndarray, window: tuple[float, float, float, float], pad: float = 1.0) -> bool:
+    """True when the bounding box of ``points`` (.., 2) mm meets ``window`` (x0, y0, x1, y1) mm."""
+    lo, hi = points.reshape(-1, 2).min(axis=0), points.reshape(-1, 2).max(axis=0)
+    x0, y0, x1, y1 = window
+    return bool(lo[0] <= x1 + pad and hi[0] >= x0 - pad and lo[1] <= y1 + pad and hi[1] >= y0 - pad)
+
+
+def _draw_sheet(ax: Axes, sheet: PatternSheet, marks: np.ndarray, window: tuple[float, float, float, float]) -> None:
+    """Draw what of ``sheet`` meets ``window`` (x0, y0, x1, y1) mm: each tile only its own lines, so a
+    sheet of T tiles costs ~ one sheet, not T sheets."""
     from matplotlib.collections import LineCollection
     from matplotlib.patches import Circle
 
     for loop in sheet.outlines_mm:
+        if not _in_window(loop, window):
+            continue
         closed = np.vstack([loop, loop[:1]])
         ax.plot(closed[:, 0], closed[:, 1], color=LINE_COLORS[CUT], lw=_LINE_PT, solid_joinstyle="miter")
+    x0, y0, x1, y1 = window
+    seg_lo, seg_hi = sheet.crease_segments_mm.min(axis=1), sheet.crease_segments_mm.max(axis=1)
+    near = (seg_lo[:, 0] <= x1 + 1) & (seg_hi[:, 0] >= x0 - 1) & (seg_lo[:, 1] <= y1 + 1) & (seg_hi[:, 1] >= y0 - 1)
     for code in np.unique(sheet.crease_class):
-        segs = sheet.crease_segments_mm[sheet.crease_class == code]
+        segs = sheet.crease_segments_mm[(sheet.crease_class == code) & near]
+        if not len(segs):
+            continue
         ax.add_collection(
             LineCollection(
                 list(segs), colors=LINE_COLORS[int(code)], linewidths=_LINE_PT, linestyles=_dashes(int(code))
@@ -196,6 +218,8 @@ def _draw_sheet(ax: Axes, sheet: PatternSheet, marks: np.ndarray) -> None:
             LineCollection([seg], colors=LINE_COLORS[code], linewidths=_LINE_PT, linestyles=_dashes(code))
         )
     for lab in sheet.labels:
+        if not (x0 - 200 <= lab.x_mm <= x1 and y0 - 10 <= lab.y_mm <= y1 + 10):
+            continue
         ax.text(lab.x_mm, lab.y_mm, lab.text, fontsize=lab.height_mm * _PT_PER_MM, ha="left", va="baseline")
     for n, (x, y) in enumerate(marks):
         ax.plot([x - 3, x + 3], [y, y], color="0.35", lw=0.4)
@@ -224,7 +248,7 @@ def _page(sheet: PatternSheet, layout: TileLayout, page: int, marks: np.ndarray)
         ax.set_xlim(ox, ox + tw)
         ax.set_ylim(oy, oy + th)
         ax.set_axis_off()
-        _draw_sheet(ax, sheet, marks)
+        _draw_sheet(ax, sheet, marks, (ox, oy, ox + tw, oy + th))
         if several:
             cap.add_patch(Rectangle((ax0, ay0), tw, th, fill=False, color="0.7", lw=0.3))
             name = f"strip {t.column + 1}" if strips else f"tile row {t.row + 1}, column {t.column + 1}"
@@ -248,13 +272,29 @@ def _page(sheet: PatternSheet, layout: TileLayout, page: int, marks: np.ndarray)
     return fig
 
 
-def write_sheet_pdf(sheet: PatternSheet, path: str | Path, paper: str = "a4") -> Path:
-    """Write ``sheet`` to a PDF at true scale on ``paper``, tiled when needed (atomic)."""
+def write_sheet_pdf(
+    sheet: PatternSheet,
+    path: str | Path,
+    paper: str = "a4",
+    *,
+    progress: Callable[[int, int], None] | None = None,
+) -> Path:
+    """Write ``sheet`` to a PDF at true scale on ``paper``, tiled when needed (atomic).
+
+    At most :data:`MAX_PDF_PAGES` pages (each costs ~1.5 s); ``progress(done, total)`` is called
+    after each page.
+    """
     import matplotlib
     from matplotlib.backends.backend_pdf import PdfPages
 
-    plt = pyplot()
     layout = tile_layout(sheet, paper)
+    if layout.pages > MAX_PDF_PAGES:
+        raise invalid(
+            "cells",
+            f"a pattern of {layout.pages} {paper} pages",
+            f"at most {MAX_PDF_PAGES} pages in a PDF (fewer cells, or SVG/DXF for a large sheet)",
+        )
+    plt = pyplot()
     marks = _alignment_marks(layout, sheet)
     with (
         matplotlib.rc_context({"path.simplify": False, "pdf.fonttype": 42}),
@@ -265,4 +305,6 @@ def write_sheet_pdf(sheet: PatternSheet, path: str | Path, paper: str = "a4") ->
             fig = _page(sheet, layout, page, marks)
             pdf.savefig(fig)
             plt.close(fig)
+            if progress is not None:
+                progress(page + 1, layout.pages)
     return Path(path)

@@ -10,16 +10,16 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import numpy as np
 from numpy.typing import ArrayLike
 
 from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import check_z
 from origami_spring.mechanics.fit import FIT_PARAMETERS, FitResult
 from origami_spring.mechanics.model import (
     compression_work_mJ,
-    energy_mJ,
     extension_mm,
     force_per_crease_length,
+    reduced_energy,
     region,
     stiffness_N_per_mm,
 )
@@ -53,12 +53,14 @@ def params_record(design: Design, p: MechanicsParams) -> dict[str, Any]:
 
 def force_records(design: Design, p: MechanicsParams, z: ArrayLike, description: str = "paper") -> list[dict[str, Any]]:
     """One record per z~: force (N), F~ (N/mm, Eq. 8), dF/dz (N/mm), length (mm), energy from z~0 (mJ)."""
-    zs = np.atleast_1d(np.asarray(z, dtype=np.float64))
+    zs = check_z(z)
     ft = force_per_crease_length(design, p, zs, description)
     fn = ft * design.primary_crease_length_mm
     kk = stiffness_N_per_mm(design, p, zs, description)
     ln = extension_mm(design, zs, description)
     reg = region(p, zs)
+    # energy from z~0 to each z~: 2 a n n_pr E~(z~), E~ already zero at z~0 (one array operation)
+    en = reduced_energy(design, p, zs, description) * design.primary_crease_length_mm
     work = json_number(compression_work_mJ(design, p, description))
     return [
         {
@@ -69,7 +71,7 @@ def force_records(design: Design, p: MechanicsParams, z: ArrayLike, description:
             "force_per_crease_length_N_per_mm": json_number(float(ft[i])),
             "stiffness_N_per_mm": json_number(float(kk[i])),
             "extension_mm": float(ln[i]),
-            "energy_mJ": json_number(energy_mJ(design, p, p.z0, float(zs[i]), description)),
+            "energy_mJ": json_number(float(en[i])),
             "compression_work_mJ": work,
             "z0": p.z0,
             "description": description,

@@ -39,7 +39,8 @@ from numpy.typing import ArrayLike, NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import Description, check_description, check_z, kinematics
-from origami_spring.mechanics import MechanicsParams, energy_mJ
+from origami_spring.mechanics import MechanicsParams
+from origami_spring.mechanics.model import reduced_energy
 
 __all__ = [
     "MAX_CYCLES",
@@ -223,7 +224,9 @@ def crawl(
     head, tail, centre = ph_head[::2], ph_tail[::2], ph_centre[::2]
     energy: FloatArray | None = None
     if params is not None:
-        energy = np.array([energy_mJ(design, params, float(f), float(target_z), desc) for f in free[:-1]])
+        # work f_i -> target = 2 a n n_pr [E~(target) - E~(f_i)]: one array operation over the cycles
+        e = reduced_energy(design, params, np.append(free[:-1], float(target_z)), desc)
+        energy = np.asarray((e[-1] - e[:-1]) * design.primary_crease_length_mm, dtype=np.float64)
     return CrawlResult(
         design=design,
         description=desc,

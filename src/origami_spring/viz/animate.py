@@ -9,7 +9,7 @@ lines) are seen. By default the spring stretches from z~ = 0 to the chosen z~ an
 from __future__ import annotations
 
 import shutil
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -23,17 +23,23 @@ from origami_spring.io import atomic_path, check_output_path
 from origami_spring.viz.backend import pyplot
 from origami_spring.viz.render import _check_size, _check_views, caption, draw_spring, spring_bounds
 
-__all__ = ["ANIMATION_FORMATS", "animation_z", "iter_frames", "write_animation"]
+__all__ = ["ANIMATION_FORMATS", "MAX_FRAMES", "animation_z", "iter_frames", "write_animation", "write_gif_frames"]
 
 #: Supported suffixes.
 ANIMATION_FORMATS: tuple[str, ...] = (".gif", ".mp4")
 
 
+#: Most frames on the way up (the return adds as many): a 960x540 frame of two views is drawn in
+#: ~0.2 s (benchmarks/bench_limits.py), so the limit is about two minutes of drawing, with a
+#: progress display; memory stays one frame (frames are streamed to the encoder).
+MAX_FRAMES = 300
+
+
 def animation_z(to_z: float, frames: int, *, bounce: bool = True, from_z: float = 0.0) -> NDArray[np.float64]:
     """(m,) float: z~ of each frame, ``from_z`` -> ``to_z`` (and back when ``bounce``)."""
     lo, hi = (float(v) for v in check_z([from_z, to_z], "to"))
-    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or not 2 <= frames <= 1000:
-        raise invalid("frames", frames, "an integer in [2, 1000]")
+    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or not 2 <= frames <= MAX_FRAMES:
+        raise invalid("frames", frames, f"an integer in [2, {MAX_FRAMES}]")
     up = np.linspace(lo, hi, int(frames))
     return np.concatenate([up, up[-2:0:-1]]) if bounce else up
 
@@ -78,6 +84,7 @@ def write_animation(
     bounce: bool = True,
     views: Sequence[str] = ("iso", "top"),
     size_px: tuple[int, int] = (960, 540),
+    progress: Callable[[int, int], None] | None = None,
 ) -> Path:
     """Write the stretch from z~ = 0 to ``to_z`` as ``.gif`` or ``.mp4`` (ffmpeg needed), atomically.
 
@@ -85,6 +92,10 @@ def write_animation(
     ----------
     frames : frames on the way up (the way back adds ``frames - 2`` when ``bounce``).
     fps : frames per second (0.5 ... 60).
+    progress : ``progress(done, total)`` after each frame is encoded (a frame takes ~0.1-0.3 s).
+
+    Frames are streamed to the encoder (GIF: written one by one; MP4: piped to ffmpeg), so memory
+    does not grow with ``frames``.
     """
     p = check_output_path(path, ANIMATION_FORMATS)
     if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0.5 <= fps <= 60:
@@ -94,22 +105,40 @@ def write_animation(
         raise invalid("output", str(path), "a .gif file (ffmpeg is not on the PATH, so .mp4 cannot be written)")
     zs = animation_z(to_z, frames, bounce=bounce)
     images = iter_frames(design, zs, views=views, size_px=size_px)
+    if progress is not None:
+        images = _counted(images, zs.size, progress)
     if p.suffix.lower() == ".gif":
-        from PIL import Image
-
-        pics = [Image.fromarray(rgb).convert("P", palette=Image.Palette.ADAPTIVE, colors=255) for rgb in images]
-        with atomic_path(p) as tmp:
-            pics[0].save(
-                tmp,
-                format="GIF",
-                save_all=True,
-                append_images=pics[1:],
-                duration=round(1000.0 / fps),
-                loop=0,
-                disposal=1,
-            )
-        return p
+        return write_gif_frames(images, p, round(1000.0 / fps))
     return _write_mp4(images, p, fps, size_px, str(ffmpeg))
+
+
+def _counted(
+    images: Iterator[NDArray[np.uint8]], total: int, progress: Callable[[int, int], None]
+) -> Iterator[NDArray[np.uint8]]:
+    for i, rgb in enumerate(images):
+        yield rgb
+        progress(i + 1, total)
+
+
+def write_gif_frames(images: Iterator[NDArray[np.uint8]], path: Path, duration_ms: int) -> Path:
+    """Stream frames into an animated GIF: each frame is palettised and written as it is drawn (its
+    own local colour table), so memory stays one frame whatever the frame count (Pillow's
+    ``save_all`` holds every frame until the end). Uses Pillow's documented ``getheader``/``getdata``.
+    """
+    from PIL import GifImagePlugin, Image
+
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        first = True
+        for rgb in images:
+            pic = Image.fromarray(rgb).convert("P", palette=Image.Palette.ADAPTIVE, colors=255)
+            if first:
+                header, _ = GifImagePlugin.getheader(pic, info={"loop": 0, "duration": duration_ms})
+                fh.write(b"".join(header))
+                first = False
+            for chunk in GifImagePlugin.getdata(pic, duration=duration_ms, disposal=1, include_color_table=True):
+                fh.write(chunk)
+        fh.write(b";")
+    return path
 
 
 def _write_mp4(

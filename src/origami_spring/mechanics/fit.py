@@ -10,7 +10,6 @@ parameters together. Standard errors come from the Jacobian at the solution,
 
 from __future__ import annotations
 
-import csv
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -87,47 +86,29 @@ class FitResult:
         return int(self.z.size)
 
 
+#: Most points of one fit: the least squares holds ~400 bytes per point (10^6 points: ~0.6 GB
+#: peak and ~15 s on a 2-core machine, benchmarks/bench_fit_memory.py).
+MAX_FIT_POINTS = 1_000_000
+
+
 def read_curve_csv(path: str | Path, design: Design, description: str = "paper") -> tuple[FloatArray, FloatArray]:
     """Read ``force_N`` and ``z`` (or ``length_mm``) columns; returns (z~ (N,), force (N,) N).
 
     ``length_mm`` is converted with the chosen description, z~ = length / (lambda l_f).
-    Every problem raises :class:`InvalidParameterError` naming the file, row and column.
+    Every problem raises :class:`InvalidParameterError` naming the file, row and column. Read
+    column-wise into typed arrays by :func:`origami_spring.csvio.read_float_columns` (header and
+    size checked before loading; at most ``MAX_CSV_BYTES``, 512 MiB).
     """
+    from origami_spring.csvio import read_float_columns, read_header
+
     p = Path(path)
     desc = check_description(description)
-    try:
-        text = p.read_text(encoding="utf-8-sig")
-    except UnicodeDecodeError:
-        raise invalid("data", str(p), "a UTF-8 text CSV file") from None
-    rows = list(csv.reader(text.splitlines()))
-    while rows and not any(c.strip() for c in rows[-1]):
-        rows.pop()
-    if not rows:
-        raise invalid("data", str(p), "a CSV with a header row naming force_N and z or length_mm")
-    header = [h.strip() for h in rows[0]]
-    if "force_N" not in header or ("z" not in header and "length_mm" not in header):
-        raise invalid(
-            "data columns", ",".join(header) or "(none)", f"{p.name}: a force_N column and a z or length_mm column"
-        )
+    header = read_header(p, "data") if p.is_file() else []
     xcol = "z" if "z" in header else "length_mm"
-    ix, iy = header.index(xcol), header.index("force_N")
-    xs: list[float] = []
-    ys: list[float] = []
-    for lineno, row in enumerate(rows[1:], start=2):
-        if not any(c.strip() for c in row):
-            continue
-        vals = []
-        for col, idx in ((xcol, ix), ("force_N", iy)):
-            cell = row[idx].strip() if idx < len(row) else ""
-            try:
-                v = float(cell)
-            except ValueError:
-                raise invalid("data", f"{p.name} line {lineno} column {col}: {cell!r}", "a number") from None
-            if not math.isfinite(v):
-                raise invalid("data", f"{p.name} line {lineno} column {col}: {cell!r}", "a finite number")
-            vals.append(v)
-        xs.append(vals[0])
-        ys.append(vals[1])
+    cols = read_float_columns(p, ("force_N", xcol), name="data")
+    xs, ys = cols[xcol], cols["force_N"]
+    if xs.size > MAX_FIT_POINTS:
+        raise invalid("data", f"{p.name} ({xs.size} rows)", f"at most {MAX_FIT_POINTS} points (thin the curve)")
     x = np.asarray(xs, dtype=np.float64)
     if xcol == "length_mm":
         x = x / length_scale_mm(design, desc)

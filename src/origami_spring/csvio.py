@@ -1,0 +1,151 @@
+"""Typed, column-wise CSV reading for measured curves, bounded in size and memory.
+
+The header is read and checked first (named columns present, no oversized field), then the file
+size against :data:`MAX_CSV_BYTES`, and only then are the wanted columns parsed by pyarrow into
+float64 arrays (never a list of Python rows). Peak memory is about the file size plus 8 bytes per
+value of each kept column (``benchmarks/bench_fit_memory.py`` prints the ratio).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    import pyarrow as pa
+
+from origami_spring.errors import invalid
+
+__all__ = ["MAX_CSV_BYTES", "MAX_FIELD_BYTES", "MAX_HEADER_BYTES", "read_float_columns", "read_header"]
+
+#: Largest CSV accepted, bytes: 10^7 rows of two columns (~260 MB) read in ~2 s at ~1.5x the file
+#: size of peak memory; 512 MiB keeps the peak well under a gigabyte.
+MAX_CSV_BYTES = 512 * 1024 * 1024
+#: Longest header line, bytes (a header is a few column names).
+MAX_HEADER_BYTES = 64 * 1024
+#: Longest single field, bytes (a number is at most a few dozen characters).
+MAX_FIELD_BYTES = 1024
+
+
+def read_header(path: Path, name: str = "data") -> list[str]:
+    """The header's column names, read from at most :data:`MAX_HEADER_BYTES` of the file."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(MAX_HEADER_BYTES + 1)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, os.fspath(path)) from None
+    if head.startswith(b"\xef\xbb\xbf"):
+        head = head[3:]
+    line, newline, _ = head.partition(b"\n")
+    if not newline and len(head) > MAX_HEADER_BYTES:
+        raise invalid(name, f"{path.name}: a first line over {MAX_HEADER_BYTES} bytes", "a CSV with a short header")
+    try:
+        text = line.decode("utf-8").rstrip("\r")
+    except UnicodeDecodeError:
+        raise invalid(name, str(path), "a UTF-8 text CSV file") from None
+    cols = [c.strip().strip('"') for c in text.split(",")]
+    if any(len(c) > MAX_FIELD_BYTES for c in cols):
+        raise invalid(name, f"{path.name}: a header field over {MAX_FIELD_BYTES} bytes", "short column names")
+    return cols
+
+
+def read_float_columns(
+    path: str | os.PathLike[str], columns: tuple[str, ...], *, name: str = "data"
+) -> dict[str, NDArray[np.float64]]:
+    """Read the named columns of a CSV file as finite float64 arrays, shape (N,) each.
+
+    Parameters
+    ----------
+    path : the CSV file (UTF-8, comma-separated, one header row).
+    columns : the names to read, all present in the header (other columns are skipped unparsed).
+    name : the parameter as the user typed it, named in errors.
+
+    Raises
+    ------
+    InvalidParameterError
+        Missing columns, a file over :data:`MAX_CSV_BYTES`, a field over :data:`MAX_FIELD_BYTES`,
+        a cell that is not a finite number (naming the line and column).
+    OSError
+        The file cannot be read (naming ``path``).
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise invalid(name, os.fspath(path), "an existing CSV file")
+    header = read_header(p, name)
+    if not any(header):
+        raise invalid(name, str(p), "a CSV with a header row naming " + " and ".join(columns))
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise invalid(f"{name} columns", ",".join(header), f"{p.name}: columns " + ", ".join(columns))
+    size = p.stat().st_size
+    if size > MAX_CSV_BYTES:
+        raise invalid(name, f"{p.name} ({size / 2**20:.0f} MiB)", f"a CSV of at most {MAX_CSV_BYTES // 2**20} MiB")
+    import pyarrow as pa
+    from pyarrow import csv as pacsv
+
+    parse = pacsv.ParseOptions(newlines_in_values=False)
+    read = pacsv.ReadOptions(block_size=1 << 22, use_threads=False)
+
+    def table(kind: pa.DataType) -> pa.Table:
+        convert = pacsv.ConvertOptions(
+            column_types={c: kind for c in columns}, include_columns=list(columns), strings_can_be_null=False
+        )
+        return pacsv.read_csv(p, read_options=read, parse_options=parse, convert_options=convert)
+
+    try:
+        floats = table(pa.float64())  # the fast path: typed columns straight from the parser
+    except pa.ArrowInvalid as exc:
+        if "CSV conversion error" not in str(exc) and "In CSV column" not in str(exc):
+            first = " ".join(str(exc).split())[:200]
+            raise invalid(name, p.name, f"a CSV with the same number of fields on every line ({first})") from None
+        floats = None
+    out: dict[str, NDArray[np.float64]] = {}
+    for col in columns:
+        values = None if floats is None else floats.column(col).to_numpy()
+        if values is None or not np.isfinite(values).all():
+            values = _diagnose(table(pa.string()).column(col), p.name, col, name)
+        out[col] = np.asarray(values, dtype=np.float64)
+    return out
+
+
+def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str) -> NDArray[np.float64]:
+    """The slow path, for a column the typed parser refused: trim spaces and convert, or raise naming
+    the first bad cell (an oversized field gives one line, never a parser traceback)."""
+    import pyarrow as pa
+    import pyarrow.compute as pc
+
+    lengths = pc.utf8_length(text).to_numpy(zero_copy_only=False)
+    if lengths.size and int(lengths.max()) > MAX_FIELD_BYTES:
+        row = int(np.argmax(lengths))
+        raise invalid(name, f"{file} line {row + 2} column {col}: a field of {int(lengths.max())} bytes", "a number")
+    trimmed = pc.utf8_trim_whitespace(text)
+    blank = pc.equal(trimmed, "").to_numpy(zero_copy_only=False)
+    try:
+        values = pc.cast(trimmed, pa.float64()).to_numpy(zero_copy_only=False)
+    except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
+        values = None
+    if values is None or blank.any() or not np.isfinite(values).all():
+        bad = _first_bad(trimmed.to_pylist() if values is None else None, values, blank)
+        cell = text[bad].as_py()
+        what = "a number" if values is None or blank[bad] else "a finite number"
+        raise invalid(name, f"{file} line {bad + 2} column {col}: {cell!r}", what)
+    return np.asarray(values, dtype=np.float64)
+
+
+def _first_bad(cells: list[str] | None, values: NDArray[np.float64] | None, blank: NDArray[np.bool_]) -> int:
+    """Row index (0-based, below the header) of the first cell that is not a finite number."""
+    if values is not None:
+        bad = blank | ~np.isfinite(values)
+        return int(np.flatnonzero(bad)[0])
+    assert cells is not None
+    for i, c in enumerate(cells):
+        try:
+            if c == "" or not np.isfinite(float(c)):
+                return i
+        except ValueError:
+            return i
+    return 0

@@ -106,7 +106,8 @@ def main() -> None:
         for who, cmd in (("this", new), ("v0.1.0", [str(py.parent / "origami-spring")])):
             rss, dt, code, last = peak_rss([*cmd, "fit", str(base_path), "IOS-4"])
             print(
-                f"  {who:<7} fit, {args.baseline_rows:,} rows  file {size / 2**20:6.1f} MiB  peak {rss / 2**20:7.1f} MiB"
+                f"  {who:<7} fit, {args.baseline_rows:,} rows  file {size / 2**20:6.1f} MiB"
+                f"  peak {rss / 2**20:7.1f} MiB"
                 f"  = {rss / size:5.2f}x  {dt:6.1f} s  exit {code}  {last}"
             )
 

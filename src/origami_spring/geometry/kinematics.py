@@ -62,10 +62,15 @@ def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> 
     z : float or (m,) array
         Extension ratio z~ = sin(phi), dimensionless, in [0, 1).
     """
+    if isinstance(z, (str, bytes, bool)) or z is None:
+        raise invalid(name, z, "a number or a 1-D array of numbers in [0, 1)")
     try:
-        arr = np.atleast_1d(np.asarray(z, dtype=np.float64))
+        raw = np.asarray(z) if not isinstance(z, np.ndarray) else z
     except (TypeError, ValueError):
         raise invalid(name, z, "real numbers in [0, 1)") from None
+    if raw.dtype.kind not in "iuf" or raw.dtype == np.bool_:  # complex would be silently truncated
+        raise invalid(name, z, "real numbers in [0, 1) (not complex, text or objects)")
+    arr = np.atleast_1d(raw.astype(np.float64, copy=False))
     if arr.ndim != 1:
         raise invalid(name, z, "a number or a 1-D array of numbers in [0, 1)")
     bad = ~np.isfinite(arr) | (arr < 0) | ((arr > 1) if upper_inclusive else (arr >= 1))
@@ -127,7 +132,9 @@ def arc_angles(k: int, z: ArrayLike) -> tuple[NDArray[Any], NDArray[Any], NDArra
 
 
 def radius_ratio(k: int, z: ArrayLike) -> FloatArray:
-    """r / r0 from the circumference condition for any k (Fig. S6)."""
+    """r / r0 from the circumference condition for any k (Fig. S6); k = sides / 2, an integer in [2, 100]."""
+    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 2 <= int(k) <= 100:
+        raise invalid("k", k, "an integer in [2, 100] (half the polygon sides)")
     _, _, r_over_a = arc_angles(k, check_z(z))
     return np.asarray(r_over_a * 2.0 * math.sin(math.pi / (2 * k)), dtype=np.float64)
 

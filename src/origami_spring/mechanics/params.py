@@ -21,6 +21,7 @@ import numpy as np
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.mechanics.geometry import AngleModel, check_angle_model, coefficients
+from origami_spring.ranges import CONSTANT_RANGE, Z0_RANGE, check_number
 
 __all__ = [
     "TABLE_S2",
@@ -119,15 +120,12 @@ def xi_from_z0(design: Design | str, z0: float, angles: str = "paper") -> tuple[
 
 
 def _check_z0(z0: float) -> None:
-    if isinstance(z0, bool) or not isinstance(z0, (int, float)) or not (math.isfinite(z0) and 0.0 < z0 < 1.0):
-        raise invalid("z0", z0, "a free extension ratio z~0 in (0, 1)")
+    check_number("z0", z0, Z0_RANGE, "a free extension ratio z~0")
 
 
 def _check_constant(name: str, value: float | None) -> None:
-    if value is None:
-        return
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= 0):
-        raise invalid(name, value, "a finite number >= 0")
+    if value is not None:
+        check_number(name, value, CONSTANT_RANGE, "a model constant (N/mm or N/rad)")
 
 
 def preset_params(design: Design | str, angles: str = "paper") -> MechanicsParams:

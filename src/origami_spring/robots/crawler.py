@@ -41,6 +41,7 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import Description, check_description, check_z, kinematics
 from origami_spring.mechanics import MechanicsParams
 from origami_spring.mechanics.model import reduced_energy
+from origami_spring.ranges import LENGTH_RANGE_MM, check_number
 
 __all__ = [
     "MAX_CYCLES",
@@ -296,8 +297,7 @@ def cliff_crossing(
     description: Description = "paper",
 ) -> CliffCrossing:
     """Bounds on the largest gap bridged step by step, given the body length reached at ``target_z``."""
-    if not (math.isfinite(support_mm) and support_mm >= 0):
-        raise invalid("support", support_mm, "a finite number of mm >= 0")
+    check_number("support", support_mm, (0.0, LENGTH_RANGE_MM[1]), "a length in mm")
     free_extensions(z_free, target_z, 1, 1.0)  # validates z_free < target_z
     l0 = float(body_length_mm(design, z_free, description)[0])
     lt = float(body_length_mm(design, target_z, description)[0])

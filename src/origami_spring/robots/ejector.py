@@ -42,6 +42,7 @@ from origami_spring.mechanics import (
     preset_params,
     stiffness_N_per_mm,
 )
+from origami_spring.ranges import FRICTION_RANGE, MASS_RANGE_G, check_number
 from origami_spring.robots.pos import ParallelOrigamiSpring, paper_pos
 
 __all__ = [
@@ -127,8 +128,8 @@ def ejector_spring(
     overrides the mass (Table S3 / sheet otherwise).
     """
     desc = check_description(description)
-    if mass_g is not None and not (math.isfinite(mass_g) and mass_g > 0):
-        raise invalid("spring_mass", mass_g, "a positive finite number of g")
+    if mass_g is not None:
+        check_number("spring_mass", mass_g, MASS_RANGE_G, "a mass in g")
     if isinstance(spring, ParallelOrigamiSpring):
         m, m_src = (spring.mass_g, "Table S3" if spring.mass_g_given is not None else "sheet area")
         return EjectorSpring(
@@ -241,11 +242,9 @@ def eject(
     target_ratio: float = 3.0,
 ) -> Ejection:
     """Ejection distance by Eq. (9) and by the consistent energy balance (module docstring)."""
-    if not (math.isfinite(projectile_g) and projectile_g > 0):
-        raise invalid("projectile", projectile_g, "a positive finite mass in g")
-    if not (math.isfinite(mu) and mu > 0):
-        raise invalid("mu", mu, "a positive finite friction coefficient")
-    if not (math.isfinite(efficiency) and 0 < efficiency <= 1):
+    check_number("projectile", projectile_g, MASS_RANGE_G, "a mass in g")
+    check_number("mu", mu, FRICTION_RANGE, "a friction coefficient")
+    if not (isinstance(efficiency, (int, float)) and math.isfinite(efficiency) and 0 < efficiency <= 1):
         raise invalid("efficiency", efficiency, "a number in (0, 1]")
     if not (math.isfinite(target_ratio) and target_ratio > 0):
         raise invalid("target_ratio", target_ratio, "a positive x_ej / z0")

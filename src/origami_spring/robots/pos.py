@@ -22,6 +22,7 @@ from typing import ClassVar
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER, Material
 from origami_spring.mechanics import preset_params
+from origami_spring.ranges import CONSTANT_RANGE, Z0_RANGE, check_number
 
 __all__ = ["POS_NAME", "TABLE_S3_POS_MASS_G", "ParallelOrigamiSpring", "paper_pos"]
 
@@ -62,9 +63,8 @@ class ParallelOrigamiSpring:
         _pos_number("side", self.side_mm)
         if isinstance(self.cells, bool) or not isinstance(self.cells, int) or self.cells < 1:
             raise invalid("cells", self.cells, "an integer >= 1")
-        if not (math.isfinite(self.z0) and 0.0 < self.z0 < 1.0):
-            raise invalid("z0", self.z0, "a free extension ratio in (0, 1)")
-        _pos_number("k_c", self.k_c_N_per_mm)
+        check_number("z0", self.z0, Z0_RANGE, "a free extension ratio z~0")
+        check_number("k_c", self.k_c_N_per_mm, (1e-12, CONSTANT_RANGE[1]), "a compression constant, N/mm")
         if self.mass_g_given is not None:
             _pos_number("mass", self.mass_g_given)
 

@@ -25,7 +25,6 @@ free extension of IOS-4 (Table S2 z~0 = 0.242, the un-pressurised muscle) and th
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,6 +36,7 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import check_z, kinematics
 from origami_spring.geometry.segments import SegmentSpec, SpringDesign
 from origami_spring.mechanics.series import kinematic_state
+from origami_spring.ranges import LENGTH_RANGE_MM, check_number
 
 __all__ = [
     "CONFIGURATIONS",
@@ -186,8 +186,7 @@ def transformer_motion(
         Configuration thresholds, 0 <= box_until_z <= car_from_z < 1.
     """
     zz = check_z(z)
-    if not (math.isfinite(wheel_radius_mm) and wheel_radius_mm > 0):
-        raise invalid("wheel_radius", wheel_radius_mm, "a positive finite number of mm")
+    check_number("wheel_radius", wheel_radius_mm, LENGTH_RANGE_MM, "a radius in mm")
     if not (0.0 <= box_until_z <= car_from_z < 1.0):
         raise invalid("box_until_z/car_from_z", (box_until_z, car_from_z), "0 <= box_until_z <= car_from_z < 1")
     state = kinematic_state(transformer_spring(design), zz)

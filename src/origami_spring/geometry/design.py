@@ -239,6 +239,13 @@ class Design:
         if side_mm is None:
             r0 = _number("r0", 10.0 if r0_mm is None else r0_mm, SIZE_RANGE_MM, "mm")
             side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))
+            lo, hi = (b / (2.0 * math.sin(math.pi / (2 * k))) for b in SIZE_RANGE_MM)
+            if not SIZE_RANGE_MM[0] <= side_mm <= SIZE_RANGE_MM[1]:  # name what the user typed, not the side
+                raise invalid(
+                    "r0",
+                    r0_mm,
+                    f"a number of mm in [{max(lo, SIZE_RANGE_MM[0]):g}, {min(hi, SIZE_RANGE_MM[1]):g}] for {name}",
+                )
         return cls(k=k, side_mm=float(side_mm), cells=cells, rigidized=rigidized, material=material)
 
     def with_cells(self, cells: int) -> Design:

@@ -125,7 +125,9 @@ def _check_z0(z0: float) -> None:
 
 def _check_constant(name: str, value: float | None) -> None:
     if value is not None:
-        check_number(name, value, CONSTANT_RANGE, "a model constant (N/mm or N/rad)")
+        v = check_number(name, value, CONSTANT_RANGE, "a model constant (N/mm or N/rad)")
+        if 0.0 < v < 1e-12:  # a denormal-sized constant underflows in the energy: 0 or a real value
+            raise invalid(name, value, f"0 or a model constant in [1e-12, {CONSTANT_RANGE[1]:g}] (N/mm or N/rad)")
 
 
 def preset_params(design: Design | str, angles: str = "paper") -> MechanicsParams:

@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     from origami_spring.geometry.folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
     from origami_spring.geometry.kinematics import Kinematics, kinematics, radius_ratio
     from origami_spring.geometry.pattern import FlatPattern, flat_pattern
-    from origami_spring.geometry.records import curve_columns, shape_record
+    from origami_spring.geometry.records import shape_record
     from origami_spring.geometry.topology import Topology, topology
     from origami_spring.mechanics import (
         MechanicsParams,
@@ -45,6 +45,7 @@ if TYPE_CHECKING:
         preset_params,
         stiffness_N_per_mm,
     )
+    from origami_spring.mechanics.columns import curve_columns
     from origami_spring.report import reproduce
     from origami_spring.robots import (
         ParallelOrigamiSpring,
@@ -93,7 +94,7 @@ _LAZY: dict[str, str] = {
     "build_model": "origami_spring.solver",
     "cliff_crossing": "origami_spring.robots",
     "crawl": "origami_spring.robots",
-    "curve_columns": "origami_spring.geometry.records",
+    "curve_columns": "origami_spring.mechanics.columns",
     "eject": "origami_spring.robots",
     "ejection_ranking": "origami_spring.robots",
     "ejector_spring": "origami_spring.robots",

@@ -78,9 +78,8 @@ def demo(
 
     from origami_spring.cli.geometry import _columns_to_csv as columns_to_csv
     from origami_spring.geometry.design import Design
-    from origami_spring.geometry.records import curve_columns
     from origami_spring.io import atomic_write_text, prepare_output_folder
-    from origami_spring.mechanics import columns  # noqa: F401  the force columns of the curve CSV
+    from origami_spring.mechanics.columns import curve_columns
     from origami_spring.viz.plots import plot_quantities
 
     out = prepare_output_folder(out, force=force)

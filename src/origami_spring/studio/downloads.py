@@ -18,7 +18,7 @@ import numpy as np
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import fold
-from origami_spring.geometry.records import curve_columns
+from origami_spring.mechanics.columns import curve_columns
 
 __all__ = ["DOWNLOADS", "Download", "download"]
 

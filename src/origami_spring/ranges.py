@@ -28,8 +28,9 @@ Z0_RANGE: tuple[float, float] = (1e-3, 0.999)
 CONSTANT_RANGE: tuple[float, float] = (0.0, 1e6)
 #: Masses (projectile, spring), g: a microgram to a tonne.
 MASS_RANGE_G: tuple[float, float] = (1e-6, 1e6)
-#: Friction coefficient mu, dimensionless (Coulomb friction of real surfaces is below ~10).
-FRICTION_RANGE: tuple[float, float] = (1e-6, 10.0)
+#: Friction coefficient mu, dimensionless. Real surfaces stay below ~10, but ERRATA 13 shows that
+#: Fig. 4a's x/z0 ~ 3 needs mu > 10, so the model accepts up to 1e6 (results stay finite).
+FRICTION_RANGE: tuple[float, float] = (1e-6, 1e6)
 #: Lengths such as a support or a wheel radius, mm (the size range of a design).
 LENGTH_RANGE_MM: tuple[float, float] = (1e-3, 1e6)
 

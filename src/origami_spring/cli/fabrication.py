@@ -208,7 +208,7 @@ def animate(
     frames: int = typer.Option(
         30,
         "--frames",
-        help=f"Frames from z~ = 0 to --to (2 ... {MAX_FRAMES}; ~0.2 s each at 960x540, streamed to the file).",
+        help=f"Frames from z~ = 0 to --to (2 ... {MAX_FRAMES}; ~0.45 s each at 960x540, streamed to the file).",
     ),
     fps: float = typer.Option(15.0, "--fps", help="Frames per second, 0.5 ... 60."),
     no_return: bool = typer.Option(False, "--no-return", help="Stop at --to instead of returning to 0."),

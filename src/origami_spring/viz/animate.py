@@ -30,7 +30,7 @@ ANIMATION_FORMATS: tuple[str, ...] = (".gif", ".mp4")
 
 
 #: Most frames on the way up (the return adds as many): a 960x540 frame of two views is drawn in
-#: ~0.2 s (benchmarks/bench_limits.py), so the limit is about two minutes of drawing, with a
+#: ~0.45 s (benchmarks/bench_limits.py), so the limit is about four minutes of drawing, with a
 #: progress display; memory stays one frame (frames are streamed to the encoder).
 MAX_FRAMES = 300
 
@@ -92,7 +92,7 @@ def write_animation(
     ----------
     frames : frames on the way up (the way back adds ``frames - 2`` when ``bounce``).
     fps : frames per second (0.5 ... 60).
-    progress : ``progress(done, total)`` after each frame is encoded (a frame takes ~0.1-0.3 s).
+    progress : ``progress(done, total)`` after each frame is encoded (a 960x540 frame takes ~0.45 s).
 
     Frames are streamed to the encoder (GIF: written one by one; MP4: piped to ffmpeg), so memory
     does not grow with ``frames``.

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -23,7 +22,8 @@ from origami_spring.cli.app import (
 )
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design, check_description
-from origami_spring.io import check_output_path
+from origami_spring.io import check_output_path, json_text
+from origami_spring.robots.crawler import MAX_CYCLES
 
 if TYPE_CHECKING:
     from origami_spring.mechanics import MechanicsParams
@@ -107,7 +107,7 @@ def eject_cmd(
         ranking = ejection_ranking(projectile_g=projectile_g, mu=mu, efficiency=efficiency, description=desc)
         if as_json:
             out = {v: [e.to_record() for e in ranking[v]] for v in ranking}
-            typer.echo(json.dumps({"ranking": out, "mu": mu, "projectile_g": projectile_g}, indent=2))
+            typer.echo(json_text({"ranking": out, "mu": mu, "projectile_g": projectile_g}))
             return
         for v, title in (("eq9", "Eq. 9 as printed"), ("energy", "energy balance (ERRATA 13)")):
             typer.echo(f"ranking by {title}:")
@@ -134,7 +134,7 @@ def eject_cmd(
         es = ejector_spring(design, params=params, description=desc, mass_g=spring_mass_g)
     e = eject(es, projectile_g=projectile_g, mu=mu, efficiency=efficiency)
     if as_json:
-        typer.echo(json.dumps(e.to_record(), indent=2))
+        typer.echo(json_text(e.to_record()))
         return
     typer.echo(_eject_line(e))
     typer.echo(f"  eq9:    x_ej = {e.x_eq9_mm:.1f} mm  (mu for x/z0 = 3: {e.mu_for_ratio_eq9:.3g})")
@@ -147,7 +147,9 @@ def crawl_cmd(
     r0: R0 = None,
     side: Side = None,
     cells: Cells = 8,
-    cycles: int = typer.Option(5, "--cycles", help="Number of crawl cycles N >= 1."),
+    cycles: int = typer.Option(
+        5, "--cycles", help=f"Number of crawl cycles N, 1 ... {MAX_CYCLES} (~2 s at the limit)."
+    ),
     target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio z~ reached by each stretch, in (z~0, 1)."),
     z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
     recovery_ratio: float = typer.Option(1.0, "--recovery-ratio", help="Recovery ratio rho in [0, 1]."),
@@ -198,11 +200,11 @@ def crawl_cmd(
         plot_crawl([res], plot)
         rec["plot"] = str(plot)
     if as_json:
-        typer.echo(json.dumps(rec, indent=2))
+        typer.echo(json_text(rec))
         return
     typer.echo(f"{design.name}: z0 = {res.z0_mm:.2f} mm, stretched {res.stretched_length_mm:.2f} mm, rho = {rho:.4g}")
+    u = res.u_over_z0  # a property computing three arrays: once, not per printed line
     for i in range(cycles + 1):
-        u = res.u_over_z0
         e = "" if res.energy_per_cycle_mJ is None or i == 0 else f"  energy {res.energy_per_cycle_mJ[i - 1]:.3f} mJ"
         typer.echo(
             f"  cycle {i}: head {u['head'][i]:7.3f}  tail {u['tail'][i]:7.3f}  centre {u['centre'][i]:7.3f} (u/z0){e}"
@@ -261,7 +263,7 @@ def transform_cmd(
         )
         rec["plot"] = str(plot)
     if as_json:
-        typer.echo(json.dumps(rec, indent=2))
+        typer.echo(json_text(rec))
         return
     typer.echo(f"transformer: 2 x IOS-4, a = {design.side_mm:.4g} mm, n = {cells}; z = {m.lambda_lf_mm:.2f} z~ mm")
     for i in range(m.z.size):

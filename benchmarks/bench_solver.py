@@ -22,7 +22,7 @@ from origami_spring import Design
 from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
 from origami_spring.solver.contact import interpenetrations
 from origami_spring.solver.model import build_model
-from origami_spring.solver.newton import PathConvergenceError, PathResult, SolverOptions, stretch
+from origami_spring.solver import PathConvergenceError, PathResult, SolverOptions, stretch
 from origami_spring.solver.results import snap_throughs
 
 

@@ -25,7 +25,7 @@ from origami_spring.solver.contact import (
     triangles_intersect,
 )
 from origami_spring.solver.model import build_model
-from origami_spring.solver.newton import SolverOptions, stretch
+from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
 
 UNIT = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]

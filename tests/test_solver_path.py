@@ -13,7 +13,7 @@ from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
 from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, Stiffness, build_model
-from origami_spring.solver.newton import PathConvergenceError, SolverOptions, relax, stretch, stretch_to, supports
+from origami_spring.solver import PathConvergenceError, SolverOptions, relax, stretch, stretch_to, supports
 from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
 
 
@@ -173,7 +173,7 @@ def test_calibration_to_table_s2_force_curve_reduces_the_misfit() -> None:
 def test_negative_pivots_count_negative_eigenvalues() -> None:
     import scipy.sparse as sp
 
-    from origami_spring.solver.newton import negative_pivots
+    from origami_spring.solver import negative_pivots
 
     m = build_model(Design.from_type("IOS-4", cells=2))
     asm = Assembler.of(m)

@@ -15,7 +15,8 @@ from origami_spring.geometry.design import Material
 from origami_spring.io import check_output_path
 from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
 from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
-from origami_spring.solver.newton import TWIST_MODES, PathConvergenceError, PathResult, SolverOptions, stretch
+from origami_spring.solver.supports import TWIST_MODES
+from origami_spring.solver import PathConvergenceError, PathResult, SolverOptions, stretch
 from origami_spring.solver.results import (
     MESH_SUFFIXES,
     snap_throughs,

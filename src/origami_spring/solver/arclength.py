@@ -57,7 +57,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
@@ -65,24 +65,13 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.solver.assembly import Assembler
-from origami_spring.solver.contact import CONTACT_REFRESHES, ContactAssembler, ContactSnapshot
-from origami_spring.solver.elements import dihedral_angles
+from origami_spring.solver.contact import CONTACT_REFRESHES
+from origami_spring.solver.linear import linear_solver
 from origami_spring.solver.model import SpringModel
-from origami_spring.solver.newton import (
-    SNAP_ITERATION_FACTOR,
-    PathConvergenceError,
-    PathResult,
-    SolverOptions,
-    Timing,
-    _Clock,
-    _linear_solve,
-    _newton,
-    _record,
-    check_stretch,
-    relax,
-    supports,
-    with_contact,
-)
+from origami_spring.solver.options import SNAP_ITERATION_FACTOR, SolverOptions
+from origami_spring.solver.result import Outcome, PathConvergenceError, PathResult, Timing
+from origami_spring.solver.supports import supports
+from origami_spring.solver.trace import PathProblem, _Effort, _Recorder, _relax, _settle_contact, check_stretch
 
 __all__ = [
     "TURN_BACK_MODES",
@@ -94,6 +83,7 @@ __all__ = [
     "LimitPoint",
     "ReducedSystem",
     "TraceError",
+    "arclength",
     "arclength_stretch",
     "limit_points",
     "trace_mgdcm",
@@ -146,7 +136,7 @@ class ArcLengthOptions:
     residual_tol_N: float = 1e-7
     min_increment_ratio: float = 1.0 / 256.0
     max_increments: int | None = None
-    linear_solver: str = "splu"
+    linear_solver: str = "banded"
     turn_back: str = "jump"
     contact: bool = False
     contact_distance_mm: float | None = None
@@ -246,11 +236,13 @@ class _Diverged(Exception):
 
 
 class TraceError(PathConvergenceError):
-    """:func:`trace_mgdcm` could not continue; ``trace`` holds the converged points (in path order)."""
+    """:func:`trace_mgdcm` could not continue; ``trace`` holds the converged points (in path order) and
+    ``outcome`` says why (:class:`~origami_spring.solver.result.Outcome`)."""
 
-    def __init__(self, message: str, trace: ArcLengthTrace) -> None:
+    def __init__(self, message: str, trace: ArcLengthTrace, outcome: Outcome = Outcome.MIN_INCREMENT) -> None:
         super().__init__(message, None)
         self.trace = trace
+        self.outcome = outcome
 
 
 #: Stable state at a prescribed end displacement: (q at the jump start (n,), prescribed monitor
@@ -265,11 +257,24 @@ AfterIncrement = Callable[[FloatArray, FloatArray], bool]
 
 
 def _solve2(k: sp.csr_matrix, p: FloatArray, r: FloatArray, method: str) -> tuple[FloatArray, FloatArray]:
-    """du_p = K^-1 p and du_r = -K^-1 r with one factorisation (pivoted fallback as in newton)."""
-    sol = _linear_solve(k, np.column_stack([p, -r]), method)
-    if not np.all(np.isfinite(sol)):
+    """du_p = K^-1 p and du_r = -K^-1 r with one factorisation (checked, pivoted fallback: :class:`.newton.Stage`)."""
+    from origami_spring.solver.newton import Stage
+
+    key = (method, k.shape[0], k.indptr.tobytes(), k.indices.tobytes())
+    stage = _ANALYSES.get(key)
+    if stage is None:
+        solver = linear_solver(method)
+        stage = Stage(None, solver, solver.analyse(k.indptr, k.indices, k.shape[0]))  # type: ignore[arg-type]
+        _ANALYSES.clear()  # one pattern at a time: the symbolic analysis is reused while the pattern holds
+        _ANALYSES[key] = stage
+    sol = stage.solve(k, np.column_stack([p, -r]))
+    if sol is None or not np.all(np.isfinite(sol)):
         raise _Diverged
     return sol[:, 0], sol[:, 1]
+
+
+#: The linear solver's analysis of the last CSR pattern seen by :func:`_solve2` (keyed by the pattern).
+_ANALYSES: dict[tuple[str, int, bytes, bytes], object] = {}
 
 
 def trace_mgdcm(
@@ -335,9 +340,9 @@ def trace_mgdcm(
     ratio, total_its, cuts = 1.0, 0, 0
     best = 0  # index of the furthest point along the target direction
 
-    def failure(message: str) -> TraceError:
+    def failure(message: str, outcome: Outcome = Outcome.MIN_INCREMENT) -> TraceError:
         trace = ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, False)
-        return TraceError(f"{message}; {len(points)} converged points kept", trace)
+        return TraceError(f"{message}; {len(points)} converged points kept", trace, outcome)
 
     def calibrate(qs: FloatArray, ls: float) -> None:
         """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
@@ -422,7 +427,8 @@ def trace_mgdcm(
         if jumped is None:
             raise failure(
                 f"jump across the {reason} at end displacement {b.monitor_mm - w0:.4f} mm "
-                f"(load factor {b.load_factor:.4g}) found no stable state"
+                f"(load factor {b.load_factor:.4g}) found no stable state",
+                Outcome.JUMP_FAILED,
             )
         q, lam = jumped
         f, _ = system(q)
@@ -492,7 +498,8 @@ def trace_mgdcm(
             jump_from(best, "snap-back")  # a snap-back that does not come back within a nominal step
     raise failure(
         f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
-        f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)"
+        f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)",
+        Outcome.MAX_INCREMENTS,
     )
 
 
@@ -517,6 +524,144 @@ class ArcLengthResult:
     landed: bool
 
 
+def arclength(
+    model: SpringModel,
+    stretch_mm: float,
+    options: ArcLengthOptions | None = None,
+    *,
+    on_point: Callable[[object], None] | None = None,
+) -> ArcLengthResult:
+    """Trace the path of an axial end force on the top facet centre by MGDCM up to ``stretch_mm``.
+
+    Loading as Note S4 (:mod:`.supports`) with the top centre's axial dof free: the load factor is
+    the end force (N, tension positive), the end displacement an unknown; ``twist`` free or locked.
+    The relaxed free state is row 0; ``stretch_mm`` of each Increment is the traced end
+    displacement and ``force_N`` the load factor. A path that stops keeps its converged points
+    (``result.path.outcome`` says why); ``on_point`` gets each retained point's
+    :class:`~origami_spring.solver.result.PathPoint` after the trace.
+    """
+    opts = ArcLengthOptions() if options is None else options
+    check_stretch(model, stretch_mm)
+    t_begin = time.perf_counter()
+    sopts = opts.solver_options()
+    problem = PathProblem(model, sopts)
+    x_free, effort, failure = _relax(problem, None)
+    if failure is None and problem.contact is not None:
+        x_free, effort, failure = _settle_contact(problem, x_free, effort)
+    sup = supports(model, x_free, opts.twist, axial_free=True)
+    sup_fixed = supports(model, x_free, opts.twist)
+    pd = 3 * model.top_centre + 2
+    z_free = float(x_free.reshape(-1)[pd])
+    e_full = np.zeros(model.n_dofs)
+    e_full[pd] = 1.0
+    p = sup.reduce(e_full)  # unit axial force on the top centre; also the end-displacement functional
+    jump_effort = [_Effort()]
+    rec = _Recorder(model, x_free, opts.twist, sopts.check_contact, None)
+
+    def path(its: int, cuts: int, outcome: Outcome, message: str) -> PathResult:
+        e = jump_effort[0]
+        timing = Timing(e.assembly_s + effort.assembly_s, e.solve_s + effort.solve_s, time.perf_counter() - t_begin)
+        incs = rec.finish() if rec.increments else ()
+        return PathResult(
+            model, sopts, incs, x_free, effort.iterations, cuts, its + e.iterations, timing, outcome, message
+        )
+
+    if failure is not None:
+        return ArcLengthResult(path(0, 0, Outcome.RELAX_FAILED, failure), opts, (), False)
+
+    def to_x(q: FloatArray) -> FloatArray:
+        return np.asarray(x_free + sup.expand(q).reshape(x_free.shape))
+
+    def system(q: FloatArray) -> tuple[FloatArray, sp.csr_matrix]:
+        t0 = time.perf_counter()
+        s = problem.stage(sup).assembler.system(to_x(q))
+        e = jump_effort[0]
+        jump_effort[0] = _Effort(e.iterations, e.assembly_s + time.perf_counter() - t0, e.solve_s)
+        return s.residual, s.tangent
+
+    long_newton = sopts.newton(SNAP_ITERATION_FACTOR * sopts.max_iterations)
+    newton = sopts.newton()
+
+    def jump_solver(q: FloatArray, w: float) -> tuple[FloatArray, float] | None:
+        """Displacement control's energy-minimising Newton at end displacement w (long budget)."""
+        x_start = to_x(q)
+        x = x_start.copy()
+        x.reshape(-1)[pd] = z_free + w
+        margin = 2.0 * abs(w - float(p @ q))
+        problem.refresh(x_start, x_start, margin)
+        res = long_newton.solve(problem.stage(sup_fixed), x)
+        jump_effort[0] = jump_effort[0].add(res)
+        for _ in range(CONTACT_REFRESHES):  # a contact the jump moved into: solve again with it
+            if not (res.converged and problem.refresh(res.x, x_start, margin)):
+                break
+            res = newton.solve(problem.stage(sup_fixed), res.x)
+            jump_effort[0] = jump_effort[0].add(res)
+        if not res.converged:
+            return None
+        q_new = sup.reduce((res.x - x_free).reshape(-1))  # the basis columns are orthonormal
+        return q_new, float(problem.stage(sup).assembler.full_gradient(res.x)[pd])
+
+    last_move = [0.0]  # largest node displacement of the last converged increment, mm
+
+    def before_increment(q: FloatArray, step_mm: float) -> None:
+        """Contact: rebuild the active set at the converged state (margin: twice the expected move)."""
+        x = to_x(q)
+        problem.refresh(x, x, 2.0 * max(step_mm, last_move[0]))
+
+    def after_increment(q_new: FloatArray, q_old: FloatArray) -> bool:
+        """Contact: rebuild at the new state; True (repeat) when a new pair already carries energy."""
+        x_new, x_old = to_x(q_new), to_x(q_old)
+        move = float(np.abs(x_new - x_old).max())
+        last_move[0] = move
+        return problem.refresh(x_new, x_old, 2.0 * move)
+
+    terms_at: dict[int, tuple[object, ...]] = {}  # id(point) -> the terms (active set) it converged with
+
+    def point(pt: ArcLengthPoint) -> None:
+        terms_at[id(pt)] = problem.terms()
+
+    rec.record(problem.stage(sup).assembler, x_free, 0.0, effort.iterations, 0.0)
+
+    def build(points: tuple[ArcLengthPoint, ...]) -> None:
+        for pt in points[1:]:
+            asm = Assembler.for_evaluation(terms_at[id(pt)], sup)  # type: ignore[arg-type]
+            x = to_x(pt.q)
+            rec.record(asm, x, float(x.reshape(-1)[pd] - z_free), pt.iterations, pt.residual_N)
+
+    contact = problem.contact is not None
+    try:
+        trace = trace_mgdcm(
+            system,
+            np.zeros(sup.n_free),
+            p,
+            p,
+            stretch_mm,
+            opts,
+            jump_solver=jump_solver,
+            on_point=point,
+            before_increment=before_increment if contact else None,
+            after_increment=after_increment if contact else None,
+        )
+    except TraceError as exc:
+        build(exc.trace.points)
+        result = path(exc.trace.iterations, exc.trace.cuts, exc.outcome, f"{model.design.name}: {exc}")
+        _replay(result, on_point)
+        return ArcLengthResult(result, opts, exc.trace.jumps, False)
+    build(trace.points)
+    result = path(trace.iterations, trace.cuts, Outcome.COMPLETED, "")
+    _replay(result, on_point)
+    return ArcLengthResult(result, opts, trace.jumps, trace.landed)
+
+
+def _replay(result: PathResult, on_point: Callable[[object], None] | None) -> None:
+    if on_point is None:
+        return
+    from origami_spring.solver.result import PathPoint
+
+    for inc in result.increments:
+        on_point(PathPoint(inc.step, inc.stretch_mm, inc.force_N, inc.twist_rad, inc.energy.total_mJ, inc.x))
+
+
 def arclength_stretch(
     model: SpringModel,
     stretch_mm: float,
@@ -524,132 +669,15 @@ def arclength_stretch(
     *,
     progress: Callable[[float], None] | None = None,
 ) -> ArcLengthResult:
-    """Trace the path of an axial end force on the top facet centre by MGDCM up to ``stretch_mm``.
-
-    Loading as Note S4 (:func:`~origami_spring.solver.newton.supports`) with the top centre's axial
-    dof free: the load factor is the end force (N, tension positive), the end displacement an
-    unknown; ``twist`` free or locked. The relaxed free state is row 0 (as under displacement
-    control); ``stretch_mm`` of each :class:`Increment` is the traced end displacement and
-    ``force_N`` the load factor. Raises :class:`PathConvergenceError` with ``partial`` holding the
-    converged increments.
-    """
-    opts = ArcLengthOptions() if options is None else options
-    check_stretch(model, stretch_mm)
-    t_begin = time.perf_counter()
-    sopts = opts.solver_options()
-    clock = _Clock()
-    x_free, relax_its = relax(model, sopts, clock=clock)
-    asm: Assembler = Assembler.of(model)
-    if opts.contact:
-        asm, x_free, its_c = with_contact(asm, x_free, sopts, clock)
-        relax_its += its_c
-    sup = supports(model, x_free, opts.twist, axial_free=True)
-    sup_fixed = supports(model, x_free, opts.twist)
-    t = sup.basis
-    tt = t.T.tocsr()
-    pd = 3 * model.top_centre + 2
-    e_full = np.zeros(model.n_dofs)
-    e_full[pd] = 1.0
-    p = np.asarray(tt @ e_full)  # unit axial force on the top centre; also the end-displacement functional
-    jump_its = [0]
-
-    def to_x(q: FloatArray) -> FloatArray:
-        return np.asarray(x_free + (t @ q).reshape(x_free.shape))
-
-    def system(q: FloatArray) -> tuple[FloatArray, sp.csr_matrix]:
-        t0 = time.perf_counter()
-        _, g, k = asm.gradient_and_tangent(to_x(q))
-        out = np.asarray(tt @ g), (tt @ k @ t).tocsr()
-        clock.assembly += time.perf_counter() - t0
-        return out
-
-    def jump_solver(q: FloatArray, w: float) -> tuple[FloatArray, float] | None:
-        """Displacement control's energy-minimising Newton at end displacement w (long budget)."""
-        x = to_x(q)
-        x.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w
-        long_opts = replace(sopts, max_iterations=SNAP_ITERATION_FACTOR * sopts.max_iterations)
-        x_start = to_x(q)
-        margin = 2.0 * abs(w - float(p @ q))
-        if isinstance(asm, ContactAssembler):
-            asm.contact.rebuild(x_start, x_start, margin_mm=margin)
-        x_new, its, _, ok = _newton(asm, sup_fixed, x, model.bars, long_opts, clock)
-        jump_its[0] += its
-        for _ in range(CONTACT_REFRESHES):  # a contact the jump moved into: solve again with it
-            if not (ok and isinstance(asm, ContactAssembler) and asm.contact.rebuild(x_new, x_start, margin)):
-                break
-            x_new, its, _, ok = _newton(asm, sup_fixed, x_new, model.bars, sopts, clock)
-            jump_its[0] += its
-        if not ok:
-            return None
-        q_new = np.asarray(tt @ (x_new - x_free).reshape(-1))  # the basis columns are orthonormal
-        return q_new, float(asm.gradient(x_new)[pd])
-
-    last_move = [0.0]  # largest node displacement of the last converged increment, mm
-
-    def before_increment(q: FloatArray, step_mm: float) -> None:
-        """Contact: rebuild the active set at the converged state (margin: twice the expected move)."""
-        if isinstance(asm, ContactAssembler):
-            x = to_x(q)
-            asm.contact.rebuild(x, x, margin_mm=2.0 * max(step_mm, last_move[0]))
-
-    def after_increment(q_new: FloatArray, q_old: FloatArray) -> bool:
-        """Contact: rebuild at the new state; True (repeat) when a new pair already carries energy."""
-        if not isinstance(asm, ContactAssembler):
-            return False
-        x_new, x_old = to_x(q_new), to_x(q_old)
-        move = float(np.abs(x_new - x_old).max())
-        last_move[0] = move
-        return asm.contact.rebuild(x_new, x_old, margin_mm=2.0 * move)
-
-    active_sets: dict[int, ContactSnapshot] = {}  # id(point) -> its active set
-
-    def on_point(pt: ArcLengthPoint) -> None:
-        if isinstance(asm, ContactAssembler):  # the point is recorded after the trace, with its own set
-            active_sets[id(pt)] = asm.contact.snapshot()
-        if progress is not None:
-            progress(min(1.0, max(0.0, pt.monitor_mm / stretch_mm)))
-
-    unwrapped = dihedral_angles(x_free, model.hinges.nodes)
-    increments = [_record(asm, sup, x_free, x_free, 0, 0.0, relax_its, 0.0, unwrapped, 0.0)]
-
-    def build(points: tuple[ArcLengthPoint, ...]) -> None:
-        nonlocal unwrapped
-        for pt in points[1:]:
-            if isinstance(asm, ContactAssembler):
-                asm.contact.restore(active_sets[id(pt)])
-            x = to_x(pt.q)
-            theta = dihedral_angles(x, model.hinges.nodes)
-            unwrapped = unwrapped + np.angle(np.exp(1j * (theta - np.mod(unwrapped, 2 * np.pi))))
-            w = float(x[model.top_centre, 2] - x_free[model.top_centre, 2])
-            prev = increments[-1].twist_rad
-            increments.append(
-                _record(asm, sup, x, x_free, len(increments), w, pt.iterations, pt.residual_N, unwrapped, prev)
-            )
-
-    def path(its: int, cuts: int, complete: bool) -> PathResult:
-        timing = Timing(clock.assembly, clock.solve, time.perf_counter() - t_begin)
-        return PathResult(model, sopts, tuple(increments), x_free, relax_its, cuts, its + jump_its[0], timing, complete)
-
-    try:
-        trace = trace_mgdcm(
-            system,
-            np.zeros(t.shape[1]),
-            p,
-            p,
-            stretch_mm,
-            opts,
-            jump_solver=jump_solver,
-            on_point=on_point,
-            before_increment=before_increment if opts.contact else None,
-            after_increment=after_increment if opts.contact else None,
-        )
-    except TraceError as exc:
-        build(exc.trace.points)
-        raise PathConvergenceError(
-            f"{model.design.name}: {exc}", path(exc.trace.iterations, exc.trace.cuts, False)
-        ) from None
-    build(trace.points)
-    return ArcLengthResult(path(trace.iterations, trace.cuts, True), opts, trace.jumps, trace.landed)
+    """:func:`arclength` for callers of the previous release: a path that does not complete raises
+    :class:`PathConvergenceError` with ``partial`` holding the converged increments."""
+    res = arclength(model, stretch_mm, options)
+    if progress is not None:
+        for inc in res.path.increments[1:]:
+            progress(min(1.0, max(0.0, inc.stretch_mm / stretch_mm)))
+    if not res.path.complete:
+        raise PathConvergenceError(res.path.message, res.path)
+    return res
 
 
 @dataclass(frozen=True)

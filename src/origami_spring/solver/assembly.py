@@ -1,7 +1,12 @@
-"""Sparse assembly of the total energy, internal force and tangent stiffness of a model.
+"""One assembler for any tuple of energy terms, straight into the reduced CSR pattern.
 
-Per-element gradients (N, d) and Hessians (N, d, d) from :mod:`.elements` are scattered into a
-global vector and a COO matrix that scipy sums into CSR; the dof index arrays are built once.
+The reduced system of supports ``x = x_ref + T q`` (:mod:`.supports`) is ``r = T^T dU/dx`` and
+``K = T^T (d2U/dx2) T``. The CSR pattern of K (every element's dof pairs, plus the diagonal) and,
+for each term, a slot map (P, d, d) -> CSR data index (-1 where a held dof is involved) are built
+once (:meth:`Assembler.build`); each evaluation then runs the terms' kernels and one compiled
+scatter per term (:func:`.kernels.scatter_tangent`). Terms whose dof arrays are unchanged (a
+rest-length ramp) keep their slot map (:meth:`Assembler.with_terms`); a contact active set that
+changes builds a new assembler (a value, no cache).
 """
 
 from __future__ import annotations
@@ -12,13 +17,16 @@ import numpy as np
 import scipy.sparse as sp
 from numpy.typing import NDArray
 
-from origami_spring.solver.elements import BarSet, bar_energy, bar_lengths, dihedral_angles, hinge_energy
-from origami_spring.solver.model import BENDING, SpringModel
+from origami_spring.solver import kernels
+from origami_spring.solver.supports import Supports
+from origami_spring.solver.terms import EnergyTerm
 
-__all__ = ["Assembler", "EnergyParts"]
+__all__ = ["ENERGY_GROUPS", "Assembler", "EnergyParts", "System"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+#: Energy buckets reported by :class:`EnergyParts` (a term's ``group``; unknown groups add to "other").
+ENERGY_GROUPS: tuple[str, ...] = ("fold", "bend", "stretch", "contact")
 
 
 @dataclass(frozen=True)
@@ -30,102 +38,146 @@ class EnergyParts:
     fold_mJ : primary and (RIOS) secondary crease hinges.
     bend_mJ : panel bending hinges.
     stretch_mJ : bars.
-    contact_mJ : penalty contact (:mod:`.contact`; 0 when contact is off).
+    contact_mJ : penalty contact (0 when contact is off).
+    other_mJ : terms of any other group (e.g. a friction potential or a support penalty).
     """
 
     fold_mJ: float
     bend_mJ: float
     stretch_mJ: float
     contact_mJ: float = 0.0
+    other_mJ: float = 0.0
 
     @property
     def total_mJ(self) -> float:
-        return self.fold_mJ + self.bend_mJ + self.stretch_mJ + self.contact_mJ
+        return self.fold_mJ + self.bend_mJ + self.stretch_mJ + self.contact_mJ + self.other_mJ
 
 
-def _dofs(nodes: IntArray) -> IntArray:
-    """(N, 3 c) dof ids of element node lists (N, c)."""
-    return (3 * nodes[:, :, None] + np.arange(3)[None, None, :]).reshape(nodes.shape[0], -1)
+@dataclass(frozen=True)
+class System:
+    """The reduced system at one configuration.
+
+    Attributes
+    ----------
+    energy_mJ : float, total energy.
+    residual : (n,) float, T^T dU/dx, N.
+    tangent : (n, n) CSR, T^T K T, N/mm (shares the assembler's pattern arrays).
+    """
+
+    energy_mJ: float
+    residual: FloatArray
+    tangent: sp.csr_matrix
 
 
 @dataclass(frozen=True)
 class Assembler:
-    """Assembles a :class:`SpringModel`; the bars may be swapped (rest-length ramp while relaxing).
+    """Sums ``terms`` under ``supports`` (module docstring).
 
     Attributes
     ----------
-    model : SpringModel
-    bar_dofs : (B, 6) int; hinge_dofs : (H, 12) int
-    slot : (B*36 + H*144,) int, CSR slot of each element-stiffness entry (COO -> CSR map, built once).
-    indptr, indices : the CSR pattern of the tangent.
+    terms : tuple of EnergyTerm.
+    supports : Supports.
+    indptr, indices : (n + 1,), (nnz,) int, CSR pattern of the reduced tangent (sorted columns).
+    slots : tuple of (P, d, d) int per term, CSR data index of each element-Hessian entry (-1 held).
+    diagonal : (n,) int, CSR data index of each diagonal entry.
     """
 
-    model: SpringModel
-    bar_dofs: IntArray
-    hinge_dofs: IntArray
-    slot: IntArray
+    terms: tuple[EnergyTerm, ...]
+    supports: Supports
     indptr: IntArray
     indices: IntArray
+    slots: tuple[IntArray, ...]
+    diagonal: IntArray
 
     @classmethod
-    def of(cls, model: SpringModel) -> Assembler:
-        bd = _dofs(model.bars.nodes)
-        hd = _dofs(model.hinges.nodes)
-        rows = np.concatenate([np.repeat(bd, 6, axis=1).ravel(), np.repeat(hd, 12, axis=1).ravel()])
-        cols = np.concatenate([np.tile(bd, (1, 6)).ravel(), np.tile(hd, (1, 12)).ravel()])
-        n = model.n_dofs
-        keys, slot = np.unique(rows.astype(np.int64) * n + cols, return_inverse=True)
-        r, c = keys // n, keys % n
-        indptr = np.searchsorted(r, np.arange(n + 1)).astype(np.int64)
-        return cls(model, bd, hd, slot.astype(np.int64), indptr, c.astype(np.int64))
+    def build(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
+        n = supports.n_free
+        keys = [np.arange(n, dtype=np.int64) * (n + 1)]  # the diagonal is always in the pattern
+        for term in terms:
+            keys.append(_term_keys(term.dofs, supports.column, n).ravel())
+        allk = np.concatenate(keys)
+        uniq = np.unique(allk[allk >= 0])
+        rows, cols = uniq // n, uniq % n
+        indptr = np.searchsorted(rows, np.arange(n + 1)).astype(np.int64)
+        slots = tuple(_slots(_term_keys(t.dofs, supports.column, n), uniq) for t in terms)
+        diagonal = np.searchsorted(uniq, np.arange(n, dtype=np.int64) * (n + 1)).astype(np.int64)
+        return cls(tuple(terms), supports, indptr, cols.astype(np.int64), slots, diagonal)
 
-    def energy(self, x: FloatArray, bars: BarSet | None = None) -> EnergyParts:
-        """Energy split of configuration ``x`` (N, 3) mm."""
-        b = bar_energy(x, self.model.bars if bars is None else bars, hessian=False)
-        h = hinge_energy(x, self.model.hinges, hessian=False)
-        bend = self.model.hinge_kind == BENDING
-        return EnergyParts(
-            fold_mJ=float(h.energy_mJ[~bend].sum()),
-            bend_mJ=float(h.energy_mJ[bend].sum()),
-            stretch_mJ=float(b.energy_mJ.sum()),
-        )
+    @classmethod
+    def for_evaluation(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
+        """Energies and gradients only (no tangent pattern: :meth:`system` is not available), e.g. to
+        record a point with the active set it converged with."""
+        empty = np.zeros(0, dtype=np.int64)
+        return cls(tuple(terms), supports, empty, empty, (), empty)
 
-    def total_energy(self, x: FloatArray, bars: BarSet | None = None) -> float:
-        """Total stored energy, mJ (energies only: the line search's merit function)."""
-        bs = self.model.bars if bars is None else bars
-        hs = self.model.hinges
-        stretch = bar_lengths(x, bs) - bs.rest_length_mm
-        dtheta = dihedral_angles(x, hs.nodes) - hs.rest_angle
-        return float(
-            0.5 * np.sum(bs.ea_N / bs.rest_length_mm * stretch**2)
-            + 0.5 * np.sum(hs.stiffness_per_length * hs.length_mm * dtheta**2)
-        )
+    def with_terms(self, terms: tuple[EnergyTerm, ...]) -> Assembler:
+        """Same supports, other terms: slot maps are kept for terms whose ``dofs`` array is the same object
+        (e.g. bars with ramped rest lengths), otherwise the pattern is rebuilt."""
+        if len(terms) == len(self.terms) and all(a.dofs is b.dofs for a, b in zip(terms, self.terms, strict=True)):
+            return Assembler(tuple(terms), self.supports, self.indptr, self.indices, self.slots, self.diagonal)
+        return Assembler.build(tuple(terms), self.supports)
 
-    def gradient(self, x: FloatArray, bars: BarSet | None = None) -> FloatArray:
-        """(3N,) float, N: internal force dU/dx."""
-        b = bar_energy(x, self.model.bars if bars is None else bars, hessian=False)
-        h = hinge_energy(x, self.model.hinges, hessian=False)
-        n = self.model.n_dofs
-        return np.asarray(
-            np.bincount(self.bar_dofs.ravel(), b.gradient.ravel(), minlength=n)
-            + np.bincount(self.hinge_dofs.ravel(), h.gradient.ravel(), minlength=n),
-            dtype=np.float64,
-        )
+    @property
+    def n_free(self) -> int:
+        return self.supports.n_free
 
-    def gradient_and_tangent(
-        self, x: FloatArray, bars: BarSet | None = None
-    ) -> tuple[float, FloatArray, sp.csr_matrix]:
-        """Total energy (mJ), gradient (3N,) N and tangent stiffness (3N, 3N) CSR, N/mm."""
-        b = bar_energy(x, self.model.bars if bars is None else bars)
-        h = hinge_energy(x, self.model.hinges)
-        assert b.hessian is not None and h.hessian is not None
-        n = self.model.n_dofs
-        g = np.asarray(
-            np.bincount(self.bar_dofs.ravel(), b.gradient.ravel(), minlength=n)
-            + np.bincount(self.hinge_dofs.ravel(), h.gradient.ravel(), minlength=n),
-            dtype=np.float64,
-        )
-        data = np.concatenate([b.hessian.ravel(), h.hessian.ravel()])
-        values = np.bincount(self.slot, data, minlength=self.indices.size)
-        k = sp.csr_matrix((values, self.indices, self.indptr), shape=(n, n))
-        return float(b.energy_mJ.sum() + h.energy_mJ.sum()), g, k
+    def energy(self, x: FloatArray) -> float:
+        """Total energy (mJ) at node coordinates ``x`` (N, 3) mm (the line search's merit function)."""
+        total = 0.0
+        for term in self.terms:
+            e, _, _ = term.evaluate(x, 0)
+            total += kernels.sum_energy(e)
+        return total
+
+    def energy_parts(self, x: FloatArray) -> EnergyParts:
+        """Energy split by the terms' groups, mJ."""
+        sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
+        for term in self.terms:
+            e, _, _ = term.evaluate(x, 0)
+            key = term.group if term.group in sums else "other"
+            sums[key] += float(kernels.sum_energy(e))
+        return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"])
+
+    def full_gradient(self, x: FloatArray) -> FloatArray:
+        """dU/dx (3N,) N, including the held dofs (reactions)."""
+        out = np.zeros(self.supports.column.size)
+        for term in self.terms:
+            _, g, _ = term.evaluate(x, 1)
+            kernels.scatter_full_gradient(g, term.dofs, out)
+        return out
+
+    def residual(self, x: FloatArray) -> FloatArray:
+        """T^T dU/dx (n,) N."""
+        out = np.zeros(self.n_free)
+        for term in self.terms:
+            _, g, _ = term.evaluate(x, 1)
+            kernels.scatter_gradient(g, term.dofs, self.supports.column, self.supports.coef, out)
+        return out
+
+    def system(self, x: FloatArray) -> System:
+        """Energy, reduced residual and reduced tangent at ``x`` (N, 3) mm."""
+        r = np.zeros(self.n_free)
+        data = np.zeros(self.indices.size)
+        total = 0.0
+        sup = self.supports
+        for term, slots in zip(self.terms, self.slots, strict=True):
+            e, g, h = term.evaluate(x, 2)
+            total += kernels.sum_energy(e)
+            kernels.scatter_gradient(g, term.dofs, sup.column, sup.coef, r)
+            kernels.scatter_tangent(h, term.dofs, sup.coef, slots, data)
+        n = self.n_free
+        k = sp.csr_matrix((data, self.indices, self.indptr), shape=(n, n))
+        return System(total, r, k)
+
+
+def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:
+    """(P, d, d) int keys row * n + col of the reduced entries of each element, -1 where held."""
+    c = column[dofs]  # (P, d)
+    rows = c[:, :, None]
+    cols = c[:, None, :]
+    return np.where((rows >= 0) & (cols >= 0), rows * n + cols, -1).astype(np.int64)
+
+
+def _slots(keys: IntArray, uniq: IntArray) -> IntArray:
+    pos = np.searchsorted(uniq, np.maximum(keys, 0))
+    return np.ascontiguousarray(np.where(keys >= 0, pos, -1).astype(np.int64))

@@ -75,7 +75,7 @@ energy (a contact the increment moved into).
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -83,8 +83,6 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
-from origami_spring.solver.assembly import Assembler, EnergyParts
-from origami_spring.solver.elements import BarSet
 from origami_spring.solver.model import SpringModel
 
 __all__ = [
@@ -92,7 +90,8 @@ __all__ = [
     "CONTACT_EDGE_FADE",
     "CONTACT_PARALLEL_FADE",
     "CONTACT_STIFFNESS_FACTOR",
-    "ContactAssembler",
+    "EdgeEdgeTerm",
+    "NodeTriangleTerm",
     "ContactLaw",
     "ContactSet",
     "ContactSnapshot",
@@ -1014,6 +1013,13 @@ class ContactSet:
         self._cache = None
         self._segment_cache = None
 
+    def terms(self) -> tuple[NodeTriangleTerm, EdgeEdgeTerm]:
+        """The active set as energy terms (values: a later rebuild does not change them)."""
+        return (
+            NodeTriangleTerm(self.pairs, self.side, self.law),
+            EdgeEdgeTerm(self.segment_pairs, self.segment_side, self.law),
+        )
+
     @property
     def size(self) -> int:
         """Active pairs, node-triangle plus edge-edge."""
@@ -1021,30 +1027,54 @@ class ContactSet:
 
 
 @dataclass(frozen=True)
-class ContactAssembler(Assembler):
-    """An :class:`Assembler` whose energy includes the penalty contact of ``contact``'s active set."""
+class NodeTriangleTerm:
+    """Node-triangle penalty pairs as an energy term (:mod:`.terms` protocol), group "contact".
 
-    contact: ContactSet
+    Attributes
+    ----------
+    pairs : (P, 4) int (node, a, b, c); side : (P,) float, +-1; law : ContactLaw; dofs : (P, 12) int.
+    """
 
-    @classmethod
-    def wrap(cls, asm: Assembler, law: ContactLaw | None = None, *, edges: bool = True) -> ContactAssembler:
-        model = asm.model
-        cset = ContactSet(model, ContactLaw.for_model(model) if law is None else law, edges=edges)
-        return cls(**{f.name: getattr(asm, f.name) for f in fields(Assembler)}, contact=cset)
+    pairs: IntArray
+    side: FloatArray
+    law: ContactLaw
+    group: str = "contact"
+    dofs: IntArray = field(init=False, repr=False, compare=False)
 
-    def energy(self, x: FloatArray, bars: BarSet | None = None) -> EnergyParts:
-        e = super().energy(x, bars)
-        return EnergyParts(e.fold_mJ, e.bend_mJ, e.stretch_mJ, contact_mJ=self.contact.energy(x))
+    def __post_init__(self) -> None:
+        from origami_spring.solver.terms import node_dofs
 
-    def total_energy(self, x: FloatArray, bars: BarSet | None = None) -> float:
-        return super().total_energy(x, bars) + self.contact.energy(x)
+        object.__setattr__(self, "dofs", node_dofs(self.pairs))
 
-    def gradient(self, x: FloatArray, bars: BarSet | None = None) -> FloatArray:
-        return super().gradient(x, bars) + self.contact.gradient(x, self.model.n_dofs)
+    def evaluate(self, x: FloatArray, order: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        if self.pairs.shape[0] == 0:
+            return np.zeros(0), np.zeros((0, 12)), np.zeros((0, 12, 12))
+        e, g, h = contact_energy(x, self.pairs, self.side, self.law, order=order)
+        return e, g if g is not None else np.zeros((0, 12)), h if h is not None else np.zeros((0, 12, 12))
 
-    def gradient_and_tangent(
-        self, x: FloatArray, bars: BarSet | None = None
-    ) -> tuple[float, FloatArray, sp.csr_matrix]:
-        e, g, k = super().gradient_and_tangent(x, bars)
-        ec, gc, kc = self.contact.gradient_and_hessian(x, self.model.n_dofs)
-        return e + ec, g + gc, k if kc is None else (k + kc).tocsr()
+
+@dataclass(frozen=True)
+class EdgeEdgeTerm:
+    """Edge-edge penalty pairs as an energy term (:mod:`.terms` protocol), group "contact".
+
+    Attributes
+    ----------
+    pairs : (P, 4) int (p0, p1, q0, q1); side : (P,) float, +-1; law : ContactLaw; dofs : (P, 12) int.
+    """
+
+    pairs: IntArray
+    side: FloatArray
+    law: ContactLaw
+    group: str = "contact"
+    dofs: IntArray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        from origami_spring.solver.terms import node_dofs
+
+        object.__setattr__(self, "dofs", node_dofs(self.pairs))
+
+    def evaluate(self, x: FloatArray, order: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        if self.pairs.shape[0] == 0:
+            return np.zeros(0), np.zeros((0, 12)), np.zeros((0, 12, 12))
+        e, g, h = edge_contact_energy(x, self.pairs, self.side, self.law, order=order)
+        return e, g if g is not None else np.zeros((0, 12)), h if h is not None else np.zeros((0, 12, 12))

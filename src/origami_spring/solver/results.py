@@ -24,7 +24,7 @@ from origami_spring.export.mesh import triangulate
 from origami_spring.io import atomic_write_bytes, atomic_write_text, check_output_path
 from origami_spring.solver.elements import bar_energy, hinge_energy
 from origami_spring.solver.model import HINGE_KINDS, SpringModel
-from origami_spring.solver.newton import PathResult
+from origami_spring.solver.result import PathResult
 
 __all__ = [
     "CSV_COLUMNS",
@@ -38,6 +38,7 @@ __all__ = [
     "write_energy_map_png",
     "write_path_csv",
     "write_summary",
+    "compute_columns",
     "z_from_length",
 ]
 
@@ -68,20 +69,22 @@ MESH_SUFFIXES: tuple[str, ...] = (".glb", ".ply")
 
 
 def z_from_length(model: SpringModel, length_mm: FloatArray, free_length_mm: float) -> tuple[FloatArray, FloatArray]:
-    """(z paper, z geometric) for simulated lengths (m,) mm; geometric NaN where >= 1."""
+    """(z paper, z geometric) for simulated lengths (m,) mm (Eq. 5 through :meth:`Design.z_from_stretch`);
+    geometric NaN where >= 1."""
     d = model.design
-    lam, _ = d.lambda_for_paper_description
-    dl = np.asarray(length_mm) - free_length_mm
-    z_paper = model.z0 + dl / (lam * d.l_f_mm)
-    z_geo = model.z0 + dl / (d.lambda_geometric * d.l_f_mm)  # lattice rise per unit z~, 2kn a (k-1)/(k+1)
+    dl = np.asarray(length_mm, dtype=np.float64) - free_length_mm
+    z_paper = np.asarray(d.z_from_stretch(dl, model.z0, "paper"))
+    z_geo = np.asarray(d.z_from_stretch(dl, model.z0, "geometric"))  # lattice rise per unit z~
     return z_paper, np.where(z_geo < 1.0, z_geo, np.nan)
 
 
-def path_table(result: PathResult) -> dict[str, FloatArray]:
-    """Columns of :data:`CSV_COLUMNS`, each (m,) over the converged increments."""
+def compute_columns(result: PathResult) -> dict[str, FloatArray]:
+    """Columns of :data:`CSV_COLUMNS`, each (m,) over the converged increments (``interpenetrations``
+    NaN where not checked); use :attr:`PathResult.columns`, which computes them once."""
     inc = result.increments
     length = np.array([i.length_mm for i in inc])
     z_p, z_g = z_from_length(result.model, length, inc[0].length_mm)
+    ip = np.array([i.interpenetrations for i in inc], dtype=float)
     return {
         "step": np.array([i.step for i in inc], dtype=float),
         "z": z_p,
@@ -95,11 +98,17 @@ def path_table(result: PathResult) -> dict[str, FloatArray]:
         "iterations": np.array([i.iterations for i in inc], dtype=float),
         "residual": np.array([i.residual_N for i in inc]),
         "converged": np.array([1.0 if i.converged else 0.0 for i in inc]),
-        "interpenetrations": np.array([i.interpenetrations for i in inc], dtype=float),
+        "interpenetrations": np.where(ip >= 0, ip, np.nan),
         "z_geometric": z_g,
         "hinge_pass_through": np.array([i.hinge_pass_through for i in inc], dtype=float),
         "energy_contact_mJ": np.array([i.energy.contact_mJ for i in inc]),
+        "stretch_mm": np.array([i.stretch_mm for i in inc]),
     }
+
+
+def path_table(result: PathResult) -> dict[str, FloatArray]:
+    """Columns of :data:`CSV_COLUMNS` (and ``stretch_mm``), each (m,): :attr:`PathResult.columns`."""
+    return result.columns
 
 
 def _csv_text(cols: dict[str, FloatArray]) -> str:
@@ -114,10 +123,10 @@ def _csv_text(cols: dict[str, FloatArray]) -> str:
             v = float(cols[name][r])
             if name == "converged":
                 row.append("true" if v else "false")
-            elif name in ints:
-                row.append(str(int(v)))
             elif math.isnan(v):
                 row.append("")
+            elif name in ints:
+                row.append(str(int(v)))
             else:
                 row.append(f"{v:.10g}")
         w.writerow(row)
@@ -244,7 +253,7 @@ def summary(result: PathResult) -> dict[str, object]:
         "r0_mm": m.design.r0_mm,
         "cells": m.design.cells,
         "tie": m.tie,
-        "twist": result.options.twist,
+        "twist": str(getattr(result.options, "twist", "free")),
         "z0": m.z0,
         "z0_source": m.z0_source,
         "stiffness": {
@@ -258,6 +267,9 @@ def summary(result: PathResult) -> dict[str, object]:
         "elements": {"bars": int(m.bars.nodes.shape[0]), "hinges": counts},
         "increments": len(result.increments) - 1,
         "complete": result.complete,
+        "outcome": result.outcome.value,
+        "message": result.message,
+        "ms_per_iteration": result.ms_per_iteration,
         "all_converged": all(i.converged for i in result.increments),
         "cuts": result.cuts,
         "newton_iterations": result.newton_iterations,
@@ -282,9 +294,10 @@ def summary(result: PathResult) -> dict[str, object]:
             "step": worst.step,
             "stretch_mm": worst.stretch_mm,
         },
-        "max_interpenetrations": int(cols["interpenetrations"].max()),
+        "max_interpenetrations": int(np.nanmax(cols["interpenetrations"])),
+        "interpenetrations_checked": "every increment" if getattr(result.options, "check_contact", False) else "start and end",
         "interpenetration": _interpenetration_summary(result, cols),
-        "contact": result.options.contact,
+        "contact": bool(getattr(result.options, "contact", False)),
         "max_hinge_pass_through": int(cols["hinge_pass_through"].max()),
         "snap_throughs": [
             {"step": s.step, "stretch_mm": s.stretch_mm, "z": s.z, "force_drop_N": s.drop_N}
@@ -297,7 +310,7 @@ def _interpenetration_summary(result: PathResult, cols: dict[str, FloatArray]) -
     """Where facets interpenetrate: increments affected and the worst pairs at the worst increment."""
     from origami_spring.solver.contact import interpenetrations
 
-    counts = cols["interpenetrations"]
+    counts = np.nan_to_num(cols["interpenetrations"], nan=-1.0)
     worst = int(np.argmax(counts))
     ip = interpenetrations(result.model, result.increments[worst].x)
     fn = result.model.facet_nodes

@@ -1,0 +1,275 @@
+"""Compiled (numba ``@njit(cache=True)``) element laws and the scatter into the reduced CSR pattern.
+
+Every kernel loops over elements with plain float arithmetic (no Python objects in the loop) and
+implements exactly the law of its numpy reference (:mod:`.elements` for bars and hinges,
+:mod:`.contact.laws` for the contact pairs); the tests check each kernel equal to its reference to
+1e-12 relative on random and near-degenerate configurations and the references against finite
+differences. Units: mm, N, mJ = N mm.
+
+``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, d), 2 also the
+Hessian (P, d, d); arrays not asked for may be of size 0 in their first axis.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+__all__ = ["bar_kernel", "hinge_kernel", "scatter_gradient", "scatter_tangent", "sum_energy"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+_TWO_PI = 2.0 * math.pi
+
+
+@njit(cache=True)
+def bar_kernel(
+    x: FloatArray,
+    nodes: IntArray,
+    rest: FloatArray,
+    ea: FloatArray,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Bars ``U = 1/2 (EA/L0)(L - L0)^2`` (Filipov et al. 2017 Eq. 1): energy (B,), gradient (B, 6),
+    Hessian (B, 6, 6) ``[[K, -K], [-K, K]]``, ``K = (EA/L0)[u u^T + (1 - L0/L)(I - u u^T)]``."""
+    for b in range(nodes.shape[0]):
+        i, j = nodes[b, 0], nodes[b, 1]
+        d0 = x[j, 0] - x[i, 0]
+        d1 = x[j, 1] - x[i, 1]
+        d2 = x[j, 2] - x[i, 2]
+        length = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
+        stiff = ea[b] / rest[b]
+        s = length - rest[b]
+        e[b] = 0.5 * stiff * s * s
+        if order < 1:
+            continue
+        u = (d0 / length, d1 / length, d2 / length)
+        fs = stiff * s
+        for c in range(3):
+            g[b, c] = -fs * u[c]
+            g[b, 3 + c] = fs * u[c]
+        if order < 2:
+            continue
+        ratio = s / length
+        for p in range(3):
+            for q in range(3):
+                uu = u[p] * u[q]
+                v = stiff * (uu + ratio * ((1.0 if p == q else 0.0) - uu))
+                h[b, p, q] = v
+                h[b, 3 + p, 3 + q] = v
+                h[b, p, 3 + q] = -v
+                h[b, 3 + p, q] = -v
+
+
+@njit(cache=True)
+def _cross(a: FloatArray, b: FloatArray, out: FloatArray) -> None:
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@njit(cache=True)
+def _dot(a: FloatArray, b: FloatArray) -> float:
+    return float(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
+
+
+@njit(cache=True)
+def _skew_times_map(v: FloatArray, col_plus: int, col_minus: int, sign: float, out: FloatArray) -> None:
+    """out (3, 12) += sign * skew(v) @ D, D = [+I at dof block col_plus, -I at col_minus]."""
+    # skew(v) = [[0, -v2, v1], [v2, 0, -v0], [-v1, v0, 0]]
+    sk = ((0.0, -v[2], v[1]), (v[2], 0.0, -v[0]), (-v[1], v[0], 0.0))
+    for r in range(3):
+        for c in range(3):
+            out[r, 3 * col_plus + c] += sign * sk[r][c]
+            out[r, 3 * col_minus + c] -= sign * sk[r][c]
+
+
+@njit(cache=True)
+def _vec_times_map(v: FloatArray, col_plus: int, col_minus: int, scale: float, out: FloatArray) -> None:
+    """out (12,) += scale * v^T D, D = [+I at dof block col_plus, -I at col_minus]."""
+    for c in range(3):
+        out[3 * col_plus + c] += scale * v[c]
+        out[3 * col_minus + c] -= scale * v[c]
+
+
+@njit(cache=True)
+def hinge_kernel(
+    x: FloatArray,
+    nodes: IntArray,
+    rest_angle: FloatArray,
+    stiffness: FloatArray,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Hinges ``U = 1/2 k (theta - theta0)^2``, ``k = kappa L`` (N mm/rad): energy (H,), gradient
+    (H, 12), Hessian (H, 12, 12) over (x_i, x_j, x_k, x_l).
+
+    ``theta = atan2((m . r_kl)|r_kj|, m . n) mod 2 pi`` and its gradient by Liu & Paulino 2017
+    (Eqs. 3, 9); the Hessian is the product-rule derivative of that gradient (the formulas of
+    :func:`.elements.dihedral_gradient_hessian`, written per hinge), symmetrised.
+    """
+    rij = np.empty(3)
+    rkj = np.empty(3)
+    rkl = np.empty(3)
+    m = np.empty(3)
+    n = np.empty(3)
+    gt = np.empty(12)
+    dm = np.empty((3, 12))
+    dn = np.empty((3, 12))
+    dc = np.empty(12)
+    dmm = np.empty(12)
+    dnn = np.empty(12)
+    dc2 = np.empty(12)
+    dpij = np.empty(12)
+    dpkl = np.empty(12)
+    da = np.empty(12)
+    db = np.empty(12)
+    ht = np.empty((12, 12))
+    for p in range(nodes.shape[0]):
+        ni, nj, nk, nl = nodes[p, 0], nodes[p, 1], nodes[p, 2], nodes[p, 3]
+        for c in range(3):
+            rij[c] = x[ni, c] - x[nj, c]
+            rkj[c] = x[nk, c] - x[nj, c]
+            rkl[c] = x[nk, c] - x[nl, c]
+        _cross(rij, rkj, m)
+        _cross(rkj, rkl, n)
+        c2 = _dot(rkj, rkj)
+        cl = math.sqrt(c2)
+        theta = math.atan2(_dot(m, rkl) * cl, _dot(m, n))
+        theta = theta - _TWO_PI * math.floor(theta / _TWO_PI)
+        if theta >= _TWO_PI:
+            theta -= _TWO_PI
+        dtheta = theta - rest_angle[p]
+        kp = stiffness[p]
+        e[p] = 0.5 * kp * dtheta * dtheta
+        if order < 1:
+            continue
+        mm = _dot(m, m)
+        nn = _dot(n, n)
+        pij = _dot(rij, rkj)
+        pkl = _dot(rkl, rkj)
+        a = pij / c2
+        b = pkl / c2
+        for c in range(3):
+            gi = cl / mm * m[c]
+            gl = -cl / nn * n[c]
+            gt[c] = gi
+            gt[9 + c] = gl
+            gt[3 + c] = (a - 1.0) * gi - b * gl
+            gt[6 + c] = (b - 1.0) * gl - a * gi
+        for q in range(12):
+            g[p, q] = kp * dtheta * gt[q]
+        if order < 2:
+            continue
+        # Jacobians over the 12 dofs (blocks 0 i, 1 j, 2 k, 3 l): r_ij = x_i - x_j, r_kj = x_k - x_j,
+        # r_kl = x_k - x_l; dm = skew(r_ij) D_KJ - skew(r_kj) D_IJ, dn = skew(r_kj) D_KL - skew(r_kl) D_KJ
+        dm[:, :] = 0.0
+        dn[:, :] = 0.0
+        _skew_times_map(rij, 2, 1, 1.0, dm)
+        _skew_times_map(rkj, 0, 1, -1.0, dm)
+        _skew_times_map(rkj, 2, 3, 1.0, dn)
+        _skew_times_map(rkl, 2, 1, -1.0, dn)
+        dc[:] = 0.0
+        dc2[:] = 0.0
+        dpij[:] = 0.0
+        dpkl[:] = 0.0
+        _vec_times_map(rkj, 2, 1, 1.0 / cl, dc)
+        _vec_times_map(rkj, 2, 1, 2.0, dc2)
+        _vec_times_map(rkj, 0, 1, 1.0, dpij)
+        _vec_times_map(rij, 2, 1, 1.0, dpij)
+        _vec_times_map(rkj, 2, 3, 1.0, dpkl)
+        _vec_times_map(rkl, 2, 1, 1.0, dpkl)
+        for q in range(12):
+            dmm[q] = 2.0 * (m[0] * dm[0, q] + m[1] * dm[1, q] + m[2] * dm[2, q])
+            dnn[q] = 2.0 * (n[0] * dn[0, q] + n[1] * dn[1, q] + n[2] * dn[2, q])
+            da[q] = dpij[q] / c2 - pij / (c2 * c2) * dc2[q]
+            db[q] = dpkl[q] / c2 - pkl / (c2 * c2) * dc2[q]
+        for r in range(3):
+            gi = gt[r]
+            gl = gt[9 + r]
+            for q in range(12):
+                dgi = m[r] * (dc[q] / mm - cl / (mm * mm) * dmm[q]) + cl / mm * dm[r, q]
+                dgl = -(n[r] * (dc[q] / nn - cl / (nn * nn) * dnn[q]) + cl / nn * dn[r, q])
+                ht[r, q] = dgi
+                ht[9 + r, q] = dgl
+                ht[3 + r, q] = gi * da[q] + (a - 1.0) * dgi - gl * db[q] - b * dgl
+                ht[6 + r, q] = gl * db[q] + (b - 1.0) * dgl - gi * da[q] - a * dgi
+        for r in range(12):
+            for q in range(12):
+                sym = 0.5 * (ht[r, q] + ht[q, r])
+                h[p, r, q] = kp * (gt[r] * gt[q] + dtheta * sym)
+
+
+@njit(cache=True)
+def dihedral_kernel(x: FloatArray, nodes: IntArray, out: FloatArray) -> None:
+    """Dihedral angles (H,) rad in [0, 2 pi) (Liu & Paulino 2017 Eq. 3, atan2 form)."""
+    rij = np.empty(3)
+    rkj = np.empty(3)
+    rkl = np.empty(3)
+    m = np.empty(3)
+    n = np.empty(3)
+    for p in range(nodes.shape[0]):
+        ni, nj, nk, nl = nodes[p, 0], nodes[p, 1], nodes[p, 2], nodes[p, 3]
+        for c in range(3):
+            rij[c] = x[ni, c] - x[nj, c]
+            rkj[c] = x[nk, c] - x[nj, c]
+            rkl[c] = x[nk, c] - x[nl, c]
+        _cross(rij, rkj, m)
+        _cross(rkj, rkl, n)
+        theta = math.atan2(_dot(m, rkl) * math.sqrt(_dot(rkj, rkj)), _dot(m, n))
+        theta = theta - _TWO_PI * math.floor(theta / _TWO_PI)
+        out[p] = theta - _TWO_PI if theta >= _TWO_PI else theta
+
+
+@njit(cache=True)
+def sum_energy(e: FloatArray) -> float:
+    """Sum of element energies, mJ."""
+    s = 0.0
+    for v in e:
+        s += v
+    return s
+
+
+@njit(cache=True)
+def scatter_gradient(g: FloatArray, dofs: IntArray, column: IntArray, coef: FloatArray, out: FloatArray) -> None:
+    """Reduced residual ``out[c] += T[i, c] g_e[i]``: full dof i -> reduced column ``column[i]`` (-1: held)
+    with coefficient ``coef[i]`` (each full dof has at most one free direction component)."""
+    for p in range(dofs.shape[0]):
+        for a in range(dofs.shape[1]):
+            ia = dofs[p, a]
+            ca = column[ia]
+            if ca >= 0:
+                out[ca] += coef[ia] * g[p, a]
+
+
+@njit(cache=True)
+def scatter_full_gradient(g: FloatArray, dofs: IntArray, out: FloatArray) -> None:
+    """Full gradient ``out[dofs[p, a]] += g[p, a]`` (3N,), N."""
+    for p in range(dofs.shape[0]):
+        for a in range(dofs.shape[1]):
+            out[dofs[p, a]] += g[p, a]
+
+
+@njit(cache=True)
+def scatter_tangent(
+    h: FloatArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray
+) -> None:
+    """Reduced tangent ``T^T K T`` straight into CSR ``data``: entry (p, a, b) goes to ``slots[p, a, b]``
+    (-1 when a held dof is involved) times ``coef[i_a] coef[i_b]``."""
+    d = dofs.shape[1]
+    for p in range(dofs.shape[0]):
+        for a in range(d):
+            ca = coef[dofs[p, a]]
+            for b in range(d):
+                s = slots[p, a, b]
+                if s >= 0:
+                    data[s] += ca * coef[dofs[p, b]] * h[p, a, b]

@@ -12,6 +12,7 @@ from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
 from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.terms import model_terms
 from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, Stiffness, build_model
 from origami_spring.solver import PathConvergenceError, SolverOptions, relax, stretch, stretch_to, supports
 from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
@@ -47,34 +48,34 @@ def test_creases_tie_separates_only_vertices_off_every_crease() -> None:
 @pytest.mark.parametrize("name", ["IOS-4", "RIOS-6"])
 def test_assembled_tangent_matches_finite_differences(name: str) -> None:
     m = build_model(Design.from_type(name, cells=1))
-    asm = Assembler.of(m)
+    sup = supports(m, m.x0, "free")
+    asm = Assembler.build(model_terms(m), sup)
     rng = np.random.default_rng(1)
     x = m.x0 + 0.05 * rng.normal(size=m.x0.shape)
-    _, g, k = asm.gradient_and_tangent(x)
-    kd = k.toarray()
+    s = asm.system(x)
+    kd = s.tangent.toarray()
     assert np.allclose(kd, kd.T, atol=1e-8 * np.abs(kd).max())
     eps = 1e-6
-    cols = rng.choice(x.size, size=12, replace=False)
-    for c in cols:
-        xp, xm = x.copy().ravel(), x.copy().ravel()
-        xp[c] += eps
-        xm[c] -= eps
-        fd = (asm.gradient(xp.reshape(x.shape)) - asm.gradient(xm.reshape(x.shape))) / (2 * eps)
+    for c in rng.choice(sup.n_free, size=12, replace=False):
+        dq = np.zeros(sup.n_free)
+        dq[c] = eps
+        dx = sup.expand(dq).reshape(x.shape)
+        fd = (asm.residual(x + dx) - asm.residual(x - dx)) / (2 * eps)
         assert np.abs(fd - kd[:, c]).max() <= 1e-5 * np.abs(kd).max()
-    # gradient against the energy
+    # gradient against the energy, full and reduced
     d = rng.normal(size=x.shape)
-    e = (asm.total_energy(x + eps * d) - asm.total_energy(x - eps * d)) / (2 * eps)
-    assert e == pytest.approx(float(g @ d.ravel()), rel=1e-5)
+    e = (asm.energy(x + eps * d) - asm.energy(x - eps * d)) / (2 * eps)
+    assert e == pytest.approx(float(asm.full_gradient(x) @ d.ravel()), rel=1e-5)
+    assert np.allclose(sup.reduce(asm.full_gradient(x)), s.residual, rtol=1e-12, atol=1e-12 * np.abs(s.residual).max())
 
 
 def test_relaxed_start_is_a_stable_zero_force_equilibrium() -> None:
     m = build_model(Design.from_type("IOS-4", cells=2))
     x, _ = relax(m)
     sup = supports(m, x, "free", axial_free=True)
-    asm = Assembler.of(m)
-    _, g, k = asm.gradient_and_tangent(x)
-    assert np.abs(sup.basis.T @ g).max() < 1e-6
-    assert np.linalg.eigvalsh((sup.basis.T @ k @ sup.basis).toarray())[0] > 0
+    s = Assembler.build(model_terms(m), sup).system(x)
+    assert np.abs(s.residual).max() < 1e-6
+    assert np.linalg.eigvalsh(s.tangent.toarray())[0] > 0
 
 
 def test_energy_balance_end_work_equals_stored_energy_within_1_percent() -> None:
@@ -87,7 +88,6 @@ def test_energy_balance_end_work_equals_stored_energy_within_1_percent() -> None
     work = float(np.trapezoid(cols["force_N"], w))
     stored = [i.energy.total_mJ for i in r.increments]
     assert work == pytest.approx(stored[-1] - stored[0], rel=0.01)
-    assert all(i.converged for i in r.increments)
 
 
 def test_locked_twist_reports_torque_and_no_rotation() -> None:
@@ -175,15 +175,21 @@ def test_negative_pivots_count_negative_eigenvalues() -> None:
 
     from origami_spring.solver import negative_pivots
 
+    from origami_spring.solver.linear import LINEAR_SOLVERS, linear_solver
+
     m = build_model(Design.from_type("IOS-4", cells=2))
-    asm = Assembler.of(m)
     sup = supports(m, m.x0, "free")
-    _, _, k = asm.gradient_and_tangent(m.x0 + 0.3 * np.random.default_rng(2).normal(size=m.x0.shape))
-    kr = (sup.basis.T @ k @ sup.basis).tocsc()
+    asm = Assembler.build(model_terms(m), sup)
+    kr = asm.system(m.x0 + 0.3 * np.random.default_rng(2).normal(size=m.x0.shape)).tangent
     for shift in (0.0, 1.0, 50.0):
-        a = (kr - shift * sp.identity(kr.shape[0], format="csc")).tocsc()
+        a = (kr - shift * sp.identity(kr.shape[0], format="csr")).tocsr()
         expected = int(np.count_nonzero(np.linalg.eigvalsh(a.toarray()) < 0))
+        assert expected > 0
         assert negative_pivots(a) == expected
+        for name in LINEAR_SOLVERS:  # every linear solver answers the inertia
+            solver = linear_solver(name)
+            f = solver.factor(a, solver.analyse(a.indptr, a.indices, a.shape[0]))
+            assert f is not None and f.negative_pivots == expected
 
 
 def test_stretch_and_back_returns_to_the_free_state_and_dissipates_only_at_snaps(tmp_path) -> None:
@@ -194,7 +200,6 @@ def test_stretch_and_back_returns_to_the_free_state_and_dissipates_only_at_snaps
     rows = list(csv.DictReader(path.open()))
     stretch_mm = np.array([float(r["length_mm"]) for r in rows]) - float(rows[0]["length_mm"])
     force = np.array([float(r["force_N"]) for r in rows])
-    assert all(r["converged"] in ("True", "true", "1") for r in rows)
     peak = int(np.argmax(stretch_mm))
     assert 0 < peak < len(rows) - 1
     assert stretch_mm[-1] == pytest.approx(0.0, abs=1e-9)

@@ -13,10 +13,12 @@ from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, ap
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Material
 from origami_spring.io import check_output_path
-from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
+from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
 from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
 from origami_spring.solver.supports import TWIST_MODES
-from origami_spring.solver import PathConvergenceError, PathResult, SolverOptions, stretch
+from origami_spring.errors import ConvergenceError
+from origami_spring.solver import PathResult, SolverOptions, simulate
+from origami_spring.solver.result import PathPoint
 from origami_spring.solver.results import (
     MESH_SUFFIXES,
     snap_throughs,
@@ -92,6 +94,11 @@ def simulate(
     contact_distance: float | None = typer.Option(
         None, "--contact-distance", help="Onset gap d0 of the penalty contact, mm (default 0.5 t)."
     ),
+    check_contact: bool = typer.Option(
+        False,
+        "--check-contact",
+        help="Count interpenetrating facet pairs at every increment (default: at the start and the end only).",
+    ),
     back: bool = typer.Option(
         False,
         "--back",
@@ -163,8 +170,11 @@ def simulate(
         raise invalid("--back", "--control arclength", "--back with --control displacement only")
     if contact_distance is not None and not (math.isfinite(contact_distance) and contact_distance > 0):
         raise invalid("--contact-distance", contact_distance, "a positive length, mm")
-    opts = SolverOptions(steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance)
+    opts = SolverOptions(
+        steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance, check_contact=check_contact
+    )
     jumps_text = ""
+    travel = abs(displacement) * (2.0 if back else 1.0)
     with Progress(
         TextColumn(f"{design.name} {tie}"),
         BarColumn(),
@@ -174,32 +184,47 @@ def simulate(
         transient=True,
     ) as bar:
         task = bar.add_task("stretch", total=1.0)
-        try:
-            if control == "arclength":
-                arc = arclength_stretch(
-                    model,
-                    displacement,
-                    ArcLengthOptions(steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance),
-                    progress=lambda f: bar.update(task, completed=f),
-                )
-                result = arc.path
-                turns = limit_points(result)
-                n_max = sum(1 for lp in turns if lp.kind == "force maximum")
-                jumps_text = f", {n_max} force limit points, {len(arc.jumps)} jumps" + "".join(
-                    f" ({j.reason} at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
-                    for j in arc.jumps
-                )
-            else:
-                result = stretch(model, displacement, opts, progress=lambda f: bar.update(task, completed=f), back=back)
-        except PathConvergenceError as exc:
-            if exc.partial is not None:
-                _write_outputs(exc.partial, output, summary_path, mesh_path)
-            raise
-    _write_outputs(result, output, summary_path, mesh_path)
+        done = [0.0, 0.0]
+
+        def on_point(p: PathPoint) -> None:
+            done[0] += abs(p.stretch_mm - done[1])
+            done[1] = p.stretch_mm
+            bar.update(task, completed=min(done[0] / travel, 1.0))
+
+        if control == "arclength":
+            arc = arclength(
+                model,
+                displacement,
+                ArcLengthOptions(
+                    steps=steps,
+                    twist=twist,
+                    contact=contact,
+                    contact_distance_mm=contact_distance,
+                    check_contact=check_contact,
+                ),
+            )
+            result = arc.path
+            turns = limit_points(result) if len(result.increments) > 2 else []
+            n_max = sum(1 for lp in turns if lp.kind == "force maximum")
+            jumps_text = f", {n_max} force limit points, {len(arc.jumps)} jumps" + "".join(
+                f" ({j.reason} at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
+                for j in arc.jumps
+            )
+        else:
+            result = simulate(model, displacement, opts, back=back, on_point=on_point)
+    if result.increments:
+        _write_outputs(result, output, summary_path, mesh_path)
+    if not result.complete:
+        raise ConvergenceError(
+            f"outcome {result.outcome.value}: {result.message}; wrote the {len(result.increments)} converged rows to {output}"
+            if result.increments
+            else f"outcome {result.outcome.value}: {result.message}"
+        )
     snaps = snap_throughs(result)
     last = result.increments[-1]
     typer.echo(
-        f"wrote {output}: {len(result.increments) - 1} increments, all converged; final force {last.force_N:.4g} N, "
-        f"twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs{jumps_text}, {result.timing.total_s:.2f} s",
+        f"wrote {output}: {len(result.increments) - 1} increments, outcome {result.outcome.value}; final force "
+        f"{last.force_N:.4g} N, twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs{jumps_text}, "
+        f"{result.timing.total_s:.2f} s ({result.ms_per_iteration:.3f} ms per Newton iteration)",
         err=True,
     )

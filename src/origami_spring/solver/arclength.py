@@ -128,6 +128,7 @@ class ArcLengthOptions:
         which is repeated when a new pair already carries energy).
     contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
     contact_edges : bool, with ``contact``, also the edge-edge penalty (default True).
+    check_contact : bool, count interpenetrating facet pairs at every point (default: start and end only).
     """
 
     steps: int = 50
@@ -141,6 +142,7 @@ class ArcLengthOptions:
     contact: bool = False
     contact_distance_mm: float | None = None
     contact_edges: bool = True
+    check_contact: bool = False
 
     def __post_init__(self) -> None:
         if self.turn_back not in TURN_BACK_MODES:
@@ -167,6 +169,7 @@ class ArcLengthOptions:
             contact=self.contact,
             contact_distance_mm=self.contact_distance_mm,
             contact_edges=self.contact_edges,
+            check_contact=self.check_contact,
         )
 
 

@@ -17,7 +17,8 @@ from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_p
 from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
 from origami_spring.solver.supports import TWIST_MODES
 from origami_spring.errors import ConvergenceError
-from origami_spring.solver import PathResult, SolverOptions, simulate
+from origami_spring.solver import PathResult, SolverOptions
+from origami_spring.solver import simulate as simulate_path
 from origami_spring.solver.result import PathPoint
 from origami_spring.solver.results import (
     MESH_SUFFIXES,
@@ -211,7 +212,7 @@ def simulate(
                 for j in arc.jumps
             )
         else:
-            result = simulate(model, displacement, opts, back=back, on_point=on_point)
+            result = simulate_path(model, displacement, opts, back=back, on_point=on_point)
     if result.increments:
         _write_outputs(result, output, summary_path, mesh_path)
     if not result.complete:

@@ -125,7 +125,9 @@ def main() -> None:
         for n in (8, 16, 32, 64, 128):
             new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=n <= 16)
             line(f"IOS-8 n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
-            print(f"{'':34} iterations per increment {new['its'] / max(new['incr'], 1):.2f}; peak RSS {new['rss_mb']:.0f} MB")
+            print(
+                f"{'':34} iterations per increment {new['its'] / max(new['incr'], 1):.2f}; peak RSS {new['rss_mb']:.0f} MB"
+            )
             ns.append(n)
             walls.append(new["wall"])
         xs, ys = [math.log(n) for n in ns], [math.log(w) for w in walls]

@@ -20,10 +20,10 @@ import time
 import numpy as np
 
 from origami_spring import Design
-from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
-from origami_spring.solver.assembly import Assembler  # noqa: F401
-from origami_spring.solver.model import build_model
 from origami_spring.solver import PathConvergenceError, SolverOptions, negative_pivots, stretch, supports
+from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
+from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.model import build_model
 from origami_spring.solver.results import snap_throughs
 
 TYPES = ("IOS-4", "IOS-6", "IOS-8", "RIOS-4", "RIOS-6", "RIOS-8")

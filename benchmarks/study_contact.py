@@ -17,9 +17,9 @@ import numpy as np
 
 from origami_spring import Design
 from origami_spring.geometry.topology import topology
+from origami_spring.solver import SolverOptions, stretch_to
 from origami_spring.solver.contact import interpenetrations
 from origami_spring.solver.model import build_model
-from origami_spring.solver import SolverOptions, stretch_to
 from origami_spring.solver.results import path_table
 
 

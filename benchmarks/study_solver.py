@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from origami_spring import Design, kinematics
-from origami_spring.solver.model import build_model
 from origami_spring.solver import PathConvergenceError, PathResult, SolverOptions, stretch
+from origami_spring.solver.model import build_model
 from origami_spring.solver.results import facet_fields, path_table, snap_throughs
 
 TYPES = ("IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "RIOS-8")

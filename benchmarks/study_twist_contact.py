@@ -17,8 +17,8 @@ import numpy as np
 
 from origami_spring import PAPER_TYPES, Design
 from origami_spring.report.solver_part import _delta_twist_geometric, _delta_twist_paper, _rms
-from origami_spring.solver.model import build_model
 from origami_spring.solver import SolverOptions, stretch_to
+from origami_spring.solver.model import build_model
 from origami_spring.solver.results import path_table
 
 

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
+from origami_spring.solver import PathConvergenceError, SolverOptions, stretch
 from origami_spring.solver.arclength import (
     ArcLengthOptions,
     TraceError,
@@ -23,7 +24,6 @@ from origami_spring.solver.arclength import (
 )
 from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
 from origami_spring.solver.model import build_model
-from origami_spring.solver import PathConvergenceError, SolverOptions, stretch
 from origami_spring.solver.results import CSV_COLUMNS
 
 B_MM, H_MM, EA_N = 10.0, 1.0, 1000.0

@@ -9,10 +9,10 @@ import pytest
 
 from origami_spring import Design
 from origami_spring.cli import main
+from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch
 from origami_spring.solver.contact import interpenetrations
 from origami_spring.solver.model import build_model
-from origami_spring.solver import SolverOptions, stretch
 
 
 def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_control() -> None:

@@ -14,6 +14,7 @@ from fd_pairs import check_pair_derivatives
 from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
+from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.contact import (
     ContactLaw,
     box_pairs,
@@ -25,7 +26,6 @@ from origami_spring.solver.contact import (
     triangles_intersect,
 )
 from origami_spring.solver.model import build_model
-from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
 
 UNIT = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]

@@ -11,10 +11,10 @@ from hypothesis import strategies as st
 
 from fd_pairs import check_pair_derivatives
 from origami_spring import Design
+from origami_spring.solver import SolverOptions, relax, with_contact
 from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.contact import ContactLaw, ContactSet, box_pairs, edge_contact_energy
 from origami_spring.solver.model import build_model
-from origami_spring.solver import SolverOptions, relax, with_contact
 
 LAW = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=170.0)
 

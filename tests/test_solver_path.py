@@ -11,11 +11,11 @@ import pytest
 from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
-from origami_spring.solver.assembly import Assembler
-from origami_spring.solver.terms import model_terms
-from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, Stiffness, build_model
 from origami_spring.solver import PathConvergenceError, SolverOptions, relax, stretch, stretch_to, supports
+from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, Stiffness, build_model
 from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
+from origami_spring.solver.terms import model_terms
 
 
 @pytest.mark.parametrize("name", ["IOS-4", "RIOS-4", "IOS-6", "RIOS-8"])
@@ -174,7 +174,6 @@ def test_negative_pivots_count_negative_eigenvalues() -> None:
     import scipy.sparse as sp
 
     from origami_spring.solver import negative_pivots
-
     from origami_spring.solver.linear import LINEAR_SOLVERS, linear_solver
 
     m = build_model(Design.from_type("IOS-4", cells=2))

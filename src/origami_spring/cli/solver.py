@@ -10,15 +10,13 @@ import typer
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 from origami_spring.cli.app import CELLS_HELP, R0_HELP, SIDE_HELP, TYPE_HELP, app, design_from_options, parse_z
-from origami_spring.errors import invalid
+from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Material
 from origami_spring.io import check_output_path
-from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
-from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
-from origami_spring.solver.supports import TWIST_MODES
-from origami_spring.errors import ConvergenceError
 from origami_spring.solver import PathResult, SolverOptions
 from origami_spring.solver import simulate as simulate_path
+from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
+from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
 from origami_spring.solver.result import PathPoint
 from origami_spring.solver.results import (
     MESH_SUFFIXES,
@@ -27,6 +25,7 @@ from origami_spring.solver.results import (
     write_path_csv,
     write_summary,
 )
+from origami_spring.solver.supports import TWIST_MODES
 
 __all__ = ["CONTROL_MODES", "simulate"]
 

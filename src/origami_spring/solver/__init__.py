@@ -33,8 +33,8 @@ from origami_spring.solver.results import (
     write_deformed_mesh,
     write_path_csv,
 )
-from origami_spring.solver.terms import BarTerm, EnergyTerm, HingeTerm
 from origami_spring.solver.supports import Supports, supports
+from origami_spring.solver.terms import BarTerm, EnergyTerm, HingeTerm
 from origami_spring.solver.trace import negative_pivots, relax, simulate, stretch, stretch_to
 
 #: Previous release's name: ``simulate_stretch(model, stretch_mm, options, progress=...)`` (raises on an
@@ -67,8 +67,8 @@ __all__ = [
     "PathResult",
     "SolverOptions",
     "SpringModel",
-    "Supports",
     "Stiffness",
+    "Supports",
     "arclength",
     "arclength_stretch",
     "bar_energy",

@@ -18,8 +18,8 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
-from origami_spring.solver.model import Stiffness, build_model
 from origami_spring.solver import SolverOptions, stretch
+from origami_spring.solver.model import Stiffness, build_model
 from origami_spring.solver.results import path_table
 
 __all__ = ["Calibration", "calibrate_crease_stiffness", "table_s2_force"]

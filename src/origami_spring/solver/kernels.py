@@ -260,9 +260,7 @@ def scatter_full_gradient(g: FloatArray, dofs: IntArray, out: FloatArray) -> Non
 
 
 @njit(cache=True)
-def scatter_tangent(
-    h: FloatArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray
-) -> None:
+def scatter_tangent(h: FloatArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray) -> None:
     """Reduced tangent ``T^T K T`` straight into CSR ``data``: entry (p, a, b) goes to ``slots[p, a, b]``
     (-1 when a held dof is involved) times ``coef[i_a] coef[i_b]``."""
     d = dofs.shape[1]

@@ -20,8 +20,8 @@ The result (:class:`NewtonResult`) carries ``status``, one of :data:`NEWTON_STAT
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 

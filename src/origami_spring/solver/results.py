@@ -30,6 +30,7 @@ __all__ = [
     "CSV_COLUMNS",
     "MESH_SUFFIXES",
     "SnapThrough",
+    "compute_columns",
     "facet_fields",
     "path_table",
     "snap_throughs",
@@ -38,7 +39,6 @@ __all__ = [
     "write_energy_map_png",
     "write_path_csv",
     "write_summary",
-    "compute_columns",
     "z_from_length",
 ]
 
@@ -295,7 +295,9 @@ def summary(result: PathResult) -> dict[str, object]:
             "stretch_mm": worst.stretch_mm,
         },
         "max_interpenetrations": int(np.nanmax(cols["interpenetrations"])),
-        "interpenetrations_checked": "every increment" if getattr(result.options, "check_contact", False) else "start and end",
+        "interpenetrations_checked": "every increment"
+        if getattr(result.options, "check_contact", False)
+        else "start and end",
         "interpenetration": _interpenetration_summary(result, cols),
         "contact": bool(getattr(result.options, "contact", False)),
         "max_hinge_pass_through": int(cols["hinge_pass_through"].max()),

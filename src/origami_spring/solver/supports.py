@@ -52,9 +52,7 @@ class Supports:
     def basis(self) -> sp.csr_matrix:
         """T (3N, n_free) CSR."""
         rows = np.flatnonzero(self.column >= 0)
-        return sp.csr_matrix(
-            (self.coef[rows], (rows, self.column[rows])), shape=(self.column.size, self.n_free)
-        )
+        return sp.csr_matrix((self.coef[rows], (rows, self.column[rows])), shape=(self.column.size, self.n_free))
 
     def expand(self, dq: FloatArray) -> FloatArray:
         """T dq (3N,) from reduced dq (n_free,), mm."""

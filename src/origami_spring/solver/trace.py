@@ -195,9 +195,13 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
         else:
             ds *= 0.5
             if ds < ds_min:
-                return x, effort, (
-                    f"relaxing the start of {model.design.name} failed at rest-length ramp {s:.4f}: "
-                    f"{res.status}, residual {res.residual_N:.3g} N after {res.iterations} iterations"
+                return (
+                    x,
+                    effort,
+                    (
+                        f"relaxing the start of {model.design.name} failed at rest-length ramp {s:.4f}: "
+                        f"{res.status}, residual {res.residual_N:.3g} N after {res.iterations} iterations"
+                    ),
                 )
     # the ramp may end on an unstable (saddle) equilibrium: push along a negative mode and settle
     stage = problem.stage(sup)
@@ -218,7 +222,9 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
     return x, effort, None
 
 
-def _settle_contact(problem: PathProblem, x_free: FloatArray, effort: _Effort) -> tuple[FloatArray, _Effort, str | None]:
+def _settle_contact(
+    problem: PathProblem, x_free: FloatArray, effort: _Effort
+) -> tuple[FloatArray, _Effort, str | None]:
     """Re-settle the relaxed free state with the penalty contact on (top axially free)."""
     opts = problem.options
     sup_free = supports(problem.model, x_free, "free", axial_free=True)
@@ -226,7 +232,11 @@ def _settle_contact(problem: PathProblem, x_free: FloatArray, effort: _Effort) -
     res = opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS)).solve(problem.stage(sup_free), x_free)
     effort = effort.add(res)
     if not res.converged:
-        return x_free, effort, f"settling the free state of {problem.model.design.name} with contact failed: {res.status}"
+        return (
+            x_free,
+            effort,
+            f"settling the free state of {problem.model.design.name} with contact failed: {res.status}",
+        )
     return res.x, effort, None
 
 

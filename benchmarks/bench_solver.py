@@ -36,7 +36,7 @@ from origami_spring.solver.model import build_model
 args = json.loads(sys.argv[1])
 d = Design.from_type(args["type"], r0_mm=10.0, cells=args["cells"])
 m = build_model(d)
-stretch = args["stretch"] if args["stretch"] is not None else (0.8 - m.z0) * d.lambda_for_paper_description[0] * d.l_f_mm
+stretch = args["stretch"]
 new = args["new"]
 if new:
     from origami_spring.solver import SolverOptions, simulate
@@ -73,7 +73,18 @@ def baseline_python() -> str:
     return str(root / ".venv" / "bin" / "python")
 
 
+def full_stretch_mm(type_name: str, cells: int) -> float:
+    """End displacement of the full stretch z~0 -> 0.8 (Eq. 5, paper lambda), mm."""
+    from origami_spring import Design
+    from origami_spring.solver.model import build_model
+
+    d = Design.from_type(type_name, r0_mm=10.0, cells=cells)
+    return d.stretch_mm(0.8, build_model(d).z0, "paper")
+
+
 def run(python: str, new: bool, type_name: str, cells: int, steps: int, stretch: float | None, contact: bool) -> dict:
+    if stretch is None:
+        stretch = full_stretch_mm(type_name, cells)
     args = {"type": type_name, "cells": cells, "steps": steps, "stretch": stretch, "contact": contact, "new": new}
     out = subprocess.run([python, "-c", _RUN, json.dumps(args)], capture_output=True, text=True, check=True)
     return dict(json.loads(out.stdout.strip().splitlines()[-1]))
@@ -96,7 +107,8 @@ def line(label: str, new: dict, old: dict | None) -> None:
     text = f"{label:34} new {new['wall']:7.2f} s {new['its']:6d} its {ms:6.3f} ms/it done={new['done']}"
     if old is not None:
         oms = 1e3 * old["wall"] / max(old["its"], 1)
-        text += f" | v0.1.0 {old['wall']:7.2f} s {old['its']:6d} its {oms:6.3f} ms/it | speed-up {old['wall'] / new['wall']:5.1f}x"
+        text += f" | v0.1.0 {old['wall']:7.2f} s {old['its']:6d} its {oms:6.3f} ms/it"
+        text += f" | speed-up {old['wall'] / new['wall']:5.1f}x"
     print(text, flush=True)
 
 
@@ -125,9 +137,8 @@ def main() -> None:
         for n in (8, 16, 32, 64, 128):
             new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=n <= 16)
             line(f"IOS-8 n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
-            print(
-                f"{'':34} iterations per increment {new['its'] / max(new['incr'], 1):.2f}; peak RSS {new['rss_mb']:.0f} MB"
-            )
+            per = new["its"] / max(new["incr"], 1)
+            print(f"{'':34} iterations per increment {per:.2f}; peak RSS {new['rss_mb']:.0f} MB")
             ns.append(n)
             walls.append(new["wall"])
         xs, ys = [math.log(n) for n in ns], [math.log(w) for w in walls]

@@ -20,11 +20,12 @@ import time
 import numpy as np
 
 from origami_spring import Design
-from origami_spring.solver import PathConvergenceError, SolverOptions, negative_pivots, stretch, supports
-from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
+from origami_spring.solver import SolverOptions, negative_pivots, simulate, supports
+from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
 from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.model import build_model
 from origami_spring.solver.results import snap_throughs
+from origami_spring.solver.terms import model_terms
 
 TYPES = ("IOS-4", "IOS-6", "IOS-8", "RIOS-4", "RIOS-6", "RIOS-8")
 
@@ -38,40 +39,29 @@ def main() -> None:
     for name in args.types.split(","):
         d = Design.from_type(name, r0_mm=10.0, cells=args.cells)
         model = build_model(d)
-        lam, _ = d.lambda_for_paper_description
-        target = (0.8 - model.z0) * lam * d.l_f_mm
+        target = d.stretch_mm(0.8, model.z0, "paper")
         t0 = time.perf_counter()
-        try:
-            disp = stretch(model, target, SolverOptions(steps=args.steps))
-            disp_ok = True
-        except PathConvergenceError as exc:
-            assert exc.partial is not None
-            disp, disp_ok = exc.partial, False
+        disp = simulate(model, target, SolverOptions(steps=args.steps))
+        disp_ok = disp.outcome.value
         t_disp = time.perf_counter() - t0
         t0 = time.perf_counter()
-        try:
-            res = arclength_stretch(model, target, ArcLengthOptions(steps=args.steps))
-            arc, jumps, arc_ok = res.path, res.jumps, True
-        except PathConvergenceError as exc:
-            assert exc.partial is not None
-            arc, jumps, arc_ok = exc.partial, (), False
+        res = arclength(model, target, ArcLengthOptions(steps=args.steps))
+        arc, jumps, arc_ok = res.path, res.jumps, res.path.outcome.value
         t_arc = time.perf_counter() - t0
         print(
             f"## {name} n={args.cells}: target {target:.1f} mm; displacement control {len(disp.increments) - 1} "
-            f"incr {disp.newton_iterations} its {t_disp:.1f} s done={disp_ok}; arc-length "
-            f"{len(arc.increments) - 1} incr {arc.newton_iterations} its {arc.cuts} cuts {t_arc:.1f} s done={arc_ok}"
+            f"incr {disp.newton_iterations} its {t_disp:.1f} s outcome {disp_ok}; arc-length "
+            f"{len(arc.increments) - 1} incr {arc.newton_iterations} its {arc.cuts} cuts {t_arc:.1f} s outcome {arc_ok}"
         )
         for s in snap_throughs(disp):
             print(f"  disp-control drop at {s.stretch_mm:7.2f} mm: {s.force_before_N:8.3f} -> {s.force_after_N:8.3f} N")
         lps = limit_points(arc)
         for lp in lps:
             print(f"  arc-length {lp.kind:13} at {lp.stretch_mm:7.2f} mm: {lp.force_N:8.3f} N (step {lp.step})")
-        asm = Assembler.of(model)
+        sup = supports(model, arc.increments[0].x, "free", axial_free=True)
+        asm = Assembler.build(model_terms(model), sup)
         for j in jumps:
-            x = arc.increments[j.index - 1].x
-            sup = supports(model, arc.increments[0].x, "free", axial_free=True)
-            _, _, k = asm.gradient_and_tangent(x)
-            neg = negative_pivots((sup.basis.T @ k @ sup.basis).tocsc())
+            neg = negative_pivots(asm.system(arc.increments[j.index - 1].x).tangent)
             print(
                 f"  jump ({j.reason}) at {j.monitor_before_mm:7.2f} mm: {j.load_before:8.3f} -> {j.load_after:8.3f} N "
                 f"(to {j.monitor_after_mm:.2f} mm; negative eigenvalues before: {neg})"

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from origami_spring import Design, kinematics
-from origami_spring.solver import PathConvergenceError, PathResult, SolverOptions, stretch
+from origami_spring.solver import PathResult, SolverOptions, simulate
 from origami_spring.solver.model import build_model
 from origami_spring.solver.results import facet_fields, path_table, snap_throughs
 
@@ -28,12 +28,8 @@ TYPES = ("IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "RIOS-8")
 def run(name: str, tie: str = "vertices", z_to: float = 0.8) -> tuple[PathResult, bool]:
     d = Design.from_type(name, r0_mm=10.0, cells=8)
     m = build_model(d, tie=tie)
-    lam, _ = d.lambda_for_paper_description
-    try:
-        return stretch(m, (z_to - m.z0) * lam * d.l_f_mm, SolverOptions(steps=50)), True
-    except PathConvergenceError as exc:
-        assert exc.partial is not None
-        return exc.partial, False
+    r = simulate(m, d.stretch_mm(z_to, m.z0, "paper"), SolverOptions(steps=50))
+    return r, r.complete
 
 
 def twist_description(d: Design, z: np.ndarray, z0: float, which: str) -> np.ndarray:
@@ -131,8 +127,7 @@ def main(out: Path | None) -> None:
             axes[0].plot(c["z"], np.abs(c["twist_rad"]), color=color, label=f"{name} simulated")
             axes[0].plot(zz, twist_description(d, zz, r.model.z0, "paper"), "--", color=color, label=f"{name} paper")
             zg = np.linspace(r.model.z0, 0.99, 60)
-            dl = (zg - r.model.z0) * 2 * d.k * d.cells * d.side_mm * (d.k - 1) / (d.k + 1)
-            zp = r.model.z0 + dl / (d.lambda_for_paper_description[0] * d.l_f_mm)
+            zp = d.z_from_stretch(d.stretch_mm(zg, r.model.z0, "geometric"), r.model.z0, "paper")
             axes[0].plot(
                 zp, twist_description(d, zg, r.model.z0, "geometric"), ":", color=color, label=f"{name} geometric"
             )

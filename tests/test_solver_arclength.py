@@ -14,16 +14,16 @@ from hypothesis import strategies as st
 from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
-from origami_spring.solver import PathConvergenceError, SolverOptions, stretch
+from origami_spring.solver import PathConvergenceError, SolverOptions, simulate, stretch
 from origami_spring.solver.arclength import (
     ArcLengthOptions,
-    TraceError,
     arclength_stretch,
     limit_points,
     trace_mgdcm,
 )
 from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
 from origami_spring.solver.model import build_model
+from origami_spring.solver.result import Outcome
 from origami_spring.solver.results import CSV_COLUMNS
 
 B_MM, H_MM, EA_N = 10.0, 1.0, 1000.0
@@ -136,7 +136,10 @@ def test_ios4_n2_arclength_agrees_with_displacement_control_and_reports_snaps() 
     d = Design.from_type("IOS-4", r0_mm=10.0, cells=2)
     model = build_model(d)
     target = 38.0
-    disp = stretch(model, target, SolverOptions(steps=50))
+    # displacement control stops near 33 mm, where a crease closes flat (theta -> 0: its panels would
+    # pass through each other, an energy barrier of the hinge law that the line search does not cross);
+    # its converged part covers the first snap, which is all that is compared here
+    disp = simulate(model, target, SolverOptions(steps=50))
     arc = arclength_stretch(model, target, ArcLengthOptions(steps=50))
     path = arc.path
     assert path.complete and arc.landed and all(i.converged for i in path.increments)
@@ -149,6 +152,7 @@ def test_ios4_n2_arclength_agrees_with_displacement_control_and_reports_snaps() 
     # where both trace the same branch: up to the first snap (arc-length limit point); after a snap
     # each may settle on a different stable branch (path-dependent), so the tails are not compared
     first = min(lp.stretch_mm for lp in limit_points(path) if lp.kind == "force maximum")
+    assert w_d[-1] > first + 1.0
     sel = (w_d > 1.0) & (w_d < first - 0.5)
     assert sel.sum() > 20
     assert np.abs(np.interp(w_d[sel], w_a, f_a) / f_d[sel] - 1.0).max() <= 0.01
@@ -180,8 +184,9 @@ def test_arclength_failures_are_clean() -> None:
     with pytest.raises(InvalidParameterError):
         arclength_stretch(model, 1e4)
     system, p = _von_mises()
-    with pytest.raises(TraceError):  # the load does not move the monitored displacement
-        trace_mgdcm(system, np.zeros(1), p, np.zeros(1), 1.0, ArcLengthOptions())
+    tr = trace_mgdcm(system, np.zeros(1), p, np.zeros(1), 1.0, ArcLengthOptions())
+    assert tr.outcome == Outcome.MIN_INCREMENT and "does not move" in tr.message  # the load misses the monitor
+    assert len(tr.points) == 1
 
 
 def test_cli_simulate_control_arclength(tmp_path) -> None:  # type: ignore[no-untyped-def]

@@ -215,11 +215,9 @@ def simulate(
     if result.increments:
         _write_outputs(result, output, summary_path, mesh_path)
     if not result.complete:
-        raise ConvergenceError(
-            f"outcome {result.outcome.value}: {result.message}; wrote the {len(result.increments)} converged rows to {output}"
-            if result.increments
-            else f"outcome {result.outcome.value}: {result.message}"
-        )
+        head = f"outcome {result.outcome.value}: {result.message}"
+        kept = f"; wrote the {len(result.increments)} converged rows to {output}" if result.increments else ""
+        raise ConvergenceError(head + kept)
     snaps = snap_throughs(result)
     last = result.increments[-1]
     typer.echo(

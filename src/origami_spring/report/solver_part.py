@@ -73,15 +73,17 @@ class SolverRun:
 def _solver_api() -> tuple[Any, Any, Any, Any, Any, type[Exception]] | str:
     try:
         model = importlib.import_module("origami_spring.solver.model")
-        newton = importlib.import_module("origami_spring.solver.newton")
+        trace = importlib.import_module("origami_spring.solver.trace")
+        options = importlib.import_module("origami_spring.solver.options")
+        result = importlib.import_module("origami_spring.solver.result")
         results = importlib.import_module("origami_spring.solver.results")
         return (
             model.build_model,
-            newton.stretch_to,
-            newton.SolverOptions,
+            trace.stretch_to,
+            options.SolverOptions,
             results.path_table,
             results.summary,
-            newton.PathConvergenceError,
+            result.PathConvergenceError,
         )
     except Exception as exc:
         return f"not available (solver did not import: {type(exc).__name__}: {exc})"
@@ -109,7 +111,6 @@ def run_solver(
         t0 = time.perf_counter()
         try:
             model = build_model(d)
-            lam, _ = d.lambda_for_paper_description
             result = stretch_to(model, target_z, options(steps=steps))  # a partial path keeps what converged
         except path_error as exc:
             failed.append(f"{name}: {exc}")
@@ -126,7 +127,7 @@ def run_solver(
                 seconds=time.perf_counter() - t0,
                 z=np.asarray(cols["z"], float),
                 z_geometric=np.asarray(cols["z_geometric"], float),
-                stretch_mm=(np.asarray(cols["z"], float) - model.z0) * lam * d.l_f_mm,
+                stretch_mm=np.asarray(cols["stretch_mm"], float),
                 twist_rad=np.asarray(cols["twist_rad"], float),
                 force_N=np.asarray(cols["force_N"], float),
                 summary=summary(result),

@@ -48,8 +48,10 @@ then landed exactly on the target by a displacement-constrained corrector
 
 Only converged increments are recorded; an increment that fails at the minimum step ratio (with
 ``turn_back="trace"`` or without a jump solver), a jump that finds no stable state, or a path that
-has not reached the target within ``max_increments``, raises
-:class:`~origami_spring.solver.newton.PathConvergenceError` carrying the converged increments.
+has not reached the target within ``max_increments``, ends the trace with that outcome
+(:class:`~origami_spring.solver.result.Outcome`: min_increment, jump_failed, max_increments) and
+the converged points; nothing inside raises. :class:`MGDCM` is the predictor/corrector object;
+the symbolic analysis of the tangent's pattern lives in the trace's :class:`Factoriser`.
 """
 
 from __future__ import annotations
@@ -66,7 +68,7 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.contact import CONTACT_REFRESHES
-from origami_spring.solver.linear import linear_solver
+from origami_spring.solver.linear import LinearSolver, checked_solve, linear_solver
 from origami_spring.solver.model import SpringModel
 from origami_spring.solver.options import SNAP_ITERATION_FACTOR, SolverOptions
 from origami_spring.solver.result import Outcome, PathConvergenceError, PathResult, Timing
@@ -74,15 +76,16 @@ from origami_spring.solver.supports import supports
 from origami_spring.solver.trace import PathProblem, _Effort, _Recorder, _relax, _settle_contact, check_stretch
 
 __all__ = [
+    "MGDCM",
     "TURN_BACK_MODES",
     "ArcLengthOptions",
     "ArcLengthPoint",
     "ArcLengthResult",
     "ArcLengthTrace",
+    "Factoriser",
     "Jump",
     "LimitPoint",
     "ReducedSystem",
-    "TraceError",
     "arclength",
     "arclength_stretch",
     "limit_points",
@@ -216,15 +219,17 @@ class Jump:
 
 @dataclass(frozen=True)
 class ArcLengthTrace:
-    """Converged points of :func:`trace_mgdcm` (point 0 = the start), jumps and effort.
+    """Converged points of :func:`trace_mgdcm` (point 0 = the start), jumps, effort and outcome.
 
     Attributes
     ----------
-    points : tuple of ArcLengthPoint, in path order.
+    points : tuple of ArcLengthPoint, in path order (the converged part when not completed).
     jumps : tuple of Jump.
     iterations : int, all corrector iterations (failed attempts count ``max_iterations``).
     cuts : int, increments cut after a failed attempt.
     landed : bool, whether the last point lies exactly on the target (else just past it).
+    outcome : Outcome, ``completed`` when the target was reached.
+    message : str, why the trace stopped (empty when completed).
     """
 
     points: tuple[ArcLengthPoint, ...]
@@ -232,20 +237,8 @@ class ArcLengthTrace:
     iterations: int
     cuts: int
     landed: bool
-
-
-class _Diverged(Exception):
-    pass
-
-
-class TraceError(PathConvergenceError):
-    """:func:`trace_mgdcm` could not continue; ``trace`` holds the converged points (in path order) and
-    ``outcome`` says why (:class:`~origami_spring.solver.result.Outcome`)."""
-
-    def __init__(self, message: str, trace: ArcLengthTrace, outcome: Outcome = Outcome.MIN_INCREMENT) -> None:
-        super().__init__(message, None)
-        self.trace = trace
-        self.outcome = outcome
+    outcome: Outcome = Outcome.COMPLETED
+    message: str = ""
 
 
 #: Stable state at a prescribed end displacement: (q at the jump start (n,), prescribed monitor
@@ -259,25 +252,43 @@ BeforeIncrement = Callable[[FloatArray, float], None]
 AfterIncrement = Callable[[FloatArray, FloatArray], bool]
 
 
-def _solve2(k: sp.csr_matrix, p: FloatArray, r: FloatArray, method: str) -> tuple[FloatArray, FloatArray]:
-    """du_p = K^-1 p and du_r = -K^-1 r with one factorisation (checked, pivoted fallback: :class:`.newton.Stage`)."""
-    from origami_spring.solver.newton import Stage
+class Factoriser:
+    """The linear solver of one trace with the symbolic analysis of the pattern it last saw.
 
-    key = (method, k.shape[0], k.indptr.tobytes(), k.indices.tobytes())
-    stage = _ANALYSES.get(key)
-    if stage is None:
-        solver = linear_solver(method)
-        stage = Stage(None, solver, solver.analyse(k.indptr, k.indices, k.shape[0]))  # type: ignore[arg-type]
-        _ANALYSES.clear()  # one pattern at a time: the symbolic analysis is reused while the pattern holds
-        _ANALYSES[key] = stage
-    sol = stage.solve(k, np.column_stack([p, -r]))
-    if sol is None or not np.all(np.isfinite(sol)):
-        raise _Diverged
-    return sol[:, 0], sol[:, 1]
+    A value owned by the trace (no module state): the analysis is redone only when the CSR pattern
+    of the tangent changes (a rebuilt contact active set)."""
+
+    def __init__(self, solver: LinearSolver) -> None:
+        self.solver = solver
+        self._pattern: tuple[NDArray[np.int64], NDArray[np.int64]] | None = None
+        self._analysis: object = None
+
+    def analysis(self, k: sp.csr_matrix) -> object:
+        """The symbolic analysis of k's pattern (redone when the pattern differs from the last one)."""
+        old = self._pattern
+        indptr, indices = np.asarray(k.indptr, dtype=np.int64), np.asarray(k.indices, dtype=np.int64)
+        if old is None or not (np.array_equal(old[0], indptr) and np.array_equal(old[1], indices)):
+            self._analysis = self.solver.analyse(indptr, indices, k.shape[0])
+            self._pattern = (indptr, indices)
+        return self._analysis
+
+    def solve2(self, k: sp.csr_matrix, p: FloatArray, r: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+        """(du_p, du_r) = (K^-1 p, -K^-1 r) with one factorisation (checked, pivoted fallback:
+        :func:`.linear.checked_solve`), or None when the solve fails."""
+        sol = checked_solve(self.solver, self.analysis(k), k, np.column_stack([p, -r]))
+        if sol is None or not np.all(np.isfinite(sol)):
+            return None
+        return sol[:, 0], sol[:, 1]
 
 
-#: The linear solver's analysis of the last CSR pattern seen by :func:`_solve2` (keyed by the pattern).
-_ANALYSES: dict[tuple[str, int, bytes, bytes], object] = {}
+@dataclass(frozen=True)
+class _Step:
+    q: FloatArray
+    load: float
+    iterations: int
+    residual_N: float
+    up1: FloatArray
+    sign: float
 
 
 def trace_mgdcm(
@@ -313,197 +324,261 @@ def trace_mgdcm(
 
     Returns
     -------
-    ArcLengthTrace. Raises :class:`TraceError` (a :class:`PathConvergenceError` whose ``trace``
-    holds the converged points) when the minimum step fails (without a jump), a jump fails, or
-    ``max_increments`` is exhausted.
+    ArcLengthTrace; its ``outcome`` says why it stopped (min_increment when the minimum step fails
+    without a jump, jump_failed, max_increments) and its points are the converged part. Never raises
+    for a path that stops; a non-finite or zero target raises InvalidParameterError.
     """
-    opts = options
-    if not (math.isfinite(target_mm) and target_mm != 0.0):
-        raise invalid("target", target_mm, "a finite non-zero end displacement, mm")
-    pmax = float(np.abs(p).max())
-    w0 = float(monitor @ q0)
-    target = w0 + target_mm
-    sgn = 1.0 if target_mm > 0 else -1.0
-    nominal = abs(target_mm) / opts.steps
+    return MGDCM(p, monitor, options).trace(
+        system,
+        q0,
+        target_mm,
+        lambda0=lambda0,
+        jump_solver=jump_solver,
+        on_point=on_point,
+        before_increment=before_increment,
+        after_increment=after_increment,
+        max_repeats=max_repeats,
+    )
 
-    def residual(f: FloatArray, lam: float) -> tuple[FloatArray, float, float]:
-        r = f - lam * p
-        res = float(np.abs(r).max()) if r.size else 0.0
-        return r, res, opts.residual_tol_N + 1e-10 * abs(lam) * pmax
 
-    def predictor(q: FloatArray, lam: float) -> FloatArray:
+@dataclass(frozen=True)
+class MGDCM:
+    """The MGDCM predictor/corrector (module docstring) for a reference load ``p`` (n,) N and the
+    monitored displacement ``monitor`` (n,) (e . q, mm)."""
+
+    p: FloatArray
+    monitor: FloatArray
+    options: ArcLengthOptions
+
+    def tolerance(self, load: float) -> float:
+        """Convergence threshold of max |r|, N."""
+        return self.options.residual_tol_N + 1e-10 * abs(load) * float(np.abs(self.p).max())
+
+    def predict(
+        self, system: ReducedSystem, lin: Factoriser, q: FloatArray, load: float
+    ) -> tuple[FloatArray, sp.csr_matrix, FloatArray, FloatArray] | None:
+        """du_p^1 at (q, load), with f_int and K there: (f, K, du_p, r) or None."""
         f, k = system(q)
-        up, _ = _solve2(k, p, f - lam * p, opts.linear_solver)
-        return up
+        r = f - load * self.p
+        sol = lin.solve2(k, self.p, r)
+        return None if sol is None else (f, k, sol[0], r)
 
-    points = [ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0)]
-    jumps: list[Jump] = []
-    q, lam = q0.copy(), lambda0
-    dlam1, gsp_num, up_prev, sign = 0.0, 0.0, np.zeros_like(q0), 1.0
-    ratio, total_its, cuts = 1.0, 0, 0
-    best = 0  # index of the furthest point along the target direction
-
-    def failure(message: str, outcome: Outcome = Outcome.MIN_INCREMENT) -> TraceError:
-        trace = ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, False)
-        return TraceError(f"{message}; {len(points)} converged points kept", trace, outcome)
-
-    def calibrate(qs: FloatArray, ls: float) -> None:
-        """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
-        nonlocal dlam1, gsp_num, up_prev, sign
-        up = predictor(qs, ls)
-        compliance = float(monitor @ up)
-        if not (math.isfinite(compliance) and compliance != 0.0):
-            raise failure("arc-length (re)start: the reference load does not move the monitored end")
-        dlam1 = sgn * nominal / compliance
-        gsp_num, up_prev, sign = float(up @ up), up, 1.0
-
-    calibrate(q0, lambda0)
-
-    def attempt(c: float) -> tuple[FloatArray, float, int, float, FloatArray, float]:
-        """One increment with step ratio c from (q, lam): (q, lam, its, res, du_p^1, sign)."""
-        f, k = system(q)
-        r, _, _ = residual(f, lam)
-        up1, _ = _solve2(k, p, r, opts.linear_solver)
-        s = sign * (1.0 if float(up_prev @ up1) >= 0.0 else -1.0)  # GSP sign: flips past a limit point
-        dl = s * dlam1 * math.sqrt(gsp_num / float(up1 @ up1)) * c
-        qn, ln = q + dl * up1, lam + dl
-        q_pred, step = qn.copy(), abs(dl) * float(np.linalg.norm(up1))
-        guarded = c > 2.0 * opts.min_increment_ratio
-
-        def accept(its: int, res: float) -> tuple[FloatArray, float, int, float, FloatArray, float]:
-            # the corrector wandered further than the step itself (e.g. onto another branch near a
-            # bifurcation): reject, the increment is cut (accepted at the smallest ratios)
-            if guarded and float(np.linalg.norm(qn - q_pred)) > WANDER_FACTOR * step:
-                raise _Diverged
-            return qn, ln, its, res, up1, s
-
-        its = 1
-        for j in range(2, opts.max_iterations + 1):
-            f, k = system(qn)
-            r, res, tol = residual(f, ln)
-            if not math.isfinite(res):
-                raise _Diverged
-            if res <= tol:
-                return accept(its, res)
-            up, ur = _solve2(k, p, r, opts.linear_solver)
-            denom = float(up1 @ up)
-            if denom == 0.0 or not math.isfinite(denom):
-                raise _Diverged
-            dl = -float(up1 @ ur) / denom  # MGDCM corrector: dq orthogonal to du_p^1
-            qn, ln = qn + dl * up + ur, ln + dl
-            its = j
-        f, _ = system(qn)
-        _, res, tol = residual(f, ln)
-        if res <= tol:
-            return accept(its, res)
-        raise _Diverged
-
-    def land(a: ArcLengthPoint, qb: FloatArray, lb: float, wb: float) -> ArcLengthPoint | None:
-        """Displacement-constrained corrector onto e . q = target from the interpolated crossing."""
-        t = (target - a.monitor_mm) / (wb - a.monitor_mm)
-        qn, ln = a.q + t * (qb - a.q), a.load_factor + t * (lb - a.load_factor)
+    def correct(
+        self,
+        system: ReducedSystem,
+        lin: Factoriser,
+        q: FloatArray,
+        load: float,
+        dload: float,
+        up1: FloatArray,
+        sign: float,
+        guarded: bool,
+    ) -> _Step | None:
+        """Predictor step ``dload`` along du_p^1 from (q, load), then the MGDCM corrector (iterative
+        change orthogonal to du_p^1); None when it does not converge or wanders further than the step."""
+        opts, p = self.options, self.p
+        qn, ln = q + dload * up1, load + dload
+        q_pred, step = qn.copy(), abs(dload) * float(np.linalg.norm(up1))
         for j in range(1, opts.max_iterations + 1):
             f, k = system(qn)
-            r, res, tol = residual(f, ln)
-            if res <= tol and abs(float(monitor @ qn) - target) <= 1e-9 * max(1.0, abs(target)):
-                return ArcLengthPoint(qn, ln, float(monitor @ qn), j - 1, res)
-            try:
-                up, ur = _solve2(k, p, r, opts.linear_solver)
-            except (_Diverged, RuntimeError):
+            r = f - ln * p
+            res = float(np.abs(r).max()) if r.size else 0.0
+            if not math.isfinite(res):
                 return None
+            if res <= self.tolerance(ln):
+                if guarded and float(np.linalg.norm(qn - q_pred)) > WANDER_FACTOR * step:
+                    return None  # wandered (e.g. onto another branch near a bifurcation): cut
+                return _Step(qn, ln, max(j - 1, 1), res, up1, sign)
+            if j == opts.max_iterations:
+                return None
+            sol = lin.solve2(k, p, r)
+            if sol is None:
+                return None
+            up, ur = sol
+            denom = float(up1 @ up)
+            if denom == 0.0 or not math.isfinite(denom):
+                return None
+            dl = -float(up1 @ ur) / denom  # MGDCM corrector: dq orthogonal to du_p^1
+            qn, ln = qn + dl * up + ur, ln + dl
+        return None
+
+    def land(
+        self, system: ReducedSystem, lin: Factoriser, a: ArcLengthPoint, qb: FloatArray, lb: float, target: float
+    ) -> ArcLengthPoint | None:
+        """Displacement-constrained corrector onto e . q = target from the interpolated crossing."""
+        monitor, p = self.monitor, self.p
+        wb = float(monitor @ qb)
+        t = (target - a.monitor_mm) / (wb - a.monitor_mm)
+        qn, ln = a.q + t * (qb - a.q), a.load_factor + t * (lb - a.load_factor)
+        for j in range(1, self.options.max_iterations + 1):
+            f, k = system(qn)
+            r = f - ln * p
+            res = float(np.abs(r).max()) if r.size else 0.0
+            if res <= self.tolerance(ln) and abs(float(monitor @ qn) - target) <= 1e-9 * max(1.0, abs(target)):
+                return ArcLengthPoint(qn, ln, float(monitor @ qn), j - 1, res)
+            sol = lin.solve2(k, p, r)
+            if sol is None:
+                return None
+            up, ur = sol
             eu = float(monitor @ up)
-            if eu == 0.0:
+            if eu == 0.0 or not math.isfinite(eu):
                 return None
             dl = (target - float(monitor @ qn) - float(monitor @ ur)) / eu
             qn, ln = qn + dl * up + ur, ln + dl
         return None
 
-    since_restart = 0  # converged increments since the (re)start
+    def trace(
+        self,
+        system: ReducedSystem,
+        q0: FloatArray,
+        target_mm: float,
+        *,
+        lambda0: float = 0.0,
+        jump_solver: JumpSolver | None = None,
+        on_point: Callable[[ArcLengthPoint], None] | None = None,
+        before_increment: BeforeIncrement | None = None,
+        after_increment: AfterIncrement | None = None,
+        max_repeats: int = CONTACT_REFRESHES,
+    ) -> ArcLengthTrace:
+        """See :func:`trace_mgdcm`."""
+        opts, p, monitor = self.options, self.p, self.monitor
+        if not (math.isfinite(target_mm) and target_mm != 0.0):
+            raise invalid("target", target_mm, "a finite non-zero end displacement, mm")
+        lin = Factoriser(linear_solver(opts.linear_solver))
+        w0 = float(monitor @ q0)
+        target = w0 + target_mm
+        sgn = 1.0 if target_mm > 0 else -1.0
+        nominal = abs(target_mm) / opts.steps
+        jumping = opts.turn_back == "jump" and jump_solver is not None
 
-    def jump_from(index: int, reason: str) -> None:
-        """Jump from points[index] to a stable state half a nominal step further; restart MGDCM there."""
-        nonlocal q, lam, best, ratio, since_restart
-        assert jump_solver is not None
-        b = points[index]
-        del points[index + 1 :]
-        jumped = jump_solver(b.q, b.monitor_mm + 0.5 * sgn * nominal)
-        if jumped is None:
-            raise failure(
-                f"jump across the {reason} at end displacement {b.monitor_mm - w0:.4f} mm "
-                f"(load factor {b.load_factor:.4g}) found no stable state",
-                Outcome.JUMP_FAILED,
-            )
-        q, lam = jumped
-        f, _ = system(q)
-        _, res, _ = residual(f, lam)
-        jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
-        points.append(jp)
-        jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam, reason))
-        if on_point is not None:
-            on_point(jp)
-        best = len(points) - 1
-        calibrate(q, lam)
-        ratio, since_restart = 1.0, 0
+        points = [ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0)]
+        jumps: list[Jump] = []
+        q, lam = q0.copy(), lambda0
+        dlam1, gsp_num, up_prev, sign = 0.0, 0.0, np.zeros_like(q0), 1.0
+        ratio, total_its, cuts = 1.0, 0, 0
+        best = 0  # index of the furthest point along the target direction
+        since_restart = 0  # converged increments since the (re)start
 
-    while len(points) <= opts.increment_limit:
-        if before_increment is not None:
-            before_increment(q, ratio * nominal)
-        try:
-            qn, ln, its, res, up1, s = attempt(ratio)
-            for _ in range(max_repeats):
-                if after_increment is None or not after_increment(qn, q):
-                    break
-                total_its += its
-                qn, ln, its, res, up1, s = attempt(ratio)
-        except (_Diverged, RuntimeError, ZeroDivisionError):
-            total_its += opts.max_iterations
-            cuts += 1
-            ratio *= 0.5
-            if ratio < opts.min_increment_ratio:
-                if opts.turn_back == "jump" and jump_solver is not None:
-                    jump_from(len(points) - 1, "stall")  # a critical point MGDCM cannot pass
-                    continue
-                raise failure(
-                    f"arc-length increment {len(points)} from end displacement {points[-1].monitor_mm - w0:.4f} mm "
-                    f"(load factor {lam:.4g}) did not converge even at the minimum step ratio {2 * ratio:.3g}"
-                ) from None
-            continue
-        total_its += its
-        wn = float(monitor @ qn)
-        if sgn * (wn - target) >= 0.0:  # crossed the target: land on it exactly
-            landed = land(points[-1], qn, ln, wn)
-            final = landed if landed is not None else ArcLengthPoint(qn, ln, wn, its, res)
-            if landed is not None:
-                total_its += landed.iterations
-            points.append(final)
+        def stopped(outcome: Outcome, message: str, landed: bool = False) -> ArcLengthTrace:
+            text = f"{message}; {len(points)} converged points kept" if message else ""
+            return ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, landed, outcome, text)
+
+        def calibrate(qs: FloatArray, ls: float) -> bool:
+            """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
+            nonlocal dlam1, gsp_num, up_prev, sign
+            pred = self.predict(system, lin, qs, ls)
+            compliance = math.nan if pred is None else float(monitor @ pred[2])
+            if not (math.isfinite(compliance) and compliance != 0.0):
+                return False
+            assert pred is not None
+            dlam1 = sgn * nominal / compliance
+            gsp_num, up_prev, sign = float(pred[2] @ pred[2]), pred[2], 1.0
+            return True
+
+        def attempt(c: float) -> _Step | None:
+            """One increment with step ratio c from (q, lam)."""
+            pred = self.predict(system, lin, q, lam)
+            if pred is None:
+                return None
+            up1 = pred[2]
+            nrm = float(up1 @ up1)
+            if not (nrm > 0.0 and math.isfinite(nrm)):
+                return None
+            s = sign * (1.0 if float(up_prev @ up1) >= 0.0 else -1.0)  # GSP sign: flips past a limit point
+            dl = s * dlam1 * math.sqrt(gsp_num / nrm) * c
+            return self.correct(system, lin, q, lam, dl, up1, s, c > 2.0 * opts.min_increment_ratio)
+
+        def jump_from(index: int, reason: str) -> bool:
+            """Jump from points[index] to a stable state half a nominal step further; restart there."""
+            nonlocal q, lam, best, ratio, since_restart
+            assert jump_solver is not None
+            b = points[index]
+            del points[index + 1 :]
+            jumped = jump_solver(b.q, b.monitor_mm + 0.5 * sgn * nominal)
+            if jumped is None:
+                return False
+            q, lam = jumped
+            f, _ = system(q)
+            res = float(np.abs(f - lam * p).max()) if q.size else 0.0
+            jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
+            points.append(jp)
+            jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam, reason))
             if on_point is not None:
-                on_point(final)
-            return ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, landed is not None)
-        moved = abs(wn - points[-1].monitor_mm)
-        pt = ArcLengthPoint(qn, ln, wn, its, res)
-        points.append(pt)
-        if on_point is not None:
-            on_point(pt)
-        q, lam, up_prev, sign = qn, ln, up1, s
-        since_restart += 1
-        if (
-            since_restart == 1
-            and moved > 0.0
-            and not (CALIBRATION_BAND[0] <= moved / (ratio * nominal) <= CALIBRATION_BAND[1])
-        ):
-            # calibrate the arc length on the first increment: it should move the end by ratio * nominal
-            dlam1 *= min(CALIBRATION_CLIP, max(1.0 / CALIBRATION_CLIP, ratio * nominal / moved))
-        if its <= 4:
-            ratio = min(1.0, 1.5 * ratio)
-        if sgn * (wn - points[best].monitor_mm) > 0.0:
+                on_point(jp)
             best = len(points) - 1
-        elif opts.turn_back == "jump" and jump_solver is not None and sgn * (points[best].monitor_mm - wn) > nominal:
-            jump_from(best, "snap-back")  # a snap-back that does not come back within a nominal step
-    raise failure(
-        f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
-        f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)",
-        Outcome.MAX_INCREMENTS,
-    )
+            ratio, since_restart = 1.0, 0
+            return calibrate(q, lam)
+
+        if not calibrate(q0, lambda0):
+            return stopped(
+                Outcome.MIN_INCREMENT, "arc-length start: the reference load does not move the monitored end"
+            )
+        while len(points) <= opts.increment_limit:
+            if before_increment is not None:
+                before_increment(q, ratio * nominal)
+            step = attempt(ratio)
+            for _ in range(max_repeats):
+                if step is None or after_increment is None or not after_increment(step.q, q):
+                    break
+                total_its += step.iterations
+                step = attempt(ratio)
+            if step is None:
+                total_its += opts.max_iterations
+                cuts += 1
+                ratio *= 0.5
+                if ratio < opts.min_increment_ratio:
+                    here = f"end displacement {points[-1].monitor_mm - w0:.4f} mm (load factor {lam:.4g})"
+                    if not jumping:
+                        return stopped(
+                            Outcome.MIN_INCREMENT,
+                            f"arc-length increment {len(points)} from {here} did not converge even at the "
+                            f"minimum step ratio {2 * ratio:.3g}",
+                        )
+                    if not jump_from(len(points) - 1, "stall"):  # a critical point MGDCM cannot pass
+                        return stopped(Outcome.JUMP_FAILED, f"jump across the stall at {here} found no stable state")
+                continue
+            total_its += step.iterations
+            wn = float(monitor @ step.q)
+            if sgn * (wn - target) >= 0.0:  # crossed the target: land on it exactly
+                landed = self.land(system, lin, points[-1], step.q, step.load, target)
+                final = landed or ArcLengthPoint(step.q, step.load, wn, step.iterations, step.residual_N)
+                if landed is not None:
+                    total_its += landed.iterations
+                points.append(final)
+                if on_point is not None:
+                    on_point(final)
+                return stopped(Outcome.COMPLETED, "", landed is not None)
+            moved = abs(wn - points[-1].monitor_mm)
+            pt = ArcLengthPoint(step.q, step.load, wn, step.iterations, step.residual_N)
+            points.append(pt)
+            if on_point is not None:
+                on_point(pt)
+            q, lam, up_prev, sign = step.q, step.load, step.up1, step.sign
+            since_restart += 1
+            if (
+                since_restart == 1
+                and moved > 0.0
+                and not (CALIBRATION_BAND[0] <= moved / (ratio * nominal) <= CALIBRATION_BAND[1])
+            ):
+                # calibrate the arc length on the first increment: it should move the end by ratio * nominal
+                dlam1 *= min(CALIBRATION_CLIP, max(1.0 / CALIBRATION_CLIP, ratio * nominal / moved))
+            if step.iterations <= 4:
+                ratio = min(1.0, 1.5 * ratio)
+            if sgn * (wn - points[best].monitor_mm) > 0.0:
+                best = len(points) - 1
+            elif jumping and sgn * (points[best].monitor_mm - wn) > nominal:
+                b = points[best]
+                if not jump_from(best, "snap-back"):  # a snap-back that does not come back within a nominal step
+                    return stopped(
+                        Outcome.JUMP_FAILED,
+                        f"jump across the snap-back at end displacement {b.monitor_mm - w0:.4f} mm "
+                        f"(load factor {b.load_factor:.4g}) found no stable state",
+                    )
+        return stopped(
+            Outcome.MAX_INCREMENTS,
+            f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
+            f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)",
+        )
 
 
 @dataclass(frozen=True)
@@ -632,26 +707,18 @@ def arclength(
             rec.record(asm, x, float(x.reshape(-1)[pd] - z_free), pt.iterations, pt.residual_N)
 
     contact = problem.contact is not None
-    try:
-        trace = trace_mgdcm(
-            system,
-            np.zeros(sup.n_free),
-            p,
-            p,
-            stretch_mm,
-            opts,
-            jump_solver=jump_solver,
-            on_point=point,
-            before_increment=before_increment if contact else None,
-            after_increment=after_increment if contact else None,
-        )
-    except TraceError as exc:
-        build(exc.trace.points)
-        result = path(exc.trace.iterations, exc.trace.cuts, exc.outcome, f"{model.design.name}: {exc}")
-        _replay(result, on_point)
-        return ArcLengthResult(result, opts, exc.trace.jumps, False)
+    trace = MGDCM(p, p, opts).trace(
+        system,
+        np.zeros(sup.n_free),
+        stretch_mm,
+        jump_solver=jump_solver,
+        on_point=point,
+        before_increment=before_increment if contact else None,
+        after_increment=after_increment if contact else None,
+    )
     build(trace.points)
-    result = path(trace.iterations, trace.cuts, Outcome.COMPLETED, "")
+    message = f"{model.design.name}: {trace.message}" if trace.message else ""
+    result = path(trace.iterations, trace.cuts, trace.outcome, message)
     _replay(result, on_point)
     return ArcLengthResult(result, opts, trace.jumps, trace.landed)
 

@@ -41,6 +41,7 @@ __all__ = [
     "Factor",
     "LinearSolver",
     "SparseLU",
+    "checked_solve",
     "linear_solver",
 ]
 
@@ -280,3 +281,19 @@ def residual_ok(k: sp.csr_matrix, x: FloatArray, rhs: FloatArray) -> bool:
         return False
     scale = float(np.abs(rhs).max()) if rhs.size else 0.0
     return float(np.abs(k @ x - rhs).max()) <= LINEAR_RESIDUAL_RTOL * max(scale, 1e-300) if rhs.size else True
+
+
+def checked_solve(solver: LinearSolver, analysis: object, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
+    """k x = rhs (rhs (n,) or (n, m)) with ``solver`` and its ``analysis`` of k's pattern, checked by the
+    residual (:func:`residual_ok`); an inaccurate unpivoted solve falls back to pivoted SuperLU. None
+    when no factorisation gives a finite solution."""
+    f = solver.factor(k, analysis)
+    if f is not None:
+        x = f.solve(rhs)
+        if residual_ok(k, x, rhs):
+            return x
+    f = SparseLU().factor(k, None)
+    if f is None:
+        return None
+    x = f.solve(rhs)
+    return x if bool(np.all(np.isfinite(x))) else None

@@ -6,13 +6,15 @@ iteration assembles (:class:`~origami_spring.solver.assembly.Assembler`), factor
 tangent (:mod:`.linear`, symbolic analysis once per pattern: :class:`Stage`), and
 
 * :class:`DiagonalShift` regularisation: where the Newton step is not a descent direction of the
-  energy (an indefinite tangent at an unstable state, e.g. at a snap) or the factorisation breaks
-  down, the tangent is shifted by ``shift I`` (from ``initial_ratio`` times its largest diagonal,
-  times ``growth`` each try, at most ``max_shifts`` tries), so the iteration settles on a stable
-  equilibrium, as a displacement-controlled test machine would;
+  energy (an indefinite tangent at an unstable state, e.g. at a snap), the factorisation breaks
+  down, or the line search finds no decrease along it, the tangent is shifted by ``shift I``
+  (from ``initial_ratio`` times its largest diagonal, times ``growth`` each try, at most
+  ``max_shifts`` tries), so the iteration settles on a stable equilibrium, as a
+  displacement-controlled test machine would;
 * :class:`Backtracking` line search (Armijo on the energy): a step is halved at most
-  ``max_halvings`` times; when none is accepted the solve stops with ``line_search_failed``
-  (never accepted silently).
+  ``max_halvings`` times; when no step along the Newton direction nor along any direction of the
+  regularisation ladder is accepted, the solve stops with ``line_search_failed`` (never accepted
+  silently).
 
 The result (:class:`NewtonResult`) carries ``status``, one of :data:`NEWTON_STATUSES`.
 """
@@ -21,7 +23,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -31,7 +33,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.solver.assembly import Assembler
-from origami_spring.solver.linear import Factor, LinearSolver, SparseLU, residual_ok
+from origami_spring.solver.linear import Factor, LinearSolver, checked_solve
 
 __all__ = [
     "CONVERGED",
@@ -147,17 +149,8 @@ class Stage:
         return self.linear_solver.factor(k, self.analysis)
 
     def solve(self, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
-        """k x = rhs, checked (residual); an inaccurate unpivoted solve falls back to pivoted SuperLU."""
-        f = self.factor(k)
-        if f is not None:
-            x = f.solve(rhs)
-            if residual_ok(k, x, rhs):
-                return x
-        f = SparseLU().factor(k, None)
-        if f is None:
-            return None
-        x = f.solve(rhs)
-        return x if bool(np.all(np.isfinite(x))) else None
+        """k x = rhs, checked (:func:`.linear.checked_solve`)."""
+        return checked_solve(self.linear_solver, self.analysis, k, rhs)
 
 
 @dataclass(frozen=True)
@@ -197,24 +190,29 @@ class Newton:
     line_search: Backtracking = Backtracking()
     regularisation: DiagonalShift = DiagonalShift()
 
-    def direction(self, stage: Stage, k: sp.csr_matrix, r: FloatArray) -> FloatArray | None:
-        """A descent direction dq (n,) of the energy: -K^-1 r, or with the diagonal shift."""
+    def directions(self, stage: Stage, k: sp.csr_matrix, r: FloatArray) -> Iterator[FloatArray]:
+        """Descent directions dq (n,) of the energy, in the order they are tried: the Newton step -K^-1 r,
+        then the steps of the regularisation ladder ``(K + shift I) dq = -r`` (growing shifts turn the
+        step towards steepest descent, shorter and shorter); directions that are not descent are skipped."""
         dq = stage.solve(k, -r)
         if dq is not None and float(r @ dq) < 0.0:
-            return dq
+            yield dq
         reg = self.regularisation
         diag = k.diagonal()
         shift = reg.initial_ratio * float(np.abs(diag).max()) if diag.size else 0.0
         if not (shift > 0.0 and math.isfinite(shift)):
-            return None
+            return
         n = k.shape[0]
         eye = sp.identity(n, format="csr")
         for _ in range(reg.max_shifts):
             dq = stage.solve((k + shift * eye).tocsr(), -r)
             if dq is not None and float(r @ dq) < 0.0:
-                return dq
+                yield dq
             shift *= reg.growth
-        return None
+
+    def direction(self, stage: Stage, k: sp.csr_matrix, r: FloatArray) -> FloatArray | None:
+        """The first descent direction of :meth:`directions`, or None."""
+        return next(self.directions(stage, k, r), None)
 
     def solve(self, stage: Stage, x_start: FloatArray, cancel: Cancel | None = None) -> NewtonResult:
         """Solve from ``x_start`` (N, 3) mm (module docstring)."""
@@ -242,15 +240,23 @@ class Newton:
                 return done(it, CONVERGED)
             if it == self.max_iterations:
                 break
+            # the Newton step first; when its line search fails, the steps of the regularisation ladder
             t0 = time.perf_counter()
-            dq = self.direction(stage, s.tangent, r)
-            t_solve += time.perf_counter() - t0
-            if dq is None:
+            trial, tried = None, 0
+            for dq in self.directions(stage, s.tangent, r):
+                tried += 1
+                dx = asm.supports.expand(dq).reshape(x.shape)
+                t1 = time.perf_counter()
+                t_solve += t1 - t0
+                trial = self.line_search.search(asm.energy, x, dx, s.energy_mJ, float(r @ dq))
+                t0 = time.perf_counter()
+                t_asm += t0 - t1
+                if trial is not None:
+                    break
+            else:
+                t_solve += time.perf_counter() - t0
+            if tried == 0:
                 return done(it + 1, "linear_solve_failed")
-            dx = asm.supports.expand(dq).reshape(x.shape)
-            t0 = time.perf_counter()
-            trial = self.line_search.search(asm.energy, x, dx, s.energy_mJ, float(r @ dq))
-            t_asm += time.perf_counter() - t0
             if trial is None:
                 return done(it + 1, "line_search_failed")
             x = trial

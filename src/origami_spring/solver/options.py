@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from origami_spring.errors import invalid
 from origami_spring.solver.linear import LINEAR_SOLVERS, linear_solver
@@ -62,8 +62,8 @@ class SolverOptions:
     contact_distance_mm: float | None = None
     contact_edges: bool = True
     check_contact: bool = False
-    line_search: Backtracking = Backtracking()
-    regularisation: DiagonalShift = DiagonalShift()
+    line_search: Backtracking = field(default_factory=Backtracking)
+    regularisation: DiagonalShift = field(default_factory=DiagonalShift)
 
     def __post_init__(self) -> None:
         _check_int("steps", self.steps, 1, MAX_STEPS)

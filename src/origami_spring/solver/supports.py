@@ -64,7 +64,7 @@ class Supports:
     def reduce(self, g: FloatArray) -> FloatArray:
         """T^T g (n_free,) from a full vector (3N,)."""
         free = self.column >= 0
-        return np.bincount(self.column[free], self.coef[free] * g[free], minlength=self.n_free)
+        return np.bincount(self.column[free], self.coef[free] * g[free], minlength=self.n_free).astype(np.float64)
 
 
 def _anchor_direction(x: FloatArray, anchor: int, centre: int) -> FloatArray:

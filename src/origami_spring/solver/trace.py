@@ -27,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
@@ -244,12 +245,14 @@ def _settle_contact(
 STABILITY_CHECK_MAX_DOFS: int = 2500
 
 
-def _lowest_mode(k: object) -> FloatArray | None:
+def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
+    """The eigenvector (n,) of the smallest eigenvalue of the reduced tangent (dense below
+    :data:`STABILITY_CHECK_MAX_DOFS`, Lanczos above), or None when Lanczos does not converge."""
     import scipy.sparse.linalg as spla
 
-    n = k.shape[0]  # type: ignore[attr-defined]
+    n = k.shape[0]
     if n <= STABILITY_CHECK_MAX_DOFS:
-        _, vecs = np.linalg.eigh(k.toarray())  # type: ignore[attr-defined]
+        _, vecs = np.linalg.eigh(k.toarray())
         return np.asarray(vecs[:, 0])
     try:
         _, vecs = spla.eigsh(k, k=1, which="SA", tol=1e-6, maxiter=5000)
@@ -258,10 +261,8 @@ def _lowest_mode(k: object) -> FloatArray | None:
     return np.asarray(vecs[:, 0])
 
 
-def negative_pivots(k: object) -> int:
-    """Negative eigenvalues of a symmetric sparse matrix (Sylvester's law of inertia, via :mod:`.linear`)."""
-    import scipy.sparse as sp
-
+def negative_pivots(k: sp.csr_matrix) -> int:
+    """Negative eigenvalues of a symmetric matrix (Sylvester's law of inertia, via :mod:`.linear`)."""
     from origami_spring.solver.linear import SparseLU
 
     m = sp.csr_matrix(k)

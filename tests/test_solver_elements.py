@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from origami_spring.solver.elements import (
@@ -57,12 +57,10 @@ def _nondegenerate(x: np.ndarray) -> bool:
 @given(coords)
 def test_hinge_gradient_and_hessian_match_finite_differences_random(values: list[float]) -> None:
     x = np.asarray(values).reshape(4, 3)
-    if not _nondegenerate(x):
-        return
+    assume(_nondegenerate(x))
     hs = _hinge_set()
     theta = dihedral_angles(x, hs.nodes)[0]
-    if min(theta, 2 * np.pi - theta) < 0.05:  # the (0, 2 pi) branch cut: fully folded
-        return
+    assume(min(theta, 2 * np.pi - theta) >= 0.05)  # away from the (0, 2 pi) branch cut: fully folded
     ev = hinge_energy(x, hs)
 
     def fn(y: np.ndarray) -> tuple[float, np.ndarray]:
@@ -104,8 +102,7 @@ def test_dihedral_sign_past_flat() -> None:
 @given(st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6))
 def test_bar_gradient_and_hessian_match_finite_differences(values: list[float]) -> None:
     x = np.asarray(values).reshape(2, 3)
-    if np.linalg.norm(x[1] - x[0]) < 0.2:
-        return
+    assume(np.linalg.norm(x[1] - x[0]) >= 0.2)
     bars = BarSet(np.array([[0, 1]]), np.array([1.3]), np.array([50.0]))
     ev = bar_energy(x, bars)
 

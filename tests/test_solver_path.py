@@ -106,7 +106,7 @@ def test_ios4_n2_stretches_to_z08_every_increment_converged(tmp_path) -> None:
     assert code == 0
     rows = list(csv.DictReader(out.open()))
     assert tuple(rows[0]) == CSV_COLUMNS
-    assert all(r["converged"] == "true" for r in rows)
+    assert all(float(r["residual"]) <= 1e-7 for r in rows)  # each recorded row is an equilibrium
     assert float(rows[-1]["z"]) == pytest.approx(0.8, abs=1e-9)
     assert float(rows[0]["z"]) == pytest.approx(0.242)  # Table S2 z~0 of IOS-4
     forces = [float(r["force_N"]) for r in rows]
@@ -137,7 +137,7 @@ def test_nonconvergence_keeps_only_converged_increments() -> None:
         stretch(m, 30.0, opts)
     partial = info.value.partial
     assert partial is not None and not partial.complete
-    assert all(i.converged for i in partial.increments)
+    assert all(i.residual_N <= opts.residual_tol_N for i in partial.increments)
     assert summary(partial)["complete"] is False
 
 
@@ -229,4 +229,4 @@ def test_stretch_to_returns_the_converged_part_instead_of_raising() -> None:
     cut = stretch_to(
         m2, m2.z0 + 30.0 / (lam2 * m2.design.l_f_mm), SolverOptions(steps=2, max_iterations=2, min_increment_ratio=0.25)
     )
-    assert not cut.complete and all(i.converged for i in cut.increments)
+    assert not cut.complete and cut.outcome.value == "min_increment"

@@ -138,6 +138,17 @@ class Assembler:
             sums[key] += float(kernels.sum_energy(e))
         return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"])
 
+    def energy_parts_and_gradient(self, x: FloatArray) -> tuple[EnergyParts, FloatArray]:
+        """:meth:`energy_parts` and :meth:`full_gradient` from one order-1 evaluation of each term."""
+        sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
+        out = np.zeros(self.supports.column.size)
+        for term in self.terms:
+            e, g, _ = term.evaluate(x, 1)
+            key = term.group if term.group in sums else "other"
+            sums[key] += float(kernels.sum_energy(e))
+            kernels.scatter_full_gradient(g, term.dofs, out)
+        return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"]), out
+
     def full_gradient(self, x: FloatArray) -> FloatArray:
         """dU/dx (3N,) N, including the held dofs (reactions)."""
         out = np.zeros(self.supports.column.size)

@@ -270,7 +270,8 @@ def summary(result: PathResult) -> dict[str, object]:
         "outcome": result.outcome.value,
         "message": result.message,
         "ms_per_iteration": result.ms_per_iteration,
-        "all_converged": all(i.converged for i in result.increments),
+        # every increment of the requested path converged (only converged points are ever recorded)
+        "all_converged": result.complete,
         "cuts": result.cuts,
         "newton_iterations": result.newton_iterations,
         "relax_iterations": result.relax_iterations,

@@ -110,6 +110,13 @@ class PathProblem:
         terms = self.terms(bars)
         key = id(sup)
         old = self._stages.get(key)
+        if (
+            old is not None
+            and old.assembler.supports is sup
+            and len(old.assembler.terms) == len(terms)
+            and all(a is b for a, b in zip(old.assembler.terms, terms, strict=True))
+        ):
+            return old  # the same term objects: nothing to rebuild
         if old is not None and old.assembler.supports is sup:
             stage = old.with_assembler(old.assembler.with_terms(terms))
         else:
@@ -299,7 +306,8 @@ class _Recorder:
         theta = np.empty_like(self.angles)
         kernels.dihedral_kernel(np.ascontiguousarray(x), model.hinges.nodes, theta)
         self.unwrapped = self.unwrapped + np.angle(np.exp(1j * (theta - np.mod(self.unwrapped, 2 * np.pi))))
-        g = asm.full_gradient(x).reshape(-1, 3)
+        energy, g_full = asm.energy_parts_and_gradient(x)
+        g = g_full.reshape(-1, 3)
         force = float(g[model.top_centre, 2])
         torque = 0.0
         if self.twist == "locked":
@@ -310,7 +318,6 @@ class _Recorder:
         prev = self.increments[-1].twist_rad if self.increments else 0.0
         tw = _twist(model, x, self.x_free)
         tw = prev + float(np.angle(np.exp(1j * (tw - prev))))  # unwrap
-        energy = asm.energy_parts(x)
         first = not self.increments
         inc = Increment(
             step=len(self.increments),

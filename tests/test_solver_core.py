@@ -1,0 +1,214 @@
+"""The rebuilt solver core: compiled kernels against their numpy references, Newton's convergence rate,
+every path outcome provoked, and displacement control against arc-length."""
+
+from __future__ import annotations
+
+import csv
+import json
+import threading
+
+import numpy as np
+import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
+
+from origami_spring import Design
+from origami_spring.cli import main
+from origami_spring.cli.app import EXIT_NOT_CONVERGED
+from origami_spring.solver import Backtracking, DiagonalShift, PathPoint, SolverOptions, simulate, supports
+from origami_spring.solver.arclength import ArcLengthOptions, arclength, trace_mgdcm
+from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
+from origami_spring.solver.model import build_model
+from origami_spring.solver.result import Outcome
+from origami_spring.solver.terms import BarTerm, HingeTerm
+from origami_spring.solver.trace import PathProblem
+
+REL = 1e-12
+
+
+@pytest.fixture(scope="module")
+def ios4_n2():  # type: ignore[no-untyped-def]
+    return build_model(Design.from_type("IOS-4", r0_mm=10.0, cells=2))
+
+
+def _close(a: np.ndarray, b: np.ndarray) -> None:
+    """Equal to round-off: 1e-12 relative to the largest entry of the reference."""
+    assert a.shape == b.shape
+    assert np.abs(a - b).max() <= REL * max(np.abs(b).max(), 1e-300)
+
+
+def _compare_hinges(x: np.ndarray, nodes: np.ndarray, rest: np.ndarray, k: np.ndarray) -> None:
+    ref = hinge_energy(x, HingeSet(nodes, rest, np.ones(len(rest)), k))
+    term = HingeTerm(nodes, rest, k)
+    for order in (0, 1, 2):
+        e, g, h = term.evaluate(x, order)
+        _close(e, ref.energy_mJ)
+        if order >= 1:
+            _close(g, ref.gradient)
+        if order == 2:
+            assert ref.hessian is not None
+            _close(h, ref.hessian)
+
+
+coords = st.lists(st.floats(-2.0, 2.0), min_size=12, max_size=12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(coords, st.floats(0.1, 6.2), st.floats(0.01, 10.0))
+def test_hinge_kernel_equals_numpy_reference_on_random_hinges(values: list[float], theta0: float, k: float) -> None:
+    x = np.asarray(values).reshape(4, 3)
+    rij, rkj, rkl = x[0] - x[1], x[2] - x[1], x[2] - x[3]
+    assume(np.linalg.norm(np.cross(rij, rkj)) > 0.1 and np.linalg.norm(np.cross(rkj, rkl)) > 0.1)
+    _compare_hinges(x, np.array([[0, 1, 2, 3]]), np.array([theta0]), np.array([k]))
+
+
+@pytest.mark.parametrize("theta", [np.pi, np.pi - 1e-7, np.pi + 1e-7, 1e-3, 2 * np.pi - 1e-3])
+def test_hinge_kernel_equals_numpy_reference_near_flat_and_folded_flat(theta: float) -> None:
+    # axis j-k along x; panel i in the x-y plane, panel l opposite it (flat) rotated by theta - pi
+    phi = theta - np.pi
+    x = np.array([[0.4, 1.0, 0.0], [0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [1.3, -np.cos(phi), np.sin(phi)]])
+    angle = dihedral_angles(x, np.array([[0, 1, 2, 3]]))[0]
+    assert min(abs(angle - theta), abs(angle - (2 * np.pi - theta))) < 1e-6  # the configuration is what it says
+    _compare_hinges(x, np.array([[0, 1, 2, 3]]), np.array([np.pi]), np.array([2.5]))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6), st.floats(0.2, 5.0), st.floats(1.0, 1e4))
+def test_bar_kernel_equals_numpy_reference(values: list[float], rest: float, ea: float) -> None:
+    x = np.asarray(values).reshape(2, 3)
+    assume(np.linalg.norm(x[1] - x[0]) > 1e-3)
+    nodes = np.array([[0, 1]])
+    ref = bar_energy(x, BarSet(nodes, np.array([rest]), np.array([ea])))
+    e, g, h = BarTerm(nodes, np.array([rest]), np.array([ea])).evaluate(x, 2)
+    assert ref.hessian is not None
+    _close(e, ref.energy_mJ)
+    _close(g, ref.gradient)
+    _close(h, ref.hessian)
+
+
+def test_model_kernels_equal_references_on_a_perturbed_spring(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    m = ios4_n2
+    x = m.x0 + 0.2 * np.random.default_rng(5).normal(size=m.x0.shape)
+    _compare_hinges(x, m.hinges.nodes, m.hinges.rest_angle, m.hinges.stiffness_per_length * m.hinges.length_mm)
+    ref = bar_energy(x, m.bars)
+    e, g, h = BarTerm.of(m.bars).evaluate(x, 2)
+    assert ref.hessian is not None
+    _close(e, ref.energy_mJ)
+    _close(g, ref.gradient)
+    _close(h, ref.hessian)
+
+
+def test_newton_converges_quadratically_near_a_solution(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    m = ios4_n2
+    opts = SolverOptions(residual_tol_N=1e-11)
+    free = simulate(m, 4.0, SolverOptions(steps=4))
+    x_eq = free.increments[-1].x
+    problem = PathProblem(m, opts)
+    sup = supports(m, free.relaxed_x, "free")
+    stage = problem.stage(sup)
+    start = x_eq + 1e-3 * np.random.default_rng(3).normal(size=x_eq.shape) * (sup.column >= 0).reshape(-1, 3)
+    res = opts.newton().solve(stage, start)
+    assert res.converged
+    r = np.array(res.residuals)
+    assert r[0] > 1e-4 and len(r) >= 3
+    # quadratic: r_{k+1} <= C r_k^2 while above round-off; linear convergence would give r_{k+1} ~ c r_k
+    big = np.flatnonzero((r[:-1] > 1e-9) & (r[1:] > 1e-12))
+    assert big.size >= 1
+    ratios = r[big + 1] / r[big] ** 2
+    assert ratios.max() < 1e3
+    assert (r[big + 1] / r[big]).max() < 0.05
+
+
+def test_outcome_completed_and_displacement_control_equals_arclength_without_limit_points(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    disp = simulate(ios4_n2, 10.0, SolverOptions(steps=10))
+    arc = arclength(ios4_n2, 10.0, ArcLengthOptions(steps=10))
+    assert disp.outcome == Outcome.COMPLETED and arc.path.outcome == Outcome.COMPLETED and not arc.jumps
+    w_d = np.array([i.stretch_mm for i in disp.increments])
+    f_d = np.array([i.force_N for i in disp.increments])
+    w_a = np.array([i.stretch_mm for i in arc.path.increments])
+    f_a = np.array([i.force_N for i in arc.path.increments])
+    assert np.all(np.diff(f_d) > 0) and np.all(np.diff(w_a) > 0)  # no limit point on this stretch
+    sel = w_d >= 2.0  # away from the start, where the curve bends most between arc-length points
+    # arc-length points lie elsewhere on the same curve: compare through a cubic spline of them
+    from scipy.interpolate import CubicSpline
+
+    assert np.abs(CubicSpline(w_a, f_a)(w_d[sel]) / f_d[sel] - 1.0).max() < 2e-4
+    assert arc.path.increments[-1].force_N == pytest.approx(disp.increments[-1].force_N, rel=1e-6)
+
+
+def test_outcome_min_increment_keeps_the_converged_part() -> None:
+    m = build_model(Design.from_type("IOS-4", cells=2))
+    r = simulate(m, 30.0, SolverOptions(steps=2, max_iterations=2, min_increment_ratio=0.25))
+    assert r.outcome == Outcome.MIN_INCREMENT and not r.complete
+    assert 1 <= len(r.increments) - 1 and r.increments[-1].stretch_mm < 30.0
+    assert "did not converge" in r.message and "converged increments kept" in r.message
+
+
+def test_outcome_linear_solve_failed_without_regularisation(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    # no diagonal shift: at the indefinite tangent of a snap no descent direction is found
+    r = simulate(ios4_n2, 38.0, SolverOptions(steps=50, regularisation=DiagonalShift(max_shifts=0)))
+    assert r.outcome == Outcome.LINEAR_SOLVE_FAILED
+    assert 10.0 < r.increments[-1].stretch_mm < 38.0
+
+
+def test_outcome_relax_failed_and_newton_reports_a_failed_line_search(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    # an Armijo constant above 1/2 refuses every full Newton step on a near-quadratic energy; no halving, no shift
+    strict = SolverOptions(
+        relax_steps=1,
+        min_increment_ratio=1.0,
+        line_search=Backtracking(c1=0.999, max_halvings=0),
+        regularisation=DiagonalShift(max_shifts=0),
+    )
+    r = simulate(ios4_n2, 5.0, strict)
+    assert r.outcome == Outcome.RELAX_FAILED and r.increments == ()
+    assert "line_search_failed" in r.message
+    problem = PathProblem(ios4_n2, strict)
+    stage = problem.stage(supports(ios4_n2, ios4_n2.x0, "free", axial_free=True))
+    res = strict.newton().solve(stage, ios4_n2.x0)
+    assert res.status == "line_search_failed" and not res.converged
+    assert np.array_equal(res.x, ios4_n2.x0)  # the refused step was not taken
+
+
+def test_outcome_cancelled_keeps_the_points_streamed(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    stop = threading.Event()
+    seen: list[PathPoint] = []
+
+    def on_point(p: PathPoint) -> None:
+        seen.append(p)
+        if len(seen) == 3:
+            stop.set()
+
+    r = simulate(ios4_n2, 10.0, SolverOptions(steps=10), on_point=on_point, cancel=stop)
+    assert r.outcome == Outcome.CANCELLED
+    assert len(r.increments) == 3 and [p.index for p in seen] == [0, 1, 2]
+    assert seen[-1].stretch_mm == pytest.approx(r.increments[-1].stretch_mm)
+
+
+def test_outcomes_max_increments_and_jump_failed_of_arclength(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    arc = arclength(ios4_n2, 30.0, ArcLengthOptions(steps=50, max_increments=3))
+    assert arc.path.outcome == Outcome.MAX_INCREMENTS and len(arc.path.increments) == 4
+    # a snap-back (two-bar truss with a soft series spring) whose jump finds no stable state
+    from test_solver_arclength import _von_mises
+
+    system, p = _von_mises(spring_N_per_mm=0.5)
+    tr = trace_mgdcm(system, np.zeros(2), p, p, 3.0, ArcLengthOptions(steps=60), jump_solver=lambda q, w: None)
+    assert tr.outcome == Outcome.JUMP_FAILED and "no stable state" in tr.message
+    u = np.array([pt.monitor_mm for pt in tr.points])
+    assert u[-1] < 3.0 and np.all(np.isfinite(u))
+
+
+def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    out, js = tmp_path / "cut.csv", tmp_path / "cut.json"
+    args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "38", "--steps", "50"]
+    code = main([*args, "-o", str(out), "--summary", str(js), "-q"])
+    assert code == EXIT_NOT_CONVERGED
+    err = capsys.readouterr().err
+    assert "outcome min_increment" in err and "converged rows" in err
+    rows = list(csv.DictReader(out.open()))
+    s = json.loads(js.read_text())
+    assert s["outcome"] == "min_increment" and s["complete"] is False and s["all_converged"] is False
+    assert s["increments"] == len(rows) - 1 and 10.0 < float(rows[-1]["length_mm"]) - float(rows[0]["length_mm"])
+    assert s["ms_per_iteration"] > 0
+    # interpenetrations: checked at the relaxed start and the last row, left empty between
+    assert rows[0]["interpenetrations"].isdigit() and rows[-1]["interpenetrations"].isdigit()
+    assert all(r["interpenetrations"] == "" for r in rows[1:-1])

@@ -202,10 +202,13 @@ class Newton:
         shift = reg.initial_ratio * float(np.abs(diag).max()) if diag.size else 0.0
         if not (shift > 0.0 and math.isfinite(shift)):
             return
-        n = k.shape[0]
-        eye = sp.identity(n, format="csr")
+        # shift on the assembler's own pattern (a sparse sum would drop its explicit zeros and no longer
+        # match the symbolic analysis)
+        at_diagonal = stage.assembler.diagonal
         for _ in range(reg.max_shifts):
-            dq = stage.solve((k + shift * eye).tocsr(), -r)
+            data = k.data.copy()
+            data[at_diagonal] += shift
+            dq = stage.solve(sp.csr_matrix((data, k.indices, k.indptr), shape=k.shape), -r)
             if dq is not None and float(r @ dq) < 0.0:
                 yield dq
             shift *= reg.growth

@@ -51,7 +51,8 @@ class EnergyTerm(Protocol):
 def node_dofs(nodes: IntArray) -> IntArray:
     """(P, 3 c) dof ids ``3 node + axis`` of element node lists (P, c)."""
     nodes = np.asarray(nodes, dtype=np.int64)
-    return np.ascontiguousarray((3 * nodes[:, :, None] + np.arange(3)[None, None, :]).reshape(nodes.shape[0], -1))
+    dofs = 3 * nodes[:, :, None] + np.arange(3)[None, None, :]
+    return np.ascontiguousarray(dofs.reshape(nodes.shape[0], 3 * nodes.shape[1]))  # P may be 0
 
 
 def _buffers(p: int, d: int, order: int) -> Evaluation:

@@ -20,7 +20,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.records import curve_columns, shape_record
+from origami_spring.geometry.records import shape_record
+from origami_spring.mechanics.columns import curve_columns
 from origami_spring.mechanics.series import SeriesState
 
 __all__ = ["SHARED_KEYS", "series_columns", "series_record"]

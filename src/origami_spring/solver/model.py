@@ -42,6 +42,12 @@ contact were tied together"):
     edge lies along that crease. In the interior every lattice vertex is an end of some crease, so
     this differs from ``vertices`` only near the two end facets, where vertices that lie on no
     crease stay separate (the end facets can open away from each other).
+``ends``
+    as fabricated: each ribbon has its own copy of every vertex, and the copies are merged only on
+    the glued end polygons (the first and the last facet of every ribbon, where the k ribbons are
+    stacked and glued at the base polygons). In between, the ribbons are joined by nothing: the
+    interleave is held by contact alone (the path followers switch the penalty contact on for this
+    tie), so ribbons may slide along and separate from each other.
 """
 
 from __future__ import annotations
@@ -56,7 +62,7 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import fold
-from origami_spring.geometry.pattern import flat_pattern
+from origami_spring.geometry.pattern import FlatPattern, flat_pattern
 from origami_spring.geometry.topology import PRIMARY, SECONDARY
 from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
 
@@ -75,8 +81,8 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
-TieModel = Literal["vertices", "creases"]
-TIE_MODELS: tuple[str, ...] = ("vertices", "creases")
+TieModel = Literal["vertices", "creases", "ends"]
+TIE_MODELS: tuple[str, ...] = ("vertices", "creases", "ends")
 
 #: Hinge kind codes (``SpringModel.hinge_kind``).
 PRIMARY_FOLD, SECONDARY_FOLD, BENDING = 0, 1, 2
@@ -221,6 +227,39 @@ def _union_find_roots(n: int, pairs: list[tuple[int, int]]) -> IntArray:
     return np.asarray([find(a) for a in range(n)], dtype=np.int64)
 
 
+def _crease_ties(pat: FlatPattern) -> list[tuple[int, int]]:
+    """Flat-vertex pairs joined by the ``creases`` tie: the two ends of every primary crease with the
+    copies on the facets of the other ribbons whose polygon edge lies along that crease."""
+    top = pat.topology
+    lookup: dict[tuple[int, int], int] = {}
+    for f in range(top.n_faces):
+        for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
+            lookup[(int(top.faces_ribbon[f]), int(fold_id))] = int(flat_id)
+    pairs: list[tuple[int, int]] = []
+    for e in top.edges_of(PRIMARY):
+        f, g = (int(v) for v in top.edges_faces[e])
+        r = int(top.edges_ribbon[e])
+        for t in range(f + 1, g):
+            for p in top.edges_vertices[e]:
+                pairs.append((lookup[(r, int(p))], lookup[(int(top.faces_ribbon[t]), int(p))]))
+    return pairs
+
+
+def _end_ties(pat: FlatPattern) -> list[tuple[int, int]]:
+    """Flat-vertex pairs joined by the ``ends`` tie: on the first and the last facet of every ribbon
+    (the glued end polygons), all copies of one spring vertex."""
+    top = pat.topology
+    ends = np.flatnonzero((top.faces_index == 0) | (top.faces_index == top.faces_index.max()))
+    first_copy: dict[int, int] = {}
+    pairs: list[tuple[int, int]] = []
+    for f in ends:
+        for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
+            prev = first_copy.setdefault(int(fold_id), int(flat_id))
+            if prev != int(flat_id):
+                pairs.append((prev, int(flat_id)))
+    return pairs
+
+
 def build_model(
     design: Design,
     *,
@@ -233,7 +272,7 @@ def build_model(
     Parameters
     ----------
     design : Design
-    tie : "vertices" or "creases"
+    tie : "vertices", "creases" or "ends" (module docstring)
     z0 : float or None, free-state extension ratio; None takes Table S2's.
     stiffness : Stiffness or None, default :meth:`Stiffness.from_material`.
     """
@@ -254,17 +293,7 @@ def build_model(
         n_vertex_nodes = top.n_vertices
         node_folded = np.arange(top.n_vertices)
     else:
-        lookup: dict[tuple[int, int], int] = {}
-        for f in range(nf):
-            for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
-                lookup[(int(top.faces_ribbon[f]), int(fold_id))] = int(flat_id)
-        pairs: list[tuple[int, int]] = []
-        for e in top.edges_of(PRIMARY):
-            f, g = (int(v) for v in top.edges_faces[e])
-            r = int(top.edges_ribbon[e])
-            for t in range(f + 1, g):
-                for p in top.edges_vertices[e]:
-                    pairs.append((lookup[(r, int(p))], lookup[(int(top.faces_ribbon[t]), int(p))]))
+        pairs = _crease_ties(pat) if tie == "creases" else _end_ties(pat)
         roots = _union_find_roots(vf, pairs)
         uniq, flat_to_node = np.unique(roots, return_inverse=True)
         n_vertex_nodes = int(uniq.size)

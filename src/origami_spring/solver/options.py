@@ -21,6 +21,8 @@ MAX_ITERATIONS = 10_000
 RELAX_MAX_ITERATIONS: int = 30
 #: Iteration budget multiplier of the last-resort attempt at the minimum increment.
 SNAP_ITERATION_FACTOR: int = 10
+#: Largest Coulomb friction coefficient accepted (paper on paper is about 0.2-0.6).
+MAX_FRICTION_MU: float = 2.0
 
 
 def _check_int(name: str, value: object, lo: int, hi: int) -> None:
@@ -47,6 +49,8 @@ class SolverOptions:
     contact_edges : bool, with ``contact``, also the edge-edge penalty (default True).
     check_contact : bool, count interpenetrating fan-triangle pairs at every increment (default:
         only at the relaxed start and the last point; the other rows are left empty).
+    friction_mu : float, regularised Coulomb friction coefficient on the node-triangle contact pairs
+        (:mod:`.friction`; 0 = frictionless, the default; needs contact on).
     line_search : Backtracking, the Newton line search.
     regularisation : DiagonalShift, the Newton regularisation at indefinite tangents.
     """
@@ -62,6 +66,7 @@ class SolverOptions:
     contact_distance_mm: float | None = None
     contact_edges: bool = True
     check_contact: bool = False
+    friction_mu: float = 0.0
     line_search: Backtracking = Backtracking()
     regularisation: DiagonalShift = DiagonalShift()
 
@@ -81,6 +86,9 @@ class SolverOptions:
             math.isfinite(self.contact_distance_mm) and self.contact_distance_mm > 0
         ):
             raise invalid("contact_distance_mm", self.contact_distance_mm, "a positive length, mm, or None (0.5 t)")
+        mu = self.friction_mu
+        if isinstance(mu, bool) or not isinstance(mu, int | float) or not (math.isfinite(mu) and 0 <= mu <= MAX_FRICTION_MU):
+            raise invalid("friction_mu", mu, f"a friction coefficient in [0, {MAX_FRICTION_MU:g}]")
         _check_int("max_iterations", self.max_iterations, 1, MAX_ITERATIONS)
         _check_int("relax_steps", self.relax_steps, 1, MAX_STEPS)
         for name in ("contact", "contact_edges", "check_contact"):

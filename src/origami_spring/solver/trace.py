@@ -32,7 +32,14 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.solver import kernels
 from origami_spring.solver.assembly import Assembler
-from origami_spring.solver.contact import CONTACT_REFRESHES, ContactLaw, ContactSet, interpenetrations
+from origami_spring.solver.contact import (
+    CONTACT_REFRESHES,
+    ActiveSet,
+    ContactGeometry,
+    ContactLaw,
+    interpenetrations,
+    rebuild,
+)
 from origami_spring.solver.elements import BarSet
 from origami_spring.solver.model import SpringModel
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
@@ -82,22 +89,29 @@ class _Effort:
 class PathProblem:
     """The model, its structural terms and (with contact) the active contact set.
 
-    The contact set is the only state that changes along a path: :meth:`refresh` rebuilds it and
-    returns whether a new pair already carries energy; :meth:`stage` gives the assembler of the
-    current terms under given supports (rebuilt only when the terms' dofs change).
+    The contact set is the only state that changes along a path: :meth:`refresh` replaces it by the
+    value :func:`.contact.rebuild` returns and says whether a new pair already carries energy;
+    :meth:`stage` gives the assembler of the current terms under given supports (rebuilt only when
+    the terms' dofs change). Contact is on with ``options.contact`` and always for the ``ends`` tie
+    (the interleave of its ribbons is held by contact alone); with ``options.friction_mu`` > 0 a
+    friction term anchored at the last converged state follows the node-triangle pairs
+    (:mod:`.friction`).
     """
 
     def __init__(self, model: SpringModel, options: SolverOptions) -> None:
         self.model = model
         self.options = options
         self.structural: tuple[EnergyTerm, ...] = model_terms(model)
-        self.contact: ContactSet | None = None
-        if options.contact:
+        self.contact: ContactGeometry | None = None
+        if options.contact or model.tie == "ends":
             law = ContactLaw.for_model(model)
             if options.contact_distance_mm is not None:
                 law = replace(law, d0_mm=options.contact_distance_mm)
-            self.contact = ContactSet(model, law, edges=options.contact_edges)
-        self._contact_terms: tuple[EnergyTerm, ...] = () if self.contact is None else self.contact.terms()
+            self.contact = ContactGeometry.of(model, law, edges=options.contact_edges)
+        elif options.friction_mu > 0.0:
+            raise invalid("friction_mu", options.friction_mu, "0 unless contact is on (contact=True or tie 'ends')")
+        self.active = ActiveSet()
+        self._contact_terms: tuple[EnergyTerm, ...] = () if self.contact is None else self.active.terms(self.contact.law)
         self._stages: dict[int, Stage] = {}
 
     def terms(self, bars: BarTerm | None = None) -> tuple[EnergyTerm, ...]:
@@ -117,12 +131,17 @@ class PathProblem:
         return stage
 
     def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
-        """Rebuild the contact active set at ``x`` (sides of new pairs from ``x_side``); True when a new
-        pair already carries energy. False without contact."""
+        """Rebuild the contact active set at ``x`` (sides of new pairs, friction anchors from ``x_side``,
+        the last converged state); True when a new pair already carries energy. False without contact."""
         if self.contact is None:
             return False
-        moved = self.contact.rebuild(x, x_side, margin_mm=margin_mm)
-        self._contact_terms = self.contact.terms()
+        self.active, moved = rebuild(self.contact, self.active, x, x_side, margin_mm)
+        terms: tuple[EnergyTerm, ...] = self.active.terms(self.contact.law)
+        if self.options.friction_mu > 0.0:
+            from origami_spring.solver.friction import friction_term
+
+            terms = (*terms, friction_term(self.active.nodes, self.contact.law, x_side, self.options.friction_mu))
+        self._contact_terms = terms
         return moved
 
     @property

@@ -1,0 +1,49 @@
+"""Contact between facets, split by idea: broad phase (:mod:`.broad`), exact interpenetration test
+(:mod:`.intersect`), pair laws (:mod:`.laws`, numpy reference; :mod:`.kernels`, compiled), the pairs
+as energy terms (:mod:`.terms`) and the active set as a value (:mod:`.active`)."""
+
+from origami_spring.solver.contact.active import (
+    CONTACT_REFRESHES,
+    ActiveSet,
+    ContactGeometry,
+    PairSet,
+    merge_pairs,
+    rebuild,
+)
+from origami_spring.solver.contact.broad import box_pairs, facet_segments, facet_triangles, point_box_pairs
+from origami_spring.solver.contact.intersect import Interpenetration, interpenetrations, triangles_intersect
+from origami_spring.solver.contact.laws import (
+    CONTACT_DISTANCE_FRACTION,
+    CONTACT_EDGE_FADE,
+    CONTACT_PARALLEL_FADE,
+    CONTACT_STIFFNESS_FACTOR,
+    ContactLaw,
+    contact_energy,
+    edge_contact_energy,
+)
+from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
+
+__all__ = [
+    "CONTACT_DISTANCE_FRACTION",
+    "CONTACT_EDGE_FADE",
+    "CONTACT_PARALLEL_FADE",
+    "CONTACT_REFRESHES",
+    "CONTACT_STIFFNESS_FACTOR",
+    "ActiveSet",
+    "ContactGeometry",
+    "ContactLaw",
+    "EdgeEdgeTerm",
+    "Interpenetration",
+    "NodeTriangleTerm",
+    "PairSet",
+    "box_pairs",
+    "contact_energy",
+    "edge_contact_energy",
+    "facet_segments",
+    "facet_triangles",
+    "interpenetrations",
+    "merge_pairs",
+    "point_box_pairs",
+    "rebuild",
+    "triangles_intersect",
+]

@@ -1,0 +1,279 @@
+"""The contact active set: a value returned by :func:`rebuild`, no hidden state.
+
+:class:`ContactGeometry` holds what never changes along a path (the law, the fan triangles and
+their edges, which node belongs to which facet). :class:`ActiveSet` holds the active pairs of both
+kinds, node-triangle and edge-edge (:class:`PairSet`: sorted keys, node ids, sides). Each increment
+:func:`rebuild` returns a new set from the broad phase at ``x`` (boxes grown by d0 plus a margin of
+the increment's size, :mod:`.broad`) and a narrow filter, merged with the previous set by the one
+routine :func:`merge_pairs` (both kinds): pairs already in the set keep their side ``s`` (an
+edge pair retakes it while it is below the parallel fade, where the sign is noise), new ones take
+it from the last converged state ``x_side``. It also says whether a new pair already carries
+energy at ``x`` (a contact the increment moved into: the caller re-solves).
+
+Pairs (node, triangle) are excluded when the node belongs to the triangle's facet; edge pairs
+sharing a node are excluded.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_spring.solver.contact.broad import box_pairs, facet_segments, facet_triangles, point_box_pairs
+from origami_spring.solver.contact.laws import ContactLaw, invariant_values, segment_values
+from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
+from origami_spring.solver.model import SpringModel
+
+__all__ = ["CONTACT_REFRESHES", "ActiveSet", "ContactGeometry", "PairSet", "merge_pairs", "rebuild"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+BoolArray = NDArray[np.bool_]
+
+#: Rebuilds of the active set (and re-solves) allowed per increment.
+CONTACT_REFRESHES: int = 3
+
+
+@dataclass(frozen=True)
+class PairSet:
+    """Active pairs of one kind.
+
+    Attributes
+    ----------
+    keys : (P,) int, sorted pair keys (node * T + triangle, or i * S + j for edges i < j).
+    pairs : (P, 4) int, node ids ((p, a, b, c) or (p0, p1, q0, q1)).
+    side : (P,) float, +-1.
+    """
+
+    keys: IntArray
+    pairs: IntArray
+    side: FloatArray
+
+    @classmethod
+    def empty(cls) -> PairSet:
+        return cls(np.zeros(0, dtype=np.int64), np.zeros((0, 4), dtype=np.int64), np.zeros(0))
+
+    @property
+    def size(self) -> int:
+        return int(self.keys.size)
+
+
+@dataclass(frozen=True)
+class ActiveSet:
+    """The active pairs: ``nodes`` (node-triangle) and ``edges`` (edge-edge)."""
+
+    nodes: PairSet = field(default_factory=PairSet.empty)
+    edges: PairSet = field(default_factory=PairSet.empty)
+
+    @property
+    def size(self) -> int:
+        """Active pairs, node-triangle plus edge-edge."""
+        return self.nodes.size + self.edges.size
+
+    def terms(self, law: ContactLaw) -> tuple[NodeTriangleTerm, EdgeEdgeTerm]:
+        """The set as energy terms (group "contact")."""
+        return (
+            NodeTriangleTerm(self.nodes.pairs, self.nodes.side, law),
+            EdgeEdgeTerm(self.edges.pairs, self.edges.side, law),
+        )
+
+
+@dataclass(frozen=True)
+class ContactGeometry:
+    """What the contact of one model keeps along a path.
+
+    Attributes
+    ----------
+    law : ContactLaw
+    edges : bool, also the edge-edge pairs.
+    triangles : (T, 3) int, fan triangles; triangle_facet : (T,) int, their facets.
+    segments : (S, 2) int, the triangles' edges (sorted node ids).
+    incidence_keys : (I,) int, sorted ``node * F + facet`` of every node on a facet (vertices, centre).
+    n_facets : int, F.
+    """
+
+    law: ContactLaw
+    edges: bool
+    triangles: IntArray
+    triangle_facet: IntArray
+    segments: IntArray
+    incidence_keys: IntArray
+    n_facets: int
+
+    @classmethod
+    def of(cls, model: SpringModel, law: ContactLaw, *, edges: bool = True) -> ContactGeometry:
+        tris, facet = facet_triangles(model)
+        fn = model.facet_nodes
+        nf = fn.shape[0]
+        inc = np.concatenate(
+            [
+                np.stack([fn.ravel(), np.repeat(np.arange(nf), fn.shape[1])], axis=1),
+                np.stack([model.facet_centre, np.arange(nf)], axis=1),
+            ]
+        )
+        keys = np.unique(inc[:, 0] * nf + inc[:, 1]).astype(np.int64)
+        return cls(law, edges, tris, facet, facet_segments(tris), keys, nf)
+
+    # ---- node-triangle -----------------------------------------------------------------------
+    def node_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
+        """Keys (Q,) and pairs (Q, 4) (node, a, b, c): nodes inside a triangle's box grown by d0 + margin
+        and the barycentric fade, the node not on the triangle's facet."""
+        v = x[self.triangles]
+        span = np.linalg.norm(v[:, 1:] - v[:, :1], axis=2).max(axis=1)
+        grow = (self.law.d0_mm + margin_mm + 2.0 * self.law.fade * span)[:, None]
+        node, tri = point_box_pairs(x, v.min(axis=1) - grow, v.max(axis=1) + grow)
+        own = np.isin(node * self.n_facets + self.triangle_facet[tri], self.incidence_keys)
+        node, tri = node[~own], tri[~own]
+        keys = node * self.triangles.shape[0] + tri
+        return keys, np.concatenate([node[:, None], self.triangles[tri]], axis=1).astype(np.int64)
+
+    def node_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
+        """Narrow filter: the gap on the pair's side is below d0 + margin (a node through the plane is
+        always kept) and each barycentric coordinate of its projection is above
+        ``-(delta + margin / h_i)``, h_i the triangle's height over the edge opposite vertex i."""
+        p, a, b, c = (x[pairs[:, i]] for i in range(4))
+        n = np.cross(b - a, c - a)
+        nn = np.einsum("pi,pi->p", n, n)
+        gap = side * np.einsum("pi,pi->p", p - a, n) / np.sqrt(nn)
+        r = p - a
+        lam_b = np.einsum("pi,pi->p", n, np.cross(r, c - a)) / nn
+        lam_c = np.einsum("pi,pi->p", n, np.cross(b - a, r)) / nn
+        lam = np.stack([1.0 - lam_b - lam_c, lam_b, lam_c], axis=1)
+        opposite = np.stack([c - b, a - c, b - a], axis=1)
+        height = np.sqrt(nn)[:, None] / np.linalg.norm(opposite, axis=2)
+        reach = np.all(lam >= -(self.law.fade + margin_mm / height), axis=1)
+        return np.asarray((gap <= self.law.d0_mm + margin_mm) & reach)
+
+    # ---- edge-edge ---------------------------------------------------------------------------
+    def edge_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
+        """Keys (Q,) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and the
+        parameter fade, overlap; pairs sharing a node dropped."""
+        v = x[self.segments]
+        span = np.linalg.norm(v[:, 1] - v[:, 0], axis=1)
+        grow = (self.law.d0_mm + margin_mm + self.law.fade * span)[:, None]
+        ij = box_pairs(v.min(axis=1) - grow, v.max(axis=1) + grow)
+        sa, sb = self.segments[ij[:, 0]], self.segments[ij[:, 1]]
+        keep = ~np.any(sa[:, :, None] == sb[:, None, :], axis=(1, 2))
+        ij = ij[keep]
+        keys = ij[:, 0] * self.segments.shape[0] + ij[:, 1]
+        return keys, np.concatenate([self.segments[ij[:, 0]], self.segments[ij[:, 1]]], axis=1).astype(np.int64)
+
+    def edge_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
+        """Narrow filter: line gap (on the pair's side) below d0 + margin and closest points within
+        ``delta + margin / length`` of each edge; near-parallel pairs (sin^2 below twice the parallel
+        fade) kept on the broad phase alone, those below half of it dropped (a pair turning into the
+        fade during an increment enters at the rebuild after it and has the increment re-solved)."""
+        p0, p1, q0, q1 = (x[pairs[:, i]] for i in range(4))
+        y = invariant_values(p0 - q0, p0 - p1, q1 - q0)
+        a, b, c = y[:, 1], y[:, 2], y[:, 3]
+        sin2 = (a * b - c * c) / (a * b)
+        par = sin2 <= 2.0 * self.law.parallel
+        safe = np.where(par[:, None], np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), y)
+        g, s, t, _ = segment_values(safe, side)
+        fade = self.law.fade
+        reach = (np.abs(s - 0.5) <= 0.5 + fade + margin_mm / np.sqrt(a)) & (
+            np.abs(t - 0.5) <= 0.5 + fade + margin_mm / np.sqrt(b)
+        )
+        turning = sin2 > 0.5 * self.law.parallel
+        return np.asarray(turning & (par | ((g <= self.law.d0_mm + margin_mm) & reach)))
+
+
+def node_sides(x: FloatArray, pairs: IntArray) -> tuple[FloatArray, BoolArray]:
+    """Side (P,) +-1 of node-triangle pairs at ``x`` and where a continuing pair keeps its previous side
+    (always: a node's side of a plane is never ambiguous in the way parallel edges are)."""
+    p, a, b, c = (x[pairs[:, i]] for i in range(4))
+    d = np.einsum("pi,pi->p", p - a, np.cross(b - a, c - a))
+    return np.where(d < 0.0, -1.0, 1.0), np.ones(pairs.shape[0], dtype=bool)
+
+
+def edge_sides(x: FloatArray, pairs: IntArray, parallel: float) -> tuple[FloatArray, BoolArray]:
+    """Side (P,) +-1 of edge pairs at ``x`` (sign of r.(e1 x e2)) and where it is trustworthy (above the
+    parallel fade; below it an old pair keeps its side)."""
+    p0, p1, q0, q1 = (x[pairs[:, i]] for i in range(4))
+    u, v = p0 - p1, q1 - q0
+    n = np.cross(u, v)
+    side = np.where(np.einsum("pi,pi->p", p0 - q0, n) < 0.0, -1.0, 1.0)
+    sin2 = np.einsum("pi,pi->p", n, n) / (np.einsum("pi,pi->p", u, u) * np.einsum("pi,pi->p", v, v))
+    return side, np.asarray(sin2 > parallel)
+
+
+def merge_pairs(
+    previous: PairSet,
+    keys: IntArray,
+    pairs: IntArray,
+    side: FloatArray,
+    retake: BoolArray,
+) -> tuple[PairSet, BoolArray]:
+    """The one merge routine of both pair kinds.
+
+    Candidates: keys (Q,), pairs (Q, 4) and their sides at the last converged state (Q,). A candidate
+    that was in ``previous`` keeps its previous side where ``retake`` (Q,) is True (its side at the
+    last converged state is trustworthy, so the pair is continuing); otherwise it takes the side
+    given and counts as new. Returns the merged set (sorted by key) and ``old`` (Q,) bool in that
+    order: True for continuing pairs.
+    """
+    order = np.argsort(keys, kind="stable")
+    keys, pairs, side, retake = keys[order], pairs[order], side[order], retake[order]
+    old = np.zeros(keys.size, dtype=bool)
+    if previous.size:
+        pos = np.minimum(np.searchsorted(previous.keys, keys), previous.size - 1)
+        old = (previous.keys[pos] == keys) & retake
+        side = np.where(old, previous.side[pos], side)
+    return PairSet(keys, pairs, side), old
+
+
+def _rebuild_kind(
+    previous: PairSet,
+    candidates: tuple[IntArray, IntArray],
+    sides: Callable[[IntArray], tuple[FloatArray, BoolArray]],  # pairs -> (side, trustworthy)
+    near: Callable[[PairSet], BoolArray],
+    energy: Callable[[PairSet], FloatArray],
+) -> tuple[PairSet, bool]:
+    keys, pairs = candidates
+    side, trusted = sides(pairs)
+    merged, old = merge_pairs(previous, keys, pairs, side, trusted)
+    keep = near(merged)
+    kept = PairSet(merged.keys[keep], merged.pairs[keep], merged.side[keep])
+    new = ~old[keep]
+    if not np.any(new):
+        return kept, False
+    e = energy(PairSet(kept.keys[new], kept.pairs[new], kept.side[new]))
+    return kept, bool(np.any(e > 0.0))
+
+
+def rebuild(
+    geometry: ContactGeometry, previous: ActiveSet, x: FloatArray, x_side: FloatArray, margin_mm: float
+) -> tuple[ActiveSet, bool]:
+    """The active set at ``x`` (N, 3) mm (module docstring); new pairs take their side at ``x_side``.
+
+    Returns the new set and True when a new pair (either kind) already carries energy at ``x``.
+    """
+    law = geometry.law
+
+    def node_energy(s: PairSet) -> FloatArray:
+        return NodeTriangleTerm(s.pairs, s.side, law).evaluate(x, 0)[0]
+
+    def edge_energy(s: PairSet) -> FloatArray:
+        return EdgeEdgeTerm(s.pairs, s.side, law).evaluate(x, 0)[0]
+
+    nodes, moved = _rebuild_kind(
+        previous.nodes,
+        geometry.node_candidates(x, margin_mm),
+        lambda p: node_sides(x_side, p),
+        lambda s: geometry.node_near(x, s.pairs, s.side, margin_mm),
+        node_energy,
+    )
+    edges = PairSet.empty()
+    if geometry.edges:
+        edges, moved_edges = _rebuild_kind(
+            previous.edges,
+            geometry.edge_candidates(x, margin_mm),
+            lambda p: edge_sides(x_side, p, law.parallel),
+            lambda s: geometry.edge_near(x, s.pairs, s.side, margin_mm),
+            edge_energy,
+        )
+        moved = moved or moved_edges
+    return ActiveSet(nodes, edges), moved

@@ -1,0 +1,402 @@
+"""Compiled (numba ``@njit(cache=True)``) contact pair laws, node-triangle and edge-edge.
+
+Each kernel implements, pair by pair with plain float arithmetic, exactly the law of its numpy
+reference in :mod:`.laws` (:func:`.laws.contact_energy`, :func:`.laws.edge_contact_energy`): the
+six invariants ``y = (D, A, B, C, E, F)`` of the edge variables ``v = (r, e1, e2)`` and their
+Jacobian ``J = dy/dv`` (6, 9), the reduced derivatives ``U_y``, ``U_yy`` by the chain and quotient
+rules over the plane coordinates ``q = (g, lambda_b, lambda_c[, sin^2])``, then
+``dU/dv = U_y J``, ``d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2`` and the pair dofs through
+``v_b = x[plus_b] - x[minus_b]``. The tests check each kernel equal to its reference to 1e-12
+relative on random and near-degenerate (parallel edges) configurations. A pair without energy
+(gap above d0, or outside the fades) gets exact zeros without evaluating its derivatives.
+
+``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, 12), 2 also the
+Hessian (P, 12, 12); arrays not asked for may be of size 0 in their first axis. Units: mm, N, mJ.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+__all__ = ["edge_edge_kernel", "node_triangle_kernel"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Dof blocks of v = (r, e1, e2) = x[plus] - x[minus]: node-triangle (p, a, b, c) -> (p - a, b - a, c - a).
+NODE_TRIANGLE_PLUS = np.array([0, 2, 3], dtype=np.int64)
+NODE_TRIANGLE_MINUS = np.array([1, 1, 1], dtype=np.int64)
+#: Edge-edge (p0, p1, q0, q1) -> (p0 - q0, p0 - p1, q1 - q0).
+EDGE_EDGE_PLUS = np.array([0, 0, 3], dtype=np.int64)
+EDGE_EDGE_MINUS = np.array([2, 1, 2], dtype=np.int64)
+
+
+@njit(cache=True)
+def _fade(lam: float, delta: float, out: FloatArray) -> None:
+    """out = (S, S', S'') of S(l) = smootherstep((l + delta) / (2 delta)) clamped to [0, 1]."""
+    u = (lam + delta) / (2.0 * delta)
+    if u <= 0.0:
+        out[0], out[1], out[2] = 0.0, 0.0, 0.0
+    elif u >= 1.0:
+        out[0], out[1], out[2] = 1.0, 0.0, 0.0
+    else:
+        w = 2.0 * delta
+        out[0] = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+        out[1] = 30.0 * u**2 * (1.0 - u) ** 2 / w
+        out[2] = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / (w * w)
+
+
+@njit(cache=True)
+def _penalty(g: float, d0: float, out: FloatArray) -> None:
+    """out = (phi, phi', phi'') of phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0."""
+    r = d0 - g
+    if r < 0.0:
+        r = 0.0
+    out[0] = r**3 / (3.0 * d0)
+    out[1] = -(r**2) / d0
+    out[2] = 2.0 * r / d0
+
+
+@njit(cache=True)
+def _edge_variables(x: FloatArray, pair: IntArray, plus: IntArray, minus: IntArray, v: FloatArray) -> None:
+    """v (3, 3) rows r, e1, e2 of one pair."""
+    for b in range(3):
+        for c in range(3):
+            v[b, c] = x[pair[plus[b]], c] - x[pair[minus[b]], c]
+
+
+@njit(cache=True)
+def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
+    """y (6,) and J = dy/dv (6, 9) from v (3, 3) = (r, e1, e2)."""
+    r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
+    a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
+    b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
+    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    y[0] = r0 * n0 + r1 * n1 + r2 * n2
+    y[1] = a0 * a0 + a1 * a1 + a2 * a2
+    y[2] = b0 * b0 + b1 * b1 + b2 * b2
+    y[3] = a0 * b0 + a1 * b1 + a2 * b2
+    y[4] = r0 * a0 + r1 * a1 + r2 * a2
+    y[5] = r0 * b0 + r1 * b1 + r2 * b2
+    jac[:, :] = 0.0
+    jac[0, 0], jac[0, 1], jac[0, 2] = n0, n1, n2
+    jac[0, 3], jac[0, 4], jac[0, 5] = b1 * r2 - b2 * r1, b2 * r0 - b0 * r2, b0 * r1 - b1 * r0  # e2 x r
+    jac[0, 6], jac[0, 7], jac[0, 8] = r1 * a2 - r2 * a1, r2 * a0 - r0 * a2, r0 * a1 - r1 * a0  # r x e1
+    for c in range(3):
+        jac[1, 3 + c] = 2.0 * v[1, c]
+        jac[2, 6 + c] = 2.0 * v[2, c]
+        jac[3, 3 + c] = v[2, c]
+        jac[3, 6 + c] = v[1, c]
+        jac[4, c] = v[1, c]
+        jac[4, 3 + c] = v[0, c]
+        jac[5, c] = v[2, c]
+        jac[5, 6 + c] = v[0, c]
+
+
+@njit(cache=True)
+def _levi(i: int, j: int, k: int) -> float:
+    return (i - j) * (j - k) * (k - i) / 2.0
+
+
+@njit(cache=True)
+def _plane(y: FloatArray, side: float, q: FloatArray, qg: FloatArray, qh: FloatArray) -> None:
+    """Plane coordinates q[0:3] = (g, lambda_b, lambda_c), their gradients qg[0:3] (6,) and Hessians
+    qh[0:3] (6, 6) over y (:func:`.laws._plane_coordinates`)."""
+    d, a, b, c, e, f = y[0], y[1], y[2], y[3], y[4], y[5]
+    nn, nb, nc = a * b - c * c, e * b - c * f, a * f - e * c
+    g_nn = (0.0, b, a, -2.0 * c, 0.0, 0.0)
+    inv = 1.0 / nn
+    rs = math.sqrt(inv)
+    q[0] = side * d * rs
+    gap_d, gap_n = side * rs, -0.5 * side * d * rs * inv
+    gap_dn, gap_nn = -0.5 * side * rs * inv, 0.75 * side * d * rs * inv * inv
+    for i in range(6):
+        qg[0, i] = gap_n * g_nn[i]
+        for j in range(6):
+            qh[0, i, j] = gap_nn * g_nn[i] * g_nn[j]
+    qg[0, 0] += gap_d
+    for j in range(6):
+        qh[0, 0, j] += gap_dn * g_nn[j]
+        qh[0, j, 0] += gap_dn * g_nn[j]
+    # H_NN: (1, 2) = (2, 1) = 1, (3, 3) = -2
+    qh[0, 1, 2] += gap_n
+    qh[0, 2, 1] += gap_n
+    qh[0, 3, 3] -= 2.0 * gap_n
+    for m in range(2):
+        if m == 0:
+            num = nb
+            g_num = (0.0, 0.0, e, -f, b, -c)
+        else:
+            num = nc
+            g_num = (0.0, f, 0.0, -e, -c, a)
+        lam = num * inv
+        l_n = -lam * inv
+        q[1 + m] = lam
+        for i in range(6):
+            qg[1 + m, i] = inv * g_num[i] + l_n * g_nn[i]
+            for j in range(6):
+                qh[1 + m, i, j] = (
+                    -inv * inv * (g_num[i] * g_nn[j] + g_nn[i] * g_num[j]) + 2.0 * lam * inv * inv * g_nn[i] * g_nn[j]
+                )
+        qh[1 + m, 1, 2] += l_n
+        qh[1 + m, 2, 1] += l_n
+        qh[1 + m, 3, 3] -= 2.0 * l_n
+        if m == 0:  # H_NB: (2, 4) = (4, 2) = 1, (3, 5) = (5, 3) = -1
+            qh[1, 2, 4] += inv
+            qh[1, 4, 2] += inv
+            qh[1, 3, 5] -= inv
+            qh[1, 5, 3] -= inv
+        else:  # H_NC: (1, 5) = (5, 1) = 1, (3, 4) = (4, 3) = -1
+            qh[2, 1, 5] += inv
+            qh[2, 5, 1] += inv
+            qh[2, 3, 4] -= inv
+            qh[2, 4, 3] -= inv
+
+
+@njit(cache=True)
+def _chain_out(
+    b: int,
+    nq: int,
+    v: FloatArray,
+    jac: FloatArray,
+    f1: FloatArray,
+    f2: FloatArray,
+    qg: FloatArray,
+    qh: FloatArray,
+    plus: IntArray,
+    minus: IntArray,
+    order: int,
+    g: FloatArray,
+    h: FloatArray,
+    u_y: FloatArray,
+    u_yy: FloatArray,
+    gv: FloatArray,
+    hv: FloatArray,
+) -> None:
+    """From dU/dq f1 (nq,), d2U/dq2 f2 (nq, nq) and q's derivatives over y: the pair's gradient g[b] (12,)
+    and (order 2) Hessian h[b] (12, 12)."""
+    for i in range(6):
+        s = 0.0
+        for k in range(nq):
+            s += f1[k] * qg[k, i]
+        u_y[i] = s
+    for i in range(9):
+        s = 0.0
+        for k in range(6):
+            s += u_y[k] * jac[k, i]
+        gv[i] = s
+    for j in range(12):
+        g[b, j] = 0.0
+    for blk in range(3):
+        for c in range(3):
+            g[b, 3 * plus[blk] + c] += gv[3 * blk + c]
+            g[b, 3 * minus[blk] + c] -= gv[3 * blk + c]
+    if order < 2:
+        return
+    for i in range(6):
+        for j in range(6):
+            s = 0.0
+            for k in range(nq):
+                s += f1[k] * qh[k, i, j]
+                for m in range(nq):
+                    s += qg[k, i] * f2[k, m] * qg[m, j]
+            u_yy[i, j] = s
+    for i in range(9):
+        for j in range(9):
+            s = 0.0
+            for k in range(6):
+                jk = jac[k, i]
+                if jk != 0.0:
+                    for m in range(6):
+                        s += jk * u_yy[k, m] * jac[m, j]
+            hv[i, j] = s
+    for c in range(3):  # constant Hessians of A = e1.e1, B = e2.e2, C = e1.e2, E = r.e1, F = r.e2
+        hv[3 + c, 3 + c] += 2.0 * u_y[1]
+        hv[6 + c, 6 + c] += 2.0 * u_y[2]
+        hv[3 + c, 6 + c] += u_y[3]
+        hv[6 + c, 3 + c] += u_y[3]
+        hv[c, 3 + c] += u_y[4]
+        hv[3 + c, c] += u_y[4]
+        hv[c, 6 + c] += u_y[5]
+        hv[6 + c, c] += u_y[5]
+    d0 = u_y[0]  # d2D/dv2: D = eps_ijk r_i e1_j e2_k
+    for i in range(3):
+        for j in range(3):
+            for k in range(3):
+                eps = _levi(i, j, k)
+                if eps == 0.0:
+                    continue
+                t = d0 * eps
+                hv[i, 3 + j] += t * v[2, k]
+                hv[3 + j, i] += t * v[2, k]
+                hv[i, 6 + k] += t * v[1, j]
+                hv[6 + k, i] += t * v[1, j]
+                hv[3 + j, 6 + k] += t * v[0, i]
+                hv[6 + k, 3 + j] += t * v[0, i]
+    for r in range(12):
+        for c in range(12):
+            h[b, r, c] = 0.0
+    for bi in range(3):
+        for bj in range(3):
+            for ci in range(3):
+                for cj in range(3):
+                    val = hv[3 * bi + ci, 3 * bj + cj]
+                    h[b, 3 * plus[bi] + ci, 3 * plus[bj] + cj] += val
+                    h[b, 3 * plus[bi] + ci, 3 * minus[bj] + cj] -= val
+                    h[b, 3 * minus[bi] + ci, 3 * plus[bj] + cj] -= val
+                    h[b, 3 * minus[bi] + ci, 3 * minus[bj] + cj] += val
+
+
+@njit(cache=True)
+def _zero_pair(b: int, order: int, g: FloatArray, h: FloatArray) -> None:
+    if order >= 1:
+        for j in range(12):
+            g[b, j] = 0.0
+    if order >= 2:
+        for r in range(12):
+            for c in range(12):
+                h[b, r, c] = 0.0
+
+
+@njit(cache=True)
+def node_triangle_kernel(
+    x: FloatArray,
+    pairs: IntArray,
+    side: FloatArray,
+    d0: float,
+    kappa: float,
+    delta: float,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Node-triangle penalty ``U = kappa S(la) S(lb) S(lc) phi(g)`` of pairs (P, 4) = (p, a, b, c) with
+    sides (P,) +-1 (:func:`.laws.contact_energy`): energy (P,) mJ, gradient (P, 12) N, Hessian
+    (P, 12, 12) N/mm."""
+    v = np.empty((3, 3))
+    y = np.empty(6)
+    jac = np.empty((6, 9))
+    q = np.empty(3)
+    qg = np.empty((3, 6))
+    qh = np.empty((3, 6, 6))
+    fa, fb, fc, ph = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    f1, f2 = np.empty(3), np.empty((3, 3))
+    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    for b in range(pairs.shape[0]):
+        _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
+        _invariants(v, y, jac)
+        _plane(y, side[b], q, qg, qh)
+        _penalty(q[0], d0, ph)
+        _fade(1.0 - q[1] - q[2], delta, fa)
+        _fade(q[1], delta, fb)
+        _fade(q[2], delta, fc)
+        sa, sa1, sa2 = fa[0], fa[1], fa[2]
+        sb, sb1, sb2 = fb[0], fb[1], fb[2]
+        sc, sc1, sc2 = fc[0], fc[1], fc[2]
+        w = sa * sb * sc
+        e[b] = kappa * w * ph[0]
+        if order < 1:
+            continue
+        if ph[0] == 0.0 or (sa == 0.0 and sa1 == 0.0) or (sb == 0.0 and sb1 == 0.0) or (sc == 0.0 and sc1 == 0.0):
+            _zero_pair(b, order, g, h)
+            continue
+        w_b = (sa * sb1 - sa1 * sb) * sc
+        w_c = (sa * sc1 - sa1 * sc) * sb
+        w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
+        w_cc = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
+        w_bc = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
+        f1[0], f1[1], f1[2] = kappa * w * ph[1], kappa * w_b * ph[0], kappa * w_c * ph[0]
+        f2[0, 0], f2[0, 1], f2[0, 2] = kappa * w * ph[2], kappa * w_b * ph[1], kappa * w_c * ph[1]
+        f2[1, 0], f2[1, 1], f2[1, 2] = kappa * w_b * ph[1], kappa * w_bb * ph[0], kappa * w_bc * ph[0]
+        f2[2, 0], f2[2, 1], f2[2, 2] = kappa * w_c * ph[1], kappa * w_bc * ph[0], kappa * w_cc * ph[0]
+        _chain_out(
+            b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv
+        )
+
+
+@njit(cache=True)
+def edge_edge_kernel(
+    x: FloatArray,
+    pairs: IntArray,
+    side: FloatArray,
+    d0: float,
+    kappa: float,
+    delta: float,
+    parallel: float,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Edge-edge penalty ``U = kappa phi(g) F(s) F(t) P(sin^2)`` of pairs (P, 4) = (p0, p1, q0, q1) with
+    sides (P,) +-1 (:func:`.laws.edge_contact_energy`): energy (P,) mJ, gradient (P, 12) N,
+    Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact zeros."""
+    v = np.empty((3, 3))
+    y = np.empty(6)
+    jac = np.empty((6, 9))
+    q = np.empty(4)
+    qg = np.empty((4, 6))
+    qh = np.empty((4, 6, 6))
+    va = np.empty((4, 3))
+    s_l, s_r = np.empty(3), np.empty(3)
+    f1, f2 = np.empty(4), np.empty((4, 4))
+    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    for b in range(pairs.shape[0]):
+        _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
+        _invariants(v, y, jac)
+        a_, b_, c_ = y[1], y[2], y[3]
+        prod = a_ * b_
+        sin2 = (prod - c_ * c_) / prod if prod > 0.0 else 0.0
+        if not sin2 > parallel:
+            e[b] = 0.0
+            _zero_pair(b, order, g, h)
+            continue
+        _plane(y, side[b], q, qg, qh)
+        nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
+        q[3] = nn * hh
+        g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
+        g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
+        for i in range(6):
+            qg[3, i] = hh * g_nn[i] + nn * g_h[i]
+            for j in range(6):
+                qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
+        qh[3, 1, 2] += hh + nn * hh * hh
+        qh[3, 2, 1] += hh + nn * hh * hh
+        qh[3, 3, 3] -= 2.0 * hh
+        qh[3, 1, 1] += nn * 2.0 * hh / a_**2
+        qh[3, 2, 2] += nn * 2.0 * hh / b_**2
+        _penalty(q[0], d0, va[0])
+        for m in range(2):  # F(l) = S(l) S(1 - l)
+            _fade(q[1 + m], delta, s_l)
+            _fade(1.0 - q[1 + m], delta, s_r)
+            va[1 + m, 0] = s_l[0] * s_r[0]
+            va[1 + m, 1] = s_l[1] * s_r[0] - s_l[0] * s_r[1]
+            va[1 + m, 2] = s_l[2] * s_r[0] - 2.0 * s_l[1] * s_r[1] + s_l[0] * s_r[2]
+        _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
+        prod_all = va[0, 0] * va[1, 0] * va[2, 0] * va[3, 0]
+        e[b] = kappa * prod_all
+        if order < 1:
+            continue
+        if va[0, 0] == 0.0 or (va[3, 0] == 0.0 and va[3, 1] == 0.0):
+            _zero_pair(b, order, g, h)
+            continue
+        for i in range(4):
+            rest = 1.0
+            for k in range(4):
+                if k != i:
+                    rest *= va[k, 0]
+            f1[i] = kappa * va[i, 1] * rest
+            f2[i, i] = kappa * va[i, 2] * rest
+            for j in range(i + 1, 4):
+                rest_ij = 1.0
+                for k in range(4):
+                    if k != i and k != j:
+                        rest_ij *= va[k, 0]
+                f2[i, j] = kappa * va[i, 1] * va[j, 1] * rest_ij
+                f2[j, i] = f2[i, j]
+        _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv)

@@ -1,0 +1,455 @@
+"""Pair laws of the penalty contact, node-triangle and edge-edge: the numpy reference, one formulation
+for every order (energy, gradient, Hessian).
+
+These are the finite-difference-checked references of the compiled kernels in :mod:`.kernels`
+(tested equal to 1e-12 relative); the path followers evaluate the kernels (:mod:`.terms`).
+
+**Node-triangle** (in the spirit of SWOMPS, Zhu & Filipov, node-to-panel penalty): for a node
+``p`` and a triangle ``(a, b, c)`` of another facet, with ``n = (b - a) x (c - a)``, the gap is the
+signed distance to the triangle's plane on the side the node was on when the pair entered the
+active set, ``g = s (p - a).n / |n|``, and the barycentric coordinates of the node's projection
+``lambda_b = n.((p - a) x (c - a)) / |n|^2``, ``lambda_c = n.((b - a) x (p - a)) / |n|^2``,
+``lambda_a = 1 - lambda_b - lambda_c``. The energy (mJ) is::
+
+    U = kappa W(lambda) phi(g),     phi(g) = (d0 - g)^3 / (3 d0)  for g < d0,  0 otherwise,
+    W = S(lambda_a) S(lambda_b) S(lambda_c),   S(l) = smootherstep((l + delta) / (2 delta))
+
+``phi`` is C2 at ``g = d0``; the node is pushed off with force ``kappa d0`` at zero gap and harder
+if it goes through. ``W`` fades the penalty out smoothly over ``delta`` (barycentric) around the
+triangle's edges, so the energy stays C2 when a node slides off a triangle (neighbouring fan
+triangles overlap in their fades). Defaults: ``d0 = 0.5 t`` (:data:`CONTACT_DISTANCE_FRACTION`),
+``kappa = E t`` N/mm (:data:`CONTACT_STIFFNESS_FACTOR`), ``delta = 0.05``.
+
+**Edge-edge**: for edges (p0, p1), (q0, q1), with ``r = p0 - q0``, ``e1 = p0 - p1``,
+``e2 = q1 - q0`` and ``n = e1 x e2``, the closest points ``p0 + s (p1 - p0)`` and
+``q0 + t (q1 - q0)`` are the projection of r on span(e1, e2), so ``s = lambda_b``, ``t = lambda_c``
+and the signed line distance ``g = s_side r.n / |n|`` are the node-triangle formulas with
+(r, e1, e2) relabelled::
+
+    U = kappa phi(g) F(s) F(t) P(sin^2 theta),   F(l) = S(l) S(1 - l),
+    P(q) = smootherstep((q - eps) / eps),        sin^2 theta = |n|^2 / (|e1|^2 |e2|^2)
+
+``F`` fades the penalty out as a closest point leaves its edge, ``P`` as the edges turn parallel
+(``eps = 0.01``: off below 5.7 deg, full above 8.1 deg), where the line distance and s, t are
+ill-conditioned; parallel edges are left to the node-triangle term of their end nodes.
+
+Both energies depend on the coordinates only through six invariants
+``y = (D, A, B, C, E, F) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2)``; their first and
+second derivatives in y are written out by the chain and quotient rules and chained to the 12
+coordinates of the pair (constant maps :data:`_EDGE_MAP`, :data:`_SEGMENT_MAP`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_spring.solver.model import SpringModel
+
+__all__ = [
+    "CONTACT_DISTANCE_FRACTION",
+    "CONTACT_EDGE_FADE",
+    "CONTACT_PARALLEL_FADE",
+    "CONTACT_STIFFNESS_FACTOR",
+    "ContactLaw",
+    "contact_energy",
+    "edge_contact_energy",
+    "invariant_values",
+    "segment_values",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Contact onset distance d0 as a fraction of the sheet thickness t.
+CONTACT_DISTANCE_FRACTION: float = 0.5
+#: Penalty stiffness kappa as a multiple of the membrane rigidity E t, N/mm.
+CONTACT_STIFFNESS_FACTOR: float = 1.0
+#: Barycentric half-width delta of the smooth fade of the penalty around a triangle's edges.
+CONTACT_EDGE_FADE: float = 0.05
+#: sin^2 of the angle below which the edge-edge penalty is off (fully on above twice this).
+CONTACT_PARALLEL_FADE: float = 0.01
+
+
+def _fade(delta: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """S(l) = smootherstep((l + delta) / (2 delta)) clamped to [0, 1], with S', S''."""
+
+    def f(lam: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        u = np.clip((lam + delta) / (2.0 * delta), 0.0, 1.0)
+        inside = (u > 0.0) & (u < 1.0)
+        s = u**3 * (10.0 - 15.0 * u + 6.0 * u**2)
+        s1 = np.where(inside, 30.0 * u**2 * (1.0 - u) ** 2, 0.0) / (2.0 * delta)
+        s2 = np.where(inside, 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u), 0.0) / (2.0 * delta) ** 2
+        return s, s1, s2
+
+    return f
+
+
+def _penalty(d0: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0, with phi', phi''."""
+
+    def f(g: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        r = np.maximum(d0 - g, 0.0)
+        return r**3 / (3.0 * d0), -(r**2) / d0, 2.0 * r / d0
+
+    return f
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """Parameters of the node-triangle penalty (module docstring).
+
+    Attributes
+    ----------
+    d0_mm : float, onset gap d0, mm.
+    stiffness_N_per_mm : float, kappa, N/mm.
+    fade : float, barycentric half-width delta of the edge fade (also of the edge-edge parameters).
+    parallel : float, eps of the edge-edge parallel fade (sin^2 of the angle from eps to 2 eps).
+    """
+
+    d0_mm: float
+    stiffness_N_per_mm: float
+    fade: float = CONTACT_EDGE_FADE
+    parallel: float = CONTACT_PARALLEL_FADE
+
+    @classmethod
+    def for_model(cls, model: SpringModel) -> ContactLaw:
+        """Defaults: d0 = 0.5 t, kappa = E t (:data:`CONTACT_DISTANCE_FRACTION`, ...FACTOR)."""
+        t = model.design.material.thickness_mm
+        return cls(CONTACT_DISTANCE_FRACTION * t, CONTACT_STIFFNESS_FACTOR * model.stiffness.membrane_N_per_mm)
+
+
+#: Levi-Civita symbol (3, 3, 3): the triple product r.(e1 x e2) = eps_ijk r_i e1_j e2_k.
+_EPS = np.zeros((3, 3, 3))
+for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    _EPS[_i, _j, _k], _EPS[_i, _k, _j] = 1.0, -1.0
+
+#: (9, 12): the edge variables v = (r, e1, e2) = (p - a, b - a, c - a) from the pair dofs (p, a, b, c).
+_EDGE_MAP = np.zeros((9, 12))
+for _blk, _col in ((0, 0), (1, 6), (2, 9)):
+    _EDGE_MAP[3 * _blk : 3 * _blk + 3, _col : _col + 3] = np.eye(3)
+    _EDGE_MAP[3 * _blk : 3 * _blk + 3, 3:6] = -np.eye(3)
+
+
+def _dot_hessians() -> FloatArray:
+    """Constant Hessians (5, 9, 9) over v of A = e1.e1, B = e2.e2, C = e1.e2, E = r.e1, F = r.e2."""
+    h = np.zeros((5, 9, 9))
+    i3 = np.eye(3)
+    r, e1, e2 = slice(0, 3), slice(3, 6), slice(6, 9)
+    h[0, e1, e1] = 2.0 * i3
+    h[1, e2, e2] = 2.0 * i3
+    for k, (u, w) in ((2, (e1, e2)), (3, (r, e1)), (4, (r, e2))):
+        h[k, u, w] = i3
+        h[k, w, u] = i3
+    return h
+
+
+_DOT_HESSIANS = _dot_hessians()
+
+
+def _dyadic(u: FloatArray, w: FloatArray) -> FloatArray:
+    """Symmetrised outer products u w^T + w u^T of (P, 6) rows, (P, 6, 6)."""
+    o = u[:, :, None] * w[:, None, :]
+    return np.asarray(o + o.transpose(0, 2, 1))
+
+
+#: Constant Hessians (6, 6) over y = (D, A, B, C, E, F) of |n|^2 = AB - C^2, N_b = EB - CF and
+#: N_c = AF - EC (the numerators of lambda_b, lambda_c).
+_H_NN = np.zeros((6, 6))
+_H_NN[1, 2] = _H_NN[2, 1] = 1.0
+_H_NN[3, 3] = -2.0
+_H_NB = np.zeros((6, 6))
+_H_NB[2, 4] = _H_NB[4, 2] = 1.0
+_H_NB[3, 5] = _H_NB[5, 3] = -1.0
+_H_NC = np.zeros((6, 6))
+_H_NC[1, 5] = _H_NC[5, 1] = 1.0
+_H_NC[3, 4] = _H_NC[4, 3] = -1.0
+
+
+def _plane_coordinates(
+    y: FloatArray, side: FloatArray
+) -> tuple[FloatArray, list[FloatArray], list[FloatArray], list[FloatArray]]:
+    """q = (g, lambda_b, lambda_c) from the invariants y (P, 6): g = s D / |n|, lambda_b = N_b / |n|^2,
+    lambda_c = N_c / |n|^2 (|n|^2 = AB - C^2, N_b = EB - CF, N_c = AF - EC). Returns g (P,),
+    [lambda_b, lambda_c], their gradients [(P, 6)] * 3 and Hessians [(P, 6, 6)] * 3 over y."""
+    m = y.shape[0]
+    d, a, b, c, e, f = y.T
+    z = np.zeros(m)
+    nn, nb, nc = a * b - c * c, e * b - c * f, a * f - e * c
+    g_nn = np.stack([z, b, a, -2.0 * c, z, z], axis=1)
+    g_nb = np.stack([z, z, e, -f, b, -c], axis=1)
+    g_nc = np.stack([z, f, z, -e, -c, a], axis=1)
+    g_d = np.zeros((m, 6))
+    g_d[:, 0] = 1.0
+    inv = 1.0 / nn
+    rs = np.sqrt(inv)
+    # q = (g, lambda_b, lambda_c): gradients (P, 3, 6) and Hessians (P, 3, 6, 6) over y
+    gap = side * d * rs
+    gap_d, gap_n = side * rs, -0.5 * side * d * rs * inv
+    gap_dn, gap_nn = -0.5 * side * rs * inv, 0.75 * side * d * rs * inv * inv
+    oo = g_nn[:, :, None] * g_nn[:, None, :]
+    grads = [gap_d[:, None] * g_d + gap_n[:, None] * g_nn]
+    hessians = [gap_dn[:, None, None] * _dyadic(g_d, g_nn) + gap_nn[:, None, None] * oo + gap_n[:, None, None] * _H_NN]
+    lams = []
+    for num, g_num, h_num in ((nb, g_nb, _H_NB), (nc, g_nc, _H_NC)):
+        lam = num * inv
+        l_n = -lam * inv  # d/d|n|^2
+        grads.append(inv[:, None] * g_num + l_n[:, None] * g_nn)
+        hessians.append(
+            -(inv * inv)[:, None, None] * _dyadic(g_num, g_nn)
+            + (2.0 * lam * inv * inv)[:, None, None] * oo
+            + inv[:, None, None] * h_num
+            + l_n[:, None, None] * _H_NN
+        )
+        lams.append(lam)
+    return gap, lams, grads, hessians
+
+
+def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """U (P,) mJ, dU/dy (P, 6) and d2U/dy2 (P, 6, 6) from the invariants y (P, 6) = (D, A, B, C, E, F).
+
+    Closed-form chain rule (:func:`contact_energy`): |n|^2, N_b, N_c are quadratic in y (constant
+    Hessians); g = s D |n|^-1, lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 by the quotient rule;
+    U = kappa S(lambda_a) S(lambda_b) S(lambda_c) phi(g) with lambda_a = 1 - lambda_b - lambda_c.
+    """
+    gap, lams, grads, hessians = _plane_coordinates(y, side)
+    fade = _fade(law.fade)
+    sa, sa1, sa2 = fade(1.0 - lams[0] - lams[1])
+    sb, sb1, sb2 = fade(lams[0])
+    sc, sc1, sc2 = fade(lams[1])
+    ph, ph1, ph2 = _penalty(law.d0_mm)(gap)
+    k = law.stiffness_N_per_mm
+    w = sa * sb * sc
+    w_b = (sa * sb1 - sa1 * sb) * sc
+    w_c = (sa * sc1 - sa1 * sc) * sb
+    w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
+    w_cc = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
+    w_bc = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
+    f1 = k * np.stack([w * ph1, w_b * ph, w_c * ph], axis=1)  # dU/dq (P, 3)
+    f2 = k * np.stack(
+        [
+            np.stack([w * ph2, w_b * ph1, w_c * ph1], axis=1),
+            np.stack([w_b * ph1, w_bb * ph, w_bc * ph], axis=1),
+            np.stack([w_c * ph1, w_bc * ph, w_cc * ph], axis=1),
+        ],
+        axis=1,
+    )  # d2U/dq2 (P, 3, 3)
+    qg = np.stack(grads, axis=1)  # (P, 3, 6)
+    u_y = np.einsum("pk,pki->pi", f1, qg)
+    u_yy = qg.transpose(0, 2, 1) @ f2 @ qg + np.einsum("pk,pkij->pij", f1, np.stack(hessians, axis=1))
+    return k * w * ph, u_y, u_yy
+
+
+def contact_energy(
+    x: FloatArray, pairs: IntArray, side: FloatArray, law: ContactLaw, *, order: int = 2
+) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
+    """Penalty energy of node-triangle pairs, vectorised.
+
+    Parameters
+    ----------
+    x : (N, 3) float, node coordinates, mm.
+    pairs : (P, 4) int, node ids (p, a, b, c): the node and the triangle.
+    side : (P,) float, +1 or -1, the side of the triangle the node belongs on.
+    law : ContactLaw
+    order : 0 energy only, 1 also the gradient, 2 also the Hessian.
+
+    Returns
+    -------
+    energy (P,) mJ; gradient (P, 12) N (order >= 1) and Hessian (P, 12, 12) N/mm (order 2) over
+    (p, a, b, c) xyz, else None.
+
+    The energy (module docstring) depends on the coordinates only through the edge variables
+    v = (r, e1, e2) = (p - a, b - a, c - a) and, through them, through six invariants
+    y = (D, A, B, C, E, F) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2): |n|^2 = AB - C^2,
+    g = s D / |n|, lambda_b = (EB - CF) / |n|^2, lambda_c = (AF - EC) / |n|^2. U_y (P, 6) and
+    U_yy (P, 6, 6) are written out in :func:`_reduced_law`; the chain rule then gives
+    dU/dv = U_y J and d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2 (J = dy/dv (6, 9); the
+    d2y_k/dv2 are constant except D's, which is linear in v), and the pair dofs by the constant
+    map v = M (p, a, b, c).
+    """
+    pts = x[pairs]  # (P, 4, 3)
+    r, e1, e2 = pts[:, 0] - pts[:, 1], pts[:, 2] - pts[:, 1], pts[:, 3] - pts[:, 1]
+    y, jac = _invariants(r, e1, e2)
+    energy, u_y, u_yy = _reduced_law(y, np.asarray(side, dtype=float), law)
+    if order == 0:
+        return energy, None, None
+    return (energy, *_chain(r, e1, e2, jac, u_y, u_yy if order == 2 else None, _EDGE_MAP))
+
+
+def invariant_values(r: FloatArray, e1: FloatArray, e2: FloatArray) -> FloatArray:
+    """y (P, 6) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2) alone (no Jacobian)."""
+    dot = _rowdot
+    return np.stack([dot(r, np.cross(e1, e2)), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2)], axis=1)
+
+
+def _invariants(r: FloatArray, e1: FloatArray, e2: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """y (P, 6) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2) and J = dy/dv (P, 6, 9), v = (r, e1, e2)."""
+    m = r.shape[0]
+    n = np.cross(e1, e2)
+    dot = _rowdot
+    jac = np.zeros((m, 6, 9))  # dy/dv
+    jac[:, 0, 0:3], jac[:, 0, 3:6], jac[:, 0, 6:9] = n, np.cross(e2, r), np.cross(r, e1)
+    jac[:, 1, 3:6] = 2.0 * e1
+    jac[:, 2, 6:9] = 2.0 * e2
+    jac[:, 3, 3:6], jac[:, 3, 6:9] = e2, e1
+    jac[:, 4, 0:3], jac[:, 4, 3:6] = e1, r
+    jac[:, 5, 0:3], jac[:, 5, 6:9] = e2, r
+    y = np.stack([dot(r, n), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2)], axis=1)
+    return y, jac
+
+
+def _chain(
+    r: FloatArray,
+    e1: FloatArray,
+    e2: FloatArray,
+    jac: FloatArray,
+    u_y: FloatArray,
+    u_yy: FloatArray | None,
+    dof_map: FloatArray,
+) -> tuple[FloatArray, FloatArray | None]:
+    """Gradient (P, 12) and Hessian (P, 12, 12) (None if ``u_yy`` is None) over the pair dofs from
+    U_y (P, 6), U_yy (P, 6, 6): dU/dv = U_y J, d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2, then
+    through the constant map v = ``dof_map`` (9, 12) @ dofs."""
+    grad = (u_y[:, None, :] @ jac)[:, 0, :] @ dof_map  # (P, 12)
+    if u_yy is None:
+        return grad, None
+    m = r.shape[0]
+    hv = jac.transpose(0, 2, 1) @ u_yy @ jac
+    hv += np.tensordot(u_y[:, 1:], _DOT_HESSIANS, axes=(1, 0))
+    hd = np.zeros((m, 9, 9))  # d2D/dv2: (r, e1) eps_ijk e2_k, (r, e2) eps_ijk e1_j, (e1, e2) eps_ijk r_i
+    hd[:, 0:3, 3:6] = np.einsum("ijk,pk->pij", _EPS, e2)
+    hd[:, 0:3, 6:9] = np.einsum("ijk,pj->pik", _EPS, e1)
+    hd[:, 3:6, 6:9] = np.einsum("ijk,pi->pjk", _EPS, r)
+    hd += hd.transpose(0, 2, 1)
+    hv += u_y[:, 0, None, None] * hd
+    return grad, dof_map.T @ hv @ dof_map
+
+
+#: (9, 12): the variables v = (r, e1, e2) = (p0 - q0, p0 - p1, q1 - q0) of an edge pair from its dofs
+#: (p0, p1, q0, q1): the closest points p0 + s (p1 - p0) and q0 + t (q1 - q0) of the two lines are
+#: the projection of r on span(e1, e2), so s = lambda_b and t = lambda_c of :func:`_plane_coordinates`
+#: and the line-line distance is the plane gap D / |n|.
+_SEGMENT_MAP = np.zeros((9, 12))
+_SEGMENT_MAP[0:3, 0:3], _SEGMENT_MAP[0:3, 6:9] = np.eye(3), -np.eye(3)
+_SEGMENT_MAP[3:6, 0:3], _SEGMENT_MAP[3:6, 3:6] = np.eye(3), -np.eye(3)
+_SEGMENT_MAP[6:9, 9:12], _SEGMENT_MAP[6:9, 6:9] = np.eye(3), -np.eye(3)
+
+
+def _segment_factor(delta: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """F(l) = S(l) S(1 - l) (S of :func:`_fade`): 1 inside [delta, 1 - delta], 0 outside [-delta, 1 + delta]."""
+    fade = _fade(delta)
+
+    def f(lam: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        s, s1, s2 = fade(lam)
+        t, t1, t2 = fade(1.0 - lam)
+        return s * t, s1 * t - s * t1, s2 * t - 2.0 * s1 * t1 + s * t2
+
+    return f
+
+
+def _parallel_factor(eps: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """P(q) = smootherstep((q - eps) / eps) on q = sin^2 of the edges' angle: 0 below eps, 1 above 2 eps."""
+    fade = _fade(0.5 * eps)
+    return lambda q: fade(q - 1.5 * eps)
+
+
+def segment_values(y: FloatArray, side: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """(g, s, t, sin^2) (each (P,)) of edge pairs from the invariants y (P, 6); |n| > 0 assumed."""
+    d, a, b, c, e, f = y.T
+    nn = a * b - c * c
+    return side * d / np.sqrt(nn), (e * b - c * f) / nn, (a * f - e * c) / nn, nn / (a * b)
+
+
+def _segment_law(
+    y: FloatArray, side: FloatArray, law: ContactLaw, order: int
+) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
+    """U (P,) mJ, dU/dy (P, 6), d2U/dy2 (P, 6, 6) of edge pairs: U = kappa phi(g) F(s) F(t) P(sin^2).
+
+    Pairs below the parallel fade (sin^2 <= eps, where U and its derivatives vanish identically)
+    are not evaluated (their line parameters are ill-conditioned there)."""
+    m = y.shape[0]
+    a, b, c = y[:, 1], y[:, 2], y[:, 3]
+    prod = a * b
+    sin2 = np.where(prod > 0.0, (prod - c * c) / np.where(prod > 0.0, prod, 1.0), 0.0)
+    ok = sin2 > law.parallel
+    energy = np.zeros(m)
+    u_y = np.zeros((m, 6)) if order >= 1 else None
+    u_yy = np.zeros((m, 6, 6)) if order >= 2 else None
+    if not np.any(ok):
+        return energy, u_y, u_yy
+    yk, sk = y[ok], side[ok]
+    seg, par, pen = _segment_factor(law.fade), _parallel_factor(law.parallel), _penalty(law.d0_mm)
+    k = law.stiffness_N_per_mm
+    gap, lams, grads, hessians = _plane_coordinates(yk, sk)
+    # q4 = sin^2 = |n|^2 h, h = 1 / (A B)
+    n = yk.shape[0]
+    a, b, c = yk[:, 1], yk[:, 2], yk[:, 3]
+    z = np.zeros(n)
+    nn, h = a * b - c * c, 1.0 / (a * b)
+    g_nn = np.stack([z, b, a, -2.0 * c, z, z], axis=1)
+    g_h = np.stack([z, -h / a, -h / b, z, z, z], axis=1)
+    h_h = np.zeros((n, 6, 6))
+    h_h[:, 1, 1], h_h[:, 2, 2] = 2.0 * h / a**2, 2.0 * h / b**2
+    h_h[:, 1, 2] = h_h[:, 2, 1] = h * h
+    grads.append(h[:, None] * g_nn + nn[:, None] * g_h)
+    hessians.append(h[:, None, None] * _H_NN + _dyadic(g_nn, g_h) + nn[:, None, None] * h_h)
+    vals = [pen(gap), seg(lams[0]), seg(lams[1]), par(nn * h)]
+    v0 = np.stack([v[0] for v in vals], axis=1)  # (P, 4) factor values, first and second derivatives
+    v1 = np.stack([v[1] for v in vals], axis=1)
+    v2 = np.stack([v[2] for v in vals], axis=1)
+    f1 = np.zeros((n, 4))
+    f2 = np.zeros((n, 4, 4))
+    for i in range(4):
+        rest_i = np.prod(np.delete(v0, i, axis=1), axis=1)
+        f1[:, i] = k * v1[:, i] * rest_i
+        f2[:, i, i] = k * v2[:, i] * rest_i
+        for j in range(i + 1, 4):
+            rest_ij = np.prod(np.delete(v0, [i, j], axis=1), axis=1)
+            f2[:, i, j] = f2[:, j, i] = k * v1[:, i] * v1[:, j] * rest_ij
+    qg = np.stack(grads, axis=1)  # (P, 4, 6)
+    energy[ok] = k * np.prod(v0, axis=1)
+    if u_y is None:
+        return energy, None, None
+    u_y[ok] = np.einsum("pk,pki->pi", f1, qg)
+    if u_yy is not None:
+        u_yy[ok] = qg.transpose(0, 2, 1) @ f2 @ qg + np.einsum("pk,pkij->pij", f1, np.stack(hessians, axis=1))
+    return energy, u_y, u_yy
+
+
+def edge_contact_energy(
+    x: FloatArray, pairs: IntArray, side: FloatArray, law: ContactLaw, *, order: int = 2
+) -> tuple[FloatArray, FloatArray | None, FloatArray | None]:
+    """Penalty energy of edge-edge pairs, vectorised (module docstring, "edge-edge").
+
+    Parameters
+    ----------
+    x : (N, 3) float, node coordinates, mm.
+    pairs : (P, 4) int, node ids (p0, p1, q0, q1): the two edges.
+    side : (P,) float, +1 or -1, the sign of (p0 - q0).((p0 - p1) x (q1 - q0)) the pair belongs at.
+    law : ContactLaw
+    order : 0 energy only, 1 also the gradient, 2 also the Hessian.
+
+    Returns
+    -------
+    energy (P,) mJ; gradient (P, 12) N (order >= 1) and Hessian (P, 12, 12) N/mm (order 2) over
+    (p0, p1, q0, q1) xyz, else None.
+
+    U = kappa phi(g) F(s) F(t) P(sin^2 theta): g = s_side r.(e1 x e2) / |e1 x e2| the signed
+    distance of the two lines, s, t the parameters of their closest points on each edge, theta
+    the angle of the edges; (r, e1, e2) = (p0 - q0, p0 - p1, q1 - q0), so the invariants, their
+    derivatives and the chain rule are those of :func:`contact_energy` (:data:`_SEGMENT_MAP`).
+    """
+    pts = x[pairs]  # (P, 4, 3)
+    r, e1, e2 = pts[:, 0] - pts[:, 2], pts[:, 0] - pts[:, 1], pts[:, 3] - pts[:, 2]
+    y, jac = _invariants(r, e1, e2)
+    energy, u_y, u_yy = _segment_law(y, np.asarray(side, dtype=float), law, order)
+    if u_y is None:
+        return energy, None, None
+    return (energy, *_chain(r, e1, e2, jac, u_y, u_yy, _SEGMENT_MAP))
+
+
+def _rowdot(u: FloatArray, w: FloatArray) -> FloatArray:
+    return np.asarray(np.einsum("pi,pi->p", u, w))

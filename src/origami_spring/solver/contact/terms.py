@@ -1,0 +1,101 @@
+"""The contact pairs as energy terms (:mod:`origami_spring.solver.terms` protocol), compiled kernels.
+
+A term holds the pairs of one kind of the active set (values: a later rebuild makes new terms) and
+evaluates them through :mod:`.kernels`; group ``"contact"``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_spring.solver.contact import kernels
+from origami_spring.solver.contact.laws import ContactLaw
+
+__all__ = ["EdgeEdgeTerm", "NodeTriangleTerm"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+Evaluation = tuple[FloatArray, FloatArray, FloatArray]
+
+
+def _pair_dofs(pairs: IntArray) -> IntArray:
+    """(P, 12) dof ids ``3 node + axis`` of pairs (P, 4) (also for P = 0)."""
+    p = np.asarray(pairs, dtype=np.int64).reshape(-1, 4)
+    return np.ascontiguousarray((3 * p[:, :, None] + np.arange(3)[None, None, :]).reshape(p.shape[0], 12))
+
+
+def _buffers(p: int, order: int) -> Evaluation:
+    return np.empty(p), np.empty((p if order >= 1 else 0, 12)), np.empty((p if order >= 2 else 0, 12, 12))
+
+
+@dataclass(frozen=True)
+class NodeTriangleTerm:
+    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`).
+
+    Attributes
+    ----------
+    pairs : (P, 4) int (node, a, b, c); side : (P,) float, +-1; law : ContactLaw;
+    group : "contact"; dofs : (P, 12) int (derived).
+    """
+
+    pairs: IntArray
+    side: FloatArray
+    law: ContactLaw
+    group: str = "contact"
+    dofs: IntArray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
+        object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
+        object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
+
+    def evaluate(self, x: FloatArray, order: int) -> Evaluation:
+        e, g, h = _buffers(self.pairs.shape[0], order)
+        law = self.law
+        kernels.node_triangle_kernel(
+            np.ascontiguousarray(x), self.pairs, self.side, law.d0_mm, law.stiffness_N_per_mm, law.fade, order, e, g, h
+        )
+        return e, g, h
+
+
+@dataclass(frozen=True)
+class EdgeEdgeTerm:
+    """Edge-edge penalty pairs (:func:`.laws.edge_contact_energy`, kernel :func:`.kernels.edge_edge_kernel`).
+
+    Attributes
+    ----------
+    pairs : (P, 4) int (p0, p1, q0, q1); side : (P,) float, +-1; law : ContactLaw;
+    group : "contact"; dofs : (P, 12) int (derived).
+    """
+
+    pairs: IntArray
+    side: FloatArray
+    law: ContactLaw
+    group: str = "contact"
+    dofs: IntArray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
+        object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
+        object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
+
+    def evaluate(self, x: FloatArray, order: int) -> Evaluation:
+        e, g, h = _buffers(self.pairs.shape[0], order)
+        law = self.law
+        kernels.edge_edge_kernel(
+            np.ascontiguousarray(x),
+            self.pairs,
+            self.side,
+            law.d0_mm,
+            law.stiffness_N_per_mm,
+            law.fade,
+            law.parallel,
+            order,
+            e,
+            g,
+            h,
+        )
+        return e, g, h

@@ -187,6 +187,14 @@ class NewtonResult:
         return self.status == CONVERGED
 
 
+def _shifted(k: sp.csr_matrix, shift: sp.csr_matrix) -> sp.csr_matrix:
+    """K + shift I on K's own pattern (a sparse sum drops the explicit zeros of terms without energy,
+    e.g. contact pairs out of reach, which would break the symbolic analysis made for the pattern)."""
+    out = k.copy()
+    out.data[out.indices == np.repeat(np.arange(k.shape[0]), np.diff(k.indptr))] += shift.diagonal()
+    return out
+
+
 @dataclass(frozen=True)
 class Newton:
     """Newton's method with swappable parts (module docstring)."""
@@ -210,7 +218,7 @@ class Newton:
         n = k.shape[0]
         eye = sp.identity(n, format="csr")
         for _ in range(reg.max_shifts):
-            dq = stage.solve((k + shift * eye).tocsr(), -r)
+            dq = stage.solve(_shifted(k, shift * eye), -r)
             if dq is not None and float(r @ dq) < 0.0:
                 return dq
             shift *= reg.growth

@@ -217,12 +217,15 @@ def test_free_state_and_stretch_counts_are_recorded_per_increment() -> None:
     m = build_model(Design.from_type("IOS-4", cells=2))
     tris, facet = facet_triangles(m)
     assert tris.shape == (m.facet_nodes.size, 3) and facet.max() == m.facet_nodes.shape[0] - 1
-    r = stretch(m, 8.0, SolverOptions(steps=8))
+    r = stretch(m, 8.0, SolverOptions(steps=8, check_contact=True))
     cols = path_table(r)
     assert CSV_COLUMNS[-2:] == ("energy_contact_mJ", "hinge_pass_through")
     assert CSV_COLUMNS[CSV_COLUMNS.index("converged") + 1] == "interpenetrations"
     for inc, count in zip(r.increments, cols["interpenetrations"], strict=True):
         assert interpenetrations(m, inc.x).count == count
+    # without check_contact only the first and the last rows are checked
+    unchecked = path_table(stretch(m, 8.0, SolverOptions(steps=8)))["interpenetrations"]
+    assert np.isfinite(unchecked[[0, -1]]).all() and not np.isfinite(unchecked[1:-1]).any()
     s = summary(r)
     json.dumps(s)
     assert {"worst_pairs", "pairs_of_non_adjacent_facets", "z_range"} <= set(s["interpenetration"])  # type: ignore[arg-type]

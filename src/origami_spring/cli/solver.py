@@ -17,6 +17,7 @@ from origami_spring.solver import PathResult, SolverOptions
 from origami_spring.solver import simulate as simulate_path
 from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
 from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
+from origami_spring.solver.options import MAX_FRICTION_MU
 from origami_spring.solver.result import PathPoint
 from origami_spring.solver.results import (
     MESH_SUFFIXES,
@@ -66,7 +67,12 @@ def simulate(
         "end extension at which to stop.",
     ),
     twist: str = typer.Option("free", "--twist", help="Rotation of the top end: free (twist) or locked (torque)."),
-    tie: str = typer.Option("vertices", "--tie", help="How ribbons are joined: vertices or creases."),
+    tie: str = typer.Option(
+        "vertices",
+        "--tie",
+        help="How ribbons are joined: vertices, creases, or ends (glued only at the end polygons, "
+        "the interleave held by contact, which is then on: ribbons may slide and separate).",
+    ),
     z0: float | None = typer.Option(None, "--z0", help="Free extension ratio z~0 in (0, 1) (default Table S2)."),
     youngs: float | None = typer.Option(None, "--youngs-modulus", help="E, MPa (default 1738.3, Note S3)."),
     poisson: float | None = typer.Option(None, "--poisson", help="Poisson ratio (default 0.3)."),
@@ -98,6 +104,12 @@ def simulate(
         False,
         "--check-contact",
         help="Count interpenetrating facet pairs at every increment (default: at the start and the end only).",
+    ),
+    friction: float = typer.Option(
+        0.0,
+        "--friction",
+        help="Coulomb friction coefficient mu between facets in contact (regularised; needs --contact or "
+        "--tie ends); default 0.",
     ),
     back: bool = typer.Option(
         False,
@@ -170,8 +182,19 @@ def simulate(
         raise invalid("--back", "--control arclength", "--back with --control displacement only")
     if contact_distance is not None and not (math.isfinite(contact_distance) and contact_distance > 0):
         raise invalid("--contact-distance", contact_distance, "a positive length, mm")
+    if not (math.isfinite(friction) and 0.0 <= friction <= MAX_FRICTION_MU):
+        raise invalid("--friction", friction, f"a friction coefficient in [0, {MAX_FRICTION_MU:g}]")
+    if friction != 0.0 and control == "arclength":
+        raise invalid("--friction", friction, "0 with --control arclength (friction: displacement control only)")
+    if friction != 0.0 and not (contact or tie == "ends"):
+        raise invalid("--friction", friction, "0 unless contact is on (--contact or --tie ends)")
     opts = SolverOptions(
-        steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance, check_contact=check_contact
+        steps=steps,
+        twist=twist,
+        contact=contact or tie == "ends",
+        contact_distance_mm=contact_distance,
+        check_contact=check_contact,
+        friction_mu=friction,
     )
     jumps_text = ""
     travel = abs(displacement) * (2.0 if back else 1.0)

@@ -10,7 +10,13 @@ from origami_spring.solver.contact.active import (
     merge_pairs,
     rebuild,
 )
-from origami_spring.solver.contact.broad import box_pairs, facet_segments, facet_triangles, point_box_pairs
+from origami_spring.solver.contact.broad import (
+    box_pairs,
+    facet_segments,
+    facet_triangles,
+    point_box_pairs,
+    triangle_candidate_pairs,
+)
 from origami_spring.solver.contact.intersect import Interpenetration, interpenetrations, triangles_intersect
 from origami_spring.solver.contact.laws import (
     CONTACT_DISTANCE_FRACTION,
@@ -45,5 +51,6 @@ __all__ = [
     "merge_pairs",
     "point_box_pairs",
     "rebuild",
+    "triangle_candidate_pairs",
     "triangles_intersect",
 ]

@@ -1,0 +1,142 @@
+"""The sliding-ribbon model against the tied one, Eq. (8) / Table S2 and both twist descriptions.
+
+:func:`sliding_comparison` stretches each design from its free state z~0 towards a target z~ under
+displacement control with two tie models: ``vertices`` (every shared lattice vertex joined, the
+continuum model's assumption) and ``ends`` (ribbons joined only at the glued end polygons, the
+interleave held by contact alone, optional Coulomb friction), and reduces each path to one
+:class:`SlidingRow`: how far it got (the lock of the tied model is where its path stops), the
+end force there and Eq. (8)'s (Table S2 constants, :func:`origami_spring.mechanics.force_N`), the
+RMS relative force deviation from Eq. (8) over the tension part of the path, and the RMS twist
+difference per cell, rad, from the paper description (Eq. 4) and the geometric one, compared at
+the same physical stretch (paper z~ and the lattice's own z~, :meth:`Design.z_from_stretch`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from origami_spring.geometry.design import Design
+from origami_spring.geometry.kinematics import kinematics
+
+__all__ = ["FORCE_LIMIT_N", "SLIDING_TIES", "SlidingRow", "sliding_comparison", "sliding_row"]
+
+FloatArray = NDArray[np.float64]
+#: End force taken as the lock: twice Eq. (8) at z~ = 0.8 for IOS-4 n = 8 (4.9 N), N.
+FORCE_LIMIT_N: float = 10.0
+#: The tie models compared.
+SLIDING_TIES: tuple[str, str] = ("vertices", "ends")
+
+
+@dataclass(frozen=True)
+class SlidingRow:
+    """One path of :func:`sliding_comparison`.
+
+    Attributes
+    ----------
+    design : str, type name; cells : int; tie : str; friction_mu : float.
+    outcome : str, the path's outcome ("completed" when it reached the target).
+    z_end : float, paper z~ of the last converged point; stretch_end_mm : float, its stretch, mm.
+    force_end_N : float, solver end force there, N; force_eq8_N : float, Eq. (8) at that z~, N.
+    force_rms_rel : float, RMS of (F_solver - F_eq8) / max|F_eq8| over the points with z~ > z~0.
+    twist_rms_paper, twist_rms_geometric : float, RMS twist difference per cell, rad (NaN if none).
+    stretch_at_limit_mm : float, first stretch where the end force exceeds :data:`FORCE_LIMIT_N` (the
+        lock), mm; NaN if it never does.
+    max_interpenetrations : int, intersecting fan-triangle pairs at the last point.
+    wall_s : float, wall time of the path, s.
+    """
+
+    design: str
+    cells: int
+    tie: str
+    friction_mu: float
+    outcome: str
+    z_end: float
+    stretch_end_mm: float
+    force_end_N: float
+    force_eq8_N: float
+    force_rms_rel: float
+    stretch_at_limit_mm: float
+    twist_rms_paper: float
+    twist_rms_geometric: float
+    max_interpenetrations: int
+    wall_s: float
+
+
+def _rms(a: FloatArray) -> float:
+    ok = np.isfinite(a)
+    return float(np.sqrt(np.mean(a[ok] ** 2))) if ok.any() else math.nan
+
+
+def sliding_row(design: Design, tie: str, z_target: float, steps: int, friction_mu: float = 0.0) -> SlidingRow:
+    """Stretch ``design`` from z~0 to ``z_target`` (paper z~) with ``tie`` and reduce the path (module docstring)."""
+    import time
+
+    from origami_spring.mechanics import force_N, preset_params
+    from origami_spring.solver.model import build_model
+    from origami_spring.solver.options import SolverOptions
+    from origami_spring.solver.trace import simulate
+
+    model = build_model(design, tie=tie)
+    t0 = time.perf_counter()
+    opts = SolverOptions(steps=steps, contact=tie == "ends", friction_mu=friction_mu)
+    r = simulate(model, design.stretch_mm(z_target, model.z0, "paper"), opts)
+    wall = time.perf_counter() - t0
+    w = np.array([i.stretch_mm for i in r.increments])
+    f = np.array([i.force_N for i in r.increments])
+    tw = np.array([i.twist_rad for i in r.increments]) / design.cells
+    z = np.array([design.z_from_stretch(s, model.z0, "paper") for s in w])
+    zg = np.array([design.z_from_stretch(s, model.z0, "geometric") for s in w])
+    params = preset_params(design)
+    f_eq8 = force_N(design, params, np.minimum(z, 0.999))
+    tension = z > model.z0
+    scale = float(np.abs(f_eq8[tension]).max()) if tension.any() else math.nan
+    dev = (f[tension] - f_eq8[tension]) / scale if tension.any() else np.zeros(0)
+    zp = np.minimum(z, 0.999)
+    paper = kinematics(design, zp).twist_per_cell_paper - kinematics(design, model.z0).twist_per_cell_paper[0]
+    geo = np.full(zg.shape, np.nan)
+    ok = np.isfinite(zg) & (zg < 1.0)
+    if ok.any():
+        k0 = kinematics(design, model.z0).twist_per_cell_geometric[0]
+        geo[ok] = kinematics(design, zg[ok]).twist_per_cell_geometric - k0
+    return SlidingRow(
+        design=design.name,
+        cells=design.cells,
+        tie=tie,
+        friction_mu=float(friction_mu),
+        outcome=r.outcome.value,
+        z_end=float(z[-1]),
+        stretch_end_mm=float(w[-1]),
+        force_end_N=float(f[-1]),
+        force_eq8_N=float(f_eq8[-1]),
+        force_rms_rel=_rms(dev),
+        stretch_at_limit_mm=float(w[np.argmax(f > FORCE_LIMIT_N)]) if np.any(f > FORCE_LIMIT_N) else math.nan,
+        twist_rms_paper=_rms(tw - paper),
+        twist_rms_geometric=_rms(tw - geo),
+        max_interpenetrations=int(r.increments[-1].interpenetrations),
+        wall_s=wall,
+    )
+
+
+def sliding_comparison(
+    names: tuple[str, ...] = ("IOS-4", "RIOS-4", "IOS-6", "IOS-8"),
+    *,
+    cells: int = 8,
+    z_target: float = 0.8,
+    steps: int = 50,
+    friction_mu: float = 0.0,
+    ties: tuple[str, ...] = SLIDING_TIES,
+) -> tuple[SlidingRow, ...]:
+    """The comparison table (module docstring): one row per design and tie, r0 = 10 mm, ``cells`` cells.
+
+    ``friction_mu`` applies to the ``ends`` rows (the tied model has no contact on).
+    """
+    rows = []
+    for name in names:
+        d = Design.from_type(name, cells=cells)
+        for tie in ties:
+            rows.append(sliding_row(d, tie, z_target, steps, friction_mu if tie == "ends" else 0.0))
+    return tuple(rows)

@@ -1,0 +1,163 @@
+"""Compiled contact kernels equal their numpy references (1e-12 relative), and the active set as a value."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from origami_spring import Design
+from origami_spring.solver.contact import (
+    ActiveSet,
+    ContactGeometry,
+    ContactLaw,
+    EdgeEdgeTerm,
+    NodeTriangleTerm,
+    PairSet,
+    contact_energy,
+    edge_contact_energy,
+    merge_pairs,
+    rebuild,
+)
+from origami_spring.solver.model import build_model
+
+LAW = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=170.0)
+
+
+def _assert_equal_rel(a: np.ndarray, b: np.ndarray, rel: float) -> None:
+    scale = max(float(np.abs(b).max()), 1e-300) if b.size else 1.0
+    assert np.abs(a - b).max(initial=0.0) <= rel * scale
+
+
+def _compare(
+    term_cls: type, reference, x: np.ndarray, pairs: np.ndarray, side: np.ndarray, derivative_rel: float = 1e-12
+) -> int:
+    """Kernel vs reference, relative to the largest entry: energies to 1e-12, gradients and Hessians to
+    ``derivative_rel`` (edge-edge: 1e-11, the line parameters s, t and sin^2 carry the conditioning
+    1 / sin^2 theta <= 100 of nearly parallel edges into the summation-order round-off)."""
+    term = term_cls(pairs, side, LAW)
+    for order in (0, 1, 2):
+        e, g, h = term.evaluate(x, order)
+        e0, g0, h0 = reference(x, pairs, side, LAW, order=order)
+        _assert_equal_rel(e, e0, 1e-12)
+        if order >= 1:
+            _assert_equal_rel(g, g0, derivative_rel)
+        if order == 2:
+            _assert_equal_rel(h, h0, derivative_rel)
+    return int(np.count_nonzero(e0 > 0))
+
+
+def _node_pairs(rng: np.random.Generator, m: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # well-shaped triangles (a perturbed reference triangle, rotated, scaled): the comparison is then at
+    # round-off, not at the conditioning of slivers
+    ref = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, 0.8, 0.0]])
+    q, _ = np.linalg.qr(rng.normal(size=(m, 3, 3)))
+    tri = np.einsum("pij,vj->pvi", q, ref) + 0.15 * rng.normal(size=(m, 3, 3))
+    tri = tri * rng.uniform(0.5, 2.0, size=(m, 1, 1)) + rng.normal(size=(m, 1, 3))
+    w = rng.dirichlet([1, 1, 1], size=m) * 1.3 - 0.1  # inside, in the fade and outside
+    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    side = rng.choice([-1.0, 1.0], size=m)
+    gap = rng.uniform(-0.04, 0.06, size=m)
+    x = np.empty((4 * m, 3))
+    x[0::4] = np.einsum("pv,pvi->pi", w, tri) + (side * gap)[:, None] * n
+    x[1::4], x[2::4], x[3::4] = tri[:, 0], tri[:, 1], tri[:, 2]
+    return x, np.arange(4 * m).reshape(m, 4), side
+
+
+def _edge_pairs(rng: np.random.Generator, m: int, max_angle: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Edge pairs crossing at angles up to ``max_angle`` (small: near-parallel, in and below the fade)."""
+    d1 = rng.normal(size=(m, 3))
+    d1 /= np.linalg.norm(d1, axis=1)[:, None]
+    perp = np.cross(d1, rng.normal(size=(m, 3)))
+    perp /= np.linalg.norm(perp, axis=1)[:, None]
+    ang = rng.uniform(0.0, max_angle, size=m)
+    d2 = np.cos(ang)[:, None] * d1 + np.sin(ang)[:, None] * perp
+    normal = np.cross(d1, d2)
+    nn = np.linalg.norm(normal, axis=1)
+    normal = np.where(nn[:, None] > 1e-12, normal / np.maximum(nn, 1e-300)[:, None], perp)
+    s, t = rng.uniform(-0.1, 1.1, size=m), rng.uniform(-0.1, 1.1, size=m)
+    gap = rng.uniform(-0.04, 0.06, size=m)
+    p0 = rng.normal(size=(m, 3))
+    p1 = p0 + d1
+    q_close = p0 + s[:, None] * d1 + gap[:, None] * normal
+    q0 = q_close - t[:, None] * d2
+    q1 = q0 + d2
+    x = np.empty((4 * m, 3))
+    x[0::4], x[1::4], x[2::4], x[3::4] = p0, p1, q0, q1
+    side = rng.choice([-1.0, 1.0], size=m)
+    return x, np.arange(4 * m).reshape(m, 4), side
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_node_triangle_kernel_equals_reference_on_random_pairs(seed: int) -> None:
+    x, pairs, side = _node_pairs(np.random.default_rng(seed), 60)
+    _compare(NodeTriangleTerm, contact_energy, x, pairs, side)
+
+
+def test_node_triangle_kernel_equals_reference_with_energy_and_at_the_threshold() -> None:
+    rng = np.random.default_rng(3)
+    x, pairs, side = _node_pairs(rng, 400)
+    assert _compare(NodeTriangleTerm, contact_energy, x, pairs, side) > 100
+    # just inside the onset gap: tiny energies, compared relative to their own scale
+    tri = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    x = np.array([[0.3, 0.3, 0.05 - 1e-6], *tri])
+    _compare(NodeTriangleTerm, contact_energy, x, np.array([[0, 1, 2, 3]]), np.array([1.0]))
+
+
+@settings(max_examples=10, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.sampled_from([1.5, 0.2, 0.14]))
+def test_edge_edge_kernel_equals_reference_on_random_and_near_parallel_pairs(seed: int, max_angle: float) -> None:
+    """Angles up to 1.5 rad, and up to 0.2 / 0.14 rad: through the parallel fade (sin^2 0.01-0.02,
+    5.7-8.1 deg) and below it, where both give exact zeros."""
+    x, pairs, side = _edge_pairs(np.random.default_rng(seed), 60, max_angle)
+    _compare(EdgeEdgeTerm, edge_contact_energy, x, pairs, side, 1e-11)
+
+
+def test_edge_edge_kernel_equals_reference_on_exactly_parallel_and_fading_pairs() -> None:
+    rng = np.random.default_rng(5)
+    x, pairs, side = _edge_pairs(rng, 300, 0.16)
+    assert _compare(EdgeEdgeTerm, edge_contact_energy, x, pairs, side, 1e-11) > 10
+    x, pairs, side = _edge_pairs(rng, 20, 0.0)  # exactly parallel: zero energy, no NaN
+    e, g, h = EdgeEdgeTerm(pairs, side, LAW).evaluate(x, 2)
+    assert np.all(e == 0.0) and np.all(g == 0.0) and np.all(h == 0.0)
+
+
+def test_empty_terms_evaluate_to_empty_arrays() -> None:
+    x = np.zeros((4, 3))
+    for cls in (NodeTriangleTerm, EdgeEdgeTerm):
+        e, g, h = cls(np.zeros((0, 4), dtype=np.int64), np.zeros(0), LAW).evaluate(x, 2)
+        assert e.shape == (0,) and g.shape == (0, 12) and h.shape == (0, 12, 12)
+
+
+def test_merge_keeps_the_side_of_continuing_pairs_and_takes_it_for_new_ones() -> None:
+    prev = PairSet(np.array([2, 5, 9]), np.arange(12).reshape(3, 4), np.array([1.0, -1.0, 1.0]))
+    keys = np.array([9, 1, 5, 2])
+    pairs = np.arange(16).reshape(4, 4)
+    side = np.array([-1.0, -1.0, 1.0, -1.0])
+    retake = np.array([True, True, True, False])  # pair 2 untrustworthy now: treated as new
+    merged, old = merge_pairs(prev, keys, pairs, side, retake)
+    np.testing.assert_array_equal(merged.keys, [1, 2, 5, 9])
+    np.testing.assert_array_equal(merged.side, [-1.0, -1.0, -1.0, 1.0])
+    np.testing.assert_array_equal(old, [False, False, True, True])
+    np.testing.assert_array_equal(merged.pairs[0], pairs[1])
+
+
+def test_rebuild_returns_a_new_value_and_leaves_the_previous_set_unchanged() -> None:
+    m = build_model(Design.from_type("IOS-4", cells=2), tie="ends")
+    geo = ContactGeometry.of(m, ContactLaw.for_model(m))
+    empty = ActiveSet()
+    first, _ = rebuild(geo, empty, m.x0, m.x0, 0.5)
+    assert empty.size == 0 and first.size > 0 and first.edges.size > 0
+    again, moved = rebuild(geo, first, m.x0, m.x0, 0.5)
+    assert not moved
+    np.testing.assert_array_equal(again.nodes.keys, first.nodes.keys)
+    np.testing.assert_array_equal(again.nodes.side, first.nodes.side)
+    no_edges = ContactGeometry.of(m, ContactLaw.for_model(m), edges=False)
+    only_nodes, _ = rebuild(no_edges, empty, m.x0, m.x0, 0.5)
+    assert only_nodes.edges.size == 0 and only_nodes.nodes.size == first.nodes.size
+    # no pair of a node with a triangle of its own facet
+    facet = geo.triangle_facet[first.nodes.keys % geo.triangles.shape[0]]
+    node = first.nodes.pairs[:, 0]
+    assert not any(n in m.facet_nodes[f] or n == m.facet_centre[f] for n, f in zip(node, facet, strict=True))

@@ -11,9 +11,9 @@ from hypothesis import strategies as st
 
 from fd_pairs import check_pair_derivatives
 from origami_spring import Design
-from origami_spring.solver import SolverOptions, relax, with_contact
-from origami_spring.solver.assembly import Assembler
-from origami_spring.solver.contact import ContactLaw, ContactSet, box_pairs, edge_contact_energy
+from origami_spring.solver import SolverOptions, relax
+from origami_spring.solver.contact import ContactGeometry, ContactLaw, box_pairs, edge_contact_energy
+from origami_spring.solver.trace import PathProblem
 from origami_spring.solver.model import build_model
 
 LAW = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=170.0)
@@ -113,44 +113,45 @@ def test_edge_force_at_zero_gap_is_kappa_d0_along_the_common_normal() -> None:
 
 
 def test_edge_broad_phase_equals_brute_force_and_excludes_shared_nodes() -> None:
-    """ContactSet.segment_candidates = all pairs of fan-triangle edges with overlapping grown boxes
-    and no common node (brute force), on a relaxed IOS-4 n = 2 state."""
+    """ContactGeometry.edge_candidates = all pairs of fan-triangle edges with overlapping grown boxes
+    and no common node (brute force), on the IOS-4 n = 2 start."""
     m = build_model(Design.from_type("IOS-4", cells=2))
-    cs = ContactSet(m, ContactLaw.for_model(m))
+    geo = ContactGeometry.of(m, ContactLaw.for_model(m))
     x = m.x0
     margin = 0.3
-    cand = {(int(i), int(j)) for i, j in cs.segment_candidates(x, margin)}
-    v = x[cs.segments]
+    keys, pairs = geo.edge_candidates(x, margin)
+    n_seg = geo.segments.shape[0]
+    cand = {(int(k // n_seg), int(k % n_seg)) for k in keys}
+    v = x[geo.segments]
     span = np.linalg.norm(v[:, 1] - v[:, 0], axis=1)
-    grow = (cs.law.d0_mm + margin + cs.law.fade * span)[:, None]
+    grow = (geo.law.d0_mm + margin + geo.law.fade * span)[:, None]
     lo, hi = v.min(axis=1) - grow, v.max(axis=1) + grow
     brute = set()
     for i in range(len(lo)):
         for j in range(i + 1, len(lo)):
-            if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i]) and not set(cs.segments[i]) & set(cs.segments[j]):
+            if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i]) and not set(geo.segments[i]) & set(geo.segments[j]):
                 brute.add((i, j))
     assert cand == brute and len(cand) > 0
     assert {(int(i), int(j)) for i, j in box_pairs(lo, hi)} >= cand
+    np.testing.assert_array_equal(pairs[:, :2], geo.segments[keys // n_seg])
     # every fan-triangle edge is a segment, once
-    edges = {tuple(sorted((int(t[a]), int(t[b])))) for t in cs.triangles for a, b in ((0, 1), (1, 2), (2, 0))}
-    assert len(cs.segments) == len(edges)
+    edges = {tuple(sorted((int(t[a]), int(t[b])))) for t in geo.triangles for a, b in ((0, 1), (1, 2), (2, 0))}
+    assert len(geo.segments) == len(edges)
 
 
 def test_contact_edges_option_switches_the_edge_term() -> None:
-    """SolverOptions(contact_edges=False) leaves the edge-edge set empty; True (default) fills it,
-    the set's energy is node-triangle plus edge-edge, and snapshot/restore carry the edge pairs."""
+    """SolverOptions(contact_edges=False) leaves the edge-edge set empty; True (default) fills it, and
+    the contact energy of the terms is node-triangle plus edge-edge."""
     m = build_model(Design.from_type("IOS-4", cells=2))
     x_free, _ = relax(m)
     assert SolverOptions().contact_edges is True
-    asm = Assembler.of(m)
-    on, x_on, _ = with_contact(asm, x_free, SolverOptions(contact=True))
-    off, _, _ = with_contact(asm, x_free, SolverOptions(contact=True, contact_edges=False))
-    assert on.contact.segment_pairs.shape[0] > 0 and off.contact.segment_pairs.shape[0] == 0
-    e_edges = float(on.contact.segment_energies(x_on).sum())
-    assert e_edges >= 0.0
-    assert on.contact.energy(x_on) == pytest.approx(float(on.contact.pair_energies(x_on).sum()) + e_edges)
-    state = on.contact.snapshot()
-    on.contact.rebuild(x_on, x_on, margin_mm=5.0)
-    assert on.contact.segment_pairs.shape[0] >= state[4].shape[0]
-    on.contact.restore(state)
-    assert np.array_equal(on.contact.segment_pairs, state[4])
+    on = PathProblem(m, SolverOptions(contact=True))
+    off = PathProblem(m, SolverOptions(contact=True, contact_edges=False))
+    on.refresh(x_free, x_free, 5.0)
+    off.refresh(x_free, x_free, 5.0)
+    assert on.active.edges.size > 0 and off.active.edges.size == 0
+    assert on.active.nodes.size == off.active.nodes.size
+    nt, ee = on.active.terms(on.contact.law)  # type: ignore[union-attr]
+    parts = [float(t.evaluate(x_free, 0)[0].sum()) for t in (nt, ee)]
+    total = sum(float(t.evaluate(x_free, 0)[0].sum()) for t in on.terms() if t.group == "contact")
+    assert total == pytest.approx(sum(parts)) and min(parts) >= 0.0

@@ -27,6 +27,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
+import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
@@ -123,6 +124,13 @@ class PathProblem:
         terms = self.terms(bars)
         key = id(sup)
         old = self._stages.get(key)
+        if (
+            old is not None
+            and old.assembler.supports is sup
+            and len(old.assembler.terms) == len(terms)
+            and all(a is b for a, b in zip(old.assembler.terms, terms, strict=True))
+        ):
+            return old  # the same term objects: nothing to rebuild
         if old is not None and old.assembler.supports is sup:
             stage = old.with_assembler(old.assembler.with_terms(terms))
         else:
@@ -263,12 +271,14 @@ def _settle_contact(
 STABILITY_CHECK_MAX_DOFS: int = 2500
 
 
-def _lowest_mode(k: object) -> FloatArray | None:
+def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
+    """The eigenvector (n,) of the smallest eigenvalue of the reduced tangent (dense below
+    :data:`STABILITY_CHECK_MAX_DOFS`, Lanczos above), or None when Lanczos does not converge."""
     import scipy.sparse.linalg as spla
 
-    n = k.shape[0]  # type: ignore[attr-defined]
+    n = k.shape[0]
     if n <= STABILITY_CHECK_MAX_DOFS:
-        _, vecs = np.linalg.eigh(k.toarray())  # type: ignore[attr-defined]
+        _, vecs = np.linalg.eigh(k.toarray())
         return np.asarray(vecs[:, 0])
     try:
         _, vecs = spla.eigsh(k, k=1, which="SA", tol=1e-6, maxiter=5000)
@@ -277,10 +287,8 @@ def _lowest_mode(k: object) -> FloatArray | None:
     return np.asarray(vecs[:, 0])
 
 
-def negative_pivots(k: object) -> int:
-    """Negative eigenvalues of a symmetric sparse matrix (Sylvester's law of inertia, via :mod:`.linear`)."""
-    import scipy.sparse as sp
-
+def negative_pivots(k: sp.csr_matrix) -> int:
+    """Negative eigenvalues of a symmetric matrix (Sylvester's law of inertia, via :mod:`.linear`)."""
     from origami_spring.solver.linear import SparseLU
 
     m = sp.csr_matrix(k)
@@ -317,7 +325,8 @@ class _Recorder:
         theta = np.empty_like(self.angles)
         kernels.dihedral_kernel(np.ascontiguousarray(x), model.hinges.nodes, theta)
         self.unwrapped = self.unwrapped + np.angle(np.exp(1j * (theta - np.mod(self.unwrapped, 2 * np.pi))))
-        g = asm.full_gradient(x).reshape(-1, 3)
+        energy, g_full = asm.energy_parts_and_gradient(x)
+        g = g_full.reshape(-1, 3)
         force = float(g[model.top_centre, 2])
         torque = 0.0
         if self.twist == "locked":
@@ -328,7 +337,6 @@ class _Recorder:
         prev = self.increments[-1].twist_rad if self.increments else 0.0
         tw = _twist(model, x, self.x_free)
         tw = prev + float(np.angle(np.exp(1j * (tw - prev))))  # unwrap
-        energy = asm.energy_parts(x)
         first = not self.increments
         inc = Increment(
             step=len(self.increments),

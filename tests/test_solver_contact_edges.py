@@ -13,8 +13,8 @@ from fd_pairs import check_pair_derivatives
 from origami_spring import Design
 from origami_spring.solver import SolverOptions, relax
 from origami_spring.solver.contact import ContactGeometry, ContactLaw, box_pairs, edge_contact_energy
-from origami_spring.solver.trace import PathProblem
 from origami_spring.solver.model import build_model
+from origami_spring.solver.trace import PathProblem
 
 LAW = ContactLaw(d0_mm=0.05, stiffness_N_per_mm=170.0)
 

@@ -69,7 +69,7 @@ def test_friction_gradient_and_hessian_match_finite_differences(slip: float) -> 
     offset = np.einsum("pv,pvi->pi", weights, x[pairs]) - u
     term = FrictionTerm(pairs, weights, offset, normal, rng.uniform(0.5, 2.0, size=m), 0.4, 0.02)
     check_pair_derivatives(lambda y: term.evaluate(y, 2), x, pairs, 100.0, 0.02)
-    e, g, h = term.evaluate(x, 2)
+    e, _, h = term.evaluate(x, 2)
     assert np.all(e > 0)
     assert np.all(np.linalg.eigvalsh(h) > -1e-9 * np.abs(h).max())  # convex
 

@@ -99,9 +99,11 @@ class FrictionTerm:
         dphi = np.where(stick, -1.0 / (eps**2 * safe), -1.0 / safe**3)
         dphi = np.where(s > 0.0, dphi, 0.0)
         h_u = scale[:, None, None] * (phi[:, None, None] * proj + dphi[:, None, None] * ut[:, :, None] * ut[:, None, :])
-        h[:] = (w[:, :, None, None, None] * w[:, None, :, None, None] * h_u[:, None, None, :, :]).transpose(
-            0, 1, 3, 2, 4
-        ).reshape(m, 12, 12)
+        h[:] = (
+            (w[:, :, None, None, None] * w[:, None, :, None, None] * h_u[:, None, None, :, :])
+            .transpose(0, 1, 3, 2, 4)
+            .reshape(m, 12, 12)
+        )
         return e, g, h
 
 

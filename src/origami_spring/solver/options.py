@@ -87,7 +87,11 @@ class SolverOptions:
         ):
             raise invalid("contact_distance_mm", self.contact_distance_mm, "a positive length, mm, or None (0.5 t)")
         mu = self.friction_mu
-        if isinstance(mu, bool) or not isinstance(mu, int | float) or not (math.isfinite(mu) and 0 <= mu <= MAX_FRICTION_MU):
+        if (
+            isinstance(mu, bool)
+            or not isinstance(mu, int | float)
+            or not (math.isfinite(mu) and 0 <= mu <= MAX_FRICTION_MU)
+        ):
             raise invalid("friction_mu", mu, f"a friction coefficient in [0, {MAX_FRICTION_MU:g}]")
         _check_int("max_iterations", self.max_iterations, 1, MAX_ITERATIONS)
         _check_int("relax_steps", self.relax_steps, 1, MAX_STEPS)

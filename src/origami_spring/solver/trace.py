@@ -112,7 +112,9 @@ class PathProblem:
         elif options.friction_mu > 0.0:
             raise invalid("friction_mu", options.friction_mu, "0 unless contact is on (contact=True or tie 'ends')")
         self.active = ActiveSet()
-        self._contact_terms: tuple[EnergyTerm, ...] = () if self.contact is None else self.active.terms(self.contact.law)
+        self._contact_terms: tuple[EnergyTerm, ...] = (
+            () if self.contact is None else self.active.terms(self.contact.law)
+        )
         self._stages: dict[int, Stage] = {}
 
     def terms(self, bars: BarTerm | None = None) -> tuple[EnergyTerm, ...]:

@@ -32,7 +32,8 @@ def main() -> None:
             print(
                 f"{r.design:7} {r.tie:8} {r.friction_mu:4.2f} {r.outcome:15} {r.z_end:6.3f} "
                 f"{r.stretch_end_mm:7.2f} "
-                f"{r.force_end_N:8.3f} {r.force_eq8_N:8.3f} {r.force_rms_rel:6.3f} {r.stretch_at_limit_mm:6.1f} {r.twist_rms_paper:7.3f} "
+                f"{r.force_end_N:8.3f} {r.force_eq8_N:8.3f} {r.force_rms_rel:6.3f} {r.stretch_at_limit_mm:6.1f} "
+                f"{r.twist_rms_paper:7.3f} "
                 f"{r.twist_rms_geometric:7.3f} {r.max_interpenetrations:4d} {r.wall_s:7.1f}",
                 flush=True,
             )

@@ -123,7 +123,7 @@ def fig3b_energy_map(path: Path, target_z: float = 0.8, steps: int = 20) -> Path
 
 def _stretched(design: Design, target_z: float, steps: int) -> PathResult:
     """The solver path of ``design`` stretched from its free state to ``target_z`` (the map's one solver call)."""
-    from origami_spring.solver.model import build_model
     from origami_spring.solver import SolverOptions, stretch_to
+    from origami_spring.solver.model import build_model
 
     return stretch_to(build_model(design), target_z, SolverOptions(steps=steps))

@@ -112,6 +112,7 @@ FLAGS: dict[str, str] = {
     "crease_stiffness": "--crease-stiffness",
     "contact_distance_mm": "--contact-distance",
     "stretch": "--to/--stretch",
+    "friction_mu": "--friction",
 }
 
 

@@ -30,7 +30,7 @@ def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_
     m = build_model(d)
     lam, _ = d.lambda_for_paper_description
     target = -0.5 * m.z0 * lam * d.l_f_mm
-    arc = arclength_stretch(m, target, ArcLengthOptions(steps=20, contact=True))
+    arc = arclength_stretch(m, target, ArcLengthOptions(steps=20, contact=True, check_contact=True))
     disp = stretch(m, target, SolverOptions(steps=20, contact=True))
     assert arc.landed and arc.path.complete
     assert abs(arc.path.increments[-1].stretch_mm - target) < 1e-6
@@ -58,9 +58,10 @@ def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_
 
 
 def test_cli_arclength_accepts_contact(tmp_path) -> None:
-    """`--control arclength --contact` is no longer refused: the CSV records contact energy."""
+    """`--control arclength --contact` is no longer refused: the CSV records contact energy (and, with
+    --check-contact, the interpenetration count at every row, not only at the first and last)."""
     out = tmp_path / "a.csv"
-    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.16", "--steps", "8", "--contact"]
+    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.16", "--steps", "8", "--contact", "--check-contact"]
     assert main([*args, "--control", "arclength", "-q", "-o", str(out)]) == 0
     rows = list(csv.DictReader(out.open()))
     assert abs(float(rows[-1]["z"]) - 0.16) < 1e-9
@@ -71,12 +72,13 @@ def test_cli_arclength_accepts_contact(tmp_path) -> None:
 def test_arclength_contact_records_each_point_with_its_own_active_set() -> None:
     """IOS-4 n = 2 stretched to z~ = 0.7 with contact: the recorded contact energy (evaluated after the
     trace) stays at displacement control's scale at every increment. Recording every point with the
-    final active set gave 2.9e5 mJ here (pairs whose side was taken at the far end of the path)."""
+    final active set gave 2.9e5 mJ here (pairs whose side was taken at the far end of the path).
+    Interpenetrations are counted at every point (``check_contact``; by default only start and end)."""
     d = Design.from_type("IOS-4", cells=2)
     m = build_model(d)
     lam, _ = d.lambda_for_paper_description
     target = (0.7 - m.z0) * lam * d.l_f_mm
-    arc = arclength_stretch(m, target, ArcLengthOptions(steps=20, contact=True)).path
+    arc = arclength_stretch(m, target, ArcLengthOptions(steps=20, contact=True, check_contact=True)).path
     disp = stretch(m, target, SolverOptions(steps=20, contact=True))
     e_arc = max(i.energy.contact_mJ for i in arc.increments)
     e_disp = max(i.energy.contact_mJ for i in disp.increments)

@@ -26,7 +26,9 @@ from origami_spring.solver.contact import (
     triangles_intersect,
 )
 from origami_spring.solver.model import build_model
+from origami_spring.solver.result import Outcome
 from origami_spring.solver.results import CSV_COLUMNS, path_table, snap_throughs, summary
+from origami_spring.solver.trace import simulate
 
 UNIT = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
 
@@ -231,18 +233,12 @@ def test_free_state_and_stretch_counts_are_recorded_per_increment() -> None:
     assert {"worst_pairs", "pairs_of_non_adjacent_facets", "z_range"} <= set(s["interpenetration"])  # type: ignore[arg-type]
 
 
-def _compress_to_half_z0(contact: bool) -> tuple:
-    d = Design.from_type("IOS-4", cells=2)
-    m = build_model(d)
-    lam, _ = d.lambda_for_paper_description
-    return stretch(m, -0.5 * m.z0 * lam * d.l_f_mm, SolverOptions(steps=20, contact=contact)), m
-
-
 def test_cli_ios4_n2_compressed_to_half_z0_with_contact_never_interpenetrates(tmp_path) -> None:
     """IOS-4 n = 2 from z~0 = 0.242 (Table S2) to z~0/2 with --contact: every increment converged, no
-    intersecting fan triangles and no hinge through flat; the penalty did work."""
+    intersecting fan triangles and no hinge through flat; the penalty did work. (--check-contact: the
+    intersection test runs at every row only when asked; otherwise at the first and last.)"""
     out, js = tmp_path / "c.csv", tmp_path / "c.json"
-    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.121", "--steps", "20", "--contact", "-q"]
+    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.121", "--steps", "20", "--contact", "--check-contact", "-q"]
     assert main([*args, "-o", str(out), "--summary", str(js)]) == 0
     rows = list(csv.DictReader(out.open()))
     assert tuple(rows[0]) == CSV_COLUMNS and all(r["converged"] == "true" for r in rows)
@@ -262,10 +258,30 @@ def test_cli_contact_options_are_validated(tmp_path, capsys) -> None:
 
 
 def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None:
-    """Measured: without contact the facets pass through each other (> 30 fan-triangle pairs)."""
-    r, _ = _compress_to_half_z0(False)
+    """Without contact the facets pass through each other when IOS-4 n = 2 is compressed towards z~0/2.
+
+    Measured on the converged part of the path (interpenetrations counted at every increment): the
+    count is > 0 from the second increment and reaches 20 fan-triangle pairs by -6.2 mm (the contact
+    run of the test above keeps it at 0 all the way to z~0/2). The path does not reach z~0/2: near
+    -6.28 mm (of -8.25 mm) a fold crease reaches theta = 0 (folds flat), and going on would take the
+    hinge across theta = 0, where its energy jumps; the Newton never accepts an energy-raising step,
+    so the path stops there with outcome ``min_increment`` and keeps its converged increments. The
+    previous release silently accepted such a step and reported > 30 pairs and a hinge through flat
+    at z~0/2; that end state was not an equilibrium, so it is no longer the claim. No hinge passes
+    through flat on the converged part.
+    """
+    d = Design.from_type("IOS-4", cells=2)
+    m = build_model(d)
+    lam, _ = d.lambda_for_paper_description
+    target = -0.5 * m.z0 * lam * d.l_f_mm
+    r = simulate(m, target, SolverOptions(steps=20, contact=False, check_contact=True))
+    assert r.outcome is Outcome.MIN_INCREMENT and not r.complete
     cols = path_table(r)
-    assert cols["interpenetrations"].max() > 30 and cols["hinge_pass_through"].max() > 0
+    w = np.array([i.stretch_mm for i in r.increments])
+    assert w[-1] < 0.7 * target  # most of the way (measured -6.28 of -8.25 mm)
+    assert np.all(cols["interpenetrations"] >= 0)  # every increment was checked
+    assert np.all(cols["interpenetrations"][2:] > 0) and cols["interpenetrations"].max() >= 15
+    assert cols["hinge_pass_through"].max() == 0
 
 
 def test_energy_balance_with_contact_on_within_1_percent() -> None:

@@ -128,6 +128,7 @@ FLAGS: dict[str, str] = {
     "r0_min_mm/r0_max_mm": "--r0-min/--r0-max",
     "segments_max": "--segments-max",
     "top": "--top",
+    "friction_mu": "--friction",
 }
 
 

@@ -10,12 +10,12 @@ from typing import TYPE_CHECKING
 import typer
 
 from origami_spring.cli.app import R0, Cells, Side, TypeName, app, design_from_options, parse_z
-from origami_spring.errors import invalid
+from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Material
 from origami_spring.io import check_output_path
 
 if TYPE_CHECKING:
-    from origami_spring.solver.newton import PathResult
+    from origami_spring.solver.result import PathPoint, PathResult
 
 __all__ = ["CONTROL_MODES", "simulate"]
 
@@ -59,7 +59,12 @@ def simulate(
         "end extension at which to stop.",
     ),
     twist: str = typer.Option("free", "--twist", help="Rotation of the top end: free (twist) or locked (torque)."),
-    tie: str = typer.Option("vertices", "--tie", help="How ribbons are joined: vertices or creases."),
+    tie: str = typer.Option(
+        "vertices",
+        "--tie",
+        help="How ribbons are joined: vertices, creases, or ends (glued only at the end polygons, "
+        "the interleave held by contact, which is then on: ribbons may slide and separate).",
+    ),
     z0: float | None = typer.Option(None, "--z0", help="Free extension ratio z~0 in (0, 1) (default Table S2)."),
     youngs: float | None = typer.Option(None, "--youngs-modulus", help="E, MPa (default 1738.3, Note S3)."),
     poisson: float | None = typer.Option(None, "--poisson", help="Poisson ratio (default 0.3)."),
@@ -86,6 +91,17 @@ def simulate(
     contact_distance: float | None = typer.Option(
         None, "--contact-distance", help="Onset gap d0 of the penalty contact, mm (default 0.5 t)."
     ),
+    check_contact: bool = typer.Option(
+        False,
+        "--check-contact",
+        help="Count interpenetrating facet pairs at every increment (default: at the start and the end only).",
+    ),
+    friction: float = typer.Option(
+        0.0,
+        "--friction",
+        help="Coulomb friction coefficient mu between facets in contact (regularised; needs --contact or "
+        "--tie ends); default 0.",
+    ),
     back: bool = typer.Option(
         False,
         "--back",
@@ -100,10 +116,12 @@ def simulate(
     """
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from origami_spring.solver.arclength import ArcLengthOptions, arclength_stretch, limit_points
+    from origami_spring.solver import SolverOptions
+    from origami_spring.solver import simulate as simulate_path
+    from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
     from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
-    from origami_spring.solver.newton import TWIST_MODES, PathConvergenceError, SolverOptions, stretch
     from origami_spring.solver.results import MESH_SUFFIXES, snap_throughs
+    from origami_spring.solver.supports import TWIST_MODES
 
     design = design_from_options(type_name, r0, side, cells)
     if control not in CONTROL_MODES:
@@ -164,8 +182,20 @@ def simulate(
         raise invalid("--back", "--control arclength", "--back with --control displacement only")
     if contact_distance is not None and not (math.isfinite(contact_distance) and contact_distance > 0):
         raise invalid("--contact-distance", contact_distance, "a positive length, mm")
-    opts = SolverOptions(steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance)
+    if friction != 0.0 and control == "arclength":
+        raise invalid("--friction", friction, "0 with --control arclength (friction: displacement control only)")
+    if friction != 0.0 and not (contact or tie == "ends"):
+        raise invalid("--friction", friction, "0 unless contact is on (--contact or --tie ends)")
+    opts = SolverOptions(
+        steps=steps,
+        twist=twist,
+        contact=contact or tie == "ends",
+        contact_distance_mm=contact_distance,
+        check_contact=check_contact,
+        friction_mu=friction,
+    )
     jumps_text = ""
+    travel = abs(displacement) * (2.0 if back else 1.0)
     with Progress(
         TextColumn(f"{design.name} {tie}"),
         BarColumn(),
@@ -175,32 +205,45 @@ def simulate(
         transient=True,
     ) as bar:
         task = bar.add_task("stretch", total=1.0)
-        try:
-            if control == "arclength":
-                arc = arclength_stretch(
-                    model,
-                    displacement,
-                    ArcLengthOptions(steps=steps, twist=twist, contact=contact, contact_distance_mm=contact_distance),
-                    progress=lambda f: bar.update(task, completed=f),
-                )
-                result = arc.path
-                turns = limit_points(result)
-                n_max = sum(1 for lp in turns if lp.kind == "force maximum")
-                jumps_text = f", {n_max} force limit points, {len(arc.jumps)} jumps" + "".join(
-                    f" ({j.reason} at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
-                    for j in arc.jumps
-                )
-            else:
-                result = stretch(model, displacement, opts, progress=lambda f: bar.update(task, completed=f), back=back)
-        except PathConvergenceError as exc:
-            if exc.partial is not None:
-                _write_outputs(exc.partial, output, summary_path, mesh_path)
-            raise
-    _write_outputs(result, output, summary_path, mesh_path)
+        done = [0.0, 0.0]
+
+        def on_point(p: PathPoint) -> None:
+            done[0] += abs(p.stretch_mm - done[1])
+            done[1] = p.stretch_mm
+            bar.update(task, completed=min(done[0] / travel, 1.0))
+
+        if control == "arclength":
+            arc = arclength(
+                model,
+                displacement,
+                ArcLengthOptions(
+                    steps=steps,
+                    twist=twist,
+                    contact=contact,
+                    contact_distance_mm=contact_distance,
+                    check_contact=check_contact,
+                ),
+            )
+            result = arc.path
+            turns = limit_points(result) if len(result.increments) > 2 else []
+            n_max = sum(1 for lp in turns if lp.kind == "force maximum")
+            jumps_text = f", {n_max} force limit points, {len(arc.jumps)} jumps" + "".join(
+                f" ({j.reason} at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
+                for j in arc.jumps
+            )
+        else:
+            result = simulate_path(model, displacement, opts, back=back, on_point=on_point)
+    if result.increments:
+        _write_outputs(result, output, summary_path, mesh_path)
+    if not result.complete:
+        head = f"outcome {result.outcome.value}: {result.message}"
+        kept = f"; wrote the {len(result.increments)} converged rows to {output}" if result.increments else ""
+        raise ConvergenceError(head + kept)
     snaps = snap_throughs(result)
     last = result.increments[-1]
     typer.echo(
-        f"wrote {output}: {len(result.increments) - 1} increments, all converged; final force {last.force_N:.4g} N, "
-        f"twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs{jumps_text}, {result.timing.total_s:.2f} s",
+        f"wrote {output}: {len(result.increments) - 1} increments, outcome {result.outcome.value}; final force "
+        f"{last.force_N:.4g} N, twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs{jumps_text}, "
+        f"{result.timing.total_s:.2f} s ({result.ms_per_iteration:.3f} ms per Newton iteration)",
         err=True,
     )

@@ -48,8 +48,10 @@ then landed exactly on the target by a displacement-constrained corrector
 
 Only converged increments are recorded; an increment that fails at the minimum step ratio (with
 ``turn_back="trace"`` or without a jump solver), a jump that finds no stable state, or a path that
-has not reached the target within ``max_increments``, raises
-:class:`~origami_spring.solver.newton.PathConvergenceError` carrying the converged increments.
+has not reached the target within ``max_increments``, ends the trace with that outcome
+(:class:`~origami_spring.solver.result.Outcome`: min_increment, jump_failed, max_increments) and
+the converged points; nothing inside raises. :class:`MGDCM` is the predictor/corrector object;
+the symbolic analysis of the tangent's pattern lives in the trace's :class:`Factoriser`.
 """
 
 from __future__ import annotations
@@ -57,7 +59,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
@@ -65,35 +67,26 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.solver.assembly import Assembler
-from origami_spring.solver.contact import CONTACT_REFRESHES, ContactAssembler, ContactSnapshot
-from origami_spring.solver.elements import dihedral_angles
+from origami_spring.solver.contact import CONTACT_REFRESHES
+from origami_spring.solver.linear import LinearSolver, checked_solve, linear_solver
 from origami_spring.solver.model import SpringModel
-from origami_spring.solver.newton import (
-    SNAP_ITERATION_FACTOR,
-    PathConvergenceError,
-    PathResult,
-    SolverOptions,
-    Timing,
-    _Clock,
-    _linear_solve,
-    _newton,
-    _record,
-    check_stretch,
-    relax,
-    supports,
-    with_contact,
-)
+from origami_spring.solver.options import SNAP_ITERATION_FACTOR, SolverOptions
+from origami_spring.solver.result import Outcome, PathConvergenceError, PathResult, Timing
+from origami_spring.solver.supports import supports
+from origami_spring.solver.trace import PathProblem, _Effort, _Recorder, _relax, _settle_contact, check_stretch
 
 __all__ = [
+    "MGDCM",
     "TURN_BACK_MODES",
     "ArcLengthOptions",
     "ArcLengthPoint",
     "ArcLengthResult",
     "ArcLengthTrace",
+    "Factoriser",
     "Jump",
     "LimitPoint",
     "ReducedSystem",
-    "TraceError",
+    "arclength",
     "arclength_stretch",
     "limit_points",
     "trace_mgdcm",
@@ -138,6 +131,7 @@ class ArcLengthOptions:
         which is repeated when a new pair already carries energy).
     contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
     contact_edges : bool, with ``contact``, also the edge-edge penalty (default True).
+    check_contact : bool, count interpenetrating facet pairs at every point (default: start and end only).
     """
 
     steps: int = 50
@@ -146,11 +140,12 @@ class ArcLengthOptions:
     residual_tol_N: float = 1e-7
     min_increment_ratio: float = 1.0 / 256.0
     max_increments: int | None = None
-    linear_solver: str = "splu"
+    linear_solver: str = "banded"
     turn_back: str = "jump"
     contact: bool = False
     contact_distance_mm: float | None = None
     contact_edges: bool = True
+    check_contact: bool = False
 
     def __post_init__(self) -> None:
         if self.turn_back not in TURN_BACK_MODES:
@@ -177,6 +172,7 @@ class ArcLengthOptions:
             contact=self.contact,
             contact_distance_mm=self.contact_distance_mm,
             contact_edges=self.contact_edges,
+            check_contact=self.check_contact,
         )
 
 
@@ -223,15 +219,17 @@ class Jump:
 
 @dataclass(frozen=True)
 class ArcLengthTrace:
-    """Converged points of :func:`trace_mgdcm` (point 0 = the start), jumps and effort.
+    """Converged points of :func:`trace_mgdcm` (point 0 = the start), jumps, effort and outcome.
 
     Attributes
     ----------
-    points : tuple of ArcLengthPoint, in path order.
+    points : tuple of ArcLengthPoint, in path order (the converged part when not completed).
     jumps : tuple of Jump.
     iterations : int, all corrector iterations (failed attempts count ``max_iterations``).
     cuts : int, increments cut after a failed attempt.
     landed : bool, whether the last point lies exactly on the target (else just past it).
+    outcome : Outcome, ``completed`` when the target was reached.
+    message : str, why the trace stopped (empty when completed).
     """
 
     points: tuple[ArcLengthPoint, ...]
@@ -239,18 +237,8 @@ class ArcLengthTrace:
     iterations: int
     cuts: int
     landed: bool
-
-
-class _Diverged(Exception):
-    pass
-
-
-class TraceError(PathConvergenceError):
-    """:func:`trace_mgdcm` could not continue; ``trace`` holds the converged points (in path order)."""
-
-    def __init__(self, message: str, trace: ArcLengthTrace) -> None:
-        super().__init__(message, None)
-        self.trace = trace
+    outcome: Outcome = Outcome.COMPLETED
+    message: str = ""
 
 
 #: Stable state at a prescribed end displacement: (q at the jump start (n,), prescribed monitor
@@ -264,12 +252,43 @@ BeforeIncrement = Callable[[FloatArray, float], None]
 AfterIncrement = Callable[[FloatArray, FloatArray], bool]
 
 
-def _solve2(k: sp.csr_matrix, p: FloatArray, r: FloatArray, method: str) -> tuple[FloatArray, FloatArray]:
-    """du_p = K^-1 p and du_r = -K^-1 r with one factorisation (pivoted fallback as in newton)."""
-    sol = _linear_solve(k, np.column_stack([p, -r]), method)
-    if not np.all(np.isfinite(sol)):
-        raise _Diverged
-    return sol[:, 0], sol[:, 1]
+class Factoriser:
+    """The linear solver of one trace with the symbolic analysis of the pattern it last saw.
+
+    A value owned by the trace (no module state): the analysis is redone only when the CSR pattern
+    of the tangent changes (a rebuilt contact active set)."""
+
+    def __init__(self, solver: LinearSolver) -> None:
+        self.solver = solver
+        self._pattern: tuple[NDArray[np.int64], NDArray[np.int64]] | None = None
+        self._analysis: object = None
+
+    def analysis(self, k: sp.csr_matrix) -> object:
+        """The symbolic analysis of k's pattern (redone when the pattern differs from the last one)."""
+        old = self._pattern
+        indptr, indices = np.asarray(k.indptr, dtype=np.int64), np.asarray(k.indices, dtype=np.int64)
+        if old is None or not (np.array_equal(old[0], indptr) and np.array_equal(old[1], indices)):
+            self._analysis = self.solver.analyse(indptr, indices, k.shape[0])
+            self._pattern = (indptr, indices)
+        return self._analysis
+
+    def solve2(self, k: sp.csr_matrix, p: FloatArray, r: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+        """(du_p, du_r) = (K^-1 p, -K^-1 r) with one factorisation (checked, pivoted fallback:
+        :func:`.linear.checked_solve`), or None when the solve fails."""
+        sol = checked_solve(self.solver, self.analysis(k), k, np.column_stack([p, -r]))
+        if sol is None or not np.all(np.isfinite(sol)):
+            return None
+        return sol[:, 0], sol[:, 1]
+
+
+@dataclass(frozen=True)
+class _Step:
+    q: FloatArray
+    load: float
+    iterations: int
+    residual_N: float
+    up1: FloatArray
+    sign: float
 
 
 def trace_mgdcm(
@@ -305,195 +324,261 @@ def trace_mgdcm(
 
     Returns
     -------
-    ArcLengthTrace. Raises :class:`TraceError` (a :class:`PathConvergenceError` whose ``trace``
-    holds the converged points) when the minimum step fails (without a jump), a jump fails, or
-    ``max_increments`` is exhausted.
+    ArcLengthTrace; its ``outcome`` says why it stopped (min_increment when the minimum step fails
+    without a jump, jump_failed, max_increments) and its points are the converged part. Never raises
+    for a path that stops; a non-finite or zero target raises InvalidParameterError.
     """
-    opts = options
-    if not (math.isfinite(target_mm) and target_mm != 0.0):
-        raise invalid("target", target_mm, "a finite non-zero end displacement, mm")
-    pmax = float(np.abs(p).max())
-    w0 = float(monitor @ q0)
-    target = w0 + target_mm
-    sgn = 1.0 if target_mm > 0 else -1.0
-    nominal = abs(target_mm) / opts.steps
+    return MGDCM(p, monitor, options).trace(
+        system,
+        q0,
+        target_mm,
+        lambda0=lambda0,
+        jump_solver=jump_solver,
+        on_point=on_point,
+        before_increment=before_increment,
+        after_increment=after_increment,
+        max_repeats=max_repeats,
+    )
 
-    def residual(f: FloatArray, lam: float) -> tuple[FloatArray, float, float]:
-        r = f - lam * p
-        res = float(np.abs(r).max()) if r.size else 0.0
-        return r, res, opts.residual_tol_N + 1e-10 * abs(lam) * pmax
 
-    def predictor(q: FloatArray, lam: float) -> FloatArray:
+@dataclass(frozen=True)
+class MGDCM:
+    """The MGDCM predictor/corrector (module docstring) for a reference load ``p`` (n,) N and the
+    monitored displacement ``monitor`` (n,) (e . q, mm)."""
+
+    p: FloatArray
+    monitor: FloatArray
+    options: ArcLengthOptions
+
+    def tolerance(self, load: float) -> float:
+        """Convergence threshold of max |r|, N."""
+        return self.options.residual_tol_N + 1e-10 * abs(load) * float(np.abs(self.p).max())
+
+    def predict(
+        self, system: ReducedSystem, lin: Factoriser, q: FloatArray, load: float
+    ) -> tuple[FloatArray, sp.csr_matrix, FloatArray, FloatArray] | None:
+        """du_p^1 at (q, load), with f_int and K there: (f, K, du_p, r) or None."""
         f, k = system(q)
-        up, _ = _solve2(k, p, f - lam * p, opts.linear_solver)
-        return up
+        r = f - load * self.p
+        sol = lin.solve2(k, self.p, r)
+        return None if sol is None else (f, k, sol[0], r)
 
-    points = [ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0)]
-    jumps: list[Jump] = []
-    q, lam = q0.copy(), lambda0
-    dlam1, gsp_num, up_prev, sign = 0.0, 0.0, np.zeros_like(q0), 1.0
-    ratio, total_its, cuts = 1.0, 0, 0
-    best = 0  # index of the furthest point along the target direction
-
-    def failure(message: str) -> TraceError:
-        trace = ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, False)
-        return TraceError(f"{message}; {len(points)} converged points kept", trace)
-
-    def calibrate(qs: FloatArray, ls: float) -> None:
-        """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
-        nonlocal dlam1, gsp_num, up_prev, sign
-        up = predictor(qs, ls)
-        compliance = float(monitor @ up)
-        if not (math.isfinite(compliance) and compliance != 0.0):
-            raise failure("arc-length (re)start: the reference load does not move the monitored end")
-        dlam1 = sgn * nominal / compliance
-        gsp_num, up_prev, sign = float(up @ up), up, 1.0
-
-    calibrate(q0, lambda0)
-
-    def attempt(c: float) -> tuple[FloatArray, float, int, float, FloatArray, float]:
-        """One increment with step ratio c from (q, lam): (q, lam, its, res, du_p^1, sign)."""
-        f, k = system(q)
-        r, _, _ = residual(f, lam)
-        up1, _ = _solve2(k, p, r, opts.linear_solver)
-        s = sign * (1.0 if float(up_prev @ up1) >= 0.0 else -1.0)  # GSP sign: flips past a limit point
-        dl = s * dlam1 * math.sqrt(gsp_num / float(up1 @ up1)) * c
-        qn, ln = q + dl * up1, lam + dl
-        q_pred, step = qn.copy(), abs(dl) * float(np.linalg.norm(up1))
-        guarded = c > 2.0 * opts.min_increment_ratio
-
-        def accept(its: int, res: float) -> tuple[FloatArray, float, int, float, FloatArray, float]:
-            # the corrector wandered further than the step itself (e.g. onto another branch near a
-            # bifurcation): reject, the increment is cut (accepted at the smallest ratios)
-            if guarded and float(np.linalg.norm(qn - q_pred)) > WANDER_FACTOR * step:
-                raise _Diverged
-            return qn, ln, its, res, up1, s
-
-        its = 1
-        for j in range(2, opts.max_iterations + 1):
-            f, k = system(qn)
-            r, res, tol = residual(f, ln)
-            if not math.isfinite(res):
-                raise _Diverged
-            if res <= tol:
-                return accept(its, res)
-            up, ur = _solve2(k, p, r, opts.linear_solver)
-            denom = float(up1 @ up)
-            if denom == 0.0 or not math.isfinite(denom):
-                raise _Diverged
-            dl = -float(up1 @ ur) / denom  # MGDCM corrector: dq orthogonal to du_p^1
-            qn, ln = qn + dl * up + ur, ln + dl
-            its = j
-        f, _ = system(qn)
-        _, res, tol = residual(f, ln)
-        if res <= tol:
-            return accept(its, res)
-        raise _Diverged
-
-    def land(a: ArcLengthPoint, qb: FloatArray, lb: float, wb: float) -> ArcLengthPoint | None:
-        """Displacement-constrained corrector onto e . q = target from the interpolated crossing."""
-        t = (target - a.monitor_mm) / (wb - a.monitor_mm)
-        qn, ln = a.q + t * (qb - a.q), a.load_factor + t * (lb - a.load_factor)
+    def correct(
+        self,
+        system: ReducedSystem,
+        lin: Factoriser,
+        q: FloatArray,
+        load: float,
+        dload: float,
+        up1: FloatArray,
+        sign: float,
+        guarded: bool,
+    ) -> _Step | None:
+        """Predictor step ``dload`` along du_p^1 from (q, load), then the MGDCM corrector (iterative
+        change orthogonal to du_p^1); None when it does not converge or wanders further than the step."""
+        opts, p = self.options, self.p
+        qn, ln = q + dload * up1, load + dload
+        q_pred, step = qn.copy(), abs(dload) * float(np.linalg.norm(up1))
         for j in range(1, opts.max_iterations + 1):
             f, k = system(qn)
-            r, res, tol = residual(f, ln)
-            if res <= tol and abs(float(monitor @ qn) - target) <= 1e-9 * max(1.0, abs(target)):
-                return ArcLengthPoint(qn, ln, float(monitor @ qn), j - 1, res)
-            try:
-                up, ur = _solve2(k, p, r, opts.linear_solver)
-            except (_Diverged, RuntimeError):
+            r = f - ln * p
+            res = float(np.abs(r).max()) if r.size else 0.0
+            if not math.isfinite(res):
                 return None
+            if res <= self.tolerance(ln):
+                if guarded and float(np.linalg.norm(qn - q_pred)) > WANDER_FACTOR * step:
+                    return None  # wandered (e.g. onto another branch near a bifurcation): cut
+                return _Step(qn, ln, max(j - 1, 1), res, up1, sign)
+            if j == opts.max_iterations:
+                return None
+            sol = lin.solve2(k, p, r)
+            if sol is None:
+                return None
+            up, ur = sol
+            denom = float(up1 @ up)
+            if denom == 0.0 or not math.isfinite(denom):
+                return None
+            dl = -float(up1 @ ur) / denom  # MGDCM corrector: dq orthogonal to du_p^1
+            qn, ln = qn + dl * up + ur, ln + dl
+        return None
+
+    def land(
+        self, system: ReducedSystem, lin: Factoriser, a: ArcLengthPoint, qb: FloatArray, lb: float, target: float
+    ) -> ArcLengthPoint | None:
+        """Displacement-constrained corrector onto e . q = target from the interpolated crossing."""
+        monitor, p = self.monitor, self.p
+        wb = float(monitor @ qb)
+        t = (target - a.monitor_mm) / (wb - a.monitor_mm)
+        qn, ln = a.q + t * (qb - a.q), a.load_factor + t * (lb - a.load_factor)
+        for j in range(1, self.options.max_iterations + 1):
+            f, k = system(qn)
+            r = f - ln * p
+            res = float(np.abs(r).max()) if r.size else 0.0
+            if res <= self.tolerance(ln) and abs(float(monitor @ qn) - target) <= 1e-9 * max(1.0, abs(target)):
+                return ArcLengthPoint(qn, ln, float(monitor @ qn), j - 1, res)
+            sol = lin.solve2(k, p, r)
+            if sol is None:
+                return None
+            up, ur = sol
             eu = float(monitor @ up)
-            if eu == 0.0:
+            if eu == 0.0 or not math.isfinite(eu):
                 return None
             dl = (target - float(monitor @ qn) - float(monitor @ ur)) / eu
             qn, ln = qn + dl * up + ur, ln + dl
         return None
 
-    since_restart = 0  # converged increments since the (re)start
+    def trace(
+        self,
+        system: ReducedSystem,
+        q0: FloatArray,
+        target_mm: float,
+        *,
+        lambda0: float = 0.0,
+        jump_solver: JumpSolver | None = None,
+        on_point: Callable[[ArcLengthPoint], None] | None = None,
+        before_increment: BeforeIncrement | None = None,
+        after_increment: AfterIncrement | None = None,
+        max_repeats: int = CONTACT_REFRESHES,
+    ) -> ArcLengthTrace:
+        """See :func:`trace_mgdcm`."""
+        opts, p, monitor = self.options, self.p, self.monitor
+        if not (math.isfinite(target_mm) and target_mm != 0.0):
+            raise invalid("target", target_mm, "a finite non-zero end displacement, mm")
+        lin = Factoriser(linear_solver(opts.linear_solver))
+        w0 = float(monitor @ q0)
+        target = w0 + target_mm
+        sgn = 1.0 if target_mm > 0 else -1.0
+        nominal = abs(target_mm) / opts.steps
+        jumping = opts.turn_back == "jump" and jump_solver is not None
 
-    def jump_from(index: int, reason: str) -> None:
-        """Jump from points[index] to a stable state half a nominal step further; restart MGDCM there."""
-        nonlocal q, lam, best, ratio, since_restart
-        assert jump_solver is not None
-        b = points[index]
-        del points[index + 1 :]
-        jumped = jump_solver(b.q, b.monitor_mm + 0.5 * sgn * nominal)
-        if jumped is None:
-            raise failure(
-                f"jump across the {reason} at end displacement {b.monitor_mm - w0:.4f} mm "
-                f"(load factor {b.load_factor:.4g}) found no stable state"
-            )
-        q, lam = jumped
-        f, _ = system(q)
-        _, res, _ = residual(f, lam)
-        jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
-        points.append(jp)
-        jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam, reason))
-        if on_point is not None:
-            on_point(jp)
-        best = len(points) - 1
-        calibrate(q, lam)
-        ratio, since_restart = 1.0, 0
+        points = [ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0)]
+        jumps: list[Jump] = []
+        q, lam = q0.copy(), lambda0
+        dlam1, gsp_num, up_prev, sign = 0.0, 0.0, np.zeros_like(q0), 1.0
+        ratio, total_its, cuts = 1.0, 0, 0
+        best = 0  # index of the furthest point along the target direction
+        since_restart = 0  # converged increments since the (re)start
 
-    while len(points) <= opts.increment_limit:
-        if before_increment is not None:
-            before_increment(q, ratio * nominal)
-        try:
-            qn, ln, its, res, up1, s = attempt(ratio)
-            for _ in range(max_repeats):
-                if after_increment is None or not after_increment(qn, q):
-                    break
-                total_its += its
-                qn, ln, its, res, up1, s = attempt(ratio)
-        except (_Diverged, RuntimeError, ZeroDivisionError):
-            total_its += opts.max_iterations
-            cuts += 1
-            ratio *= 0.5
-            if ratio < opts.min_increment_ratio:
-                if opts.turn_back == "jump" and jump_solver is not None:
-                    jump_from(len(points) - 1, "stall")  # a critical point MGDCM cannot pass
-                    continue
-                raise failure(
-                    f"arc-length increment {len(points)} from end displacement {points[-1].monitor_mm - w0:.4f} mm "
-                    f"(load factor {lam:.4g}) did not converge even at the minimum step ratio {2 * ratio:.3g}"
-                ) from None
-            continue
-        total_its += its
-        wn = float(monitor @ qn)
-        if sgn * (wn - target) >= 0.0:  # crossed the target: land on it exactly
-            landed = land(points[-1], qn, ln, wn)
-            final = landed if landed is not None else ArcLengthPoint(qn, ln, wn, its, res)
-            if landed is not None:
-                total_its += landed.iterations
-            points.append(final)
+        def stopped(outcome: Outcome, message: str, landed: bool = False) -> ArcLengthTrace:
+            text = f"{message}; {len(points)} converged points kept" if message else ""
+            return ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, landed, outcome, text)
+
+        def calibrate(qs: FloatArray, ls: float) -> bool:
+            """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
+            nonlocal dlam1, gsp_num, up_prev, sign
+            pred = self.predict(system, lin, qs, ls)
+            compliance = math.nan if pred is None else float(monitor @ pred[2])
+            if not (math.isfinite(compliance) and compliance != 0.0):
+                return False
+            assert pred is not None
+            dlam1 = sgn * nominal / compliance
+            gsp_num, up_prev, sign = float(pred[2] @ pred[2]), pred[2], 1.0
+            return True
+
+        def attempt(c: float) -> _Step | None:
+            """One increment with step ratio c from (q, lam)."""
+            pred = self.predict(system, lin, q, lam)
+            if pred is None:
+                return None
+            up1 = pred[2]
+            nrm = float(up1 @ up1)
+            if not (nrm > 0.0 and math.isfinite(nrm)):
+                return None
+            s = sign * (1.0 if float(up_prev @ up1) >= 0.0 else -1.0)  # GSP sign: flips past a limit point
+            dl = s * dlam1 * math.sqrt(gsp_num / nrm) * c
+            return self.correct(system, lin, q, lam, dl, up1, s, c > 2.0 * opts.min_increment_ratio)
+
+        def jump_from(index: int, reason: str) -> bool:
+            """Jump from points[index] to a stable state half a nominal step further; restart there."""
+            nonlocal q, lam, best, ratio, since_restart
+            assert jump_solver is not None
+            b = points[index]
+            del points[index + 1 :]
+            jumped = jump_solver(b.q, b.monitor_mm + 0.5 * sgn * nominal)
+            if jumped is None:
+                return False
+            q, lam = jumped
+            f, _ = system(q)
+            res = float(np.abs(f - lam * p).max()) if q.size else 0.0
+            jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
+            points.append(jp)
+            jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam, reason))
             if on_point is not None:
-                on_point(final)
-            return ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, landed is not None)
-        moved = abs(wn - points[-1].monitor_mm)
-        pt = ArcLengthPoint(qn, ln, wn, its, res)
-        points.append(pt)
-        if on_point is not None:
-            on_point(pt)
-        q, lam, up_prev, sign = qn, ln, up1, s
-        since_restart += 1
-        if (
-            since_restart == 1
-            and moved > 0.0
-            and not (CALIBRATION_BAND[0] <= moved / (ratio * nominal) <= CALIBRATION_BAND[1])
-        ):
-            # calibrate the arc length on the first increment: it should move the end by ratio * nominal
-            dlam1 *= min(CALIBRATION_CLIP, max(1.0 / CALIBRATION_CLIP, ratio * nominal / moved))
-        if its <= 4:
-            ratio = min(1.0, 1.5 * ratio)
-        if sgn * (wn - points[best].monitor_mm) > 0.0:
+                on_point(jp)
             best = len(points) - 1
-        elif opts.turn_back == "jump" and jump_solver is not None and sgn * (points[best].monitor_mm - wn) > nominal:
-            jump_from(best, "snap-back")  # a snap-back that does not come back within a nominal step
-    raise failure(
-        f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
-        f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)"
-    )
+            ratio, since_restart = 1.0, 0
+            return calibrate(q, lam)
+
+        if not calibrate(q0, lambda0):
+            return stopped(
+                Outcome.MIN_INCREMENT, "arc-length start: the reference load does not move the monitored end"
+            )
+        while len(points) <= opts.increment_limit:
+            if before_increment is not None:
+                before_increment(q, ratio * nominal)
+            step = attempt(ratio)
+            for _ in range(max_repeats):
+                if step is None or after_increment is None or not after_increment(step.q, q):
+                    break
+                total_its += step.iterations
+                step = attempt(ratio)
+            if step is None:
+                total_its += opts.max_iterations
+                cuts += 1
+                ratio *= 0.5
+                if ratio < opts.min_increment_ratio:
+                    here = f"end displacement {points[-1].monitor_mm - w0:.4f} mm (load factor {lam:.4g})"
+                    if not jumping:
+                        return stopped(
+                            Outcome.MIN_INCREMENT,
+                            f"arc-length increment {len(points)} from {here} did not converge even at the "
+                            f"minimum step ratio {2 * ratio:.3g}",
+                        )
+                    if not jump_from(len(points) - 1, "stall"):  # a critical point MGDCM cannot pass
+                        return stopped(Outcome.JUMP_FAILED, f"jump across the stall at {here} found no stable state")
+                continue
+            total_its += step.iterations
+            wn = float(monitor @ step.q)
+            if sgn * (wn - target) >= 0.0:  # crossed the target: land on it exactly
+                landed = self.land(system, lin, points[-1], step.q, step.load, target)
+                final = landed or ArcLengthPoint(step.q, step.load, wn, step.iterations, step.residual_N)
+                if landed is not None:
+                    total_its += landed.iterations
+                points.append(final)
+                if on_point is not None:
+                    on_point(final)
+                return stopped(Outcome.COMPLETED, "", landed is not None)
+            moved = abs(wn - points[-1].monitor_mm)
+            pt = ArcLengthPoint(step.q, step.load, wn, step.iterations, step.residual_N)
+            points.append(pt)
+            if on_point is not None:
+                on_point(pt)
+            q, lam, up_prev, sign = step.q, step.load, step.up1, step.sign
+            since_restart += 1
+            if (
+                since_restart == 1
+                and moved > 0.0
+                and not (CALIBRATION_BAND[0] <= moved / (ratio * nominal) <= CALIBRATION_BAND[1])
+            ):
+                # calibrate the arc length on the first increment: it should move the end by ratio * nominal
+                dlam1 *= min(CALIBRATION_CLIP, max(1.0 / CALIBRATION_CLIP, ratio * nominal / moved))
+            if step.iterations <= 4:
+                ratio = min(1.0, 1.5 * ratio)
+            if sgn * (wn - points[best].monitor_mm) > 0.0:
+                best = len(points) - 1
+            elif jumping and sgn * (points[best].monitor_mm - wn) > nominal:
+                b = points[best]
+                if not jump_from(best, "snap-back"):  # a snap-back that does not come back within a nominal step
+                    return stopped(
+                        Outcome.JUMP_FAILED,
+                        f"jump across the snap-back at end displacement {b.monitor_mm - w0:.4f} mm "
+                        f"(load factor {b.load_factor:.4g}) found no stable state",
+                    )
+        return stopped(
+            Outcome.MAX_INCREMENTS,
+            f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
+            f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)",
+        )
 
 
 @dataclass(frozen=True)
@@ -517,6 +602,136 @@ class ArcLengthResult:
     landed: bool
 
 
+def arclength(
+    model: SpringModel,
+    stretch_mm: float,
+    options: ArcLengthOptions | None = None,
+    *,
+    on_point: Callable[[object], None] | None = None,
+) -> ArcLengthResult:
+    """Trace the path of an axial end force on the top facet centre by MGDCM up to ``stretch_mm``.
+
+    Loading as Note S4 (:mod:`.supports`) with the top centre's axial dof free: the load factor is
+    the end force (N, tension positive), the end displacement an unknown; ``twist`` free or locked.
+    The relaxed free state is row 0; ``stretch_mm`` of each Increment is the traced end
+    displacement and ``force_N`` the load factor. A path that stops keeps its converged points
+    (``result.path.outcome`` says why); ``on_point`` gets each retained point's
+    :class:`~origami_spring.solver.result.PathPoint` after the trace.
+    """
+    opts = ArcLengthOptions() if options is None else options
+    check_stretch(model, stretch_mm)
+    t_begin = time.perf_counter()
+    sopts = opts.solver_options()
+    problem = PathProblem(model, sopts)
+    x_free, effort, failure = _relax(problem, None)
+    if failure is None and problem.contact is not None:
+        x_free, effort, failure = _settle_contact(problem, x_free, effort)
+    sup = supports(model, x_free, opts.twist, axial_free=True)
+    sup_fixed = supports(model, x_free, opts.twist)
+    pd = 3 * model.top_centre + 2
+    z_free = float(x_free.reshape(-1)[pd])
+    e_full = np.zeros(model.n_dofs)
+    e_full[pd] = 1.0
+    p = sup.reduce(e_full)  # unit axial force on the top centre; also the end-displacement functional
+    jump_effort = [_Effort()]
+    rec = _Recorder(model, x_free, opts.twist, sopts.check_contact, None)
+
+    def path(its: int, cuts: int, outcome: Outcome, message: str) -> PathResult:
+        e = jump_effort[0]
+        timing = Timing(e.assembly_s + effort.assembly_s, e.solve_s + effort.solve_s, time.perf_counter() - t_begin)
+        incs = rec.finish() if rec.increments else ()
+        return PathResult(
+            model, sopts, incs, x_free, effort.iterations, cuts, its + e.iterations, timing, outcome, message
+        )
+
+    if failure is not None:
+        return ArcLengthResult(path(0, 0, Outcome.RELAX_FAILED, failure), opts, (), False)
+
+    def to_x(q: FloatArray) -> FloatArray:
+        return np.asarray(x_free + sup.expand(q).reshape(x_free.shape))
+
+    def system(q: FloatArray) -> tuple[FloatArray, sp.csr_matrix]:
+        t0 = time.perf_counter()
+        s = problem.stage(sup).assembler.system(to_x(q))
+        e = jump_effort[0]
+        jump_effort[0] = _Effort(e.iterations, e.assembly_s + time.perf_counter() - t0, e.solve_s)
+        return s.residual, s.tangent
+
+    long_newton = sopts.newton(SNAP_ITERATION_FACTOR * sopts.max_iterations)
+    newton = sopts.newton()
+
+    def jump_solver(q: FloatArray, w: float) -> tuple[FloatArray, float] | None:
+        """Displacement control's energy-minimising Newton at end displacement w (long budget)."""
+        x_start = to_x(q)
+        x = x_start.copy()
+        x.reshape(-1)[pd] = z_free + w
+        margin = 2.0 * abs(w - float(p @ q))
+        problem.refresh(x_start, x_start, margin)
+        res = long_newton.solve(problem.stage(sup_fixed), x)
+        jump_effort[0] = jump_effort[0].add(res)
+        for _ in range(CONTACT_REFRESHES):  # a contact the jump moved into: solve again with it
+            if not (res.converged and problem.refresh(res.x, x_start, margin)):
+                break
+            res = newton.solve(problem.stage(sup_fixed), res.x)
+            jump_effort[0] = jump_effort[0].add(res)
+        if not res.converged:
+            return None
+        q_new = sup.reduce((res.x - x_free).reshape(-1))  # the basis columns are orthonormal
+        return q_new, float(problem.stage(sup).assembler.full_gradient(res.x)[pd])
+
+    last_move = [0.0]  # largest node displacement of the last converged increment, mm
+
+    def before_increment(q: FloatArray, step_mm: float) -> None:
+        """Contact: rebuild the active set at the converged state (margin: twice the expected move)."""
+        x = to_x(q)
+        problem.refresh(x, x, 2.0 * max(step_mm, last_move[0]))
+
+    def after_increment(q_new: FloatArray, q_old: FloatArray) -> bool:
+        """Contact: rebuild at the new state; True (repeat) when a new pair already carries energy."""
+        x_new, x_old = to_x(q_new), to_x(q_old)
+        move = float(np.abs(x_new - x_old).max())
+        last_move[0] = move
+        return problem.refresh(x_new, x_old, 2.0 * move)
+
+    terms_at: dict[int, tuple[object, ...]] = {}  # id(point) -> the terms (active set) it converged with
+
+    def point(pt: ArcLengthPoint) -> None:
+        terms_at[id(pt)] = problem.terms()
+
+    rec.record(problem.stage(sup).assembler, x_free, 0.0, effort.iterations, 0.0)
+
+    def build(points: tuple[ArcLengthPoint, ...]) -> None:
+        for pt in points[1:]:
+            asm = Assembler.for_evaluation(terms_at[id(pt)], sup)  # type: ignore[arg-type]
+            x = to_x(pt.q)
+            rec.record(asm, x, float(x.reshape(-1)[pd] - z_free), pt.iterations, pt.residual_N)
+
+    contact = problem.contact is not None
+    trace = MGDCM(p, p, opts).trace(
+        system,
+        np.zeros(sup.n_free),
+        stretch_mm,
+        jump_solver=jump_solver,
+        on_point=point,
+        before_increment=before_increment if contact else None,
+        after_increment=after_increment if contact else None,
+    )
+    build(trace.points)
+    message = f"{model.design.name}: {trace.message}" if trace.message else ""
+    result = path(trace.iterations, trace.cuts, trace.outcome, message)
+    _replay(result, on_point)
+    return ArcLengthResult(result, opts, trace.jumps, trace.landed)
+
+
+def _replay(result: PathResult, on_point: Callable[[object], None] | None) -> None:
+    if on_point is None:
+        return
+    from origami_spring.solver.result import PathPoint
+
+    for inc in result.increments:
+        on_point(PathPoint(inc.step, inc.stretch_mm, inc.force_N, inc.twist_rad, inc.energy.total_mJ, inc.x))
+
+
 def arclength_stretch(
     model: SpringModel,
     stretch_mm: float,
@@ -524,132 +739,15 @@ def arclength_stretch(
     *,
     progress: Callable[[float], None] | None = None,
 ) -> ArcLengthResult:
-    """Trace the path of an axial end force on the top facet centre by MGDCM up to ``stretch_mm``.
-
-    Loading as Note S4 (:func:`~origami_spring.solver.newton.supports`) with the top centre's axial
-    dof free: the load factor is the end force (N, tension positive), the end displacement an
-    unknown; ``twist`` free or locked. The relaxed free state is row 0 (as under displacement
-    control); ``stretch_mm`` of each :class:`Increment` is the traced end displacement and
-    ``force_N`` the load factor. Raises :class:`PathConvergenceError` with ``partial`` holding the
-    converged increments.
-    """
-    opts = ArcLengthOptions() if options is None else options
-    check_stretch(model, stretch_mm)
-    t_begin = time.perf_counter()
-    sopts = opts.solver_options()
-    clock = _Clock()
-    x_free, relax_its = relax(model, sopts, clock=clock)
-    asm: Assembler = Assembler.of(model)
-    if opts.contact:
-        asm, x_free, its_c = with_contact(asm, x_free, sopts, clock)
-        relax_its += its_c
-    sup = supports(model, x_free, opts.twist, axial_free=True)
-    sup_fixed = supports(model, x_free, opts.twist)
-    t = sup.basis
-    tt = t.T.tocsr()
-    pd = 3 * model.top_centre + 2
-    e_full = np.zeros(model.n_dofs)
-    e_full[pd] = 1.0
-    p = np.asarray(tt @ e_full)  # unit axial force on the top centre; also the end-displacement functional
-    jump_its = [0]
-
-    def to_x(q: FloatArray) -> FloatArray:
-        return np.asarray(x_free + (t @ q).reshape(x_free.shape))
-
-    def system(q: FloatArray) -> tuple[FloatArray, sp.csr_matrix]:
-        t0 = time.perf_counter()
-        _, g, k = asm.gradient_and_tangent(to_x(q))
-        out = np.asarray(tt @ g), (tt @ k @ t).tocsr()
-        clock.assembly += time.perf_counter() - t0
-        return out
-
-    def jump_solver(q: FloatArray, w: float) -> tuple[FloatArray, float] | None:
-        """Displacement control's energy-minimising Newton at end displacement w (long budget)."""
-        x = to_x(q)
-        x.reshape(-1)[pd] = x_free.reshape(-1)[pd] + w
-        long_opts = replace(sopts, max_iterations=SNAP_ITERATION_FACTOR * sopts.max_iterations)
-        x_start = to_x(q)
-        margin = 2.0 * abs(w - float(p @ q))
-        if isinstance(asm, ContactAssembler):
-            asm.contact.rebuild(x_start, x_start, margin_mm=margin)
-        x_new, its, _, ok = _newton(asm, sup_fixed, x, model.bars, long_opts, clock)
-        jump_its[0] += its
-        for _ in range(CONTACT_REFRESHES):  # a contact the jump moved into: solve again with it
-            if not (ok and isinstance(asm, ContactAssembler) and asm.contact.rebuild(x_new, x_start, margin)):
-                break
-            x_new, its, _, ok = _newton(asm, sup_fixed, x_new, model.bars, sopts, clock)
-            jump_its[0] += its
-        if not ok:
-            return None
-        q_new = np.asarray(tt @ (x_new - x_free).reshape(-1))  # the basis columns are orthonormal
-        return q_new, float(asm.gradient(x_new)[pd])
-
-    last_move = [0.0]  # largest node displacement of the last converged increment, mm
-
-    def before_increment(q: FloatArray, step_mm: float) -> None:
-        """Contact: rebuild the active set at the converged state (margin: twice the expected move)."""
-        if isinstance(asm, ContactAssembler):
-            x = to_x(q)
-            asm.contact.rebuild(x, x, margin_mm=2.0 * max(step_mm, last_move[0]))
-
-    def after_increment(q_new: FloatArray, q_old: FloatArray) -> bool:
-        """Contact: rebuild at the new state; True (repeat) when a new pair already carries energy."""
-        if not isinstance(asm, ContactAssembler):
-            return False
-        x_new, x_old = to_x(q_new), to_x(q_old)
-        move = float(np.abs(x_new - x_old).max())
-        last_move[0] = move
-        return asm.contact.rebuild(x_new, x_old, margin_mm=2.0 * move)
-
-    active_sets: dict[int, ContactSnapshot] = {}  # id(point) -> its active set
-
-    def on_point(pt: ArcLengthPoint) -> None:
-        if isinstance(asm, ContactAssembler):  # the point is recorded after the trace, with its own set
-            active_sets[id(pt)] = asm.contact.snapshot()
-        if progress is not None:
-            progress(min(1.0, max(0.0, pt.monitor_mm / stretch_mm)))
-
-    unwrapped = dihedral_angles(x_free, model.hinges.nodes)
-    increments = [_record(asm, sup, x_free, x_free, 0, 0.0, relax_its, 0.0, unwrapped, 0.0)]
-
-    def build(points: tuple[ArcLengthPoint, ...]) -> None:
-        nonlocal unwrapped
-        for pt in points[1:]:
-            if isinstance(asm, ContactAssembler):
-                asm.contact.restore(active_sets[id(pt)])
-            x = to_x(pt.q)
-            theta = dihedral_angles(x, model.hinges.nodes)
-            unwrapped = unwrapped + np.angle(np.exp(1j * (theta - np.mod(unwrapped, 2 * np.pi))))
-            w = float(x[model.top_centre, 2] - x_free[model.top_centre, 2])
-            prev = increments[-1].twist_rad
-            increments.append(
-                _record(asm, sup, x, x_free, len(increments), w, pt.iterations, pt.residual_N, unwrapped, prev)
-            )
-
-    def path(its: int, cuts: int, complete: bool) -> PathResult:
-        timing = Timing(clock.assembly, clock.solve, time.perf_counter() - t_begin)
-        return PathResult(model, sopts, tuple(increments), x_free, relax_its, cuts, its + jump_its[0], timing, complete)
-
-    try:
-        trace = trace_mgdcm(
-            system,
-            np.zeros(t.shape[1]),
-            p,
-            p,
-            stretch_mm,
-            opts,
-            jump_solver=jump_solver,
-            on_point=on_point,
-            before_increment=before_increment if opts.contact else None,
-            after_increment=after_increment if opts.contact else None,
-        )
-    except TraceError as exc:
-        build(exc.trace.points)
-        raise PathConvergenceError(
-            f"{model.design.name}: {exc}", path(exc.trace.iterations, exc.trace.cuts, False)
-        ) from None
-    build(trace.points)
-    return ArcLengthResult(path(trace.iterations, trace.cuts, True), opts, trace.jumps, trace.landed)
+    """:func:`arclength` for callers of the previous release: a path that does not complete raises
+    :class:`PathConvergenceError` with ``partial`` holding the converged increments."""
+    res = arclength(model, stretch_mm, options)
+    if progress is not None:
+        for inc in res.path.increments[1:]:
+            progress(min(1.0, max(0.0, inc.stretch_mm / stretch_mm)))
+    if not res.path.complete:
+        raise PathConvergenceError(res.path.message, res.path)
+    return res
 
 
 @dataclass(frozen=True)

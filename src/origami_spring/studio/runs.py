@@ -129,8 +129,14 @@ def _frame_path(folder: Path, index: int) -> Path:
 
 
 def _solve(spec: RunSpec, folder: Path, emit: Callable[[str, dict[str, Any]], None]) -> None:
-    """Run the solver for ``spec``; ``emit(kind, data)`` sends each event. Runs in the worker."""
-    from origami_spring.solver import PathConvergenceError, SolverOptions, build_model, simulate_stretch
+    """Run the solver for ``spec``; ``emit(kind, data)`` sends each event as it happens. Runs in the worker.
+
+    Every converged point is streamed the moment the solver reports it (``on_point``): its frame
+    (node coordinates and facet energy density) is written to the run folder and a ``point`` event
+    sent, so the page overlays the curve while the run goes on.
+    """
+    from origami_spring.solver import SolverOptions, build_model, simulate
+    from origami_spring.solver.result import PathPoint
     from origami_spring.solver.results import facet_fields
 
     design = spec.design
@@ -138,31 +144,37 @@ def _solve(spec: RunSpec, folder: Path, emit: Callable[[str, dict[str, Any]], No
     stretch = design.stretch_mm(spec.z_target, model.z0, "paper")
     options = SolverOptions(steps=spec.steps, twist=spec.twist)
     emit("started", {"z0": model.z0, "stretch_mm": stretch, "nodes": model.n_nodes, "steps": spec.steps})
-    message = None
-    try:
-        result = simulate_stretch(model, stretch, options, progress=lambda f: emit("progress", {"fraction": f}))
-    except PathConvergenceError as exc:
-        if exc.partial is None:
-            raise
-        result, message = exc.partial, str(exc)
     facet_nodes = model.facet_nodes.astype(np.int32)
-    for i, inc in enumerate(result.increments):
-        _, density = facet_fields(model, inc.x)
-        with atomic_path(_frame_path(folder, i)) as tmp, tmp.open("wb") as fh:
-            np.savez(fh, x=inc.x.astype(np.float32), energy=density.astype(np.float32), facet_nodes=facet_nodes)
+
+    def point(p: PathPoint) -> None:
+        _, density = facet_fields(model, p.x)
+        with atomic_path(_frame_path(folder, p.index)) as tmp, tmp.open("wb") as fh:
+            np.savez(fh, x=p.x.astype(np.float32), energy=density.astype(np.float32), facet_nodes=facet_nodes)
+        emit("progress", {"fraction": min(1.0, max(0.0, p.stretch_mm / stretch)) if stretch else 1.0})
         emit(
             "point",
             {
-                "index": i,
-                "z": float(design.z_from_stretch(inc.stretch_mm, model.z0, "paper")),
-                "stretch_mm": inc.stretch_mm,
-                "force_N": inc.force_N,
-                "twist_rad": inc.twist_rad,
-                "energy_mJ": inc.energy.total_mJ,
+                "index": p.index,
+                "z": float(design.z_from_stretch(p.stretch_mm, model.z0, "paper")),
+                "stretch_mm": p.stretch_mm,
+                "force_N": p.force_N,
+                "twist_rad": p.twist_rad,
+                "energy_mJ": p.energy_mJ,
                 "max_energy_density_mJ_per_mm2": float(density.max()),
             },
         )
-    emit("done", {"complete": result.complete, "points": len(result.increments), "message": message})
+
+    result = simulate(model, stretch, options, on_point=point)
+    message = None if result.complete else (result.message or result.outcome.value)
+    emit(
+        "done",
+        {
+            "complete": result.complete,
+            "outcome": result.outcome.value,
+            "points": len(result.increments),
+            "message": message,
+        },
+    )
 
 
 def _worker(spec: RunSpec, folder: str, out: Any) -> None:  # pragma: no cover - runs in the child process

@@ -1,6 +1,6 @@
 """Tables, summaries, snap-through events and deformed meshes from a traced path.
 
-Extension ratios (issue 5, section 7): ``z`` is the paper's extension ratio, Eq. 5 with the
+Extension ratios: ``z`` is the paper's extension ratio, Eq. 5 with the
 preset lambda, counted from the free state: ``z = z~0 + (L - L_free) / (lambda l_f)`` (the FEA
 reached z~ = 0.8 with 150 mm of stretch, ERRATA 6). ``z_geometric`` is the lattice's own value,
 ``z~0 + (L - L_free) / (2 k n a (k-1)/(k+1))`` (the lattice's rise per unit z~, ERRATA 6), left
@@ -44,7 +44,7 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-#: Per-increment CSV columns (issue 5 contract), then ``z_geometric``, ``energy_contact_mJ`` (penalty
+#: Per-increment CSV columns (the simulate contract), then ``z_geometric``, ``energy_contact_mJ`` (penalty
 #: contact, 0 when off) and ``hinge_pass_through`` (hinges whose panels passed through each other).
 #: ``interpenetrations`` counts intersecting fan-triangle pairs (:func:`.contact.interpenetrations`).
 CSV_COLUMNS: tuple[str, ...] = (

@@ -148,3 +148,38 @@ def test_subprocess_hostile_values_have_no_traceback() -> None:
         )
         assert proc.returncode == EXIT_BAD_INPUT and "Traceback" not in proc.stderr, proc.stderr
         assert len(proc.stderr.strip().splitlines()) == 1
+
+
+#: Public entry points that take a design, a folded spring or model parameters first.
+OBJECT_ENTRIES = {
+    "fold": lambda v: osp.fold(v, 0.3),
+    "folding_angles": lambda v: osp.folding_angles(v, 0.3),
+    "folding_angle_derivatives": lambda v: osp.folding_angle_derivatives(v, 0.3),
+    "kinematics": lambda v: osp.kinematics(v, 0.3),
+    "topology": lambda v: osp.topology(v),
+    "flat_pattern": lambda v: osp.flat_pattern(v),
+    "shape_record": lambda v: osp.shape_record(v, 0.3),
+    "curve_columns": lambda v: osp.curve_columns(v, [0.3]),
+    "build_model": lambda v: osp.build_model(v),
+    "write_mesh": lambda v: osp.write_mesh(v, "unused.obj"),
+    "force_N params": lambda v: osp.force_N("IOS-4", v, 0.5),
+    "force_N design": lambda v: osp.force_N(v, osp.params_for("IOS-4"), 0.5),
+}
+
+
+@settings(max_examples=60)
+@given(
+    value=st.sampled_from([None, 3, 2.5, object(), np.zeros(3), {"k": 2}]),
+    entry=st.sampled_from(sorted(OBJECT_ENTRIES)),
+)
+def test_public_api_refuses_wrong_objects_with_the_project_error(value, entry: str) -> None:
+    """None, numbers, arrays or dicts where a design/folded spring/parameters belong: the project's error."""
+    with pytest.raises(InvalidParameterError) as info:
+        OBJECT_ENTRIES[entry](value)
+    assert info.value.parameter in ("design", "folded", "params")
+
+
+def test_stiffness_refuses_negative_and_non_finite_values() -> None:
+    for bad in (-1.0, 0.0, float("nan"), float("inf"), "1"):
+        with pytest.raises(InvalidParameterError, match="crease_N_per_rad"):
+            osp.Stiffness(crease_N_per_rad=bad, bending_N_per_rad=1.0, membrane_N_per_mm=1.0, source="test")

@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.folded import FoldedSpring
+from origami_spring.geometry.folded import FoldedSpring, check_folded
 from origami_spring.geometry.pattern import flat_pattern
 from origami_spring.io import atomic_write_bytes, check_output_path
 
@@ -286,6 +286,7 @@ def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0, weld: str
     (embedded buffers; one mesh and colour per ribbon), ``.ply``. ``weld`` from :data:`WELDS`
     (module docstring); the winding follows the flat pattern.
     """
+    folded = check_folded(folded)
     check_weld(weld)
     p = check_output_path(path, tuple(MESH_FORMATS))
     return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index, weld))

@@ -30,6 +30,7 @@ __all__ = [
     "Design",
     "Material",
     "check_description",
+    "check_design",
     "geometric_lambda",
     "paper_lambda",
     "parse_type",
@@ -362,3 +363,10 @@ class Design:
         if np.ndim(stretch_mm) == 0:
             return z0 + float(stretch_mm) / scale
         return z0 + np.asarray(stretch_mm, dtype=np.float64) / scale
+
+
+def check_design(value: object, name: str = "design") -> Design:
+    """``value`` if it is a :class:`Design`, else :class:`InvalidParameterError` (the public boundary)."""
+    if not isinstance(value, Design):
+        raise invalid(name, value, "a Design (e.g. Design.from_type('IOS-4', r0_mm=10, cells=8))")
+    return value

@@ -15,7 +15,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from origami_spring.geometry.design import Design
+from origami_spring.errors import invalid
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.kernel import ANGLE_NAMES, Lattice, cell_angles, lattice_point
 from origami_spring.geometry.kinematics import Kinematics, check_z, kinematics
 from origami_spring.geometry.numerics import derivatives
@@ -66,6 +67,7 @@ def fold(design: Design, z: ArrayLike) -> FoldedSpring:
     FoldedSpring
         With ``vertices`` of shape (m, V, 3) in mm.
     """
+    design = check_design(design)
     zz = check_z(z)
     top = topology(design)
     lat = Lattice(design.k, design.side_mm, zz[:, None])
@@ -104,6 +106,7 @@ class FoldAngles:
 
 def folding_angles(design: Design, z: ArrayLike) -> FoldAngles:
     """Folding angles of ``design`` at z~ (float or (m,)), rad; computed from the coordinates."""
+    design = check_design(design)
     zz = check_z(z)
     vals = cell_angles(design.k, design.side_mm, zz)
     return FoldAngles(*(np.asarray(vals[n], dtype=np.float64) for n in ANGLE_NAMES))
@@ -115,6 +118,7 @@ def folding_angle_derivatives(design: Design, z: ArrayLike) -> FoldAngles:
     Accurate to round-off (the mechanics model needs 1e-8). Valid for z~ in (0, 1); at z~ = 0
     some angles have a square-root singularity (the one-sided limit is returned).
     """
+    design = check_design(design)
     zz = check_z(z)
 
     def angles(x: Any) -> tuple[Any, ...]:
@@ -123,3 +127,12 @@ def folding_angle_derivatives(design: Design, z: ArrayLike) -> FoldAngles:
 
     out = derivatives(angles, zz)
     return FoldAngles(*(o[1] for o in out))
+
+
+def check_folded(value: object, name: str = "folded") -> FoldedSpring:
+    """``value`` if it is a :class:`FoldedSpring` (or the segmented spring's equivalent), else the project's error."""
+    if not isinstance(value, FoldedSpring) and not all(
+        hasattr(value, a) for a in ("design", "topology", "vertices_coords", "z")
+    ):
+        raise invalid(name, value, "a FoldedSpring (from origami_spring.fold(design, z))")
+    return value  # type: ignore[return-value]

@@ -31,7 +31,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import DESCRIPTIONS, Description, Design, LambdaSource, check_description
+from origami_spring.geometry.design import (
+    DESCRIPTIONS,
+    Description,
+    Design,
+    LambdaSource,
+    check_description,
+    check_design,
+)
 from origami_spring.geometry.kernel import arc_angles, sin_phi_prime
 
 __all__ = [
@@ -210,6 +217,7 @@ def kinematics(design: Design, z: ArrayLike) -> Kinematics:
     Kinematics
         Arrays of shape (m,).
     """
+    design = check_design(design)
     zz = check_z(z)
     k, a, n = design.k, design.side_mm, design.cells
     alpha, beta, r_over_a = arc_angles(k, zz)

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.topology import FREE, Topology, topology
 
 __all__ = ["FlatPattern", "flat_pattern", "regular_polygon"]
@@ -124,6 +124,7 @@ def flat_pattern(design: Design, *, gap_mm: float = 5.0) -> FlatPattern:
     gap_mm : float
         Space between ribbons, mm (>= 0).
     """
+    design = check_design(design)
     if not (math.isfinite(gap_mm) and gap_mm >= 0):
         raise invalid("gap", gap_mm, "a finite number of mm >= 0")
     top = topology(design)

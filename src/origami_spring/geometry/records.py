@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import folding_angles
 from origami_spring.geometry.kinematics import check_z, kinematics
 
@@ -25,6 +25,7 @@ Columns = dict[str, NDArray[np.float64]]
 
 def geometry_columns(design: Design, z: ArrayLike) -> Columns:
     """Every geometric per-z~ quantity as named columns of shape (m,); angles rad, lengths mm."""
+    design = check_design(design)
     zz = check_z(z)
     kin = kinematics(design, zz)
     ang = folding_angles(design, zz)
@@ -57,6 +58,7 @@ def shape_record(design: Design, z: float) -> dict[str, Any]:
     ``{"paper": ..., "geometric": ...}`` (ERRATA 5-6); ``lambda_source`` says whether the paper
     value is Table S1's or, for k outside 2-4, the geometric fallback.
     """
+    design = check_design(design)
     zz = check_z(z)
     if zz.size != 1:
         raise invalid("z", zz.tolist(), "a single extension ratio z~ in [0, 1)")

@@ -30,7 +30,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 
 __all__ = ["EDGE_KINDS", "FREE", "LARGE_PITCH", "LATTICE", "PRIMARY", "SECONDARY", "Topology", "topology"]
 
@@ -111,6 +111,7 @@ class Topology:
 
 def topology(design: Design) -> Topology:
     """Build (and cache) the topology of ``design``; depends only on k, cells and rigidization."""
+    design = check_design(design)
     return _topology(design.k, design.cells, design.rigidized)
 
 

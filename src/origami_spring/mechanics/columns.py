@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.geometry.records import geometry_columns
 from origami_spring.mechanics.model import force_per_crease_length, stiffness_N_per_mm
@@ -53,5 +53,6 @@ def force_columns(design: Design, z: NDArray[np.float64]) -> dict[str, NDArray[n
 
 def curve_columns(design: Design, z: ArrayLike) -> dict[str, NDArray[np.float64]]:
     """Every per-z~ quantity of the ``curve`` CSV, (m,) each: :func:`geometry_columns` then :data:`FORCE_COLUMNS`."""
+    design = check_design(design)
     zz = check_z(z)
     return {**geometry_columns(design, zz), **force_columns(design, zz)}

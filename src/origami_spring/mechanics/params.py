@@ -106,6 +106,8 @@ def as_design(design: Design | str) -> Design:
     """A :class:`Design` from a design or a type name (r0 = 10 mm, n = 8, the paper's springs)."""
     if isinstance(design, Design):
         return design
+    if not isinstance(design, str):
+        raise invalid("design", design, "a Design or a type name such as 'IOS-4'")
     return Design.from_type(design)
 
 
@@ -212,3 +214,10 @@ def params_for(
 def paper_mass_g(design: Design | str) -> float | None:
     """Table S3 mass, g (the paper's r0 = 10 mm, n = 8 springs); None for other types."""
     return TABLE_S3_MASS_G.get(as_design(design).name)
+
+
+def check_params(value: object, name: str = "params") -> MechanicsParams:
+    """``value`` if it is :class:`MechanicsParams`, else :class:`InvalidParameterError` (public boundary)."""
+    if not isinstance(value, MechanicsParams):
+        raise invalid(name, value, "MechanicsParams (e.g. origami_spring.params_for('IOS-4'))")
+    return value

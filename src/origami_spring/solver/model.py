@@ -60,7 +60,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import fold
 from origami_spring.geometry.pattern import FlatPattern, flat_pattern
 from origami_spring.geometry.topology import PRIMARY, SECONDARY
@@ -107,6 +107,12 @@ class Stiffness:
     bending_N_per_rad: float
     membrane_N_per_mm: float
     source: str
+
+    def __post_init__(self) -> None:
+        for name in ("crease_N_per_rad", "bending_N_per_rad", "membrane_N_per_mm"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and 0 < v <= 1e12):
+                raise invalid(name, v, "a positive finite stiffness, at most 1e12")
 
     @classmethod
     def from_material(cls, design: Design, *, crease_length_scale_mm: float | None = None) -> Stiffness:
@@ -276,6 +282,7 @@ def build_model(
     z0 : float or None, free-state extension ratio; None takes Table S2's.
     stiffness : Stiffness or None, default :meth:`Stiffness.from_material`.
     """
+    design = check_design(design)
     if tie not in TIE_MODELS:
         raise invalid("tie", tie, "one of " + ", ".join(TIE_MODELS))
     z_start, z_source = free_state_z(design, z0)

@@ -32,14 +32,8 @@ def _buffers(p: int, order: int) -> Evaluation:
 
 
 @dataclass(frozen=True)
-class NodeTriangleTerm:
-    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`).
-
-    Attributes
-    ----------
-    pairs : (P, 4) int (node, a, b, c); side : (P,) float, +-1; law : ContactLaw;
-    group : "contact"; dofs : (P, 12) int (derived).
-    """
+class _PairTerm:
+    """Shared fields of the two pair terms: pairs (P, 4) int, side (P,) float +-1, the law, dofs (P, 12)."""
 
     pairs: IntArray
     side: FloatArray
@@ -51,6 +45,14 @@ class NodeTriangleTerm:
         object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
         object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
         object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
+
+
+@dataclass(frozen=True)
+class NodeTriangleTerm(_PairTerm):
+    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`).
+
+    ``pairs`` rows are (node, a, b, c); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
+    """
 
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
         e, g, h = _buffers(self.pairs.shape[0], order)
@@ -62,25 +64,11 @@ class NodeTriangleTerm:
 
 
 @dataclass(frozen=True)
-class EdgeEdgeTerm:
+class EdgeEdgeTerm(_PairTerm):
     """Edge-edge penalty pairs (:func:`.laws.edge_contact_energy`, kernel :func:`.kernels.edge_edge_kernel`).
 
-    Attributes
-    ----------
-    pairs : (P, 4) int (p0, p1, q0, q1); side : (P,) float, +-1; law : ContactLaw;
-    group : "contact"; dofs : (P, 12) int (derived).
+    ``pairs`` rows are (p0, p1, q0, q1); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
     """
-
-    pairs: IntArray
-    side: FloatArray
-    law: ContactLaw
-    group: str = "contact"
-    dofs: IntArray = field(init=False, repr=False, compare=False)
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
-        object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
-        object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
 
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
         e, g, h = _buffers(self.pairs.shape[0], order)

@@ -97,6 +97,15 @@ def test_downloads_are_attachments(http: httpx.Client, fmt: str) -> None:
     assert r.headers["content-disposition"] == f'attachment; filename="IOS-4_n2_z0.300.{fmt}"'
 
 
+def test_guide_download_is_the_folding_instructions(http: httpx.Client) -> None:
+    r = http.get("/api/downloads/guide", params={"type": "IOS-4", "cells": 1})
+    assert r.status_code == 200 and r.headers["content-type"].startswith("text/html")
+    page = r.text
+    # 2kn - k + 5 steps for IOS-4, n = 1 (the topology's order); pictures inlined, nothing fetched
+    assert page.count("Step 7 of 7") >= 1 and "Step 8 of" not in page
+    assert "data:image/png;base64," in page and "http://" not in page and "https://" not in page
+
+
 def test_unknown_download_format_is_422(http: httpx.Client) -> None:
     r = http.get("/api/downloads/exe")
     assert r.status_code == 422 and r.json()["detail"].startswith("invalid format: got 'exe'")

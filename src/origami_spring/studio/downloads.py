@@ -3,7 +3,9 @@
 ``svg``/``dxf``/``pdf``/``fold``: :func:`~origami_spring.export.patterns.write_pattern` (as
 ``origami-spring pattern``; the FOLD folded frame at the page's z~); ``glb``/``stl``:
 :func:`~origami_spring.export.mesh.write_mesh` of the spring folded to z~ (as ``origami-spring mesh``);
-``csv``: the ``origami-spring curve`` table (z~ = 0 ... 0.9, 46 rows, the CLI's default).
+``csv``: the ``origami-spring curve`` table (z~ = 0 ... 0.9, 46 rows, the CLI's default);
+``guide``: the folding instructions as one self-contained HTML page (as ``origami-spring
+instructions … -o guide.html``; at most the guide's cell limit).
 """
 
 from __future__ import annotations
@@ -45,6 +47,12 @@ def _csv(design: Design, z: float, path: Path) -> None:
     atomic_write_text(path, _columns_to_csv(curve_columns(design, CSV_Z)))
 
 
+def _guide(design: Design, z: float, path: Path) -> None:
+    from origami_spring.export.guide import write_guide
+
+    write_guide(design, path)
+
+
 @dataclass(frozen=True)
 class Download:
     """One downloadable format: file suffix, media type and writer ``(design, z, path)``."""
@@ -63,6 +71,7 @@ DOWNLOADS: dict[str, Download] = {
     "glb": Download(".glb", "model/gltf-binary", _mesh),
     "stl": Download(".stl", "model/stl", _mesh),
     "csv": Download(".csv", "text/csv", _csv),
+    "guide": Download(".html", "text/html", _guide),
 }
 
 

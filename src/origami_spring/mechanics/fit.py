@@ -106,7 +106,7 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
     desc = check_description(description)
     header = read_header(p, "data") if p.is_file() else []
     xcol = "z" if "z" in header else "length_mm"
-    cols = read_float_columns(p, ("force_N", xcol), name="data")
+    cols = read_float_columns(p, ("force_N", xcol), name="data", max_rows=MAX_FIT_POINTS)
     xs, ys = cols[xcol], cols["force_N"]
     if xs.size > MAX_FIT_POINTS:
         raise invalid("data", f"{p.name} ({xs.size} rows)", f"at most {MAX_FIT_POINTS} points (thin the curve)")

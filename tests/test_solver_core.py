@@ -59,6 +59,11 @@ def test_hinge_kernel_equals_numpy_reference_on_random_hinges(values: list[float
     x = np.asarray(values).reshape(4, 3)
     rij, rkj, rkl = x[0] - x[1], x[2] - x[1], x[2] - x[3]
     assume(np.linalg.norm(np.cross(rij, rkj)) > 0.1 and np.linalg.norm(np.cross(rkj, rkl)) > 0.1)
+    # Folded flat (theta = 0 = 2 pi) is the law's branch cut: there the side is decided by the sign of
+    # a value below round-off (a 1e-42 coordinate the compiled kernel flushes to zero), so the two
+    # formulations may legitimately land on opposite sides. Compare away from it.
+    theta = dihedral_angles(x, np.array([[0, 1, 2, 3]]))[0]
+    assume(1e-9 < theta < 2 * np.pi - 1e-9)
     _compare_hinges(x, np.array([[0, 1, 2, 3]]), np.array([theta0]), np.array([k]))
 
 

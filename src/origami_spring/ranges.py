@@ -18,6 +18,7 @@ __all__ = [
     "FRICTION_RANGE",
     "LENGTH_RANGE_MM",
     "MASS_RANGE_G",
+    "MAX_CYCLES",
     "Z0_RANGE",
     "check_number",
 ]
@@ -26,6 +27,8 @@ __all__ = [
 Z0_RANGE: tuple[float, float] = (1e-3, 0.999)
 #: Model constants k_c (N/mm), k_F and k_B (N/rad): Table S2 has 0.009 ... 4.6; 0 means "no term".
 CONSTANT_RANGE: tuple[float, float] = (0.0, 1e6)
+#: Crawl cycles: one array operation each; 10^5 cycles take ~1 s (``benchmarks/bench_limits.py``).
+MAX_CYCLES = 100_000
 #: Masses (projectile, spring), g: a microgram to a tonne.
 MASS_RANGE_G: tuple[float, float] = (1e-6, 1e6)
 #: Friction coefficient mu, dimensionless. Real surfaces stay below ~10, but ERRATA 13 shows that

@@ -23,7 +23,7 @@ from origami_spring.cli.app import (
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design, check_description
 from origami_spring.io import check_output_path, json_text
-from origami_spring.robots.crawler import MAX_CYCLES
+from origami_spring.ranges import MAX_CYCLES
 
 if TYPE_CHECKING:
     from origami_spring.mechanics import MechanicsParams

@@ -29,6 +29,7 @@ from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.io import atomic_write_text, prepare_output_folder
 from origami_spring.mechanics import preset_params
+from origami_spring.ranges import MAX_CYCLES
 from origami_spring.report import figures as figs
 from origami_spring.report.errata import errata_table
 from origami_spring.report.geometry_tables import fig2_table, fold_angle_table, radius_table, table_s1
@@ -45,7 +46,6 @@ from origami_spring.robots import (
     transformer_design,
     transformer_motion,
 )
-from origami_spring.robots.crawler import MAX_CYCLES
 from origami_spring.robots.figures import plot_crawl, plot_ejection_ranking, plot_transformer
 
 __all__ = ["STEPS", "ReproduceResult", "reproduce"]

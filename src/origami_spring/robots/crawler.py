@@ -41,7 +41,7 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import Description, check_description, check_z, kinematics
 from origami_spring.mechanics import MechanicsParams
 from origami_spring.mechanics.model import reduced_energy
-from origami_spring.ranges import LENGTH_RANGE_MM, check_number
+from origami_spring.ranges import LENGTH_RANGE_MM, MAX_CYCLES, check_number
 
 __all__ = [
     "MAX_CYCLES",
@@ -58,7 +58,6 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 #: Most crawl cycles computed (bounds the (cycles + 1,) position arrays).
-MAX_CYCLES = 100_000
 
 
 def body_length_mm(design: Design, z: ArrayLike, description: Description = "paper") -> FloatArray:

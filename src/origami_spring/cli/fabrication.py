@@ -119,7 +119,7 @@ def mesh(
 
 @app.command()
 def pattern(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
+    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
     r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
     side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
@@ -134,9 +134,14 @@ def pattern(
     frames: str | None = typer.Option(
         None, "--frames", help="FOLD: one folded frame per z~: Z1,Z2,... or START:STOP:COUNT (the stretch)."
     ),
+    segments: str | None = typer.Option(
+        None, "--segments", help=SEGMENTS_HELP + " A chirality flip writes one file per part (NAME-partN)."
+    ),
+    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
 ) -> None:
     """True-scale crease pattern of every ribbon (SVG, DXF, PDF on A4/Letter, FOLD 1.2)."""
-    design = design_from_options(type_name, r0, side, cells)
+    spring = spring_from_options(type_name, r0, side, cells, segments, spec)
+    design = spring.design(0)
     zz = None if z is None else parse_z(z)
     frame_z = None if frames is None else _frames(frames)
     if frame_z is not None and output.suffix.lower() != ".fold":
@@ -153,8 +158,16 @@ def pattern(
             raise invalid("--tab-depth", depth, f"a number of mm in (0, {design.side_mm / 2:.4g}) (below a/2)")
     if ribbon is not None and not 0 <= ribbon < design.ribbons:
         raise invalid("--ribbon", ribbon, f"an integer in [0, {design.ribbons - 1}]")
-    write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z)
-    typer.echo(f"wrote {output}", err=True)
+    if type_name is not None:
+        write_pattern(design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z)
+        typer.echo(f"wrote {output}", err=True)
+        return
+    from origami_spring.export.segment_patterns import write_segments_pattern
+
+    for path in write_segments_pattern(
+        spring, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z
+    ):
+        typer.echo(f"wrote {path}", err=True)
 
 
 @app.command()

@@ -30,7 +30,8 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any
+from dataclasses import dataclass
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -42,10 +43,18 @@ from origami_spring.geometry.folded import fold as fold_spring
 from origami_spring.geometry.folded import folding_angles
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.geometry.pattern import FlatPattern, flat_pattern
-from origami_spring.geometry.topology import EDGE_KINDS, PRIMARY, SECONDARY
+from origami_spring.geometry.topology import EDGE_KINDS, PRIMARY, SECONDARY, Topology
 from origami_spring.io import atomic_write_text, check_output_path
 
-__all__ = ["FOLD_SPEC", "MAX_FOLD_FRAMES", "fold_document", "free_state_z", "write_fold"]
+__all__ = [
+    "FOLD_SPEC",
+    "MAX_FOLD_FRAMES",
+    "FoldedFrames",
+    "edge_fold_angles_deg",
+    "fold_document",
+    "free_state_z",
+    "write_fold",
+]
 
 #: FOLD specification version written.
 FOLD_SPEC = 1.2
@@ -107,13 +116,36 @@ def _frame(
 
 def _edge_fold_angles_deg(pattern: FlatPattern, z: float) -> FloatArray:
     """(E,) float, degrees, FOLD sign: every topology edge's fold angle at z~."""
-    top = pattern.topology
-    ang = folding_angles(pattern.design, z)
+    return edge_fold_angles_deg(pattern.topology, pattern.design, z)
+
+
+def edge_fold_angles_deg(top: Topology, design: Design, z: float) -> FloatArray:
+    """(E,) float, degrees, FOLD sign: every edge of ``top`` folded as ``design`` at z~ (ERRATA 8)."""
+    ang = folding_angles(design, z)
     primary = 180.0 - math.degrees(float(ang.omega1_dihedral[0]))
     secondary = math.degrees(float(ang.omega2_dihedral[0]))
     mag = np.where(top.edges_kind == PRIMARY, primary, np.where(top.edges_kind == SECONDARY, secondary, 0.0))
     sign = np.where(top.edges_assignment == "V", 1.0, np.where(top.edges_assignment == "M", -1.0, 0.0))
     return np.asarray(mag * sign, dtype=np.float64)
+
+
+class FoldedFrames(Protocol):
+    """The folded states of a sheet: 3D vertex positions (V, 3) mm and edge fold angles (E,) degrees."""
+
+    def vertices_coords(self, z: float) -> FloatArray: ...
+
+    def edge_angles_deg(self, z: float) -> FloatArray: ...
+
+
+@dataclass(frozen=True)
+class _UniformFrames:
+    pattern: FlatPattern
+
+    def vertices_coords(self, z: float) -> FloatArray:
+        return fold_spring(self.pattern.design, z).vertices_coords[0]
+
+    def edge_angles_deg(self, z: float) -> FloatArray:
+        return _edge_fold_angles_deg(self.pattern, z)
 
 
 def free_state_z(design: Design) -> float:
@@ -163,6 +195,9 @@ def fold_document(
     ribbon: int | None = None,
     glue_tab_mm: float | None = None,
     gap_mm: float = 5.0,
+    pattern: FlatPattern | None = None,
+    folded: FoldedFrames | None = None,
+    description: str | None = None,
 ) -> dict[str, Any]:
     """The FOLD 1.2 document (a JSON-ready dict) of ``design``; see the module docstring.
 
@@ -180,10 +215,20 @@ def fold_document(
         Glue-tab depth, mm (0 < depth < a/2), or ``None``.
     gap_mm : float
         Space between ribbons in the sheet, mm.
+    pattern, folded : the sheet and its folded states when they are not ``design``'s own (one part
+        of a segmented spring); both or neither. ``z`` is then required.
+    description : text stored as the top level's ``frame_description`` (e.g. how parts are joined).
     """
+    if (pattern is None) != (folded is None):
+        raise invalid("pattern/folded", "one of them", "both or neither")
+    if folded is not None and z is None:
+        raise invalid("z", None, "a z~ in [0, 1) for a segmented spring (no single free state)")
     zz = free_state_z(design) if z is None else float(check_z(z, "z")[0])
     frame_z = [zz] if frames is None else _check_frames(frames)
-    pattern = flat_pattern(design, gap_mm=gap_mm)
+    if pattern is None:
+        pattern = flat_pattern(design, gap_mm=gap_mm)
+    if folded is None:
+        folded = _UniformFrames(pattern)
     top = pattern.topology
     ribbons = check_ribbons(pattern, ribbon)
     tabs = None if glue_tab_mm is None else glue_tabs(pattern, glue_tab_mm)
@@ -209,7 +254,7 @@ def fold_document(
     eids = np.flatnonzero(np.isin(top.edges_ribbon, ribbons))
     edges = remap[pattern.edges_vertices[eids]]
     assignment = [str(s) for s in top.edges_assignment[eids]]
-    angles = _edge_fold_angles_deg(pattern, zz)[eids]
+    angles = folded.edge_angles_deg(zz)[eids]
     kinds = [EDGE_KINDS[int(c)] for c in top.edges_kind[eids]]
     e_ribbon = top.edges_ribbon[eids]
     topo_id = eids.copy()
@@ -285,9 +330,9 @@ def fold_document(
         frame_list.append(frame)
     sheet_vertices = v_folded[v_folded >= 0]
     for zf in frame_z:
-        xyz_f = fold_spring(design, zf).vertices_coords[0]
+        xyz_f = folded.vertices_coords(zf)
         coords = xyz_f[sheet_vertices]
-        ang_f = _edge_fold_angles_deg(pattern, zf)[eids]
+        ang_f = folded.edge_angles_deg(zf)[eids]
         ang_f[tab_folds] = -180.0
         if tabs is not None and tabs.ribbon.size:
             coords = np.vstack([coords, _tab_coords_3d(pattern, tabs, xyz_f).reshape(-1, 3)])
@@ -310,6 +355,7 @@ def fold_document(
         "file_title": name,
         "file_classes": ["singleModel"],
         **top_frame,
+        **({} if description is None else {"frame_description": description}),
         "ospring:design": {
             "type": design.name,
             "k": design.k,

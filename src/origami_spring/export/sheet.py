@@ -209,7 +209,13 @@ def _outline_with_tab(pattern: FlatPattern, ribbon: int, tabs: GlueTabs | None) 
     return np.concatenate([pts[: at + 1], tabs.corners_mm[n, 1:3], pts[at + 1 :]])
 
 
-def pattern_sheet(pattern: FlatPattern, *, ribbon: int | None = None, glue_tab_mm: float | None = None) -> PatternSheet:
+def pattern_sheet(
+    pattern: FlatPattern,
+    *,
+    ribbon: int | None = None,
+    glue_tab_mm: float | None = None,
+    caption: tuple[str, ...] = (),
+) -> PatternSheet:
     """Build the drawing of ``pattern`` (all ribbons, or only ``ribbon``), optionally with glue tabs.
 
     Parameters
@@ -220,6 +226,8 @@ def pattern_sheet(pattern: FlatPattern, *, ribbon: int | None = None, glue_tab_m
         Draw only this ribbon (0-based).
     glue_tab_mm : float or None
         Depth of the glue tabs, mm (0 < depth < a/2); ``None`` for no tabs.
+    caption : tuple of str
+        Extra lines printed under the legend (e.g. which segments a part holds and how parts are joined).
     """
     ribbons = check_ribbons(pattern, ribbon)
     design, top = pattern.design, pattern.topology
@@ -281,12 +289,14 @@ def pattern_sheet(pattern: FlatPattern, *, ribbon: int | None = None, glue_tab_m
         labels.append(Label(x + 9.5, y_bar - 0.9, names[code], 2.5))
         x += 9.5 + 1.45 * len(names[code]) + 4.0
     labels.append(Label(float(xmin), y_bar - 6.0, "mountain/valley as seen from the printed side", 2.5))
+    for n, line in enumerate(caption):
+        labels.append(Label(float(xmin), y_bar - 10.0 - 4.0 * n, line, 2.5))
 
     text_right = max(lab.x_mm + 0.62 * lab.height_mm * len(lab.text) for lab in labels)
     bounds = np.array(
         [
             float(xmin) - 2.0,
-            y_bar - 8.0,
+            y_bar - 8.0 - 4.0 * len(caption),
             max(xmax, x, text_right) + 2.0,
             max(float(content[:, 1].max()), max(lab.y_mm + lab.height_mm for lab in labels)) + 2.0,
         ]

@@ -70,10 +70,13 @@ class FlatPattern:
     gap_mm: float
 
     def faces_ccw(self) -> IntArray:
-        """(F, 2k) int: faces with every polygon counter-clockwise in the sheet."""
+        """(F, 2k) int: faces with every polygon counter-clockwise in the sheet (by signed area, so a
+        mirrored sheet is handled too)."""
         out = self.faces_vertices.copy()
-        odd = self.topology.faces_index % 2 == 1
-        out[odd] = out[odd, ::-1]
+        p = self.vertices_coords[out]
+        area2 = np.sum(p[..., 0] * np.roll(p[..., 1], -1, axis=1) - np.roll(p[..., 0], -1, axis=1) * p[..., 1], axis=1)
+        cw = area2 < 0
+        out[cw] = out[cw, ::-1]
         return out
 
     def ribbon_vertices(self, ribbon: int) -> IntArray:
@@ -115,7 +118,7 @@ class FlatPattern:
             raise invalid("ribbon", ribbon, f"an integer in [0, {self.design.ribbons - 1}]")
 
 
-def flat_pattern(design: Design, *, gap_mm: float = 5.0) -> FlatPattern:
+def flat_pattern(design: Design, *, gap_mm: float = 5.0, top: Topology | None = None) -> FlatPattern:
     """Lay out the crease pattern of every ribbon of ``design``.
 
     Parameters
@@ -123,10 +126,17 @@ def flat_pattern(design: Design, *, gap_mm: float = 5.0) -> FlatPattern:
     design : Design
     gap_mm : float
         Space between ribbons, mm (>= 0).
+    top : Topology or None
+        The combinatorics to lay out (default ``topology(design)``); a run of a segmented spring
+        passes its own (:func:`~origami_spring.geometry.segmented.run_topology`: the same facets,
+        secondary creases only in RIOS segments), with ``design``'s k and total cells.
     """
     if not (math.isfinite(gap_mm) and gap_mm >= 0):
         raise invalid("gap", gap_mm, "a finite number of mm >= 0")
-    top = topology(design)
+    if top is None:
+        top = topology(design)
+    elif top.k != design.k or top.cells != design.cells:
+        raise invalid("top", f"k={top.k} n={top.cells}", f"the topology of k={design.k}, n={design.cells}")
     k = design.k
     base = regular_polygon(k, design.side_mm)
     h = design.apothem_mm

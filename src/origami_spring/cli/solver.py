@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING
 
 import typer
 
-from origami_spring.cli.app import R0, Cells, Side, TypeName, app, design_from_options, parse_z
+from origami_spring.cli.app import TYPE_HELP, R0, Cells, Side, app, design_from_options, parse_z
+from origami_spring.cli.segments import SEGMENTS_HELP, SPEC_HELP, require_type, spring_from_options
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Material
 from origami_spring.io import check_output_path
@@ -35,7 +36,7 @@ def _write_outputs(result: PathResult, output: Path, summary_path: Path | None, 
 
 @app.command()
 def simulate(
-    type_name: TypeName,
+    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
     output: Path = typer.Option(..., "-o", "--output", help="Per-increment CSV."),
     r0: R0 = None,
     side: Side = None,
@@ -102,6 +103,10 @@ def simulate(
         help="Coulomb friction coefficient mu between facets in contact (regularised; needs --contact or "
         "--tie ends); default 0.",
     ),
+    segments: str | None = typer.Option(
+        None, "--segments", help=SEGMENTS_HELP + " One chirality only (a glued flip is not modelled)."
+    ),
+    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
     back: bool = typer.Option(
         False,
         "--back",
@@ -123,7 +128,20 @@ def simulate(
     from origami_spring.solver.results import MESH_SUFFIXES, snap_throughs
     from origami_spring.solver.supports import TWIST_MODES
 
-    design = design_from_options(type_name, r0, side, cells)
+    spring = None
+    if segments is not None or spec is not None:
+        from origami_spring.solver.segments_model import carrier_design
+
+        spring = spring_from_options(type_name, r0, side, cells, segments, spec)
+        if len(spring.runs()) > 1:
+            raise invalid(
+                "--segments", spring.spec, "segments of one chirality (simulate does not model a glued chirality flip)"
+            )
+        if calibrate:
+            raise invalid("--calibrate", "with --segments", "--calibrate for a uniform TYPE only")
+        design = carrier_design(spring)
+    else:
+        design = design_from_options(require_type(type_name), r0, side, cells)
     if control not in CONTROL_MODES:
         raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))
     if twist not in TWIST_MODES:
@@ -161,7 +179,12 @@ def simulate(
         cal = calibrate_crease_stiffness(design, tie=tie)
         stiff = cal.stiffness
         typer.echo(f"calibrated crease stiffness {stiff.crease_N_per_rad:.4g} N/rad (RMS {cal.rms_N:.3g} N)", err=True)
-    model = build_model(design, tie=tie, z0=z0, stiffness=stiff)
+    if spring is None or spring.is_uniform:
+        model = build_model(design, tie=tie, z0=z0, stiffness=stiff)
+    else:
+        from origami_spring.solver.segments_model import build_segments_model
+
+        model = build_segments_model(spring, tie=tie, z0=z0, stiffness=stiff, design=design)
     if stretch_mm is None:
         target = parse_z(to, "--to") if to is not None else 0.8
         lam, _ = design.lambda_for_paper_description
@@ -247,3 +270,12 @@ def simulate(
         f"{result.timing.total_s:.2f} s ({result.ms_per_iteration:.3f} ms per Newton iteration)",
         err=True,
     )
+    if spring is not None and not spring.is_uniform:
+        from origami_spring.solver.segments_model import series_at_extension
+
+        tw, fs = series_at_extension(spring, abs(last.stretch_mm)) if last.stretch_mm >= 0 else (math.nan, math.nan)
+        typer.echo(
+            f"series model ({spring.spec}) at the same end extension {last.stretch_mm:.4g} mm (geometric, "
+            f"Table S2 presets): twist {tw:.4g} rad, force {fs:.4g} N",
+            err=True,
+        )

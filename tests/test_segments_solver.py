@@ -54,7 +54,7 @@ def uniform_tolerance() -> float:
 
 def test_mixed_spring_converges_mirrors_and_follows_the_series_twist(uniform_tolerance: float) -> None:
     err, twist, force = _twist_error("RIOS-4:1,IOS-4:1")
-    err_left, twist_left, force_left = _twist_error("RIOS-4:1:left,IOS-4:1:left")
+    _, twist_left, force_left = _twist_error("RIOS-4:1:left,IOS-4:1:left")
     assert twist > 0 and twist_left == pytest.approx(-twist, rel=1e-9) and force_left == pytest.approx(force, rel=1e-9)
     # measured: uniform 0.20-0.23, mixed 0.27-0.34 (docs/segments.md): the mixed model misses the
     # series twist by more than the uniform solver misses the uniform model, so the bound is 1.6x it

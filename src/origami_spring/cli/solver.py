@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
-from origami_spring.cli.app import TYPE_HELP, R0, Cells, Side, app, design_from_options, parse_z
+from origami_spring.cli.app import R0, TYPE_HELP, Cells, Side, app, design_from_options, parse_z
 from origami_spring.cli.segments import SEGMENTS_HELP, SPEC_HELP, require_type, spring_from_options
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Material

@@ -14,7 +14,7 @@ import typer
 
 from origami_spring.cli.app import app
 from origami_spring.errors import invalid
-from origami_spring.io import atomic_write_text
+from origami_spring.io import atomic_write_text, json_text
 
 #: Largest --workers of the embedded LocalCluster.
 MAX_WORKERS = 256
@@ -70,12 +70,11 @@ def sweep(
             except OSError as exc:
                 raise invalid("--scheduler", scheduler, f"a reachable Dask scheduler ({exc})") from None
         elif workers != 0:
-            from dask.distributed import Client, LocalCluster
+            from dask.distributed import Client
 
-            n = workers or os.cpu_count() or 1
-            cluster = LocalCluster(
-                n_workers=n, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40
-            )
+            from origami_spring.sweep.cluster import local_cluster
+
+            cluster = local_cluster(workers or os.cpu_count() or 1)
             client = Client(cluster)
         df = _run_with_progress(run_sweep, spec, output, client)
     finally:
@@ -161,7 +160,9 @@ def design(
     cells_max: int = typer.Option(40, "--cells-max", help="Most unit cells searched."),
     r0_min: float = typer.Option(2.0, "--r0-min", help="Smallest circumradius r0, mm."),
     r0_max: float = typer.Option(100.0, "--r0-max", help="Largest circumradius r0, mm."),
-    segments_max: int = typer.Option(1, "--segments-max", help="Segments of a programmable spring (only 1 today)."),
+    segments_max: int = typer.Option(
+        1, "--segments-max", help="Most segments of a programmable spring searched (1 ... 4; series model, tension)."
+    ),
     description: str = typer.Option("paper", "--description", help="Twist/length description: paper or geometric."),
     top: int = typer.Option(5, "--top", help="Designs listed as candidates."),
     verify: bool = typer.Option(False, "--verify", help="Re-run the best designs through the solver."),
@@ -171,7 +172,7 @@ def design(
     from origami_spring.sweep.inverse import DesignRequest, inverse_design
     from origami_spring.sweep.inverse import verify as run_verify
 
-    if not math.isfinite(twist):
+    if not (math.isfinite(twist) and twist > 0):  # checked here: the library sees radians
         raise invalid("--twist", twist, "a positive finite number of degrees")
     req = DesignRequest(
         twist_rad=math.radians(twist),
@@ -193,7 +194,7 @@ def design(
     if verify and res.best is not None:
         out["verify"] = run_verify([res.best, *[p for p in res.pareto if p is not res.best]])
     if as_json:
-        typer.echo(json.dumps(out, indent=2, allow_nan=False))
+        typer.echo(json_text(out))
         return
     if not res.feasible:
         typer.echo(f"infeasible: {res.reason}")

@@ -79,7 +79,7 @@ def _mirror(pattern: FlatPattern) -> FlatPattern:
     """Reflect every ribbon of ``pattern`` about its own long (horizontal) axis."""
     b = pattern.ribbon_bounds_mm
     xy = pattern.vertices_coords.copy()
-    mid = (b[pattern.vertices_ribbon, 1] + b[pattern.vertices_ribbon, 3])
+    mid = b[pattern.vertices_ribbon, 1] + b[pattern.vertices_ribbon, 3]
     xy[:, 1] = mid - xy[:, 1]
     return replace(pattern, vertices_coords=xy)
 
@@ -92,7 +92,9 @@ def _local_ids(global_ids: IntArray, tops: list[Topology]) -> tuple[IntArray, In
     large_off = lat_off[-1] + np.r_[0, np.cumsum(n_large)]
     g = np.asarray(global_ids)
     is_lat = g < lat_off[-1]
-    run = np.where(is_lat, np.searchsorted(lat_off, g, side="right") - 1, np.searchsorted(large_off, g, side="right") - 1)
+    run = np.where(
+        is_lat, np.searchsorted(lat_off, g, side="right") - 1, np.searchsorted(large_off, g, side="right") - 1
+    )
     local = np.where(is_lat, g - lat_off[run], n_lat[run] + g - large_off[run])
     return run.astype(np.int64), local.astype(np.int64)
 
@@ -252,26 +254,27 @@ def write_segments_pattern(
     z: float | None = None,
     ribbon: int | None = None,
     frames: tuple[float, ...] | None = None,
+    inputs: tuple[str | Path | None, ...] = (),
 ) -> list[Path]:
     """Write the crease pattern of every part of ``spring``; the suffix picks the format.
 
     One part (one chirality): one file at ``path``. Several: one file per part
     (:func:`part_paths`), each with the joining instructions. ``z`` / ``frames`` are the FOLD
     folded states (every segment at one z~); None = the free state z~0 of Table S2 for a uniform
-    spring, and the first segment's z~0 otherwise.
+    spring, and the first segment's z~0 otherwise. ``inputs``: files no output may replace (a spec file).
     """
     from origami_spring.export.dxf import sheet_to_dxf
     from origami_spring.export.fold import free_state_z
     from origami_spring.export.patterns import write_pattern
     from origami_spring.export.svg import sheet_to_svg
 
-    p = check_output_path(path, _SUFFIXES)
+    p = check_output_path(path, _SUFFIXES, inputs=inputs)
     suffix = p.suffix.lower()
     if spring.is_uniform:
         return [write_pattern(spring.design(0), p, paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon,
                               frames=frames)]  # fmt: skip
     parts = pattern_parts(spring)
-    paths = [check_output_path(q, _SUFFIXES) for q in part_paths(p, len(parts))]
+    paths = [check_output_path(q, _SUFFIXES, inputs=inputs) for q in part_paths(p, len(parts))]
     if ribbon is not None and not 0 <= ribbon < spring.k:
         raise invalid("ribbon", ribbon, f"an integer in [0, {spring.k - 1}]")
     out: list[Path] = []

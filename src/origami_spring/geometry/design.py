@@ -30,6 +30,7 @@ __all__ = [
     "Design",
     "Material",
     "check_description",
+    "check_design",
     "geometric_lambda",
     "paper_lambda",
     "parse_type",
@@ -239,6 +240,13 @@ class Design:
         if side_mm is None:
             r0 = _number("r0", 10.0 if r0_mm is None else r0_mm, SIZE_RANGE_MM, "mm")
             side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))
+            lo, hi = (b / (2.0 * math.sin(math.pi / (2 * k))) for b in SIZE_RANGE_MM)
+            if not SIZE_RANGE_MM[0] <= side_mm <= SIZE_RANGE_MM[1]:  # name what the user typed, not the side
+                raise invalid(
+                    "r0",
+                    r0_mm,
+                    f"a number of mm in [{max(lo, SIZE_RANGE_MM[0]):g}, {min(hi, SIZE_RANGE_MM[1]):g}] for {name}",
+                )
         return cls(k=k, side_mm=float(side_mm), cells=cells, rigidized=rigidized, material=material)
 
     def with_cells(self, cells: int) -> Design:
@@ -355,3 +363,10 @@ class Design:
         if np.ndim(stretch_mm) == 0:
             return z0 + float(stretch_mm) / scale
         return z0 + np.asarray(stretch_mm, dtype=np.float64) / scale
+
+
+def check_design(value: object, name: str = "design") -> Design:
+    """``value`` if it is a :class:`Design`, else :class:`InvalidParameterError` (the public boundary)."""
+    if not isinstance(value, Design):
+        raise invalid(name, value, "a Design (e.g. Design.from_type('IOS-4', r0_mm=10, cells=8))")
+    return value

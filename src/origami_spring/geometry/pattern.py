@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.topology import FREE, Topology, topology
 
 __all__ = ["FlatPattern", "flat_pattern", "regular_polygon"]
@@ -131,6 +131,7 @@ def flat_pattern(design: Design, *, gap_mm: float = 5.0, top: Topology | None = 
         passes its own (:func:`~origami_spring.geometry.segmented.run_topology`: the same facets,
         secondary creases only in RIOS segments), with ``design``'s k and total cells.
     """
+    design = check_design(design)
     if not (math.isfinite(gap_mm) and gap_mm >= 0):
         raise invalid("gap", gap_mm, "a finite number of mm >= 0")
     if top is None:

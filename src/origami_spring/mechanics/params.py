@@ -21,6 +21,7 @@ import numpy as np
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.mechanics.geometry import AngleModel, check_angle_model, coefficients
+from origami_spring.ranges import CONSTANT_RANGE, Z0_RANGE, check_number
 
 __all__ = [
     "TABLE_S2",
@@ -105,6 +106,8 @@ def as_design(design: Design | str) -> Design:
     """A :class:`Design` from a design or a type name (r0 = 10 mm, n = 8, the paper's springs)."""
     if isinstance(design, Design):
         return design
+    if not isinstance(design, str):
+        raise invalid("design", design, "a Design or a type name such as 'IOS-4'")
     return Design.from_type(design)
 
 
@@ -119,15 +122,14 @@ def xi_from_z0(design: Design | str, z0: float, angles: str = "paper") -> tuple[
 
 
 def _check_z0(z0: float) -> None:
-    if isinstance(z0, bool) or not isinstance(z0, (int, float)) or not (math.isfinite(z0) and 0.0 < z0 < 1.0):
-        raise invalid("z0", z0, "a free extension ratio z~0 in (0, 1)")
+    check_number("z0", z0, Z0_RANGE, "a free extension ratio z~0")
 
 
 def _check_constant(name: str, value: float | None) -> None:
-    if value is None:
-        return
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value) and value >= 0):
-        raise invalid(name, value, "a finite number >= 0")
+    if value is not None:
+        v = check_number(name, value, CONSTANT_RANGE, "a model constant (N/mm or N/rad)")
+        if 0.0 < v < 1e-12:  # a denormal-sized constant underflows in the energy: 0 or a real value
+            raise invalid(name, value, f"0 or a model constant in [1e-12, {CONSTANT_RANGE[1]:g}] (N/mm or N/rad)")
 
 
 def preset_params(design: Design | str, angles: str = "paper") -> MechanicsParams:
@@ -212,3 +214,10 @@ def params_for(
 def paper_mass_g(design: Design | str) -> float | None:
     """Table S3 mass, g (the paper's r0 = 10 mm, n = 8 springs); None for other types."""
     return TABLE_S3_MASS_G.get(as_design(design).name)
+
+
+def check_params(value: object, name: str = "params") -> MechanicsParams:
+    """``value`` if it is :class:`MechanicsParams`, else :class:`InvalidParameterError` (public boundary)."""
+    if not isinstance(value, MechanicsParams):
+        raise invalid(name, value, "MechanicsParams (e.g. origami_spring.params_for('IOS-4'))")
+    return value

@@ -39,7 +39,9 @@ from numpy.typing import ArrayLike, NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import Description, check_description, check_z, kinematics
-from origami_spring.mechanics import MechanicsParams, energy_mJ
+from origami_spring.mechanics import MechanicsParams
+from origami_spring.mechanics.model import reduced_energy
+from origami_spring.ranges import LENGTH_RANGE_MM, check_number
 
 __all__ = [
     "MAX_CYCLES",
@@ -223,7 +225,9 @@ def crawl(
     head, tail, centre = ph_head[::2], ph_tail[::2], ph_centre[::2]
     energy: FloatArray | None = None
     if params is not None:
-        energy = np.array([energy_mJ(design, params, float(f), float(target_z), desc) for f in free[:-1]])
+        # work f_i -> target = 2 a n n_pr [E~(target) - E~(f_i)]: one array operation over the cycles
+        e = reduced_energy(design, params, np.append(free[:-1], float(target_z)), desc)
+        energy = np.asarray((e[-1] - e[:-1]) * design.primary_crease_length_mm, dtype=np.float64)
     return CrawlResult(
         design=design,
         description=desc,
@@ -293,8 +297,7 @@ def cliff_crossing(
     description: Description = "paper",
 ) -> CliffCrossing:
     """Bounds on the largest gap bridged step by step, given the body length reached at ``target_z``."""
-    if not (math.isfinite(support_mm) and support_mm >= 0):
-        raise invalid("support", support_mm, "a finite number of mm >= 0")
+    check_number("support", support_mm, (0.0, LENGTH_RANGE_MM[1]), "a length in mm")
     free_extensions(z_free, target_z, 1, 1.0)  # validates z_free < target_z
     l0 = float(body_length_mm(design, z_free, description)[0])
     lt = float(body_length_mm(design, target_z, description)[0])

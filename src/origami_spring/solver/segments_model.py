@@ -100,9 +100,7 @@ def build_segments_model(
     hinges = replace(model.hinges, stiffness_per_length=kappa, rest_angle=dihedral_angles(x0, model.hinges.nodes))
     b = model.bars.nodes
     lattice = np.linalg.norm(x0[b[:, 1]] - x0[b[:, 0]], axis=1)
-    return replace(
-        model, hinge_kind=kind, hinges=hinges, x0=x0, lattice_length_mm=lattice, z0=z_mean, z0_source=source
-    )
+    return replace(model, hinge_kind=kind, hinges=hinges, x0=x0, lattice_length_mm=lattice, z0=z_mean, z0_source=source)
 
 
 #: Force grid of :func:`series_at_extension`, N (0 and 4000 log-spaced values from 1e-5 to 1e3).

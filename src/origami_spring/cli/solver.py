@@ -187,8 +187,7 @@ def simulate(
         model = build_segments_model(spring, tie=tie, z0=z0, stiffness=stiff, design=design)
     if stretch_mm is None:
         target = parse_z(to, "--to") if to is not None else 0.8
-        lam, _ = design.lambda_for_paper_description
-        displacement = (target - model.z0) * lam * design.l_f_mm
+        displacement = design.stretch_mm(target, model.z0, "paper")
         if displacement == 0.0:
             raise invalid("--to", to, f"a z~ different from the free state z~0 = {model.z0:g}")
     else:

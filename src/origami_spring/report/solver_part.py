@@ -227,10 +227,9 @@ def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) ->
             name = f"{prefix}IOS-{2 * k}"
             d = Design.from_type(name)
             z0 = preset_params(d).z0
-            lam, _ = d.lambda_for_paper_description
-            stretch = np.linspace(0.0, (0.85 - z0) * lam * d.l_f_mm, 120)
-            dp = _delta_twist_paper(d, z0 + stretch / (lam * d.l_f_mm), z0)
-            dg = _delta_twist_geometric(d, z0 + stretch / (d.lambda_geometric * d.l_f_mm), z0)
+            stretch = np.linspace(0.0, d.stretch_mm(0.85, z0, "paper"), 120)
+            dp = _delta_twist_paper(d, d.z_from_stretch(stretch, z0, "paper"), z0)
+            dg = _delta_twist_geometric(d, d.z_from_stretch(stretch, z0, "geometric"), z0)
             ax.plot(stretch, dp, "-", color=f"C{j}", label=f"{name} paper (Eq. 4, Table S1 λ)")
             ax.plot(stretch, dg, "--", color=f"C{j}", label=f"{name} geometric (lattice)")
             if name in by:

@@ -73,14 +73,13 @@ def calibrate_crease_stiffness(
     model = build_model(design, tie=tie)
     if not (model.z0 < z_max < 1.0):
         raise invalid("z_max", z_max, f"a number in ({model.z0:g}, 1)")
-    lam, _ = design.lambda_for_paper_description
     z_fit = np.linspace(model.z0, z_max, 12)[1:]
     f_ref = np.asarray(ref(z_fit), dtype=float)
 
     def simulate(kappa: float) -> FloatArray:
         st = model.stiffness.with_crease(kappa, "calibration run")
         m = build_model(design, tie=tie, stiffness=st)
-        c = path_table(stretch(m, (z_max - m.z0) * lam * design.l_f_mm, SolverOptions(steps=steps)))
+        c = path_table(stretch(m, design.stretch_mm(z_max, m.z0, "paper"), SolverOptions(steps=steps)))
         return np.asarray(np.interp(z_fit, c["z"], c["force_N"]), dtype=float)
 
     kappas = [model.stiffness.crease_N_per_rad]

@@ -6,7 +6,7 @@ for each term, a slot map (P, d, d) -> CSR data index (-1 where a held dof is in
 once (:meth:`Assembler.build`); each evaluation then runs the terms' kernels and one compiled
 scatter per term (:func:`.kernels.scatter_tangent`). Terms whose dof arrays are unchanged (a
 rest-length ramp) keep their slot map (:meth:`Assembler.with_terms`); a contact active set that
-changes builds a new assembler (a value, no cache).
+changes merges its pairs into the kept structural pattern (a value, no cache).
 """
 
 from __future__ import annotations
@@ -70,6 +70,37 @@ class System:
 
 
 @dataclass(frozen=True)
+class _Base:
+    """The CSR pattern of the diagonal plus the terms with dof arrays ``dofs`` (kept by identity).
+
+    Attributes
+    ----------
+    dofs : tuple of (P, d) int, the terms' dof arrays.
+    keys : (nnz,) int, sorted keys row * n + col of the pattern's entries.
+    indptr, indices, diagonal : the pattern as in :class:`Assembler`.
+    slots : tuple of (P, d, d) int per dof array, CSR data index (-1 held).
+    """
+
+    dofs: tuple[IntArray, ...]
+    keys: IntArray
+    indptr: IntArray
+    indices: IntArray
+    diagonal: IntArray
+    slots: tuple[IntArray, ...]
+
+    @classmethod
+    def of(cls, dofs: tuple[IntArray, ...], supports: Supports) -> _Base:
+        n = supports.n_free
+        keys = [np.arange(n, dtype=np.int64) * (n + 1)]  # the diagonal is always in the pattern
+        term_keys = [_term_keys(d, supports.column, n) for d in dofs]
+        keys.extend(k.ravel() for k in term_keys)
+        allk = np.concatenate(keys)
+        uniq = np.unique(allk[allk >= 0])
+        indptr, indices, diagonal = _pattern(uniq, n)
+        return cls(dofs, uniq, indptr, indices, diagonal, tuple(_slots(k, uniq) for k in term_keys))
+
+
+@dataclass(frozen=True)
 class Assembler:
     """Sums ``terms`` under ``supports`` (module docstring).
 
@@ -80,6 +111,7 @@ class Assembler:
     indptr, indices : (n + 1,), (nnz,) int, CSR pattern of the reduced tangent (sorted columns).
     slots : tuple of (P, d, d) int per term, CSR data index of each element-Hessian entry (-1 held).
     diagonal : (n,) int, CSR data index of each diagonal entry.
+    base : the structural pattern :meth:`with_terms` merges new terms into (None: evaluation only).
     """
 
     terms: tuple[EnergyTerm, ...]
@@ -88,20 +120,12 @@ class Assembler:
     indices: IntArray
     slots: tuple[IntArray, ...]
     diagonal: IntArray
+    base: _Base | None = None
 
     @classmethod
     def build(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
-        n = supports.n_free
-        keys = [np.arange(n, dtype=np.int64) * (n + 1)]  # the diagonal is always in the pattern
-        for term in terms:
-            keys.append(_term_keys(term.dofs, supports.column, n).ravel())
-        allk = np.concatenate(keys)
-        uniq = np.unique(allk[allk >= 0])
-        rows, cols = uniq // n, uniq % n
-        indptr = np.searchsorted(rows, np.arange(n + 1)).astype(np.int64)
-        slots = tuple(_slots(_term_keys(t.dofs, supports.column, n), uniq) for t in terms)
-        diagonal = np.searchsorted(uniq, np.arange(n, dtype=np.int64) * (n + 1)).astype(np.int64)
-        return cls(tuple(terms), supports, indptr, cols.astype(np.int64), slots, diagonal)
+        base = _Base.of(tuple(t.dofs for t in terms), supports)
+        return cls(tuple(terms), supports, base.indptr, base.indices, base.slots, base.diagonal, base)
 
     @classmethod
     def for_evaluation(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
@@ -112,10 +136,56 @@ class Assembler:
 
     def with_terms(self, terms: tuple[EnergyTerm, ...]) -> Assembler:
         """Same supports, other terms: slot maps are kept for terms whose ``dofs`` array is the same object
-        (e.g. bars with ramped rest lengths), otherwise the pattern is rebuilt."""
+        (e.g. bars with ramped rest lengths). Terms with new ``dofs`` (a contact active set) are merged into
+        the kept structural pattern (the terms whose ``dofs`` are unchanged since the last full build), so the
+        pattern is exactly that of :meth:`build` without sorting every structural entry again."""
         if len(terms) == len(self.terms) and all(a.dofs is b.dofs for a, b in zip(terms, self.terms, strict=True)):
-            return Assembler(tuple(terms), self.supports, self.indptr, self.indices, self.slots, self.diagonal)
-        return Assembler.build(tuple(terms), self.supports)
+            return Assembler(
+                tuple(terms), self.supports, self.indptr, self.indices, self.slots, self.diagonal, self.base
+            )
+        base = self.base
+        if base is None:
+            return Assembler.build(tuple(terms), self.supports)
+        where = {id(d): i for i, d in enumerate(base.dofs)}
+        matched = [where.get(id(t.dofs), -1) for t in terms]
+        if set(matched) - {-1} != set(range(len(base.dofs))):
+            # a structural term left: the structural pattern is rebuilt from the terms still present
+            base = _Base.of(tuple(t.dofs for t, m in zip(terms, matched, strict=True) if m >= 0), self.supports)
+            where = {id(d): i for i, d in enumerate(base.dofs)}
+            matched = [where.get(id(t.dofs), -1) for t in terms]
+        extra = [i for i, m in enumerate(matched) if m < 0]
+        if not extra:
+            slots = tuple(base.slots[m] for m in matched)
+            return Assembler(tuple(terms), self.supports, base.indptr, base.indices, slots, base.diagonal, base)
+        n = self.n_free
+        sup = self.supports
+        extra_keys = [_term_keys(terms[i].dofs, sup.column, n) for i in extra]
+        # sorted unique queries: searchsorted into the large pattern then walks it in order
+        uk, inv = np.unique(np.concatenate([k.ravel() for k in extra_keys]), return_inverse=True)
+        held = uk < 0
+        pos = np.searchsorted(base.keys, uk)
+        present = held.copy()
+        inside = ~held & (pos < base.keys.size)
+        present[inside] = base.keys[pos[inside]] == uk[inside]
+        new = uk[~present]
+        if new.size == 0:
+            keys, indptr, indices, diagonal = base.keys, base.indptr, base.indices, base.diagonal
+            kept = {m: base.slots[m] for m in set(matched) - {-1}}
+            upos = pos
+        else:
+            keys = np.insert(base.keys, np.searchsorted(base.keys, new), new)
+            indptr, indices, diagonal = _pattern(keys, n)
+            remap = np.arange(base.keys.size, dtype=np.int64) + np.searchsorted(new, base.keys)
+            kept = {m: _remap(base.slots[m], remap) for m in set(matched) - {-1}}
+            upos = np.searchsorted(keys, uk)
+        flat = np.where(held, -1, upos).astype(np.int64)[inv.ravel()]
+        ends = np.cumsum([k.size for k in extra_keys])
+        parts = np.split(flat, ends[:-1])
+        new_slots = {
+            i: np.ascontiguousarray(p.reshape(k.shape)) for i, p, k in zip(extra, parts, extra_keys, strict=True)
+        }
+        slots = tuple(kept[m] if m >= 0 else new_slots[i] for i, m in enumerate(matched))
+        return Assembler(tuple(terms), sup, indptr, indices, slots, diagonal, base)
 
     @property
     def n_free(self) -> int:
@@ -192,3 +262,16 @@ def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:
 def _slots(keys: IntArray, uniq: IntArray) -> IntArray:
     pos = np.searchsorted(uniq, np.maximum(keys, 0))
     return np.ascontiguousarray(np.where(keys >= 0, pos, -1).astype(np.int64))
+
+
+def _pattern(keys: IntArray, n: int) -> tuple[IntArray, IntArray, IntArray]:
+    """indptr (n + 1,), indices (nnz,) and diagonal slots (n,) of the CSR pattern of sorted ``keys``."""
+    rows, cols = keys // n, keys % n
+    indptr = np.searchsorted(rows, np.arange(n + 1)).astype(np.int64)
+    diagonal = np.searchsorted(keys, np.arange(n, dtype=np.int64) * (n + 1)).astype(np.int64)
+    return indptr, cols.astype(np.int64), diagonal
+
+
+def _remap(slots: IntArray, remap: IntArray) -> IntArray:
+    """Slot map ``slots`` moved to a pattern where entry i became entry ``remap[i]`` (-1 stays -1)."""
+    return np.ascontiguousarray(np.where(slots >= 0, remap[np.maximum(slots, 0)], -1).astype(np.int64))

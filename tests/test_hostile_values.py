@@ -183,3 +183,31 @@ def test_stiffness_refuses_negative_and_non_finite_values() -> None:
     for bad in (-1.0, 0.0, float("nan"), float("inf"), "1"):
         with pytest.raises(InvalidParameterError, match="crease_N_per_rad"):
             osp.Stiffness(crease_N_per_rad=bad, bending_N_per_rad=1.0, membrane_N_per_mm=1.0, source="test")
+
+
+def _public_functions() -> list[str]:
+    import inspect
+
+    out = []
+    for name in osp.__all__:
+        obj = getattr(osp, name)
+        if callable(obj) and not isinstance(obj, type):
+            params = inspect.signature(obj).parameters.values()
+            if any(p.default is p.empty for p in params):
+                out.append(name)
+    return out
+
+
+@pytest.mark.parametrize("name", _public_functions())
+def test_every_public_function_refuses_none_with_the_project_error(name: str) -> None:
+    """Every function of the public API, given None for each required argument: the project's error."""
+    import inspect
+
+    fn = getattr(osp, name)
+    required = [p for p in inspect.signature(fn).parameters.values() if p.default is p.empty]
+    args = [None for p in required if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+    kwargs = {p.name: None for p in required if p.kind is p.KEYWORD_ONLY}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(InvalidParameterError):
+            fn(*args, **kwargs)

@@ -58,6 +58,8 @@ def check_output_path(
     InvalidParameterError
         Empty path, wrong suffix, missing or read-only folder, a folder, or an input of the run.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise invalid(name, path, "a file path")
     text = os.fspath(path)
     if not text.strip():
         raise invalid(name, text, "a file path (got an empty path)")

@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.export.sheet import GlueTabs, check_ribbons, glue_tabs
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import fold as fold_spring
 from origami_spring.geometry.folded import folding_angles
 from origami_spring.geometry.kinematics import check_z
@@ -219,6 +219,7 @@ def fold_document(
         of a segmented spring); both or neither. ``z`` is then required.
     description : text stored as the top level's ``frame_description`` (e.g. how parts are joined).
     """
+    design = check_design(design)
     if (pattern is None) != (folded is None):
         raise invalid("pattern/folded", "one of them", "both or neither")
     if folded is not None and z is None:

@@ -17,7 +17,7 @@ from origami_spring.export.fold import write_fold
 from origami_spring.export.pdf import PAPER_SIZES_MM, write_sheet_pdf
 from origami_spring.export.sheet import RIBBON_GAP_MM, PatternSheet, pattern_sheet
 from origami_spring.export.svg import sheet_to_svg
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.geometry.pattern import flat_pattern
 from origami_spring.io import atomic_write_text, check_output_path
@@ -127,6 +127,7 @@ def write_pattern(
     frames : z~ of each FOLD ``foldedForm`` frame (the stretch), or None for one at ``z``
     progress : ``progress(done, total)`` after each PDF page (a PDF has at most ``MAX_PDF_PAGES``)
     """
+    design = check_design(design)
     p = check_output_path(path, tuple(PATTERN_FORMATS))
     options = PatternOptions(paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon, frames=frames, progress=progress)
     return PATTERN_FORMATS[p.suffix.lower()](design, p, options)

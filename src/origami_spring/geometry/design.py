@@ -154,11 +154,13 @@ def parse_type(name: str) -> tuple[int, bool]:
 
 def type_name(k: int, rigidized: bool) -> str:
     """Inverse of :func:`parse_type`: ``(2, True)`` -> ``"RIOS-4"``."""
+    k = _count("k", k, 2, MAX_SIDES // 2)
     return f"{'R' if rigidized else ''}IOS-{2 * k}"
 
 
 def paper_lambda(k: int) -> float | None:
     """Table S1's lambda for k = 2, 3, 4; ``None`` for other k (the paper does not give it)."""
+    k = _count("k", k, 2, MAX_SIDES // 2)
     return _PAPER_LAMBDA.get(k)
 
 
@@ -168,6 +170,7 @@ def geometric_lambda(k: int) -> float:
     ``lambda_geo = 2k (k-1)/(k+1) a / (2 a cot(pi/2k)) = k (k-1) tan(pi/2k) / (k+1)``:
     2/3, sqrt(3)/2, 0.994 for k = 2, 3, 4.
     """
+    k = _count("k", k, 2, MAX_SIDES // 2)
     return k * (k - 1) * math.tan(math.pi / (2 * k)) / (k + 1)
 
 

@@ -242,6 +242,8 @@ def eject(
     target_ratio: float = 3.0,
 ) -> Ejection:
     """Ejection distance by Eq. (9) and by the consistent energy balance (module docstring)."""
+    if not isinstance(spring, EjectorSpring):
+        raise invalid("spring", spring, "an EjectorSpring (from origami_spring.ejector_spring(design))")
     check_number("projectile", projectile_g, MASS_RANGE_G, "a mass in g")
     check_number("mu", mu, FRICTION_RANGE, "a friction coefficient")
     if not (isinstance(efficiency, (int, float)) and math.isfinite(efficiency) and 0 < efficiency <= 1):

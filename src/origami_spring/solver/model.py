@@ -387,3 +387,10 @@ def build_model(
         bottom_anchor=int(facet_nodes[0, 0]),
         top_anchor=int(facet_nodes[-1, 0]),
     )
+
+
+def check_model(value: object, name: str = "model") -> SpringModel:
+    """``value`` if it is a :class:`SpringModel`, else the project's error (the public boundary)."""
+    if not isinstance(value, SpringModel):
+        raise invalid(name, value, "a SpringModel (from origami_spring.build_model(design))")
+    return value

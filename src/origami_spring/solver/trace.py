@@ -42,7 +42,7 @@ from origami_spring.solver.contact import (
     rebuild,
 )
 from origami_spring.solver.elements import BarSet
-from origami_spring.solver.model import SpringModel
+from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
 from origami_spring.solver.options import RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
 from origami_spring.solver.result import (
@@ -514,6 +514,7 @@ def simulate(
     PathResult; ``outcome`` is ``completed`` for the full path, else the converged part is kept.
     Bad input raises :class:`~origami_spring.errors.InvalidParameterError`.
     """
+    check_model(model)
     opts = SolverOptions() if options is None else options
     if not isinstance(opts, SolverOptions):
         raise invalid("options", type(opts).__name__, "a SolverOptions")
@@ -534,6 +535,7 @@ def stretch(
 ) -> PathResult:
     """:func:`simulate` for callers of the previous release: ``progress`` gets the fraction done and a
     path that does not complete raises :class:`PathConvergenceError` with ``partial`` set."""
+    check_model(model)
     travel = abs(stretch_mm) * (2.0 if back else 1.0)
     done = [0.0, 0.0]  # travelled, last stretch
 

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import fold
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.io import atomic_path, check_output_path
@@ -97,6 +97,7 @@ def write_animation(
     Frames are streamed to the encoder (GIF: written one by one; MP4: piped to ffmpeg), so memory
     does not grow with ``frames``.
     """
+    design = check_design(design)
     p = check_output_path(path, ANIMATION_FORMATS)
     if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0.5 <= fps <= 60:
         raise invalid("fps", fps, "a number of frames per second in [0.5, 60]")

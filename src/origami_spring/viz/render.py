@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.export.mesh import ribbon_colors
-from origami_spring.geometry.design import Design
+from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
 from origami_spring.io import atomic_path, check_output_path
@@ -180,6 +180,7 @@ def render_png(
     size_px: tuple[int, int] = (1800, 720),
 ) -> Path:
     """Write a PNG of exactly ``size_px`` pixels (width, height) of the spring at z~ (atomic)."""
+    design = check_design(design)
     p = check_output_path(path, (".png",))
     fig = render_figure(design, z, views=views, size_px=size_px)
     try:

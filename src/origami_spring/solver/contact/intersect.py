@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 
 from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
 from origami_spring.solver.contact.broad import facet_triangles, triangle_candidate_pairs
-from origami_spring.solver.model import SpringModel
+from origami_spring.solver.model import SpringModel, check_model
 
 __all__ = ["Interpenetration", "interpenetrations", "triangles_intersect"]
 
@@ -158,6 +158,7 @@ class Interpenetration:
 
 def interpenetrations(model: SpringModel, x: FloatArray, tol: float = TRIANGLE_INTERSECTION_TOL_MM) -> Interpenetration:
     """Interpenetrating pairs of fan triangles (no shared node) at ``x`` (N, 3) mm."""
+    check_model(model)
     tris, facet = facet_triangles(model)
     pairs = triangle_candidate_pairs(x, tris, margin_mm=tol)
     hit, length, depth = triangles_intersect(x[tris[pairs[:, 0]]], x[tris[pairs[:, 1]]], tol)

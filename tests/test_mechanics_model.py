@@ -101,7 +101,9 @@ def test_force_is_derivative_of_energy_property(
     if abs(z - z0) < 0.01:  # near z~0 F~ -> 0 and a difference quotient of E~ is round-off limited
         z = z0 + 0.01
     p = params_for(d, z0=z0, k_c=kc, k_F=kf, k_B=None if d.rigidized else kb)
-    h = 1e-6
+    # h = 1e-5: the energy carries ~1e-16 relative noise from the radius solve, which a 1e-6 central
+    # difference amplifies past 1e-6 near z~0 (IOS-6, n = 1, z~0 + 0.01); truncation stays ~1e-10.
+    h = 1e-5
     e = reduced_energy(d, p, [z - h, z + h], desc)
     dedz = (e[1] - e[0]) / (2 * h) / d.length_scale_mm(desc)
     f = force_per_crease_length(d, p, z, desc)[0]

@@ -100,6 +100,26 @@ def _vec_times_map(v: FloatArray, col_plus: int, col_minus: int, scale: float, o
 
 
 @njit(cache=True)
+def _dihedral(
+    x: FloatArray, ijkl: IntArray, rij: FloatArray, rkj: FloatArray, rkl: FloatArray, m: FloatArray, n: FloatArray
+) -> float:
+    """Dihedral angle (rad, [0, 2 pi)) of the hinge with nodes ``ijkl`` (4,); fills r_ij, r_kj, r_kl, m, n (3,).
+
+    ``theta = atan2((m . r_kl)|r_kj|, m . n) mod 2 pi`` (Liu & Paulino 2017, Eq. 3 in atan2 form).
+    """
+    ni, nj, nk, nl = ijkl[0], ijkl[1], ijkl[2], ijkl[3]
+    for c in range(3):
+        rij[c] = x[ni, c] - x[nj, c]
+        rkj[c] = x[nk, c] - x[nj, c]
+        rkl[c] = x[nk, c] - x[nl, c]
+    _cross(rij, rkj, m)
+    _cross(rkj, rkl, n)
+    theta = math.atan2(_dot(m, rkl) * math.sqrt(_dot(rkj, rkj)), _dot(m, n))
+    theta = theta - _TWO_PI * math.floor(theta / _TWO_PI)
+    return theta - _TWO_PI if theta >= _TWO_PI else theta
+
+
+@njit(cache=True)
 def hinge_kernel(
     x: FloatArray,
     nodes: IntArray,
@@ -135,19 +155,9 @@ def hinge_kernel(
     db = np.empty(12)
     ht = np.empty((12, 12))
     for p in range(nodes.shape[0]):
-        ni, nj, nk, nl = nodes[p, 0], nodes[p, 1], nodes[p, 2], nodes[p, 3]
-        for c in range(3):
-            rij[c] = x[ni, c] - x[nj, c]
-            rkj[c] = x[nk, c] - x[nj, c]
-            rkl[c] = x[nk, c] - x[nl, c]
-        _cross(rij, rkj, m)
-        _cross(rkj, rkl, n)
+        theta = _dihedral(x, nodes[p], rij, rkj, rkl, m, n)
         c2 = _dot(rkj, rkj)
         cl = math.sqrt(c2)
-        theta = math.atan2(_dot(m, rkl) * cl, _dot(m, n))
-        theta = theta - _TWO_PI * math.floor(theta / _TWO_PI)
-        if theta >= _TWO_PI:
-            theta -= _TWO_PI
         dtheta = theta - rest_angle[p]
         kp = stiffness[p]
         e[p] = 0.5 * kp * dtheta * dtheta
@@ -218,16 +228,7 @@ def dihedral_kernel(x: FloatArray, nodes: IntArray, out: FloatArray) -> None:
     m = np.empty(3)
     n = np.empty(3)
     for p in range(nodes.shape[0]):
-        ni, nj, nk, nl = nodes[p, 0], nodes[p, 1], nodes[p, 2], nodes[p, 3]
-        for c in range(3):
-            rij[c] = x[ni, c] - x[nj, c]
-            rkj[c] = x[nk, c] - x[nj, c]
-            rkl[c] = x[nk, c] - x[nl, c]
-        _cross(rij, rkj, m)
-        _cross(rkj, rkl, n)
-        theta = math.atan2(_dot(m, rkl) * math.sqrt(_dot(rkj, rkj)), _dot(m, n))
-        theta = theta - _TWO_PI * math.floor(theta / _TWO_PI)
-        out[p] = theta - _TWO_PI if theta >= _TWO_PI else theta
+        out[p] = _dihedral(x, nodes[p], rij, rkj, rkl, m, n)
 
 
 @njit(cache=True)

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design, check_design
-from origami_spring.geometry.folded import fold
+from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.io import atomic_path, check_output_path
 from origami_spring.viz.backend import pyplot
@@ -52,9 +52,23 @@ def iter_frames(
     size_px: tuple[int, int] = (960, 540),
 ) -> Iterator[NDArray[np.uint8]]:
     """Yield each frame as an (height, width, 3) uint8 RGB array, exactly ``size_px`` pixels."""
+    folded = fold(design, np.asarray(z, dtype=np.float64))
+    return draw_frames(folded, lambda i: caption(folded, i), views=views, size_px=size_px)
+
+
+def draw_frames(
+    folded: FoldedSpring,
+    title: Callable[[int], str],
+    *,
+    views: Sequence[str] = ("iso", "top"),
+    size_px: tuple[int, int] = (960, 540),
+) -> Iterator[NDArray[np.uint8]]:
+    """Frames of every state of ``folded`` (uniform or segmented) as (height, width, 3) uint8 RGB.
+
+    One figure is redrawn per frame (memory of one frame); ``title(i)`` captions frame i.
+    """
     _check_views(views)
     w, h = _check_size(size_px)
-    folded = fold(design, np.asarray(z, dtype=np.float64))
     bounds = spring_bounds(folded)
     dpi = 100
     plt = pyplot()
@@ -65,13 +79,20 @@ def iter_frames(
             for n, view in enumerate(views):
                 ax = fig.add_subplot(1, len(views), n + 1, projection="3d")
                 draw_spring(ax, folded, i, view=view, bounds=bounds)
-            fig.suptitle(caption(folded, i), fontsize=8)
+            fig.suptitle(title(i), fontsize=8)
             fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
             fig.canvas.draw()
             rgba = np.asarray(fig.canvas.buffer_rgba())
             yield np.ascontiguousarray(rgba[:, :, :3])
     finally:
         plt.close(fig)
+
+
+def check_fps(fps: float) -> float:
+    """Frames per second in [0.5, 60], else :class:`InvalidParameterError`."""
+    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0.5 <= fps <= 60:
+        raise invalid("fps", fps, "a number of frames per second in [0.5, 60]")
+    return float(fps)
 
 
 def write_animation(
@@ -99,23 +120,25 @@ def write_animation(
     """
     design = check_design(design)
     p = check_output_path(path, ANIMATION_FORMATS)
-    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0.5 <= fps <= 60:
-        raise invalid("fps", fps, "a number of frames per second in [0.5, 60]")
+    check_fps(fps)
+    _check_views(views)
+    _check_size(size_px)
     ffmpeg = shutil.which("ffmpeg")
     if p.suffix.lower() == ".mp4" and ffmpeg is None:
         raise invalid("output", str(path), "a .gif file (ffmpeg is not on the PATH, so .mp4 cannot be written)")
     zs = animation_z(to_z, frames, bounce=bounce)
     images = iter_frames(design, zs, views=views, size_px=size_px)
     if progress is not None:
-        images = _counted(images, zs.size, progress)
+        images = counted(images, zs.size, progress)
     if p.suffix.lower() == ".gif":
         return write_gif_frames(images, p, round(1000.0 / fps))
     return _write_mp4(images, p, fps, size_px, str(ffmpeg))
 
 
-def _counted(
+def counted(
     images: Iterator[NDArray[np.uint8]], total: int, progress: Callable[[int, int], None]
 ) -> Iterator[NDArray[np.uint8]]:
+    """``images`` unchanged, calling ``progress(done, total)`` after each one is consumed."""
     for i, rgb in enumerate(images):
         yield rgb
         progress(i + 1, total)

@@ -7,7 +7,7 @@ the total signed twist and height of the series state (geometric description, th
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import matplotlib
@@ -16,15 +16,14 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
-from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.segmented import fold_segments
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.io import atomic_path, check_output_path
 from origami_spring.mechanics.series import SeriesState, kinematic_state
-from origami_spring.viz.animate import animation_z, write_gif_frames
-from origami_spring.viz.render import VIEWS, draw_spring, spring_bounds
+from origami_spring.viz.animate import animation_z, check_fps, counted, draw_frames, write_gif_frames
+from origami_spring.viz.render import VIEWS, draw_spring
 
 __all__ = ["render_segments_png", "segments_caption", "write_segments_animation"]
 
@@ -96,29 +95,12 @@ def write_segments_animation(
     Frames are streamed to the file; ``progress(done, total)`` is called after each one.
     """
     p = check_output_path(path, (".gif",))
-    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0.5 <= fps <= 60:
-        raise invalid("fps", fps, "a number of frames per second in [0.5, 60]")
-    w, h = _check(views, size_px)
+    check_fps(fps)
+    _check(views, size_px)  # before any work (the frames are drawn lazily)
     state = kinematic_state(spring, animation_z(to_z, frames, bounce=bounce))
     folded = fold_segments(state.spring, state.z).folded()
-    bounds = spring_bounds(folded)
-
-    def images() -> Iterator[NDArray[np.uint8]]:
-        fig = plt.figure(figsize=(w / 100, h / 100), dpi=100)
-        try:
-            for i in range(state.z.shape[0]):
-                fig.clf()
-                for n, view in enumerate(views):
-                    ax = fig.add_subplot(1, len(views), n + 1, projection="3d")
-                    draw_spring(ax, folded, i, view=view, bounds=bounds)
-                fig.suptitle(segments_caption(state, i), fontsize=8)
-                fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
-                fig.canvas.draw()
-                yield np.ascontiguousarray(np.asarray(fig.canvas.buffer_rgba())[:, :, :3])  # type: ignore[attr-defined]
-                if progress is not None:
-                    progress(i + 1, state.z.shape[0])
-        finally:
-            plt.close(fig)
-
-    write_gif_frames(images(), p, round(1000.0 / fps))  # streamed: one frame in memory
+    images = draw_frames(folded, lambda i: segments_caption(state, i), views=views, size_px=size_px)
+    if progress is not None:
+        images = counted(images, state.z.shape[0], progress)
+    write_gif_frames(images, p, round(1000.0 / fps))  # streamed: one frame in memory
     return p

@@ -8,10 +8,12 @@ import numpy as np
 from PIL import Image
 
 from origami_spring.report.figures import fig3b_energy_map
+from origami_spring.report.solver_part import run_solver
 
 
 def test_energy_map_png(tmp_path: Path) -> None:
-    out = fig3b_energy_map(tmp_path / "map.png", target_z=0.5, steps=6)
+    runs, _ = run_solver(("IOS-4", "RIOS-4"), target_z=0.5, steps=6)
+    out = fig3b_energy_map(tmp_path / "map.png", runs)
     img = np.asarray(Image.open(out).convert("RGB"), dtype=float)
     assert img.shape[1] > img.shape[0] * 0.8  # two panels side by side and a colour bar
     coloured = np.ptp(img, axis=2) > 40  # viridis facets, not grey lines or white background

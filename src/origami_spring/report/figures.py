@@ -6,11 +6,13 @@ from :mod:`origami_spring.viz.render`; the energy map from the solver (with ``--
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.geometry.kinematics import kinematics, twist_per_cell_paper_closed_form
 from origami_spring.mechanics import force_per_crease_length, preset_params
@@ -18,7 +20,7 @@ from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import plot_quantities, save_figure
 
 if TYPE_CHECKING:
-    from origami_spring.solver.results import PathResult
+    from origami_spring.report.solver_part import SolverRun
 
 __all__ = ["fig2_twist", "fig3b_energy_map", "fig3c_force", "fig_s6", "fig_s10", "fig_s11", "render_rios4"]
 
@@ -92,21 +94,17 @@ def render_rios4(path: Path) -> Path:
     return render_png(Design.from_type("RIOS-4"), 0.5, path, views=("iso", "side", "top"), size_px=(1500, 560))
 
 
-def fig3b_energy_map(path: Path, target_z: float = 0.8, steps: int = 20) -> Path:
-    """Fig. 3b style: IOS-4 and RIOS-4 stretched to z~ = ``target_z``, side by side, each facet coloured by
-    its strain-energy density (mJ/mm^2, one colour scale; ``solver.results.write_energy_map_png``).
+def fig3b_energy_map(path: Path, runs: Sequence[SolverRun]) -> Path:
+    """Fig. 3b style: the IOS-4 and RIOS-4 solver runs side by side at their last state, each facet
+    coloured by its strain-energy density (mJ/mm^2, one colour scale; ``solver.results.write_energy_map_png``).
 
-    A run that stops short of ``target_z`` is drawn at the last converged z~, which the panel title states.
+    Draws the states of the report's own runs (no second solve). A run that stopped short of its target
+    is drawn at its last converged z~, which the panel title states.
     """
     from origami_spring.solver.results import write_energy_map_png
 
-    return write_energy_map_png([_stretched(Design.from_type(n), target_z, steps) for n in ("IOS-4", "RIOS-4")], path)
-
-
-def _stretched(design: Design, target_z: float, steps: int) -> PathResult:
-    """The solver path of ``design`` stretched from its free state to ``target_z`` (the map's one solver call)."""
-    from origami_spring.solver.model import build_model
-    from origami_spring.solver.options import SolverOptions
-    from origami_spring.solver.trace import stretch_to
-
-    return stretch_to(build_model(design), target_z, SolverOptions(steps=steps))
+    by = {r.design.name: r for r in runs}
+    missing = [n for n in ("IOS-4", "RIOS-4") if n not in by]
+    if missing:
+        raise invalid("runs", sorted(by), "solver runs of IOS-4 and RIOS-4")
+    return write_energy_map_png([by["IOS-4"].path, by["RIOS-4"].path], path)

@@ -284,8 +284,8 @@ def reproduce(
             tw, f3b = solver_figures(runs, fig_dir / "solver_fig2_twist.png", fig_dir / "solver_fig3b.png")
             fig("solver_twist", tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver)")
             fig("solver_3b", f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)")
-            if {"IOS-4", "RIOS-4"} <= set(solver_types):  # the map re-runs these two to keep their states
-                emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png")
+            if {"IOS-4", "RIOS-4"} <= {r.design.name for r in runs}:  # drawn from the runs' own states
+                emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png", runs)
                 fig("solver_3b_map", emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, coloured by energy density")
     else:
         status = "not run (pass --solver; about 30 s for the six paper types)"

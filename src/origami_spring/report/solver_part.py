@@ -14,18 +14,20 @@ Nothing here is faked: if the solver does not import, or a run fails, the table 
 
 from __future__ import annotations
 
-import importlib
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+
+if TYPE_CHECKING:
+    from origami_spring.solver.result import PathResult
 from numpy.typing import NDArray
 
 from origami_spring.geometry.design import PAPER_TYPES, Design
@@ -56,6 +58,7 @@ class SolverRun:
     force_N : axial force, N.
     summary : the solver's own JSON summary (max strain, energy, timings).
     energy_mJ : (fold, bend, stretch) at the last increment, mJ.
+    path : the solver's result itself (its states draw the energy map without a second solve).
     """
 
     design: Design
@@ -68,25 +71,7 @@ class SolverRun:
     force_N: FloatArray
     summary: dict[str, Any]
     energy_mJ: tuple[float, float, float]
-
-
-def _solver_api() -> tuple[Any, Any, Any, Any, Any, type[Exception]] | str:
-    try:
-        model = importlib.import_module("origami_spring.solver.model")
-        trace = importlib.import_module("origami_spring.solver.trace")
-        options = importlib.import_module("origami_spring.solver.options")
-        result = importlib.import_module("origami_spring.solver.result")
-        results = importlib.import_module("origami_spring.solver.results")
-        return (
-            model.build_model,
-            trace.stretch_to,
-            options.SolverOptions,
-            results.path_table,
-            results.summary,
-            result.PathConvergenceError,
-        )
-    except Exception as exc:
-        return f"not available (solver did not import: {type(exc).__name__}: {exc})"
+    path: PathResult = field(repr=False, compare=False)
 
 
 def run_solver(
@@ -97,10 +82,12 @@ def run_solver(
     progress: Callable[[str], None] | None = None,
 ) -> tuple[list[SolverRun], str]:
     """Run the solver for each type; returns the runs and a status text."""
-    api = _solver_api()
-    if isinstance(api, str):
-        return [], api
-    build_model, stretch_to, options, path_table, summary, path_error = api
+    from origami_spring.solver.model import build_model
+    from origami_spring.solver.options import SolverOptions as options
+    from origami_spring.solver.result import PathConvergenceError as path_error
+    from origami_spring.solver.results import path_table, summary
+    from origami_spring.solver.trace import stretch_to
+
     runs: list[SolverRun] = []
     failed: list[str] = []
     t_all = time.perf_counter()
@@ -132,6 +119,7 @@ def run_solver(
                 force_N=np.asarray(cols["force_N"], float),
                 summary=summary(result),
                 energy_mJ=(float(last.fold_mJ), float(last.bend_mJ), float(last.stretch_mJ)),
+                path=result,
             )
         )
     status = f"bar-and-hinge solver run for {len(runs)} types in {time.perf_counter() - t_all:.1f} s"

@@ -96,7 +96,9 @@ def test_killed_worker_costs_a_retry_every_row_once(client: Client, tmp_path: Pa
 
 
 def test_interrupted_sweep_resumes_to_the_uninterrupted_table(client: Client, tmp_path: Path) -> None:
-    spec = _spec(MODEL)
+    # 20 batches: with 3 in flight per worker (6 on 2 workers) an interrupt after the third finished
+    # batch leaves at most 9 written, whatever the timing (workers finish what they hold).
+    spec = _spec(MODEL.replace("samples = 60", "samples = 200"))
     out = tmp_path / "out"
     calls: list[int] = []
 
@@ -108,7 +110,7 @@ def test_interrupted_sweep_resumes_to_the_uninterrupted_table(client: Client, tm
     with pytest.raises(KeyboardInterrupt):
         run_sweep(spec, out, client=client, progress=stop_after_two)
     parts = sorted(p.name for p in out.glob("part-*.parquet"))
-    assert 1 <= len(parts) < 6
+    assert 1 <= len(parts) <= 9
     stale = out / ".osp-0badc0de.tmp"  # what a writer killed before its rename leaves
     stale.write_bytes(b"half a part")
     resumed_from: list[int] = []

@@ -19,7 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import DESCRIPTIONS, Material, parse_type
+from origami_spring.geometry.design import DESCRIPTIONS, SIZE_RANGE_MM, Material, parse_type
+from origami_spring.geometry.design import MAX_CELLS as DESIGN_MAX_CELLS
 
 __all__ = [
     "EVALUATORS",
@@ -78,8 +79,8 @@ MAX_ROWS: int = 10_000_000
 MAX_DESIGNS: int = 1_000_000
 #: states per design.
 MAX_STATES: int = 10_000
-#: cells of a model design (as ``origami-spring shape --cells``).
-MAX_CELLS: int = 10_000
+#: cells of a model design: the design's own limit (as ``origami-spring shape --cells``).
+MAX_CELLS: int = DESIGN_MAX_CELLS
 #: the solver takes 0.2-0.5 s per one-cell design with 10 steps and grows with cells: 2000 designs
 #: of a few cells is about an hour on 2 cores.
 MAX_SIMULATE_DESIGNS: int = 2_000
@@ -87,8 +88,8 @@ MAX_SIMULATE_DESIGNS: int = 2_000
 MAX_SIMULATE_CELLS: int = 16
 #: states per design of the ``simulate`` evaluator.
 MAX_SIMULATE_STATES: int = 1_000
-#: largest r0 / side, mm (as the CLI's --r0).
-MAX_SIZE_MM: float = 1e6
+#: largest r0 / side, mm: the design's own limit (as the CLI's --r0).
+MAX_SIZE_MM: float = SIZE_RANGE_MM[1]
 #: largest samples of a random / LHS sampler and count of a range.
 MAX_SAMPLES: int = MAX_DESIGNS
 

@@ -1,6 +1,6 @@
 """Arc-length path following by the Modified Generalized Displacement Control Method (MGDCM).
 
-Under displacement control (:func:`~origami_spring.solver.newton.stretch`) the end displacement is
+Under displacement control (:class:`~origami_spring.solver.trace.DisplacementControl`) the end displacement is
 prescribed, so a snap-back (the end displacement turning back along the path) cannot be followed.
 Here the end displacement is an unknown and the load is a factor ``lambda`` times a reference load
 vector ``p``: an axial force on the top facet centre (tension positive, N). Equilibrium of the
@@ -47,49 +47,42 @@ then landed exactly on the target by a displacement-constrained corrector
 (``dlambda = (target - e.q - e.du_r) / (e.du_p)``), so the last row sits at the target.
 
 Only converged increments are recorded; an increment that fails at the minimum step ratio (with
-``turn_back="trace"`` or without a jump solver), a jump that finds no stable state, or a path that
-has not reached the target within ``max_increments``, ends the trace with that outcome
+``turn_back="trace"``), a jump that finds no stable state, or a path that has not reached the
+target within ``max_increments``, ends the trace with that outcome
 (:class:`~origami_spring.solver.result.Outcome`: min_increment, jump_failed, max_increments) and
-the converged points; nothing inside raises. :class:`MGDCM` is the predictor/corrector object;
-the symbolic analysis of the tangent's pattern lives in the trace's :class:`Factoriser`.
+the converged points; nothing inside raises. :class:`MGDCM` is a control method
+(:class:`~origami_spring.solver.trace.Control`) that :func:`~origami_spring.solver.trace.trace`
+drives as it drives displacement control: relaxation, contact refresh, recording, ``cancel`` and
+``on_point`` are the trace's (a point a jump may still drop, past the furthest point reached, is
+streamed once the path is beyond it).
 """
 
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.solver.assembly import Assembler
-from origami_spring.solver.contact import CONTACT_REFRESHES
-from origami_spring.solver.linear import LinearSolver, checked_solve, linear_solver
 from origami_spring.solver.model import SpringModel
-from origami_spring.solver.options import SNAP_ITERATION_FACTOR, SolverOptions
-from origami_spring.solver.result import Outcome, PathConvergenceError, PathResult, Timing
-from origami_spring.solver.supports import supports
-from origami_spring.solver.trace import PathProblem, _Effort, _Recorder, _relax, _settle_contact, check_stretch
+from origami_spring.solver.newton import NewtonResult
+from origami_spring.solver.options import SolverOptions
+from origami_spring.solver.result import Outcome, PathConvergenceError, PathPoint, PathResult
+from origami_spring.solver.trace import Advance, PathProblem, Point, Run, check_stretch, refreshed, trace
 
 __all__ = [
     "MGDCM",
     "TURN_BACK_MODES",
     "ArcLengthOptions",
-    "ArcLengthPoint",
     "ArcLengthResult",
-    "ArcLengthTrace",
-    "Factoriser",
     "Jump",
     "LimitPoint",
-    "ReducedSystem",
     "arclength",
     "arclength_stretch",
     "limit_points",
-    "trace_mgdcm",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -100,8 +93,6 @@ WANDER_FACTOR: float = 1.0
 #: of moved / expected the arc length is rescaled (by at most CALIBRATION_CLIP either way).
 CALIBRATION_BAND: tuple[float, float] = (0.5, 2.0)
 CALIBRATION_CLIP: float = 10.0
-#: Reduced internal force (n,) N and tangent (n, n) N/mm at reduced coordinates q (n,) mm.
-ReducedSystem = Callable[[FloatArray], tuple[FloatArray, sp.csr_matrix]]
 
 
 @dataclass(frozen=True)
@@ -177,28 +168,8 @@ class ArcLengthOptions:
 
 
 @dataclass(frozen=True)
-class ArcLengthPoint:
-    """One converged equilibrium point of :func:`trace_mgdcm`.
-
-    Attributes
-    ----------
-    q : (n,) float, reduced coordinates, mm.
-    load_factor : float, lambda (the load is lambda p; N for a unit force p).
-    monitor_mm : float, e . q, the monitored (end) displacement, mm.
-    iterations : int, corrector iterations of the increment.
-    residual_N : float, final max |r|, N.
-    """
-
-    q: FloatArray = field(repr=False)
-    load_factor: float
-    monitor_mm: float
-    iterations: int
-    residual_N: float
-
-
-@dataclass(frozen=True)
 class Jump:
-    """A jump of :func:`trace_mgdcm` across a snap-back (``turn_back="jump"``).
+    """A jump of :class:`MGDCM` across a snap-back (``turn_back="jump"``).
 
     Attributes
     ----------
@@ -217,368 +188,267 @@ class Jump:
     reason: str
 
 
-@dataclass(frozen=True)
-class ArcLengthTrace:
-    """Converged points of :func:`trace_mgdcm` (point 0 = the start), jumps, effort and outcome.
+class MGDCM:
+    """The MGDCM arc-length control method (module docstring), driven by :func:`.trace.trace` /
+    :func:`.trace.follow` like displacement control.
 
-    Attributes
-    ----------
-    points : tuple of ArcLengthPoint, in path order (the converged part when not completed).
-    jumps : tuple of Jump.
-    iterations : int, all corrector iterations (failed attempts count ``max_iterations``).
-    cuts : int, increments cut after a failed attempt.
-    landed : bool, whether the last point lies exactly on the target (else just past it).
-    outcome : Outcome, ``completed`` when the target was reached.
-    message : str, why the trace stopped (empty when completed).
-    """
-
-    points: tuple[ArcLengthPoint, ...]
-    jumps: tuple[Jump, ...]
-    iterations: int
-    cuts: int
-    landed: bool
-    outcome: Outcome = Outcome.COMPLETED
-    message: str = ""
-
-
-#: Stable state at a prescribed end displacement: (q at the jump start (n,), prescribed monitor
-#: value, mm) -> (q (n,), load factor) or None when it fails.
-JumpSolver = Callable[[FloatArray, float], tuple[FloatArray, float] | None]
-#: Called before each increment from the converged q (n,) mm with the nominal end step, mm
-#: (e.g. to rebuild a contact active set).
-BeforeIncrement = Callable[[FloatArray, float], None]
-#: Called after a converged increment with (q_new, q_old) (n,) mm; True repeats the increment from
-#: q_old (e.g. the rebuilt contact set has a new pair that already carries energy).
-AfterIncrement = Callable[[FloatArray, FloatArray], bool]
-
-
-class Factoriser:
-    """The linear solver of one trace with the symbolic analysis of the pattern it last saw.
-
-    A value owned by the trace (no module state): the analysis is redone only when the CSR pattern
-    of the tangent changes (a rebuilt contact active set)."""
-
-    def __init__(self, solver: LinearSolver) -> None:
-        self.solver = solver
-        self._pattern: tuple[NDArray[np.int64], NDArray[np.int64]] | None = None
-        self._analysis: object = None
-
-    def analysis(self, k: sp.csr_matrix) -> object:
-        """The symbolic analysis of k's pattern (redone when the pattern differs from the last one)."""
-        old = self._pattern
-        indptr, indices = np.asarray(k.indptr, dtype=np.int64), np.asarray(k.indices, dtype=np.int64)
-        if old is None or not (np.array_equal(old[0], indptr) and np.array_equal(old[1], indices)):
-            self._analysis = self.solver.analyse(indptr, indices, k.shape[0])
-            self._pattern = (indptr, indices)
-        return self._analysis
-
-    def solve2(self, k: sp.csr_matrix, p: FloatArray, r: FloatArray) -> tuple[FloatArray, FloatArray] | None:
-        """(du_p, du_r) = (K^-1 p, -K^-1 r) with one factorisation (checked, pivoted fallback:
-        :func:`.linear.checked_solve`), or None when the solve fails."""
-        sol = checked_solve(self.solver, self.analysis(k), k, np.column_stack([p, -r]))
-        if sol is None or not np.all(np.isfinite(sol)):
-            return None
-        return sol[:, 0], sol[:, 1]
-
-
-@dataclass(frozen=True)
-class _Step:
-    q: FloatArray
-    load: float
-    iterations: int
-    residual_N: float
-    up1: FloatArray
-    sign: float
-
-
-def trace_mgdcm(
-    system: ReducedSystem,
-    q0: FloatArray,
-    p: FloatArray,
-    monitor: FloatArray,
-    target_mm: float,
-    options: ArcLengthOptions,
-    *,
-    lambda0: float = 0.0,
-    jump_solver: JumpSolver | None = None,
-    on_point: Callable[[ArcLengthPoint], None] | None = None,
-    before_increment: BeforeIncrement | None = None,
-    after_increment: AfterIncrement | None = None,
-    max_repeats: int = CONTACT_REFRESHES,
-) -> ArcLengthTrace:
-    """Trace r(q, lambda) = f_int(q) - lambda p = 0 by MGDCM until ``monitor . q`` reaches the target.
+    The reference load p is a unit force along +z on the run's end dof (``Run.end_dof``: the top
+    centre's axial dof of a spring), so the load factor is the end force, N, and the monitored
+    displacement is that dof's (the end displacement, mm). After a trace, :attr:`jumps` holds the
+    jumps across snap-backs and stalls and :attr:`landed` whether the last point lies exactly on the
+    target; :meth:`begin` resets them. The corrector reports the statuses of
+    :class:`~.newton.NewtonResult` plus ``"wandered"`` (moved further than its predictor step).
 
     Parameters
     ----------
-    system : q (n,) mm -> (f_int (n,) N, K (n, n) CSR N/mm).
-    q0 : (n,) float, an equilibrium at ``lambda0``, mm.
-    p : (n,) float, reference load vector (N per unit lambda).
-    monitor : (n,) float, e: the displacement that is stopped at the target (e . q), mm.
-    target_mm : float, non-zero, relative to ``monitor . q0``.
+    target_mm : float, the end displacement to reach (finite, non-zero), mm.
     options : ArcLengthOptions
-    lambda0 : float, load factor of q0.
-    jump_solver : the stable solve used by ``turn_back="jump"`` (without it the path is traced).
-    on_point : called with every converged point (progress).
-    before_increment, after_increment : hooks around each increment (contact active set); an
-        increment is repeated at most ``max_repeats`` times when ``after_increment`` asks for it.
-
-    Returns
-    -------
-    ArcLengthTrace; its ``outcome`` says why it stopped (min_increment when the minimum step fails
-    without a jump, jump_failed, max_increments) and its points are the converged part. Never raises
-    for a path that stops; a non-finite or zero target raises InvalidParameterError.
     """
-    return MGDCM(p, monitor, options).trace(
-        system,
-        q0,
-        target_mm,
-        lambda0=lambda0,
-        jump_solver=jump_solver,
-        on_point=on_point,
-        before_increment=before_increment,
-        after_increment=after_increment,
-        max_repeats=max_repeats,
-    )
 
-
-@dataclass(frozen=True)
-class MGDCM:
-    """The MGDCM predictor/corrector (module docstring) for a reference load ``p`` (n,) N and the
-    monitored displacement ``monitor`` (n,) (e . q, mm)."""
-
-    p: FloatArray
-    monitor: FloatArray
-    options: ArcLengthOptions
+    def __init__(self, target_mm: float, options: ArcLengthOptions | None = None) -> None:
+        if not (isinstance(target_mm, int | float) and math.isfinite(target_mm) and target_mm != 0.0):
+            raise invalid("target", target_mm, "a finite non-zero end displacement, mm")
+        self.target_mm = float(target_mm)
+        self.options = ArcLengthOptions() if options is None else options
+        self.jumps: list[Jump] = []
+        self.landed = False
+        self._sgn = 1.0 if target_mm > 0 else -1.0
+        self._nominal = abs(self.target_mm) / self.options.steps
+        self._p = np.zeros(0)
+        self._load = self._dlam1 = self._gsp = self._last_move = 0.0
+        self._sign, self._ratio = 1.0, 1.0
+        self._up_prev = np.zeros(0)
+        self._best = self._since_restart = 0
+        self._pending: tuple[float, FloatArray, float] = (0.0, self._up_prev, 1.0)
 
     def tolerance(self, load: float) -> float:
-        """Convergence threshold of max |r|, N."""
-        return self.options.residual_tol_N + 1e-10 * abs(load) * float(np.abs(self.p).max())
+        """Convergence threshold of max |r|, N (the residual tolerance plus round-off of the load)."""
+        return self.options.residual_tol_N + 1e-10 * abs(load)
 
-    def predict(
-        self, system: ReducedSystem, lin: Factoriser, q: FloatArray, load: float
-    ) -> tuple[FloatArray, sp.csr_matrix, FloatArray, FloatArray] | None:
-        """du_p^1 at (q, load), with f_int and K there: (f, K, du_p, r) or None."""
-        f, k = system(q)
-        r = f - load * self.p
-        sol = lin.solve2(k, self.p, r)
-        return None if sol is None else (f, k, sol[0], r)
+    def next_step(self, ratio: float, iterations: int) -> float:
+        """Step ratio after a converged increment: grown by 1.5 after an easy one (at most 4 iterations),
+        at most 1."""
+        return min(1.0, 1.5 * ratio) if iterations <= 4 else ratio
 
-    def correct(
-        self,
-        system: ReducedSystem,
-        lin: Factoriser,
-        q: FloatArray,
-        load: float,
-        dload: float,
-        up1: FloatArray,
-        sign: float,
-        guarded: bool,
-    ) -> _Step | None:
-        """Predictor step ``dload`` along du_p^1 from (q, load), then the MGDCM corrector (iterative
-        change orthogonal to du_p^1); None when it does not converge or wanders further than the step."""
-        opts, p = self.options, self.p
-        qn, ln = q + dload * up1, load + dload
-        q_pred, step = qn.copy(), abs(dload) * float(np.linalg.norm(up1))
-        for j in range(1, opts.max_iterations + 1):
-            f, k = system(qn)
-            r = f - ln * p
+    # -- the Control protocol ------------------------------------------------------------------
+
+    def begin(self, run: Run) -> tuple[Outcome, str] | None:
+        e = np.zeros(run.sup.column.size)
+        e[run.end_dof] = 1.0
+        self._p = run.sup_free.reduce(e)  # unit axial force; also the end-displacement functional
+        self.jumps, self.landed = [], False
+        self._load = run.points[-1].load_N
+        self._ratio, self._best, self._since_restart, self._last_move = 1.0, len(run.points) - 1, 0, 0.0
+        if not self._calibrate(run, run.x, self._load):
+            return self._stop(
+                run, Outcome.MIN_INCREMENT, "arc-length start: the reference load does not move the monitored end"
+            )
+        return None
+
+    def done(self, run: Run) -> tuple[Outcome, str] | None:
+        limit = self.options.increment_limit
+        if len(run.points) <= limit:
+            return None
+        return self._stop(
+            run,
+            Outcome.MAX_INCREMENTS,
+            f"arc-length path did not reach the target end displacement {self.target_mm:.4f} mm within "
+            f"{limit} increments (reached {run.points[-1].stretch_mm:.4f} mm)",
+        )
+
+    def prepare(self, run: Run) -> float:
+        """Contact margin: twice the larger of the expected end step and the last increment's largest move, mm."""
+        return 2.0 * max(self._ratio * self._nominal, self._last_move)
+
+    def increment(self, run: Run, margin_mm: float) -> NewtonResult:
+        """GSP predictor along du_p^1 (sign flipped past a limit point), then the corrector orthogonal to
+        it; continued from its converged state while a contact refresh adds an energetic pair."""
+        up1 = self._predict(run, run.x, self._load)
+        nrm = math.nan if up1 is None else float(up1 @ up1)
+        if up1 is None or not (nrm > 0.0 and math.isfinite(nrm)):
+            return NewtonResult(run.x, 0, math.inf, "linear_solve_failed", ())
+        sign = self._sign * (1.0 if float(self._up_prev @ up1) >= 0.0 else -1.0)
+        dl = sign * self._dlam1 * math.sqrt(self._gsp / nrm) * self._ratio
+        guarded = self._ratio > 2.0 * self.options.min_increment_ratio
+        start = run.x + run.sup_free.expand(dl * up1).reshape(run.x.shape)
+        load = [self._load + dl]
+        wander = [WANDER_FACTOR * abs(dl) * math.sqrt(nrm) if guarded else math.inf]
+
+        def solve(x: FloatArray) -> NewtonResult:
+            res, load[0] = self._correct(run, x, load[0], up1, wander[0])
+            wander[0] = math.inf  # a repeat after a contact refresh continues the corrector
+            return res
+
+        res = refreshed(run.problem, solve, start, run.x, margin_mm)
+        self._pending = (load[0], up1, sign)
+        return res
+
+    def accept(self, run: Run, step: NewtonResult) -> Advance:
+        load, up1, sign = self._pending
+        w, last = run.stretch(step.x), run.points[-1]
+        self._last_move = float(np.abs(step.x - last.x).max())
+        if self._sgn * (w - self.target_mm) >= 0.0:  # crossed the target: land on it exactly
+            landed = self._land(run, last, step.x, load)
+            self.landed = landed is not None
+            final = landed or run.point(step.x, w, step.iterations, step.residual_N, load)
+            return Advance((final,), stop=(Outcome.COMPLETED, ""))
+        point = run.point(step.x, w, step.iterations, step.residual_N, load)
+        moved = abs(w - last.stretch_mm)
+        self._load, self._up_prev, self._sign = load, up1, sign
+        self._since_restart += 1
+        expected = self._ratio * self._nominal
+        if (
+            self._since_restart == 1
+            and moved > 0.0
+            and not (CALIBRATION_BAND[0] <= moved / expected <= CALIBRATION_BAND[1])
+        ):
+            # calibrate the arc length on the first increment: it should move the end by ratio * nominal
+            self._dlam1 *= min(CALIBRATION_CLIP, max(1.0 / CALIBRATION_CLIP, expected / moved))
+        self._ratio = self.next_step(self._ratio, step.iterations)
+        jumping = self.options.turn_back == "jump"
+        best = run.points[self._best]
+        if self._sgn * (w - best.stretch_mm) > 0.0:
+            self._best = len(run.points)
+        elif jumping and self._sgn * (best.stretch_mm - w) > self._nominal:
+            # a snap-back that does not come back within a nominal step: jump from the furthest point
+            return self._jump(
+                run,
+                self._best,
+                "snap-back",
+                f"jump across the snap-back at end displacement {best.stretch_mm:.4f} mm "
+                f"(load factor {best.load_N:.4g}) found no stable state",
+            )
+        return Advance((point,), final=self._best + 1 if jumping else None)
+
+    def cut(self, run: Run, step: NewtonResult) -> Advance:
+        self._ratio *= 0.5
+        if self._ratio >= self.options.min_increment_ratio:
+            return Advance()
+        here = f"end displacement {run.points[-1].stretch_mm:.4f} mm (load factor {self._load:.4g})"
+        if self.options.turn_back != "jump":
+            return Advance(
+                stop=self._stop(
+                    run,
+                    Outcome.MIN_INCREMENT,
+                    f"arc-length increment {len(run.points)} from {here} did not converge even at the "
+                    f"minimum step ratio {2 * self._ratio:.3g}",
+                )
+            )
+        # a critical point MGDCM cannot pass
+        return self._jump(run, len(run.points) - 1, "stall", f"jump across the stall at {here} found no stable state")
+
+    # -- numerics ------------------------------------------------------------------------------
+
+    def _stop(self, run: Run, outcome: Outcome, message: str, kept: int | None = None) -> tuple[Outcome, str]:
+        n = len(run.points) if kept is None else kept
+        return outcome, f"{run.name}: {message}; {n} converged points kept"
+
+    def _solve2(self, run: Run, k: object, r: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+        """(du_p, du_r) = (K^-1 p, -K^-1 r) with one factorisation, or None when the solve fails."""
+        sol = run.linear_solve(k, np.column_stack([self._p, -r]))  # type: ignore[arg-type]
+        return None if sol is None else (sol[:, 0], sol[:, 1])
+
+    def _predict(self, run: Run, x: FloatArray, load: float) -> FloatArray | None:
+        """du_p^1 = K^-1 p at (x, load), or None."""
+        s = run.system(x)
+        sol = self._solve2(run, s.tangent, s.residual - load * self._p)
+        return None if sol is None else sol[0]
+
+    def _calibrate(self, run: Run, x: FloatArray, load: float) -> bool:
+        """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
+        up = self._predict(run, x, load)
+        compliance = math.nan if up is None else float(self._p @ up)
+        if up is None or not (math.isfinite(compliance) and compliance != 0.0):
+            return False
+        self._dlam1 = self._sgn * self._nominal / compliance
+        self._gsp, self._up_prev, self._sign = float(up @ up), up, 1.0
+        return True
+
+    def _correct(
+        self, run: Run, x: FloatArray, load: float, up1: FloatArray, wander_mm: float
+    ) -> tuple[NewtonResult, float]:
+        """The MGDCM corrector from (x, load): iterative changes orthogonal to du_p^1 until max |r| is
+        within :meth:`tolerance`; fails when it does not converge or the total correction exceeds
+        ``wander_mm`` (it has wandered, e.g. onto another branch near a bifurcation)."""
+        p, max_its = self._p, self.options.max_iterations
+        moved = np.zeros_like(up1)
+        res = math.inf
+
+        def failed(its: int, status: str) -> tuple[NewtonResult, float]:
+            run.count(its)
+            return NewtonResult(x, its, res, status, ()), load
+
+        for j in range(1, max_its + 1):
+            if run.cancel is not None and run.cancel.is_set():
+                return failed(j - 1, "cancelled")
+            s = run.system(x)
+            r = s.residual - load * p
             res = float(np.abs(r).max()) if r.size else 0.0
             if not math.isfinite(res):
-                return None
-            if res <= self.tolerance(ln):
-                if guarded and float(np.linalg.norm(qn - q_pred)) > WANDER_FACTOR * step:
-                    return None  # wandered (e.g. onto another branch near a bifurcation): cut
-                return _Step(qn, ln, max(j - 1, 1), res, up1, sign)
-            if j == opts.max_iterations:
-                return None
-            sol = lin.solve2(k, p, r)
-            if sol is None:
-                return None
+                return failed(j - 1, "not_finite")
+            if res <= self.tolerance(load):
+                if float(np.linalg.norm(moved)) > wander_mm:
+                    return failed(j - 1, "wandered")
+                its = max(j - 1, 1)
+                run.count(its)
+                return NewtonResult(x, its, res, "converged", ()), load
+            if j == max_its:
+                break
+            sol = self._solve2(run, s.tangent, r)
+            denom = math.nan if sol is None else float(up1 @ sol[0])
+            if sol is None or denom == 0.0 or not math.isfinite(denom):
+                return failed(j, "linear_solve_failed")
             up, ur = sol
-            denom = float(up1 @ up)
-            if denom == 0.0 or not math.isfinite(denom):
-                return None
-            dl = -float(up1 @ ur) / denom  # MGDCM corrector: dq orthogonal to du_p^1
-            qn, ln = qn + dl * up + ur, ln + dl
-        return None
+            dl = -float(up1 @ ur) / denom  # MGDCM corrector: the change stays orthogonal to du_p^1
+            dq = dl * up + ur
+            moved += dq
+            x = x + run.sup_free.expand(dq).reshape(x.shape)
+            load += dl
+        return failed(max_its, "max_iterations")
 
-    def land(
-        self, system: ReducedSystem, lin: Factoriser, a: ArcLengthPoint, qb: FloatArray, lb: float, target: float
-    ) -> ArcLengthPoint | None:
-        """Displacement-constrained corrector onto e . q = target from the interpolated crossing."""
-        monitor, p = self.monitor, self.p
-        wb = float(monitor @ qb)
-        t = (target - a.monitor_mm) / (wb - a.monitor_mm)
-        qn, ln = a.q + t * (qb - a.q), a.load_factor + t * (lb - a.load_factor)
+    def _land(self, run: Run, a: Point, xb: FloatArray, lb: float) -> Point | None:
+        """Displacement-constrained corrector onto the target end displacement from the interpolated
+        crossing between ``a`` and (xb, lb): ``dlambda = (target - e.x - e.du_r) / (e.du_p)``."""
+        target, p = self.target_mm, self._p
+        t = (target - a.stretch_mm) / (run.stretch(xb) - a.stretch_mm)
+        x, load = a.x + t * (xb - a.x), a.load_N + t * (lb - a.load_N)
         for j in range(1, self.options.max_iterations + 1):
-            f, k = system(qn)
-            r = f - ln * p
+            s = run.system(x)
+            r = s.residual - load * p
             res = float(np.abs(r).max()) if r.size else 0.0
-            if res <= self.tolerance(ln) and abs(float(monitor @ qn) - target) <= 1e-9 * max(1.0, abs(target)):
-                return ArcLengthPoint(qn, ln, float(monitor @ qn), j - 1, res)
-            sol = lin.solve2(k, p, r)
-            if sol is None:
+            w = run.stretch(x)
+            if res <= self.tolerance(load) and abs(w - target) <= 1e-9 * max(1.0, abs(target)):
+                run.count(j - 1)
+                return run.point(x, w, j - 1, res, load)
+            sol = self._solve2(run, s.tangent, r)
+            eu = math.nan if sol is None else float(p @ sol[0])
+            if sol is None or eu == 0.0 or not math.isfinite(eu):
+                run.count(j)
                 return None
             up, ur = sol
-            eu = float(monitor @ up)
-            if eu == 0.0 or not math.isfinite(eu):
-                return None
-            dl = (target - float(monitor @ qn) - float(monitor @ ur)) / eu
-            qn, ln = qn + dl * up + ur, ln + dl
+            dl = (target - w - float(p @ ur)) / eu
+            x = x + run.sup_free.expand(dl * up + ur).reshape(x.shape)
+            load += dl
+        run.count(self.options.max_iterations)
         return None
 
-    def trace(
-        self,
-        system: ReducedSystem,
-        q0: FloatArray,
-        target_mm: float,
-        *,
-        lambda0: float = 0.0,
-        jump_solver: JumpSolver | None = None,
-        on_point: Callable[[ArcLengthPoint], None] | None = None,
-        before_increment: BeforeIncrement | None = None,
-        after_increment: AfterIncrement | None = None,
-        max_repeats: int = CONTACT_REFRESHES,
-    ) -> ArcLengthTrace:
-        """See :func:`trace_mgdcm`."""
-        opts, p, monitor = self.options, self.p, self.monitor
-        if not (math.isfinite(target_mm) and target_mm != 0.0):
-            raise invalid("target", target_mm, "a finite non-zero end displacement, mm")
-        lin = Factoriser(linear_solver(opts.linear_solver))
-        w0 = float(monitor @ q0)
-        target = w0 + target_mm
-        sgn = 1.0 if target_mm > 0 else -1.0
-        nominal = abs(target_mm) / opts.steps
-        jumping = opts.turn_back == "jump" and jump_solver is not None
-
-        points = [ArcLengthPoint(q0.copy(), lambda0, w0, 0, 0.0)]
-        jumps: list[Jump] = []
-        q, lam = q0.copy(), lambda0
-        dlam1, gsp_num, up_prev, sign = 0.0, 0.0, np.zeros_like(q0), 1.0
-        ratio, total_its, cuts = 1.0, 0, 0
-        best = 0  # index of the furthest point along the target direction
-        since_restart = 0  # converged increments since the (re)start
-
-        def stopped(outcome: Outcome, message: str, landed: bool = False) -> ArcLengthTrace:
-            text = f"{message}; {len(points)} converged points kept" if message else ""
-            return ArcLengthTrace(tuple(points), tuple(jumps), total_its, cuts, landed, outcome, text)
-
-        def calibrate(qs: FloatArray, ls: float) -> bool:
-            """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
-            nonlocal dlam1, gsp_num, up_prev, sign
-            pred = self.predict(system, lin, qs, ls)
-            compliance = math.nan if pred is None else float(monitor @ pred[2])
-            if not (math.isfinite(compliance) and compliance != 0.0):
-                return False
-            assert pred is not None
-            dlam1 = sgn * nominal / compliance
-            gsp_num, up_prev, sign = float(pred[2] @ pred[2]), pred[2], 1.0
-            return True
-
-        def attempt(c: float) -> _Step | None:
-            """One increment with step ratio c from (q, lam)."""
-            pred = self.predict(system, lin, q, lam)
-            if pred is None:
-                return None
-            up1 = pred[2]
-            nrm = float(up1 @ up1)
-            if not (nrm > 0.0 and math.isfinite(nrm)):
-                return None
-            s = sign * (1.0 if float(up_prev @ up1) >= 0.0 else -1.0)  # GSP sign: flips past a limit point
-            dl = s * dlam1 * math.sqrt(gsp_num / nrm) * c
-            return self.correct(system, lin, q, lam, dl, up1, s, c > 2.0 * opts.min_increment_ratio)
-
-        def jump_from(index: int, reason: str) -> bool:
-            """Jump from points[index] to a stable state half a nominal step further; restart there."""
-            nonlocal q, lam, best, ratio, since_restart
-            assert jump_solver is not None
-            b = points[index]
-            del points[index + 1 :]
-            jumped = jump_solver(b.q, b.monitor_mm + 0.5 * sgn * nominal)
-            if jumped is None:
-                return False
-            q, lam = jumped
-            f, _ = system(q)
-            res = float(np.abs(f - lam * p).max()) if q.size else 0.0
-            jp = ArcLengthPoint(q.copy(), lam, float(monitor @ q), 0, res)
-            points.append(jp)
-            jumps.append(Jump(len(points) - 1, b.monitor_mm, jp.monitor_mm, b.load_factor, lam, reason))
-            if on_point is not None:
-                on_point(jp)
-            best = len(points) - 1
-            ratio, since_restart = 1.0, 0
-            return calibrate(q, lam)
-
-        if not calibrate(q0, lambda0):
-            return stopped(
-                Outcome.MIN_INCREMENT, "arc-length start: the reference load does not move the monitored end"
-            )
-        while len(points) <= opts.increment_limit:
-            if before_increment is not None:
-                before_increment(q, ratio * nominal)
-            step = attempt(ratio)
-            for _ in range(max_repeats):
-                if step is None or after_increment is None or not after_increment(step.q, q):
-                    break
-                total_its += step.iterations
-                step = attempt(ratio)
-            if step is None:
-                total_its += opts.max_iterations
-                cuts += 1
-                ratio *= 0.5
-                if ratio < opts.min_increment_ratio:
-                    here = f"end displacement {points[-1].monitor_mm - w0:.4f} mm (load factor {lam:.4g})"
-                    if not jumping:
-                        return stopped(
-                            Outcome.MIN_INCREMENT,
-                            f"arc-length increment {len(points)} from {here} did not converge even at the "
-                            f"minimum step ratio {2 * ratio:.3g}",
-                        )
-                    if not jump_from(len(points) - 1, "stall"):  # a critical point MGDCM cannot pass
-                        return stopped(Outcome.JUMP_FAILED, f"jump across the stall at {here} found no stable state")
-                continue
-            total_its += step.iterations
-            wn = float(monitor @ step.q)
-            if sgn * (wn - target) >= 0.0:  # crossed the target: land on it exactly
-                landed = self.land(system, lin, points[-1], step.q, step.load, target)
-                final = landed or ArcLengthPoint(step.q, step.load, wn, step.iterations, step.residual_N)
-                if landed is not None:
-                    total_its += landed.iterations
-                points.append(final)
-                if on_point is not None:
-                    on_point(final)
-                return stopped(Outcome.COMPLETED, "", landed is not None)
-            moved = abs(wn - points[-1].monitor_mm)
-            pt = ArcLengthPoint(step.q, step.load, wn, step.iterations, step.residual_N)
-            points.append(pt)
-            if on_point is not None:
-                on_point(pt)
-            q, lam, up_prev, sign = step.q, step.load, step.up1, step.sign
-            since_restart += 1
-            if (
-                since_restart == 1
-                and moved > 0.0
-                and not (CALIBRATION_BAND[0] <= moved / (ratio * nominal) <= CALIBRATION_BAND[1])
-            ):
-                # calibrate the arc length on the first increment: it should move the end by ratio * nominal
-                dlam1 *= min(CALIBRATION_CLIP, max(1.0 / CALIBRATION_CLIP, ratio * nominal / moved))
-            if step.iterations <= 4:
-                ratio = min(1.0, 1.5 * ratio)
-            if sgn * (wn - points[best].monitor_mm) > 0.0:
-                best = len(points) - 1
-            elif jumping and sgn * (points[best].monitor_mm - wn) > nominal:
-                b = points[best]
-                if not jump_from(best, "snap-back"):  # a snap-back that does not come back within a nominal step
-                    return stopped(
-                        Outcome.JUMP_FAILED,
-                        f"jump across the snap-back at end displacement {b.monitor_mm - w0:.4f} mm "
-                        f"(load factor {b.load_factor:.4g}) found no stable state",
-                    )
-        return stopped(
-            Outcome.MAX_INCREMENTS,
-            f"arc-length path did not reach the target end displacement {target_mm:.4f} mm within "
-            f"{opts.increment_limit} increments (reached {points[-1].monitor_mm - w0:.4f} mm)",
-        )
+    def _jump(self, run: Run, index: int, reason: str, failure: str) -> Advance:
+        """Drop the points after ``index`` and jump from it to a stable state half a nominal step further
+        (displacement control's energy-minimising Newton, long budget); MGDCM restarts there."""
+        b = run.points[index]
+        w = b.stretch_mm + 0.5 * self._sgn * self._nominal
+        margin = 2.0 * abs(w - b.stretch_mm)
+        run.problem.refresh(b.x, b.x, margin)
+        res = run.solve(run.long_newton, run.at_stretch(b.x, w), margin, x_side=b.x)
+        if not res.converged:
+            return Advance(keep=index + 1, stop=self._stop(run, Outcome.JUMP_FAILED, failure, index + 1))
+        load = float(run.problem.stage(run.sup_free).assembler.full_gradient(res.x)[run.end_dof])
+        jumped = run.point(res.x, run.stretch(res.x), 0, res.residual_N, load)
+        self.jumps.append(Jump(index + 1, b.stretch_mm, jumped.stretch_mm, b.load_N, load, reason))
+        self._best, self._ratio, self._since_restart, self._load = index + 1, 1.0, 0, load
+        if not self._calibrate(run, res.x, load):
+            return Advance((jumped,), keep=index + 1, stop=self._stop(run, Outcome.JUMP_FAILED, failure, index + 2))
+        return Advance((jumped,), keep=index + 1, final=index + 2)
 
 
 @dataclass(frozen=True)
@@ -607,7 +477,7 @@ def arclength(
     stretch_mm: float,
     options: ArcLengthOptions | None = None,
     *,
-    on_point: Callable[[object], None] | None = None,
+    on_point: Callable[[PathPoint], None] | None = None,
 ) -> ArcLengthResult:
     """Trace the path of an axial end force on the top facet centre by MGDCM up to ``stretch_mm``.
 
@@ -616,120 +486,13 @@ def arclength(
     The relaxed free state is row 0; ``stretch_mm`` of each Increment is the traced end
     displacement and ``force_N`` the load factor. A path that stops keeps its converged points
     (``result.path.outcome`` says why); ``on_point`` gets each retained point's
-    :class:`~origami_spring.solver.result.PathPoint` after the trace.
+    :class:`~origami_spring.solver.result.PathPoint` (streamed by :func:`.trace.trace`).
     """
     opts = ArcLengthOptions() if options is None else options
     check_stretch(model, stretch_mm)
-    t_begin = time.perf_counter()
-    sopts = opts.solver_options()
-    problem = PathProblem(model, sopts)
-    x_free, effort, failure = _relax(problem, None)
-    if failure is None and problem.contact is not None:
-        x_free, effort, failure = _settle_contact(problem, x_free, effort)
-    sup = supports(model, x_free, opts.twist, axial_free=True)
-    sup_fixed = supports(model, x_free, opts.twist)
-    pd = 3 * model.top_centre + 2
-    z_free = float(x_free.reshape(-1)[pd])
-    e_full = np.zeros(model.n_dofs)
-    e_full[pd] = 1.0
-    p = sup.reduce(e_full)  # unit axial force on the top centre; also the end-displacement functional
-    jump_effort = [_Effort()]
-    rec = _Recorder(model, x_free, opts.twist, sopts.check_contact, None)
-
-    def path(its: int, cuts: int, outcome: Outcome, message: str) -> PathResult:
-        e = jump_effort[0]
-        timing = Timing(e.assembly_s + effort.assembly_s, e.solve_s + effort.solve_s, time.perf_counter() - t_begin)
-        incs = rec.finish() if rec.increments else ()
-        return PathResult(
-            model, sopts, incs, x_free, effort.iterations, cuts, its + e.iterations, timing, outcome, message
-        )
-
-    if failure is not None:
-        return ArcLengthResult(path(0, 0, Outcome.RELAX_FAILED, failure), opts, (), False)
-
-    def to_x(q: FloatArray) -> FloatArray:
-        return np.asarray(x_free + sup.expand(q).reshape(x_free.shape))
-
-    def system(q: FloatArray) -> tuple[FloatArray, sp.csr_matrix]:
-        t0 = time.perf_counter()
-        s = problem.stage(sup).assembler.system(to_x(q))
-        e = jump_effort[0]
-        jump_effort[0] = _Effort(e.iterations, e.assembly_s + time.perf_counter() - t0, e.solve_s)
-        return s.residual, s.tangent
-
-    long_newton = sopts.newton(SNAP_ITERATION_FACTOR * sopts.max_iterations)
-    newton = sopts.newton()
-
-    def jump_solver(q: FloatArray, w: float) -> tuple[FloatArray, float] | None:
-        """Displacement control's energy-minimising Newton at end displacement w (long budget)."""
-        x_start = to_x(q)
-        x = x_start.copy()
-        x.reshape(-1)[pd] = z_free + w
-        margin = 2.0 * abs(w - float(p @ q))
-        problem.refresh(x_start, x_start, margin)
-        res = long_newton.solve(problem.stage(sup_fixed), x)
-        jump_effort[0] = jump_effort[0].add(res)
-        for _ in range(CONTACT_REFRESHES):  # a contact the jump moved into: solve again with it
-            if not (res.converged and problem.refresh(res.x, x_start, margin)):
-                break
-            res = newton.solve(problem.stage(sup_fixed), res.x)
-            jump_effort[0] = jump_effort[0].add(res)
-        if not res.converged:
-            return None
-        q_new = sup.reduce((res.x - x_free).reshape(-1))  # the basis columns are orthonormal
-        return q_new, float(problem.stage(sup).assembler.full_gradient(res.x)[pd])
-
-    last_move = [0.0]  # largest node displacement of the last converged increment, mm
-
-    def before_increment(q: FloatArray, step_mm: float) -> None:
-        """Contact: rebuild the active set at the converged state (margin: twice the expected move)."""
-        x = to_x(q)
-        problem.refresh(x, x, 2.0 * max(step_mm, last_move[0]))
-
-    def after_increment(q_new: FloatArray, q_old: FloatArray) -> bool:
-        """Contact: rebuild at the new state; True (repeat) when a new pair already carries energy."""
-        x_new, x_old = to_x(q_new), to_x(q_old)
-        move = float(np.abs(x_new - x_old).max())
-        last_move[0] = move
-        return problem.refresh(x_new, x_old, 2.0 * move)
-
-    terms_at: dict[int, tuple[object, ...]] = {}  # id(point) -> the terms (active set) it converged with
-
-    def point(pt: ArcLengthPoint) -> None:
-        terms_at[id(pt)] = problem.terms()
-
-    rec.record(problem.stage(sup).assembler, x_free, 0.0, effort.iterations, 0.0)
-
-    def build(points: tuple[ArcLengthPoint, ...]) -> None:
-        for pt in points[1:]:
-            asm = Assembler.for_evaluation(terms_at[id(pt)], sup)  # type: ignore[arg-type]
-            x = to_x(pt.q)
-            rec.record(asm, x, float(x.reshape(-1)[pd] - z_free), pt.iterations, pt.residual_N)
-
-    contact = problem.contact is not None
-    trace = MGDCM(p, p, opts).trace(
-        system,
-        np.zeros(sup.n_free),
-        stretch_mm,
-        jump_solver=jump_solver,
-        on_point=point,
-        before_increment=before_increment if contact else None,
-        after_increment=after_increment if contact else None,
-    )
-    build(trace.points)
-    message = f"{model.design.name}: {trace.message}" if trace.message else ""
-    result = path(trace.iterations, trace.cuts, trace.outcome, message)
-    _replay(result, on_point)
-    return ArcLengthResult(result, opts, trace.jumps, trace.landed)
-
-
-def _replay(result: PathResult, on_point: Callable[[object], None] | None) -> None:
-    if on_point is None:
-        return
-    from origami_spring.solver.result import PathPoint
-
-    for inc in result.increments:
-        on_point(PathPoint(inc.step, inc.stretch_mm, inc.force_N, inc.twist_rad, inc.energy.total_mJ, inc.x))
+    control = MGDCM(stretch_mm, opts)
+    path = trace(PathProblem(model, opts.solver_options()), control, on_point=on_point)
+    return ArcLengthResult(path, opts, tuple(control.jumps), control.landed)
 
 
 def arclength_stretch(

@@ -24,7 +24,8 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
+from typing import Protocol
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,7 +33,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.solver import kernels
-from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.assembly import Assembler, System
 from origami_spring.solver.contact import (
     CONTACT_REFRESHES,
     ActiveSet,
@@ -57,9 +58,16 @@ from origami_spring.solver.supports import Supports, supports
 from origami_spring.solver.terms import BarTerm, EnergyTerm, model_terms
 
 __all__ = [
+    "Advance",
+    "Control",
     "DisplacementControl",
     "PathProblem",
+    "Point",
+    "Run",
+    "StageProblem",
     "check_stretch",
+    "follow",
+    "refreshed",
     "relax",
     "simulate",
     "stretch",
@@ -170,16 +178,17 @@ def _solve_with_refresh(
     cancel: Cancel | None,
     bars: BarTerm | None = None,
 ) -> tuple[NewtonResult, _Effort]:
-    """Newton at the current active set, repeated (at most CONTACT_REFRESHES times) when the rebuilt set
-    has a new pair with energy."""
-    res = newton.solve(problem.stage(sup, bars), x_start, cancel)
-    effort = effort.add(res)
-    for _ in range(CONTACT_REFRESHES):
-        if not (res.converged and problem.refresh(res.x, x_side, margin_mm)):
-            break
-        res = newton.solve(problem.stage(sup, bars), res.x, cancel)
-        effort = effort.add(res)
-    return res, effort
+    """Newton at the current active set, repeated when the rebuilt set has a new pair with energy
+    (:func:`refreshed`)."""
+    spent = [effort]
+
+    def once(x: FloatArray) -> NewtonResult:
+        res = newton.solve(problem.stage(sup, bars), x, cancel)
+        spent[0] = spent[0].add(res)
+        return res
+
+    res = refreshed(problem, once, x_start, x_side, margin_mm)
+    return res, spent[0]
 
 
 def relax(
@@ -369,9 +378,244 @@ class _Recorder:
         return tuple(incs)
 
 
+class StageProblem(Protocol):
+    """What :func:`follow` needs of a problem: assemblers of its current terms and the contact refresh
+    (:class:`PathProblem`; a small structure in a test implements the two methods)."""
+
+    def stage(self, sup: Supports) -> Stage: ...
+
+    def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool: ...
+
+
 @dataclass(frozen=True)
+class Point:
+    """A converged point of a path, as :func:`follow` keeps it.
+
+    Attributes
+    ----------
+    x : (N, 3) float, node coordinates, mm.
+    stretch_mm : float, end displacement from the start, mm.
+    iterations : int, iterations of the increment (Newton or corrector).
+    residual_N : float, final max |reduced residual|, N.
+    assembler : Assembler of the terms (contact active set) the point converged with (for recording).
+    load_N : float, the load factor (end force) of an arc-length point, N; nan under displacement control.
+    """
+
+    x: FloatArray = field(repr=False)
+    stretch_mm: float
+    iterations: int
+    residual_N: float
+    assembler: Assembler = field(repr=False)
+    load_N: float = math.nan
+
+
+@dataclass(frozen=True)
+class Advance:
+    """What a control method hands back to :func:`follow` after an increment (converged or cut).
+
+    Attributes
+    ----------
+    points : new points, appended in order.
+    keep : drop the points from index ``keep`` on first (a jump discards returning points); None keeps all.
+    final : points that can no longer be dropped (they go to the recorder and ``on_point``); None: all.
+    stop : (outcome, message) ends the path after this advance; None goes on.
+    """
+
+    points: tuple[Point, ...] = ()
+    keep: int | None = None
+    final: int | None = None
+    stop: tuple[Outcome, str] | None = None
+
+
+@dataclass
+class Run:
+    """The state :func:`follow` shares with a control method.
+
+    Attributes
+    ----------
+    problem : the terms and contact refresh (:class:`StageProblem`).
+    name : what the messages call the structure (the design's name).
+    sup : supports with the end dof prescribed (``sup.prescribed_dof``: the monitored end displacement).
+    sup_free : the same supports with the end dof free (the arc-length unknown).
+    options : SolverOptions (steps, minimum increment ratio, Newton).
+    points : converged points so far (point 0 = the start).
+    cancel : ``is_set() -> bool`` or None.
+    newton, long_newton : the increment's Newton and the last-resort one (SNAP_ITERATION_FACTOR x budget).
+    effort : Newton/corrector iterations and wall time of the path (relaxation excluded).
+    cuts : increments cut after a failed attempt.
+    """
+
+    problem: StageProblem
+    name: str
+    sup: Supports
+    sup_free: Supports
+    options: SolverOptions
+    points: list[Point]
+    cancel: Cancel | None = None
+    newton: Newton = field(init=False)
+    long_newton: Newton = field(init=False)
+    effort: _Effort = field(default_factory=_Effort)
+    cuts: int = 0
+
+    def __post_init__(self) -> None:
+        self.newton = self.options.newton()
+        self.long_newton = self.options.newton(SNAP_ITERATION_FACTOR * self.options.max_iterations)
+
+    @property
+    def x(self) -> FloatArray:
+        """The last converged state (N, 3) mm."""
+        return self.points[-1].x
+
+    @property
+    def end_dof(self) -> int:
+        pd = self.sup.prescribed_dof
+        assert pd is not None
+        return pd
+
+    def stretch(self, x: FloatArray) -> float:
+        """End displacement of ``x`` from the start, mm."""
+        return float(x.reshape(-1)[self.end_dof] - self.points[0].x.reshape(-1)[self.end_dof])
+
+    def at_stretch(self, x: FloatArray, w: float) -> FloatArray:
+        """A copy of ``x`` with the end dof moved to end displacement ``w`` mm."""
+        out = np.array(x, dtype=np.float64)
+        out.reshape(-1)[self.end_dof] = self.points[0].x.reshape(-1)[self.end_dof] + w
+        return out
+
+    def point(self, x: FloatArray, w: float, iterations: int, residual_N: float, load_N: float = math.nan) -> Point:
+        """A converged point with the assembler of the current terms."""
+        return Point(x, w, iterations, residual_N, self.problem.stage(self.sup).assembler, load_N)
+
+    def solve(
+        self,
+        newton: Newton,
+        guess: FloatArray,
+        margin_mm: float,
+        *,
+        x_side: FloatArray | None = None,
+    ) -> NewtonResult:
+        """Newton at the prescribed end displacement from ``guess`` (contact refreshed: :func:`refreshed`)."""
+
+        def once(x: FloatArray) -> NewtonResult:
+            res = newton.solve(self.problem.stage(self.sup), x, self.cancel)
+            self.effort = self.effort.add(res)
+            return res
+
+        side = self.x if x_side is None else x_side
+        return refreshed(self.problem, once, guess, side, margin_mm)
+
+    def system(self, x: FloatArray) -> System:
+        """The reduced system at ``x`` under the free-end supports (timed as assembly)."""
+        t0 = time.perf_counter()
+        s = self.problem.stage(self.sup_free).assembler.system(x)
+        self.effort = _Effort(
+            self.effort.iterations, self.effort.assembly_s + time.perf_counter() - t0, self.effort.solve_s
+        )
+        return s
+
+    def linear_solve(self, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
+        """k y = rhs (free-end supports' linear solver, checked), timed as solve; None when it fails."""
+        t0 = time.perf_counter()
+        y = self.problem.stage(self.sup_free).solve(k, rhs)
+        self.effort = _Effort(
+            self.effort.iterations, self.effort.assembly_s, self.effort.solve_s + time.perf_counter() - t0
+        )
+        return None if y is None or not np.all(np.isfinite(y)) else y
+
+    def count(self, iterations: int) -> None:
+        """Add corrector iterations that did not go through :class:`Newton`."""
+        self.effort = _Effort(self.effort.iterations + iterations, self.effort.assembly_s, self.effort.solve_s)
+
+
+def refreshed(
+    problem: StageProblem,
+    solve: Callable[[FloatArray], NewtonResult],
+    start: FloatArray,
+    x_side: FloatArray,
+    margin_mm: float,
+) -> NewtonResult:
+    """``solve(start)``, then solved again from its converged state (at most CONTACT_REFRESHES times)
+    while the contact set rebuilt there has a new pair that already carries energy."""
+    res = solve(start)
+    for _ in range(CONTACT_REFRESHES):
+        if not (res.converged and problem.refresh(res.x, x_side, margin_mm)):
+            break
+        res = solve(res.x)
+    return res
+
+
+class Control(Protocol):
+    """A control method driven by :func:`follow`: its predictor, corrector and constraint, step
+    adaptation, landing on the target, and what it records.
+
+    ``begin`` sets the method up at the start (``run.points[0]``) and may refuse (outcome, message);
+    ``done`` says whether the path is complete (or out of increments); ``prepare`` fixes the size of
+    the next attempt and returns the contact margin (mm) the active set is rebuilt with before it;
+    ``increment`` predicts and corrects one increment from the last converged point; ``accept`` takes
+    a converged increment (points to record, landing, step growth), ``cut`` a failed one (smaller
+    step, a jump, or a stop at the minimum increment).
+    """
+
+    def begin(self, run: Run) -> tuple[Outcome, str] | None: ...
+
+    def done(self, run: Run) -> tuple[Outcome, str] | None: ...
+
+    def prepare(self, run: Run) -> float: ...
+
+    def increment(self, run: Run, margin_mm: float) -> NewtonResult: ...
+
+    def accept(self, run: Run, step: NewtonResult) -> Advance: ...
+
+    def cut(self, run: Run, step: NewtonResult) -> Advance: ...
+
+
+def follow(run: Run, control: Control, sink: Callable[[Point], None]) -> tuple[Outcome, str]:
+    """The loop of :func:`trace` on any :class:`StageProblem`: cancel between increments, the contact
+    active set rebuilt before each increment, the control method's increment accepted or cut, points
+    kept (dropped when the method says so) and handed to ``sink`` in order once final (point 0 first).
+    Returns the outcome and its message (empty when completed); never raises for a path that stops."""
+    emitted = 0
+
+    def apply(adv: Advance) -> None:
+        nonlocal emitted
+        if adv.keep is not None:
+            assert adv.keep >= emitted, "a final point cannot be dropped"
+            del run.points[adv.keep :]
+        run.points.extend(adv.points)
+        final = len(run.points) if adv.final is None else adv.final
+        while emitted < final:
+            sink(run.points[emitted])
+            emitted += 1
+
+    def stop(outcome: Outcome, message: str) -> tuple[Outcome, str]:
+        apply(Advance())  # every kept point is final now
+        return outcome, message
+
+    apply(Advance(final=1))
+    refused = control.begin(run)
+    if refused is not None:
+        return stop(*refused)
+    while (end := control.done(run)) is None:
+        if run.cancel is not None and run.cancel.is_set():
+            return stop(Outcome.CANCELLED, "cancelled")
+        margin = control.prepare(run)
+        run.problem.refresh(run.x, run.x, margin)  # active set from the broad phase at the last state
+        step = control.increment(run, margin)
+        if step.status == "cancelled":
+            return stop(Outcome.CANCELLED, "cancelled")
+        if not step.converged:
+            run.cuts += 1
+        adv = control.accept(run, step) if step.converged else control.cut(run, step)
+        apply(adv)
+        if adv.stop is not None:
+            return stop(*adv.stop)
+    return stop(*end)
+
+
+@dataclass
 class DisplacementControl:
-    """Prescribed end displacement (module docstring): predictor and corrector of one increment.
+    """Prescribed end displacement (module docstring): predictor, corrector and step rule of
+    :class:`Control`. The state of a trace (leg, last increments) is reset by :meth:`begin`.
 
     Attributes
     ----------
@@ -379,6 +623,13 @@ class DisplacementControl:
     """
 
     targets: tuple[float, ...]
+    _leg: int = field(default=0, init=False, repr=False)
+    _w: float = field(default=0.0, init=False, repr=False)
+    _w_start: float = field(default=0.0, init=False, repr=False)
+    _nominal: float = field(default=0.0, init=False, repr=False)
+    _dw: float = field(default=0.0, init=False, repr=False)
+    _x_prev: FloatArray | None = field(default=None, init=False, repr=False)
+    _dw_prev: float = field(default=0.0, init=False, repr=False)
 
     def predict(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> FloatArray:
         """Secant extrapolation of the last increment to the step ``dw`` (the prescribed dof set by the caller)."""
@@ -386,33 +637,95 @@ class DisplacementControl:
             return x.copy()
         return np.asarray(x + (x - x_prev) * (dw / dw_prev))
 
+    def next_step(self, dw: float, iterations: int, nominal: float) -> float:
+        """The increment after a converged one of ``dw`` mm that took ``iterations`` Newton iterations:
+        grown by 1.5 after an easy one (at most 4 iterations), never above |``nominal``|."""
+        if iterations <= 4:
+            return math.copysign(min(abs(dw) * 1.5, abs(nominal)), dw)
+        return dw
+
+    def begin(self, run: Run) -> tuple[Outcome, str] | None:
+        self._leg, self._w, self._w_start, self._x_prev, self._dw_prev = -1, 0.0, 0.0, None, 0.0
+        self._next_leg(run)
+        return None
+
+    def _next_leg(self, run: Run) -> None:
+        self._leg += 1
+        if self._leg < len(self.targets):
+            target = self.targets[self._leg]
+            self._nominal = (target - self._w_start) / run.options.steps
+            self._w_start = target
+            self._dw = self._nominal
+
+    def done(self, run: Run) -> tuple[Outcome, str] | None:
+        scale = max(abs(t) for t in self.targets)
+        while self._leg < len(self.targets) and abs(self.targets[self._leg] - self._w) <= scale * 1e-12:
+            self._next_leg(run)
+        return (Outcome.COMPLETED, "") if self._leg >= len(self.targets) else None
+
+    def prepare(self, run: Run) -> float:
+        left = self.targets[self._leg] - self._w
+        self._dw = math.copysign(min(abs(self._dw), abs(left)), left)
+        return 2.0 * abs(self._dw)
+
+    def increment(self, run: Run, margin_mm: float) -> NewtonResult:
+        """The predicted state, then the same from the last state, then (at the last chance before the
+        minimum increment) a long regularised Newton that lets a snap-through settle."""
+        x, w_new = run.x, self._w + self._dw
+        guess = run.at_stretch(self.predict(x, self._x_prev, self._dw_prev, self._dw), w_new)
+        res = run.solve(run.newton, guess, margin_mm)
+        if not res.converged and res.status != "cancelled" and self._x_prev is not None:
+            res = run.solve(run.newton, run.at_stretch(x, w_new), margin_mm)  # without the extrapolation
+        last_chance = abs(self._dw) * 0.5 < abs(self._nominal) * run.options.min_increment_ratio
+        if not res.converged and res.status != "cancelled" and last_chance:
+            res = run.solve(run.long_newton, run.at_stretch(x, w_new), margin_mm)
+        return res
+
+    def accept(self, run: Run, step: NewtonResult) -> Advance:
+        self._x_prev, self._dw_prev = run.x, self._dw
+        self._w += self._dw
+        point = run.point(step.x, self._w, step.iterations, step.residual_N)
+        self._dw = self.next_step(self._dw, step.iterations, self._nominal)
+        return Advance((point,))
+
+    def cut(self, run: Run, step: NewtonResult) -> Advance:
+        self._dw *= 0.5
+        if abs(self._dw) >= abs(self._nominal) * run.options.min_increment_ratio:
+            return Advance()
+        message = (
+            f"{run.name}: increment at {self._w:.4f} mm of {self.targets[self._leg]:.4f} mm did not converge "
+            f"({step.status}, residual {step.residual_N:.3g} N) even at the minimum increment "
+            f"{abs(self._dw) * 2:.3g} mm; {len(run.points)} converged increments kept"
+        )
+        return Advance(stop=(_STATUS_OUTCOME.get(step.status, Outcome.MIN_INCREMENT), message))
+
 
 def trace(
     problem: PathProblem,
-    control: DisplacementControl,
+    control: Control,
     *,
     on_point: OnPoint | None = None,
     cancel: Cancel | None = None,
 ) -> PathResult:
-    """Follow ``control`` from the relaxed free state (module docstring); never raises for a path that
-    stops: the result's ``outcome`` says why and its increments are the converged part."""
+    """Follow ``control`` (:class:`DisplacementControl`, :class:`~.arclength.MGDCM`) from the relaxed
+    free state (module docstring): relaxation, the contact settle, the loop (:func:`follow`), recording
+    and ``on_point``. Never raises for a path that stops: the result's ``outcome`` says why and its
+    increments are the converged part."""
     model, opts = problem.model, problem.options
     t_begin = time.perf_counter()
     x_free, effort_relax, failure = _relax(problem, cancel)
-    newton = opts.newton()
-    long_newton = opts.newton(SNAP_ITERATION_FACTOR * opts.max_iterations)
-    sup = supports(model, x_free, opts.twist)
+    run: Run | None = None
     rec = _Recorder(model, x_free, opts.twist, opts.check_contact, on_point)
-    effort = _Effort()
-    cuts = 0
 
     def result(outcome: Outcome, message: str) -> PathResult:
+        effort = _Effort() if run is None else run.effort
         timing = Timing(
             effort.assembly_s + effort_relax.assembly_s,
             effort.solve_s + effort_relax.solve_s,
             time.perf_counter() - t_begin,
         )
         incs = rec.finish() if rec.increments else ()
+        cuts = 0 if run is None else run.cuts
         return PathResult(
             model, opts, incs, x_free, effort_relax.iterations, cuts, effort.iterations, timing, outcome, message
         )
@@ -424,57 +737,15 @@ def trace(
         x_free, effort_relax, failure = _settle_contact(problem, x_free, effort_relax)
         if failure is not None:
             return result(Outcome.RELAX_FAILED, failure)
-        sup = supports(model, x_free, opts.twist)
         rec = _Recorder(model, x_free, opts.twist, opts.check_contact, on_point)
-    pd = sup.prescribed_dof
-    assert pd is not None
-    z_free = float(x_free.reshape(-1)[pd])
-    rec.record(problem.stage(sup).assembler, x_free, 0.0, effort_relax.iterations, 0.0)
-    w, x, x_prev, dw_prev = 0.0, x_free.copy(), None, 0.0
-    scale = max(abs(t) for t in control.targets)
-    w_start = 0.0
-    for target in control.targets:
-        nominal = (target - w_start) / opts.steps
-        w_start = target
-        dw = nominal
-        while abs(target - w) > scale * 1e-12:
-            if cancel is not None and cancel.is_set():
-                return result(Outcome.CANCELLED, "cancelled")
-            dw = math.copysign(min(abs(dw), abs(target - w)), target - w)
-            margin = 2.0 * abs(dw)
-            problem.refresh(x, x, margin)  # active set from the broad phase at the last state
-            guess = control.predict(x, x_prev, dw_prev, dw)
-            guess.reshape(-1)[pd] = z_free + w + dw
-            res, effort = _solve_with_refresh(problem, sup, newton, guess, x, margin, effort, cancel)
-            if not res.converged and res.status != "cancelled" and x_prev is not None:
-                guess = x.copy()  # retry without the extrapolated predictor
-                guess.reshape(-1)[pd] = z_free + w + dw
-                res, effort = _solve_with_refresh(problem, sup, newton, guess, x, margin, effort, cancel)
-            last_chance = abs(dw) * 0.5 < abs(nominal) * opts.min_increment_ratio
-            if not res.converged and res.status != "cancelled" and last_chance:
-                guess = x.copy()  # a long regularised iteration lets a snap-through settle
-                guess.reshape(-1)[pd] = z_free + w + dw
-                res, effort = _solve_with_refresh(problem, sup, long_newton, guess, x, margin, effort, cancel)
-            if res.status == "cancelled":
-                return result(Outcome.CANCELLED, "cancelled")
-            if not res.converged:
-                cuts += 1
-                dw *= 0.5
-                if abs(dw) < abs(nominal) * opts.min_increment_ratio:
-                    outcome = _STATUS_OUTCOME.get(res.status, Outcome.MIN_INCREMENT)
-                    return result(
-                        outcome,
-                        f"{model.design.name}: increment at {w:.4f} mm of {target:.4f} mm did not converge "
-                        f"({res.status}, residual {res.residual_N:.3g} N) even at the minimum increment "
-                        f"{abs(dw) * 2:.3g} mm; {len(rec.increments)} converged increments kept",
-                    )
-                continue
-            x_prev, dw_prev = x, dw
-            x, w = res.x, w + dw
-            rec.record(problem.stage(sup).assembler, x, w, res.iterations, res.residual_N)
-            if res.iterations <= 4:
-                dw = math.copysign(min(abs(dw) * 1.5, abs(nominal)), target - w)
-    return result(Outcome.COMPLETED, "")
+    sup = supports(model, x_free, opts.twist)
+    sup_free = supports(model, x_free, opts.twist, axial_free=True)
+    start = Point(x_free, 0.0, effort_relax.iterations, 0.0, problem.stage(sup).assembler, 0.0)
+    run = Run(problem, model.design.name, sup, sup_free, opts, [start], cancel)
+    outcome, message = follow(
+        run, control, lambda p: rec.record(p.assembler, p.x, p.stretch_mm, p.iterations, p.residual_N)
+    )
+    return result(outcome, message)
 
 
 def check_stretch(model: SpringModel, stretch_mm: float) -> None:

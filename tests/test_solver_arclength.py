@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pytest
-import scipy.sparse as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -15,61 +14,101 @@ from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
 from origami_spring.solver import PathConvergenceError, SolverOptions, simulate, stretch
-from origami_spring.solver.arclength import (
-    ArcLengthOptions,
-    arclength_stretch,
-    limit_points,
-    trace_mgdcm,
-)
-from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
+from origami_spring.solver.arclength import MGDCM, ArcLengthOptions, arclength_stretch, limit_points
+from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.elements import dihedral_angles
+from origami_spring.solver.linear import linear_solver
 from origami_spring.solver.model import build_model
+from origami_spring.solver.newton import Newton, Stage
 from origami_spring.solver.result import Outcome
 from origami_spring.solver.results import CSV_COLUMNS
+from origami_spring.solver.supports import Supports
+from origami_spring.solver.terms import BarTerm, HingeTerm
+from origami_spring.solver.trace import Point, Run, follow
 
 B_MM, H_MM, EA_N = 10.0, 1.0, 1000.0
 
 
 def _von_mises(spring_N_per_mm: float | None = None, kappa: float = 0.0, h_mm: float = H_MM):  # type: ignore[no-untyped-def]
-    """Shallow two-bar (von Mises) truss from the solver's bar (and hinge) elements, planar.
+    """Shallow two-bar (von Mises) truss from the solver's bar and hinge terms, planar, hanging.
 
-    Supports at (-b, 0, 0), (b, 0, 0), apex (0, 0, h), downward load lambda at the apex or, with a
-    series spring (a vertical bar apex -> load point), at the load point. A hinge (axis apex ->
-    apex + y, wings the two supports) resists the change of the apex angle. Reduced dofs: the apex's
-    z (the hinge axis node moves with it) and the load point's z; the monitor is the downward
-    displacement of the loaded node.
+    Supports at (-b, 0, 0), (b, 0, 0), apex (0, 0, -h), upward load lambda at the apex or, with a
+    series spring (a vertical bar apex -> load point), at the load point (0, 0, -h - 5): the mirror
+    image of the usual standing truss under a downward load, so the solver's +z end dof is the load.
+    A hinge (axis apex -> apex + y, wings the two supports) resists the change of the apex angle.
+    Free dofs: the apex's z (the hinge axis node moves with it) and the load point's z. Returns the
+    problem (stage, refresh), the supports with the end dof held and free, and the start (N, 3) mm.
     """
-    x = [[-B_MM, 0, 0], [B_MM, 0, 0], [0, 0, h_mm], [0, 1, h_mm]]
+    x = [[-B_MM, 0, 0], [B_MM, 0, 0], [0, 0, -h_mm], [0, 1, -h_mm]]
     bars = [[0, 2], [1, 2]]
     ea = [EA_N, EA_N]
     if spring_N_per_mm is not None:
-        x.append([0, 0, h_mm + 5.0])
+        x.append([0, 0, -h_mm - 5.0])
         bars.append([2, 4])
         ea.append(spring_N_per_mm * 5.0)
     xa = np.array(x, dtype=float)
     bn = np.array(bars, dtype=np.int64)
-    bs = BarSet(bn, np.linalg.norm(xa[bn[:, 1]] - xa[bn[:, 0]], axis=1), np.array(ea))
     hn = np.array([[0, 2, 3, 1]], dtype=np.int64)
-    hs = HingeSet(hn, dihedral_angles(xa, hn), np.array([1.0]), np.array([kappa]))
-    cols = [[8, 11]] + ([[14]] if spring_N_per_mm is not None else [])
-    rows = [d for ds in cols for d in ds]
-    cidx = [j for j, ds in enumerate(cols) for _ in ds]
-    t = sp.csr_matrix((np.ones(len(rows)), (rows, cidx)), shape=(xa.size, len(cols)))
+    terms = (
+        BarTerm(bn, np.linalg.norm(xa[bn[:, 1]] - xa[bn[:, 0]], axis=1), np.array(ea)),
+        HingeTerm(hn, dihedral_angles(xa, hn), np.array([kappa])),
+    )
+    end = 14 if spring_N_per_mm is not None else 8
 
-    def system(q: np.ndarray) -> tuple[np.ndarray, sp.csr_matrix]:
-        xx = xa + (t @ q).reshape(xa.shape)
-        g = np.zeros(xa.size)
-        k = np.zeros((xa.size, xa.size))
-        for nodes, ev in ((bn, bar_energy(xx, bs)), (hn, hinge_energy(xx, hs))):
-            assert ev.hessian is not None
-            for e in range(nodes.shape[0]):
-                d = (3 * nodes[e][:, None] + np.arange(3)).ravel()
-                g[d] += ev.gradient[e]
-                k[np.ix_(d, d)] += ev.hessian[e]
-        return np.asarray(t.T @ g), sp.csr_matrix(t.T @ k @ t)
+    def sup(end_free: bool) -> Supports:
+        column = np.full(xa.size, -1, dtype=np.int64)
+        column[[8, 11]] = 0
+        if spring_N_per_mm is not None:
+            column[14] = 1
+        if not end_free:
+            column[column == column[end]] = -1
+            column[column > 0] -= 1
+        n = int(column.max()) + 1
+        return Supports(column, (column >= 0).astype(float), n, None if end_free else end, "free")
 
-    p = np.zeros(len(cols))
-    p[-1] = -1.0  # downward unit force; monitor = -q_last = downward displacement
-    return system, p
+    class Truss:
+        def __init__(self) -> None:
+            self.stages: dict[int, Stage] = {}
+
+        def stage(self, s: Supports) -> Stage:
+            if id(s) not in self.stages:
+                solver = linear_solver("banded" if s.n_free else "dense")  # held end without a spring: no dof
+                self.stages[id(s)] = Stage.of(Assembler.build(terms, s), solver)
+            return self.stages[id(s)]
+
+        def refresh(self, x: np.ndarray, x_side: np.ndarray, margin_mm: float) -> bool:
+            return False  # no contact
+
+    return Truss(), sup(False), sup(True), xa
+
+
+def _trace(  # type: ignore[no-untyped-def]
+    target: float,
+    options: ArcLengthOptions,
+    spring_N_per_mm: float | None = None,
+    kappa: float = 0.0,
+    h_mm: float = H_MM,
+    jump_newton: Newton | None = None,
+):
+    """MGDCM on the truss through the path loop: (kept points, the control, outcome, message)."""
+    problem, sup, sup_free, x0 = _von_mises(spring_N_per_mm, kappa, h_mm)
+    start = Point(x0, 0.0, 0, 0.0, problem.stage(sup).assembler, 0.0)
+    run = Run(problem, "truss", sup, sup_free, options.solver_options(), [start])
+    if jump_newton is not None:
+        run.long_newton = jump_newton
+    control = MGDCM(target, options)
+    kept: list[Point] = []
+    outcome, message = follow(run, control, kept.append)
+    assert [id(p) for p in kept] == [id(p) for p in run.points]  # every kept point was handed on, once
+    return kept, control, outcome, message
+
+
+def _curve(points: list[Point], h_mm: float = H_MM) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(apex rise d, load-point rise u, load factor lambda) of the points."""
+    d = np.array([p.x[2, 2] + h_mm for p in points])
+    u = np.array([p.stretch_mm for p in points])
+    lam = np.array([p.load_N for p in points])
+    return d, u, lam
 
 
 def _closed_form_load(d: np.ndarray, kappa: float = 0.0, h_mm: float = H_MM) -> np.ndarray:
@@ -88,13 +127,13 @@ def _closed_form_load(d: np.ndarray, kappa: float = 0.0, h_mm: float = H_MM) -> 
 
 @pytest.mark.parametrize("kappa", [0.0, 5.0])
 def test_von_mises_truss_traced_through_both_limit_points_matches_closed_form(kappa: float) -> None:
-    system, p = _von_mises(kappa=kappa)
-    tr = trace_mgdcm(system, np.zeros(1), p, p, 2.5 * H_MM, ArcLengthOptions(steps=40))
-    d = np.array([pt.monitor_mm for pt in tr.points])
-    lam = np.array([pt.load_factor for pt in tr.points])
+    points, control, outcome, _ = _trace(2.5 * H_MM, ArcLengthOptions(steps=40), kappa=kappa)
+    d, u, lam = _curve(points)
     exact = _closed_form_load(d, kappa)
+    assert outcome == Outcome.COMPLETED and not control.jumps
     assert np.abs(lam - exact).max() <= 1e-8 * np.abs(exact).max()
-    assert tr.landed and d[-1] == pytest.approx(2.5 * H_MM, abs=1e-9)
+    assert np.array_equal(d, u)  # the load is at the apex
+    assert control.landed and d[-1] == pytest.approx(2.5 * H_MM, abs=1e-9)
     # through the force maximum, the negative branch and the force minimum: a snap-through traced
     turns = np.flatnonzero(np.diff(np.sign(np.diff(lam))))
     assert turns.size == 2
@@ -105,10 +144,9 @@ def test_von_mises_truss_traced_through_both_limit_points_matches_closed_form(ka
 @settings(max_examples=10, deadline=None)
 @given(h=st.floats(0.4, 2.5), kappa=st.floats(0.0, 3.0), steps=st.integers(12, 60))
 def test_von_mises_closed_form_for_any_rise_hinge_and_step_count(h: float, kappa: float, steps: int) -> None:
-    system, p = _von_mises(kappa=kappa, h_mm=h)
-    tr = trace_mgdcm(system, np.zeros(1), p, p, 2.2 * h, ArcLengthOptions(steps=steps))
-    d = np.array([pt.monitor_mm for pt in tr.points])
-    lam = np.array([pt.load_factor for pt in tr.points])
+    points, _, outcome, _ = _trace(2.2 * h, ArcLengthOptions(steps=steps), kappa=kappa, h_mm=h)
+    d, _, lam = _curve(points, h)
+    assert outcome == Outcome.COMPLETED
     exact = _closed_form_load(d, kappa, h)
     assert np.abs(lam - exact).max() <= 1e-7 * max(1.0, np.abs(exact).max())
     assert d[-1] == pytest.approx(2.2 * h, abs=1e-9)
@@ -117,12 +155,9 @@ def test_von_mises_closed_form_for_any_rise_hinge_and_step_count(h: float, kappa
 
 def test_von_mises_with_soft_series_spring_snap_back_traced_matches_closed_form() -> None:
     ks = 0.5  # softer than the truss's steepest negative slope (~1 N/mm): the load point snaps back
-    system, p = _von_mises(spring_N_per_mm=ks)
-    tr = trace_mgdcm(system, np.zeros(2), p, p, 3.0, ArcLengthOptions(steps=60, turn_back="trace"))
-    q = np.array([pt.q for pt in tr.points])
-    d = -q[:, 0]  # apex
-    u = np.array([pt.monitor_mm for pt in tr.points])  # load point
-    lam = np.array([pt.load_factor for pt in tr.points])
+    points, control, outcome, _ = _trace(3.0, ArcLengthOptions(steps=60, turn_back="trace"), spring_N_per_mm=ks)
+    d, u, lam = _curve(points)  # apex, load point, load factor
+    assert outcome == Outcome.COMPLETED and not control.jumps
     exact = _closed_form_load(d)
     assert np.abs(lam - exact).max() <= 1e-6  # N; the residual tolerance is 1e-7 N per dof
     assert np.abs(u - (d + lam / ks)).max() <= 1e-6  # mm; the series spring carries lambda
@@ -130,6 +165,23 @@ def test_von_mises_with_soft_series_spring_snap_back_traced_matches_closed_form(
     assert (np.maximum.accumulate(u) - u).max() > 0.2  # the load point moved back 0.2+ mm: followed, not jumped
     assert np.count_nonzero(np.diff(np.sign(du))) == 2  # turned back and forward again
     assert u[-1] == pytest.approx(3.0, abs=1e-9)
+
+
+def test_von_mises_with_soft_series_spring_snap_back_jumped_to_the_stable_branch() -> None:
+    ks = 0.5
+    points, control, outcome, _ = _trace(3.0, ArcLengthOptions(steps=60), spring_N_per_mm=ks)
+    d, u, lam = _curve(points)
+    assert outcome == Outcome.COMPLETED and control.landed and u[-1] == pytest.approx(3.0, abs=1e-9)
+    assert len(control.jumps) == 1
+    jump = control.jumps[0]
+    assert jump.reason == "snap-back" and jump.load_after < jump.load_before
+    assert np.all(np.diff(u) > 0)  # the returning points were dropped
+    # the jump lands half a nominal step beyond the furthest point reached, on a stable state there
+    assert u[jump.index] - u[jump.index - 1] == pytest.approx(0.5 * 3.0 / 60, abs=1e-12)
+    assert d[jump.index] - d[jump.index - 1] > 1.0  # the apex snapped through
+    # every kept point, the one jumped to included, is an equilibrium of the truss and its spring
+    assert np.abs(lam - _closed_form_load(d)).max() <= 1e-6
+    assert np.abs(u - (d + lam / ks)).max() <= 1e-6
 
 
 def test_ios4_n2_arclength_agrees_with_displacement_control_and_reports_snaps() -> None:
@@ -183,10 +235,10 @@ def test_arclength_failures_are_clean() -> None:
             ArcLengthOptions(**bad)  # type: ignore[arg-type]
     with pytest.raises(InvalidParameterError):
         arclength_stretch(model, 1e4)
-    system, p = _von_mises()
-    tr = trace_mgdcm(system, np.zeros(1), p, np.zeros(1), 1.0, ArcLengthOptions())
-    assert tr.outcome == Outcome.MIN_INCREMENT and "does not move" in tr.message  # the load misses the monitor
-    assert len(tr.points) == 1
+    # a flat truss without a hinge has no stiffness along the load at the start: MGDCM cannot begin
+    points, _, outcome, message = _trace(1.0, ArcLengthOptions(), h_mm=0.0)
+    assert outcome == Outcome.MIN_INCREMENT and "does not move" in message
+    assert len(points) == 1
 
 
 def test_cli_simulate_control_arclength(tmp_path) -> None:  # type: ignore[no-untyped-def]

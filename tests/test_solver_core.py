@@ -16,12 +16,12 @@ from origami_spring import Design
 from origami_spring.cli import main
 from origami_spring.cli.app import EXIT_NOT_CONVERGED
 from origami_spring.solver import Backtracking, DiagonalShift, PathPoint, SolverOptions, simulate, supports
-from origami_spring.solver.arclength import ArcLengthOptions, arclength, trace_mgdcm
+from origami_spring.solver.arclength import ArcLengthOptions, arclength
 from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
 from origami_spring.solver.model import build_model
 from origami_spring.solver.result import Outcome
 from origami_spring.solver.terms import BarTerm, HingeTerm
-from origami_spring.solver.trace import PathProblem
+from origami_spring.solver.trace import DisplacementControl, PathProblem, trace
 
 REL = 1e-12
 
@@ -126,17 +126,29 @@ def test_newton_converges_quadratically_near_a_solution(ios4_n2) -> None:  # typ
 
 def test_outcome_completed_and_displacement_control_equals_arclength_without_limit_points(ios4_n2) -> None:  # type: ignore[no-untyped-def]
     disp = simulate(ios4_n2, 10.0, SolverOptions(steps=10))
-    arc = arclength(ios4_n2, 10.0, ArcLengthOptions(steps=10))
+    seen: list[PathPoint] = []
+    arc = arclength(ios4_n2, 10.0, ArcLengthOptions(steps=10), on_point=seen.append)
     assert disp.outcome == Outcome.COMPLETED and arc.path.outcome == Outcome.COMPLETED and not arc.jumps
+    assert [p.index for p in seen] == [i.step for i in arc.path.increments]  # streamed by the shared loop
     w_d = np.array([i.stretch_mm for i in disp.increments])
     f_d = np.array([i.force_N for i in disp.increments])
     w_a = np.array([i.stretch_mm for i in arc.path.increments])
     f_a = np.array([i.force_N for i in arc.path.increments])
     assert np.all(np.diff(f_d) > 0) and np.all(np.diff(w_a) > 0)  # no limit point on this stretch
-    sel = w_d >= 2.0  # away from the start, where the curve bends most between arc-length points
-    # arc-length points lie elsewhere on the same curve: compare through a cubic spline of them
+    assert not np.allclose(w_a[1:5], w_d[1:5])  # arc-length chose its own points
+    # displacement control stepped through exactly the arc-length points' end displacements (one
+    # increment per leg) reaches the same equilibria: force, twist and every node, point by point
+    legs = trace(PathProblem(ios4_n2, SolverOptions(steps=1)), DisplacementControl(tuple(w_a[1:])))
+    assert legs.outcome == Outcome.COMPLETED and len(legs.increments) == w_a.size
+    for a, d in zip(arc.path.increments, legs.increments, strict=True):
+        assert d.stretch_mm == pytest.approx(a.stretch_mm, abs=1e-9)
+        assert d.force_N == pytest.approx(a.force_N, rel=1e-6, abs=1e-9)
+        assert d.twist_rad == pytest.approx(a.twist_rad, rel=1e-6, abs=1e-9)
+        assert np.abs(d.x - a.x).max() < 1e-6  # mm
+    # and the uniform displacement-control path lies on the same curve
     from scipy.interpolate import CubicSpline
 
+    sel = w_d >= 2.0  # away from the start, where the curve bends most between arc-length points
     assert np.abs(CubicSpline(w_a, f_a)(w_d[sel]) / f_d[sel] - 1.0).max() < 2e-4
     assert arc.path.increments[-1].force_N == pytest.approx(disp.increments[-1].force_N, rel=1e-6)
 
@@ -193,13 +205,15 @@ def test_outcomes_max_increments_and_jump_failed_of_arclength(ios4_n2) -> None: 
     arc = arclength(ios4_n2, 30.0, ArcLengthOptions(steps=50, max_increments=3))
     assert arc.path.outcome == Outcome.MAX_INCREMENTS and len(arc.path.increments) == 4
     # a snap-back (two-bar truss with a soft series spring) whose jump finds no stable state
-    from test_solver_arclength import _von_mises
+    # (the jump's Newton is given one iteration: it cannot settle across the snap)
+    from test_solver_arclength import _curve, _trace
 
-    system, p = _von_mises(spring_N_per_mm=0.5)
-    tr = trace_mgdcm(system, np.zeros(2), p, p, 3.0, ArcLengthOptions(steps=60), jump_solver=lambda q, w: None)
-    assert tr.outcome == Outcome.JUMP_FAILED and "no stable state" in tr.message
-    u = np.array([pt.monitor_mm for pt in tr.points])
+    one = SolverOptions(max_iterations=1).newton()
+    points, control, outcome, message = _trace(3.0, ArcLengthOptions(steps=60), spring_N_per_mm=0.5, jump_newton=one)
+    assert outcome == Outcome.JUMP_FAILED and "no stable state" in message and not control.jumps
+    _, u, _ = _curve(points)
     assert u[-1] < 3.0 and np.all(np.isfinite(u))
+    assert u[-1] == u.max()  # the returning points were dropped: the path ends at its furthest point
 
 
 def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]

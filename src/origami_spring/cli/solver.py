@@ -245,6 +245,7 @@ def simulate(
                     contact_distance_mm=contact_distance,
                     check_contact=check_contact,
                 ),
+                on_point=on_point,
             )
             result = arc.path
             turns = limit_points(result) if len(result.increments) > 2 else []

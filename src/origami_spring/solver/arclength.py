@@ -93,6 +93,8 @@ WANDER_FACTOR: float = 1.0
 #: of moved / expected the arc length is rescaled (by at most CALIBRATION_CLIP either way).
 CALIBRATION_BAND: tuple[float, float] = (0.5, 2.0)
 CALIBRATION_CLIP: float = 10.0
+#: A point within this fraction of the target end displacement (at least 1 mm's fraction) is on it.
+LANDING_TOL: float = 1e-9
 
 
 @dataclass(frozen=True)
@@ -287,7 +289,8 @@ class MGDCM:
         load, up1, sign = self._pending
         w, last = run.stretch(step.x), run.points[-1]
         self._last_move = float(np.abs(step.x - last.x).max())
-        if self._sgn * (w - self.target_mm) >= 0.0:  # crossed the target: land on it exactly
+        reach = LANDING_TOL * max(1.0, abs(self.target_mm))
+        if self._sgn * (w - self.target_mm) >= -reach:  # crossed (or reached) the target: land on it exactly
             landed = self._land(run, last, step.x, load)
             self.landed = landed is not None
             final = landed or run.point(step.x, w, step.iterations, step.residual_N, load)
@@ -417,7 +420,7 @@ class MGDCM:
             r = s.residual - load * p
             res = float(np.abs(r).max()) if r.size else 0.0
             w = run.stretch(x)
-            if res <= self.tolerance(load) and abs(w - target) <= 1e-9 * max(1.0, abs(target)):
+            if res <= self.tolerance(load) and abs(w - target) <= LANDING_TOL * max(1.0, abs(target)):
                 run.count(j - 1)
                 return run.point(x, w, j - 1, res, load)
             sol = self._solve2(run, s.tangent, r)

@@ -105,12 +105,12 @@ class ArcLengthOptions:
     ----------
     steps : int, nominal number of arc-length increments to the target (the first increment moves
         the end by target / steps; GSP then keeps the predictor's size).
-    twist : "free" or "locked" (top facet rotation about the axis, as in :class:`SolverOptions`).
     max_iterations : int, corrector iterations per increment before it is cut.
-    residual_tol_N : float, convergence: max |r| <= residual_tol_N + 1e-10 |lambda| max|p|, N.
+    residual_tol_N : float, convergence: max |r| <= residual_tol_N + 1e-10 |lambda|, N.
     min_increment_ratio : float, smallest step ratio c_i before giving up.
     max_increments : int or None, increments allowed before giving up (default 20 * steps).
-    linear_solver : "splu" or "dense".
+    twist, linear_solver, contact, contact_distance_mm, contact_edges, check_contact : as in
+        :class:`SolverOptions` (contact: the loop rebuilds the active set before every increment).
     turn_back : "jump" or "trace". When the traced path turns back in end displacement (a
         snap-back) and has returned by more than one nominal step (target / steps) below the
         furthest end displacement reached, "jump" drops the returning (unstable) points, jumps at
@@ -118,13 +118,6 @@ class ArcLengthOptions:
         Newton of displacement control: what a testing machine's crosshead does) and resumes
         MGDCM there, recording the jump; "trace" keeps following the returning branch (which may
         never reach the target: then ``max_increments`` ends the run).
-    contact : bool, add the node-triangle (and edge-edge) penalty contact (:mod:`.contact`; default off), as in
-        :class:`SolverOptions`: the relaxation ramp runs with it, the free state is re-settled
-        with it and the active set is rebuilt before every increment (and after a converged one,
-        which is repeated when a new pair already carries energy).
-    contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
-    contact_edges : bool, with ``contact``, also the edge-edge penalty (default True).
-    check_contact : bool, count interpenetrating facet pairs at every point (default: start and end only).
     """
 
     steps: int = 50
@@ -216,12 +209,6 @@ class MGDCM:
         self.landed = False
         self._sgn = 1.0 if target_mm > 0 else -1.0
         self._nominal = abs(self.target_mm) / self.options.steps
-        self._p = np.zeros(0)
-        self._load = self._dlam1 = self._gsp = self._last_move = 0.0
-        self._sign, self._ratio = 1.0, 1.0
-        self._up_prev = np.zeros(0)
-        self._best = self._since_restart = 0
-        self._pending: tuple[float, FloatArray, float] = (0.0, self._up_prev, 1.0)
 
     def tolerance(self, load: float) -> float:
         """Convergence threshold of max |r|, N (the residual tolerance plus round-off of the load)."""
@@ -237,10 +224,13 @@ class MGDCM:
     def begin(self, run: Run) -> tuple[Outcome, str] | None:
         e = np.zeros(run.sup.column.size)
         e[run.end_dof] = 1.0
-        self._p = run.sup_free.reduce(e)  # unit axial force; also the end-displacement functional
+        self._p: FloatArray = run.sup_free.reduce(e)  # unit axial force; also the end-displacement functional
         self.jumps, self.landed = [], False
-        self._load = run.points[-1].load_N
+        self._load: float = run.points[-1].load_N
         self._ratio, self._best, self._since_restart, self._last_move = 1.0, len(run.points) - 1, 0, 0.0
+        self._dlam1 = self._gsp = self._sign = 0.0  # set with _up_prev by _calibrate
+        self._up_prev: FloatArray = np.zeros_like(self._p)
+        self._pending: tuple[float, FloatArray, float] = (0.0, self._up_prev, 1.0)  # the increment's load, du_p^1, sign
         if not self._calibrate(run, run.x, self._load):
             return self._stop(
                 run, Outcome.MIN_INCREMENT, "arc-length start: the reference load does not move the monitored end"
@@ -378,7 +368,7 @@ class MGDCM:
         res = math.inf
 
         def failed(its: int, status: str) -> tuple[NewtonResult, float]:
-            run.count(its)
+            run.effort = run.effort.plus(its)
             return NewtonResult(x, its, res, status, ()), load
 
         for j in range(1, max_its + 1):
@@ -393,7 +383,7 @@ class MGDCM:
                 if float(np.linalg.norm(moved)) > wander_mm:
                     return failed(j - 1, "wandered")
                 its = max(j - 1, 1)
-                run.count(its)
+                run.effort = run.effort.plus(its)
                 return NewtonResult(x, its, res, "converged", ()), load
             if j == max_its:
                 break
@@ -421,18 +411,18 @@ class MGDCM:
             res = float(np.abs(r).max()) if r.size else 0.0
             w = run.stretch(x)
             if res <= self.tolerance(load) and abs(w - target) <= LANDING_TOL * max(1.0, abs(target)):
-                run.count(j - 1)
+                run.effort = run.effort.plus(j - 1)
                 return run.point(x, w, j - 1, res, load)
             sol = self._solve2(run, s.tangent, r)
             eu = math.nan if sol is None else float(p @ sol[0])
             if sol is None or eu == 0.0 or not math.isfinite(eu):
-                run.count(j)
+                run.effort = run.effort.plus(j)
                 return None
             up, ur = sol
             dl = (target - w - float(p @ ur)) / eu
             x = x + run.sup_free.expand(dl * up + ur).reshape(x.shape)
             load += dl
-        run.count(self.options.max_iterations)
+        run.effort = run.effort.plus(self.options.max_iterations)
         return None
 
     def _jump(self, run: Run, index: int, reason: str, failure: str) -> Advance:

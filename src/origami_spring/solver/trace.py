@@ -3,16 +3,19 @@
 A :class:`PathProblem` is the model with its energy terms (bars, fold hinges, bending hinges, and
 the contact active set when contact is on). :func:`relax` ramps the rest lengths from the lattice's
 to the flat pattern's (the lattice facets are not flat, ERRATA 7) with the top end axially free.
-:func:`trace` then follows a control method from the relaxed free state and owns everything the
-methods share: step adaptation (cut in half after a failed increment, grown by 1.5 after an easy
-one, never above the nominal step), contact refresh (the active set is rebuilt before each
-increment and after a converged one, which is repeated when a new pair already carries energy),
-recording (:class:`~origami_spring.solver.result.Increment`), the ``on_point`` callback and the
-``cancel`` hook (checked between Newton iterations: outcome ``cancelled``, converged part kept).
+:func:`trace` then follows a control method (:class:`Control`: :class:`DisplacementControl`
+here, :class:`~.arclength.MGDCM`) from the relaxed free state and owns everything the methods share;
+its loop, :func:`follow`, checks ``cancel`` (also between Newton iterations: outcome ``cancelled``,
+converged part kept), rebuilds the contact active set before each increment and after a converged
+one (:func:`refreshed`: solved again when a new pair already carries energy), asks the method to
+accept or cut the increment (the method predicts, corrects, adapts its step and lands on its
+target), and records the points (:class:`~origami_spring.solver.result.Increment`) and streams
+``on_point`` as they become final (an arc-length jump may drop points past the furthest one).
 
 :class:`DisplacementControl` is the predictor/corrector of a prescribed end displacement: the
 predictor extrapolates the last converged increment (secant in the end displacement, which
-follows the branch as the increments are adapted), the corrector is the energy-minimising Newton
+follows the branch as the increments are adapted; the step is halved after a failed increment and
+grown by 1.5 after an easy one, never above the nominal step), the corrector is the energy-minimising Newton
 of :mod:`.newton` with the top centre's axial dof held. Increments that fail are cut; the last
 attempt at the minimum size is a long regularised Newton from the last state (a snap-through
 settles on the next stable branch, as under a testing machine's crosshead). The outcome of a path
@@ -42,7 +45,6 @@ from origami_spring.solver.contact import (
     interpenetrations,
     rebuild,
 )
-from origami_spring.solver.elements import BarSet
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
 from origami_spring.solver.options import RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
@@ -92,7 +94,10 @@ class _Effort:
     solve_s: float = 0.0
 
     def add(self, r: NewtonResult) -> _Effort:
-        return _Effort(self.iterations + r.iterations, self.assembly_s + r.assembly_s, self.solve_s + r.solve_s)
+        return self.plus(r.iterations, r.assembly_s, r.solve_s)
+
+    def plus(self, iterations: int = 0, assembly_s: float = 0.0, solve_s: float = 0.0) -> _Effort:
+        return _Effort(self.iterations + iterations, self.assembly_s + assembly_s, self.solve_s + solve_s)
 
 
 class PathProblem:
@@ -167,30 +172,6 @@ class PathProblem:
         return 0.0 if self.contact is None else self.contact.law.d0_mm
 
 
-def _solve_with_refresh(
-    problem: PathProblem,
-    sup: Supports,
-    newton: Newton,
-    x_start: FloatArray,
-    x_side: FloatArray,
-    margin_mm: float,
-    effort: _Effort,
-    cancel: Cancel | None,
-    bars: BarTerm | None = None,
-) -> tuple[NewtonResult, _Effort]:
-    """Newton at the current active set, repeated when the rebuilt set has a new pair with energy
-    (:func:`refreshed`)."""
-    spent = [effort]
-
-    def once(x: FloatArray) -> NewtonResult:
-        res = newton.solve(problem.stage(sup, bars), x, cancel)
-        spent[0] = spent[0].add(res)
-        return res
-
-    res = refreshed(problem, once, x_start, x_side, margin_mm)
-    return res, spent[0]
-
-
 def relax(
     model: SpringModel,
     options: SolverOptions | None = None,
@@ -224,7 +205,14 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
         bars = bars0.with_rest_lengths(lat + s_new * (flat - lat))
         margin = float(np.abs(flat - lat).max()) * ds + problem.contact_margin_mm
         problem.refresh(x, x, margin)
-        res, effort = _solve_with_refresh(problem, sup, newton, x, x, margin, effort, cancel, bars)
+
+        def once(x_start: FloatArray, bars: BarTerm = bars) -> NewtonResult:
+            nonlocal effort
+            res = newton.solve(problem.stage(sup, bars), x_start, cancel)
+            effort = effort.add(res)
+            return res
+
+        res = refreshed(problem, once, x, x, margin)
         if res.status == "cancelled":
             return x, effort, "cancelled"
         if res.converged:
@@ -487,12 +475,7 @@ class Run:
         return Point(x, w, iterations, residual_N, self.problem.stage(self.sup).assembler, load_N)
 
     def solve(
-        self,
-        newton: Newton,
-        guess: FloatArray,
-        margin_mm: float,
-        *,
-        x_side: FloatArray | None = None,
+        self, newton: Newton, guess: FloatArray, margin_mm: float, x_side: FloatArray | None = None
     ) -> NewtonResult:
         """Newton at the prescribed end displacement from ``guess`` (contact refreshed: :func:`refreshed`)."""
 
@@ -508,23 +491,15 @@ class Run:
         """The reduced system at ``x`` under the free-end supports (timed as assembly)."""
         t0 = time.perf_counter()
         s = self.problem.stage(self.sup_free).assembler.system(x)
-        self.effort = _Effort(
-            self.effort.iterations, self.effort.assembly_s + time.perf_counter() - t0, self.effort.solve_s
-        )
+        self.effort = self.effort.plus(assembly_s=time.perf_counter() - t0)
         return s
 
     def linear_solve(self, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
         """k y = rhs (free-end supports' linear solver, checked), timed as solve; None when it fails."""
         t0 = time.perf_counter()
         y = self.problem.stage(self.sup_free).solve(k, rhs)
-        self.effort = _Effort(
-            self.effort.iterations, self.effort.assembly_s, self.effort.solve_s + time.perf_counter() - t0
-        )
+        self.effort = self.effort.plus(solve_s=time.perf_counter() - t0)
         return None if y is None or not np.all(np.isfinite(y)) else y
-
-    def count(self, iterations: int) -> None:
-        """Add corrector iterations that did not go through :class:`Newton`."""
-        self.effort = _Effort(self.effort.iterations + iterations, self.effort.assembly_s, self.effort.solve_s)
 
 
 def refreshed(
@@ -625,7 +600,6 @@ class DisplacementControl:
     targets: tuple[float, ...]
     _leg: int = field(default=0, init=False, repr=False)
     _w: float = field(default=0.0, init=False, repr=False)
-    _w_start: float = field(default=0.0, init=False, repr=False)
     _nominal: float = field(default=0.0, init=False, repr=False)
     _dw: float = field(default=0.0, init=False, repr=False)
     _x_prev: FloatArray | None = field(default=None, init=False, repr=False)
@@ -645,17 +619,15 @@ class DisplacementControl:
         return dw
 
     def begin(self, run: Run) -> tuple[Outcome, str] | None:
-        self._leg, self._w, self._w_start, self._x_prev, self._dw_prev = -1, 0.0, 0.0, None, 0.0
+        self._leg, self._w, self._x_prev, self._dw_prev = -1, 0.0, None, 0.0
         self._next_leg(run)
         return None
 
     def _next_leg(self, run: Run) -> None:
         self._leg += 1
         if self._leg < len(self.targets):
-            target = self.targets[self._leg]
-            self._nominal = (target - self._w_start) / run.options.steps
-            self._w_start = target
-            self._dw = self._nominal
+            start = self.targets[self._leg - 1] if self._leg else 0.0
+            self._nominal = self._dw = (self.targets[self._leg] - start) / run.options.steps
 
     def done(self, run: Run) -> tuple[Outcome, str] | None:
         scale = max(abs(t) for t in self.targets)
@@ -829,8 +801,3 @@ def stretch_to(model: SpringModel, z_target: float, options: SolverOptions | Non
     """Stretch from the free state to the paper extension ratio ``z_target`` (Eq. 5, paper lambda;
     :meth:`Design.stretch_mm`). The converged part is returned when the path stops (see ``outcome``)."""
     return simulate(model, model.design.stretch_mm(z_target, model.z0, "paper"), options)
-
-
-def with_bars(bars: BarSet) -> BarTerm:
-    """The bar term of a BarSet (for callers that ramp rest lengths)."""
-    return BarTerm.of(bars)

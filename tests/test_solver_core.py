@@ -201,6 +201,20 @@ def test_outcome_cancelled_keeps_the_points_streamed(ios4_n2) -> None:  # type: 
     assert seen[-1].stretch_mm == pytest.approx(r.increments[-1].stretch_mm)
 
 
+def test_arclength_cancelled_keeps_the_points_streamed(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+    stop = threading.Event()
+    seen: list[PathPoint] = []
+
+    def on_point(p: PathPoint) -> None:
+        seen.append(p)
+        if len(seen) == 3:
+            stop.set()
+
+    arc = arclength(ios4_n2, 10.0, ArcLengthOptions(steps=10), on_point=on_point, cancel=stop)
+    assert arc.path.outcome == Outcome.CANCELLED and not arc.landed
+    assert [p.index for p in seen] == [i.step for i in arc.path.increments] == [0, 1, 2]
+
+
 def test_outcomes_max_increments_and_jump_failed_of_arclength(ios4_n2) -> None:  # type: ignore[no-untyped-def]
     arc = arclength(ios4_n2, 30.0, ArcLengthOptions(steps=50, max_increments=3))
     assert arc.path.outcome == Outcome.MAX_INCREMENTS and len(arc.path.increments) == 4

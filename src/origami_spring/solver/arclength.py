@@ -68,7 +68,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.solver.model import SpringModel
-from origami_spring.solver.newton import NewtonResult
+from origami_spring.solver.newton import Cancel, NewtonResult
 from origami_spring.solver.options import SolverOptions
 from origami_spring.solver.result import Outcome, PathConvergenceError, PathPoint, PathResult
 from origami_spring.solver.trace import Advance, PathProblem, Point, Run, check_stretch, refreshed, trace
@@ -275,7 +275,7 @@ class MGDCM:
         self._pending = (load[0], up1, sign)
         return res
 
-    def accept(self, run: Run, step: NewtonResult) -> Advance:
+    def advance(self, run: Run, step: NewtonResult) -> Advance:
         load, up1, sign = self._pending
         w, last = run.stretch(step.x), run.points[-1]
         self._last_move = float(np.abs(step.x - last.x).max())
@@ -471,6 +471,7 @@ def arclength(
     options: ArcLengthOptions | None = None,
     *,
     on_point: Callable[[PathPoint], None] | None = None,
+    cancel: Cancel | None = None,
 ) -> ArcLengthResult:
     """Trace the path of an axial end force on the top facet centre by MGDCM up to ``stretch_mm``.
 
@@ -479,12 +480,13 @@ def arclength(
     The relaxed free state is row 0; ``stretch_mm`` of each Increment is the traced end
     displacement and ``force_N`` the load factor. A path that stops keeps its converged points
     (``result.path.outcome`` says why); ``on_point`` gets each retained point's
-    :class:`~origami_spring.solver.result.PathPoint` (streamed by :func:`.trace.trace`).
+    :class:`~origami_spring.solver.result.PathPoint` (streamed by :func:`.trace.trace`); ``cancel``
+    (``is_set() -> bool``) is checked between corrector iterations (outcome ``cancelled``).
     """
     opts = ArcLengthOptions() if options is None else options
     check_stretch(model, stretch_mm)
     control = MGDCM(stretch_mm, opts)
-    path = trace(PathProblem(model, opts.solver_options()), control, on_point=on_point)
+    path = trace(PathProblem(model, opts.solver_options()), control, on_point=on_point, cancel=cancel)
     return ArcLengthResult(path, opts, tuple(control.jumps), control.landed)
 
 

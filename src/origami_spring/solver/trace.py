@@ -8,7 +8,7 @@ here, :class:`~.arclength.MGDCM`) from the relaxed free state and owns everythin
 its loop, :func:`follow`, checks ``cancel`` (also between Newton iterations: outcome ``cancelled``,
 converged part kept), rebuilds the contact active set before each increment and after a converged
 one (:func:`refreshed`: solved again when a new pair already carries energy), asks the method to
-accept or cut the increment (the method predicts, corrects, adapts its step and lands on its
+advance past or cut the increment (the method predicts, corrects, adapts its step and lands on its
 target), and records the points (:class:`~origami_spring.solver.result.Increment`) and streams
 ``on_point`` as they become final (an arc-length jump may drop points past the furthest one).
 
@@ -526,7 +526,7 @@ class Control(Protocol):
     ``begin`` sets the method up at the start (``run.points[0]``) and may refuse (outcome, message);
     ``done`` says whether the path is complete (or out of increments); ``prepare`` fixes the size of
     the next attempt and returns the contact margin (mm) the active set is rebuilt with before it;
-    ``increment`` predicts and corrects one increment from the last converged point; ``accept`` takes
+    ``increment`` predicts and corrects one increment from the last converged point; ``advance`` takes
     a converged increment (points to record, landing, step growth), ``cut`` a failed one (smaller
     step, a jump, or a stop at the minimum increment).
     """
@@ -539,7 +539,7 @@ class Control(Protocol):
 
     def increment(self, run: Run, margin_mm: float) -> NewtonResult: ...
 
-    def accept(self, run: Run, step: NewtonResult) -> Advance: ...
+    def advance(self, run: Run, step: NewtonResult) -> Advance: ...
 
     def cut(self, run: Run, step: NewtonResult) -> Advance: ...
 
@@ -580,7 +580,7 @@ def follow(run: Run, control: Control, sink: Callable[[Point], None]) -> tuple[O
             return stop(Outcome.CANCELLED, "cancelled")
         if not step.converged:
             run.cuts += 1
-        adv = control.accept(run, step) if step.converged else control.cut(run, step)
+        adv = control.advance(run, step) if step.converged else control.cut(run, step)
         apply(adv)
         if adv.stop is not None:
             return stop(*adv.stop)
@@ -653,7 +653,7 @@ class DisplacementControl:
             res = run.solve(run.long_newton, run.at_stretch(x, w_new), margin_mm)
         return res
 
-    def accept(self, run: Run, step: NewtonResult) -> Advance:
+    def advance(self, run: Run, step: NewtonResult) -> Advance:
         self._x_prev, self._dw_prev = run.x, self._dw
         self._w += self._dw
         point = run.point(step.x, self._w, step.iterations, step.residual_N)

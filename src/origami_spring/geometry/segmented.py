@@ -17,11 +17,15 @@ Runs and joints (:meth:`SpringDesign.runs`):
 * Between runs the chirality flips; the two end polygons (the last facet of the lower run and the
   first of the upper) are separate sheets glued face to face, as the paper's transformer is built
   (Fig. 6a). The upper run is mirrored (y -> -y, every face's vertex order reversed so faces stay
-  counter-clockwise seen from +z), rotated so that its H_0 sits at the polar angle of the lower end
-  polygon's first vertex w_0, and raised so that the two glued polygons' centroids are at one
-  height. At z~ = 0 the two polygons coincide vertex for vertex (w_m on w'_{-m}); at z~ > 0 the
-  lattice facets are not flat (ERRATA 7) and the mirror image of one is not the other, so the
-  glued vertices are kept apart and their largest gap is reported.
+  counter-clockwise seen from +z). The lower polygon's w_m is glued onto the upper base polygon's
+  vertex m + s (``_glue_shift``: s = k - 1 above a right-handed run, k + 1 above a left-handed one,
+  orders as in the combined topology); the upper run is rotated about the axis to the best fit of
+  those pairs and raised so that the two glued polygons' centroids are at one height. Two equal
+  segments of opposite chirality are then mirror images through the joint plane (the upper run is
+  the reflection of the lower, to round-off), as the transformer is. At z~ = 0 the two polygons
+  coincide vertex for vertex; at z~ > 0 the lattice facets are not flat (ERRATA 7) and a polygon's
+  mirror image is not the polygon, so the glued vertices are kept apart (by twice their height
+  from the polygon's centroid in the mirror-symmetric case) and their largest gap is reported.
 """
 
 from __future__ import annotations
@@ -56,7 +60,7 @@ class Joint:
         the two end polygons are glued face to face).
     vertex_pairs : (p, 2) int, global vertex ids (lower, upper) that are one point at z~ = 0: for a
         ribbon joint the k+1 shared lattice vertices (both columns equal), for a glued joint the 2k
-        vertices of the two end polygons, w_m of the lower with w'_{-m} of the upper.
+        vertices of the two end polygons, w_m of the lower with vertex m + s of the upper (module docstring).
     faces : (2,) int, for a glued joint the two glued facets (lower end, upper end); (-1, -1) otherwise.
     gap_mm : (m,) float, largest distance between the two segments' own positions of a pair, mm.
     """
@@ -176,6 +180,18 @@ def _rotate(xyz: FloatArray, angle: FloatArray, rise: FloatArray) -> FloatArray:
     return np.stack([c * x - s * y, s * x + c * y, xyz[..., 2] + rise[:, None]], axis=-1)
 
 
+def _glue_shift(k: int, lower_chirality: str) -> int:
+    """Index shift s of a glued joint: the lower end polygon's w_m is glued onto the upper base polygon's
+    vertex m + s (mod 2k), both in the combined topology's order (w_0 first, counter-clockwise from +z).
+
+    s = k - 1 above a right-handed run, k + 1 above a left-handed one: the gluing that makes two
+    equal segments of opposite chirality mirror images of each other through the joint plane (the
+    upper run is then the reflection of the lower one, tested to round-off), as the paper's
+    transformer is; any other shift turns one half by a multiple of pi/k against its mirror image.
+    """
+    return k - 1 if lower_chirality == "right" else k + 1
+
+
 def _check_segment_z(spring: SpringDesign, z: ArrayLike) -> FloatArray:
     arr = np.asarray(z, dtype=np.float64)
     n_seg = len(spring.segments)
@@ -280,15 +296,18 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
             faces = faces[:, (-mm) % (2 * k)]
             faces_edges = faces_edges[:, (-mm - 1) % (2 * k)]
         if r > 0:
-            lower = coords[:, vmaps[r - 1][run_tops[r - 1].faces_vertices[-1]]]  # (m, 2k, 3) lower end polygon
-            upper_own = xyz[:, faces[0]]
-            angle = np.arctan2(lower[:, 0, 1], lower[:, 0, 0])
+            lower_ids = parts["faces_vertices"][r - 1][-1]  # the lower end polygon, combined order
+            lower = coords[:, lower_ids]  # (m, 2k, 3)
+            mm = np.arange(2 * k)
+            paired = faces[0][(mm + _glue_shift(k, spring.segments[runs[r - 1][0]].chirality)) % (2 * k)]
+            upper_own = xyz[:, paired]  # row m: the upper vertex glued onto the lower's w_m
+            lo = lower[..., 0] + 1j * lower[..., 1]
+            up = upper_own[..., 0] + 1j * upper_own[..., 1]
+            angle = np.angle(np.sum(lo * np.conj(up), axis=1))  # best fit about the axis (exact when mirror-symmetric)
             rise = lower[..., 2].mean(axis=1) - upper_own[..., 2].mean(axis=1)
             xyz = _rotate(xyz, angle, rise)
-            upper = xyz[:, faces[0]]
-            mm = np.arange(2 * k)
-            pairs = np.stack([vmaps[r - 1][run_tops[r - 1].faces_vertices[-1]], vmap[faces[0]][mm]], axis=1)
-            # w'_{-m} of the upper (in the original order) is the reversed list's w'_m: pairs row m
+            upper = xyz[:, paired]
+            pairs = np.stack([lower_ids, vmap[paired]], axis=1)
             gap = np.max(np.linalg.norm(upper - lower, axis=-1), axis=1)
             glued = np.array([face_off[r] - 1, face_off[r]], dtype=np.int64)
             joints.append(Joint(runs[r][0] - 1, "glued", pairs.astype(np.int64), glued, gap))

@@ -1,37 +1,64 @@
-"""The bar-and-hinge model of a segmented spring of one chirality.
+"""The bar-and-hinge model of a segmented spring, chirality flips included.
 
-A run of one chirality has exactly the combinatorics of the uniform spring of its total cells
-(:func:`~origami_spring.geometry.segmented.run_topology`), so its model is :func:`build_model` of
-the carrier design (k, a, total cells; RIOS when any segment is) with one change: in the facets of
-IOS segments the two fan hinges along the secondary diagonal w_0 - w_k are bending hinges (panel
-bending stiffness kappa_B, the IOS behaviour) instead of secondary fold hinges. Each segment
-starts at its own free state z~0 (Table S2 of its type; or every one at the given ``z0``): the
-start nodes are :func:`~origami_spring.geometry.segmented.fold_segments` at those z~ (the shared
-joint vertices at the mean of the two segments' positions), the rest fold angles and lattice
-lengths are measured there, and ``SpringModel.z0`` is the length-weighted mean
-``sum(lambda l_f z~0_i) / sum(lambda l_f)`` (paper description) that the path followers' z~ <-> mm
-conversions use.
+A *run* (consecutive segments of one chirality) has exactly the combinatorics of the uniform
+spring of its total cells (:func:`~origami_spring.geometry.segmented.run_topology`), so its model
+is :func:`build_model` of the run's carrier design (k, a, the run's cells; RIOS when any of its
+segments is) with one change: in the facets of IOS segments the two fan hinges along the
+secondary diagonal w_0 - w_k are bending hinges (panel bending stiffness kappa_B, the IOS
+behaviour) instead of secondary fold hinges.
 
-A left-handed spring starts from the mirror image (y -> -y, as ``fold_segments`` places it): bar
-lengths, hinge energies and supports are unchanged by the reflection and the twist changes sign.
+Geometry has one source, :func:`~origami_spring.geometry.segmented.fold_segments` with every
+segment at its own free state z~0 (Table S2 of its type; or every one at the given ``z0``): each
+run's nodes are the whole spring's folded vertices (read through the combined ``faces_vertices``,
+so a left-handed run is the mirror image y -> -y exactly as ``fold_segments`` places it, and a
+shared ribbon-joint vertex sits at the mean of its two segments' positions). Rest fold angles and
+lattice bar lengths are measured on that geometry, run by run. ``SpringModel.z0`` is the
+length-weighted mean ``sum(lambda l_f z~0_i) / sum(lambda l_f)`` (paper description) that the path
+followers' z~ <-> mm conversions use.
 
-A chirality flip (two end polygons glued face to face) is not modelled: :func:`build_segments_model`
-refuses it.
+Hinge orientation: a reflection maps the solver's hinge angle theta to 2 pi - theta, so in a
+left-handed run every hinge lists its wings the other way round (l, j, k, i); every primary hinge
+then reads the fold as the small angle, the kernel's true dihedral ``omega1_dihedral`` of its
+segment's z~0 (ERRATA 8), as in a right-handed spring. Energies are unchanged by the reordering.
+
+Chirality flip (a glued joint between runs, Fig. 6a's transformer): the runs' models are joined
+with the glued end polygons *shared*: the top facet of the lower run and the base facet of the
+upper run become one set of 2k vertex nodes (w_m on w'_{-m}, ``Joint.vertex_pairs``) and one
+centre node, each at the mean of the two runs' positions (the polygons are apart by
+``Joint.gap_mm`` at z~ > 0 because the lattice facets are not flat, ERRATA 7). Both facets keep
+their bars and hinges on those shared nodes: the joint panel is two sheets glued face to face,
+with twice one sheet's membrane and bending stiffness (bonded sheets would be stiffer in bending;
+the panel is nearly rigid either way). The rest angles of the hinges at the joint are each run's
+own lattice angles, measured before the two polygons are merged, so the glued joint carries no
+built-in fold; the start is not in equilibrium there and the solver's relaxation settles it.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.segments import SpringDesign
-from origami_spring.solver.elements import dihedral_angles
+from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
 from origami_spring.solver.model import BENDING, SECONDARY_FOLD, SpringModel, Stiffness, build_model, free_state_z
 
-__all__ = ["build_segments_model", "carrier_design", "series_at_extension"]
+__all__ = [
+    "SeriesPoint",
+    "build_segments_model",
+    "carrier_design",
+    "kinematic_twists",
+    "segment_end_facets",
+    "segment_extensions",
+    "segment_twists",
+    "series_at_extension",
+]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 
 def carrier_design(spring: SpringDesign) -> Design:
@@ -39,6 +66,59 @@ def carrier_design(spring: SpringDesign) -> Design:
     return Design(
         k=spring.k, side_mm=spring.side_mm, cells=spring.cells, rigidized=any(s.rigidized for s in spring.segments)
     )
+
+
+@dataclass(frozen=True)
+class _Run:
+    """One run's model on the whole spring's geometry and each vertex node's folded-vertex id (N_v,)."""
+
+    model: SpringModel
+    node_vertex: IntArray
+
+
+def _run_model(
+    spring: SpringDesign,
+    first: int,
+    stop: int,
+    design: Design,
+    tie: str,
+    z_mean: float,
+    stiffness: Stiffness,
+    coords: FloatArray,
+    faces_vertices: IntArray,
+) -> _Run:
+    """The model of segments ``first ... stop-1`` (one chirality) on ``coords`` (V, 3) mm of the whole fold.
+
+    ``faces_vertices`` (F_run, 2k) are the run's facets in the combined topology (a left-handed
+    run's are listed in reversed order, w_0 first).
+    """
+    segs = spring.segments[first:stop]
+    k = spring.k
+    run_design = replace(design, cells=sum(s.cells for s in segs), rigidized=any(s.rigidized for s in segs))
+    model = build_model(run_design, tie=tie, z0=z_mean, stiffness=stiffness)
+    mirrored = segs[0].chirality == "left"
+    mm = np.arange(2 * k)
+    own = faces_vertices[:, (-mm) % (2 * k)] if mirrored else faces_vertices  # back to the run's own order
+    x0 = model.x0.copy()
+    x0[model.facet_nodes] = coords[own]
+    x0[model.facet_centre] = x0[model.facet_nodes].mean(axis=1)
+    node_vertex = np.full(int(model.facet_centre[0]), -1, dtype=np.int64)
+    node_vertex[model.facet_nodes] = own
+    n_fan = model.facet_nodes.shape[0] * 2 * k
+    n_prim = model.hinge_kind.size - n_fan
+    face_ios = np.repeat([not s.rigidized for s in segs], [2 * k * s.cells for s in segs])
+    kind = model.hinge_kind.copy()
+    fan_kind = kind[n_prim:].reshape(-1, 2 * k)
+    fan_kind[face_ios[:, None] & (fan_kind == SECONDARY_FOLD)] = BENDING
+    kind[n_prim:] = fan_kind.ravel()
+    kappa = np.where(kind == BENDING, model.stiffness.bending_N_per_rad, model.stiffness.crease_N_per_rad)
+    nodes = model.hinges.nodes[:, [3, 1, 2, 0]] if mirrored else model.hinges.nodes
+    nodes = np.ascontiguousarray(nodes, dtype=np.int64)
+    hinges = replace(model.hinges, nodes=nodes, stiffness_per_length=kappa, rest_angle=dihedral_angles(x0, nodes))
+    b = model.bars.nodes
+    lattice = np.linalg.norm(x0[b[:, 1]] - x0[b[:, 0]], axis=1)
+    model = replace(model, hinge_kind=kind, hinges=hinges, x0=x0, lattice_length_mm=lattice)
+    return _Run(model, node_vertex)
 
 
 def build_segments_model(
@@ -49,21 +129,17 @@ def build_segments_model(
     stiffness: Stiffness | None = None,
     design: Design | None = None,
 ) -> SpringModel:
-    """Build the bar-and-hinge model of a one-chirality ``spring`` (module docstring).
+    """Build the bar-and-hinge model of ``spring``, glued chirality flips included (module docstring).
 
     Parameters
     ----------
-    spring : SpringDesign, segments of one chirality.
+    spring : SpringDesign
     tie, z0, stiffness : as :func:`~origami_spring.solver.model.build_model`.
     design : the carrier design with its material (default :func:`carrier_design`); k, a, cells
         and rigidization must be the carrier's.
     """
-    if len(spring.runs()) > 1:
-        raise invalid(
-            "--segments",
-            spring.spec,
-            "segments of one chirality for simulate (a glued chirality flip is not modelled by the solver)",
-        )
+    from origami_spring.geometry.segmented import fold_segments
+
     carrier = carrier_design(spring)
     if design is None:
         design = carrier
@@ -80,38 +156,172 @@ def build_segments_model(
     weights = np.array([d.length_scale_mm("paper") for d in designs])
     z_mean = float(np.sum(weights * z_start) / np.sum(weights))
     source = starts[0][1] if z0 is not None or len(set(z_start.tolist())) == 1 else "Table S2 per segment"
-    model = build_model(design, tie=tie, z0=z_mean, stiffness=stiffness)
-    from origami_spring.geometry.segmented import fold_segments, run_topology
+    stiff = Stiffness.from_material(design) if stiffness is None else stiffness
+    fold = fold_segments(spring, z_start[None, :])
+    coords = fold.vertices_coords[0]
+    runs = spring.runs()
+    face_off = np.r_[0, np.cumsum(np.bincount(fold.faces_run, minlength=len(runs)))]
+    parts = [
+        _run_model(spring, a, b, design, tie, z_mean, stiff, coords, fold.topology.faces_vertices[f0:f1])
+        for (a, b), f0, f1 in zip(runs, face_off[:-1], face_off[1:], strict=True)
+    ]
+    if len(parts) == 1:
+        model = parts[0].model
+        return replace(model, design=design, z0=z_mean, z0_source=source)
+    return _glue(parts, [j for j in fold.joints if j.kind == "glued"], design, z_mean, source)
 
-    folded = fold_segments(spring, z_start[None, :]).vertices_coords[0]  # (V, 3), run-local ids
-    top, _ = run_topology(spring, 0, len(spring.segments))
-    x0 = model.x0.copy()
-    x0[model.facet_nodes] = folded[top.faces_vertices]
-    x0[model.facet_centre] = x0[model.facet_nodes].mean(axis=1)
-    k = spring.k
-    n_fan = model.facet_nodes.shape[0] * 2 * k
-    n_prim = model.hinge_kind.size - n_fan
-    face_ios = np.repeat([not s.rigidized for s in spring.segments], [2 * k * s.cells for s in spring.segments])
-    kind = model.hinge_kind.copy()
-    fan_kind = kind[n_prim:].reshape(-1, 2 * k)
-    fan_kind[face_ios[:, None] & (fan_kind == SECONDARY_FOLD)] = BENDING
-    kind[n_prim:] = fan_kind.ravel()
-    kappa = np.where(kind == BENDING, model.stiffness.bending_N_per_rad, model.stiffness.crease_N_per_rad)
-    hinges = replace(model.hinges, stiffness_per_length=kappa, rest_angle=dihedral_angles(x0, model.hinges.nodes))
-    b = model.bars.nodes
-    lattice = np.linalg.norm(x0[b[:, 1]] - x0[b[:, 0]], axis=1)
-    return replace(model, hinge_kind=kind, hinges=hinges, x0=x0, lattice_length_mm=lattice, z0=z_mean, z0_source=source)
+
+def _glue(parts: list[_Run], joints: list, design: Design, z_mean: float, source: str) -> SpringModel:  # type: ignore[type-arg]
+    """Join the runs' models, the glued end polygons of consecutive runs shared (module docstring)."""
+    models = [p.model for p in parts]
+    off = np.r_[0, np.cumsum([m.n_nodes for m in models])].astype(np.int64)
+    n = int(off[-1])
+    parent = np.arange(n, dtype=np.int64)
+    for r, joint in enumerate(joints):
+        lower, upper = models[r], models[r + 1]
+        to_upper = {int(a): int(b) for a, b in joint.vertex_pairs}
+        upper_node = {int(v): int(nd) for nd, v in zip(upper.facet_nodes[0], parts[r + 1].node_vertex[upper.facet_nodes[0]], strict=True)}
+        for nd in lower.facet_nodes[-1]:
+            v = int(parts[r].node_vertex[nd])
+            parent[off[r + 1] + upper_node[to_upper[v]]] = off[r] + int(nd)
+        parent[off[r + 1] + int(upper.facet_centre[0])] = off[r] + int(lower.facet_centre[-1])
+    # the upper copies point at lower nodes; a lower node may itself be an upper copy of the joint below
+    for _ in range(len(joints)):
+        parent = parent[parent]
+    roots, node = np.unique(parent, return_inverse=True)
+    node = node.astype(np.int64)
+    x_all = np.concatenate([m.x0 for m in models])
+    x0 = np.zeros((roots.size, 3))
+    np.add.at(x0, node, x_all)
+    x0 /= np.bincount(node, minlength=roots.size)[:, None]
+    face_off = np.r_[0, np.cumsum([m.facet_nodes.shape[0] for m in models])].astype(np.int64)
+
+    def cat(get, shift: bool = False) -> NDArray:  # type: ignore[no-untyped-def, type-arg]
+        return np.concatenate([node[get(m) + off[r]] if shift else get(m) for r, m in enumerate(models)])
+
+    bar_nodes = cat(lambda m: m.bars.nodes, True)
+    bars = BarSet(
+        nodes=bar_nodes, rest_length_mm=cat(lambda m: m.bars.rest_length_mm), ea_N=cat(lambda m: m.bars.ea_N)
+    )
+    hinges = HingeSet(
+        nodes=cat(lambda m: m.hinges.nodes, True),
+        rest_angle=cat(lambda m: m.hinges.rest_angle),
+        length_mm=cat(lambda m: m.hinges.length_mm),
+        stiffness_per_length=cat(lambda m: m.hinges.stiffness_per_length),
+    )
+    facet_nodes = cat(lambda m: m.facet_nodes, True)
+    centre = cat(lambda m: m.facet_centre, True)
+    bar_facet = np.concatenate([m.bar_facet + face_off[r] for r, m in enumerate(models)])
+    return SpringModel(
+        design=design,
+        tie=models[0].tie,
+        z0=z_mean,
+        z0_source=source,
+        stiffness=models[0].stiffness,
+        x0=x0,
+        bars=bars,
+        bar_kind=cat(lambda m: m.bar_kind),
+        bar_facet=bar_facet.astype(np.int64),
+        lattice_length_mm=np.linalg.norm(x0[bar_nodes[:, 1]] - x0[bar_nodes[:, 0]], axis=1),
+        hinges=hinges,
+        hinge_kind=cat(lambda m: m.hinge_kind),
+        facet_nodes=facet_nodes,
+        facet_centre=centre,
+        bottom_centre=int(centre[0]),
+        top_centre=int(centre[-1]),
+        bottom_anchor=int(facet_nodes[0, 0]),
+        top_anchor=int(facet_nodes[-1, 0]),
+    )
+
+
+def segment_end_facets(spring: SpringDesign) -> IntArray:
+    """(S,) int: the model facet at the top of every segment (its last layer; the last is the top facet).
+
+    The model's facets are the combined topology's, bottom to top, segment by segment, so segment
+    i's top facet is ``2k (n_0 + ... + n_i) - 1``; at a chirality flip it is the lower of the two
+    glued polygons.
+    """
+    return (np.cumsum([2 * spring.k * s.cells for s in spring.segments]) - 1).astype(np.int64)
+
+
+def _facet_rotation(x: FloatArray, x_ref: FloatArray, nodes: IntArray) -> FloatArray:
+    """Rotation about the axis of a facet's vertices about their mean, (m,) rad; ``x`` (m, N, 3)."""
+    a = x[:, nodes, :2] - x[:, nodes, :2].mean(axis=1, keepdims=True)
+    b = x_ref[nodes, :2] - x_ref[nodes, :2].mean(axis=0)
+    za, zb = a[..., 0] + 1j * a[..., 1], b[:, 0] + 1j * b[:, 1]
+    return np.asarray(np.angle(np.sum(za * np.conj(zb) / np.abs(zb) ** 2, axis=-1)))
+
+
+def segment_twists(spring: SpringDesign, model: SpringModel, states: FloatArray) -> FloatArray:
+    """(m, S) twist of every segment, rad, from node coordinates ``states`` (m, N, 3) mm, row 0 the free state.
+
+    The bottom facet and every segment's top facet (:func:`segment_end_facets`) are measured alike:
+    the rotation about the axis of the facet's vertices about their mean, from row 0, unwrapped
+    along the rows. Segment i's twist is its top facet's rotation minus the one below it (the
+    bottom facet's for segment 0). The bottom facet is held at its centre and its w_0 kept in a
+    half-plane, but it tilts, and a tilted polygon's projection reads as a small rotation; measuring
+    both ends alike takes that out (the path followers' ``twist_rad`` is the top facet's alone).
+    """
+    x = np.asarray(states, dtype=np.float64)
+    facets = np.r_[0, segment_end_facets(spring)]
+    cum = np.stack([_facet_rotation(x, x[0], model.facet_nodes[f]) for f in facets], axis=1)
+    return np.asarray(np.diff(np.unwrap(cum, axis=0), axis=1))
+
+
+def segment_extensions(spring: SpringDesign, model: SpringModel, states: FloatArray) -> FloatArray:
+    """(m, S) extension of every segment from row 0 (the free state), mm, from ``states`` (m, N, 3) mm.
+
+    Segment i's length is the axial distance between the vertex means of its top facet and of the
+    one below (the bottom facet for segment 0), as :func:`segment_twists` measures them.
+    """
+    x = np.asarray(states, dtype=np.float64)
+    facets = np.r_[0, segment_end_facets(spring)]
+    height = np.stack([x[:, model.facet_nodes[f], 2].mean(axis=1) for f in facets], axis=1)
+    length = np.diff(height, axis=1)
+    return np.asarray(length - length[0])
+
+
+def kinematic_twists(spring: SpringDesign, extension_mm: FloatArray) -> FloatArray:
+    """(m, S) signed twist of every segment at its own extension from its free state, rad.
+
+    The lattice's (geometric) twist-extension relation of each segment's design from its Table S2
+    z~0 (:func:`series_at_extension` of the segment alone: no force model), at ``extension_mm``
+    (m, S) mm; NaN where an extension is negative or beyond full extension.
+    """
+    ext = np.asarray(extension_mm, dtype=np.float64)
+    out = np.full(ext.shape, np.nan)
+    for i, seg in enumerate(spring.segments):
+        alone = SpringDesign((seg,), spring.side_mm)
+        for j, e in enumerate(ext[:, i]):
+            out[j, i] = series_at_extension(alone, float(e)).twist_rad if e >= 0.0 else float("nan")
+    return out
+
+
+@dataclass(frozen=True)
+class SeriesPoint:
+    """The series model at one end extension (geometric description, Table S2 presets).
+
+    Attributes
+    ----------
+    twist_rad : float, total signed twist from the free state, rad (NaN beyond the grid).
+    force_N : float, end force, N (NaN beyond the grid).
+    segment_twist_rad : (S,) float, each segment's signed twist from its free state, rad.
+    """
+
+    twist_rad: float
+    force_N: float
+    segment_twist_rad: FloatArray
 
 
 #: Force grid of :func:`series_at_extension`, N (0 and 4000 log-spaced values from 1e-5 to 1e3).
 _FORCE_GRID_N = np.r_[0.0, np.geomspace(1e-5, 1e3, 4000)]
 
 
-def series_at_extension(spring: SpringDesign, extension_mm: float) -> tuple[float, float]:
-    """(twist_rad, force_N) of the series model at a geometric end extension from the free state.
+def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoint:
+    """The series model (:class:`SeriesPoint`) at a geometric end extension from the free state.
 
     The series equilibrium (:func:`~origami_spring.mechanics.series.series_equilibrium`, Table S2
-    presets, paper force description) on a force grid; the extension and the signed twist from
+    presets, paper force description) on a force grid; the extension and the signed twists from
     the unloaded state (every segment at its z~0) are in the geometric description (the lattice,
     ERRATA 5-6), which the uniform IOS-4 solver follows best (docs/solver.md), and are
     interpolated at ``extension_mm`` (mm, >= 0; NaN beyond the grid's largest extension).
@@ -121,8 +331,10 @@ def series_at_extension(spring: SpringDesign, extension_mm: float) -> tuple[floa
     st = series_equilibrium(spring, _FORCE_GRID_N)
     ext = st.length_mm_geometric.sum(axis=1)
     ext = ext - ext[0]
-    tw = st.twist_rad("geometric")
-    tw = tw - tw[0]
+    seg = st.segment_twist_rad("geometric")
+    seg = seg - seg[0]
     if not 0.0 <= extension_mm <= ext[-1]:
-        return float("nan"), float("nan")
-    return float(np.interp(extension_mm, ext, tw)), float(np.interp(extension_mm, ext, _FORCE_GRID_N))
+        nan = float("nan")
+        return SeriesPoint(nan, nan, np.full(seg.shape[1], nan))
+    per = np.array([np.interp(extension_mm, ext, seg[:, i]) for i in range(seg.shape[1])])
+    return SeriesPoint(float(per.sum()), float(np.interp(extension_mm, ext, _FORCE_GRID_N)), per)

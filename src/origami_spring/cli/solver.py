@@ -133,10 +133,6 @@ def simulate(
         from origami_spring.solver.segments_model import carrier_design
 
         spring = spring_from_options(type_name, r0, side, cells, segments, spec)
-        if len(spring.runs()) > 1:
-            raise invalid(
-                "--segments", spring.spec, "segments of one chirality (simulate does not model a glued chirality flip)"
-            )
         if calibrate:
             raise invalid("--calibrate", "with --segments", "--calibrate for a uniform TYPE only")
         design = carrier_design(spring)
@@ -270,11 +266,6 @@ def simulate(
         err=True,
     )
     if spring is not None and not spring.is_uniform:
-        from origami_spring.solver.segments_model import series_at_extension
+        from origami_spring.solver.segments_model import segments_comparison
 
-        tw, fs = series_at_extension(spring, abs(last.stretch_mm)) if last.stretch_mm >= 0 else (math.nan, math.nan)
-        typer.echo(
-            f"series model ({spring.spec}) at the same end extension {last.stretch_mm:.4g} mm (geometric, "
-            f"Table S2 presets): twist {tw:.4g} rad, force {fs:.4g} N",
-            err=True,
-        )
+        typer.echo(segments_comparison(spring, model, result), err=True)

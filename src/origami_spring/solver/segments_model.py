@@ -35,7 +35,9 @@ built-in fold; the start is not in equilibrium there and the solver's relaxation
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -46,14 +48,21 @@ from origami_spring.geometry.segments import SpringDesign
 from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
 from origami_spring.solver.model import BENDING, SECONDARY_FOLD, SpringModel, Stiffness, build_model, free_state_z
 
+if TYPE_CHECKING:
+    from origami_spring.geometry.segmented import Joint
+    from origami_spring.solver.result import PathResult
+
 __all__ = [
+    "SeriesComparison",
     "SeriesPoint",
     "build_segments_model",
     "carrier_design",
+    "compare_with_series",
     "kinematic_twists",
     "segment_end_facets",
     "segment_extensions",
     "segment_twists",
+    "segments_comparison",
     "series_at_extension",
 ]
 
@@ -171,7 +180,7 @@ def build_segments_model(
     return _glue(parts, [j for j in fold.joints if j.kind == "glued"], design, z_mean, source)
 
 
-def _glue(parts: list[_Run], joints: list, design: Design, z_mean: float, source: str) -> SpringModel:  # type: ignore[type-arg]
+def _glue(parts: list[_Run], joints: list[Joint], design: Design, z_mean: float, source: str) -> SpringModel:
     """Join the runs' models, the glued end polygons of consecutive runs shared (module docstring)."""
     models = [p.model for p in parts]
     off = np.r_[0, np.cumsum([m.n_nodes for m in models])].astype(np.int64)
@@ -180,7 +189,10 @@ def _glue(parts: list[_Run], joints: list, design: Design, z_mean: float, source
     for r, joint in enumerate(joints):
         lower, upper = models[r], models[r + 1]
         to_upper = {int(a): int(b) for a, b in joint.vertex_pairs}
-        upper_node = {int(v): int(nd) for nd, v in zip(upper.facet_nodes[0], parts[r + 1].node_vertex[upper.facet_nodes[0]], strict=True)}
+        upper_node = {
+            int(v): int(nd)
+            for nd, v in zip(upper.facet_nodes[0], parts[r + 1].node_vertex[upper.facet_nodes[0]], strict=True)
+        }
         for nd in lower.facet_nodes[-1]:
             v = int(parts[r].node_vertex[nd])
             parent[off[r + 1] + upper_node[to_upper[v]]] = off[r] + int(nd)
@@ -196,13 +208,12 @@ def _glue(parts: list[_Run], joints: list, design: Design, z_mean: float, source
     x0 /= np.bincount(node, minlength=roots.size)[:, None]
     face_off = np.r_[0, np.cumsum([m.facet_nodes.shape[0] for m in models])].astype(np.int64)
 
-    def cat(get, shift: bool = False) -> NDArray:  # type: ignore[no-untyped-def, type-arg]
+    def cat(get: Callable[[SpringModel], NDArray[Any]], shift: bool = False) -> NDArray[Any]:
+        """The runs' arrays ``get(model)`` end to end; node ids (``shift``) renumbered to the glued nodes."""
         return np.concatenate([node[get(m) + off[r]] if shift else get(m) for r, m in enumerate(models)])
 
     bar_nodes = cat(lambda m: m.bars.nodes, True)
-    bars = BarSet(
-        nodes=bar_nodes, rest_length_mm=cat(lambda m: m.bars.rest_length_mm), ea_N=cat(lambda m: m.bars.ea_N)
-    )
+    bars = BarSet(nodes=bar_nodes, rest_length_mm=cat(lambda m: m.bars.rest_length_mm), ea_N=cat(lambda m: m.bars.ea_N))
     hinges = HingeSet(
         nodes=cat(lambda m: m.hinges.nodes, True),
         rest_angle=cat(lambda m: m.hinges.rest_angle),
@@ -338,3 +349,75 @@ def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoin
         return SeriesPoint(nan, nan, np.full(seg.shape[1], nan))
     per = np.array([np.interp(extension_mm, ext, seg[:, i]) for i in range(seg.shape[1])])
     return SeriesPoint(float(per.sum()), float(np.interp(extension_mm, ext, _FORCE_GRID_N)), per)
+
+
+@dataclass(frozen=True)
+class SeriesComparison:
+    """A segmented solver run against the series model. Arrays over the m converged increments (row 0 free).
+
+    Attributes
+    ----------
+    spring : SpringDesign
+    stretch_mm : (m,) float, end displacement from the free state, mm.
+    force_N : (m,) float, the solver's end force, N.
+    twist_rad : (m, S) float, each segment's twist in the solver (:func:`segment_twists`), rad.
+    extension_mm : (m, S) float, each segment's extension in the solver (:func:`segment_extensions`), mm.
+    lattice_twist_rad : (m, S) float, the lattice's twist of each segment at its solver extension
+        (:func:`kinematic_twists`), rad; NaN where an extension is negative.
+    series_twist_rad : (m, S) float, the series model's segment twists at the end extension, rad.
+    series_force_N : (m,) float, the series model's force at the end extension, N.
+    """
+
+    spring: SpringDesign
+    stretch_mm: FloatArray
+    force_N: FloatArray
+    twist_rad: FloatArray
+    extension_mm: FloatArray
+    lattice_twist_rad: FloatArray
+    series_twist_rad: FloatArray
+    series_force_N: FloatArray
+
+    def lattice_error(self) -> FloatArray:
+        """(m - 1,) |total twist - the lattice's total| / sum_i |lattice twist_i| over increments 1 ... m-1.
+
+        Each segment against its own kinematics at its own extension, so the force model's split
+        of the stretch between the segments does not enter; for one segment this is the relative
+        twist error of a uniform spring, measured the same way.
+        """
+        lat = self.lattice_twist_rad[1:]
+        return np.asarray(np.abs(self.twist_rad[1:].sum(axis=1) - lat.sum(axis=1)) / np.abs(lat).sum(axis=1))
+
+
+def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathResult) -> SeriesComparison:
+    """The :class:`SeriesComparison` of a completed or partial path ``result`` of ``model`` (built for ``spring``)."""
+    states = np.stack([inc.x for inc in result.increments])
+    stretch_mm = np.array([inc.stretch_mm for inc in result.increments])
+    ext = segment_extensions(spring, model, states)
+    points = [series_at_extension(spring, float(s)) if s >= 0.0 else None for s in stretch_mm]
+    nan_seg = np.full(len(spring.segments), np.nan)
+    return SeriesComparison(
+        spring=spring,
+        stretch_mm=stretch_mm,
+        force_N=np.array([inc.force_N for inc in result.increments]),
+        twist_rad=segment_twists(spring, model, states),
+        extension_mm=ext,
+        lattice_twist_rad=kinematic_twists(spring, ext),
+        series_twist_rad=np.stack([nan_seg if p is None else p.segment_twist_rad for p in points]),
+        series_force_N=np.array([np.nan if p is None else p.force_N for p in points]),
+    )
+
+
+def segments_comparison(spring: SpringDesign, model: SpringModel, result: PathResult) -> str:
+    """Two lines for ``simulate --segments``: the series model at the end extension, and the solver per segment."""
+    c = compare_with_series(spring, model, result)
+
+    def vals(a: FloatArray) -> str:
+        return ", ".join(f"{v:.4g}" for v in a)
+
+    return (
+        f"series model ({spring.spec}) at the end extension {c.stretch_mm[-1]:.4g} mm (geometric, Table S2 "
+        f"presets): twist {np.nansum(c.series_twist_rad[-1]):.4g} rad (segments {vals(c.series_twist_rad[-1])}), "
+        f"force {c.series_force_N[-1]:.4g} N\n"
+        f"solver per segment (end facets measured alike): twist {vals(c.twist_rad[-1])} rad at extensions "
+        f"{vals(c.extension_mm[-1])} mm; the lattice at those extensions: {vals(c.lattice_twist_rad[-1])} rad"
+    )

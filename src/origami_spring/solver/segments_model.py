@@ -295,16 +295,21 @@ def segment_extensions(spring: SpringDesign, model: SpringModel, states: FloatAr
 def kinematic_twists(spring: SpringDesign, extension_mm: FloatArray) -> FloatArray:
     """(m, S) signed twist of every segment at its own extension from its free state, rad.
 
-    The lattice's (geometric) twist-extension relation of each segment's design from its Table S2
-    z~0 (:func:`series_at_extension` of the segment alone: no force model), at ``extension_mm``
-    (m, S) mm; NaN where an extension is negative or beyond full extension.
+    The lattice's (geometric, ERRATA 5-6) twist-extension relation of each segment's design from
+    its Table S2 z~0 (no force model), on a 4001-point z~ grid from z~0 to full extension,
+    interpolated at ``extension_mm`` (m, S) mm; NaN where an extension is negative or beyond it.
     """
+    from origami_spring.geometry.kinematics import kinematics
+
     ext = np.asarray(extension_mm, dtype=np.float64)
     out = np.full(ext.shape, np.nan)
-    for i, seg in enumerate(spring.segments):
-        alone = SpringDesign((seg,), spring.side_mm)
-        for j, e in enumerate(ext[:, i]):
-            out[j, i] = series_at_extension(alone, float(e)).twist_rad if e >= 0.0 else float("nan")
+    for i, (seg, design) in enumerate(zip(spring.segments, spring.designs(), strict=True)):
+        z0, _ = free_state_z(design)
+        kin = kinematics(design, np.linspace(z0, 1.0 - 1e-9, 4001))
+        grow = kin.length_geometric_mm - kin.length_geometric_mm[0]
+        twist = seg.sign * (kin.twist_geometric - kin.twist_geometric[0])
+        inside = (ext[:, i] >= 0.0) & (ext[:, i] <= grow[-1])
+        out[inside, i] = np.interp(ext[inside, i], grow, twist)
     return out
 
 
@@ -328,6 +333,29 @@ class SeriesPoint:
 _FORCE_GRID_N = np.r_[0.0, np.geomspace(1e-5, 1e3, 4000)]
 
 
+def _series_curve(spring: SpringDesign) -> tuple[FloatArray, FloatArray]:
+    """The series model on :data:`_FORCE_GRID_N`: geometric end extension (G,) mm and segment twists (G, S) rad."""
+    from origami_spring.mechanics.series import series_equilibrium
+
+    st = series_equilibrium(spring, _FORCE_GRID_N)
+    ext = st.length_mm_geometric.sum(axis=1)
+    seg = st.segment_twist_rad("geometric")
+    return ext - ext[0], seg - seg[0]
+
+
+def _series_points(spring: SpringDesign, extensions_mm: FloatArray) -> list[SeriesPoint]:
+    ext, seg = _series_curve(spring)
+    nan = float("nan")
+    out = []
+    for e in np.asarray(extensions_mm, dtype=np.float64):
+        if not 0.0 <= e <= ext[-1]:
+            out.append(SeriesPoint(nan, nan, np.full(seg.shape[1], nan)))
+            continue
+        per = np.array([np.interp(e, ext, seg[:, i]) for i in range(seg.shape[1])])
+        out.append(SeriesPoint(float(per.sum()), float(np.interp(e, ext, _FORCE_GRID_N)), per))
+    return out
+
+
 def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoint:
     """The series model (:class:`SeriesPoint`) at a geometric end extension from the free state.
 
@@ -337,18 +365,7 @@ def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoin
     ERRATA 5-6), which the uniform IOS-4 solver follows best (docs/solver.md), and are
     interpolated at ``extension_mm`` (mm, >= 0; NaN beyond the grid's largest extension).
     """
-    from origami_spring.mechanics.series import series_equilibrium
-
-    st = series_equilibrium(spring, _FORCE_GRID_N)
-    ext = st.length_mm_geometric.sum(axis=1)
-    ext = ext - ext[0]
-    seg = st.segment_twist_rad("geometric")
-    seg = seg - seg[0]
-    if not 0.0 <= extension_mm <= ext[-1]:
-        nan = float("nan")
-        return SeriesPoint(nan, nan, np.full(seg.shape[1], nan))
-    per = np.array([np.interp(extension_mm, ext, seg[:, i]) for i in range(seg.shape[1])])
-    return SeriesPoint(float(per.sum()), float(np.interp(extension_mm, ext, _FORCE_GRID_N)), per)
+    return _series_points(spring, np.array([extension_mm]))[0]
 
 
 @dataclass(frozen=True)
@@ -393,8 +410,7 @@ def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathRe
     states = np.stack([inc.x for inc in result.increments])
     stretch_mm = np.array([inc.stretch_mm for inc in result.increments])
     ext = segment_extensions(spring, model, states)
-    points = [series_at_extension(spring, float(s)) if s >= 0.0 else None for s in stretch_mm]
-    nan_seg = np.full(len(spring.segments), np.nan)
+    points = _series_points(spring, stretch_mm)
     return SeriesComparison(
         spring=spring,
         stretch_mm=stretch_mm,
@@ -402,8 +418,8 @@ def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathRe
         twist_rad=segment_twists(spring, model, states),
         extension_mm=ext,
         lattice_twist_rad=kinematic_twists(spring, ext),
-        series_twist_rad=np.stack([nan_seg if p is None else p.segment_twist_rad for p in points]),
-        series_force_N=np.array([np.nan if p is None else p.force_N for p in points]),
+        series_twist_rad=np.stack([p.segment_twist_rad for p in points]),
+        series_force_N=np.array([p.force_N for p in points]),
     )
 
 

@@ -47,6 +47,14 @@ def test_solver_part(report: ReproduceResult) -> None:
     assert any(line.startswith("Solver max bar strain") for line in _summary_lines(report))
 
 
+def test_solver_segments_part(report: ReproduceResult) -> None:
+    t = report.tables["solver_segments"]
+    flip = [r for r in t.records() if r["spring"] == "IOS-4:2:right,IOS-4:2:left"]
+    assert [r["segment"] for r in flip] == ["1: IOS-4:2:right", "2: IOS-4:2:left", "total"]
+    assert all(r["computed complete"] is True for r in flip)
+    assert (report.out / "figures" / "solver_segments.png").is_file()
+
+
 def _summary_lines(report: ReproduceResult) -> list[str]:
     return list(json.loads((report.out / "report.json").read_text(encoding="utf-8"))["summary"])
 

@@ -287,6 +287,7 @@ def reproduce(
             if {"IOS-4", "RIOS-4"} <= {r.design.name for r in runs}:  # drawn from the runs' own states
                 emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png", runs)
                 fig("solver_3b_map", emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, coloured by energy density")
+        _segments_part(tables, fig, fig_dir, progress)
     else:
         status = "not run (pass --solver; about 30 s for the six paper types)"
     optional["structural solver"] = status
@@ -329,6 +330,23 @@ def reproduce(
         seconds=seconds,
         step_seconds=step_seconds,
     )
+
+
+def _segments_part(
+    tables: dict[str, ReportTable],
+    fig: Callable[[str, Path, str], None],
+    fig_dir: Path,
+    progress: Callable[[str], None] | None,
+) -> None:
+    """The segmented springs in the solver against the series model (:mod:`.segments_part`)."""
+    from origami_spring.report import segments_part as seg
+
+    if progress is not None:
+        progress("solver segmented springs")
+    runs = seg.run_segments()
+    tables["solver_segments"] = seg.segments_table(runs)
+    caption = "Segmented springs: each segment's twist, solver vs the lattice and the series model"
+    fig("solver_segments", seg.segments_figure(runs, fig_dir / "solver_segments.png"), caption)
 
 
 def _timing_text(seconds: float, solver_s: float, solver: bool) -> str:
@@ -386,8 +404,8 @@ def _sections(tables: dict[str, ReportTable], f: dict[str, FigureEntry], optiona
             "optional",
             "Solver and fabrication outputs",
             " ".join(f"{k}: {v}." for k, v in optional.items()),
-            tuple(t[k] for k in ("solver_fig2_fig3b",) if k in t),
-            tuple(f[k] for k in ("solver_twist", "solver_3b", "solver_3b_map", "render") if k in f),
+            tuple(t[k] for k in ("solver_fig2_fig3b", "solver_segments") if k in t),
+            tuple(f[k] for k in ("solver_twist", "solver_3b", "solver_3b_map", "solver_segments", "render") if k in f),
         ),
         Section("errata", "Errata with computed evidence", "", (t["errata"],), ()),
     ]

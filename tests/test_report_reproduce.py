@@ -116,6 +116,7 @@ def test_every_table_has_paper_and_computed_columns(report: ReproduceResult) -> 
         "fig6_transformer",
         "errata",
         "solver_fig2_fig3b",
+        "solver_segments",
     }
     assert set(report.tables) == expected
     for tid in expected:

@@ -104,7 +104,7 @@ def simulate(
         "--tie ends); default 0.",
     ),
     segments: str | None = typer.Option(
-        None, "--segments", help=SEGMENTS_HELP + " One chirality only (a glued flip is not modelled)."
+        None, "--segments", help=SEGMENTS_HELP + " A chirality flip is modelled glued (the joint polygon shared)."
     ),
     spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
     back: bool = typer.Option(

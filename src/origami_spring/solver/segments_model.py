@@ -23,7 +23,7 @@ segment's z~0 (ERRATA 8), as in a right-handed spring. Energies are unchanged by
 
 Chirality flip (a glued joint between runs, Fig. 6a's transformer): the runs' models are joined
 with the glued end polygons *shared*: the top facet of the lower run and the base facet of the
-upper run become one set of 2k vertex nodes (w_m on w'_{-m}, ``Joint.vertex_pairs``) and one
+upper run become one set of 2k vertex nodes (the glued pairs ``Joint.vertex_pairs``) and one
 centre node, each at the mean of the two runs' positions (the polygons are apart by
 ``Joint.gap_mm`` at z~ > 0 because the lattice facets are not flat, ERRATA 7). Both facets keep
 their bars and hinges on those shared nodes: the joint panel is two sheets glued face to face,

@@ -429,6 +429,7 @@ class Run:
     points : converged points so far (point 0 = the start).
     cancel : ``is_set() -> bool`` or None.
     newton, long_newton : the increment's Newton and the last-resort one (SNAP_ITERATION_FACTOR x budget).
+    end_dof : the monitored (prescribed) end dof, ``sup.prescribed_dof``.
     effort : Newton/corrector iterations and wall time of the path (relaxation excluded).
     cuts : increments cut after a failed attempt.
     """
@@ -448,24 +449,20 @@ class Run:
     def __post_init__(self) -> None:
         self.newton = self.options.newton()
         self.long_newton = self.options.newton(SNAP_ITERATION_FACTOR * self.options.max_iterations)
+        assert self.sup.prescribed_dof is not None
+        self.end_dof: int = self.sup.prescribed_dof
 
     @property
     def x(self) -> FloatArray:
         """The last converged state (N, 3) mm."""
         return self.points[-1].x
 
-    @property
-    def end_dof(self) -> int:
-        pd = self.sup.prescribed_dof
-        assert pd is not None
-        return pd
-
     def stretch(self, x: FloatArray) -> float:
         """End displacement of ``x`` from the start, mm."""
         return float(x.reshape(-1)[self.end_dof] - self.points[0].x.reshape(-1)[self.end_dof])
 
     def at_stretch(self, x: FloatArray, w: float) -> FloatArray:
-        """A copy of ``x`` with the end dof moved to end displacement ``w`` mm."""
+        """A copy of ``x`` with the end dof at end displacement ``w`` mm."""
         out = np.array(x, dtype=np.float64)
         out.reshape(-1)[self.end_dof] = self.points[0].x.reshape(-1)[self.end_dof] + w
         return out
@@ -686,38 +683,31 @@ def trace(
     model, opts = problem.model, problem.options
     t_begin = time.perf_counter()
     x_free, effort_relax, failure = _relax(problem, cancel)
-    run: Run | None = None
-    rec = _Recorder(model, x_free, opts.twist, opts.check_contact, on_point)
-
-    def result(outcome: Outcome, message: str) -> PathResult:
-        effort = _Effort() if run is None else run.effort
-        timing = Timing(
-            effort.assembly_s + effort_relax.assembly_s,
-            effort.solve_s + effort_relax.solve_s,
-            time.perf_counter() - t_begin,
-        )
-        incs = rec.finish() if rec.increments else ()
-        cuts = 0 if run is None else run.cuts
-        return PathResult(
-            model, opts, incs, x_free, effort_relax.iterations, cuts, effort.iterations, timing, outcome, message
-        )
-
-    if failure is not None:
-        outcome = Outcome.CANCELLED if failure == "cancelled" else Outcome.RELAX_FAILED
-        return result(outcome, failure)
-    if problem.contact is not None:  # settle the free state with the penalty (top axially free)
+    if failure is None and problem.contact is not None:  # settle the free state with the penalty
         x_free, effort_relax, failure = _settle_contact(problem, x_free, effort_relax)
-        if failure is not None:
-            return result(Outcome.RELAX_FAILED, failure)
-        rec = _Recorder(model, x_free, opts.twist, opts.check_contact, on_point)
-    sup = supports(model, x_free, opts.twist)
-    sup_free = supports(model, x_free, opts.twist, axial_free=True)
-    start = Point(x_free, 0.0, effort_relax.iterations, 0.0, problem.stage(sup).assembler, 0.0)
-    run = Run(problem, model.design.name, sup, sup_free, opts, [start], cancel)
-    outcome, message = follow(
-        run, control, lambda p: rec.record(p.assembler, p.x, p.stretch_mm, p.iterations, p.residual_N)
+    rec = _Recorder(model, x_free, opts.twist, opts.check_contact, on_point)
+    run = Run(
+        problem,
+        model.design.name,
+        supports(model, x_free, opts.twist),
+        supports(model, x_free, opts.twist, axial_free=True),
+        opts,
+        [],
+        cancel,
     )
-    return result(outcome, message)
+    if failure is None:
+        run.points.append(Point(x_free, 0.0, effort_relax.iterations, 0.0, problem.stage(run.sup).assembler, 0.0))
+        outcome, message = follow(
+            run, control, lambda p: rec.record(p.assembler, p.x, p.stretch_mm, p.iterations, p.residual_N)
+        )
+    else:
+        outcome, message = (Outcome.CANCELLED if failure == "cancelled" else Outcome.RELAX_FAILED), failure
+    e = run.effort.plus(effort_relax.iterations, effort_relax.assembly_s, effort_relax.solve_s)
+    timing = Timing(e.assembly_s, e.solve_s, time.perf_counter() - t_begin)
+    incs = rec.finish() if rec.increments else ()
+    return PathResult(
+        model, opts, incs, x_free, effort_relax.iterations, run.cuts, run.effort.iterations, timing, outcome, message
+    )
 
 
 def check_stretch(model: SpringModel, stretch_mm: float) -> None:

@@ -155,3 +155,27 @@ def test_contact_edges_option_switches_the_edge_term() -> None:
     parts = [float(t.evaluate(x_free, 0)[0].sum()) for t in (nt, ee)]
     total = sum(float(t.evaluate(x_free, 0)[0].sum()) for t in on.terms() if t.group == "contact")
     assert total == pytest.approx(sum(parts)) and min(parts) >= 0.0
+
+
+def test_edge_pairs_between_copies_of_one_lattice_vertex_are_excluded() -> None:
+    """In the ends tie the ribbons' own copies of a crossing vertex start at one point: edges ending at
+    such copies meet at zero distance with a round-off side, so they never form an edge pair (like
+    edges sharing a node); node-triangle pairs of the copies are kept."""
+    m = build_model(Design.from_type("IOS-4", cells=2), tie="ends")
+    geo = ContactGeometry.of(m, ContactLaw.for_model(m))
+    copies = np.flatnonzero(geo.node_copy != np.arange(m.n_nodes))
+    assert copies.size > 0 and np.all(m.x0[copies] == m.x0[geo.node_copy[copies]])
+    _, pairs = geo.edge_candidates(m.x0, 0.5)
+    c = geo.node_copy[pairs]
+    assert pairs.shape[0] > 0 and not np.any(c[:, :2, None] == c[:, None, 2:])
+    # without the exclusion some candidate pairs would join copies
+    seg = geo.segments
+    a, b = np.triu_indices(seg.shape[0], 1)
+    cs = geo.node_copy[seg]
+    joined = np.any(cs[a][:, :, None] == cs[b][:, None, :], axis=(1, 2)) & ~np.any(
+        seg[a][:, :, None] == seg[b][:, None, :], axis=(1, 2)
+    )
+    assert np.any(joined)
+    tied = build_model(Design.from_type("IOS-4", cells=2))
+    tied_geo = ContactGeometry.of(tied, ContactLaw.for_model(tied))
+    np.testing.assert_array_equal(tied_geo.node_copy, np.arange(tied.n_nodes))

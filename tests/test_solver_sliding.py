@@ -87,7 +87,7 @@ def test_friction_term_has_no_pairs_without_contact_force(design: Design) -> Non
 
 def _balance(design: Design, mu: float) -> tuple[float, float, np.ndarray]:
     m = build_model(design, tie="ends")
-    r = simulate(m, 10.0, SolverOptions(steps=10, friction_mu=mu, contact=True, contact_edges=False))
+    r = simulate(m, 10.0, SolverOptions(steps=10, friction_mu=mu, contact=True))
     assert r.complete
     inc = r.increments
     w = np.array([i.stretch_mm for i in inc])
@@ -99,7 +99,7 @@ def _balance(design: Design, mu: float) -> tuple[float, float, np.ndarray]:
 
 
 def test_energy_balance_of_the_sliding_model_with_contact_within_1_percent(design: Design) -> None:
-    """Work of the end force = stored energy gained (node-triangle contact on, friction off)."""
+    """Work of the end force = stored energy gained (node-triangle and edge-edge contact on, friction off)."""
     work, stored, other = _balance(design, 0.0)
     assert np.all(other == 0.0)
     assert work == pytest.approx(stored, rel=0.01)

@@ -11,7 +11,13 @@ it from the last converged state ``x_side``. It also says whether a new pair alr
 energy at ``x`` (a contact the increment moved into: the caller re-solves).
 
 Pairs (node, triangle) are excluded when the node belongs to the triangle's facet; edge pairs
-sharing a node are excluded.
+sharing a node are excluded, and so are edge pairs whose edges end at copies of one lattice vertex
+(nodes at bit-identical start positions, the ribbons' own copies of a crossing vertex in the
+``ends`` tie): such edges meet at a point at zero distance in the start, their side is round-off,
+and with sides of both signs around one crossing the penalty stores energy against itself
+(IOS-4 n = 2: 2.8 mJ of contact energy in the free state instead of 0.12 mJ) and releases it in a
+snap-through along the path that no end work pays for. The crossing is held there by the
+node-triangle pairs of the same nodes.
 """
 
 from __future__ import annotations
@@ -93,6 +99,8 @@ class ContactGeometry:
     segments : (S, 2) int, the triangles' edges (sorted node ids).
     incidence_keys : (I,) int, sorted ``node * F + facet`` of every node on a facet (vertices, centre).
     n_facets : int, F.
+    node_copy : (N,) int, the lowest node id at each node's bit-identical start position (copies of one
+        lattice vertex share it; module docstring).
     """
 
     law: ContactLaw
@@ -102,6 +110,7 @@ class ContactGeometry:
     segments: IntArray
     incidence_keys: IntArray
     n_facets: int
+    node_copy: IntArray
 
     @classmethod
     def of(cls, model: SpringModel, law: ContactLaw, *, edges: bool = True) -> ContactGeometry:
@@ -115,7 +124,9 @@ class ContactGeometry:
             ]
         )
         keys = np.unique(inc[:, 0] * nf + inc[:, 1]).astype(np.int64)
-        return cls(law, edges, tris, facet, facet_segments(tris), keys, nf)
+        _, first, position = np.unique(model.x0, axis=0, return_index=True, return_inverse=True)
+        node_copy = first[position.ravel()].astype(np.int64)
+        return cls(law, edges, tris, facet, facet_segments(tris), keys, nf, node_copy)
 
     # ---- node-triangle -----------------------------------------------------------------------
     def node_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
@@ -150,12 +161,12 @@ class ContactGeometry:
     # ---- edge-edge ---------------------------------------------------------------------------
     def edge_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
         """Keys (Q,) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and the
-        parameter fade, overlap; pairs sharing a node dropped."""
+        parameter fade, overlap; pairs sharing a node or copies of one node dropped."""
         v = x[self.segments]
         span = np.linalg.norm(v[:, 1] - v[:, 0], axis=1)
         grow = (self.law.d0_mm + margin_mm + self.law.fade * span)[:, None]
         ij = box_pairs(v.min(axis=1) - grow, v.max(axis=1) + grow)
-        sa, sb = self.segments[ij[:, 0]], self.segments[ij[:, 1]]
+        sa, sb = self.node_copy[self.segments[ij[:, 0]]], self.node_copy[self.segments[ij[:, 1]]]
         keep = ~np.any(sa[:, :, None] == sb[:, None, :], axis=(1, 2))
         ij = ij[keep]
         keys = ij[:, 0] * self.segments.shape[0] + ij[:, 1]

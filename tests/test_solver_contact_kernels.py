@@ -161,3 +161,79 @@ def test_rebuild_returns_a_new_value_and_leaves_the_previous_set_unchanged() -> 
     facet = geo.triangle_facet[first.nodes.keys % geo.triangles.shape[0]]
     node = first.nodes.pairs[:, 0]
     assert not any(n in m.facet_nodes[f] or n == m.facet_centre[f] for n, f in zip(node, facet, strict=True))
+
+
+def test_contact_pattern_merged_into_the_kept_pattern_equals_a_full_build() -> None:
+    """Assembler.with_terms (contact keys deduplicated per node pair) gives the pattern and slot maps of
+    Assembler.build on the same terms, with a held dof (locked twist) and a free one."""
+    from origami_spring.solver.assembly import Assembler
+    from origami_spring.solver.options import SolverOptions
+    from origami_spring.solver.supports import supports
+    from origami_spring.solver.trace import PathProblem
+
+    for tie, twist in (("vertices", "locked"), ("ends", "free")):
+        m = build_model(Design.from_type("IOS-4", cells=2), tie=tie)
+        problem = PathProblem(m, SolverOptions(contact=True))
+        sup = supports(m, m.x0, twist)
+        problem.refresh(m.x0, m.x0, 0.0)
+        stage = problem.stage(sup)
+        problem.refresh(m.x0, m.x0, 3.0)
+        merged, full = stage.assembler.with_terms(problem.terms()), Assembler.build(problem.terms(), sup)
+        assert problem.active.size > 0
+        np.testing.assert_array_equal(merged.indptr, full.indptr)
+        np.testing.assert_array_equal(merged.indices, full.indices)
+        for a, b in zip(merged.slots, full.slots, strict=True):
+            np.testing.assert_array_equal(a, b)
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 50), st.booleans())
+def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: int, n: int, snap: bool) -> None:
+    from origami_spring.solver.contact import box_pairs, point_box_pairs
+    from origami_spring.solver.contact.sweep import node_box_pairs, segment_box_pairs
+
+    rng = np.random.default_rng(seed)
+    lo = rng.uniform(0, 10, size=(n, 3))
+    hi = lo + rng.uniform(0, 3, size=(n, 3))
+    pts = rng.uniform(0, 10, size=(n + 3, 3))
+    if snap:  # touching faces, points on faces, duplicates
+        lo, hi, pts = np.round(lo), np.round(hi), np.round(pts)
+    copy = rng.integers(0, 2 * n + 2, size=(n, 2))
+    ref = {(int(i), int(j)) for i, j in box_pairs(lo, hi) if not set(copy[i]) & set(copy[j])}
+    got = segment_box_pairs(lo, hi, copy)
+    assert {(int(i), int(j)) for i, j in got} == ref and got.shape[0] == len(ref)
+    facet = rng.integers(0, 4, size=n)
+    incidence = np.unique(rng.integers(0, (n + 3) * 4, size=n))
+    point, box = point_box_pairs(pts, lo, hi)
+    ref = {(int(p), int(b)) for p, b in zip(point, box, strict=True) if p * 4 + facet[b] not in set(incidence)}
+    point, box = node_box_pairs(pts, lo, hi, facet, 4, incidence)
+    assert {(int(p), int(b)) for p, b in zip(point, box, strict=True)} == ref and point.size == len(ref)
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.floats(0.0, 1.0))
+def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(seed: int, fraction: float) -> None:
+    """Lists found at x_r with skin s hold every broad-phase candidate at x with margin m when each node
+    moved at most (s - m) / c along each axis (rebuild's proof); a rebuild on them gives the set a
+    fresh broad phase gives."""
+    rng = np.random.default_rng(seed)
+    m = build_model(Design.from_type("IOS-4", cells=2), tie="ends")
+    geo = ContactGeometry.of(m, ContactLaw.for_model(m))
+    x_r = m.x0 + rng.normal(scale=0.05, size=m.x0.shape)
+    skin, margin = 1.2, 0.3
+    lists = geo.candidate_lists(x_r, skin)
+    h = fraction * (skin - margin) / geo.verlet_factor
+    x = x_r + rng.uniform(-h, h, size=x_r.shape)
+    assert lists.covers(x, margin, geo.verlet_factor)
+    node_keys, _ = geo.node_candidates(x, margin)
+    edge_keys, _ = geo.edge_candidates(x, margin)
+    assert set(node_keys.tolist()) <= set(lists.node_keys.tolist())
+    assert set(edge_keys.tolist()) <= set(lists.edge_keys.tolist())
+    kept = ActiveSet(candidates=lists)
+    reused, _ = rebuild(geo, kept, x, x_r, margin)
+    fresh, _ = rebuild(geo, ActiveSet(), x, x_r, margin)
+    assert reused.candidates is lists and fresh.candidates is not lists
+    assert reused.same_pairs(fresh) and reused.size > 0
+    far = x_r.copy()
+    far[0] += 1.01 * (skin - margin) / geo.verlet_factor
+    assert not lists.covers(far, margin, geo.verlet_factor)

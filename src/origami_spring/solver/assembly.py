@@ -159,9 +159,9 @@ class Assembler:
             return Assembler(tuple(terms), self.supports, base.indptr, base.indices, slots, base.diagonal, base)
         n = self.n_free
         sup = self.supports
-        extra_keys = [_term_keys(terms[i].dofs, sup.column, n) for i in extra]
-        # sorted unique queries: searchsorted into the large pattern then walks it in order
-        uk, inv = np.unique(np.concatenate([k.ravel() for k in extra_keys]), return_inverse=True)
+        # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
+        distinct = [_distinct_keys(terms[i].dofs, sup.column, n) for i in extra]
+        uk = np.unique(np.concatenate([d[0] for d in distinct]))
         held = uk < 0
         pos = np.searchsorted(base.keys, uk)
         present = held.copy()
@@ -178,11 +178,10 @@ class Assembler:
             remap = np.arange(base.keys.size, dtype=np.int64) + np.searchsorted(new, base.keys)
             kept = {m: _remap(base.slots[m], remap) for m in set(matched) - {-1}}
             upos = np.searchsorted(keys, uk)
-        flat = np.where(held, -1, upos).astype(np.int64)[inv.ravel()]
-        ends = np.cumsum([k.size for k in extra_keys])
-        parts = np.split(flat, ends[:-1])
+        slot_of = np.where(held, -1, upos).astype(np.int64)
         new_slots = {
-            i: np.ascontiguousarray(p.reshape(k.shape)) for i, p, k in zip(extra, parts, extra_keys, strict=True)
+            i: np.ascontiguousarray(slot_of[np.searchsorted(uk, d_keys)][d_inv])
+            for i, (d_keys, d_inv) in zip(extra, distinct, strict=True)
         }
         slots = tuple(kept[m] if m >= 0 else new_slots[i] for i, m in enumerate(matched))
         return Assembler(tuple(terms), sup, indptr, indices, slots, diagonal, base)
@@ -257,6 +256,26 @@ def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:
     rows = c[:, :, None]
     cols = c[:, None, :]
     return np.where((rows >= 0) & (cols >= 0), rows * n + cols, -1).astype(np.int64)
+
+
+def _distinct_keys(dofs: IntArray, column: IntArray, n: int) -> tuple[IntArray, IntArray]:
+    """The distinct keys (K,) of a term's reduced entries (:func:`_term_keys`, -1 held) and the index
+    (P, d, d) of each entry among them. Dofs in node blocks ``3 node + (0, 1, 2)`` (contact pairs) are
+    deduplicated per node pair first (9 times fewer keys to sort)."""
+    p, d = dofs.shape
+    nodes = dofs[:, 0::3] // 3 if d % 3 == 0 else None
+    if nodes is None or p == 0 or not np.array_equal(dofs, (3 * nodes[:, :, None] + np.arange(3)).reshape(p, d)):
+        keys, inv = np.unique(_term_keys(dofs, column, n), return_inverse=True)
+        return keys, inv.reshape(p, d, d)
+    b = nodes.shape[1]
+    span = int(nodes.max()) + 1
+    node_pairs, pair_inv = np.unique(nodes[:, :, None] * span + nodes[:, None, :], return_inverse=True)
+    rows = column[3 * (node_pairs // span)[:, None] + np.arange(3)]  # (U, 3) reduced rows, -1 held
+    cols = column[3 * (node_pairs % span)[:, None] + np.arange(3)]
+    block = np.where((rows[:, :, None] >= 0) & (cols[:, None, :] >= 0), rows[:, :, None] * n + cols[:, None, :], -1)
+    keys, block_inv = np.unique(block, return_inverse=True)
+    inv = block_inv.reshape(-1, 3, 3)[pair_inv.reshape(p, b, b)]  # (P, b, b, 3, 3)
+    return keys.astype(np.int64), np.ascontiguousarray(inv.transpose(0, 1, 3, 2, 4).reshape(p, d, d))
 
 
 def _slots(keys: IntArray, uniq: IntArray) -> IntArray:

@@ -142,12 +142,18 @@ class PathProblem:
 
     def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
         """Rebuild the contact active set at ``x`` (sides of new pairs, friction anchors from ``x_side``,
-        the last converged state); True when a new pair already carries energy. False without contact."""
+        the last converged state); True when a new pair already carries energy. False without contact.
+        A set with the same pairs and sides keeps its term objects (without friction, whose anchors
+        move with ``x_side``), so :meth:`stage` reuses the assembler and its analysis."""
         if self.contact is None:
             return False
-        self.active, moved = rebuild(self.contact, self.active, x, x_side, margin_mm)
+        previous = self.active
+        self.active, moved = rebuild(self.contact, previous, x, x_side, margin_mm)
+        friction = self.options.friction_mu > 0.0
+        if not friction and self._contact_terms and self.active.same_pairs(previous):
+            return moved  # the same pairs and sides: the same terms, so the stage (pattern, analysis) is kept
         terms: tuple[EnergyTerm, ...] = self.active.terms(self.contact.law)
-        if self.options.friction_mu > 0.0:
+        if friction:
             from origami_spring.solver.friction import friction_term
 
             terms = (*terms, friction_term(self.active.nodes, self.contact.law, x_side, self.options.friction_mu))

@@ -4,7 +4,9 @@ as energy terms (:mod:`.terms`) and the active set as a value (:mod:`.active`)."
 
 from origami_spring.solver.contact.active import (
     CONTACT_REFRESHES,
+    VERLET_SKIN_RATIO,
     ActiveSet,
+    CandidateLists,
     ContactGeometry,
     PairSet,
     merge_pairs,
@@ -35,7 +37,9 @@ __all__ = [
     "CONTACT_PARALLEL_FADE",
     "CONTACT_REFRESHES",
     "CONTACT_STIFFNESS_FACTOR",
+    "VERLET_SKIN_RATIO",
     "ActiveSet",
+    "CandidateLists",
     "ContactGeometry",
     "ContactLaw",
     "EdgeEdgeTerm",

@@ -22,18 +22,29 @@ node-triangle pairs of the same nodes.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_spring.solver.contact.broad import box_pairs, facet_segments, facet_triangles, point_box_pairs
+from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw, invariant_values, segment_values
+from origami_spring.solver.contact.sweep import node_box_pairs, segment_box_pairs
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel
 
-__all__ = ["CONTACT_REFRESHES", "ActiveSet", "ContactGeometry", "PairSet", "merge_pairs", "rebuild"]
+__all__ = [
+    "CONTACT_REFRESHES",
+    "VERLET_SKIN_RATIO",
+    "ActiveSet",
+    "CandidateLists",
+    "ContactGeometry",
+    "PairSet",
+    "merge_pairs",
+    "rebuild",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -41,6 +52,8 @@ BoolArray = NDArray[np.bool_]
 
 #: Rebuilds of the active set (and re-solves) allowed per increment.
 CONTACT_REFRESHES: int = 3
+#: Candidate lists are found with a skin of this many times the margin asked for (:func:`rebuild`).
+VERLET_SKIN_RATIO: float = 3.0
 
 
 @dataclass(frozen=True)
@@ -68,16 +81,53 @@ class PairSet:
 
 
 @dataclass(frozen=True)
+class CandidateLists:
+    """The broad-phase candidates of both kinds found at ``reference`` with boxes grown by ``skin_mm``
+    beyond d0 and the fades (a Verlet list, :func:`rebuild`).
+
+    Attributes
+    ----------
+    reference : (N, 3) float, the coordinates they were found at, mm.
+    skin_mm : float, the margin they were found with, mm.
+    node_keys, node_pairs : (Q,), (Q, 4) int, node-triangle candidates (keys node * T + triangle).
+    edge_keys, edge_pairs : (R,), (R, 4) int, edge-edge candidates (keys i * S + j).
+    """
+
+    reference: FloatArray
+    skin_mm: float
+    node_keys: IntArray
+    node_pairs: IntArray
+    edge_keys: IntArray
+    edge_pairs: IntArray
+
+    def covers(self, x: FloatArray, margin_mm: float, factor: float) -> bool:
+        """True when every broad-phase candidate at ``x`` with ``margin_mm`` is in the lists: no node moved
+        more than ``(skin - margin) / factor`` along any axis since ``reference`` (:func:`rebuild`)."""
+        if margin_mm > self.skin_mm or x.shape != self.reference.shape:
+            return False
+        return bool(factor * float(np.abs(x - self.reference).max(initial=0.0)) + margin_mm <= self.skin_mm)
+
+
+@dataclass(frozen=True)
 class ActiveSet:
-    """The active pairs: ``nodes`` (node-triangle) and ``edges`` (edge-edge)."""
+    """The active pairs: ``nodes`` (node-triangle) and ``edges`` (edge-edge), and the candidate lists
+    they were filtered from (None for a set not built by :func:`rebuild`)."""
 
     nodes: PairSet = field(default_factory=PairSet.empty)
     edges: PairSet = field(default_factory=PairSet.empty)
+    candidates: CandidateLists | None = None
 
     @property
     def size(self) -> int:
         """Active pairs, node-triangle plus edge-edge."""
         return self.nodes.size + self.edges.size
+
+    def same_pairs(self, other: ActiveSet) -> bool:
+        """True when both kinds hold the same keys with the same sides (the same energy terms)."""
+        return all(
+            np.array_equal(a.keys, b.keys) and np.array_equal(a.side, b.side)
+            for a, b in ((self.nodes, other.nodes), (self.edges, other.edges))
+        )
 
     def terms(self, law: ContactLaw) -> tuple[NodeTriangleTerm, EdgeEdgeTerm]:
         """The set as energy terms (group "contact")."""
@@ -128,18 +178,34 @@ class ContactGeometry:
         node_copy = first[position.ravel()].astype(np.int64)
         return cls(law, edges, tris, facet, facet_segments(tris), keys, nf, node_copy)
 
+    @property
+    def verlet_factor(self) -> float:
+        """c = 2 + 4 sqrt(3) delta: a candidate at x with margin m is a candidate at x_r with margin
+        m + c h when no node moved more than h along any axis (:func:`rebuild`)."""
+        return 2.0 + 4.0 * math.sqrt(3.0) * self.law.fade
+
     # ---- node-triangle -----------------------------------------------------------------------
-    def node_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
-        """Keys (Q,) and pairs (Q, 4) (node, a, b, c): nodes inside a triangle's box grown by d0 + margin
-        and the barycentric fade, the node not on the triangle's facet."""
+    def _triangle_boxes(self, x: FloatArray, margin_mm: float) -> tuple[FloatArray, FloatArray]:
         v = x[self.triangles]
         span = np.linalg.norm(v[:, 1:] - v[:, :1], axis=2).max(axis=1)
         grow = (self.law.d0_mm + margin_mm + 2.0 * self.law.fade * span)[:, None]
-        node, tri = point_box_pairs(x, v.min(axis=1) - grow, v.max(axis=1) + grow)
-        own = np.isin(node * self.n_facets + self.triangle_facet[tri], self.incidence_keys)
-        node, tri = node[~own], tri[~own]
+        return v.min(axis=1) - grow, v.max(axis=1) + grow
+
+    def node_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
+        """Keys (Q,) and pairs (Q, 4) (node, a, b, c): nodes inside a triangle's box grown by d0 + margin
+        and the barycentric fade (2 delta times its longest spoke), the node not on the triangle's facet."""
+        lo, hi = self._triangle_boxes(x, margin_mm)
+        node, tri = node_box_pairs(x, lo, hi, self.triangle_facet, self.n_facets, self.incidence_keys)
         keys = node * self.triangles.shape[0] + tri
         return keys, np.concatenate([node[:, None], self.triangles[tri]], axis=1).astype(np.int64)
+
+    def node_in_boxes(self, x: FloatArray, margin_mm: float, keys: IntArray) -> BoolArray:
+        """The test of :meth:`node_candidates` on given candidate keys (Q,): True where the node is in the
+        triangle's grown box at ``x``."""
+        lo, hi = self._triangle_boxes(x, margin_mm)
+        node, tri = np.divmod(keys, self.triangles.shape[0])
+        p = x[node]
+        return np.asarray(np.all((p >= lo[tri]) & (p <= hi[tri]), axis=1))
 
     def node_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: the gap on the pair's side is below d0 + margin (a node through the plane is
@@ -159,18 +225,35 @@ class ContactGeometry:
         return np.asarray((gap <= self.law.d0_mm + margin_mm) & reach)
 
     # ---- edge-edge ---------------------------------------------------------------------------
-    def edge_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
-        """Keys (Q,) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and the
-        parameter fade, overlap; pairs sharing a node or copies of one node dropped."""
+    def _segment_boxes(self, x: FloatArray, margin_mm: float) -> tuple[FloatArray, FloatArray]:
         v = x[self.segments]
         span = np.linalg.norm(v[:, 1] - v[:, 0], axis=1)
         grow = (self.law.d0_mm + margin_mm + self.law.fade * span)[:, None]
-        ij = box_pairs(v.min(axis=1) - grow, v.max(axis=1) + grow)
-        sa, sb = self.node_copy[self.segments[ij[:, 0]]], self.node_copy[self.segments[ij[:, 1]]]
-        keep = ~np.any(sa[:, :, None] == sb[:, None, :], axis=(1, 2))
-        ij = ij[keep]
+        return v.min(axis=1) - grow, v.max(axis=1) + grow
+
+    def edge_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
+        """Keys (Q,) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and the
+        parameter fade, overlap; pairs sharing a node or copies of one node dropped."""
+        lo, hi = self._segment_boxes(x, margin_mm)
+        ij = segment_box_pairs(lo, hi, self.node_copy[self.segments])
         keys = ij[:, 0] * self.segments.shape[0] + ij[:, 1]
         return keys, np.concatenate([self.segments[ij[:, 0]], self.segments[ij[:, 1]]], axis=1).astype(np.int64)
+
+    def edges_in_boxes(self, x: FloatArray, margin_mm: float, keys: IntArray) -> BoolArray:
+        """The test of :meth:`edge_candidates` on given candidate keys (Q,): True where the grown boxes of
+        the two edges overlap at ``x``."""
+        lo, hi = self._segment_boxes(x, margin_mm)
+        i, j = np.divmod(keys, self.segments.shape[0])
+        return np.asarray(np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1))
+
+    def candidate_lists(self, x: FloatArray, skin_mm: float) -> CandidateLists:
+        """Both kinds' broad-phase candidates at ``x`` with margin ``skin_mm`` (edge-edge only when on)."""
+        nk, npairs = self.node_candidates(x, skin_mm)
+        if self.edges:
+            ek, epairs = self.edge_candidates(x, skin_mm)
+        else:
+            ek, epairs = np.zeros(0, dtype=np.int64), np.zeros((0, 4), dtype=np.int64)
+        return CandidateLists(x.copy(), float(skin_mm), nk, npairs, ek, epairs)
 
     def edge_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: line gap (on the pair's side) below d0 + margin and closest points within
@@ -260,9 +343,26 @@ def rebuild(
 ) -> tuple[ActiveSet, bool]:
     """The active set at ``x`` (N, 3) mm (module docstring); new pairs take their side at ``x_side``.
 
+    The broad phase runs on the candidate lists of ``previous`` while they cover ``x`` (a Verlet list):
+    lists found at x_r with margin s hold every candidate at x with margin m when
+    ``m + c h <= s``, h the largest displacement of a node along an axis since x_r and
+    ``c = 2 + 4 sqrt(3) delta`` (:attr:`ContactGeometry.verlet_factor`). Proof: box bounds and node
+    coordinates move by at most h; a spoke or edge length by at most 2 sqrt(3) h, so a triangle's
+    box (grown by 2 delta times its longest spoke) grows by at most 4 sqrt(3) delta h and an edge's
+    by 2 sqrt(3) delta h; a node inside a grown triangle box at x is then inside the box at x_r grown
+    by (2 + 4 sqrt(3) delta) h more, and two edge boxes that overlap at x overlap at x_r when each
+    is grown by (1 + 2 sqrt(3) delta) h more. The lists are then filtered with the same box test at
+    ``x`` and ``margin_mm``, so the candidates are exactly those of a fresh broad phase. Otherwise
+    new lists are found at ``x`` with the skin :data:`VERLET_SKIN_RATIO` times the margin.
+
     Returns the new set and True when a new pair (either kind) already carries energy at ``x``.
     """
     law = geometry.law
+    lists = previous.candidates
+    if lists is None or not lists.covers(x, margin_mm, geometry.verlet_factor):
+        lists = geometry.candidate_lists(x, VERLET_SKIN_RATIO * margin_mm)
+    inside = geometry.node_in_boxes(x, margin_mm, lists.node_keys)
+    node_cand = (lists.node_keys[inside], lists.node_pairs[inside])
 
     def node_energy(s: PairSet) -> FloatArray:
         return NodeTriangleTerm(s.pairs, s.side, law).evaluate(x, 0)[0]
@@ -272,19 +372,20 @@ def rebuild(
 
     nodes, moved = _rebuild_kind(
         previous.nodes,
-        geometry.node_candidates(x, margin_mm),
+        node_cand,
         lambda p: node_sides(x_side, p),
         lambda s: geometry.node_near(x, s.pairs, s.side, margin_mm),
         node_energy,
     )
     edges = PairSet.empty()
     if geometry.edges:
+        overlap = geometry.edges_in_boxes(x, margin_mm, lists.edge_keys)
         edges, moved_edges = _rebuild_kind(
             previous.edges,
-            geometry.edge_candidates(x, margin_mm),
+            (lists.edge_keys[overlap], lists.edge_pairs[overlap]),
             lambda p: edge_sides(x_side, p, law.parallel),
             lambda s: geometry.edge_near(x, s.pairs, s.side, margin_mm),
             edge_energy,
         )
         moved = moved or moved_edges
-    return ActiveSet(nodes, edges), moved
+    return ActiveSet(nodes, edges, lists), moved

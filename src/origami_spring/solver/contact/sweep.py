@@ -1,0 +1,139 @@
+"""Compiled broad phase of the contact active set: sort and sweep over the pair kinds' boxes.
+
+The same searches as :func:`.broad.box_pairs` and :func:`.broad.point_box_pairs` (their numpy
+references, tested equal), with the pair exclusions of the active set done in the loop instead of
+on the full candidate arrays:
+
+* :func:`segment_box_pairs`: pairs (i < j) of segments whose closed boxes overlap and whose node
+  copy ids (S, 2) have none in common (edges sharing a node, or copies of one node);
+* :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
+  and not on the triangle's facet (sorted incidence keys ``node * F + facet``).
+
+Boxes are sorted on one axis by numpy (``argsort``, stable); the loops run in numba
+(``@njit(cache=True)``). Output buffers grow by doubling. Units: mm.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+__all__ = ["node_box_pairs", "segment_box_pairs"]
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+@njit(cache=True)
+def _grow(buf: IntArray) -> IntArray:
+    out = np.empty((2 * buf.shape[0] + 16, buf.shape[1]), dtype=np.int64)
+    out[: buf.shape[0]] = buf
+    return out
+
+
+@njit(cache=True)
+def _segment_sweep(lo: FloatArray, hi: FloatArray, order: IntArray, axis: int, copy: IntArray) -> IntArray:
+    n = lo.shape[0]
+    out = np.empty((4 * n + 16, 2), dtype=np.int64)
+    count = 0
+    for a in range(n):
+        i = order[a]
+        top = hi[i, axis]
+        for b in range(a + 1, n):
+            j = order[b]
+            if lo[j, axis] > top:
+                break
+            overlap = True
+            for c in range(3):
+                if lo[i, c] > hi[j, c] or lo[j, c] > hi[i, c]:
+                    overlap = False
+                    break
+            if not overlap:
+                continue
+            ci0, ci1, cj0, cj1 = copy[i, 0], copy[i, 1], copy[j, 0], copy[j, 1]
+            if ci0 == cj0 or ci0 == cj1 or ci1 == cj0 or ci1 == cj1:
+                continue
+            if count == out.shape[0]:
+                out = _grow(out)
+            out[count, 0], out[count, 1] = min(i, j), max(i, j)
+            count += 1
+    return out[:count]
+
+
+def segment_box_pairs(lo: FloatArray, hi: FloatArray, copy: IntArray) -> IntArray:
+    """Pairs (P, 2) int (i < j, no order) of overlapping closed boxes (S, 3) ``[lo, hi]`` mm whose rows
+    of ``copy`` (S, 2) int share no value."""
+    if lo.shape[0] < 2:
+        return np.zeros((0, 2), dtype=np.int64)
+    axis = int(np.argmax(np.ptp(lo + hi, axis=0)))
+    order = np.argsort(lo[:, axis], kind="stable").astype(np.int64)
+    return np.asarray(
+        _segment_sweep(
+            np.ascontiguousarray(lo), np.ascontiguousarray(hi), order, axis, np.ascontiguousarray(copy, dtype=np.int64)
+        )
+    )
+
+
+@njit(cache=True)
+def _node_sweep(
+    points: FloatArray,
+    order: IntArray,
+    coord: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    axis: int,
+    box_facet: IntArray,
+    n_facets: int,
+    incidence: IntArray,
+) -> IntArray:
+    nb = lo.shape[0]
+    out = np.empty((4 * nb + 16, 2), dtype=np.int64)
+    count = 0
+    n_inc = incidence.shape[0]
+    for t in range(nb):
+        start = np.searchsorted(coord, lo[t, axis], side="left")
+        end = np.searchsorted(coord, hi[t, axis], side="right")
+        for a in range(start, end):
+            p = order[a]
+            inside = True
+            for c in range(3):
+                if points[p, c] < lo[t, c] or points[p, c] > hi[t, c]:
+                    inside = False
+                    break
+            if not inside:
+                continue
+            key = p * n_facets + box_facet[t]
+            k = np.searchsorted(incidence, key)
+            if k < n_inc and incidence[k] == key:
+                continue
+            if count == out.shape[0]:
+                out = _grow(out)
+            out[count, 0], out[count, 1] = p, t
+            count += 1
+    return out[:count]
+
+
+def node_box_pairs(
+    points: FloatArray, lo: FloatArray, hi: FloatArray, box_facet: IntArray, n_facets: int, incidence: IntArray
+) -> tuple[IntArray, IntArray]:
+    """(node, box) pairs with the point (N, 3) mm inside the closed box (B, 3) ``[lo, hi]`` and
+    ``node * n_facets + box_facet[box]`` not in the sorted ``incidence`` keys. Returns node ids (Q,)
+    and box ids (Q,), int, in no particular order."""
+    if points.shape[0] == 0 or lo.shape[0] == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    axis = int(np.argmax(np.ptp(points, axis=0)))
+    order = np.argsort(points[:, axis], kind="stable").astype(np.int64)
+    coord = np.ascontiguousarray(points[order, axis])
+    out = _node_sweep(
+        np.ascontiguousarray(points),
+        order,
+        coord,
+        np.ascontiguousarray(lo),
+        np.ascontiguousarray(hi),
+        axis,
+        np.ascontiguousarray(box_facet, dtype=np.int64),
+        int(n_facets),
+        np.ascontiguousarray(incidence, dtype=np.int64),
+    )
+    return out[:, 0].copy(), out[:, 1].copy()

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -237,3 +238,25 @@ def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(se
     far = x_r.copy()
     far[0] += 1.01 * (skin - margin) / geo.verlet_factor
     assert not lists.covers(far, margin, geo.verlet_factor)
+
+
+def test_increment_margin_follows_the_relative_move_of_candidate_pairs() -> None:
+    """A rigid translation moves no pair's sides relative to each other: the margin is d0; a move of one
+    node relative to the rest gives twice that move (scaled to the step), capped by 2 |dw|."""
+    from origami_spring.solver.options import SolverOptions
+    from origami_spring.solver.trace import PathProblem
+
+    m = build_model(Design.from_type("IOS-4", cells=2), tie="ends")
+    problem = PathProblem(m, SolverOptions(contact=True))
+    x = m.x0
+    assert problem.increment_margin_mm(x, None, 0.0, 1.0) == 2.0  # no last increment: 2 |dw|
+    problem.refresh(x, x, 0.5)
+    d0 = problem.contact_margin_mm
+    assert problem.increment_margin_mm(x, x - np.array([0.0, 0.0, 0.7]), 0.7, 1.0) == d0
+    node = int(problem.active.candidates.node_pairs[0, 0])  # type: ignore[union-attr]
+    x_prev = x.copy()
+    x_prev[node, 1] -= 0.1
+    assert problem.increment_margin_mm(x, x_prev, 0.5, 1.0) == pytest.approx(2.0 * 0.1 * 2.0)
+    assert problem.increment_margin_mm(x, x_prev, 0.5, 0.1) == pytest.approx(max(2.0 * 0.1 * 0.2, d0))
+    x_prev[node, 1] -= 10.0
+    assert problem.increment_margin_mm(x, x_prev, 0.5, 1.0) == 2.0

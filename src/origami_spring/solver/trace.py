@@ -164,6 +164,24 @@ class PathProblem:
     def contact_margin_mm(self) -> float:
         return 0.0 if self.contact is None else self.contact.law.d0_mm
 
+    def increment_margin_mm(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> float:
+        """Margin (mm) of the active set for an increment ``dw`` from ``x``: twice the largest relative
+        move of the two sides of a candidate pair expected in it (the last increment's move ``x - x_prev``
+        scaled by ``|dw / dw_prev|``, along any axis), at least d0 and at most ``2 |dw|`` (the bound for
+        any motion with the end displacement). A pair the increment brings into contact all the same is
+        found by the rebuild after it, which re-solves the increment (:func:`_solve_with_refresh`)."""
+        full = 2.0 * abs(dw)
+        lists = self.active.candidates
+        if self.contact is None or lists is None or x_prev is None or dw_prev == 0.0:
+            return full
+        move = (x - x_prev) * abs(dw / dw_prev)
+        rel = 0.0
+        for pairs, first in ((lists.node_pairs, 1), (lists.edge_pairs, 2)):
+            if pairs.shape[0]:
+                d = move[pairs]  # (Q, 4, 3)
+                rel = max(rel, float(np.abs(d[:, :first, None] - d[:, None, first:]).max()))
+        return min(full, max(2.0 * rel, self.contact.law.d0_mm))
+
 
 def _solve_with_refresh(
     problem: PathProblem,
@@ -447,7 +465,7 @@ def trace(
             if cancel is not None and cancel.is_set():
                 return result(Outcome.CANCELLED, "cancelled")
             dw = math.copysign(min(abs(dw), abs(target - w)), target - w)
-            margin = 2.0 * abs(dw)
+            margin = problem.increment_margin_mm(x, x_prev, dw_prev, dw)
             problem.refresh(x, x, margin)  # active set from the broad phase at the last state
             guess = control.predict(x, x_prev, dw_prev, dw)
             guess.reshape(-1)[pd] = z_free + w + dw

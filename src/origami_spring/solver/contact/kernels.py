@@ -98,6 +98,31 @@ def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
 
 
 @njit(cache=True)
+def _invariant_values(v: FloatArray, y: FloatArray) -> None:
+    """y (6,) from v (3, 3) = (r, e1, e2) (the values of :func:`_invariants`, same arithmetic)."""
+    r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
+    a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
+    b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
+    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    y[0] = r0 * n0 + r1 * n1 + r2 * n2
+    y[1] = a0 * a0 + a1 * a1 + a2 * a2
+    y[2] = b0 * b0 + b1 * b1 + b2 * b2
+    y[3] = a0 * b0 + a1 * b1 + a2 * b2
+    y[4] = r0 * a0 + r1 * a1 + r2 * a2
+    y[5] = r0 * b0 + r1 * b1 + r2 * b2
+
+
+@njit(cache=True)
+def _plane_values(y: FloatArray, side: float, q: FloatArray) -> None:
+    """q[0:3] = (g, lambda_b, lambda_c) alone (the values of :func:`_plane`, same arithmetic)."""
+    d, a, b, c, e, f = y[0], y[1], y[2], y[3], y[4], y[5]
+    inv = 1.0 / (a * b - c * c)
+    q[0] = side * d * math.sqrt(inv)
+    q[1] = (e * b - c * f) * inv
+    q[2] = (a * f - e * c) * inv
+
+
+@njit(cache=True)
 def _levi(i: int, j: int, k: int) -> float:
     return (i - j) * (j - k) * (k - i) / 2.0
 
@@ -176,9 +201,10 @@ def _chain_out(
     u_yy: FloatArray,
     gv: FloatArray,
     hv: FloatArray,
+    uj: FloatArray,
 ) -> None:
     """From dU/dq f1 (nq,), d2U/dq2 f2 (nq, nq) and q's derivatives over y: the pair's gradient g[b] (12,)
-    and (order 2) Hessian h[b] (12, 12)."""
+    and (order 2) Hessian h[b] (12, 12); u_y, u_yy, gv, hv, uj are work arrays."""
     for i in range(6):
         s = 0.0
         for k in range(nq):
@@ -205,15 +231,20 @@ def _chain_out(
                 for m in range(nq):
                     s += qg[k, i] * f2[k, m] * qg[m, j]
             u_yy[i, j] = s
-    for i in range(9):
+    # uj = U_yy J (6, 9), then hv = J^T uj (symmetric)
+    for k in range(6):
         for j in range(9):
             s = 0.0
+            for m in range(6):
+                s += u_yy[k, m] * jac[m, j]
+            uj[k, j] = s
+    for i in range(9):
+        for j in range(i, 9):
+            s = 0.0
             for k in range(6):
-                jk = jac[k, i]
-                if jk != 0.0:
-                    for m in range(6):
-                        s += jk * u_yy[k, m] * jac[m, j]
+                s += jac[k, i] * uj[k, j]
             hv[i, j] = s
+            hv[j, i] = s
     for c in range(3):  # constant Hessians of A = e1.e1, B = e2.e2, C = e1.e2, E = r.e1, F = r.e2
         hv[3 + c, 3 + c] += 2.0 * u_y[1]
         hv[6 + c, 6 + c] += 2.0 * u_y[2]
@@ -252,6 +283,16 @@ def _chain_out(
 
 
 @njit(cache=True)
+def _any_flat(va: FloatArray) -> bool:
+    """True when a factor of rows 1-3 of ``va`` (value, first, second derivative) is flat at zero (value and
+    slope 0: outside its fade, where it and its derivatives vanish, so the pair's gradient and Hessian do)."""
+    for i in range(1, 4):
+        if va[i, 0] == 0.0 and va[i, 1] == 0.0:
+            return True
+    return False
+
+
+@njit(cache=True)
 def _zero_pair(b: int, order: int, g: FloatArray, h: FloatArray) -> None:
     if order >= 1:
         for j in range(12):
@@ -287,10 +328,11 @@ def node_triangle_kernel(
     fa, fb, fc, ph = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     f1, f2 = np.empty(3), np.empty((3, 3))
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    uj = np.empty((6, 9))
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
-        _invariants(v, y, jac)
-        _plane(y, side[b], q, qg, qh)
+        _invariant_values(v, y)
+        _plane_values(y, side[b], q)
         _penalty(q[0], d0, ph)
         _fade(1.0 - q[1] - q[2], delta, fa)
         _fade(q[1], delta, fb)
@@ -305,6 +347,8 @@ def node_triangle_kernel(
         if ph[0] == 0.0 or (sa == 0.0 and sa1 == 0.0) or (sb == 0.0 and sb1 == 0.0) or (sc == 0.0 and sc1 == 0.0):
             _zero_pair(b, order, g, h)
             continue
+        _invariants(v, y, jac)
+        _plane(y, side[b], q, qg, qh)
         w_b = (sa * sb1 - sa1 * sb) * sc
         w_c = (sa * sc1 - sa1 * sc) * sb
         w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
@@ -315,7 +359,7 @@ def node_triangle_kernel(
         f2[1, 0], f2[1, 1], f2[1, 2] = kappa * w_b * ph[1], kappa * w_bb * ph[0], kappa * w_bc * ph[0]
         f2[2, 0], f2[2, 1], f2[2, 2] = kappa * w_c * ph[1], kappa * w_bc * ph[0], kappa * w_cc * ph[0]
         _chain_out(
-            b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv
+            b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
         )
 
 
@@ -346,9 +390,10 @@ def edge_edge_kernel(
     s_l, s_r = np.empty(3), np.empty(3)
     f1, f2 = np.empty(4), np.empty((4, 4))
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    uj = np.empty((6, 9))
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
-        _invariants(v, y, jac)
+        _invariant_values(v, y)
         a_, b_, c_ = y[1], y[2], y[3]
         prod = a_ * b_
         sin2 = (prod - c_ * c_) / prod if prod > 0.0 else 0.0
@@ -356,20 +401,9 @@ def edge_edge_kernel(
             e[b] = 0.0
             _zero_pair(b, order, g, h)
             continue
-        _plane(y, side[b], q, qg, qh)
+        _plane_values(y, side[b], q)
         nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
         q[3] = nn * hh
-        g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
-        g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
-        for i in range(6):
-            qg[3, i] = hh * g_nn[i] + nn * g_h[i]
-            for j in range(6):
-                qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
-        qh[3, 1, 2] += hh + nn * hh * hh
-        qh[3, 2, 1] += hh + nn * hh * hh
-        qh[3, 3, 3] -= 2.0 * hh
-        qh[3, 1, 1] += nn * 2.0 * hh / a_**2
-        qh[3, 2, 2] += nn * 2.0 * hh / b_**2
         _penalty(q[0], d0, va[0])
         for m in range(2):  # F(l) = S(l) S(1 - l)
             _fade(q[1 + m], delta, s_l)
@@ -382,9 +416,22 @@ def edge_edge_kernel(
         e[b] = kappa * prod_all
         if order < 1:
             continue
-        if va[0, 0] == 0.0 or (va[3, 0] == 0.0 and va[3, 1] == 0.0):
+        if va[0, 0] == 0.0 or _any_flat(va):
             _zero_pair(b, order, g, h)
             continue
+        _invariants(v, y, jac)
+        _plane(y, side[b], q, qg, qh)
+        g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
+        g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
+        for i in range(6):
+            qg[3, i] = hh * g_nn[i] + nn * g_h[i]
+            for j in range(6):
+                qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
+        qh[3, 1, 2] += hh + nn * hh * hh
+        qh[3, 2, 1] += hh + nn * hh * hh
+        qh[3, 3, 3] -= 2.0 * hh
+        qh[3, 1, 1] += nn * 2.0 * hh / a_**2
+        qh[3, 2, 2] += nn * 2.0 * hh / b_**2
         for i in range(4):
             rest = 1.0
             for k in range(4):
@@ -399,4 +446,4 @@ def edge_edge_kernel(
                         rest_ij *= va[k, 0]
                 f2[i, j] = kappa * va[i, 1] * va[j, 1] * rest_ij
                 f2[j, i] = f2[i, j]
-        _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv)
+        _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)

@@ -21,7 +21,7 @@ def check_pair_derivatives(
 
     ``energy(x) -> (e, g, h)`` evaluates every pair at node positions x; pair p involves nodes
     ``pairs[p, 0:4]``; ``differenced`` (default ``energy``) is the cheaper call whose energies and
-    gradients are differenced. Central differences err by ~eps^2 kappa/d0 (the barrier's third
+    gradients are differenced (five-point stencil). Central differences err by ~eps^2 kappa/d0 (the barrier's third
     derivative is -2 kappa/d0), which sets an absolute floor on the tolerances.
     """
     fd = energy if differenced is None else differenced
@@ -31,14 +31,18 @@ def check_pair_derivatives(
     g_fd, h_fd = np.zeros_like(g), np.zeros_like(h)
     for k in range(12):
         v, i = divmod(k, 3)
-        xp, xm = x.copy(), x.copy()
-        xp[pairs[:, v], i] += eps
-        xm[pairs[:, v], i] -= eps
-        ep, gp, _ = fd(xp)
-        em, gm, _ = fd(xm)
-        assert gp is not None and gm is not None
-        g_fd[:, k] = (ep - em) / (2 * eps)
-        h_fd[:, :, k] = (gp - gm) / (2 * eps)
+        d_e, d_g = [], []
+        for step in (eps, 2 * eps):  # five-point stencil: truncation ~eps^4 (thin triangles curve hard)
+            xp, xm = x.copy(), x.copy()
+            xp[pairs[:, v], i] += step
+            xm[pairs[:, v], i] -= step
+            ep, gp, _ = fd(xp)
+            em, gm, _ = fd(xm)
+            assert gp is not None and gm is not None
+            d_e.append((ep - em) / (2 * step))
+            d_g.append((gp - gm) / (2 * step))
+        g_fd[:, k] = (4 * d_e[0] - d_e[1]) / 3
+        h_fd[:, :, k] = (4 * d_g[0] - d_g[1]) / 3
     gs = max(float(np.abs(g).max()), 1e-12)
     hs = max(float(np.abs(h).max()), 1e-12)
     floor = 10 * eps**2 * stiffness_N_per_mm / d0_mm

@@ -12,6 +12,10 @@ relative on random and near-degenerate (parallel edges) configurations. A pair w
 
 ``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, 12), 2 also the
 Hessian (P, 12, 12); arrays not asked for may be of size 0 in their first axis. Units: mm, N, mJ.
+
+The ``*_barrier_kernel`` variants are the same laws with the log barrier ``b`` of
+:func:`.laws._barrier` for the cubic penalty (``ContactLaw.barrier``): a pair at or below zero gap
+inside its footprint has energy +inf and zero derivatives (the line search rejects such a point).
 """
 
 from __future__ import annotations
@@ -22,7 +26,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["edge_edge_kernel", "node_triangle_kernel"]
+__all__ = ["edge_edge_barrier_kernel", "edge_edge_kernel", "node_triangle_barrier_kernel", "node_triangle_kernel"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -59,6 +63,24 @@ def _penalty(g: float, d0: float, out: FloatArray) -> None:
     out[0] = r**3 / (3.0 * d0)
     out[1] = -(r**2) / d0
     out[2] = 2.0 * r / d0
+
+
+@njit(cache=True)
+def _barrier(g: float, d0: float, out: FloatArray) -> bool:
+    """out = (b, b', b'') of b(g) = -(g - d0)^2 ln(g / d0) on (0, d0), else 0; returns False (out zero)
+    at or below zero gap, where b is +inf."""
+    if g <= 0.0:
+        out[0], out[1], out[2] = 0.0, 0.0, 0.0
+        return False
+    if g >= d0:
+        out[0], out[1], out[2] = 0.0, 0.0, 0.0
+        return True
+    u = g - d0
+    lg = math.log(g / d0)
+    out[0] = -u * u * lg
+    out[1] = -2.0 * u * lg - u * u / g
+    out[2] = -2.0 * lg - 4.0 * u / g + u * u / (g * g)
+    return True
 
 
 @njit(cache=True)
@@ -320,6 +342,65 @@ def node_triangle_kernel(
 
 
 @njit(cache=True)
+def node_triangle_barrier_kernel(
+    x: FloatArray,
+    pairs: IntArray,
+    side: FloatArray,
+    d0: float,
+    kappa: float,
+    delta: float,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Node-triangle barrier ``U = kappa S(la) S(lb) S(lc) b(g)`` (:func:`node_triangle_kernel` with the
+    log barrier, ``ContactLaw.barrier``; reference :func:`.laws.contact_energy`): energy (P,) mJ (+inf
+    for a pair at or below zero gap in its footprint), gradient (P, 12) N, Hessian (P, 12, 12) N/mm."""
+    v = np.empty((3, 3))
+    y = np.empty(6)
+    jac = np.empty((6, 9))
+    q = np.empty(3)
+    qg = np.empty((3, 6))
+    qh = np.empty((3, 6, 6))
+    fa, fb, fc, ph = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    f1, f2 = np.empty(3), np.empty((3, 3))
+    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    for b in range(pairs.shape[0]):
+        _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
+        _invariants(v, y, jac)
+        _plane(y, side[b], q, qg, qh)
+        alive = _barrier(q[0], d0, ph)
+        _fade(1.0 - q[1] - q[2], delta, fa)
+        _fade(q[1], delta, fb)
+        _fade(q[2], delta, fc)
+        sa, sa1, sa2 = fa[0], fa[1], fa[2]
+        sb, sb1, sb2 = fb[0], fb[1], fb[2]
+        sc, sc1, sc2 = fc[0], fc[1], fc[2]
+        w = sa * sb * sc
+        e[b] = kappa * w * ph[0]
+        if not alive and w > 0.0:
+            e[b] = math.inf
+        if order < 1:
+            continue
+        if ph[0] == 0.0 or (sa == 0.0 and sa1 == 0.0) or (sb == 0.0 and sb1 == 0.0) or (sc == 0.0 and sc1 == 0.0):
+            _zero_pair(b, order, g, h)
+            continue
+        w_b = (sa * sb1 - sa1 * sb) * sc
+        w_c = (sa * sc1 - sa1 * sc) * sb
+        w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
+        w_cc = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
+        w_bc = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
+        f1[0], f1[1], f1[2] = kappa * w * ph[1], kappa * w_b * ph[0], kappa * w_c * ph[0]
+        f2[0, 0], f2[0, 1], f2[0, 2] = kappa * w * ph[2], kappa * w_b * ph[1], kappa * w_c * ph[1]
+        f2[1, 0], f2[1, 1], f2[1, 2] = kappa * w_b * ph[1], kappa * w_bb * ph[0], kappa * w_bc * ph[0]
+        f2[2, 0], f2[2, 1], f2[2, 2] = kappa * w_c * ph[1], kappa * w_bc * ph[0], kappa * w_cc * ph[0]
+        _chain_out(
+            b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv
+        )
+
+
+@njit(cache=True)
 def edge_edge_kernel(
     x: FloatArray,
     pairs: IntArray,
@@ -380,6 +461,92 @@ def edge_edge_kernel(
         _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
         prod_all = va[0, 0] * va[1, 0] * va[2, 0] * va[3, 0]
         e[b] = kappa * prod_all
+        if order < 1:
+            continue
+        if va[0, 0] == 0.0 or (va[3, 0] == 0.0 and va[3, 1] == 0.0):
+            _zero_pair(b, order, g, h)
+            continue
+        for i in range(4):
+            rest = 1.0
+            for k in range(4):
+                if k != i:
+                    rest *= va[k, 0]
+            f1[i] = kappa * va[i, 1] * rest
+            f2[i, i] = kappa * va[i, 2] * rest
+            for j in range(i + 1, 4):
+                rest_ij = 1.0
+                for k in range(4):
+                    if k != i and k != j:
+                        rest_ij *= va[k, 0]
+                f2[i, j] = kappa * va[i, 1] * va[j, 1] * rest_ij
+                f2[j, i] = f2[i, j]
+        _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv)
+
+
+@njit(cache=True)
+def edge_edge_barrier_kernel(
+    x: FloatArray,
+    pairs: IntArray,
+    side: FloatArray,
+    d0: float,
+    kappa: float,
+    delta: float,
+    parallel: float,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Edge-edge barrier ``U = kappa b(g) F(s) F(t) P(sin^2)`` (:func:`edge_edge_kernel` with the log
+    barrier, ``ContactLaw.barrier``; reference :func:`.laws.edge_contact_energy`): energy (P,) mJ (+inf
+    at or below zero gap in the footprint), gradient (P, 12) N, Hessian (P, 12, 12) N/mm. Pairs at or
+    below the parallel fade are exact zeros."""
+    v = np.empty((3, 3))
+    y = np.empty(6)
+    jac = np.empty((6, 9))
+    q = np.empty(4)
+    qg = np.empty((4, 6))
+    qh = np.empty((4, 6, 6))
+    va = np.empty((4, 3))
+    s_l, s_r = np.empty(3), np.empty(3)
+    f1, f2 = np.empty(4), np.empty((4, 4))
+    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    for b in range(pairs.shape[0]):
+        _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
+        _invariants(v, y, jac)
+        a_, b_, c_ = y[1], y[2], y[3]
+        prod = a_ * b_
+        sin2 = (prod - c_ * c_) / prod if prod > 0.0 else 0.0
+        if not sin2 > parallel:
+            e[b] = 0.0
+            _zero_pair(b, order, g, h)
+            continue
+        _plane(y, side[b], q, qg, qh)
+        nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
+        q[3] = nn * hh
+        g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
+        g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
+        for i in range(6):
+            qg[3, i] = hh * g_nn[i] + nn * g_h[i]
+            for j in range(6):
+                qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
+        qh[3, 1, 2] += hh + nn * hh * hh
+        qh[3, 2, 1] += hh + nn * hh * hh
+        qh[3, 3, 3] -= 2.0 * hh
+        qh[3, 1, 1] += nn * 2.0 * hh / a_**2
+        qh[3, 2, 2] += nn * 2.0 * hh / b_**2
+        alive = _barrier(q[0], d0, va[0])
+        for m in range(2):  # F(l) = S(l) S(1 - l)
+            _fade(q[1 + m], delta, s_l)
+            _fade(1.0 - q[1 + m], delta, s_r)
+            va[1 + m, 0] = s_l[0] * s_r[0]
+            va[1 + m, 1] = s_l[1] * s_r[0] - s_l[0] * s_r[1]
+            va[1 + m, 2] = s_l[2] * s_r[0] - 2.0 * s_l[1] * s_r[1] + s_l[0] * s_r[2]
+        _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
+        prod_all = va[0, 0] * va[1, 0] * va[2, 0] * va[3, 0]
+        e[b] = kappa * prod_all
+        if not alive and va[1, 0] * va[2, 0] * va[3, 0] > 0.0:
+            e[b] = math.inf
         if order < 1:
             continue
         if va[0, 0] == 0.0 or (va[3, 0] == 0.0 and va[3, 1] == 0.0):

@@ -20,6 +20,16 @@ triangle's edges, so the energy stays C2 when a node slides off a triangle (neig
 triangles overlap in their fades). Defaults: ``d0 = 0.5 t`` (:data:`CONTACT_DISTANCE_FRACTION`),
 ``kappa = E t`` N/mm (:data:`CONTACT_STIFFNESS_FACTOR`), ``delta = 0.05``.
 
+**Barrier** (``ContactLaw.barrier``; the log barrier of Li et al. 2020, "Incremental Potential
+Contact", ACM TOG 39(4), Eq. 6): ``phi`` is replaced by::
+
+    b(g) = -(g - d0)^2 ln(g / d0)  for 0 < g < d0,   0 for g >= d0,   +inf for g <= 0
+
+``b`` is C2 at ``g = d0`` (b = b' = b'' = 0 there) and grows without bound as the gap closes, so
+a pair in its footprint (W > 0) can never reach zero gap: the line search rejects the infinite
+energy, and :func:`barrier_step_cap` caps the step from the gaps so it is rarely tried. Same
+fades, same invariants, same chain rule (the edge-edge law likewise, with ``b`` for ``phi``).
+
 **Edge-edge**: for edges (p0, p1), (q0, q1), with ``r = p0 - q0``, ``e1 = p0 - p1``,
 ``e2 = q1 - q0`` and ``n = e1 x e2``, the closest points ``p0 + s (p1 - p0)`` and
 ``q0 + t (q1 - q0)`` are the projection of r on span(e1, e2), so ``s = lambda_b``, ``t = lambda_c``
@@ -55,6 +65,7 @@ __all__ = [
     "CONTACT_PARALLEL_FADE",
     "CONTACT_STIFFNESS_FACTOR",
     "ContactLaw",
+    "barrier_step_cap",
     "contact_energy",
     "edge_contact_energy",
     "invariant_values",
@@ -98,6 +109,23 @@ def _penalty(d0: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, 
     return f
 
 
+def _barrier(d0: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """b(g) = -(g - d0)^2 ln(g / d0) on (0, d0), 0 above, +inf at or below 0 (module docstring), with b', b''
+    (NaN at or below 0: never used, the energy there is infinite)."""
+
+    def f(g: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        live = (g > 0.0) & (g < d0)
+        gs = np.where(live, g, d0)
+        u, lg = gs - d0, np.log(gs / d0)
+        b = np.where(live, -(u**2) * lg, 0.0)
+        b1 = np.where(live, -2.0 * u * lg - u**2 / gs, 0.0)
+        b2 = np.where(live, -2.0 * lg - 4.0 * u / gs + u**2 / gs**2, 0.0)
+        dead = g <= 0.0
+        return np.where(dead, np.inf, b), np.where(dead, np.nan, b1), np.where(dead, np.nan, b2)
+
+    return f
+
+
 @dataclass(frozen=True)
 class ContactLaw:
     """Parameters of the node-triangle penalty (module docstring).
@@ -108,12 +136,18 @@ class ContactLaw:
     stiffness_N_per_mm : float, kappa, N/mm.
     fade : float, barycentric half-width delta of the edge fade (also of the edge-edge parameters).
     parallel : float, eps of the edge-edge parallel fade (sin^2 of the angle from eps to 2 eps).
+    barrier : bool, the log barrier ``b`` instead of the cubic penalty ``phi`` (module docstring).
     """
 
     d0_mm: float
     stiffness_N_per_mm: float
     fade: float = CONTACT_EDGE_FADE
     parallel: float = CONTACT_PARALLEL_FADE
+    barrier: bool = False
+
+    def profile(self) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+        """The gap function of the law with its first and second derivatives: ``b`` or ``phi``."""
+        return _barrier(self.d0_mm) if self.barrier else _penalty(self.d0_mm)
 
     @classmethod
     def for_model(cls, model: SpringModel) -> ContactLaw:
@@ -220,7 +254,9 @@ def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[Floa
     sa, sa1, sa2 = fade(1.0 - lams[0] - lams[1])
     sb, sb1, sb2 = fade(lams[0])
     sc, sc1, sc2 = fade(lams[1])
-    ph, ph1, ph2 = _penalty(law.d0_mm)(gap)
+    ph, ph1, ph2 = law.profile()(gap)
+    dead = gap <= 0.0 if law.barrier else np.zeros(gap.shape, dtype=bool)  # barrier: infinite if in the footprint
+    ph, ph1, ph2 = (np.where(dead, 0.0, v) for v in (ph, ph1, ph2))
     k = law.stiffness_N_per_mm
     w = sa * sb * sc
     w_b = (sa * sb1 - sa1 * sb) * sc
@@ -240,7 +276,7 @@ def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[Floa
     qg = np.stack(grads, axis=1)  # (P, 3, 6)
     u_y = np.einsum("pk,pki->pi", f1, qg)
     u_yy = qg.transpose(0, 2, 1) @ f2 @ qg + np.einsum("pk,pkij->pij", f1, np.stack(hessians, axis=1))
-    return k * w * ph, u_y, u_yy
+    return np.where(dead & (w > 0.0), np.inf, k * w * ph), u_y, u_yy
 
 
 def contact_energy(
@@ -381,7 +417,7 @@ def _segment_law(
     if not np.any(ok):
         return energy, u_y, u_yy
     yk, sk = y[ok], side[ok]
-    seg, par, pen = _segment_factor(law.fade), _parallel_factor(law.parallel), _penalty(law.d0_mm)
+    seg, par, pen = _segment_factor(law.fade), _parallel_factor(law.parallel), law.profile()
     k = law.stiffness_N_per_mm
     gap, lams, grads, hessians = _plane_coordinates(yk, sk)
     # q4 = sin^2 = |n|^2 h, h = 1 / (A B)
@@ -396,7 +432,8 @@ def _segment_law(
     h_h[:, 1, 2] = h_h[:, 2, 1] = h * h
     grads.append(h[:, None] * g_nn + nn[:, None] * g_h)
     hessians.append(h[:, None, None] * _H_NN + _dyadic(g_nn, g_h) + nn[:, None, None] * h_h)
-    vals = [pen(gap), seg(lams[0]), seg(lams[1]), par(nn * h)]
+    dead = gap <= 0.0 if law.barrier else np.zeros(gap.shape, dtype=bool)  # barrier: infinite if in the footprint
+    vals = [tuple(np.where(dead, 0.0, v) for v in pen(gap)), seg(lams[0]), seg(lams[1]), par(nn * h)]
     v0 = np.stack([v[0] for v in vals], axis=1)  # (P, 4) factor values, first and second derivatives
     v1 = np.stack([v[1] for v in vals], axis=1)
     v2 = np.stack([v[2] for v in vals], axis=1)
@@ -410,7 +447,8 @@ def _segment_law(
             rest_ij = np.prod(np.delete(v0, [i, j], axis=1), axis=1)
             f2[:, i, j] = f2[:, j, i] = k * v1[:, i] * v1[:, j] * rest_ij
     qg = np.stack(grads, axis=1)  # (P, 4, 6)
-    energy[ok] = k * np.prod(v0, axis=1)
+    rest = np.prod(v0[:, 1:], axis=1)
+    energy[ok] = np.where(dead & (rest > 0.0), np.inf, k * np.prod(v0, axis=1))
     if u_y is None:
         return energy, None, None
     u_y[ok] = np.einsum("pk,pki->pi", f1, qg)
@@ -453,3 +491,51 @@ def edge_contact_energy(
 
 def _rowdot(u: FloatArray, w: FloatArray) -> FloatArray:
     return np.asarray(np.einsum("pi,pi->p", u, w))
+
+
+#: Fraction of a pair's gap a Newton step may close (:func:`barrier_step_cap`).
+BARRIER_STEP_FRACTION: float = 0.8
+
+
+def barrier_step_cap(
+    x: FloatArray,
+    dx: FloatArray,
+    nodes: IntArray,
+    node_side: FloatArray,
+    edges: IntArray,
+    edge_side: FloatArray,
+    d0_mm: float,
+) -> float:
+    """Largest step length in (0, 1] along ``dx`` (N, 3) mm from ``x`` that closes at most
+    :data:`BARRIER_STEP_FRACTION` of the gap of any pair within ``d0_mm`` (+ the step's reach) of contact.
+
+    The gaps are the node-triangle plane gaps and the edge-edge line gaps of :func:`contact_energy` and
+    :func:`edge_contact_energy` on their pairs' sides, linearised along the step: for ``g(x + a dx)
+    ~ g + a g'``, ``a <= fraction g / (-g')`` where ``g' < 0`` (the barrier's filter: Li et al. 2020,
+    Sec. 4.3, conservative step, here to first order; the line search still rejects any infinite
+    energy). Pairs already at or below zero gap, or with ``g`` above ``d0 + |step|``, do not cap.
+    """
+    cap = 1.0
+    reach = float(np.abs(dx).max()) * 2.0 if dx.size else 0.0
+    for pairs, side, kind in ((nodes, node_side, 0), (edges, edge_side, 1)):
+        if pairs.shape[0] == 0:
+            continue
+        pts, dpts = x[pairs], dx[pairs]
+        if kind == 0:
+            r, e1, e2 = pts[:, 0] - pts[:, 1], pts[:, 2] - pts[:, 1], pts[:, 3] - pts[:, 1]
+            dr, de1, de2 = dpts[:, 0] - dpts[:, 1], dpts[:, 2] - dpts[:, 1], dpts[:, 3] - dpts[:, 1]
+        else:
+            r, e1, e2 = pts[:, 0] - pts[:, 2], pts[:, 0] - pts[:, 1], pts[:, 3] - pts[:, 2]
+            dr, de1, de2 = dpts[:, 0] - dpts[:, 2], dpts[:, 0] - dpts[:, 1], dpts[:, 3] - dpts[:, 2]
+        n = np.cross(e1, e2)
+        nn = _rowdot(n, n)
+        ok = nn > 1e-12 * (_rowdot(e1, e1) * _rowdot(e2, e2))
+        norm = np.sqrt(np.where(ok, nn, 1.0))
+        g = side * _rowdot(r, n) / norm
+        dn = np.cross(de1, e2) + np.cross(e1, de2)
+        # d/da of s r.n / |n| at a = 0
+        dg = side * (_rowdot(dr, n) + _rowdot(r, dn)) / norm - g * _rowdot(n, dn) / (norm * norm)
+        close = ok & (g > 0.0) & (g < d0_mm + reach) & (dg < 0.0)
+        if np.any(close):
+            cap = min(cap, float(np.min(BARRIER_STEP_FRACTION * g[close] / -dg[close])))
+    return cap

@@ -49,7 +49,8 @@ class _PairTerm:
 
 @dataclass(frozen=True)
 class NodeTriangleTerm(_PairTerm):
-    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`).
+    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`,
+    or :func:`.kernels.node_triangle_barrier_kernel` when ``law.barrier``).
 
     ``pairs`` rows are (node, a, b, c); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
     """
@@ -57,7 +58,8 @@ class NodeTriangleTerm(_PairTerm):
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
         e, g, h = _buffers(self.pairs.shape[0], order)
         law = self.law
-        kernels.node_triangle_kernel(
+        kernel = kernels.node_triangle_barrier_kernel if law.barrier else kernels.node_triangle_kernel
+        kernel(
             np.ascontiguousarray(x), self.pairs, self.side, law.d0_mm, law.stiffness_N_per_mm, law.fade, order, e, g, h
         )
         return e, g, h
@@ -65,7 +67,8 @@ class NodeTriangleTerm(_PairTerm):
 
 @dataclass(frozen=True)
 class EdgeEdgeTerm(_PairTerm):
-    """Edge-edge penalty pairs (:func:`.laws.edge_contact_energy`, kernel :func:`.kernels.edge_edge_kernel`).
+    """Edge-edge penalty pairs (:func:`.laws.edge_contact_energy`, kernel :func:`.kernels.edge_edge_kernel`,
+    or :func:`.kernels.edge_edge_barrier_kernel` when ``law.barrier``).
 
     ``pairs`` rows are (p0, p1, q0, q1); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
     """
@@ -73,7 +76,8 @@ class EdgeEdgeTerm(_PairTerm):
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
         e, g, h = _buffers(self.pairs.shape[0], order)
         law = self.law
-        kernels.edge_edge_kernel(
+        kernel = kernels.edge_edge_barrier_kernel if law.barrier else kernels.edge_edge_kernel
+        kernel(
             np.ascontiguousarray(x),
             self.pairs,
             self.side,

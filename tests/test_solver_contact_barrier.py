@@ -9,7 +9,13 @@ import numpy as np
 import pytest
 
 from fd_pairs import check_pair_derivatives
-from origami_spring.solver.contact import ContactLaw, EdgeEdgeTerm, NodeTriangleTerm, contact_energy, edge_contact_energy
+from origami_spring.solver.contact import (
+    ContactLaw,
+    EdgeEdgeTerm,
+    NodeTriangleTerm,
+    contact_energy,
+    edge_contact_energy,
+)
 from origami_spring.solver.contact.laws import barrier_step_cap
 from test_solver_contact_kernels import _assert_equal_rel, _edge_pairs, _node_pairs
 
@@ -55,7 +61,7 @@ def test_barrier_kernels_equal_their_numpy_references(kind: str) -> None:
     # the barrier: zero above d0, positive and growing without bound as the gap closes
     pen = replace(LAW, barrier=False)
     e_pen = ref(x, pairs, side, pen, order=0)[0]
-    assert np.array_equal(e_pen[~inf] > 0, e0[~inf] > 0)
+    assert np.all(e_pen[~inf][e0[~inf] > 0] > 0)  # the barrier footprint lies inside the penalty one
 
 
 @pytest.mark.parametrize("kind", ["node", "edge"])
@@ -95,7 +101,7 @@ def test_step_cap_keeps_every_gap_open_along_a_closing_step() -> None:
     ok = _positive_gaps(x, pairs, side, LAW, True)
     pairs, side = pairs[ok], side[ok]
     dx = rng.normal(size=x.shape) * 0.2
-    a = barrier_step_cap(x, dx, pairs, side, np.zeros((0, 4), dtype=np.int64), np.zeros(0), LAW.d0_mm)
+    a = barrier_step_cap(x, dx, pairs, side, np.zeros((0, 4), dtype=np.int64), np.zeros(0), LAW)
     assert 0.0 < a < 1.0
     e = NodeTriangleTerm(pairs, side, LAW).evaluate(x + a * dx, 0)[0]
     assert np.all(np.isfinite(e))

@@ -199,6 +199,16 @@ class Assembler:
             total += kernels.sum_energy(e)
         return total
 
+    def step_cap(self, x: FloatArray, dx: FloatArray) -> float:
+        """Largest step length in (0, 1] along ``dx`` (N, 3) mm the terms allow from ``x``: the smallest
+        ``term.step_cap(x, dx)`` of the terms that have one (a barrier's, from its gaps), else 1."""
+        cap = 1.0
+        for term in self.terms:
+            limit = getattr(term, "step_cap", None)
+            if limit is not None:
+                cap = min(cap, float(limit(x, dx)))
+        return cap
+
     def energy_parts(self, x: FloatArray) -> EnergyParts:
         """Energy split by the terms' groups, mJ."""
         sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)

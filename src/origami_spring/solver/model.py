@@ -48,6 +48,18 @@ contact were tied together"):
     stacked and glued at the base polygons). In between, the ribbons are joined by nothing: the
     interleave is held by contact alone (the path followers switch the penalty contact on for this
     tie), so ribbons may slide along and separate from each other.
+
+    Its start is not the mid-surface lattice, where the ribbons touch at zero gap along every crease
+    (a ribbon's crease lies on the polygon edges of the ribbons it wraps: Note S4's tied boundaries),
+    but that lattice opened by the sheet thickness t where ribbons cross (:func:`layer_offset`): every
+    crease of a ribbon moves out of the wedge of its two panels, along the wedge's outward bisector,
+    by t, and a vertex on a single facet of its ribbon (a vertex w_2 ... w_{k-1} lying along another
+    ribbon's crease, inside that crease's wedge) moves into its own facet, towards the facet's centre,
+    by t. The interleave's layer order is what decides the directions: at a lattice vertex H_s the
+    ribbon whose crease ends there wraps the facets of the other ribbons in between (layers s-k ... s),
+    so its copy goes outwards and theirs inwards. Vertices glued at the end polygons stay. The wedge
+    interiors are then free of the other ribbons' nodes and the gaps positive (a barrier contact law
+    can start there).
 """
 
 from __future__ import annotations
@@ -77,6 +89,7 @@ __all__ = [
     "Stiffness",
     "build_model",
     "free_state_z",
+    "layer_offset",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -266,6 +279,45 @@ def _end_ties(pat: FlatPattern) -> list[tuple[int, int]]:
     return pairs
 
 
+def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickness_mm: float) -> FloatArray:
+    """Displacements (V, 3) mm of the vertex nodes ``x`` (V, 3) of an ``ends`` model that open the mid-surface
+    lattice by the sheet thickness where ribbons cross (module docstring, tie ``ends``).
+
+    ``facet_nodes`` (F, 2k): node ids of the facets' vertices (one node per flat vertex, except the glued end
+    polygons, whose shared nodes do not move). A crease-end copy (its flat vertex on two facets of its
+    ribbon) moves by ``-t b`` with ``b`` the unit sum of the two panels' in-plane unit normals to the crease
+    (pointing into each panel, towards its centre); a copy on one facet moves by ``t u`` with ``u`` the unit
+    vector towards that facet's centre (the vertices' mean).
+    """
+    fv = pat.faces_vertices
+    n_flat = pat.vertices_coords.shape[0]
+    node_of = np.full(n_flat, -1, dtype=np.int64)
+    node_of[fv.ravel()] = facet_nodes.ravel()
+    copies = np.bincount(node_of, minlength=x.shape[0])
+    centre = x[facet_nodes].mean(axis=1)
+    facets_of: dict[int, list[int]] = {}
+    for f in range(fv.shape[0]):
+        for v in fv[f]:
+            facets_of.setdefault(int(v), []).append(f)
+    disp = np.zeros_like(x)
+    for v, fs in facets_of.items():
+        node = int(node_of[v])
+        if copies[node] != 1:
+            continue
+        p = x[node]
+        if len(fs) == 2:
+            other = next(int(u) for u in set(fv[fs[0]].tolist()) & set(fv[fs[1]].tolist()) if u != v)
+            e = x[node_of[other]] - p
+            e /= np.linalg.norm(e)
+            inward = [(w := centre[f] - p) - (w @ e) * e for f in fs]
+            b = sum(u / np.linalg.norm(u) for u in inward)
+            disp[node] = -thickness_mm * b / np.linalg.norm(b)
+        else:
+            u = centre[fs[0]] - p
+            disp[node] = thickness_mm * u / np.linalg.norm(u)
+    return disp
+
+
 def build_model(
     design: Design,
     *,
@@ -310,6 +362,8 @@ def build_model(
     facet_nodes = flat_to_node[pat.faces_vertices]  # (F, 2k)
     x0 = np.empty((n_vertex_nodes + nf, 3))
     x0[:n_vertex_nodes] = folded[node_folded]
+    if tie == "ends":
+        x0[:n_vertex_nodes] += layer_offset(pat, facet_nodes, x0[:n_vertex_nodes], design.material.thickness_mm)
     x0[n_vertex_nodes:] = x0[facet_nodes].mean(axis=1)
 
     # flat geometry (2D) of every node of every facet, for rest lengths

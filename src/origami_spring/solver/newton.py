@@ -14,7 +14,8 @@ tangent (:mod:`.linear`, symbolic analysis once per pattern: :class:`Stage`), an
 * :class:`Backtracking` line search (Armijo on the energy): a step is halved at most
   ``max_halvings`` times; when no step along the Newton direction nor along any direction of the
   regularisation ladder is accepted, the solve stops with ``line_search_failed`` (never accepted
-  silently).
+  silently). A term with a ``step_cap`` (the contact barrier) shortens the first trial step so no
+  gap closes in one step (:meth:`.Assembler.step_cap`).
 
 The result (:class:`NewtonResult`) carries ``status``, one of :data:`NEWTON_STATUSES`.
 """
@@ -89,10 +90,17 @@ class Backtracking:
             raise invalid("line_search.roundoff", self.roundoff, "a finite number >= 0")
 
     def search(
-        self, energy: Callable[[FloatArray], float], x: FloatArray, dx: FloatArray, e0: float, slope: float
+        self,
+        energy: Callable[[FloatArray], float],
+        x: FloatArray,
+        dx: FloatArray,
+        e0: float,
+        slope: float,
+        alpha_max: float = 1.0,
     ) -> FloatArray | None:
-        """The accepted point, or None when no step length satisfies Armijo."""
-        alpha = 1.0
+        """The accepted point, or None when no step length satisfies Armijo; the first trial step length is
+        ``alpha_max`` (a barrier's cap from its gaps, :meth:`.Assembler.step_cap`)."""
+        alpha = alpha_max
         for _ in range(self.max_halvings + 1):
             trial = x + alpha * dx
             e = energy(trial)
@@ -251,7 +259,7 @@ class Newton:
                 dx = asm.supports.expand(dq).reshape(x.shape)
                 t1 = time.perf_counter()
                 t_solve += t1 - t0
-                trial = self.line_search.search(asm.energy, x, dx, s.energy_mJ, float(r @ dq))
+                trial = self.line_search.search(asm.energy, x, dx, s.energy_mJ, float(r @ dq), asm.step_cap(x, dx))
                 t0 = time.perf_counter()
                 t_asm += t0 - t1
                 if trial is not None:

@@ -10,7 +10,7 @@ from origami_spring.solver.linear import LINEAR_SOLVERS, linear_solver
 from origami_spring.solver.newton import Backtracking, DiagonalShift, Newton
 from origami_spring.solver.supports import TWIST_MODES
 
-__all__ = ["MAX_STEPS", "RELAX_MAX_ITERATIONS", "SNAP_ITERATION_FACTOR", "SolverOptions"]
+__all__ = ["CONTACT_LAWS", "MAX_STEPS", "RELAX_MAX_ITERATIONS", "SNAP_ITERATION_FACTOR", "SolverOptions"]
 
 #: Most nominal increments of a stretch (``SolverOptions.steps``): 100 000 increments of a 201-dof
 #: spring take about a minute.
@@ -21,6 +21,8 @@ MAX_ITERATIONS = 10_000
 RELAX_MAX_ITERATIONS: int = 30
 #: Iteration budget multiplier of the last-resort attempt at the minimum increment.
 SNAP_ITERATION_FACTOR: int = 10
+#: Contact pair laws (``SolverOptions.contact_law``).
+CONTACT_LAWS: tuple[str, str] = ("penalty", "barrier")
 #: Largest Coulomb friction coefficient accepted (paper on paper is about 0.2-0.6).
 MAX_FRICTION_MU: float = 2.0
 
@@ -47,6 +49,8 @@ class SolverOptions:
     contact : bool, node-triangle (and edge-edge) penalty contact (default off).
     contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
     contact_edges : bool, with ``contact``, also the edge-edge penalty (default True).
+    contact_law : "penalty" (cubic penalty, default) or "barrier" (log barrier: the gaps never close,
+        :mod:`.contact.laws`).
     check_contact : bool, count interpenetrating fan-triangle pairs at every increment (default:
         only at the relaxed start and the last point; the other rows are left empty).
     friction_mu : float, regularised Coulomb friction coefficient on the node-triangle contact pairs
@@ -65,6 +69,7 @@ class SolverOptions:
     contact: bool = False
     contact_distance_mm: float | None = None
     contact_edges: bool = True
+    contact_law: str = "penalty"
     check_contact: bool = False
     friction_mu: float = 0.0
     line_search: Backtracking = field(default_factory=Backtracking)
@@ -86,6 +91,8 @@ class SolverOptions:
             math.isfinite(self.contact_distance_mm) and self.contact_distance_mm > 0
         ):
             raise invalid("contact_distance_mm", self.contact_distance_mm, "a positive length, mm, or None (0.5 t)")
+        if self.contact_law not in CONTACT_LAWS:
+            raise invalid("contact_law", self.contact_law, "one of " + ", ".join(CONTACT_LAWS))
         mu = self.friction_mu
         if (
             isinstance(mu, bool)

@@ -3,7 +3,9 @@
 :func:`sliding_comparison` stretches each design from its free state z~0 towards a target z~ under
 displacement control with two tie models: ``vertices`` (every shared lattice vertex joined, the
 continuum model's assumption) and ``ends`` (ribbons joined only at the glued end polygons, the
-interleave held by contact alone, optional Coulomb friction), and reduces each path to one
+interleave held by contact alone, optional Coulomb friction; from the start opened by the sheet
+thickness where ribbons cross, :func:`origami_spring.solver.model.layer_offset`, with the log-barrier
+contact law by default, so no two ribbons can pass through each other), and reduces each path to one
 :class:`SlidingRow`: how far it got (the lock of the tied model is where its path stops), the
 end force there and Eq. (8)'s (Table S2 constants, :func:`origami_spring.mechanics.force_N`), the
 RMS relative force deviation from Eq. (8) over the tension part of the path, and the RMS twist
@@ -21,8 +23,16 @@ from numpy.typing import NDArray
 
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import kinematics
+from origami_spring.solver.model import SpringModel
 
-__all__ = ["FORCE_LIMIT_N", "SLIDING_TIES", "SlidingRow", "sliding_comparison", "sliding_row"]
+__all__ = [
+    "FORCE_LIMIT_N",
+    "SLIDING_TIES",
+    "SlidingRow",
+    "ribbon_interpenetrations",
+    "sliding_comparison",
+    "sliding_row",
+]
 
 FloatArray = NDArray[np.float64]
 #: End force taken as the lock: twice Eq. (8) at z~ = 0.8 for IOS-4 n = 8 (4.9 N), N.
@@ -38,6 +48,7 @@ class SlidingRow:
     Attributes
     ----------
     design : str, type name; cells : int; tie : str; friction_mu : float.
+    contact_law : str, "barrier" or "penalty" for the ``ends`` rows, "none" for the tied ones.
     outcome : str, the path's outcome ("completed" when it reached the target).
     z_end : float, paper z~ of the last converged point; stretch_end_mm : float, its stretch, mm.
     force_end_N : float, solver end force there, N; force_eq8_N : float, Eq. (8) at that z~, N.
@@ -45,7 +56,10 @@ class SlidingRow:
     twist_rms_paper, twist_rms_geometric : float, RMS twist difference per cell, rad (NaN if none).
     stretch_at_limit_mm : float, first stretch where the end force exceeds :data:`FORCE_LIMIT_N` (the
         lock), mm; NaN if it never does.
-    max_interpenetrations : int, intersecting fan-triangle pairs at the last point.
+    max_interpenetrations : int, most intersecting fan-triangle pairs between ribbons at any point of the
+        path (every point checked, :func:`ribbon_interpenetrations`).
+    max_glued_overlaps : int, most intersecting pairs inside one glued end stack (the k end polygons of
+        one end, glued into one piece: their mid-surfaces overlap where the stack is folded).
     wall_s : float, wall time of the path, s.
     """
 
@@ -53,6 +67,7 @@ class SlidingRow:
     cells: int
     tie: str
     friction_mu: float
+    contact_law: str
     outcome: str
     z_end: float
     stretch_end_mm: float
@@ -63,6 +78,7 @@ class SlidingRow:
     twist_rms_paper: float
     twist_rms_geometric: float
     max_interpenetrations: int
+    max_glued_overlaps: int
     wall_s: float
 
 
@@ -71,20 +87,48 @@ def _rms(a: FloatArray) -> float:
     return float(np.sqrt(np.mean(a[ok] ** 2))) if ok.any() else math.nan
 
 
-def sliding_row(design: Design, tie: str, z_target: float, steps: int, friction_mu: float = 0.0) -> SlidingRow:
-    """Stretch ``design`` from z~0 to ``z_target`` (paper z~) with ``tie`` and reduce the path (module docstring)."""
+def ribbon_interpenetrations(model: SpringModel, x: FloatArray) -> tuple[int, int]:
+    """Intersecting fan-triangle pairs at ``x`` (N, 3) mm (:func:`origami_spring.solver.contact.interpenetrations`)
+    split into (between ribbons, inside one glued end stack): a pair of two facets of the same end
+    (index 0, or the last index, of their ribbons) lies in one glued piece."""
+    from origami_spring.geometry.topology import topology
+    from origami_spring.solver.contact import interpenetrations
+
+    index = topology(model.design).faces_index
+    f = interpenetrations(model, x).facets
+    a, b = index[f[:, 0]], index[f[:, 1]]
+    glued = (a == b) & ((a == 0) | (a == index.max()))
+    return int(np.count_nonzero(~glued)), int(np.count_nonzero(glued))
+
+
+def sliding_row(
+    design: Design,
+    tie: str,
+    z_target: float,
+    steps: int,
+    friction_mu: float = 0.0,
+    contact_law: str = "barrier",
+) -> SlidingRow:
+    """Stretch ``design`` from z~0 to ``z_target`` (paper z~) with ``tie`` and reduce the path (module docstring);
+    ``contact_law`` ("barrier" or "penalty") is that of the ``ends`` tie (the tied model has no contact)."""
     import time
 
     from origami_spring.mechanics import force_N, preset_params
     from origami_spring.solver.model import build_model
     from origami_spring.solver.options import SolverOptions
+    from origami_spring.solver.result import PathConvergenceError
     from origami_spring.solver.trace import simulate
 
     model = build_model(design, tie=tie)
     t0 = time.perf_counter()
-    opts = SolverOptions(steps=steps, contact=tie == "ends", friction_mu=friction_mu)
+    sliding = tie == "ends"
+    law = contact_law if sliding else "penalty"
+    opts = SolverOptions(steps=steps, contact=sliding, contact_law=law, friction_mu=friction_mu, check_contact=True)
     r = simulate(model, design.stretch_mm(z_target, model.z0, "paper"), opts)
     wall = time.perf_counter() - t0
+    if not r.increments:
+        raise PathConvergenceError(f"{design.name} ({tie}): {r.message}", None)
+    crossings = np.array([ribbon_interpenetrations(model, i.x) for i in r.increments])
     w = np.array([i.stretch_mm for i in r.increments])
     f = np.array([i.force_N for i in r.increments])
     tw = np.array([i.twist_rad for i in r.increments]) / design.cells
@@ -107,6 +151,7 @@ def sliding_row(design: Design, tie: str, z_target: float, steps: int, friction_
         cells=design.cells,
         tie=tie,
         friction_mu=float(friction_mu),
+        contact_law=contact_law if sliding else "none",
         outcome=r.outcome.value,
         z_end=float(z[-1]),
         stretch_end_mm=float(w[-1]),
@@ -116,7 +161,8 @@ def sliding_row(design: Design, tie: str, z_target: float, steps: int, friction_
         stretch_at_limit_mm=float(w[np.argmax(f > FORCE_LIMIT_N)]) if np.any(f > FORCE_LIMIT_N) else math.nan,
         twist_rms_paper=_rms(tw - paper),
         twist_rms_geometric=_rms(tw - geo),
-        max_interpenetrations=int(r.increments[-1].interpenetrations),
+        max_interpenetrations=int(crossings[:, 0].max()),
+        max_glued_overlaps=int(crossings[:, 1].max()),
         wall_s=wall,
     )
 

@@ -108,6 +108,8 @@ class PathProblem:
             law = ContactLaw.for_model(model)
             if options.contact_distance_mm is not None:
                 law = replace(law, d0_mm=options.contact_distance_mm)
+            if options.contact_law == "barrier":
+                law = replace(law, barrier=True)
             self.contact = ContactGeometry.of(model, law, edges=options.contact_edges)
         elif options.friction_mu > 0.0:
             raise invalid("friction_mu", options.friction_mu, "0 unless contact is on (contact=True or tie 'ends')")

@@ -93,6 +93,8 @@ class ContactGeometry:
     segments : (S, 2) int, the triangles' edges (sorted node ids).
     incidence_keys : (I,) int, sorted ``node * F + facet`` of every node on a facet (vertices, centre).
     n_facets : int, F.
+    segment_end : (S,) int, 0 / 1 for a segment of the glued bottom / top end stack (tie ``ends``), else -1
+        (empty: none); two segments of one stack are never a pair.
     """
 
     law: ContactLaw
@@ -102,6 +104,7 @@ class ContactGeometry:
     segments: IntArray
     incidence_keys: IntArray
     n_facets: int
+    segment_end: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @classmethod
     def of(cls, model: SpringModel, law: ContactLaw, *, edges: bool = True) -> ContactGeometry:
@@ -114,8 +117,17 @@ class ContactGeometry:
                 np.stack([model.facet_centre, np.arange(nf)], axis=1),
             ]
         )
+        segments = facet_segments(tris)
+        segment_end = np.zeros(0, dtype=np.int64)
+        if model.tie == "ends":
+            glued = _glued_incidence(model)
+            inc = np.concatenate([inc, glued])
+            segment_end = np.full(segments.shape[0], -1, dtype=np.int64)
+            for end, facets in enumerate(_end_facets(model)):
+                on = np.isin(segments, glued[np.isin(glued[:, 1], facets), 0]).all(axis=1)
+                segment_end[on] = end
         keys = np.unique(inc[:, 0] * nf + inc[:, 1]).astype(np.int64)
-        return cls(law, edges, tris, facet, facet_segments(tris), keys, nf)
+        return cls(law, edges, tris, facet, segments, keys, nf, segment_end)
 
     # ---- node-triangle -----------------------------------------------------------------------
     def node_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
@@ -157,6 +169,9 @@ class ContactGeometry:
         ij = box_pairs(v.min(axis=1) - grow, v.max(axis=1) + grow)
         sa, sb = self.segments[ij[:, 0]], self.segments[ij[:, 1]]
         keep = ~np.any(sa[:, :, None] == sb[:, None, :], axis=(1, 2))
+        if self.segment_end.size:
+            ea, eb = self.segment_end[ij[:, 0]], self.segment_end[ij[:, 1]]
+            keep &= ~((ea == eb) & (ea >= 0))
         ij = ij[keep]
         keys = ij[:, 0] * self.segments.shape[0] + ij[:, 1]
         return keys, np.concatenate([self.segments[ij[:, 0]], self.segments[ij[:, 1]]], axis=1).astype(np.int64)
@@ -179,6 +194,25 @@ class ContactGeometry:
         )
         turning = sin2 > 0.5 * self.law.parallel
         return np.asarray(turning & (par | ((g <= self.law.d0_mm + margin_mm) & reach)))
+
+
+def _end_facets(model: SpringModel) -> tuple[IntArray, IntArray]:
+    """Facet ids of the bottom and the top glued end stacks (the first and the last facet of every ribbon)."""
+    from origami_spring.geometry.topology import topology
+
+    index = topology(model.design).faces_index
+    return np.flatnonzero(index == 0), np.flatnonzero(index == index.max())
+
+
+def _glued_incidence(model: SpringModel) -> IntArray:
+    """(I, 2) (node, facet): every node of the glued end polygons of one end (the first, or the last, facet
+    of every ribbon, stacked and glued; tie ``ends``) counted on each of that end's facets, so the glued
+    stack has no contact with itself."""
+    rows = []
+    for facets in _end_facets(model):
+        nodes = np.unique(np.concatenate([model.facet_nodes[facets].ravel(), model.facet_centre[facets]]))
+        rows.append(np.stack([np.repeat(nodes, facets.size), np.tile(facets, nodes.size)], axis=1))
+    return np.concatenate(rows).astype(np.int64)
 
 
 def node_sides(x: FloatArray, pairs: IntArray) -> tuple[FloatArray, BoolArray]:
@@ -206,6 +240,8 @@ def merge_pairs(
     pairs: IntArray,
     side: FloatArray,
     retake: BoolArray,
+    *,
+    same_side: bool = False,
 ) -> tuple[PairSet, BoolArray]:
     """The one merge routine of both pair kinds.
 
@@ -213,7 +249,10 @@ def merge_pairs(
     that was in ``previous`` keeps its previous side where ``retake`` (Q,) is True (its side at the
     last converged state is trustworthy, so the pair is continuing); otherwise it takes the side
     given and counts as new. Returns the merged set (sorted by key) and ``old`` (Q,) bool in that
-    order: True for continuing pairs.
+    order: True for continuing pairs. With ``same_side`` (the barrier law) a candidate continues only
+    when its side given equals its previous one; otherwise it takes the side given: no pair in its
+    footprint can be through its plane (its barrier energy would be infinite), and one outside its
+    footprint may have gone round the triangle's or edge's boundary.
     """
     order = np.argsort(keys, kind="stable")
     keys, pairs, side, retake = keys[order], pairs[order], side[order], retake[order]
@@ -221,6 +260,8 @@ def merge_pairs(
     if previous.size:
         pos = np.minimum(np.searchsorted(previous.keys, keys), previous.size - 1)
         old = (previous.keys[pos] == keys) & retake
+        if same_side:  # a barrier's pairs: continuing only on the side they are on now
+            old &= previous.side[pos] == side
         side = np.where(old, previous.side[pos], side)
     return PairSet(keys, pairs, side), old
 
@@ -231,10 +272,11 @@ def _rebuild_kind(
     sides: Callable[[IntArray], tuple[FloatArray, BoolArray]],  # pairs -> (side, trustworthy)
     near: Callable[[PairSet], BoolArray],
     energy: Callable[[PairSet], FloatArray],
+    same_side: bool = False,
 ) -> tuple[PairSet, bool]:
     keys, pairs = candidates
     side, trusted = sides(pairs)
-    merged, old = merge_pairs(previous, keys, pairs, side, trusted)
+    merged, old = merge_pairs(previous, keys, pairs, side, trusted, same_side=same_side)
     keep = near(merged)
     kept = PairSet(merged.keys[keep], merged.pairs[keep], merged.side[keep])
     new = ~old[keep]
@@ -265,6 +307,7 @@ def rebuild(
         lambda p: node_sides(x_side, p),
         lambda s: geometry.node_near(x, s.pairs, s.side, margin_mm),
         node_energy,
+        law.barrier,
     )
     edges = PairSet.empty()
     if geometry.edges:
@@ -274,6 +317,7 @@ def rebuild(
             lambda p: edge_sides(x_side, p, law.parallel),
             lambda s: geometry.edge_near(x, s.pairs, s.side, margin_mm),
             edge_energy,
+            law.barrier,
         )
         moved = moved or moved_edges
     return ActiveSet(nodes, edges), moved

@@ -13,9 +13,10 @@ relative on random and near-degenerate (parallel edges) configurations. A pair w
 ``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, 12), 2 also the
 Hessian (P, 12, 12); arrays not asked for may be of size 0 in their first axis. Units: mm, N, mJ.
 
-The ``*_barrier_kernel`` variants are the same laws with the log barrier ``b`` of
-:func:`.laws._barrier` for the cubic penalty (``ContactLaw.barrier``): a pair at or below zero gap
-inside its footprint has energy +inf and zero derivatives (the line search rejects such a point).
+The ``*_barrier_kernel`` variants are the barrier laws of :mod:`.laws` (``ContactLaw.barrier``:
+``U = kappa W b(g + (1 - W) d0)``, W from the outer fades ``S_out``): a pair whose shifted gap is at or
+below zero in its footprint
+has energy +inf and zero derivatives (the line search rejects such a point).
 """
 
 from __future__ import annotations
@@ -342,6 +343,33 @@ def node_triangle_kernel(
 
 
 @njit(cache=True)
+def _barrier_reduced(
+    w: float,
+    w1: FloatArray,
+    w2: FloatArray,
+    m: int,
+    bb: FloatArray,
+    kappa: float,
+    d0: float,
+    f1: FloatArray,
+    f2: FloatArray,
+) -> None:
+    """dU/dq f1 (1 + m,) and d2U/dq2 f2 (1 + m, 1 + m) of ``U = kappa W b(h)``, ``h = g + (1 - W) d0`` from W,
+    its derivatives w1 (m,), w2 (m, m) in the fade parameters and bb = (b, b', b'') at h
+    (:func:`.laws._barrier_reduced`)."""
+    b0, b1, b2 = bb[0], bb[1], bb[2]
+    f1[0] = kappa * w * b1
+    f2[0, 0] = kappa * w * b2
+    for i in range(m):
+        f1[1 + i] = kappa * w1[i] * (b0 - d0 * w * b1)
+        f2[0, 1 + i] = kappa * w1[i] * (b1 - d0 * w * b2)
+        f2[1 + i, 0] = f2[0, 1 + i]
+        for j in range(m):
+            ww = w1[i] * w1[j]
+            f2[1 + i, 1 + j] = kappa * (w2[i, j] * (b0 - d0 * w * b1) - 2.0 * d0 * ww * b1 + d0 * d0 * ww * w * b2)
+
+
+@njit(cache=True)
 def node_triangle_barrier_kernel(
     x: FloatArray,
     pairs: IntArray,
@@ -354,47 +382,48 @@ def node_triangle_barrier_kernel(
     g: FloatArray,
     h: FloatArray,
 ) -> None:
-    """Node-triangle barrier ``U = kappa S(la) S(lb) S(lc) b(g)`` (:func:`node_triangle_kernel` with the
-    log barrier, ``ContactLaw.barrier``; reference :func:`.laws.contact_energy`): energy (P,) mJ (+inf
-    for a pair at or below zero gap in its footprint), gradient (P, 12) N, Hessian (P, 12, 12) N/mm."""
+    """Node-triangle barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = S(la) S(lb) S(lc)`` of pairs (P, 4) =
+    (p, a, b, c) with sides (P,) +-1 (``ContactLaw.barrier``; reference :func:`.laws.contact_energy`):
+    energy (P,) mJ (+inf where W > 0 and the shifted gap is <= 0), gradient (P, 12) N, Hessian
+    (P, 12, 12) N/mm."""
     v = np.empty((3, 3))
     y = np.empty(6)
     jac = np.empty((6, 9))
     q = np.empty(3)
     qg = np.empty((3, 6))
     qh = np.empty((3, 6, 6))
-    fa, fb, fc, ph = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    fa, fb, fc, bb = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     f1, f2 = np.empty(3), np.empty((3, 3))
+    w1, w2 = np.empty(2), np.empty((2, 2))
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
         _invariants(v, y, jac)
         _plane(y, side[b], q, qg, qh)
-        alive = _barrier(q[0], d0, ph)
-        _fade(1.0 - q[1] - q[2], delta, fa)
-        _fade(q[1], delta, fb)
-        _fade(q[2], delta, fc)
+        hd = 0.5 * delta  # S_out(l) = S(l + delta / 2) of half-width delta / 2
+        _fade(1.0 - q[1] - q[2] + hd, hd, fa)
+        _fade(q[1] + hd, hd, fb)
+        _fade(q[2] + hd, hd, fc)
         sa, sa1, sa2 = fa[0], fa[1], fa[2]
         sb, sb1, sb2 = fb[0], fb[1], fb[2]
         sc, sc1, sc2 = fc[0], fc[1], fc[2]
         w = sa * sb * sc
-        e[b] = kappa * w * ph[0]
+        alive = _barrier(q[0] + (1.0 - w) * d0, d0, bb)
+        e[b] = kappa * w * bb[0]
         if not alive and w > 0.0:
             e[b] = math.inf
         if order < 1:
             continue
-        if ph[0] == 0.0 or (sa == 0.0 and sa1 == 0.0) or (sb == 0.0 and sb1 == 0.0) or (sc == 0.0 and sc1 == 0.0):
+        if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
             _zero_pair(b, order, g, h)
             continue
-        w_b = (sa * sb1 - sa1 * sb) * sc
-        w_c = (sa * sc1 - sa1 * sc) * sb
-        w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
-        w_cc = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
-        w_bc = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
-        f1[0], f1[1], f1[2] = kappa * w * ph[1], kappa * w_b * ph[0], kappa * w_c * ph[0]
-        f2[0, 0], f2[0, 1], f2[0, 2] = kappa * w * ph[2], kappa * w_b * ph[1], kappa * w_c * ph[1]
-        f2[1, 0], f2[1, 1], f2[1, 2] = kappa * w_b * ph[1], kappa * w_bb * ph[0], kappa * w_bc * ph[0]
-        f2[2, 0], f2[2, 1], f2[2, 2] = kappa * w_c * ph[1], kappa * w_bc * ph[0], kappa * w_cc * ph[0]
+        w1[0] = (sa * sb1 - sa1 * sb) * sc
+        w1[1] = (sa * sc1 - sa1 * sc) * sb
+        w2[0, 0] = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
+        w2[1, 1] = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
+        w2[0, 1] = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
+        w2[1, 0] = w2[0, 1]
+        _barrier_reduced(w, w1, w2, 2, bb, kappa, d0, f1, f2)
         _chain_out(
             b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv
         )
@@ -497,10 +526,10 @@ def edge_edge_barrier_kernel(
     g: FloatArray,
     h: FloatArray,
 ) -> None:
-    """Edge-edge barrier ``U = kappa b(g) F(s) F(t) P(sin^2)`` (:func:`edge_edge_kernel` with the log
-    barrier, ``ContactLaw.barrier``; reference :func:`.laws.edge_contact_energy`): energy (P,) mJ (+inf
-    at or below zero gap in the footprint), gradient (P, 12) N, Hessian (P, 12, 12) N/mm. Pairs at or
-    below the parallel fade are exact zeros."""
+    """Edge-edge barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = F(s) F(t) P(sin^2)`` (``ContactLaw.barrier``;
+    reference :func:`.laws.edge_contact_energy`): energy (P,) mJ (+inf where W > 0 and the shifted gap is
+    <= 0), gradient (P, 12) N, Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact
+    zeros."""
     v = np.empty((3, 3))
     y = np.empty(6)
     jac = np.empty((6, 9))
@@ -510,6 +539,7 @@ def edge_edge_barrier_kernel(
     va = np.empty((4, 3))
     s_l, s_r = np.empty(3), np.empty(3)
     f1, f2 = np.empty(4), np.empty((4, 4))
+    w1, w2, bb = np.empty(3), np.empty((3, 3)), np.empty(3)
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
@@ -535,35 +565,36 @@ def edge_edge_barrier_kernel(
         qh[3, 3, 3] -= 2.0 * hh
         qh[3, 1, 1] += nn * 2.0 * hh / a_**2
         qh[3, 2, 2] += nn * 2.0 * hh / b_**2
-        alive = _barrier(q[0], d0, va[0])
         for m in range(2):  # F(l) = S(l) S(1 - l)
-            _fade(q[1 + m], delta, s_l)
-            _fade(1.0 - q[1 + m], delta, s_r)
+            _fade(q[1 + m] + 0.5 * delta, 0.5 * delta, s_l)  # F_out(l) = S_out(l) S_out(1 - l)
+            _fade(1.0 - q[1 + m] + 0.5 * delta, 0.5 * delta, s_r)
             va[1 + m, 0] = s_l[0] * s_r[0]
             va[1 + m, 1] = s_l[1] * s_r[0] - s_l[0] * s_r[1]
             va[1 + m, 2] = s_l[2] * s_r[0] - 2.0 * s_l[1] * s_r[1] + s_l[0] * s_r[2]
         _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
-        prod_all = va[0, 0] * va[1, 0] * va[2, 0] * va[3, 0]
-        e[b] = kappa * prod_all
-        if not alive and va[1, 0] * va[2, 0] * va[3, 0] > 0.0:
+        w = va[1, 0] * va[2, 0] * va[3, 0]
+        alive = _barrier(q[0] + (1.0 - w) * d0, d0, bb)
+        e[b] = kappa * w * bb[0]
+        if not alive and w > 0.0:
             e[b] = math.inf
         if order < 1:
             continue
-        if va[0, 0] == 0.0 or (va[3, 0] == 0.0 and va[3, 1] == 0.0):
+        if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
             _zero_pair(b, order, g, h)
             continue
-        for i in range(4):
+        for i in range(3):  # W = F(s) F(t) P(sin^2): product rule
             rest = 1.0
-            for k in range(4):
+            for k in range(3):
                 if k != i:
-                    rest *= va[k, 0]
-            f1[i] = kappa * va[i, 1] * rest
-            f2[i, i] = kappa * va[i, 2] * rest
-            for j in range(i + 1, 4):
+                    rest *= va[1 + k, 0]
+            w1[i] = va[1 + i, 1] * rest
+            w2[i, i] = va[1 + i, 2] * rest
+            for j in range(i + 1, 3):
                 rest_ij = 1.0
-                for k in range(4):
+                for k in range(3):
                     if k != i and k != j:
-                        rest_ij *= va[k, 0]
-                f2[i, j] = kappa * va[i, 1] * va[j, 1] * rest_ij
-                f2[j, i] = f2[i, j]
+                        rest_ij *= va[1 + k, 0]
+                w2[i, j] = va[1 + i, 1] * va[1 + j, 1] * rest_ij
+                w2[j, i] = w2[i, j]
+        _barrier_reduced(w, w1, w2, 3, bb, kappa, d0, f1, f2)
         _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv)

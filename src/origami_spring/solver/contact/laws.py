@@ -21,14 +21,22 @@ triangles overlap in their fades). Defaults: ``d0 = 0.5 t`` (:data:`CONTACT_DIST
 ``kappa = E t`` N/mm (:data:`CONTACT_STIFFNESS_FACTOR`), ``delta = 0.05``.
 
 **Barrier** (``ContactLaw.barrier``; the log barrier of Li et al. 2020, "Incremental Potential
-Contact", ACM TOG 39(4), Eq. 6): ``phi`` is replaced by::
+Contact", ACM TOG 39(4), Eq. 6)::
 
-    b(g) = -(g - d0)^2 ln(g / d0)  for 0 < g < d0,   0 for g >= d0,   +inf for g <= 0
+    U = kappa W b(h),   h = g + (1 - W) d0,
+    b(h) = -(h - d0)^2 ln(h / d0)  for 0 < h < d0,   0 for h >= d0,   +inf for h <= 0,
+    W = S_out(lambda_a) S_out(lambda_b) S_out(lambda_c),   S_out(l) = smootherstep((l + delta) / delta)
 
-``b`` is C2 at ``g = d0`` (b = b' = b'' = 0 there) and grows without bound as the gap closes, so
-a pair in its footprint (W > 0) can never reach zero gap: the line search rejects the infinite
-energy, and :func:`barrier_step_cap` caps the step from the gaps so it is rarely tried. Same
-fades, same invariants, same chain rule (the edge-edge law likewise, with ``b`` for ``phi``).
+``b`` is C2 at ``h = d0`` (b = b' = b'' = 0) and grows without bound as ``h`` closes. Over the
+triangle (every lambda >= 0) W = 1 and ``h = g``: a wall at the plane, everywhere on the triangle
+up to and including its edges (the fans' neighbouring triangles leave no seam). Beside it the fade
+goes to 0 over ``delta`` and the barrier is moved off by ``(1 - W) d0``: the plane gap of a node
+beside a triangle is no distance to it, and a wall on the extended plane would forbid a node going
+round an edge (a plain ``W b(g)`` jams there). The edge-edge law likewise with
+``W = F_out(s) F_out(t) P(sin^2)``, ``F_out(l) = S_out(l) S_out(1 - l)`` (a wall where both closest
+points are on their edges and the edges cross at more than 8.1 deg). The line search rejects any
+infinite energy and :func:`barrier_step_cap` caps the step from the gaps of the pairs with W = 1
+so it is rarely tried.
 
 **Edge-edge**: for edges (p0, p1), (q0, q1), with ``r = p0 - q0``, ``e1 = p0 - p1``,
 ``e2 = q1 - q0`` and ``n = e1 x e2``, the closest points ``p0 + s (p1 - p0)`` and
@@ -99,6 +107,14 @@ def _fade(delta: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, 
     return f
 
 
+def _outer_fade(delta: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """The barrier's fade, outside the triangle or edge: S_out(l) = smootherstep((l + delta) / delta) clamped
+    to [0, 1] (1 on the triangle or edge, l >= 0; 0 from delta beyond it), with S_out', S_out''
+    (:func:`_fade` of half-width delta / 2 shifted out by delta / 2)."""
+    fade = _fade(0.5 * delta)
+    return lambda lam: fade(lam + 0.5 * delta)
+
+
 def _penalty(d0: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
     """phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0, with phi', phi''."""
 
@@ -144,10 +160,6 @@ class ContactLaw:
     fade: float = CONTACT_EDGE_FADE
     parallel: float = CONTACT_PARALLEL_FADE
     barrier: bool = False
-
-    def profile(self) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
-        """The gap function of the law with its first and second derivatives: ``b`` or ``phi``."""
-        return _barrier(self.d0_mm) if self.barrier else _penalty(self.d0_mm)
 
     @classmethod
     def for_model(cls, model: SpringModel) -> ContactLaw:
@@ -250,13 +262,10 @@ def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[Floa
     U = kappa S(lambda_a) S(lambda_b) S(lambda_c) phi(g) with lambda_a = 1 - lambda_b - lambda_c.
     """
     gap, lams, grads, hessians = _plane_coordinates(y, side)
-    fade = _fade(law.fade)
+    fade = _outer_fade(law.fade) if law.barrier else _fade(law.fade)
     sa, sa1, sa2 = fade(1.0 - lams[0] - lams[1])
     sb, sb1, sb2 = fade(lams[0])
     sc, sc1, sc2 = fade(lams[1])
-    ph, ph1, ph2 = law.profile()(gap)
-    dead = gap <= 0.0 if law.barrier else np.zeros(gap.shape, dtype=bool)  # barrier: infinite if in the footprint
-    ph, ph1, ph2 = (np.where(dead, 0.0, v) for v in (ph, ph1, ph2))
     k = law.stiffness_N_per_mm
     w = sa * sb * sc
     w_b = (sa * sb1 - sa1 * sb) * sc
@@ -264,19 +273,62 @@ def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[Floa
     w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
     w_cc = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
     w_bc = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
-    f1 = k * np.stack([w * ph1, w_b * ph, w_c * ph], axis=1)  # dU/dq (P, 3)
-    f2 = k * np.stack(
-        [
-            np.stack([w * ph2, w_b * ph1, w_c * ph1], axis=1),
-            np.stack([w_b * ph1, w_bb * ph, w_bc * ph], axis=1),
-            np.stack([w_c * ph1, w_bc * ph, w_cc * ph], axis=1),
-        ],
-        axis=1,
-    )  # d2U/dq2 (P, 3, 3)
     qg = np.stack(grads, axis=1)  # (P, 3, 6)
+    if law.barrier:
+        energy, f1, f2 = _barrier_reduced(gap, w, np.stack([w_b, w_c], axis=1), _sym2(w_bb, w_bc, w_cc), law)
+    else:
+        ph, ph1, ph2 = _penalty(law.d0_mm)(gap)
+        energy = k * w * ph
+        f1 = k * np.stack([w * ph1, w_b * ph, w_c * ph], axis=1)  # dU/dq (P, 3)
+        f2 = k * np.stack(
+            [
+                np.stack([w * ph2, w_b * ph1, w_c * ph1], axis=1),
+                np.stack([w_b * ph1, w_bb * ph, w_bc * ph], axis=1),
+                np.stack([w_c * ph1, w_bc * ph, w_cc * ph], axis=1),
+            ],
+            axis=1,
+        )  # d2U/dq2 (P, 3, 3)
     u_y = np.einsum("pk,pki->pi", f1, qg)
     u_yy = qg.transpose(0, 2, 1) @ f2 @ qg + np.einsum("pk,pkij->pij", f1, np.stack(hessians, axis=1))
-    return np.where(dead & (w > 0.0), np.inf, k * w * ph), u_y, u_yy
+    return energy, u_y, u_yy
+
+
+def _sym2(a: FloatArray, b: FloatArray, c: FloatArray) -> FloatArray:
+    """(P, 2, 2) [[a, b], [b, c]]."""
+    return np.stack([np.stack([a, b], axis=1), np.stack([b, c], axis=1)], axis=1)
+
+
+def _barrier_reduced(
+    gap: FloatArray, w: FloatArray, w1: FloatArray, w2: FloatArray, law: ContactLaw
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The barrier pair energy ``U = kappa W b(h)``, ``h = g + (1 - W) d0`` (module docstring) over
+    q = (g, l_1 ... l_m) from the gap (P,), the footprint weight W (P,) and its derivatives W_l (P, m),
+    W_ll (P, m, m) in the fade parameters: U (P,) mJ (+inf where W > 0 and h <= 0), dU/dq (P, 1 + m),
+    d2U/dq2 (P, 1 + m, 1 + m)::
+
+        U_g = k W b',  U_l = k W_l (b - d0 W b'),  U_gg = k W b'',  U_gl = k W_l (b' - d0 W b''),
+        U_lm = k [W_lm (b - d0 W b') - 2 d0 W_l W_m b' + d0^2 W W_l W_m b'']
+    """
+    k, d0 = law.stiffness_N_per_mm, law.d0_mm
+    h = gap + (1.0 - w) * d0
+    b, b1, b2 = _barrier(d0)(h)
+    dead = h <= 0.0
+    b, b1, b2 = (np.where(dead, 0.0, v) for v in (b, b1, b2))
+    m = w1.shape[1]
+    f1 = np.zeros((gap.size, 1 + m))
+    f2 = np.zeros((gap.size, 1 + m, 1 + m))
+    f1[:, 0] = k * w * b1
+    f1[:, 1:] = k * w1 * (b - d0 * w * b1)[:, None]
+    f2[:, 0, 0] = k * w * b2
+    f2[:, 0, 1:] = f2[:, 1:, 0] = k * w1 * (b1 - d0 * w * b2)[:, None]
+    ww = w1[:, :, None] * w1[:, None, :]
+    f2[:, 1:, 1:] = k * (
+        w2 * (b - d0 * w * b1)[:, None, None]
+        - 2.0 * d0 * ww * b1[:, None, None]
+        + d0 * d0 * ww * (w * b2)[:, None, None]
+    )
+    energy = np.where(dead & (w > 0.0), np.inf, k * w * b)
+    return energy, f1, f2
 
 
 def contact_energy(
@@ -374,9 +426,12 @@ _SEGMENT_MAP[3:6, 0:3], _SEGMENT_MAP[3:6, 3:6] = np.eye(3), -np.eye(3)
 _SEGMENT_MAP[6:9, 9:12], _SEGMENT_MAP[6:9, 6:9] = np.eye(3), -np.eye(3)
 
 
-def _segment_factor(delta: float) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
-    """F(l) = S(l) S(1 - l) (S of :func:`_fade`): 1 inside [delta, 1 - delta], 0 outside [-delta, 1 + delta]."""
-    fade = _fade(delta)
+def _segment_factor(
+    delta: float, outer: bool = False
+) -> Callable[[FloatArray], tuple[FloatArray, FloatArray, FloatArray]]:
+    """F(l) = S(l) S(1 - l) (S of :func:`_fade`): 1 inside [delta, 1 - delta], 0 outside [-delta, 1 + delta];
+    with ``outer`` (the barrier) S_out of :func:`_outer_fade`: 1 on [0, 1], 0 outside [-delta, 1 + delta]."""
+    fade = _outer_fade(delta) if outer else _fade(delta)
 
     def f(lam: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
         s, s1, s2 = fade(lam)
@@ -417,7 +472,7 @@ def _segment_law(
     if not np.any(ok):
         return energy, u_y, u_yy
     yk, sk = y[ok], side[ok]
-    seg, par, pen = _segment_factor(law.fade), _parallel_factor(law.parallel), law.profile()
+    seg, par, pen = _segment_factor(law.fade, law.barrier), _parallel_factor(law.parallel), _penalty(law.d0_mm)
     k = law.stiffness_N_per_mm
     gap, lams, grads, hessians = _plane_coordinates(yk, sk)
     # q4 = sin^2 = |n|^2 h, h = 1 / (A B)
@@ -432,23 +487,34 @@ def _segment_law(
     h_h[:, 1, 2] = h_h[:, 2, 1] = h * h
     grads.append(h[:, None] * g_nn + nn[:, None] * g_h)
     hessians.append(h[:, None, None] * _H_NN + _dyadic(g_nn, g_h) + nn[:, None, None] * h_h)
-    dead = gap <= 0.0 if law.barrier else np.zeros(gap.shape, dtype=bool)  # barrier: infinite if in the footprint
-    vals = [tuple(np.where(dead, 0.0, v) for v in pen(gap)), seg(lams[0]), seg(lams[1]), par(nn * h)]
+    vals = [pen(gap), seg(lams[0]), seg(lams[1]), par(nn * h)]
     v0 = np.stack([v[0] for v in vals], axis=1)  # (P, 4) factor values, first and second derivatives
     v1 = np.stack([v[1] for v in vals], axis=1)
     v2 = np.stack([v[2] for v in vals], axis=1)
-    f1 = np.zeros((n, 4))
-    f2 = np.zeros((n, 4, 4))
-    for i in range(4):
-        rest_i = np.prod(np.delete(v0, i, axis=1), axis=1)
-        f1[:, i] = k * v1[:, i] * rest_i
-        f2[:, i, i] = k * v2[:, i] * rest_i
-        for j in range(i + 1, 4):
-            rest_ij = np.prod(np.delete(v0, [i, j], axis=1), axis=1)
-            f2[:, i, j] = f2[:, j, i] = k * v1[:, i] * v1[:, j] * rest_ij
+    if law.barrier:  # W = F(s) F(t) P(sin^2), its derivatives by the product rule
+        w = np.prod(v0[:, 1:], axis=1)
+        w1 = np.zeros((n, 3))
+        w2 = np.zeros((n, 3, 3))
+        for i in range(3):
+            w1[:, i] = v1[:, 1 + i] * np.prod(np.delete(v0[:, 1:], i, axis=1), axis=1)
+            w2[:, i, i] = v2[:, 1 + i] * np.prod(np.delete(v0[:, 1:], i, axis=1), axis=1)
+            for j in range(i + 1, 3):
+                rest = np.prod(np.delete(v0[:, 1:], [i, j], axis=1), axis=1)
+                w2[:, i, j] = w2[:, j, i] = v1[:, 1 + i] * v1[:, 1 + j] * rest
+        e_ok, f1, f2 = _barrier_reduced(gap, w, w1, w2, law)
+    else:
+        f1 = np.zeros((n, 4))
+        f2 = np.zeros((n, 4, 4))
+        for i in range(4):
+            rest_i = np.prod(np.delete(v0, i, axis=1), axis=1)
+            f1[:, i] = k * v1[:, i] * rest_i
+            f2[:, i, i] = k * v2[:, i] * rest_i
+            for j in range(i + 1, 4):
+                rest_ij = np.prod(np.delete(v0, [i, j], axis=1), axis=1)
+                f2[:, i, j] = f2[:, j, i] = k * v1[:, i] * v1[:, j] * rest_ij
+        e_ok = k * np.prod(v0, axis=1)
     qg = np.stack(grads, axis=1)  # (P, 4, 6)
-    rest = np.prod(v0[:, 1:], axis=1)
-    energy[ok] = np.where(dead & (rest > 0.0), np.inf, k * np.prod(v0, axis=1))
+    energy[ok] = e_ok
     if u_y is None:
         return energy, None, None
     u_y[ok] = np.einsum("pk,pki->pi", f1, qg)
@@ -504,38 +570,46 @@ def barrier_step_cap(
     node_side: FloatArray,
     edges: IntArray,
     edge_side: FloatArray,
-    d0_mm: float,
+    law: ContactLaw,
 ) -> float:
     """Largest step length in (0, 1] along ``dx`` (N, 3) mm from ``x`` that closes at most
-    :data:`BARRIER_STEP_FRACTION` of the gap of any pair within ``d0_mm`` (+ the step's reach) of contact.
+    :data:`BARRIER_STEP_FRACTION` of the gap of any pair in its footprint near contact.
 
     The gaps are the node-triangle plane gaps and the edge-edge line gaps of :func:`contact_energy` and
     :func:`edge_contact_energy` on their pairs' sides, linearised along the step: for ``g(x + a dx)
-    ~ g + a g'``, ``a <= fraction g / (-g')`` where ``g' < 0`` (the barrier's filter: Li et al. 2020,
-    Sec. 4.3, conservative step, here to first order; the line search still rejects any infinite
-    energy). Pairs already at or below zero gap, or with ``g`` above ``d0 + |step|``, do not cap.
+    ~ g + a g'``, ``a <= fraction g / (-g')`` where ``g' < 0`` (the barrier's filtered step: Li et al.
+    2020, Sec. 4, here to first order; the line search still rejects any infinite energy). A pair caps
+    only where its barrier is a wall at ``x``: W = 1 (the node over the triangle, or both closest
+    points on their edges, the edges at more than twice the parallel fade), ``0 < g < d0 + 2 max|dx|``
+    (elsewhere ``h = g + (1 - W) d0`` is left to the line search).
     """
     cap = 1.0
-    reach = float(np.abs(dx).max()) * 2.0 if dx.size else 0.0
-    for pairs, side, kind in ((nodes, node_side, 0), (edges, edge_side, 1)):
+    reach = 2.0 * float(np.abs(dx).max()) if dx.size else 0.0
+    for pairs, side, plus, minus in (
+        (nodes, node_side, (0, 2, 3), (1, 1, 1)),
+        (edges, edge_side, (0, 0, 3), (2, 1, 2)),
+    ):
         if pairs.shape[0] == 0:
             continue
         pts, dpts = x[pairs], dx[pairs]
-        if kind == 0:
-            r, e1, e2 = pts[:, 0] - pts[:, 1], pts[:, 2] - pts[:, 1], pts[:, 3] - pts[:, 1]
-            dr, de1, de2 = dpts[:, 0] - dpts[:, 1], dpts[:, 2] - dpts[:, 1], dpts[:, 3] - dpts[:, 1]
+        r, e1, e2 = (pts[:, i] - pts[:, j] for i, j in zip(plus, minus, strict=True))
+        dr, de1, de2 = (dpts[:, i] - dpts[:, j] for i, j in zip(plus, minus, strict=True))
+        y = invariant_values(r, e1, e2)
+        a, b, c, e, f = y[:, 1], y[:, 2], y[:, 3], y[:, 4], y[:, 5]
+        nn = a * b - c * c
+        ok = nn > (law.parallel if pairs is edges else 1e-12) * a * b
+        nn_safe = np.where(ok, nn, 1.0)
+        lb, lc = (e * b - c * f) / nn_safe, (a * f - e * c) / nn_safe
+        if pairs is edges:
+            inside = (lb >= 0.0) & (lb <= 1.0) & (lc >= 0.0) & (lc <= 1.0) & (nn >= 2.0 * law.parallel * a * b)
         else:
-            r, e1, e2 = pts[:, 0] - pts[:, 2], pts[:, 0] - pts[:, 1], pts[:, 3] - pts[:, 2]
-            dr, de1, de2 = dpts[:, 0] - dpts[:, 2], dpts[:, 0] - dpts[:, 1], dpts[:, 3] - dpts[:, 2]
+            inside = (lb >= 0.0) & (lc >= 0.0) & (1.0 - lb - lc >= 0.0)
+        norm = np.sqrt(nn_safe)
         n = np.cross(e1, e2)
-        nn = _rowdot(n, n)
-        ok = nn > 1e-12 * (_rowdot(e1, e1) * _rowdot(e2, e2))
-        norm = np.sqrt(np.where(ok, nn, 1.0))
-        g = side * _rowdot(r, n) / norm
+        g = side * y[:, 0] / norm
         dn = np.cross(de1, e2) + np.cross(e1, de2)
-        # d/da of s r.n / |n| at a = 0
         dg = side * (_rowdot(dr, n) + _rowdot(r, dn)) / norm - g * _rowdot(n, dn) / (norm * norm)
-        close = ok & (g > 0.0) & (g < d0_mm + reach) & (dg < 0.0)
+        close = ok & inside & (g > 0.0) & (g < law.d0_mm + reach) & (dg < 0.0)
         if np.any(close):
             cap = min(cap, float(np.min(BARRIER_STEP_FRACTION * g[close] / -dg[close])))
     return cap

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.solver.contact import kernels
-from origami_spring.solver.contact.laws import ContactLaw
+from origami_spring.solver.contact.laws import ContactLaw, barrier_step_cap
 
 __all__ = ["EdgeEdgeTerm", "NodeTriangleTerm"]
 
@@ -45,6 +45,15 @@ class _PairTerm:
         object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
         object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
         object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
+
+    def step_cap(self, x: FloatArray, dx: FloatArray) -> float:
+        """With a barrier law, the step length cap of :func:`.laws.barrier_step_cap` for these pairs; else 1."""
+        if not self.law.barrier or self.pairs.shape[0] == 0:
+            return 1.0
+        none, no_side = np.zeros((0, 4), dtype=np.int64), np.zeros(0)
+        if isinstance(self, EdgeEdgeTerm):
+            return barrier_step_cap(x, dx, none, no_side, self.pairs, self.side, self.law)
+        return barrier_step_cap(x, dx, self.pairs, self.side, none, no_side, self.law)
 
 
 @dataclass(frozen=True)

@@ -123,3 +123,68 @@ def test_cli_tie_ends_with_friction_runs_and_bad_friction_is_refused(tmp_path, c
         assert main([*args, *bad, "-o", str(tmp_path / "bad.csv")]) == EXIT_BAD_INPUT
         err = capsys.readouterr().err
         assert "--friction" in err and "Traceback" not in err
+
+
+@pytest.fixture(scope="module")
+def barrier_path(design: Design):
+    """IOS-4 n = 2, tie ends, barrier contact (node-triangle and edge-edge), 10 mm in 10 increments."""
+    m = build_model(design, tie="ends")
+    return m, simulate(m, 10.0, SolverOptions(steps=10, contact=True, contact_law="barrier"))
+
+
+def test_ends_start_is_opened_by_the_sheet_thickness_where_ribbons_cross(design: Design) -> None:
+    from origami_spring.geometry.pattern import flat_pattern
+    from origami_spring.solver.model import layer_offset
+
+    m = build_model(design, tie="ends")
+    t = design.material.thickness_mm
+    pat = flat_pattern(design)
+    nv = int(m.facet_centre[0])
+    disp = layer_offset(pat, m.facet_nodes, np.zeros((nv, 3)) + m.x0[:nv], t)
+    moved = np.linalg.norm(disp, axis=1)
+    # every vertex node on one ribbon moves by t; the glued end nodes stay
+    copies = np.bincount(m.facet_nodes.ravel(), minlength=nv)  # facet incidences of each node
+    assert np.allclose(moved[moved > 0], t)
+    assert np.all(moved[copies > 2] == 0.0)
+    # the start has no pair of ribbons through each other and every barrier pair a positive gap
+    from origami_spring.solver.sliding import ribbon_interpenetrations
+    from origami_spring.solver.trace import PathProblem
+
+    assert ribbon_interpenetrations(m, m.x0)[0] == 0
+    problem = PathProblem(m, SolverOptions(contact=True, contact_law="barrier"))
+    problem.refresh(m.x0, m.x0, 1.0)
+    energies = [t_.evaluate(m.x0, 0)[0] for t_ in problem.terms()[-2:]]
+    assert all(np.all(np.isfinite(e)) for e in energies) and sum(e.size for e in energies) > 0
+
+
+def test_barrier_contact_keeps_the_ribbons_apart_along_the_path(barrier_path) -> None:
+    from origami_spring.solver.sliding import ribbon_interpenetrations
+
+    m, r = barrier_path
+    assert r.complete
+    counts = [ribbon_interpenetrations(m, i.x)[0] for i in r.increments]
+    assert counts == [0] * len(r.increments)
+    assert r.increments[-1].energy.contact_mJ > 0.0  # the ribbons are in contact
+
+
+def test_energy_balance_of_the_sliding_model_with_barrier_contact_within_1_percent(barrier_path) -> None:
+    """Work of the end force = stored energy gained (barrier contact, node-triangle and edge-edge)."""
+    _, r = barrier_path
+    w = np.array([i.stretch_mm for i in r.increments])
+    f = np.array([i.force_N for i in r.increments])
+    stored = np.array([i.energy.total_mJ for i in r.increments])
+    assert float(np.trapezoid(f, w)) == pytest.approx(stored[-1] - stored[0], rel=0.01)
+
+
+def test_friction_with_barrier_contact_dissipates_non_negative_work(design: Design) -> None:
+    m = build_model(design, tie="ends")
+    r = simulate(m, 6.0, SolverOptions(steps=6, contact=True, contact_law="barrier", friction_mu=0.3))
+    assert r.complete
+    inc = r.increments
+    other = np.array([i.energy.other_mJ for i in inc])
+    dissipated = dissipated_work_mJ(other)
+    assert np.all(other[1:] >= 0.0) and dissipated[-1] > 0.0
+    w = np.array([i.stretch_mm for i in inc])
+    f = np.array([i.force_N for i in inc])
+    stored = np.array([i.energy.total_mJ for i in inc]) - other
+    assert float(np.trapezoid(f, w)) >= stored[-1] - stored[0] - 1e-9  # work in >= energy stored

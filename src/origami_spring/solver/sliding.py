@@ -27,6 +27,7 @@ from origami_spring.solver.model import SpringModel
 
 __all__ = [
     "FORCE_LIMIT_N",
+    "SLIDING_MAX_ITERATIONS",
     "SLIDING_TIES",
     "SlidingRow",
     "ribbon_interpenetrations",
@@ -37,6 +38,9 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 #: End force taken as the lock: twice Eq. (8) at z~ = 0.8 for IOS-4 n = 8 (4.9 N), N.
 FORCE_LIMIT_N: float = 10.0
+#: Newton iterations per increment (and per step of the relaxed start) of the ``ends`` rows: the barrier's
+#: start from the thickness-offset lattice needs more than the default 30 (IOS-6 n = 8: 163 in all).
+SLIDING_MAX_ITERATIONS: int = 100
 #: The tie models compared.
 SLIDING_TIES: tuple[str, str] = ("vertices", "ends")
 
@@ -123,7 +127,13 @@ def sliding_row(
     t0 = time.perf_counter()
     sliding = tie == "ends"
     law = contact_law if sliding else "penalty"
-    opts = SolverOptions(steps=steps, contact=sliding, contact_law=law, friction_mu=friction_mu, check_contact=True)
+    opts = SolverOptions(
+        steps=steps,
+        contact=sliding,
+        contact_law=law,
+        friction_mu=friction_mu,
+        max_iterations=SLIDING_MAX_ITERATIONS if sliding else 30,
+    )
     r = simulate(model, design.stretch_mm(z_target, model.z0, "paper"), opts)
     wall = time.perf_counter() - t0
     if not r.increments:

@@ -47,6 +47,16 @@ def test_solver_part(report: ReproduceResult) -> None:
     assert any(line.startswith("Solver max bar strain") for line in _summary_lines(report))
 
 
+def test_sliding_part_is_the_stored_study(report: ReproduceResult) -> None:
+    from origami_spring.solver.sliding import load_sliding_study
+
+    command, rows = load_sliding_study()
+    t = report.tables["solver_sliding"]
+    assert t.column("type") == [r.design for r in rows] and {"vertices", "ends"} <= set(t.column("computed tie"))
+    assert t.column("computed solver force there (N)") == [r.force_end_N for r in rows]
+    assert command in t.notes and "study_sliding.py" in command
+
+
 def _summary_lines(report: ReproduceResult) -> list[str]:
     return list(json.loads((report.out / "report.json").read_text(encoding="utf-8"))["summary"])
 
@@ -108,6 +118,7 @@ def test_every_table_has_paper_and_computed_columns(report: ReproduceResult) -> 
         "fig6_transformer",
         "errata",
         "solver_fig2_fig3b",
+        "solver_sliding",
     }
     assert set(report.tables) == expected
     for tid in expected:

@@ -290,6 +290,10 @@ def reproduce(
     else:
         status = "not run (pass --solver; about 30 s for the six paper types)"
     optional["structural solver"] = status
+    from origami_spring.report.sliding_part import sliding_table
+    from origami_spring.solver.sliding import load_sliding_study
+
+    tables["solver_sliding"] = sliding_table(*load_sliding_study())  # stored study rows, not re-solved
     step("errata")
     tables["errata"] = errata_table(ranking)
     step("write CSV/JSON/HTML")
@@ -386,7 +390,7 @@ def _sections(tables: dict[str, ReportTable], f: dict[str, FigureEntry], optiona
             "optional",
             "Solver and fabrication outputs",
             " ".join(f"{k}: {v}." for k, v in optional.items()),
-            tuple(t[k] for k in ("solver_fig2_fig3b",) if k in t),
+            tuple(t[k] for k in ("solver_fig2_fig3b", "solver_sliding") if k in t),
             tuple(f[k] for k in ("solver_twist", "solver_3b", "solver_3b_map", "render") if k in f),
         ),
         Section("errata", "Errata with computed evidence", "", (t["errata"],), ()),

@@ -30,9 +30,11 @@ __all__ = [
     "SLIDING_MAX_ITERATIONS",
     "SLIDING_TIES",
     "SlidingRow",
+    "load_sliding_study",
     "ribbon_interpenetrations",
     "sliding_comparison",
     "sliding_row",
+    "sliding_study_json",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -196,3 +198,38 @@ def sliding_comparison(
         for tie in ties:
             rows.append(sliding_row(d, tie, z_target, steps, friction_mu if tie == "ends" else 0.0))
     return tuple(rows)
+
+
+#: The stored study (package data): rows of ``benchmarks/study_sliding.py --out``, n = 8.
+SLIDING_STUDY_FILE: str = "data/sliding_study.json"
+
+
+def sliding_study_json(rows: tuple[SlidingRow, ...] | list[SlidingRow], command: str) -> str:
+    """The rows and the command that produced them as JSON text (NaN written as null, valid JSON)."""
+    import json
+    from dataclasses import asdict
+
+    def clean(v: object) -> object:
+        return None if isinstance(v, float) and not math.isfinite(v) else v
+
+    data = {"command": command, "rows": [{k: clean(v) for k, v in asdict(r).items()} for r in rows]}
+    return json.dumps(data, indent=1, allow_nan=False) + "\n"
+
+
+def load_sliding_study(text: str | None = None) -> tuple[str, tuple[SlidingRow, ...]]:
+    """The command and the rows of a stored study (``text``, default the package's
+    :data:`SLIDING_STUDY_FILE`); null numbers read back as NaN."""
+    import json
+    from dataclasses import fields
+
+    if text is None:
+        from importlib.resources import files
+
+        text = files("origami_spring").joinpath(SLIDING_STUDY_FILE).read_text(encoding="utf-8")
+    data = json.loads(text)
+    names = [f.name for f in fields(SlidingRow)]
+    rows = tuple(
+        SlidingRow(**{k: (math.nan if r[k] is None else r[k]) for k in names})  # type: ignore[arg-type]
+        for r in data["rows"]
+    )
+    return str(data["command"]), rows

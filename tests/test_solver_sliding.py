@@ -87,7 +87,8 @@ def test_friction_term_has_no_pairs_without_contact_force(design: Design) -> Non
 
 def _balance(design: Design, mu: float) -> tuple[float, float, np.ndarray]:
     m = build_model(design, tie="ends")
-    r = simulate(m, 10.0, SolverOptions(steps=10, friction_mu=mu, contact=True, contact_edges=False))
+    opts = SolverOptions(steps=10, friction_mu=mu, contact=True, contact_edges=False, contact_law="penalty")
+    r = simulate(m, 10.0, opts)
     assert r.complete
     inc = r.increments
     w = np.array([i.stretch_mm for i in inc])

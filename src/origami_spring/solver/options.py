@@ -22,7 +22,7 @@ RELAX_MAX_ITERATIONS: int = 30
 #: Iteration budget multiplier of the last-resort attempt at the minimum increment.
 SNAP_ITERATION_FACTOR: int = 10
 #: Contact pair laws (``SolverOptions.contact_law``).
-CONTACT_LAWS: tuple[str, str] = ("penalty", "barrier")
+CONTACT_LAWS: tuple[str, str, str] = ("auto", "penalty", "barrier")
 #: Largest Coulomb friction coefficient accepted (paper on paper is about 0.2-0.6).
 MAX_FRICTION_MU: float = 2.0
 
@@ -49,8 +49,9 @@ class SolverOptions:
     contact : bool, node-triangle (and edge-edge) penalty contact (default off).
     contact_distance_mm : float or None, its onset gap d0, mm (None: 0.5 t).
     contact_edges : bool, with ``contact``, also the edge-edge penalty (default True).
-    contact_law : "penalty" (cubic penalty, default) or "barrier" (log barrier: the gaps never close,
-        :mod:`.contact.laws`).
+    contact_law : "auto" (default: the log barrier for the ``ends`` tie, whose thickness-offset start has
+        every gap open, the cubic penalty otherwise), "penalty" or "barrier" (log barrier: the gaps
+        never close, :mod:`.contact.laws`).
     check_contact : bool, count interpenetrating fan-triangle pairs at every increment (default:
         only at the relaxed start and the last point; the other rows are left empty).
     friction_mu : float, regularised Coulomb friction coefficient on the node-triangle contact pairs
@@ -69,7 +70,7 @@ class SolverOptions:
     contact: bool = False
     contact_distance_mm: float | None = None
     contact_edges: bool = True
-    contact_law: str = "penalty"
+    contact_law: str = "auto"
     check_contact: bool = False
     friction_mu: float = 0.0
     line_search: Backtracking = field(default_factory=Backtracking)

@@ -94,7 +94,8 @@ class PathProblem:
     value :func:`.contact.rebuild` returns and says whether a new pair already carries energy;
     :meth:`stage` gives the assembler of the current terms under given supports (rebuilt only when
     the terms' dofs change). Contact is on with ``options.contact`` and always for the ``ends`` tie
-    (the interleave of its ribbons is held by contact alone); with ``options.friction_mu`` > 0 a
+    (the interleave of its ribbons is held by contact alone; by default with the log barrier,
+    ``options.contact_law``); with ``options.friction_mu`` > 0 a
     friction term anchored at the last converged state follows the node-triangle pairs
     (:mod:`.friction`).
     """
@@ -108,7 +109,7 @@ class PathProblem:
             law = ContactLaw.for_model(model)
             if options.contact_distance_mm is not None:
                 law = replace(law, d0_mm=options.contact_distance_mm)
-            if options.contact_law == "barrier":
+            if options.contact_law == "barrier" or (options.contact_law == "auto" and model.tie == "ends"):
                 law = replace(law, barrier=True)
             self.contact = ContactGeometry.of(model, law, edges=options.contact_edges)
         elif options.friction_mu > 0.0:

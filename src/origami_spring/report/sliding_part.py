@@ -20,10 +20,11 @@ def _cell(v: float) -> Cell:
 
 
 def sliding_table(command: str, rows: tuple[SlidingRow, ...]) -> ReportTable:
-    """The stored sliding study as a report table: one row per design and tie (n = 8, r0 = 10 mm)."""
+    """The stored sliding study as a report table: one row per design, cell count and tie (r0 = 10 mm)."""
     body: list[tuple[Cell, ...]] = [
         (
             r.design,
+            r.cells,
             r.tie,
             r.contact_law,
             r.outcome,
@@ -41,9 +42,10 @@ def sliding_table(command: str, rows: tuple[SlidingRow, ...]) -> ReportTable:
     ]
     return ReportTable(
         id="solver_sliding",
-        title="Sliding ribbons (tie ends, barrier contact) vs tied vertices: force against Eq. 8 and twist",
+        title="Sliding ribbons (tie ends, barrier contact) vs tied vertices: force against Eq. 8 and twist, z~0 -> 0.8",
         columns=(
             "type",
+            "computed cells n",
             "computed tie",
             "computed contact law",
             "computed outcome",
@@ -58,7 +60,8 @@ def sliding_table(command: str, rows: tuple[SlidingRow, ...]) -> ReportTable:
             "computed most ribbon-crossing triangle pairs on the path",
         ),
         rows=tuple(body),
-        notes="Stored rows of the sliding study (the paths take minutes at n = 8 and are not re-solved here): "
+        notes="Stored rows of the sliding study (the paths take minutes at n = 8 and are not re-solved here; "
+        "an n = 8 row missing did not finish in the session that stored the study): "
         f"`{command}`. Tie ends: ribbons joined only at the glued end polygons, started a sheet thickness apart "
         "where they cross, held by a log-barrier contact (node-triangle and edge-edge), frictionless. "
         "Twist compared at the same physical stretch with each description.",

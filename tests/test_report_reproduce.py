@@ -57,6 +57,14 @@ def test_sliding_part_is_the_stored_study(report: ReproduceResult) -> None:
     assert command in t.notes and "study_sliding.py" in command
 
 
+def test_solver_segments_part(report: ReproduceResult) -> None:
+    t = report.tables["solver_segments"]
+    flip = [r for r in t.records() if r["spring"] == "IOS-4:2:right,IOS-4:2:left"]
+    assert [r["segment"] for r in flip] == ["1: IOS-4:2:right", "2: IOS-4:2:left", "total"]
+    assert all(r["computed complete"] is True for r in flip)
+    assert (report.out / "figures" / "solver_segments.png").is_file()
+
+
 def _summary_lines(report: ReproduceResult) -> list[str]:
     return list(json.loads((report.out / "report.json").read_text(encoding="utf-8"))["summary"])
 
@@ -119,6 +127,7 @@ def test_every_table_has_paper_and_computed_columns(report: ReproduceResult) -> 
         "errata",
         "solver_fig2_fig3b",
         "solver_sliding",
+        "solver_segments",
     }
     assert set(report.tables) == expected
     for tid in expected:

@@ -11,13 +11,10 @@ it from the last converged state ``x_side``. It also says whether a new pair alr
 energy at ``x`` (a contact the increment moved into: the caller re-solves).
 
 Pairs (node, triangle) are excluded when the node belongs to the triangle's facet; edge pairs
-sharing a node are excluded, and so are edge pairs whose edges end at copies of one lattice vertex
-(nodes at bit-identical start positions, the ribbons' own copies of a crossing vertex in the
-``ends`` tie): such edges meet at a point at zero distance in the start, their side is round-off,
-and with sides of both signs around one crossing the penalty stores energy against itself
-(IOS-4 n = 2: 2.8 mJ of contact energy in the free state instead of 0.12 mJ) and releases it in a
-snap-through along the path that no end work pays for. The crossing is held there by the
-node-triangle pairs of the same nodes.
+sharing a node are excluded, and so are two segments of one glued end stack (``ends`` tie). The
+``ends`` start is opened by the sheet thickness where ribbons cross (:func:`..model.layer_offset`), so no
+two edges of different ribbons meet at zero distance with a round-off side (that mid-surface start
+stored 2.8 mJ of self-opposed penalty in IOS-4 n = 2 and released it in a snap-through).
 """
 
 from __future__ import annotations
@@ -149,8 +146,8 @@ class ContactGeometry:
     segments : (S, 2) int, the triangles' edges (sorted node ids).
     incidence_keys : (I,) int, sorted ``node * F + facet`` of every node on a facet (vertices, centre).
     n_facets : int, F.
-    node_copy : (N,) int, the lowest node id at each node's bit-identical start position (copies of one
-        lattice vertex share it; module docstring).
+    segment_end : (S,) int, 0 / 1 for a segment of the glued bottom / top end stack (tie ``ends``), else -1
+        (empty: none); two segments of one stack are never a pair.
     """
 
     law: ContactLaw
@@ -160,7 +157,7 @@ class ContactGeometry:
     segments: IntArray
     incidence_keys: IntArray
     n_facets: int
-    node_copy: IntArray
+    segment_end: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     @classmethod
     def of(cls, model: SpringModel, law: ContactLaw, *, edges: bool = True) -> ContactGeometry:
@@ -173,10 +170,17 @@ class ContactGeometry:
                 np.stack([model.facet_centre, np.arange(nf)], axis=1),
             ]
         )
+        segments = facet_segments(tris)
+        segment_end = np.zeros(0, dtype=np.int64)
+        if model.tie == "ends":
+            glued = _glued_incidence(model)
+            inc = np.concatenate([inc, glued])
+            segment_end = np.full(segments.shape[0], -1, dtype=np.int64)
+            for end, facets in enumerate(_end_facets(model)):
+                on = np.isin(segments, glued[np.isin(glued[:, 1], facets), 0]).all(axis=1)
+                segment_end[on] = end
         keys = np.unique(inc[:, 0] * nf + inc[:, 1]).astype(np.int64)
-        _, first, position = np.unique(model.x0, axis=0, return_index=True, return_inverse=True)
-        node_copy = first[position.ravel()].astype(np.int64)
-        return cls(law, edges, tris, facet, facet_segments(tris), keys, nf, node_copy)
+        return cls(law, edges, tris, facet, segments, keys, nf, segment_end)
 
     @property
     def verlet_factor(self) -> float:
@@ -233,9 +237,12 @@ class ContactGeometry:
 
     def edge_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
         """Keys (Q,) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and the
-        parameter fade, overlap; pairs sharing a node or copies of one node dropped."""
+        parameter fade, overlap; pairs sharing a node or inside one glued end stack dropped."""
         lo, hi = self._segment_boxes(x, margin_mm)
-        ij = segment_box_pairs(lo, hi, self.node_copy[self.segments])
+        ij = segment_box_pairs(lo, hi, self.segments)
+        if self.segment_end.size:  # two segments of one glued end stack are never a pair
+            ea, eb = self.segment_end[ij[:, 0]], self.segment_end[ij[:, 1]]
+            ij = ij[~((ea == eb) & (ea >= 0))]
         keys = ij[:, 0] * self.segments.shape[0] + ij[:, 1]
         return keys, np.concatenate([self.segments[ij[:, 0]], self.segments[ij[:, 1]]], axis=1).astype(np.int64)
 
@@ -275,6 +282,25 @@ class ContactGeometry:
         return np.asarray(turning & (par | ((g <= self.law.d0_mm + margin_mm) & reach)))
 
 
+def _end_facets(model: SpringModel) -> tuple[IntArray, IntArray]:
+    """Facet ids of the bottom and the top glued end stacks (the first and the last facet of every ribbon)."""
+    from origami_spring.geometry.topology import topology
+
+    index = topology(model.design).faces_index
+    return np.flatnonzero(index == 0), np.flatnonzero(index == index.max())
+
+
+def _glued_incidence(model: SpringModel) -> IntArray:
+    """(I, 2) (node, facet): every node of the glued end polygons of one end (the first, or the last, facet
+    of every ribbon, stacked and glued; tie ``ends``) counted on each of that end's facets, so the glued
+    stack has no contact with itself."""
+    rows = []
+    for facets in _end_facets(model):
+        nodes = np.unique(np.concatenate([model.facet_nodes[facets].ravel(), model.facet_centre[facets]]))
+        rows.append(np.stack([np.repeat(nodes, facets.size), np.tile(facets, nodes.size)], axis=1))
+    return np.concatenate(rows).astype(np.int64)
+
+
 def node_sides(x: FloatArray, pairs: IntArray) -> tuple[FloatArray, BoolArray]:
     """Side (P,) +-1 of node-triangle pairs at ``x`` and where a continuing pair keeps its previous side
     (always: a node's side of a plane is never ambiguous in the way parallel edges are)."""
@@ -300,6 +326,8 @@ def merge_pairs(
     pairs: IntArray,
     side: FloatArray,
     retake: BoolArray,
+    *,
+    same_side: bool = False,
 ) -> tuple[PairSet, BoolArray]:
     """The one merge routine of both pair kinds.
 
@@ -307,7 +335,10 @@ def merge_pairs(
     that was in ``previous`` keeps its previous side where ``retake`` (Q,) is True (its side at the
     last converged state is trustworthy, so the pair is continuing); otherwise it takes the side
     given and counts as new. Returns the merged set (sorted by key) and ``old`` (Q,) bool in that
-    order: True for continuing pairs.
+    order: True for continuing pairs. With ``same_side`` (the barrier law) a candidate continues only
+    when its side given equals its previous one; otherwise it takes the side given: no pair in its
+    footprint can be through its plane (its barrier energy would be infinite), and one outside its
+    footprint may have gone round the triangle's or edge's boundary.
     """
     order = np.argsort(keys, kind="stable")
     keys, pairs, side, retake = keys[order], pairs[order], side[order], retake[order]
@@ -315,6 +346,8 @@ def merge_pairs(
     if previous.size:
         pos = np.minimum(np.searchsorted(previous.keys, keys), previous.size - 1)
         old = (previous.keys[pos] == keys) & retake
+        if same_side:  # a barrier's pairs: continuing only on the side they are on now
+            old &= previous.side[pos] == side
         side = np.where(old, previous.side[pos], side)
     return PairSet(keys, pairs, side), old
 
@@ -325,10 +358,11 @@ def _rebuild_kind(
     sides: Callable[[IntArray], tuple[FloatArray, BoolArray]],  # pairs -> (side, trustworthy)
     near: Callable[[PairSet], BoolArray],
     energy: Callable[[PairSet], FloatArray],
+    same_side: bool = False,
 ) -> tuple[PairSet, bool]:
     keys, pairs = candidates
     side, trusted = sides(pairs)
-    merged, old = merge_pairs(previous, keys, pairs, side, trusted)
+    merged, old = merge_pairs(previous, keys, pairs, side, trusted, same_side=same_side)
     keep = near(merged)
     kept = PairSet(merged.keys[keep], merged.pairs[keep], merged.side[keep])
     new = ~old[keep]
@@ -376,6 +410,7 @@ def rebuild(
         lambda p: node_sides(x_side, p),
         lambda s: geometry.node_near(x, s.pairs, s.side, margin_mm),
         node_energy,
+        law.barrier,
     )
     edges = PairSet.empty()
     if geometry.edges:
@@ -386,6 +421,7 @@ def rebuild(
             lambda p: edge_sides(x_side, p, law.parallel),
             lambda s: geometry.edge_near(x, s.pairs, s.side, margin_mm),
             edge_energy,
+            law.barrier,
         )
         moved = moved or moved_edges
     return ActiveSet(nodes, edges, lists), moved

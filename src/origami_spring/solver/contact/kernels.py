@@ -12,6 +12,11 @@ relative on random and near-degenerate (parallel edges) configurations. A pair w
 
 ``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, 12), 2 also the
 Hessian (P, 12, 12); arrays not asked for may be of size 0 in their first axis. Units: mm, N, mJ.
+
+The ``*_barrier_kernel`` variants are the barrier laws of :mod:`.laws` (``ContactLaw.barrier``:
+``U = kappa W b(g + (1 - W) d0)``, W from the outer fades ``S_out``): a pair whose shifted gap is at or
+below zero in its footprint
+has energy +inf and zero derivatives (the line search rejects such a point).
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["edge_edge_kernel", "node_triangle_kernel"]
+__all__ = ["edge_edge_barrier_kernel", "edge_edge_kernel", "node_triangle_barrier_kernel", "node_triangle_kernel"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -59,6 +64,24 @@ def _penalty(g: float, d0: float, out: FloatArray) -> None:
     out[0] = r**3 / (3.0 * d0)
     out[1] = -(r**2) / d0
     out[2] = 2.0 * r / d0
+
+
+@njit(cache=True)
+def _barrier(g: float, d0: float, out: FloatArray) -> bool:
+    """out = (b, b', b'') of b(g) = -(g - d0)^2 ln(g / d0) on (0, d0), else 0; returns False (out zero)
+    at or below zero gap, where b is +inf."""
+    if g <= 0.0:
+        out[0], out[1], out[2] = 0.0, 0.0, 0.0
+        return False
+    if g >= d0:
+        out[0], out[1], out[2] = 0.0, 0.0, 0.0
+        return True
+    u = g - d0
+    lg = math.log(g / d0)
+    out[0] = -u * u * lg
+    out[1] = -2.0 * u * lg - u * u / g
+    out[2] = -2.0 * lg - 4.0 * u / g + u * u / (g * g)
+    return True
 
 
 @njit(cache=True)
@@ -364,6 +387,94 @@ def node_triangle_kernel(
 
 
 @njit(cache=True)
+def _barrier_reduced(
+    w: float,
+    w1: FloatArray,
+    w2: FloatArray,
+    m: int,
+    bb: FloatArray,
+    kappa: float,
+    d0: float,
+    f1: FloatArray,
+    f2: FloatArray,
+) -> None:
+    """dU/dq f1 (1 + m,) and d2U/dq2 f2 (1 + m, 1 + m) of ``U = kappa W b(h)``, ``h = g + (1 - W) d0`` from W,
+    its derivatives w1 (m,), w2 (m, m) in the fade parameters and bb = (b, b', b'') at h
+    (:func:`.laws._barrier_reduced`)."""
+    b0, b1, b2 = bb[0], bb[1], bb[2]
+    f1[0] = kappa * w * b1
+    f2[0, 0] = kappa * w * b2
+    for i in range(m):
+        f1[1 + i] = kappa * w1[i] * (b0 - d0 * w * b1)
+        f2[0, 1 + i] = kappa * w1[i] * (b1 - d0 * w * b2)
+        f2[1 + i, 0] = f2[0, 1 + i]
+        for j in range(m):
+            ww = w1[i] * w1[j]
+            f2[1 + i, 1 + j] = kappa * (w2[i, j] * (b0 - d0 * w * b1) - 2.0 * d0 * ww * b1 + d0 * d0 * ww * w * b2)
+
+
+@njit(cache=True)
+def node_triangle_barrier_kernel(
+    x: FloatArray,
+    pairs: IntArray,
+    side: FloatArray,
+    d0: float,
+    kappa: float,
+    delta: float,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Node-triangle barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = S(la) S(lb) S(lc)`` of pairs (P, 4) =
+    (p, a, b, c) with sides (P,) +-1 (``ContactLaw.barrier``; reference :func:`.laws.contact_energy`):
+    energy (P,) mJ (+inf where W > 0 and the shifted gap is <= 0), gradient (P, 12) N, Hessian
+    (P, 12, 12) N/mm."""
+    v = np.empty((3, 3))
+    y = np.empty(6)
+    jac = np.empty((6, 9))
+    q = np.empty(3)
+    qg = np.empty((3, 6))
+    qh = np.empty((3, 6, 6))
+    fa, fb, fc, bb = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    f1, f2 = np.empty(3), np.empty((3, 3))
+    w1, w2 = np.empty(2), np.empty((2, 2))
+    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    uj = np.empty((6, 9))
+    for b in range(pairs.shape[0]):
+        _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
+        _invariants(v, y, jac)
+        _plane(y, side[b], q, qg, qh)
+        hd = 0.5 * delta  # S_out(l) = S(l + delta / 2) of half-width delta / 2
+        _fade(1.0 - q[1] - q[2] + hd, hd, fa)
+        _fade(q[1] + hd, hd, fb)
+        _fade(q[2] + hd, hd, fc)
+        sa, sa1, sa2 = fa[0], fa[1], fa[2]
+        sb, sb1, sb2 = fb[0], fb[1], fb[2]
+        sc, sc1, sc2 = fc[0], fc[1], fc[2]
+        w = sa * sb * sc
+        alive = _barrier(q[0] + (1.0 - w) * d0, d0, bb)
+        e[b] = kappa * w * bb[0]
+        if not alive and w > 0.0:
+            e[b] = math.inf
+        if order < 1:
+            continue
+        if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
+            _zero_pair(b, order, g, h)
+            continue
+        w1[0] = (sa * sb1 - sa1 * sb) * sc
+        w1[1] = (sa * sc1 - sa1 * sc) * sb
+        w2[0, 0] = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
+        w2[1, 1] = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
+        w2[0, 1] = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
+        w2[1, 0] = w2[0, 1]
+        _barrier_reduced(w, w1, w2, 2, bb, kappa, d0, f1, f2)
+        _chain_out(
+            b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
+        )
+
+
+@njit(cache=True)
 def edge_edge_kernel(
     x: FloatArray,
     pairs: IntArray,
@@ -446,4 +557,93 @@ def edge_edge_kernel(
                         rest_ij *= va[k, 0]
                 f2[i, j] = kappa * va[i, 1] * va[j, 1] * rest_ij
                 f2[j, i] = f2[i, j]
+        _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
+
+
+@njit(cache=True)
+def edge_edge_barrier_kernel(
+    x: FloatArray,
+    pairs: IntArray,
+    side: FloatArray,
+    d0: float,
+    kappa: float,
+    delta: float,
+    parallel: float,
+    order: int,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> None:
+    """Edge-edge barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = F(s) F(t) P(sin^2)`` (``ContactLaw.barrier``;
+    reference :func:`.laws.edge_contact_energy`): energy (P,) mJ (+inf where W > 0 and the shifted gap is
+    <= 0), gradient (P, 12) N, Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact
+    zeros."""
+    v = np.empty((3, 3))
+    y = np.empty(6)
+    jac = np.empty((6, 9))
+    q = np.empty(4)
+    qg = np.empty((4, 6))
+    qh = np.empty((4, 6, 6))
+    va = np.empty((4, 3))
+    s_l, s_r = np.empty(3), np.empty(3)
+    f1, f2 = np.empty(4), np.empty((4, 4))
+    w1, w2, bb = np.empty(3), np.empty((3, 3)), np.empty(3)
+    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
+    uj = np.empty((6, 9))
+    for b in range(pairs.shape[0]):
+        _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
+        _invariants(v, y, jac)
+        a_, b_, c_ = y[1], y[2], y[3]
+        prod = a_ * b_
+        sin2 = (prod - c_ * c_) / prod if prod > 0.0 else 0.0
+        if not sin2 > parallel:
+            e[b] = 0.0
+            _zero_pair(b, order, g, h)
+            continue
+        _plane(y, side[b], q, qg, qh)
+        nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
+        q[3] = nn * hh
+        g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
+        g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
+        for i in range(6):
+            qg[3, i] = hh * g_nn[i] + nn * g_h[i]
+            for j in range(6):
+                qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
+        qh[3, 1, 2] += hh + nn * hh * hh
+        qh[3, 2, 1] += hh + nn * hh * hh
+        qh[3, 3, 3] -= 2.0 * hh
+        qh[3, 1, 1] += nn * 2.0 * hh / a_**2
+        qh[3, 2, 2] += nn * 2.0 * hh / b_**2
+        for m in range(2):  # F(l) = S(l) S(1 - l)
+            _fade(q[1 + m] + 0.5 * delta, 0.5 * delta, s_l)  # F_out(l) = S_out(l) S_out(1 - l)
+            _fade(1.0 - q[1 + m] + 0.5 * delta, 0.5 * delta, s_r)
+            va[1 + m, 0] = s_l[0] * s_r[0]
+            va[1 + m, 1] = s_l[1] * s_r[0] - s_l[0] * s_r[1]
+            va[1 + m, 2] = s_l[2] * s_r[0] - 2.0 * s_l[1] * s_r[1] + s_l[0] * s_r[2]
+        _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
+        w = va[1, 0] * va[2, 0] * va[3, 0]
+        alive = _barrier(q[0] + (1.0 - w) * d0, d0, bb)
+        e[b] = kappa * w * bb[0]
+        if not alive and w > 0.0:
+            e[b] = math.inf
+        if order < 1:
+            continue
+        if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
+            _zero_pair(b, order, g, h)
+            continue
+        for i in range(3):  # W = F(s) F(t) P(sin^2): product rule
+            rest = 1.0
+            for k in range(3):
+                if k != i:
+                    rest *= va[1 + k, 0]
+            w1[i] = va[1 + i, 1] * rest
+            w2[i, i] = va[1 + i, 2] * rest
+            for j in range(i + 1, 3):
+                rest_ij = 1.0
+                for k in range(3):
+                    if k != i and k != j:
+                        rest_ij *= va[1 + k, 0]
+                w2[i, j] = va[1 + i, 1] * va[1 + j, 1] * rest_ij
+                w2[j, i] = w2[i, j]
+        _barrier_reduced(w, w1, w2, 3, bb, kappa, d0, f1, f2)
         _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)

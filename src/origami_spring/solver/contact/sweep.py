@@ -5,7 +5,7 @@ references, tested equal), with the pair exclusions of the active set done in th
 on the full candidate arrays:
 
 * :func:`segment_box_pairs`: pairs (i < j) of segments whose closed boxes overlap and whose node
-  copy ids (S, 2) have none in common (edges sharing a node, or copies of one node);
+  node ids (S, 2) have none in common (edges sharing a node);
 * :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
   and not on the triangle's facet (sorted incidence keys ``node * F + facet``).
 

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.solver.contact import kernels
-from origami_spring.solver.contact.laws import ContactLaw
+from origami_spring.solver.contact.laws import ContactLaw, barrier_step_cap
 
 __all__ = ["EdgeEdgeTerm", "NodeTriangleTerm"]
 
@@ -46,10 +46,20 @@ class _PairTerm:
         object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
         object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
 
+    def step_cap(self, x: FloatArray, dx: FloatArray) -> float:
+        """With a barrier law, the step length cap of :func:`.laws.barrier_step_cap` for these pairs; else 1."""
+        if not self.law.barrier or self.pairs.shape[0] == 0:
+            return 1.0
+        none, no_side = np.zeros((0, 4), dtype=np.int64), np.zeros(0)
+        if isinstance(self, EdgeEdgeTerm):
+            return barrier_step_cap(x, dx, none, no_side, self.pairs, self.side, self.law)
+        return barrier_step_cap(x, dx, self.pairs, self.side, none, no_side, self.law)
+
 
 @dataclass(frozen=True)
 class NodeTriangleTerm(_PairTerm):
-    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`).
+    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`,
+    or :func:`.kernels.node_triangle_barrier_kernel` when ``law.barrier``).
 
     ``pairs`` rows are (node, a, b, c); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
     """
@@ -57,7 +67,8 @@ class NodeTriangleTerm(_PairTerm):
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
         e, g, h = _buffers(self.pairs.shape[0], order)
         law = self.law
-        kernels.node_triangle_kernel(
+        kernel = kernels.node_triangle_barrier_kernel if law.barrier else kernels.node_triangle_kernel
+        kernel(
             np.ascontiguousarray(x), self.pairs, self.side, law.d0_mm, law.stiffness_N_per_mm, law.fade, order, e, g, h
         )
         return e, g, h
@@ -65,7 +76,8 @@ class NodeTriangleTerm(_PairTerm):
 
 @dataclass(frozen=True)
 class EdgeEdgeTerm(_PairTerm):
-    """Edge-edge penalty pairs (:func:`.laws.edge_contact_energy`, kernel :func:`.kernels.edge_edge_kernel`).
+    """Edge-edge penalty pairs (:func:`.laws.edge_contact_energy`, kernel :func:`.kernels.edge_edge_kernel`,
+    or :func:`.kernels.edge_edge_barrier_kernel` when ``law.barrier``).
 
     ``pairs`` rows are (p0, p1, q0, q1); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
     """
@@ -73,7 +85,8 @@ class EdgeEdgeTerm(_PairTerm):
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
         e, g, h = _buffers(self.pairs.shape[0], order)
         law = self.law
-        kernels.edge_edge_kernel(
+        kernel = kernels.edge_edge_barrier_kernel if law.barrier else kernels.edge_edge_kernel
+        kernel(
             np.ascontiguousarray(x),
             self.pairs,
             self.side,

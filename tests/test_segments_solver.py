@@ -22,7 +22,9 @@ from origami_spring.geometry.segmented import fold_segments
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, build_model, free_state_z
+from origami_spring.errors import InvalidParameterError
 from origami_spring.solver.segments_model import SeriesComparison, build_segments_model, compare_with_series
+from origami_spring.solver.segments_series import SolverForceCurve, compare_with_solver_series, force_curve
 
 #: Every test here on one xdist worker, so that the cached runs are traced once (``--dist loadgroup``).
 pytestmark = pytest.mark.xdist_group("segments_solver")
@@ -32,10 +34,10 @@ FLIP = "IOS-4:2:right,IOS-4:2:left"
 
 
 @cache
-def _run(spec: str) -> SeriesComparison:
+def _run(spec: str, stretch_mm: float = STRETCH_MM) -> SeriesComparison:
     spring = SpringDesign.from_spec(spec)
     model = build_segments_model(spring)
-    r = stretch(model, STRETCH_MM, SolverOptions(steps=6))
+    r = stretch(model, stretch_mm, SolverOptions(steps=6))
     assert r.complete
     return compare_with_series(spring, model, r)
 
@@ -162,3 +164,64 @@ def test_cli_simulates_a_chirality_flip(tmp_path: Path, capsys: pytest.CaptureFi
     assert code == 0 and out.is_file()
     assert "series model (IOS-4:1:right,IOS-4:1:left)" in err and "solver per segment" in err
     assert len(out.read_text(encoding="utf-8").splitlines()) == 1 + 4  # header, free state, 3 increments
+
+
+@pytest.fixture(scope="module")
+def solver_curves() -> dict[str, SolverForceCurve]:
+    """Each type's uniform n = 2 run to 12 mm (6 mm per cell: any share of 6 mm a one-cell segment can take)."""
+    return {name: force_curve(_run(f"{name}:2", 2 * STRETCH_MM)) for name in ("RIOS-4", "IOS-4")}
+
+
+def test_solver_force_curves_increase_but_a_one_cell_ios_run_does_not(
+    solver_curves: dict[str, SolverForceCurve],
+) -> None:
+    for curve in solver_curves.values():
+        assert curve.cells == 2 and np.all(np.diff(curve.force_N) > 0) and curve.stretch_per_cell_mm[-1] == 6.0
+    with pytest.raises(InvalidParameterError, match="increases strictly"):
+        force_curve(_run("IOS-4:1"))  # its two held end facets push it at 1 mm (measured -0.03 N)
+
+
+def test_uniform_prediction_is_the_series_model(solver_curves: dict[str, SolverForceCurve]) -> None:
+    """One segment: the split is the whole stretch, the force the run's own curve, the twist the lattice's at it."""
+    c = _run("RIOS-4:2")
+    x = compare_with_solver_series(c, solver_curves)
+    np.testing.assert_allclose(x.prediction.extension_mm[:, 0], c.stretch_mm, atol=1e-12)
+    # the curve's 2 mm breakpoints are every other increment here; between them it is linear (measured 1.9 %)
+    np.testing.assert_allclose(x.prediction.force_N[::2], c.force_N[::2], rtol=1e-6, atol=1e-12)  # two runs, one path
+    np.testing.assert_allclose(x.prediction.force_N, c.force_N, rtol=0.02, atol=1e-12)
+    np.testing.assert_allclose(x.prediction.twist_rad[1:], c.series_twist_rad[1:], rtol=1e-6)
+
+
+def test_mixed_spring_twist_against_the_series_laws_with_solver_stiffness(
+    solver_curves: dict[str, SolverForceCurve],
+) -> None:
+    """The issue's criterion with the series laws themselves: the mixed spring's total-twist error against
+    the series split by the solver's own force curves <= the uniform solver's error against its model
+    (the lattice at the end stretch), both measured here, along the path and at the end. Measured: mixed
+    0.432 along the path, 0.252 at 6 mm; uniform 0.510 (IOS-4 n 2 at 1 mm) and 0.254 (RIOS-4 n 2 at 6 mm)."""
+    uniform = [compare_with_solver_series(_run(s), solver_curves).twist_error() for s in ("RIOS-4:2", "IOS-4:2")]
+    mixed = compare_with_solver_series(_run("RIOS-4:1,IOS-4:1"), solver_curves)
+    err = mixed.twist_error()
+    assert np.all(np.isfinite(err))
+    assert err.max() <= max(float(u.max()) for u in uniform)
+    assert err[-1] <= max(float(u[-1]) for u in uniform)
+    # the series split puts more of the stretch into the IOS cell, as the solver does
+    solver_share, predicted_share = mixed.extension_share()
+    assert np.all(solver_share[:, 1] > 0.5) and np.all(predicted_share[:, 1] > 0.5)
+
+
+def test_mixed_spring_force_equals_the_series_force_with_solver_stiffness(
+    solver_curves: dict[str, SolverForceCurve],
+) -> None:
+    """One end force through both segments: the prediction's force is each curve's at its segment's share,
+    and the solver's end force matches it within 5 % (measured <= 4.4 %; the Table S2 series model: 4 %,
+    by the cancellation of two misranked types)."""
+    mixed = compare_with_solver_series(_run("RIOS-4:1,IOS-4:1"), solver_curves)
+    p = mixed.prediction
+    for i, name in enumerate(("RIOS-4", "IOS-4")):
+        curve = solver_curves[name]
+        np.testing.assert_allclose(
+            np.interp(p.extension_mm[1:, i], curve.stretch_per_cell_mm, curve.force_N), p.force_N[1:], rtol=1e-9
+        )
+    np.testing.assert_allclose(p.extension_mm.sum(axis=1), mixed.solver.stretch_mm, atol=1e-9)
+    assert mixed.force_error().max() <= 0.05

@@ -18,11 +18,11 @@ import pytest
 
 from origami_spring import Design, folding_angles
 from origami_spring.cli import main
+from origami_spring.errors import InvalidParameterError
 from origami_spring.geometry.segmented import fold_segments
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.model import BENDING, PRIMARY_FOLD, SECONDARY_FOLD, build_model, free_state_z
-from origami_spring.errors import InvalidParameterError
 from origami_spring.solver.segments_model import SeriesComparison, build_segments_model, compare_with_series
 from origami_spring.solver.segments_series import SolverForceCurve, compare_with_solver_series, force_curve
 

@@ -5,7 +5,11 @@ Run: ``.venv/bin/python benchmarks/study_segments.py [--steps 6] [--stretch 6] [
 One row per spring: the largest relative twist error along the path against the lattice at every
 segment's own extension (``SeriesComparison.lattice_error``; the uniform springs' value is the
 tolerance the segmented ones are held to), the same at the end against the series model, the
-largest |total twist| / |first segment's twist| (0 for an equal-and-opposite flip), and the end forces.
+largest |total twist| / |first segment's twist| (0 for an equal-and-opposite flip), and the end forces;
+then the series laws with each type's own solver force curve (``solver.segments_series``: uniform n = 2
+runs, per cell, to 2 x the stretch): the relative total-twist error against that prediction at the end
+(err_sol) and along the path (max), its force, and the first segment's share of the extension (solver,
+prediction).
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import numpy as np
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.solver import SolverOptions, simulate
 from origami_spring.solver.segments_model import build_segments_model, compare_with_series
+from origami_spring.solver.segments_series import SolverForceCurve, compare_with_solver_series, solver_force_curves
 
 SPECS = (
     "RIOS-4:2",
@@ -38,9 +43,13 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=6)
     ap.add_argument("--stretch", type=float, default=6.0)
     args = ap.parse_args()
+    curves: dict[str, SolverForceCurve] = {}
+    for name in sorted({s.name for spec in args.specs for s in SpringDesign.from_spec(spec).segments}):
+        curves.update(solver_force_curves(SpringDesign.from_spec(f"{name}:1"), args.stretch, steps=args.steps))
     print(
         f"{'spring':30} {'outcome':10} {'err_lat':>7} {'err_ser':>7} {'net/seg':>7} "
-        f"{'tw_solver':>9} {'tw_lat':>8} {'tw_ser':>8} {'F':>7} {'F_ser':>7}"
+        f"{'tw_solver':>9} {'tw_lat':>8} {'tw_ser':>8} {'F':>7} {'F_ser':>7} "
+        f"{'err_sol':>7} {'max':>6} {'tw_sol':>7} {'F_sol':>7} {'share':>11}"
     )
     for spec in args.specs:
         spring = SpringDesign.from_spec(spec)
@@ -53,9 +62,14 @@ def main() -> None:
         tw, lat, ser = c.twist_rad[-1], c.lattice_twist_rad[-1], c.series_twist_rad[-1]
         err_ser = abs(tw.sum() - ser.sum()) / np.abs(ser).sum()
         net = float(np.max(np.abs(c.twist_rad[1:].sum(axis=1)) / np.abs(c.twist_rad[1:, 0])))
+        x = compare_with_solver_series(c, curves)
+        err_sol = x.twist_error()
+        share = x.extension_share()
         print(
             f"{spec:30} {r.outcome.value:10} {c.lattice_error().max():7.3f} {err_ser:7.3f} {net:7.3f} "
-            f"{tw.sum():9.4f} {lat.sum():8.4f} {ser.sum():8.4f} {c.force_N[-1]:7.3f} {c.series_force_N[-1]:7.3f}",
+            f"{tw.sum():9.4f} {lat.sum():8.4f} {ser.sum():8.4f} {c.force_N[-1]:7.3f} {c.series_force_N[-1]:7.3f} "
+            f"{err_sol[-1]:7.3f} {err_sol.max():6.3f} {x.prediction.total_twist_rad[-1]:7.4f} "
+            f"{x.prediction.force_N[-1]:7.3f} {share[0][-1, 0]:5.3f}/{share[1][-1, 0]:5.3f}",
             flush=True,
         )
 

@@ -1,9 +1,10 @@
 """Typed, column-wise CSV reading for measured curves, bounded in size and memory.
 
 The header is read and checked first (named columns present, no oversized field), then the file
-size against :data:`MAX_CSV_BYTES`, and only then are the wanted columns parsed by pyarrow into
-float64 arrays (never a list of Python rows). Peak memory is about the file size plus 8 bytes per
-value of each kept column (``benchmarks/bench_fit_memory.py`` prints the ratio).
+size against :data:`MAX_CSV_BYTES` and the row count (constant memory), and only then are the
+wanted columns parsed by pyarrow's streaming reader, block by block, into float64 arrays allocated
+once (never a list of Python rows, never the whole file in memory). Peak memory is 8 bytes per
+value of each kept column plus a few 4 MB blocks (``benchmarks/bench_fit_memory.py`` prints it).
 """
 
 from __future__ import annotations
@@ -69,13 +70,17 @@ def read_float_columns(
 ) -> dict[str, NDArray[np.float64]]:
     """Read the named columns of a CSV file as finite float64 arrays, shape (N,) each.
 
+    The rows are counted first (constant memory), the arrays allocated once, and the file is then
+    parsed block by block (pyarrow's streaming reader, ~4 MB a block) straight into them, so the
+    peak memory is the arrays (8 bytes a value) plus a few blocks, whatever the file's size.
+
     Parameters
     ----------
-    path : the CSV file (UTF-8, comma-separated, one header row).
+    path : the CSV file (UTF-8, comma-separated, one header row, one record per line).
     columns : the names to read, all present in the header (other columns are skipped unparsed).
     name : the parameter as the user typed it, named in errors.
-    max_rows : refuse a file with more data lines than this before parsing anything (counted in
-        constant memory), so an oversized file costs neither the parse nor its memory.
+    max_rows : refuse a file with more data lines than this before parsing anything, so an
+        oversized file costs neither the parse nor its memory.
 
     Raises
     ------
@@ -97,48 +102,76 @@ def read_float_columns(
     size = p.stat().st_size
     if size > MAX_CSV_BYTES:
         raise invalid(name, f"{p.name} ({size / 2**20:.0f} MiB)", f"a CSV of at most {MAX_CSV_BYTES // 2**20} MiB")
-    if max_rows is not None:
-        rows = count_lines(p) - 1
-        if rows > max_rows:
-            raise invalid(name, f"{p.name} ({rows} rows)", f"at most {max_rows} points (thin the curve)")
+    rows = max(count_lines(p) - 1, 0)
+    if max_rows is not None and rows > max_rows:
+        raise invalid(name, f"{p.name} ({rows} rows)", f"at most {max_rows} points (thin the curve)")
+    out = {c: np.empty(rows) for c in columns}
+    try:
+        filled = _stream(p, columns, out, typed=True, name=name)
+    except _NotTyped:  # a cell the typed parser refused (spaces, text): converted from text, block by block
+        filled = _stream(p, columns, out, typed=False, name=name)
+    return {c: out[c][:filled] for c in columns}
+
+
+class _NotTyped(Exception):
+    """A cell the float parser refused: read the columns as text instead."""
+
+
+def _stream(p: Path, columns: tuple[str, ...], out: dict[str, NDArray[np.float64]], *, typed: bool, name: str) -> int:
+    """Parse ``p`` block by block into ``out`` (float64 columns, or text trimmed and converted); rows filled."""
     import pyarrow as pa
     from pyarrow import csv as pacsv
 
-    parse = pacsv.ParseOptions(newlines_in_values=False)
+    kind = pa.float64() if typed else pa.string()
+    convert = pacsv.ConvertOptions(
+        column_types={c: kind for c in columns}, include_columns=list(columns), strings_can_be_null=False
+    )
     read = pacsv.ReadOptions(block_size=1 << 22, use_threads=False)
-
-    def table(kind: pa.DataType) -> pa.Table:
-        convert = pacsv.ConvertOptions(
-            column_types={c: kind for c in columns}, include_columns=list(columns), strings_can_be_null=False
-        )
-        return pacsv.read_csv(p, read_options=read, parse_options=parse, convert_options=convert)
-
+    parse = pacsv.ParseOptions(newlines_in_values=False)
+    capacity = next(iter(out.values())).size
+    at = 0
     try:
-        floats = table(pa.float64())  # the fast path: typed columns straight from the parser
+        for batch in pacsv.open_csv(p, read_options=read, parse_options=parse, convert_options=convert):
+            n = batch.num_rows
+            if at + n > capacity:
+                raise invalid(name, p.name, "a CSV with one record per line (newline line ends)")
+            for col in columns:
+                cells = batch.column(col)
+                values = _typed(cells, p.name, col, name, at) if typed else _diagnose(cells, p.name, col, name, at)
+                out[col][at : at + n] = values
+            at += n
     except pa.ArrowInvalid as exc:
-        if "CSV conversion error" not in str(exc) and "In CSV column" not in str(exc):
-            first = " ".join(str(exc).split())[:200]
-            raise invalid(name, p.name, f"a CSV with the same number of fields on every line ({first})") from None
-        floats = None
-    out: dict[str, NDArray[np.float64]] = {}
-    for col in columns:
-        values = None if floats is None else floats.column(col).to_numpy()
-        if values is None or not np.isfinite(values).all():
-            values = _diagnose(table(pa.string()).column(col), p.name, col, name)
-        out[col] = np.asarray(values, dtype=np.float64)
-    return out
+        if typed and ("CSV conversion error" in str(exc) or "In CSV column" in str(exc)):
+            raise _NotTyped from None
+        first = " ".join(str(exc).split())[:200]
+        raise invalid(name, p.name, f"a CSV with the same number of fields on every line ({first})") from None
+    return at
 
 
-def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str) -> NDArray[np.float64]:
-    """The slow path, for a column the typed parser refused: trim spaces and convert, or raise naming
-    the first bad cell (an oversized field gives one line, never a parser traceback)."""
+def _typed(cells: pa.Array, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
+    """A float64 block as a finite array, or raise naming the first empty or non-finite cell."""
+    values = np.asarray(cells.to_numpy(zero_copy_only=False), dtype=np.float64)
+    if not np.isfinite(values).all():
+        bad = int(np.flatnonzero(~np.isfinite(values))[0])
+        if not cells[bad].is_valid:
+            raise invalid(name, f"{file} line {offset + bad + 2} column {col}: ''", "a number")
+        raise invalid(name, f"{file} line {offset + bad + 2} column {col}: {values[bad]!r}", "a finite number")
+    return values
+
+
+def _diagnose(text: pa.Array, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
+    """The slow path, for a block the typed parser refused: trim spaces and convert, or raise naming
+    the first bad cell (an oversized field gives one line, never a parser traceback); ``offset`` rows
+    of the file precede the block."""
     import pyarrow as pa
     import pyarrow.compute as pc
 
     lengths = pc.utf8_length(text).to_numpy(zero_copy_only=False)
     if lengths.size and int(lengths.max()) > MAX_FIELD_BYTES:
         row = int(np.argmax(lengths))
-        raise invalid(name, f"{file} line {row + 2} column {col}: a field of {int(lengths.max())} bytes", "a number")
+        raise invalid(
+            name, f"{file} line {offset + row + 2} column {col}: a field of {int(lengths.max())} bytes", "a number"
+        )
     trimmed = pc.utf8_trim_whitespace(text)
     blank = pc.equal(trimmed, "").to_numpy(zero_copy_only=False)
     try:
@@ -149,7 +182,7 @@ def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str) -> NDArray[
         bad = _first_bad(trimmed.to_pylist() if values is None else None, values, blank)
         cell = text[bad].as_py()
         what = "a number" if values is None or blank[bad] else "a finite number"
-        raise invalid(name, f"{file} line {bad + 2} column {col}: {cell!r}", what)
+        raise invalid(name, f"{file} line {offset + bad + 2} column {col}: {cell!r}", what)
     return np.asarray(values, dtype=np.float64)
 
 

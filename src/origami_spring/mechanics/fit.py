@@ -1,11 +1,29 @@
-"""Least-squares fit of a measured force-extension curve to Eqs. (6)-(8).
+"""Least-squares fit of a measured force-extension curve to Eqs. (6)-(8), in memory linear in the points.
 
 Free parameters (any may be fixed): ``z0`` and ``k_c`` (set by the compression branch, Eq. 6),
 ``k_F`` and, for IOS, ``k_B`` (tension branch, Eq. 8). xi_F, xi_B are not free: they follow from
-z~0 (ERRATA 10). The model is linear in the k's for a given z~0, so the start is found by a scan
-over z~0 with linear least squares, then :func:`scipy.optimize.least_squares` refines all free
-parameters together. Standard errors come from the Jacobian at the solution,
-``cov = s^2 (J^T J)^-1`` with ``s^2 = SSR / (N - p)``; xi's standard errors by the delta method.
+z~0 (ERRATA 10). For a given z~0 the model force is linear in the k's, ``F_i = sum_j k_j A_ij(z~0)``
+with the columns (C = 2 a n n_pr, the prefactor of Eq. 8)::
+
+    A_c = C (z~ - z~0)                                   for z~ <  z~0   (Eq. 6)
+    A_F = C / (lambda l_f) d/dz~ (z~^xi_F g_F)           for z~ >= z~0   (Eq. 8, per unit k_F)
+    A_B = C / (lambda l_f) d/dz~ (z~^xi_B g_B)           for z~ >= z~0   (IOS, per unit k_B)
+
+so the fit is separable (variable projection): for each z~0 the k's solve a linear least-squares
+problem, and only z~0 is iterated, by Levenberg-Marquardt-damped Gauss-Newton steps of the full
+Jacobian ``J = [dF/dz~0, A]`` from the best z~0 of a scan. The data are visited in blocks of
+:data:`BLOCK_POINTS`; a visit ("pass") accumulates the 7 x 7 Gram matrix of ``[A, dA/dz~0, A k - F]``
+(the residual of the current k's, so the sums of squares carry no cancellation). Memory is the
+data (z~, F) plus the two outputs (fitted force, residual), 32 bytes a point; the outputs hold the
+columns of the last pass, from which the fitted force follows without another pass.
+
+Large curves are first fitted on evenly strided subsets (up to :data:`BLOCK_POINTS`, then up to
+:data:`CACHE_POINTS` points), each solution starting the next; the angle parts of the energy (the
+costly per-point geometry, ~1.6 us a point) are kept in memory for at most :data:`CACHE_POINTS`
+points and recomputed in each pass above that (2-3 passes of the whole curve).
+
+Standard errors come from the analytic Jacobian at the solution, ``cov = s^2 (J^T J)^-1`` with
+``s^2 = SSR / (N - p)`` (dxi/dz~0 by forward mode); xi's standard errors by the delta method.
 """
 
 from __future__ import annotations
@@ -21,12 +39,12 @@ from numpy.typing import ArrayLike, NDArray
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import check_description, check_z
-from origami_spring.geometry.numerics import Dual
-from origami_spring.mechanics.geometry import check_angle_model, shape_terms
+from origami_spring.geometry.numerics import Dual, derivatives
+from origami_spring.mechanics.geometry import check_angle_model, shape_parts, shape_terms
 from origami_spring.mechanics.model import compression_energy_part, energy_parts
 from origami_spring.mechanics.params import MechanicsParams, xi_from_z0
 
-__all__ = ["FIT_PARAMETERS", "FitResult", "fit_curve", "read_curve_csv"]
+__all__ = ["FIT_PARAMETERS", "MAX_FIT_POINTS", "FitResult", "fit_curve", "read_curve_csv"]
 
 FloatArray = NDArray[np.float64]
 
@@ -41,7 +59,16 @@ FIT_PARAMETERS: dict[str, str] = {
 _Z0_BOUNDS = (1e-3, 0.995)
 #: Number of z~0 values of the starting scan.
 _Z0_SCAN = 48
-
+#: Points per block of a pass (the per-block arrays stay a few MB).
+BLOCK_POINTS = 65_536
+#: Largest (subset of a) curve whose angle parts of the energy are kept between passes (32 MB).
+CACHE_POINTS = 1 << 20
+#: Convergence: every parameter's last step below this fraction of its value (or of its standard error).
+_STEP_TOL = 1e-12
+#: Passes of one level before the fit gives up.
+_MAX_PASSES = 60
+#: The linear constants, in the order of the columns of A.
+_LINEAR = ("k_c", "k_F", "k_B")
 
 @dataclass(frozen=True)
 class FitResult:
@@ -89,7 +116,7 @@ class FitResult:
 
 #: Most points of one fit: the least squares holds ~400 bytes per point (10^6 points: ~0.6 GB
 #: peak and ~15 s on a 2-core machine, benchmarks/bench_fit_memory.py).
-MAX_FIT_POINTS = 1_000_000
+MAX_FIT_POINTS = 10_000_000
 
 
 def read_curve_csv(path: str | Path, design: Design, description: str = "paper") -> tuple[FloatArray, FloatArray]:
@@ -118,51 +145,219 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
 
 
 @dataclass(frozen=True)
-class _Problem:
-    design: Design
-    z: FloatArray
-    force: FloatArray
-    g_F: Dual  # angle parts of the tension energy and their d/dz~ at every point (0 at z~ = 0)
-    g_B: Dual
-    length_scale: float  # lambda l_f, mm
-    crease: float  # 2 a n n_pr, mm
-    angles: str
+class _Exponents:
+    """xi_F, xi_B (0 for RIOS) at one z~0 (ERRATA 10) and their derivatives d xi / d z~0."""
 
-    def columns(self, z0: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Force per unit k_c, k_F, k_B at every point (N per unit constant) for this z~0.
+    xi_F: float
+    xi_B: float
+    dxi_F: float
+    dxi_B: float
 
-        Each is ``2 a n n_pr / (lambda l_f)`` times the z~-derivative of the energy per unit
-        constant (:func:`~origami_spring.mechanics.model.compression_energy_part`,
-        :func:`~origami_spring.mechanics.model.energy_parts`): the Jacobian of the model force with
-        respect to the linear constants.
+
+def _exponents(design: Design, z0: float, angles: str) -> _Exponents:
+    """xi from :func:`xi_from_z0`; d xi / d z~0 by forward mode of ``xi = -z~0 g'(z~0) / g(z~0)``.
+
+    That is the root of ``d/dz~ (z~^xi g) = z~^(xi-1) (xi g + z~ g') = 0`` at z~0 (Eq. 8 at the
+    free state), with g, g', g'' of :func:`~origami_spring.mechanics.geometry.shape_parts`.
+    """
+    xi_f, xi_b = xi_from_z0(design, z0, angles)
+    g_f, g_b = derivatives(lambda x: shape_parts(design, x, angles), np.array([z0]), 2)
+    x = Dual(np.array([z0]), np.ones(1))
+
+    def slope(g: list[FloatArray]) -> float:
+        return float((-(x * Dual(g[1], g[2])) / Dual(g[0], g[1])).d[0])
+
+    if xi_b is None:
+        return _Exponents(xi_f, 0.0, slope(g_f), 0.0)
+    return _Exponents(xi_f, xi_b, slope(g_f), slope(g_b))
+
+
+class _Curve:
+    """The points of one level of a fit, visited in blocks, with the angle parts of the energy per block.
+
+    ``g_F``, ``g_B`` and their d/dz~ (:func:`~origami_spring.mechanics.geometry.shape_terms`)
+    depend on z~ only; they are computed once when ``cache`` (a small curve) and per pass otherwise,
+    then only for the points in tension.
+    """
+
+    def __init__(self, design: Design, z: FloatArray, force: FloatArray, scale: float, angles: str, cache: bool):
+        self.design = design
+        self.z = z
+        self.force = force
+        self.scale = scale  # lambda l_f, mm
+        self.crease = design.primary_crease_length_mm  # C = 2 a n n_pr, mm
+        self.angles = angles
+        self.blocks = [slice(i, min(i + BLOCK_POINTS, z.size)) for i in range(0, z.size, BLOCK_POINTS)]
+        self._cache = [self._terms(b, 0.0) for b in self.blocks] if cache else None
+
+    def _terms(self, block: slice, z_min: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """g_F, dg_F/dz~, g_B, dg_B/dz~ of one block, (n,) each; computed where z~ >= z_min and z~ > 0, else 0."""
+        zb = self.z[block]
+        out = tuple(np.zeros(zb.size) for _ in range(4))
+        idx = np.flatnonzero((zb >= z_min) & (zb > 0.0))
+        if idx.size:
+            t = shape_terms(self.design, zb[idx], self.angles)
+            for o, v in zip(out, (t.g_F, t.dg_F, t.g_B, t.dg_B), strict=True):
+                o[idx] = v
+        return out
+
+    def columns(self, i: int, z0: float, ex: _Exponents, out: FloatArray) -> None:
+        """A and dA/dz~0 of block ``i`` at z~0 into ``out[0:3]`` and ``out[3:6]`` ((7, n); rows k_c, k_F, k_B).
+
+        Each column is C / (lambda l_f) times the z~-derivative of the energy per unit constant
+        (:func:`~origami_spring.mechanics.model.compression_energy_part`,
+        :func:`~origami_spring.mechanics.model.energy_parts`), N per unit constant; its z~0-derivative
+        is ``-C`` in compression and, in tension, ``dxi/dz~0 d/dz~ (ln z~ z~^xi g)`` (d/dxi z~^xi = ln z~ z~^xi).
         """
-        xi_f, xi_b = xi_from_z0(self.design, z0, self.angles)
-        ten = self.z >= z0
-        zd = Dual(np.where(ten, self.z, 1.0), np.ones_like(self.z))
-        factor = self.crease / self.length_scale
-        e_f, e_b = energy_parts(zd, self.g_F, self.g_B, xi_f, 0.0 if xi_b is None else xi_b)
-        comp = compression_energy_part(Dual(self.z, np.ones_like(self.z)), z0, self.length_scale)
-        cf = np.where(ten, factor * e_f.d, 0.0)
-        cb = np.zeros_like(self.z) if xi_b is None else np.where(ten, factor * e_b.d, 0.0)
-        return np.where(ten, 0.0, factor * comp.d), cf, cb
+        block = self.blocks[i]
+        zb = self.z[block]
+        g_f, dg_f, g_b, dg_b = self._cache[i] if self._cache is not None else self._terms(block, z0)
+        factor = self.crease / self.scale
+        ten = zb >= z0
+        one = np.ones_like(zb)
+        comp = compression_energy_part(Dual(zb, one), z0, self.scale)
+        zt = np.where(ten, zb, 1.0)
+        zd = Dual(zt, one)
+        log_z = Dual(np.log(zt), 1.0 / zt)
+        e_f, e_b = energy_parts(zd, Dual(g_f, dg_f), Dual(g_b, dg_b), ex.xi_F, ex.xi_B)
+        np.copyto(out[0], np.where(ten, 0.0, factor * comp.d))
+        np.copyto(out[3], np.where(ten, 0.0, -self.crease))
+        np.copyto(out[1], np.where(ten, factor * e_f.d, 0.0))
+        np.copyto(out[4], np.where(ten, (factor * ex.dxi_F) * (log_z * e_f).d, 0.0))
+        if self.design.rigidized:
+            out[2] = 0.0
+            out[5] = 0.0
+        else:
+            np.copyto(out[2], np.where(ten, factor * e_b.d, 0.0))
+            np.copyto(out[5], np.where(ten, (factor * ex.dxi_B) * (log_z * e_b).d, 0.0))
+
+    def gram(self, z0: float, ex: _Exponents, k: FloatArray, keep: tuple[FloatArray, FloatArray] | None) -> FloatArray:
+        """One pass: the (7, 7) Gram matrix of ``[A, dA/dz~0, A k - F]`` over every point.
+
+        With ``keep`` the columns are stored on the way: ``keep[0] = A_c + A_F`` (disjoint
+        branches), ``keep[1] = A_B``, so the fitted force at this z~0 needs no further pass.
+        """
+        g = np.zeros((7, 7))
+        m = np.empty((7, BLOCK_POINTS))
+        for i, block in enumerate(self.blocks):
+            mb = m[:, : block.stop - block.start]
+            self.columns(i, z0, ex, mb)
+            np.subtract(k @ mb[:3], self.force[block], out=mb[6])
+            g += mb @ mb.T
+            if keep is not None:
+                np.add(mb[0], mb[1], out=keep[0][block])
+                keep[1][block] = mb[2]
+        return g
 
 
-def _problem(design: Design, z: FloatArray, force: FloatArray, description: str, angles: str) -> _Problem:
-    pos = z > 0
-    g_f, dg_f, g_b, dg_b = (np.zeros_like(z) for _ in range(4))
-    if pos.any():
-        t = shape_terms(design, z[pos], angles)
-        g_f[pos], dg_f[pos], g_b[pos], dg_b[pos] = t.g_F, t.dg_F, t.g_B, t.dg_B
-    return _Problem(
-        design,
-        z,
-        force,
-        Dual(g_f, dg_f),
-        Dual(g_b, dg_b),
-        design.length_scale_mm(description),
-        design.primary_crease_length_mm,
-        angles,
-    )
+def _solve(m: FloatArray, rhs: FloatArray) -> FloatArray:
+    """Least-squares solution of a small symmetric system, equilibrated by its diagonal."""
+    d = np.sqrt(np.abs(np.diag(m)))
+    d[d == 0.0] = 1.0
+    x = np.linalg.lstsq(m / np.outer(d, d), rhs / d, rcond=None)[0]
+    return np.asarray(x / d)
+
+
+@dataclass(frozen=True)
+class _State:
+    """The projected solution at one z~0: best k's, SSR, and the normal equations of the free parameters."""
+
+    z0: float
+    ex: _Exponents
+    k: FloatArray  # (3,) all linear constants (fixed ones at their values, k_B = 0 for RIOS)
+    dk: FloatArray  # (3,) the correction of this pass to the k's it started from
+    ssr: float
+    jtj: FloatArray  # (p, p), order of the free parameters
+    jtr: FloatArray  # (p,)
+
+
+def _project(z0: float, ex: _Exponents, k_in: FloatArray, g: FloatArray, lin: NDArray[np.bool_], z0_free: bool) -> _State:
+    """Best free k's at this z~0 from a pass's Gram matrix, and the Gauss-Newton model around them.
+
+    The pass's columns are ``M = [A, dA/dz~0, r]`` with ``r = A k_in - F``; the residual of
+    ``k = k_in + dk`` is ``M v`` with ``v = (dk, 0, 1)`` and the Jacobian ``J = M T`` with ``T``
+    selecting ``dA/dz~0 k`` (z~0) and the free columns of A.
+    """
+    dk = np.zeros(3)
+    if lin.any():
+        dk[lin] = _solve(g[:3, :3][np.ix_(lin, lin)], -g[:3, 6][lin])
+    k = k_in + dk
+    v = np.concatenate([dk, np.zeros(3), [1.0]])
+    cols = ([np.concatenate([np.zeros(3), k, [0.0]])] if z0_free else []) + [np.eye(7)[j] for j in np.flatnonzero(lin)]
+    t = np.stack(cols, axis=1)
+    gt = g @ t
+    ssr = float(v @ g @ v)
+    return _State(z0, ex, k, dk, max(ssr, 0.0), t.T @ gt, gt.T @ v)
+
+
+def _converged(st: _State, step: FloatArray, lin: NDArray[np.bool_], z0_free: bool) -> bool:
+    """Every free parameter's last change (the pass's dk, the proposed z~0 step) is negligible."""
+    dof_scale = np.sqrt(np.abs(np.diag(_pinv(st.jtj))) * st.ssr)
+    values = ([st.z0] if z0_free else []) + list(st.k[lin])
+    changes = ([step[0]] if z0_free else []) + list(st.dk[lin])
+    return all(abs(c) <= _STEP_TOL * max(abs(v), float(s)) for c, v, s in zip(changes, values, dof_scale, strict=True))
+
+
+def _pinv(m: FloatArray) -> FloatArray:
+    d = np.sqrt(np.abs(np.diag(m)))
+    d[d == 0.0] = 1.0
+    return np.asarray(np.linalg.pinv(m / np.outer(d, d)) / np.outer(d, d))
+
+
+def _scan(curve: _Curve, k_fixed: FloatArray, lin: NDArray[np.bool_]) -> tuple[float, FloatArray]:
+    """Start of the refinement: the z~0 of :data:`_Z0_SCAN` evenly spaced values with the least SSR, and its k's."""
+    lo, hi = _Z0_BOUNDS
+    grid = np.linspace(max(lo, float(curve.z.min())), min(hi, float(curve.z.max())), _Z0_SCAN)
+    best: _State | None = None
+    for z0 in grid:
+        ex = _exponents(curve.design, float(z0), curve.angles)
+        st = _project(float(z0), ex, k_fixed, curve.gram(float(z0), ex, k_fixed, None), lin, False)
+        if best is None or st.ssr < best.ssr:
+            best = st
+    assert best is not None
+    return best.z0, best.k
+
+
+def _refine(
+    curve: _Curve,
+    z0: float,
+    k: FloatArray,
+    lin: NDArray[np.bool_],
+    z0_free: bool,
+    keep: tuple[FloatArray, FloatArray] | None,
+) -> tuple[_State, int]:
+    """Levenberg-Marquardt on z~0 with the k's projected in every pass; returns the final state and the passes.
+
+    With ``keep`` the last pass is at the returned z~0 (its columns are in ``keep``).
+    """
+    lo, hi = _Z0_BOUNDS
+    z0 = min(max(z0, lo), hi)
+    ex = _exponents(curve.design, z0, curve.angles)
+    st = _project(z0, ex, k, curve.gram(z0, ex, k, keep), lin, z0_free)
+    passes, kept_z0, mu = 1, z0, 0.0
+    while True:
+        if passes >= _MAX_PASSES:
+            raise ConvergenceError(f"least squares did not converge in {_MAX_PASSES} passes over the data")
+        a = st.jtj + mu * np.diag(np.diag(st.jtj))
+        step = _solve(a, -st.jtr)
+        new_z0 = min(max(st.z0 + float(step[0]), lo), hi) if z0_free else st.z0
+        step_z0 = np.array([new_z0 - st.z0])
+        if _converged(st, step_z0, lin, z0_free):
+            break
+        new_k = st.k.copy()
+        new_k[lin] += step[1:] if z0_free else step
+        new_ex = _exponents(curve.design, new_z0, curve.angles) if new_z0 != st.z0 else st.ex
+        trial = _project(new_z0, new_ex, new_k, curve.gram(new_z0, new_ex, new_k, keep), lin, z0_free)
+        passes += 1
+        kept_z0 = new_z0
+        if trial.ssr <= st.ssr * (1.0 + 1e-13) or new_z0 == st.z0:
+            st, mu = trial, (0.0 if mu < 1e-6 else mu / 10.0)
+        else:
+            mu = 1e-3 if mu == 0.0 else mu * 10.0
+    if keep is not None and kept_z0 != st.z0:  # the last pass was a rejected trial: keep the columns at st.z0
+        st = _project(st.z0, st.ex, st.k, curve.gram(st.z0, st.ex, st.k, keep), lin, z0_free)
+        passes += 1
+    return st, passes
 
 
 def fit_curve(
@@ -174,7 +369,7 @@ def fit_curve(
     description: str = "paper",
     angles: str = "paper",
 ) -> FitResult:
-    """Fit Eqs. (6)-(8) to a measured curve.
+    """Fit Eqs. (6)-(8) to a measured curve (at most :data:`MAX_FIT_POINTS` points).
 
     Parameters
     ----------
@@ -190,6 +385,8 @@ def fit_curve(
         lambda of the Eq. (8) prefactor.
     angles : "paper" | "dihedral"
         Folding angles of the model (default the paper's omega1 = phi + phi').
+
+    Memory is ~32 bytes a point besides the inputs' own; see the module docstring for the method.
     """
     desc = check_description(description)
     model = check_angle_model(angles)
@@ -197,6 +394,8 @@ def fit_curve(
     ff = np.asarray(force_N, dtype=np.float64).ravel()
     if ff.shape != zz.shape:
         raise invalid("force_N", f"{ff.size} values", f"one force per z ({zz.size})")
+    if zz.size > MAX_FIT_POINTS:
+        raise invalid("data", f"{zz.size} points", f"at most {MAX_FIT_POINTS} points (thin the curve)")
     if not np.all(np.isfinite(ff)):
         raise invalid("force_N", "non-finite values", "finite numbers")
     names = ["z0", "k_c", "k_F"] + ([] if design.rigidized else ["k_B"])
@@ -213,7 +412,7 @@ def fit_curve(
         raise invalid("fixed", ",".join(fix), "at least one free parameter")
     if zz.size <= len(free):
         raise invalid("data", f"{zz.size} points", f"more points than free parameters ({len(free)}: {', '.join(free)})")
-    n_neg, n_pos = int(np.sum(ff < 0)), int(np.sum(ff > 0))
+    n_neg, n_pos = int(np.count_nonzero(ff < 0)), int(np.count_nonzero(ff > 0))
     need_comp = "k_c" in free or "z0" in free
     need_ten = any(n in free for n in ("k_F", "k_B")) or "z0" in free
     if (need_comp and n_neg == 0) or (need_ten and n_pos == 0):
@@ -223,74 +422,51 @@ def fit_curve(
             f"all {zz.size} points on one side of z~0: {side}",
             "points on both sides of the free state (F < 0 and F > 0), or fix the other branch's parameters",
         )
-    prob = _problem(design, zz, ff, desc, model)
-
-    def linear_ks(z0: float) -> tuple[dict[str, float], float]:
-        cols = dict(zip(("k_c", "k_F", "k_B"), prob.columns(z0), strict=True))
-        rhs = ff - sum((fix[n] * cols[n] for n in ("k_c", "k_F", "k_B") if n in fix), np.zeros_like(ff))
-        kn = [n for n in ("k_c", "k_F", "k_B") if n in free]
-        if not kn:
-            return {}, float(rhs @ rhs)
-        a = np.stack([cols[n] for n in kn], axis=1)
-        sol, *_ = np.linalg.lstsq(a, rhs, rcond=None)
-        r = a @ sol - rhs
-        return dict(zip(kn, (float(s) for s in sol), strict=True)), float(r @ r)
-
-    if "z0" in fix:
-        start_z0 = float(fix["z0"])
+    scale = design.length_scale_mm(desc)
+    lin = np.array([n in free for n in _LINEAR])
+    z0_free = "z0" in free
+    k = np.array([float(fix.get(n, 0.0)) for n in _LINEAR])
+    z0 = float(fix.get("z0", 0.0))
+    fitted = np.empty_like(zz)
+    residuals = np.empty_like(zz)
+    strides = [math.ceil(zz.size / size) for size in (BLOCK_POINTS, CACHE_POINTS) if zz.size > size] + [1]
+    for level, stride in enumerate(strides):
+        sub_z, sub_f = zz[::stride], ff[::stride]
+        curve = _Curve(design, sub_z, sub_f, scale, model, cache=sub_z.size <= CACHE_POINTS)
+        if level == 0 and z0_free:
+            z0, k = _scan(curve, k, lin)
+        last = stride == 1
+        st, passes = _refine(curve, z0, k, lin, z0_free, (fitted, residuals) if last else None)
+        z0, k = st.z0, st.k
+    # the fitted force from the last pass's columns (fitted = A_c + A_F, residuals = A_B there)
+    for block in curve.blocks:
+        ten = zz[block] >= z0
+        f = fitted[block]
+        f *= np.where(ten, k[1], k[0])
+        f += k[2] * residuals[block]
+        np.subtract(f, ff[block], out=residuals[block])
+    ssr = float(residuals @ residuals)
+    p = len(free)
+    s2 = ssr / (zz.size - p)
+    if np.linalg.matrix_rank(st.jtj) < p:
+        cov = np.full((p, p), np.inf)
     else:
-        lo, hi = _Z0_BOUNDS
-        grid = np.linspace(max(lo, float(zz.min())), min(hi, float(zz.max())), _Z0_SCAN)
-        start_z0 = float(grid[int(np.argmin([linear_ks(float(g))[1] for g in grid]))])
-    start_k, _ = linear_ks(start_z0)
-    x0 = np.array([start_z0 if n == "z0" else start_k[n] for n in free])
-
-    def full(x: FloatArray) -> dict[str, float]:
-        vals = dict(fix)
-        vals.update(zip(free, (float(v) for v in x), strict=True))
-        return vals
-
-    def residual(x: FloatArray) -> FloatArray:
-        v = full(x)
-        comp, cf, cb = prob.columns(v["z0"])
-        out = v["k_c"] * comp + v["k_F"] * cf - ff
-        if not design.rigidized:
-            out = out + v["k_B"] * cb
-        return np.asarray(out)
-
-    lower = np.array([_Z0_BOUNDS[0] if n == "z0" else -np.inf for n in free])
-    upper = np.array([_Z0_BOUNDS[1] if n == "z0" else np.inf for n in free])
-    x0 = np.clip(x0, lower + 1e-12, upper - 1e-12)
-    from scipy.optimize import least_squares  # ~0.5 s: loaded by the fit only
-
-    sol = least_squares(residual, x0, jac="3-point", bounds=(lower, upper), x_scale="jac", method="trf")
-    if sol.status <= 0:
-        raise ConvergenceError(f"least squares did not converge: {sol.message}")
-    vals = full(sol.x)
-    res = np.asarray(residual(sol.x))
-    dof = zz.size - len(free)
-    s2 = float(res @ res) / dof
-    jac = np.asarray(sol.jac)
-    jtj = jac.T @ jac
-    if np.linalg.matrix_rank(jtj) < len(free):
-        cov = np.full((len(free), len(free)), np.inf)
-    else:
-        cov = np.linalg.inv(jtj) * s2
+        cov = np.linalg.inv(st.jtj) * s2
     se = dict(zip(free, np.sqrt(np.abs(np.diag(cov))), strict=True))
-    xi_f, xi_b = xi_from_z0(design, vals["z0"], model)
+    vals = dict(zip(_LINEAR, (float(v) for v in k), strict=True))
+    vals["z0"] = z0
+    ex = st.ex
+    xi_f, xi_b = xi_from_z0(design, z0, model)
     stderr: dict[str, float | None] = {FIT_PARAMETERS[n]: (float(se[n]) if n in se else None) for n in FIT_PARAMETERS}
     if design.rigidized:
         stderr["k_B_N_per_rad"] = None
     stderr["xi_F"], stderr["xi_B"] = None, None
-    if "z0" in se:
-        h = 1e-6
-        zp, zm = min(vals["z0"] + h, _Z0_BOUNDS[1]), max(vals["z0"] - h, _Z0_BOUNDS[0])
-        xp, xm = xi_from_z0(design, zp, model), xi_from_z0(design, zm, model)
-        stderr["xi_F"] = abs((xp[0] - xm[0]) / (zp - zm)) * float(se["z0"])
-        if xp[1] is not None and xm[1] is not None:
-            stderr["xi_B"] = abs((xp[1] - xm[1]) / (zp - zm)) * float(se["z0"])
+    if "z0" in se:  # delta method with the analytic d xi / d z~0
+        stderr["xi_F"] = abs(ex.dxi_F) * float(se["z0"])
+        if xi_b is not None:
+            stderr["xi_B"] = abs(ex.dxi_B) * float(se["z0"])
     params = MechanicsParams(
-        z0=vals["z0"],
+        z0=z0,
         k_c_N_per_mm=vals["k_c"],
         k_F_N_per_rad=vals["k_F"],
         k_B_N_per_rad=None if design.rigidized else vals["k_B"],
@@ -302,7 +478,6 @@ def fit_curve(
         + (f"; fixed {', '.join(sorted(fix))}" if fix else ""),
         angles=model,
     )
-    fitted = res + ff
     return FitResult(
         params=params,
         stderr=stderr,
@@ -310,9 +485,9 @@ def fit_curve(
         z=zz,
         force_N=ff,
         fitted_N=fitted,
-        residuals_N=res,
-        rmse_N=float(np.sqrt(np.mean(res**2))),
+        residuals_N=residuals,
+        rmse_N=math.sqrt(ssr / zz.size),
         covariance=cov,
         description=desc,
-        nfev=int(sol.nfev),
+        nfev=passes,
     )

@@ -195,3 +195,64 @@ def test_force_cli_bad_input_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     ):
         code, _, err = run(argv, capsys)
         assert code == 2 and len(err.strip().splitlines()) == 1, argv
+
+
+# --- the blocked, separable least squares ----------------------------------------------------------
+def _columns(d: Design, z0: float, z: np.ndarray) -> np.ndarray:
+    """Model force per unit k_c, k_F (and k_B) at this z~0, from force_N itself: (N, 2 or 3)."""
+    names = ["k_c", "k_F"] + ([] if d.rigidized else ["k_B"])
+    cols = []
+    for name in names:
+        ks = {n: (1.0 if n == name else 0.0) for n in names}
+        cols.append(force_N(d, params_for(d, z0=z0, **ks), z))
+    return np.stack(cols, axis=1)
+
+
+def _profile_ssr(d: Design, z0: float, z: np.ndarray, f: np.ndarray) -> float:
+    a = _columns(d, z0, z)
+    k, *_ = np.linalg.lstsq(a, f, rcond=None)
+    r = a @ k - f
+    return float(r @ r)
+
+
+@pytest.mark.parametrize(("name", "seed"), [("IOS-4", 1), ("RIOS-6", 4), ("IOS-8", 3)])
+def test_fit_is_the_least_squares_minimum(name: str, seed: int) -> None:
+    """Checked against force_N's own columns: residual orthogonal to every column, and z~0 a minimum of the
+    sum of squares with the k's re-solved by dense least squares on either side."""
+    d, z, f = synthetic(name, seed)
+    r = fit_curve(d, z, f)
+    a = _columns(d, r.params.z0, z)
+    k = [r.params.k_c_N_per_mm, r.params.k_F_N_per_rad] + ([] if d.rigidized else [r.params.k_B_N_per_rad])
+    np.testing.assert_allclose(a @ np.array(k), r.fitted_N, rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(r.residuals_N, r.fitted_N - f, rtol=0, atol=1e-15)
+    res = r.residuals_N
+    assert np.all(np.abs(a.T @ res) <= 1e-9 * np.linalg.norm(a, axis=0) * np.linalg.norm(res))
+    best = float(res @ res)
+    assert r.rmse_N == pytest.approx(np.sqrt(best / z.size), rel=1e-12)
+    for dz in (1e-7, 1e-5, 1e-3):
+        for side in (-1.0, 1.0):
+            assert best <= _profile_ssr(d, r.params.z0 + side * dz, z, f) * (1 + 1e-13), (dz, side)
+
+
+def test_fit_in_blocks_and_subsets_equals_the_one_block_fit(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Small blocks, three levels of subsets and angle terms recomputed per pass give the one-block answer."""
+    import origami_spring.mechanics.fit as fit_module
+
+    d, z, f = synthetic("IOS-6", 2, points=3000, noise=0.01)
+    one = fit_curve(d, z, f)
+    monkeypatch.setattr(fit_module, "BLOCK_POINTS", 256)
+    monkeypatch.setattr(fit_module, "CACHE_POINTS", 1024)
+    blocked = fit_curve(d, z, f)
+    for key in ("z0", "k_c_N_per_mm", "k_F_N_per_rad", "k_B_N_per_rad", "xi_F", "xi_B"):
+        assert getattr(blocked.params, key) == pytest.approx(getattr(one.params, key), rel=1e-9), key
+    np.testing.assert_allclose(blocked.fitted_N, one.fitted_N, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(blocked.covariance, one.covariance, rtol=1e-6)
+    assert blocked.rmse_N == pytest.approx(one.rmse_N, rel=1e-12)
+
+
+def test_fit_progress_reports_every_point_of_each_pass() -> None:
+    d, z, f = synthetic("RIOS-4", 0)
+    seen: list[tuple[int, int]] = []
+    r = fit_curve(d, z, f, progress=lambda done, total: seen.append((done, total)))
+    assert seen and all(total == z.size for _, total in seen)
+    assert [done for done, _ in seen].count(z.size) == r.nfev

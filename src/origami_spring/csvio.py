@@ -2,7 +2,7 @@
 
 The header is read and checked first (named columns present, no oversized field), then the file
 size against :data:`MAX_CSV_BYTES` and the row count (constant memory), and only then are the
-wanted columns parsed by pyarrow's streaming reader, block by block, into float64 arrays allocated
+wanted columns parsed by pyarrow, ~4 MiB of whole lines at a time, into float64 arrays allocated
 once (never a list of Python rows, never the whole file in memory). Peak memory is 8 bytes per
 value of each kept column plus a few 4 MB blocks (``benchmarks/bench_fit_memory.py`` prints it).
 """
@@ -10,6 +10,7 @@ value of each kept column plus a few 4 MB blocks (``benchmarks/bench_fit_memory.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -21,15 +22,32 @@ if TYPE_CHECKING:
 
 from origami_spring.errors import invalid
 
-__all__ = ["MAX_CSV_BYTES", "MAX_FIELD_BYTES", "MAX_HEADER_BYTES", "read_float_columns", "read_header"]
+__all__ = [
+    "MAX_CSV_BYTES",
+    "MAX_FIELD_BYTES",
+    "MAX_FIT_POINTS",
+    "MAX_HEADER_BYTES",
+    "count_lines",
+    "read_float_columns",
+    "read_header",
+]
 
-#: Largest CSV accepted, bytes: 10^7 rows of two columns (~260 MB) read in ~2 s at ~1.5x the file
-#: size of peak memory; 512 MiB keeps the peak well under a gigabyte.
+#: Largest CSV accepted, bytes: the columns are streamed (memory 8 bytes a kept value, not the file's
+#: size), so this bounds only the parse time (~1 s per 100 MB); 10^7 rows of two columns at full
+#: float precision (~45 bytes a row) fit.
 MAX_CSV_BYTES = 512 * 1024 * 1024
+#: Most points of one fit (data rows of its CSV, counted before parsing): the fit holds 32 bytes a
+#: point besides the data and makes 2-4 passes of ~1.2 us a point in tension; 10^7 points take
+#: ~40 s at ~2.6x the file size of peak memory on a 2-core machine (benchmarks/bench_fit_memory.py).
+MAX_FIT_POINTS = 10_000_000
 #: Longest header line, bytes (a header is a few column names).
 MAX_HEADER_BYTES = 64 * 1024
 #: Longest single field, bytes (a number is at most a few dozen characters).
 MAX_FIELD_BYTES = 1024
+#: Longest record line, bytes (a few fields of a few dozen characters; bounds the memory of one line).
+MAX_LINE_BYTES = 1 << 20
+#: Bytes parsed at a time (whole lines, ~4 MiB): the memory of the read besides the arrays.
+_BLOCK_BYTES = 1 << 22
 
 
 def read_header(path: Path, name: str = "data") -> list[str]:
@@ -71,8 +89,8 @@ def read_float_columns(
     """Read the named columns of a CSV file as finite float64 arrays, shape (N,) each.
 
     The rows are counted first (constant memory), the arrays allocated once, and the file is then
-    parsed block by block (pyarrow's streaming reader, ~4 MB a block) straight into them, so the
-    peak memory is the arrays (8 bytes a value) plus a few blocks, whatever the file's size.
+    parsed by pyarrow in blocks of whole lines (~4 MiB, the header line prepended) straight into
+    them, so the peak memory is the arrays (8 bytes a value) plus a block, whatever the file's size.
 
     Parameters
     ----------
@@ -106,49 +124,62 @@ def read_float_columns(
     if max_rows is not None and rows > max_rows:
         raise invalid(name, f"{p.name} ({rows} rows)", f"at most {max_rows} points (thin the curve)")
     out = {c: np.empty(rows) for c in columns}
-    try:
-        filled = _stream(p, columns, out, typed=True, name=name)
-    except _NotTyped:  # a cell the typed parser refused (spaces, text): converted from text, block by block
-        filled = _stream(p, columns, out, typed=False, name=name)
-    return {c: out[c][:filled] for c in columns}
+    at = 0
+    for line, text in _blocks(p, name):
+        n = 0
+        for col, values in _parse(text, columns, p.name, name, line).items():
+            n = values.size
+            if at + n > rows:
+                raise invalid(name, p.name, "a CSV with one record per line (newline line ends)")
+            out[col][at : at + n] = values
+        at += n
+    return {c: out[c][:at] for c in columns}
 
 
-class _NotTyped(Exception):
-    """A cell the float parser refused: read the columns as text instead."""
+def _blocks(p: Path, name: str) -> Iterator[tuple[int, bytes]]:
+    """(line number of the block's first record, the header line + whole lines, ~:data:`_BLOCK_BYTES`)."""
+    with p.open("rb") as fh:
+        header = fh.readline(MAX_HEADER_BYTES + 1)
+        line = 2
+        while block := fh.read(_BLOCK_BYTES):
+            if not block.endswith(b"\n"):
+                rest = fh.readline(MAX_LINE_BYTES + 1)
+                if len(rest) > MAX_LINE_BYTES:
+                    raise invalid(name, f"{p.name}: a line over {MAX_LINE_BYTES} bytes", "a CSV of short records")
+                block += rest
+            yield line, header + block
+            line += block.count(b"\n")
 
 
-def _stream(p: Path, columns: tuple[str, ...], out: dict[str, NDArray[np.float64]], *, typed: bool, name: str) -> int:
-    """Parse ``p`` block by block into ``out`` (float64 columns, or text trimmed and converted); rows filled."""
+def _parse(text: bytes, columns: tuple[str, ...], file: str, name: str, line: int) -> dict[str, NDArray[np.float64]]:
+    """The named columns of one block (header + records from ``line`` on) as finite float64 arrays.
+
+    pyarrow's typed parser first; a block it refuses (spaces, text) is read as text, trimmed and
+    converted, or its first bad cell is named.
+    """
     import pyarrow as pa
     from pyarrow import csv as pacsv
 
-    kind = pa.float64() if typed else pa.string()
-    convert = pacsv.ConvertOptions(
-        column_types={c: kind for c in columns}, include_columns=list(columns), strings_can_be_null=False
-    )
-    read = pacsv.ReadOptions(block_size=1 << 22, use_threads=False)
-    parse = pacsv.ParseOptions(newlines_in_values=False)
-    capacity = next(iter(out.values())).size
-    at = 0
+    def table(kind: pa.DataType) -> pa.Table:
+        convert = pacsv.ConvertOptions(
+            column_types={c: kind for c in columns}, include_columns=list(columns), strings_can_be_null=False
+        )
+        read = pacsv.ReadOptions(block_size=len(text) + 1, use_threads=False)
+        parse = pacsv.ParseOptions(newlines_in_values=False)
+        return pacsv.read_csv(pa.py_buffer(text), read_options=read, parse_options=parse, convert_options=convert)
+
     try:
-        for batch in pacsv.open_csv(p, read_options=read, parse_options=parse, convert_options=convert):
-            n = batch.num_rows
-            if at + n > capacity:
-                raise invalid(name, p.name, "a CSV with one record per line (newline line ends)")
-            for col in columns:
-                cells = batch.column(col)
-                values = _typed(cells, p.name, col, name, at) if typed else _diagnose(cells, p.name, col, name, at)
-                out[col][at : at + n] = values
-            at += n
+        floats = table(pa.float64())
     except pa.ArrowInvalid as exc:
-        if typed and ("CSV conversion error" in str(exc) or "In CSV column" in str(exc)):
-            raise _NotTyped from None
-        first = " ".join(str(exc).split())[:200]
-        raise invalid(name, p.name, f"a CSV with the same number of fields on every line ({first})") from None
-    return at
+        if "CSV conversion error" not in str(exc) and "In CSV column" not in str(exc):
+            first = " ".join(str(exc).split())[:200]
+            raise invalid(name, file, f"a CSV with the same number of fields on every line ({first})") from None
+        strings = table(pa.string())
+        return {c: _diagnose(strings.column(c), file, c, name, line - 2) for c in columns}
+    return {c: _typed(floats.column(c), file, c, name, line - 2) for c in columns}
 
 
-def _typed(cells: pa.Array, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
+def _typed(cells: pa.ChunkedArray, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
     """A float64 block as a finite array, or raise naming the first empty or non-finite cell."""
     values = np.asarray(cells.to_numpy(zero_copy_only=False), dtype=np.float64)
     if not np.isfinite(values).all():
@@ -159,7 +190,7 @@ def _typed(cells: pa.Array, file: str, col: str, name: str, offset: int) -> NDAr
     return values
 
 
-def _diagnose(text: pa.Array, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
+def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
     """The slow path, for a block the typed parser refused: trim spaces and convert, or raise naming
     the first bad cell (an oversized field gives one line, never a parser traceback); ``offset`` rows
     of the file precede the block."""

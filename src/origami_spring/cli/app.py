@@ -16,7 +16,7 @@ from typing import Annotated
 import typer
 
 from origami_spring.errors import InvalidParameterError, invalid
-from origami_spring.geometry.design import MAX_CELLS, SIZE_RANGE_MM, Design
+from origami_spring.geometry.design import MAX_CELLS, MAX_SIDES, SIZE_RANGE_MM, Design
 from origami_spring.geometry.kinematics import check_z
 
 __all__ = [
@@ -48,7 +48,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
 )
 
-TYPE_HELP = "Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, >= 4)."
+TYPE_HELP = f"Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, 4 ... {MAX_SIDES})."
 R0_HELP = "Facet circumradius r0, mm (default 10 when --side is not given)."
 SIDE_HELP = "Facet side a, mm (instead of --r0)."
 CELLS_HELP = f"Number of unit cells n (integer, 1 ... {MAX_CELLS})."
@@ -141,12 +141,17 @@ def cli_message(exc: InvalidParameterError) -> str:
 @contextlib.contextmanager
 def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
     """A rich progress bar on stderr for work that takes more than a few seconds; yields
-    ``update(done, total)`` (the bar disappears when the work ends)."""
+    ``update(done, total)`` (the bar disappears when the work ends). Off when stderr is not a
+    terminal (a log or a pipe gets only the one-line result or error, not an empty line)."""
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
+    console = Console(stderr=True)
+    if not console.is_terminal:
+        yield lambda done, total: None
+        return
     columns = (TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
-    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+    with Progress(*columns, console=console, transient=True) as bar:
         task = bar.add_task(label, total=None)
 
         def update(done: int, total: int) -> None:

@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 import typer
@@ -29,7 +28,7 @@ from origami_spring.cli.segments import (
 )
 from origami_spring.errors import invalid
 from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
-from origami_spring.export.pdf import MAX_PDF_PAGES, PAPER_SIZES_MM
+from origami_spring.export.pdf import MAX_PDF_PAGES
 from origami_spring.io import check_output_path
 from origami_spring.viz.animate import ANIMATION_FORMATS, MAX_FRAMES, write_animation
 from origami_spring.viz.plots import QUANTITIES, plot_quantities
@@ -46,11 +45,8 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def _views(text: str) -> list[str]:
-    views = [v.strip() for v in text.split(",") if v.strip()]
-    for v in views or [text]:
-        if v not in VIEWS:
-            raise invalid("--views", text, "comma-separated names from " + ", ".join(VIEWS))
-    return views
+    """``--views`` split at commas (the renderer checks the names)."""
+    return [v.strip() for v in text.split(",") if v.strip()]
 
 
 def _frames(text: str) -> tuple[float, ...]:
@@ -155,19 +151,13 @@ def pattern(
     check_output_path(output, tuple(PATTERN_FORMATS))
     if tab_depth is not None and not glue_tab:
         raise invalid("--tab-depth", tab_depth, "only together with --glue-tab")
-    if paper.lower() not in PAPER_SIZES_MM:
-        raise invalid("--paper", paper, " or ".join(PAPER_SIZES_MM))
     depth = None
     if glue_tab:
         depth = default_glue_tab_mm(design) if tab_depth is None else tab_depth
-        if not (math.isfinite(depth) and 0 < depth < design.side_mm / 2):
-            raise invalid("--tab-depth", depth, f"a number of mm in (0, {design.side_mm / 2:.4g}) (below a/2)")
-    if ribbon is not None and not 0 <= ribbon < design.ribbons:
-        raise invalid("--ribbon", ribbon, f"an integer in [0, {design.ribbons - 1}]")
     if type_name is not None:
         with progress_bar("pattern pages") as update:
             write_pattern(
-                design, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z,
+                design, output, paper=paper, glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z,
                 progress=update,
             )  # fmt: skip
         typer.echo(f"wrote {output}", err=True)
@@ -175,7 +165,7 @@ def pattern(
     from origami_spring.export.segment_patterns import write_segments_pattern
 
     for path in write_segments_pattern(
-        spring, output, paper=paper.lower(), glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z, inputs=(spec,)
+        spring, output, paper=paper, glue_tab_mm=depth, z=zz, ribbon=ribbon, frames=frame_z, inputs=(spec,)
     ):
         typer.echo(f"wrote {path}", err=True)
 
@@ -292,8 +282,8 @@ def instructions(
 
     design = design_from_options(type_name, r0, side, cells)
     check_output_path(output, GUIDE_FORMATS)
-    guide = folding_guide(design, paper.lower())
-    write_guide(design, output, paper=paper.lower())
+    guide = folding_guide(design, paper)
+    write_guide(design, output, paper=paper)
     pages = f", {guide_pages(guide)} pages" if output.suffix.lower() == ".pdf" else ""
     typer.echo(f"wrote {output} ({len(guide.steps)} steps{pages}, about {guide.minutes:.0f} min)", err=True)
 

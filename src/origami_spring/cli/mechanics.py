@@ -17,7 +17,9 @@ from origami_spring.cli.app import (
     app,
     design_from_options,
     parse_z_range,
+    progress_bar,
 )
+from origami_spring.csvio import MAX_CSV_BYTES, MAX_FIT_POINTS
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.io import json_text
@@ -121,7 +123,12 @@ def _parse_fix(items: list[str]) -> dict[str, float]:
 
 @app.command()
 def fit(
-    data: Path = typer.Argument(..., metavar="DATA.csv", help="CSV with force_N and z (or length_mm) columns."),
+    data: Path = typer.Argument(
+        ...,
+        metavar="DATA.csv",
+        help=f"CSV with force_N and z (or length_mm) columns: at most {MAX_FIT_POINTS} rows (~40 s at the limit) "
+        f"and {MAX_CSV_BYTES // 2**20} MiB.",
+    ),
     type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
     r0: R0 = None,
     side: Side = None,
@@ -141,7 +148,8 @@ def fit(
     if plot is not None:
         check_output_path(plot, (".png", ".pdf", ".svg"), name="--plot", inputs=(data,))
     z, f = read_curve_csv(data, design, description)
-    res = fit_curve(design, z, f, fixed=_parse_fix(fix), description=description, angles=angles)
+    with progress_bar("fit: pass over the points") as update:
+        res = fit_curve(design, z, f, fixed=_parse_fix(fix), description=description, angles=angles, progress=update)
     rec = fit_record(design, res, residuals=as_json)
     if plot is not None:
         from origami_spring.mechanics.plotting import plot_fit

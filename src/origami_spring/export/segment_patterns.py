@@ -265,10 +265,11 @@ def write_segments_pattern(
     """
     from origami_spring.export.dxf import sheet_to_dxf
     from origami_spring.export.fold import free_state_z
-    from origami_spring.export.patterns import write_pattern
+    from origami_spring.export.patterns import PatternOptions, write_pattern
     from origami_spring.export.svg import sheet_to_svg
 
     p = check_output_path(path, _SUFFIXES, inputs=inputs)
+    PatternOptions(paper=paper)  # the paper name is checked for every format, as for a uniform spring
     suffix = p.suffix.lower()
     if spring.is_uniform:
         return [write_pattern(spring.design(0), p, paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon,

@@ -29,13 +29,14 @@ Standard errors come from the analytic Jacobian at the solution, ``cov = s^2 (J^
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from origami_spring.csvio import MAX_FIT_POINTS
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import check_description, check_z
@@ -94,7 +95,8 @@ class FitResult:
     description : str
         Length description used for the Eq. (8) prefactor (and for ``length_mm`` input).
     nfev : int
-        Model evaluations of the refinement.
+        Passes over the whole curve (each evaluates the model and its Jacobian at every point; the
+        starting scan's included when it ran on the whole curve, not on a subset).
     """
 
     params: MechanicsParams
@@ -114,9 +116,6 @@ class FitResult:
         return int(self.z.size)
 
 
-#: Most points of one fit: the least squares holds ~400 bytes per point (10^6 points: ~0.6 GB
-#: peak and ~15 s on a 2-core machine, benchmarks/bench_fit_memory.py).
-MAX_FIT_POINTS = 10_000_000
 
 
 def read_curve_csv(path: str | Path, design: Design, description: str = "paper") -> tuple[FloatArray, FloatArray]:
@@ -127,7 +126,7 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
     column-wise into typed arrays by :func:`origami_spring.csvio.read_float_columns` (header and
     size checked before loading; at most ``MAX_CSV_BYTES``, 512 MiB).
     """
-    from origami_spring.csvio import read_float_columns, read_header
+    from origami_spring.csvio import read_float_columns, read_header  # pyarrow: loaded by the fit only
 
     p = Path(path)
     desc = check_description(description)
@@ -180,8 +179,19 @@ class _Curve:
     then only for the points in tension.
     """
 
-    def __init__(self, design: Design, z: FloatArray, force: FloatArray, scale: float, angles: str, cache: bool):
+    def __init__(
+        self,
+        design: Design,
+        z: FloatArray,
+        force: FloatArray,
+        scale: float,
+        angles: str,
+        cache: bool,
+        progress: Callable[[int, int], None] | None = None,
+    ):
         self.design = design
+        self.progress = progress
+        self.passes = 0
         self.z = z
         self.force = force
         self.scale = scale  # lambda l_f, mm
@@ -237,6 +247,7 @@ class _Curve:
         With ``keep`` the columns are stored on the way: ``keep[0] = A_c + A_F`` (disjoint
         branches), ``keep[1] = A_B``, so the fitted force at this z~0 needs no further pass.
         """
+        self.passes += 1
         g = np.zeros((7, 7))
         m = np.empty((7, BLOCK_POINTS))
         for i, block in enumerate(self.blocks):
@@ -247,6 +258,8 @@ class _Curve:
             if keep is not None:
                 np.add(mb[0], mb[1], out=keep[0][block])
                 keep[1][block] = mb[2]
+            if self.progress is not None:
+                self.progress(block.stop, self.z.size)
         return g
 
 
@@ -325,8 +338,8 @@ def _refine(
     lin: NDArray[np.bool_],
     z0_free: bool,
     keep: tuple[FloatArray, FloatArray] | None,
-) -> tuple[_State, int]:
-    """Levenberg-Marquardt on z~0 with the k's projected in every pass; returns the final state and the passes.
+) -> _State:
+    """Levenberg-Marquardt on z~0 with the k's projected in every pass; returns the final state.
 
     With ``keep`` the last pass is at the returned z~0 (its columns are in ``keep``).
     """
@@ -356,8 +369,7 @@ def _refine(
             mu = 1e-3 if mu == 0.0 else mu * 10.0
     if keep is not None and kept_z0 != st.z0:  # the last pass was a rejected trial: keep the columns at st.z0
         st = _project(st.z0, st.ex, st.k, curve.gram(st.z0, st.ex, st.k, keep), lin, z0_free)
-        passes += 1
-    return st, passes
+    return st
 
 
 def fit_curve(
@@ -368,6 +380,7 @@ def fit_curve(
     fixed: Mapping[str, float] | None = None,
     description: str = "paper",
     angles: str = "paper",
+    progress: Callable[[int, int], None] | None = None,
 ) -> FitResult:
     """Fit Eqs. (6)-(8) to a measured curve (at most :data:`MAX_FIT_POINTS` points).
 
@@ -385,6 +398,9 @@ def fit_curve(
         lambda of the Eq. (8) prefactor.
     angles : "paper" | "dihedral"
         Folding angles of the model (default the paper's omega1 = phi + phi').
+    progress : callable, optional
+        ``progress(done, total)``: points of the whole curve visited so far in the current pass
+        (a fit of 10^7 points makes 2-4 passes of ~12 s).
 
     Memory is ~32 bytes a point besides the inputs' own; see the module docstring for the method.
     """
@@ -432,11 +448,11 @@ def fit_curve(
     strides = [math.ceil(zz.size / size) for size in (BLOCK_POINTS, CACHE_POINTS) if zz.size > size] + [1]
     for level, stride in enumerate(strides):
         sub_z, sub_f = zz[::stride], ff[::stride]
-        curve = _Curve(design, sub_z, sub_f, scale, model, cache=sub_z.size <= CACHE_POINTS)
+        last = stride == 1
+        curve = _Curve(design, sub_z, sub_f, scale, model, sub_z.size <= CACHE_POINTS, progress if last else None)
         if level == 0 and z0_free:
             z0, k = _scan(curve, k, lin)
-        last = stride == 1
-        st, passes = _refine(curve, z0, k, lin, z0_free, (fitted, residuals) if last else None)
+        st = _refine(curve, z0, k, lin, z0_free, (fitted, residuals) if last else None)
         z0, k = st.z0, st.k
     # the fitted force from the last pass's columns (fitted = A_c + A_F, residuals = A_B there)
     for block in curve.blocks:
@@ -489,5 +505,5 @@ def fit_curve(
         rmse_N=math.sqrt(ssr / zz.size),
         covariance=cov,
         description=desc,
-        nfev=passes,
+        nfev=curve.passes,
     )

@@ -116,7 +116,7 @@ def read_float_columns(
         raise invalid(name, str(p), "a CSV with a header row naming " + " and ".join(columns))
     missing = [c for c in columns if c not in header]
     if missing:
-        raise invalid(f"{name} columns", ",".join(header), f"{p.name}: columns " + ", ".join(columns))
+        raise invalid(name, f"{p.name} with columns {','.join(header)}", "a CSV with columns " + ", ".join(columns))
     size = p.stat().st_size
     if size > MAX_CSV_BYTES:
         raise invalid(name, f"{p.name} ({size / 2**20:.0f} MiB)", f"a CSV of at most {MAX_CSV_BYTES // 2**20} MiB")
@@ -125,7 +125,7 @@ def read_float_columns(
         raise invalid(name, f"{p.name} ({rows} rows)", f"at most {max_rows} points (thin the curve)")
     out = {c: np.empty(rows) for c in columns}
     at = 0
-    for line, text in _blocks(p, name):
+    for line, text in _blocks(p, header, name):
         n = 0
         for col, values in _parse(text, columns, p.name, name, line).items():
             n = values.size
@@ -136,10 +136,14 @@ def read_float_columns(
     return {c: out[c][:at] for c in columns}
 
 
-def _blocks(p: Path, name: str) -> Iterator[tuple[int, bytes]]:
-    """(line number of the block's first record, the header line + whole lines, ~:data:`_BLOCK_BYTES`)."""
+def _blocks(p: Path, names: list[str], name: str) -> Iterator[tuple[int, bytes]]:
+    """(line number of the block's first record, the header + whole lines, ~:data:`_BLOCK_BYTES`).
+
+    The header is the names as :func:`read_header` read them (spaces and quotes trimmed).
+    """
+    header = (",".join(names) + "\n").encode("utf-8")
     with p.open("rb") as fh:
-        header = fh.readline(MAX_HEADER_BYTES + 1)
+        fh.readline(MAX_HEADER_BYTES + 1)
         line = 2
         while block := fh.read(_BLOCK_BYTES):
             if not block.endswith(b"\n"):
@@ -170,11 +174,19 @@ def _parse(text: bytes, columns: tuple[str, ...], file: str, name: str, line: in
 
     try:
         floats = table(pa.float64())
-    except pa.ArrowInvalid as exc:
+    except (pa.ArrowInvalid, pa.ArrowKeyError) as exc:
         if "CSV conversion error" not in str(exc) and "In CSV column" not in str(exc):
             first = " ".join(str(exc).split())[:200]
             raise invalid(name, file, f"a CSV with the same number of fields on every line ({first})") from None
-        strings = table(pa.string())
+        try:
+            strings = table(pa.string())
+        except pa.ArrowInvalid:  # not UTF-8 text: name the line of the first undecodable byte
+            try:
+                text.decode("utf-8")
+                bad_line = line
+            except UnicodeDecodeError as err:
+                bad_line = line - 1 + text[: err.start].count(b"\n")
+            raise invalid(name, f"{file} line {bad_line}", "a UTF-8 text CSV file") from None
         return {c: _diagnose(strings.column(c), file, c, name, line - 2) for c in columns}
     return {c: _typed(floats.column(c), file, c, name, line - 2) for c in columns}
 
@@ -186,7 +198,7 @@ def _typed(cells: pa.ChunkedArray, file: str, col: str, name: str, offset: int) 
         bad = int(np.flatnonzero(~np.isfinite(values))[0])
         if not cells[bad].is_valid:
             raise invalid(name, f"{file} line {offset + bad + 2} column {col}: ''", "a number")
-        raise invalid(name, f"{file} line {offset + bad + 2} column {col}: {values[bad]!r}", "a finite number")
+        raise invalid(name, f"{file} line {offset + bad + 2} column {col}: {float(values[bad])!r}", "a finite number")
     return values
 
 

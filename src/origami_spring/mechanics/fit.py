@@ -44,6 +44,7 @@ from origami_spring.geometry.numerics import Dual, derivatives
 from origami_spring.mechanics.geometry import check_angle_model, shape_parts, shape_terms
 from origami_spring.mechanics.model import compression_energy_part, energy_parts
 from origami_spring.mechanics.params import MechanicsParams, xi_from_z0
+from origami_spring.ranges import CONSTANT_RANGE, Z0_RANGE, check_number
 
 __all__ = ["FIT_PARAMETERS", "MAX_FIT_POINTS", "FitResult", "fit_curve", "read_curve_csv"]
 
@@ -66,6 +67,8 @@ BLOCK_POINTS = 65_536
 CACHE_POINTS = 1 << 20
 #: Convergence: every parameter's last step below this fraction of its value (or of its standard error).
 _STEP_TOL = 1e-12
+#: Convergence also when two passes in a row lower the sum of squares by less than this fraction.
+_SSR_TOL = 1e-13
 #: Passes of one level before the fit gives up.
 _MAX_PASSES = 60
 #: The linear constants, in the order of the columns of A.
@@ -131,6 +134,9 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
     p = Path(path)
     desc = check_description(description)
     header = read_header(p, "data") if p.is_file() else []
+    if p.is_file() and not ("force_N" in header and ("z" in header or "length_mm" in header)):
+        shown = ",".join(header)[:200]
+        raise invalid("data", f"{p.name} with columns {shown!r}", "a CSV whose header row names force_N and z (or length_mm)")
     xcol = "z" if "z" in header else "length_mm"
     cols = read_float_columns(p, ("force_N", xcol), name="data", max_rows=MAX_FIT_POINTS)
     xs, ys = cols[xcol], cols["force_N"]
@@ -139,8 +145,12 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
     x = np.asarray(xs, dtype=np.float64)
     if xcol == "length_mm":
         x = design.z_from_stretch(x, 0.0, desc)
-    z = check_z(x, "data z" if xcol == "z" else "data length_mm / (lambda l_f)")
-    return z, np.asarray(ys, dtype=np.float64)
+    bad = np.flatnonzero((x < 0.0) | (x >= 1.0))
+    if bad.size:  # named by file, line and column, as the reader names a cell that is not a number
+        i = int(bad[0])
+        allowed = "z~ in [0, 1)" if xcol == "z" else f"a length in [0, {design.length_scale_mm(desc):.6g}) mm"
+        raise invalid("data", f"{p.name} line {i + 2} column {xcol}: {float(xs[i])!r}", allowed)
+    return check_z(x, "data z"), np.asarray(ys, dtype=np.float64)
 
 
 @dataclass(frozen=True)
@@ -267,7 +277,12 @@ def _solve(m: FloatArray, rhs: FloatArray) -> FloatArray:
     """Least-squares solution of a small symmetric system, equilibrated by its diagonal."""
     d = np.sqrt(np.abs(np.diag(m)))
     d[d == 0.0] = 1.0
-    x = np.linalg.lstsq(m / np.outer(d, d), rhs / d, rcond=None)[0]
+    if not (np.isfinite(m).all() and np.isfinite(rhs).all()):
+        raise ConvergenceError("least squares did not converge: the model overflows at these data")
+    try:
+        x = np.linalg.lstsq(m / np.outer(d, d), rhs / d, rcond=None)[0]
+    except np.linalg.LinAlgError:
+        raise ConvergenceError("least squares did not converge: singular normal equations") from None
     return np.asarray(x / d)
 
 
@@ -347,7 +362,7 @@ def _refine(
     z0 = min(max(z0, lo), hi)
     ex = _exponents(curve.design, z0, curve.angles)
     st = _project(z0, ex, k, curve.gram(z0, ex, k, keep), lin, z0_free)
-    passes, kept_z0, mu = 1, z0, 0.0
+    passes, kept_z0, mu, stalled = 1, z0, 0.0, 0
     while True:
         if passes >= _MAX_PASSES:
             raise ConvergenceError(f"least squares did not converge in {_MAX_PASSES} passes over the data")
@@ -355,8 +370,8 @@ def _refine(
         step = _solve(a, -st.jtr)
         new_z0 = min(max(st.z0 + float(step[0]), lo), hi) if z0_free else st.z0
         step_z0 = np.array([new_z0 - st.z0])
-        if _converged(st, step_z0, lin, z0_free):
-            break
+        if _converged(st, step_z0, lin, z0_free) or stalled >= 2 or mu > 1e10:
+            break  # steps below tolerance, or two passes gaining nothing (an ill-conditioned problem's rounding)
         new_k = st.k.copy()
         new_k[lin] += step[1:] if z0_free else step
         new_ex = _exponents(curve.design, new_z0, curve.angles) if new_z0 != st.z0 else st.ex
@@ -364,8 +379,10 @@ def _refine(
         passes += 1
         kept_z0 = new_z0
         if trial.ssr <= st.ssr * (1.0 + 1e-13) or new_z0 == st.z0:
+            stalled = stalled + 1 if st.ssr - trial.ssr <= _SSR_TOL * st.ssr else 0
             st, mu = trial, (0.0 if mu < 1e-6 else mu / 10.0)
         else:
+            stalled += 1
             mu = 1e-3 if mu == 0.0 else mu * 10.0
     if keep is not None and kept_z0 != st.z0:  # the last pass was a rejected trial: keep the columns at st.z0
         st = _project(st.z0, st.ex, st.k, curve.gram(st.z0, st.ex, st.k, keep), lin, z0_free)
@@ -419,10 +436,10 @@ def fit_curve(
     for key, value in fix.items():
         if key not in names:
             raise invalid("fixed", key, "one of " + ", ".join(names))
-        if not (isinstance(value, (int, float)) and math.isfinite(value)):
-            raise invalid(f"fixed {key}", value, "a finite number")
-    if "z0" in fix and not (0.0 < fix["z0"] < 1.0):
-        raise invalid("fixed z0", fix["z0"], "a free extension ratio in (0, 1)")
+        if key == "z0":
+            check_number("fixed z0", value, Z0_RANGE, "a free extension ratio z~0")
+        else:
+            check_number(f"fixed {key}", value, CONSTANT_RANGE, "a model constant (N/mm or N/rad)")
     free = tuple(n for n in names if n not in fix)
     if not free:
         raise invalid("fixed", ",".join(fix), "at least one free parameter")

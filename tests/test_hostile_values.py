@@ -45,6 +45,8 @@ def _help_max(argv: list[str], flag: str) -> int:
         (["crawl"], "--cycles", lambda n: ["crawl", "IOS-4", "--cycles", str(n)]),
         (["animate"], "--frames", lambda n: ["animate", "IOS-4", "--to", "0.5", "-o", "x.gif", "--frames", str(n)]),
         (["force"], "--z", lambda n: ["force", "IOS-4", "--z", f"0:0.9:{n}"]),
+        (["shape"], "TYPE", lambda n: ["shape", f"IOS-{n + 2}", "--z", "0.3"]),
+        (["shape"], "--cells", lambda n: ["shape", "IOS-4", "--z", "0.3", "--cells", str(n)]),
     ],
 )
 def test_limit_from_help_just_above_is_refused(argv: list[str], flag: str, build, tmp_path, monkeypatch) -> None:

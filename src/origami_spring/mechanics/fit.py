@@ -74,6 +74,7 @@ _MAX_PASSES = 60
 #: The linear constants, in the order of the columns of A.
 _LINEAR = ("k_c", "k_F", "k_B")
 
+
 @dataclass(frozen=True)
 class FitResult:
     """Outcome of :func:`fit_curve`.
@@ -119,8 +120,6 @@ class FitResult:
         return int(self.z.size)
 
 
-
-
 def read_curve_csv(path: str | Path, design: Design, description: str = "paper") -> tuple[FloatArray, FloatArray]:
     """Read ``force_N`` and ``z`` (or ``length_mm``) columns; returns (z~ (N,), force (N,) N).
 
@@ -136,7 +135,9 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
     header = read_header(p, "data") if p.is_file() else []
     if p.is_file() and not ("force_N" in header and ("z" in header or "length_mm" in header)):
         shown = ",".join(header)[:200]
-        raise invalid("data", f"{p.name} with columns {shown!r}", "a CSV whose header row names force_N and z (or length_mm)")
+        raise invalid(
+            "data", f"{p.name} with columns {shown!r}", "a CSV whose header row names force_N and z (or length_mm)"
+        )
     xcol = "z" if "z" in header else "length_mm"
     cols = read_float_columns(p, ("force_N", xcol), name="data", max_rows=MAX_FIT_POINTS)
     xs, ys = cols[xcol], cols["force_N"]
@@ -170,7 +171,8 @@ def _exponents(design: Design, z0: float, angles: str) -> _Exponents:
     free state), with g, g', g'' of :func:`~origami_spring.mechanics.geometry.shape_parts`.
     """
     xi_f, xi_b = xi_from_z0(design, z0, angles)
-    g_f, g_b = derivatives(lambda x: shape_parts(design, x, angles), np.array([z0]), 2)
+    model = check_angle_model(angles)
+    g_f, g_b = derivatives(lambda x: shape_parts(design, x, model), np.array([z0]), 2)
     x = Dual(np.array([z0]), np.ones(1))
 
     def slope(g: list[FloatArray]) -> float:
@@ -213,13 +215,12 @@ class _Curve:
     def _terms(self, block: slice, z_min: float) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
         """g_F, dg_F/dz~, g_B, dg_B/dz~ of one block, (n,) each; computed where z~ >= z_min and z~ > 0, else 0."""
         zb = self.z[block]
-        out = tuple(np.zeros(zb.size) for _ in range(4))
+        g_f, dg_f, g_b, dg_b = (np.zeros(zb.size) for _ in range(4))
         idx = np.flatnonzero((zb >= z_min) & (zb > 0.0))
         if idx.size:
             t = shape_terms(self.design, zb[idx], self.angles)
-            for o, v in zip(out, (t.g_F, t.dg_F, t.g_B, t.dg_B), strict=True):
-                o[idx] = v
-        return out
+            g_f[idx], dg_f[idx], g_b[idx], dg_b[idx] = t.g_F, t.dg_F, t.g_B, t.dg_B
+        return g_f, dg_f, g_b, dg_b
 
     def columns(self, i: int, z0: float, ex: _Exponents, out: FloatArray) -> None:
         """A and dA/dz~0 of block ``i`` at z~0 into ``out[0:3]`` and ``out[3:6]`` ((7, n); rows k_c, k_F, k_B).
@@ -299,7 +300,9 @@ class _State:
     jtr: FloatArray  # (p,)
 
 
-def _project(z0: float, ex: _Exponents, k_in: FloatArray, g: FloatArray, lin: NDArray[np.bool_], z0_free: bool) -> _State:
+def _project(
+    z0: float, ex: _Exponents, k_in: FloatArray, g: FloatArray, lin: NDArray[np.bool_], z0_free: bool
+) -> _State:
     """Best free k's at this z~0 from a pass's Gram matrix, and the Gauss-Newton model around them.
 
     The pass's columns are ``M = [A, dA/dz~0, r]`` with ``r = A k_in - F``; the residual of

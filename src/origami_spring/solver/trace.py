@@ -155,12 +155,18 @@ class PathProblem:
 
     def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
         """Rebuild the contact active set at ``x`` (sides of new pairs, friction anchors from ``x_side``,
-        the last converged state); True when a new pair already carries energy. False without contact."""
+        the last converged state); True when a new pair already carries energy. False without contact.
+        A set with the same pairs and sides keeps its term objects (without friction, whose anchors
+        move with ``x_side``), so :meth:`stage` reuses the assembler and its analysis."""
         if self.contact is None:
             return False
-        self.active, moved = rebuild(self.contact, self.active, x, x_side, margin_mm)
+        previous = self.active
+        self.active, moved = rebuild(self.contact, previous, x, x_side, margin_mm)
+        friction = self.options.friction_mu > 0.0
+        if not friction and self._contact_terms and self.active.same_pairs(previous):
+            return moved  # the same pairs and sides: the same terms, so the stage (pattern, analysis) is kept
         terms: tuple[EnergyTerm, ...] = self.active.terms(self.contact.law)
-        if self.options.friction_mu > 0.0:
+        if friction:
             from origami_spring.solver.friction import friction_term
 
             terms = (*terms, friction_term(self.active.nodes, self.contact.law, x_side, self.options.friction_mu))
@@ -170,6 +176,24 @@ class PathProblem:
     @property
     def contact_margin_mm(self) -> float:
         return 0.0 if self.contact is None else self.contact.law.d0_mm
+
+    def increment_margin_mm(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> float:
+        """Margin (mm) of the active set for an increment ``dw`` from ``x``: twice the largest relative
+        move of the two sides of a candidate pair expected in it (the last increment's move ``x - x_prev``
+        scaled by ``|dw / dw_prev|``, along any axis), at least d0 and at most ``2 |dw|`` (the bound for
+        any motion with the end displacement). A pair the increment brings into contact all the same is
+        found by the rebuild after it, which re-solves the increment (:func:`follow`)."""
+        full = 2.0 * abs(dw)
+        lists = self.active.candidates
+        if self.contact is None or lists is None or x_prev is None or dw_prev == 0.0:
+            return full
+        move = (x - x_prev) * abs(dw / dw_prev)
+        rel = 0.0
+        for pairs, first in ((lists.node_pairs, 1), (lists.edge_pairs, 2)):
+            if pairs.shape[0]:
+                d = move[pairs]  # (Q, 4, 3)
+                rel = max(rel, float(np.abs(d[:, :first, None] - d[:, None, first:]).max()))
+        return min(full, max(2.0 * rel, self.contact.law.d0_mm))
 
 
 def relax(
@@ -368,11 +392,13 @@ class _Recorder:
 
 class StageProblem(Protocol):
     """What :func:`follow` needs of a problem: assemblers of its current terms and the contact refresh
-    (:class:`PathProblem`; a small structure in a test implements the two methods)."""
+    (:class:`PathProblem`; a small structure in a test implements them)."""
 
     def stage(self, sup: Supports) -> Stage: ...
 
     def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool: ...
+
+    def increment_margin_mm(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> float: ...
 
 
 @dataclass(frozen=True)
@@ -635,7 +661,7 @@ class DisplacementControl:
     def prepare(self, run: Run) -> float:
         left = self.targets[self._leg] - self._w
         self._dw = math.copysign(min(abs(self._dw), abs(left)), left)
-        return 2.0 * abs(self._dw)
+        return run.problem.increment_margin_mm(run.x, self._x_prev, self._dw_prev, self._dw)
 
     def increment(self, run: Run, margin_mm: float) -> NewtonResult:
         """The predicted state, then the same from the last state, then (at the last chance before the

@@ -1,14 +1,16 @@
 """Typed, column-wise CSV reading for measured curves, bounded in size and memory.
 
 The header is read and checked first (named columns present, no oversized field), then the file
-size against :data:`MAX_CSV_BYTES`, and only then are the wanted columns parsed by pyarrow into
-float64 arrays (never a list of Python rows). Peak memory is about the file size plus 8 bytes per
-value of each kept column (``benchmarks/bench_fit_memory.py`` prints the ratio).
+size against :data:`MAX_CSV_BYTES` and the row count (constant memory), and only then are the
+wanted columns parsed by pyarrow, ~4 MiB of whole lines at a time, into float64 arrays allocated
+once (never a list of Python rows, never the whole file in memory). Peak memory is 8 bytes per
+value of each kept column plus a few 4 MB blocks (``benchmarks/bench_fit_memory.py`` prints it).
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -20,15 +22,32 @@ if TYPE_CHECKING:
 
 from origami_spring.errors import invalid
 
-__all__ = ["MAX_CSV_BYTES", "MAX_FIELD_BYTES", "MAX_HEADER_BYTES", "read_float_columns", "read_header"]
+__all__ = [
+    "MAX_CSV_BYTES",
+    "MAX_FIELD_BYTES",
+    "MAX_FIT_POINTS",
+    "MAX_HEADER_BYTES",
+    "count_lines",
+    "read_float_columns",
+    "read_header",
+]
 
-#: Largest CSV accepted, bytes: 10^7 rows of two columns (~260 MB) read in ~2 s at ~1.5x the file
-#: size of peak memory; 512 MiB keeps the peak well under a gigabyte.
+#: Largest CSV accepted, bytes: the columns are streamed (memory 8 bytes a kept value, not the file's
+#: size), so this bounds only the parse time (~1 s per 100 MB); 10^7 rows of two columns at full
+#: float precision (~45 bytes a row) fit.
 MAX_CSV_BYTES = 512 * 1024 * 1024
+#: Most points of one fit (data rows of its CSV, counted before parsing): the fit holds 32 bytes a
+#: point besides the data and makes 2-4 passes of ~1.2 us a point in tension; 10^7 points take
+#: ~40 s at ~2.6x the file size of peak memory on a 2-core machine (benchmarks/bench_fit_memory.py).
+MAX_FIT_POINTS = 10_000_000
 #: Longest header line, bytes (a header is a few column names).
 MAX_HEADER_BYTES = 64 * 1024
 #: Longest single field, bytes (a number is at most a few dozen characters).
 MAX_FIELD_BYTES = 1024
+#: Longest record line, bytes (a few fields of a few dozen characters; bounds the memory of one line).
+MAX_LINE_BYTES = 1 << 20
+#: Bytes parsed at a time (whole lines, ~4 MiB): the memory of the read besides the arrays.
+_BLOCK_BYTES = 1 << 22
 
 
 def read_header(path: Path, name: str = "data") -> list[str]:
@@ -69,13 +88,17 @@ def read_float_columns(
 ) -> dict[str, NDArray[np.float64]]:
     """Read the named columns of a CSV file as finite float64 arrays, shape (N,) each.
 
+    The rows are counted first (constant memory), the arrays allocated once, and the file is then
+    parsed by pyarrow in blocks of whole lines (~4 MiB, the header line prepended) straight into
+    them, so the peak memory is the arrays (8 bytes a value) plus a block, whatever the file's size.
+
     Parameters
     ----------
-    path : the CSV file (UTF-8, comma-separated, one header row).
+    path : the CSV file (UTF-8, comma-separated, one header row, one record per line).
     columns : the names to read, all present in the header (other columns are skipped unparsed).
     name : the parameter as the user typed it, named in errors.
-    max_rows : refuse a file with more data lines than this before parsing anything (counted in
-        constant memory), so an oversized file costs neither the parse nor its memory.
+    max_rows : refuse a file with more data lines than this before parsing anything, so an
+        oversized file costs neither the parse nor its memory.
 
     Raises
     ------
@@ -93,52 +116,105 @@ def read_float_columns(
         raise invalid(name, str(p), "a CSV with a header row naming " + " and ".join(columns))
     missing = [c for c in columns if c not in header]
     if missing:
-        raise invalid(f"{name} columns", ",".join(header), f"{p.name}: columns " + ", ".join(columns))
+        raise invalid(name, f"{p.name} with columns {','.join(header)}", "a CSV with columns " + ", ".join(columns))
     size = p.stat().st_size
     if size > MAX_CSV_BYTES:
         raise invalid(name, f"{p.name} ({size / 2**20:.0f} MiB)", f"a CSV of at most {MAX_CSV_BYTES // 2**20} MiB")
-    if max_rows is not None:
-        rows = count_lines(p) - 1
-        if rows > max_rows:
-            raise invalid(name, f"{p.name} ({rows} rows)", f"at most {max_rows} points (thin the curve)")
+    rows = max(count_lines(p) - 1, 0)
+    if max_rows is not None and rows > max_rows:
+        raise invalid(name, f"{p.name} ({rows} rows)", f"at most {max_rows} points (thin the curve)")
+    out = {c: np.empty(rows) for c in columns}
+    at = 0
+    for line, text in _blocks(p, header, name):
+        n = 0
+        for col, values in _parse(text, columns, p.name, name, line).items():
+            n = values.size
+            if at + n > rows:
+                raise invalid(name, p.name, "a CSV with one record per line (newline line ends)")
+            out[col][at : at + n] = values
+        at += n
+    return {c: out[c][:at] for c in columns}
+
+
+def _blocks(p: Path, names: list[str], name: str) -> Iterator[tuple[int, bytes]]:
+    """(line number of the block's first record, the header + whole lines, ~:data:`_BLOCK_BYTES`).
+
+    The header is the names as :func:`read_header` read them (spaces and quotes trimmed).
+    """
+    header = (",".join(names) + "\n").encode("utf-8")
+    with p.open("rb") as fh:
+        fh.readline(MAX_HEADER_BYTES + 1)
+        line = 2
+        while block := fh.read(_BLOCK_BYTES):
+            if not block.endswith(b"\n"):
+                rest = fh.readline(MAX_LINE_BYTES + 1)
+                if len(rest) > MAX_LINE_BYTES:
+                    raise invalid(name, f"{p.name}: a line over {MAX_LINE_BYTES} bytes", "a CSV of short records")
+                block += rest
+            yield line, header + block
+            line += block.count(b"\n")
+
+
+def _parse(text: bytes, columns: tuple[str, ...], file: str, name: str, line: int) -> dict[str, NDArray[np.float64]]:
+    """The named columns of one block (header + records from ``line`` on) as finite float64 arrays.
+
+    pyarrow's typed parser first; a block it refuses (spaces, text) is read as text, trimmed and
+    converted, or its first bad cell is named.
+    """
     import pyarrow as pa
     from pyarrow import csv as pacsv
-
-    parse = pacsv.ParseOptions(newlines_in_values=False)
-    read = pacsv.ReadOptions(block_size=1 << 22, use_threads=False)
 
     def table(kind: pa.DataType) -> pa.Table:
         convert = pacsv.ConvertOptions(
             column_types={c: kind for c in columns}, include_columns=list(columns), strings_can_be_null=False
         )
-        return pacsv.read_csv(p, read_options=read, parse_options=parse, convert_options=convert)
+        read = pacsv.ReadOptions(block_size=len(text) + 1, use_threads=False)
+        parse = pacsv.ParseOptions(newlines_in_values=False)
+        return pacsv.read_csv(pa.py_buffer(text), read_options=read, parse_options=parse, convert_options=convert)
 
     try:
-        floats = table(pa.float64())  # the fast path: typed columns straight from the parser
-    except pa.ArrowInvalid as exc:
+        floats = table(pa.float64())
+    except (pa.ArrowInvalid, pa.ArrowKeyError) as exc:
         if "CSV conversion error" not in str(exc) and "In CSV column" not in str(exc):
             first = " ".join(str(exc).split())[:200]
-            raise invalid(name, p.name, f"a CSV with the same number of fields on every line ({first})") from None
-        floats = None
-    out: dict[str, NDArray[np.float64]] = {}
-    for col in columns:
-        values = None if floats is None else floats.column(col).to_numpy()
-        if values is None or not np.isfinite(values).all():
-            values = _diagnose(table(pa.string()).column(col), p.name, col, name)
-        out[col] = np.asarray(values, dtype=np.float64)
-    return out
+            raise invalid(name, file, f"a CSV with the same number of fields on every line ({first})") from None
+        try:
+            strings = table(pa.string())
+        except pa.ArrowInvalid:  # not UTF-8 text: name the line of the first undecodable byte
+            try:
+                text.decode("utf-8")
+                bad_line = line
+            except UnicodeDecodeError as err:
+                bad_line = line - 1 + text[: err.start].count(b"\n")
+            raise invalid(name, f"{file} line {bad_line}", "a UTF-8 text CSV file") from None
+        return {c: _diagnose(strings.column(c), file, c, name, line - 2) for c in columns}
+    return {c: _typed(floats.column(c), file, c, name, line - 2) for c in columns}
 
 
-def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str) -> NDArray[np.float64]:
-    """The slow path, for a column the typed parser refused: trim spaces and convert, or raise naming
-    the first bad cell (an oversized field gives one line, never a parser traceback)."""
+def _typed(cells: pa.ChunkedArray, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
+    """A float64 block as a finite array, or raise naming the first empty or non-finite cell."""
+    values = np.asarray(cells.to_numpy(zero_copy_only=False), dtype=np.float64)
+    if not np.isfinite(values).all():
+        bad = int(np.flatnonzero(~np.isfinite(values))[0])
+        if not cells[bad].is_valid:
+            raise invalid(name, f"{file} line {offset + bad + 2} column {col}: ''", "a number")
+        raise invalid(name, f"{file} line {offset + bad + 2} column {col}: {float(values[bad])!r}", "a finite number")
+    return values
+
+
+def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str, offset: int) -> NDArray[np.float64]:
+    """The slow path, for a block the typed parser refused: trim spaces and convert, or raise naming
+    the first bad cell (an oversized field gives one line, never a parser traceback); ``offset`` rows
+    of the file precede the block."""
     import pyarrow as pa
     import pyarrow.compute as pc
 
     lengths = pc.utf8_length(text).to_numpy(zero_copy_only=False)
     if lengths.size and int(lengths.max()) > MAX_FIELD_BYTES:
         row = int(np.argmax(lengths))
-        raise invalid(name, f"{file} line {row + 2} column {col}: a field of {int(lengths.max())} bytes", "a number")
+        raise invalid(
+            name, f"{file} line {offset + row + 2} column {col}: a field of {int(lengths.max())} bytes", "a number"
+        )
     trimmed = pc.utf8_trim_whitespace(text)
     blank = pc.equal(trimmed, "").to_numpy(zero_copy_only=False)
     try:
@@ -149,7 +225,7 @@ def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str) -> NDArray[
         bad = _first_bad(trimmed.to_pylist() if values is None else None, values, blank)
         cell = text[bad].as_py()
         what = "a number" if values is None or blank[bad] else "a finite number"
-        raise invalid(name, f"{file} line {bad + 2} column {col}: {cell!r}", what)
+        raise invalid(name, f"{file} line {offset + bad + 2} column {col}: {cell!r}", what)
     return np.asarray(values, dtype=np.float64)
 
 

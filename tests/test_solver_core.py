@@ -31,10 +31,11 @@ def ios4_n2():  # type: ignore[no-untyped-def]
     return build_model(Design.from_type("IOS-4", r0_mm=10.0, cells=2))
 
 
-def _close(a: np.ndarray, b: np.ndarray) -> None:
-    """Equal to round-off: 1e-12 relative to the largest entry of the reference."""
+def _close(a: np.ndarray, b: np.ndarray, floor: float = 1e-300) -> None:
+    """Equal to round-off: 1e-12 relative to the largest entry of the reference (or to ``floor``, the
+    law's own scale, where the reference itself is a cancellation, e.g. a bar at its rest length)."""
     assert a.shape == b.shape
-    assert np.abs(a - b).max() <= REL * max(np.abs(b).max(), 1e-300)
+    assert np.abs(a - b).max() <= REL * max(np.abs(b).max(), floor)
 
 
 def _compare_hinges(x: np.ndarray, nodes: np.ndarray, rest: np.ndarray, k: np.ndarray) -> None:
@@ -86,8 +87,10 @@ def test_bar_kernel_equals_numpy_reference(values: list[float], rest: float, ea:
     ref = bar_energy(x, BarSet(nodes, np.array([rest]), np.array([ea])))
     e, g, h = BarTerm(nodes, np.array([rest]), np.array([ea])).evaluate(x, 2)
     assert ref.hessian is not None
-    _close(e, ref.energy_mJ)
-    _close(g, ref.gradient)
+    # scales at unit strain: the strain itself is only known to round-off relative to 1
+    length = float(np.linalg.norm(x[1] - x[0]))
+    _close(e, ref.energy_mJ, ea * max(rest, length) * 1e-4)
+    _close(g, ref.gradient, ea * 1e-4)
     _close(h, ref.hessian)
 
 

@@ -55,6 +55,7 @@ else:
     wall = time.perf_counter() - t
 import resource
 print(json.dumps({"wall": wall, "its": r.newton_iterations + r.relax_iterations, "incr": len(r.increments) - 1,
+                  "newton": r.newton_iterations,
                   "done": done, "dofs": m.n_dofs, "force": r.increments[-1].force_N,
                   "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
@@ -86,7 +87,9 @@ def run(python: str, new: bool, type_name: str, cells: int, steps: int, stretch:
     if stretch is None:
         stretch = full_stretch_mm(type_name, cells)
     args = {"type": type_name, "cells": cells, "steps": steps, "stretch": stretch, "contact": contact, "new": new}
-    out = subprocess.run([python, "-c", _RUN, json.dumps(args)], capture_output=True, text=True, check=True)
+    # the baseline imports its own checkout: a PYTHONPATH pointing at the new code is not passed on to it
+    env = dict(os.environ) if new else {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    out = subprocess.run([python, "-c", _RUN, json.dumps(args)], capture_output=True, text=True, check=True, env=env)
     return dict(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
@@ -137,8 +140,9 @@ def main() -> None:
         for n in (8, 16, 32, 64, 128):
             new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=n <= 16)
             line(f"IOS-8 n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
-            per = new["its"] / max(new["incr"], 1)
-            print(f"{'':34} iterations per increment {per:.2f}; peak RSS {new['rss_mb']:.0f} MB")
+            per = new["newton"] / max(new["incr"], 1)
+            per_old = f" (v0.1.0 {old['newton'] / max(old['incr'], 1):.2f})" if old is not None else ""
+            print(f"{'':34} Newton iterations per increment {per:.2f}{per_old}; peak RSS {new['rss_mb']:.0f} MB")
             ns.append(n)
             walls.append(new["wall"])
         xs, ys = [math.log(n) for n in ns], [math.log(w) for w in walls]

@@ -12,6 +12,7 @@ changes merges its pairs into the kept structural pattern (a value, no cache).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -256,8 +257,17 @@ class Assembler:
             kernels.scatter_gradient(g, term.dofs, sup.column, sup.coef, r)
             kernels.scatter_tangent(h, term.dofs, sup.coef, slots, data)
         n = self.n_free
-        k = sp.csr_matrix((data, self.indices, self.indptr), shape=(n, n))
+        indices, indptr = self._pattern32
+        k = sp.csr_matrix((data, indices, indptr), shape=(n, n))
         return System(total, r, k)
+
+    @cached_property
+    def _pattern32(self) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
+        """indices, indptr as int32 (scipy's own index type below 2^31 entries: the matrix of every
+        :meth:`system` is then built without converting them), or int64 when too large."""
+        if self.indices.size < np.iinfo(np.int32).max:
+            return self.indices.astype(np.int32), self.indptr.astype(np.int32)
+        return self.indices, self.indptr  # type: ignore[return-value]
 
 
 def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:

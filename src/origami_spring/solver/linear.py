@@ -77,59 +77,66 @@ class LinearSolver(Protocol):
 # banded (envelope) L D L^T
 
 
-@njit(cache=True)
-def _ldl_envelope(band: FloatArray, first: IntArray, n: int, w: int) -> int:
-    """In-place L D L^T of the row-envelope matrix ``band`` (n * (w + 1),), band[i (w+1) + (i - j)] = A_ij
-    for first[i] <= j <= i. Returns -1 on success or the index of the first zero/non-finite pivot."""
-    tmp = np.empty(w + 1)
+#: Floating-point flags of the compiled profile kernels: the dot products may be reassociated (vectorised)
+#: and fused; NaN and infinity keep their meaning (a non-finite pivot is detected).
+_FLAGS = {"reassoc", "contract"}
+
+
+@njit(cache=True, fastmath=_FLAGS)
+def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, n: int) -> int:
+    """In-place L D L^T of the profile (skyline) matrix ``prof``: row i holds A_ij for first[i] <= j <= i at
+    ``start[i] + j - first[i]`` (the diagonal last). On return the same places hold L_ij (j < i) and D_i.
+    Returns -1 on success or the index of the first zero/non-finite pivot. Every inner loop is a
+    contiguous forward dot product (row i against row j)."""
+    w = 0
+    for i in range(n):
+        w = max(w, i - first[i])
+    tmp = np.empty(w + 1)  # tmp[j - lo] = L_ij D_j for j < i
     for i in range(n):
         lo = first[i]
-        base_i = i * (w + 1)
-        # tmp[j - lo] = L_ij D_j for j < i, built left to right
+        si = start[i] - lo  # prof[si + j] = row i, column j
         for j in range(lo, i):
-            s = band[base_i + i - j]
-            base_j = j * (w + 1)
             k0 = max(lo, first[j])
+            sj = start[j] - first[j]
+            s = prof[si + j]
             for k in range(k0, j):
-                s -= tmp[k - lo] * band[base_j + j - k]
+                s -= tmp[k - lo] * prof[sj + k]
             tmp[j - lo] = s
-            band[base_i + i - j] = s / band[base_j]
-        d = band[base_i]
+            prof[si + j] = s / prof[sj + j]
+        d = prof[si + i]
         for j in range(lo, i):
-            d -= tmp[j - lo] * band[base_i + i - j]
+            d -= tmp[j - lo] * prof[si + j]
         if not (d != 0.0 and math.isfinite(d)):
             return i
-        band[base_i] = d
+        prof[si + i] = d
     return -1
 
 
-@njit(cache=True)
-def _ldl_solve(band: FloatArray, first: IntArray, n: int, w: int, b: FloatArray) -> None:
-    """Solve L D L^T y = b in place, b (n, m) in the permuted order."""
-    m = b.shape[1]
-    for i in range(n):  # L y = b
-        base_i = i * (w + 1)
-        for j in range(first[i], i):
-            lij = band[base_i + i - j]
-            for c in range(m):
-                b[i, c] -= lij * b[j, c]
-    for i in range(n):
-        d = band[i * (w + 1)]
-        for c in range(m):
-            b[i, c] /= d
-    for i in range(n - 1, -1, -1):  # L^T x = y
-        base_i = i * (w + 1)
-        for j in range(first[i], i):
-            lij = band[base_i + i - j]
-            for c in range(m):
-                b[j, c] -= lij * b[i, c]
+@njit(cache=True, fastmath=_FLAGS)
+def _ldl_solve(prof: FloatArray, start: IntArray, first: IntArray, n: int, b: FloatArray) -> None:
+    """Solve L D L^T y = b in place for each row of b (m, n), in the permuted order."""
+    for c in range(b.shape[0]):
+        y = b[c]
+        for i in range(n):  # L y = b
+            si = start[i] - first[i]
+            s = y[i]
+            for j in range(first[i], i):
+                s -= prof[si + j] * y[j]
+            y[i] = s
+        for i in range(n):
+            y[i] /= prof[start[i] + i - first[i]]
+        for i in range(n - 1, -1, -1):  # L^T x = y
+            si = start[i] - first[i]
+            yi = y[i]
+            for j in range(first[i], i):
+                y[j] -= prof[si + j] * yi
 
 
 @njit(cache=True)
-def _count_negative(band: FloatArray, n: int, w: int) -> int:
+def _count_negative(prof: FloatArray, start: IntArray, first: IntArray, n: int) -> int:
     c = 0
     for i in range(n):
-        if band[i * (w + 1)] < 0.0:
+        if prof[start[i] + i - first[i]] < 0.0:
             c += 1
     return c
 
@@ -137,33 +144,36 @@ def _count_negative(band: FloatArray, n: int, w: int) -> int:
 @dataclass(frozen=True)
 class _BandAnalysis:
     n: int
-    width: int
+    width: int  # largest row span i - first[i]
+    size: int  # length of the profile storage
     perm: IntArray  # new position -> old index
     first: IntArray  # (n,) first column of each permuted row's envelope
+    start: IntArray  # (n,) offset of each row in the profile storage
     src: IntArray  # CSR data indices of the lower-triangle entries
-    dst: IntArray  # their flat band positions
+    dst: IntArray  # their profile positions
 
 
 @dataclass(frozen=True)
 class _BandFactor:
     analysis: _BandAnalysis
-    band: FloatArray
+    prof: FloatArray
     negative_pivots: int
 
     def solve(self, rhs: FloatArray) -> FloatArray:
         a = self.analysis
         b = np.asarray(rhs, dtype=np.float64)
         col = b.ndim == 1
-        work = np.ascontiguousarray((b[:, None] if col else b)[a.perm])
-        _ldl_solve(self.band, a.first, a.n, a.width, work)
+        work = np.ascontiguousarray((b[None, :] if col else b.T)[:, a.perm])
+        _ldl_solve(self.prof, a.start, a.first, a.n, work)
         out = np.empty_like(work)
-        out[a.perm] = work
-        return out[:, 0] if col else out
+        out[:, a.perm] = work
+        return out[0] if col else np.ascontiguousarray(out.T)
 
 
 @dataclass(frozen=True)
 class BandedLDL:
-    """Envelope L D L^T with a reverse Cuthill-McKee order computed once per pattern (module docstring)."""
+    """Envelope (profile) L D L^T with a reverse Cuthill-McKee order computed once per pattern (module
+    docstring)."""
 
     name: str = "banded"
 
@@ -179,20 +189,25 @@ class BandedLDL:
         lower = pi >= pj
         first = np.arange(n, dtype=np.int64)
         np.minimum.at(first, pi[lower], pj[lower])
-        # the envelope of L D L^T: row i fills from first[i] on; the width is the largest such span
-        width = int((np.arange(n) - first).max()) if n else 0
+        # the envelope of L D L^T: row i fills from first[i] on (no fill outside it)
+        span = np.arange(n, dtype=np.int64) - first
+        width = int(span.max()) if n else 0
+        start = np.zeros(n, dtype=np.int64)
+        if n:
+            start[1:] = np.cumsum(span + 1)[:-1]
+        size = int((span + 1).sum())
         src = np.flatnonzero(lower).astype(np.int64)
-        dst = (pi[lower] * (width + 1) + (pi[lower] - pj[lower])).astype(np.int64)
-        return _BandAnalysis(n, width, perm, first, src, dst)
+        dst = (start[pi[lower]] + pj[lower] - first[pi[lower]]).astype(np.int64)
+        return _BandAnalysis(n, width, size, perm, first, start, src, dst)
 
     def factor(self, k: sp.csr_matrix, analysis: object) -> _BandFactor | None:
         a = analysis
         assert isinstance(a, _BandAnalysis)
-        band = np.zeros(a.n * (a.width + 1))
-        band[a.dst] = k.data[a.src]
-        if _ldl_envelope(band, a.first, a.n, a.width) >= 0:
+        prof = np.zeros(a.size)
+        prof[a.dst] = k.data[a.src]
+        if _ldl_profile(prof, a.start, a.first, a.n) >= 0:
             return None
-        return _BandFactor(a, band, int(_count_negative(band, a.n, a.width)))
+        return _BandFactor(a, prof, int(_count_negative(prof, a.start, a.first, a.n)))
 
 
 # ------------------------------------------------------------------------------------------

@@ -49,6 +49,9 @@ __all__ = [
 FloatArray = NDArray[np.float64]
 
 CONVERGED = "converged"
+#: When the last residual is below this times the tolerance, an iteration first evaluates the residual
+#: alone (order 1, no tangent) and stops there when it is converged.
+QUICK_CHECK_RATIO: float = 1e4
 #: Why a Newton solve stopped.
 NEWTON_STATUSES: tuple[str, ...] = (
     CONVERGED,
@@ -240,6 +243,14 @@ class Newton:
             if cancel is not None and cancel.is_set():
                 return done(it, "cancelled")
             t0 = time.perf_counter()
+            if residuals and residuals[-1] <= QUICK_CHECK_RATIO * self.residual_tol_N:
+                # likely converged (quadratic convergence from a small residual): the residual alone first
+                quick = float(np.abs(asm.residual(x)).max()) if asm.n_free else 0.0
+                if quick <= self.residual_tol_N:
+                    t_asm += time.perf_counter() - t0
+                    res = quick
+                    residuals.append(res)
+                    return done(it, CONVERGED)
             s = asm.system(x)
             t_asm += time.perf_counter() - t0
             r = s.residual

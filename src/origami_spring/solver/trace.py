@@ -246,7 +246,7 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
             s, x = s_new, res.x
             ds = min(2.0 * ds, 1.0)
         else:
-            ds *= 0.5
+            ds = 0.5 * (s_new - s)  # halve the step tried (ds may exceed what was left of the ramp)
             if ds < ds_min:
                 return (
                     x,

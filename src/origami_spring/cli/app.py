@@ -104,6 +104,7 @@ FLAGS: dict[str, str] = {
     "wheel_radius": "--wheel-radius",
     "box_until_z/car_from_z": "--box-until-z/--car-from-z",
     "crawl_cycles": "--crawl-cycles",
+    "jobs": "--jobs",
     "out": "--out",
     "steps": "--steps",
     "twist": "--twist",

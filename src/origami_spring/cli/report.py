@@ -22,7 +22,12 @@ def reproduce_cmd(
     cycles: int = typer.Option(5, "--crawl-cycles", help="Crawler cycles shown in Fig. 5b (1 ... 100000)."),
     quiet: bool = typer.Option(False, "--quiet", help="No progress display; print only the path of index.html."),
     solver: bool = typer.Option(
-        True, "--solver/--no-solver", help="Include the structural solver's results (~30 s for the six paper types)."
+        True, "--solver/--no-solver", help="Include the structural solver's results (six runs, the longest part)."
+    ),
+    jobs: int = typer.Option(
+        0,
+        "--jobs",
+        help="Worker processes for the solver runs (1 ... 16; 1 runs them in this process; 0 = the available cores).",
     ),
 ) -> None:
     """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""
@@ -32,8 +37,9 @@ def reproduce_cmd(
     from origami_spring.report import STEPS, reproduce
 
     console = Console(stderr=True)
+    n_jobs = None if jobs == 0 else jobs  # the library validates (one message for 17, -1, ...)
     if quiet:
-        result = reproduce(out, crawl_cycles=cycles, solver=solver, force=force)
+        result = reproduce(out, crawl_cycles=cycles, solver=solver, force=force, jobs=n_jobs)
     else:
         with Progress(
             TextColumn("[bold]reproduce[/bold]"),
@@ -56,7 +62,7 @@ def reproduce_cmd(
                 seen.append(name)
                 bar.update(task, description=name)
 
-            result = reproduce(out, progress=progress, crawl_cycles=cycles, solver=solver, force=force)
+            result = reproduce(out, progress=progress, crawl_cycles=cycles, solver=solver, force=force, jobs=n_jobs)
             bar.update(task, completed=len(STEPS), description="done")
         for name, status in result.optional.items():
             console.print(f"{name}: {status}")

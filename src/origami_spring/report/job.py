@@ -18,6 +18,7 @@ import os
 import platform
 import time
 from collections.abc import Callable
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -35,8 +36,10 @@ from origami_spring.report.errata import errata_table
 from origami_spring.report.geometry_tables import fig2_table, fold_angle_table, radius_table, table_s1
 from origami_spring.report.mechanics_tables import fig3c_table, table_s2, table_s3
 from origami_spring.report.page import FigureEntry, Section, render_page
+from origami_spring.report.parts import EXTRA_PARTS, PartInput
+from origami_spring.report.pool import SolverBatch, check_jobs
 from origami_spring.report.robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
-from origami_spring.report.solver_part import run_solver, solver_figures, solver_table
+from origami_spring.report.solver_part import SolverRun, solver_figures, solver_table
 from origami_spring.report.table import Cell, ReportTable, number
 from origami_spring.robots import (
     CrawlResult,
@@ -50,8 +53,7 @@ from origami_spring.robots.figures import plot_crawl, plot_ejection_ranking, plo
 
 __all__ = ["STEPS", "ReproduceResult", "reproduce"]
 
-#: Names of the steps, in order (for progress displays).
-STEPS: tuple[str, ...] = (
+_OWN_STEPS: tuple[str, ...] = (
     "Table S1",
     "Fig. 2c/f/i",
     "Figs S6, S10, S11",
@@ -62,9 +64,9 @@ STEPS: tuple[str, ...] = (
     "Fig. 6 transformer",
     "3D render",
     "structural solver",
-    "errata",
-    "write CSV/JSON/HTML",
 )
+#: Names of the steps, in order (for progress displays): the report's own, the added parts', the last two.
+STEPS: tuple[str, ...] = (*_OWN_STEPS, *(p.step for p in EXTRA_PARTS), "errata", "write CSV/JSON/HTML")
 
 
 @dataclass(frozen=True)
@@ -79,6 +81,9 @@ class ReproduceResult:
     figures : figure file paths (existing files only).
     optional : status text of the 3D render and of the solver part (run or not).
     seconds : wall time, s.
+    step_seconds : wall time of each step of :data:`STEPS`, s (with worker processes the solver runs
+        go on during the steps before "structural solver", which then only waits for what is left).
+    solver_seconds : wall time of each solver run by type, s (in its worker process).
     """
 
     out: Path
@@ -88,6 +93,7 @@ class ReproduceResult:
     optional: dict[str, str]
     seconds: float
     step_seconds: dict[str, float] = field(default_factory=dict)
+    solver_seconds: dict[str, float] = field(default_factory=dict)
 
 
 def _summary(
@@ -181,6 +187,7 @@ def reproduce(
     solver: bool = False,
     solver_types: tuple[str, ...] = PAPER_TYPES,
     force: bool = False,
+    jobs: int | None = None,
 ) -> ReproduceResult:
     """Regenerate the paper's tables and figures into ``out`` (created if missing).
 
@@ -192,149 +199,190 @@ def reproduce(
     progress : called with each step name from :data:`STEPS` before it runs, and with detail
         messages (not in :data:`STEPS`, e.g. ``"solver IOS-4"``) inside long steps.
     crawl_cycles : crawler cycles shown (Fig. 5b), >= 1.
-    solver : run the structural solver for ``solver_types`` (about 30 s for the six paper types);
-        otherwise its part says "not run".
+    solver : run the structural solver for ``solver_types``; otherwise its part says "not run".
     force : write into a non-empty folder this toolkit did not write.
+    jobs : worker processes for the solver runs, in [1, MAX_JOBS]; None = the cores this process may
+        use. With more than one, the runs start at once in worker processes (:mod:`report.pool`) and go
+        on while the other steps draw, with results identical to ``jobs=1`` (all in this process). A
+        script that calls this with ``jobs`` > 1 needs the ``if __name__ == "__main__":`` guard, as any
+        use of :mod:`multiprocessing` (else its runs fall back to this process).
     """
     t_start = time.perf_counter()
     if not isinstance(out, (str, os.PathLike)):
         raise invalid("out", out, "a folder path")
     if isinstance(crawl_cycles, bool) or not isinstance(crawl_cycles, int) or not 1 <= crawl_cycles <= MAX_CYCLES:
         raise invalid("crawl_cycles", crawl_cycles, f"an integer in [1, {MAX_CYCLES}]")  # before any mkdir
+    n_jobs = check_jobs(jobs)
     out = prepare_output_folder(out, force=force, name="out")
     fig_dir, tab_dir = out / "figures", out / "tables"
     fig_dir.mkdir(parents=True, exist_ok=True)
     tab_dir.mkdir(parents=True, exist_ok=True)
-    step_seconds: dict[str, float] = {}
-    tables: dict[str, ReportTable] = {}
-    figures: dict[str, FigureEntry] = {}
-    optional: dict[str, str] = {}
-    clock = [time.perf_counter()]
+    with ExitStack() as stack:  # leaving it (also on an error) shuts the solver's workers down
+        batch = stack.enter_context(SolverBatch(solver_types, jobs=n_jobs)) if solver else None  # runs start now
+        step_seconds: dict[str, float] = {}
+        tables: dict[str, ReportTable] = {}
+        figures: dict[str, FigureEntry] = {}
+        optional: dict[str, str] = {}
+        clock = [time.perf_counter()]
 
-    def step(name: str) -> None:
-        now = time.perf_counter()
-        if step_seconds or name != STEPS[0]:
-            step_seconds[_current[0]] = now - clock[0]
-        clock[0] = now
-        _current[0] = name
-        if progress is not None:
-            progress(name)
+        def step(name: str) -> None:
+            now = time.perf_counter()
+            if step_seconds or name != STEPS[0]:
+                step_seconds[_current[0]] = now - clock[0]
+            clock[0] = now
+            _current[0] = name
+            if progress is not None:
+                progress(name)
 
-    _current = [STEPS[0]]
+        _current = [STEPS[0]]
 
-    def fig(key: str, path: Path, caption: str) -> None:
-        figures[key] = FigureEntry(path, caption)
+        def fig(key: str, path: Path, caption: str) -> None:
+            figures[key] = FigureEntry(path, caption)
 
-    step("Table S1")
-    tables["table_s1"] = table_s1()
-    step("Fig. 2c/f/i")
-    tables["fig2_twist"] = fig2_table()
-    fig("fig2", figs.fig2_twist(fig_dir / "fig2_twist.png"), "Fig. 2c/f/i — θ~ vs z~, both descriptions")
-    step("Figs S6, S10, S11")
-    tables["fig_s6_radius"] = radius_table()
-    tables["fig_s10_s11_angles"] = fold_angle_table()
-    fig("s6", figs.fig_s6(fig_dir / "fig_s6_radius.png"), "Fig. S6 — r / r0 vs z~ (IOS-10, IOS-12 ours)")
-    fig("s10", figs.fig_s10(fig_dir / "fig_s10_omega_b.png"), "Fig. S10 — ω_B vs z~ (IOS)")
-    fig("s11", figs.fig_s11(fig_dir / "fig_s11_omega2.png"), "Fig. S11 — ω_2 vs z~ (RIOS)")
-    step("Tables S2, S3")
-    tables["table_s2"] = table_s2()
-    tables["table_s3"] = table_s3()
-    step("Fig. 3c")
-    tables["fig3c_force"] = fig3c_table()
-    fig("3c", figs.fig3c_force(fig_dir / "fig3c_force.png"), "Fig. 3c — F~ vs z~ from the Table S2 presets")
-    step("Fig. 4a ejector")
-    ranking = ejection_ranking()
-    tables["fig4a_ejection"] = ejection_table(ranking)
-    fig(
-        "4a",
-        plot_ejection_ranking(ranking, fig_dir / "fig4a_ejection.png"),
-        "Fig. 4a — x_ej / z0, both variants (log scale); dashed: the paper's ≈ 3",
-    )
-    step("Fig. 5b crawler")
-    ios8 = Design.from_type("IOS-8")
-    p8 = preset_params(ios8)
-    crawls = [
-        crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8),
-        crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8, recovery_ratio=0.95),
-    ]
-    tables["fig5b_crawler"] = crawl_table(crawls)
-    tables["fig5c_cliff"] = cliff_table()
-    fig(
-        "5b",
-        plot_crawl(crawls, fig_dir / "fig5b_crawler.png"),
-        "Fig. 5b — u / z0 of centre (solid), head (dashed), tail (dotted); ρ = 1 and an illustrative ρ = 0.95",
-    )
-    step("Fig. 6 transformer")
-    tdesign = transformer_design()
-    tables["fig6_transformer"] = transformer_table(transformer_motion(tdesign, np.linspace(0.1, 0.9, 9)))
-    fig(
-        "6",
-        plot_transformer(transformer_motion(tdesign, np.linspace(0.0, 0.95, 96)), fig_dir / "fig6_transformer.png"),
-        "Fig. 6 — rotation of the middle vs extension and rolling distance (a = 10 mm, n = 4, R = 20 mm)",
-    )
-    step("3D render")
-    caption = "3D render of RIOS-4 at z~ = 0.5: iso, side and top views"
-    fig("render", figs.render_rios4(fig_dir / "render_rios4.png"), caption)
-    optional["3D render"] = caption
-    step("structural solver")
-    if solver:
-        runs, status = run_solver(solver_types, progress=progress)
-        if runs:
-            tables["solver_fig2_fig3b"] = solver_table(runs)
-            tw, f3b = solver_figures(runs, fig_dir / "solver_fig2_twist.png", fig_dir / "solver_fig3b.png")
-            fig("solver_twist", tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver)")
-            fig("solver_3b", f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)")
-            if {"IOS-4", "RIOS-4"} <= {r.design.name for r in runs}:  # drawn from the runs' own states
-                emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png", runs)
-                fig("solver_3b_map", emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, coloured by energy density")
-    else:
-        status = "not run (pass --solver; about 30 s for the six paper types)"
-    optional["structural solver"] = status
-    step("errata")
-    tables["errata"] = errata_table(ranking)
-    step("write CSV/JSON/HTML")
-    for t in tables.values():
-        atomic_write_text(tab_dir / f"{t.id}.csv", t.to_csv())
-    summary = _summary(tables, ranking, crawls, optional)
-    sections = _sections(tables, figures, optional)
-    seconds = time.perf_counter() - t_start
-    from origami_spring import __version__
+        step("Table S1")
+        tables["table_s1"] = table_s1()
+        step("Fig. 2c/f/i")
+        tables["fig2_twist"] = fig2_table()
+        fig("fig2", figs.fig2_twist(fig_dir / "fig2_twist.png"), "Fig. 2c/f/i — θ~ vs z~, both descriptions")
+        step("Figs S6, S10, S11")
+        tables["fig_s6_radius"] = radius_table()
+        tables["fig_s10_s11_angles"] = fold_angle_table()
+        fig("s6", figs.fig_s6(fig_dir / "fig_s6_radius.png"), "Fig. S6 — r / r0 vs z~ (IOS-10, IOS-12 ours)")
+        fig("s10", figs.fig_s10(fig_dir / "fig_s10_omega_b.png"), "Fig. S10 — ω_B vs z~ (IOS)")
+        fig("s11", figs.fig_s11(fig_dir / "fig_s11_omega2.png"), "Fig. S11 — ω_2 vs z~ (RIOS)")
+        step("Tables S2, S3")
+        tables["table_s2"] = table_s2()
+        tables["table_s3"] = table_s3()
+        step("Fig. 3c")
+        tables["fig3c_force"] = fig3c_table()
+        fig("3c", figs.fig3c_force(fig_dir / "fig3c_force.png"), "Fig. 3c — F~ vs z~ from the Table S2 presets")
+        step("Fig. 4a ejector")
+        ranking = ejection_ranking()
+        tables["fig4a_ejection"] = ejection_table(ranking)
+        fig(
+            "4a",
+            plot_ejection_ranking(ranking, fig_dir / "fig4a_ejection.png"),
+            "Fig. 4a — x_ej / z0, both variants (log scale); dashed: the paper's ≈ 3",
+        )
+        step("Fig. 5b crawler")
+        ios8 = Design.from_type("IOS-8")
+        p8 = preset_params(ios8)
+        crawls = [
+            crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8),
+            crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8, recovery_ratio=0.95),
+        ]
+        tables["fig5b_crawler"] = crawl_table(crawls)
+        tables["fig5c_cliff"] = cliff_table()
+        fig(
+            "5b",
+            plot_crawl(crawls, fig_dir / "fig5b_crawler.png"),
+            "Fig. 5b — u / z0 of centre (solid), head (dashed), tail (dotted); ρ = 1 and an illustrative ρ = 0.95",
+        )
+        step("Fig. 6 transformer")
+        tdesign = transformer_design()
+        tables["fig6_transformer"] = transformer_table(transformer_motion(tdesign, np.linspace(0.1, 0.9, 9)))
+        fig(
+            "6",
+            plot_transformer(transformer_motion(tdesign, np.linspace(0.0, 0.95, 96)), fig_dir / "fig6_transformer.png"),
+            "Fig. 6 — rotation of the middle vs extension and rolling distance (a = 10 mm, n = 4, R = 20 mm)",
+        )
+        step("3D render")
+        caption = "3D render of RIOS-4 at z~ = 0.5: iso, side and top views"
+        fig("render", figs.render_rios4(fig_dir / "render_rios4.png"), caption)
+        optional["3D render"] = caption
+        step("structural solver")
+        runs, status = _solver_part(batch, progress, fig_dir, tables, figures)
+        optional["structural solver"] = status
+        extra_sections: list[Section] = []
+        extra_summary: list[str] = []
+        for part in EXTRA_PARTS:
+            step(part.step)
+            made = part.build(PartInput(fig_dir=fig_dir, solver=solver))
+            tables.update({t.id: t for t in made.section.tables})
+            extra_sections.append(made.section)
+            extra_summary.extend(made.summary)
+        step("errata")
+        tables["errata"] = errata_table(ranking)
+        step("write CSV/JSON/HTML")
+        for t in tables.values():
+            atomic_write_text(tab_dir / f"{t.id}.csv", t.to_csv())
+        summary = [*_summary(tables, ranking, crawls, optional), *extra_summary]
+        sections = _sections(tables, figures, optional)
+        sections[-1:-1] = extra_sections  # the added parts go before the errata
+        seconds = time.perf_counter() - t_start
+        from origami_spring import __version__
 
-    timing = _timing_text(seconds, step_seconds.get("structural solver", 0.0), solver)
-    meta = (
-        f"origami-spring {__version__} · generated {datetime.now(UTC).strftime('%Y-%m-%d %H:%M UTC')} · "
-        f"Python {platform.python_version()} · {timing} · "
-        "paper: Chen, Feng, Lv, Duan, 'Origami spring-inspired shape morphing for flexible robotics'"
-    )
-    page = render_page("Origami springs — the paper reproduced", meta, summary, sections)
-    index = atomic_write_text(out / "index.html", page)
-    step_seconds[_current[0]] = time.perf_counter() - clock[0]
-    seconds = time.perf_counter() - t_start
-    record: dict[str, Any] = {
-        "version": __version__,
-        "seconds": seconds,
-        "step_seconds": step_seconds,
-        "summary": summary,
-        "optional": optional,
-        "figures": {k: (None if f.path is None else f"figures/{f.path.name}") for k, f in figures.items()},
-        "tables": {k: t.to_record() for k, t in tables.items()},
-    }
-    atomic_write_text(out / "report.json", json.dumps(record, indent=1, allow_nan=False, default=_json_default))
-    return ReproduceResult(
-        out=out,
-        index_html=index,
-        tables=tables,
-        figures=[f.path for f in figures.values() if f.path is not None],
-        optional=optional,
-        seconds=seconds,
-        step_seconds=step_seconds,
-    )
+        solver_seconds = {r.design.name: r.seconds for r in runs}
+        timing = _timing_text(seconds, solver_seconds, batch.workers if batch is not None else None)
+        meta = (
+            f"origami-spring {__version__} · generated {datetime.now(UTC).strftime('%Y-%m-%d %H:%M UTC')} · "
+            f"Python {platform.python_version()} · {timing} · "
+            "paper: Chen, Feng, Lv, Duan, 'Origami spring-inspired shape morphing for flexible robotics'"
+        )
+        page = render_page("Origami springs — the paper reproduced", meta, summary, sections)
+        index = atomic_write_text(out / "index.html", page)
+        step_seconds[_current[0]] = time.perf_counter() - clock[0]
+        seconds = time.perf_counter() - t_start
+        record: dict[str, Any] = {
+            "version": __version__,
+            "seconds": seconds,
+            "step_seconds": step_seconds,
+            "solver_seconds": solver_seconds,
+            "solver_workers": batch.workers if batch is not None else None,
+            "summary": summary,
+            "optional": optional,
+            "figures": {k: (None if f.path is None else f"figures/{f.path.name}") for k, f in figures.items()},
+            "tables": {k: t.to_record() for k, t in tables.items()},
+        }
+        atomic_write_text(out / "report.json", json.dumps(record, indent=1, allow_nan=False, default=_json_default))
+        return ReproduceResult(
+            out=out,
+            index_html=index,
+            tables=tables,
+            figures=[f.path for f in figures.values() if f.path is not None],
+            optional=optional,
+            seconds=seconds,
+            step_seconds=step_seconds,
+            solver_seconds=solver_seconds,
+        )
 
 
-def _timing_text(seconds: float, solver_s: float, solver: bool) -> str:
-    if not solver:
+def _solver_part(
+    batch: SolverBatch | None,
+    progress: Callable[[str], None] | None,
+    fig_dir: Path,
+    tables: dict[str, ReportTable],
+    figures: dict[str, FigureEntry],
+) -> tuple[list[SolverRun], str]:
+    """The solver step: collect the runs (started with the report), add their table and figures."""
+    if batch is None:
+        return [], "not run (pass --solver)"
+    runs, status = batch.collect(progress)
+    if runs:
+        tables["solver_fig2_fig3b"] = solver_table(runs)
+        tw, f3b = solver_figures(runs, fig_dir / "solver_fig2_twist.png", fig_dir / "solver_fig3b.png")
+        figures["solver_twist"] = FigureEntry(
+            tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver)"
+        )
+        figures["solver_3b"] = FigureEntry(
+            f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)"
+        )
+        if {"IOS-4", "RIOS-4"} <= {r.design.name for r in runs}:  # drawn from the runs' own states
+            emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png", runs)
+            figures["solver_3b_map"] = FigureEntry(
+                emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, coloured by energy density"
+            )
+    return runs, status
+
+
+def _timing_text(seconds: float, solver_seconds: dict[str, float], workers: int | None) -> str:
+    """Wall time of the whole report and how the solver runs shared it (``workers`` None: not run)."""
+    if workers is None:
         return f"{seconds:.1f} s (solver not run)"
-    return f"{seconds:.1f} s with the solver, {seconds - solver_s:.1f} s without it"
+    plural = "es" if workers > 1 else ""
+    where = f"in {workers} worker process{plural} alongside the other steps" if workers else "one after the other"
+    busy = sum(solver_seconds.values())
+    return f"{seconds:.1f} s with the solver ({len(solver_seconds)} runs {where}, {busy:.1f} s of solver time)"
 
 
 def _json_default(o: object) -> object:

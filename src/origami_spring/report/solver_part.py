@@ -36,7 +36,7 @@ from origami_spring.mechanics import force_N, preset_params
 from origami_spring.report.table import Cell, ReportTable
 from origami_spring.viz.plots import save_figure
 
-__all__ = ["SolverRun", "run_solver", "solver_figures", "solver_table"]
+__all__ = ["SolverRun", "run_solver", "solve_type", "solver_figures", "solver_table"]
 
 FloatArray = NDArray[np.float64]
 
@@ -74,58 +74,59 @@ class SolverRun:
     path: PathResult = field(repr=False, compare=False)
 
 
-def run_solver(
-    types: tuple[str, ...] = PAPER_TYPES,
-    *,
-    target_z: float = 0.8,
-    steps: int = 20,
-    progress: Callable[[str], None] | None = None,
-) -> tuple[list[SolverRun], str]:
-    """Run the solver for each type; returns the runs and a status text."""
+def solve_type(name: str, target_z: float = 0.8, steps: int = 20) -> SolverRun | str:
+    """One traced stretch of the paper type ``name`` to ``target_z`` (paper lambda, Eq. 5) in ``steps``
+    nominal increments; a text naming the type and the error when the solver raises.
+
+    A module-level function of plain arguments, so that a worker process of :mod:`report.pool` runs it
+    exactly as the serial loop does (the result is the same to the last bit).
+    """
     from origami_spring.solver.model import build_model
     from origami_spring.solver.options import SolverOptions as options
     from origami_spring.solver.result import PathConvergenceError as path_error
     from origami_spring.solver.results import path_table, summary
     from origami_spring.solver.trace import stretch_to
 
-    runs: list[SolverRun] = []
-    failed: list[str] = []
-    t_all = time.perf_counter()
-    for name in types:
-        if progress is not None:
-            progress(f"solver {name}")
-        d = Design.from_type(name)
-        t0 = time.perf_counter()
-        try:
-            model = build_model(d)
-            result = stretch_to(model, target_z, options(steps=steps))  # a partial path keeps what converged
-        except path_error as exc:
-            failed.append(f"{name}: {exc}")
-            continue
-        except Exception as exc:
-            failed.append(f"{name}: {type(exc).__name__}: {exc}")
-            continue
-        cols = path_table(result)
-        last = result.increments[-1].energy
-        runs.append(
-            SolverRun(
-                design=d,
-                complete=bool(result.complete),
-                seconds=time.perf_counter() - t0,
-                z=np.asarray(cols["z"], float),
-                z_geometric=np.asarray(cols["z_geometric"], float),
-                stretch_mm=np.asarray(cols["stretch_mm"], float),
-                twist_rad=np.asarray(cols["twist_rad"], float),
-                force_N=np.asarray(cols["force_N"], float),
-                summary=summary(result),
-                energy_mJ=(float(last.fold_mJ), float(last.bend_mJ), float(last.stretch_mJ)),
-                path=result,
-            )
-        )
-    status = f"bar-and-hinge solver run for {len(runs)} types in {time.perf_counter() - t_all:.1f} s"
-    if failed:
-        status += "; failed: " + "; ".join(failed)
-    return runs, status
+    d = Design.from_type(name)
+    t0 = time.perf_counter()
+    try:
+        model = build_model(d)
+        result = stretch_to(model, target_z, options(steps=steps))  # a partial path keeps what converged
+    except path_error as exc:
+        return f"{name}: {exc}"
+    except Exception as exc:
+        return f"{name}: {type(exc).__name__}: {exc}"
+    cols = path_table(result)
+    last = result.increments[-1].energy
+    return SolverRun(
+        design=d,
+        complete=bool(result.complete),
+        seconds=time.perf_counter() - t0,
+        z=np.asarray(cols["z"], float),
+        z_geometric=np.asarray(cols["z_geometric"], float),
+        stretch_mm=np.asarray(cols["stretch_mm"], float),
+        twist_rad=np.asarray(cols["twist_rad"], float),
+        force_N=np.asarray(cols["force_N"], float),
+        summary=summary(result),
+        energy_mJ=(float(last.fold_mJ), float(last.bend_mJ), float(last.stretch_mJ)),
+        path=result,
+    )
+
+
+def run_solver(
+    types: tuple[str, ...] = PAPER_TYPES,
+    *,
+    target_z: float = 0.8,
+    steps: int = 20,
+    progress: Callable[[str], None] | None = None,
+    jobs: int = 1,
+) -> tuple[list[SolverRun], str]:
+    """Run the solver for each type (in ``jobs`` worker processes when > 1, see :class:`SolverBatch`);
+    returns the runs in the order of ``types`` and a status text."""
+    from origami_spring.report.pool import SolverBatch
+
+    with SolverBatch(types, jobs=jobs, target_z=target_z, steps=steps) as batch:
+        return batch.collect(progress)
 
 
 def _delta_twist_paper(d: Design, z: FloatArray, z0: float) -> FloatArray:

@@ -1,6 +1,6 @@
 """Benchmark of the solver core against v0.1.0 in the same run (interleaved, min of several). Prints figures.
 
-Run: ``.venv/bin/python benchmarks/bench_solver.py [--repeats N] [--sections fine,full,contact,scaling,reproduce]``
+Run: ``.venv/bin/python benchmarks/bench_solver.py [--repeats N] [--sections fine,full,contact,scaling]``
 
 The previous release (v0.1.0, commit 441ed73) runs in its own venv at /tmp/v010/.venv; when that is
 absent this script creates it (``git worktree add`` into a temporary folder and ``pip install -e``).
@@ -10,7 +10,7 @@ absent this script creates it (``git worktree add`` into a temporary folder and 
 3. the same with contact (node-triangle + edge-edge), IOS-4 n = 8;
 4. scaling of the full stretch of IOS-8 with n = 8 ... 128 (new code only above n = 16, where v0.1.0
    takes minutes): total time, iterations per increment, fitted exponent, peak RSS of n = 128;
-5. ``origami-spring reproduce --solver`` end to end, both versions.
+``origami-spring reproduce --solver`` end to end, both versions: ``benchmarks/bench_reproduce.py``.
 """
 
 from __future__ import annotations
@@ -23,7 +23,6 @@ import resource
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 BASELINE_COMMIT = "441ed73"
@@ -115,7 +114,7 @@ def line(label: str, new: dict, old: dict | None) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=2)
-    ap.add_argument("--sections", default="fine,full,contact,scaling,reproduce")
+    ap.add_argument("--sections", default="fine,full,contact,scaling")
     a = ap.parse_args()
     sections = set(a.sections.split(","))
     base = baseline_python()
@@ -145,14 +144,6 @@ def main() -> None:
         mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
         slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum((x - mx) ** 2 for x in xs)
         print(f"fitted exponent of total time in n (8..128): {slope:.2f}; n=64 / n=8 = {walls[3] / walls[0]:.1f}")
-    if "reproduce" in sections:
-        print("# 5. origami-spring reproduce --solver end to end")
-        for label, py in (("new", sys.executable), ("v0.1.0", base)):
-            with tempfile.TemporaryDirectory() as tmp:
-                cli = str(Path(py).parent / "origami-spring")
-                t = time.perf_counter()
-                subprocess.run([cli, "reproduce", "--solver", "--out", tmp], check=True, capture_output=True)
-                print(f"reproduce {label}: {time.perf_counter() - t:.1f} s", flush=True)
     print(f"# bench process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
     os.environ.pop("_", None)
 

@@ -79,8 +79,13 @@ def solve_type(name: str, target_z: float = 0.8, steps: int = 20) -> SolverRun |
     nominal increments; a text naming the type and the error when the solver raises.
 
     A module-level function of plain arguments, so that a worker process of :mod:`report.pool` runs it
-    exactly as the serial loop does (the result is the same to the last bit).
+    exactly as the serial loop does (the result is the same to the last bit). BLAS runs on one thread
+    here: its results depend on its thread count (a dense eigh differs in the last bits between 1 and 2
+    OpenBLAS threads), and spinning BLAS threads fight the other workers (that 783 x 783 eigh took 2.9 s
+    on one thread and 22.5 s on two on the loaded 2-core machine).
     """
+    from threadpoolctl import threadpool_limits
+
     from origami_spring.solver.model import build_model
     from origami_spring.solver.options import SolverOptions as options
     from origami_spring.solver.result import PathConvergenceError as path_error
@@ -90,8 +95,9 @@ def solve_type(name: str, target_z: float = 0.8, steps: int = 20) -> SolverRun |
     d = Design.from_type(name)
     t0 = time.perf_counter()
     try:
-        model = build_model(d)
-        result = stretch_to(model, target_z, options(steps=steps))  # a partial path keeps what converged
+        with threadpool_limits(limits=1, user_api="blas"):
+            model = build_model(d)
+            result = stretch_to(model, target_z, options(steps=steps))  # a partial path keeps what converged
     except path_error as exc:
         return f"{name}: {exc}"
     except Exception as exc:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -31,8 +32,13 @@ _TIME_COLUMN = "computed solver time (s)"
 
 
 def run(python: str, extra: tuple[str, ...] = ()) -> tuple[float, dict[str, Any]]:
-    """Wall time of one ``reproduce --solver --quiet`` into a fresh folder, s, and its report.json."""
+    """Wall time of one ``reproduce --solver --quiet`` into a fresh folder, s, and its report.json.
+
+    PYTHONPATH (e.g. a frozen copy of ``src`` for the new code) is passed to the new code only."""
     cli = str(Path(python).parent / "origami-spring")
+    env = dict(os.environ)
+    if python != sys.executable:
+        env.pop("PYTHONPATH", None)
     with tempfile.TemporaryDirectory(prefix="bench-reproduce-") as tmp:
         out = Path(tmp) / "report"  # a new folder, as a user's first run
         t = time.perf_counter()

@@ -43,7 +43,10 @@ def run(python: str, extra: tuple[str, ...] = ()) -> tuple[float, dict[str, Any]
         out = Path(tmp) / "report"  # a new folder, as a user's first run
         t = time.perf_counter()
         subprocess.run(
-            [cli, "reproduce", "--solver", "--quiet", "--out", str(out), *extra], check=True, capture_output=True
+            [cli, "reproduce", "--solver", "--quiet", "--out", str(out), *extra],
+            check=True,
+            capture_output=True,
+            env=env,
         )
         wall = time.perf_counter() - t
         record = json.loads((out / "report.json").read_text(encoding="utf-8"))

@@ -20,10 +20,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 if TYPE_CHECKING:
@@ -34,6 +30,7 @@ from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.geometry.kinematics import kinematics
 from origami_spring.mechanics import force_N, preset_params
 from origami_spring.report.table import Cell, ReportTable
+from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import save_figure
 
 __all__ = ["SolverRun", "run_solver", "solve_type", "solver_figures", "solver_table"]
@@ -216,7 +213,7 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
 def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) -> tuple[Path, Path]:
     """Fig. 2 with solver points (Δθ~ from the free state) and a Fig. 3b analogue bar chart."""
     by = {r.design.name: r for r in runs}
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = pyplot().subplots(1, 3, figsize=(13, 3.8))
     for ax, k in zip(axes, (2, 3, 4), strict=True):
         for j, prefix in enumerate(("", "R")):
             name = f"{prefix}IOS-{2 * k}"
@@ -237,7 +234,7 @@ def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) ->
         ax.legend(fontsize=6)
     fig.tight_layout()
     save_figure(fig, twist_path)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, axes = pyplot().subplots(1, 2, figsize=(10, 3.6))
     names = [r.design.name for r in runs]
     colors = ["C1" if n.startswith("R") else "C0" for n in names]
     axes[0].bar(names, [abs(float(r.summary["max_bar_strain"]["value"])) for r in runs], color=colors)

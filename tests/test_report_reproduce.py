@@ -57,7 +57,8 @@ def report(tmp_path_factory: pytest.TempPathFactory) -> ReproduceResult:
 
 def test_progress_reports_every_step_in_order(report: ReproduceResult) -> None:
     assert [s for s in _SEEN if s in STEPS] == list(STEPS)
-    assert _SEEN.index("solver RIOS-4") == _SEEN.index("structural solver") + 1  # a detail inside the solver step
+    solver_step = _SEEN.index("structural solver")
+    assert solver_step < _SEEN.index("solver segmented springs") < _SEEN.index("solver RIOS-4") < solver_step + 3
     assert _SEEN.index("structural solver") < _SEEN.index("added part") < _SEEN.index("errata")
 
 
@@ -86,6 +87,14 @@ def test_solver_part(report: ReproduceResult) -> None:
     assert (report.out / "figures" / "solver_fig2_twist.png").is_file()
     assert "solver_fig2_fig3b" in report.index_html.read_text(encoding="utf-8")
     assert any(line.startswith("Solver max bar strain") for line in _summary_lines(report))
+
+
+def test_solver_segments_part(report: ReproduceResult) -> None:
+    t = report.tables["solver_segments"]
+    flip = [r for r in t.records() if r["spring"] == "IOS-4:2:right,IOS-4:2:left"]
+    assert [r["segment"] for r in flip] == ["1: IOS-4:2:right", "2: IOS-4:2:left", "total"]
+    assert all(r["computed complete"] is True for r in flip)
+    assert (report.out / "figures" / "solver_segments.png").is_file()
 
 
 def _summary_lines(report: ReproduceResult) -> list[str]:
@@ -149,6 +158,7 @@ def test_every_table_has_paper_and_computed_columns(report: ReproduceResult) -> 
         "fig6_transformer",
         "errata",
         "solver_fig2_fig3b",
+        "solver_segments",
         "added_part",
     }
     assert set(report.tables) == expected

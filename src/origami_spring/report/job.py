@@ -357,6 +357,7 @@ def _solver_part(
     """The solver step: collect the runs (started with the report), add their table and figures."""
     if batch is None:
         return [], "not run (pass --solver)"
+    _segments_part(tables, figures, fig_dir, progress)  # in this process while the workers run
     runs, status = batch.collect(progress)
     if runs:
         tables["solver_fig2_fig3b"] = solver_table(runs)
@@ -373,6 +374,23 @@ def _solver_part(
                 emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, coloured by energy density"
             )
     return runs, status
+
+
+def _segments_part(
+    tables: dict[str, ReportTable],
+    figures: dict[str, FigureEntry],
+    fig_dir: Path,
+    progress: Callable[[str], None] | None,
+) -> None:
+    """The segmented springs in the solver against the series model (:mod:`.segments_part`)."""
+    from origami_spring.report import segments_part as seg
+
+    if progress is not None:
+        progress("solver segmented springs")
+    runs = seg.run_segments()
+    tables["solver_segments"] = seg.segments_table(runs)
+    caption = "Segmented springs: each segment's twist, solver vs the lattice and the series model"
+    figures["solver_segments"] = FigureEntry(seg.segments_figure(runs, fig_dir / "solver_segments.png"), caption)
 
 
 def _timing_text(seconds: float, solver_seconds: dict[str, float], workers: int | None) -> str:
@@ -434,8 +452,8 @@ def _sections(tables: dict[str, ReportTable], f: dict[str, FigureEntry], optiona
             "optional",
             "Solver and fabrication outputs",
             " ".join(f"{k}: {v}." for k, v in optional.items()),
-            tuple(t[k] for k in ("solver_fig2_fig3b",) if k in t),
-            tuple(f[k] for k in ("solver_twist", "solver_3b", "solver_3b_map", "render") if k in f),
+            tuple(t[k] for k in ("solver_fig2_fig3b", "solver_segments") if k in t),
+            tuple(f[k] for k in ("solver_twist", "solver_3b", "solver_3b_map", "solver_segments", "render") if k in f),
         ),
         Section("errata", "Errata with computed evidence", "", (t["errata"],), ()),
     ]

@@ -28,8 +28,9 @@ if TYPE_CHECKING:
 
 __all__ = ["MAX_JOBS", "SolverBatch", "available_cores", "check_jobs"]
 
-#: Most worker processes: each holds its own solver (~150 MB peak RSS for an n = 8 paper type) and
-#: runs one type at a time, so more workers than the machine's cores only add memory.
+#: Most worker processes: each holds its own interpreter, solver and one run (the whole serial
+#: ``reproduce --solver`` peaks at ~290 MB RSS, /usr/bin/time), and runs one type at a time, so more
+#: workers than the machine's cores (or than the runs: the batch never starts more) only add memory.
 MAX_JOBS = 16
 
 #: Modules the forkserver imports once, so that each forked worker starts with the solver loaded.
@@ -62,7 +63,7 @@ def _context() -> BaseContext:
 
 
 def _cost(name: str) -> int:
-    """Rough relative cost of a paper type's run for the submission order: k of IOS-2k / RIOS-2k."""
+    """Rough relative cost of a paper type's run for the submission order: the 2k of IOS-2k / RIOS-2k."""
     try:
         return int(name.rsplit("-", 1)[1])
     except (IndexError, ValueError):

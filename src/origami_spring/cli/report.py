@@ -25,9 +25,10 @@ def reproduce_cmd(
         True, "--solver/--no-solver", help="Include the structural solver's results (six runs, the longest part)."
     ),
     jobs: int = typer.Option(
-        0,
+        1,
         "--jobs",
-        help="Worker processes for the solver runs (1 ... 16; 1 runs them in this process; 0 = the available cores).",
+        help="Worker processes for the solver runs (1 ... 16; 1, the default, runs them in this process; "
+        "0 = the available cores).",
     ),
 ) -> None:
     """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""

@@ -187,7 +187,7 @@ def reproduce(
     solver: bool = False,
     solver_types: tuple[str, ...] = PAPER_TYPES,
     force: bool = False,
-    jobs: int | None = None,
+    jobs: int | None = 1,
 ) -> ReproduceResult:
     """Regenerate the paper's tables and figures into ``out`` (created if missing).
 
@@ -202,10 +202,12 @@ def reproduce(
     solver : run the structural solver for ``solver_types``; otherwise its part says "not run".
     force : write into a non-empty folder this toolkit did not write.
     jobs : worker processes for the solver runs, in [1, MAX_JOBS]; None = the cores this process may
-        use. With more than one, the runs start at once in worker processes (:mod:`report.pool`) and go
-        on while the other steps draw, with results identical to ``jobs=1`` (all in this process). A
-        script that calls this with ``jobs`` > 1 needs the ``if __name__ == "__main__":`` guard, as any
-        use of :mod:`multiprocessing` (else its runs fall back to this process).
+        use. One by default: on the shared, oversubscribed 2-core machine the pooled run measured slower
+        than the serial one (``benchmarks/bench_reproduce.py``). With more than one, the runs start at
+        once in worker processes (:mod:`report.pool`) and go on while the other steps draw, with results
+        identical to ``jobs=1`` (all in this process). A script that calls this with ``jobs`` > 1 needs
+        the ``if __name__ == "__main__":`` guard, as any use of :mod:`multiprocessing` (else its runs
+        fall back to this process).
     """
     t_start = time.perf_counter()
     if not isinstance(out, (str, os.PathLike)):

@@ -20,10 +20,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 if TYPE_CHECKING:
@@ -34,9 +30,10 @@ from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.geometry.kinematics import kinematics
 from origami_spring.mechanics import force_N, preset_params
 from origami_spring.report.table import Cell, ReportTable
+from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import save_figure
 
-__all__ = ["SolverRun", "run_solver", "solver_figures", "solver_table"]
+__all__ = ["SolverRun", "run_solver", "solve_type", "solver_figures", "solver_table"]
 
 FloatArray = NDArray[np.float64]
 
@@ -74,58 +71,65 @@ class SolverRun:
     path: PathResult = field(repr=False, compare=False)
 
 
-def run_solver(
-    types: tuple[str, ...] = PAPER_TYPES,
-    *,
-    target_z: float = 0.8,
-    steps: int = 20,
-    progress: Callable[[str], None] | None = None,
-) -> tuple[list[SolverRun], str]:
-    """Run the solver for each type; returns the runs and a status text."""
+def solve_type(name: str, target_z: float = 0.8, steps: int = 20) -> SolverRun | str:
+    """One traced stretch of the paper type ``name`` to ``target_z`` (paper lambda, Eq. 5) in ``steps``
+    nominal increments; a text naming the type and the error when the solver raises.
+
+    A module-level function of plain arguments, so that a worker process of :mod:`report.pool` runs it
+    exactly as the serial loop does (the result is the same to the last bit). BLAS runs on one thread
+    here: its results depend on its thread count (a dense eigh differs in the last bits between 1 and 2
+    OpenBLAS threads), and spinning BLAS threads fight the other workers (that 783 x 783 eigh took 2.9 s
+    on one thread and 22.5 s on two on the loaded 2-core machine).
+    """
+    from threadpoolctl import threadpool_limits
+
     from origami_spring.solver.model import build_model
     from origami_spring.solver.options import SolverOptions as options
     from origami_spring.solver.result import PathConvergenceError as path_error
     from origami_spring.solver.results import path_table, summary
     from origami_spring.solver.trace import stretch_to
 
-    runs: list[SolverRun] = []
-    failed: list[str] = []
-    t_all = time.perf_counter()
-    for name in types:
-        if progress is not None:
-            progress(f"solver {name}")
-        d = Design.from_type(name)
-        t0 = time.perf_counter()
-        try:
+    d = Design.from_type(name)
+    t0 = time.perf_counter()
+    try:
+        with threadpool_limits(limits=1, user_api="blas"):
             model = build_model(d)
             result = stretch_to(model, target_z, options(steps=steps))  # a partial path keeps what converged
-        except path_error as exc:
-            failed.append(f"{name}: {exc}")
-            continue
-        except Exception as exc:
-            failed.append(f"{name}: {type(exc).__name__}: {exc}")
-            continue
-        cols = path_table(result)
-        last = result.increments[-1].energy
-        runs.append(
-            SolverRun(
-                design=d,
-                complete=bool(result.complete),
-                seconds=time.perf_counter() - t0,
-                z=np.asarray(cols["z"], float),
-                z_geometric=np.asarray(cols["z_geometric"], float),
-                stretch_mm=np.asarray(cols["stretch_mm"], float),
-                twist_rad=np.asarray(cols["twist_rad"], float),
-                force_N=np.asarray(cols["force_N"], float),
-                summary=summary(result),
-                energy_mJ=(float(last.fold_mJ), float(last.bend_mJ), float(last.stretch_mJ)),
-                path=result,
-            )
-        )
-    status = f"bar-and-hinge solver run for {len(runs)} types in {time.perf_counter() - t_all:.1f} s"
-    if failed:
-        status += "; failed: " + "; ".join(failed)
-    return runs, status
+    except path_error as exc:
+        return f"{name}: {exc}"
+    except Exception as exc:
+        return f"{name}: {type(exc).__name__}: {exc}"
+    cols = path_table(result)
+    last = result.increments[-1].energy
+    return SolverRun(
+        design=d,
+        complete=bool(result.complete),
+        seconds=time.perf_counter() - t0,
+        z=np.asarray(cols["z"], float),
+        z_geometric=np.asarray(cols["z_geometric"], float),
+        stretch_mm=np.asarray(cols["stretch_mm"], float),
+        twist_rad=np.asarray(cols["twist_rad"], float),
+        force_N=np.asarray(cols["force_N"], float),
+        summary=summary(result),
+        energy_mJ=(float(last.fold_mJ), float(last.bend_mJ), float(last.stretch_mJ)),
+        path=result,
+    )
+
+
+def run_solver(
+    types: tuple[str, ...] = PAPER_TYPES,
+    *,
+    target_z: float = 0.8,
+    steps: int = 20,
+    progress: Callable[[str], None] | None = None,
+    jobs: int = 1,
+) -> tuple[list[SolverRun], str]:
+    """Run the solver for each type (in ``jobs`` worker processes when > 1, see :class:`SolverBatch`);
+    returns the runs in the order of ``types`` and a status text."""
+    from origami_spring.report.pool import SolverBatch
+
+    with SolverBatch(types, jobs=jobs, target_z=target_z, steps=steps) as batch:
+        return batch.collect(progress)
 
 
 def _delta_twist_paper(d: Design, z: FloatArray, z0: float) -> FloatArray:
@@ -209,7 +213,7 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
 def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) -> tuple[Path, Path]:
     """Fig. 2 with solver points (Δθ~ from the free state) and a Fig. 3b analogue bar chart."""
     by = {r.design.name: r for r in runs}
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8))
+    fig, axes = pyplot().subplots(1, 3, figsize=(13, 3.8))
     for ax, k in zip(axes, (2, 3, 4), strict=True):
         for j, prefix in enumerate(("", "R")):
             name = f"{prefix}IOS-{2 * k}"
@@ -230,7 +234,7 @@ def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) ->
         ax.legend(fontsize=6)
     fig.tight_layout()
     save_figure(fig, twist_path)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    fig, axes = pyplot().subplots(1, 2, figsize=(10, 3.6))
     names = [r.design.name for r in runs]
     colors = ["C1" if n.startswith("R") else "C0" for n in names]
     axes[0].bar(names, [abs(float(r.summary["max_bar_strain"]["value"])) for r in runs], color=colors)

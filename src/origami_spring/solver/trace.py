@@ -299,12 +299,16 @@ STABILITY_CHECK_MAX_DOFS: int = 2500
 
 def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
     """The eigenvector (n,) of the smallest eigenvalue of the reduced tangent (dense below
-    :data:`STABILITY_CHECK_MAX_DOFS`, Lanczos above), or None when Lanczos does not converge."""
+    :data:`STABILITY_CHECK_MAX_DOFS`, Lanczos above), or None when Lanczos does not converge. The dense
+    solve runs on one BLAS thread: its last bits (and so which way a saddle is left) otherwise depend on
+    the machine's thread count, and spinning threads on a shared machine made it up to 8x slower."""
     import scipy.sparse.linalg as spla
+    from threadpoolctl import threadpool_limits
 
     n = k.shape[0]
     if n <= STABILITY_CHECK_MAX_DOFS:
-        _, vecs = np.linalg.eigh(k.toarray())
+        with threadpool_limits(limits=1, user_api="blas"):
+            _, vecs = np.linalg.eigh(k.toarray())
         return np.asarray(vecs[:, 0])
     try:
         _, vecs = spla.eigsh(k, k=1, which="SA", tol=1e-6, maxiter=5000)

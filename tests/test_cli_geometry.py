@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -113,14 +114,38 @@ def test_console_script_exits_2_without_traceback() -> None:
     ]
 
 
+#: What ``shape`` must not import: the plotting/mesh/numerics libraries, the other commands' modules and
+#: the library parts only they use, rich (progress bars, help) and the segment-spec reader (tomllib).
+SHAPE_MUST_NOT_LOAD = (
+    "matplotlib",
+    "trimesh",
+    "ezdxf",
+    "scipy",
+    "PIL",
+    "rich",
+    "tomllib",
+    "origami_spring.solver",
+    "origami_spring.report",
+    "origami_spring.export",
+    "origami_spring.viz",
+    "origami_spring.mechanics",
+    "origami_spring.robots",
+    "origami_spring.sweep",
+    "origami_spring.studio",
+    "origami_spring.geometry.segments",
+    "origami_spring.geometry.pattern",
+    *(f"origami_spring.cli.{m}" for m in ("fabrication", "mechanics", "solver", "robots", "report", "sweep", "studio")),
+)
+
+
 def test_shape_loads_no_heavy_module_and_python_m_runs_the_cli() -> None:
-    """``shape --json`` imports none of matplotlib, trimesh, ezdxf, scipy, PIL, the solver or the report."""
+    """``shape --json`` imports none of :data:`SHAPE_MUST_NOT_LOAD` (each command's module loads on use)."""
     import subprocess
     import sys
 
     code = (
         "import sys; from origami_spring.cli import main; rc = main(['shape', 'IOS-4', '--z', '0.5', '--json']); "
-        "heavy = ('matplotlib', 'trimesh', 'ezdxf', 'scipy', 'PIL', 'origami_spring.solver', 'origami_spring.report'); "
+        f"heavy = {SHAPE_MUST_NOT_LOAD!r}; "
         "print('LOADED', [m for m in heavy if m in sys.modules], rc)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
@@ -131,3 +156,37 @@ def test_shape_loads_no_heavy_module_and_python_m_runs_the_cli() -> None:
         text=True,
     )
     assert m.returncode == 0 and json.loads(m.stdout)["type"] == "IOS-4"
+
+
+def test_the_command_table_lists_every_command_in_help_order() -> None:
+    """``COMMANDS`` (name -> module, loaded on use) names exactly the commands the modules define, and
+    ``--help`` lists them in its order."""
+    import importlib
+
+    from typer.main import get_command_name
+
+    from origami_spring.cli.app import COMMANDS, app
+
+    for module in set(COMMANDS.values()):
+        importlib.import_module(f"origami_spring.cli.{module}")
+    defined = {
+        info.name or get_command_name(info.callback.__name__): info.callback.__module__.rsplit(".", 1)[1]
+        for info in app.registered_commands
+        if info.callback is not None
+    }
+    assert defined == COMMANDS
+    proc = subprocess.run(
+        [sys.executable, "-m", "origami_spring", "--help"],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "200"},
+    )
+    listed = [
+        line.split()[1] for line in proc.stdout.splitlines() if line.startswith("│ ") and line.split()[1] in COMMANDS
+    ]
+    assert proc.returncode == 0 and listed == list(COMMANDS)
+
+
+def test_a_mistyped_command_exits_2_naming_the_close_one(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(["shap", "IOS-4"], capsys)
+    assert code == 2 and "No such command 'shap'" in err and "'shape'" in err

@@ -2,8 +2,9 @@
 
 Bad input prints one line ``origami-spring: error: ...`` naming the flag (the library's parameter
 name mapped by :data:`~origami_spring.cli.app.FLAGS`) and exits with status 2 (never a traceback);
-a solver that did not converge exits with :data:`EXIT_NOT_CONVERGED`. Command modules import
-nothing heavy at import time, so ``origami-spring shape ...`` loads no plotting, mesh or solver code.
+a solver that did not converge exits with :data:`EXIT_NOT_CONVERGED`. A command's module is imported
+only when the command runs (:data:`~origami_spring.cli.app.COMMANDS`), so ``origami-spring shape ...``
+loads no plotting, mesh or solver code and none of the other commands.
 """
 
 from __future__ import annotations
@@ -14,9 +15,6 @@ import typer
 
 from origami_spring.cli.app import EXIT_BAD_INPUT, EXIT_NOT_CONVERGED, app, cli_message
 from origami_spring.errors import ConvergenceError, InvalidParameterError
-
-# Each module registers its commands on ``app``; this order is the order of ``--help`` (the user's path).
-from origami_spring.cli import geometry, fabrication, mechanics, solver, robots, report, sweep, studio  # noqa: F401  isort: skip
 
 __all__ = ["EXIT_BAD_INPUT", "EXIT_NOT_CONVERGED", "app", "main"]
 

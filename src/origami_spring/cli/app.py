@@ -9,11 +9,14 @@ prints ``invalid --cells: ...``. This module and the command modules import only
 from __future__ import annotations
 
 import contextlib
+import importlib
 import math
 from collections.abc import Callable, Iterator
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
+import typer.core
+import typer.main
 
 from origami_spring.errors import InvalidParameterError, invalid
 from origami_spring.geometry.design import MAX_CELLS, SIZE_RANGE_MM, Design
@@ -40,13 +43,75 @@ __all__ = [
 EXIT_BAD_INPUT = 2
 EXIT_NOT_CONVERGED = 3
 
+#: Command name -> the module of ``origami_spring.cli`` that defines it (with ``@app.command``), in the
+#: order of ``--help``: the user's path. A command's module is imported only when that command runs or
+#: the help lists it, so ``origami-spring shape ...`` loads none of the other commands' imports.
+COMMANDS: dict[str, str] = {
+    "shape": "geometry",
+    "curve": "geometry",
+    "mesh": "fabrication",
+    "pattern": "fabrication",
+    "render": "fabrication",
+    "animate": "fabrication",
+    "plot": "fabrication",
+    "instructions": "fabrication",
+    "inspect": "fabrication",
+    "params": "mechanics",
+    "force": "mechanics",
+    "fit": "mechanics",
+    "simulate": "solver",
+    "eject": "robots",
+    "crawl": "robots",
+    "transform": "robots",
+    "reproduce": "report",
+    "demo": "report",
+    "sweep": "sweep",
+    "design": "sweep",
+    "studio": "studio",
+}
+
+
+class LazyCommands(typer.core.TyperGroup):
+    """The top-level group: lists :data:`COMMANDS` and builds a command from its module on first use
+    (``ctx`` is Typer's click context, typed ``Any`` as Typer keeps that class private)."""
+
+    def list_commands(self, ctx: Any) -> list[str]:
+        return list(COMMANDS)
+
+    def get_command(self, ctx: Any, cmd_name: str) -> Any:
+        if cmd_name not in self.commands and cmd_name in COMMANDS:
+            importlib.import_module(f"origami_spring.cli.{COMMANDS[cmd_name]}")
+            for info in app.registered_commands:
+                assert info.callback is not None
+                if (info.name or typer.main.get_command_name(info.callback.__name__)) == cmd_name:
+                    self.commands[cmd_name] = typer.main.get_command_from_info(
+                        info,
+                        pretty_exceptions_short=app.pretty_exceptions_short,
+                        rich_markup_mode=self.rich_markup_mode,
+                    )
+        return self.commands.get(cmd_name)
+
+    def resolve_command(self, ctx: Any, args: list[str]) -> Any:
+        if args and args[0] not in COMMANDS:  # not a command: build them all so the error names the close ones
+            for name in COMMANDS:
+                self.get_command(ctx, name)
+        return super().resolve_command(ctx, args)
+
+
 app = typer.Typer(
     name="origami-spring",
     help="Design, simulate and build interleaved origami springs (IOS/RIOS).",
+    cls=LazyCommands,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
 )
+
+
+@app.callback()
+def _group() -> None:  # a callback makes Typer build the group even before any command is registered
+    pass
+
 
 TYPE_HELP = "Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, >= 4)."
 R0_HELP = "Facet circumradius r0, mm (default 10 when --side is not given)."

@@ -7,13 +7,15 @@ spring (TYPE, no segment options) keeps its own path unchanged. Heavy modules lo
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
 
 from origami_spring.cli.app import check_size_options, design_from_options, parse_z, parse_z_range
 from origami_spring.errors import invalid
-from origami_spring.geometry.segments import SpringDesign, load_spec
+
+if TYPE_CHECKING:
+    from origami_spring.geometry.segments import SpringDesign
 
 __all__ = [
     "FORCE_HELP",
@@ -47,6 +49,8 @@ def spring_from_options(
     type_name: str | None, r0: float | None, side: float | None, cells: int, segments: str | None, spec: Path | None
 ) -> SpringDesign:
     """The spring the options describe: TYPE (uniform), ``--segments`` or ``--spec``, exactly one."""
+    from origami_spring.geometry.segments import SpringDesign, load_spec
+
     given = [n for n, v in (("TYPE", type_name), ("--segments", segments), ("--spec", spec)) if v is not None]
     if len(given) != 1:
         raise invalid("TYPE/--segments/--spec", " ".join(given) or "none", "exactly one of TYPE, --segments, --spec")

@@ -29,8 +29,10 @@ __all__ = [
     "R0",
     "Cells",
     "Json",
+    "OptionalZ",
     "Side",
     "TypeName",
+    "TypeOrSegments",
     "Z",
     "app",
     "check_size_options",
@@ -120,10 +122,13 @@ CELLS_HELP = f"Number of unit cells n (integer, 1 ... {MAX_CELLS})."
 
 #: Options declared once and shared by the commands (Typer reads them from the annotations).
 TypeName = Annotated[str, typer.Argument(metavar="TYPE", help=TYPE_HELP)]
+#: TYPE where ``--segments``/``--spec`` may stand instead (default None).
+TypeOrSegments = Annotated[str | None, typer.Argument(metavar="TYPE", help=TYPE_HELP)]
 R0 = Annotated[float | None, typer.Option("--r0", help=R0_HELP)]
 Side = Annotated[float | None, typer.Option("--side", help=SIDE_HELP)]
 Cells = Annotated[int, typer.Option("--cells", "-n", help=CELLS_HELP)]
 Z = Annotated[str, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
+OptionalZ = Annotated[str | None, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 Json = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
 
 #: Library parameter name -> the command-line flag that sets it (used when an error is printed).

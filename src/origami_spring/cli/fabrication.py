@@ -10,9 +10,12 @@ import typer
 
 from origami_spring.cli.app import (
     CELLS_HELP,
-    R0_HELP,
-    SIDE_HELP,
-    TYPE_HELP,
+    R0,
+    Cells,
+    OptionalZ,
+    Side,
+    TypeName,
+    TypeOrSegments,
     app,
     design_from_options,
     parse_z,
@@ -65,11 +68,11 @@ def _frames(text: str) -> tuple[float, ...]:
 
 @app.command()
 def mesh(
-    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str | None = typer.Option(None, "--z", help="Extension ratio z~ in [0, 1)."),
+    type_name: TypeOrSegments = None,
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
+    z: OptionalZ = None,
     output: Path = typer.Option(
         ..., "-o", "--output", help="Output file: .obj .stl .glb .gltf .ply (surface); .stl .3mf .glb with --thickness."
     ),
@@ -120,10 +123,10 @@ def mesh(
 
 @app.command()
 def pattern(
-    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    type_name: TypeOrSegments = None,
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
     output: Path = typer.Option(
         ...,
         "-o",
@@ -182,11 +185,11 @@ def pattern(
 
 @app.command()
 def render(
-    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str | None = typer.Option(None, "--z", help="Extension ratio z~ in [0, 1)."),
+    type_name: TypeOrSegments = None,
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
+    z: OptionalZ = None,
     output: Path = typer.Option(..., "-o", "--output", help="Output PNG file."),
     views: str = typer.Option("iso,side,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
     size: str = typer.Option("1800x720", "--size", help="Image size WIDTHxHEIGHT, pixels."),
@@ -213,10 +216,10 @@ def render(
 
 @app.command()
 def animate(
-    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    type_name: TypeOrSegments = None,
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
     to: str = typer.Option(..., "--to", help="Final extension ratio z~ in [0, 1) (the stretch starts at 0)."),
     output: Path = typer.Option(..., "-o", "--output", help="Output file: .gif, or .mp4 when ffmpeg is installed."),
     frames: int = typer.Option(
@@ -258,9 +261,9 @@ def animate(
 @app.command()
 def plot(
     type_names: list[str] = typer.Argument(..., metavar="TYPE...", help="One or more spring types."),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
     quantity: list[str] = typer.Option(
         ["radius", "twist", "omega1"], "--quantity", "-q", help="Repeatable: " + ", ".join(QUANTITIES)
     ),
@@ -279,9 +282,9 @@ def plot(
 
 @app.command()
 def instructions(
-    type_name: str = typer.Argument(..., metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
+    type_name: TypeName,
+    r0: R0 = None,
+    side: Side = None,
     cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP + " At most 40 here."),
     output: Path = typer.Option(..., "-o", "--output", help="Output file: guide.pdf or guide.html (self-contained)."),
     paper: str = typer.Option("a4", "--paper", help="PDF pages and the pattern they refer to: a4 or letter."),

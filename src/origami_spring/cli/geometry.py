@@ -11,10 +11,12 @@ import numpy as np
 import typer
 
 from origami_spring.cli.app import (
-    CELLS_HELP,
-    R0_HELP,
-    SIDE_HELP,
-    TYPE_HELP,
+    R0,
+    Cells,
+    Json,
+    OptionalZ,
+    Side,
+    TypeOrSegments,
     app,
     design_from_options,
     parse_z_range,
@@ -43,12 +45,12 @@ def _columns_to_csv(cols: dict[str, np.ndarray]) -> str:
 
 @app.command()
 def shape(
-    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
-    z: str | None = typer.Option(None, "--z", help="Extension ratio z~ in [0, 1)."),
-    as_json: bool = typer.Option(False, "--json", help="Print one JSON object."),
+    type_name: TypeOrSegments = None,
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
+    z: OptionalZ = None,
+    as_json: Json = False,
     segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
     spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
     force: str | None = typer.Option(None, "--force", help=FORCE_HELP),
@@ -75,10 +77,10 @@ def _fmt(v: object) -> str:
 
 @app.command()
 def curve(
-    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
-    r0: float | None = typer.Option(None, "--r0", help=R0_HELP),
-    side: float | None = typer.Option(None, "--side", help=SIDE_HELP),
-    cells: int = typer.Option(8, "--cells", "-n", help=CELLS_HELP),
+    type_name: TypeOrSegments = None,
+    r0: R0 = None,
+    side: Side = None,
+    cells: Cells = 8,
     z: str = typer.Option(
         "0:0.9:46", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
     ),

@@ -8,8 +8,6 @@ from __future__ import annotations
 RADIUS_NEWTON_ITERATIONS: int = 3
 #: Largest accepted residual of the circumference condition, rad.
 RADIUS_RESIDUAL_TOL: float = 1e-11
-#: Relative tolerance used when comparing edge lengths to the side a.
-ISOMETRY_RTOL: float = 1e-9
 #: Complex-step size used for derivatives d/dz~ (exact to round-off for analytic functions).
 COMPLEX_STEP: float = 1e-30
 #: Gravitational acceleration, mm/s^2.

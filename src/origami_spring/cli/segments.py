@@ -9,8 +9,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import typer
-
 from origami_spring.cli.app import check_size_options, design_from_options, parse_z, parse_z_range
 from origami_spring.errors import invalid
 
@@ -123,8 +121,3 @@ def curve_columns_for_options(spring: SpringDesign, z: str, force: str | None) -
     from origami_spring.mechanics.series_records import series_columns
 
     return series_columns(state_for_options(spring, None if force is not None else z, force, ranges=True))
-
-
-def echo_written(path: Path) -> None:
-    """The one-line note every writing command prints."""
-    typer.echo(f"wrote {path}", err=True)

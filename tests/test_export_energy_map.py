@@ -5,12 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from PIL import Image
 
 from origami_spring.report.figures import fig3b_energy_map
 from origami_spring.report.solver_part import run_solver
 
 
+@pytest.mark.slow
 def test_energy_map_png(tmp_path: Path) -> None:
     runs, _ = run_solver(("IOS-4", "RIOS-4"), target_z=0.5, steps=6)
     out = fig3b_energy_map(tmp_path / "map.png", runs)

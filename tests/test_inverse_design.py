@@ -105,6 +105,7 @@ def test_verify_reports_model_and_solver_side_by_side() -> None:
         assert v["solver_force_N"] is not None and v["model_force_N"] is not None and v["error_force_N"] is not None
 
 
+@pytest.mark.slow
 def test_segmented_designs_are_reproduced_by_shape_segments(capsys: pytest.CaptureFixture[str]) -> None:
     argv = ["design", "--twist", "90", "--at-length", "60", "--max-force", "1", "--max-diameter", "25"]
     argv += ["--sides", "4", "--cells-max", "12", "--segments-max", "2", "--json"]

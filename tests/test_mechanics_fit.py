@@ -135,6 +135,7 @@ def test_curve_csv_has_force_columns(capsys: pytest.CaptureFixture[str]) -> None
     assert code == 0 and rows[0]["force_N"] == "" and rows[0]["stiffness_N_per_mm"] == ""
 
 
+@pytest.mark.slow
 def test_fit_cli_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     d, z, f = synthetic("IOS-4", 3)
     lengths = extension_mm(d, z)

@@ -77,6 +77,7 @@ def test_readme_command_extraction_strips_comments() -> None:
     assert readme_commands(text) == ["origami-spring shape IOS-4 --z 0.5"]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("block", BLOCKS, ids=[f"block{i}-{shlex.split(b[0])[1]}" for i, b in enumerate(BLOCKS)])
 def test_every_readme_command_runs(
     block: list[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]

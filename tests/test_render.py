@@ -102,6 +102,7 @@ def test_gltf_one_mesh_and_colour_per_ribbon(tmp_path: Path, suffix: str) -> Non
         assert len(doc["materials"]) == d.k and doc["buffers"][0]["uri"].startswith("data:")
 
 
+@pytest.mark.slow
 def test_cli_pattern_render_animate_plot(tmp_path: Path) -> None:
     base = ["--r0", "10", "--cells", "2"]
     for suffix in (".svg", ".dxf", ".pdf", ".fold"):

@@ -18,8 +18,9 @@ from origami_spring.mechanics import force_per_crease_length, preset_params, xi_
 from origami_spring.report import STEPS, ReportTable, ReproduceResult, reproduce
 from origami_spring.robots import eject, ejector_spring, paper_pos, transformer_design, transformer_motion
 
-#: Every test here on one xdist worker, so that the module fixture runs once (``--dist loadgroup``).
-pytestmark = pytest.mark.xdist_group("report")
+#: Every test here on one xdist worker, so that the module fixture runs once (``--dist loadgroup``);
+#: slow (the fixture runs ``reproduce`` with the solver), so scheduled first.
+pytestmark = [pytest.mark.xdist_group("report"), pytest.mark.slow]
 
 #: Progress messages of the one ``reproduce`` run of this module.
 _SEEN: list[str] = []

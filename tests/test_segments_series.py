@@ -28,6 +28,7 @@ def _force_range(spring: SpringDesign) -> tuple[float, float]:
     return lo, 50.0
 
 
+@pytest.mark.slow
 @given(springs, st.floats(0.0, 1.0))
 def test_series_laws_same_force_extensions_and_signed_twists_add(spring: SpringDesign, u: float) -> None:
     lo, hi = _force_range(spring)
@@ -49,6 +50,7 @@ def test_series_laws_same_force_extensions_and_signed_twists_add(spring: SpringD
     assert state.stiffness_N_per_mm[0] == pytest.approx(1.0 / inv, rel=1e-12)
 
 
+@pytest.mark.slow
 @given(st.integers(1, 5), st.booleans(), st.floats(-0.3, 40.0))
 def test_twist_free_spring_has_zero_total_twist_at_every_force(cells: int, rigid: bool, f: float) -> None:
     right, left = SegmentSpec(2, cells, rigid, "right"), SegmentSpec(2, cells, rigid, "left")

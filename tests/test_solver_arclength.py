@@ -132,6 +132,7 @@ def test_von_mises_with_soft_series_spring_snap_back_traced_matches_closed_form(
     assert u[-1] == pytest.approx(3.0, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_ios4_n2_arclength_agrees_with_displacement_control_and_reports_snaps() -> None:
     d = Design.from_type("IOS-4", r0_mm=10.0, cells=2)
     model = build_model(d)

@@ -15,6 +15,7 @@ from origami_spring.solver.contact import interpenetrations
 from origami_spring.solver.model import build_model
 
 
+@pytest.mark.slow
 def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_control() -> None:
     """IOS-4 n = 2 from z~0 = 0.242 (Table S2) towards z~0/2 under arc-length with contact: no
     intersecting fan triangles and no hinge through flat at any increment, the end lands on the target,
@@ -69,6 +70,7 @@ def test_cli_arclength_accepts_contact(tmp_path) -> None:
     assert max(float(r["energy_contact_mJ"]) for r in rows) > 0
 
 
+@pytest.mark.slow
 def test_arclength_contact_records_each_point_with_its_own_active_set() -> None:
     """IOS-4 n = 2 stretched to z~ = 0.7 with contact: the recorded contact energy (evaluated after the
     trace) stays at displacement control's scale at every increment. Recording every point with the

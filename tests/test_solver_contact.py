@@ -233,6 +233,7 @@ def test_free_state_and_stretch_counts_are_recorded_per_increment() -> None:
     assert {"worst_pairs", "pairs_of_non_adjacent_facets", "z_range"} <= set(s["interpenetration"])  # type: ignore[arg-type]
 
 
+@pytest.mark.slow
 def test_cli_ios4_n2_compressed_to_half_z0_with_contact_never_interpenetrates(tmp_path) -> None:
     """IOS-4 n = 2 from z~0 = 0.242 (Table S2) to z~0/2 with --contact: every increment converged, no
     intersecting fan triangles and no hinge through flat; the penalty did work. (--check-contact: the
@@ -257,6 +258,7 @@ def test_cli_contact_options_are_validated(tmp_path, capsys) -> None:
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None:
     """Without contact the facets pass through each other when IOS-4 n = 2 is compressed towards z~0/2.
 
@@ -284,6 +286,7 @@ def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None
     assert cols["hinge_pass_through"].max() == 0
 
 
+@pytest.mark.slow
 def test_energy_balance_with_contact_on_within_1_percent() -> None:
     """Work of the end force = stored energy gained, contact included (compression into contact).
 

@@ -202,6 +202,7 @@ def test_outcomes_max_increments_and_jump_failed_of_arclength(ios4_n2) -> None: 
     assert u[-1] < 3.0 and np.all(np.isfinite(u))
 
 
+@pytest.mark.slow
 def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
     out, js = tmp_path / "cut.csv", tmp_path / "cut.json"
     args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "38", "--steps", "50"]

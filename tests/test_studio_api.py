@@ -18,6 +18,9 @@ from origami_spring.cli import main
 from origami_spring.studio.packing import unpack
 from studio_support import studio_server
 
+#: Long (a server or a process pool per module): run first so the xdist workers finish together.
+pytestmark = pytest.mark.slow
+
 CLIENT = "test-client-0001"
 
 

@@ -20,6 +20,9 @@ import trimesh
 from origami_spring import Design, kinematics
 from studio_support import ARTIFACTS, chromium, studio_server
 
+#: Long (a server, a browser or a cluster per module): run first so the xdist workers finish together.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def url() -> Iterator[str]:

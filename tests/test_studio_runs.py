@@ -10,6 +10,9 @@ import pytest
 from origami_spring import Design, InvalidParameterError
 from origami_spring.studio.runs import RunManager, RunNotFoundError, RunSpec, ServerBusyError, read_frame
 
+#: Long (a server or a process pool per module): run first so the xdist workers finish together.
+pytestmark = pytest.mark.slow
+
 LONG = RunSpec(Design.from_type("IOS-8", cells=2), z_target=0.9, steps=200)
 
 

@@ -24,6 +24,9 @@ from dask.distributed import Client
 
 from origami_spring.sweep.cluster import local_cluster
 
+#: Long (a server, a browser or a cluster per module): run first so the xdist workers finish together.
+pytestmark = pytest.mark.slow
+
 MODEL = """
 [sweep]
 sampler = "lhs"

@@ -62,7 +62,7 @@ def test_twist_free_spring_has_zero_total_twist_at_every_force(cells: int, rigid
     # a soft middle of opposite RIOS halves between opposite IOS ends: zero to round-off
     segs = (SegmentSpec(2, cells), SegmentSpec(2, 2, True), SegmentSpec(2, 2, True, "left"))
     mid = SpringDesign((*segs, SegmentSpec(2, cells, False, "left")), 10.0)
-    assume(f >= float(force_N(mid.design(1), preset_params(mid.design(1)), 0.0)[0]))
+    assume(all(f >= float(force_N(mid.design(i), preset_params(mid.design(i)), 0.0)[0]) for i in range(len(segs) + 1)))
     state = series_equilibrium(mid, f)
     scale = float(np.abs(state.twist_rad_paper).max())
     assert abs(state.twist_rad("paper")[0]) <= 1e-14 * scale and abs(state.twist_rad("geometric")[0]) <= 1e-14 * scale

@@ -4,8 +4,8 @@ Lines are physical lines of the ``.py`` files (``wc -l``: code, docstrings, comm
 v0.1.0 is read from git (commit 441ed73), now from the working tree.
 
 "v0.1.0's features" are every module of this version except those of the features v0.1.0 did not have,
-listed in :data:`NEW_FEATURES` (segmented springs, sweeps and inverse design, the studio, sliding and
-friction, the FOLD reader, printable solids, folding instructions, typed CSV reading). What remains
+listed in :data:`NEW_FEATURES` (segmented springs and their report part, sweeps and inverse design, the
+studio, sliding and friction, the FOLD reader, printable solids, folding instructions, typed CSV reading). What remains
 implements v0.1.0's commands and API (some of it also serves the new features, e.g. ``--segments``
 options in the picture commands; that share is not split out).
 
@@ -37,6 +37,7 @@ NEW_FEATURES: tuple[str, ...] = (
     "solver/sliding.py",
     "solver/friction.py",
     "export/segment_patterns.py",
+    "report/segments_part.py",
     "export/fold_reader.py",
     "export/solid.py",
     "export/guide.py",

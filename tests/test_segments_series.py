@@ -28,6 +28,7 @@ def _force_range(spring: SpringDesign) -> tuple[float, float]:
     return lo, 50.0
 
 
+@pytest.mark.slow
 @given(springs, st.floats(0.0, 1.0))
 def test_series_laws_same_force_extensions_and_signed_twists_add(spring: SpringDesign, u: float) -> None:
     lo, hi = _force_range(spring)
@@ -49,6 +50,7 @@ def test_series_laws_same_force_extensions_and_signed_twists_add(spring: SpringD
     assert state.stiffness_N_per_mm[0] == pytest.approx(1.0 / inv, rel=1e-12)
 
 
+@pytest.mark.slow
 @given(st.integers(1, 5), st.booleans(), st.floats(-0.3, 40.0))
 def test_twist_free_spring_has_zero_total_twist_at_every_force(cells: int, rigid: bool, f: float) -> None:
     right, left = SegmentSpec(2, cells, rigid, "right"), SegmentSpec(2, cells, rigid, "left")
@@ -60,7 +62,7 @@ def test_twist_free_spring_has_zero_total_twist_at_every_force(cells: int, rigid
     # a soft middle of opposite RIOS halves between opposite IOS ends: zero to round-off
     segs = (SegmentSpec(2, cells), SegmentSpec(2, 2, True), SegmentSpec(2, 2, True, "left"))
     mid = SpringDesign((*segs, SegmentSpec(2, cells, False, "left")), 10.0)
-    assume(f >= float(force_N(mid.design(1), preset_params(mid.design(1)), 0.0)[0]))
+    assume(all(f >= float(force_N(mid.design(i), preset_params(mid.design(i)), 0.0)[0]) for i in range(len(segs) + 1)))
     state = series_equilibrium(mid, f)
     scale = float(np.abs(state.twist_rad_paper).max())
     assert abs(state.twist_rad("paper")[0]) <= 1e-14 * scale and abs(state.twist_rad("geometric")[0]) <= 1e-14 * scale

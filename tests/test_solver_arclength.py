@@ -187,6 +187,7 @@ def test_von_mises_with_soft_series_spring_snap_back_jumped_to_the_stable_branch
     assert np.abs(u - (d + lam / ks)).max() <= 1e-6
 
 
+@pytest.mark.slow
 def test_ios4_n2_arclength_agrees_with_displacement_control_and_reports_snaps() -> None:
     d = Design.from_type("IOS-4", r0_mm=10.0, cells=2)
     model = build_model(d)

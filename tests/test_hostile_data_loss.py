@@ -97,3 +97,18 @@ def test_blank_output_paths_are_bad_input(blank: str, command: str) -> None:
         "plot": ["plot", "IOS-4", "-o", blank],
     }[command]
     assert main(argv) == EXIT_BAD_INPUT
+
+
+def test_a_legal_250_byte_file_name_is_written(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # the hidden temporary name used to be longer than the user's and was refused by the file system
+    out = tmp_path / ("a" * 246 + ".obj")
+    assert len(out.name.encode()) == 250
+    assert main(["mesh", "IOS-4", "--z", "0.5", "-o", str(out)]) == 0
+    assert out.stat().st_size > 0 and sorted(p.name for p in tmp_path.iterdir()) == [out.name]
+
+
+def test_a_file_system_error_names_the_users_path(capsys: pytest.CaptureFixture[str]) -> None:
+    # /proc refuses new files: the message names /proc/x.obj, not the hidden temporary file beside it
+    assert main(["mesh", "IOS-4", "--z", "0.5", "-o", "/proc/x.obj"]) == EXIT_BAD_INPUT
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "(/proc/x.obj)" in err and "/proc/." not in err

@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import math
 import re
 import subprocess
 import sys
@@ -213,3 +214,36 @@ def test_every_public_function_refuses_none_with_the_project_error(name: str) ->
         warnings.simplefilter("error")
         with pytest.raises(InvalidParameterError):
             fn(*args, **kwargs)
+
+
+_COUNTS = ("steps", "max_iterations", "relax_steps")
+_HOSTILE_COUNTS = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.booleans(),
+    st.text(max_size=3),
+    st.none(),
+    st.integers(max_value=0),
+    st.integers(min_value=10**9),
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.sampled_from(_COUNTS), _HOSTILE_COUNTS)
+def test_solver_options_refuse_hostile_counts_naming_them(name: str, value: object) -> None:
+    from origami_spring.solver import SolverOptions
+
+    with pytest.raises(InvalidParameterError, match=name):
+        SolverOptions(**{name: value})  # type: ignore[arg-type]
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.sampled_from(("residual_tol_N", "min_increment_ratio", "friction_mu", "contact_distance_mm")),
+    st.one_of(st.just(math.nan), st.just(math.inf), st.just(-math.inf), st.floats(max_value=0.0), st.text(max_size=2)),
+)
+def test_solver_options_refuse_hostile_numbers_naming_them(name: str, value: object) -> None:
+    from origami_spring.solver import SolverOptions
+
+    assume(not (name == "friction_mu" and isinstance(value, float) and value == 0.0))  # 0 = frictionless
+    with pytest.raises(InvalidParameterError, match=name):
+        SolverOptions(**{name: value})  # type: ignore[arg-type]

@@ -139,8 +139,9 @@ class ArcLengthOptions:
         self.solver_options()  # the fields shared with SolverOptions are validated there, once
         if self.max_iterations < 2:
             raise invalid("max_iterations", self.max_iterations, "an integer >= 2")
-        if self.max_increments is not None and self.max_increments < 1:
-            raise invalid("max_increments", self.max_increments, "an integer >= 1 or None")
+        m = self.max_increments
+        if m is not None and (isinstance(m, bool) or not isinstance(m, int) or m < 1):
+            raise invalid("max_increments", m, "an integer >= 1 or None")
 
     @property
     def increment_limit(self) -> int:

@@ -27,6 +27,11 @@ CONTACT_LAWS: tuple[str, str, str] = ("auto", "penalty", "barrier")
 MAX_FRICTION_MU: float = 2.0
 
 
+def _is_real(value: object) -> bool:
+    """A finite int or float that is not a bool."""
+    return not isinstance(value, bool) and isinstance(value, int | float) and math.isfinite(value)
+
+
 def _check_int(name: str, value: object, lo: int, hi: int) -> None:
     if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
         raise invalid(name, value, f"an integer in [{lo}, {hi}]")
@@ -82,24 +87,18 @@ class SolverOptions:
             raise invalid("twist", self.twist, "one of " + ", ".join(TWIST_MODES))
         if self.linear_solver not in LINEAR_SOLVERS:
             raise invalid("linear_solver", self.linear_solver, "one of " + ", ".join(LINEAR_SOLVERS))
-        if not (isinstance(self.residual_tol_N, int | float) and math.isfinite(self.residual_tol_N)) or not (
-            self.residual_tol_N > 0
-        ):
+        if not (_is_real(self.residual_tol_N) and self.residual_tol_N > 0):
             raise invalid("residual_tol_N", self.residual_tol_N, "a positive number of N")
-        if not (isinstance(self.min_increment_ratio, int | float) and 0 < self.min_increment_ratio <= 1):
+        if not (_is_real(self.min_increment_ratio) and 0 < self.min_increment_ratio <= 1):
             raise invalid("min_increment_ratio", self.min_increment_ratio, "a number in (0, 1]")
         if self.contact_distance_mm is not None and not (
-            math.isfinite(self.contact_distance_mm) and self.contact_distance_mm > 0
+            _is_real(self.contact_distance_mm) and self.contact_distance_mm > 0
         ):
             raise invalid("contact_distance_mm", self.contact_distance_mm, "a positive length, mm, or None (0.5 t)")
         if self.contact_law not in CONTACT_LAWS:
             raise invalid("contact_law", self.contact_law, "one of " + ", ".join(CONTACT_LAWS))
         mu = self.friction_mu
-        if (
-            isinstance(mu, bool)
-            or not isinstance(mu, int | float)
-            or not (math.isfinite(mu) and 0 <= mu <= MAX_FRICTION_MU)
-        ):
+        if not (_is_real(mu) and 0 <= mu <= MAX_FRICTION_MU):
             raise invalid("friction_mu", mu, f"a friction coefficient in [0, {MAX_FRICTION_MU:g}]")
         _check_int("max_iterations", self.max_iterations, 1, MAX_ITERATIONS)
         _check_int("relax_steps", self.relax_steps, 1, MAX_STEPS)

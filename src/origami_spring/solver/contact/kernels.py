@@ -306,6 +306,46 @@ def _chain_out(
 
 
 @njit(cache=True)
+def _sin2_derivatives(y: FloatArray, qg: FloatArray, qh: FloatArray) -> None:
+    """Gradient qg[3] (6,) and Hessian qh[3] (6, 6) of sin^2 = (a b - c^2) / (a b) in the invariants
+    y (a = y[1], b = y[2], c = y[3]) of an edge pair."""
+    a_, b_, c_ = y[1], y[2], y[3]
+    nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
+    g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
+    g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
+    for i in range(6):
+        qg[3, i] = hh * g_nn[i] + nn * g_h[i]
+        for j in range(6):
+            qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
+    qh[3, 1, 2] += hh + nn * hh * hh
+    qh[3, 2, 1] += hh + nn * hh * hh
+    qh[3, 3, 3] -= 2.0 * hh
+    qh[3, 1, 1] += nn * 2.0 * hh / a_**2
+    qh[3, 2, 2] += nn * 2.0 * hh / b_**2
+
+
+@njit(cache=True)
+def _product_rule(va: FloatArray, first: int, count: int, scale: float, f1: FloatArray, f2: FloatArray) -> None:
+    """First (count,) and second (count, count) derivatives, times ``scale``, of the product of the
+    factors ``va[first : first + count, 0]`` with respect to each factor's own variable (each factor's
+    derivatives are ``va[k, 1]``, ``va[k, 2]``)."""
+    for i in range(count):
+        rest = 1.0
+        for k in range(count):
+            if k != i:
+                rest *= va[first + k, 0]
+        f1[i] = scale * va[first + i, 1] * rest
+        f2[i, i] = scale * va[first + i, 2] * rest
+        for j in range(i + 1, count):
+            rest_ij = 1.0
+            for k in range(count):
+                if k != i and k != j:
+                    rest_ij *= va[first + k, 0]
+            f2[i, j] = scale * va[first + i, 1] * va[first + j, 1] * rest_ij
+            f2[j, i] = f2[i, j]
+
+
+@njit(cache=True)
 def _any_flat(va: FloatArray) -> bool:
     """True when a factor of rows 1-3 of ``va`` (value, first, second derivative) is flat at zero (value and
     slope 0: outside its fade, where it and its derivatives vanish, so the pair's gradient and Hessian do)."""
@@ -532,31 +572,8 @@ def edge_edge_kernel(
             continue
         _invariants(v, y, jac)
         _plane(y, side[b], q, qg, qh)
-        g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
-        g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
-        for i in range(6):
-            qg[3, i] = hh * g_nn[i] + nn * g_h[i]
-            for j in range(6):
-                qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
-        qh[3, 1, 2] += hh + nn * hh * hh
-        qh[3, 2, 1] += hh + nn * hh * hh
-        qh[3, 3, 3] -= 2.0 * hh
-        qh[3, 1, 1] += nn * 2.0 * hh / a_**2
-        qh[3, 2, 2] += nn * 2.0 * hh / b_**2
-        for i in range(4):
-            rest = 1.0
-            for k in range(4):
-                if k != i:
-                    rest *= va[k, 0]
-            f1[i] = kappa * va[i, 1] * rest
-            f2[i, i] = kappa * va[i, 2] * rest
-            for j in range(i + 1, 4):
-                rest_ij = 1.0
-                for k in range(4):
-                    if k != i and k != j:
-                        rest_ij *= va[k, 0]
-                f2[i, j] = kappa * va[i, 1] * va[j, 1] * rest_ij
-                f2[j, i] = f2[i, j]
+        _sin2_derivatives(y, qg, qh)
+        _product_rule(va, 0, 4, kappa, f1, f2)
         _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
 
 
@@ -603,17 +620,7 @@ def edge_edge_barrier_kernel(
         _plane(y, side[b], q, qg, qh)
         nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
         q[3] = nn * hh
-        g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
-        g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
-        for i in range(6):
-            qg[3, i] = hh * g_nn[i] + nn * g_h[i]
-            for j in range(6):
-                qh[3, i, j] = g_nn[i] * g_h[j] + g_h[i] * g_nn[j]
-        qh[3, 1, 2] += hh + nn * hh * hh
-        qh[3, 2, 1] += hh + nn * hh * hh
-        qh[3, 3, 3] -= 2.0 * hh
-        qh[3, 1, 1] += nn * 2.0 * hh / a_**2
-        qh[3, 2, 2] += nn * 2.0 * hh / b_**2
+        _sin2_derivatives(y, qg, qh)
         for m in range(2):  # F(l) = S(l) S(1 - l)
             _fade(q[1 + m] + 0.5 * delta, 0.5 * delta, s_l)  # F_out(l) = S_out(l) S_out(1 - l)
             _fade(1.0 - q[1 + m] + 0.5 * delta, 0.5 * delta, s_r)
@@ -631,19 +638,6 @@ def edge_edge_barrier_kernel(
         if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
             _zero_pair(b, order, g, h)
             continue
-        for i in range(3):  # W = F(s) F(t) P(sin^2): product rule
-            rest = 1.0
-            for k in range(3):
-                if k != i:
-                    rest *= va[1 + k, 0]
-            w1[i] = va[1 + i, 1] * rest
-            w2[i, i] = va[1 + i, 2] * rest
-            for j in range(i + 1, 3):
-                rest_ij = 1.0
-                for k in range(3):
-                    if k != i and k != j:
-                        rest_ij *= va[1 + k, 0]
-                w2[i, j] = va[1 + i, 1] * va[1 + j, 1] * rest_ij
-                w2[j, i] = w2[i, j]
+        _product_rule(va, 1, 3, 1.0, w1, w2)  # W = F(s) F(t) P(sin^2)
         _barrier_reduced(w, w1, w2, 3, bb, kappa, d0, f1, f2)
         _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)

@@ -26,11 +26,10 @@ import tempfile
 import time
 from pathlib import Path
 
+import baseline
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-BASELINE = Path("/tmp/v010")
-BASELINE_COMMIT = "441ed73"
 
 #: Run the CLI in this interpreter and print the process's own peak RSS (kB) as the last stderr line.
 WRAPPER = (
@@ -41,19 +40,6 @@ WRAPPER = (
     "sys.stderr.write(f'\\nPEAK_KB {hwm}\\n')\n"
     "sys.exit(code)\n"
 )
-
-
-def _baseline_python() -> Path:
-    """The v0.1.0 checkout's interpreter, creating the checkout and its venv when absent."""
-    py = BASELINE / ".venv" / "bin" / "python"
-    if not py.exists():
-        if not BASELINE.exists():
-            subprocess.run(
-                ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(BASELINE), BASELINE_COMMIT], check=True
-            )
-        subprocess.run([sys.executable, "-m", "venv", str(BASELINE / ".venv")], check=True)
-        subprocess.run([str(py), "-m", "pip", "install", "-q", "-e", str(BASELINE)], check=True)
-    return py
 
 
 def write_curve(path: Path, rows: int) -> int:
@@ -140,7 +126,7 @@ def main() -> None:
         curve.unlink()
         base_path = folder / "base.csv"
         size = write_curve(base_path, args.baseline_rows)
-        py = _baseline_python()
+        py = Path(baseline.python())
         runs: dict[str, list[tuple[float, float, int, str]]] = {"this": [], "v0.1.0": []}
         for _ in range(args.repeat):
             for who, exe in (("this", this), ("v0.1.0", str(py))):

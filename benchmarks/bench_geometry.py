@@ -18,13 +18,11 @@ import json
 import os
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable
-from pathlib import Path
 
-BASELINE_COMMIT = "441ed73"
-BASELINE_DIR = Path("/tmp/v010")
+import baseline
+
 ROUNDS = 3
 
 
@@ -38,22 +36,9 @@ def best_of(fn: Callable[[], object], repeat: int) -> float:
     return min(times)
 
 
-def baseline_python() -> str:
-    """Interpreter of v0.1.0 with the package installed; built in a temp worktree when /tmp/v010 is absent."""
-    py = BASELINE_DIR / ".venv" / "bin" / "python"
-    if py.exists():
-        return str(py)
-    repo = Path(__file__).resolve().parents[1]
-    where = Path(tempfile.mkdtemp(prefix="origami-v010-")) / "v010"
-    subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(where), BASELINE_COMMIT], check=True)
-    subprocess.run([sys.executable, "-m", "venv", str(where / ".venv")], check=True)
-    subprocess.run([str(where / ".venv/bin/pip"), "install", "-q", "-e", str(where)], check=True)
-    return str(where / ".venv" / "bin" / "python")
-
-
 def compare(script: str, rounds: int = ROUNDS) -> tuple[dict[str, float], dict[str, float]]:
     """Run ``script --child`` with this and the v0.1.0 interpreter, interleaved; min per figure."""
-    old_py = baseline_python()
+    old_py = baseline.python()
     runs: dict[str, list[dict[str, float]]] = {"new": [], "old": []}
     env = {**os.environ, "PYTHONHASHSEED": "0"}
     for _ in range(rounds):

@@ -18,24 +18,10 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-V010_COMMIT = "441ed73"
-REPO = Path(__file__).resolve().parents[1]
-
-
-def v010_venv() -> Path:
-    """The v0.1.0 venv's bin folder (created from commit 441ed73 when /tmp/v010 is absent)."""
-    fixed = Path("/tmp/v010/.venv/bin")
-    if (fixed / "origami-spring").exists():
-        return fixed
-    where = Path(tempfile.mkdtemp(prefix="origami-v010-")) / "v010"
-    subprocess.run(["git", "-C", str(REPO), "worktree", "add", "--detach", str(where), V010_COMMIT], check=True)
-    subprocess.run([sys.executable, "-m", "venv", str(where / ".venv")], check=True)
-    subprocess.run([str(where / ".venv/bin/pip"), "install", "-q", "-e", str(where)], check=True)
-    return where / ".venv/bin"
+from baseline import checkout
 
 
 def wall(cmd: list[str]) -> float:
@@ -56,7 +42,7 @@ def importtime(python: Path) -> float:
 
 
 def main(repeat: int = 7) -> dict[str, float]:
-    old_bin = v010_venv()
+    old_bin = checkout() / ".venv/bin"
     new_bin = Path(sys.executable).parent
     cases = {
         "import origami_spring (wall)": lambda b: wall([str(b / "python"), "-c", "import origami_spring"]),

@@ -10,7 +10,7 @@ its cache on the first run after an install; that first run is printed too). Pri
 the speed-up, the per-step table of both (``report.json``'s ``step_seconds``; with worker processes the
 solver runs go on during the steps before "structural solver") and the per-type solver times, and
 checks that the tables of the pooled and the serial new runs are equal (all but the time column).
-v0.1.0 lives in /tmp/v010/.venv; :func:`bench_solver.baseline_python` creates it when absent.
+v0.1.0 lives in /tmp/v010/.venv; :func:`baseline.checkout` creates it when absent.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_solver import baseline_python
+import baseline
 
 _TIME_COLUMN = "computed solver time (s)"
 
@@ -75,7 +75,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=2)
     a = ap.parse_args()
-    base = baseline_python()
+    base = baseline.python()
     variants: dict[str, tuple[str, tuple[str, ...]]] = {
         "new": (sys.executable, ()),
         "v0.1.0": (base, ()),

@@ -22,11 +22,8 @@ import os
 import resource
 import subprocess
 import sys
-import tempfile
-from pathlib import Path
 
-BASELINE_COMMIT = "441ed73"
-BASELINE_DIR = Path("/tmp/v010")
+import baseline
 
 _RUN = r"""
 import json, sys, time
@@ -58,19 +55,6 @@ print(json.dumps({"wall": wall, "its": r.newton_iterations + r.relax_iterations,
                   "done": done, "dofs": m.n_dofs, "force": r.increments[-1].force_N,
                   "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
-
-
-def baseline_python() -> str:
-    """The v0.1.0 interpreter, created from git when absent."""
-    py = BASELINE_DIR / ".venv" / "bin" / "python"
-    if py.exists():
-        return str(py)
-    root = Path(tempfile.mkdtemp(prefix="v010-"))
-    repo = Path(__file__).resolve().parents[1]
-    subprocess.run(["git", "-C", str(repo), "worktree", "add", "--detach", str(root), BASELINE_COMMIT], check=True)
-    subprocess.run([sys.executable, "-m", "venv", str(root / ".venv")], check=True)
-    subprocess.run([str(root / ".venv" / "bin" / "pip"), "install", "-q", "-e", str(root)], check=True)
-    return str(root / ".venv" / "bin" / "python")
 
 
 def full_stretch_mm(type_name: str, cells: int) -> float:
@@ -120,7 +104,7 @@ def main() -> None:
     ap.add_argument("--sections", default="fine,full,contact,scaling")
     a = ap.parse_args()
     sections = set(a.sections.split(","))
-    base = baseline_python()
+    base = baseline.python()
     print(f"# new: {sys.executable}; v0.1.0: {base}; min of {a.repeats}, interleaved", flush=True)
     if "fine" in sections:
         print("# 1. fine path IOS-4 r0=10 n=8, 130 mm in 520 increments")

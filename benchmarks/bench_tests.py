@@ -27,11 +27,11 @@ import argparse
 import resource
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
-V010_COMMIT = "441ed73"
+from baseline import checkout
+
 REPO = Path(__file__).resolve().parents[1]
 
 #: v0.1.0 test file -> the file of this version that tests the same feature under another name.
@@ -40,18 +40,6 @@ RENAMED: dict[str, str] = {
     # the kernel's angles to the solver's rest angles (the kernel's derivatives are in test_folded.py)
     "test_mechanics_angle_kernel.py": "test_kernel_solver_angles.py",
 }
-
-
-def v010_checkout() -> Path:
-    """The v0.1.0 checkout with a dev venv in ``.venv`` (created from commit 441ed73 when /tmp/v010 is absent)."""
-    fixed = Path("/tmp/v010")
-    if (fixed / ".venv/bin/pytest").exists():
-        return fixed
-    where = Path(tempfile.mkdtemp(prefix="origami-v010-")) / "v010"
-    subprocess.run(["git", "-C", str(REPO), "worktree", "add", "--detach", str(where), V010_COMMIT], check=True)
-    subprocess.run([sys.executable, "-m", "venv", str(where / ".venv")], check=True)
-    subprocess.run([str(where / ".venv/bin/pip"), "install", "-q", "-e", f"{where}[dev]"], check=True)
-    return where
 
 
 def same_feature_files(v010: Path) -> list[str]:
@@ -83,7 +71,7 @@ def timed(cmd: list[str], cwd: Path, label: str) -> tuple[float, float]:
 
 
 def main(repeat: int = 2, whole: bool = True) -> dict[str, float]:
-    v010 = v010_checkout()
+    v010 = checkout(dev=True)
     pytest_args = ["-m", "pytest", "-n", "2", "-q", "-p", "no:cacheprovider"]
     runs = {
         "v0.1.0 (its tests/)": ([str(v010 / ".venv/bin/python"), *pytest_args, "tests"], v010),

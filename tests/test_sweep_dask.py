@@ -100,7 +100,8 @@ def test_killed_worker_costs_a_retry_every_row_once(client: Client, tmp_path: Pa
 
 def test_interrupted_sweep_resumes_to_the_uninterrupted_table(client: Client, tmp_path: Path) -> None:
     # 20 batches: with 3 in flight per worker (6 on 2 workers) an interrupt after the third finished
-    # batch leaves at most 9 written, whatever the timing (workers finish what they hold).
+    # batch leaves at most 9 written, whatever the timing (run_sweep returns once the workers have
+    # finished the batches they were executing, so the folder no longer changes).
     spec = _spec(MODEL.replace("samples = 60", "samples = 200"))
     out = tmp_path / "out"
     calls: list[int] = []

@@ -28,6 +28,9 @@ __all__ = ["TASK_RETRIES", "evaluate_and_write", "evaluate_batch", "plan", "run_
 
 #: Retries of a batch whose task raised (a killed worker is rescheduled by Dask on its own).
 TASK_RETRIES: int = 3
+#: After an interrupt, how long to wait (s) for the batches already executing on the workers, which
+#: dask cannot stop, to finish writing their parts, so that the folder no longer changes on return.
+CANCEL_WAIT_S: float = 60.0
 #: Batches in flight per worker: keeps workers busy while bounding the client's memory.
 IN_FLIGHT_PER_WORKER: int = 3
 
@@ -128,6 +131,25 @@ def run_sweep(
     return ordered(pa.concat_tables([memory[b] for b in sorted(memory)]).to_pandas())
 
 
+def _executing(dask_worker: Any, prefix: str) -> int:
+    """Tasks with keys starting with ``prefix`` still running on this worker (cancelled ones included)."""
+    running = ("executing", "cancelled", "long-running")
+    return sum(1 for ts in dask_worker.state.tasks.values() if str(ts.key).startswith(prefix) and ts.state in running)
+
+
+def _wait_until_idle(client: Any, prefix: str) -> None:
+    """Wait (at most :data:`CANCEL_WAIT_S`) until no worker runs a task of this sweep: a cancelled task
+    that was already executing still finishes and writes its part."""
+    import time
+
+    deadline = time.monotonic() + CANCEL_WAIT_S
+    while time.monotonic() < deadline:
+        counts = client.run(_executing, prefix=prefix, on_error="ignore")
+        if not any(isinstance(n, int) and n > 0 for n in counts.values()):
+            return
+        time.sleep(0.02)
+
+
 def _run_on_client(
     client: Any,
     spec: SweepSpec,
@@ -181,4 +203,5 @@ def _run_on_client(
         queue.clear()
         if live:
             client.cancel(list(live.values()), force=True)
+            _wait_until_idle(client, f"sweep-{digest[:12]}-")
         spec_future.release()

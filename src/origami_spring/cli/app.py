@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import importlib
 import math
+import re
 from collections.abc import Callable, Iterator
 from typing import Annotated, Any
 
@@ -131,74 +132,42 @@ Z = Annotated[str, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 OptionalZ = Annotated[str | None, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 Json = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
 
-#: Library parameter name -> the command-line flag that sets it (used when an error is printed).
+
+def _flag(name: str) -> str:
+    """The flag of a library parameter named like its option: unit suffix dropped, kebab case (``max_force_N``)."""
+    return "--" + re.sub(r"_(mm|MPa|N|rad)$", "", name).lower().replace("_", "-")
+
+
+#: Library parameter name -> the command-line flag that sets it (used when an error is printed): the
+#: parameters named like their flag (:func:`_flag`), then the others.
 FLAGS: dict[str, str] = {
+    **{
+        name: _flag(name)
+        for name in (
+            "r0 side cells z to views size frames fps z_max paper ribbon z0 k_c k_F k_B angles description mu "
+            "efficiency cycles target_z recovery_ratio wheel_radius crawl_cycles jobs out steps twist tie poisson "
+            "crease_stiffness sides rigidized cells_max segments_max top youngs_modulus_MPa thickness_mm "
+            "crease_length_scale_mm contact_distance_mm twist_rad max_force_N max_diameter_mm min_stroke_mm"
+        ).split()
+    },
     "type": "TYPE",
-    "r0": "--r0",
-    "side": "--side",
     "r0/side": "--r0/--side",
-    "cells": "--cells",
-    "z": "--z",
-    "to": "--to",
     "output": "-o/--output",
-    "views": "--views",
-    "size": "--size",
-    "frames": "--frames",
-    "fps": "--fps",
     "quantities": "--quantity",
-    "z_max": "--z-max",
-    "paper": "--paper",
     "glue_tab_mm": "--tab-depth",
-    "ribbon": "--ribbon",
-    "z0": "--z0",
-    "k_c": "--k-c",
-    "k_F": "--k-f",
-    "k_B": "--k-b",
-    "angles": "--angles",
-    "description": "--description",
     "fixed": "--fix",
-    "fixed z0": "--fix z0",
-    "fixed k_c": "--fix k_c",
-    "fixed k_F": "--fix k_F",
-    "fixed k_B": "--fix k_B",
+    **{f"fixed {name}": f"--fix {name}" for name in ("z0", "k_c", "k_F", "k_B")},
     "data": "DATA.csv",
-    "mu": "--mu",
     "projectile": "--projectile-g",
-    "efficiency": "--efficiency",
     "spring_mass": "--spring-mass-g",
-    "cycles": "--cycles",
-    "target_z": "--target-z",
-    "recovery_ratio": "--recovery-ratio",
     "measured_free_z": "--fit-free",
     "support": "--support-mm",
-    "wheel_radius": "--wheel-radius",
     "box_until_z/car_from_z": "--box-until-z/--car-from-z",
-    "crawl_cycles": "--crawl-cycles",
-    "jobs": "--jobs",
-    "out": "--out",
-    "steps": "--steps",
-    "twist": "--twist",
-    "tie": "--tie",
-    "youngs_modulus_MPa": "--youngs-modulus",
-    "poisson": "--poisson",
-    "thickness_mm": "--thickness",
-    "crease_length_scale_mm": "--crease-length-scale",
-    "crease_stiffness": "--crease-stiffness",
-    "contact_distance_mm": "--contact-distance",
     "stretch": "--to/--stretch",
-    "twist_rad": "--twist",
     "length_mm": "--at-length",
-    "max_force_N": "--max-force",
-    "max_diameter_mm": "--max-diameter",
-    "min_stroke_mm": "--min-stroke",
-    "sides": "--sides",
-    "rigidized": "--rigidized",
-    "cells_max": "--cells-max",
     "r0_min_mm": "--r0-min",
     "r0_max_mm": "--r0-max",
     "r0_min_mm/r0_max_mm": "--r0-min/--r0-max",
-    "segments_max": "--segments-max",
-    "top": "--top",
     "friction_mu": "--friction",
 }
 
@@ -243,8 +212,11 @@ def check_size_options(r0: float | None, side: float | None, cells: int) -> None
         raise invalid("cells", cells, f"an integer in [1, {MAX_CELLS}]")
 
 
-def design_from_options(type_name: str, r0: float | None, side: float | None, cells: int) -> Design:
-    """The :class:`Design` of the shared options (validated by :meth:`Design.from_type`)."""
+def design_from_options(type_name: str | None, r0: float | None, side: float | None, cells: int) -> Design:
+    """The :class:`Design` of the shared options (validated by :meth:`Design.from_type`); TYPE is missing
+    only where ``--segments``/``--spec`` may stand instead, and the error says so."""
+    if type_name is None:
+        raise invalid("TYPE", None, "a spring type like IOS-4 or RIOS-6, or --segments SPEC, or --spec FILE.toml")
     return Design.from_type(type_name, r0_mm=r0, side_mm=side, cells=cells)
 
 

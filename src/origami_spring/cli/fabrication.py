@@ -21,14 +21,7 @@ from origami_spring.cli.app import (
     parse_z_range,
     progress_bar,
 )
-from origami_spring.cli.segments import (
-    FORCE_HELP,
-    SEGMENTS_HELP,
-    SPEC_HELP,
-    require_type,
-    spring_from_options,
-    state_for_options,
-)
+from origami_spring.cli.segments import SEGMENTS_HELP, Force, Segments, Spec, spring_from_options, state_for_options
 from origami_spring.errors import invalid
 from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
 from origami_spring.export.pdf import MAX_PDF_PAGES
@@ -72,9 +65,9 @@ def mesh(
     output: Path = typer.Option(
         ..., "-o", "--output", help="Output file: .obj .stl .glb .gltf .ply (surface); .stl .3mf .glb with --thickness."
     ),
-    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
-    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
-    force: str | None = typer.Option(None, "--force", help=FORCE_HELP),
+    segments: Segments = None,
+    spec: Spec = None,
+    force: Force = None,
     weld: str = typer.Option(
         "ribbon",
         "--weld",
@@ -99,21 +92,20 @@ def mesh(
             raise invalid("--thickness", thickness, "none with --segments/--spec/--force (uniform springs only)")
         state = state_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
         check_output_path(output, tuple(MESH_FORMATS), inputs=(spec,))
-        write_mesh(fold_segments(state.spring, state.z).folded(), output, weld=weld)
-        typer.echo(f"wrote {output}", err=True)
-        return
-    design = design_from_options(require_type(type_name), r0, side, cells)
-    zz = parse_z(z if z is not None else "")
-    if thickness is None:
-        if gap is not None:
-            raise invalid("--gap", gap, "only together with --thickness")
-        check_output_path(output, tuple(MESH_FORMATS), inputs=(spec,))
-        write_mesh(fold(design, zz), output, weld=weld)
+        folded = fold_segments(state.spring, state.z).folded()
     else:
-        if weld != "ribbon":
+        design = design_from_options(type_name, r0, side, cells)
+        zz = parse_z(z if z is not None else "")
+        if thickness is None and gap is not None:
+            raise invalid("--gap", gap, "only together with --thickness")
+        if thickness is not None and weld != "ribbon":
             raise invalid("--weld", weld, "ribbon (the default) with --thickness: plates are separate bodies")
-        check_output_path(output, tuple(SOLID_FORMATS), inputs=(spec,))
-        write_solid(fold(design, zz), output, thickness_mm=thickness, gap_mm=DEFAULT_GAP_MM if gap is None else gap)
+        check_output_path(output, tuple(MESH_FORMATS if thickness is None else SOLID_FORMATS))
+        folded = fold(design, zz)
+    if thickness is None:
+        write_mesh(folded, output, weld=weld)
+    else:
+        write_solid(folded, output, thickness_mm=thickness, gap_mm=DEFAULT_GAP_MM if gap is None else gap)
     typer.echo(f"wrote {output}", err=True)
 
 
@@ -142,7 +134,7 @@ def pattern(
     segments: str | None = typer.Option(
         None, "--segments", help=SEGMENTS_HELP + " A chirality flip writes one file per part (NAME-partN)."
     ),
-    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    spec: Spec = None,
 ) -> None:
     """True-scale crease pattern of every ribbon (SVG, DXF, PDF on A4/Letter, FOLD 1.2)."""
     spring = spring_from_options(type_name, r0, side, cells, segments, spec)
@@ -183,9 +175,9 @@ def render(
     output: Path = typer.Option(..., "-o", "--output", help="Output PNG file."),
     views: str = typer.Option("iso,side,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
     size: str = typer.Option("1800x720", "--size", help="Image size WIDTHxHEIGHT, pixels."),
-    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
-    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
-    force: str | None = typer.Option(None, "--force", help=FORCE_HELP),
+    segments: Segments = None,
+    spec: Spec = None,
+    force: Force = None,
 ) -> None:
     """PNG of the folded spring at z~ (several views, a colour per ribbon, creases drawn)."""
     if segments is not None or spec is not None or force is not None:
@@ -194,13 +186,11 @@ def render(
         state = state_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
         check_output_path(output, (".png",), inputs=(spec,))
         render_segments_png(state, output, views=_views(views), size_px=_size(size))
-        typer.echo(f"wrote {output}", err=True)
-        return
-    design = design_from_options(require_type(type_name), r0, side, cells)
-    z = z if z is not None else ""
-    zz = parse_z(z)
-    check_output_path(output, (".png",), inputs=(spec,))
-    render_png(design, zz, output, views=_views(views), size_px=_size(size))
+    else:
+        design = design_from_options(type_name, r0, side, cells)
+        zz = parse_z(z if z is not None else "")
+        check_output_path(output, (".png",))
+        render_png(design, zz, output, views=_views(views), size_px=_size(size))
     typer.echo(f"wrote {output}", err=True)
 
 
@@ -222,7 +212,7 @@ def animate(
     views: str = typer.Option("iso,top", "--views", help="Comma-separated views: " + ", ".join(VIEWS)),
     size: str = typer.Option("960x540", "--size", help="Frame size WIDTHxHEIGHT, pixels."),
     segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP + " Every segment at one z~."),
-    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    spec: Spec = None,
 ) -> None:
     """Animation of the stretch from z~ = 0 to --to, showing the twist (GIF; MP4 with ffmpeg)."""
     if segments is not None or spec is not None:
@@ -235,16 +225,15 @@ def animate(
                 spring, parse_z(to, "--to"), output, frames=frames, fps=fps, bounce=not no_return,
                 views=_views(views), size_px=_size(size), progress=update,
             )  # fmt: skip
-        typer.echo(f"wrote {output}", err=True)
-        return
-    design = design_from_options(require_type(type_name), r0, side, cells)
-    zz = parse_z(to, "--to")
-    check_output_path(output, ANIMATION_FORMATS, inputs=(spec,))
-    with progress_bar("animate frames") as update:
-        write_animation(
-            design, zz, output, frames=frames, fps=fps, bounce=not no_return, views=_views(views),
-            size_px=_size(size), progress=update,
-        )  # fmt: skip
+    else:
+        design = design_from_options(type_name, r0, side, cells)
+        zz = parse_z(to, "--to")
+        check_output_path(output, ANIMATION_FORMATS)
+        with progress_bar("animate frames") as update:
+            write_animation(
+                design, zz, output, frames=frames, fps=fps, bounce=not no_return, views=_views(views),
+                size_px=_size(size), progress=update,
+            )  # fmt: skip
     typer.echo(f"wrote {output}", err=True)
 
 

@@ -1,4 +1,4 @@
-"""Geometry commands: ``shape``, ``curve``, ``mesh`` and ``demo``."""
+"""Geometry commands: ``shape`` and ``curve``."""
 
 from __future__ import annotations
 
@@ -19,17 +19,11 @@ from origami_spring.cli.app import (
     TypeOrSegments,
     app,
     design_from_options,
+    parse_z,
     parse_z_range,
 )
-from origami_spring.cli.segments import (
-    FORCE_HELP,
-    SEGMENTS_HELP,
-    SPEC_HELP,
-    curve_columns_for_options,
-    require_type,
-    shape_for_options,
-    spring_from_options,
-)
+from origami_spring.cli.segments import FORCE_HELP, Force, Segments, Spec, spring_from_options, state_for_options
+from origami_spring.errors import invalid
 from origami_spring.io import atomic_write_text, check_output_path, json_text
 
 
@@ -51,12 +45,24 @@ def shape(
     cells: Cells = 8,
     z: OptionalZ = None,
     as_json: Json = False,
-    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
-    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
-    force: str | None = typer.Option(None, "--force", help=FORCE_HELP),
+    segments: Segments = None,
+    spec: Spec = None,
+    force: Force = None,
 ) -> None:
     """Shape of the folded spring at one extension ratio (radius, angles, twist, length)."""
-    rec = shape_for_options(type_name, r0, side, cells, z, force, segments, spec)
+    if segments is None and spec is None and force is None:  # uniform: the shape record
+        from origami_spring.geometry.records import shape_record
+
+        design = design_from_options(type_name, r0, side, cells)
+        if z is None:
+            raise invalid("--z", None, "an extension ratio z~ in [0, 1) (or --force N)")
+        rec = shape_record(design, parse_z(z))
+    else:  # the series record
+        from origami_spring.mechanics.series_records import series_record
+
+        rec = series_record(
+            state_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
+        )
     if as_json:
         typer.echo(json_text(rec))
         return
@@ -85,8 +91,8 @@ def curve(
         "0:0.9:46", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
     ),
     csv_path: Path | None = typer.Option(None, "--csv", help="Write CSV here (default: standard output)."),
-    segments: str | None = typer.Option(None, "--segments", help=SEGMENTS_HELP),
-    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    segments: Segments = None,
+    spec: Spec = None,
     force: str | None = typer.Option(None, "--force", help=FORCE_HELP + " START:STOP:COUNT for a range."),
 ) -> None:
     """Every quantity over a range of z~ as CSV (twist and length in both descriptions)."""
@@ -95,14 +101,15 @@ def curve(
     if segments is None and spec is None and force is None:
         from origami_spring.mechanics.columns import curve_columns
 
-        zs = parse_z_range(z)
-        text = _columns_to_csv(curve_columns(design_from_options(require_type(type_name), r0, side, cells), zs))
-    else:
-        cols = curve_columns_for_options(spring_from_options(type_name, r0, side, cells, segments, spec), z, force)
-        zs = list(cols["z"])
-        text = _columns_to_csv(cols)
+        cols = curve_columns(design_from_options(type_name, r0, side, cells), parse_z_range(z))
+    else:  # kinematic (--z) or series (--force) ranges
+        from origami_spring.mechanics.series_records import series_columns
+
+        spring = spring_from_options(type_name, r0, side, cells, segments, spec)
+        cols = series_columns(state_for_options(spring, None if force is not None else z, force, ranges=True))
+    text = _columns_to_csv(cols)
     if csv_path is None:
         sys.stdout.write(text)
     else:
         atomic_write_text(csv_path, text)
-        typer.echo(f"wrote {csv_path} ({len(zs)} rows)", err=True)
+        typer.echo(f"wrote {csv_path} ({len(cols['z'])} rows)", err=True)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -82,28 +84,16 @@ def eject_cmd(
     """Ejection distance x_ej and x_ej/z0 by Eq. 9 as printed and by a consistent energy balance."""
     from origami_spring.robots import eject, ejection_ranking, ejector_spring, paper_pos
     from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G
-    from origami_spring.robots.pos import ParallelOrigamiSpring
 
     mu = DEFAULT_MU if mu is None else mu
     projectile_g = DEFAULT_PROJECTILE_G if projectile_g is None else projectile_g
     desc = check_description(description)
     if type_name.strip().upper() == "ALL":
-        given = [
-            f"{name} {value}"
-            for name, value in (
-                ("--r0", r0),
-                ("--side", side),
-                ("--cells", None if cells == 8 else cells),
-                ("--z0", z0),
-                ("--k-c", kc),
-                ("--spring-mass-g", spring_mass_g),
-            )
-            if value is not None
-        ]
+        options = {"--r0": r0, "--side": side, "--cells": None if cells == 8 else cells, "--z0": z0, "--k-c": kc}
+        options["--spring-mass-g"] = spring_mass_g
+        given = " ".join(f"{flag} {value}" for flag, value in options.items() if value is not None)
         if given:  # the ranking is of the paper's springs; these options would be silently ignored
-            raise invalid(
-                "TYPE ALL", " ".join(given), "no size/constant options with ALL (r0 = 10 mm, n = 8, Table S2/S3)"
-            )
+            raise invalid("TYPE ALL", given, "no size/constant options with ALL (r0 = 10 mm, n = 8, Table S2/S3)")
         ranking = ejection_ranking(projectile_g=projectile_g, mu=mu, efficiency=efficiency, description=desc)
         if as_json:
             out = {v: [e.to_record() for e in ranking[v]] for v in ranking}
@@ -118,14 +108,11 @@ def eject_cmd(
         pos_design = design_from_options("IOS-4", r0, side, cells)  # same squares as IOS-4; validates sizes
         spring = paper_pos(side_mm=pos_design.side_mm, cells=cells)
         if z0 is not None or kc is not None:
-            base = spring
-            spring = ParallelOrigamiSpring(
-                side_mm=base.side_mm,
-                cells=base.cells,
-                z0=base.z0 if z0 is None else z0,
-                k_c_N_per_mm=base.k_c_N_per_mm if kc is None else kc,
-                params_source="given" if (z0 is not None and kc is not None) else base.params_source + " (part given)",
-                mass_g_given=base.mass_g_given,
+            spring = replace(
+                spring,
+                z0=spring.z0 if z0 is None else z0,
+                k_c_N_per_mm=spring.k_c_N_per_mm if kc is None else kc,
+                params_source="given" if z0 is not None and kc is not None else spring.params_source + " (part given)",
             )
         es = ejector_spring(spring, description=desc, mass_g=spring_mass_g)
     else:
@@ -179,18 +166,11 @@ def crawl_cmd(
         rho = fit_recovery_ratio(values, zt)
     if plot is not None:
         check_output_path(plot, _PLOT_SUFFIXES, name="--plot")
-    p = params
-    known = p.k_F_N_per_rad is not None and np.isfinite(p.k_c_N_per_mm)
+    known = params if params.k_F_N_per_rad is not None and np.isfinite(params.k_c_N_per_mm) else None
     res = crawl(
-        design,
-        z_free=p.z0,
-        cycles=cycles,
-        target_z=zt,
-        recovery_ratio=rho,
-        description=desc,
-        params=p if known else None,
+        design, z_free=params.z0, cycles=cycles, target_z=zt, recovery_ratio=rho, description=desc, params=known
     )
-    cliff = cliff_crossing(design, z_free=p.z0, target_z=zt, support_mm=support, description=desc)
+    cliff = cliff_crossing(design, z_free=params.z0, target_z=zt, support_mm=support, description=desc)
     rec = res.to_record()
     rec["recovery_ratio_source"] = "fitted to --fit-free" if fit_free is not None else "given"
     rec["cliff"] = cliff.to_record()
@@ -244,23 +224,15 @@ def transform_cmd(
     if plot is not None:
         check_output_path(plot, _PLOT_SUFFIXES, name="--plot")
     design = transformer_design(side_mm=side, r0_mm=r0, cells=cells)
-    m = transformer_motion(
-        design, parse_z_range(z), wheel_radius_mm=wheel_radius, box_until_z=box_until_z, car_from_z=car_from_z
+    motion = partial(
+        transformer_motion, design, wheel_radius_mm=wheel_radius, box_until_z=box_until_z, car_from_z=car_from_z
     )
+    m = motion(parse_z_range(z))
     rec = m.to_record()
     if plot is not None:
         from origami_spring.robots.figures import plot_transformer
 
-        plot_transformer(
-            transformer_motion(
-                design,
-                np.linspace(0, 0.95, 96),
-                wheel_radius_mm=wheel_radius,
-                box_until_z=box_until_z,
-                car_from_z=car_from_z,
-            ),
-            plot,
-        )
+        plot_transformer(motion(np.linspace(0, 0.95, 96)), plot)
         rec["plot"] = str(plot)
     if as_json:
         typer.echo(json_text(rec))

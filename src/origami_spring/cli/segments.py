@@ -1,13 +1,16 @@
 """``--segments SPEC`` / ``--spec FILE.toml`` / ``--force N`` for the geometry and picture commands.
 
-The commands ``shape``, ``curve``, ``mesh``, ``render`` and ``animate`` call these helpers; a uniform
-spring (TYPE, no segment options) keeps its own path unchanged. Heavy modules load lazily.
+The commands ``shape``, ``curve``, ``mesh``, ``render``, ``animate``, ``pattern`` and ``simulate`` declare
+these options and call these helpers; a uniform spring (TYPE, no segment options) keeps its own path
+unchanged. Heavy modules load lazily.
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Annotated, Any
+
+import typer
 
 from origami_spring.cli.app import check_size_options, design_from_options, parse_z, parse_z_range
 from origami_spring.errors import invalid
@@ -15,32 +18,22 @@ from origami_spring.errors import invalid
 if TYPE_CHECKING:
     from origami_spring.geometry.segments import SpringDesign
 
-__all__ = [
-    "FORCE_HELP",
-    "SEGMENTS_HELP",
-    "SPEC_HELP",
-    "curve_columns_for_options",
-    "require_type",
-    "shape_for_options",
-    "spring_from_options",
-    "state_for_options",
-]
-
 SEGMENTS_HELP = (
     "A spring of segments, bottom first: TYPE:CELLS[:right|left] items separated by commas, e.g. "
     "IOS-4:4:right,IOS-4:4:left (one polygon; --r0/--side set the size; replaces TYPE and --cells)."
 )
-SPEC_HELP = "A TOML spec file with [[segment]] tables (type, cells, chirality) and r0_mm or side_mm."
 FORCE_HELP = (
     "End force, N: every segment at the z~ that carries it (series equilibrium, Table S2 presets); instead of --z."
 )
-
-
-def require_type(type_name: str | None) -> str:
-    """TYPE of a uniform spring, or the error that says what is missing."""
-    if type_name is None:
-        raise invalid("TYPE", None, "a spring type like IOS-4 or RIOS-6, or --segments SPEC, or --spec FILE.toml")
-    return type_name
+#: The options shared by the commands (``--segments`` help extended where a command adds to it).
+Segments = Annotated[str | None, typer.Option("--segments", help=SEGMENTS_HELP)]
+Spec = Annotated[
+    Path | None,
+    typer.Option(
+        "--spec", help="A TOML spec file with [[segment]] tables (type, cells, chirality) and r0_mm or side_mm."
+    ),
+]
+Force = Annotated[str | None, typer.Option("--force", help=FORCE_HELP)]
 
 
 def spring_from_options(
@@ -90,34 +83,3 @@ def state_for_options(spring: SpringDesign, z: str | None, force: str | None, *,
         allowed = "a force in N, or START:STOP:COUNT (COUNT 1 ... 100000)" if ranges else "a force in N"
         raise invalid("--force", force, allowed) from None
     return series_equilibrium(spring, values)
-
-
-def shape_for_options(
-    type_name: str | None,
-    r0: float | None,
-    side: float | None,
-    cells: int,
-    z: str | None,
-    force: str | None,
-    segments: str | None,
-    spec: Path | None,
-) -> dict[str, Any]:
-    """The ``shape`` record: the uniform ``shape_record`` or, with segments/--force, the series record."""
-    if segments is None and spec is None and force is None:
-        from origami_spring.geometry.records import shape_record
-
-        design = design_from_options(require_type(type_name), r0, side, cells)
-        if z is None:
-            raise invalid("--z", None, "an extension ratio z~ in [0, 1) (or --force N)")
-        return shape_record(design, parse_z(z))
-    from origami_spring.mechanics.series_records import series_record
-
-    spring = spring_from_options(type_name, r0, side, cells, segments, spec)
-    return series_record(state_for_options(spring, z, force))
-
-
-def curve_columns_for_options(spring: SpringDesign, z: str, force: str | None) -> Any:
-    """The ``curve --segments`` columns over ``--z`` (kinematic) or ``--force`` (series) ranges."""
-    from origami_spring.mechanics.series_records import series_columns
-
-    return series_columns(state_for_options(spring, None if force is not None else z, force, ranges=True))

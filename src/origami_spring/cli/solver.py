@@ -10,28 +10,17 @@ from typing import TYPE_CHECKING
 import typer
 
 from origami_spring.cli.app import R0, TYPE_HELP, Cells, Side, app, design_from_options, parse_z
-from origami_spring.cli.segments import SEGMENTS_HELP, SPEC_HELP, require_type, spring_from_options
+from origami_spring.cli.segments import SEGMENTS_HELP, Spec, spring_from_options
 from origami_spring.errors import ConvergenceError, invalid
-from origami_spring.geometry.design import Material
 from origami_spring.io import check_output_path
 
 if TYPE_CHECKING:
-    from origami_spring.solver.result import PathPoint, PathResult
+    from origami_spring.solver.result import PathPoint
 
 __all__ = ["CONTROL_MODES", "simulate"]
 
 #: Path-following modes of ``simulate --control``.
 CONTROL_MODES: tuple[str, ...] = ("displacement", "arclength")
-
-
-def _write_outputs(result: PathResult, output: Path, summary_path: Path | None, mesh_path: Path | None) -> None:
-    from origami_spring.solver.results import write_deformed_mesh, write_path_csv, write_summary
-
-    write_path_csv(result, output)
-    if summary_path is not None:
-        write_summary(result, summary_path)
-    if mesh_path is not None:
-        write_deformed_mesh(result, mesh_path)
 
 
 @app.command()
@@ -106,7 +95,7 @@ def simulate(
     segments: str | None = typer.Option(
         None, "--segments", help=SEGMENTS_HELP + " A chirality flip is modelled glued (the joint polygon shared)."
     ),
-    spec: Path | None = typer.Option(None, "--spec", help=SPEC_HELP),
+    spec: Spec = None,
     back: bool = typer.Option(
         False,
         "--back",
@@ -125,7 +114,13 @@ def simulate(
     from origami_spring.solver import simulate as simulate_path
     from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
     from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
-    from origami_spring.solver.results import MESH_SUFFIXES, snap_throughs
+    from origami_spring.solver.results import (
+        MESH_SUFFIXES,
+        snap_throughs,
+        write_deformed_mesh,
+        write_path_csv,
+        write_summary,
+    )
     from origami_spring.solver.supports import TWIST_MODES
 
     spring = None
@@ -137,7 +132,7 @@ def simulate(
             raise invalid("--calibrate", "with --segments", "--calibrate for a uniform TYPE only")
         design = carrier_design(spring)
     else:
-        design = design_from_options(require_type(type_name), r0, side, cells)
+        design = design_from_options(type_name, r0, side, cells)
     if control not in CONTROL_MODES:
         raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))
     if twist not in TWIST_MODES:
@@ -148,26 +143,16 @@ def simulate(
         raise invalid("--steps", steps, "an integer >= 1")
     if to is not None and stretch_mm is not None:
         raise invalid("--to/--stretch", f"--to {to} --stretch {stretch_mm}", "only one of --to and --stretch")
-    mat = design.material
-    changes = {
-        k: v
-        for k, v in (("youngs_modulus_MPa", youngs), ("poisson", poisson), ("thickness_mm", thickness))
-        if v is not None
-    }
-    if changes:
-        design = replace(design, material=replace(mat, name="command line", **changes))
-        Material.__post_init__(design.material)
-    check_output_path(output, (".csv",))
-    if summary_path is not None:
-        check_output_path(summary_path, (".json",))
-    if mesh_path is not None:
-        check_output_path(mesh_path, MESH_SUFFIXES)
+    given = {"youngs_modulus_MPa": youngs, "poisson": poisson, "thickness_mm": thickness}
+    if changes := {name: value for name, value in given.items() if value is not None}:
+        design = replace(design, material=replace(design.material, name="command line", **changes))
+    for path, suffixes in ((output, (".csv",)), (summary_path, (".json",)), (mesh_path, MESH_SUFFIXES)):
+        if path is not None:
+            check_output_path(path, suffixes)
     if crease_scale is not None and not (math.isfinite(crease_scale) and crease_scale > 0):
         raise invalid("--crease-length-scale", crease_scale, "a positive length, mm")
     stiff = Stiffness.from_material(design, crease_length_scale_mm=crease_scale)
-    if crease_stiffness is not None:
-        if not (math.isfinite(crease_stiffness) and crease_stiffness > 0):
-            raise invalid("--crease-stiffness", crease_stiffness, "a positive finite number, N/rad")
+    if crease_stiffness is not None:  # validated there
         stiff = stiff.with_crease(crease_stiffness, "--crease-stiffness (command line)")
     if calibrate:
         from origami_spring.solver.calibrate import calibrate_crease_stiffness
@@ -253,7 +238,11 @@ def simulate(
         else:
             result = simulate_path(model, displacement, opts, back=back, on_point=on_point)
     if result.increments:
-        _write_outputs(result, output, summary_path, mesh_path)
+        write_path_csv(result, output)
+        if summary_path is not None:
+            write_summary(result, summary_path)
+        if mesh_path is not None:
+            write_deformed_mesh(result, mesh_path)
     if not result.complete:
         head = f"outcome {result.outcome.value}: {result.message}"
         kept = f"; wrote the {len(result.increments)} converged rows to {output}" if result.increments else ""

@@ -1,10 +1,7 @@
-"""Command-line interface: ``origami-spring COMMAND ...``, a thin layer over the library.
+"""Command-line interface: ``origami-spring COMMAND ...``, a thin layer over the library (:mod:`.app`).
 
-Bad input prints one line ``origami-spring: error: ...`` naming the flag (the library's parameter
-name mapped by :data:`~origami_spring.cli.app.FLAGS`) and exits with status 2 (never a traceback);
-a solver that did not converge exits with :data:`EXIT_NOT_CONVERGED`. A command's module is imported
-only when the command runs (:data:`~origami_spring.cli.app.COMMANDS`), so ``origami-spring shape ...``
-loads no plotting, mesh or solver code and none of the other commands.
+Bad input prints one line ``origami-spring: error: ...`` naming the flag and exits with status 2 (never a
+traceback); a solver that did not converge exits with :data:`EXIT_NOT_CONVERGED`.
 """
 
 from __future__ import annotations

@@ -23,26 +23,6 @@ from origami_spring.errors import InvalidParameterError, invalid
 from origami_spring.geometry.design import MAX_CELLS, MAX_SIDES, SIZE_RANGE_MM, Design
 from origami_spring.geometry.kinematics import check_z
 
-__all__ = [
-    "EXIT_BAD_INPUT",
-    "EXIT_NOT_CONVERGED",
-    "FLAGS",
-    "R0",
-    "Cells",
-    "Json",
-    "OptionalZ",
-    "Side",
-    "TypeName",
-    "TypeOrSegments",
-    "Z",
-    "app",
-    "check_size_options",
-    "cli_message",
-    "parse_z",
-    "parse_z_range",
-    "progress_bar",
-]
-
 EXIT_BAD_INPUT = 2
 EXIT_NOT_CONVERGED = 3
 
@@ -50,27 +30,18 @@ EXIT_NOT_CONVERGED = 3
 #: order of ``--help``: the user's path. A command's module is imported only when that command runs or
 #: the help lists it, so ``origami-spring shape ...`` loads none of the other commands' imports.
 COMMANDS: dict[str, str] = {
-    "shape": "geometry",
-    "curve": "geometry",
-    "mesh": "fabrication",
-    "pattern": "fabrication",
-    "render": "fabrication",
-    "animate": "fabrication",
-    "plot": "fabrication",
-    "instructions": "fabrication",
-    "inspect": "fabrication",
-    "params": "mechanics",
-    "force": "mechanics",
-    "fit": "mechanics",
-    "simulate": "solver",
-    "eject": "robots",
-    "crawl": "robots",
-    "transform": "robots",
-    "reproduce": "report",
-    "demo": "report",
-    "sweep": "sweep",
-    "design": "sweep",
-    "studio": "studio",
+    name: module
+    for module, names in (
+        ("geometry", "shape curve"),
+        ("fabrication", "mesh pattern render animate plot instructions inspect"),
+        ("mechanics", "params force fit"),
+        ("solver", "simulate"),
+        ("robots", "eject crawl transform"),
+        ("report", "reproduce demo"),
+        ("sweep", "sweep design"),
+        ("studio", "studio"),
+    )
+    for name in names.split()
 }
 
 
@@ -131,6 +102,13 @@ Cells = Annotated[int, typer.Option("--cells", "-n", help=CELLS_HELP)]
 Z = Annotated[str, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 OptionalZ = Annotated[str | None, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 Json = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
+ZRange = Annotated[
+    str, typer.Option("--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value.")
+]
+Z0 = Annotated[
+    float | None,
+    typer.Option("--z0", help="Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."),
+]
 
 
 def _flag(name: str) -> str:

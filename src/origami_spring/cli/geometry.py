@@ -17,6 +17,7 @@ from origami_spring.cli.app import (
     OptionalZ,
     Side,
     TypeOrSegments,
+    ZRange,
     app,
     design_from_options,
     parse_z,
@@ -87,9 +88,7 @@ def curve(
     r0: R0 = None,
     side: Side = None,
     cells: Cells = 8,
-    z: str = typer.Option(
-        "0:0.9:46", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
-    ),
+    z: ZRange = "0:0.9:46",
     csv_path: Path | None = typer.Option(None, "--csv", help="Write CSV here (default: standard output)."),
     segments: Segments = None,
     spec: Spec = None,

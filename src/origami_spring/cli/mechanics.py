@@ -10,6 +10,7 @@ from origami_spring.cli.app import (
     MAX_Z_COUNT,
     R0,
     TYPE_HELP,
+    Z0,
     Cells,
     Json,
     Side,
@@ -22,11 +23,8 @@ from origami_spring.cli.app import (
 from origami_spring.csvio import MAX_CSV_BYTES, MAX_FIT_POINTS
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
-from origami_spring.io import json_text
+from origami_spring.io import check_output_path, json_text
 
-__all__ = ["fit", "force", "params"]
-
-Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 KC_HELP = "Compression constant k_c of Eq. (6), N/mm (default Table S2)."
 KF_HELP = "Crease-folding constant k_F of Eq. (7), N/rad (default Table S2)."
 KB_HELP = "Facet-buckling constant k_B of Eq. (7), N/rad, IOS only (default Table S2)."
@@ -46,7 +44,7 @@ def _fmt(v: object) -> str:
 @app.command()
 def params(
     type_name: TypeName,
-    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
+    z0: Z0 = None,
     k_c: float | None = typer.Option(None, "--k-c", help=KC_HELP),
     k_f: float | None = typer.Option(None, "--k-f", help=KF_HELP),
     k_b: float | None = typer.Option(None, "--k-b", help=KB_HELP),
@@ -78,7 +76,7 @@ def force(
     r0: R0 = None,
     side: Side = None,
     cells: Cells = 8,
-    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
+    z0: Z0 = None,
     k_c: float | None = typer.Option(None, "--k-c", help=KC_HELP),
     k_f: float | None = typer.Option(None, "--k-f", help=KF_HELP),
     k_b: float | None = typer.Option(None, "--k-b", help=KB_HELP),
@@ -140,7 +138,6 @@ def fit(
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object (with residuals_N)."),
 ) -> None:
     """Fit z~0, k_c, k_F (and k_B for IOS) to a measured force-extension curve by least squares."""
-    from origami_spring.io import check_output_path
     from origami_spring.mechanics import fit_curve, read_curve_csv
     from origami_spring.mechanics.records import fit_record
 

@@ -8,8 +8,6 @@ import typer
 
 from origami_spring.cli.app import app
 
-__all__ = ["demo", "reproduce_cmd"]
-
 
 @app.command("reproduce")
 def reproduce_cmd(

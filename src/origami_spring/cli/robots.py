@@ -13,10 +13,12 @@ import typer
 from origami_spring.cli.app import (
     R0,
     TYPE_HELP,
+    Z0,
     Cells,
     Json,
     Side,
     TypeName,
+    ZRange,
     app,
     design_from_options,
     parse_z,
@@ -31,7 +33,6 @@ if TYPE_CHECKING:
     from origami_spring.mechanics import MechanicsParams
     from origami_spring.robots.ejector import Ejection
 
-Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
 _PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
@@ -74,7 +75,7 @@ def eject_cmd(
         "--spring-mass-g",
         help="Spring mass M, g (default Table S3 for the paper's springs, else the sheet mass).",
     ),
-    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
+    z0: Z0 = None,
     kc: float | None = typer.Option(
         None, "--k-c", "--kc", help="Compression constant k_c of Eq. (6), N/mm (default Table S2)."
     ),
@@ -138,7 +139,7 @@ def crawl_cmd(
         5, "--cycles", help=f"Number of crawl cycles N, 1 ... {MAX_CYCLES} (~2 s at the limit)."
     ),
     target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio z~ reached by each stretch, in (z~0, 1)."),
-    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
+    z0: Z0 = None,
     recovery_ratio: float = typer.Option(1.0, "--recovery-ratio", help="Recovery ratio rho in [0, 1]."),
     fit_free: str | None = typer.Option(
         None, "--fit-free", help="Measured free extensions 'f0,f1,...' (Fig. 5a) to fit rho instead."
@@ -203,9 +204,7 @@ def transform_cmd(
     side: float | None = typer.Option(None, "--side", help="Square side a, mm (default 10: z = 96.4 z~)."),
     cells: int = typer.Option(4, "--cells", "-n", help="Unit cells n of each half (4 in the paper)."),
     wheel_radius: float = typer.Option(20.0, "--wheel-radius", help="Wheel radius R, mm."),
-    z: str = typer.Option(
-        "0:0.9:10", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
-    ),
+    z: ZRange = "0:0.9:10",
     box_until_z: float | None = typer.Option(
         None, "--box-until-z", help="Closed box up to this z~ (default 0.242, an assumption: Fig. 6c gives no number)."
     ),

@@ -17,8 +17,6 @@ from origami_spring.io import check_output_path
 if TYPE_CHECKING:
     from origami_spring.solver.result import PathPoint
 
-__all__ = ["CONTROL_MODES", "simulate"]
-
 #: Path-following modes of ``simulate --control``.
 CONTROL_MODES: tuple[str, ...] = ("displacement", "arclength")
 

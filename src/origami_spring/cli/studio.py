@@ -7,8 +7,6 @@ import typer
 from origami_spring.cli.app import app
 from origami_spring.errors import invalid
 
-__all__ = ["studio"]
-
 
 @app.command()
 def studio(

@@ -8,6 +8,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from importlib.resources import files
 from pathlib import Path
 
 import typer
@@ -18,12 +19,6 @@ from origami_spring.io import atomic_write_text, json_text
 
 #: Largest --workers of the embedded LocalCluster.
 MAX_WORKERS = 256
-
-
-def _example_text() -> str:
-    from importlib.resources import files
-
-    return files("origami_spring").joinpath("data/sweep_example.toml").read_text(encoding="utf-8")
 
 
 @app.command()
@@ -41,7 +36,8 @@ def sweep(
     if write_example is not None:
         if write_example.exists():
             raise invalid("--write-example", str(write_example), "a new file (an existing file is not overwritten)")
-        atomic_write_text(write_example, _example_text())
+        example = files("origami_spring").joinpath("data/sweep_example.toml").read_text(encoding="utf-8")
+        atomic_write_text(write_example, example)
         typer.echo(f"wrote {write_example}", err=True)
         return
     if spec_path is None or output is None:
@@ -56,10 +52,10 @@ def sweep(
         raise invalid("-o", str(output), "a path other than the spec (an output never replaces an input)")
     from origami_spring.sweep.run import run_sweep
     from origami_spring.sweep.spec import load_spec
-    from origami_spring.sweep.store import open_store  # noqa: F401  (validates the output early below)
 
     spec = load_spec(spec_path)
-    _check_output(output)
+    if not output.parent.is_dir():  # Path("x").parent is Path(".")
+        raise invalid("-o", str(output), "a path inside an existing folder")
     client, cluster = None, None
     try:
         if scheduler is not None:
@@ -96,12 +92,6 @@ def sweep(
             f"Pareto set ({', '.join(f'{k} {v}' for k, v in summary['pareto']['objectives'].items())}): "
             f"{summary['pareto']['size']} rows; see {output / '_summary.json'}"
         )
-
-
-def _check_output(output: Path) -> None:
-    parent = output.parent if str(output.parent) else Path(".")
-    if not parent.is_dir():
-        raise invalid("-o", str(output), "a path inside an existing folder")
 
 
 def _run_with_progress(run_sweep, spec, output, client):  # type: ignore[no-untyped-def]

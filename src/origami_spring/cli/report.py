@@ -40,15 +40,8 @@ def reproduce_cmd(
     if quiet:
         result = reproduce(out, crawl_cycles=cycles, solver=solver, force=force, jobs=n_jobs)
     else:
-        with Progress(
-            TextColumn("[bold]reproduce[/bold]"),
-            BarColumn(),
-            TextColumn("{task.completed}/{task.total}"),
-            TextColumn("{task.description}"),
-            TimeElapsedColumn(),
-            console=console,
-            transient=False,
-        ) as bar:
+        columns = (TextColumn("[bold]reproduce[/bold]"), BarColumn(), TextColumn("{task.completed}/{task.total}"))
+        with Progress(*columns, TextColumn("{task.description}"), TimeElapsedColumn(), console=console) as bar:
             task = bar.add_task("start", total=len(STEPS))
             seen: list[str] = []
 

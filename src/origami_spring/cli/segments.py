@@ -65,20 +65,15 @@ def state_for_options(spring: SpringDesign, z: str | None, force: str | None, *,
     if z is not None:
         return kinematic_state(spring, parse_z_range(z) if ranges else parse_z(z))
     assert force is not None
+    parts = force.split(":") if ranges else [force]
     try:
-        if ranges:
-            parts = force.split(":")
-            if len(parts) == 3:
-                lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
-                if not 1 <= n <= 100_000:
-                    raise ValueError
-                values = [lo + (hi - lo) * i / max(n - 1, 1) for i in range(n)]
-            elif len(parts) == 1:
-                values = [float(force)]
-            else:
-                raise ValueError
-        else:
+        if len(parts) == 3 and 1 <= int(parts[2]) <= 100_000:
+            lo, hi, n = float(parts[0]), float(parts[1]), int(parts[2])
+            values = [lo + (hi - lo) * i / max(n - 1, 1) for i in range(n)]
+        elif len(parts) == 1:
             values = [float(force)]
+        else:
+            raise ValueError
     except ValueError:
         allowed = "a force in N, or START:STOP:COUNT (COUNT 1 ... 100000)" if ranges else "a force in N"
         raise invalid("--force", force, allowed) from None

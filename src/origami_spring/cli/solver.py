@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
-from origami_spring.cli.app import R0, TYPE_HELP, Cells, Side, app, design_from_options, parse_z
+from origami_spring.cli.app import R0, Cells, Side, TypeOrSegments, app, design_from_options, parse_z
 from origami_spring.cli.segments import SEGMENTS_HELP, Spec, spring_from_options
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.io import check_output_path
@@ -23,7 +23,7 @@ CONTROL_MODES: tuple[str, ...] = ("displacement", "arclength")
 
 @app.command()
 def simulate(
-    type_name: str | None = typer.Argument(None, metavar="TYPE", help=TYPE_HELP),
+    type_name: TypeOrSegments = None,
     output: Path = typer.Option(..., "-o", "--output", help="Per-increment CSV."),
     r0: R0 = None,
     side: Side = None,
@@ -197,14 +197,13 @@ def simulate(
     )
     jumps_text = ""
     travel = abs(displacement) * (2.0 if back else 1.0)
-    with Progress(
+    columns = (
         TextColumn(f"{design.name} {tie}"),
         BarColumn(),
         TextColumn("{task.percentage:>5.1f}%"),
         TimeElapsedColumn(),
-        disable=quiet,
-        transient=True,
-    ) as bar:
+    )
+    with Progress(*columns, disable=quiet, transient=True) as bar:
         task = bar.add_task("stretch", total=1.0)
         done = [0.0, 0.0]
 

@@ -27,7 +27,6 @@ side, which faces +z in the sheet frame. Custom data sit under ``ospring:`` keys
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +35,7 @@ from typing import Any, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_spring._version import __version__
 from origami_spring.errors import invalid
 from origami_spring.export.sheet import GlueTabs, check_ribbons, glue_tabs
 from origami_spring.geometry.design import Design, check_design
@@ -44,7 +44,7 @@ from origami_spring.geometry.folded import folding_angles
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.geometry.pattern import FlatPattern, flat_pattern
 from origami_spring.geometry.topology import EDGE_KINDS, PRIMARY, SECONDARY, Topology
-from origami_spring.io import atomic_write_text, check_output_path
+from origami_spring.io import atomic_write_text, check_output_path, json_text
 
 __all__ = [
     "FOLD_SPEC",
@@ -65,12 +65,6 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
-def _version() -> str:
-    from origami_spring import __version__
-
-    return __version__
-
-
 def _vertex_rings(coords: FloatArray, edges: IntArray) -> tuple[list[list[int]], list[list[int]]]:
     """vertices_vertices and vertices_edges, each vertex's neighbours sorted counter-clockwise."""
     nv = coords.shape[0]
@@ -87,36 +81,24 @@ def _vertex_rings(coords: FloatArray, edges: IntArray) -> tuple[list[list[int]],
 
 
 def _frame(
-    coords: FloatArray,
-    edges: IntArray,
-    assignment: list[str],
-    angles_deg: FloatArray,
-    faces: list[list[int]],
-    *,
-    classes: list[str],
-    attributes: list[str],
-    title: str,
+    coords: FloatArray, edges: IntArray, assignment: list[str], angles: FloatArray, faces: list[list[int]], title: str
 ) -> dict[str, Any]:
+    """A ``creasePattern`` frame: coordinates (V, 2) mm, fold angles (E,) degrees, with its vertex rings."""
     coords = np.round(coords, 9)  # as written, so the ring order is that of the file's numbers
     vv, ve = _vertex_rings(coords[:, :2], edges)
     return {
         "frame_title": title,
-        "frame_classes": classes,
-        "frame_attributes": attributes,
+        "frame_classes": ["creasePattern"],
+        "frame_attributes": ["2D", "manifold", "orientable", "nonSelfTouching"],
         "frame_unit": "mm",
         "vertices_coords": coords.tolist(),
         "vertices_vertices": vv,
         "vertices_edges": ve,
         "edges_vertices": edges.tolist(),
         "edges_assignment": assignment,
-        "edges_foldAngle": [round(float(a), 9) for a in angles_deg],
+        "edges_foldAngle": [round(float(a), 9) for a in angles],
         "faces_vertices": faces,
     }
-
-
-def _edge_fold_angles_deg(pattern: FlatPattern, z: float) -> FloatArray:
-    """(E,) float, degrees, FOLD sign: every topology edge's fold angle at z~."""
-    return edge_fold_angles_deg(pattern.topology, pattern.design, z)
 
 
 def edge_fold_angles_deg(top: Topology, design: Design, z: float) -> FloatArray:
@@ -145,7 +127,7 @@ class _UniformFrames:
         return fold_spring(self.pattern.design, z).vertices_coords[0]
 
     def edge_angles_deg(self, z: float) -> FloatArray:
-        return _edge_fold_angles_deg(self.pattern, z)
+        return edge_fold_angles_deg(self.pattern.topology, self.pattern.design, z)
 
 
 def free_state_z(design: Design) -> float:
@@ -226,89 +208,51 @@ def fold_document(
         raise invalid("z", None, "a z~ in [0, 1) for a segmented spring (no single free state)")
     zz = free_state_z(design) if z is None else float(check_z(z, "z")[0])
     frame_z = [zz] if frames is None else _check_frames(frames)
-    if pattern is None:
-        pattern = flat_pattern(design, gap_mm=gap_mm)
-    if folded is None:
-        folded = _UniformFrames(pattern)
+    pattern = flat_pattern(design, gap_mm=gap_mm) if pattern is None else pattern
+    folded = _UniformFrames(pattern) if folded is None else folded
     top = pattern.topology
     ribbons = check_ribbons(pattern, ribbon)
-    tabs = None if glue_tab_mm is None else glue_tabs(pattern, glue_tab_mm)
-    if tabs is not None:
-        keep = np.isin(tabs.ribbon, ribbons)
-        tabs = GlueTabs(
-            ribbon=tabs.ribbon[keep],
-            edge=tabs.edge[keep],
-            flat_vertices=tabs.flat_vertices[keep],
-            corners_mm=tabs.corners_mm[keep],
-            offsets_mm=tabs.offsets_mm[keep],
-            depth_mm=tabs.depth_mm,
-        )
-
-    # --- vertices: the selected ribbons' flat vertices, then 2 per tab ---------------------
+    tabs = None if glue_tab_mm is None else glue_tabs(pattern, glue_tab_mm).of_ribbons(ribbons)
+    # the selected ribbons' flat vertices, edges and faces, renumbered
     vids = np.flatnonzero(np.isin(pattern.vertices_ribbon, ribbons))
     remap = np.full(pattern.vertices_coords.shape[0], -1, dtype=np.int64)
     remap[vids] = np.arange(vids.size)
-    xy = pattern.vertices_coords[vids]
-    v_ribbon = pattern.vertices_ribbon[vids]
-    v_folded = pattern.vertices_folded[vids]
-    # --- edges ----------------------------------------------------------------------------
+    xy, v_ribbon, v_folded = pattern.vertices_coords[vids], pattern.vertices_ribbon[vids], pattern.vertices_folded[vids]
     eids = np.flatnonzero(np.isin(top.edges_ribbon, ribbons))
     edges = remap[pattern.edges_vertices[eids]]
     assignment = [str(s) for s in top.edges_assignment[eids]]
     angles = folded.edge_angles_deg(zz)[eids]
     kinds = [EDGE_KINDS[int(c)] for c in top.edges_kind[eids]]
-    e_ribbon = top.edges_ribbon[eids]
-    topo_id = eids.copy()
-    # --- faces ----------------------------------------------------------------------------
+    e_ribbon, topo_id = top.edges_ribbon[eids], eids.copy()
     fids = np.flatnonzero(np.isin(top.faces_ribbon, ribbons))
     faces = remap[pattern.faces_ccw()[fids]].tolist()
-    f_ribbon = top.faces_ribbon[fids].tolist()
-    f_index = top.faces_index[fids].tolist()
-    f_layer = fids.tolist()
-
-    tab_folds: list[int] = []
+    f_ribbon, f_index, f_layer = top.faces_ribbon[fids].tolist(), top.faces_index[fids].tolist(), fids.tolist()
+    # each tab: its free fold line becomes a mountain fold; 2 vertices T1 T2, 3 boundary edges, 1 face P T1 T2 Q
+    tab_folds = np.zeros(0, dtype=np.int64) if tabs is None else np.searchsorted(eids, tabs.edge)
     if tabs is not None and tabs.ribbon.size:
-        new_edges, new_ang, new_assign, new_kind, new_rib, new_topo = [], [], [], [], [], []
-        for n, rib in enumerate(tabs.ribbon):
-            base = xy.shape[0]
-            xy = np.vstack([xy, tabs.corners_mm[n, 1:3]])
-            v_ribbon = np.r_[v_ribbon, rib, rib]
-            v_folded = np.r_[v_folded, -1, -1]
-            p, q = (int(remap[v]) for v in tabs.flat_vertices[n])
-            t1, t2 = base, base + 1
-            # the fold line was a free edge: it becomes a mountain fold
-            at = int(np.flatnonzero(eids == tabs.edge[n])[0])
-            assignment[at], angles[at], kinds[at] = "M", -180.0, "glue-fold"
-            tab_folds.append(at)
-            for u, v in ((p, t1), (t1, t2), (t2, q)):
-                new_edges.append((u, v))
-                new_ang.append(0.0)
-                new_assign.append("B")
-                new_kind.append("glue-tab")
-                new_rib.append(int(rib))
-                new_topo.append(-1)
-            faces.append([p, t1, t2, q])
-            f_ribbon.append(int(rib))
-            f_index.append(-1)
-            f_layer.append(-1)
-        edges = np.vstack([edges, np.asarray(new_edges, dtype=np.int64)])
-        angles = np.r_[angles, new_ang]
-        assignment += new_assign
-        kinds += new_kind
-        e_ribbon = np.r_[e_ribbon, new_rib]
-        topo_id = np.r_[topo_id, new_topo]
+        n_tabs = tabs.ribbon.size
+        t1 = xy.shape[0] + 2 * np.arange(n_tabs)
+        p, q = remap[tabs.flat_vertices].T
+        xy = np.vstack([xy, tabs.corners_mm[:, 1:3].reshape(-1, 2)])
+        v_ribbon = np.r_[v_ribbon, np.repeat(tabs.ribbon, 2)]
+        v_folded = np.r_[v_folded, np.full(2 * n_tabs, -1)]
+        for at in tab_folds:
+            assignment[at], kinds[at] = "M", "glue-fold"
+        angles[tab_folds] = -180.0
+        edges = np.vstack([edges, np.stack([p, t1, t1, t1 + 1, t1 + 1, q], axis=1).reshape(-1, 2)])
+        angles = np.r_[angles, np.zeros(3 * n_tabs)]
+        assignment += ["B"] * (3 * n_tabs)
+        kinds += ["glue-tab"] * (3 * n_tabs)
+        e_ribbon = np.r_[e_ribbon, np.repeat(tabs.ribbon, 3)]
+        topo_id = np.r_[topo_id, np.full(3 * n_tabs, -1)]
+        faces += np.stack([p, t1, t1 + 1, q], axis=1).tolist()
+        f_ribbon += tabs.ribbon.tolist()
+        f_index += [-1] * n_tabs
+        f_layer += [-1] * n_tabs
 
     name = f"{design.name} r0={design.r0_mm:.4g} mm n={design.cells}"
-    top_frame = _frame(
-        xy,
-        edges,
-        assignment,
-        angles,
-        faces,
-        classes=["creasePattern"],
-        attributes=["2D", "manifold", "orientable", "nonSelfTouching"],
-        title=f"{name}: crease pattern" + ("" if ribbon is None else f", ribbon {ribbon}"),
-    )
+    title = f"{name}: crease pattern" + ("" if ribbon is None else f", ribbon {ribbon}")
+    top_frame = _frame(xy, edges, assignment, angles, faces, title)
     frame_list: list[dict[str, Any]] = []
     for i in ribbons:
         vsel = np.flatnonzero(v_ribbon == i)
@@ -322,9 +266,7 @@ def fold_document(
             [assignment[e] for e in esel],
             angles[esel],
             [[int(local[v]) for v in faces[f]] for f in fsel],
-            classes=["creasePattern"],
-            attributes=["2D", "manifold", "orientable", "nonSelfTouching"],
-            title=f"{name}: ribbon {int(i)} alone",
+            f"{name}: ribbon {int(i)} alone",
         )
         frame["ospring:ribbon"] = int(i)
         frame["ospring:vertices_parent"] = vsel.tolist()
@@ -338,34 +280,27 @@ def fold_document(
         if tabs is not None and tabs.ribbon.size:
             coords = np.vstack([coords, _tab_coords_3d(pattern, tabs, xyz_f).reshape(-1, 3)])
             ang_f = np.r_[ang_f, np.zeros(edges.shape[0] - eids.size)]
-        frames_out = {
-            "frame_title": f"{name}: folded at z~ = {zf:g}",
-            "frame_classes": ["foldedForm"],
-            "frame_attributes": ["3D", "selfTouching"],
-            "frame_parent": 0,
-            "frame_inherit": True,
-            "vertices_coords": np.round(coords, 9).tolist(),
-            "edges_foldAngle": [round(float(a), 9) for a in ang_f],
-            "ospring:z": zf,
-        }
-        frame_list.append(frames_out)
-
-    doc: dict[str, Any] = {
+        frame_list.append(
+            {
+                "frame_title": f"{name}: folded at z~ = {zf:g}",
+                "frame_classes": ["foldedForm"],
+                "frame_attributes": ["3D", "selfTouching"],
+                "frame_parent": 0,
+                "frame_inherit": True,
+                "vertices_coords": np.round(coords, 9).tolist(),
+                "edges_foldAngle": [round(float(a), 9) for a in ang_f],
+                "ospring:z": zf,
+            }
+        )
+    design_keys = ("k", "ribbons", "cells", "side_mm", "r0_mm", "rigidized")
+    return {
         "file_spec": FOLD_SPEC,
-        "file_creator": f"origami-spring {_version()}",
+        "file_creator": f"origami-spring {__version__}",
         "file_title": name,
         "file_classes": ["singleModel"],
         **top_frame,
         **({} if description is None else {"frame_description": description}),
-        "ospring:design": {
-            "type": design.name,
-            "k": design.k,
-            "ribbons": design.ribbons,
-            "cells": design.cells,
-            "side_mm": design.side_mm,
-            "r0_mm": design.r0_mm,
-            "rigidized": design.rigidized,
-        },
+        "ospring:design": {"type": design.name, **{key: getattr(design, key) for key in design_keys}},
         "ospring:z": zz,
         "ospring:edges_kind": kinds,
         "ospring:edges_topology_id": topo_id.tolist(),
@@ -378,7 +313,6 @@ def fold_document(
         "ospring:frames_z": frame_z,
         "file_frames": frame_list,
     }
-    return doc
 
 
 def write_fold(
@@ -395,4 +329,4 @@ def write_fold(
     if p.suffix != ".fold":
         raise invalid("output", str(path), "a file name ending in .fold (lower case, for Origami Simulator)")
     doc = fold_document(design, z=z, frames=frames, ribbon=ribbon, glue_tab_mm=glue_tab_mm)
-    return atomic_write_text(p, json.dumps(doc, indent=1) + "\n")
+    return atomic_write_text(p, json_text(doc, indent=1) + "\n")

@@ -20,7 +20,7 @@ polygons. The flap has 45-degree shoulders, so its depth must be below a/2.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -95,6 +95,18 @@ class GlueTabs:
     offsets_mm: FloatArray
     depth_mm: float
 
+    def of_ribbons(self, ribbons: IntArray) -> GlueTabs:
+        """The tabs carried by ``ribbons``."""
+        keep = np.isin(self.ribbon, ribbons)
+        return replace(
+            self,
+            ribbon=self.ribbon[keep],
+            edge=self.edge[keep],
+            flat_vertices=self.flat_vertices[keep],
+            corners_mm=self.corners_mm[keep],
+            offsets_mm=self.offsets_mm[keep],
+        )
+
 
 @dataclass(frozen=True)
 class Label:
@@ -164,9 +176,8 @@ def check_ribbons(pattern: FlatPattern, ribbon: int | None) -> IntArray:
 def glue_tabs(pattern: FlatPattern, depth_mm: float) -> GlueTabs:
     """The k-1 glue tabs of ``pattern`` (ribbons 1 ... k-1), ``depth_mm`` deep (0 < depth < a/2)."""
     a = pattern.design.side_mm
-    if isinstance(depth_mm, bool) or not isinstance(depth_mm, (int, float)) or not math.isfinite(depth_mm):
-        raise invalid("glue_tab_mm", depth_mm, f"a number of mm in (0, {a / 2:.4g}) (half the side a)")
-    if not 0.0 < depth_mm < a / 2:
+    number = not isinstance(depth_mm, bool) and isinstance(depth_mm, (int, float)) and math.isfinite(depth_mm)
+    if not (number and 0.0 < depth_mm < a / 2):
         raise invalid("glue_tab_mm", depth_mm, f"a number of mm in (0, {a / 2:.4g}) (half the side a)")
     top = pattern.topology
     k = pattern.design.k
@@ -244,8 +255,7 @@ def pattern_sheet(
     assert np.all((kinds[crease_ids] == PRIMARY) | (kinds[crease_ids] == SECONDARY))
     segs = pattern.vertices_coords[pattern.edges_vertices[crease_ids]]
     if tabs is not None:
-        keep = np.isin(tabs.ribbon, ribbons)
-        tab_edges = tabs.edge[keep]
+        tab_edges = tabs.of_ribbons(ribbons).edge
         crease_ids = np.r_[crease_ids, tab_edges]
         cls = np.r_[cls, np.full(tab_edges.size, GLUE_FOLD)]
         segs = np.concatenate([segs, pattern.vertices_coords[pattern.edges_vertices[tab_edges]]])
@@ -276,18 +286,11 @@ def pattern_sheet(
     if tabs is not None:
         codes.append(GLUE_FOLD)
     x = float(xmin) + SCALE_BAR_MM + 8.0
-    names = {
-        CUT: "cut",
-        MOUNTAIN: "mountain",
-        VALLEY: "valley",
-        SECONDARY_MOUNTAIN: "secondary mountain",
-        SECONDARY_VALLEY: "secondary valley",
-        GLUE_FOLD: "glue-tab fold (mountain)",
-    }
     for code in codes:
+        name = "glue-tab fold (mountain)" if code == GLUE_FOLD else LINE_CLASSES[code].replace("-", " ")
         legend.append((code, np.array([[x, y_bar], [x + 8.0, y_bar]])))
-        labels.append(Label(x + 9.5, y_bar - 0.9, names[code], 2.5))
-        x += 9.5 + 1.45 * len(names[code]) + 4.0
+        labels.append(Label(x + 9.5, y_bar - 0.9, name, 2.5))
+        x += 9.5 + 1.45 * len(name) + 4.0
     labels.append(Label(float(xmin), y_bar - 6.0, "mountain/valley as seen from the printed side", 2.5))
     for n, line in enumerate(caption):
         labels.append(Label(float(xmin), y_bar - 10.0 - 4.0 * n, line, 2.5))

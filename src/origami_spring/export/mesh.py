@@ -21,9 +21,7 @@ Parts: GLB/glTF hold one mesh and material per ribbon (``ribbon_<i>``); OBJ one 
 object per ribbon; STL and PLY one mesh whose triangles are grouped by ribbon in ribbon order
 (``ribbon_triangle_counts`` tells where each ribbon starts). Triangulated formats split each facet
 into a fan from w_0; degenerate triangles (area below ``DEGENERATE_AREA_FRACTION a^2``) are never
-written (a fan of a facet of the folded spring has none; the check raises if one appears). Format
-dispatch goes through one table, ``MESH_FORMATS`` (trimesh ``_mesh_exporters`` style); every file
-is written atomically. trimesh is imported inside the functions that need it.
+written (a fan of a facet of the folded spring has none; the check raises if one appears).
 """
 
 from __future__ import annotations
@@ -69,20 +67,9 @@ WELDS: tuple[str, ...] = ("ribbon", "none", "all")
 #: A triangle whose area is below this fraction of a^2 counts as degenerate and is never written.
 DEGENERATE_AREA_FRACTION: float = 1e-9
 
-#: Per-ribbon RGBA colours (cycled for k > 8).
-_PALETTE = np.array(
-    [
-        [31, 119, 180, 255],
-        [255, 127, 14, 255],
-        [44, 160, 44, 255],
-        [214, 39, 40, 255],
-        [148, 103, 189, 255],
-        [140, 86, 75, 255],
-        [227, 119, 194, 255],
-        [127, 127, 127, 255],
-    ],
-    dtype=np.uint8,
-)
+#: Per-ribbon RGBA colours (cycled for k > 8): matplotlib's tab10 blue, orange, green, red, purple, brown, pink, grey.
+_PALETTE_HEX = "1f77b4ff ff7f0eff 2ca02cff d62728ff 9467bdff 8c564bff e377c2ff 7f7f7fff"
+_PALETTE = np.frombuffer(bytes.fromhex(_PALETTE_HEX), np.uint8).reshape(-1, 4)
 
 
 def ribbon_colors(k: int) -> NDArray[np.uint8]:
@@ -249,33 +236,22 @@ def ribbon_scene(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") -> 
     return scene
 
 
-def _gltf(folded: FoldedSpring, index: int, weld: str) -> bytes:
-    import trimesh.exchange.gltf
-
-    files = trimesh.exchange.gltf.export_gltf(ribbon_scene(folded, index, weld), embed_buffers=True)
-    return bytes(files["model.gltf"])
-
-
-def _glb(folded: FoldedSpring, index: int, weld: str) -> bytes:
-    return bytes(ribbon_scene(folded, index, weld).export(file_type="glb"))
+def _mesh_bytes(mesh: trimesh.Trimesh, file_type: str) -> bytes:
+    buf = _io.BytesIO()
+    mesh.export(buf, file_type=file_type)
+    return buf.getvalue()
 
 
-def _via_trimesh(file_type: str) -> Callable[[FoldedSpring, int, str], bytes]:
-    def export(folded: FoldedSpring, index: int, weld: str) -> bytes:
-        buf = _io.BytesIO()
-        to_trimesh(folded, index, weld).export(buf, file_type=file_type)
-        return buf.getvalue()
-
-    return export
-
-
-#: Suffix -> exporter(folded, index, weld) -> bytes.
+#: Suffix -> exporter(folded, index, weld) -> bytes: STL and PLY from :func:`to_trimesh`, GLB and glTF from
+#: :func:`ribbon_scene`.
 MESH_FORMATS: dict[str, Callable[[FoldedSpring, int, str], bytes]] = {
     ".obj": _obj,
-    ".stl": _via_trimesh("stl"),
-    ".glb": _glb,
-    ".gltf": _gltf,
-    ".ply": _via_trimesh("ply"),
+    ".stl": lambda folded, index, weld: _mesh_bytes(to_trimesh(folded, index, weld), "stl"),
+    ".glb": lambda folded, index, weld: bytes(ribbon_scene(folded, index, weld).export(file_type="glb")),
+    ".gltf": lambda folded, index, weld: bytes(
+        ribbon_scene(folded, index, weld).export(file_type="gltf", embed_buffers=True)["model.gltf"]
+    ),
+    ".ply": lambda folded, index, weld: _mesh_bytes(to_trimesh(folded, index, weld), "ply"),
 }
 
 
@@ -287,6 +263,5 @@ def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0, weld: str
     (module docstring); the winding follows the flat pattern.
     """
     folded = check_folded(folded)
-    check_weld(weld)
     p = check_output_path(path, tuple(MESH_FORMATS))
     return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index, weld))

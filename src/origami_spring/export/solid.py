@@ -31,7 +31,6 @@ Formats (``SOLID_FORMATS``): ``.stl`` (one mesh, triangles grouped by ribbon), `
 
 from __future__ import annotations
 
-import io as _io
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -277,48 +276,24 @@ def plate_intersections(solid: PlateSolid) -> IntArray:
     return np.unique(plates, axis=0).astype(np.int64) if plates.size else np.zeros((0, 2), dtype=np.int64)
 
 
-def _ribbon_trimeshes(solid: PlateSolid, k: int) -> list[trimesh.Trimesh]:
-    import trimesh
-
-    colors = ribbon_colors(k)
-    out = []
-    for ribbon in range(k):
-        verts, tris = solid.ribbon_mesh(ribbon)
-        fc = np.repeat(colors[ribbon][None, :], tris.shape[0], axis=0)
-        out.append(trimesh.Trimesh(vertices=verts, faces=tris, face_colors=fc, process=False))
-    return out
-
-
 def solid_scene(solid: PlateSolid, k: int) -> trimesh.Scene:
-    """A :class:`trimesh.Scene` with one closed mesh per ribbon (``ribbon_<i>``)."""
+    """A :class:`trimesh.Scene` with one closed mesh per ribbon (``ribbon_<i>``), coloured by ribbon."""
     import trimesh
 
     scene = trimesh.Scene()
-    for ribbon, mesh in enumerate(_ribbon_trimeshes(solid, k)):
+    for ribbon, color in enumerate(ribbon_colors(k)):
+        verts, tris = solid.ribbon_mesh(ribbon)
+        fc = np.repeat(color[None, :], tris.shape[0], axis=0)
+        mesh = trimesh.Trimesh(vertices=verts, faces=tris, face_colors=fc, process=False)
         scene.add_geometry(mesh, node_name=f"ribbon_{ribbon}", geom_name=f"ribbon_{ribbon}")
     return scene
 
 
-def _stl(solid: PlateSolid, k: int) -> bytes:
-    import trimesh
-
-    buf = _io.BytesIO()
-    trimesh.util.concatenate(_ribbon_trimeshes(solid, k)).export(buf, file_type="stl")
-    return buf.getvalue()
-
-
-def _scene_export(file_type: str) -> Callable[[PlateSolid, int], bytes]:
-    def export(solid: PlateSolid, k: int) -> bytes:
-        return bytes(solid_scene(solid, k).export(file_type=file_type))
-
-    return export
-
-
-#: Suffix -> exporter(solid, k) -> bytes.
+#: Suffix -> exporter(solid, k) -> bytes (STL: the ribbons' meshes concatenated in ribbon order).
 SOLID_FORMATS: dict[str, Callable[[PlateSolid, int], bytes]] = {
-    ".stl": _stl,
-    ".3mf": _scene_export("3mf"),
-    ".glb": _scene_export("glb"),
+    ".stl": lambda solid, k: bytes(solid_scene(solid, k).export(file_type="stl")),
+    ".3mf": lambda solid, k: bytes(solid_scene(solid, k).export(file_type="3mf")),
+    ".glb": lambda solid, k: bytes(solid_scene(solid, k).export(file_type="glb")),
 }
 
 

@@ -29,6 +29,7 @@ __all__ = [
     "build_sheet",
     "default_glue_tab_mm",
     "write_pattern",
+    "write_sheet",
 ]
 
 #: Default glue-tab depth as a fraction of the side a (must stay below 1/2).
@@ -42,18 +43,7 @@ def default_glue_tab_mm(design: Design) -> float:
 
 @dataclass(frozen=True)
 class PatternOptions:
-    """Options of :func:`write_pattern`.
-
-    Attributes
-    ----------
-    paper : "a4" or "letter" (PDF only).
-    glue_tab_mm : glue-tab depth, mm, or None for no tabs.
-    z : extension ratio z~ of the FOLD top-level fold angles (and of the ``foldedForm`` frame when
-        ``frames`` is None); None = the free state z~0 of Table S2 (FOLD only).
-    frames : z~ of each ``foldedForm`` frame (FOLD only), or None for one frame at ``z``.
-    ribbon : one ribbon (0-based) instead of all.
-    progress : ``progress(done, total)`` after each PDF page (PDF only).
-    """
+    """The options of :func:`write_pattern` (same names, units and defaults), checked when built."""
 
     paper: str = "a4"
     glue_tab_mm: float | None = None
@@ -76,16 +66,17 @@ def build_sheet(design: Design, options: PatternOptions) -> PatternSheet:
     )
 
 
-def _svg(design: Design, path: Path, options: PatternOptions) -> Path:
-    return atomic_write_text(path, sheet_to_svg(build_sheet(design, options)))
+def write_sheet(
+    sheet: PatternSheet, path: Path, paper: str = "a4", progress: Callable[[int, int], None] | None = None
+) -> Path:
+    """Write a drawn sheet to ``path`` (``.svg``, ``.dxf`` or ``.pdf``, by its suffix), atomically."""
+    if path.suffix.lower() == ".pdf":
+        return write_sheet_pdf(sheet, path, paper.lower(), progress=progress)
+    return atomic_write_text(path, {".svg": sheet_to_svg, ".dxf": sheet_to_dxf}[path.suffix.lower()](sheet))
 
 
-def _dxf(design: Design, path: Path, options: PatternOptions) -> Path:
-    return atomic_write_text(path, sheet_to_dxf(build_sheet(design, options)))
-
-
-def _pdf(design: Design, path: Path, options: PatternOptions) -> Path:
-    return write_sheet_pdf(build_sheet(design, options), path, options.paper.lower(), progress=options.progress)
+def _drawn(design: Design, path: Path, options: PatternOptions) -> Path:
+    return write_sheet(build_sheet(design, options), path, options.paper, options.progress)
 
 
 def _fold(design: Design, path: Path, options: PatternOptions) -> Path:
@@ -96,9 +87,9 @@ def _fold(design: Design, path: Path, options: PatternOptions) -> Path:
 
 #: Suffix -> writer(design, path, options) -> path.
 PATTERN_FORMATS: dict[str, Callable[[Design, Path, PatternOptions], Path]] = {
-    ".svg": _svg,
-    ".dxf": _dxf,
-    ".pdf": _pdf,
+    ".svg": _drawn,
+    ".dxf": _drawn,
+    ".pdf": _drawn,
     ".fold": _fold,
 }
 

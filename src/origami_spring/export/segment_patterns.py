@@ -20,7 +20,6 @@ two polygons coincide).
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -28,15 +27,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.export.fold import edge_fold_angles_deg, fold_document
-from origami_spring.export.pdf import write_sheet_pdf
+from origami_spring.export.fold import edge_fold_angles_deg, fold_document, free_state_z
+from origami_spring.export.patterns import PatternOptions, write_pattern, write_sheet
 from origami_spring.export.sheet import RIBBON_GAP_MM, Label, PatternSheet, pattern_sheet
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.pattern import FlatPattern, flat_pattern
 from origami_spring.geometry.segmented import fold_segments, run_topology
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.geometry.topology import Topology
-from origami_spring.io import atomic_write_text, check_output_path
+from origami_spring.io import atomic_write_text, check_output_path, json_text
 
 __all__ = ["PatternPart", "part_paths", "part_sheet", "pattern_parts", "write_segments_pattern"]
 
@@ -263,14 +262,8 @@ def write_segments_pattern(
     folded states (every segment at one z~); None = the free state z~0 of Table S2 for a uniform
     spring, and the first segment's z~0 otherwise. ``inputs``: files no output may replace (a spec file).
     """
-    from origami_spring.export.dxf import sheet_to_dxf
-    from origami_spring.export.fold import free_state_z
-    from origami_spring.export.patterns import PatternOptions, write_pattern
-    from origami_spring.export.svg import sheet_to_svg
-
     p = check_output_path(path, _SUFFIXES, inputs=inputs)
     PatternOptions(paper=paper)  # the paper name is checked for every format, as for a uniform spring
-    suffix = p.suffix.lower()
     if spring.is_uniform:
         return [write_pattern(spring.design(0), p, paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon,
                               frames=frames)]  # fmt: skip
@@ -280,30 +273,22 @@ def write_segments_pattern(
         raise invalid("ribbon", ribbon, f"an integer in [0, {spring.k - 1}]")
     out: list[Path] = []
     for part, q in zip(parts, paths, strict=True):
-        if suffix == ".fold":
-            zz = free_state_z(spring.design(0)) if z is None else z
-            doc = fold_document(
-                part.design,
-                z=zz,
-                frames=frames,
-                ribbon=ribbon,
-                glue_tab_mm=glue_tab_mm,
-                pattern=part.pattern,
-                folded=_PartFrames(part),
-                description=" | ".join(part.notes),
-            )
-            doc["ospring:segments"] = part.spring.spec
-            doc["ospring:part"] = {"index": part.index, "parts": len(parts), "spring": spring.spec}
-            doc["ospring:edges_segmented_id"] = [
-                e + part.edge_offset if e >= 0 else -1 for e in doc["ospring:edges_topology_id"]
-            ]
-            out.append(atomic_write_text(q, json.dumps(doc, indent=1, allow_nan=False) + "\n"))
+        if p.suffix.lower() != ".fold":
+            out.append(write_sheet(part_sheet(part, ribbon=ribbon, glue_tab_mm=glue_tab_mm), q, paper))
             continue
-        sheet = part_sheet(part, ribbon=ribbon, glue_tab_mm=glue_tab_mm)
-        if suffix == ".svg":
-            out.append(atomic_write_text(q, sheet_to_svg(sheet)))
-        elif suffix == ".dxf":
-            out.append(atomic_write_text(q, sheet_to_dxf(sheet)))
-        else:
-            out.append(write_sheet_pdf(sheet, q, paper.lower()))
+        doc = fold_document(
+            part.design,
+            z=free_state_z(spring.design(0)) if z is None else z,
+            frames=frames,
+            ribbon=ribbon,
+            glue_tab_mm=glue_tab_mm,
+            pattern=part.pattern,
+            folded=_PartFrames(part),
+            description=" | ".join(part.notes),
+        )
+        doc["ospring:segments"] = part.spring.spec
+        doc["ospring:part"] = {"index": part.index, "parts": len(parts), "spring": spring.spec}
+        topology_ids = doc["ospring:edges_topology_id"]
+        doc["ospring:edges_segmented_id"] = [e + part.edge_offset if e >= 0 else -1 for e in topology_ids]
+        out.append(atomic_write_text(q, json_text(doc, indent=1) + "\n"))
     return out

@@ -28,11 +28,13 @@ from numpy.typing import NDArray
 
 from origami_spring.export.instructions import Guide, Step, folding_guide
 from origami_spring.export.mesh import ribbon_colors
+from origami_spring.export.pdf import PAPER_SIZES_MM
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.pattern import flat_pattern
 from origami_spring.geometry.topology import PRIMARY, SECONDARY
 from origami_spring.io import atomic_path, atomic_write_text, check_output_path
+from origami_spring.viz.backend import pyplot
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -44,8 +46,6 @@ FloatArray = NDArray[np.float64]
 
 #: Steps drawn on one page (a 2 x 2 grid).
 STEPS_PER_PAGE = 4
-#: Page sizes, inches (portrait).
-_PAGE_IN: dict[str, tuple[float, float]] = {"a4": (210 / 25.4, 297 / 25.4), "letter": (8.5, 11.0)}
 #: Suffixes written.
 GUIDE_FORMATS: tuple[str, ...] = (".pdf", ".html")
 #: A step's picture shows the stack's top this many unit cells (2k layers each), older layers cut off.
@@ -59,8 +59,7 @@ def picture_z(design: Design) -> float:
     """z~ of the pictures: the free state z~0 of Table S2, or 0.3 for other types."""
     from origami_spring.mechanics.params import TABLE_S2
 
-    row = TABLE_S2.get(design.name)
-    return _FALLBACK_Z if row is None else float(row.z0)
+    return float(TABLE_S2[design.name].z0) if design.name in TABLE_S2 else _FALLBACK_Z
 
 
 def guide_pages(guide: Guide) -> int:
@@ -205,14 +204,11 @@ def _cover(fig: Figure, guide: Guide, folded: FoldedSpring) -> None:
 
 
 def _pdf(guide: Guide, path: Path) -> Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from matplotlib.backends.backend_pdf import PdfPages
 
+    plt = pyplot()
     folded = fold(guide.design, picture_z(guide.design))
-    size = _PAGE_IN[guide.paper]
+    size = tuple(mm / 25.4 for mm in PAPER_SIZES_MM[guide.paper])  # inches
     cells = [(0.02, 0.5, 0.48, 0.46), (0.5, 0.5, 0.48, 0.46), (0.02, 0.03, 0.48, 0.46), (0.5, 0.03, 0.48, 0.46)]
     with atomic_path(path) as tmp, PdfPages(tmp) as pdf:
         fig = plt.figure(figsize=size)
@@ -223,30 +219,19 @@ def _pdf(guide: Guide, path: Path) -> Path:
             fig = plt.figure(figsize=size)
             for cell, step in zip(cells, guide.steps[start : start + STEPS_PER_PAGE], strict=False):
                 _step_cell(fig, cell, guide, folded, step)
-            page = 2 + start // STEPS_PER_PAGE
-            fig.text(
-                0.5,
-                0.01,
-                f"{guide.design.name} folding guide, page {page} of {guide_pages(guide)}",
-                ha="center",
-                fontsize=7,
-            )
+            footer = f"{guide.design.name} folding guide, page {2 + start // STEPS_PER_PAGE} of {guide_pages(guide)}"
+            fig.text(0.5, 0.01, footer, ha="center", fontsize=7)
             pdf.savefig(fig)
             plt.close(fig)
     return path
 
 
 def _png_data_uri(draw: Any) -> str:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig = plt.figure(figsize=(4.0, 3.0))
+    fig = pyplot().figure(figsize=(4.0, 3.0))
     draw(fig)
     buf = _io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
-    plt.close(fig)
+    pyplot().close(fig)
     return "data:image/png;base64," + base64.b64encode(buf.getvalue()).decode("ascii")
 
 

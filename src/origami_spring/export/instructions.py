@@ -93,10 +93,6 @@ class Guide:
         return float(sum(s.minutes for s in self.steps))
 
 
-def _ordinal_side(j: int) -> str:
-    return "valley" if j % 2 == 0 else "mountain"
-
-
 def folding_guide(design: Design, paper: str = "a4") -> Guide:
     """The steps for ``design`` (module docstring); ``paper`` is the pattern PDF's ("a4"/"letter")."""
     from origami_spring.export.patterns import PatternOptions, build_sheet
@@ -167,7 +163,7 @@ def folding_guide(design: Design, paper: str = "a4") -> Guide:
             f"turned {beta_deg:.1f} deg further counter-clockwise."
         )
         if design.rigidized:
-            text += f" Keep its secondary diagonal ({_ordinal_side(j)}) folded."
+            text += f" Keep its secondary diagonal ({'valley' if j % 2 == 0 else 'mountain'}) folded."
         add("fold", f"Layer {t}: fold ribbon {i}", text, MINUTES["fold"], ribbon=i, facets=(t,))
     add(
         "top",

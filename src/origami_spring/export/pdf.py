@@ -81,11 +81,7 @@ class Tile:
 
 @dataclass(frozen=True)
 class TileLayout:
-    """How a sheet is split over pages.
-
-    A pattern that fits the page height but not its width (a long ribbon) is cut into strips
-    across the ribbons, and as many strips as fit are stacked on each page; otherwise the sheet is
-    cut into page-sized tiles, one per page.
+    """How a sheet is split over pages: strips stacked on pages, or page-sized tiles (module docstring).
 
     Attributes
     ----------
@@ -147,11 +143,7 @@ def tile_layout(sheet: PatternSheet, paper: str = "a4") -> TileLayout:
     w, h = PAPER_SIZES_MM[key]
     portrait, landscape = _layout(sheet, (w, h)), _layout(sheet, (h, w))
     wide = sheet.width_mm >= sheet.height_mm
-
-    def cost(lay: TileLayout, prefer: bool) -> tuple[int, int, int]:
-        return lay.pages, len(lay.tiles), 0 if prefer else 1
-
-    return min((portrait, landscape), key=lambda lay: cost(lay, (lay is landscape) == wide))
+    return min((portrait, landscape), key=lambda lay: (lay.pages, len(lay.tiles), (lay is landscape) != wide))
 
 
 def _alignment_marks(layout: TileLayout, sheet: PatternSheet) -> np.ndarray:
@@ -175,52 +167,43 @@ def _alignment_marks(layout: TileLayout, sheet: PatternSheet) -> np.ndarray:
     return np.asarray(marks, dtype=float).reshape(-1, 2)
 
 
-def _dashes(code: int) -> tuple[float, tuple[float, ...]] | str:
-    dash = LINE_DASHES_MM[code]
-    if not dash:
-        return "solid"
-    return (0.0, tuple(d * _PT_PER_MM / _LINE_PT for d in dash))  # matplotlib dashes scale with line width
+def _lines(ax: Axes, segs: np.ndarray, code: int) -> None:
+    """Draw ``segs`` (S, 2, 2) mm in the colour and dashes of line class ``code``."""
+    from matplotlib.collections import LineCollection
+
+    dash = LINE_DASHES_MM[code]  # matplotlib dashes scale with the line width
+    style = (0.0, tuple(d * _PT_PER_MM / _LINE_PT for d in dash)) if dash else "solid"
+    ax.add_collection(LineCollection(list(segs), colors=LINE_COLORS[code], linewidths=_LINE_PT, linestyles=style))
 
 
-def _in_window(points: np.ndarray, window: tuple[float, float, float, float], pad: float = 1.0) -> bool:
-    """True when the bounding box of ``points`` (.., 2) mm meets ``window`` (x0, y0, x1, y1) mm."""
-    lo, hi = points.reshape(-1, 2).min(axis=0), points.reshape(-1, 2).max(axis=0)
+def _in_window(points: np.ndarray, window: tuple[float, float, float, float], pad: float = 1.0) -> np.ndarray:
+    """(N,) bool: the bounding box of each of ``points`` (N, M, 2) mm meets ``window`` (x0, y0, x1, y1) mm."""
+    lo, hi = points.min(axis=1), points.max(axis=1)
     x0, y0, x1, y1 = window
-    return bool(lo[0] <= x1 + pad and hi[0] >= x0 - pad and lo[1] <= y1 + pad and hi[1] >= y0 - pad)
+    return (lo[:, 0] <= x1 + pad) & (hi[:, 0] >= x0 - pad) & (lo[:, 1] <= y1 + pad) & (hi[:, 1] >= y0 - pad)
 
 
 def _draw_sheet(ax: Axes, sheet: PatternSheet, marks: np.ndarray, window: tuple[float, float, float, float]) -> None:
     """Draw what of ``sheet`` meets ``window`` (x0, y0, x1, y1) mm: each tile only its own lines, so a
     sheet of T tiles costs ~ one sheet, not T sheets."""
-    from matplotlib.collections import LineCollection
     from matplotlib.patches import Circle
 
     for loop in sheet.outlines_mm:
-        if not _in_window(loop, window):
-            continue
-        closed = np.vstack([loop, loop[:1]])
-        ax.plot(closed[:, 0], closed[:, 1], color=LINE_COLORS[CUT], lw=_LINE_PT, solid_joinstyle="miter")
+        if _in_window(loop[None], window)[0]:
+            closed = np.vstack([loop, loop[:1]])
+            ax.plot(closed[:, 0], closed[:, 1], color=LINE_COLORS[CUT], lw=_LINE_PT, solid_joinstyle="miter")
     x0, y0, x1, y1 = window
-    seg_lo, seg_hi = sheet.crease_segments_mm.min(axis=1), sheet.crease_segments_mm.max(axis=1)
-    near = (seg_lo[:, 0] <= x1 + 1) & (seg_hi[:, 0] >= x0 - 1) & (seg_lo[:, 1] <= y1 + 1) & (seg_hi[:, 1] >= y0 - 1)
+    near = _in_window(sheet.crease_segments_mm, window)
     for code in np.unique(sheet.crease_class):
         segs = sheet.crease_segments_mm[(sheet.crease_class == code) & near]
-        if not len(segs):
-            continue
-        ax.add_collection(
-            LineCollection(
-                list(segs), colors=LINE_COLORS[int(code)], linewidths=_LINE_PT, linestyles=_dashes(int(code))
-            )
-        )
+        if len(segs):
+            _lines(ax, segs, int(code))
     ax.plot(sheet.scale_bar_mm[:, 0], sheet.scale_bar_mm[:, 1], color="black", lw=1.2, solid_capstyle="butt")
     for code, seg in sheet.legend:
-        ax.add_collection(
-            LineCollection([seg], colors=LINE_COLORS[code], linewidths=_LINE_PT, linestyles=_dashes(code))
-        )
+        _lines(ax, seg[None], code)
     for lab in sheet.labels:
-        if not (x0 - 200 <= lab.x_mm <= x1 and y0 - 10 <= lab.y_mm <= y1 + 10):
-            continue
-        ax.text(lab.x_mm, lab.y_mm, lab.text, fontsize=lab.height_mm * _PT_PER_MM, ha="left", va="baseline")
+        if x0 - 200 <= lab.x_mm <= x1 and y0 - 10 <= lab.y_mm <= y1 + 10:
+            ax.text(lab.x_mm, lab.y_mm, lab.text, fontsize=lab.height_mm * _PT_PER_MM, ha="left", va="baseline")
     for n, (x, y) in enumerate(marks):
         ax.plot([x - 3, x + 3], [y, y], color="0.35", lw=0.4)
         ax.plot([x, x], [y - 3, y + 3], color="0.35", lw=0.4)

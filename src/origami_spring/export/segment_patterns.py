@@ -84,18 +84,14 @@ def _mirror(pattern: FlatPattern) -> FlatPattern:
 
 
 def _local_ids(global_ids: IntArray, tops: list[Topology]) -> tuple[IntArray, IntArray]:
-    """(run, run-local vertex id) of global vertex ids of ``fold_segments`` (lattice first, then large-pitch)."""
-    n_lat = np.array([t.n_lattice for t in tops])
-    n_large = np.array([t.n_vertices - t.n_lattice for t in tops])
-    lat_off = np.r_[0, np.cumsum(n_lat)]
-    large_off = lat_off[-1] + np.r_[0, np.cumsum(n_large)]
-    g = np.asarray(global_ids)
-    is_lat = g < lat_off[-1]
-    run = np.where(
-        is_lat, np.searchsorted(lat_off, g, side="right") - 1, np.searchsorted(large_off, g, side="right") - 1
-    )
-    local = np.where(is_lat, g - lat_off[run], n_lat[run] + g - large_off[run])
-    return run.astype(np.int64), local.astype(np.int64)
+    """(run, run-local vertex id) of global vertex ids of ``fold_segments``: the inverse of :func:`_global_ids`."""
+    run = np.empty(sum(t.n_vertices for t in tops), dtype=np.int64)
+    local = np.empty_like(run)
+    for r, t in enumerate(tops):
+        ids = np.arange(t.n_vertices, dtype=np.int64)
+        g = _global_ids(ids, r, tops)
+        run[g], local[g] = r, ids
+    return run[global_ids], local[global_ids]
 
 
 def _side(printed_up: bool, contact_up: bool) -> str:
@@ -107,21 +103,15 @@ def pattern_parts(spring: SpringDesign) -> tuple[PatternPart, ...]:
     runs = spring.runs()
     whole = fold_segments(spring, [0.0])
     xyz0 = whole.vertices_coords[0]
-    tops: list[Topology] = []
-    pats: list[FlatPattern] = []
-    subs: list[SpringDesign] = []
-    designs: list[Design] = []
-    for first, stop in runs:
-        top, _ = run_topology(spring, first, stop)
-        sub = SpringDesign(spring.segments[first:stop], spring.side_mm)
-        design = Design(k=spring.k, side_mm=spring.side_mm, cells=sub.cells, rigidized=top.rigidized)
-        pat = flat_pattern(design, gap_mm=RIBBON_GAP_MM, top=top)
-        if spring.segments[first].chirality == "left":
-            pat = _mirror(pat)
-        tops.append(top)
-        pats.append(pat)
-        subs.append(sub)
-        designs.append(design)
+    tops = [run_topology(spring, first, stop)[0] for first, stop in runs]
+    subs = [SpringDesign(spring.segments[first:stop], spring.side_mm) for first, stop in runs]
+    designs = [
+        Design(k=spring.k, side_mm=spring.side_mm, cells=sub.cells, rigidized=top.rigidized)
+        for sub, top in zip(subs, tops, strict=True)
+    ]
+    left = [spring.segments[first].chirality == "left" for first, _ in runs]
+    pats = [flat_pattern(design, gap_mm=RIBBON_GAP_MM, top=top) for design, top in zip(designs, tops, strict=True)]
+    pats = [_mirror(pat) if mirrored else pat for pat, mirrored in zip(pats, left, strict=True)]
     marks: list[list[tuple[int, int]]] = [[] for _ in runs]
     joins: list[list[str]] = [[] for _ in runs]
     edge_off = np.r_[0, np.cumsum([t.n_edges for t in tops])].astype(np.int64)
@@ -183,10 +173,11 @@ def pattern_parts(spring: SpringDesign) -> tuple[PatternPart, ...]:
 
 
 def _global_ids(local: IntArray, r: int, tops: list[Topology]) -> IntArray:
+    """Global vertex ids in ``fold_segments`` (every run's lattice first, then every run's large-pitch vertices) of
+    run ``r``'s local ids."""
     n_lat = np.array([t.n_lattice for t in tops])
-    n_large = np.array([t.n_vertices - t.n_lattice for t in tops])
     lat_off = np.r_[0, np.cumsum(n_lat)]
-    large_off = lat_off[-1] + np.r_[0, np.cumsum(n_large)]
+    large_off = lat_off[-1] + np.r_[0, np.cumsum([t.n_vertices - t.n_lattice for t in tops])]
     loc = np.asarray(local)
     return np.where(loc < n_lat[r], lat_off[r] + loc, large_off[r] + loc - n_lat[r]).astype(np.int64)
 

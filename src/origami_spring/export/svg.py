@@ -39,6 +39,10 @@ def sheet_to_svg(sheet: PatternSheet) -> str:
     def xy(p: np.ndarray) -> tuple[float, float]:
         return float(p[0] - xmin), float(ymax - p[1])
 
+    def ends(seg: np.ndarray) -> str:
+        (x1, y1), (x2, y2) = xy(seg[0]), xy(seg[1])
+        return f'x1="{x1:.6f}" y1="{y1:.6f}" x2="{x2:.6f}" y2="{y2:.6f}"'
+
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.6f}mm" height="{h:.6f}mm" '
@@ -52,24 +56,12 @@ def sheet_to_svg(sheet: PatternSheet) -> str:
     out.append("</g>")
     out.append('<g id="creases">')
     for seg, code, edge in zip(sheet.crease_segments_mm, sheet.crease_class, sheet.crease_edge, strict=True):
-        (x1, y1), (x2, y2) = xy(seg[0]), xy(seg[1])
-        out.append(
-            f'<line class="{LINE_CLASSES[code]}" data-edge="{int(edge)}" x1="{x1:.6f}" y1="{y1:.6f}" '
-            f'x2="{x2:.6f}" y2="{y2:.6f}" {_style(int(code))}/>'
-        )
+        out.append(f'<line class="{LINE_CLASSES[code]}" data-edge="{int(edge)}" {ends(seg)} {_style(int(code))}/>')
     out.append("</g>")
     out.append('<g id="annotations" font-family="Helvetica, Arial, sans-serif" fill="#000000">')
-    (bx1, by1), (bx2, by2) = xy(sheet.scale_bar_mm[0]), xy(sheet.scale_bar_mm[1])
-    out.append(
-        f'<line id="scale-bar" x1="{bx1:.6f}" y1="{by1:.6f}" x2="{bx2:.6f}" y2="{by2:.6f}" '
-        'stroke="#000000" stroke-width="0.5"/>'
-    )
+    out.append(f'<line id="scale-bar" {ends(sheet.scale_bar_mm)} stroke="#000000" stroke-width="0.5"/>')
     for code, seg in sheet.legend:
-        (x1, y1), (x2, y2) = xy(seg[0]), xy(seg[1])
-        out.append(
-            f'<line class="legend {LINE_CLASSES[code]}" x1="{x1:.6f}" y1="{y1:.6f}" x2="{x2:.6f}" '
-            f'y2="{y2:.6f}" {_style(code)}/>'
-        )
+        out.append(f'<line class="legend {LINE_CLASSES[code]}" {ends(seg)} {_style(code)}/>')
     for lab in sheet.labels:
         x, y = xy(np.array([lab.x_mm, lab.y_mm]))
         out.append(f'<text x="{x:.6f}" y="{y:.6f}" font-size="{lab.height_mm:g}">{_escape(lab.text)}</text>')

@@ -212,7 +212,7 @@ def fold_document(
     folded = _UniformFrames(pattern) if folded is None else folded
     top = pattern.topology
     ribbons = check_ribbons(pattern, ribbon)
-    tabs = None if glue_tab_mm is None else glue_tabs(pattern, glue_tab_mm).of_ribbons(ribbons)
+    tabs = None if glue_tab_mm is None else glue_tabs(pattern, glue_tab_mm, ribbons)
     # the selected ribbons' flat vertices, edges and faces, renumbered
     vids = np.flatnonzero(np.isin(pattern.vertices_ribbon, ribbons))
     remap = np.full(pattern.vertices_coords.shape[0], -1, dtype=np.int64)

@@ -20,7 +20,7 @@ polygons. The flap has 45-degree shoulders, so its depth must be below a/2.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -95,18 +95,6 @@ class GlueTabs:
     offsets_mm: FloatArray
     depth_mm: float
 
-    def of_ribbons(self, ribbons: IntArray) -> GlueTabs:
-        """The tabs carried by ``ribbons``."""
-        keep = np.isin(self.ribbon, ribbons)
-        return replace(
-            self,
-            ribbon=self.ribbon[keep],
-            edge=self.edge[keep],
-            flat_vertices=self.flat_vertices[keep],
-            corners_mm=self.corners_mm[keep],
-            offsets_mm=self.offsets_mm[keep],
-        )
-
 
 @dataclass(frozen=True)
 class Label:
@@ -173,15 +161,16 @@ def check_ribbons(pattern: FlatPattern, ribbon: int | None) -> IntArray:
     return np.array([int(ribbon)], dtype=np.int64)
 
 
-def glue_tabs(pattern: FlatPattern, depth_mm: float) -> GlueTabs:
-    """The k-1 glue tabs of ``pattern`` (ribbons 1 ... k-1), ``depth_mm`` deep (0 < depth < a/2)."""
+def glue_tabs(pattern: FlatPattern, depth_mm: float, ribbons: IntArray | None = None) -> GlueTabs:
+    """The k-1 glue tabs of ``pattern`` (ribbons 1 ... k-1; only those in ``ribbons`` when given), ``depth_mm``
+    deep (0 < depth < a/2)."""
     a = pattern.design.side_mm
     number = not isinstance(depth_mm, bool) and isinstance(depth_mm, (int, float)) and math.isfinite(depth_mm)
     if not (number and 0.0 < depth_mm < a / 2):
         raise invalid("glue_tab_mm", depth_mm, f"a number of mm in (0, {a / 2:.4g}) (half the side a)")
     top = pattern.topology
-    k = pattern.design.k
-    ribbons = np.arange(1, k, dtype=np.int64)
+    carriers = np.arange(1, pattern.design.k, dtype=np.int64)
+    ribbons = carriers if ribbons is None else carriers[np.isin(carriers, ribbons)]
     edges = top.faces_edges[ribbons, 0]  # facet t = i is polygon 0 of ribbon i; its edge 0 is free
     flat_pairs = np.empty((ribbons.size, 2), dtype=np.int64)
     corners = np.empty((ribbons.size, 4, 2))
@@ -255,7 +244,7 @@ def pattern_sheet(
     assert np.all((kinds[crease_ids] == PRIMARY) | (kinds[crease_ids] == SECONDARY))
     segs = pattern.vertices_coords[pattern.edges_vertices[crease_ids]]
     if tabs is not None:
-        tab_edges = tabs.of_ribbons(ribbons).edge
+        tab_edges = tabs.edge[np.isin(tabs.ribbon, ribbons)]
         crease_ids = np.r_[crease_ids, tab_edges]
         cls = np.r_[cls, np.full(tab_edges.size, GLUE_FOLD)]
         segs = np.concatenate([segs, pattern.vertices_coords[pattern.edges_vertices[tab_edges]]])

@@ -66,10 +66,9 @@ def check_output_path(
     p = Path(text)
     if suffixes is not None and p.suffix.lower() not in suffixes:
         raise invalid(name, text, "a file name ending in " + ", ".join(suffixes))
-    folder = p.parent if str(p.parent) else Path(".")
-    if not folder.is_dir():
+    if not p.parent.is_dir():
         raise invalid(name, text, "a path inside an existing folder")
-    if not os.access(folder, os.W_OK):
+    if not os.access(p.parent, os.W_OK):
         raise invalid(name, text, "a path inside a writable folder")
     if p.is_dir():
         raise invalid(name, text, "a file path, not a folder")
@@ -92,8 +91,7 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     so any legal file name can be written, and an ``OSError`` names ``path``, not the temporary file.
     """
     target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    tmp_path = folder / f".osp-{secrets.token_hex(4)}.tmp"
+    tmp_path = target.parent / f".osp-{secrets.token_hex(4)}.tmp"
     try:
         fd = os.open(tmp_path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
         os.close(fd)
@@ -161,8 +159,7 @@ def prepare_output_folder(path: str | os.PathLike[str], *, force: bool = False, 
                 name, text, "a new or empty folder, or one written by origami-spring before (or pass --force)"
             )
     else:
-        parent = folder.parent if str(folder.parent) else Path(".")
-        if not parent.is_dir():
+        if not folder.parent.is_dir():
             raise invalid(name, text, "a folder inside an existing folder")
         folder.mkdir()
     atomic_write_text(folder / REPORT_MARKER, "written by origami-spring; safe to reuse as an output folder\n")

@@ -185,18 +185,12 @@ def fold_document(
 
     Parameters
     ----------
-    design : Design
-    z : float or None
-        Extension ratio z~ in [0, 1) of the top level's ``edges_foldAngle`` (and of the one
-        ``foldedForm`` frame when ``frames`` is None); None = the free state z~0 (Table S2).
-    frames : sequence of float or None
-        z~ of each ``foldedForm`` frame (1 ... ``MAX_FOLD_FRAMES`` values in [0, 1)).
-    ribbon : int or None
-        Export only this ribbon (0-based) at the top level; ``None`` for all.
-    glue_tab_mm : float or None
-        Glue-tab depth, mm (0 < depth < a/2), or ``None``.
-    gap_mm : float
-        Space between ribbons in the sheet, mm.
+    z : extension ratio z~ in [0, 1) of the top level's ``edges_foldAngle`` (and of the one ``foldedForm`` frame
+        when ``frames`` is None); None = the free state z~0 (Table S2).
+    frames : z~ of each ``foldedForm`` frame (1 ... ``MAX_FOLD_FRAMES`` values in [0, 1)), or None.
+    ribbon : export only this ribbon (0-based) at the top level; ``None`` for all.
+    glue_tab_mm : glue-tab depth, mm (0 < depth < a/2), or ``None``.
+    gap_mm : space between ribbons in the sheet, mm.
     pattern, folded : the sheet and its folded states when they are not ``design``'s own (one part
         of a segmented spring); both or neither. ``z`` is then required.
     description : text stored as the top level's ``frame_description`` (e.g. how parts are joined).

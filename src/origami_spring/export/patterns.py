@@ -1,8 +1,5 @@
-"""Crease-pattern files: one entry point, :func:`write_pattern`, dispatching on the suffix.
-
-``PATTERN_FORMATS`` maps a suffix to its writer (trimesh ``_mesh_exporters`` style): ``.svg``,
-``.dxf``, ``.pdf`` draw a :class:`~origami_spring.export.sheet.PatternSheet`; ``.fold`` writes
-FOLD 1.2 (:mod:`origami_spring.export.fold`). All writers are atomic.
+"""Crease-pattern files: :func:`write_pattern` picks the writer of ``PATTERN_FORMATS`` by the suffix: ``.svg``,
+``.dxf``, ``.pdf`` draw a :class:`~origami_spring.export.sheet.PatternSheet`; ``.fold`` writes FOLD 1.2.
 """
 
 from __future__ import annotations

@@ -220,14 +220,10 @@ def pattern_sheet(
 
     Parameters
     ----------
-    pattern : FlatPattern
-        Usually ``flat_pattern(design, gap_mm=RIBBON_GAP_MM)``, so labels fit between ribbons.
-    ribbon : int or None
-        Draw only this ribbon (0-based).
-    glue_tab_mm : float or None
-        Depth of the glue tabs, mm (0 < depth < a/2); ``None`` for no tabs.
-    caption : tuple of str
-        Extra lines printed under the legend (e.g. which segments a part holds and how parts are joined).
+    pattern : usually ``flat_pattern(design, gap_mm=RIBBON_GAP_MM)``, so labels fit between ribbons.
+    ribbon : draw only this ribbon (0-based); ``None`` for all.
+    glue_tab_mm : depth of the glue tabs, mm (0 < depth < a/2); ``None`` for no tabs.
+    caption : extra lines printed under the legend (e.g. which segments a part holds and how parts are joined).
     """
     ribbons = check_ribbons(pattern, ribbon)
     design, top = pattern.design, pattern.topology

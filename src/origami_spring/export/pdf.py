@@ -239,16 +239,11 @@ def _page(sheet: PatternSheet, layout: TileLayout, page: int, marks: np.ndarray)
     y = MARGIN_MM + 2.0
     cap.plot([MARGIN_MM, MARGIN_MM + SCALE_BAR_MM], [y, y], color="black", lw=1.2, solid_capstyle="butt")
     lines = [f"{sheet.title()}  |  page {page + 1} of {layout.pages}"]
+    tape = f"{TILE_OVERLAP_MM:g} mm: cut along the grey frames, lay the numbered marks on each other and tape"
     if strips:
-        lines.append(
-            f"{layout.columns} strips, left to right, each overlapping the next by {TILE_OVERLAP_MM:g} mm: "
-            "cut along the grey frames, lay the numbered marks on each other and tape"
-        )
+        lines.append(f"{layout.columns} strips, left to right, each overlapping the next by {tape}")
     elif several:
-        lines.append(
-            f"tiles overlap by {TILE_OVERLAP_MM:g} mm: cut along the grey frames, lay the numbered marks on "
-            "each other and tape"
-        )
+        lines.append(f"tiles overlap by {tape}")
     lines.append(f"print at 100 % (no fit-to-page): the bar on the left must measure {SCALE_BAR_MM:g} mm")
     for n, text in enumerate(lines):
         cap.text(MARGIN_MM + SCALE_BAR_MM + 3.0, y + 4.2 - 3.0 * n, text, fontsize=6.0)

@@ -154,19 +154,14 @@ def _tab_coords_3d(pattern: FlatPattern, tabs: GlueTabs, folded_xyz: FloatArray)
     d out of the polygon) in the sheet goes to P + s e + d n, e = (Q-P)/|Q-P| and n the unit
     vector from the line towards C, perpendicular to it: the tab lies flat against the facet.
     """
-    top = pattern.topology
-    out = np.empty((tabs.ribbon.size, 2, 3))
-    for n, ribbon in enumerate(tabs.ribbon):
-        p = folded_xyz[pattern.vertices_folded[tabs.flat_vertices[n, 0]]]
-        q = folded_xyz[pattern.vertices_folded[tabs.flat_vertices[n, 1]]]
-        c = folded_xyz[top.faces_vertices[int(ribbon)]].mean(axis=0)  # facet t = i: polygon 0 of ribbon i
-        e = (q - p) / np.linalg.norm(q - p)
-        w = (c - p) - np.dot(c - p, e) * e
-        nrm = w / np.linalg.norm(w)
-        for m in range(2):
-            s, d = tabs.offsets_mm[n, m]
-            out[n, m] = p + s * e + d * nrm
-    return out
+    p = folded_xyz[pattern.vertices_folded[tabs.flat_vertices[:, 0]]]
+    q = folded_xyz[pattern.vertices_folded[tabs.flat_vertices[:, 1]]]
+    c = folded_xyz[pattern.topology.faces_vertices[tabs.ribbon]].mean(axis=1)  # facet t = i: polygon 0 of ribbon i
+    e = (q - p) / np.linalg.norm(q - p, axis=1, keepdims=True)
+    w = (c - p) - np.sum((c - p) * e, axis=1, keepdims=True) * e
+    n = w / np.linalg.norm(w, axis=1, keepdims=True)
+    s, d = tabs.offsets_mm[..., :1], tabs.offsets_mm[..., 1:]
+    return np.asarray(p[:, None] + s * e[:, None] + d * n[:, None], dtype=np.float64)
 
 
 def fold_document(

@@ -256,12 +256,8 @@ MESH_FORMATS: dict[str, Callable[[FoldedSpring, int, str], bytes]] = {
 
 
 def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0, weld: str = "ribbon") -> Path:
-    """Write the spring at ``folded.z[index]`` to ``path``; the suffix picks the format.
-
-    Supported: ``.obj`` (polygon faces, one object per ribbon), ``.stl``, ``.glb`` and ``.gltf``
-    (embedded buffers; one mesh and colour per ribbon), ``.ply``. ``weld`` from :data:`WELDS`
-    (module docstring); the winding follows the flat pattern.
-    """
+    """Write the spring at ``folded.z[index]`` to ``path`` (format by the suffix: ``.obj``, ``.stl``, ``.glb``,
+    ``.gltf``, ``.ply``; parts, ``weld`` and winding as in the module docstring)."""
     folded = check_folded(folded)
     p = check_output_path(path, tuple(MESH_FORMATS))
     return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index, weld))

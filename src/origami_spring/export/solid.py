@@ -305,10 +305,7 @@ def write_solid(
     gap_mm: float = DEFAULT_GAP_MM,
     index: int = 0,
 ) -> Path:
-    """Thicken the spring at ``folded.z[index]`` (:func:`thicken`) and write ``path`` atomically.
-
-    The suffix picks the format: ``.stl``, ``.3mf``, ``.glb`` (``SOLID_FORMATS``).
-    """
+    """Thicken the spring at ``folded.z[index]`` (:func:`thicken`), write ``path`` atomically (``SOLID_FORMATS``)."""
     p = check_output_path(path, tuple(SOLID_FORMATS))
     solid = thicken(folded, index, thickness_mm, gap_mm)
     return atomic_write_bytes(p, SOLID_FORMATS[p.suffix.lower()](solid, folded.design.k))

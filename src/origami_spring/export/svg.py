@@ -1,9 +1,7 @@
 """SVG crease pattern at true scale (1 user unit = 1 mm; ``width``/``height`` in mm).
 
-Every line carries its class (``cut``, ``mountain``, ``valley``, ``secondary-mountain``,
-``secondary-valley``, ``glue-fold``) and the colour convention of crease patterns (cut #000000,
-mountain #ff0000, valley #0000ff, secondaries dashed); primary and secondary creases also carry
-``data-edge``, the topology edge id. Each ribbon's cut outline is one closed ``<polygon>``.
+Every line carries its class (``LINE_CLASSES``) and the sheet's colours and dashes; primary and secondary
+creases also carry ``data-edge``, the topology edge id. Each ribbon's cut outline is one closed ``<polygon>``.
 """
 
 from __future__ import annotations

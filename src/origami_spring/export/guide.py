@@ -226,9 +226,13 @@ def _pdf(guide: Guide, path: Path) -> Path:
     return path
 
 
-def _png_data_uri(draw: Any) -> str:
+def _picture_uri(guide: Guide, folded: FoldedSpring, step: Step) -> str:
+    """The step's picture as an embedded PNG (a ``data:`` URI), 4 x 3 inches at 90 dpi."""
     fig = pyplot().figure(figsize=(4.0, 3.0))
-    draw(fig)
+    if step.kind in ("print", "prefold"):
+        _draw_pattern(fig.add_axes((0.02, 0.02, 0.96, 0.96)), guide)
+    else:
+        _draw_spring(fig.add_axes((0, 0, 1, 1), projection="3d"), guide, folded, step)
     buf = _io.BytesIO()
     fig.savefig(buf, format="png", dpi=90)
     pyplot().close(fig)
@@ -238,16 +242,6 @@ def _png_data_uri(draw: Any) -> str:
 def _html(guide: Guide, path: Path) -> Path:
     folded = fold(guide.design, picture_z(guide.design))
     d = guide.design
-
-    def picture(step: Step) -> str:
-        def draw(fig: Figure) -> None:
-            if step.kind in ("print", "prefold"):
-                _draw_pattern(fig.add_axes((0.02, 0.02, 0.96, 0.96)), guide)
-            else:
-                _draw_spring(fig.add_axes((0, 0, 1, 1), projection="3d"), guide, folded, step)
-
-        return _png_data_uri(draw)
-
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -264,7 +258,7 @@ def _html(guide: Guide, path: Path) -> Path:
     ]
     for step in guide.steps:
         parts.append(
-            f'<section id="step-{step.number}"><img alt="step {step.number}" src="{picture(step)}">'
+            f'<section id="step-{step.number}"><img alt="step {step.number}" src="{_picture_uri(guide, folded, step)}">'
             f"<div><h2>Step {step.number} of {len(guide.steps)}: {html.escape(step.title)} "
             f"({_minutes(step.minutes)})</h2><p>{html.escape(step.text)}</p></div></section>"
         )

@@ -21,8 +21,8 @@ creases ``180 - omega1_dihedral``, secondary creases ``omega2_dihedral`` (ERRATA
 a glue-tab fold -180 (flat under the base polygon). The top level's angles are those of the free
 state z~0 (Table S2) unless ``z`` is given, so a FOLD simulator folds each ribbon into the
 spring's zig-zag; at z~ = 0 the spring is folded flat (primary creases +-180, secondary 0).
-Mountain/valley are as seen from the printed
-side, which faces +z in the sheet frame. Custom data sit under ``ospring:`` keys.
+Mountain/valley are as seen from the printed side, which faces +z in the sheet frame. Custom data sit under
+``ospring:`` keys.
 """
 
 from __future__ import annotations

@@ -20,7 +20,6 @@ two polygons coincide).
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -28,15 +27,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.export.fold import edge_fold_angles_deg, fold_document
-from origami_spring.export.pdf import write_sheet_pdf
+from origami_spring.export.fold import edge_fold_angles_deg, fold_document, free_state_z
+from origami_spring.export.patterns import PatternOptions, write_pattern, write_sheet
 from origami_spring.export.sheet import RIBBON_GAP_MM, Label, PatternSheet, pattern_sheet
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.pattern import FlatPattern, flat_pattern
 from origami_spring.geometry.segmented import fold_segments, run_topology
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.geometry.topology import Topology
-from origami_spring.io import atomic_write_text, check_output_path
+from origami_spring.io import atomic_write_text, check_output_path, json_text
 
 __all__ = ["PatternPart", "part_paths", "part_sheet", "pattern_parts", "write_segments_pattern"]
 
@@ -85,18 +84,14 @@ def _mirror(pattern: FlatPattern) -> FlatPattern:
 
 
 def _local_ids(global_ids: IntArray, tops: list[Topology]) -> tuple[IntArray, IntArray]:
-    """(run, run-local vertex id) of global vertex ids of ``fold_segments`` (lattice first, then large-pitch)."""
-    n_lat = np.array([t.n_lattice for t in tops])
-    n_large = np.array([t.n_vertices - t.n_lattice for t in tops])
-    lat_off = np.r_[0, np.cumsum(n_lat)]
-    large_off = lat_off[-1] + np.r_[0, np.cumsum(n_large)]
-    g = np.asarray(global_ids)
-    is_lat = g < lat_off[-1]
-    run = np.where(
-        is_lat, np.searchsorted(lat_off, g, side="right") - 1, np.searchsorted(large_off, g, side="right") - 1
-    )
-    local = np.where(is_lat, g - lat_off[run], n_lat[run] + g - large_off[run])
-    return run.astype(np.int64), local.astype(np.int64)
+    """(run, run-local vertex id) of global vertex ids of ``fold_segments``: the inverse of :func:`_global_ids`."""
+    run = np.empty(sum(t.n_vertices for t in tops), dtype=np.int64)
+    local = np.empty_like(run)
+    for r, t in enumerate(tops):
+        ids = np.arange(t.n_vertices, dtype=np.int64)
+        g = _global_ids(ids, r, tops)
+        run[g], local[g] = r, ids
+    return run[global_ids], local[global_ids]
 
 
 def _side(printed_up: bool, contact_up: bool) -> str:
@@ -108,21 +103,15 @@ def pattern_parts(spring: SpringDesign) -> tuple[PatternPart, ...]:
     runs = spring.runs()
     whole = fold_segments(spring, [0.0])
     xyz0 = whole.vertices_coords[0]
-    tops: list[Topology] = []
-    pats: list[FlatPattern] = []
-    subs: list[SpringDesign] = []
-    designs: list[Design] = []
-    for first, stop in runs:
-        top, _ = run_topology(spring, first, stop)
-        sub = SpringDesign(spring.segments[first:stop], spring.side_mm)
-        design = Design(k=spring.k, side_mm=spring.side_mm, cells=sub.cells, rigidized=top.rigidized)
-        pat = flat_pattern(design, gap_mm=RIBBON_GAP_MM, top=top)
-        if spring.segments[first].chirality == "left":
-            pat = _mirror(pat)
-        tops.append(top)
-        pats.append(pat)
-        subs.append(sub)
-        designs.append(design)
+    tops = [run_topology(spring, first, stop)[0] for first, stop in runs]
+    subs = [SpringDesign(spring.segments[first:stop], spring.side_mm) for first, stop in runs]
+    designs = [
+        Design(k=spring.k, side_mm=spring.side_mm, cells=sub.cells, rigidized=top.rigidized)
+        for sub, top in zip(subs, tops, strict=True)
+    ]
+    left = [spring.segments[first].chirality == "left" for first, _ in runs]
+    pats = [flat_pattern(design, gap_mm=RIBBON_GAP_MM, top=top) for design, top in zip(designs, tops, strict=True)]
+    pats = [_mirror(pat) if mirrored else pat for pat, mirrored in zip(pats, left, strict=True)]
     marks: list[list[tuple[int, int]]] = [[] for _ in runs]
     joins: list[list[str]] = [[] for _ in runs]
     edge_off = np.r_[0, np.cumsum([t.n_edges for t in tops])].astype(np.int64)
@@ -184,10 +173,11 @@ def pattern_parts(spring: SpringDesign) -> tuple[PatternPart, ...]:
 
 
 def _global_ids(local: IntArray, r: int, tops: list[Topology]) -> IntArray:
+    """Global vertex ids in ``fold_segments`` (every run's lattice first, then every run's large-pitch vertices) of
+    run ``r``'s local ids."""
     n_lat = np.array([t.n_lattice for t in tops])
-    n_large = np.array([t.n_vertices - t.n_lattice for t in tops])
     lat_off = np.r_[0, np.cumsum(n_lat)]
-    large_off = lat_off[-1] + np.r_[0, np.cumsum(n_large)]
+    large_off = lat_off[-1] + np.r_[0, np.cumsum([t.n_vertices - t.n_lattice for t in tops])]
     loc = np.asarray(local)
     return np.where(loc < n_lat[r], lat_off[r] + loc, large_off[r] + loc - n_lat[r]).astype(np.int64)
 
@@ -263,14 +253,8 @@ def write_segments_pattern(
     folded states (every segment at one z~); None = the free state z~0 of Table S2 for a uniform
     spring, and the first segment's z~0 otherwise. ``inputs``: files no output may replace (a spec file).
     """
-    from origami_spring.export.dxf import sheet_to_dxf
-    from origami_spring.export.fold import free_state_z
-    from origami_spring.export.patterns import PatternOptions, write_pattern
-    from origami_spring.export.svg import sheet_to_svg
-
     p = check_output_path(path, _SUFFIXES, inputs=inputs)
     PatternOptions(paper=paper)  # the paper name is checked for every format, as for a uniform spring
-    suffix = p.suffix.lower()
     if spring.is_uniform:
         return [write_pattern(spring.design(0), p, paper=paper, glue_tab_mm=glue_tab_mm, z=z, ribbon=ribbon,
                               frames=frames)]  # fmt: skip
@@ -280,30 +264,22 @@ def write_segments_pattern(
         raise invalid("ribbon", ribbon, f"an integer in [0, {spring.k - 1}]")
     out: list[Path] = []
     for part, q in zip(parts, paths, strict=True):
-        if suffix == ".fold":
-            zz = free_state_z(spring.design(0)) if z is None else z
-            doc = fold_document(
-                part.design,
-                z=zz,
-                frames=frames,
-                ribbon=ribbon,
-                glue_tab_mm=glue_tab_mm,
-                pattern=part.pattern,
-                folded=_PartFrames(part),
-                description=" | ".join(part.notes),
-            )
-            doc["ospring:segments"] = part.spring.spec
-            doc["ospring:part"] = {"index": part.index, "parts": len(parts), "spring": spring.spec}
-            doc["ospring:edges_segmented_id"] = [
-                e + part.edge_offset if e >= 0 else -1 for e in doc["ospring:edges_topology_id"]
-            ]
-            out.append(atomic_write_text(q, json.dumps(doc, indent=1, allow_nan=False) + "\n"))
+        if p.suffix.lower() != ".fold":
+            out.append(write_sheet(part_sheet(part, ribbon=ribbon, glue_tab_mm=glue_tab_mm), q, paper))
             continue
-        sheet = part_sheet(part, ribbon=ribbon, glue_tab_mm=glue_tab_mm)
-        if suffix == ".svg":
-            out.append(atomic_write_text(q, sheet_to_svg(sheet)))
-        elif suffix == ".dxf":
-            out.append(atomic_write_text(q, sheet_to_dxf(sheet)))
-        else:
-            out.append(write_sheet_pdf(sheet, q, paper.lower()))
+        doc = fold_document(
+            part.design,
+            z=free_state_z(spring.design(0)) if z is None else z,
+            frames=frames,
+            ribbon=ribbon,
+            glue_tab_mm=glue_tab_mm,
+            pattern=part.pattern,
+            folded=_PartFrames(part),
+            description=" | ".join(part.notes),
+        )
+        doc["ospring:segments"] = part.spring.spec
+        doc["ospring:part"] = {"index": part.index, "parts": len(parts), "spring": spring.spec}
+        topology_ids = doc["ospring:edges_topology_id"]
+        doc["ospring:edges_segmented_id"] = [e + part.edge_offset if e >= 0 else -1 for e in topology_ids]
+        out.append(atomic_write_text(q, json_text(doc, indent=1) + "\n"))
     return out

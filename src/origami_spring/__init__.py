@@ -14,182 +14,99 @@ from typing import TYPE_CHECKING, Any
 
 from origami_spring._version import __version__
 
-if TYPE_CHECKING:
-    from origami_spring.errors import ConvergenceError, InvalidParameterError
-    from origami_spring.export.fold import fold_document
-    from origami_spring.export.mesh import write_mesh
-    from origami_spring.export.patterns import write_pattern
-    from origami_spring.geometry.design import (
-        PAPER,
-        PAPER_TYPES,
-        Design,
-        Material,
-        geometric_lambda,
-        paper_lambda,
-        parse_type,
-        type_name,
-    )
-    from origami_spring.geometry.folded import FoldAngles, FoldedSpring, fold, folding_angle_derivatives, folding_angles
-    from origami_spring.geometry.kinematics import Kinematics, kinematics, radius_ratio
-    from origami_spring.geometry.pattern import FlatPattern, flat_pattern
-    from origami_spring.geometry.records import shape_record
-    from origami_spring.geometry.topology import Topology, topology
-    from origami_spring.mechanics import (
-        MechanicsParams,
-        energy_mJ,
-        extension_mm,
-        fit_curve,
-        force_N,
-        force_per_crease_length,
-        params_for,
-        preset_params,
-        stiffness_N_per_mm,
-    )
-    from origami_spring.mechanics.columns import curve_columns
-    from origami_spring.report import reproduce
-    from origami_spring.robots import (
-        ParallelOrigamiSpring,
-        cliff_crossing,
-        crawl,
-        eject,
-        ejection_ranking,
-        ejector_spring,
-        paper_pos,
-        transformer_design,
-        transformer_motion,
-    )
-    from origami_spring.solver import (
-        ArcLengthOptions,
-        SolverOptions,
-        SpringModel,
-        Stiffness,
-        arclength_stretch,
-        build_model,
-        interpenetrations,
-        simulate_stretch,
-    )
-    from origami_spring.viz.animate import write_animation
-    from origami_spring.viz.render import render_png
+if TYPE_CHECKING:  # the names for type checkers, as explicit re-exports (PEP 484)
+    from origami_spring.errors import ConvergenceError as ConvergenceError
+    from origami_spring.errors import InvalidParameterError as InvalidParameterError
+    from origami_spring.export.fold import fold_document as fold_document
+    from origami_spring.export.mesh import write_mesh as write_mesh
+    from origami_spring.export.patterns import write_pattern as write_pattern
+    from origami_spring.geometry.design import PAPER as PAPER
+    from origami_spring.geometry.design import PAPER_TYPES as PAPER_TYPES
+    from origami_spring.geometry.design import Design as Design
+    from origami_spring.geometry.design import Material as Material
+    from origami_spring.geometry.design import geometric_lambda as geometric_lambda
+    from origami_spring.geometry.design import paper_lambda as paper_lambda
+    from origami_spring.geometry.design import parse_type as parse_type
+    from origami_spring.geometry.design import type_name as type_name
+    from origami_spring.geometry.folded import FoldAngles as FoldAngles
+    from origami_spring.geometry.folded import FoldedSpring as FoldedSpring
+    from origami_spring.geometry.folded import fold as fold
+    from origami_spring.geometry.folded import folding_angle_derivatives as folding_angle_derivatives
+    from origami_spring.geometry.folded import folding_angles as folding_angles
+    from origami_spring.geometry.kinematics import Kinematics as Kinematics
+    from origami_spring.geometry.kinematics import kinematics as kinematics
+    from origami_spring.geometry.kinematics import radius_ratio as radius_ratio
+    from origami_spring.geometry.pattern import FlatPattern as FlatPattern
+    from origami_spring.geometry.pattern import flat_pattern as flat_pattern
+    from origami_spring.geometry.records import shape_record as shape_record
+    from origami_spring.geometry.topology import Topology as Topology
+    from origami_spring.geometry.topology import topology as topology
+    from origami_spring.mechanics import MechanicsParams as MechanicsParams
+    from origami_spring.mechanics import energy_mJ as energy_mJ
+    from origami_spring.mechanics import extension_mm as extension_mm
+    from origami_spring.mechanics import fit_curve as fit_curve
+    from origami_spring.mechanics import force_N as force_N
+    from origami_spring.mechanics import force_per_crease_length as force_per_crease_length
+    from origami_spring.mechanics import params_for as params_for
+    from origami_spring.mechanics import preset_params as preset_params
+    from origami_spring.mechanics import stiffness_N_per_mm as stiffness_N_per_mm
+    from origami_spring.mechanics.columns import curve_columns as curve_columns
+    from origami_spring.report import reproduce as reproduce
+    from origami_spring.robots import ParallelOrigamiSpring as ParallelOrigamiSpring
+    from origami_spring.robots import cliff_crossing as cliff_crossing
+    from origami_spring.robots import crawl as crawl
+    from origami_spring.robots import eject as eject
+    from origami_spring.robots import ejection_ranking as ejection_ranking
+    from origami_spring.robots import ejector_spring as ejector_spring
+    from origami_spring.robots import paper_pos as paper_pos
+    from origami_spring.robots import transformer_design as transformer_design
+    from origami_spring.robots import transformer_motion as transformer_motion
+    from origami_spring.solver import ArcLengthOptions as ArcLengthOptions
+    from origami_spring.solver import SolverOptions as SolverOptions
+    from origami_spring.solver import SpringModel as SpringModel
+    from origami_spring.solver import Stiffness as Stiffness
+    from origami_spring.solver import arclength_stretch as arclength_stretch
+    from origami_spring.solver import build_model as build_model
+    from origami_spring.solver import interpenetrations as interpenetrations
+    from origami_spring.solver import simulate_stretch as simulate_stretch
+    from origami_spring.viz.animate import write_animation as write_animation
+    from origami_spring.viz.render import render_png as render_png
 
-#: Public name -> module that defines it (loaded on first attribute access).
-_LAZY: dict[str, str] = {
-    "ArcLengthOptions": "origami_spring.solver",
-    "ConvergenceError": "origami_spring.errors",
-    "Design": "origami_spring.geometry.design",
-    "FlatPattern": "origami_spring.geometry.pattern",
-    "FoldAngles": "origami_spring.geometry.folded",
-    "FoldedSpring": "origami_spring.geometry.folded",
-    "InvalidParameterError": "origami_spring.errors",
-    "Kinematics": "origami_spring.geometry.kinematics",
-    "Material": "origami_spring.geometry.design",
-    "MechanicsParams": "origami_spring.mechanics",
-    "PAPER": "origami_spring.geometry.design",
-    "PAPER_TYPES": "origami_spring.geometry.design",
-    "ParallelOrigamiSpring": "origami_spring.robots",
-    "SolverOptions": "origami_spring.solver",
-    "SpringModel": "origami_spring.solver",
-    "Stiffness": "origami_spring.solver",
-    "Topology": "origami_spring.geometry.topology",
-    "arclength_stretch": "origami_spring.solver",
-    "build_model": "origami_spring.solver",
-    "cliff_crossing": "origami_spring.robots",
-    "crawl": "origami_spring.robots",
-    "curve_columns": "origami_spring.mechanics.columns",
-    "eject": "origami_spring.robots",
-    "ejection_ranking": "origami_spring.robots",
-    "ejector_spring": "origami_spring.robots",
-    "energy_mJ": "origami_spring.mechanics",
-    "extension_mm": "origami_spring.mechanics",
-    "fit_curve": "origami_spring.mechanics",
-    "flat_pattern": "origami_spring.geometry.pattern",
-    "fold": "origami_spring.geometry.folded",
-    "fold_document": "origami_spring.export.fold",
-    "folding_angle_derivatives": "origami_spring.geometry.folded",
-    "folding_angles": "origami_spring.geometry.folded",
-    "force_N": "origami_spring.mechanics",
-    "force_per_crease_length": "origami_spring.mechanics",
-    "geometric_lambda": "origami_spring.geometry.design",
-    "interpenetrations": "origami_spring.solver",
-    "kinematics": "origami_spring.geometry.kinematics",
-    "paper_lambda": "origami_spring.geometry.design",
-    "paper_pos": "origami_spring.robots",
-    "params_for": "origami_spring.mechanics",
-    "parse_type": "origami_spring.geometry.design",
-    "preset_params": "origami_spring.mechanics",
-    "radius_ratio": "origami_spring.geometry.kinematics",
-    "render_png": "origami_spring.viz.render",
-    "reproduce": "origami_spring.report",
-    "shape_record": "origami_spring.geometry.records",
-    "simulate_stretch": "origami_spring.solver",
-    "stiffness_N_per_mm": "origami_spring.mechanics",
-    "topology": "origami_spring.geometry.topology",
-    "transformer_design": "origami_spring.robots",
-    "transformer_motion": "origami_spring.robots",
-    "type_name": "origami_spring.geometry.design",
-    "write_animation": "origami_spring.viz.animate",
-    "write_mesh": "origami_spring.export.mesh",
-    "write_pattern": "origami_spring.export.patterns",
+#: Module -> the public names it defines, loaded on first attribute access (PEP 562).
+_MODULES: dict[str, str] = {
+    "origami_spring.errors": "ConvergenceError InvalidParameterError",
+    "origami_spring.export.fold": "fold_document",
+    "origami_spring.export.mesh": "write_mesh",
+    "origami_spring.export.patterns": "write_pattern",
+    "origami_spring.geometry.design": (
+        "PAPER PAPER_TYPES Design Material geometric_lambda paper_lambda parse_type type_name"
+    ),
+    "origami_spring.geometry.folded": "FoldAngles FoldedSpring fold folding_angle_derivatives folding_angles",
+    "origami_spring.geometry.kinematics": "Kinematics kinematics radius_ratio",
+    "origami_spring.geometry.pattern": "FlatPattern flat_pattern",
+    "origami_spring.geometry.records": "shape_record",
+    "origami_spring.geometry.topology": "Topology topology",
+    "origami_spring.mechanics": (
+        "MechanicsParams energy_mJ extension_mm fit_curve force_N force_per_crease_length params_for "
+        "preset_params stiffness_N_per_mm"
+    ),
+    "origami_spring.mechanics.columns": "curve_columns",
+    "origami_spring.report": "reproduce",
+    "origami_spring.robots": (
+        "ParallelOrigamiSpring cliff_crossing crawl eject ejection_ranking ejector_spring paper_pos "
+        "transformer_design transformer_motion"
+    ),
+    "origami_spring.solver": (
+        "ArcLengthOptions SolverOptions SpringModel Stiffness arclength_stretch build_model "
+        "interpenetrations simulate_stretch"
+    ),
+    "origami_spring.viz.animate": "write_animation",
+    "origami_spring.viz.render": "render_png",
 }
+#: Public name -> module that defines it.
+_LAZY: dict[str, str] = {name: module for module, names in _MODULES.items() for name in names.split()}
 
-__all__: list[str] = [
-    "PAPER",
-    "PAPER_TYPES",
-    "ArcLengthOptions",
-    "ConvergenceError",
-    "Design",
-    "FlatPattern",
-    "FoldAngles",
-    "FoldedSpring",
-    "InvalidParameterError",
-    "Kinematics",
-    "Material",
-    "MechanicsParams",
-    "ParallelOrigamiSpring",
-    "SolverOptions",
-    "SpringModel",
-    "Stiffness",
-    "Topology",
-    "__version__",
-    "arclength_stretch",
-    "build_model",
-    "cliff_crossing",
-    "crawl",
-    "curve_columns",
-    "eject",
-    "ejection_ranking",
-    "ejector_spring",
-    "energy_mJ",
-    "extension_mm",
-    "fit_curve",
-    "flat_pattern",
-    "fold",
-    "fold_document",
-    "folding_angle_derivatives",
-    "folding_angles",
-    "force_N",
-    "force_per_crease_length",
-    "geometric_lambda",
-    "interpenetrations",
-    "kinematics",
-    "paper_lambda",
-    "paper_pos",
-    "params_for",
-    "parse_type",
-    "preset_params",
-    "radius_ratio",
-    "render_png",
-    "reproduce",
-    "shape_record",
-    "simulate_stretch",
-    "stiffness_N_per_mm",
-    "topology",
-    "transformer_design",
-    "transformer_motion",
-    "type_name",
-    "write_animation",
-    "write_mesh",
-    "write_pattern",
-]
+__all__: list[str] = ["__version__", *sorted(_LAZY)]
 
 
 def __getattr__(name: str) -> Any:

@@ -17,6 +17,7 @@ from typing import Any, Literal
 import numpy as np
 
 from origami_spring.errors import invalid
+from origami_spring.ranges import check_number
 
 __all__ = [
     "DESCRIPTIONS",
@@ -76,17 +77,6 @@ THICKNESS_RANGE_MM: tuple[float, float] = (1e-4, 100.0)
 DENSITY_RANGE_G_MM3: tuple[float, float] = (1e-7, 0.03)
 
 
-def _number(name: str, value: object, bounds: tuple[float, float], unit: str) -> float:
-    """``value`` as a float in the closed range ``bounds``, else :class:`InvalidParameterError`."""
-    allowed = f"a number of {unit} in [{bounds[0]:g}, {bounds[1]:g}]"
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise invalid(name, value, allowed)
-    x = float(value)
-    if not (math.isfinite(x) and bounds[0] <= x <= bounds[1]):
-        raise invalid(name, value, allowed)
-    return x
-
-
 def _count(name: str, value: object, lo: int, hi: int) -> int:
     """``value`` as an int in [lo, hi] (no bools, no floats like 2.5), else :class:`InvalidParameterError`."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= int(value) <= hi:
@@ -121,9 +111,9 @@ class Material:
     name: str = "paper (Note S3/S4)"
 
     def __post_init__(self) -> None:
-        _number("youngs_modulus_MPa", self.youngs_modulus_MPa, MODULUS_RANGE_MPA, "MPa")
-        _number("thickness_mm", self.thickness_mm, THICKNESS_RANGE_MM, "mm")
-        _number("density_g_per_mm3", self.density_g_per_mm3, DENSITY_RANGE_G_MM3, "g/mm^3")
+        check_number("youngs_modulus_MPa", self.youngs_modulus_MPa, MODULUS_RANGE_MPA, "a number of MPa")
+        check_number("thickness_mm", self.thickness_mm, THICKNESS_RANGE_MM, "a number of mm")
+        check_number("density_g_per_mm3", self.density_g_per_mm3, DENSITY_RANGE_G_MM3, "a number of g/mm^3")
         nu = self.poisson
         if isinstance(nu, bool) or not isinstance(nu, (int, float)) or not (math.isfinite(nu) and -1.0 < nu < 0.5):
             raise invalid("poisson", nu, "a finite number in (-1, 0.5)")
@@ -203,7 +193,7 @@ class Design:
 
     def __post_init__(self) -> None:
         _count("k", self.k, 2, MAX_SIDES // 2)
-        _number("side", self.side_mm, SIZE_RANGE_MM, "mm")
+        check_number("side", self.side_mm, SIZE_RANGE_MM, "a number of mm")
         _count("cells", self.cells, 1, MAX_CELLS)
         if not isinstance(self.rigidized, bool):
             raise invalid("rigidized", self.rigidized, "True or False")
@@ -241,7 +231,7 @@ class Design:
         if r0_mm is not None and side_mm is not None:
             raise invalid("r0/side", f"r0 {r0_mm} side {side_mm}", "only one of r0 and side")
         if side_mm is None:
-            r0 = _number("r0", 10.0 if r0_mm is None else r0_mm, SIZE_RANGE_MM, "mm")
+            r0 = check_number("r0", 10.0 if r0_mm is None else r0_mm, SIZE_RANGE_MM, "a number of mm")
             side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))
             lo, hi = (b / (2.0 * math.sin(math.pi / (2 * k))) for b in SIZE_RANGE_MM)
             if not SIZE_RANGE_MM[0] <= side_mm <= SIZE_RANGE_MM[1]:  # name what the user typed, not the side

@@ -30,7 +30,7 @@ Runs and joints (:meth:`SpringDesign.runs`):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -41,7 +41,7 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.kinematics import check_z, kinematics
 from origami_spring.geometry.segments import SpringDesign
-from origami_spring.geometry.topology import LATTICE, SECONDARY, Topology, topology
+from origami_spring.geometry.topology import LATTICE, SECONDARY, Topology, freeze, topology
 
 __all__ = ["Joint", "SegmentedFold", "fold_segments", "run_topology"]
 
@@ -122,13 +122,6 @@ class SegmentedFold:
         )
 
 
-def _freeze(top: Topology) -> Topology:
-    for value in vars(top).values():
-        if isinstance(value, np.ndarray):
-            value.setflags(write=False)
-    return top
-
-
 def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology, IntArray]:
     """Topology of the run of segments ``first ... stop-1`` and each face's segment, (F,) int.
 
@@ -149,18 +142,9 @@ def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology,
     keep[sec] = rigid_face[base.edges_faces[sec, 0]]
     new_id = np.cumsum(keep) - 1
     faces_secondary = np.where(rigid_face, new_id[np.maximum(base.faces_secondary, 0)], -1)
-    top = Topology(
-        k=k,
-        cells=cells,
+    top = replace(
+        base,
         rigidized=True,
-        n_lattice=base.n_lattice,
-        vertices_kind=base.vertices_kind.copy(),
-        vertices_lattice_index=base.vertices_lattice_index.copy(),
-        vertices_face=base.vertices_face.copy(),
-        vertices_step=base.vertices_step.copy(),
-        faces_vertices=base.faces_vertices.copy(),
-        faces_ribbon=base.faces_ribbon.copy(),
-        faces_index=base.faces_index.copy(),
         faces_edges=new_id[base.faces_edges].astype(np.int64),
         faces_secondary=faces_secondary.astype(np.int64),
         edges_vertices=base.edges_vertices[keep],
@@ -170,7 +154,7 @@ def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology,
         edges_faces=base.edges_faces[keep],
         edges_index=base.edges_index[keep],
     )
-    return _freeze(top), layer_seg
+    return freeze(top), layer_seg
 
 
 def _rotate(xyz: FloatArray, angle: FloatArray, rise: FloatArray) -> FloatArray:
@@ -360,7 +344,7 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
     return SegmentedFold(
         spring=spring,
         z=zz,
-        topology=_freeze(combined),
+        topology=freeze(combined),
         vertices_coords=coords,
         faces_segment=faces_segment,
         faces_run=faces_run,

@@ -132,67 +132,57 @@ def _topology(k: int, cells: int, rigidized: bool) -> Topology:
     vertex_facet = np.r_[np.full(n_lat, -1), np.repeat(t, k - 2)].astype(np.int64)
     vertex_step = np.r_[np.zeros(n_lat, dtype=np.int64), np.tile(np.arange(1, k - 1), n_layers)].astype(np.int64)
 
-    edges: list[tuple[int, int]] = []
-    kinds: list[int] = []
-    assign: list[str] = []
-    ribbon_of: list[int] = []
-    efaces: list[tuple[int, int]] = []
-    eindex: list[int] = []
+    rows: list[tuple[int, int, int, int, int, int, int]] = []  # per edge: u, v, kind, ribbon, face, other face, index
     face_edges = np.full((n_layers, 2 * k), -1, dtype=np.int64)
     face_secondary = np.full(n_layers, -1, dtype=np.int64)
     per_ribbon = 2 * cells
     for i in range(k):
         for j in range(per_ribbon):
             f = i + j * k
-            w = faces[f]
+            w = [int(x) for x in faces[f]]
             for m in range(2 * k):
                 if m == 0 and j > 0:
                     face_edges[f, 0] = face_edges[f - k, k]
                     continue
-                is_crease = m == k and j < per_ribbon - 1
-                face_edges[f, m] = len(edges)
-                edges.append((int(w[m]), int(w[(m + 1) % (2 * k)])))
-                ribbon_of.append(i)
-                if is_crease:
-                    kinds.append(PRIMARY)
-                    assign.append("V" if j % 2 == 0 else "M")
-                    efaces.append((f, f + k))
-                    eindex.append(j)
+                face_edges[f, m] = len(rows)
+                if m == k and j < per_ribbon - 1:
+                    rows.append((w[m], w[m + 1], PRIMARY, i, f, f + k, j))
                 else:
-                    kinds.append(FREE)
-                    assign.append("B")
-                    efaces.append((f, -1))
-                    eindex.append(-1)
+                    rows.append((w[m], w[(m + 1) % (2 * k)], FREE, i, f, -1, -1))
             if rigidized:
-                face_secondary[f] = len(edges)
-                edges.append((int(w[0]), int(w[k])))
-                ribbon_of.append(i)
-                kinds.append(SECONDARY)
-                assign.append("V" if j % 2 == 0 else "M")
-                efaces.append((f, f))
-                eindex.append(j)
-    topo = Topology(
-        k=k,
-        cells=cells,
-        rigidized=rigidized,
-        n_lattice=n_lat,
-        vertices_kind=vertex_kind,
-        vertices_lattice_index=vertex_lattice_index,
-        vertices_face=vertex_facet,
-        vertices_step=vertex_step,
-        faces_vertices=faces,
-        faces_ribbon=t % k,
-        faces_index=t // k,
-        faces_edges=face_edges,
-        faces_secondary=face_secondary,
-        edges_vertices=np.asarray(edges, dtype=np.int64),
-        edges_kind=np.asarray(kinds, dtype=np.int64),
-        edges_assignment=np.asarray(assign, dtype="<U1"),
-        edges_ribbon=np.asarray(ribbon_of, dtype=np.int64),
-        edges_faces=np.asarray(efaces, dtype=np.int64),
-        edges_index=np.asarray(eindex, dtype=np.int64),
+                face_secondary[f] = len(rows)
+                rows.append((w[0], w[k], SECONDARY, i, f, f, j))
+    e = np.asarray(rows, dtype=np.int64).T.copy()  # (7, E)
+    # creases after (and in) even polygons are valleys, odd ones mountains; free edges are the outline
+    assignment = np.where(e[2] == FREE, "B", np.where(e[6] % 2 == 0, "V", "M")).astype("<U1")
+    return freeze(
+        Topology(
+            k=k,
+            cells=cells,
+            rigidized=rigidized,
+            n_lattice=n_lat,
+            vertices_kind=vertex_kind,
+            vertices_lattice_index=vertex_lattice_index,
+            vertices_face=vertex_facet,
+            vertices_step=vertex_step,
+            faces_vertices=faces,
+            faces_ribbon=t % k,
+            faces_index=t // k,
+            faces_edges=face_edges,
+            faces_secondary=face_secondary,
+            edges_vertices=e[:2].T.copy(),
+            edges_kind=e[2],
+            edges_assignment=assignment,
+            edges_ribbon=e[3],
+            edges_faces=e[4:6].T.copy(),
+            edges_index=e[6],
+        )
     )
-    for value in vars(topo).values():
+
+
+def freeze(top: Topology) -> Topology:
+    """``top`` with every array made read-only (topologies are cached and shared)."""
+    for value in vars(top).values():
         if isinstance(value, np.ndarray):
-            value.setflags(write=False)  # cached and shared: keep it immutable
-    return topo
+            value.setflags(write=False)
+    return top

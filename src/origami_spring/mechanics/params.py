@@ -139,23 +139,9 @@ def preset_params(design: Design | str, angles: str = "paper") -> MechanicsParam
     (F~ is a force per crease length). Raises :class:`InvalidParameterError` for other types.
     """
     d = as_design(design)
-    row = TABLE_S2.get(d.name)
-    if row is None:
+    if d.name not in TABLE_S2:
         raise invalid("type", d.name, "a type of Table S2: " + ", ".join(TABLE_S2))
-    model = check_angle_model(angles)
-    xi_f, xi_b = xi_from_z0(d, row.z0, model)
-    return MechanicsParams(
-        z0=row.z0,
-        k_c_N_per_mm=row.k_c,
-        k_F_N_per_rad=row.k_F,
-        k_B_N_per_rad=row.k_B,
-        xi_F=xi_f,
-        xi_B=xi_b,
-        xi_F_paper=row.xi_F,
-        xi_B_paper=row.xi_B,
-        source="Table S2 (r0 = 10 mm, n = 8); xi computed from z0",
-        angles=model,
-    )
+    return params_for(d, angles=angles)
 
 
 def params_for(

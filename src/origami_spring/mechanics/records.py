@@ -35,14 +35,21 @@ def json_number(x: float | None) -> float | None:
     return float(x)
 
 
-def params_record(design: Design, p: MechanicsParams) -> dict[str, Any]:
-    """Model constants of ``design``: z~0, k_c (N/mm), k_F, k_B (N/rad), xi computed and printed, Table S3 mass (g)."""
+def _constants(design: Design, p: MechanicsParams) -> dict[str, Any]:
+    """The keys both records start with: type, z~0, k_c (N/mm), k_F, k_B (N/rad)."""
     return {
         "type": design.name,
         "z0": p.z0,
         "k_c_N_per_mm": json_number(p.k_c_N_per_mm),
         "k_F_N_per_rad": json_number(p.k_F_N_per_rad),
         "k_B_N_per_rad": json_number(p.k_B_N_per_rad),
+    }
+
+
+def params_record(design: Design, p: MechanicsParams) -> dict[str, Any]:
+    """Model constants of ``design``: z~0, k_c (N/mm), k_F, k_B (N/rad), xi computed and printed, Table S3 mass (g)."""
+    return {
+        **_constants(design, p),
         "xi_F": {"computed": json_number(p.xi_F), "paper": json_number(p.xi_F_paper)},
         "xi_B": {"computed": json_number(p.xi_B), "paper": json_number(p.xi_B_paper)},
         "angles": p.angles,
@@ -84,11 +91,7 @@ def fit_record(design: Design, res: FitResult, *, residuals: bool = False) -> di
     """The fitted constants with standard errors (null: fixed, not applicable or undetermined), RMSE (N)."""
     p = res.params
     rec: dict[str, Any] = {
-        "type": design.name,
-        "z0": p.z0,
-        "k_c_N_per_mm": json_number(p.k_c_N_per_mm),
-        "k_F_N_per_rad": json_number(p.k_F_N_per_rad),
-        "k_B_N_per_rad": json_number(p.k_B_N_per_rad),
+        **_constants(design, p),
         "xi_F": json_number(p.xi_F),
         "xi_B": json_number(p.xi_B),
         "stderr": {k: json_number(v) for k, v in res.stderr.items()},

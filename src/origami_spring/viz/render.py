@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d import Axes3D
 
-__all__ = ["VIEWS", "Bounds", "draw_spring", "render_png", "spring_bounds"]
+__all__ = ["VIEWS", "Bounds", "draw_spring", "panels_figure", "render_png", "save_png", "spring_bounds"]
 
 #: View name -> (elevation, azimuth) in degrees (matplotlib's camera angles).
 VIEWS: dict[str, tuple[float, float]] = {
@@ -149,17 +149,32 @@ def render_figure(
 ) -> Figure:
     """A figure with one 3D panel per view of ``design`` folded at ``z`` (z~ in [0, 1))."""
     _check_views(views)
-    w, h = _check_size(size_px)
+    size = _check_size(size_px)
     folded = fold(design, z)
+    return panels_figure(folded, caption(folded), views, size)
+
+
+def panels_figure(folded: FoldedSpring, title: str, views: Sequence[str], size_px: tuple[int, int]) -> Figure:
+    """One 3D panel per (checked) view of ``folded.z[0]`` and ``title`` above, ``size_px`` pixels at 100 dpi."""
     dpi = 100
-    fig = pyplot().figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    fig = pyplot().figure(figsize=(size_px[0] / dpi, size_px[1] / dpi), dpi=dpi)
     for n, view in enumerate(views):
         ax = fig.add_subplot(1, len(views), n + 1, projection="3d")
         draw_spring(ax, folded, 0, view=view)
         ax.set_title(view, fontsize=9)
-    fig.suptitle(caption(folded), fontsize=9)
+    fig.suptitle(title, fontsize=9)
     fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.9, wspace=0.05)
     return fig
+
+
+def save_png(fig: Figure, path: Path) -> Path:
+    """Write ``fig`` to the (checked) ``path`` as a PNG at 100 dpi, atomically, and close it."""
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, format="png", dpi=100)
+    finally:
+        pyplot().close(fig)
+    return path
 
 
 def _check_size(size_px: tuple[int, int]) -> tuple[int, int]:
@@ -182,10 +197,4 @@ def render_png(
     """Write a PNG of exactly ``size_px`` pixels (width, height) of the spring at z~ (atomic)."""
     design = check_design(design)
     p = check_output_path(path, (".png",))
-    fig = render_figure(design, z, views=views, size_px=size_px)
-    try:
-        with atomic_path(p) as tmp:
-            fig.savefig(tmp, format="png", dpi=100)
-    finally:
-        pyplot().close(fig)
-    return p
+    return save_png(render_figure(design, z, views=views, size_px=size_px), p)

@@ -10,20 +10,15 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.figure import Figure
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.segmented import fold_segments
 from origami_spring.geometry.segments import SpringDesign
-from origami_spring.io import atomic_path, check_output_path
+from origami_spring.io import check_output_path
 from origami_spring.mechanics.series import SeriesState, kinematic_state
 from origami_spring.viz.animate import animation_z, check_fps, counted, draw_frames, write_gif_frames
-from origami_spring.viz.render import VIEWS, draw_spring
+from origami_spring.viz.render import VIEWS, _check_size, panels_figure, save_png
 
 __all__ = ["render_segments_png", "segments_caption", "write_segments_animation"]
 
@@ -31,9 +26,7 @@ __all__ = ["render_segments_png", "segments_caption", "write_segments_animation"
 def _check(views: Sequence[str], size_px: tuple[int, int]) -> tuple[int, int]:
     if not views or any(v not in VIEWS for v in views):
         raise invalid("views", list(views), "one or more of " + ", ".join(VIEWS))
-    if len(size_px) != 2 or not all(isinstance(s, (int, np.integer)) and 64 <= s <= 8000 for s in size_px):
-        raise invalid("size", size_px, "two integers (width, height) in pixels, each in [64, 8000]")
-    return int(size_px[0]), int(size_px[1])
+    return _check_size(size_px)
 
 
 def segments_caption(state: SeriesState, index: int = 0) -> str:
@@ -47,19 +40,6 @@ def segments_caption(state: SeriesState, index: int = 0) -> str:
     )
 
 
-def _figure(state: SeriesState, views: Sequence[str], size_px: tuple[int, int]) -> Figure:
-    w, h = _check(views, size_px)
-    folded = fold_segments(state.spring, state.z[:1]).folded()
-    fig = plt.figure(figsize=(w / 100, h / 100), dpi=100)
-    for n, view in enumerate(views):
-        ax = fig.add_subplot(1, len(views), n + 1, projection="3d")
-        draw_spring(ax, folded, 0, view=view)
-        ax.set_title(view, fontsize=9)
-    fig.suptitle(segments_caption(state), fontsize=9)
-    fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.9, wspace=0.05)
-    return fig
-
-
 def render_segments_png(
     state: SeriesState,
     path: str | Path,
@@ -69,13 +49,9 @@ def render_segments_png(
 ) -> Path:
     """PNG of the first load state of ``state`` (colour per ribbon, creases drawn), atomic."""
     p = check_output_path(path, (".png",))
-    fig = _figure(state, views, size_px)
-    try:
-        with atomic_path(p) as tmp:
-            fig.savefig(tmp, format="png", dpi=100)
-    finally:
-        plt.close(fig)
-    return p
+    size = _check(views, size_px)
+    folded = fold_segments(state.spring, state.z[:1]).folded()
+    return save_png(panels_figure(folded, segments_caption(state), views, size), p)
 
 
 def write_segments_animation(

@@ -16,11 +16,24 @@ from numpy.typing import ArrayLike, NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import folding_angles
-from origami_spring.geometry.kinematics import check_z, kinematics
+from origami_spring.geometry.kinematics import DESCRIPTIONS, check_z, kinematics
 
-__all__ = ["geometry_columns", "shape_record"]
+__all__ = ["SHAPE_SCALARS", "geometry_columns", "shape_record"]
 
 Columns = dict[str, NDArray[np.float64]]
+
+#: The per-z~ quantities ``shape_record`` gives as plain numbers after ``z`` (angles rad, radius mm).
+SHAPE_SCALARS: tuple[str, ...] = (
+    "phi_rad",
+    "phi_prime_rad",
+    "radius_mm",
+    "alpha_rad",
+    "beta_rad",
+    "omega1_rad",
+    "omega1_dihedral_rad",
+    "omega_b_rad",
+    "omega2_rad",
+)
 
 
 def geometry_columns(design: Design, z: ArrayLike) -> Columns:
@@ -63,11 +76,7 @@ def shape_record(design: Design, z: float) -> dict[str, Any]:
     if zz.size != 1:
         raise invalid("z", zz.tolist(), "a single extension ratio z~ in [0, 1)")
     kin = kinematics(design, zz)
-    ang = folding_angles(design, zz)
-
-    def f(x: NDArray[np.float64]) -> float:
-        return float(x[0])
-
+    c = {name: float(v[0]) for name, v in geometry_columns(design, zz).items()}
     return {
         "type": design.name,
         "sides": design.sides,
@@ -76,19 +85,11 @@ def shape_record(design: Design, z: float) -> dict[str, Any]:
         "r0_mm": design.r0_mm,
         "side_mm": design.side_mm,
         "cells": design.cells,
-        "z": f(kin.z),
-        "phi_rad": f(kin.phi),
-        "phi_prime_rad": f(kin.phi_prime),
-        "radius_mm": f(kin.radius_mm),
-        "alpha_rad": f(kin.alpha),
-        "beta_rad": f(kin.beta),
-        "omega1_rad": f(ang.omega1),
-        "omega1_dihedral_rad": f(ang.omega1_dihedral),
-        "omega_b_rad": f(ang.omega_b),
-        "omega2_rad": f(ang.omega2),
-        "twist_per_cell_rad": {"paper": f(kin.twist_per_cell_paper), "geometric": f(kin.twist_per_cell_geometric)},
-        "twist_rad": {"paper": f(kin.twist_paper), "geometric": f(kin.twist_geometric)},
-        "length_mm": {"paper": f(kin.length_paper_mm), "geometric": f(kin.length_geometric_mm)},
+        "z": c["z"],
+        **{name: c[name] for name in SHAPE_SCALARS},
+        "twist_per_cell_rad": {d: c[f"twist_per_cell_rad_{d}"] for d in DESCRIPTIONS},
+        "twist_rad": {d: c[f"twist_rad_{d}"] for d in DESCRIPTIONS},
+        "length_mm": {d: c[f"length_mm_{d}"] for d in DESCRIPTIONS},
         "lambda": {"paper": kin.lambda_paper, "geometric": kin.lambda_geometric},
         "lambda_source": "Table S1"
         if kin.lambda_source == "paper"

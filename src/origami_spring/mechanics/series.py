@@ -87,13 +87,11 @@ class SeriesState:
 
     def twist_rad(self, description: str = "paper") -> FloatArray:
         """Total signed twist of the spring, (m,) rad: sum of the segments' signed twists."""
-        t = self.twist_rad_paper if check_description(description) == "paper" else self.twist_rad_geometric
-        return np.asarray(t.sum(axis=1))
+        return np.asarray(self.segment_twist_rad(description).sum(axis=1))
 
     def length_mm(self, description: str = "paper") -> FloatArray:
         """Total length, (m,) mm: sum of the segments' lengths."""
-        ln = self.length_mm_paper if check_description(description) == "paper" else self.length_mm_geometric
-        return np.asarray(ln.sum(axis=1))
+        return np.asarray(self.segment_length_mm(description).sum(axis=1))
 
     def segment_twist_rad(self, description: str = "paper") -> FloatArray:
         """(m, S) signed twist of each segment, rad."""

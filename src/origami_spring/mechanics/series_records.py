@@ -20,24 +20,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.records import shape_record
+from origami_spring.geometry.records import SHAPE_SCALARS, shape_record
 from origami_spring.mechanics.columns import curve_columns
 from origami_spring.mechanics.series import SeriesState
 
 __all__ = ["SHARED_KEYS", "series_columns", "series_record"]
 
 #: shape_record keys given for the whole spring when all segments agree (else null).
-SHARED_KEYS: tuple[str, ...] = (
-    "phi_rad",
-    "phi_prime_rad",
-    "radius_mm",
-    "alpha_rad",
-    "beta_rad",
-    "omega1_rad",
-    "omega1_dihedral_rad",
-    "omega_b_rad",
-    "omega2_rad",
-)
+SHARED_KEYS: tuple[str, ...] = SHAPE_SCALARS
 
 
 def _num(x: float) -> float | None:

@@ -57,8 +57,6 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-#: Most crawl cycles computed (bounds the (cycles + 1,) position arrays).
-
 
 def body_length_mm(design: Design, z: ArrayLike, description: Description = "paper") -> FloatArray:
     """Body length L(z~) of the spring, mm, shape (m,): Eq. 5 (``paper``) or the lattice rise (``geometric``)."""
@@ -143,12 +141,8 @@ class CrawlResult:
     @property
     def u_over_z0(self) -> dict[str, FloatArray]:
         """Displacement u / z0 of head, tail and centre after each cycle (Fig. 5b), (N+1,) each."""
-        h0, t0, c0 = self.head_mm[0], self.tail_mm[0], self.centre_mm[0]
-        return {
-            "head": (self.head_mm - h0) / self.z0_mm,
-            "tail": (self.tail_mm - t0) / self.z0_mm,
-            "centre": (self.centre_mm - c0) / self.z0_mm,
-        }
+        ends = (("head", self.head_mm), ("tail", self.tail_mm), ("centre", self.centre_mm))
+        return {name: (x - x[0]) / self.z0_mm for name, x in ends}
 
     def to_record(self) -> dict[str, Any]:
         """JSON-ready dict (the ``crawl --json`` output)."""

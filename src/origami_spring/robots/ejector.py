@@ -131,35 +131,21 @@ def ejector_spring(
     if mass_g is not None:
         check_number("spring_mass", mass_g, MASS_RANGE_G, "a mass in g")
     if isinstance(spring, ParallelOrigamiSpring):
-        m, m_src = (spring.mass_g, "Table S3" if spring.mass_g_given is not None else "sheet area")
-        return EjectorSpring(
-            name=spring.name,
-            description=desc,
-            z0_ratio=spring.z0,
-            z0_mm=spring.free_length_mm,
-            k_c_N_per_mm=spring.k_c_N_per_mm,
-            stiffness_N_per_mm=spring.stiffness_N_per_mm,
-            stored_energy_mJ=spring.compression_energy_mJ,
-            mass_g=m if mass_g is None else float(mass_g),
-            mass_source=m_src if mass_g is None else "given",
-            params_source=spring.params_source + "; zig-zag kinematics, lambda = 1",
-        )
-    p = preset_params(spring) if params is None else params
-    if not (math.isfinite(p.k_c_N_per_mm) and p.k_c_N_per_mm > 0):
-        raise invalid("k_c", p.k_c_N_per_mm, f"a positive compression constant (none known for {spring.name})")
-    m, m_src = spring_mass_g(spring)
-    return EjectorSpring(
-        name=spring.name,
-        description=desc,
-        z0_ratio=p.z0,
-        z0_mm=float(extension_mm(spring, p.z0, desc)[0]),
-        k_c_N_per_mm=p.k_c_N_per_mm,
-        stiffness_N_per_mm=float(stiffness_N_per_mm(spring, p, 0.0, desc)[0]),
-        stored_energy_mJ=compression_work_mJ(spring, p, desc),
-        mass_g=m if mass_g is None else float(mass_g),
-        mass_source=m_src if mass_g is None else "given",
-        params_source=p.source,
-    )
+        m, m_src = spring.mass_g, ("Table S3" if spring.mass_g_given is not None else "sheet area")
+        z0_ratio, z0_mm, k_c = spring.z0, spring.free_length_mm, spring.k_c_N_per_mm
+        stiffness = spring.stiffness_N_per_mm
+        energy, source = spring.compression_energy_mJ, spring.params_source + "; zig-zag kinematics, lambda = 1"
+    else:
+        p = preset_params(spring) if params is None else params
+        if not (math.isfinite(p.k_c_N_per_mm) and p.k_c_N_per_mm > 0):
+            raise invalid("k_c", p.k_c_N_per_mm, f"a positive compression constant (none known for {spring.name})")
+        m, m_src = spring_mass_g(spring)
+        z0_ratio, z0_mm, k_c = p.z0, float(extension_mm(spring, p.z0, desc)[0]), p.k_c_N_per_mm
+        stiffness = float(stiffness_N_per_mm(spring, p, 0.0, desc)[0])
+        energy, source = compression_work_mJ(spring, p, desc), p.source
+    if mass_g is not None:
+        m, m_src = float(mass_g), "given"
+    return EjectorSpring(spring.name, desc, z0_ratio, z0_mm, k_c, stiffness, energy, m, m_src, source)
 
 
 @dataclass(frozen=True)
@@ -199,6 +185,10 @@ class Ejection:
         """x_ej / z0 by the consistent energy balance."""
         return self.x_energy_mm / self.spring.z0_mm
 
+    def _variant(self, name: str, x_mm: float, ratio: float, ejects: bool, mu: float) -> dict[str, Any]:
+        target = {"target": self.target_ratio, "mu": mu}
+        return {"name": name, "x_ej_mm": x_mm, "x_ej_over_z0": ratio, "ejects": ejects, "mu_for_x_over_z0": target}
+
     def to_record(self) -> dict[str, Any]:
         """JSON-ready dict (the ``eject --json`` output)."""
         s = self.spring
@@ -216,20 +206,20 @@ class Ejection:
             "projectile_g": self.projectile_g,
             "mu": self.mu,
             "efficiency": self.efficiency,
-            "eq9": {
-                "name": "Eq. 9 as printed: x = z0 (k_c z0 - mu M g) / (2 mu m g)",
-                "x_ej_mm": self.x_eq9_mm,
-                "x_ej_over_z0": self.ratio_eq9,
-                "ejects": self.ejects_eq9,
-                "mu_for_x_over_z0": {"target": self.target_ratio, "mu": self.mu_for_ratio_eq9},
-            },
-            "energy": {
-                "name": "energy balance: eta W = mu m g x + mu M g z0 / 2, W = compression work (ERRATA 13)",
-                "x_ej_mm": self.x_energy_mm,
-                "x_ej_over_z0": self.ratio_energy,
-                "ejects": self.ejects_energy,
-                "mu_for_x_over_z0": {"target": self.target_ratio, "mu": self.mu_for_ratio_energy},
-            },
+            "eq9": self._variant(
+                "Eq. 9 as printed: x = z0 (k_c z0 - mu M g) / (2 mu m g)",
+                self.x_eq9_mm,
+                self.ratio_eq9,
+                self.ejects_eq9,
+                self.mu_for_ratio_eq9,
+            ),
+            "energy": self._variant(
+                "energy balance: eta W = mu m g x + mu M g z0 / 2, W = compression work (ERRATA 13)",
+                self.x_energy_mm,
+                self.ratio_energy,
+                self.ejects_energy,
+                self.mu_for_ratio_energy,
+            ),
         }
 
 

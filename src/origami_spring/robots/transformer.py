@@ -58,6 +58,10 @@ DEFAULT_BOX_UNTIL_Z: float = 0.242
 DEFAULT_CAR_FROM_Z: float = 0.5
 
 
+def _both(paper: FloatArray, geometric: FloatArray) -> dict[str, list[float]]:
+    return {"paper": paper.tolist(), "geometric": geometric.tolist()}
+
+
 def transformer_design(*, side_mm: float | None = None, r0_mm: float | None = None, cells: int = 4) -> Design:
     """One half (IOS-4) of the transformer muscle.
 
@@ -150,16 +154,10 @@ class TransformerMotion:
             },
             "configurations": self.configuration_ranges(),
             "z": self.z.tolist(),
-            "extension_mm": {
-                "paper": self.extension_mm_paper.tolist(),
-                "geometric": self.extension_mm_geometric.tolist(),
-            },
-            "muscle_length_mm": {
-                "paper": self.muscle_length_mm_paper.tolist(),
-                "geometric": self.muscle_length_mm_geometric.tolist(),
-            },
-            "theta_rad": {"paper": self.theta_rad_paper.tolist(), "geometric": self.theta_rad_geometric.tolist()},
-            "rolling_mm": {"paper": self.rolling_mm_paper.tolist(), "geometric": self.rolling_mm_geometric.tolist()},
+            "extension_mm": _both(self.extension_mm_paper, self.extension_mm_geometric),
+            "muscle_length_mm": _both(self.muscle_length_mm_paper, self.muscle_length_mm_geometric),
+            "theta_rad": _both(self.theta_rad_paper, self.theta_rad_geometric),
+            "rolling_mm": _both(self.rolling_mm_paper, self.rolling_mm_geometric),
             "configuration": self.configuration.tolist(),
         }
 

@@ -30,8 +30,7 @@ Runs and joints (:meth:`SpringDesign.runs`):
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from typing import Any
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -157,6 +156,11 @@ def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology,
     return freeze(top), layer_seg
 
 
+def _shift(ids: IntArray, offset: int | np.integer) -> IntArray:
+    """Ids moved by ``offset``, the -1 of "none" kept."""
+    return np.where(ids >= 0, ids + offset, -1)
+
+
 def _rotate(xyz: FloatArray, angle: FloatArray, rise: FloatArray) -> FloatArray:
     """Rotate (m, V, 3) about the z axis by ``angle`` (m,) rad and raise by ``rise`` (m,) mm."""
     c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
@@ -266,7 +270,7 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
     n_vertices = int(large_off[-1])
     coords = np.empty((m, n_vertices, 3))
     vmaps: list[IntArray] = []
-    parts: dict[str, list[Any]] = {key: [] for key in _CONCAT}
+    placed: list[Topology] = []  # each run's topology in the whole spring's vertex, face and edge ids
     angle, rise = np.zeros(m), np.zeros(m)
     for r, (top, xyz) in enumerate(zip(run_tops, run_coords, strict=True)):
         vid = np.arange(top.n_vertices)
@@ -280,7 +284,7 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
             faces = faces[:, (-mm) % (2 * k)]
             faces_edges = faces_edges[:, (-mm - 1) % (2 * k)]
         if r > 0:
-            lower_ids = parts["faces_vertices"][r - 1][-1]  # the lower end polygon, combined order
+            lower_ids = placed[r - 1].faces_vertices[-1]  # the lower end polygon, combined order
             lower = coords[:, lower_ids]  # (m, 2k, 3)
             mm = np.arange(2 * k)
             paired = faces[0][(mm + _glue_shift(k, spring.segments[runs[r - 1][0]].chirality)) % (2 * k)]
@@ -296,45 +300,28 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
             glued = np.array([face_off[r] - 1, face_off[r]], dtype=np.int64)
             joints.append(Joint(runs[r][0] - 1, "glued", pairs.astype(np.int64), glued, gap))
         coords[:, vmap] = xyz
-        parts["faces_vertices"].append(vmap[faces])
-        parts["faces_edges"].append(faces_edges + edge_off[r])
-        parts["faces_secondary"].append(np.where(top.faces_secondary >= 0, top.faces_secondary + edge_off[r], -1))
-        parts["faces_ribbon"].append(top.faces_ribbon)
-        parts["faces_index"].append(top.faces_index)
-        parts["edges_vertices"].append(vmap[top.edges_vertices])
-        parts["edges_kind"].append(top.edges_kind)
-        parts["edges_assignment"].append(top.edges_assignment)
-        parts["edges_ribbon"].append(top.edges_ribbon)
-        parts["edges_faces"].append(np.where(top.edges_faces >= 0, top.edges_faces + face_off[r], -1))
-        parts["edges_index"].append(top.edges_index)
-        parts["vertices_face"].append(np.where(top.vertices_face >= 0, top.vertices_face + face_off[r], -1))
+        placed.append(
+            replace(
+                top,
+                vertices_lattice_index=_shift(top.vertices_lattice_index, lat_off[r]),
+                vertices_face=_shift(top.vertices_face, face_off[r]),
+                faces_vertices=vmap[faces],
+                faces_edges=faces_edges + edge_off[r],
+                faces_secondary=_shift(top.faces_secondary, edge_off[r]),
+                edges_vertices=vmap[top.edges_vertices],
+                edges_faces=_shift(top.edges_faces, face_off[r]),
+            )
+        )
     joints.sort(key=lambda j: j.below)
-    order = np.argsort(np.concatenate(vmaps))
-    cat = {key: np.concatenate(v) for key, v in parts.items()}
-    kinds = np.concatenate([t.vertices_kind for t in run_tops])[order]
-    lat_index = np.concatenate([np.where(t.vertices_lattice_index >= 0, t.vertices_lattice_index + lat_off[r], -1)
-                                for r, t in enumerate(run_tops)])[order]  # fmt: skip
-    steps = np.concatenate([t.vertices_step for t in run_tops])[order]
+    order = np.argsort(np.concatenate(vmaps))  # vertex rows in global id order
+    names = [f.name for f in fields(Topology) if f.name.startswith(("vertices_", "faces_", "edges_"))]
+    arrays = {name: np.concatenate([getattr(t, name) for t in placed]) for name in names}
     combined = Topology(
         k=k,
         cells=spring.cells,
         rigidized=any(s.rigidized for s in spring.segments),
         n_lattice=int(lat_off[-1]),
-        vertices_kind=kinds.astype(np.int64),
-        vertices_lattice_index=lat_index.astype(np.int64),
-        vertices_face=cat["vertices_face"][order].astype(np.int64),
-        vertices_step=steps.astype(np.int64),
-        faces_vertices=cat["faces_vertices"].astype(np.int64),
-        faces_ribbon=cat["faces_ribbon"].astype(np.int64),
-        faces_index=cat["faces_index"].astype(np.int64),
-        faces_edges=cat["faces_edges"].astype(np.int64),
-        faces_secondary=cat["faces_secondary"].astype(np.int64),
-        edges_vertices=cat["edges_vertices"].astype(np.int64),
-        edges_kind=cat["edges_kind"].astype(np.int64),
-        edges_assignment=cat["edges_assignment"],
-        edges_ribbon=cat["edges_ribbon"].astype(np.int64),
-        edges_faces=cat["edges_faces"].astype(np.int64),
-        edges_index=cat["edges_index"].astype(np.int64),
+        **{name: a[order] if name.startswith("vertices_") else a for name, a in arrays.items()},
     )
     faces_segment = np.concatenate(run_layer_seg).astype(np.int64)
     faces_run = np.repeat(np.arange(len(runs)), [t.n_faces for t in run_tops]).astype(np.int64)
@@ -352,19 +339,3 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
         joints=tuple(joints),
         segments=tuple(folds),
     )
-
-
-_CONCAT = (
-    "faces_vertices",
-    "faces_edges",
-    "faces_secondary",
-    "faces_ribbon",
-    "faces_index",
-    "edges_vertices",
-    "edges_kind",
-    "edges_assignment",
-    "edges_ribbon",
-    "edges_faces",
-    "edges_index",
-    "vertices_face",
-)

@@ -60,13 +60,7 @@ class FoldedSpring:
 
 
 def fold(design: Design, z: ArrayLike) -> FoldedSpring:
-    """Fold ``design`` to the extension ratios ``z`` (float or (m,) array in [0, 1)).
-
-    Returns
-    -------
-    FoldedSpring
-        With ``vertices`` of shape (m, V, 3) in mm.
-    """
+    """Fold ``design`` to the extension ratios z~ (float or (m,) in [0, 1)): ``vertices_coords`` (m, V, 3) mm."""
     design = check_design(design)
     zz = check_z(z)
     top = topology(design)

@@ -56,24 +56,11 @@ def _newton_step(k: int, x: Num, rho: Num) -> Num:
 
 
 def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
-    """Solve the circumference condition for the arc angles and the radius.
+    """Solve the circumference condition of k ribbons at z~ ((m,) float, complex or Dual).
 
-    Parameters
-    ----------
-    k : int
-        Ribbons (polygon sides 2k).
-    z : (m,) float, complex or Dual
-        Extension ratio z~.
+    Returns ``alpha, beta`` ((m,) rad, the arc angles of a large- and a small-pitch edge seen from
+    the axis) and ``r_over_a`` ((m,), the cylinder radius over the side a).
 
-    Returns
-    -------
-    alpha, beta : (m,) rad
-        Arc angles of a large- and a small-pitch edge seen from the axis.
-    r_over_a : (m,)
-        Cylinder radius over the side a.
-
-    Notes
-    -----
     With ``x = sin(beta/2)`` and ``rho = cos(phi)/cos(phi')`` the condition reads
     ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi = 0``, increasing and smooth for x <= sin(pi/3).
     Newton in real arithmetic from ``x0 = sin(pi / ((k-1) rho + k + 1))`` (exact at z~ = 0 and 1)

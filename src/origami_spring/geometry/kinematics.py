@@ -61,13 +61,7 @@ FloatArray = NDArray[np.float64]
 
 
 def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> FloatArray:
-    """Validate extension ratios and return them as a 1-D float array.
-
-    Parameters
-    ----------
-    z : float or (m,) array
-        Extension ratio z~ = sin(phi), dimensionless, in [0, 1).
-    """
+    """Extension ratios z~ = sin(phi) (float or (m,), dimensionless, in [0, 1)) as a (m,) float array, validated."""
     if isinstance(z, (str, bytes, bool)) or z is None:
         raise invalid(name, z, "a number or a 1-D array of numbers in [0, 1)")
     try:
@@ -204,19 +198,7 @@ class Kinematics:
 
 
 def kinematics(design: Design, z: ArrayLike) -> Kinematics:
-    """Evaluate the continuum kinematics of ``design`` at extension ratios ``z``.
-
-    Parameters
-    ----------
-    design : Design
-    z : float or (m,) float
-        Extension ratio z~ in [0, 1).
-
-    Returns
-    -------
-    Kinematics
-        Arrays of shape (m,).
-    """
+    """The continuum kinematics of ``design`` at extension ratios z~ (float or (m,) in [0, 1)); arrays (m,)."""
     design = check_design(design)
     zz = check_z(z)
     k, a, n = design.k, design.side_mm, design.cells

@@ -163,28 +163,17 @@ def derivatives(
 ) -> list[list[FloatArray]]:
     """Values and derivatives up to ``order`` (0, 1 or 2) of a function of z~ written generically.
 
-    Parameters
-    ----------
-    fn : callable
-        Maps z~ (float array, complex array or :class:`Dual`, shape (m,)) to a tuple of results of
-        the same type and shape, using only arithmetic and the functions :class:`Dual` supports
-        (no ``abs``, comparisons or ``np.linalg``).
-    z : (m,) float
-        Points z~ >= 0.
-    order : int
-        Highest derivative wanted.
-    floor : float
-        Derivatives at z~ below it are taken at it (values are not). Several folding angles have a
-        square-root point at z~ = 0, where forward mode gives 0/0; the default
-        :data:`~origami_spring.constants.DERIVATIVE_Z_FLOOR` = 1e-9 gives the one-sided limit to
-        within 1e-9 |f''|. Pass 0 for a function smooth at 0.
+    ``fn`` maps z~ (float array, complex array or :class:`Dual`, shape (m,)) to a tuple of results
+    of that type and shape, with only arithmetic and the functions :class:`Dual` supports (no
+    ``abs``, comparisons or ``np.linalg``); ``z`` (m,) float, z~ >= 0. Returns, per output of
+    ``fn``, ``[f, f', f'']`` up to ``order``, (m,) float each, exact to round-off (forward mode, a
+    dual of duals for d2/dz~2), evaluated in chunks of
+    :data:`~origami_spring.constants.DERIVATIVE_CHUNK` points (cache-resident).
 
-    Returns
-    -------
-    list (one per output of ``fn``) of lists ``[f, f', f'']`` of (m,) float
-        Exact to round-off: forward mode (a dual of duals for d2/dz~2); derivatives below
-        ``floor`` are taken at it. Evaluated in chunks of
-        :data:`~origami_spring.constants.DERIVATIVE_CHUNK` points (cache-resident).
+    Derivatives at z~ below ``floor`` are taken at it (values are not): several folding angles have
+    a square-root point at z~ = 0, where forward mode gives 0/0; the default
+    :data:`~origami_spring.constants.DERIVATIVE_Z_FLOOR` = 1e-9 gives the one-sided limit to within
+    1e-9 |f''|. Pass 0 for a function smooth at 0.
     """
     if order not in (0, 1, 2):
         raise ValueError(f"order must be 0, 1 or 2, got {order}")

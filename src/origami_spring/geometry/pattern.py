@@ -119,17 +119,11 @@ class FlatPattern:
 
 
 def flat_pattern(design: Design, *, gap_mm: float = 5.0, top: Topology | None = None) -> FlatPattern:
-    """Lay out the crease pattern of every ribbon of ``design``.
+    """Lay out the crease pattern of every ribbon of ``design``, ``gap_mm`` (>= 0) apart.
 
-    Parameters
-    ----------
-    design : Design
-    gap_mm : float
-        Space between ribbons, mm (>= 0).
-    top : Topology or None
-        The combinatorics to lay out (default ``topology(design)``); a run of a segmented spring
-        passes its own (:func:`~origami_spring.geometry.segmented.run_topology`: the same facets,
-        secondary creases only in RIOS segments), with ``design``'s k and total cells.
+    ``top`` is the combinatorics to lay out (default ``topology(design)``); a run of a segmented
+    spring passes its own (:func:`~origami_spring.geometry.segmented.run_topology`: the same
+    facets, secondary creases only in RIOS segments), with ``design``'s k and total cells.
     """
     design = check_design(design)
     if not (math.isfinite(gap_mm) and gap_mm >= 0):

@@ -234,13 +234,10 @@ def _fold_run(
 
 
 def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
-    """Fold ``spring`` with every segment at its z~ (module docstring).
+    """Fold ``spring`` with every segment at its z~ in [0, 1) (module docstring).
 
-    Parameters
-    ----------
-    spring : SpringDesign
-    z : (m,) float, one z~ for every segment (a kinematic state), or (m, S) float, one column per
-        segment (e.g. ``SeriesState.z``); z~ in [0, 1).
+    ``z`` is (m,), one z~ for every segment (a kinematic state), or (m, S), one column per segment
+    (e.g. ``SeriesState.z``).
     """
     zz = _check_segment_z(spring, z)
     m, k = zz.shape[0], spring.k

@@ -404,23 +404,13 @@ def fit_curve(
 ) -> FitResult:
     """Fit Eqs. (6)-(8) to a measured curve (at most :data:`MAX_FIT_POINTS` points).
 
-    Parameters
-    ----------
-    design : Design
-        The tested spring (its size sets F = 2 a n n_pr F~ and lambda l_f).
-    z : (N,) float
-        Extension ratios z~ in [0, 1).
-    force_N : (N,) float
-        Measured axial force, N (negative in compression, positive in tension).
-    fixed : mapping, optional
-        Parameters held at given values: any of ``z0``, ``k_c``, ``k_F``, ``k_B`` (IOS only).
-    description : "paper" | "geometric"
-        lambda of the Eq. (8) prefactor.
-    angles : "paper" | "dihedral"
-        Folding angles of the model (default the paper's omega1 = phi + phi').
-    progress : callable, optional
-        ``progress(done, total)``: points of the whole curve visited so far in the current pass
-        (a fit of 10^7 points makes 2-4 passes of ~12 s).
+    ``design`` is the tested spring (its size sets F = 2 a n n_pr F~ and lambda l_f); ``z`` (N,)
+    the extension ratios z~ in [0, 1); ``force_N`` (N,) the measured axial force, N (negative in
+    compression, positive in tension). ``fixed`` holds any of ``z0``, ``k_c``, ``k_F``, ``k_B``
+    (IOS only) at given values; ``description`` ("paper" | "geometric") chooses the lambda of the
+    Eq. (8) prefactor, ``angles`` ("paper" | "dihedral") the folding angles (default the paper's
+    omega1 = phi + phi'). ``progress(done, total)`` gets the points of the whole curve visited so
+    far in the current pass (a fit of 10^7 points makes 2-4 passes of ~12 s).
 
     Memory is ~32 bytes a point besides the inputs' own; see the module docstring for the method.
     """

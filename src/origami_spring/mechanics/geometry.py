@@ -147,14 +147,8 @@ def coefficients(design: Design, z: ArrayLike, angles: str = "paper") -> Coeffic
 
     Each pair is the derivative and the value over z~ of one angle term of the energy
     (:func:`angle_energy_parts`): A from omega1^2/2, B from (2 r0/a) omega_B^2, C from (r0/a) omega2^2.
-
-    Parameters
-    ----------
-    design : Design
-    z : float or (m,) float
-        Extension ratio z~ > 0 (A2, B2, C2 carry 1/z~).
-    angles : "paper" | "dihedral"
-        Which folding angles enter (default ``paper``: omega1 = phi + phi', the paper's model).
+    ``z`` float or (m,), z~ > 0 (A2, B2, C2 carry 1/z~); ``angles`` "paper" (omega1 = phi + phi', the
+    paper's model) or "dihedral".
     """
     model = check_angle_model(angles)
     zz = check_z(z)

@@ -182,23 +182,11 @@ def crawl(
     description: Description = "paper",
     params: MechanicsParams | None = None,
 ) -> CrawlResult:
-    """Simulate N crawl cycles (Fig. 5b).
+    """Simulate N = ``cycles`` >= 1 crawl cycles (Fig. 5b) from the free extension ratio ``z_free``.
 
-    Parameters
-    ----------
-    design : Design
-    z_free : float
-        Free extension ratio z~0 before the first cycle (Table S2 for the paper types).
-    cycles : int
-        Number of cycles N >= 1.
-    target_z : float
-        Extension ratio reached by each stretch (0.8 in the paper), above ``z_free``.
-    recovery_ratio : float
-        rho in [0, 1], see the module docstring.
-    description : 'paper' or 'geometric'
-        Length description (never mixed within one result).
-    params : MechanicsParams, optional
-        When given, ``energy_per_cycle_mJ`` is filled from ``mechanics.energy_mJ``.
+    Each stretch reaches ``target_z`` (0.8 in the paper, above ``z_free``); ``recovery_ratio`` is
+    rho in [0, 1] (module docstring); lengths in one ``description``, never mixed. With ``params``
+    the stretch work per cycle (``energy_per_cycle_mJ``) comes from the mechanics model.
     """
     desc = check_description(description)
     free = free_extensions(z_free, target_z, cycles, recovery_ratio)

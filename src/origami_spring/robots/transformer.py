@@ -172,16 +172,9 @@ def transformer_motion(
 ) -> TransformerMotion:
     """Rotation of the middle, extension and rolling of the transformer at extension ratios ``z``.
 
-    Parameters
-    ----------
-    design : Design
-        One half of the muscle (normally :func:`transformer_design`); any type is accepted.
-    z : float or (m,) float
-        Extension ratio z~ of each half, in [0, 1).
-    wheel_radius_mm : float
-        Wheel radius R, mm (> 0).
-    box_until_z, car_from_z : float
-        Configuration thresholds, 0 <= box_until_z <= car_from_z < 1.
+    ``design`` is one half of the muscle (normally :func:`transformer_design`; any type is
+    accepted), ``z`` the z~ of each half (float or (m,) in [0, 1)), ``wheel_radius_mm`` R (mm,
+    > 0); the configuration thresholds satisfy 0 <= box_until_z <= car_from_z < 1.
     """
     zz = check_z(z)
     check_number("wheel_radius", wheel_radius_mm, LENGTH_RANGE_MM, "a radius in mm")

@@ -101,24 +101,15 @@ def _sqrt(x: Dual) -> Dual:
     return Dual(s, 0.5 * x.d / s)
 
 
-def _sin(x: Dual) -> Dual:
-    return Dual(np.sin(x.v), np.cos(x.v) * x.d)
-
-
-def _cos(x: Dual) -> Dual:
-    return Dual(np.cos(x.v), -np.sin(x.v) * x.d)
-
-
-def _arcsin(x: Dual) -> Dual:
-    return Dual(np.arcsin(x.v), x.d / np.sqrt(1.0 - x.v * x.v))
-
-
-def _arctan(x: Dual) -> Dual:
-    return Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v))
-
-
-_UNARY: dict[Any, Callable[[Dual], Dual]] = {np.sqrt: _sqrt, np.sin: _sin, np.cos: _cos, np.arcsin: _arcsin}
-_UNARY.update({np.arctan: _arctan, np.negative: Dual.__neg__})
+#: The unary ufuncs of a :class:`Dual` x = (v, d): ufunc -> its value and derivative, chain rule applied.
+_UNARY: dict[Any, Callable[[Dual], Dual]] = {
+    np.sqrt: _sqrt,
+    np.sin: lambda x: Dual(np.sin(x.v), np.cos(x.v) * x.d),
+    np.cos: lambda x: Dual(np.cos(x.v), -np.sin(x.v) * x.d),
+    np.arcsin: lambda x: Dual(np.arcsin(x.v), x.d / np.sqrt(1.0 - x.v * x.v)),
+    np.arctan: lambda x: Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v)),
+    np.negative: Dual.__neg__,
+}
 _BINARY = {np.add: Dual.__add__, np.subtract: Dual.__sub__, np.multiply: Dual.__mul__, np.true_divide: Dual.__truediv__}
 _REFLECTED = {np.add: Dual.__radd__, np.subtract: Dual.__rsub__, np.multiply: Dual.__rmul__}
 _REFLECTED[np.true_divide] = Dual.__rtruediv__

@@ -308,9 +308,7 @@ class Design:
         the paper does not know lambda for that polygon.
         """
         lam = paper_lambda(self.k)
-        if lam is None:
-            return self.lambda_geometric, "geometric"
-        return lam, "paper"
+        return (self.lambda_geometric, "geometric") if lam is None else (lam, "paper")
 
     @property
     def facet_area_mm2(self) -> float:

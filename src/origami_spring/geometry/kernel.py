@@ -172,16 +172,8 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
     (k-1 large-pitch steps up from H_0, then k+1 small-pitch steps); facet k, the next facet of
     ribbon 0, has the same vertices with s shifted by k. They share the primary crease w_k w_{k+1}.
     (Its centroid is formed from its own vertices, not by rotating facet 0's: at z~ = 0 the rotation's
-    round-off, 1e-16, would swamp the complex step's 1e-30.)
-
-    * ``omega1 = phi + phi'``, the paper's approximation (Fig. S3);
-    * ``omega1_dihedral``: angle at the crease between the half-planes to the two facets' centroids
-      (0 folded flat, pi unfolded; ERRATA 8);
-    * ``omega_b = pi - angle(w_0, O, w_k)``, O the centroid of w_0 w_1 w_k w_{k+1} (S16, S19, S22);
-    * ``omega2 = pi - angle(p_{k/2}, O_d, p_{3k/2})``, O_d the midpoint of the diagonal w_0 w_k and
-      p_s the vertex (or edge midpoint) s steps round (S17, S20, S23);
-    * ``omega2_dihedral``: pi minus the angle at w_0 w_k between the half-planes to the centroids of
-      the two half-polygons.
+    round-off, 1e-16, would swamp the complex step's 1e-30.) The angles are defined in
+    :class:`~origami_spring.geometry.folded.FoldAngles` (S16-S23 generalised, Fig. S3, ERRATA 8).
     """
     lat = Lattice(k, a, z)
     cache: dict[int, Vec] = {}

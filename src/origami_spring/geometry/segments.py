@@ -170,9 +170,7 @@ class SpringDesign:
     @property
     def name(self) -> str:
         """The type name for a uniform spring, the canonical spec string otherwise."""
-        if self.is_uniform:
-            return self.segments[0].name
-        return self.spec
+        return self.segments[0].name if self.is_uniform else self.spec
 
     @property
     def is_uniform(self) -> bool:

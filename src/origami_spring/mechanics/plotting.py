@@ -4,15 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from origami_spring.geometry.design import Design
 from origami_spring.mechanics.fit import FitResult
 from origami_spring.mechanics.model import force_N
+from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import save_figure
 
 __all__ = ["plot_fit"]
@@ -24,7 +21,7 @@ def plot_fit(result: FitResult, design: Design, path: str | Path) -> Path:
     design_name = d.name
     z = np.linspace(float(result.z.min()), float(result.z.max()), 400)
     model = force_N(d, result.params, z, result.description)
-    fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(6.0, 6.0), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
+    fig, (ax0, ax1) = pyplot().subplots(2, 1, figsize=(6.0, 6.0), sharex=True, gridspec_kw={"height_ratios": [3, 1]})
     ax0.plot(result.z, result.force_N, ".", ms=3, color="0.4", label=f"data ({result.points} points)")
     ax0.plot(z, model, "-", color="C0", label="fit, Eqs. (6)-(8)")
     ax0.axvline(result.params.z0, color="C3", lw=0.8, ls=":", label=f"z~0 = {result.params.z0:.4f}")

@@ -88,14 +88,8 @@ def series_record(state: SeriesState, index: int = 0) -> dict[str, Any]:
             "cells": seg.cells,
             "chirality": seg.chirality,
             "z": float(state.z[index, i]),
-            "twist_rad": {
-                "paper": float(state.twist_rad_paper[index, i]),
-                "geometric": float(state.twist_rad_geometric[index, i]),
-            },
-            "length_mm": {
-                "paper": float(state.length_mm_paper[index, i]),
-                "geometric": float(state.length_mm_geometric[index, i]),
-            },
+            "twist_rad": {desc: float(state.segment_twist_rad(desc)[index, i]) for desc in ("paper", "geometric")},
+            "length_mm": {desc: float(state.segment_length_mm(desc)[index, i]) for desc in ("paper", "geometric")},
             "radius_mm": rec["radius_mm"],
         }
         if state.description != "kinematic":

@@ -9,15 +9,12 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from origami_spring.robots.crawler import CrawlResult
 from origami_spring.robots.ejector import Ejection
 from origami_spring.robots.transformer import TransformerMotion
+from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import save_figure
 
 __all__ = ["plot_crawl", "plot_ejection_ranking", "plot_transformer"]
@@ -25,7 +22,7 @@ __all__ = ["plot_crawl", "plot_ejection_ranking", "plot_transformer"]
 
 def plot_ejection_ranking(ranking: dict[str, list[Ejection]], path: str | Path) -> Path:
     """Fig. 4a analogue: x_ej / z0 of each spring, one panel per variant (log scale), best first."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, axes = pyplot().subplots(1, 2, figsize=(10, 3.8))
     for ax, (variant, title) in zip(
         axes, (("eq9", "Eq. 9 as printed"), ("energy", "consistent energy balance (ERRATA 13)")), strict=True
     ):
@@ -48,7 +45,7 @@ def plot_ejection_ranking(ranking: dict[str, list[Ejection]], path: str | Path) 
 
 def plot_crawl(results: list[CrawlResult], path: str | Path) -> Path:
     """Fig. 5b analogue: u / z0 of centre (solid), head (dashed), tail (dotted) vs cycle number."""
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig, ax = pyplot().subplots(figsize=(6, 4))
     for i, r in enumerate(results):
         t = r.phase_time
         z0 = r.z0_mm
@@ -71,7 +68,7 @@ def plot_transformer(motion: TransformerMotion, path: str | Path) -> Path:
     The configuration bands are z~ ranges drawn at the paper's z = lambda l_f z~ (they belong to the
     solid curve; the geometric curve reaches the same z~ at a shorter length).
     """
-    fig, axes = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, axes = pyplot().subplots(1, 2, figsize=(10, 3.8))
     ax = axes[0]
     ax.plot(motion.extension_mm_paper, motion.theta_rad_paper, "-", label="paper (Eq. 4, z = λ l_f z~)")
     ax.plot(motion.extension_mm_geometric, motion.theta_rad_geometric, "--", label="geometric (lattice)")

@@ -212,7 +212,6 @@ class Design:
         object.__setattr__(self, "cells", n)
         object.__setattr__(self, "side_mm", float(self.side_mm))
 
-    # --- construction ---------------------------------------------------------------------
     @classmethod
     def from_type(
         cls,
@@ -246,7 +245,6 @@ class Design:
         """Same spring with another number of unit cells."""
         return replace(self, cells=cells)
 
-    # --- derived quantities (Table S1) ----------------------------------------------------
     @property
     def sides(self) -> int:
         """Polygon side count 2k."""
@@ -324,8 +322,6 @@ class Design:
     def mass_g(self) -> float:
         """Mass from material density, thickness and pattern area, g."""
         return self.sheet_area_mm2 * self.material.thickness_mm * self.material.density_g_per_mm3
-
-    # -- the one z~ <-> mm map (Eq. 5; ERRATA 6, 11) ------------------------------------------
 
     def length_scale_mm(self, description: str = "paper") -> float:
         """dz/dz~ = lambda l_f of the whole spring, mm (Eq. 5, ERRATA 6).

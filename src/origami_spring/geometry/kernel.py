@@ -115,9 +115,6 @@ def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
     return lat.r * c, lat.r * si, lat.a * (s * lat.sp + j * lat.z)
 
 
-# --- vectors as coordinate tuples ---------------------------------------------------------------
-
-
 def _sub(u: Vec, w: Vec) -> Vec:
     return u[0] - w[0], u[1] - w[1], u[2] - w[2]
 

@@ -170,12 +170,9 @@ def _rotate(xyz: FloatArray, angle: FloatArray, rise: FloatArray) -> FloatArray:
 
 def _glue_shift(k: int, lower_chirality: str) -> int:
     """Index shift s of a glued joint: the lower end polygon's w_m is glued onto the upper base polygon's
-    vertex m + s (mod 2k), both in the combined topology's order (w_0 first, counter-clockwise from +z).
-
-    s = k - 1 above a right-handed run, k + 1 above a left-handed one: the gluing that makes two
-    equal segments of opposite chirality mirror images of each other through the joint plane (the
-    upper run is then the reflection of the lower one, tested to round-off), as the paper's
-    transformer is; any other shift turns one half by a multiple of pi/k against its mirror image.
+    vertex m + s (mod 2k), both in the combined topology's order (w_0 first, counter-clockwise from +z);
+    the module docstring gives the choice (any other shift turns one half by a multiple of pi/k
+    against its mirror image).
     """
     return k - 1 if lower_chirality == "right" else k + 1
 

@@ -128,17 +128,10 @@ class SpringDesign:
             raise invalid("segments", segs, "a non-empty list of segments")
         if len(segs) > MAX_SEGMENTS:
             raise invalid("segments", f"{len(segs)} segments", f"at most {MAX_SEGMENTS}")
-        ks = sorted({s.k for s in segs})
-        if len(ks) > 1:
-            names = ", ".join(s.name for s in segs)
-            raise invalid("segments", names, "segments of one polygon (all -4, all -6, ...): they share the joints")
-        total = sum(s.cells for s in segs)
-        if total > MAX_TOTAL_CELLS:
-            raise invalid("segments", f"{total} cells in all", f"at most {MAX_TOTAL_CELLS} cells in all")
+        _check_joinable(segs, "segments", ", ".join(s.name for s in segs))
         # every size check of Design applies (positive, finite)
         Design(k=segs[0].k, side_mm=self.side_mm)
 
-    # --- construction -----------------------------------------------------------------------
     @classmethod
     def uniform(cls, design: Design) -> SpringDesign:
         """The one-segment, right-handed spring of a uniform design."""
@@ -151,7 +144,6 @@ class SpringDesign:
         size = Design.from_type(segs[0].name, r0_mm=r0_mm, side_mm=side_mm)
         return cls(segs, size.side_mm)
 
-    # --- derived ----------------------------------------------------------------------------
     @property
     def k(self) -> int:
         """Ribbons (polygon sides 2k)."""
@@ -243,13 +235,17 @@ def parse_segments(text: str) -> tuple[SegmentSpec, ...]:
     if len(items) > MAX_SEGMENTS:
         raise invalid("--segments", f"{len(items)} segments", f"at most {MAX_SEGMENTS}")
     segs = tuple(_parse_item(t, i) for i, t in enumerate(items))
-    ks = sorted({s.k for s in segs})
-    if len(ks) > 1:
-        raise invalid("--segments", text, "segments of one polygon (all -4, all -6, ...): they share the joints")
+    _check_joinable(segs, "--segments", text)
+    return segs
+
+
+def _check_joinable(segs: tuple[SegmentSpec, ...], name: str, shown: str) -> None:
+    """One polygon (the segments share the joints) and at most :data:`MAX_TOTAL_CELLS` cells in all."""
+    if len({s.k for s in segs}) > 1:
+        raise invalid(name, shown, "segments of one polygon (all -4, all -6, ...): they share the joints")
     total = sum(s.cells for s in segs)
     if total > MAX_TOTAL_CELLS:
-        raise invalid("--segments", f"{total} cells in all", f"at most {MAX_TOTAL_CELLS} cells in all")
-    return segs
+        raise invalid(name, f"{total} cells in all", f"at most {MAX_TOTAL_CELLS} cells in all")
 
 
 def _number(doc: dict[str, Any], key: str, where: str) -> float | None:

@@ -132,10 +132,8 @@ def _dot(u: Vec, w: Vec) -> Num:
 
 
 def _mean(points: list[Vec]) -> Vec:
-    sx, sy, sz = points[0]
-    for p in points[1:]:
-        sx, sy, sz = sx + p[0], sy + p[1], sz + p[2]
     n = float(len(points))
+    sx, sy, sz = (sum((p[i] for p in points[1:]), points[0][i]) for i in range(3))
     return sx / n, sy / n, sz / n
 
 

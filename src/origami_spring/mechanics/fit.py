@@ -479,13 +479,9 @@ def fit_curve(
     else:
         cov = np.linalg.inv(st.jtj) * s2
     se = dict(zip(free, np.sqrt(np.abs(np.diag(cov))), strict=True))
-    vals = dict(zip(_LINEAR, (float(v) for v in k), strict=True))
-    vals["z0"] = z0
     ex = st.ex
     xi_f, xi_b = xi_from_z0(design, z0, model)
     stderr: dict[str, float | None] = {FIT_PARAMETERS[n]: (float(se[n]) if n in se else None) for n in FIT_PARAMETERS}
-    if design.rigidized:
-        stderr["k_B_N_per_rad"] = None
     stderr["xi_F"], stderr["xi_B"] = None, None
     if "z0" in se:  # delta method with the analytic d xi / d z~0
         stderr["xi_F"] = abs(ex.dxi_F) * float(se["z0"])
@@ -493,9 +489,9 @@ def fit_curve(
             stderr["xi_B"] = abs(ex.dxi_B) * float(se["z0"])
     params = MechanicsParams(
         z0=z0,
-        k_c_N_per_mm=vals["k_c"],
-        k_F_N_per_rad=vals["k_F"],
-        k_B_N_per_rad=None if design.rigidized else vals["k_B"],
+        k_c_N_per_mm=float(k[0]),
+        k_F_N_per_rad=float(k[1]),
+        k_B_N_per_rad=None if design.rigidized else float(k[2]),
         xi_F=xi_f,
         xi_B=xi_b,
         xi_F_paper=None,

@@ -30,7 +30,7 @@ and ``dE~/dz~ = z~^xi_F k_F (A1 + A2 xi_F [+ C1 + C2 xi_F]) + z~^xi_B k_B (B1 + 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -64,11 +64,9 @@ ANGLE_MODELS: tuple[str, ...] = ("paper", "dihedral")
 
 def check_angle_model(angles: str) -> AngleModel:
     """Validate an angle-model name."""
-    if angles == "paper":
-        return "paper"
-    if angles == "dihedral":
-        return "dihedral"
-    raise invalid("angles", angles, "one of " + ", ".join(ANGLE_MODELS))
+    if angles not in ANGLE_MODELS:
+        raise invalid("angles", angles, "one of " + ", ".join(ANGLE_MODELS))
+    return cast(AngleModel, angles)
 
 
 def diagonal_crease_length_mm(design: Design) -> float:

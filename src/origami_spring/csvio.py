@@ -92,21 +92,14 @@ def read_float_columns(
     parsed by pyarrow in blocks of whole lines (~4 MiB, the header line prepended) straight into
     them, so the peak memory is the arrays (8 bytes a value) plus a block, whatever the file's size.
 
-    Parameters
-    ----------
-    path : the CSV file (UTF-8, comma-separated, one header row, one record per line).
-    columns : the names to read, all present in the header (other columns are skipped unparsed).
-    name : the parameter as the user typed it, named in errors.
-    max_rows : refuse a file with more data lines than this before parsing anything, so an
-        oversized file costs neither the parse nor its memory.
+    ``path`` is a UTF-8, comma-separated file with one header row and one record per line;
+    ``columns`` must all be in the header (other columns are skipped unparsed); ``name`` is the
+    parameter as the user typed it, named in errors; a file with more than ``max_rows`` data lines
+    is refused before anything is parsed (it costs neither the parse nor its memory).
 
-    Raises
-    ------
-    InvalidParameterError
-        Missing columns, a file over :data:`MAX_CSV_BYTES`, a field over :data:`MAX_FIELD_BYTES`,
-        a cell that is not a finite number (naming the line and column).
-    OSError
-        The file cannot be read (naming ``path``).
+    Raises :class:`InvalidParameterError` for missing columns, a file over :data:`MAX_CSV_BYTES`, a
+    field over :data:`MAX_FIELD_BYTES` or a cell that is not a finite number (naming the line and
+    column), ``OSError`` (naming ``path``) when the file cannot be read.
     """
     p = Path(path)
     if not p.is_file():
@@ -222,23 +215,19 @@ def _diagnose(text: pa.ChunkedArray, file: str, col: str, name: str, offset: int
     except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
         values = None
     if values is None or blank.any() or not np.isfinite(values).all():
-        bad = _first_bad(trimmed.to_pylist() if values is None else None, values, blank)
+        if values is not None:
+            bad = int(np.flatnonzero(blank | ~np.isfinite(values))[0])
+        else:
+            bad = next((i for i, c in enumerate(trimmed.to_pylist()) if not _finite_number(c)), 0)
         cell = text[bad].as_py()
         what = "a number" if values is None or blank[bad] else "a finite number"
         raise invalid(name, f"{file} line {offset + bad + 2} column {col}: {cell!r}", what)
     return np.asarray(values, dtype=np.float64)
 
 
-def _first_bad(cells: list[str] | None, values: NDArray[np.float64] | None, blank: NDArray[np.bool_]) -> int:
-    """Row index (0-based, below the header) of the first cell that is not a finite number."""
-    if values is not None:
-        bad = blank | ~np.isfinite(values)
-        return int(np.flatnonzero(bad)[0])
-    assert cells is not None
-    for i, c in enumerate(cells):
-        try:
-            if c == "" or not np.isfinite(float(c)):
-                return i
-        except ValueError:
-            return i
-    return 0
+def _finite_number(cell: str) -> bool:
+    """Whether a trimmed text cell is a finite number (Python's float syntax)."""
+    try:
+        return cell != "" and bool(np.isfinite(float(cell)))
+    except ValueError:
+        return False

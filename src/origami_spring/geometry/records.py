@@ -42,7 +42,7 @@ def geometry_columns(design: Design, z: ArrayLike) -> Columns:
     zz = check_z(z)
     kin = kinematics(design, zz)
     ang = folding_angles(design, zz)
-    cols: Columns = {
+    return {
         "z": kin.z,
         "phi_rad": kin.phi,
         "phi_prime_rad": kin.phi_prime,
@@ -61,7 +61,6 @@ def geometry_columns(design: Design, z: ArrayLike) -> Columns:
         "length_mm_paper": kin.length_paper_mm,
         "length_mm_geometric": kin.length_geometric_mm,
     }
-    return cols
 
 
 def shape_record(design: Design, z: float) -> dict[str, Any]:

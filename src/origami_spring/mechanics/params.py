@@ -114,15 +114,11 @@ def as_design(design: Design | str) -> Design:
 def xi_from_z0(design: Design | str, z0: float, angles: str = "paper") -> tuple[float, float | None]:
     """Exponents ``(xi_F, xi_B)`` from F~(z~0) = 0 (Eq. 8, ERRATA 10); xi_B None for RIOS."""
     d = as_design(design)
-    _check_z0(z0)
+    check_number("z0", z0, Z0_RANGE, "a free extension ratio z~0")
     c = coefficients(d, np.array([z0]), angles)
     if d.rigidized:
         return float(-(c.A1[0] + c.C1[0]) / (c.A2[0] + c.C2[0])), None
     return float(-c.A1[0] / c.A2[0]), float(-c.B1[0] / c.B2[0])
-
-
-def _check_z0(z0: float) -> None:
-    check_number("z0", z0, Z0_RANGE, "a free extension ratio z~0")
 
 
 def _check_constant(name: str, value: float | None) -> None:
@@ -166,7 +162,7 @@ def params_for(
         raise invalid("k_B", k_B, "nothing for a RIOS (no facet buckling, Eq. 7)")
     row = TABLE_S2.get(d.name)
     if z0 is not None:
-        _check_z0(z0)
+        check_number("z0", z0, Z0_RANGE, "a free extension ratio z~0")
         z0_v = float(z0)
     elif row is not None:
         z0_v = row.z0

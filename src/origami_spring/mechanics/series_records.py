@@ -50,20 +50,11 @@ def series_record(state: SeriesState, index: int = 0) -> dict[str, Any]:
     spring = state.spring
     designs = spring.designs()
     recs = [shape_record(d, float(state.z[index, i])) for i, d in enumerate(designs)]
-    if spring.is_uniform:
-        out = dict(recs[0])
-    else:
+    out = dict(recs[0])
+    if not spring.is_uniform:
         scale = np.array([d.length_scale_mm("paper") for d in designs])
         z_whole = float(np.dot(scale, state.z[index]) / scale.sum())
-        out = dict(recs[0])
-        out.update(
-            {
-                "type": spring.name,
-                "rigidized": _agree([r["rigidized"] for r in recs]),
-                "cells": spring.cells,
-                "z": z_whole,
-            }
-        )
+        out.update(type=spring.name, rigidized=_agree([r["rigidized"] for r in recs]), cells=spring.cells, z=z_whole)
         for key in SHARED_KEYS:
             out[key] = _agree([r[key] for r in recs])
         out["l_f_mm"] = float(sum(d.l_f_mm for d in designs))

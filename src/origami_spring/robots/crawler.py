@@ -60,8 +60,7 @@ FloatArray = NDArray[np.float64]
 
 def body_length_mm(design: Design, z: ArrayLike, description: Description = "paper") -> FloatArray:
     """Body length L(z~) of the spring, mm, shape (m,): Eq. 5 (``paper``) or the lattice rise (``geometric``)."""
-    kin = kinematics(design, z)
-    return kin.length_mm(description)
+    return kinematics(design, z).length_mm(description)
 
 
 def free_extensions(z_free0: float, target_z: float, cycles: int, recovery_ratio: float) -> FloatArray:

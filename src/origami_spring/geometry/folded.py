@@ -107,7 +107,7 @@ def folding_angles(design: Design, z: ArrayLike) -> FoldAngles:
 
 
 def folding_angle_derivatives(design: Design, z: ArrayLike) -> FoldAngles:
-    """d(angle)/dz~ of every :class:`FoldAngles` field, rad, exact (forward mode; complex step below 1e-6).
+    """d(angle)/dz~ of every :class:`FoldAngles` field, rad, exact (forward mode, :func:`derivatives`).
 
     Accurate to round-off (the mechanics model needs 1e-8). Valid for z~ in (0, 1); at z~ = 0
     some angles have a square-root singularity (the one-sided limit is returned).

@@ -37,8 +37,7 @@ def force_columns(design: Design, z: NDArray[np.float64]) -> dict[str, NDArray[n
     Paper description; ``force_N_geometric`` and ``stiffness_N_per_mm_geometric`` in the geometric one.
     """
     if design.name not in TABLE_S2:
-        nan = np.full(np.shape(z), np.nan)
-        return dict.fromkeys(FORCE_COLUMNS, nan)
+        return dict.fromkeys(FORCE_COLUMNS, np.full(np.shape(z), np.nan))
     p = preset_params(design)
     ft = force_per_crease_length(design, p, z)
     ft_geo = force_per_crease_length(design, p, z, "geometric")

@@ -131,9 +131,7 @@ def parse_type(name: str) -> tuple[int, bool]:
     ``"IOS-4"`` -> (2, False); ``"rios-6"`` -> (3, True); ``"IOS-10"`` -> (5, False).
     The number is the polygon's side count 2k: even and at least 4.
     """
-    if not isinstance(name, str):
-        raise invalid("type", name, "a name like IOS-4, RIOS-6, IOS-10 (polygon sides even, >= 4)")
-    m = _TYPE_RE.match(name)
+    m = _TYPE_RE.match(name) if isinstance(name, str) else None
     if m is None:
         raise invalid("type", name, "a name like IOS-4, RIOS-6, IOS-10 (polygon sides even, >= 4)")
     sides = int(m.group(2))

@@ -22,16 +22,13 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.records import SHAPE_SCALARS, shape_record
 from origami_spring.mechanics.columns import curve_columns
+from origami_spring.mechanics.records import json_number
 from origami_spring.mechanics.series import SeriesState
 
 __all__ = ["SHARED_KEYS", "series_columns", "series_record"]
 
 #: shape_record keys given for the whole spring when all segments agree (else null).
 SHARED_KEYS: tuple[str, ...] = SHAPE_SCALARS
-
-
-def _num(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
 
 
 def _agree(values: list[Any]) -> Any:
@@ -69,8 +66,8 @@ def series_record(state: SeriesState, index: int = 0) -> dict[str, Any]:
     out["length_mm"] = {desc: float(state.length_mm(desc)[index]) for desc in ("paper", "geometric")}
     out["state"] = "kinematic" if state.description == "kinematic" else "series equilibrium"
     if state.description != "kinematic":
-        out["force_N"] = _num(float(state.force_N[index]))
-        out["stiffness_N_per_mm"] = _num(float(state.stiffness_N_per_mm[index]))
+        out["force_N"] = json_number(float(state.force_N[index]))
+        out["stiffness_N_per_mm"] = json_number(float(state.stiffness_N_per_mm[index]))
         out["description"] = state.description
     segs = []
     for i, (seg, rec) in enumerate(zip(spring.segments, recs, strict=True)):
@@ -84,7 +81,7 @@ def series_record(state: SeriesState, index: int = 0) -> dict[str, Any]:
             "radius_mm": rec["radius_mm"],
         }
         if state.description != "kinematic":
-            item["stiffness_N_per_mm"] = _num(float(state.segment_stiffness_N_per_mm[index, i]))
+            item["stiffness_N_per_mm"] = json_number(float(state.segment_stiffness_N_per_mm[index, i]))
         segs.append(item)
     out["segments"] = segs
     return out

@@ -274,8 +274,7 @@ def ejection_ranking(
 
     Returns ``{"eq9": [...], "energy": [...]}``, best first.
     """
-    springs: list[Design | ParallelOrigamiSpring] = [Design.from_type(t) for t in PAPER_TYPES]
-    springs.append(paper_pos())
+    springs: list[Design | ParallelOrigamiSpring] = [*(Design.from_type(t) for t in PAPER_TYPES), paper_pos()]
     results = [
         eject(ejector_spring(s, description=description), projectile_g=projectile_g, mu=mu, efficiency=efficiency)
         for s in springs

@@ -5,9 +5,7 @@ Every function here takes z~ as a float array, a complex array (complex step) or
 and exact derivatives d/dz~ (and d2/dz~2) all come from this one code
 (:func:`~origami_spring.geometry.numerics.derivatives`).
 
-* Circumference condition (S5, S9, S13; ERRATA 1): ``(k-1) alpha + (k+1) beta = 2 pi`` with
-  ``alpha = 2 asin(a cos(phi) / 2r)``, ``beta = 2 asin(a cos(phi') / 2r)``,
-  ``sin(phi') = (k-1)/(k+1) z~``.
+* Circumference condition (S5, S9, S13; ERRATA 1) of :mod:`~origami_spring.geometry.kinematics`.
 * Vertex lattice (ERRATA, "How the whole spring is assembled"; S15, S18, S21 generalised)::
 
       P(s, j) = (r cos(s beta - j alpha), r sin(s beta - j alpha), s a sin(phi') + j a sin(phi))

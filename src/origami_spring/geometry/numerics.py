@@ -117,16 +117,12 @@ _REFLECTED[np.true_divide] = Dual.__rtruediv__
 
 def real_part(x: Any) -> Any:
     """The real value carried by a float, complex or :class:`Dual` number (array)."""
-    if isinstance(x, Dual):
-        return real_part(x.v)
-    return np.real(x)
+    return real_part(x.v) if isinstance(x, Dual) else np.real(x)
 
 
 def derivative_order(x: Any) -> int:
     """Highest derivative a number carries: 0 real, 1 complex or :class:`Dual`, 2 a dual of duals."""
-    if isinstance(x, Dual):
-        return 1 + derivative_order(x.v)
-    return 1 if np.iscomplexobj(x) else 0
+    return 1 + derivative_order(x.v) if isinstance(x, Dual) else int(np.iscomplexobj(x))
 
 
 def _evaluate(fn: Callable[[Any], tuple[Any, ...]], z: FloatArray, order: int, floor: float) -> list[list[FloatArray]]:

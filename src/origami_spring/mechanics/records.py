@@ -30,9 +30,7 @@ __all__ = ["fit_record", "force_records", "json_number", "params_record"]
 
 def json_number(x: float | None) -> float | None:
     """A JSON number, or None for None, NaN and inf."""
-    if x is None or not math.isfinite(x):
-        return None
-    return float(x)
+    return None if x is None or not math.isfinite(x) else float(x)
 
 
 def _constants(design: Design, p: MechanicsParams) -> dict[str, Any]:

@@ -21,14 +21,14 @@ from typing import ClassVar
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER, Material
-from origami_spring.mechanics import preset_params
+from origami_spring.mechanics import TABLE_S3_MASS_G, preset_params
 from origami_spring.ranges import CONSTANT_RANGE, Z0_RANGE, check_number
 
 __all__ = ["POS_NAME", "TABLE_S3_POS_MASS_G", "ParallelOrigamiSpring", "paper_pos"]
 
 POS_NAME = "POS"
 #: Table S3: mass of the paper's POS (r0 = 10 mm squares, n = 8), g.
-TABLE_S3_POS_MASS_G: float = 0.198
+TABLE_S3_POS_MASS_G: float = TABLE_S3_MASS_G["POS"]
 
 
 def _pos_number(name: str, value: float) -> None:

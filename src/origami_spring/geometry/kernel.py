@@ -5,9 +5,7 @@ Every function here takes z~ as a float array, a complex array (complex step) or
 and exact derivatives d/dz~ (and d2/dz~2) all come from this one code
 (:func:`~origami_spring.geometry.numerics.derivatives`).
 
-* Circumference condition (S5, S9, S13; ERRATA 1): ``(k-1) alpha + (k+1) beta = 2 pi`` with
-  ``alpha = 2 asin(a cos(phi) / 2r)``, ``beta = 2 asin(a cos(phi') / 2r)``,
-  ``sin(phi') = (k-1)/(k+1) z~``.
+* Circumference condition (S5, S9, S13; ERRATA 1) of :mod:`~origami_spring.geometry.kinematics`.
 * Vertex lattice (ERRATA, "How the whole spring is assembled"; S15, S18, S21 generalised)::
 
       P(s, j) = (r cos(s beta - j alpha), r sin(s beta - j alpha), s a sin(phi') + j a sin(phi))
@@ -56,24 +54,11 @@ def _newton_step(k: int, x: Num, rho: Num) -> Num:
 
 
 def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
-    """Solve the circumference condition for the arc angles and the radius.
+    """Solve the circumference condition of k ribbons at z~ ((m,) float, complex or Dual).
 
-    Parameters
-    ----------
-    k : int
-        Ribbons (polygon sides 2k).
-    z : (m,) float, complex or Dual
-        Extension ratio z~.
+    Returns ``alpha, beta`` ((m,) rad, the arc angles of a large- and a small-pitch edge seen from
+    the axis) and ``r_over_a`` ((m,), the cylinder radius over the side a).
 
-    Returns
-    -------
-    alpha, beta : (m,) rad
-        Arc angles of a large- and a small-pitch edge seen from the axis.
-    r_over_a : (m,)
-        Cylinder radius over the side a.
-
-    Notes
-    -----
     With ``x = sin(beta/2)`` and ``rho = cos(phi)/cos(phi')`` the condition reads
     ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi = 0``, increasing and smooth for x <= sin(pi/3).
     Newton in real arithmetic from ``x0 = sin(pi / ((k-1) rho + k + 1))`` (exact at z~ = 0 and 1)
@@ -128,9 +113,6 @@ def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
     return lat.r * c, lat.r * si, lat.a * (s * lat.sp + j * lat.z)
 
 
-# --- vectors as coordinate tuples ---------------------------------------------------------------
-
-
 def _sub(u: Vec, w: Vec) -> Vec:
     return u[0] - w[0], u[1] - w[1], u[2] - w[2]
 
@@ -148,10 +130,8 @@ def _dot(u: Vec, w: Vec) -> Num:
 
 
 def _mean(points: list[Vec]) -> Vec:
-    sx, sy, sz = points[0]
-    for p in points[1:]:
-        sx, sy, sz = sx + p[0], sy + p[1], sz + p[2]
     n = float(len(points))
+    sx, sy, sz = (sum((p[i] for p in points[1:]), points[0][i]) for i in range(3))
     return sx / n, sy / n, sz / n
 
 
@@ -185,16 +165,8 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
     (k-1 large-pitch steps up from H_0, then k+1 small-pitch steps); facet k, the next facet of
     ribbon 0, has the same vertices with s shifted by k. They share the primary crease w_k w_{k+1}.
     (Its centroid is formed from its own vertices, not by rotating facet 0's: at z~ = 0 the rotation's
-    round-off, 1e-16, would swamp the complex step's 1e-30.)
-
-    * ``omega1 = phi + phi'``, the paper's approximation (Fig. S3);
-    * ``omega1_dihedral``: angle at the crease between the half-planes to the two facets' centroids
-      (0 folded flat, pi unfolded; ERRATA 8);
-    * ``omega_b = pi - angle(w_0, O, w_k)``, O the centroid of w_0 w_1 w_k w_{k+1} (S16, S19, S22);
-    * ``omega2 = pi - angle(p_{k/2}, O_d, p_{3k/2})``, O_d the midpoint of the diagonal w_0 w_k and
-      p_s the vertex (or edge midpoint) s steps round (S17, S20, S23);
-    * ``omega2_dihedral``: pi minus the angle at w_0 w_k between the half-planes to the centroids of
-      the two half-polygons.
+    round-off, 1e-16, would swamp the complex step's 1e-30.) The angles are defined in
+    :class:`~origami_spring.geometry.folded.FoldAngles` (S16-S23 generalised, Fig. S3, ERRATA 8).
     """
     lat = Lattice(k, a, z)
     cache: dict[int, Vec] = {}

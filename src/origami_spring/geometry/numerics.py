@@ -101,24 +101,15 @@ def _sqrt(x: Dual) -> Dual:
     return Dual(s, 0.5 * x.d / s)
 
 
-def _sin(x: Dual) -> Dual:
-    return Dual(np.sin(x.v), np.cos(x.v) * x.d)
-
-
-def _cos(x: Dual) -> Dual:
-    return Dual(np.cos(x.v), -np.sin(x.v) * x.d)
-
-
-def _arcsin(x: Dual) -> Dual:
-    return Dual(np.arcsin(x.v), x.d / np.sqrt(1.0 - x.v * x.v))
-
-
-def _arctan(x: Dual) -> Dual:
-    return Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v))
-
-
-_UNARY: dict[Any, Callable[[Dual], Dual]] = {np.sqrt: _sqrt, np.sin: _sin, np.cos: _cos, np.arcsin: _arcsin}
-_UNARY.update({np.arctan: _arctan, np.negative: Dual.__neg__})
+#: The unary ufuncs of a :class:`Dual` x = (v, d): ufunc -> its value and derivative, chain rule applied.
+_UNARY: dict[Any, Callable[[Dual], Dual]] = {
+    np.sqrt: _sqrt,
+    np.sin: lambda x: Dual(np.sin(x.v), np.cos(x.v) * x.d),
+    np.cos: lambda x: Dual(np.cos(x.v), -np.sin(x.v) * x.d),
+    np.arcsin: lambda x: Dual(np.arcsin(x.v), x.d / np.sqrt(1.0 - x.v * x.v)),
+    np.arctan: lambda x: Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v)),
+    np.negative: Dual.__neg__,
+}
 _BINARY = {np.add: Dual.__add__, np.subtract: Dual.__sub__, np.multiply: Dual.__mul__, np.true_divide: Dual.__truediv__}
 _REFLECTED = {np.add: Dual.__radd__, np.subtract: Dual.__rsub__, np.multiply: Dual.__rmul__}
 _REFLECTED[np.true_divide] = Dual.__rtruediv__
@@ -126,16 +117,12 @@ _REFLECTED[np.true_divide] = Dual.__rtruediv__
 
 def real_part(x: Any) -> Any:
     """The real value carried by a float, complex or :class:`Dual` number (array)."""
-    if isinstance(x, Dual):
-        return real_part(x.v)
-    return np.real(x)
+    return real_part(x.v) if isinstance(x, Dual) else np.real(x)
 
 
 def derivative_order(x: Any) -> int:
     """Highest derivative a number carries: 0 real, 1 complex or :class:`Dual`, 2 a dual of duals."""
-    if isinstance(x, Dual):
-        return 1 + derivative_order(x.v)
-    return 1 if np.iscomplexobj(x) else 0
+    return 1 + derivative_order(x.v) if isinstance(x, Dual) else int(np.iscomplexobj(x))
 
 
 def _evaluate(fn: Callable[[Any], tuple[Any, ...]], z: FloatArray, order: int, floor: float) -> list[list[FloatArray]]:
@@ -163,28 +150,17 @@ def derivatives(
 ) -> list[list[FloatArray]]:
     """Values and derivatives up to ``order`` (0, 1 or 2) of a function of z~ written generically.
 
-    Parameters
-    ----------
-    fn : callable
-        Maps z~ (float array, complex array or :class:`Dual`, shape (m,)) to a tuple of results of
-        the same type and shape, using only arithmetic and the functions :class:`Dual` supports
-        (no ``abs``, comparisons or ``np.linalg``).
-    z : (m,) float
-        Points z~ >= 0.
-    order : int
-        Highest derivative wanted.
-    floor : float
-        Derivatives at z~ below it are taken at it (values are not). Several folding angles have a
-        square-root point at z~ = 0, where forward mode gives 0/0; the default
-        :data:`~origami_spring.constants.DERIVATIVE_Z_FLOOR` = 1e-9 gives the one-sided limit to
-        within 1e-9 |f''|. Pass 0 for a function smooth at 0.
+    ``fn`` maps z~ (float array, complex array or :class:`Dual`, shape (m,)) to a tuple of results
+    of that type and shape, with only arithmetic and the functions :class:`Dual` supports (no
+    ``abs``, comparisons or ``np.linalg``); ``z`` (m,) float, z~ >= 0. Returns, per output of
+    ``fn``, ``[f, f', f'']`` up to ``order``, (m,) float each, exact to round-off (forward mode, a
+    dual of duals for d2/dz~2), evaluated in chunks of
+    :data:`~origami_spring.constants.DERIVATIVE_CHUNK` points (cache-resident).
 
-    Returns
-    -------
-    list (one per output of ``fn``) of lists ``[f, f', f'']`` of (m,) float
-        Exact to round-off: forward mode (a dual of duals for d2/dz~2); derivatives below
-        ``floor`` are taken at it. Evaluated in chunks of
-        :data:`~origami_spring.constants.DERIVATIVE_CHUNK` points (cache-resident).
+    Derivatives at z~ below ``floor`` are taken at it (values are not): several folding angles have
+    a square-root point at z~ = 0, where forward mode gives 0/0; the default
+    :data:`~origami_spring.constants.DERIVATIVE_Z_FLOOR` = 1e-9 gives the one-sided limit to within
+    1e-9 |f''|. Pass 0 for a function smooth at 0.
     """
     if order not in (0, 1, 2):
         raise ValueError(f"order must be 0, 1 or 2, got {order}")

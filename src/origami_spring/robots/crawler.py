@@ -57,13 +57,10 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 
-#: Most crawl cycles computed (bounds the (cycles + 1,) position arrays).
-
 
 def body_length_mm(design: Design, z: ArrayLike, description: Description = "paper") -> FloatArray:
     """Body length L(z~) of the spring, mm, shape (m,): Eq. 5 (``paper``) or the lattice rise (``geometric``)."""
-    kin = kinematics(design, z)
-    return kin.length_mm(description)
+    return kinematics(design, z).length_mm(description)
 
 
 def free_extensions(z_free0: float, target_z: float, cycles: int, recovery_ratio: float) -> FloatArray:
@@ -143,12 +140,8 @@ class CrawlResult:
     @property
     def u_over_z0(self) -> dict[str, FloatArray]:
         """Displacement u / z0 of head, tail and centre after each cycle (Fig. 5b), (N+1,) each."""
-        h0, t0, c0 = self.head_mm[0], self.tail_mm[0], self.centre_mm[0]
-        return {
-            "head": (self.head_mm - h0) / self.z0_mm,
-            "tail": (self.tail_mm - t0) / self.z0_mm,
-            "centre": (self.centre_mm - c0) / self.z0_mm,
-        }
+        ends = (("head", self.head_mm), ("tail", self.tail_mm), ("centre", self.centre_mm))
+        return {name: (x - x[0]) / self.z0_mm for name, x in ends}
 
     def to_record(self) -> dict[str, Any]:
         """JSON-ready dict (the ``crawl --json`` output)."""
@@ -163,11 +156,7 @@ class CrawlResult:
             "recovery_ratio": self.recovery_ratio,
             "z0_mm": self.z0_mm,
             "stretched_length_mm": self.stretched_length_mm,
-            "free_z": self.free_z.tolist(),
-            "cycle": self.cycle.tolist(),
-            "head_mm": self.head_mm.tolist(),
-            "tail_mm": self.tail_mm.tolist(),
-            "centre_mm": self.centre_mm.tolist(),
+            **{name: getattr(self, name).tolist() for name in ("free_z", "cycle", "head_mm", "tail_mm", "centre_mm")},
             "u_over_z0": {k: v.tolist() for k, v in u.items()},
             "step_mm": self.step_mm.tolist(),
             "distance_mm": float(self.centre_mm[-1] - self.centre_mm[0]),
@@ -188,23 +177,11 @@ def crawl(
     description: Description = "paper",
     params: MechanicsParams | None = None,
 ) -> CrawlResult:
-    """Simulate N crawl cycles (Fig. 5b).
+    """Simulate N = ``cycles`` >= 1 crawl cycles (Fig. 5b) from the free extension ratio ``z_free``.
 
-    Parameters
-    ----------
-    design : Design
-    z_free : float
-        Free extension ratio z~0 before the first cycle (Table S2 for the paper types).
-    cycles : int
-        Number of cycles N >= 1.
-    target_z : float
-        Extension ratio reached by each stretch (0.8 in the paper), above ``z_free``.
-    recovery_ratio : float
-        rho in [0, 1], see the module docstring.
-    description : 'paper' or 'geometric'
-        Length description (never mixed within one result).
-    params : MechanicsParams, optional
-        When given, ``energy_per_cycle_mJ`` is filled from ``mechanics.energy_mJ``.
+    Each stretch reaches ``target_z`` (0.8 in the paper, above ``z_free``); ``recovery_ratio`` is
+    rho in [0, 1] (module docstring); lengths in one ``description``, never mixed. With ``params``
+    the stretch work per cycle (``energy_per_cycle_mJ``) comes from the mechanics model.
     """
     desc = check_description(description)
     free = free_extensions(z_free, target_z, cycles, recovery_ratio)

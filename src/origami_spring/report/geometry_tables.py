@@ -122,39 +122,29 @@ def table_s1(ks: tuple[int, ...] = (2, 3, 4, 5, 6)) -> ReportTable:
 
 def fig2_table(z_values: tuple[float, ...] = FIG2_Z) -> ReportTable:
     """Fig. 2c/f/i: twist per cell θ~ vs z~ for IOS-4/6/8 — Eq. 4 closed form vs both descriptions."""
-    rows: list[tuple[Cell, ...]] = []
+    rows: list[dict[str, Cell]] = []
     for k, panel in ((2, "2c"), (3, "2f"), (4, "2i")):
         d = Design.from_type(f"IOS-{2 * k}")
         kin = kinematics(d, np.array(z_values))
         eq4 = twist_per_cell_paper_closed_form(k, np.array(z_values))
-        for i, z in enumerate(z_values):
-            rows.append(
-                (
-                    f"Fig. {panel}",
-                    d.name,
-                    z,
-                    float(eq4[i]),
-                    float(kin.twist_per_cell_paper[i]),
-                    float(kin.twist_per_cell_geometric[i]),
-                    float(kin.length_paper_mm[i] / d.l_f_mm),
-                    float(kin.length_geometric_mm[i] / d.l_f_mm),
-                )
-            )
-    return ReportTable(
-        id="fig2_twist",
-        title="Fig. 2c/f/i — twist per cell θ~ (rad) and z / l_f vs z~",
-        columns=(
-            "figure",
-            "type",
-            "z~",
-            "paper θ~ (Eq. 4, corrected P, Q)",
-            "computed θ~ (paper description)",
-            "computed θ~ (geometric)",
-            "computed z / l_f (paper, = λ z~)",
-            "computed z / l_f (geometric)",
-        ),
-        rows=tuple(rows),
-        notes="The paper plots these as curves (experiment, FEA, model); the model curve is Eq. 4.",
+        rows += [
+            {
+                "figure": f"Fig. {panel}",
+                "type": d.name,
+                "z~": z,
+                "paper θ~ (Eq. 4, corrected P, Q)": float(eq4[i]),
+                "computed θ~ (paper description)": float(kin.twist_per_cell_paper[i]),
+                "computed θ~ (geometric)": float(kin.twist_per_cell_geometric[i]),
+                "computed z / l_f (paper, = λ z~)": float(kin.length_paper_mm[i] / d.l_f_mm),
+                "computed z / l_f (geometric)": float(kin.length_geometric_mm[i] / d.l_f_mm),
+            }
+            for i, z in enumerate(z_values)
+        ]
+    return ReportTable.from_records(
+        "fig2_twist",
+        "Fig. 2c/f/i — twist per cell θ~ (rad) and z / l_f vs z~",
+        rows,
+        "The paper plots these as curves (experiment, FEA, model); the model curve is Eq. 4.",
     )
 
 
@@ -178,34 +168,25 @@ def radius_table(z_values: tuple[float, ...] = FIG2_Z) -> ReportTable:
 
 def fold_angle_table(z_values: tuple[float, ...] = FIG2_Z) -> ReportTable:
     """Figs S10, S11: ω_B (IOS) and ω_2 (RIOS), plus ω_1 = φ + φ' vs the true dihedral (ERRATA 8)."""
-    rows: list[tuple[Cell, ...]] = []
+    rows: list[dict[str, Cell]] = []
     for name in ("IOS-4", "IOS-6", "IOS-8", "RIOS-4", "RIOS-6", "RIOS-8"):
         d = Design.from_type(name)
         ang = folding_angles(d, np.array(z_values))
-        for i, z in enumerate(z_values):
-            rows.append(
-                (
-                    name,
-                    z,
-                    "curve only (Fig. S10/S11)",
-                    float(ang.omega_b[i]) if not d.rigidized else None,
-                    float(ang.omega2[i]) if d.rigidized else None,
-                    float(ang.omega1[i]),
-                    float(ang.omega1_dihedral[i]),
-                )
-            )
-    return ReportTable(
-        id="fig_s10_s11_angles",
-        title="Figs S10/S11 — folding angles (rad) vs z~",
-        columns=(
-            "type",
-            "z~",
-            "paper",
-            "computed ω_B (S16/S19/S22)",
-            "computed ω_2 (S17/S20/S23)",
-            "computed ω_1 = φ + φ'",
-            "computed ω_1 true dihedral (ERRATA 8)",
-        ),
-        rows=tuple(rows),
-        notes="The paper gives these only as curves; values are from the folded 3D coordinates.",
+        rows += [
+            {
+                "type": name,
+                "z~": z,
+                "paper": "curve only (Fig. S10/S11)",
+                "computed ω_B (S16/S19/S22)": float(ang.omega_b[i]) if not d.rigidized else None,
+                "computed ω_2 (S17/S20/S23)": float(ang.omega2[i]) if d.rigidized else None,
+                "computed ω_1 = φ + φ'": float(ang.omega1[i]),
+                "computed ω_1 true dihedral (ERRATA 8)": float(ang.omega1_dihedral[i]),
+            }
+            for i, z in enumerate(z_values)
+        ]
+    return ReportTable.from_records(
+        "fig_s10_s11_angles",
+        "Figs S10/S11 — folding angles (rad) vs z~",
+        rows,
+        "The paper gives these only as curves; values are from the folded 3D coordinates.",
     )

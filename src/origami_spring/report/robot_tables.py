@@ -33,45 +33,29 @@ _FIG4A_PAPER: dict[str, str] = {
 
 def ejection_table(ranking: dict[str, list[Ejection]]) -> ReportTable:
     """Fig. 4a: x_ej / z0 and rank of the six springs plus POS under both variants."""
-    rank9 = {e.spring.name: i + 1 for i, e in enumerate(ranking["eq9"])}
     rank_e = {e.spring.name: i + 1 for i, e in enumerate(ranking["energy"])}
-    rows: list[tuple[Cell, ...]] = []
-    for e in ranking["eq9"]:
-        s = e.spring
-        rows.append(
-            (
-                s.name,
-                _FIG4A_PAPER[s.name],
-                s.z0_mm,
-                s.mass_g,
-                s.stored_energy_mJ,
-                e.ratio_eq9,
-                rank9[s.name],
-                e.ratio_energy,
-                rank_e[s.name],
-                e.mu_for_ratio_eq9,
-                e.mu_for_ratio_energy,
-            )
-        )
+    rows: list[dict[str, Cell]] = [
+        {
+            "type": e.spring.name,
+            "paper (Fig. 4a, text)": _FIG4A_PAPER[e.spring.name],
+            "computed z0 (mm)": e.spring.z0_mm,
+            "computed M (g)": e.spring.mass_g,
+            "computed stored energy (mJ)": e.spring.stored_energy_mJ,
+            "computed x/z0 (Eq. 9 as printed)": e.ratio_eq9,
+            "computed rank (Eq. 9)": i + 1,
+            "computed x/z0 (energy balance)": e.ratio_energy,
+            "computed rank (energy)": rank_e[e.spring.name],
+            "computed μ giving x/z0 = 3 (Eq. 9)": e.mu_for_ratio_eq9,
+            "computed μ giving x/z0 = 3 (energy)": e.mu_for_ratio_energy,
+        }
+        for i, e in enumerate(ranking["eq9"])
+    ]
     e0 = ranking["eq9"][0]
-    return ReportTable(
-        id="fig4a_ejection",
-        title="Fig. 4a — ejection x_ej / z0, Eq. 9 as printed vs consistent energy balance (ERRATA 13)",
-        columns=(
-            "type",
-            "paper (Fig. 4a, text)",
-            "computed z0 (mm)",
-            "computed M (g)",
-            "computed stored energy (mJ)",
-            "computed x/z0 (Eq. 9 as printed)",
-            "computed rank (Eq. 9)",
-            "computed x/z0 (energy balance)",
-            "computed rank (energy)",
-            "computed μ giving x/z0 = 3 (Eq. 9)",
-            "computed μ giving x/z0 = 3 (energy)",
-        ),
-        rows=tuple(rows),
-        notes=f"μ = {e0.mu:g} (assumed; the paper states none), m = {e0.projectile_g:g} g (hexagram, Table S3), "
+    return ReportTable.from_records(
+        "fig4a_ejection",
+        "Fig. 4a — ejection x_ej / z0, Eq. 9 as printed vs consistent energy balance (ERRATA 13)",
+        rows,
+        f"μ = {e0.mu:g} (assumed; the paper states none), m = {e0.projectile_g:g} g (hexagram, Table S3), "
         f"η = {e0.efficiency:g}, paper lengths (z0 = λ l_f z~0). POS: z~0 and k_c assumed equal to IOS-4 "
         "(the paper gives none), mass 0.198 g (Table S3).",
     )
@@ -79,40 +63,29 @@ def ejection_table(ranking: dict[str, list[Ejection]]) -> ReportTable:
 
 def crawl_table(results: list[CrawlResult]) -> ReportTable:
     """Fig. 5b: u / z0 of head, tail, centre per cycle, energy per cycle; Fig. 5c cliff bounds."""
-    rows: list[tuple[Cell, ...]] = []
-    for r in results:
-        u = r.u_over_z0
-        for i in range(r.cycle.size):
-            e: Cell = None if (r.energy_per_cycle_mJ is None or i == 0) else float(r.energy_per_cycle_mJ[i - 1])
-            rows.append(
-                (
-                    f"{r.design.name} ρ={r.recovery_ratio:g}",
-                    "Fig. 5b",
-                    int(r.cycle[i]),
-                    "curve only",
-                    float(u["head"][i]),
-                    float(u["tail"][i]),
-                    float(u["centre"][i]),
-                    float(r.free_z[i]),
-                    e,
-                )
-            )
-    return ReportTable(
-        id="fig5b_crawler",
-        title="Fig. 5b/5c — crawler: u / z0 per cycle (IOS-8, stretch to z~ = 0.8) and cliff crossing",
-        columns=(
-            "case",
-            "figure",
-            "cycle",
-            "paper",
-            "computed u/z0 head",
-            "computed u/z0 tail",
-            "computed u/z0 centre",
-            "computed free z~ before cycle",
-            "computed stretch energy in cycle (mJ)",
-        ),
-        rows=tuple(rows),
-        notes="Stretch with the tail fixed, recover with the head fixed. ρ = recovery ratio (1 = perfect; "
+    rows: list[dict[str, Cell]] = [
+        {
+            "case": f"{r.design.name} ρ={r.recovery_ratio:g}",
+            "figure": "Fig. 5b",
+            "cycle": int(r.cycle[i]),
+            "paper": "curve only",
+            "computed u/z0 head": float(u["head"][i]),
+            "computed u/z0 tail": float(u["tail"][i]),
+            "computed u/z0 centre": float(u["centre"][i]),
+            "computed free z~ before cycle": float(r.free_z[i]),
+            "computed stretch energy in cycle (mJ)": (
+                None if (r.energy_per_cycle_mJ is None or i == 0) else float(r.energy_per_cycle_mJ[i - 1])
+            ),
+        }
+        for r in results
+        for u in (r.u_over_z0,)
+        for i in range(r.cycle.size)
+    ]
+    return ReportTable.from_records(
+        "fig5b_crawler",
+        "Fig. 5b/5c — crawler: u / z0 per cycle (IOS-8, stretch to z~ = 0.8) and cliff crossing",
+        rows,
+        "Stretch with the tail fixed, recover with the head fixed. ρ = recovery ratio (1 = perfect; "
         "the paper's Fig. 5a data are not printed).",
     )
 

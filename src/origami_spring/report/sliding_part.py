@@ -7,16 +7,10 @@ the study stored (``benchmarks/study_sliding.py --out``, package data
 
 from __future__ import annotations
 
-import math
-
-from origami_spring.report.table import Cell, ReportTable
+from origami_spring.report.table import Cell, ReportTable, finite
 from origami_spring.solver.sliding import SlidingRow
 
 __all__ = ["sliding_table"]
-
-
-def _cell(v: float) -> Cell:
-    return None if not math.isfinite(v) else float(v)
 
 
 def sliding_table(command: str, rows: tuple[SlidingRow, ...]) -> ReportTable:
@@ -28,14 +22,14 @@ def sliding_table(command: str, rows: tuple[SlidingRow, ...]) -> ReportTable:
             r.tie,
             r.contact_law,
             r.outcome,
-            _cell(r.z_end),
-            _cell(r.stretch_end_mm),
-            _cell(r.force_end_N),
-            _cell(r.force_eq8_N),
-            _cell(r.force_rms_rel),
-            _cell(r.stretch_at_limit_mm),
-            _cell(r.twist_rms_paper),
-            _cell(r.twist_rms_geometric),
+            finite(r.z_end),
+            finite(r.stretch_end_mm),
+            finite(r.force_end_N),
+            finite(r.force_eq8_N),
+            finite(r.force_rms_rel),
+            finite(r.stretch_at_limit_mm),
+            finite(r.twist_rms_paper),
+            finite(r.twist_rms_geometric),
             r.max_interpenetrations,
         )
         for r in rows

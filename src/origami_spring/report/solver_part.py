@@ -29,7 +29,7 @@ from numpy.typing import NDArray
 from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.geometry.kinematics import kinematics
 from origami_spring.mechanics import force_N, preset_params
-from origami_spring.report.table import Cell, ReportTable
+from origami_spring.report.table import Cell, ReportTable, finite
 from origami_spring.viz.backend import pyplot
 from origami_spring.viz.plots import save_figure
 
@@ -154,7 +154,7 @@ def _rms(a: FloatArray, b: FloatArray) -> float | None:
 
 def solver_table(runs: list[SolverRun]) -> ReportTable:
     """Fig. 2 solver points and Fig. 3b analogue at the last converged increment of each run."""
-    rows: list[tuple[Cell, ...]] = []
+    rows: list[dict[str, Cell]] = []
     for r in runs:
         d = r.design
         p = preset_params(d)
@@ -162,49 +162,33 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
         solver_dt = r.twist_rad / d.cells
         dp = _delta_twist_paper(d, np.minimum(r.z, 0.999), p.z0)
         dg = _delta_twist_geometric(d, r.z_geometric, p.z0)
-        fold_e, bend_e, stretch_e = r.energy_mJ
-        total = fold_e + bend_e + stretch_e
+        total = sum(r.energy_mJ)
         rows.append(
-            (
-                d.name,
-                _FIG3B_PAPER,
-                z_end,
-                r.complete,
-                float(solver_dt[-1]),
-                float(dp[-1]),
-                float(dg[-1]) if np.isfinite(dg[-1]) else None,
-                float(r.force_N[-1]),
-                float(force_N(d, p, z_end)[0]),
-                float(r.summary["max_bar_strain"]["value"]),
-                stretch_e / total if total > 0 else None,
-                r.seconds,
-                _rms(solver_dt, dp),
-                _rms(solver_dt, dg),
-                float(r.stretch_mm[np.isfinite(dg)][-1]) if np.isfinite(dg).any() else None,
-            )
+            {
+                "type": d.name,
+                "paper (Fig. 3b)": _FIG3B_PAPER,
+                "computed z~ reached (paper λ)": z_end,
+                "computed complete": r.complete,
+                "computed solver Δθ~ (rad/cell)": float(solver_dt[-1]),
+                "computed model Δθ~ paper (Eq. 4, same stretch)": float(dp[-1]),
+                "computed model Δθ~ geometric (same stretch; empty beyond the lattice)": finite(dg[-1]),
+                "computed solver force (N)": float(r.force_N[-1]),
+                "computed mechanics force (N, Table S2)": float(force_N(d, p, z_end)[0]),
+                "computed solver max bar strain": float(r.summary["max_bar_strain"]["value"]),
+                "computed solver stretch-energy share": r.energy_mJ[2] / total if total > 0 else None,
+                "computed solver time (s)": r.seconds,
+                "computed RMS solver − paper (rad/cell, whole path)": _rms(solver_dt, dp),
+                "computed RMS solver − geometric (rad/cell, within the lattice)": _rms(solver_dt, dg),
+                "computed stretch the lattice describes (mm)": (
+                    float(r.stretch_mm[np.isfinite(dg)][-1]) if np.isfinite(dg).any() else None
+                ),
+            }
         )
-    return ReportTable(
-        id="solver_fig2_fig3b",
-        title="Solver: twist gained from z~0, force, and the Fig. 3b analogue at z~ = 0.8",
-        columns=(
-            "type",
-            "paper (Fig. 3b)",
-            "computed z~ reached (paper λ)",
-            "computed complete",
-            "computed solver Δθ~ (rad/cell)",
-            "computed model Δθ~ paper (Eq. 4, same stretch)",
-            "computed model Δθ~ geometric (same stretch; empty beyond the lattice)",
-            "computed solver force (N)",
-            "computed mechanics force (N, Table S2)",
-            "computed solver max bar strain",
-            "computed solver stretch-energy share",
-            "computed solver time (s)",
-            "computed RMS solver − paper (rad/cell, whole path)",
-            "computed RMS solver − geometric (rad/cell, within the lattice)",
-            "computed stretch the lattice describes (mm)",
-        ),
-        rows=tuple(rows),
-        notes="Bar-and-hinge model, stiffness from the sheet (Filipov et al. 2017), r0 = 10 mm, n = 8, twist free. "
+    return ReportTable.from_records(
+        "solver_fig2_fig3b",
+        "Solver: twist gained from z~0, force, and the Fig. 3b analogue at z~ = 0.8",
+        rows,
+        "Bar-and-hinge model, stiffness from the sheet (Filipov et al. 2017), r0 = 10 mm, n = 8, twist free. "
         "Δθ~ is twist gained from the free state per cell; each description is evaluated at the same physical "
         "stretch (its own lambda maps the stretch to its z~). The paper's FEA (Abaqus C3D8R) is not reproduced.",
     )

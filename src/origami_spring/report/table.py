@@ -6,10 +6,11 @@ import csv
 import html
 import io
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Cell", "ReportTable", "format_cell", "number"]
+__all__ = ["Cell", "ReportTable", "finite", "format_cell", "number"]
 
 #: One table cell: a number, a text, or None (nothing printed / not applicable).
 Cell = float | int | str | bool | None
@@ -20,6 +21,11 @@ def number(v: Cell) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise TypeError(f"expected a number in the report table, got {v!r}")
     return float(v)
+
+
+def finite(v: float) -> float | None:
+    """A float cell, or None (an empty cell) where ``v`` is NaN or infinite."""
+    return float(v) if math.isfinite(v) else None
 
 
 def format_cell(v: Cell, digits: int = 5) -> str:
@@ -66,6 +72,15 @@ class ReportTable:
             c.startswith("computed") for c in self.columns
         ):
             raise ValueError(f"table {self.id}: needs a 'paper ...' and a 'computed ...' column")
+
+    @classmethod
+    def from_records(cls, id: str, title: str, records: Sequence[Mapping[str, Cell]], notes: str = "") -> ReportTable:
+        """A table of rows given as column name -> cell mappings (the columns in the first row's order)."""
+        columns = tuple(records[0]) if records else ()
+        for r in records:
+            if tuple(r) != columns:
+                raise ValueError(f"table {id}: row with columns {tuple(r)} for {columns}")
+        return cls(id, title, columns, tuple(tuple(r.values()) for r in records), notes)
 
     def column(self, name: str) -> list[Cell]:
         """All cells of one column."""

@@ -18,9 +18,10 @@ import os
 import platform
 import time
 from collections.abc import Callable
-from contextlib import ExitStack
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
@@ -37,7 +38,7 @@ from origami_spring.report.geometry_tables import fig2_table, fold_angle_table, 
 from origami_spring.report.mechanics_tables import fig3c_table, table_s2, table_s3
 from origami_spring.report.page import FigureEntry, Section, render_page
 from origami_spring.report.parts import EXTRA_PARTS, PartInput
-from origami_spring.report.pool import SolverBatch, check_jobs
+from origami_spring.report.pool import SolverBatch, check_jobs, where_run
 from origami_spring.report.robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
 from origami_spring.report.solver_part import SolverRun, solver_figures, solver_table
 from origami_spring.report.table import Cell, ReportTable, number
@@ -219,24 +220,17 @@ def reproduce(
     fig_dir, tab_dir = out / "figures", out / "tables"
     fig_dir.mkdir(parents=True, exist_ok=True)
     tab_dir.mkdir(parents=True, exist_ok=True)
-    with ExitStack() as stack:  # leaving it (also on an error) shuts the solver's workers down
-        batch = stack.enter_context(SolverBatch(solver_types, jobs=n_jobs)) if solver else None  # runs start now
-        step_seconds: dict[str, float] = {}
+    # leaving the batch (also on an error) shuts the solver's workers down; its runs start now
+    with SolverBatch(solver_types, jobs=n_jobs) if solver else nullcontext() as batch:
+        marks: list[tuple[str, float]] = []  # (step, its start time)
         tables: dict[str, ReportTable] = {}
         figures: dict[str, FigureEntry] = {}
         optional: dict[str, str] = {}
-        clock = [time.perf_counter()]
 
         def step(name: str) -> None:
-            now = time.perf_counter()
-            if step_seconds or name != STEPS[0]:
-                step_seconds[_current[0]] = now - clock[0]
-            clock[0] = now
-            _current[0] = name
+            marks.append((name, time.perf_counter()))
             if progress is not None:
                 progress(name)
-
-        _current = [STEPS[0]]
 
         def fig(key: str, path: Path, caption: str) -> None:
             figures[key] = FigureEntry(path, caption)
@@ -270,8 +264,8 @@ def reproduce(
         ios8 = Design.from_type("IOS-8")
         p8 = preset_params(ios8)
         crawls = [
-            crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8),
-            crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8, recovery_ratio=0.95),
+            crawl(ios8, z_free=p8.z0, cycles=crawl_cycles, target_z=0.8, params=p8, recovery_ratio=rho)
+            for rho in (1.0, 0.95)
         ]
         tables["fig5b_crawler"] = crawl_table(crawls)
         tables["fig5c_cliff"] = cliff_table()
@@ -289,12 +283,10 @@ def reproduce(
             "Fig. 6 — rotation of the middle vs extension and rolling distance (a = 10 mm, n = 4, R = 20 mm)",
         )
         step("3D render")
-        caption = "3D render of RIOS-4 at z~ = 0.5: iso, side and top views"
+        optional["3D render"] = caption = "3D render of RIOS-4 at z~ = 0.5: iso, side and top views"
         fig("render", figs.render_rios4(fig_dir / "render_rios4.png"), caption)
-        optional["3D render"] = caption
         step("structural solver")
-        runs, status = _solver_part(batch, progress, fig_dir, tables, figures)
-        optional["structural solver"] = status
+        runs, optional["structural solver"] = _solver_part(batch, progress, fig_dir, tables, fig)
         from origami_spring.report.sliding_part import sliding_table
         from origami_spring.solver.sliding import load_sliding_study
 
@@ -315,26 +307,27 @@ def reproduce(
         summary = [*_summary(tables, ranking, crawls, optional), *extra_summary]
         sections = _sections(tables, figures, optional)
         sections[-1:-1] = extra_sections  # the added parts go before the errata
-        seconds = time.perf_counter() - t_start
         from origami_spring import __version__
 
         solver_seconds = {r.design.name: r.seconds for r in runs}
-        timing = _timing_text(seconds, solver_seconds, batch.workers if batch is not None else None)
+        workers = None if batch is None else batch.workers
         meta = (
             f"origami-spring {__version__} · generated {datetime.now(UTC).strftime('%Y-%m-%d %H:%M UTC')} · "
-            f"Python {platform.python_version()} · {timing} · "
+            f"Python {platform.python_version()} · "
+            f"{_timing_text(time.perf_counter() - t_start, solver_seconds, workers)} · "
             "paper: Chen, Feng, Lv, Duan, 'Origami spring-inspired shape morphing for flexible robotics'"
         )
         page = render_page("Origami springs — the paper reproduced", meta, summary, sections)
         index = atomic_write_text(out / "index.html", page)
-        step_seconds[_current[0]] = time.perf_counter() - clock[0]
+        marks.append(("", time.perf_counter()))
+        step_seconds = {name: t1 - t0 for (name, t0), (_, t1) in pairwise(marks)}
         seconds = time.perf_counter() - t_start
         record: dict[str, Any] = {
             "version": __version__,
             "seconds": seconds,
             "step_seconds": step_seconds,
             "solver_seconds": solver_seconds,
-            "solver_workers": batch.workers if batch is not None else None,
+            "solver_workers": workers,
             "summary": summary,
             "optional": optional,
             "figures": {k: (None if f.path is None else f"figures/{f.path.name}") for k, f in figures.items()},
@@ -358,53 +351,40 @@ def _solver_part(
     progress: Callable[[str], None] | None,
     fig_dir: Path,
     tables: dict[str, ReportTable],
-    figures: dict[str, FigureEntry],
+    fig: Callable[[str, Path, str], None],
 ) -> tuple[list[SolverRun], str]:
-    """The solver step: collect the runs (started with the report), add their table and figures."""
+    """The solver step: the segmented springs against the series model (:mod:`.segments_part`), in this
+    process while the workers run; then the runs (started with the report), their table and figures."""
     if batch is None:
         return [], "not run (pass --solver)"
-    _segments_part(tables, figures, fig_dir, progress)  # in this process while the workers run
-    runs, status = batch.collect(progress)
-    if runs:
-        tables["solver_fig2_fig3b"] = solver_table(runs)
-        tw, f3b = solver_figures(runs, fig_dir / "solver_fig2_twist.png", fig_dir / "solver_fig3b.png")
-        figures["solver_twist"] = FigureEntry(
-            tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver)"
-        )
-        figures["solver_3b"] = FigureEntry(
-            f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)"
-        )
-        if {"IOS-4", "RIOS-4"} <= {r.design.name for r in runs}:  # drawn from the runs' own states
-            emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png", runs)
-            figures["solver_3b_map"] = FigureEntry(
-                emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, coloured by energy density"
-            )
-    return runs, status
-
-
-def _segments_part(
-    tables: dict[str, ReportTable],
-    figures: dict[str, FigureEntry],
-    fig_dir: Path,
-    progress: Callable[[str], None] | None,
-) -> None:
-    """The segmented springs in the solver against the series model (:mod:`.segments_part`)."""
     from origami_spring.report import segments_part as seg
 
     if progress is not None:
         progress("solver segmented springs")
-    runs = seg.run_segments()
-    tables["solver_segments"] = seg.segments_table(runs)
-    caption = "Segmented springs: each segment's twist, solver vs the lattice and the series model"
-    figures["solver_segments"] = FigureEntry(seg.segments_figure(runs, fig_dir / "solver_segments.png"), caption)
+    seg_runs = seg.run_segments()
+    tables["solver_segments"] = seg.segments_table(seg_runs)
+    fig(
+        "solver_segments",
+        seg.segments_figure(seg_runs, fig_dir / "solver_segments.png"),
+        "Segmented springs: each segment's twist, solver vs the lattice and the series model",
+    )
+    runs, status = batch.collect(progress)
+    if runs:
+        tables["solver_fig2_fig3b"] = solver_table(runs)
+        tw, f3b = solver_figures(runs, fig_dir / "solver_fig2_twist.png", fig_dir / "solver_fig3b.png")
+        fig("solver_twist", tw, "Fig. 2c/f/i with solver points: twist gained from the free state (solver)")
+        fig("solver_3b", f3b, "Fig. 3b analogue: largest bar strain and membrane-energy share at z~ = 0.8 (solver)")
+        if {"IOS-4", "RIOS-4"} <= {r.design.name for r in runs}:  # drawn from the runs' own states
+            emap = figs.fig3b_energy_map(fig_dir / "solver_fig3b_map.png", runs)
+            fig("solver_3b_map", emap, "Fig. 3b style: IOS-4 and RIOS-4 at z~ = 0.8, coloured by energy density")
+    return runs, status
 
 
 def _timing_text(seconds: float, solver_seconds: dict[str, float], workers: int | None) -> str:
     """Wall time of the whole report and how the solver runs shared it (``workers`` None: not run)."""
     if workers is None:
         return f"{seconds:.1f} s (solver not run)"
-    plural = "es" if workers > 1 else ""
-    where = f"in {workers} worker process{plural} alongside the other steps" if workers else "one after the other"
+    where = f"{where_run(workers)} alongside the other steps" if workers else where_run(workers)
     busy = sum(solver_seconds.values())
     return f"{seconds:.1f} s with the solver ({len(solver_seconds)} runs {where}, {busy:.1f} s of solver time)"
 

@@ -26,7 +26,7 @@ if TYPE_CHECKING:
 
     from origami_spring.report.solver_part import SolverRun
 
-__all__ = ["MAX_JOBS", "SolverBatch", "available_cores", "check_jobs"]
+__all__ = ["MAX_JOBS", "SolverBatch", "available_cores", "check_jobs", "where_run"]
 
 #: Most worker processes: each holds its own interpreter, solver and one run (the whole serial
 #: ``reproduce --solver`` peaks at ~290 MB RSS, /usr/bin/time), and runs one type at a time, so more
@@ -52,6 +52,11 @@ def check_jobs(jobs: int | None) -> int:
     if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= MAX_JOBS:
         raise invalid("jobs", jobs, f"an integer in [1, {MAX_JOBS}], or 0 / None for the available cores")
     return jobs
+
+
+def where_run(workers: int) -> str:
+    """Where the runs went, in words: ``"in 2 worker processes"``, or ``"one after the other"`` (0 workers)."""
+    return f"in {workers} worker process{'es' if workers > 1 else ''}" if workers else "one after the other"
 
 
 def _context() -> BaseContext:
@@ -136,10 +141,8 @@ class SolverBatch:
         runs = [o for o in outcomes if not isinstance(o, str)]
         failed = [o for o in outcomes if isinstance(o, str)]
         wall = time.perf_counter() - self._t0
-        plural = "es" if self.workers > 1 else ""
-        where = f"in {self.workers} worker process{plural}" if self.workers else "one after the other"
         status = (
-            f"bar-and-hinge solver run for {len(runs)} types {where}: {wall:.1f} s wall, "
+            f"bar-and-hinge solver run for {len(runs)} types {where_run(self.workers)}: {wall:.1f} s wall, "
             f"{sum(r.seconds for r in runs):.1f} s of solver time"
         )
         if retried:

@@ -71,34 +71,11 @@ def segments_table(runs: list[SegmentRun]) -> ReportTable:
             rows.append((run.spec, "total", run.paper, False, None, None, None, None, None, None))
             continue
         for i, seg in enumerate(c.spring.segments):
-            rows.append(
-                (
-                    run.spec,
-                    f"{i + 1}: {seg.spec}",
-                    run.paper,
-                    True,
-                    float(c.extension_mm[-1, i]),
-                    float(c.twist_rad[-1, i]),
-                    float(c.lattice_twist_rad[-1, i]),
-                    float(c.series_twist_rad[-1, i]),
-                    None,
-                    None,
-                )
-            )
-        rows.append(
-            (
-                run.spec,
-                "total",
-                run.paper,
-                True,
-                float(c.stretch_mm[-1]),
-                float(c.twist_rad[-1].sum()),
-                float(c.lattice_twist_rad[-1].sum()),
-                float(c.series_twist_rad[-1].sum()),
-                float(c.force_N[-1]),
-                float(c.series_force_N[-1]),
-            )
-        )
+            last = (c.extension_mm[-1, i], c.twist_rad[-1, i], c.lattice_twist_rad[-1, i], c.series_twist_rad[-1, i])
+            rows.append((run.spec, f"{i + 1}: {seg.spec}", run.paper, True, *map(float, last), None, None))
+        total = (c.twist_rad[-1].sum(), c.lattice_twist_rad[-1].sum(), c.series_twist_rad[-1].sum(), c.force_N[-1])
+        ends = map(float, (c.stretch_mm[-1], *total, c.series_force_N[-1]))
+        rows.append((run.spec, "total", run.paper, True, *ends))
     return ReportTable(
         id="solver_segments",
         title="Segmented springs in the solver against the series model (6 mm from the free state)",
@@ -125,14 +102,10 @@ def segments_table(runs: list[SegmentRun]) -> ReportTable:
 
 def segments_figure(runs: list[SegmentRun], path: Path) -> Path:
     """Each segment's twist against the end stretch: solver (points), lattice at the solver's extension, series."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    from origami_spring.viz.backend import pyplot
     from origami_spring.viz.plots import save_figure
 
-    fig, axes = plt.subplots(1, len(runs), figsize=(5.2 * len(runs), 3.8), squeeze=False)
+    fig, axes = pyplot().subplots(1, len(runs), figsize=(5.2 * len(runs), 3.8), squeeze=False)
     for ax, run in zip(axes[0], runs, strict=True):
         c = run.comparison
         ax.set_title(run.spec, fontsize=9)

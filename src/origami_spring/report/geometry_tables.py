@@ -31,9 +31,11 @@ TABLE_S1_Z: float = 0.5
 FIG2_Z: tuple[float, ...] = (0.1, 0.25, 0.5, 0.7, 0.9)
 
 #: Table S1 rows a / r0, sin(phi')/z~, l_f/(a n) as printed, keyed by k.
-_PRINTED_A_OVER_R0 = {2: math.sqrt(2), 3: 1.0, 4: math.sqrt(2 - math.sqrt(2))}
-_PRINTED_SIN_RATIO = {2: 1 / 3, 3: 1 / 2, 4: 3 / 5}
-_PRINTED_LF_OVER_AN = {2: 2.0, 3: 2 * math.sqrt(3), 4: 2 * (math.sqrt(2) + 1)}
+_PRINTED: dict[int, tuple[float, float, float]] = {
+    2: (math.sqrt(2), 1 / 3, 2.0),
+    3: (1.0, 1 / 2, 2 * math.sqrt(3)),
+    4: (math.sqrt(2 - math.sqrt(2)), 3 / 5, 2 * (math.sqrt(2) + 1)),
+}
 
 
 def _f(x: object) -> float:
@@ -49,20 +51,13 @@ def table_s1(ks: tuple[int, ...] = (2, 3, 4, 5, 6)) -> ReportTable:
         kin = kinematics(d, z)
         paper = k in (2, 3, 4)
         src = "Table S1" if paper else "ours (general k, ERRATA 1; not in the paper)"
-        t = d.name
+        a_r0, sin_r, lf_an = _PRINTED.get(k, (None, None, None))
 
-        def row(q: str, printed: Cell, corrected: Cell, comp: Cell, geo: Cell, note: str, t: str = t) -> None:
+        def row(q: str, printed: Cell, corrected: Cell, comp: Cell, geo: Cell, note: str, t: str = d.name) -> None:
             rows.append((q, t, printed, corrected, comp, geo, note))
 
-        row("a / r0", _PRINTED_A_OVER_R0.get(k), _PRINTED_A_OVER_R0.get(k), d.side_mm / d.r0_mm, None, src)
-        row(
-            "sin φ' / sin φ",
-            _PRINTED_SIN_RATIO.get(k),
-            _PRINTED_SIN_RATIO.get(k),
-            _f(np.sin(kin.phi_prime)) / z,
-            None,
-            src + " (ERRATA 1: (k-1)/(k+1))",
-        )
+        row("a / r0", a_r0, a_r0, d.side_mm / d.r0_mm, None, src)
+        row("sin φ' / sin φ", sin_r, sin_r, _f(np.sin(kin.phi_prime)) / z, None, src + " (ERRATA 1: (k-1)/(k+1))")
         rr = _f(radius_ratio_closed_form(k, z)) if paper else None
         row(f"r / r0 at z~ = {z}", rr, rr, _f(radius_ratio(k, z)), None, src + "; computed = circumference condition")
         if paper:
@@ -84,14 +79,7 @@ def table_s1(ks: tuple[int, ...] = (2, 3, 4, 5, 6)) -> ReportTable:
             _f(kin.twist_per_cell_geometric),
             "Eq. 4 / Table S1 (NaN: printed P, Q not cosines); geometric = (k-1)(β-α), ERRATA 5",
         )
-        row(
-            "l_f / (a n)",
-            _PRINTED_LF_OVER_AN.get(k),
-            _PRINTED_LF_OVER_AN.get(k),
-            d.l_f_mm / (d.side_mm * d.cells),
-            None,
-            src,
-        )
+        row("l_f / (a n)", lf_an, lf_an, d.l_f_mm / (d.side_mm * d.cells), None, src)
         lam = paper_lambda(k)
         row(
             "λ",

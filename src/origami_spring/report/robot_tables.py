@@ -22,11 +22,8 @@ __all__ = ["cliff_table", "crawl_table", "ejection_table", "transformer_table"]
 #: What the paper says about each spring in Fig. 4a (it prints no bar values).
 _FIG4A_PAPER: dict[str, str] = {
     "RIOS-4": "best; x/z0 just over 3",
-    "RIOS-6": "RIOS better than IOS and POS",
-    "RIOS-8": "RIOS better than IOS and POS",
-    "IOS-4": "below RIOS",
-    "IOS-6": "below RIOS",
-    "IOS-8": "below RIOS",
+    **dict.fromkeys(("RIOS-6", "RIOS-8"), "RIOS better than IOS and POS"),
+    **dict.fromkeys(("IOS-4", "IOS-6", "IOS-8"), "below RIOS"),
     "POS": "below RIOS (control group)",
 }
 

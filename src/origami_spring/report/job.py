@@ -170,13 +170,9 @@ def _solver_summary(tables: dict[str, ReportTable]) -> list[str]:
     ]
     return [
         "Solver, twist gained from the free state compared at the same stretch with each description: "
-        + "; ".join(parts)
-        + ".",
-        "Solver max bar strain (Fig. 3b analogue): "
-        + ", ".join(strain)
-        + "; end force solver vs Table S2 model: "
-        + ", ".join(force)
-        + ".",
+        f"{'; '.join(parts)}.",
+        f"Solver max bar strain (Fig. 3b analogue): {', '.join(strain)}; end force solver vs Table S2 model: "
+        f"{', '.join(force)}.",
     ]
 
 

@@ -96,9 +96,7 @@ class SolverBatch:
         if self.workers:
             self._executor = ProcessPoolExecutor(self.workers, mp_context=_context())
             order = sorted(range(len(self.types)), key=lambda i: -_cost(self.types[i]))  # stable: ties keep order
-            futures: dict[int, Future[SolverRun | str]] = {}
-            for i in order:
-                futures[i] = self._executor.submit(solve_type, self.types[i], target_z, steps)
+            futures = {i: self._executor.submit(solve_type, self.types[i], target_z, steps) for i in order}
             self._futures = [futures[i] for i in range(len(self.types))]
 
     def __enter__(self) -> SolverBatch:

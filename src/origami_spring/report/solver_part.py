@@ -7,9 +7,7 @@ description maps the stretch to its own z~ through its own lambda: ``z_paper`` a
 of the solver CSV; the geometric description ends where z_geometric reaches 1), as twist gained from
 the free state, Δθ~ = θ~(z~) − θ~(z~0), so that no description's offset is mixed in. It also compares
 the force with the mechanics model and gives, as the Fig. 3b analogue, the largest bar strain and the
-energy split at the end.
-
-Nothing here is faked: if the solver does not import, or a run fails, the table says so.
+energy split at the end. A run that fails is named, with its error, in the solver part's status.
 """
 
 from __future__ import annotations

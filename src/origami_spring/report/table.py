@@ -102,17 +102,8 @@ class ReportTable:
 
     def to_record(self) -> dict[str, Any]:
         """JSON-ready dict (NaN written as None)."""
-
-        def clean(v: Cell) -> Cell:
-            return None if isinstance(v, float) and math.isnan(v) else v
-
-        return {
-            "id": self.id,
-            "title": self.title,
-            "notes": self.notes,
-            "columns": list(self.columns),
-            "rows": [[clean(v) for v in r] for r in self.rows],
-        }
+        rows = [[None if isinstance(v, float) and math.isnan(v) else v for v in r] for r in self.rows]
+        return {"id": self.id, "title": self.title, "notes": self.notes, "columns": list(self.columns), "rows": rows}
 
     def to_html(self) -> str:
         """An HTML ``<table>`` with paper columns and computed columns marked by class."""

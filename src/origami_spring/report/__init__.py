@@ -1,8 +1,6 @@
-"""The reproduction report: ``reproduce(out)`` writes every table and figure of the paper that the
-models produce, paper and computed values side by side, into a self-contained ``index.html`` plus
-CSV/JSON (module :mod:`.job`; tables in :mod:`.geometry_tables`, :mod:`.mechanics_tables`,
-:mod:`.robot_tables`, :mod:`.errata`; figures in :mod:`.figures`; the page in :mod:`.page`; the solver
-runs' worker processes in :mod:`.pool`; sections added by other modules in :mod:`.parts`).
+"""The reproduction report, ``reproduce(out)`` (:mod:`.job`); tables in :mod:`.geometry_tables`,
+:mod:`.mechanics_tables`, :mod:`.robot_tables`, :mod:`.errata`; figures in :mod:`.figures`; the page in
+:mod:`.page`; the solver runs' worker processes in :mod:`.pool`; added sections in :mod:`.parts`.
 
 The names below load on first use, so that a worker process importing :mod:`.solver_part` does not
 load the whole report (matplotlib, the robots, the figures).

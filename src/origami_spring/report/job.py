@@ -198,13 +198,9 @@ def reproduce(
     crawl_cycles : crawler cycles shown (Fig. 5b), >= 1.
     solver : run the structural solver for ``solver_types``; otherwise its part says "not run".
     force : write into a non-empty folder this toolkit did not write.
-    jobs : worker processes for the solver runs, in [1, MAX_JOBS]; None = the cores this process may
-        use. One by default: on the shared, oversubscribed 2-core machine the pooled run measured slower
-        than the serial one (``benchmarks/bench_reproduce.py``). With more than one, the runs start at
-        once in worker processes (:mod:`report.pool`) and go on while the other steps draw, with results
-        identical to ``jobs=1`` (all in this process). A script that calls this with ``jobs`` > 1 needs
-        the ``if __name__ == "__main__":`` guard, as any use of :mod:`multiprocessing` (else its runs
-        fall back to this process).
+    jobs : worker processes for the solver runs (:class:`~.pool.SolverBatch`), in [1, MAX_JOBS]; None = the
+        cores this process may use; 1 (the default) runs them in this process. With more, a calling script
+        needs the ``if __name__ == "__main__":`` guard, as any use of :mod:`multiprocessing`.
     """
     t_start = time.perf_counter()
     if not isinstance(out, (str, os.PathLike)):

@@ -29,16 +29,9 @@ def table_s2() -> ReportTable:
         p = preset_params(name)
         rows.append(("z~0", name, row.z0, p.z0, None, "preset"))
         rows.append(("ξ_F", name, row.xi_F, xi_f, xi_f - row.xi_F, "computed from z~0: F~(z~0) = 0"))
-        rows.append(
-            (
-                "ξ_B",
-                name,
-                row.xi_B,
-                xi_b,
-                None if (xi_b is None or row.xi_B is None) else xi_b - row.xi_B,
-                "computed from z~0" if xi_b is not None else "RIOS: no buckling term",
-            )
-        )
+        dxi_b = None if (xi_b is None or row.xi_B is None) else xi_b - row.xi_B
+        how_b = "computed from z~0" if xi_b is not None else "RIOS: no buckling term"
+        rows.append(("ξ_B", name, row.xi_B, xi_b, dxi_b, how_b))
         rows.append(("k_c (N/mm)", name, row.k_c, p.k_c_N_per_mm, None, "preset (fitted by the paper)"))
         rows.append(("k_F (N/rad)", name, row.k_F, p.k_F_N_per_rad, None, "preset (fitted by the paper)"))
         rows.append(("k_B (N/rad)", name, row.k_B, p.k_B_N_per_rad, None, "preset" if row.k_B else "RIOS: none"))

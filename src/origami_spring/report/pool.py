@@ -1,12 +1,8 @@
 """The report's solver runs, in worker processes when the machine has more than one core.
 
-:class:`SolverBatch` starts the runs when it is created, so that they go on while the report draws its
-other figures, and :meth:`SolverBatch.collect` returns them in the order asked for. Each run is the
-same function of the same plain arguments (:func:`~origami_spring.report.solver_part.solve_type`) in
-a worker as in the serial loop, so the results are identical to the serial ones (tested).
-
-Workers are forked from a forkserver that has imported the solver once (``spawn`` where there is no
-forkserver); the longest runs (most dofs) are submitted first so that the last one to finish is short.
+Each run is the same function of the same plain arguments (:func:`.solver_part.solve_type`) in a worker
+as in the serial loop, so the results are identical (tested). Workers are forked from a forkserver that
+has imported the solver once (``spawn`` where there is none); the longest runs are submitted first.
 """
 
 from __future__ import annotations
@@ -79,8 +75,9 @@ class SolverBatch:
     increments.
 
     With ``jobs`` = 1 nothing starts before :meth:`collect`, which runs them one after the other in this
-    process. With ``jobs`` > 1 they start at once in min(jobs, len(types)) worker processes. Use it as a
-    context manager: leaving it shuts the workers down (runs not started are cancelled).
+    process. With ``jobs`` > 1 they start at once in min(jobs, len(types)) worker processes and go on while
+    the report draws; :meth:`collect` returns them in the order of ``types``. Use it as a context manager:
+    leaving it shuts the workers down (runs not started are cancelled).
     """
 
     def __init__(self, types: tuple[str, ...], *, jobs: int, target_z: float = 0.8, steps: int = 20) -> None:

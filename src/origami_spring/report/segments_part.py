@@ -3,12 +3,10 @@
 Two small springs (r0 = 10 mm, stretched 6 mm from the free state in 4 increments, twist free): the
 transformer's equal-and-opposite chirality flip ``IOS-4:2:right,IOS-4:2:left`` (Fig. 6: the
 middle turns, the ends do not) and the mixed ``RIOS-4:1,IOS-4:1`` (the paper's closing proposal
-of combining IOSs and RIOSs, no numbers). For every segment the table gives the solver's twist
-(measured at its end facets), the lattice's twist at the solver's own segment extension, and the
-series model's twist at the same end extension (:mod:`origami_spring.solver.segments_model`); the
-total row adds the end forces. The series model splits the stretch between IOS and RIOS segments
-by the Table S2 force model, the solver by its sheet stiffness: the lattice column takes that
-split out.
+of combining IOSs and RIOSs, no numbers), each against the series model
+(:mod:`origami_spring.solver.segments_model`). The series model splits the stretch between IOS and
+RIOS segments by the Table S2 force model, the solver by its sheet stiffness: the table's lattice
+column (the lattice at the solver's own segment extension) takes that split out.
 """
 
 from __future__ import annotations

@@ -268,7 +268,7 @@ def reproduce(
         )
         step("Fig. 6 transformer")
         tdesign = transformer_design()
-        tables["fig6_transformer"] = transformer_table(transformer_motion(tdesign, np.linspace(0.1, 0.9, 9)))
+        tables["fig6_transformer"] = transformer_table()  # at z~ = 0.1, 0.2, ..., 0.9
         fig(
             "6",
             plot_transformer(transformer_motion(tdesign, np.linspace(0.0, 0.95, 96)), fig_dir / "fig6_transformer.png"),

@@ -34,10 +34,9 @@ _PRELOAD = ["origami_spring.report.solver_part", "origami_spring.solver.trace", 
 
 def available_cores() -> int:
     """Cores this process may run on (its CPU affinity where the OS tells it), >= 1."""
-    try:
+    if hasattr(os, "sched_getaffinity"):  # not on every OS
         return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on every OS
-        return max(1, os.cpu_count() or 1)
+    return max(1, os.cpu_count() or 1)
 
 
 def check_jobs(jobs: int | None) -> int:

@@ -120,9 +120,7 @@ def transformer_table(motion: TransformerMotion | None = None) -> ReportTable:
     eq4 = twist_per_cell_paper_closed_form(2, m.z)
     rows: list[tuple[Cell, ...]] = [
         ("λ l_f (mm)", None, 96.4, None, m.lambda_lf_mm, m_r0.lambda_lf_mm, None, None, "ERRATA 12"),
-    ]
-    for i, z in enumerate(m.z):
-        rows.append(
+        *(
             (
                 "z, θ at z~",
                 float(z),
@@ -134,7 +132,9 @@ def transformer_table(motion: TransformerMotion | None = None) -> ReportTable:
                 float(m.theta_rad_geometric[i]),
                 str(m.configuration[i]),
             )
-        )
+            for i, z in enumerate(m.z)
+        ),
+    ]
     return ReportTable(
         id="fig6_transformer",
         title="Fig. 6 — transformer (2 × IOS-4, n = 4): extension and rotation of the middle",

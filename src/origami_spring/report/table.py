@@ -34,15 +34,9 @@ def format_cell(v: Cell, digits: int = 5) -> str:
         return "—"
     if isinstance(v, bool):
         return "yes" if v else "no"
-    if isinstance(v, int):
-        return str(v)
     if isinstance(v, float):
-        if math.isnan(v):
-            return "NaN"
-        if abs(v) < 1e-12:
-            return "0"
-        return f"{v:.{digits}g}"
-    return v
+        return "NaN" if math.isnan(v) else "0" if abs(v) < 1e-12 else f"{v:.{digits}g}"
+    return str(v)
 
 
 @dataclass(frozen=True)

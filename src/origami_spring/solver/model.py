@@ -65,7 +65,7 @@ contact were tied together"):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -207,13 +207,7 @@ class SpringModel:
 
     def with_bars(self, bars: BarSet) -> SpringModel:
         """Same model with other bars (used to ramp rest lengths while relaxing the start)."""
-        return _replace(self, bars=bars)
-
-
-def _replace(model: SpringModel, **changes: object) -> SpringModel:
-    from dataclasses import replace
-
-    return replace(model, **changes)  # type: ignore[arg-type]
+        return replace(self, bars=bars)
 
 
 def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
@@ -228,22 +222,6 @@ def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
         return float(preset_params(design).z0), "Table S2 (mechanics.preset_params)"
     except ValueError:
         raise invalid("z0", None, f"a free state z~0 in (0, 1) (Table S2 has none for {design.name})") from None
-
-
-def _union_find_roots(n: int, pairs: list[tuple[int, int]]) -> IntArray:
-    parent = list(range(n))
-
-    def find(a: int) -> int:
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    for a, b in pairs:
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[max(ra, rb)] = min(ra, rb)
-    return np.asarray([find(a) for a in range(n)], dtype=np.int64)
 
 
 def _crease_ties(pat: FlatPattern) -> list[tuple[int, int]]:
@@ -352,11 +330,14 @@ def build_model(
         n_vertex_nodes = top.n_vertices
         node_folded = np.arange(top.n_vertices)
     else:
-        pairs = _crease_ties(pat) if tie == "creases" else _end_ties(pat)
-        roots = _union_find_roots(vf, pairs)
-        uniq, flat_to_node = np.unique(roots, return_inverse=True)
-        n_vertex_nodes = int(uniq.size)
-        node_folded = pat.vertices_folded[uniq]
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        pairs = np.array(_crease_ties(pat) if tie == "creases" else _end_ties(pat), dtype=np.int64).reshape(-1, 2)
+        ties = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(vf, vf))
+        # components numbered in the order of their lowest flat vertex, which is the node's folded vertex
+        n_vertex_nodes, flat_to_node = connected_components(ties, directed=False)
+        node_folded = pat.vertices_folded[np.unique(flat_to_node, return_index=True)[1]]
     flat_to_node = np.asarray(flat_to_node, dtype=np.int64)
     centre = n_vertex_nodes + np.arange(nf, dtype=np.int64)
     facet_nodes = flat_to_node[pat.faces_vertices]  # (F, 2k)
@@ -377,7 +358,7 @@ def build_model(
     e_xy = pat.vertices_coords[pat.edges_vertices[poly_edges]]
     e_len = np.linalg.norm(e_xy[:, 1] - e_xy[:, 0], axis=1)
     e_tris = np.where(top.edges_kind[poly_edges] == PRIMARY, 2.0, 1.0)
-    fan_nodes = np.stack([np.repeat(centre, 2 * k), facet_nodes.ravel()], axis=1)
+    fan_nodes = np.column_stack([np.repeat(centre, 2 * k), facet_nodes.ravel()])
     fan_len = np.linalg.norm(flat_xy - flat_c[:, None, :], axis=-1).ravel()
     bar_nodes = np.concatenate([e_nodes, fan_nodes]).astype(np.int64)
     rest = np.concatenate([e_len, fan_len])
@@ -391,25 +372,10 @@ def build_model(
     # --- hinges --------------------------------------------------------------------------
     prim = top.edges_of(PRIMARY)
     pf = top.edges_faces[prim]
-    h_prim = np.stack(
-        [
-            centre[pf[:, 0]],
-            flat_to_node[pat.edges_vertices[prim, 0]],
-            flat_to_node[pat.edges_vertices[prim, 1]],
-            centre[pf[:, 1]],
-        ],
-        axis=1,
-    )
-    m = np.arange(2 * k)
-    h_fan = np.stack(
-        [
-            facet_nodes[:, (m - 1) % (2 * k)].ravel(),
-            np.repeat(centre, 2 * k),
-            facet_nodes[:, m].ravel(),
-            facet_nodes[:, (m + 1) % (2 * k)].ravel(),
-        ],
-        axis=1,
-    )
+    h_prim = np.column_stack([centre[pf[:, 0]], flat_to_node[pat.edges_vertices[prim]], centre[pf[:, 1]]])
+    ring = np.broadcast_to(centre[:, None], facet_nodes.shape)  # fan hinge m: wings w_{m-1}, w_{m+1}, axis c-w_m
+    h_fan = np.stack([np.roll(facet_nodes, 1, axis=1), ring, facet_nodes, np.roll(facet_nodes, -1, axis=1)], axis=-1)
+    h_fan = h_fan.reshape(-1, 4)
     fan_kind = np.full((nf, 2 * k), BENDING, dtype=np.int64)
     if design.rigidized:
         fan_kind[:, 0] = SECONDARY_FOLD

@@ -76,44 +76,21 @@ def _anchor_direction(x: FloatArray, anchor: int, centre: int) -> FloatArray:
 def supports(model: SpringModel, x: FloatArray, twist: str, *, axial_free: bool = False) -> Supports:
     """The supports of Note S4's loading at configuration ``x`` (N, 3) mm (module docstring)."""
     n = model.n_nodes
-    column = np.arange(3 * n, dtype=np.int64).reshape(n, 3)
     coef = np.ones((n, 3))
     held = np.zeros((n, 3), dtype=bool)
     held[model.bottom_centre] = True
-    held[model.top_centre, :2] = True
-    if not axial_free:
-        held[model.top_centre, 2] = True
+    held[model.top_centre, : 2 if axial_free else 3] = True
     anchors = [(model.bottom_anchor, model.bottom_centre)]
     if twist == "locked":
         anchors.append((model.top_anchor, model.top_centre))
-    shared = np.zeros((n, 3), dtype=bool)  # the y dof of an anchor shares the x dof's column (rho)
     for anchor, centre in anchors:
         rho = _anchor_direction(x, anchor, centre)
         coef[anchor, :2] = rho[:2]
-        shared[anchor, 1] = True
-        if rho[0] == 0.0:
-            held[anchor, 0] = True
-        if rho[1] == 0.0:
-            held[anchor, 1] = True
-    # number the free columns in node order: one per free direction
-    flat_column = np.full(3 * n, -1, dtype=np.int64)
-    col = 0
-    for node in range(n):
-        anchor = shared[node, 1]
-        if anchor:  # directions (rho, e_z): x and y dofs on one column
-            if not (held[node, 0] and held[node, 1]):
-                for c in (0, 1):
-                    if not held[node, c]:
-                        flat_column[3 * node + c] = col
-                col += 1
-            if not held[node, 2]:
-                flat_column[3 * node + 2] = col
-                col += 1
-            continue
-        for c in range(3):
-            if not held[node, c]:
-                flat_column[3 * node + c] = col
-                col += 1
-    del column
-    flat_coef = np.where(flat_column >= 0, coef.reshape(-1), 0.0)
-    return Supports(flat_column, flat_coef, col, None if axial_free else 3 * model.top_centre + 2, twist)
+        held[anchor, :2] |= rho[:2] == 0.0
+    # number the free columns in node order, one per free direction: an anchor's x and y dofs share one (rho)
+    opens = ~held
+    for anchor, _ in anchors:
+        opens[anchor, 1] &= held[anchor, 0]
+    column = np.where(held.reshape(-1), -1, np.cumsum(opens) - 1).astype(np.int64)
+    flat_coef = np.where(column >= 0, coef.reshape(-1), 0.0)
+    return Supports(column, flat_coef, int(opens.sum()), None if axial_free else 3 * model.top_centre + 2, twist)

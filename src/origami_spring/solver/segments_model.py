@@ -35,8 +35,8 @@ built-in fold; the start is not in equilibrium there and the solver's relaxation
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
+from operator import attrgetter
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -113,13 +113,10 @@ def _run_model(
     x0[model.facet_centre] = x0[model.facet_nodes].mean(axis=1)
     node_vertex = np.full(int(model.facet_centre[0]), -1, dtype=np.int64)
     node_vertex[model.facet_nodes] = own
-    n_fan = model.facet_nodes.shape[0] * 2 * k
-    n_prim = model.hinge_kind.size - n_fan
-    face_ios = np.repeat([not s.rigidized for s in segs], [2 * k * s.cells for s in segs])
-    kind = model.hinge_kind.copy()
-    fan_kind = kind[n_prim:].reshape(-1, 2 * k)
-    fan_kind[face_ios[:, None] & (fan_kind == SECONDARY_FOLD)] = BENDING
-    kind[n_prim:] = fan_kind.ravel()
+    n_prim = model.hinge_kind.size - model.facet_nodes.size  # primary hinges, then 2k fan hinges per facet
+    fans = [4 * k * k * s.cells for s in segs]
+    ios = np.r_[np.zeros(n_prim, dtype=bool), np.repeat([not s.rigidized for s in segs], fans)]
+    kind = np.where(ios & (model.hinge_kind == SECONDARY_FOLD), BENDING, model.hinge_kind)
     kappa = np.where(kind == BENDING, model.stiffness.bending_N_per_rad, model.stiffness.crease_N_per_rad)
     nodes = model.hinges.nodes[:, [3, 1, 2, 0]] if mirrored else model.hinges.nodes
     nodes = np.ascontiguousarray(nodes, dtype=np.int64)
@@ -150,14 +147,10 @@ def build_segments_model(
     from origami_spring.geometry.segmented import fold_segments
 
     carrier = carrier_design(spring)
+    lattice = attrgetter("k", "side_mm", "cells", "rigidized")
     if design is None:
         design = carrier
-    elif (design.k, design.side_mm, design.cells, design.rigidized) != (
-        carrier.k,
-        carrier.side_mm,
-        carrier.cells,
-        carrier.rigidized,
-    ):
+    elif lattice(design) != lattice(carrier):
         raise invalid("design", design.name, f"the carrier design {carrier.name} n = {carrier.cells}")
     designs = spring.designs()
     starts = [free_state_z(d, z0) for d in designs]
@@ -184,45 +177,36 @@ def _glue(parts: list[_Run], joints: list[Joint], design: Design, z_mean: float,
     """Join the runs' models, the glued end polygons of consecutive runs shared (module docstring)."""
     models = [p.model for p in parts]
     off = np.r_[0, np.cumsum([m.n_nodes for m in models])].astype(np.int64)
-    n = int(off[-1])
-    parent = np.arange(n, dtype=np.int64)
+    parent = np.arange(off[-1], dtype=np.int64)
     for r, joint in enumerate(joints):
-        lower, upper = models[r], models[r + 1]
-        to_upper = {int(a): int(b) for a, b in joint.vertex_pairs}
-        upper_node = {
-            int(v): int(nd)
-            for nd, v in zip(upper.facet_nodes[0], parts[r + 1].node_vertex[upper.facet_nodes[0]], strict=True)
-        }
-        for nd in lower.facet_nodes[-1]:
-            v = int(parts[r].node_vertex[nd])
-            parent[off[r + 1] + upper_node[to_upper[v]]] = off[r] + int(nd)
-        parent[off[r + 1] + int(upper.facet_centre[0])] = off[r] + int(lower.facet_centre[-1])
+        lower, upper = parts[r], parts[r + 1]
+        base, top = upper.model.facet_nodes[0], lower.model.facet_nodes[-1]
+        upper_node = dict(zip(upper.node_vertex[base].tolist(), base.tolist(), strict=True))
+        to_upper = dict(joint.vertex_pairs.tolist())
+        glued = [upper_node[to_upper[v]] for v in lower.node_vertex[top].tolist()]
+        parent[off[r + 1] + np.array(glued)] = off[r] + top
+        parent[off[r + 1] + upper.model.facet_centre[0]] = off[r] + lower.model.facet_centre[-1]
     # the upper copies point at lower nodes; a lower node may itself be an upper copy of the joint below
     for _ in range(len(joints)):
         parent = parent[parent]
     roots, node = np.unique(parent, return_inverse=True)
     node = node.astype(np.int64)
-    x_all = np.concatenate([m.x0 for m in models])
     x0 = np.zeros((roots.size, 3))
-    np.add.at(x0, node, x_all)
+    np.add.at(x0, node, np.concatenate([m.x0 for m in models]))
     x0 /= np.bincount(node, minlength=roots.size)[:, None]
     face_off = np.r_[0, np.cumsum([m.facet_nodes.shape[0] for m in models])].astype(np.int64)
 
-    def cat(get: Callable[[SpringModel], NDArray[Any]], shift: bool = False) -> NDArray[Any]:
-        """The runs' arrays ``get(model)`` end to end; node ids (``shift``) renumbered to the glued nodes."""
-        return np.concatenate([node[get(m) + off[r]] if shift else get(m) for r, m in enumerate(models)])
+    def cat(arrays: list[NDArray[Any]], shift: bool = False) -> NDArray[Any]:
+        """The runs' ``arrays`` end to end; node ids (``shift``) renumbered to the glued nodes."""
+        return np.concatenate([node[a + off[r]] if shift else a for r, a in enumerate(arrays)])
 
-    bar_nodes = cat(lambda m: m.bars.nodes, True)
-    bars = BarSet(nodes=bar_nodes, rest_length_mm=cat(lambda m: m.bars.rest_length_mm), ea_N=cat(lambda m: m.bars.ea_N))
-    hinges = HingeSet(
-        nodes=cat(lambda m: m.hinges.nodes, True),
-        rest_angle=cat(lambda m: m.hinges.rest_angle),
-        length_mm=cat(lambda m: m.hinges.length_mm),
-        stiffness_per_length=cat(lambda m: m.hinges.stiffness_per_length),
-    )
-    facet_nodes = cat(lambda m: m.facet_nodes, True)
-    centre = cat(lambda m: m.facet_centre, True)
-    bar_facet = np.concatenate([m.bar_facet + face_off[r] for r, m in enumerate(models)])
+    def cat_set(cls: type[Any], sets: list[Any]) -> Any:
+        """The runs' BarSets or HingeSets ``sets`` as one, nodes renumbered."""
+        return cls(**{f.name: cat([getattr(s, f.name) for s in sets], f.name == "nodes") for f in fields(cls)})
+
+    bars = cat_set(BarSet, [m.bars for m in models])
+    facet_nodes = cat([m.facet_nodes for m in models], True)
+    centre = cat([m.facet_centre for m in models], True)
     return SpringModel(
         design=design,
         tie=models[0].tie,
@@ -231,11 +215,11 @@ def _glue(parts: list[_Run], joints: list[Joint], design: Design, z_mean: float,
         stiffness=models[0].stiffness,
         x0=x0,
         bars=bars,
-        bar_kind=cat(lambda m: m.bar_kind),
-        bar_facet=bar_facet.astype(np.int64),
-        lattice_length_mm=np.linalg.norm(x0[bar_nodes[:, 1]] - x0[bar_nodes[:, 0]], axis=1),
-        hinges=hinges,
-        hinge_kind=cat(lambda m: m.hinge_kind),
+        bar_kind=cat([m.bar_kind for m in models]),
+        bar_facet=cat([m.bar_facet + face_off[r] for r, m in enumerate(models)]).astype(np.int64),
+        lattice_length_mm=np.linalg.norm(x0[bars.nodes[:, 1]] - x0[bars.nodes[:, 0]], axis=1),
+        hinges=cat_set(HingeSet, [m.hinges for m in models]),
+        hinge_kind=cat([m.hinge_kind for m in models]),
         facet_nodes=facet_nodes,
         facet_centre=centre,
         bottom_centre=int(centre[0]),

@@ -13,7 +13,8 @@ import csv
 import io
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
+from operator import attrgetter
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ from numpy.typing import NDArray
 from origami_spring.export.mesh import triangulate
 from origami_spring.io import atomic_write_bytes, atomic_write_text, check_output_path
 from origami_spring.solver.elements import bar_energy, hinge_energy
-from origami_spring.solver.model import HINGE_KINDS, SpringModel
+from origami_spring.solver.model import HINGE_KINDS, PRIMARY_FOLD, SpringModel
 from origami_spring.solver.result import PathResult
 
 __all__ = [
@@ -78,32 +79,23 @@ def z_from_length(model: SpringModel, length_mm: FloatArray, free_length_mm: flo
     return z_paper, np.where(z_geo < 1.0, z_geo, np.nan)
 
 
+#: Column -> the :class:`Increment` attribute it reads (``z`` and ``z_geometric`` are computed from ``length_mm``).
+_INCREMENT_ATTRS: dict[str, str] = {
+    **{c: c for c in ("step", "stretch_mm", "length_mm", "twist_rad", "force_N", "torque_Nmm", "iterations")},
+    **{c: c for c in ("converged", "interpenetrations", "hinge_pass_through")},
+    "residual": "residual_N",
+    **{f"energy_{p}_mJ": f"energy.{p}_mJ" for p in ("fold", "bend", "stretch", "contact")},
+}
+
+
 def compute_columns(result: PathResult) -> dict[str, FloatArray]:
-    """Columns of :data:`CSV_COLUMNS`, each (m,) over the converged increments (``interpenetrations``
-    NaN where not checked); use :attr:`PathResult.columns`, which computes them once."""
+    """Columns of :data:`CSV_COLUMNS` and ``stretch_mm``, each (m,) over the converged increments
+    (``interpenetrations`` NaN where not checked); use :attr:`PathResult.columns`, which computes them once."""
     inc = result.increments
-    length = np.array([i.length_mm for i in inc])
-    z_p, z_g = z_from_length(result.model, length, inc[0].length_mm)
-    ip = np.array([i.interpenetrations for i in inc], dtype=float)
-    return {
-        "step": np.array([i.step for i in inc], dtype=float),
-        "z": z_p,
-        "length_mm": length,
-        "twist_rad": np.array([i.twist_rad for i in inc]),
-        "force_N": np.array([i.force_N for i in inc]),
-        "torque_Nmm": np.array([i.torque_Nmm for i in inc]),
-        "energy_fold_mJ": np.array([i.energy.fold_mJ for i in inc]),
-        "energy_bend_mJ": np.array([i.energy.bend_mJ for i in inc]),
-        "energy_stretch_mJ": np.array([i.energy.stretch_mJ for i in inc]),
-        "iterations": np.array([i.iterations for i in inc], dtype=float),
-        "residual": np.array([i.residual_N for i in inc]),
-        "converged": np.array([1.0 if i.converged else 0.0 for i in inc]),
-        "interpenetrations": np.where(ip >= 0, ip, np.nan),
-        "z_geometric": z_g,
-        "hinge_pass_through": np.array([i.hinge_pass_through for i in inc], dtype=float),
-        "energy_contact_mJ": np.array([i.energy.contact_mJ for i in inc]),
-        "stretch_mm": np.array([i.stretch_mm for i in inc]),
-    }
+    cols = {name: np.array([attrgetter(a)(i) for i in inc], dtype=float) for name, a in _INCREMENT_ATTRS.items()}
+    cols["z"], cols["z_geometric"] = z_from_length(result.model, cols["length_mm"], inc[0].length_mm)
+    cols["interpenetrations"][cols["interpenetrations"] < 0] = np.nan
+    return {name: cols[name] for name in (*CSV_COLUMNS, "stretch_mm")}
 
 
 def path_table(result: PathResult) -> dict[str, FloatArray]:
@@ -194,15 +186,11 @@ def facet_fields(model: SpringModel, x: FloatArray) -> tuple[FloatArray, FloatAr
     energy = np.zeros(nf)
     np.add.at(energy, model.bar_facet, bar_energy(x, model.bars, hessian=False).energy_mJ)
     he = hinge_energy(x, model.hinges, hessian=False).energy_mJ
-    owner = np.full(model.hinges.nodes.shape[0], -1)
-    centre_to_facet = {int(c): f for f, c in enumerate(model.facet_centre)}
-    for h, nodes in enumerate(model.hinges.nodes):
-        if model.hinge_kind[h] == 0:  # primary crease: wings are the two centres
-            np.add.at(energy, [centre_to_facet[int(nodes[0])], centre_to_facet[int(nodes[3])]], 0.5 * he[h])
-        else:
-            owner[h] = centre_to_facet[int(nodes[1])]
-    fan = owner >= 0
-    np.add.at(energy, owner[fan], he[fan])
+    facet_of = np.full(model.n_nodes, -1)
+    facet_of[model.facet_centre] = np.arange(nf)
+    crease = model.hinge_kind == PRIMARY_FOLD  # wings: the two facets' centres; fan hinges: axis from the centre
+    np.add.at(energy, facet_of[model.hinges.nodes[crease][:, [0, 3]]].ravel(), np.repeat(0.5 * he[crease], 2))
+    np.add.at(energy, facet_of[model.hinges.nodes[~crease, 1]], he[~crease])
     return fs, energy / model.design.facet_area_mm2
 
 
@@ -256,12 +244,7 @@ def summary(result: PathResult) -> dict[str, object]:
         "twist": str(getattr(result.options, "twist", "free")),
         "z0": m.z0,
         "z0_source": m.z0_source,
-        "stiffness": {
-            "crease_N_per_rad": m.stiffness.crease_N_per_rad,
-            "bending_N_per_rad": m.stiffness.bending_N_per_rad,
-            "membrane_N_per_mm": m.stiffness.membrane_N_per_mm,
-            "source": m.stiffness.source,
-        },
+        "stiffness": asdict(m.stiffness),
         "nodes": m.n_nodes,
         "dofs": m.n_dofs,
         "elements": {"bars": int(m.bars.nodes.shape[0]), "hinges": counts},

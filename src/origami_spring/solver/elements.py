@@ -145,11 +145,7 @@ def bar_energy(x: FloatArray, bars: BarSet, *, hessian: bool = True) -> ElementV
         uu = u[:, :, None] * u[:, None, :]
         ratio = (stretch / length)[:, None, None]
         block = stiff[:, None, None] * (uu + ratio * (_I3[None] - uu))
-        hess = np.empty((d.shape[0], 6, 6))
-        hess[:, :3, :3] = block
-        hess[:, 3:, 3:] = block
-        hess[:, :3, 3:] = -block
-        hess[:, 3:, :3] = -block
+        hess = np.block([[block, -block], [-block, block]])
     return ElementValues(energy, grad, hess)
 
 

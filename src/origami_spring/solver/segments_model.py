@@ -327,17 +327,14 @@ def _series_curve(spring: SpringDesign) -> tuple[FloatArray, FloatArray]:
     return ext - ext[0], seg - seg[0]
 
 
-def _series_points(spring: SpringDesign, extensions_mm: FloatArray) -> list[SeriesPoint]:
+def _series_points(spring: SpringDesign, extensions_mm: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The series model's force (m,) N and segment twists (m, S) rad at end extensions (m,) mm, NaN beyond the grid."""
     ext, seg = _series_curve(spring)
-    nan = float("nan")
-    out = []
-    for e in np.asarray(extensions_mm, dtype=np.float64):
-        if not 0.0 <= e <= ext[-1]:
-            out.append(SeriesPoint(nan, nan, np.full(seg.shape[1], nan)))
-            continue
-        per = np.array([np.interp(e, ext, seg[:, i]) for i in range(seg.shape[1])])
-        out.append(SeriesPoint(float(per.sum()), float(np.interp(e, ext, _FORCE_GRID_N)), per))
-    return out
+    e = np.asarray(extensions_mm, dtype=np.float64)
+    inside = (e >= 0.0) & (e <= ext[-1])
+    per = np.stack([np.interp(e, ext, seg[:, i]) for i in range(seg.shape[1])], axis=-1)
+    per[~inside] = np.nan
+    return np.where(inside, np.interp(e, ext, _FORCE_GRID_N), np.nan), per
 
 
 def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoint:
@@ -349,7 +346,8 @@ def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoin
     ERRATA 5-6), which the uniform IOS-4 solver follows best (docs/solver.md), and are
     interpolated at ``extension_mm`` (mm, >= 0; NaN beyond the grid's largest extension).
     """
-    return _series_points(spring, np.array([extension_mm]))[0]
+    force, per = _series_points(spring, np.array([extension_mm]))
+    return SeriesPoint(float(per[0].sum()), float(force[0]), per[0])
 
 
 @dataclass(frozen=True)
@@ -394,7 +392,7 @@ def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathRe
     states = np.stack([inc.x for inc in result.increments])
     stretch_mm = np.array([inc.stretch_mm for inc in result.increments])
     ext = segment_extensions(spring, model, states)
-    points = _series_points(spring, stretch_mm)
+    series_force, series_twist = _series_points(spring, stretch_mm)
     return SeriesComparison(
         spring=spring,
         stretch_mm=stretch_mm,
@@ -402,8 +400,8 @@ def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathRe
         twist_rad=segment_twists(spring, model, states),
         extension_mm=ext,
         lattice_twist_rad=kinematic_twists(spring, ext),
-        series_twist_rad=np.stack([p.segment_twist_rad for p in points]),
-        series_force_N=np.array([p.force_N for p in points]),
+        series_twist_rad=series_twist,
+        series_force_N=series_force,
     )
 
 

@@ -141,23 +141,20 @@ def sliding_row(
     if not r.increments:
         raise PathConvergenceError(f"{design.name} ({tie}): {r.message}", None)
     crossings = np.array([ribbon_interpenetrations(model, i.x) for i in r.increments])
-    w = np.array([i.stretch_mm for i in r.increments])
-    f = np.array([i.force_N for i in r.increments])
-    tw = np.array([i.twist_rad for i in r.increments]) / design.cells
-    z = np.array([design.z_from_stretch(s, model.z0, "paper") for s in w])
-    zg = np.array([design.z_from_stretch(s, model.z0, "geometric") for s in w])
-    params = preset_params(design)
-    f_eq8 = force_N(design, params, np.minimum(z, 0.999))
+    w, f, tw = (np.array([getattr(i, a) for i in r.increments]) for a in ("stretch_mm", "force_N", "twist_rad"))
+    tw /= design.cells
+    z, zg = (design.z_from_stretch(w, model.z0, description) for description in ("paper", "geometric"))
+    zp = np.minimum(z, 0.999)
+    f_eq8 = force_N(design, preset_params(design), zp)
     tension = z > model.z0
     scale = float(np.abs(f_eq8[tension]).max()) if tension.any() else math.nan
-    dev = (f[tension] - f_eq8[tension]) / scale if tension.any() else np.zeros(0)
-    zp = np.minimum(z, 0.999)
-    paper = kinematics(design, zp).twist_per_cell_paper - kinematics(design, model.z0).twist_per_cell_paper[0]
+    dev = (f[tension] - f_eq8[tension]) / scale
+    free = kinematics(design, model.z0)
+    paper = kinematics(design, zp).twist_per_cell_paper - free.twist_per_cell_paper[0]
     geo = np.full(zg.shape, np.nan)
     ok = np.isfinite(zg) & (zg < 1.0)
     if ok.any():
-        k0 = kinematics(design, model.z0).twist_per_cell_geometric[0]
-        geo[ok] = kinematics(design, zg[ok]).twist_per_cell_geometric - k0
+        geo[ok] = kinematics(design, zg[ok]).twist_per_cell_geometric - free.twist_per_cell_geometric[0]
     return SlidingRow(
         design=design.name,
         cells=design.cells,

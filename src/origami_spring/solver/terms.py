@@ -18,7 +18,7 @@ A new term is a frozen dataclass with these three members (see docs/solver.md, "
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -91,15 +91,8 @@ class BarTerm:
 
     def with_rest_lengths(self, rest_length_mm: FloatArray) -> BarTerm:
         """Same bars (same dofs: the assembler's slot map is reused) with other rest lengths, mm."""
-        out = BarTerm.__new__(BarTerm)
-        for name, value in (
-            ("nodes", self.nodes),
-            ("rest_length_mm", np.ascontiguousarray(rest_length_mm, dtype=np.float64)),
-            ("ea_N", self.ea_N),
-            ("group", self.group),
-            ("dofs", self.dofs),
-        ):
-            object.__setattr__(out, name, value)
+        out = replace(self, rest_length_mm=rest_length_mm)
+        object.__setattr__(out, "dofs", self.dofs)  # the same object: the assembler compares dofs by identity
         return out
 
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:

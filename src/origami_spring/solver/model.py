@@ -88,6 +88,7 @@ __all__ = [
     "SpringModel",
     "Stiffness",
     "build_model",
+    "build_model_on",
     "free_state_z",
     "layer_offset",
 ]
@@ -316,11 +317,31 @@ def build_model(
     if tie not in TIE_MODELS:
         raise invalid("tie", tie, "one of " + ", ".join(TIE_MODELS))
     z_start, z_source = free_state_z(design, z0)
-    stiff = Stiffness.from_material(design) if stiffness is None else stiffness
+    return build_model_on(
+        design, tie, z_start, z_source, Stiffness.from_material(design) if stiffness is None else stiffness
+    )
+
+
+def build_model_on(
+    design: Design,
+    tie: str,
+    z_start: float,
+    z_source: str,
+    stiff: Stiffness,
+    faces_coords: FloatArray | None = None,
+    rigidized_faces: NDArray[np.bool_] | None = None,
+    mirrored: bool = False,
+) -> SpringModel:
+    """:func:`build_model` with checked arguments, on a given geometry (a run of a segmented spring).
+
+    ``faces_coords`` (F, 2k, 3) mm: each facet's vertex positions, taken as they are (default: the
+    design's fold at ``z_start``, opened by :func:`layer_offset` for tie ``ends``); ``rigidized_faces``
+    (F,) bool: the facets whose fan hinges along w_0 - w_k are secondary folds (default: every facet
+    of a RIOS design); ``mirrored``: every hinge lists its wings the other way round, (l, j, k, i).
+    """
     pat = flat_pattern(design)
     top = pat.topology
     k = design.k
-    folded = fold(design, z_start).vertices_coords[0]  # (V, 3)
     nf = top.n_faces
     vf = pat.vertices_coords.shape[0]
 
@@ -336,15 +357,19 @@ def build_model(
         pairs = np.array(_crease_ties(pat) if tie == "creases" else _end_ties(pat), dtype=np.int64).reshape(-1, 2)
         ties = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(vf, vf))
         # components numbered in the order of their lowest flat vertex, which is the node's folded vertex
-        n_vertex_nodes, flat_to_node = connected_components(ties, directed=False)
+        n_vertex_nodes, labels = connected_components(ties, directed=False)
+        flat_to_node = labels.astype(np.int64)
         node_folded = pat.vertices_folded[np.unique(flat_to_node, return_index=True)[1]]
     flat_to_node = np.asarray(flat_to_node, dtype=np.int64)
     centre = n_vertex_nodes + np.arange(nf, dtype=np.int64)
     facet_nodes = flat_to_node[pat.faces_vertices]  # (F, 2k)
     x0 = np.empty((n_vertex_nodes + nf, 3))
-    x0[:n_vertex_nodes] = folded[node_folded]
-    if tie == "ends":
-        x0[:n_vertex_nodes] += layer_offset(pat, facet_nodes, x0[:n_vertex_nodes], design.material.thickness_mm)
+    if faces_coords is not None:
+        x0[facet_nodes] = faces_coords
+    else:
+        x0[:n_vertex_nodes] = fold(design, z_start).vertices_coords[0][node_folded]
+        if tie == "ends":
+            x0[:n_vertex_nodes] += layer_offset(pat, facet_nodes, x0[:n_vertex_nodes], design.material.thickness_mm)
     x0[n_vertex_nodes:] = x0[facet_nodes].mean(axis=1)
 
     # flat geometry (2D) of every node of every facet, for rest lengths
@@ -377,10 +402,11 @@ def build_model(
     h_fan = np.stack([np.roll(facet_nodes, 1, axis=1), ring, facet_nodes, np.roll(facet_nodes, -1, axis=1)], axis=-1)
     h_fan = h_fan.reshape(-1, 4)
     fan_kind = np.full((nf, 2 * k), BENDING, dtype=np.int64)
-    if design.rigidized:
-        fan_kind[:, 0] = SECONDARY_FOLD
-        fan_kind[:, k] = SECONDARY_FOLD
+    rigid = np.full(nf, design.rigidized) if rigidized_faces is None else rigidized_faces
+    fan_kind[:, [0, k]] = np.where(rigid[:, None], SECONDARY_FOLD, BENDING)
     hinge_nodes = np.concatenate([h_prim, h_fan]).astype(np.int64)
+    if mirrored:
+        hinge_nodes = np.ascontiguousarray(hinge_nodes[:, [3, 1, 2, 0]])
     hinge_kind = np.r_[np.full(prim.size, PRIMARY_FOLD), fan_kind.ravel()].astype(np.int64)
     length = np.r_[np.full(prim.size, design.side_mm), fan_len]
     kappa = np.where(hinge_kind == BENDING, stiff.bending_N_per_rad, stiff.crease_N_per_rad)

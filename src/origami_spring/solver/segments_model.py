@@ -2,7 +2,7 @@
 
 A *run* (consecutive segments of one chirality) has exactly the combinatorics of the uniform
 spring of its total cells (:func:`~origami_spring.geometry.segmented.run_topology`), so its model
-is :func:`build_model` of the run's carrier design (k, a, the run's cells; RIOS when any of its
+is :func:`~.model.build_model_on` of the run's carrier design (k, a, the run's cells; RIOS when any of its
 segments is) with one change: in the facets of IOS segments the two fan hinges along the
 secondary diagonal w_0 - w_k are bending hinges (panel bending stiffness kappa_B, the IOS
 behaviour) instead of secondary fold hinges.
@@ -45,8 +45,8 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.segments import SpringDesign
-from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
-from origami_spring.solver.model import BENDING, SECONDARY_FOLD, SpringModel, Stiffness, build_model, free_state_z
+from origami_spring.solver.elements import BarSet, HingeSet
+from origami_spring.solver.model import SpringModel, Stiffness, build_model_on, free_state_z
 
 if TYPE_CHECKING:
     from origami_spring.geometry.segmented import Joint
@@ -104,26 +104,13 @@ def _run_model(
     segs = spring.segments[first:stop]
     k = spring.k
     run_design = replace(design, cells=sum(s.cells for s in segs), rigidized=any(s.rigidized for s in segs))
-    model = build_model(run_design, tie=tie, z0=z_mean, stiffness=stiffness)
     mirrored = segs[0].chirality == "left"
     mm = np.arange(2 * k)
     own = faces_vertices[:, (-mm) % (2 * k)] if mirrored else faces_vertices  # back to the run's own order
-    x0 = model.x0.copy()
-    x0[model.facet_nodes] = coords[own]
-    x0[model.facet_centre] = x0[model.facet_nodes].mean(axis=1)
+    rigidized = np.repeat([s.rigidized for s in segs], [2 * k * s.cells for s in segs])
+    model = build_model_on(run_design, tie, z_mean, "", stiffness, coords[own], rigidized, mirrored)
     node_vertex = np.full(int(model.facet_centre[0]), -1, dtype=np.int64)
     node_vertex[model.facet_nodes] = own
-    n_prim = model.hinge_kind.size - model.facet_nodes.size  # primary hinges, then 2k fan hinges per facet
-    fans = [4 * k * k * s.cells for s in segs]
-    ios = np.r_[np.zeros(n_prim, dtype=bool), np.repeat([not s.rigidized for s in segs], fans)]
-    kind = np.where(ios & (model.hinge_kind == SECONDARY_FOLD), BENDING, model.hinge_kind)
-    kappa = np.where(kind == BENDING, model.stiffness.bending_N_per_rad, model.stiffness.crease_N_per_rad)
-    nodes = model.hinges.nodes[:, [3, 1, 2, 0]] if mirrored else model.hinges.nodes
-    nodes = np.ascontiguousarray(nodes, dtype=np.int64)
-    hinges = replace(model.hinges, nodes=nodes, stiffness_per_length=kappa, rest_angle=dihedral_angles(x0, nodes))
-    b = model.bars.nodes
-    lattice = np.linalg.norm(x0[b[:, 1]] - x0[b[:, 0]], axis=1)
-    model = replace(model, hinge_kind=kind, hinges=hinges, x0=x0, lattice_length_mm=lattice)
     return _Run(model, node_vertex)
 
 

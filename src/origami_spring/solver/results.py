@@ -103,25 +103,19 @@ def path_table(result: PathResult) -> dict[str, FloatArray]:
     return result.columns
 
 
+def _csv_cell(name: str, v: float) -> str:
+    if name == "converged":
+        return "true" if v else "false"
+    if math.isnan(v):
+        return ""
+    return str(int(v)) if name in ("step", "iterations", "interpenetrations", "hinge_pass_through") else f"{v:.10g}"
+
+
 def _csv_text(cols: dict[str, FloatArray]) -> str:
-    ints = {"step", "iterations", "interpenetrations", "hinge_pass_through"}
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(CSV_COLUMNS)
-    m = len(cols["step"])
-    for r in range(m):
-        row: list[str] = []
-        for name in CSV_COLUMNS:
-            v = float(cols[name][r])
-            if name == "converged":
-                row.append("true" if v else "false")
-            elif math.isnan(v):
-                row.append("")
-            elif name in ints:
-                row.append(str(int(v)))
-            else:
-                row.append(f"{v:.10g}")
-        w.writerow(row)
+    w.writerows([_csv_cell(name, float(cols[name][r])) for name in CSV_COLUMNS] for r in range(len(cols["step"])))
     return buf.getvalue()
 
 
@@ -163,13 +157,11 @@ def snap_throughs(result: PathResult, *, min_drop_N: float | None = None) -> lis
     f = cols["force_N"]
     sign = 1.0 if result.increments[-1].stretch_mm >= 0 else -1.0
     tol = 0.01 * float(np.abs(f).max()) if min_drop_N is None else min_drop_N
-    out: list[SnapThrough] = []
-    for i in range(1, f.size):
-        drop = sign * (f[i - 1] - f[i])
-        if drop > tol:
-            inc = result.increments[i]
-            out.append(SnapThrough(inc.step, inc.stretch_mm, float(cols["z"][i]), float(f[i - 1]), float(f[i])))
-    return out
+    after = (np.flatnonzero(sign * (f[:-1] - f[1:]) > tol) + 1).tolist()
+    inc = result.increments
+    return [
+        SnapThrough(inc[i].step, inc[i].stretch_mm, float(cols["z"][i]), float(f[i - 1]), float(f[i])) for i in after
+    ]
 
 
 def facet_fields(model: SpringModel, x: FloatArray) -> tuple[FloatArray, FloatArray]:

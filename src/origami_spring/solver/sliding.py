@@ -189,12 +189,8 @@ def sliding_comparison(
 
     ``friction_mu`` applies to the ``ends`` rows (the tied model has no contact on).
     """
-    rows = []
-    for name in names:
-        d = Design.from_type(name, cells=cells)
-        for tie in ties:
-            rows.append(sliding_row(d, tie, z_target, steps, friction_mu if tie == "ends" else 0.0))
-    return tuple(rows)
+    designs = [Design.from_type(name, cells=cells) for name in names]
+    return tuple(sliding_row(d, t, z_target, steps, friction_mu if t == "ends" else 0.0) for d in designs for t in ties)
 
 
 #: The stored study (package data): rows of ``benchmarks/study_sliding.py --out``, n = 8.

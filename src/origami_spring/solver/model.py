@@ -51,15 +51,8 @@ contact were tied together"):
 
     Its start is not the mid-surface lattice, where the ribbons touch at zero gap along every crease
     (a ribbon's crease lies on the polygon edges of the ribbons it wraps: Note S4's tied boundaries),
-    but that lattice opened by the sheet thickness t where ribbons cross (:func:`layer_offset`): every
-    crease of a ribbon moves out of the wedge of its two panels, along the wedge's outward bisector,
-    by t, and a vertex on a single facet of its ribbon (a vertex w_2 ... w_{k-1} lying along another
-    ribbon's crease, inside that crease's wedge) moves into its own facet, towards the facet's centre,
-    by t. The interleave's layer order is what decides the directions: at a lattice vertex H_s the
-    ribbon whose crease ends there wraps the facets of the other ribbons in between (layers s-k ... s),
-    so its copy goes outwards and theirs inwards. Vertices glued at the end polygons stay. The wedge
-    interiors are then free of the other ribbons' nodes and the gaps positive (a barrier contact law
-    can start there).
+    but that lattice opened by the sheet thickness t where ribbons cross (:func:`layer_offset`), so
+    that the gaps are positive (a barrier contact law can start there).
 """
 
 from __future__ import annotations
@@ -162,7 +155,7 @@ class SpringModel:
     Attributes
     ----------
     design : Design
-    tie : "vertices" or "creases"
+    tie : "vertices", "creases" or "ends"
     z0 : float, free-state extension ratio z~0 of the start geometry.
     z0_source : str
     stiffness : Stiffness
@@ -260,13 +253,17 @@ def _end_ties(pat: FlatPattern) -> list[tuple[int, int]]:
 
 def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickness_mm: float) -> FloatArray:
     """Displacements (V, 3) mm of the vertex nodes ``x`` (V, 3) of an ``ends`` model that open the mid-surface
-    lattice by the sheet thickness where ribbons cross (module docstring, tie ``ends``).
+    lattice by the sheet thickness t where ribbons cross (module docstring, tie ``ends``).
 
     ``facet_nodes`` (F, 2k): node ids of the facets' vertices (one node per flat vertex, except the glued end
     polygons, whose shared nodes do not move). A crease-end copy (its flat vertex on two facets of its
-    ribbon) moves by ``-t b`` with ``b`` the unit sum of the two panels' in-plane unit normals to the crease
-    (pointing into each panel, towards its centre); a copy on one facet moves by ``t u`` with ``u`` the unit
-    vector towards that facet's centre (the vertices' mean).
+    ribbon) moves out of the wedge of its two panels by ``-t b``, ``b`` the unit sum of the panels' in-plane
+    unit normals to the crease (pointing into each panel, towards its centre); a copy on one facet (a vertex
+    w_2 ... w_{k-1} lying along another ribbon's crease, inside that crease's wedge) moves into its facet by
+    ``t u``, ``u`` the unit vector towards the facet's centre (the vertices' mean). The interleave's layer
+    order decides the directions: at a lattice vertex H_s the ribbon whose crease ends there wraps the facets
+    of the other ribbons in between (layers s-k ... s), so its copy goes outwards and theirs inwards. The
+    wedge interiors are then free of the other ribbons' nodes.
     """
     fv = pat.faces_vertices
     n_flat = pat.vertices_coords.shape[0]

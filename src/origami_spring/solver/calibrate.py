@@ -103,10 +103,7 @@ def calibrate_crease_stiffness(
             break
     misfit = [float(np.sqrt(np.mean((f - f_ref) ** 2))) for f in forces]
     best = int(np.argmin(misfit))  # the path is only piecewise smooth in kappa (snaps): keep the best run
-    f_sim = forces[best]
-    factors = [k / kappas[0] for k in kappas[1:]]
     stiff = model.stiffness.with_crease(
         kappas[best], f"calibrated to a force curve on z~ in [{model.z0:g}, {z_max:g}] (least squares)"
     )
-    rms = float(np.sqrt(np.mean((f_sim - f_ref) ** 2)))
-    return Calibration(stiff, tuple(factors), rms, z_fit, f_sim, f_ref)
+    return Calibration(stiff, tuple(k / kappas[0] for k in kappas[1:]), misfit[best], z_fit, forces[best], f_ref)

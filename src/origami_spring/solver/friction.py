@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.solver.contact import ContactLaw, NodeTriangleTerm, PairSet
+from origami_spring.solver.terms import node_dofs
 
 __all__ = ["FRICTION_SLIP_MM", "FrictionTerm", "dissipated_work_mJ", "friction_term"]
 
@@ -72,7 +73,7 @@ class FrictionTerm:
     def __post_init__(self) -> None:
         p = np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64)
         object.__setattr__(self, "pairs", p)
-        object.__setattr__(self, "dofs", (3 * p[:, :, None] + np.arange(3)).reshape(p.shape[0], 12))
+        object.__setattr__(self, "dofs", node_dofs(p))
 
     def evaluate(self, x: FloatArray, order: int) -> tuple[FloatArray, FloatArray, FloatArray]:
         m, eps = self.pairs.shape[0], self.slip_mm

@@ -218,37 +218,30 @@ def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
         raise invalid("z0", None, f"a free state z~0 in (0, 1) (Table S2 has none for {design.name})") from None
 
 
-def _crease_ties(pat: FlatPattern) -> list[tuple[int, int]]:
-    """Flat-vertex pairs joined by the ``creases`` tie: the two ends of every primary crease with the
-    copies on the facets of the other ribbons whose polygon edge lies along that crease."""
+def _crease_ties(pat: FlatPattern) -> IntArray:
+    """(P, 2) flat-vertex pairs joined by the ``creases`` tie: the two ends of every primary crease with the
+    copies on the facets of the other ribbons whose polygon edge lies along that crease (the facets between
+    the crease's two facets)."""
     top = pat.topology
-    lookup: dict[tuple[int, int], int] = {}
-    for f in range(top.n_faces):
-        for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
-            lookup[(int(top.faces_ribbon[f]), int(fold_id))] = int(flat_id)
-    pairs: list[tuple[int, int]] = []
-    for e in top.edges_of(PRIMARY):
-        f, g = (int(v) for v in top.edges_faces[e])
-        r = int(top.edges_ribbon[e])
-        for t in range(f + 1, g):
-            for p in top.edges_vertices[e]:
-                pairs.append((lookup[(r, int(p))], lookup[(int(top.faces_ribbon[t]), int(p))]))
-    return pairs
+    flat_of = np.full((int(top.faces_ribbon.max()) + 1, top.n_vertices), -1, dtype=np.int64)  # (ribbon, vertex)
+    flat_of[top.faces_ribbon[:, None], top.faces_vertices] = pat.faces_vertices
+    prim = top.edges_of(PRIMARY)
+    f, g = top.edges_faces[prim].T
+    between = np.concatenate([np.arange(a + 1, b) for a, b in zip(f.tolist(), g.tolist(), strict=True)])
+    crease = np.repeat(prim, g - f - 1)  # the crease of each facet in between
+    ends = top.edges_vertices[crease]  # (T, 2)
+    own, other = flat_of[top.edges_ribbon[crease, None], ends], flat_of[top.faces_ribbon[between, None], ends]
+    return np.column_stack([own.ravel(), other.ravel()])
 
 
-def _end_ties(pat: FlatPattern) -> list[tuple[int, int]]:
-    """Flat-vertex pairs joined by the ``ends`` tie: on the first and the last facet of every ribbon
-    (the glued end polygons), all copies of one spring vertex."""
+def _end_ties(pat: FlatPattern) -> IntArray:
+    """(P, 2) flat-vertex pairs joined by the ``ends`` tie: on the first and the last facet of every ribbon
+    (the glued end polygons), every copy of a spring vertex with its first one."""
     top = pat.topology
-    ends = np.flatnonzero((top.faces_index == 0) | (top.faces_index == top.faces_index.max()))
-    first_copy: dict[int, int] = {}
-    pairs: list[tuple[int, int]] = []
-    for f in ends:
-        for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
-            prev = first_copy.setdefault(int(fold_id), int(flat_id))
-            if prev != int(flat_id):
-                pairs.append((prev, int(flat_id)))
-    return pairs
+    ends = (top.faces_index == 0) | (top.faces_index == top.faces_index.max())
+    flat, fold = pat.faces_vertices[ends].ravel(), top.faces_vertices[ends].ravel()
+    _, first, inverse = np.unique(fold, return_index=True, return_inverse=True)
+    return np.column_stack([flat[first][inverse.ravel()], flat])
 
 
 def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickness_mm: float) -> FloatArray:
@@ -351,7 +344,7 @@ def build_model_on(
         from scipy.sparse import coo_matrix
         from scipy.sparse.csgraph import connected_components
 
-        pairs = np.array(_crease_ties(pat) if tie == "creases" else _end_ties(pat), dtype=np.int64).reshape(-1, 2)
+        pairs = _crease_ties(pat) if tie == "creases" else _end_ties(pat)
         ties = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(vf, vf))
         # components numbered in the order of their lowest flat vertex, which is the node's folded vertex
         n_vertex_nodes, labels = connected_components(ties, directed=False)

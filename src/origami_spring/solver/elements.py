@@ -164,13 +164,7 @@ def dihedral_angles(x: FloatArray, nodes: IntArray) -> FloatArray:
     ``theta = atan2((m . r_kl) |r_kj|, m . n) mod 2 pi`` (Liu & Paulino 2017, Eq. 3 in atan2 form,
     accurate at and through flat where the arccos form loses half its digits).
     """
-    xi, xj, xk, xl = (x[nodes[:, c]] for c in range(4))
-    rij, rkj, rkl = xi - xj, xk - xj, xk - xl
-    m = np.cross(rij, rkj)
-    n = np.cross(rkj, rkl)
-    c = np.sqrt(np.einsum("hi,hi->h", rkj, rkj))
-    s = np.einsum("hi,hi->h", m, rkl) * c
-    return np.asarray(np.mod(np.arctan2(s, np.einsum("hi,hi->h", m, n)), 2.0 * np.pi))
+    return dihedral_gradient_hessian(x, nodes, hessian=False)[0]
 
 
 def dihedral_gradient_hessian(

@@ -2,7 +2,7 @@
 
 A *run* (consecutive segments of one chirality) has exactly the combinatorics of the uniform
 spring of its total cells (:func:`~origami_spring.geometry.segmented.run_topology`), so its model
-is :func:`build_model` of the run's carrier design (k, a, the run's cells; RIOS when any of its
+is :func:`~.model.build_model_on` of the run's carrier design (k, a, the run's cells; RIOS when any of its
 segments is) with one change: in the facets of IOS segments the two fan hinges along the
 secondary diagonal w_0 - w_k are bending hinges (panel bending stiffness kappa_B, the IOS
 behaviour) instead of secondary fold hinges.
@@ -35,8 +35,8 @@ built-in fold; the start is not in equilibrium there and the solver's relaxation
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
+from operator import attrgetter
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -45,8 +45,8 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.segments import SpringDesign
-from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
-from origami_spring.solver.model import BENDING, SECONDARY_FOLD, SpringModel, Stiffness, build_model, free_state_z
+from origami_spring.solver.elements import BarSet, HingeSet
+from origami_spring.solver.model import SpringModel, Stiffness, build_model_on, free_state_z
 
 if TYPE_CHECKING:
     from origami_spring.geometry.segmented import Joint
@@ -104,29 +104,13 @@ def _run_model(
     segs = spring.segments[first:stop]
     k = spring.k
     run_design = replace(design, cells=sum(s.cells for s in segs), rigidized=any(s.rigidized for s in segs))
-    model = build_model(run_design, tie=tie, z0=z_mean, stiffness=stiffness)
     mirrored = segs[0].chirality == "left"
     mm = np.arange(2 * k)
     own = faces_vertices[:, (-mm) % (2 * k)] if mirrored else faces_vertices  # back to the run's own order
-    x0 = model.x0.copy()
-    x0[model.facet_nodes] = coords[own]
-    x0[model.facet_centre] = x0[model.facet_nodes].mean(axis=1)
+    rigidized = np.repeat([s.rigidized for s in segs], [2 * k * s.cells for s in segs])
+    model = build_model_on(run_design, tie, z_mean, "", stiffness, coords[own], rigidized, mirrored)
     node_vertex = np.full(int(model.facet_centre[0]), -1, dtype=np.int64)
     node_vertex[model.facet_nodes] = own
-    n_fan = model.facet_nodes.shape[0] * 2 * k
-    n_prim = model.hinge_kind.size - n_fan
-    face_ios = np.repeat([not s.rigidized for s in segs], [2 * k * s.cells for s in segs])
-    kind = model.hinge_kind.copy()
-    fan_kind = kind[n_prim:].reshape(-1, 2 * k)
-    fan_kind[face_ios[:, None] & (fan_kind == SECONDARY_FOLD)] = BENDING
-    kind[n_prim:] = fan_kind.ravel()
-    kappa = np.where(kind == BENDING, model.stiffness.bending_N_per_rad, model.stiffness.crease_N_per_rad)
-    nodes = model.hinges.nodes[:, [3, 1, 2, 0]] if mirrored else model.hinges.nodes
-    nodes = np.ascontiguousarray(nodes, dtype=np.int64)
-    hinges = replace(model.hinges, nodes=nodes, stiffness_per_length=kappa, rest_angle=dihedral_angles(x0, nodes))
-    b = model.bars.nodes
-    lattice = np.linalg.norm(x0[b[:, 1]] - x0[b[:, 0]], axis=1)
-    model = replace(model, hinge_kind=kind, hinges=hinges, x0=x0, lattice_length_mm=lattice)
     return _Run(model, node_vertex)
 
 
@@ -150,14 +134,10 @@ def build_segments_model(
     from origami_spring.geometry.segmented import fold_segments
 
     carrier = carrier_design(spring)
+    lattice = attrgetter("k", "side_mm", "cells", "rigidized")
     if design is None:
         design = carrier
-    elif (design.k, design.side_mm, design.cells, design.rigidized) != (
-        carrier.k,
-        carrier.side_mm,
-        carrier.cells,
-        carrier.rigidized,
-    ):
+    elif lattice(design) != lattice(carrier):
         raise invalid("design", design.name, f"the carrier design {carrier.name} n = {carrier.cells}")
     designs = spring.designs()
     starts = [free_state_z(d, z0) for d in designs]
@@ -184,45 +164,36 @@ def _glue(parts: list[_Run], joints: list[Joint], design: Design, z_mean: float,
     """Join the runs' models, the glued end polygons of consecutive runs shared (module docstring)."""
     models = [p.model for p in parts]
     off = np.r_[0, np.cumsum([m.n_nodes for m in models])].astype(np.int64)
-    n = int(off[-1])
-    parent = np.arange(n, dtype=np.int64)
+    parent = np.arange(off[-1], dtype=np.int64)
     for r, joint in enumerate(joints):
-        lower, upper = models[r], models[r + 1]
-        to_upper = {int(a): int(b) for a, b in joint.vertex_pairs}
-        upper_node = {
-            int(v): int(nd)
-            for nd, v in zip(upper.facet_nodes[0], parts[r + 1].node_vertex[upper.facet_nodes[0]], strict=True)
-        }
-        for nd in lower.facet_nodes[-1]:
-            v = int(parts[r].node_vertex[nd])
-            parent[off[r + 1] + upper_node[to_upper[v]]] = off[r] + int(nd)
-        parent[off[r + 1] + int(upper.facet_centre[0])] = off[r] + int(lower.facet_centre[-1])
+        lower, upper = parts[r], parts[r + 1]
+        base, top = upper.model.facet_nodes[0], lower.model.facet_nodes[-1]
+        upper_node = dict(zip(upper.node_vertex[base].tolist(), base.tolist(), strict=True))
+        to_upper = dict(joint.vertex_pairs.tolist())
+        glued = [upper_node[to_upper[v]] for v in lower.node_vertex[top].tolist()]
+        parent[off[r + 1] + np.array(glued)] = off[r] + top
+        parent[off[r + 1] + upper.model.facet_centre[0]] = off[r] + lower.model.facet_centre[-1]
     # the upper copies point at lower nodes; a lower node may itself be an upper copy of the joint below
     for _ in range(len(joints)):
         parent = parent[parent]
     roots, node = np.unique(parent, return_inverse=True)
     node = node.astype(np.int64)
-    x_all = np.concatenate([m.x0 for m in models])
     x0 = np.zeros((roots.size, 3))
-    np.add.at(x0, node, x_all)
+    np.add.at(x0, node, np.concatenate([m.x0 for m in models]))
     x0 /= np.bincount(node, minlength=roots.size)[:, None]
     face_off = np.r_[0, np.cumsum([m.facet_nodes.shape[0] for m in models])].astype(np.int64)
 
-    def cat(get: Callable[[SpringModel], NDArray[Any]], shift: bool = False) -> NDArray[Any]:
-        """The runs' arrays ``get(model)`` end to end; node ids (``shift``) renumbered to the glued nodes."""
-        return np.concatenate([node[get(m) + off[r]] if shift else get(m) for r, m in enumerate(models)])
+    def cat(arrays: list[NDArray[Any]], shift: bool = False) -> NDArray[Any]:
+        """The runs' ``arrays`` end to end; node ids (``shift``) renumbered to the glued nodes."""
+        return np.concatenate([node[a + off[r]] if shift else a for r, a in enumerate(arrays)])
 
-    bar_nodes = cat(lambda m: m.bars.nodes, True)
-    bars = BarSet(nodes=bar_nodes, rest_length_mm=cat(lambda m: m.bars.rest_length_mm), ea_N=cat(lambda m: m.bars.ea_N))
-    hinges = HingeSet(
-        nodes=cat(lambda m: m.hinges.nodes, True),
-        rest_angle=cat(lambda m: m.hinges.rest_angle),
-        length_mm=cat(lambda m: m.hinges.length_mm),
-        stiffness_per_length=cat(lambda m: m.hinges.stiffness_per_length),
-    )
-    facet_nodes = cat(lambda m: m.facet_nodes, True)
-    centre = cat(lambda m: m.facet_centre, True)
-    bar_facet = np.concatenate([m.bar_facet + face_off[r] for r, m in enumerate(models)])
+    def cat_set(cls: type[Any], sets: list[Any]) -> Any:
+        """The runs' BarSets or HingeSets ``sets`` as one, nodes renumbered."""
+        return cls(**{f.name: cat([getattr(s, f.name) for s in sets], f.name == "nodes") for f in fields(cls)})
+
+    bars = cat_set(BarSet, [m.bars for m in models])
+    facet_nodes = cat([m.facet_nodes for m in models], True)
+    centre = cat([m.facet_centre for m in models], True)
     return SpringModel(
         design=design,
         tie=models[0].tie,
@@ -231,11 +202,11 @@ def _glue(parts: list[_Run], joints: list[Joint], design: Design, z_mean: float,
         stiffness=models[0].stiffness,
         x0=x0,
         bars=bars,
-        bar_kind=cat(lambda m: m.bar_kind),
-        bar_facet=bar_facet.astype(np.int64),
-        lattice_length_mm=np.linalg.norm(x0[bar_nodes[:, 1]] - x0[bar_nodes[:, 0]], axis=1),
-        hinges=hinges,
-        hinge_kind=cat(lambda m: m.hinge_kind),
+        bar_kind=cat([m.bar_kind for m in models]),
+        bar_facet=cat([m.bar_facet + face_off[r] for r, m in enumerate(models)]).astype(np.int64),
+        lattice_length_mm=np.linalg.norm(x0[bars.nodes[:, 1]] - x0[bars.nodes[:, 0]], axis=1),
+        hinges=cat_set(HingeSet, [m.hinges for m in models]),
+        hinge_kind=cat([m.hinge_kind for m in models]),
         facet_nodes=facet_nodes,
         facet_centre=centre,
         bottom_centre=int(centre[0]),
@@ -343,17 +314,14 @@ def _series_curve(spring: SpringDesign) -> tuple[FloatArray, FloatArray]:
     return ext - ext[0], seg - seg[0]
 
 
-def _series_points(spring: SpringDesign, extensions_mm: FloatArray) -> list[SeriesPoint]:
+def _series_points(spring: SpringDesign, extensions_mm: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The series model's force (m,) N and segment twists (m, S) rad at end extensions (m,) mm, NaN beyond the grid."""
     ext, seg = _series_curve(spring)
-    nan = float("nan")
-    out = []
-    for e in np.asarray(extensions_mm, dtype=np.float64):
-        if not 0.0 <= e <= ext[-1]:
-            out.append(SeriesPoint(nan, nan, np.full(seg.shape[1], nan)))
-            continue
-        per = np.array([np.interp(e, ext, seg[:, i]) for i in range(seg.shape[1])])
-        out.append(SeriesPoint(float(per.sum()), float(np.interp(e, ext, _FORCE_GRID_N)), per))
-    return out
+    e = np.asarray(extensions_mm, dtype=np.float64)
+    inside = (e >= 0.0) & (e <= ext[-1])
+    per = np.stack([np.interp(e, ext, seg[:, i]) for i in range(seg.shape[1])], axis=-1)
+    per[~inside] = np.nan
+    return np.where(inside, np.interp(e, ext, _FORCE_GRID_N), np.nan), per
 
 
 def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoint:
@@ -365,7 +333,8 @@ def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoin
     ERRATA 5-6), which the uniform IOS-4 solver follows best (docs/solver.md), and are
     interpolated at ``extension_mm`` (mm, >= 0; NaN beyond the grid's largest extension).
     """
-    return _series_points(spring, np.array([extension_mm]))[0]
+    force, per = _series_points(spring, np.array([extension_mm]))
+    return SeriesPoint(float(per[0].sum()), float(force[0]), per[0])
 
 
 @dataclass(frozen=True)
@@ -410,7 +379,7 @@ def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathRe
     states = np.stack([inc.x for inc in result.increments])
     stretch_mm = np.array([inc.stretch_mm for inc in result.increments])
     ext = segment_extensions(spring, model, states)
-    points = _series_points(spring, stretch_mm)
+    series_force, series_twist = _series_points(spring, stretch_mm)
     return SeriesComparison(
         spring=spring,
         stretch_mm=stretch_mm,
@@ -418,8 +387,8 @@ def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathRe
         twist_rad=segment_twists(spring, model, states),
         extension_mm=ext,
         lattice_twist_rad=kinematic_twists(spring, ext),
-        series_twist_rad=np.stack([p.segment_twist_rad for p in points]),
-        series_force_N=np.array([p.force_N for p in points]),
+        series_twist_rad=series_twist,
+        series_force_N=series_force,
     )
 
 

@@ -99,7 +99,6 @@ TypeOrSegments = Annotated[str | None, typer.Argument(metavar="TYPE", help=TYPE_
 R0 = Annotated[float | None, typer.Option("--r0", help=R0_HELP)]
 Side = Annotated[float | None, typer.Option("--side", help=SIDE_HELP)]
 Cells = Annotated[int, typer.Option("--cells", "-n", help=CELLS_HELP)]
-Z = Annotated[str, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 OptionalZ = Annotated[str | None, typer.Option("--z", help="Extension ratio z~ in [0, 1).")]
 Json = Annotated[bool, typer.Option("--json", help="Print one JSON object.")]
 ZRange = Annotated[

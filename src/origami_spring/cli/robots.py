@@ -25,25 +25,15 @@ from origami_spring.cli.app import (
     parse_z_range,
 )
 from origami_spring.errors import invalid
-from origami_spring.geometry.design import PAPER_TYPES, Design, check_description
+from origami_spring.geometry.design import check_description
 from origami_spring.io import check_output_path, json_text
 from origami_spring.ranges import MAX_CYCLES
 
 if TYPE_CHECKING:
-    from origami_spring.mechanics import MechanicsParams
     from origami_spring.robots.ejector import Ejection
 
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
 _PLOT_SUFFIXES = (".png", ".pdf", ".svg")
-
-
-def _params(design: Design, z0: float | None, kc: float | None) -> MechanicsParams:
-    """Table S2 for the paper types, overridden by what is given (``--z0``, ``--kc``)."""
-    from origami_spring.mechanics import params_for, preset_params
-
-    if z0 is None and kc is None and design.name in PAPER_TYPES:
-        return preset_params(design)
-    return params_for(design, z0=z0, k_c=kc)
 
 
 def _eject_line(e: Ejection) -> str:
@@ -83,6 +73,7 @@ def eject_cmd(
     as_json: Json = False,
 ) -> None:
     """Ejection distance x_ej and x_ej/z0 by Eq. 9 as printed and by a consistent energy balance."""
+    from origami_spring.mechanics import params_for
     from origami_spring.robots import eject, ejection_ranking, ejector_spring, paper_pos
     from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G
 
@@ -118,8 +109,7 @@ def eject_cmd(
         es = ejector_spring(spring, description=desc, mass_g=spring_mass_g)
     else:
         design = design_from_options(type_name, r0, side, cells)
-        params = _params(design, z0, kc)
-        es = ejector_spring(design, params=params, description=desc, mass_g=spring_mass_g)
+        es = ejector_spring(design, params=params_for(design, z0=z0, k_c=kc), description=desc, mass_g=spring_mass_g)
     e = eject(es, projectile_g=projectile_g, mu=mu, efficiency=efficiency)
     if as_json:
         typer.echo(json_text(e.to_record()))
@@ -150,12 +140,13 @@ def crawl_cmd(
     plot: Path | None = typer.Option(None, "--plot", help="Write the u/z0 plot (Fig. 5b) here (.png/.pdf/.svg)."),
 ) -> None:
     """Crawl cycles (Fig. 5b): head, tail and centre displacement, energy per cycle, cliff crossing."""
+    from origami_spring.mechanics import params_for
     from origami_spring.robots import cliff_crossing, crawl, fit_recovery_ratio
 
     desc = check_description(description)
     design = design_from_options(type_name, r0, side, cells)
     zt = parse_z(target_z, "--target-z")
-    params = _params(design, z0, None)
+    params = params_for(design, z0=z0)
     rho = recovery_ratio
     if fit_free is not None:
         try:

@@ -68,21 +68,12 @@ VARIANTS: tuple[str, str] = ("eq9", "energy")
 _G_N_PER_G: float = GRAVITY_MM_S2 * 1e-6
 
 
-def _paper_size(design: Design) -> bool:
-    return (
-        design.name in PAPER_TYPES
-        and math.isclose(design.r0_mm, 10.0, rel_tol=1e-9)
-        and design.cells == 8
-        and design.material == PAPER
-    )
-
-
 def spring_mass_g(design: Design) -> tuple[float, str]:
     """Spring mass M, g, and its source: Table S3 for the paper's springs, else ``Design.mass_g``."""
-    if _paper_size(design):
-        m = paper_mass_g(design)
-        if m is not None:
-            return m, "Table S3"
+    m = paper_mass_g(design)  # None for a type outside Table S3
+    paper_size = math.isclose(design.r0_mm, 10.0, rel_tol=1e-9) and design.cells == 8 and design.material == PAPER
+    if m is not None and paper_size:
+        return m, "Table S3"
     return design.mass_g, "sheet area x thickness x density (Design.mass_g)"
 
 

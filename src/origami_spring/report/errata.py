@@ -16,7 +16,7 @@ from origami_spring.geometry.kinematics import (
     radius_ratio_closed_form,
 )
 from origami_spring.geometry.pattern import regular_polygon
-from origami_spring.mechanics import TABLE_S2, length_scale_mm, xi_from_z0
+from origami_spring.mechanics import TABLE_S2, xi_from_z0
 from origami_spring.report.table import Cell, ReportTable
 from origami_spring.robots import Ejection, transformer_design, transformer_motion
 
@@ -53,10 +53,7 @@ def errata_table(ranking: dict[str, list[Ejection]]) -> ReportTable:
         ratios.append(f"{float(kin.twist_per_cell_paper[0] / kin.twist_per_cell_geometric[0]):.4f}")
         lam_txt.append(f"{d.lambda_geometric:.4f}")
         z0 = TABLE_S2[d.name].z0
-        fea.append(
-            f"{d.name}: {length_scale_mm(d, 'paper') * (0.8 - z0):.0f} / "
-            f"{length_scale_mm(d, 'geometric') * (0.8 - z0):.0f}"
-        )
+        fea.append(f"{d.name}: {d.stretch_mm(0.8, z0, 'paper'):.0f} / {d.stretch_mm(0.8, z0, 'geometric'):.0f}")
     flat = [
         f"{n}: {100 * facet_flatness_deviation(Design.from_type(n), 0.5):.1f}%" for n in ("IOS-4", "IOS-6", "IOS-8")
     ]
@@ -73,7 +70,7 @@ def errata_table(ranking: dict[str, list[Ejection]]) -> ReportTable:
             else:
                 bad.append(f"{name} {label} {c:.4f} vs {pv}")
     d4 = Design.from_type("IOS-4")
-    whole, cell = length_scale_mm(d4, "paper"), length_scale_mm(d4.with_cells(1), "paper")
+    whole, cell = d4.length_scale_mm("paper"), d4.with_cells(1).length_scale_mm("paper")
     m_a = transformer_motion(transformer_design(), [0.5])
     m_r = transformer_motion(transformer_design(r0_mm=10.0), [0.5])
     first9, firste = ranking["eq9"][0], ranking["energy"][0]

@@ -16,7 +16,7 @@ import time
 import numpy as np
 
 from origami_spring import PAPER_TYPES, Design
-from origami_spring.report.solver_part import _delta_twist_geometric, _delta_twist_paper, _rms
+from origami_spring.report.solver_part import _delta_twist, _rms
 from origami_spring.solver import SolverOptions, stretch_to
 from origami_spring.solver.model import build_model
 from origami_spring.solver.results import path_table
@@ -34,8 +34,8 @@ def main() -> None:
             cols = path_table(result)
             z, zg = np.asarray(cols["z"], float), np.asarray(cols["z_geometric"], float)
             solver = np.asarray(cols["twist_rad"], float) / d.cells
-            rms_p = _rms(solver, _delta_twist_paper(d, np.minimum(z, 0.999), model.z0))
-            rms_g = _rms(solver, _delta_twist_geometric(d, zg, model.z0))
+            rms_p = _rms(solver, _delta_twist(d, np.minimum(z, 0.999), model.z0, "paper"))
+            rms_g = _rms(solver, _delta_twist(d, zg, model.z0, "geometric"))
             print(
                 f"{name:7s} {contact!s:7s} {complete!s:8s} {z[-1]:.3f}  {rms_p:9.3f}  {rms_g:9.3f}"
                 f"                 {int(np.max(cols['interpenetrations'])):9d}  {time.perf_counter() - t0:6.1f}",

@@ -130,18 +130,15 @@ def run_solver(
         return batch.collect(progress)
 
 
-def _delta_twist_paper(d: Design, z: FloatArray, z0: float) -> FloatArray:
-    """Δθ~ = θ~(z) − θ~(z0) per cell in the paper description (Eq. 4), rad."""
-    return kinematics(d, z).twist_per_cell_paper - kinematics(d, z0).twist_per_cell_paper[0]
-
-
-def _delta_twist_geometric(d: Design, z_geometric: FloatArray, z0: float) -> FloatArray:
-    """Δθ~ per cell in the geometric description at the lattice's own z~ (NaN where it is >= 1), rad."""
-    out = np.full(z_geometric.shape, np.nan)
-    ok = np.isfinite(z_geometric) & (z_geometric < 1.0)
+def _delta_twist(d: Design, z: FloatArray, z0: float, description: str) -> FloatArray:
+    """Δθ~ = θ~(z~) − θ~(z~0) per cell in one description (``paper``: Eq. 4) at that description's own z~,
+    rad; NaN where z~ is not below 1 (the geometric description ends with the lattice)."""
+    out = np.full(z.shape, np.nan)
+    ok = np.isfinite(z) & (z < 1.0)
     if ok.any():
-        kin, kin0 = kinematics(d, z_geometric[ok]), kinematics(d, z0)
-        out[ok] = kin.twist_per_cell_geometric - kin0.twist_per_cell_geometric[0]
+        kin = kinematics(d, np.append(z[ok], z0))  # the free state last
+        per_cell = kin.twist_per_cell_paper if description == "paper" else kin.twist_per_cell_geometric
+        out[ok] = per_cell[:-1] - per_cell[-1]
     return out
 
 
@@ -158,8 +155,8 @@ def solver_table(runs: list[SolverRun]) -> ReportTable:
         p = preset_params(d)
         z_end = float(min(r.z[-1], 0.999))
         solver_dt = r.twist_rad / d.cells
-        dp = _delta_twist_paper(d, np.minimum(r.z, 0.999), p.z0)
-        dg = _delta_twist_geometric(d, r.z_geometric, p.z0)
+        dp = _delta_twist(d, np.minimum(r.z, 0.999), p.z0, "paper")
+        dg = _delta_twist(d, r.z_geometric, p.z0, "geometric")
         total = sum(r.energy_mJ)
         rows.append(
             {
@@ -202,8 +199,8 @@ def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) ->
             d = Design.from_type(name)
             z0 = preset_params(d).z0
             stretch = np.linspace(0.0, d.stretch_mm(0.85, z0, "paper"), 120)
-            dp = _delta_twist_paper(d, d.z_from_stretch(stretch, z0, "paper"), z0)
-            dg = _delta_twist_geometric(d, d.z_from_stretch(stretch, z0, "geometric"), z0)
+            dp = _delta_twist(d, d.z_from_stretch(stretch, z0, "paper"), z0, "paper")
+            dg = _delta_twist(d, d.z_from_stretch(stretch, z0, "geometric"), z0, "geometric")
             ax.plot(stretch, dp, "-", color=f"C{j}", label=f"{name} paper (Eq. 4, Table S1 λ)")
             ax.plot(stretch, dg, "--", color=f"C{j}", label=f"{name} geometric (lattice)")
             if name in by:

@@ -119,7 +119,6 @@ def simulate(
         write_path_csv,
         write_summary,
     )
-    from origami_spring.solver.supports import TWIST_MODES
 
     spring = None
     if segments is not None or spec is not None:
@@ -133,12 +132,16 @@ def simulate(
         design = design_from_options(type_name, r0, side, cells)
     if control not in CONTROL_MODES:
         raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))
-    if twist not in TWIST_MODES:
-        raise invalid("--twist", twist, "one of " + ", ".join(TWIST_MODES))
     if tie not in TIE_MODELS:
         raise invalid("--tie", tie, "one of " + ", ".join(TIE_MODELS))
-    if steps < 1:
-        raise invalid("--steps", steps, "an integer >= 1")
+    opts = SolverOptions(  # validates --steps, --twist, --contact-distance and --friction before any work
+        steps=steps,
+        twist=twist,
+        contact=contact or tie == "ends",
+        contact_distance_mm=contact_distance,
+        check_contact=check_contact,
+        friction_mu=friction,
+    )
     if to is not None and stretch_mm is not None:
         raise invalid("--to/--stretch", f"--to {to} --stretch {stretch_mm}", "only one of --to and --stretch")
     given = {"youngs_modulus_MPa": youngs, "poisson": poisson, "thickness_mm": thickness}
@@ -147,9 +150,7 @@ def simulate(
     for path, suffixes in ((output, (".csv",)), (summary_path, (".json",)), (mesh_path, MESH_SUFFIXES)):
         if path is not None:
             check_output_path(path, suffixes)
-    if crease_scale is not None and not (math.isfinite(crease_scale) and crease_scale > 0):
-        raise invalid("--crease-length-scale", crease_scale, "a positive length, mm")
-    stiff = Stiffness.from_material(design, crease_length_scale_mm=crease_scale)
+    stiff = Stiffness.from_material(design, crease_length_scale_mm=crease_scale)  # validates --crease-length-scale
     if crease_stiffness is not None:  # validated there
         stiff = stiff.with_crease(crease_stiffness, "--crease-stiffness (command line)")
     if calibrate:
@@ -181,20 +182,10 @@ def simulate(
         )
     if back and control == "arclength":
         raise invalid("--back", "--control arclength", "--back with --control displacement only")
-    if contact_distance is not None and not (math.isfinite(contact_distance) and contact_distance > 0):
-        raise invalid("--contact-distance", contact_distance, "a positive length, mm")
     if friction != 0.0 and control == "arclength":
         raise invalid("--friction", friction, "0 with --control arclength (friction: displacement control only)")
     if friction != 0.0 and not (contact or tie == "ends"):
         raise invalid("--friction", friction, "0 unless contact is on (--contact or --tie ends)")
-    opts = SolverOptions(
-        steps=steps,
-        twist=twist,
-        contact=contact or tie == "ends",
-        contact_distance_mm=contact_distance,
-        check_contact=check_contact,
-        friction_mu=friction,
-    )
     jumps_text = ""
     travel = abs(displacement) * (2.0 if back else 1.0)
     columns = (

@@ -74,8 +74,8 @@ def shape_record(design: Design, z: float) -> dict[str, Any]:
     zz = check_z(z)
     if zz.size != 1:
         raise invalid("z", zz.tolist(), "a single extension ratio z~ in [0, 1)")
-    kin = kinematics(design, zz)
     c = {name: float(v[0]) for name, v in geometry_columns(design, zz).items()}
+    lam, source = design.lambda_for_paper_description
     return {
         "type": design.name,
         "sides": design.sides,
@@ -89,9 +89,7 @@ def shape_record(design: Design, z: float) -> dict[str, Any]:
         "twist_per_cell_rad": {d: c[f"twist_per_cell_rad_{d}"] for d in DESCRIPTIONS},
         "twist_rad": {d: c[f"twist_rad_{d}"] for d in DESCRIPTIONS},
         "length_mm": {d: c[f"length_mm_{d}"] for d in DESCRIPTIONS},
-        "lambda": {"paper": kin.lambda_paper, "geometric": kin.lambda_geometric},
-        "lambda_source": "Table S1"
-        if kin.lambda_source == "paper"
-        else "geometric (not given by the paper for this k)",
+        "lambda": {"paper": lam, "geometric": design.lambda_geometric},
+        "lambda_source": "Table S1" if source == "paper" else "geometric (not given by the paper for this k)",
         "l_f_mm": design.l_f_mm,
     }

@@ -61,11 +61,7 @@ def sheet_to_dxf(sheet: PatternSheet) -> str:
     for loop in sheet.outlines_mm:
         msp.add_lwpolyline([(float(x), float(y)) for x, y in loop], close=True, dxfattribs={"layer": "CUT"})
     for seg, code in zip(sheet.crease_segments_mm, sheet.crease_class, strict=True):
-        msp.add_line(
-            (float(seg[0, 0]), float(seg[0, 1])),
-            (float(seg[1, 0]), float(seg[1, 1])),
-            dxfattribs={"layer": DXF_LAYERS[int(code)]},
-        )
+        msp.add_line(tuple(map(float, seg[0])), tuple(map(float, seg[1])), dxfattribs={"layer": DXF_LAYERS[int(code)]})
     bar = sheet.scale_bar_mm
     msp.add_line(tuple(map(float, bar[0])), tuple(map(float, bar[1])), dxfattribs={"layer": LABEL_LAYER})
     for code, seg in sheet.legend:

@@ -44,19 +44,11 @@ def check_output_path(
     name: str = "output",
     inputs: Iterable[str | os.PathLike[str] | None] = (),
 ) -> Path:
-    """Validate an output path and return it.
+    """``path``, validated as a file to write: a suffix among ``suffixes`` (case-insensitive; None: any),
+    inside an existing writable folder, not a folder, and none of ``inputs`` (the paths this run reads).
 
-    Parameters
-    ----------
-    path : the file to write.
-    suffixes : allowed suffixes (case-insensitive), or None for any.
-    name : the parameter as the user typed it (``"-o"``, ``"--plot"``), named in errors.
-    inputs : paths this run reads; the output may not be any of them.
-
-    Raises
-    ------
-    InvalidParameterError
-        Empty path, wrong suffix, missing or read-only folder, a folder, or an input of the run.
+    Raises :class:`InvalidParameterError` naming ``name``, the parameter as the user typed it (``"-o"``,
+    ``"--plot"``), for an empty path, a wrong suffix, a missing or read-only folder, a folder or an input.
     """
     if not isinstance(path, (str, os.PathLike)):
         raise invalid(name, path, "a file path")

@@ -178,17 +178,13 @@ def fold_document(
 ) -> dict[str, Any]:
     """The FOLD 1.2 document (a JSON-ready dict) of ``design``; see the module docstring.
 
-    Parameters
-    ----------
-    z : extension ratio z~ in [0, 1) of the top level's ``edges_foldAngle`` (and of the one ``foldedForm`` frame
-        when ``frames`` is None); None = the free state z~0 (Table S2).
-    frames : z~ of each ``foldedForm`` frame (1 ... ``MAX_FOLD_FRAMES`` values in [0, 1)), or None.
-    ribbon : export only this ribbon (0-based) at the top level; ``None`` for all.
-    glue_tab_mm : glue-tab depth, mm (0 < depth < a/2), or ``None``.
-    gap_mm : space between ribbons in the sheet, mm.
-    pattern, folded : the sheet and its folded states when they are not ``design``'s own (one part
-        of a segmented spring); both or neither. ``z`` is then required.
-    description : text stored as the top level's ``frame_description`` (e.g. how parts are joined).
+    ``z`` is the z~ in [0, 1) of the top level's ``edges_foldAngle`` and, when ``frames`` is None, of the one
+    ``foldedForm`` frame (None: the free state z~0, Table S2); ``frames`` the z~ of each ``foldedForm`` frame
+    (1 ... ``MAX_FOLD_FRAMES`` values in [0, 1)). ``ribbon`` (0-based) exports one ribbon at the top level;
+    ``glue_tab_mm`` is the glue-tab depth, mm (0 < depth < a/2), or None; ``gap_mm`` the space between ribbons
+    in the sheet, mm. ``pattern`` and ``folded`` (both or neither, then ``z`` is required) are the sheet and
+    its folded states when they are not ``design``'s own (one part of a segmented spring); ``description``
+    is stored as the top level's ``frame_description`` (e.g. how parts are joined).
     """
     design = check_design(design)
     if (pattern is None) != (folded is None):

@@ -102,18 +102,13 @@ def write_pattern(
     frames: tuple[float, ...] | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> Path:
-    """Write the crease pattern of ``design`` to ``path``; the suffix picks the format.
+    """Write the crease pattern of ``design`` to ``path``; the suffix (.svg, .dxf, .pdf, .fold) picks the format.
 
-    Parameters
-    ----------
-    design : Design
-    path : output file ending in .svg, .dxf, .pdf or .fold
-    paper : "a4" or "letter" (PDF page size; the pattern is tiled when larger)
-    glue_tab_mm : glue-tab depth, mm (0 < depth < a/2), or None
-    z : z~ in [0, 1) of the FOLD top-level fold angles; None = the free state z~0 (Table S2)
-    ribbon : export one ribbon (0-based) instead of all
-    frames : z~ of each FOLD ``foldedForm`` frame (the stretch), or None for one at ``z``
-    progress : ``progress(done, total)`` after each PDF page (a PDF has at most ``MAX_PDF_PAGES``)
+    ``paper`` ("a4" or "letter") is the PDF page size, the pattern tiled when larger, and ``progress(done,
+    total)`` is called after each PDF page (at most ``MAX_PDF_PAGES``); ``glue_tab_mm`` the glue-tab depth, mm
+    (0 < depth < a/2), or None; ``ribbon`` one ribbon (0-based) instead of all; ``z`` the z~ in [0, 1) of the
+    FOLD top-level fold angles (None: the free state z~0, Table S2); ``frames`` the z~ of each FOLD
+    ``foldedForm`` frame (the stretch; None: one at ``z``).
     """
     design = check_design(design)
     p = check_output_path(path, tuple(PATTERN_FORMATS))

@@ -216,14 +216,11 @@ def pattern_sheet(
     glue_tab_mm: float | None = None,
     caption: tuple[str, ...] = (),
 ) -> PatternSheet:
-    """Build the drawing of ``pattern`` (all ribbons, or only ``ribbon``), optionally with glue tabs.
+    """Build the drawing of ``pattern`` (all ribbons, or only ``ribbon``, 0-based), with glue tabs
+    ``glue_tab_mm`` deep (mm, 0 < depth < a/2) unless None.
 
-    Parameters
-    ----------
-    pattern : usually ``flat_pattern(design, gap_mm=RIBBON_GAP_MM)``, so labels fit between ribbons.
-    ribbon : draw only this ribbon (0-based); ``None`` for all.
-    glue_tab_mm : depth of the glue tabs, mm (0 < depth < a/2); ``None`` for no tabs.
-    caption : extra lines printed under the legend (e.g. which segments a part holds and how parts are joined).
+    ``pattern`` is usually ``flat_pattern(design, gap_mm=RIBBON_GAP_MM)``, so labels fit between ribbons;
+    ``caption`` lines are printed under the legend (e.g. which segments a part holds and how parts are joined).
     """
     ribbons = check_ribbons(pattern, ribbon)
     design, top = pattern.design, pattern.topology

@@ -188,19 +188,15 @@ def reproduce(
 ) -> ReproduceResult:
     """Regenerate the paper's tables and figures into ``out`` (created if missing).
 
-    Parameters
-    ----------
-    out : folder path: a new or empty folder, or one this toolkit wrote before (it holds its marker
-        file); its files of the same names are replaced atomically. Any other non-empty folder
-        needs ``force=True`` (so a report never silently replaces someone's ``index.html``).
-    progress : called with each step name from :data:`STEPS` before it runs, and with detail
-        messages (not in :data:`STEPS`, e.g. ``"solver IOS-4"``) inside long steps.
-    crawl_cycles : crawler cycles shown (Fig. 5b), >= 1.
-    solver : run the structural solver for ``solver_types``; otherwise its part says "not run".
-    force : write into a non-empty folder this toolkit did not write.
-    jobs : worker processes for the solver runs (:class:`~.pool.SolverBatch`), in [1, MAX_JOBS]; None = the
-        cores this process may use; 1 (the default) runs them in this process. With more, a calling script
-        needs the ``if __name__ == "__main__":`` guard, as any use of :mod:`multiprocessing`.
+    ``out`` is a new or empty folder, or one this toolkit wrote before (it holds its marker file), whose
+    files of the same names are replaced atomically; any other non-empty folder needs ``force=True`` (so a
+    report never silently replaces someone's ``index.html``). ``progress`` gets each step name of
+    :data:`STEPS` before it runs, and detail messages (not in :data:`STEPS`, e.g. ``"solver IOS-4"``) inside
+    long steps. ``crawl_cycles`` (>= 1) are the crawler cycles shown (Fig. 5b); ``solver`` runs the
+    structural solver for ``solver_types`` (else its part says "not run"), in ``jobs`` worker processes
+    (:class:`~.pool.SolverBatch`, [1, MAX_JOBS]; None: the cores this process may use; 1, the default: in
+    this process; with more, a calling script needs the ``if __name__ == "__main__":`` guard, as any use of
+    :mod:`multiprocessing`).
     """
     t_start = time.perf_counter()
     if not isinstance(out, (str, os.PathLike)):

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import contextlib
 import importlib
-import math
 import re
 from collections.abc import Callable, Iterator
 from typing import Annotated, Any
@@ -20,7 +19,7 @@ import typer.core
 import typer.main
 
 from origami_spring.errors import InvalidParameterError, invalid
-from origami_spring.geometry.design import MAX_CELLS, MAX_SIDES, SIZE_RANGE_MM, Design
+from origami_spring.geometry.design import MAX_CELLS, MAX_SIDES, Design
 from origami_spring.geometry.kinematics import check_z
 
 EXIT_BAD_INPUT = 2
@@ -175,18 +174,6 @@ def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
             bar.update(task, completed=done, total=total)
 
         yield update
-
-
-def check_size_options(r0: float | None, side: float | None, cells: int) -> None:
-    """The shared size options without a type (segment specs): the ranges of :class:`Design`, library names."""
-    lo, hi = SIZE_RANGE_MM
-    for name, value in (("r0", r0), ("side", side)):
-        if value is not None and not (math.isfinite(value) and lo <= value <= hi):
-            raise invalid(name, value, f"a number of mm in [{lo:g}, {hi:g}]")
-    if r0 is not None and side is not None:
-        raise invalid("r0/side", f"r0 {r0} side {side}", "only one of r0 and side")
-    if isinstance(cells, bool) or not 1 <= cells <= MAX_CELLS:
-        raise invalid("cells", cells, f"an integer in [1, {MAX_CELLS}]")
 
 
 def design_from_options(type_name: str | None, r0: float | None, side: float | None, cells: int) -> Design:

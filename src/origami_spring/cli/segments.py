@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from origami_spring.cli.app import check_size_options, design_from_options, parse_z, parse_z_range
+from origami_spring.cli.app import design_from_options, parse_z, parse_z_range
 from origami_spring.errors import invalid
 
 if TYPE_CHECKING:
@@ -47,7 +47,6 @@ def spring_from_options(
         raise invalid("TYPE/--segments/--spec", " ".join(given) or "none", "exactly one of TYPE, --segments, --spec")
     if type_name is not None:
         return SpringDesign.uniform(design_from_options(type_name, r0, side, cells))
-    check_size_options(r0, side, 1)
     if segments is not None:
         return SpringDesign.from_spec(segments, r0_mm=r0, side_mm=side)
     assert spec is not None

@@ -143,7 +143,6 @@ def pattern(
     frame_z = None if frames is None else _frames(frames)
     if frame_z is not None and output.suffix.lower() != ".fold":
         raise invalid("--frames", frames, "only with a .fold output")
-    check_output_path(output, tuple(PATTERN_FORMATS))
     if tab_depth is not None and not glue_tab:
         raise invalid("--tab-depth", tab_depth, "only together with --glue-tab")
     depth = None
@@ -251,11 +250,8 @@ def plot(
 ) -> None:
     """Curves vs z~ (r/r0, twist in both descriptions, folding angles), one panel per quantity."""
     designs = [design_from_options(t, r0, side, cells) for t in type_names]
-    zmax = parse_z(z_max, "--z-max")
-    if zmax <= 0:
-        raise invalid("--z-max", z_max, "a number in (0, 1)")
     check_output_path(output, (".png", ".pdf", ".svg"))
-    plot_quantities(designs, quantity, output, z_max=zmax)
+    plot_quantities(designs, quantity, output, z_max=parse_z(z_max, "--z-max"))  # the plot refuses z~ = 0
     typer.echo(f"wrote {output}", err=True)
 
 

@@ -142,10 +142,8 @@ def ribbon_meshes(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") ->
         if weld == "all":
             verts, fv = xyz, faces[fids]
         elif weld == "ribbon":
-            used = pattern.ribbon_vertices(ribbon)
-            remap = np.full(pattern.vertices_coords.shape[0], -1, dtype=np.int64)
-            remap[used] = np.arange(used.size)
-            verts, fv = xyz[pattern.vertices_folded[used]], remap[flat_faces[fids]]
+            used, fv = np.unique(flat_faces[fids], return_inverse=True)  # the ribbon's sheet vertices, renumbered
+            verts, fv = xyz[pattern.vertices_folded[used]], fv.reshape(fids.size, -1)
         else:
             p = faces.shape[1]
             verts = xyz[faces[fids].ravel()]
@@ -220,15 +218,12 @@ def ribbon_scene(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") -> 
     colors = ribbon_colors(folded.design.k)
     scene = trimesh.Scene()
     for part in ribbon_meshes(folded, index, weld):
-        tris = part.triangles()
-        used = np.unique(tris)
-        remap = np.full(part.vertices_coords.shape[0], -1, dtype=np.int64)
-        remap[used] = np.arange(used.size)
+        used, faces = np.unique(part.triangles(), return_inverse=True)  # the vertices the triangles use, renumbered
         name = f"ribbon_{part.ribbon}"
         material = PBRMaterial(name=name, baseColorFactor=colors[part.ribbon], doubleSided=True)
         mesh = trimesh.Trimesh(
             vertices=part.vertices_coords[used],
-            faces=remap[tris],
+            faces=faces.reshape(-1, 3),
             visual=TextureVisuals(material=material),
             process=False,
         )

@@ -104,7 +104,6 @@ def fig3b_energy_map(path: Path, runs: Sequence[SolverRun]) -> Path:
     from origami_spring.solver.results import write_energy_map_png
 
     by = {r.design.name: r for r in runs}
-    missing = [n for n in ("IOS-4", "RIOS-4") if n not in by]
-    if missing:
+    if not {"IOS-4", "RIOS-4"} <= by.keys():
         raise invalid("runs", sorted(by), "solver runs of IOS-4 and RIOS-4")
     return write_energy_map_png([by["IOS-4"].path, by["RIOS-4"].path], path)

@@ -186,8 +186,7 @@ def glue_tabs(pattern: FlatPattern, depth_mm: float, ribbons: IntArray | None = 
         out = np.array([d[1], -d[0]])  # right of P->Q: outside a counter-clockwise loop
         flat_pairs[n] = (p_id, q_id)
         corners[n, 0], corners[n, 3] = p, q
-        corners[n, 1] = p + offsets[0, 0] * d + offsets[0, 1] * out
-        corners[n, 2] = p + offsets[1, 0] * d + offsets[1, 1] * out
+        corners[n, 1:3] = p + offsets[:, :1] * d + offsets[:, 1:] * out  # T1, T2
     return GlueTabs(
         ribbon=ribbons,
         edge=edges.astype(np.int64),

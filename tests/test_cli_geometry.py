@@ -187,6 +187,25 @@ def test_the_command_table_lists_every_command_in_help_order() -> None:
     assert proc.returncode == 0 and listed == list(COMMANDS)
 
 
+def test_every_flag_an_error_can_name_is_an_option_of_some_command() -> None:
+    """``FLAGS`` (library parameter -> flag, partly derived from the parameter's name) names only options
+    that a command really has, so an error never points the user at a flag that does not exist."""
+    import typer
+
+    from origami_spring.cli.app import COMMANDS, FLAGS, app
+
+    group = typer.main.get_command(app)
+    ctx = group.make_context("origami-spring", ["shape"], resilient_parsing=True)
+    options = {
+        opt
+        for name in COMMANDS
+        for param in group.get_command(ctx, name).params
+        for opt in (*param.opts, *param.secondary_opts)
+    }
+    named = {flag for value in FLAGS.values() for flag in value.split(" ")[0].split("/") if flag.startswith("-")}
+    assert named and named <= options, sorted(named - options)
+
+
 def test_a_mistyped_command_exits_2_naming_the_close_one(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(["shap", "IOS-4"], capsys)
     assert code == 2 and "No such command 'shap'" in err and "'shape'" in err

@@ -254,5 +254,6 @@ def write_mesh(folded: FoldedSpring, path: str | Path, index: int = 0, weld: str
     """Write the spring at ``folded.z[index]`` to ``path`` (format by the suffix: ``.obj``, ``.stl``, ``.glb``,
     ``.gltf``, ``.ply``; parts, ``weld`` and winding as in the module docstring)."""
     folded = check_folded(folded)
+    check_weld(weld)
     p = check_output_path(path, tuple(MESH_FORMATS))
     return atomic_write_bytes(p, MESH_FORMATS[p.suffix.lower()](folded, index, weld))

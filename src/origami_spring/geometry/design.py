@@ -111,9 +111,13 @@ class Material:
     name: str = "paper (Note S3/S4)"
 
     def __post_init__(self) -> None:
-        check_number("youngs_modulus_MPa", self.youngs_modulus_MPa, MODULUS_RANGE_MPA, "a number of MPa")
-        check_number("thickness_mm", self.thickness_mm, THICKNESS_RANGE_MM, "a number of mm")
-        check_number("density_g_per_mm3", self.density_g_per_mm3, DENSITY_RANGE_G_MM3, "a number of g/mm^3")
+        # stored as Python floats: numpy scalars pass the check and must not reach later laws as such
+        for name, bounds, what in (
+            ("youngs_modulus_MPa", MODULUS_RANGE_MPA, "a number of MPa"),
+            ("thickness_mm", THICKNESS_RANGE_MM, "a number of mm"),
+            ("density_g_per_mm3", DENSITY_RANGE_G_MM3, "a number of g/mm^3"),
+        ):
+            object.__setattr__(self, name, check_number(name, getattr(self, name), bounds, what))
         nu = self.poisson
         if isinstance(nu, bool) or not isinstance(nu, (int, float)) or not (math.isfinite(nu) and -1.0 < nu < 0.5):
             raise invalid("poisson", nu, "a finite number in (-1, 0.5)")

@@ -152,9 +152,9 @@ def _topology(k: int, cells: int, rigidized: bool) -> Topology:
             if rigidized:
                 face_secondary[f] = len(rows)
                 rows.append((w[0], w[k], SECONDARY, i, f, f, j))
-    e = np.asarray(rows, dtype=np.int64).T.copy()  # (7, E)
+    u, v, kind, ribbon, face, other_face, index = np.asarray(rows, dtype=np.int64).T.copy()  # each (E,)
     # creases after (and in) even polygons are valleys, odd ones mountains; free edges are the outline
-    assignment = np.where(e[2] == FREE, "B", np.where(e[6] % 2 == 0, "V", "M")).astype("<U1")
+    assignment = np.where(kind == FREE, "B", np.where(index % 2 == 0, "V", "M")).astype("<U1")
     return freeze(
         Topology(
             k=k,
@@ -170,12 +170,12 @@ def _topology(k: int, cells: int, rigidized: bool) -> Topology:
             faces_index=t // k,
             faces_edges=face_edges,
             faces_secondary=face_secondary,
-            edges_vertices=e[:2].T.copy(),
-            edges_kind=e[2],
+            edges_vertices=np.stack([u, v], axis=1),
+            edges_kind=kind,
             edges_assignment=assignment,
-            edges_ribbon=e[3],
-            edges_faces=e[4:6].T.copy(),
-            edges_index=e[6],
+            edges_ribbon=ribbon,
+            edges_faces=np.stack([face, other_face], axis=1),
+            edges_index=index,
         )
     )
 

@@ -136,7 +136,18 @@ def ejector_spring(
         energy, source = compression_work_mJ(spring, p, desc), p.source
     if mass_g is not None:
         m, m_src = float(mass_g), "given"
-    return EjectorSpring(spring.name, desc, z0_ratio, z0_mm, k_c, stiffness, energy, m, m_src, source)
+    return EjectorSpring(
+        name=spring.name,
+        description=desc,
+        z0_ratio=z0_ratio,
+        z0_mm=z0_mm,
+        k_c_N_per_mm=k_c,
+        stiffness_N_per_mm=stiffness,
+        stored_energy_mJ=energy,
+        mass_g=m,
+        mass_source=m_src,
+        params_source=source,
+    )
 
 
 @dataclass(frozen=True)

@@ -114,24 +114,13 @@ class ElementValues:
 
 def bar_lengths(x: FloatArray, bars: BarSet) -> FloatArray:
     """(B,) float, mm: current bar lengths for node coordinates ``x`` (N, 3) mm."""
-    d = x[bars.nodes[:, 1]] - x[bars.nodes[:, 0]]
-    return np.asarray(np.sqrt(np.einsum("bi,bi->b", d, d)))
+    return np.asarray(np.linalg.norm(x[bars.nodes[:, 1]] - x[bars.nodes[:, 0]], axis=1))
 
 
 def bar_energy(x: FloatArray, bars: BarSet, *, hessian: bool = True) -> ElementValues:
-    """Energy U = 1/2 (EA/L0)(L - L0)^2 of every bar, its gradient and Hessian.
-
-    Parameters
-    ----------
-    x : (N, 3) float, node coordinates, mm.
-    bars : BarSet
-    hessian : bool, whether to form the (B, 6, 6) Hessians.
-
-    Returns
-    -------
-    ElementValues with gradient (B, 6) ordered (x_1, x_2) and Hessian
-    ``[[K, -K], [-K, K]]``, ``K = (EA/L0) [u u^T + (1 - L0/L)(I - u u^T)]``, u the unit axis.
-    """
+    """Energy U = 1/2 (EA/L0)(L - L0)^2 of every bar at node coordinates ``x`` (N, 3) mm, its gradient
+    (B, 6) ordered (x_1, x_2) and, with ``hessian``, its Hessian (B, 6, 6) ``[[K, -K], [-K, K]]``,
+    ``K = (EA/L0) [u u^T + (1 - L0/L)(I - u u^T)]``, u the unit axis."""
     d = x[bars.nodes[:, 1]] - x[bars.nodes[:, 0]]
     length = np.sqrt(np.einsum("bi,bi->b", d, d))
     u = d / length[:, None]
@@ -225,19 +214,9 @@ def dihedral_gradient_hessian(
 
 
 def hinge_energy(x: FloatArray, hinges: HingeSet, *, hessian: bool = True) -> ElementValues:
-    """Energy U = 1/2 kappa L (theta - theta0)^2 of every hinge, its gradient and Hessian.
-
-    Parameters
-    ----------
-    x : (N, 3) float, node coordinates, mm.
-    hinges : HingeSet
-    hessian : bool, whether to form the (H, 12, 12) Hessians.
-
-    Returns
-    -------
-    ElementValues: gradient ``kappa L (theta - theta0) grad theta``, Hessian
-    ``kappa L (grad theta grad theta^T + (theta - theta0) hess theta)``.
-    """
+    """Energy U = 1/2 kappa L (theta - theta0)^2 of every hinge at node coordinates ``x`` (N, 3) mm, its
+    gradient (H, 12) ``kappa L (theta - theta0) grad theta`` and, with ``hessian``, its Hessian (H, 12, 12)
+    ``kappa L (grad theta grad theta^T + (theta - theta0) hess theta)``."""
     theta, g, h = dihedral_gradient_hessian(x, hinges.nodes, hessian=hessian)
     stiff = hinges.stiffness_per_length * hinges.length_mm
     dtheta = theta - hinges.rest_angle

@@ -132,19 +132,9 @@ def _ldl_solve(prof: FloatArray, start: IntArray, first: IntArray, n: int, b: Fl
                 y[j] -= prof[si + j] * yi
 
 
-@njit(cache=True)
-def _count_negative(prof: FloatArray, start: IntArray, first: IntArray, n: int) -> int:
-    c = 0
-    for i in range(n):
-        if prof[start[i] + i - first[i]] < 0.0:
-            c += 1
-    return c
-
-
 @dataclass(frozen=True)
 class _BandAnalysis:
     n: int
-    width: int  # largest row span i - first[i]
     size: int  # length of the profile storage
     perm: IntArray  # new position -> old index
     first: IntArray  # (n,) first column of each permuted row's envelope
@@ -191,14 +181,13 @@ class BandedLDL:
         np.minimum.at(first, pi[lower], pj[lower])
         # the envelope of L D L^T: row i fills from first[i] on (no fill outside it)
         span = np.arange(n, dtype=np.int64) - first
-        width = int(span.max()) if n else 0
         start = np.zeros(n, dtype=np.int64)
         if n:
             start[1:] = np.cumsum(span + 1)[:-1]
         size = int((span + 1).sum())
         src = np.flatnonzero(lower).astype(np.int64)
         dst = (start[pi[lower]] + pj[lower] - first[pi[lower]]).astype(np.int64)
-        return _BandAnalysis(n, width, size, perm, first, start, src, dst)
+        return _BandAnalysis(n, size, perm, first, start, src, dst)
 
     def factor(self, k: sp.csr_matrix, analysis: object) -> _BandFactor | None:
         a = analysis
@@ -207,7 +196,8 @@ class BandedLDL:
         prof[a.dst] = k.data[a.src]
         if _ldl_profile(prof, a.start, a.first, a.n) >= 0:
             return None
-        return _BandFactor(a, prof, int(_count_negative(prof, a.start, a.first, a.n)))
+        diagonal = prof[a.start + np.arange(a.n) - a.first]  # D of L D L^T
+        return _BandFactor(a, prof, int(np.count_nonzero(diagonal < 0.0)))
 
 
 # ------------------------------------------------------------------------------------------

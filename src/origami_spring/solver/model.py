@@ -58,8 +58,7 @@ contact were tied together"):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
-from typing import Literal
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -69,7 +68,7 @@ from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import fold
 from origami_spring.geometry.pattern import FlatPattern, flat_pattern
 from origami_spring.geometry.topology import PRIMARY, SECONDARY
-from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
+from origami_spring.solver.elements import BarSet, HingeSet, bar_lengths, dihedral_angles
 
 __all__ = [
     "BENDING",
@@ -88,7 +87,6 @@ __all__ = [
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
-TieModel = Literal["vertices", "creases", "ends"]
 TIE_MODELS: tuple[str, ...] = ("vertices", "creases", "ends")
 
 #: Hinge kind codes (``SpringModel.hinge_kind``).
@@ -154,11 +152,9 @@ class SpringModel:
 
     Attributes
     ----------
-    design : Design
     tie : "vertices", "creases" or "ends"
     z0 : float, free-state extension ratio z~0 of the start geometry.
-    z0_source : str
-    stiffness : Stiffness
+    z0_source : str, where z0 came from ("given", Table S2).
     x0 : (N, 3) float, start (lattice) node coordinates at z~0, mm.
     bars : BarSet, rest lengths from the flat pattern.
     bar_kind : (B,) int, 0 polygon edge, 1 fan bar.
@@ -198,10 +194,6 @@ class SpringModel:
     @property
     def n_dofs(self) -> int:
         return 3 * self.n_nodes
-
-    def with_bars(self, bars: BarSet) -> SpringModel:
-        """Same model with other bars (used to ramp rest lengths while relaxing the start)."""
-        return replace(self, bars=bars)
 
 
 def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
@@ -294,15 +286,8 @@ def build_model(
     z0: float | None = None,
     stiffness: Stiffness | None = None,
 ) -> SpringModel:
-    """Build the bar-and-hinge model of ``design`` (see the module docstring).
-
-    Parameters
-    ----------
-    design : Design
-    tie : "vertices", "creases" or "ends" (module docstring)
-    z0 : float or None, free-state extension ratio; None takes Table S2's.
-    stiffness : Stiffness or None, default :meth:`Stiffness.from_material`.
-    """
+    """Build the bar-and-hinge model of ``design`` with the ``tie`` model (module docstring), from the free
+    state ``z0`` (default Table S2's) and ``stiffness`` (default :meth:`Stiffness.from_material`)."""
     design = check_design(design)
     if tie not in TIE_MODELS:
         raise invalid("tie", tie, "one of " + ", ".join(TIE_MODELS))
@@ -382,7 +367,6 @@ def build_model_on(
     bar_kind = np.r_[np.zeros(e_len.size), np.ones(fan_len.size)].astype(np.int64)
     bar_facet = np.r_[top.edges_faces[poly_edges, 0], np.repeat(np.arange(nf), 2 * k)].astype(np.int64)
     bars = BarSet(nodes=bar_nodes, rest_length_mm=rest, ea_N=ea)
-    lat_len = np.linalg.norm(x0[bar_nodes[:, 1]] - x0[bar_nodes[:, 0]], axis=1)
 
     # --- hinges --------------------------------------------------------------------------
     prim = top.edges_of(PRIMARY)
@@ -413,7 +397,7 @@ def build_model_on(
         bars=bars,
         bar_kind=bar_kind,
         bar_facet=bar_facet,
-        lattice_length_mm=lat_len,
+        lattice_length_mm=bar_lengths(x0, bars),
         hinges=hinges,
         hinge_kind=hinge_kind,
         facet_nodes=facet_nodes,

@@ -224,10 +224,6 @@ class Newton:
                 yield dq
             shift *= reg.growth
 
-    def direction(self, stage: Stage, k: sp.csr_matrix, r: FloatArray) -> FloatArray | None:
-        """The first descent direction of :meth:`directions`, or None."""
-        return next(self.directions(stage, k, r), None)
-
     def solve(self, stage: Stage, x_start: FloatArray, cancel: Cancel | None = None) -> NewtonResult:
         """Solve from ``x_start`` (N, 3) mm (module docstring)."""
         asm = stage.assembler

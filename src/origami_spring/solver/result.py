@@ -107,15 +107,12 @@ class PathResult:
 
     Attributes
     ----------
-    model : SpringModel
     options : the options of the run (SolverOptions or ArcLengthOptions' equivalent).
     increments : tuple of Increment (step 0 = relaxed free state).
     relaxed_x : (N, 3) float, the relaxed free state, mm.
     relax_iterations : int, Newton iterations spent relaxing the start.
     cuts : int, increments cut after a failed attempt.
     newton_iterations : int, all Newton iterations of the path (including failed attempts).
-    timing : Timing
-    outcome : Outcome
     message : str, what stopped the path (empty when completed).
     """
 

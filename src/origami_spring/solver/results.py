@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from origami_spring.export.mesh import triangulate
 from origami_spring.io import atomic_write_bytes, atomic_write_text, check_output_path
-from origami_spring.solver.elements import bar_energy, hinge_energy
+from origami_spring.solver.elements import bar_energy, bar_lengths, hinge_energy
 from origami_spring.solver.model import HINGE_KINDS, PRIMARY_FOLD, SpringModel
 from origami_spring.solver.result import PathResult
 
@@ -171,8 +171,7 @@ def facet_fields(model: SpringModel, x: FloatArray) -> tuple[FloatArray, FloatAr
     the two facets of the crease.
     """
     nf = model.facet_nodes.shape[0]
-    lengths = np.linalg.norm(x[model.bars.nodes[:, 1]] - x[model.bars.nodes[:, 0]], axis=1)
-    strain = np.abs(lengths / model.bars.rest_length_mm - 1.0)
+    strain = np.abs(bar_lengths(x, model.bars) / model.bars.rest_length_mm - 1.0)
     fs = np.zeros(nf)
     np.maximum.at(fs, model.bar_facet, strain)
     energy = np.zeros(nf)
@@ -222,8 +221,7 @@ def summary(result: PathResult) -> dict[str, object]:
     last = result.increments[-1]
     # the largest bar strain over the whole path (the end of loading for an out-and-back run)
     worst = max(result.increments, key=lambda inc: inc.max_strain)
-    lengths = np.linalg.norm(worst.x[m.bars.nodes[:, 1]] - worst.x[m.bars.nodes[:, 0]], axis=1)
-    strain = lengths / m.bars.rest_length_mm - 1.0
+    strain = bar_lengths(worst.x, m.bars) / m.bars.rest_length_mm - 1.0
     b = int(np.argmax(np.abs(strain)))
     t = result.timing
     cols = path_table(result)

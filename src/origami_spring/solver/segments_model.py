@@ -45,7 +45,7 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.segments import SpringDesign
-from origami_spring.solver.elements import BarSet, HingeSet
+from origami_spring.solver.elements import BarSet, HingeSet, bar_lengths
 from origami_spring.solver.model import SpringModel, Stiffness, build_model_on, free_state_z
 
 if TYPE_CHECKING:
@@ -54,7 +54,6 @@ if TYPE_CHECKING:
 
 __all__ = [
     "SeriesComparison",
-    "SeriesPoint",
     "build_segments_model",
     "carrier_design",
     "compare_with_series",
@@ -63,7 +62,6 @@ __all__ = [
     "segment_extensions",
     "segment_twists",
     "segments_comparison",
-    "series_at_extension",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -124,12 +122,9 @@ def build_segments_model(
 ) -> SpringModel:
     """Build the bar-and-hinge model of ``spring``, glued chirality flips included (module docstring).
 
-    Parameters
-    ----------
-    spring : SpringDesign
-    tie, z0, stiffness : as :func:`~origami_spring.solver.model.build_model`.
-    design : the carrier design with its material (default :func:`carrier_design`); k, a, cells
-        and rigidization must be the carrier's.
+    ``tie``, ``z0``, ``stiffness`` as :func:`~origami_spring.solver.model.build_model`; ``design``: the
+    carrier design with its material (default :func:`carrier_design`; k, a, cells and rigidization must
+    be the carrier's).
     """
     from origami_spring.geometry.segmented import fold_segments
 
@@ -204,7 +199,7 @@ def _glue(parts: list[_Run], joints: list[Joint], design: Design, z_mean: float,
         bars=bars,
         bar_kind=cat([m.bar_kind for m in models]),
         bar_facet=cat([m.bar_facet + face_off[r] for r, m in enumerate(models)]).astype(np.int64),
-        lattice_length_mm=np.linalg.norm(x0[bars.nodes[:, 1]] - x0[bars.nodes[:, 0]], axis=1),
+        lattice_length_mm=bar_lengths(x0, bars),
         hinges=cat_set(HingeSet, [m.hinges for m in models]),
         hinge_kind=cat([m.hinge_kind for m in models]),
         facet_nodes=facet_nodes,
@@ -284,57 +279,30 @@ def kinematic_twists(spring: SpringDesign, extension_mm: FloatArray) -> FloatArr
     return out
 
 
-@dataclass(frozen=True)
-class SeriesPoint:
-    """The series model at one end extension (geometric description, Table S2 presets).
-
-    Attributes
-    ----------
-    twist_rad : float, total signed twist from the free state, rad (NaN beyond the grid).
-    force_N : float, end force, N (NaN beyond the grid).
-    segment_twist_rad : (S,) float, each segment's signed twist from its free state, rad.
-    """
-
-    twist_rad: float
-    force_N: float
-    segment_twist_rad: FloatArray
-
-
-#: Force grid of :func:`series_at_extension`, N (0 and 4000 log-spaced values from 1e-5 to 1e3).
+#: Force grid of :func:`_series_points`, N (0 and 4000 log-spaced values from 1e-5 to 1e3).
 _FORCE_GRID_N = np.r_[0.0, np.geomspace(1e-5, 1e3, 4000)]
 
 
-def _series_curve(spring: SpringDesign) -> tuple[FloatArray, FloatArray]:
-    """The series model on :data:`_FORCE_GRID_N`: geometric end extension (G,) mm and segment twists (G, S) rad."""
+def _series_points(spring: SpringDesign, extensions_mm: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The series model's force (m,) N and segment twists (m, S) rad at end extensions (m,) mm from the free state.
+
+    The series equilibrium (:func:`~origami_spring.mechanics.series.series_equilibrium`, Table S2
+    presets, paper force description) on :data:`_FORCE_GRID_N`; the extension and the signed twists
+    from the unloaded state (every segment at its z~0) are in the geometric description (the lattice,
+    ERRATA 5-6), which the uniform IOS-4 solver follows best (docs/solver.md), interpolated at
+    ``extensions_mm``; NaN where negative or beyond the grid's largest extension.
+    """
     from origami_spring.mechanics.series import series_equilibrium
 
     st = series_equilibrium(spring, _FORCE_GRID_N)
     ext = st.length_mm_geometric.sum(axis=1)
     seg = st.segment_twist_rad("geometric")
-    return ext - ext[0], seg - seg[0]
-
-
-def _series_points(spring: SpringDesign, extensions_mm: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """The series model's force (m,) N and segment twists (m, S) rad at end extensions (m,) mm, NaN beyond the grid."""
-    ext, seg = _series_curve(spring)
+    ext, seg = ext - ext[0], seg - seg[0]
     e = np.asarray(extensions_mm, dtype=np.float64)
     inside = (e >= 0.0) & (e <= ext[-1])
     per = np.stack([np.interp(e, ext, seg[:, i]) for i in range(seg.shape[1])], axis=-1)
     per[~inside] = np.nan
     return np.where(inside, np.interp(e, ext, _FORCE_GRID_N), np.nan), per
-
-
-def series_at_extension(spring: SpringDesign, extension_mm: float) -> SeriesPoint:
-    """The series model (:class:`SeriesPoint`) at a geometric end extension from the free state.
-
-    The series equilibrium (:func:`~origami_spring.mechanics.series.series_equilibrium`, Table S2
-    presets, paper force description) on a force grid; the extension and the signed twists from
-    the unloaded state (every segment at its z~0) are in the geometric description (the lattice,
-    ERRATA 5-6), which the uniform IOS-4 solver follows best (docs/solver.md), and are
-    interpolated at ``extension_mm`` (mm, >= 0; NaN beyond the grid's largest extension).
-    """
-    force, per = _series_points(spring, np.array([extension_mm]))
-    return SeriesPoint(float(per[0].sum()), float(force[0]), per[0])
 
 
 @dataclass(frozen=True)
@@ -343,7 +311,6 @@ class SeriesComparison:
 
     Attributes
     ----------
-    spring : SpringDesign
     stretch_mm : (m,) float, end displacement from the free state, mm.
     force_N : (m,) float, the solver's end force, N.
     twist_rad : (m, S) float, each segment's twist in the solver (:func:`segment_twists`), rad.

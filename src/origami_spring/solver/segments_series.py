@@ -130,7 +130,6 @@ class SolverSeriesPrediction:
 
     Attributes
     ----------
-    spring : SpringDesign
     stretch_mm : (m,) float, end stretch from the free state, mm.
     force_N : (m,) float, the common end force, N (NaN beyond a curve's range).
     extension_mm : (m, S) float, each segment's extension n_i s_i(F), mm (sums to ``stretch_mm``).

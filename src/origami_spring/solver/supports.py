@@ -14,10 +14,8 @@ reduced tangent ``T^T K T`` is then scattered straight into its CSR pattern (:mo
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.solver.model import SpringModel
@@ -47,12 +45,6 @@ class Supports:
     n_free: int
     prescribed_dof: int | None
     twist: str
-
-    @cached_property
-    def basis(self) -> sp.csr_matrix:
-        """T (3N, n_free) CSR."""
-        rows = np.flatnonzero(self.column >= 0)
-        return sp.csr_matrix((self.coef[rows], (rows, self.column[rows])), shape=(self.column.size, self.n_free))
 
     def expand(self, dq: FloatArray) -> FloatArray:
         """T dq (3N,) from reduced dq (n_free,), mm."""

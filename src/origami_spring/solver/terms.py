@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, replace
 from typing import Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import DTypeLike, NDArray
 
 from origami_spring.solver import kernels
 from origami_spring.solver.elements import BarSet, HingeSet
@@ -55,6 +55,12 @@ def node_dofs(nodes: IntArray) -> IntArray:
     return np.ascontiguousarray(dofs.reshape(nodes.shape[0], 3 * nodes.shape[1]))  # P may be 0
 
 
+def _store_contiguous(term: object, **dtypes: DTypeLike) -> None:
+    """Set the named fields of the frozen ``term`` to C-contiguous arrays of the given dtypes (for the kernels)."""
+    for name, dtype in dtypes.items():
+        object.__setattr__(term, name, np.ascontiguousarray(getattr(term, name), dtype=dtype))
+
+
 def _buffers(p: int, d: int, order: int) -> Evaluation:
     e = np.empty(p)
     g = np.empty((p if order >= 1 else 0, d))
@@ -80,9 +86,7 @@ class BarTerm:
     dofs: IntArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "nodes", np.ascontiguousarray(self.nodes, dtype=np.int64))
-        object.__setattr__(self, "rest_length_mm", np.ascontiguousarray(self.rest_length_mm, dtype=np.float64))
-        object.__setattr__(self, "ea_N", np.ascontiguousarray(self.ea_N, dtype=np.float64))
+        _store_contiguous(self, nodes=np.int64, rest_length_mm=np.float64, ea_N=np.float64)
         object.__setattr__(self, "dofs", node_dofs(self.nodes))
 
     @classmethod
@@ -120,11 +124,7 @@ class HingeTerm:
     dofs: IntArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "nodes", np.ascontiguousarray(self.nodes, dtype=np.int64))
-        object.__setattr__(self, "rest_angle", np.ascontiguousarray(self.rest_angle, dtype=np.float64))
-        object.__setattr__(
-            self, "stiffness_Nmm_per_rad", np.ascontiguousarray(self.stiffness_Nmm_per_rad, dtype=np.float64)
-        )
+        _store_contiguous(self, nodes=np.int64, rest_angle=np.float64, stiffness_Nmm_per_rad=np.float64)
         object.__setattr__(self, "dofs", node_dofs(self.nodes))
 
     @classmethod

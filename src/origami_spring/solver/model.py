@@ -322,7 +322,7 @@ def build_model_on(
 
     # flat vertex -> node id
     if tie == "vertices":
-        flat_to_node = pat.vertices_folded.copy()
+        flat_to_node = pat.vertices_folded
         n_vertex_nodes = top.n_vertices
         node_folded = np.arange(top.n_vertices)
     else:
@@ -335,7 +335,6 @@ def build_model_on(
         n_vertex_nodes, labels = connected_components(ties, directed=False)
         flat_to_node = labels.astype(np.int64)
         node_folded = pat.vertices_folded[np.unique(flat_to_node, return_index=True)[1]]
-    flat_to_node = np.asarray(flat_to_node, dtype=np.int64)
     centre = n_vertex_nodes + np.arange(nf, dtype=np.int64)
     facet_nodes = flat_to_node[pat.faces_vertices]  # (F, 2k)
     x0 = np.empty((n_vertex_nodes + nf, 3))

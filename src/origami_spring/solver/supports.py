@@ -59,12 +59,6 @@ class Supports:
         return np.bincount(self.column[free], self.coef[free] * g[free], minlength=self.n_free).astype(np.float64)
 
 
-def _anchor_direction(x: FloatArray, anchor: int, centre: int) -> FloatArray:
-    rho = x[anchor] - x[centre]
-    rho[2] = 0.0
-    return np.asarray(rho / np.linalg.norm(rho))
-
-
 def supports(model: SpringModel, x: FloatArray, twist: str, *, axial_free: bool = False) -> Supports:
     """The supports of Note S4's loading at configuration ``x`` (N, 3) mm (module docstring)."""
     n = model.n_nodes
@@ -76,9 +70,10 @@ def supports(model: SpringModel, x: FloatArray, twist: str, *, axial_free: bool 
     if twist == "locked":
         anchors.append((model.top_anchor, model.top_centre))
     for anchor, centre in anchors:
-        rho = _anchor_direction(x, anchor, centre)
-        coef[anchor, :2] = rho[:2]
-        held[anchor, :2] |= rho[:2] == 0.0
+        rho = x[anchor, :2] - x[centre, :2]  # the anchor's half-plane direction from the axis
+        rho /= np.linalg.norm(rho)
+        coef[anchor, :2] = rho
+        held[anchor, :2] |= rho == 0.0
     # number the free columns in node order, one per free direction: an anchor's x and y dofs share one (rho)
     opens = ~held
     for anchor, _ in anchors:

@@ -14,10 +14,8 @@ reduced tangent ``T^T K T`` is then scattered straight into its CSR pattern (:mo
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.solver.model import SpringModel
@@ -48,12 +46,6 @@ class Supports:
     prescribed_dof: int | None
     twist: str
 
-    @cached_property
-    def basis(self) -> sp.csr_matrix:
-        """T (3N, n_free) CSR."""
-        rows = np.flatnonzero(self.column >= 0)
-        return sp.csr_matrix((self.coef[rows], (rows, self.column[rows])), shape=(self.column.size, self.n_free))
-
     def expand(self, dq: FloatArray) -> FloatArray:
         """T dq (3N,) from reduced dq (n_free,), mm."""
         out = np.zeros(self.column.size)
@@ -67,12 +59,6 @@ class Supports:
         return np.bincount(self.column[free], self.coef[free] * g[free], minlength=self.n_free).astype(np.float64)
 
 
-def _anchor_direction(x: FloatArray, anchor: int, centre: int) -> FloatArray:
-    rho = x[anchor] - x[centre]
-    rho[2] = 0.0
-    return np.asarray(rho / np.linalg.norm(rho))
-
-
 def supports(model: SpringModel, x: FloatArray, twist: str, *, axial_free: bool = False) -> Supports:
     """The supports of Note S4's loading at configuration ``x`` (N, 3) mm (module docstring)."""
     n = model.n_nodes
@@ -84,9 +70,10 @@ def supports(model: SpringModel, x: FloatArray, twist: str, *, axial_free: bool 
     if twist == "locked":
         anchors.append((model.top_anchor, model.top_centre))
     for anchor, centre in anchors:
-        rho = _anchor_direction(x, anchor, centre)
-        coef[anchor, :2] = rho[:2]
-        held[anchor, :2] |= rho[:2] == 0.0
+        rho = x[anchor, :2] - x[centre, :2]  # the anchor's half-plane direction from the axis
+        rho /= np.linalg.norm(rho)
+        coef[anchor, :2] = rho
+        held[anchor, :2] |= rho == 0.0
     # number the free columns in node order, one per free direction: an anchor's x and y dofs share one (rho)
     opens = ~held
     for anchor, _ in anchors:

@@ -56,6 +56,12 @@ def test_one_segment_model_is_the_uniform_model() -> None:
     assert np.array_equal(a.hinge_kind, b.hinge_kind) and a.z0 == b.z0
 
 
+@pytest.mark.parametrize("tie", ["bogus", "", None, 3])
+def test_segments_model_refuses_an_unknown_tie_naming_it(tie: object) -> None:
+    with pytest.raises(InvalidParameterError, match="tie"):
+        build_segments_model(SpringDesign.from_spec("IOS-4:1:right,IOS-4:1:left"), tie=tie)  # type: ignore[arg-type]
+
+
 def test_secondary_fold_hinges_only_in_rios_segment_facets() -> None:
     spring = SpringDesign.from_spec("IOS-4:1,RIOS-4:1,IOS-4:1")
     m = build_segments_model(spring)

@@ -81,6 +81,7 @@ __all__ = [
     "Stiffness",
     "build_model",
     "build_model_on",
+    "check_tie",
     "free_state_z",
     "layer_offset",
 ]
@@ -279,6 +280,13 @@ def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickne
     return disp
 
 
+def check_tie(tie: object) -> str:
+    """``tie`` if it is one of :data:`TIE_MODELS`, else :class:`InvalidParameterError` naming it."""
+    if not isinstance(tie, str) or tie not in TIE_MODELS:
+        raise invalid("tie", tie, "one of " + ", ".join(TIE_MODELS))
+    return tie
+
+
 def build_model(
     design: Design,
     *,
@@ -289,8 +297,7 @@ def build_model(
     """Build the bar-and-hinge model of ``design`` with the ``tie`` model (module docstring), from the free
     state ``z0`` (default Table S2's) and ``stiffness`` (default :meth:`Stiffness.from_material`)."""
     design = check_design(design)
-    if tie not in TIE_MODELS:
-        raise invalid("tie", tie, "one of " + ", ".join(TIE_MODELS))
+    check_tie(tie)
     z_start, z_source = free_state_z(design, z0)
     return build_model_on(
         design, tie, z_start, z_source, Stiffness.from_material(design) if stiffness is None else stiffness

@@ -46,7 +46,7 @@ from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.solver.elements import BarSet, HingeSet, bar_lengths
-from origami_spring.solver.model import SpringModel, Stiffness, build_model_on, free_state_z
+from origami_spring.solver.model import SpringModel, Stiffness, build_model_on, check_tie, free_state_z
 
 if TYPE_CHECKING:
     from origami_spring.geometry.segmented import Joint
@@ -128,6 +128,7 @@ def build_segments_model(
     """
     from origami_spring.geometry.segmented import fold_segments
 
+    check_tie(tie)
     carrier = carrier_design(spring)
     lattice = attrgetter("k", "side_mm", "cells", "rigidized")
     if design is None:

@@ -30,21 +30,18 @@ def _assert_equal_rel(a: np.ndarray, b: np.ndarray, rel: float) -> None:
     assert np.abs(a - b).max(initial=0.0) <= rel * scale
 
 
-def _compare(
-    term_cls: type, reference, x: np.ndarray, pairs: np.ndarray, side: np.ndarray, derivative_rel: float = 1e-12
-) -> int:
-    """Kernel vs reference, relative to the largest entry: energies to 1e-12, gradients and Hessians to
-    ``derivative_rel`` (edge-edge: 1e-11, the line parameters s, t and sin^2 carry the conditioning
-    1 / sin^2 theta <= 100 of nearly parallel edges into the summation-order round-off)."""
+def _compare(term_cls: type, reference, x: np.ndarray, pairs: np.ndarray, side: np.ndarray) -> int:
+    """Kernel vs reference, relative to the largest entry: energies, gradients and Hessians to 1e-12 (also
+    for nearly parallel edges: both take |n|^2 and the numerators of s, t from cross products)."""
     term = term_cls(pairs, side, LAW)
     for order in (0, 1, 2):
         e, g, h = term.evaluate(x, order)
         e0, g0, h0 = reference(x, pairs, side, LAW, order=order)
         _assert_equal_rel(e, e0, 1e-12)
         if order >= 1:
-            _assert_equal_rel(g, g0, derivative_rel)
+            _assert_equal_rel(g, g0, 1e-12)
         if order == 2:
-            _assert_equal_rel(h, h0, derivative_rel)
+            _assert_equal_rel(h, h0, 1e-12)
     return int(np.count_nonzero(e0 > 0))
 
 
@@ -113,13 +110,13 @@ def test_edge_edge_kernel_equals_reference_on_random_and_near_parallel_pairs(see
     """Angles up to 1.5 rad, and up to 0.2 / 0.14 rad: through the parallel fade (sin^2 0.01-0.02,
     5.7-8.1 deg) and below it, where both give exact zeros."""
     x, pairs, side = _edge_pairs(np.random.default_rng(seed), 60, max_angle)
-    _compare(EdgeEdgeTerm, edge_contact_energy, x, pairs, side, 1e-11)
+    _compare(EdgeEdgeTerm, edge_contact_energy, x, pairs, side)
 
 
 def test_edge_edge_kernel_equals_reference_on_exactly_parallel_and_fading_pairs() -> None:
     rng = np.random.default_rng(5)
     x, pairs, side = _edge_pairs(rng, 300, 0.16)
-    assert _compare(EdgeEdgeTerm, edge_contact_energy, x, pairs, side, 1e-11) > 10
+    assert _compare(EdgeEdgeTerm, edge_contact_energy, x, pairs, side) > 10
     x, pairs, side = _edge_pairs(rng, 20, 0.0)  # exactly parallel: zero energy, no NaN
     e, g, h = EdgeEdgeTerm(pairs, side, LAW).evaluate(x, 2)
     assert np.all(e == 0.0) and np.all(g == 0.0) and np.all(h == 0.0)
@@ -260,3 +257,30 @@ def test_increment_margin_follows_the_relative_move_of_candidate_pairs() -> None
     assert problem.increment_margin_mm(x, x_prev, 0.5, 0.1) == pytest.approx(max(2.0 * 0.1 * 0.2, d0))
     x_prev[node, 1] -= 10.0
     assert problem.increment_margin_mm(x, x_prev, 0.5, 1.0) == 2.0
+
+
+@pytest.mark.parametrize("barrier", [False, True])
+def test_live_rows_are_the_dense_rows_with_derivatives_and_the_others_are_zero(barrier: bool) -> None:
+    """evaluate_live (what the assembler scatters) gives the same energies as evaluate and, for the pairs
+    it lists, the same derivative rows; every pair it leaves out has zero gradient and Hessian (and zero
+    or, through a barrier, infinite energy)."""
+    from dataclasses import replace
+
+    law = replace(LAW, barrier=barrier)
+    rng = np.random.default_rng(11)
+    for cls, (x, pairs, side) in (
+        (NodeTriangleTerm, _node_pairs(rng, 200)),
+        (EdgeEdgeTerm, _edge_pairs(rng, 200, 0.3)),
+    ):
+        term = cls(pairs, side, law)
+        for order in (1, 2):
+            e, g, h = term.evaluate(x, order)
+            e_live, rows, g_live, h_live = term.evaluate_live(x, order)
+            np.testing.assert_array_equal(e_live, e)
+            assert 0 < rows.size < pairs.shape[0] and np.all(np.diff(rows) > 0)
+            np.testing.assert_array_equal(g_live, g[rows])
+            dead = np.setdiff1d(np.arange(pairs.shape[0]), rows)
+            assert np.all(g[dead] == 0.0) and np.all(e[dead][np.isfinite(e[dead])] == 0.0)
+            if order == 2:
+                np.testing.assert_array_equal(h_live, h[rows])
+                assert np.all(h[dead] == 0.0)

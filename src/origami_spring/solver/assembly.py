@@ -4,9 +4,10 @@ The reduced system of supports ``x = x_ref + T q`` (:mod:`.supports`) is ``r = T
 ``K = T^T (d2U/dx2) T``. The CSR pattern of K (every element's dof pairs, plus the diagonal) and,
 for each term, a slot map (P, d, d) -> CSR data index (-1 where a held dof is involved) are built
 once (:meth:`Assembler.build`); each evaluation then runs the terms' kernels and one compiled
-scatter per term (:func:`.kernels.scatter_tangent`). Terms whose dof arrays are unchanged (a
-rest-length ramp) keep their slot map (:meth:`Assembler.with_terms`); a contact active set that
-changes merges its pairs into the kept structural pattern (a value, no cache).
+scatter per term (:func:`.kernels.scatter_tangent`; a contact term hands over only its pairs with
+energy). Terms whose dof arrays are unchanged (a rest-length ramp) keep their slot map
+(:meth:`Assembler.with_terms`); a contact active set that changes merges its pairs into the kept
+structural pattern (a value, no cache).
 """
 
 from __future__ import annotations
@@ -223,26 +224,26 @@ class Assembler:
         sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
         out = np.zeros(self.supports.column.size)
         for term in self.terms:
-            e, g, _ = term.evaluate(x, 1)
+            e, rows, g, _ = _evaluate(term, x, 1)
             key = term.group if term.group in sums else "other"
             sums[key] += float(kernels.sum_energy(e))
-            kernels.scatter_full_gradient(g, term.dofs, out)
+            kernels.scatter_full_gradient(g, rows, term.dofs, out)
         return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"]), out
 
     def full_gradient(self, x: FloatArray) -> FloatArray:
         """dU/dx (3N,) N, including the held dofs (reactions)."""
         out = np.zeros(self.supports.column.size)
         for term in self.terms:
-            _, g, _ = term.evaluate(x, 1)
-            kernels.scatter_full_gradient(g, term.dofs, out)
+            _, rows, g, _ = _evaluate(term, x, 1)
+            kernels.scatter_full_gradient(g, rows, term.dofs, out)
         return out
 
     def residual(self, x: FloatArray) -> FloatArray:
         """T^T dU/dx (n,) N."""
         out = np.zeros(self.n_free)
         for term in self.terms:
-            _, g, _ = term.evaluate(x, 1)
-            kernels.scatter_gradient(g, term.dofs, self.supports.column, self.supports.coef, out)
+            _, rows, g, _ = _evaluate(term, x, 1)
+            kernels.scatter_gradient(g, rows, term.dofs, self.supports.column, self.supports.coef, out)
         return out
 
     def system(self, x: FloatArray) -> System:
@@ -252,10 +253,10 @@ class Assembler:
         total = 0.0
         sup = self.supports
         for term, slots in zip(self.terms, self.slots, strict=True):
-            e, g, h = term.evaluate(x, 2)
+            e, rows, g, h = _evaluate(term, x, 2)
             total += kernels.sum_energy(e)
-            kernels.scatter_gradient(g, term.dofs, sup.column, sup.coef, r)
-            kernels.scatter_tangent(h, term.dofs, sup.coef, slots, data)
+            kernels.scatter_gradient(g, rows, term.dofs, sup.column, sup.coef, r)
+            kernels.scatter_tangent(h, rows, term.dofs, sup.coef, slots, data)
         n = self.n_free
         indices, indptr = self._pattern32
         k = sp.csr_matrix((data, indices, indptr), shape=(n, n))
@@ -268,6 +269,19 @@ class Assembler:
         if self.indices.size < np.iinfo(np.int32).max:
             return self.indices.astype(np.int32), self.indptr.astype(np.int32)
         return self.indices, self.indptr  # type: ignore[return-value]
+
+
+_ALL_ROWS = np.zeros(0, dtype=np.int64)
+
+
+def _evaluate(term: EnergyTerm, x: FloatArray, order: int) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:
+    """``term.evaluate`` with the derivative rows' element indices (size 0: row l is element l); a term with
+    ``evaluate_live`` (the contact pairs) gives the derivatives of its elements with energy only."""
+    live = getattr(term, "evaluate_live", None)
+    if live is not None:
+        return live(x, order)
+    e, g, h = term.evaluate(x, order)
+    return e, _ALL_ROWS, g, h
 
 
 def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:

@@ -241,34 +241,43 @@ def sum_energy(e: FloatArray) -> float:
 
 
 @njit(cache=True)
-def scatter_gradient(g: FloatArray, dofs: IntArray, column: IntArray, coef: FloatArray, out: FloatArray) -> None:
+def scatter_gradient(
+    g: FloatArray, rows: IntArray, dofs: IntArray, column: IntArray, coef: FloatArray, out: FloatArray
+) -> None:
     """Reduced residual ``out[c] += T[i, c] g_e[i]``: full dof i -> reduced column ``column[i]`` (-1: held)
-    with coefficient ``coef[i]`` (each full dof has at most one free direction component)."""
-    for p in range(dofs.shape[0]):
+    with coefficient ``coef[i]`` (each full dof has at most one free direction component). Row l of ``g``
+    is element ``rows[l]`` (``rows`` of size 0: element l)."""
+    for p in range(g.shape[0]):
+        el = rows[p] if rows.shape[0] else p
         for a in range(dofs.shape[1]):
-            ia = dofs[p, a]
+            ia = dofs[el, a]
             ca = column[ia]
             if ca >= 0:
                 out[ca] += coef[ia] * g[p, a]
 
 
 @njit(cache=True)
-def scatter_full_gradient(g: FloatArray, dofs: IntArray, out: FloatArray) -> None:
-    """Full gradient ``out[dofs[p, a]] += g[p, a]`` (3N,), N."""
-    for p in range(dofs.shape[0]):
+def scatter_full_gradient(g: FloatArray, rows: IntArray, dofs: IntArray, out: FloatArray) -> None:
+    """Full gradient ``out[dofs[e, a]] += g[l, a]`` (3N,), N, e = ``rows[l]`` (size 0: e = l)."""
+    for p in range(g.shape[0]):
+        el = rows[p] if rows.shape[0] else p
         for a in range(dofs.shape[1]):
-            out[dofs[p, a]] += g[p, a]
+            out[dofs[el, a]] += g[p, a]
 
 
 @njit(cache=True)
-def scatter_tangent(h: FloatArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray) -> None:
-    """Reduced tangent ``T^T K T`` straight into CSR ``data``: entry (p, a, b) goes to ``slots[p, a, b]``
-    (-1 when a held dof is involved) times ``coef[i_a] coef[i_b]``."""
+def scatter_tangent(
+    h: FloatArray, rows: IntArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray
+) -> None:
+    """Reduced tangent ``T^T K T`` straight into CSR ``data``: entry (l, a, b) of element e = ``rows[l]``
+    (size 0: e = l) goes to ``slots[e, a, b]`` (-1 when a held dof is involved) times
+    ``coef[i_a] coef[i_b]``."""
     d = dofs.shape[1]
-    for p in range(dofs.shape[0]):
+    for p in range(h.shape[0]):
+        el = rows[p] if rows.shape[0] else p
         for a in range(d):
-            ca = coef[dofs[p, a]]
+            ca = coef[dofs[el, a]]
             for b in range(d):
-                s = slots[p, a, b]
+                s = slots[el, a, b]
                 if s >= 0:
-                    data[s] += ca * coef[dofs[p, b]] * h[p, a, b]
+                    data[s] += ca * coef[dofs[el, b]] * h[p, a, b]

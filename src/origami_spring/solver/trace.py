@@ -45,6 +45,7 @@ from origami_spring.solver.contact import (
     interpenetrations,
     rebuild,
 )
+from origami_spring.solver.contact.sweep import relative_move
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
 from origami_spring.solver.options import RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
@@ -183,19 +184,16 @@ class PathProblem:
     def increment_margin_mm(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> float:
         """Margin (mm) of the active set for an increment ``dw`` from ``x``: twice the largest relative
         move of the two sides of a candidate pair expected in it (the last increment's move ``x - x_prev``
-        scaled by ``|dw / dw_prev|``, along any axis), at least d0 and at most ``2 |dw|`` (the bound for
-        any motion with the end displacement). A pair the increment brings into contact all the same is
-        found by the rebuild after it, which re-solves the increment (:func:`follow`)."""
+        scaled by ``|dw / dw_prev|``, along any axis; :func:`.contact.sweep.relative_move`), at least d0 and
+        at most ``2 |dw|`` (the bound for any motion with the end displacement). A pair the increment brings
+        into contact all the same is found by the rebuild after it, which re-solves the increment
+        (:func:`follow`)."""
         full = 2.0 * abs(dw)
         lists = self.active.candidates
         if self.contact is None or lists is None or x_prev is None or dw_prev == 0.0:
             return full
-        move = (x - x_prev) * abs(dw / dw_prev)
-        rel = 0.0
-        for pairs, first in ((lists.node_pairs, 1), (lists.edge_pairs, 2)):
-            if pairs.shape[0]:
-                d = move[pairs]  # (Q, 4, 3)
-                rel = max(rel, float(np.abs(d[:, :first, None] - d[:, None, first:]).max()))
+        move = np.ascontiguousarray((x - x_prev) * abs(dw / dw_prev))
+        rel = max(relative_move(move, lists.node_pairs, 1), relative_move(move, lists.edge_pairs, 2))
         return min(full, max(2.0 * rel, self.contact.law.d0_mm))
 
 

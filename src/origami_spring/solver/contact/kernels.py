@@ -12,6 +12,9 @@ relative on random and near-degenerate (parallel edges) configurations. A pair w
 
 ``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, 12), 2 also the
 Hessian (P, 12, 12); arrays not asked for may be of size 0 in their first axis. Units: mm, N, mJ.
+With ``rows`` of size 0 the derivative rows are the pairs' (exact zeros for a pair without energy);
+with ``rows`` (P,) the derivatives of the k-th pair with energy go to row k and its index to
+``rows[k]`` (the zeros are not written). Each kernel returns the number of pairs with energy.
 
 The ``*_barrier_kernel`` variants are the barrier laws of :mod:`.laws` (``ContactLaw.barrier``:
 ``U = kappa W b(g + (1 - W) d0)``, W from the outer fades ``S_out``): a pair whose shifted gap is at or
@@ -93,8 +96,32 @@ def _edge_variables(x: FloatArray, pair: IntArray, plus: IntArray, minus: IntArr
 
 
 @njit(cache=True)
+def _conditioned(
+    r0: float,
+    r1: float,
+    r2: float,
+    a0: float,
+    a1: float,
+    a2: float,
+    b0: float,
+    b1: float,
+    b2: float,
+    n0: float,
+    n1: float,
+    n2: float,
+    y: FloatArray,
+) -> None:
+    """y[6:9] = (|n|^2, N_b, N_c) = (AB - C^2, EB - CF, AF - EC) by the Binet-Cauchy identity, from cross
+    products: n.n, n.(r x e2), n.(e1 x r) (n = e1 x e2; no cancellation of near-parallel edges)."""
+    y[6] = n0 * n0 + n1 * n1 + n2 * n2
+    y[7] = n0 * (r1 * b2 - r2 * b1) + n1 * (r2 * b0 - r0 * b2) + n2 * (r0 * b1 - r1 * b0)
+    y[8] = n0 * (a1 * r2 - a2 * r1) + n1 * (a2 * r0 - a0 * r2) + n2 * (a0 * r1 - a1 * r0)
+
+
+@njit(cache=True)
 def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
-    """y (6,) and J = dy/dv (6, 9) from v (3, 3) = (r, e1, e2)."""
+    """y (9,) (the six invariants and :func:`_conditioned`'s values) and J = dy[:6]/dv (6, 9) from v (3, 3) =
+    (r, e1, e2)."""
     r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
     a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
     b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
@@ -105,6 +132,7 @@ def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
     y[3] = a0 * b0 + a1 * b1 + a2 * b2
     y[4] = r0 * a0 + r1 * a1 + r2 * a2
     y[5] = r0 * b0 + r1 * b1 + r2 * b2
+    _conditioned(r0, r1, r2, a0, a1, a2, b0, b1, b2, n0, n1, n2, y)
     jac[:, :] = 0.0
     jac[0, 0], jac[0, 1], jac[0, 2] = n0, n1, n2
     jac[0, 3], jac[0, 4], jac[0, 5] = b1 * r2 - b2 * r1, b2 * r0 - b0 * r2, b0 * r1 - b1 * r0  # e2 x r
@@ -122,7 +150,7 @@ def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
 
 @njit(cache=True)
 def _invariant_values(v: FloatArray, y: FloatArray) -> None:
-    """y (6,) from v (3, 3) = (r, e1, e2) (the values of :func:`_invariants`, same arithmetic)."""
+    """y (9,) from v (3, 3) = (r, e1, e2) (the values of :func:`_invariants`, same arithmetic)."""
     r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
     a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
     b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
@@ -133,16 +161,16 @@ def _invariant_values(v: FloatArray, y: FloatArray) -> None:
     y[3] = a0 * b0 + a1 * b1 + a2 * b2
     y[4] = r0 * a0 + r1 * a1 + r2 * a2
     y[5] = r0 * b0 + r1 * b1 + r2 * b2
+    _conditioned(r0, r1, r2, a0, a1, a2, b0, b1, b2, n0, n1, n2, y)
 
 
 @njit(cache=True)
 def _plane_values(y: FloatArray, side: float, q: FloatArray) -> None:
     """q[0:3] = (g, lambda_b, lambda_c) alone (the values of :func:`_plane`, same arithmetic)."""
-    d, a, b, c, e, f = y[0], y[1], y[2], y[3], y[4], y[5]
-    inv = 1.0 / (a * b - c * c)
-    q[0] = side * d * math.sqrt(inv)
-    q[1] = (e * b - c * f) * inv
-    q[2] = (a * f - e * c) * inv
+    inv = 1.0 / y[6]
+    q[0] = side * y[0] * math.sqrt(inv)
+    q[1] = y[7] * inv
+    q[2] = y[8] * inv
 
 
 @njit(cache=True)
@@ -155,7 +183,7 @@ def _plane(y: FloatArray, side: float, q: FloatArray, qg: FloatArray, qh: FloatA
     """Plane coordinates q[0:3] = (g, lambda_b, lambda_c), their gradients qg[0:3] (6,) and Hessians
     qh[0:3] (6, 6) over y (:func:`.laws._plane_coordinates`)."""
     d, a, b, c, e, f = y[0], y[1], y[2], y[3], y[4], y[5]
-    nn, nb, nc = a * b - c * c, e * b - c * f, a * f - e * c
+    nn, nb, nc = y[6], y[7], y[8]
     g_nn = (0.0, b, a, -2.0 * c, 0.0, 0.0)
     inv = 1.0 / nn
     rs = math.sqrt(inv)
@@ -310,7 +338,7 @@ def _sin2_derivatives(y: FloatArray, qg: FloatArray, qh: FloatArray) -> None:
     """Gradient qg[3] (6,) and Hessian qh[3] (6, 6) of sin^2 = (a b - c^2) / (a b) in the invariants
     y (a = y[1], b = y[2], c = y[3]) of an edge pair."""
     a_, b_, c_ = y[1], y[2], y[3]
-    nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
+    nn, hh = y[6], 1.0 / (a_ * b_)
     g_nn = (0.0, b_, a_, -2.0 * c_, 0.0, 0.0)
     g_h = (0.0, -hh / a_, -hh / b_, 0.0, 0.0, 0.0)
     for i in range(6):
@@ -378,12 +406,13 @@ def node_triangle_kernel(
     e: FloatArray,
     g: FloatArray,
     h: FloatArray,
-) -> None:
+    rows: IntArray,
+) -> int:
     """Node-triangle penalty ``U = kappa S(la) S(lb) S(lc) phi(g)`` of pairs (P, 4) = (p, a, b, c) with
     sides (P,) +-1 (:func:`.laws.contact_energy`): energy (P,) mJ, gradient (P, 12) N, Hessian
     (P, 12, 12) N/mm."""
     v = np.empty((3, 3))
-    y = np.empty(6)
+    y = np.empty(9)
     jac = np.empty((6, 9))
     q = np.empty(3)
     qg = np.empty((3, 6))
@@ -392,6 +421,7 @@ def node_triangle_kernel(
     f1, f2 = np.empty(3), np.empty((3, 3))
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
     uj = np.empty((6, 9))
+    dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
         _invariant_values(v, y)
@@ -408,7 +438,8 @@ def node_triangle_kernel(
         if order < 1:
             continue
         if ph[0] == 0.0 or (sa == 0.0 and sa1 == 0.0) or (sb == 0.0 and sb1 == 0.0) or (sc == 0.0 and sc1 == 0.0):
-            _zero_pair(b, order, g, h)
+            if dense:
+                _zero_pair(b, order, g, h)
             continue
         _invariants(v, y, jac)
         _plane(y, side[b], q, qg, qh)
@@ -421,9 +452,14 @@ def node_triangle_kernel(
         f2[0, 0], f2[0, 1], f2[0, 2] = kappa * w * ph[2], kappa * w_b * ph[1], kappa * w_c * ph[1]
         f2[1, 0], f2[1, 1], f2[1, 2] = kappa * w_b * ph[1], kappa * w_bb * ph[0], kappa * w_bc * ph[0]
         f2[2, 0], f2[2, 1], f2[2, 2] = kappa * w_c * ph[1], kappa * w_bc * ph[0], kappa * w_cc * ph[0]
+        out = b if dense else count
         _chain_out(
-            b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
+            out, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
         )
+        if not dense:
+            rows[count] = b
+        count += 1
+    return count
 
 
 @njit(cache=True)
@@ -465,13 +501,14 @@ def node_triangle_barrier_kernel(
     e: FloatArray,
     g: FloatArray,
     h: FloatArray,
-) -> None:
+    rows: IntArray,
+) -> int:
     """Node-triangle barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = S(la) S(lb) S(lc)`` of pairs (P, 4) =
     (p, a, b, c) with sides (P,) +-1 (``ContactLaw.barrier``; reference :func:`.laws.contact_energy`):
     energy (P,) mJ (+inf where W > 0 and the shifted gap is <= 0), gradient (P, 12) N, Hessian
     (P, 12, 12) N/mm."""
     v = np.empty((3, 3))
-    y = np.empty(6)
+    y = np.empty(9)
     jac = np.empty((6, 9))
     q = np.empty(3)
     qg = np.empty((3, 6))
@@ -481,6 +518,7 @@ def node_triangle_barrier_kernel(
     w1, w2 = np.empty(2), np.empty((2, 2))
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
     uj = np.empty((6, 9))
+    dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
         _invariants(v, y, jac)
@@ -500,7 +538,8 @@ def node_triangle_barrier_kernel(
         if order < 1:
             continue
         if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
-            _zero_pair(b, order, g, h)
+            if dense:
+                _zero_pair(b, order, g, h)
             continue
         w1[0] = (sa * sb1 - sa1 * sb) * sc
         w1[1] = (sa * sc1 - sa1 * sc) * sb
@@ -509,9 +548,14 @@ def node_triangle_barrier_kernel(
         w2[0, 1] = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
         w2[1, 0] = w2[0, 1]
         _barrier_reduced(w, w1, w2, 2, bb, kappa, d0, f1, f2)
+        out = b if dense else count
         _chain_out(
-            b, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
+            out, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
         )
+        if not dense:
+            rows[count] = b
+        count += 1
+    return count
 
 
 @njit(cache=True)
@@ -527,12 +571,13 @@ def edge_edge_kernel(
     e: FloatArray,
     g: FloatArray,
     h: FloatArray,
-) -> None:
+    rows: IntArray,
+) -> int:
     """Edge-edge penalty ``U = kappa phi(g) F(s) F(t) P(sin^2)`` of pairs (P, 4) = (p0, p1, q0, q1) with
     sides (P,) +-1 (:func:`.laws.edge_contact_energy`): energy (P,) mJ, gradient (P, 12) N,
     Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact zeros."""
     v = np.empty((3, 3))
-    y = np.empty(6)
+    y = np.empty(9)
     jac = np.empty((6, 9))
     q = np.empty(4)
     qg = np.empty((4, 6))
@@ -542,19 +587,19 @@ def edge_edge_kernel(
     f1, f2 = np.empty(4), np.empty((4, 4))
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
     uj = np.empty((6, 9))
+    dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
         _invariant_values(v, y)
-        a_, b_, c_ = y[1], y[2], y[3]
-        prod = a_ * b_
-        sin2 = (prod - c_ * c_) / prod if prod > 0.0 else 0.0
+        prod = y[1] * y[2]
+        sin2 = y[6] / prod if prod > 0.0 else 0.0
         if not sin2 > parallel:
             e[b] = 0.0
-            _zero_pair(b, order, g, h)
+            if dense:
+                _zero_pair(b, order, g, h)
             continue
         _plane_values(y, side[b], q)
-        nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
-        q[3] = nn * hh
+        q[3] = sin2
         _penalty(q[0], d0, va[0])
         for m in range(2):  # F(l) = S(l) S(1 - l)
             _fade(q[1 + m], delta, s_l)
@@ -568,13 +613,19 @@ def edge_edge_kernel(
         if order < 1:
             continue
         if va[0, 0] == 0.0 or _any_flat(va):
-            _zero_pair(b, order, g, h)
+            if dense:
+                _zero_pair(b, order, g, h)
             continue
         _invariants(v, y, jac)
         _plane(y, side[b], q, qg, qh)
         _sin2_derivatives(y, qg, qh)
         _product_rule(va, 0, 4, kappa, f1, f2)
-        _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
+        out = b if dense else count
+        _chain_out(out, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
+        if not dense:
+            rows[count] = b
+        count += 1
+    return count
 
 
 @njit(cache=True)
@@ -590,13 +641,14 @@ def edge_edge_barrier_kernel(
     e: FloatArray,
     g: FloatArray,
     h: FloatArray,
-) -> None:
+    rows: IntArray,
+) -> int:
     """Edge-edge barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = F(s) F(t) P(sin^2)`` (``ContactLaw.barrier``;
     reference :func:`.laws.edge_contact_energy`): energy (P,) mJ (+inf where W > 0 and the shifted gap is
     <= 0), gradient (P, 12) N, Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact
     zeros."""
     v = np.empty((3, 3))
-    y = np.empty(6)
+    y = np.empty(9)
     jac = np.empty((6, 9))
     q = np.empty(4)
     qg = np.empty((4, 6))
@@ -607,19 +659,19 @@ def edge_edge_barrier_kernel(
     w1, w2, bb = np.empty(3), np.empty((3, 3)), np.empty(3)
     u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
     uj = np.empty((6, 9))
+    dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
         _invariants(v, y, jac)
-        a_, b_, c_ = y[1], y[2], y[3]
-        prod = a_ * b_
-        sin2 = (prod - c_ * c_) / prod if prod > 0.0 else 0.0
+        prod = y[1] * y[2]
+        sin2 = y[6] / prod if prod > 0.0 else 0.0
         if not sin2 > parallel:
             e[b] = 0.0
-            _zero_pair(b, order, g, h)
+            if dense:
+                _zero_pair(b, order, g, h)
             continue
         _plane(y, side[b], q, qg, qh)
-        nn, hh = a_ * b_ - c_ * c_, 1.0 / (a_ * b_)
-        q[3] = nn * hh
+        q[3] = sin2
         _sin2_derivatives(y, qg, qh)
         for m in range(2):  # F(l) = S(l) S(1 - l)
             _fade(q[1 + m] + 0.5 * delta, 0.5 * delta, s_l)  # F_out(l) = S_out(l) S_out(1 - l)
@@ -636,8 +688,14 @@ def edge_edge_barrier_kernel(
         if order < 1:
             continue
         if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
-            _zero_pair(b, order, g, h)
+            if dense:
+                _zero_pair(b, order, g, h)
             continue
         _product_rule(va, 1, 3, 1.0, w1, w2)  # W = F(s) F(t) P(sin^2)
         _barrier_reduced(w, w1, w2, 3, bb, kappa, d0, f1, f2)
-        _chain_out(b, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
+        out = b if dense else count
+        _chain_out(out, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
+        if not dense:
+            rows[count] = b
+        count += 1
+    return count

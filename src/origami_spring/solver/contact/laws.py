@@ -218,13 +218,13 @@ _H_NC[3, 4] = _H_NC[4, 3] = -1.0
 def _plane_coordinates(
     y: FloatArray, side: FloatArray
 ) -> tuple[FloatArray, list[FloatArray], list[FloatArray], list[FloatArray]]:
-    """q = (g, lambda_b, lambda_c) from the invariants y (P, 6): g = s D / |n|, lambda_b = N_b / |n|^2,
-    lambda_c = N_c / |n|^2 (|n|^2 = AB - C^2, N_b = EB - CF, N_c = AF - EC). Returns g (P,),
-    [lambda_b, lambda_c], their gradients [(P, 6)] * 3 and Hessians [(P, 6, 6)] * 3 over y."""
+    """q = (g, lambda_b, lambda_c) from the invariants y (P, 9) of :func:`_invariants`: g = s D / |n|,
+    lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 (|n|^2 = AB - C^2, N_b = EB - CF, N_c = AF - EC, their
+    values the conditioned columns 6-8). Returns g (P,), [lambda_b, lambda_c], their gradients [(P, 6)] * 3
+    and Hessians [(P, 6, 6)] * 3 over y[:, :6]."""
     m = y.shape[0]
-    d, a, b, c, e, f = y.T
+    d, a, b, c, e, f, nn, nb, nc = y.T
     z = np.zeros(m)
-    nn, nb, nc = a * b - c * c, e * b - c * f, a * f - e * c
     g_nn = np.stack([z, b, a, -2.0 * c, z, z], axis=1)
     g_nb = np.stack([z, z, e, -f, b, -c], axis=1)
     g_nc = np.stack([z, f, z, -e, -c, a], axis=1)
@@ -255,7 +255,7 @@ def _plane_coordinates(
 
 
 def _reduced_law(y: FloatArray, side: FloatArray, law: ContactLaw) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """U (P,) mJ, dU/dy (P, 6) and d2U/dy2 (P, 6, 6) from the invariants y (P, 6) = (D, A, B, C, E, F).
+    """U (P,) mJ, dU/dy (P, 6) and d2U/dy2 (P, 6, 6) from the invariants y (P, 9) of :func:`_invariants`.
 
     Closed-form chain rule (:func:`contact_energy`): |n|^2, N_b, N_c are quadratic in y (constant
     Hessians); g = s D |n|^-1, lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 by the quotient rule;
@@ -374,7 +374,10 @@ def invariant_values(r: FloatArray, e1: FloatArray, e2: FloatArray) -> FloatArra
 
 
 def _invariants(r: FloatArray, e1: FloatArray, e2: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """y (P, 6) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2) and J = dy/dv (P, 6, 9), v = (r, e1, e2)."""
+    """y (P, 9) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2, |n|^2, N_b, N_c) and J = dy[:, :6]/dv
+    (P, 6, 9), v = (r, e1, e2). The last three are AB - C^2, EB - CF, AF - EC by the Binet-Cauchy identity
+    from cross products, n.n, n.(r x e2), n.(e1 x r) (n = e1 x e2): no cancellation when the edges are
+    nearly parallel, where AB - C^2 loses 1 / sin^2 of its digits."""
     m = r.shape[0]
     n = np.cross(e1, e2)
     dot = _rowdot
@@ -385,7 +388,8 @@ def _invariants(r: FloatArray, e1: FloatArray, e2: FloatArray) -> tuple[FloatArr
     jac[:, 3, 3:6], jac[:, 3, 6:9] = e2, e1
     jac[:, 4, 0:3], jac[:, 4, 3:6] = e1, r
     jac[:, 5, 0:3], jac[:, 5, 6:9] = e2, r
-    y = np.stack([dot(r, n), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2)], axis=1)
+    cond = [dot(n, n), dot(n, np.cross(r, e2)), dot(n, np.cross(e1, r))]
+    y = np.stack([dot(r, n), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2), *cond], axis=1)
     return y, jac
 
 
@@ -462,9 +466,8 @@ def _segment_law(
     Pairs below the parallel fade (sin^2 <= eps, where U and its derivatives vanish identically)
     are not evaluated (their line parameters are ill-conditioned there)."""
     m = y.shape[0]
-    a, b, c = y[:, 1], y[:, 2], y[:, 3]
-    prod = a * b
-    sin2 = np.where(prod > 0.0, (prod - c * c) / np.where(prod > 0.0, prod, 1.0), 0.0)
+    prod = y[:, 1] * y[:, 2]
+    sin2 = np.where(prod > 0.0, y[:, 6] / np.where(prod > 0.0, prod, 1.0), 0.0)
     ok = sin2 > law.parallel
     energy = np.zeros(m)
     u_y = np.zeros((m, 6)) if order >= 1 else None
@@ -479,7 +482,7 @@ def _segment_law(
     n = yk.shape[0]
     a, b, c = yk[:, 1], yk[:, 2], yk[:, 3]
     z = np.zeros(n)
-    nn, h = a * b - c * c, 1.0 / (a * b)
+    nn, h = yk[:, 6], 1.0 / (a * b)
     g_nn = np.stack([z, b, a, -2.0 * c, z, z], axis=1)
     g_h = np.stack([z, -h / a, -h / b, z, z, z], axis=1)
     h_h = np.zeros((n, 6, 6))
@@ -487,7 +490,7 @@ def _segment_law(
     h_h[:, 1, 2] = h_h[:, 2, 1] = h * h
     grads.append(h[:, None] * g_nn + nn[:, None] * g_h)
     hessians.append(h[:, None, None] * _H_NN + _dyadic(g_nn, g_h) + nn[:, None, None] * h_h)
-    vals = [pen(gap), seg(lams[0]), seg(lams[1]), par(nn * h)]
+    vals = [pen(gap), seg(lams[0]), seg(lams[1]), par(sin2[ok])]
     v0 = np.stack([v[0] for v in vals], axis=1)  # (P, 4) factor values, first and second derivatives
     v1 = np.stack([v[1] for v in vals], axis=1)
     v2 = np.stack([v[2] for v in vals], axis=1)

@@ -7,7 +7,9 @@ on the full candidate arrays:
 * :func:`segment_box_pairs`: pairs (i < j) of segments whose closed boxes overlap and whose node
   node ids (S, 2) have none in common (edges sharing a node);
 * :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
-  and not on the triangle's facet (sorted incidence keys ``node * F + facet``).
+  and not on the triangle's facet (sorted incidence keys ``node * F + facet``);
+* :func:`relative_move`: the largest relative move of the two sides of a candidate pair (the contact
+  margin of an increment).
 
 Boxes are sorted on one axis by numpy (``argsort``, stable); the loops run in numba
 (``@njit(cache=True)``). Output buffers grow by doubling. Units: mm.
@@ -19,7 +21,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["node_box_pairs", "segment_box_pairs"]
+__all__ = ["node_box_pairs", "relative_move", "segment_box_pairs"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -137,3 +139,16 @@ def node_box_pairs(
         np.ascontiguousarray(incidence, dtype=np.int64),
     )
     return out[:, 0].copy(), out[:, 1].copy()
+
+
+@njit(cache=True)
+def relative_move(move: FloatArray, pairs: IntArray, first: int) -> float:
+    """Largest relative move (along any axis, mm) of a node of a pair's first side (its ``first`` nodes of
+    the rows of ``pairs`` (Q, 4)) against a node of the other side, ``move`` (N, 3) mm; 0 for Q = 0."""
+    rel = 0.0
+    for q in range(pairs.shape[0]):
+        for i in range(first):
+            for j in range(first, 4):
+                for c in range(3):
+                    rel = max(rel, abs(move[pairs[q, i], c] - move[pairs[q, j], c]))
+    return rel

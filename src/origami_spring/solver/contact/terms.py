@@ -31,6 +31,9 @@ def _buffers(p: int, order: int) -> Evaluation:
     return np.empty(p), np.empty((p if order >= 1 else 0, 12)), np.empty((p if order >= 2 else 0, 12, 12))
 
 
+_NO_ROWS = np.zeros(0, dtype=np.int64)
+
+
 @dataclass(frozen=True)
 class _PairTerm:
     """Shared fields of the two pair terms: pairs (P, 4) int, side (P,) float +-1, the law, dofs (P, 12)."""
@@ -45,6 +48,22 @@ class _PairTerm:
         object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
         object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
         object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
+
+    def evaluate(self, x: FloatArray, order: int) -> Evaluation:
+        e, g, h = _buffers(self.pairs.shape[0], order)
+        self._kernel(x, order, e, g, h, _NO_ROWS)
+        return e, g, h
+
+    def evaluate_live(self, x: FloatArray, order: int) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:
+        """Energy (P,) mJ and the derivatives of the pairs with energy only: their indices rows (L,), gradient
+        (L, 12) N and Hessian (L, 12, 12) N/mm (order 2; else (0, 12, 12)) — the others' are exact zeros."""
+        e, g, h = _buffers(self.pairs.shape[0], order)
+        rows = np.empty(self.pairs.shape[0] if order >= 1 else 0, dtype=np.int64)
+        live = self._kernel(x, order, e, g, h, rows)
+        return e, rows[:live], g[:live], h[:live]
+
+    def _kernel(self, x: FloatArray, order: int, e: FloatArray, g: FloatArray, h: FloatArray, rows: IntArray) -> int:
+        raise NotImplementedError
 
     def step_cap(self, x: FloatArray, dx: FloatArray) -> float:
         """With a barrier law, the step length cap of :func:`.laws.barrier_step_cap` for these pairs; else 1."""
@@ -64,14 +83,11 @@ class NodeTriangleTerm(_PairTerm):
     ``pairs`` rows are (node, a, b, c); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
     """
 
-    def evaluate(self, x: FloatArray, order: int) -> Evaluation:
-        e, g, h = _buffers(self.pairs.shape[0], order)
+    def _kernel(self, x: FloatArray, order: int, e: FloatArray, g: FloatArray, h: FloatArray, rows: IntArray) -> int:
         law = self.law
         kernel = kernels.node_triangle_barrier_kernel if law.barrier else kernels.node_triangle_kernel
-        kernel(
-            np.ascontiguousarray(x), self.pairs, self.side, law.d0_mm, law.stiffness_N_per_mm, law.fade, order, e, g, h
-        )
-        return e, g, h
+        xc = np.ascontiguousarray(x)
+        return int(kernel(xc, self.pairs, self.side, law.d0_mm, law.stiffness_N_per_mm, law.fade, order, e, g, h, rows))
 
 
 @dataclass(frozen=True)
@@ -82,21 +98,8 @@ class EdgeEdgeTerm(_PairTerm):
     ``pairs`` rows are (p0, p1, q0, q1); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
     """
 
-    def evaluate(self, x: FloatArray, order: int) -> Evaluation:
-        e, g, h = _buffers(self.pairs.shape[0], order)
+    def _kernel(self, x: FloatArray, order: int, e: FloatArray, g: FloatArray, h: FloatArray, rows: IntArray) -> int:
         law = self.law
         kernel = kernels.edge_edge_barrier_kernel if law.barrier else kernels.edge_edge_kernel
-        kernel(
-            np.ascontiguousarray(x),
-            self.pairs,
-            self.side,
-            law.d0_mm,
-            law.stiffness_N_per_mm,
-            law.fade,
-            law.parallel,
-            order,
-            e,
-            g,
-            h,
-        )
-        return e, g, h
+        k, xc = law.stiffness_N_per_mm, np.ascontiguousarray(x)
+        return int(kernel(xc, self.pairs, self.side, law.d0_mm, k, law.fade, law.parallel, order, e, g, h, rows))

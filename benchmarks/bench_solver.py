@@ -7,7 +7,8 @@ absent this script creates it (``git worktree add`` into a temporary folder and 
 
 1. fine path: IOS-4, r0 = 10, n = 8, 130 mm in 520 increments (wall, Newton iterations, ms/iteration);
 2. full stretch z~0 -> 0.8 (50 nominal increments), IOS-4 and IOS-8 at n = 8;
-3. the same with contact (node-triangle + edge-edge), IOS-4 n = 8;
+3. the same with contact (node-triangle + edge-edge), IOS-4 and IOS-8 n = 8 (new code: the time of the contact
+   refreshes, active set and pattern, printed apart from the per-iteration time);
 4. scaling of the full stretch of IOS-8 with n = 8 ... 128 (new code only above n = 16, where v0.1.0
    takes minutes): total time, iterations per increment, fitted exponent, peak RSS of n = 128;
 ``origami-spring reproduce --solver`` end to end, both versions: ``benchmarks/bench_reproduce.py``.
@@ -34,8 +35,21 @@ d = Design.from_type(args["type"], r0_mm=10.0, cells=args["cells"])
 m = build_model(d)
 stretch = args["stretch"]
 new = args["new"]
+refresh = [0.0]
 if new:
     from origami_spring.solver import SolverOptions, simulate
+    from origami_spring.solver.trace import PathProblem
+
+    def timed(f):  # contact refresh cost: active-set rebuilds, pattern merges and their analyses
+        def g(*a):
+            t0 = time.perf_counter()
+            try:
+                return f(*a)
+            finally:
+                refresh[0] += time.perf_counter() - t0
+        return g
+
+    PathProblem.refresh, PathProblem.stage = timed(PathProblem.refresh), timed(PathProblem.stage)
     t = time.perf_counter()
     r = simulate(m, stretch, SolverOptions(steps=args["steps"], contact=args["contact"]))
     wall = time.perf_counter() - t
@@ -51,7 +65,7 @@ else:
     wall = time.perf_counter() - t
 import resource
 print(json.dumps({"wall": wall, "its": r.newton_iterations + r.relax_iterations, "incr": len(r.increments) - 1,
-                  "newton": r.newton_iterations,
+                  "newton": r.newton_iterations, "refresh_s": refresh[0],
                   "done": done, "dofs": m.n_dofs, "force": r.increments[-1].force_N,
                   "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
@@ -91,6 +105,9 @@ def pair(base: str, repeats: int, *spec: object, baseline: bool = True) -> tuple
 def line(label: str, new: dict, old: dict | None) -> None:
     ms = 1e3 * new["wall"] / max(new["its"], 1)
     text = f"{label:34} new {new['wall']:7.2f} s {new['its']:6d} its {ms:6.3f} ms/it done={new['done']}"
+    if new.get("refresh_s"):  # contact: refresh (active set, pattern) apart from the iterations
+        per = 1e3 * (new["wall"] - new["refresh_s"]) / max(new["its"], 1)
+        text += f" (refresh {new['refresh_s']:.2f} s, {per:.3f} ms/it without)"
     if old is not None:
         oms = 1e3 * old["wall"] / max(old["its"], 1)
         text += f" | v0.1.0 {old['wall']:7.2f} s {old['its']:6d} its {oms:6.3f} ms/it"

@@ -163,7 +163,8 @@ class Assembler:
         sup = self.supports
         # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
         distinct = [_distinct_keys(terms[i].dofs, sup.column, n) for i in extra]
-        uk = np.unique(np.concatenate([d[0] for d in distinct]))
+        uk = np.sort(np.concatenate([d[0] for d in distinct]))  # each term's keys are distinct already
+        uk = uk[np.concatenate([[True], uk[1:] != uk[:-1]])] if uk.size else uk
         held = uk < 0
         pos = np.searchsorted(base.keys, uk)
         present = held.copy()
@@ -294,22 +295,19 @@ def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:
 
 def _distinct_keys(dofs: IntArray, column: IntArray, n: int) -> tuple[IntArray, IntArray]:
     """The distinct keys (K,) of a term's reduced entries (:func:`_term_keys`, -1 held) and the index
-    (P, d, d) of each entry among them. Dofs in node blocks ``3 node + (0, 1, 2)`` (contact pairs) are
-    deduplicated per node pair first (9 times fewer keys to sort)."""
+    (P, d, d) of each entry among them. Dofs in node blocks ``3 node + (0, 1, 2)`` (contact pairs) go through
+    the compiled hash tables of :func:`.kernels.block_keys` (node pairs first, then their 3 x 3 keys; only the
+    K distinct keys are sorted)."""
     p, d = dofs.shape
     nodes = dofs[:, 0::3] // 3 if d % 3 == 0 else None
     if nodes is None or p == 0 or not np.array_equal(dofs, (3 * nodes[:, :, None] + np.arange(3)).reshape(p, d)):
         keys, inv = np.unique(_term_keys(dofs, column, n), return_inverse=True)
         return keys, inv.reshape(p, d, d)
-    b = nodes.shape[1]
-    span = int(nodes.max()) + 1
-    node_pairs, pair_inv = np.unique(nodes[:, :, None] * span + nodes[:, None, :], return_inverse=True)
-    rows = column[3 * (node_pairs // span)[:, None] + np.arange(3)]  # (U, 3) reduced rows, -1 held
-    cols = column[3 * (node_pairs % span)[:, None] + np.arange(3)]
-    block = np.where((rows[:, :, None] >= 0) & (cols[:, None, :] >= 0), rows[:, :, None] * n + cols[:, None, :], -1)
-    keys, block_inv = np.unique(block, return_inverse=True)
-    inv = block_inv.reshape(-1, 3, 3)[pair_inv.reshape(p, b, b)]  # (P, b, b, 3, 3)
-    return keys.astype(np.int64), np.ascontiguousarray(inv.transpose(0, 1, 3, 2, 4).reshape(p, d, d))
+    found, pair_id, block_id = kernels.block_keys(np.ascontiguousarray(nodes), column, n)
+    order = np.argsort(found)
+    rank = np.empty(found.size, dtype=np.int64)
+    rank[order] = np.arange(found.size, dtype=np.int64)
+    return found[order], kernels.block_inverse(pair_id, block_id, rank)
 
 
 def _slots(keys: IntArray, uniq: IntArray) -> IntArray:

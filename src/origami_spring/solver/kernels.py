@@ -18,7 +18,15 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["bar_kernel", "hinge_kernel", "scatter_gradient", "scatter_tangent", "sum_energy"]
+__all__ = [
+    "bar_kernel",
+    "block_inverse",
+    "block_keys",
+    "hinge_kernel",
+    "scatter_gradient",
+    "scatter_tangent",
+    "sum_energy",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -281,3 +289,84 @@ def scatter_tangent(
                 s = slots[el, a, b]
                 if s >= 0:
                     data[s] += ca * coef[dofs[el, b]] * h[p, a, b]
+
+
+_EMPTY = np.iinfo(np.int64).min  # a hash-table slot without a key (keys are >= -1)
+
+
+@njit(cache=True)
+def _table(entries: int) -> tuple[IntArray, IntArray, int]:
+    """An open-addressing hash table (keys, values, mask) for up to ``entries`` keys, at most half full."""
+    size = 16
+    while size < 2 * entries:
+        size *= 2
+    return np.full(size, _EMPTY, dtype=np.int64), np.empty(size, dtype=np.int64), size - 1
+
+
+@njit(cache=True)
+def _intern(keys: IntArray, values: IntArray, mask: int, key: int, count: int) -> tuple[int, int]:
+    """The id of ``key`` in the table, a new one (``count``) when absent; returns (id, new count)."""
+    h = (np.uint64(key) * np.uint64(0x9E3779B97F4A7C15)) >> np.uint64(29)
+    i = int(h) & mask
+    while keys[i] != _EMPTY:
+        if keys[i] == key:
+            return values[i], count
+        i = (i + 1) & mask
+    keys[i], values[i] = key, count
+    return count, count + 1
+
+
+@njit(cache=True)
+def block_keys(nodes: IntArray, column: IntArray, n: int) -> tuple[IntArray, IntArray, IntArray]:
+    """Distinct reduced keys ``row * n + col`` (-1 where a held dof is involved) of elements with node lists
+    (P, b) and dofs ``3 node + axis``: the keys (K,) in the order found, the node-pair id (P, b, b) of each
+    element's node pair and the key id (U, 3, 3) of each node pair's 3 x 3 block (hash tables, no sort)."""
+    p, b = nodes.shape
+    span = 1
+    for q in range(p):
+        for i in range(b):
+            span = max(span, nodes[q, i] + 1)
+    tk, tv, mask = _table(p * b * b)
+    pair_id = np.empty((p, b, b), dtype=np.int64)
+    first = np.empty((p * b * b, 2), dtype=np.int64)
+    u = 0
+    for q in range(p):
+        for i in range(b):
+            for j in range(b):
+                k, u2 = _intern(tk, tv, mask, nodes[q, i] * span + nodes[q, j], u)
+                if u2 > u:
+                    first[u, 0], first[u, 1] = nodes[q, i], nodes[q, j]
+                u = u2
+                pair_id[q, i, j] = k
+    tk, tv, mask = _table(9 * u)
+    block_id = np.empty((u, 3, 3), dtype=np.int64)
+    found = np.empty(9 * u, dtype=np.int64)
+    m = 0
+    for a in range(u):
+        for i in range(3):
+            r = column[3 * first[a, 0] + i]
+            for j in range(3):
+                c = column[3 * first[a, 1] + j]
+                key = r * n + c if r >= 0 and c >= 0 else -1
+                k, m2 = _intern(tk, tv, mask, key, m)
+                if m2 > m:
+                    found[m] = key
+                m = m2
+                block_id[a, i, j] = k
+    return found[:m].copy(), pair_id, block_id
+
+
+@njit(cache=True)
+def block_inverse(pair_id: IntArray, block_id: IntArray, rank: IntArray) -> IntArray:
+    """(P, 3 b, 3 b) index of each element entry among the sorted distinct keys: ``rank`` (K,) of the key ids
+    of :func:`block_keys`."""
+    p, b = pair_id.shape[0], pair_id.shape[1]
+    out = np.empty((p, 3 * b, 3 * b), dtype=np.int64)
+    for q in range(p):
+        for i in range(b):
+            for j in range(b):
+                blk = pair_id[q, i, j]
+                for ii in range(3):
+                    for jj in range(3):
+                        out[q, 3 * i + ii, 3 * j + jj] = rank[block_id[blk, ii, jj]]
+    return out

@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 
 from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw, invariant_values, segment_values
-from origami_spring.solver.contact.sweep import node_box_pairs, segment_box_pairs
+from origami_spring.solver.contact.sweep import keyed_overlap, node_box_pairs, segment_box_pairs
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel
 
@@ -86,8 +86,8 @@ class CandidateLists:
     ----------
     reference : (N, 3) float, the coordinates they were found at, mm.
     skin_mm : float, the margin they were found with, mm.
-    node_keys, node_pairs : (Q,), (Q, 4) int, node-triangle candidates (keys node * T + triangle).
-    edge_keys, edge_pairs : (R,), (R, 4) int, edge-edge candidates (keys i * S + j).
+    node_keys, node_pairs : (Q,), (Q, 4) int, node-triangle candidates (keys node * T + triangle, sorted).
+    edge_keys, edge_pairs : (R,), (R, 4) int, edge-edge candidates (keys i * S + j, sorted).
     """
 
     reference: FloatArray
@@ -207,9 +207,8 @@ class ContactGeometry:
         """The test of :meth:`node_candidates` on given candidate keys (Q,): True where the node is in the
         triangle's grown box at ``x``."""
         lo, hi = self._triangle_boxes(x, margin_mm)
-        node, tri = np.divmod(keys, self.triangles.shape[0])
-        p = x[node]
-        return np.asarray(np.all((p >= lo[tri]) & (p <= hi[tri]), axis=1))
+        xc = np.ascontiguousarray(x)
+        return keyed_overlap(xc, xc, lo, hi, keys, self.triangles.shape[0])
 
     def node_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: the gap on the pair's side is below d0 + margin (a node through the plane is
@@ -250,17 +249,18 @@ class ContactGeometry:
         """The test of :meth:`edge_candidates` on given candidate keys (Q,): True where the grown boxes of
         the two edges overlap at ``x``."""
         lo, hi = self._segment_boxes(x, margin_mm)
-        i, j = np.divmod(keys, self.segments.shape[0])
-        return np.asarray(np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1))
+        return keyed_overlap(lo, hi, lo, hi, keys, self.segments.shape[0])
 
     def candidate_lists(self, x: FloatArray, skin_mm: float) -> CandidateLists:
-        """Both kinds' broad-phase candidates at ``x`` with margin ``skin_mm`` (edge-edge only when on)."""
+        """Both kinds' broad-phase candidates at ``x`` with margin ``skin_mm`` (edge-edge only when on), sorted
+        by key (so every filtered list is, and :func:`merge_pairs` needs no sort)."""
         nk, npairs = self.node_candidates(x, skin_mm)
         if self.edges:
             ek, epairs = self.edge_candidates(x, skin_mm)
         else:
             ek, epairs = np.zeros(0, dtype=np.int64), np.zeros((0, 4), dtype=np.int64)
-        return CandidateLists(x.copy(), float(skin_mm), nk, npairs, ek, epairs)
+        on, oe = np.argsort(nk, kind="stable"), np.argsort(ek, kind="stable")
+        return CandidateLists(x.copy(), float(skin_mm), nk[on], npairs[on], ek[oe], epairs[oe])
 
     def edge_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: line gap (on the pair's side) below d0 + margin and closest points within
@@ -340,8 +340,9 @@ def merge_pairs(
     footprint can be through its plane (its barrier energy would be infinite), and one outside its
     footprint may have gone round the triangle's or edge's boundary.
     """
-    order = np.argsort(keys, kind="stable")
-    keys, pairs, side, retake = keys[order], pairs[order], side[order], retake[order]
+    if keys.size > 1 and not bool(np.all(keys[1:] > keys[:-1])):  # candidate lists come sorted
+        order = np.argsort(keys, kind="stable")
+        keys, pairs, side, retake = keys[order], pairs[order], side[order], retake[order]
     old = np.zeros(keys.size, dtype=bool)
     if previous.size:
         pos = np.minimum(np.searchsorted(previous.keys, keys), previous.size - 1)

@@ -8,6 +8,7 @@ on the full candidate arrays:
   node ids (S, 2) have none in common (edges sharing a node);
 * :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
   and not on the triangle's facet (sorted incidence keys ``node * F + facet``);
+* :func:`keyed_overlap`: the box test of given candidate pairs (a Verlet list's filter at a new state);
 * :func:`relative_move`: the largest relative move of the two sides of a candidate pair (the contact
   margin of an increment).
 
@@ -21,7 +22,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["node_box_pairs", "relative_move", "segment_box_pairs"]
+__all__ = ["keyed_overlap", "node_box_pairs", "relative_move", "segment_box_pairs"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -152,3 +153,21 @@ def relative_move(move: FloatArray, pairs: IntArray, first: int) -> float:
                 for c in range(3):
                     rel = max(rel, abs(move[pairs[q, i], c] - move[pairs[q, j], c]))
     return rel
+
+
+@njit(cache=True)
+def keyed_overlap(
+    alo: FloatArray, ahi: FloatArray, blo: FloatArray, bhi: FloatArray, keys: IntArray, base: int
+) -> NDArray[np.bool_]:
+    """(Q,) bool: whether closed box ``a = key // base`` of (A, 3) ``[alo, ahi]`` and box ``b = key % base`` of
+    (B, 3) ``[blo, bhi]`` overlap, mm, for each candidate key (Q,) (a point is a box with alo = ahi)."""
+    out = np.empty(keys.shape[0], dtype=np.bool_)
+    for q in range(keys.shape[0]):
+        i, j = keys[q] // base, keys[q] % base
+        ok = True
+        for c in range(3):
+            if alo[i, c] > bhi[j, c] or blo[j, c] > ahi[i, c]:
+                ok = False
+                break
+        out[q] = ok
+    return out

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -11,10 +13,12 @@ import typer
 from origami_spring.cli.app import (
     R0,
     TYPE_HELP,
+    Z0,
     Cells,
     Json,
     Side,
     TypeName,
+    ZRange,
     app,
     design_from_options,
     parse_z,
@@ -29,7 +33,6 @@ if TYPE_CHECKING:
     from origami_spring.mechanics import MechanicsParams
     from origami_spring.robots.ejector import Ejection
 
-Z0_HELP = "Free extension ratio z~0 in (0, 1) (default Table S2; required for other types)."
 DESC_HELP = "Length description: 'paper' (Eq. 5, Table S1 lambda) or 'geometric' (vertex lattice)."
 _PLOT_SUFFIXES = (".png", ".pdf", ".svg")
 
@@ -72,7 +75,7 @@ def eject_cmd(
         "--spring-mass-g",
         help="Spring mass M, g (default Table S3 for the paper's springs, else the sheet mass).",
     ),
-    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
+    z0: Z0 = None,
     kc: float | None = typer.Option(
         None, "--k-c", "--kc", help="Compression constant k_c of Eq. (6), N/mm (default Table S2)."
     ),
@@ -82,28 +85,16 @@ def eject_cmd(
     """Ejection distance x_ej and x_ej/z0 by Eq. 9 as printed and by a consistent energy balance."""
     from origami_spring.robots import eject, ejection_ranking, ejector_spring, paper_pos
     from origami_spring.robots.ejector import DEFAULT_MU, DEFAULT_PROJECTILE_G
-    from origami_spring.robots.pos import ParallelOrigamiSpring
 
     mu = DEFAULT_MU if mu is None else mu
     projectile_g = DEFAULT_PROJECTILE_G if projectile_g is None else projectile_g
     desc = check_description(description)
     if type_name.strip().upper() == "ALL":
-        given = [
-            f"{name} {value}"
-            for name, value in (
-                ("--r0", r0),
-                ("--side", side),
-                ("--cells", None if cells == 8 else cells),
-                ("--z0", z0),
-                ("--k-c", kc),
-                ("--spring-mass-g", spring_mass_g),
-            )
-            if value is not None
-        ]
+        options = {"--r0": r0, "--side": side, "--cells": None if cells == 8 else cells, "--z0": z0, "--k-c": kc}
+        options["--spring-mass-g"] = spring_mass_g
+        given = " ".join(f"{flag} {value}" for flag, value in options.items() if value is not None)
         if given:  # the ranking is of the paper's springs; these options would be silently ignored
-            raise invalid(
-                "TYPE ALL", " ".join(given), "no size/constant options with ALL (r0 = 10 mm, n = 8, Table S2/S3)"
-            )
+            raise invalid("TYPE ALL", given, "no size/constant options with ALL (r0 = 10 mm, n = 8, Table S2/S3)")
         ranking = ejection_ranking(projectile_g=projectile_g, mu=mu, efficiency=efficiency, description=desc)
         if as_json:
             out = {v: [e.to_record() for e in ranking[v]] for v in ranking}
@@ -118,14 +109,11 @@ def eject_cmd(
         pos_design = design_from_options("IOS-4", r0, side, cells)  # same squares as IOS-4; validates sizes
         spring = paper_pos(side_mm=pos_design.side_mm, cells=cells)
         if z0 is not None or kc is not None:
-            base = spring
-            spring = ParallelOrigamiSpring(
-                side_mm=base.side_mm,
-                cells=base.cells,
-                z0=base.z0 if z0 is None else z0,
-                k_c_N_per_mm=base.k_c_N_per_mm if kc is None else kc,
-                params_source="given" if (z0 is not None and kc is not None) else base.params_source + " (part given)",
-                mass_g_given=base.mass_g_given,
+            spring = replace(
+                spring,
+                z0=spring.z0 if z0 is None else z0,
+                k_c_N_per_mm=spring.k_c_N_per_mm if kc is None else kc,
+                params_source="given" if z0 is not None and kc is not None else spring.params_source + " (part given)",
             )
         es = ejector_spring(spring, description=desc, mass_g=spring_mass_g)
     else:
@@ -151,7 +139,7 @@ def crawl_cmd(
         5, "--cycles", help=f"Number of crawl cycles N, 1 ... {MAX_CYCLES} (~2 s at the limit)."
     ),
     target_z: str = typer.Option("0.8", "--target-z", help="Extension ratio z~ reached by each stretch, in (z~0, 1)."),
-    z0: float | None = typer.Option(None, "--z0", help=Z0_HELP),
+    z0: Z0 = None,
     recovery_ratio: float = typer.Option(1.0, "--recovery-ratio", help="Recovery ratio rho in [0, 1]."),
     fit_free: str | None = typer.Option(
         None, "--fit-free", help="Measured free extensions 'f0,f1,...' (Fig. 5a) to fit rho instead."
@@ -179,18 +167,11 @@ def crawl_cmd(
         rho = fit_recovery_ratio(values, zt)
     if plot is not None:
         check_output_path(plot, _PLOT_SUFFIXES, name="--plot")
-    p = params
-    known = p.k_F_N_per_rad is not None and np.isfinite(p.k_c_N_per_mm)
+    known = params if params.k_F_N_per_rad is not None and np.isfinite(params.k_c_N_per_mm) else None
     res = crawl(
-        design,
-        z_free=p.z0,
-        cycles=cycles,
-        target_z=zt,
-        recovery_ratio=rho,
-        description=desc,
-        params=p if known else None,
+        design, z_free=params.z0, cycles=cycles, target_z=zt, recovery_ratio=rho, description=desc, params=known
     )
-    cliff = cliff_crossing(design, z_free=p.z0, target_z=zt, support_mm=support, description=desc)
+    cliff = cliff_crossing(design, z_free=params.z0, target_z=zt, support_mm=support, description=desc)
     rec = res.to_record()
     rec["recovery_ratio_source"] = "fitted to --fit-free" if fit_free is not None else "given"
     rec["cliff"] = cliff.to_record()
@@ -223,9 +204,7 @@ def transform_cmd(
     side: float | None = typer.Option(None, "--side", help="Square side a, mm (default 10: z = 96.4 z~)."),
     cells: int = typer.Option(4, "--cells", "-n", help="Unit cells n of each half (4 in the paper)."),
     wheel_radius: float = typer.Option(20.0, "--wheel-radius", help="Wheel radius R, mm."),
-    z: str = typer.Option(
-        "0:0.9:10", "--z", help="Extension ratios z~ in [0, 1): START:STOP:COUNT (inclusive) or one value."
-    ),
+    z: ZRange = "0:0.9:10",
     box_until_z: float | None = typer.Option(
         None, "--box-until-z", help="Closed box up to this z~ (default 0.242, an assumption: Fig. 6c gives no number)."
     ),
@@ -244,23 +223,15 @@ def transform_cmd(
     if plot is not None:
         check_output_path(plot, _PLOT_SUFFIXES, name="--plot")
     design = transformer_design(side_mm=side, r0_mm=r0, cells=cells)
-    m = transformer_motion(
-        design, parse_z_range(z), wheel_radius_mm=wheel_radius, box_until_z=box_until_z, car_from_z=car_from_z
+    motion = partial(
+        transformer_motion, design, wheel_radius_mm=wheel_radius, box_until_z=box_until_z, car_from_z=car_from_z
     )
+    m = motion(parse_z_range(z))
     rec = m.to_record()
     if plot is not None:
         from origami_spring.robots.figures import plot_transformer
 
-        plot_transformer(
-            transformer_motion(
-                design,
-                np.linspace(0, 0.95, 96),
-                wheel_radius_mm=wheel_radius,
-                box_until_z=box_until_z,
-                car_from_z=car_from_z,
-            ),
-            plot,
-        )
+        plot_transformer(motion(np.linspace(0, 0.95, 96)), plot)
         rec["plot"] = str(plot)
     if as_json:
         typer.echo(json_text(rec))

@@ -161,16 +161,16 @@ def check_ribbons(pattern: FlatPattern, ribbon: int | None) -> IntArray:
     return np.array([int(ribbon)], dtype=np.int64)
 
 
-def glue_tabs(pattern: FlatPattern, depth_mm: float) -> GlueTabs:
-    """The k-1 glue tabs of ``pattern`` (ribbons 1 ... k-1), ``depth_mm`` deep (0 < depth < a/2)."""
+def glue_tabs(pattern: FlatPattern, depth_mm: float, ribbons: IntArray | None = None) -> GlueTabs:
+    """The k-1 glue tabs of ``pattern`` (ribbons 1 ... k-1; only those in ``ribbons`` when given), ``depth_mm``
+    deep (0 < depth < a/2)."""
     a = pattern.design.side_mm
-    if isinstance(depth_mm, bool) or not isinstance(depth_mm, (int, float)) or not math.isfinite(depth_mm):
-        raise invalid("glue_tab_mm", depth_mm, f"a number of mm in (0, {a / 2:.4g}) (half the side a)")
-    if not 0.0 < depth_mm < a / 2:
+    number = not isinstance(depth_mm, bool) and isinstance(depth_mm, (int, float)) and math.isfinite(depth_mm)
+    if not (number and 0.0 < depth_mm < a / 2):
         raise invalid("glue_tab_mm", depth_mm, f"a number of mm in (0, {a / 2:.4g}) (half the side a)")
     top = pattern.topology
-    k = pattern.design.k
-    ribbons = np.arange(1, k, dtype=np.int64)
+    carriers = np.arange(1, pattern.design.k, dtype=np.int64)
+    ribbons = carriers if ribbons is None else carriers[np.isin(carriers, ribbons)]
     edges = top.faces_edges[ribbons, 0]  # facet t = i is polygon 0 of ribbon i; its edge 0 is free
     flat_pairs = np.empty((ribbons.size, 2), dtype=np.int64)
     corners = np.empty((ribbons.size, 4, 2))
@@ -220,14 +220,10 @@ def pattern_sheet(
 
     Parameters
     ----------
-    pattern : FlatPattern
-        Usually ``flat_pattern(design, gap_mm=RIBBON_GAP_MM)``, so labels fit between ribbons.
-    ribbon : int or None
-        Draw only this ribbon (0-based).
-    glue_tab_mm : float or None
-        Depth of the glue tabs, mm (0 < depth < a/2); ``None`` for no tabs.
-    caption : tuple of str
-        Extra lines printed under the legend (e.g. which segments a part holds and how parts are joined).
+    pattern : usually ``flat_pattern(design, gap_mm=RIBBON_GAP_MM)``, so labels fit between ribbons.
+    ribbon : draw only this ribbon (0-based); ``None`` for all.
+    glue_tab_mm : depth of the glue tabs, mm (0 < depth < a/2); ``None`` for no tabs.
+    caption : extra lines printed under the legend (e.g. which segments a part holds and how parts are joined).
     """
     ribbons = check_ribbons(pattern, ribbon)
     design, top = pattern.design, pattern.topology
@@ -244,8 +240,7 @@ def pattern_sheet(
     assert np.all((kinds[crease_ids] == PRIMARY) | (kinds[crease_ids] == SECONDARY))
     segs = pattern.vertices_coords[pattern.edges_vertices[crease_ids]]
     if tabs is not None:
-        keep = np.isin(tabs.ribbon, ribbons)
-        tab_edges = tabs.edge[keep]
+        tab_edges = tabs.edge[np.isin(tabs.ribbon, ribbons)]
         crease_ids = np.r_[crease_ids, tab_edges]
         cls = np.r_[cls, np.full(tab_edges.size, GLUE_FOLD)]
         segs = np.concatenate([segs, pattern.vertices_coords[pattern.edges_vertices[tab_edges]]])
@@ -276,18 +271,11 @@ def pattern_sheet(
     if tabs is not None:
         codes.append(GLUE_FOLD)
     x = float(xmin) + SCALE_BAR_MM + 8.0
-    names = {
-        CUT: "cut",
-        MOUNTAIN: "mountain",
-        VALLEY: "valley",
-        SECONDARY_MOUNTAIN: "secondary mountain",
-        SECONDARY_VALLEY: "secondary valley",
-        GLUE_FOLD: "glue-tab fold (mountain)",
-    }
     for code in codes:
+        name = "glue-tab fold (mountain)" if code == GLUE_FOLD else LINE_CLASSES[code].replace("-", " ")
         legend.append((code, np.array([[x, y_bar], [x + 8.0, y_bar]])))
-        labels.append(Label(x + 9.5, y_bar - 0.9, names[code], 2.5))
-        x += 9.5 + 1.45 * len(names[code]) + 4.0
+        labels.append(Label(x + 9.5, y_bar - 0.9, name, 2.5))
+        x += 9.5 + 1.45 * len(name) + 4.0
     labels.append(Label(float(xmin), y_bar - 6.0, "mountain/valley as seen from the printed side", 2.5))
     for n, line in enumerate(caption):
         labels.append(Label(float(xmin), y_bar - 10.0 - 4.0 * n, line, 2.5))

@@ -1,12 +1,8 @@
 """The report's solver runs, in worker processes when the machine has more than one core.
 
-:class:`SolverBatch` starts the runs when it is created, so that they go on while the report draws its
-other figures, and :meth:`SolverBatch.collect` returns them in the order asked for. Each run is the
-same function of the same plain arguments (:func:`~origami_spring.report.solver_part.solve_type`) in
-a worker as in the serial loop, so the results are identical to the serial ones (tested).
-
-Workers are forked from a forkserver that has imported the solver once (``spawn`` where there is no
-forkserver); the longest runs (most dofs) are submitted first so that the last one to finish is short.
+Each run is the same function of the same plain arguments (:func:`.solver_part.solve_type`) in a worker
+as in the serial loop, so the results are identical (tested). Workers are forked from a forkserver that
+has imported the solver once (``spawn`` where there is none); the longest runs are submitted first.
 """
 
 from __future__ import annotations
@@ -16,7 +12,6 @@ import os
 import time
 from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
-from types import TracebackType
 from typing import TYPE_CHECKING
 
 from origami_spring.errors import invalid
@@ -26,7 +21,7 @@ if TYPE_CHECKING:
 
     from origami_spring.report.solver_part import SolverRun
 
-__all__ = ["MAX_JOBS", "SolverBatch", "available_cores", "check_jobs"]
+__all__ = ["MAX_JOBS", "SolverBatch", "available_cores", "check_jobs", "where_run"]
 
 #: Most worker processes: each holds its own interpreter, solver and one run (the whole serial
 #: ``reproduce --solver`` peaks at ~290 MB RSS, /usr/bin/time), and runs one type at a time, so more
@@ -39,10 +34,9 @@ _PRELOAD = ["origami_spring.report.solver_part", "origami_spring.solver.trace", 
 
 def available_cores() -> int:
     """Cores this process may run on (its CPU affinity where the OS tells it), >= 1."""
-    try:
+    if hasattr(os, "sched_getaffinity"):  # not on every OS
         return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # not on every OS
-        return max(1, os.cpu_count() or 1)
+    return max(1, os.cpu_count() or 1)
 
 
 def check_jobs(jobs: int | None) -> int:
@@ -52,6 +46,11 @@ def check_jobs(jobs: int | None) -> int:
     if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= MAX_JOBS:
         raise invalid("jobs", jobs, f"an integer in [1, {MAX_JOBS}], or 0 / None for the available cores")
     return jobs
+
+
+def where_run(workers: int) -> str:
+    """Where the runs went, in words: ``"in 2 worker processes"``, or ``"one after the other"`` (0 workers)."""
+    return f"in {workers} worker process{'es' if workers > 1 else ''}" if workers else "one after the other"
 
 
 def _context() -> BaseContext:
@@ -75,8 +74,9 @@ class SolverBatch:
     increments.
 
     With ``jobs`` = 1 nothing starts before :meth:`collect`, which runs them one after the other in this
-    process. With ``jobs`` > 1 they start at once in min(jobs, len(types)) worker processes. Use it as a
-    context manager: leaving it shuts the workers down (runs not started are cancelled).
+    process. With ``jobs`` > 1 they start at once in min(jobs, len(types)) worker processes and go on while
+    the report draws; :meth:`collect` returns them in the order of ``types``. Use it as a context manager:
+    leaving it shuts the workers down (runs not started are cancelled).
     """
 
     def __init__(self, types: tuple[str, ...], *, jobs: int, target_z: float = 0.8, steps: int = 20) -> None:
@@ -92,17 +92,13 @@ class SolverBatch:
         if self.workers:
             self._executor = ProcessPoolExecutor(self.workers, mp_context=_context())
             order = sorted(range(len(self.types)), key=lambda i: -_cost(self.types[i]))  # stable: ties keep order
-            futures: dict[int, Future[SolverRun | str]] = {}
-            for i in order:
-                futures[i] = self._executor.submit(solve_type, self.types[i], target_z, steps)
+            futures = {i: self._executor.submit(solve_type, self.types[i], target_z, steps) for i in order}
             self._futures = [futures[i] for i in range(len(self.types))]
 
     def __enter__(self) -> SolverBatch:
         return self
 
-    def __exit__(
-        self, exc_type: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
-    ) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
     def close(self) -> None:
@@ -136,10 +132,8 @@ class SolverBatch:
         runs = [o for o in outcomes if not isinstance(o, str)]
         failed = [o for o in outcomes if isinstance(o, str)]
         wall = time.perf_counter() - self._t0
-        plural = "es" if self.workers > 1 else ""
-        where = f"in {self.workers} worker process{plural}" if self.workers else "one after the other"
         status = (
-            f"bar-and-hinge solver run for {len(runs)} types {where}: {wall:.1f} s wall, "
+            f"bar-and-hinge solver run for {len(runs)} types {where_run(self.workers)}: {wall:.1f} s wall, "
             f"{sum(r.seconds for r in runs):.1f} s of solver time"
         )
         if retried:

@@ -51,21 +51,14 @@ contact were tied together"):
 
     Its start is not the mid-surface lattice, where the ribbons touch at zero gap along every crease
     (a ribbon's crease lies on the polygon edges of the ribbons it wraps: Note S4's tied boundaries),
-    but that lattice opened by the sheet thickness t where ribbons cross (:func:`layer_offset`): every
-    crease of a ribbon moves out of the wedge of its two panels, along the wedge's outward bisector,
-    by t, and a vertex on a single facet of its ribbon (a vertex w_2 ... w_{k-1} lying along another
-    ribbon's crease, inside that crease's wedge) moves into its own facet, towards the facet's centre,
-    by t. The interleave's layer order is what decides the directions: at a lattice vertex H_s the
-    ribbon whose crease ends there wraps the facets of the other ribbons in between (layers s-k ... s),
-    so its copy goes outwards and theirs inwards. Vertices glued at the end polygons stay. The wedge
-    interiors are then free of the other ribbons' nodes and the gaps positive (a barrier contact law
-    can start there).
+    but that lattice opened by the sheet thickness t where ribbons cross (:func:`layer_offset`), so
+    that the gaps are positive (a barrier contact law can start there).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal
 
 import numpy as np
@@ -88,6 +81,7 @@ __all__ = [
     "SpringModel",
     "Stiffness",
     "build_model",
+    "build_model_on",
     "free_state_z",
     "layer_offset",
 ]
@@ -161,7 +155,7 @@ class SpringModel:
     Attributes
     ----------
     design : Design
-    tie : "vertices" or "creases"
+    tie : "vertices", "creases" or "ends"
     z0 : float, free-state extension ratio z~0 of the start geometry.
     z0_source : str
     stiffness : Stiffness
@@ -207,13 +201,7 @@ class SpringModel:
 
     def with_bars(self, bars: BarSet) -> SpringModel:
         """Same model with other bars (used to ramp rest lengths while relaxing the start)."""
-        return _replace(self, bars=bars)
-
-
-def _replace(model: SpringModel, **changes: object) -> SpringModel:
-    from dataclasses import replace
-
-    return replace(model, **changes)  # type: ignore[arg-type]
+        return replace(self, bars=bars)
 
 
 def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
@@ -230,64 +218,45 @@ def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
         raise invalid("z0", None, f"a free state z~0 in (0, 1) (Table S2 has none for {design.name})") from None
 
 
-def _union_find_roots(n: int, pairs: list[tuple[int, int]]) -> IntArray:
-    parent = list(range(n))
-
-    def find(a: int) -> int:
-        while parent[a] != a:
-            parent[a] = parent[parent[a]]
-            a = parent[a]
-        return a
-
-    for a, b in pairs:
-        ra, rb = find(a), find(b)
-        if ra != rb:
-            parent[max(ra, rb)] = min(ra, rb)
-    return np.asarray([find(a) for a in range(n)], dtype=np.int64)
-
-
-def _crease_ties(pat: FlatPattern) -> list[tuple[int, int]]:
-    """Flat-vertex pairs joined by the ``creases`` tie: the two ends of every primary crease with the
-    copies on the facets of the other ribbons whose polygon edge lies along that crease."""
+def _crease_ties(pat: FlatPattern) -> IntArray:
+    """(P, 2) flat-vertex pairs joined by the ``creases`` tie: the two ends of every primary crease with the
+    copies on the facets of the other ribbons whose polygon edge lies along that crease (the facets between
+    the crease's two facets)."""
     top = pat.topology
-    lookup: dict[tuple[int, int], int] = {}
-    for f in range(top.n_faces):
-        for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
-            lookup[(int(top.faces_ribbon[f]), int(fold_id))] = int(flat_id)
-    pairs: list[tuple[int, int]] = []
-    for e in top.edges_of(PRIMARY):
-        f, g = (int(v) for v in top.edges_faces[e])
-        r = int(top.edges_ribbon[e])
-        for t in range(f + 1, g):
-            for p in top.edges_vertices[e]:
-                pairs.append((lookup[(r, int(p))], lookup[(int(top.faces_ribbon[t]), int(p))]))
-    return pairs
+    flat_of = np.full((int(top.faces_ribbon.max()) + 1, top.n_vertices), -1, dtype=np.int64)  # (ribbon, vertex)
+    flat_of[top.faces_ribbon[:, None], top.faces_vertices] = pat.faces_vertices
+    prim = top.edges_of(PRIMARY)
+    f, g = top.edges_faces[prim].T
+    between = np.concatenate([np.arange(a + 1, b) for a, b in zip(f.tolist(), g.tolist(), strict=True)])
+    crease = np.repeat(prim, g - f - 1)  # the crease of each facet in between
+    ends = top.edges_vertices[crease]  # (T, 2)
+    own, other = flat_of[top.edges_ribbon[crease, None], ends], flat_of[top.faces_ribbon[between, None], ends]
+    return np.column_stack([own.ravel(), other.ravel()])
 
 
-def _end_ties(pat: FlatPattern) -> list[tuple[int, int]]:
-    """Flat-vertex pairs joined by the ``ends`` tie: on the first and the last facet of every ribbon
-    (the glued end polygons), all copies of one spring vertex."""
+def _end_ties(pat: FlatPattern) -> IntArray:
+    """(P, 2) flat-vertex pairs joined by the ``ends`` tie: on the first and the last facet of every ribbon
+    (the glued end polygons), every copy of a spring vertex with its first one."""
     top = pat.topology
-    ends = np.flatnonzero((top.faces_index == 0) | (top.faces_index == top.faces_index.max()))
-    first_copy: dict[int, int] = {}
-    pairs: list[tuple[int, int]] = []
-    for f in ends:
-        for flat_id, fold_id in zip(pat.faces_vertices[f], top.faces_vertices[f], strict=True):
-            prev = first_copy.setdefault(int(fold_id), int(flat_id))
-            if prev != int(flat_id):
-                pairs.append((prev, int(flat_id)))
-    return pairs
+    ends = (top.faces_index == 0) | (top.faces_index == top.faces_index.max())
+    flat, fold = pat.faces_vertices[ends].ravel(), top.faces_vertices[ends].ravel()
+    _, first, inverse = np.unique(fold, return_index=True, return_inverse=True)
+    return np.column_stack([flat[first][inverse.ravel()], flat])
 
 
 def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickness_mm: float) -> FloatArray:
     """Displacements (V, 3) mm of the vertex nodes ``x`` (V, 3) of an ``ends`` model that open the mid-surface
-    lattice by the sheet thickness where ribbons cross (module docstring, tie ``ends``).
+    lattice by the sheet thickness t where ribbons cross (module docstring, tie ``ends``).
 
     ``facet_nodes`` (F, 2k): node ids of the facets' vertices (one node per flat vertex, except the glued end
     polygons, whose shared nodes do not move). A crease-end copy (its flat vertex on two facets of its
-    ribbon) moves by ``-t b`` with ``b`` the unit sum of the two panels' in-plane unit normals to the crease
-    (pointing into each panel, towards its centre); a copy on one facet moves by ``t u`` with ``u`` the unit
-    vector towards that facet's centre (the vertices' mean).
+    ribbon) moves out of the wedge of its two panels by ``-t b``, ``b`` the unit sum of the panels' in-plane
+    unit normals to the crease (pointing into each panel, towards its centre); a copy on one facet (a vertex
+    w_2 ... w_{k-1} lying along another ribbon's crease, inside that crease's wedge) moves into its facet by
+    ``t u``, ``u`` the unit vector towards the facet's centre (the vertices' mean). The interleave's layer
+    order decides the directions: at a lattice vertex H_s the ribbon whose crease ends there wraps the facets
+    of the other ribbons in between (layers s-k ... s), so its copy goes outwards and theirs inwards. The
+    wedge interiors are then free of the other ribbons' nodes.
     """
     fv = pat.faces_vertices
     n_flat = pat.vertices_coords.shape[0]
@@ -338,11 +307,31 @@ def build_model(
     if tie not in TIE_MODELS:
         raise invalid("tie", tie, "one of " + ", ".join(TIE_MODELS))
     z_start, z_source = free_state_z(design, z0)
-    stiff = Stiffness.from_material(design) if stiffness is None else stiffness
+    return build_model_on(
+        design, tie, z_start, z_source, Stiffness.from_material(design) if stiffness is None else stiffness
+    )
+
+
+def build_model_on(
+    design: Design,
+    tie: str,
+    z_start: float,
+    z_source: str,
+    stiff: Stiffness,
+    faces_coords: FloatArray | None = None,
+    rigidized_faces: NDArray[np.bool_] | None = None,
+    mirrored: bool = False,
+) -> SpringModel:
+    """:func:`build_model` with checked arguments, on a given geometry (a run of a segmented spring).
+
+    ``faces_coords`` (F, 2k, 3) mm: each facet's vertex positions, taken as they are (default: the
+    design's fold at ``z_start``, opened by :func:`layer_offset` for tie ``ends``); ``rigidized_faces``
+    (F,) bool: the facets whose fan hinges along w_0 - w_k are secondary folds (default: every facet
+    of a RIOS design); ``mirrored``: every hinge lists its wings the other way round, (l, j, k, i).
+    """
     pat = flat_pattern(design)
     top = pat.topology
     k = design.k
-    folded = fold(design, z_start).vertices_coords[0]  # (V, 3)
     nf = top.n_faces
     vf = pat.vertices_coords.shape[0]
 
@@ -352,18 +341,25 @@ def build_model(
         n_vertex_nodes = top.n_vertices
         node_folded = np.arange(top.n_vertices)
     else:
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
         pairs = _crease_ties(pat) if tie == "creases" else _end_ties(pat)
-        roots = _union_find_roots(vf, pairs)
-        uniq, flat_to_node = np.unique(roots, return_inverse=True)
-        n_vertex_nodes = int(uniq.size)
-        node_folded = pat.vertices_folded[uniq]
+        ties = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(vf, vf))
+        # components numbered in the order of their lowest flat vertex, which is the node's folded vertex
+        n_vertex_nodes, labels = connected_components(ties, directed=False)
+        flat_to_node = labels.astype(np.int64)
+        node_folded = pat.vertices_folded[np.unique(flat_to_node, return_index=True)[1]]
     flat_to_node = np.asarray(flat_to_node, dtype=np.int64)
     centre = n_vertex_nodes + np.arange(nf, dtype=np.int64)
     facet_nodes = flat_to_node[pat.faces_vertices]  # (F, 2k)
     x0 = np.empty((n_vertex_nodes + nf, 3))
-    x0[:n_vertex_nodes] = folded[node_folded]
-    if tie == "ends":
-        x0[:n_vertex_nodes] += layer_offset(pat, facet_nodes, x0[:n_vertex_nodes], design.material.thickness_mm)
+    if faces_coords is not None:
+        x0[facet_nodes] = faces_coords
+    else:
+        x0[:n_vertex_nodes] = fold(design, z_start).vertices_coords[0][node_folded]
+        if tie == "ends":
+            x0[:n_vertex_nodes] += layer_offset(pat, facet_nodes, x0[:n_vertex_nodes], design.material.thickness_mm)
     x0[n_vertex_nodes:] = x0[facet_nodes].mean(axis=1)
 
     # flat geometry (2D) of every node of every facet, for rest lengths
@@ -377,7 +373,7 @@ def build_model(
     e_xy = pat.vertices_coords[pat.edges_vertices[poly_edges]]
     e_len = np.linalg.norm(e_xy[:, 1] - e_xy[:, 0], axis=1)
     e_tris = np.where(top.edges_kind[poly_edges] == PRIMARY, 2.0, 1.0)
-    fan_nodes = np.stack([np.repeat(centre, 2 * k), facet_nodes.ravel()], axis=1)
+    fan_nodes = np.column_stack([np.repeat(centre, 2 * k), facet_nodes.ravel()])
     fan_len = np.linalg.norm(flat_xy - flat_c[:, None, :], axis=-1).ravel()
     bar_nodes = np.concatenate([e_nodes, fan_nodes]).astype(np.int64)
     rest = np.concatenate([e_len, fan_len])
@@ -391,30 +387,16 @@ def build_model(
     # --- hinges --------------------------------------------------------------------------
     prim = top.edges_of(PRIMARY)
     pf = top.edges_faces[prim]
-    h_prim = np.stack(
-        [
-            centre[pf[:, 0]],
-            flat_to_node[pat.edges_vertices[prim, 0]],
-            flat_to_node[pat.edges_vertices[prim, 1]],
-            centre[pf[:, 1]],
-        ],
-        axis=1,
-    )
-    m = np.arange(2 * k)
-    h_fan = np.stack(
-        [
-            facet_nodes[:, (m - 1) % (2 * k)].ravel(),
-            np.repeat(centre, 2 * k),
-            facet_nodes[:, m].ravel(),
-            facet_nodes[:, (m + 1) % (2 * k)].ravel(),
-        ],
-        axis=1,
-    )
+    h_prim = np.column_stack([centre[pf[:, 0]], flat_to_node[pat.edges_vertices[prim]], centre[pf[:, 1]]])
+    ring = np.broadcast_to(centre[:, None], facet_nodes.shape)  # fan hinge m: wings w_{m-1}, w_{m+1}, axis c-w_m
+    h_fan = np.stack([np.roll(facet_nodes, 1, axis=1), ring, facet_nodes, np.roll(facet_nodes, -1, axis=1)], axis=-1)
+    h_fan = h_fan.reshape(-1, 4)
     fan_kind = np.full((nf, 2 * k), BENDING, dtype=np.int64)
-    if design.rigidized:
-        fan_kind[:, 0] = SECONDARY_FOLD
-        fan_kind[:, k] = SECONDARY_FOLD
+    rigid = np.full(nf, design.rigidized) if rigidized_faces is None else rigidized_faces
+    fan_kind[:, [0, k]] = np.where(rigid[:, None], SECONDARY_FOLD, BENDING)
     hinge_nodes = np.concatenate([h_prim, h_fan]).astype(np.int64)
+    if mirrored:
+        hinge_nodes = np.ascontiguousarray(hinge_nodes[:, [3, 1, 2, 0]])
     hinge_kind = np.r_[np.full(prim.size, PRIMARY_FOLD), fan_kind.ravel()].astype(np.int64)
     length = np.r_[np.full(prim.size, design.side_mm), fan_len]
     kappa = np.where(hinge_kind == BENDING, stiff.bending_N_per_rad, stiff.crease_N_per_rad)

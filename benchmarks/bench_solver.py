@@ -133,7 +133,7 @@ def main() -> None:
     if "contact" in sections:
         print("# 3. full stretch with contact (node-triangle + edge-edge), n = 8")
         for name in ("IOS-4", "IOS-8"):
-            line(f"contact {name}", *pair(base, 1, name, 8, 50, None, True))
+            line(f"contact {name}", *pair(base, a.repeats, name, 8, 50, None, True))
     if "scaling" in sections:
         print("# 4. scaling: full stretch of IOS-8, 50 nominal increments (v0.1.0 only up to n = 16)")
         ns, walls = [], []

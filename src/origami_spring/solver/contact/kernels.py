@@ -427,6 +427,11 @@ def node_triangle_kernel(
         _invariant_values(v, y)
         _plane_values(y, side[b], q)
         _penalty(q[0], d0, ph)
+        if ph[0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
+            e[b] = 0.0
+            if dense:
+                _zero_pair(b, order, g, h)
+            continue
         _fade(1.0 - q[1] - q[2], delta, fa)
         _fade(q[1], delta, fb)
         _fade(q[2], delta, fc)
@@ -601,6 +606,11 @@ def edge_edge_kernel(
         _plane_values(y, side[b], q)
         q[3] = sin2
         _penalty(q[0], d0, va[0])
+        if va[0, 0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
+            e[b] = 0.0
+            if dense:
+                _zero_pair(b, order, g, h)
+            continue
         for m in range(2):  # F(l) = S(l) S(1 - l)
             _fade(q[1 + m], delta, s_l)
             _fade(1.0 - q[1 + m], delta, s_r)

@@ -4,9 +4,10 @@ The reduced system of supports ``x = x_ref + T q`` (:mod:`.supports`) is ``r = T
 ``K = T^T (d2U/dx2) T``. The CSR pattern of K (every element's dof pairs, plus the diagonal) and,
 for each term, a slot map (P, d, d) -> CSR data index (-1 where a held dof is involved) are built
 once (:meth:`Assembler.build`); each evaluation then runs the terms' kernels and one compiled
-scatter per term (:func:`.kernels.scatter_tangent`). Terms whose dof arrays are unchanged (a
-rest-length ramp) keep their slot map (:meth:`Assembler.with_terms`); a contact active set that
-changes merges its pairs into the kept structural pattern (a value, no cache).
+scatter per term (:func:`.kernels.scatter_tangent`; a contact term hands over only its pairs with
+energy). Terms whose dof arrays are unchanged (a rest-length ramp) keep their slot map
+(:meth:`Assembler.with_terms`); a contact active set that changes merges its pairs into the kept
+structural pattern (a value, no cache).
 """
 
 from __future__ import annotations
@@ -162,7 +163,8 @@ class Assembler:
         sup = self.supports
         # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
         distinct = [_distinct_keys(terms[i].dofs, sup.column, n) for i in extra]
-        uk = np.unique(np.concatenate([d[0] for d in distinct]))
+        uk = np.sort(np.concatenate([d[0] for d in distinct]))  # each term's keys are distinct already
+        uk = uk[np.concatenate([[True], uk[1:] != uk[:-1]])] if uk.size else uk
         held = uk < 0
         pos = np.searchsorted(base.keys, uk)
         present = held.copy()
@@ -223,26 +225,26 @@ class Assembler:
         sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
         out = np.zeros(self.supports.column.size)
         for term in self.terms:
-            e, g, _ = term.evaluate(x, 1)
+            e, rows, g, _ = _evaluate(term, x, 1)
             key = term.group if term.group in sums else "other"
             sums[key] += float(kernels.sum_energy(e))
-            kernels.scatter_full_gradient(g, term.dofs, out)
+            kernels.scatter_full_gradient(g, rows, term.dofs, out)
         return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"]), out
 
     def full_gradient(self, x: FloatArray) -> FloatArray:
         """dU/dx (3N,) N, including the held dofs (reactions)."""
         out = np.zeros(self.supports.column.size)
         for term in self.terms:
-            _, g, _ = term.evaluate(x, 1)
-            kernels.scatter_full_gradient(g, term.dofs, out)
+            _, rows, g, _ = _evaluate(term, x, 1)
+            kernels.scatter_full_gradient(g, rows, term.dofs, out)
         return out
 
     def residual(self, x: FloatArray) -> FloatArray:
         """T^T dU/dx (n,) N."""
         out = np.zeros(self.n_free)
         for term in self.terms:
-            _, g, _ = term.evaluate(x, 1)
-            kernels.scatter_gradient(g, term.dofs, self.supports.column, self.supports.coef, out)
+            _, rows, g, _ = _evaluate(term, x, 1)
+            kernels.scatter_gradient(g, rows, term.dofs, self.supports.column, self.supports.coef, out)
         return out
 
     def system(self, x: FloatArray) -> System:
@@ -252,10 +254,10 @@ class Assembler:
         total = 0.0
         sup = self.supports
         for term, slots in zip(self.terms, self.slots, strict=True):
-            e, g, h = term.evaluate(x, 2)
+            e, rows, g, h = _evaluate(term, x, 2)
             total += kernels.sum_energy(e)
-            kernels.scatter_gradient(g, term.dofs, sup.column, sup.coef, r)
-            kernels.scatter_tangent(h, term.dofs, sup.coef, slots, data)
+            kernels.scatter_gradient(g, rows, term.dofs, sup.column, sup.coef, r)
+            kernels.scatter_tangent(h, rows, term.dofs, sup.coef, slots, data)
         n = self.n_free
         indices, indptr = self._pattern32
         k = sp.csr_matrix((data, indices, indptr), shape=(n, n))
@@ -270,6 +272,19 @@ class Assembler:
         return self.indices, self.indptr  # type: ignore[return-value]
 
 
+_ALL_ROWS = np.zeros(0, dtype=np.int64)
+
+
+def _evaluate(term: EnergyTerm, x: FloatArray, order: int) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:
+    """``term.evaluate`` with the derivative rows' element indices (size 0: row l is element l); a term with
+    ``evaluate_live`` (the contact pairs) gives the derivatives of its elements with energy only."""
+    live = getattr(term, "evaluate_live", None)
+    if live is not None:
+        return live(x, order)
+    e, g, h = term.evaluate(x, order)
+    return e, _ALL_ROWS, g, h
+
+
 def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:
     """(P, d, d) int keys row * n + col of the reduced entries of each element, -1 where held."""
     c = column[dofs]  # (P, d)
@@ -280,22 +295,19 @@ def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:
 
 def _distinct_keys(dofs: IntArray, column: IntArray, n: int) -> tuple[IntArray, IntArray]:
     """The distinct keys (K,) of a term's reduced entries (:func:`_term_keys`, -1 held) and the index
-    (P, d, d) of each entry among them. Dofs in node blocks ``3 node + (0, 1, 2)`` (contact pairs) are
-    deduplicated per node pair first (9 times fewer keys to sort)."""
+    (P, d, d) of each entry among them. Dofs in node blocks ``3 node + (0, 1, 2)`` (contact pairs) go through
+    the compiled hash tables of :func:`.kernels.block_keys` (node pairs first, then their 3 x 3 keys; only the
+    K distinct keys are sorted)."""
     p, d = dofs.shape
     nodes = dofs[:, 0::3] // 3 if d % 3 == 0 else None
     if nodes is None or p == 0 or not np.array_equal(dofs, (3 * nodes[:, :, None] + np.arange(3)).reshape(p, d)):
         keys, inv = np.unique(_term_keys(dofs, column, n), return_inverse=True)
         return keys, inv.reshape(p, d, d)
-    b = nodes.shape[1]
-    span = int(nodes.max()) + 1
-    node_pairs, pair_inv = np.unique(nodes[:, :, None] * span + nodes[:, None, :], return_inverse=True)
-    rows = column[3 * (node_pairs // span)[:, None] + np.arange(3)]  # (U, 3) reduced rows, -1 held
-    cols = column[3 * (node_pairs % span)[:, None] + np.arange(3)]
-    block = np.where((rows[:, :, None] >= 0) & (cols[:, None, :] >= 0), rows[:, :, None] * n + cols[:, None, :], -1)
-    keys, block_inv = np.unique(block, return_inverse=True)
-    inv = block_inv.reshape(-1, 3, 3)[pair_inv.reshape(p, b, b)]  # (P, b, b, 3, 3)
-    return keys.astype(np.int64), np.ascontiguousarray(inv.transpose(0, 1, 3, 2, 4).reshape(p, d, d))
+    found, pair_id, block_id = kernels.block_keys(np.ascontiguousarray(nodes), column, n)
+    order = np.argsort(found)
+    rank = np.empty(found.size, dtype=np.int64)
+    rank[order] = np.arange(found.size, dtype=np.int64)
+    return found[order], kernels.block_inverse(pair_id, block_id, rank)
 
 
 def _slots(keys: IntArray, uniq: IntArray) -> IntArray:

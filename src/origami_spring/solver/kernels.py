@@ -18,7 +18,15 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["bar_kernel", "hinge_kernel", "scatter_gradient", "scatter_tangent", "sum_energy"]
+__all__ = [
+    "bar_kernel",
+    "block_inverse",
+    "block_keys",
+    "hinge_kernel",
+    "scatter_gradient",
+    "scatter_tangent",
+    "sum_energy",
+]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -241,34 +249,124 @@ def sum_energy(e: FloatArray) -> float:
 
 
 @njit(cache=True)
-def scatter_gradient(g: FloatArray, dofs: IntArray, column: IntArray, coef: FloatArray, out: FloatArray) -> None:
+def scatter_gradient(
+    g: FloatArray, rows: IntArray, dofs: IntArray, column: IntArray, coef: FloatArray, out: FloatArray
+) -> None:
     """Reduced residual ``out[c] += T[i, c] g_e[i]``: full dof i -> reduced column ``column[i]`` (-1: held)
-    with coefficient ``coef[i]`` (each full dof has at most one free direction component)."""
-    for p in range(dofs.shape[0]):
+    with coefficient ``coef[i]`` (each full dof has at most one free direction component). Row l of ``g``
+    is element ``rows[l]`` (``rows`` of size 0: element l)."""
+    for p in range(g.shape[0]):
+        el = rows[p] if rows.shape[0] else p
         for a in range(dofs.shape[1]):
-            ia = dofs[p, a]
+            ia = dofs[el, a]
             ca = column[ia]
             if ca >= 0:
                 out[ca] += coef[ia] * g[p, a]
 
 
 @njit(cache=True)
-def scatter_full_gradient(g: FloatArray, dofs: IntArray, out: FloatArray) -> None:
-    """Full gradient ``out[dofs[p, a]] += g[p, a]`` (3N,), N."""
-    for p in range(dofs.shape[0]):
+def scatter_full_gradient(g: FloatArray, rows: IntArray, dofs: IntArray, out: FloatArray) -> None:
+    """Full gradient ``out[dofs[e, a]] += g[l, a]`` (3N,), N, e = ``rows[l]`` (size 0: e = l)."""
+    for p in range(g.shape[0]):
+        el = rows[p] if rows.shape[0] else p
         for a in range(dofs.shape[1]):
-            out[dofs[p, a]] += g[p, a]
+            out[dofs[el, a]] += g[p, a]
 
 
 @njit(cache=True)
-def scatter_tangent(h: FloatArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray) -> None:
-    """Reduced tangent ``T^T K T`` straight into CSR ``data``: entry (p, a, b) goes to ``slots[p, a, b]``
-    (-1 when a held dof is involved) times ``coef[i_a] coef[i_b]``."""
+def scatter_tangent(
+    h: FloatArray, rows: IntArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray
+) -> None:
+    """Reduced tangent ``T^T K T`` straight into CSR ``data``: entry (l, a, b) of element e = ``rows[l]``
+    (size 0: e = l) goes to ``slots[e, a, b]`` (-1 when a held dof is involved) times
+    ``coef[i_a] coef[i_b]``."""
     d = dofs.shape[1]
-    for p in range(dofs.shape[0]):
+    for p in range(h.shape[0]):
+        el = rows[p] if rows.shape[0] else p
         for a in range(d):
-            ca = coef[dofs[p, a]]
+            ca = coef[dofs[el, a]]
             for b in range(d):
-                s = slots[p, a, b]
+                s = slots[el, a, b]
                 if s >= 0:
-                    data[s] += ca * coef[dofs[p, b]] * h[p, a, b]
+                    data[s] += ca * coef[dofs[el, b]] * h[p, a, b]
+
+
+_EMPTY = np.iinfo(np.int64).min  # a hash-table slot without a key (keys are >= -1)
+
+
+@njit(cache=True)
+def _table(entries: int) -> tuple[IntArray, IntArray, int]:
+    """An open-addressing hash table (keys, values, mask) for up to ``entries`` keys, at most half full."""
+    size = 16
+    while size < 2 * entries:
+        size *= 2
+    return np.full(size, _EMPTY, dtype=np.int64), np.empty(size, dtype=np.int64), size - 1
+
+
+@njit(cache=True)
+def _intern(keys: IntArray, values: IntArray, mask: int, key: int, count: int) -> tuple[int, int]:
+    """The id of ``key`` in the table, a new one (``count``) when absent; returns (id, new count)."""
+    h = (np.uint64(key) * np.uint64(0x9E3779B97F4A7C15)) >> np.uint64(29)
+    i = int(h) & mask
+    while keys[i] != _EMPTY:
+        if keys[i] == key:
+            return values[i], count
+        i = (i + 1) & mask
+    keys[i], values[i] = key, count
+    return count, count + 1
+
+
+@njit(cache=True)
+def block_keys(nodes: IntArray, column: IntArray, n: int) -> tuple[IntArray, IntArray, IntArray]:
+    """Distinct reduced keys ``row * n + col`` (-1 where a held dof is involved) of elements with node lists
+    (P, b) and dofs ``3 node + axis``: the keys (K,) in the order found, the node-pair id (P, b, b) of each
+    element's node pair and the key id (U, 3, 3) of each node pair's 3 x 3 block (hash tables, no sort)."""
+    p, b = nodes.shape
+    span = 1
+    for q in range(p):
+        for i in range(b):
+            span = max(span, nodes[q, i] + 1)
+    tk, tv, mask = _table(p * b * b)
+    pair_id = np.empty((p, b, b), dtype=np.int64)
+    first = np.empty((p * b * b, 2), dtype=np.int64)
+    u = 0
+    for q in range(p):
+        for i in range(b):
+            for j in range(b):
+                k, u2 = _intern(tk, tv, mask, nodes[q, i] * span + nodes[q, j], u)
+                if u2 > u:
+                    first[u, 0], first[u, 1] = nodes[q, i], nodes[q, j]
+                u = u2
+                pair_id[q, i, j] = k
+    tk, tv, mask = _table(9 * u)
+    block_id = np.empty((u, 3, 3), dtype=np.int64)
+    found = np.empty(9 * u, dtype=np.int64)
+    m = 0
+    for a in range(u):
+        for i in range(3):
+            r = column[3 * first[a, 0] + i]
+            for j in range(3):
+                c = column[3 * first[a, 1] + j]
+                key = r * n + c if r >= 0 and c >= 0 else -1
+                k, m2 = _intern(tk, tv, mask, key, m)
+                if m2 > m:
+                    found[m] = key
+                m = m2
+                block_id[a, i, j] = k
+    return found[:m].copy(), pair_id, block_id
+
+
+@njit(cache=True)
+def block_inverse(pair_id: IntArray, block_id: IntArray, rank: IntArray) -> IntArray:
+    """(P, 3 b, 3 b) index of each element entry among the sorted distinct keys: ``rank`` (K,) of the key ids
+    of :func:`block_keys`."""
+    p, b = pair_id.shape[0], pair_id.shape[1]
+    out = np.empty((p, 3 * b, 3 * b), dtype=np.int64)
+    for q in range(p):
+        for i in range(b):
+            for j in range(b):
+                blk = pair_id[q, i, j]
+                for ii in range(3):
+                    for jj in range(3):
+                        out[q, 3 * i + ii, 3 * j + jj] = rank[block_id[blk, ii, jj]]
+    return out

@@ -13,13 +13,13 @@ target), and records the points (:class:`~origami_spring.solver.result.Increment
 ``on_point`` as they become final (an arc-length jump may drop points past the furthest one).
 
 :class:`DisplacementControl` is the predictor/corrector of a prescribed end displacement: the
-predictor extrapolates the last converged increment (secant in the end displacement, which
-follows the branch as the increments are adapted; the step is halved after a failed increment and
-grown by 1.5 after an easy one, never above the nominal step), the corrector is the energy-minimising Newton
-of :mod:`.newton` with the top centre's axial dof held. Increments that fail are cut; the last
-attempt at the minimum size is a long regularised Newton from the last state (a snap-through
-settles on the next stable branch, as under a testing machine's crosshead). The outcome of a path
-that stops there names the reason the last Newton solve gave (:class:`~.result.Outcome`).
+predictor extrapolates the last converged points of the leg (quadratic in the end displacement, from the
+path tangent after a hard increment: the panels rotate, so a secant strains the stiff bars), the step is
+halved after a failed increment and grown by 1.5 after an easy one, never above the nominal step; the
+corrector is the energy-minimising Newton of :mod:`.newton` with the top centre's axial dof held.
+Increments that fail are cut; the last attempt at the minimum size is a long regularised Newton from the
+last state (a snap-through settles on the next stable branch, as under a testing machine's crosshead).
+The outcome of a path that stops there names the reason the last Newton solve gave (:class:`~.result.Outcome`).
 """
 
 from __future__ import annotations
@@ -85,6 +85,15 @@ _STATUS_OUTCOME = {
     "linear_solve_failed": Outcome.LINEAR_SOLVE_FAILED,
     "cancelled": Outcome.CANCELLED,
 }
+
+
+#: Converged points of a leg the predictor extrapolates through (3: quadratic in the end displacement).
+PREDICTOR_POINTS: int = 3
+#: After an increment of at most this many Newton iterations the free Lagrange predictor is used; after a
+#: harder one (or with fewer points) the path tangent (one more linear solve, counted as an iteration).
+EASY_ITERATIONS: int = 3
+#: The attempts after a failed one at the same point get max_iterations // this (and no second start).
+CUT_BUDGET_DIVISOR: int = 3
 
 
 @dataclass(frozen=True)
@@ -461,7 +470,8 @@ class Run:
     options : SolverOptions (steps, minimum increment ratio, Newton).
     points : converged points so far (point 0 = the start).
     cancel : ``is_set() -> bool`` or None.
-    newton, long_newton : the increment's Newton and the last-resort one (SNAP_ITERATION_FACTOR x budget).
+    newton, long_newton, cut_newton : the increment's Newton, the last-resort one (SNAP_ITERATION_FACTOR x
+        budget) and the one of the attempts after a failed one (budget / CUT_BUDGET_DIVISOR).
     end_dof : the monitored (prescribed) end dof, ``sup.prescribed_dof``.
     effort : Newton/corrector iterations and wall time of the path (relaxation excluded).
     cuts : increments cut after a failed attempt.
@@ -476,12 +486,14 @@ class Run:
     cancel: Cancel | None = None
     newton: Newton = field(init=False)
     long_newton: Newton = field(init=False)
+    cut_newton: Newton = field(init=False)
     effort: _Effort = field(default_factory=_Effort)
     cuts: int = 0
 
     def __post_init__(self) -> None:
         self.newton = self.options.newton()
         self.long_newton = self.options.newton(SNAP_ITERATION_FACTOR * self.options.max_iterations)
+        self.cut_newton = self.options.newton(max(1, self.options.max_iterations // CUT_BUDGET_DIVISOR))
         assert self.sup.prescribed_dof is not None
         self.end_dof: int = self.sup.prescribed_dof
 
@@ -523,6 +535,18 @@ class Run:
         s = self.problem.stage(self.sup_free).assembler.system(x)
         self.effort = self.effort.plus(assembly_s=time.perf_counter() - t0)
         return s
+
+    def tangent(self, x: FloatArray) -> FloatArray | None:
+        """The path tangent dx/dw (N, 3) at the equilibrium ``x`` (per mm of end displacement): K u = p under
+        the free-end supports (p the unit end force), scaled so the end dof moves by 1; counted as one
+        iteration. None when the solve fails or the end does not move."""
+        e = np.zeros(self.sup.column.size)
+        e[self.end_dof] = 1.0
+        u = self.linear_solve(self.system(x).tangent, self.sup_free.reduce(e))
+        self.effort = self.effort.plus(1)
+        t = None if u is None else self.sup_free.expand(u).reshape(x.shape)
+        c = 0.0 if t is None else float(t.reshape(-1)[self.end_dof])
+        return np.asarray(t / c) if t is not None and c != 0.0 and math.isfinite(c) else None
 
     def linear_solve(self, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
         """k y = rhs (free-end supports' linear solver, checked), timed as solve; None when it fails."""
@@ -620,7 +644,7 @@ def follow(run: Run, control: Control, sink: Callable[[Point], None]) -> tuple[O
 @dataclass
 class DisplacementControl:
     """Prescribed end displacement (module docstring): predictor, corrector and step rule of
-    :class:`Control`. The state of a trace (leg, last increments) is reset by :meth:`begin`.
+    :class:`Control`. The state of a trace (leg, kept points) is reset by :meth:`begin`.
 
     Attributes
     ----------
@@ -632,14 +656,36 @@ class DisplacementControl:
     _w: float = field(default=0.0, init=False, repr=False)
     _nominal: float = field(default=0.0, init=False, repr=False)
     _dw: float = field(default=0.0, init=False, repr=False)
-    _x_prev: FloatArray | None = field(default=None, init=False, repr=False)
-    _dw_prev: float = field(default=0.0, init=False, repr=False)
+    _points: list[tuple[float, FloatArray]] = field(default_factory=list, init=False, repr=False)
+    _tangent: FloatArray | None = field(default=None, init=False, repr=False)
+    _guess: FloatArray | None = field(default=None, init=False, repr=False)
+    _hard: bool = field(default=True, init=False, repr=False)
+    _failed: int = field(default=0, init=False, repr=False)
 
-    def predict(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> FloatArray:
-        """Secant extrapolation of the last increment to the step ``dw`` (the prescribed dof set by the caller)."""
-        if x_prev is None or dw_prev == 0.0:
-            return x.copy()
-        return np.asarray(x + (x - x_prev) * (dw / dw_prev))
+    def predict(self, run: Run, dw: float) -> FloatArray:
+        """The state (N, 3) mm predicted at the end displacement ``w + dw`` (the prescribed dof is set by the
+        caller). After an easy increment with :data:`PREDICTOR_POINTS` points of the leg: the Lagrange
+        extrapolation through them, ``x_k + sum_i c_i (x_i - x_k)``, ``c_i = prod_(j != i) (w - w_j) / (w_i - w_j)``.
+        Otherwise the path tangent ``t = dx/dw`` at the last point (:meth:`Run.tangent`), ``x_k + t dw``, plus
+        the curvature ``(x_(k-1) - x_k + t h) (dw / h)^2`` (h = w_(k-1) - w_k) through the point before."""
+        pts = self._points
+        x, w_new = pts[-1][1], self._w + dw
+        if self._hard or len(pts) < PREDICTOR_POINTS:
+            if self._tangent is None:
+                self._tangent = run.tangent(x)
+            t = self._tangent
+            if t is not None:
+                out = x + t * dw
+                if len(pts) > 1:
+                    w0, x0 = pts[-2]
+                    h = w0 - self._w
+                    out += (x0 - x - t * h) * (dw / h) ** 2
+                return np.asarray(out)
+        out = x.copy()
+        for i, (wi, xi) in enumerate(pts[:-1]):
+            c = math.prod((w_new - wj) / (wi - wj) for j, (wj, _) in enumerate(pts) if j != i)
+            out += c * (xi - x)
+        return out
 
     def next_step(self, dw: float, iterations: int, nominal: float) -> float:
         """The increment after a converged one of ``dw`` mm that took ``iterations`` Newton iterations:
@@ -649,12 +695,13 @@ class DisplacementControl:
         return dw
 
     def begin(self, run: Run) -> tuple[Outcome, str] | None:
-        self._leg, self._w, self._x_prev, self._dw_prev = -1, 0.0, None, 0.0
+        self._leg, self._w, self._tangent = -1, 0.0, None
         self._next_leg(run)
         return None
 
     def _next_leg(self, run: Run) -> None:
         self._leg += 1
+        self._points, self._hard, self._failed = [(self._w, run.x)], True, 0  # legs do not share an extrapolation
         if self._leg < len(self.targets):
             start = self.targets[self._leg - 1] if self._leg else 0.0
             self._nominal = self._dw = (self.targets[self._leg] - start) / run.options.steps
@@ -668,15 +715,19 @@ class DisplacementControl:
     def prepare(self, run: Run) -> float:
         left = self.targets[self._leg] - self._w
         self._dw = math.copysign(min(abs(self._dw), abs(left)), left)
-        return run.problem.increment_margin_mm(run.x, self._x_prev, self._dw_prev, self._dw)
+        if len(self._points) < 2:
+            return run.problem.increment_margin_mm(run.x, None, 0.0, self._dw)
+        (w0, x0), (w1, _) = self._points[-2:]
+        return run.problem.increment_margin_mm(run.x, x0, w1 - w0, self._dw)
 
     def increment(self, run: Run, margin_mm: float) -> NewtonResult:
-        """The predicted state, then the same from the last state, then (at the last chance before the
-        minimum increment) a long regularised Newton that lets a snap-through settle."""
-        x, w_new = run.x, self._w + self._dw
-        guess = run.at_stretch(self.predict(x, self._x_prev, self._dw_prev, self._dw), w_new)
-        res = run.solve(run.newton, guess, margin_mm)
-        if not res.converged and res.status != "cancelled" and self._x_prev is not None:
+        """The predicted state, then (first attempt at this point only) the same from the last state, then
+        (at the last chance before the minimum increment) a long regularised Newton that lets a snap-through
+        settle. An attempt after a failed one at the same point has the shorter budget of ``run.cut_newton``."""
+        x, w_new, first = run.x, self._w + self._dw, self._failed == 0
+        self._guess = guess = run.at_stretch(self.predict(run, self._dw), w_new)
+        res = run.solve(run.newton if first else run.cut_newton, guess, margin_mm)
+        if not res.converged and res.status != "cancelled" and first:
             res = run.solve(run.newton, run.at_stretch(x, w_new), margin_mm)  # without the extrapolation
         last_chance = abs(self._dw) * 0.5 < abs(self._nominal) * run.options.min_increment_ratio
         if not res.converged and res.status != "cancelled" and last_chance:
@@ -684,14 +735,25 @@ class DisplacementControl:
         return res
 
     def advance(self, run: Run, step: NewtonResult) -> Advance:
-        self._x_prev, self._dw_prev = run.x, self._dw
-        self._w += self._dw
+        """Take the point; the kept points restart from it when it lies farther from its extrapolated
+        prediction than the predicted motion (a jump to another branch: the earlier points do not extrapolate)."""
+        dw, guess, last = self._dw, self._guess, run.x
+        self._w += dw
         point = run.point(step.x, self._w, step.iterations, step.residual_N)
-        self._dw = self.next_step(self._dw, step.iterations, self._nominal)
+        jumped = (
+            len(self._points) > 1
+            and guess is not None
+            and float(np.abs(step.x - guess).max()) > max(float(np.abs(guess - last).max()), abs(dw))
+        )
+        kept = [] if jumped else self._points[1 - PREDICTOR_POINTS :]
+        self._points, self._tangent = [*kept, (self._w, step.x)], None
+        self._hard, self._failed = step.iterations > EASY_ITERATIONS, 0
+        self._dw = self.next_step(dw, step.iterations, self._nominal)
         return Advance((point,))
 
     def cut(self, run: Run, step: NewtonResult) -> Advance:
         self._dw *= 0.5
+        self._failed += 1
         if abs(self._dw) >= abs(self._nominal) * run.options.min_increment_ratio:
             return Advance()
         message = (

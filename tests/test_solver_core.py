@@ -236,7 +236,8 @@ def test_outcomes_max_increments_and_jump_failed_of_arclength(ios4_n2) -> None: 
 @pytest.mark.slow
 def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
     out, js = tmp_path / "cut.csv", tmp_path / "cut.json"
-    args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "38", "--steps", "50"]
+    # compressed without contact the facets run into each other: the path stops at the minimum increment
+    args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "-20", "--steps", "50"]
     code = main([*args, "-o", str(out), "--summary", str(js), "-q"])
     assert code == EXIT_NOT_CONVERGED
     err = capsys.readouterr().err
@@ -244,7 +245,7 @@ def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None: 
     rows = list(csv.DictReader(out.open()))
     s = json.loads(js.read_text())
     assert s["outcome"] == "min_increment" and s["complete"] is False and s["all_converged"] is False
-    assert s["increments"] == len(rows) - 1 and 10.0 < float(rows[-1]["length_mm"]) - float(rows[0]["length_mm"])
+    assert s["increments"] == len(rows) - 1 and float(rows[-1]["length_mm"]) < float(rows[0]["length_mm"]) - 5.0
     assert s["ms_per_iteration"] > 0
     # interpenetrations: checked at the relaxed start and the last row, left empty between
     assert rows[0]["interpenetrations"].isdigit() and rows[-1]["interpenetrations"].isdigit()

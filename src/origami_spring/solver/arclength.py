@@ -223,9 +223,7 @@ class MGDCM:
     # -- the Control protocol ------------------------------------------------------------------
 
     def begin(self, run: Run) -> tuple[Outcome, str] | None:
-        e = np.zeros(run.sup.column.size)
-        e[run.end_dof] = 1.0
-        self._p: FloatArray = run.sup_free.reduce(e)  # unit axial force; also the end-displacement functional
+        self._p: FloatArray = run.end_load  # unit axial force; also the end-displacement functional
         self.jumps, self.landed = [], False
         self._load: float = run.points[-1].load_N
         self._ratio, self._best, self._since_restart, self._last_move = 1.0, len(run.points) - 1, 0, 0.0
@@ -256,7 +254,7 @@ class MGDCM:
     def increment(self, run: Run, margin_mm: float) -> NewtonResult:
         """GSP predictor along du_p^1 (sign flipped past a limit point), then the corrector orthogonal to
         it; continued from its converged state while a contact refresh adds an energetic pair."""
-        up1 = self._predict(run, run.x, self._load)
+        up1 = run.compliance(run.x)
         nrm = math.nan if up1 is None else float(up1 @ up1)
         if up1 is None or not (nrm > 0.0 and math.isfinite(nrm)):
             return NewtonResult(run.x, 0, math.inf, "linear_solve_failed", ())
@@ -342,15 +340,9 @@ class MGDCM:
         sol = run.linear_solve(k, np.column_stack([self._p, -r]))  # type: ignore[arg-type]
         return None if sol is None else (sol[:, 0], sol[:, 1])
 
-    def _predict(self, run: Run, x: FloatArray, load: float) -> FloatArray | None:
-        """du_p^1 = K^-1 p at (x, load), or None."""
-        s = run.system(x)
-        sol = self._solve2(run, s.tangent, s.residual - load * self._p)
-        return None if sol is None else sol[0]
-
     def _calibrate(self, run: Run, x: FloatArray, load: float) -> bool:
         """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
-        up = self._predict(run, x, load)
+        up = run.compliance(x)
         compliance = math.nan if up is None else float(self._p @ up)
         if up is None or not (math.isfinite(compliance) and compliance != 0.0):
             return False

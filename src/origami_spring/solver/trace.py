@@ -473,6 +473,7 @@ class Run:
     newton, long_newton, cut_newton : the increment's Newton, the last-resort one (SNAP_ITERATION_FACTOR x
         budget) and the one of the attempts after a failed one (budget / CUT_BUDGET_DIVISOR).
     end_dof : the monitored (prescribed) end dof, ``sup.prescribed_dof``.
+    end_load : (n_free,) the unit force on it under ``sup_free`` (also the end-displacement functional).
     effort : Newton/corrector iterations and wall time of the path (relaxation excluded).
     cuts : increments cut after a failed attempt.
     """
@@ -496,6 +497,9 @@ class Run:
         self.cut_newton = self.options.newton(max(1, self.options.max_iterations // CUT_BUDGET_DIVISOR))
         assert self.sup.prescribed_dof is not None
         self.end_dof: int = self.sup.prescribed_dof
+        e = np.zeros(self.sup.column.size)
+        e[self.end_dof] = 1.0
+        self.end_load: FloatArray = self.sup_free.reduce(e)
 
     @property
     def x(self) -> FloatArray:
@@ -536,13 +540,15 @@ class Run:
         self.effort = self.effort.plus(assembly_s=time.perf_counter() - t0)
         return s
 
+    def compliance(self, x: FloatArray) -> FloatArray | None:
+        """u = K^-1 p (n_free,) at ``x`` under the free-end supports (p = :attr:`end_load`), or None."""
+        return self.linear_solve(self.system(x).tangent, self.end_load)
+
     def tangent(self, x: FloatArray) -> FloatArray | None:
-        """The path tangent dx/dw (N, 3) at the equilibrium ``x`` (per mm of end displacement): K u = p under
-        the free-end supports (p the unit end force), scaled so the end dof moves by 1; counted as one
-        iteration. None when the solve fails or the end does not move."""
-        e = np.zeros(self.sup.column.size)
-        e[self.end_dof] = 1.0
-        u = self.linear_solve(self.system(x).tangent, self.sup_free.reduce(e))
+        """The path tangent dx/dw (N, 3) at the equilibrium ``x`` (per mm of end displacement): the
+        :meth:`compliance` scaled so the end dof moves by 1; counted as one iteration. None when the solve
+        fails or the end does not move."""
+        u = self.compliance(x)
         self.effort = self.effort.plus(1)
         t = None if u is None else self.sup_free.expand(u).reshape(x.shape)
         c = 0.0 if t is None else float(t.reshape(-1)[self.end_dof])

@@ -46,15 +46,10 @@ The run stops at the first converged increment past the target end displacement;
 then landed exactly on the target by a displacement-constrained corrector
 (``dlambda = (target - e.q - e.du_r) / (e.du_p)``), so the last row sits at the target.
 
-Only converged increments are recorded; an increment that fails at the minimum step ratio (with
-``turn_back="trace"``), a jump that finds no stable state, or a path that has not reached the
-target within ``max_increments``, ends the trace with that outcome
-(:class:`~origami_spring.solver.result.Outcome`: min_increment, jump_failed, max_increments) and
-the converged points; nothing inside raises. :class:`MGDCM` is a control method
-(:class:`~origami_spring.solver.trace.Control`) that :func:`~origami_spring.solver.trace.trace`
-drives as it drives displacement control: relaxation, contact refresh, recording, ``cancel`` and
-``on_point`` are the trace's (a point a jump may still drop, past the furthest point reached, is
-streamed once the path is beyond it).
+An increment failing at the minimum step ratio (``turn_back="trace"``), a jump finding no stable
+state, or ``max_increments`` reached ends the trace with that outcome (min_increment, jump_failed,
+max_increments) and the converged points; nothing inside raises. :class:`MGDCM` is a
+:class:`~origami_spring.solver.trace.Control` driven by :func:`~origami_spring.solver.trace.trace`.
 """
 
 from __future__ import annotations
@@ -185,8 +180,7 @@ class Jump:
 
 
 class MGDCM:
-    """The MGDCM arc-length control method (module docstring), driven by :func:`.trace.trace` /
-    :func:`.trace.follow` like displacement control.
+    """The MGDCM arc-length control method (module docstring).
 
     The reference load p is a unit force along +z on the run's end dof (``Run.end_dof``: the top
     centre's axial dof of a spring), so the load factor is the end force, N, and the monitored

@@ -4,13 +4,9 @@ A :class:`PathProblem` is the model with its energy terms (bars, fold hinges, be
 the contact active set when contact is on). :func:`relax` ramps the rest lengths from the lattice's
 to the flat pattern's (the lattice facets are not flat, ERRATA 7) with the top end axially free.
 :func:`trace` then follows a control method (:class:`Control`: :class:`DisplacementControl`
-here, :class:`~.arclength.MGDCM`) from the relaxed free state and owns everything the methods share;
-its loop, :func:`follow`, checks ``cancel`` (also between Newton iterations: outcome ``cancelled``,
-converged part kept), rebuilds the contact active set before each increment and after a converged
-one (:func:`refreshed`: solved again when a new pair already carries energy), asks the method to
-advance past or cut the increment (the method predicts, corrects, adapts its step and lands on its
-target), and records the points (:class:`~origami_spring.solver.result.Increment`) and streams
-``on_point`` as they become final (an arc-length jump may drop points past the furthest one).
+here, :class:`~.arclength.MGDCM`) from the relaxed free state and owns what the methods share (its
+loop :func:`follow`: ``cancel``, the contact refresh, recording, ``on_point``); the method predicts,
+corrects, adapts its step and lands on its target.
 
 :class:`DisplacementControl` is the predictor/corrector of a prescribed end displacement: the
 predictor extrapolates the last converged points of the leg (quadratic in the end displacement, from the
@@ -669,11 +665,10 @@ class DisplacementControl:
     _failed: int = field(default=0, init=False, repr=False)
 
     def predict(self, run: Run, dw: float) -> FloatArray:
-        """The state (N, 3) mm predicted at the end displacement ``w + dw`` (the prescribed dof is set by the
-        caller). After an easy increment with :data:`PREDICTOR_POINTS` points of the leg: the Lagrange
-        extrapolation through them, ``x_k + sum_i c_i (x_i - x_k)``, ``c_i = prod_(j != i) (w - w_j) / (w_i - w_j)``.
-        Otherwise the path tangent ``t = dx/dw`` at the last point (:meth:`Run.tangent`), ``x_k + t dw``, plus
-        the curvature ``(x_(k-1) - x_k + t h) (dw / h)^2`` (h = w_(k-1) - w_k) through the point before."""
+        """The state (N, 3) mm at end displacement ``w + dw`` (prescribed dof set by the caller): after an easy
+        increment, Lagrange through the leg's last :data:`PREDICTOR_POINTS` points, ``x_k + sum_i c_i (x_i - x_k)``,
+        ``c_i = prod_(j != i) (w - w_j) / (w_i - w_j)``; else from the path tangent t (:meth:`Run.tangent`),
+        ``x_k + t dw + (x_(k-1) - x_k + t h) (dw / h)^2``, h = w_(k-1) - w_k (no last term with one point)."""
         pts = self._points
         x, w_new = pts[-1][1], self._w + dw
         if self._hard or len(pts) < PREDICTOR_POINTS:
@@ -741,8 +736,7 @@ class DisplacementControl:
         return res
 
     def advance(self, run: Run, step: NewtonResult) -> Advance:
-        """Take the point; the kept points restart from it when it lies farther from its extrapolated
-        prediction than the predicted motion (a jump to another branch: the earlier points do not extrapolate)."""
+        """Take the point; farther from its prediction than the predicted motion (a jump), the kept points restart."""
         dw, guess, last = self._dw, self._guess, run.x
         self._w += dw
         point = run.point(step.x, self._w, step.iterations, step.residual_N)

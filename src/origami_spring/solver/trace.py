@@ -722,14 +722,12 @@ class DisplacementControl:
         return run.problem.increment_margin_mm(run.x, x0, w1 - w0, self._dw)
 
     def increment(self, run: Run, margin_mm: float) -> NewtonResult:
-        """The predicted state, then (first attempt at this point only) the same from the last state, then
-        (at the last chance before the minimum increment) a long regularised Newton that lets a snap-through
-        settle. An attempt after a failed one at the same point has the shorter budget of ``run.cut_newton``."""
+        """The predicted state, then (at the last chance before the minimum increment) a long regularised
+        Newton from the last state that lets a snap-through settle. An attempt after a failed one at the same
+        point has the shorter budget of ``run.cut_newton``."""
         x, w_new, first = run.x, self._w + self._dw, self._failed == 0
         self._guess = guess = run.at_stretch(self.predict(run, self._dw), w_new)
         res = run.solve(run.newton if first else run.cut_newton, guess, margin_mm)
-        if not res.converged and res.status != "cancelled" and first:
-            res = run.solve(run.newton, run.at_stretch(x, w_new), margin_mm)  # without the extrapolation
         last_chance = abs(self._dw) * 0.5 < abs(self._nominal) * run.options.min_increment_ratio
         if not res.converged and res.status != "cancelled" and last_chance:
             res = run.solve(run.long_newton, run.at_stretch(x, w_new), margin_mm)

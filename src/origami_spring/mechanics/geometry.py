@@ -30,7 +30,7 @@ and ``dE~/dz~ = z~^xi_F k_F (A1 + A2 xi_F [+ C1 + C2 xi_F]) + z~^xi_B k_B (B1 + 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any, Literal, cast
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -64,11 +64,9 @@ ANGLE_MODELS: tuple[str, ...] = ("paper", "dihedral")
 
 def check_angle_model(angles: str) -> AngleModel:
     """Validate an angle-model name."""
-    if angles == "paper":
-        return "paper"
-    if angles == "dihedral":
-        return "dihedral"
-    raise invalid("angles", angles, "one of " + ", ".join(ANGLE_MODELS))
+    if angles not in ANGLE_MODELS:
+        raise invalid("angles", angles, "one of " + ", ".join(ANGLE_MODELS))
+    return cast(AngleModel, angles)
 
 
 def diagonal_crease_length_mm(design: Design) -> float:
@@ -147,14 +145,8 @@ def coefficients(design: Design, z: ArrayLike, angles: str = "paper") -> Coeffic
 
     Each pair is the derivative and the value over z~ of one angle term of the energy
     (:func:`angle_energy_parts`): A from omega1^2/2, B from (2 r0/a) omega_B^2, C from (r0/a) omega2^2.
-
-    Parameters
-    ----------
-    design : Design
-    z : float or (m,) float
-        Extension ratio z~ > 0 (A2, B2, C2 carry 1/z~).
-    angles : "paper" | "dihedral"
-        Which folding angles enter (default ``paper``: omega1 = phi + phi', the paper's model).
+    ``z`` float or (m,), z~ > 0 (A2, B2, C2 carry 1/z~); ``angles`` "paper" (omega1 = phi + phi', the
+    paper's model) or "dihedral".
     """
     model = check_angle_model(angles)
     zz = check_z(z)

@@ -3,12 +3,10 @@
 Two small springs (r0 = 10 mm, stretched 6 mm from the free state in 4 increments, twist free): the
 transformer's equal-and-opposite chirality flip ``IOS-4:2:right,IOS-4:2:left`` (Fig. 6: the
 middle turns, the ends do not) and the mixed ``RIOS-4:1,IOS-4:1`` (the paper's closing proposal
-of combining IOSs and RIOSs, no numbers). For every segment the table gives the solver's twist
-(measured at its end facets), the lattice's twist at the solver's own segment extension, and the
-series model's twist at the same end extension (:mod:`origami_spring.solver.segments_model`); the
-total row adds the end forces. The series model splits the stretch between IOS and RIOS segments
-by the Table S2 force model, the solver by its sheet stiffness: the lattice column takes that
-split out.
+of combining IOSs and RIOSs, no numbers), each against the series model
+(:mod:`origami_spring.solver.segments_model`). The series model splits the stretch between IOS and
+RIOS segments by the Table S2 force model, the solver by its sheet stiffness: the table's lattice
+column (the lattice at the solver's own segment extension) takes that split out.
 """
 
 from __future__ import annotations
@@ -71,34 +69,11 @@ def segments_table(runs: list[SegmentRun]) -> ReportTable:
             rows.append((run.spec, "total", run.paper, False, None, None, None, None, None, None))
             continue
         for i, seg in enumerate(c.spring.segments):
-            rows.append(
-                (
-                    run.spec,
-                    f"{i + 1}: {seg.spec}",
-                    run.paper,
-                    True,
-                    float(c.extension_mm[-1, i]),
-                    float(c.twist_rad[-1, i]),
-                    float(c.lattice_twist_rad[-1, i]),
-                    float(c.series_twist_rad[-1, i]),
-                    None,
-                    None,
-                )
-            )
-        rows.append(
-            (
-                run.spec,
-                "total",
-                run.paper,
-                True,
-                float(c.stretch_mm[-1]),
-                float(c.twist_rad[-1].sum()),
-                float(c.lattice_twist_rad[-1].sum()),
-                float(c.series_twist_rad[-1].sum()),
-                float(c.force_N[-1]),
-                float(c.series_force_N[-1]),
-            )
-        )
+            last = (c.extension_mm[-1, i], c.twist_rad[-1, i], c.lattice_twist_rad[-1, i], c.series_twist_rad[-1, i])
+            rows.append((run.spec, f"{i + 1}: {seg.spec}", run.paper, True, *map(float, last), None, None))
+        total = (c.twist_rad[-1].sum(), c.lattice_twist_rad[-1].sum(), c.series_twist_rad[-1].sum(), c.force_N[-1])
+        ends = map(float, (c.stretch_mm[-1], *total, c.series_force_N[-1]))
+        rows.append((run.spec, "total", run.paper, True, *ends))
     return ReportTable(
         id="solver_segments",
         title="Segmented springs in the solver against the series model (6 mm from the free state)",
@@ -125,14 +100,10 @@ def segments_table(runs: list[SegmentRun]) -> ReportTable:
 
 def segments_figure(runs: list[SegmentRun], path: Path) -> Path:
     """Each segment's twist against the end stretch: solver (points), lattice at the solver's extension, series."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    from origami_spring.viz.backend import pyplot
     from origami_spring.viz.plots import save_figure
 
-    fig, axes = plt.subplots(1, len(runs), figsize=(5.2 * len(runs), 3.8), squeeze=False)
+    fig, axes = pyplot().subplots(1, len(runs), figsize=(5.2 * len(runs), 3.8), squeeze=False)
     for ax, run in zip(axes[0], runs, strict=True):
         c = run.comparison
         ax.set_title(run.spec, fontsize=9)

@@ -6,10 +6,11 @@ import csv
 import html
 import io
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["Cell", "ReportTable", "format_cell", "number"]
+__all__ = ["Cell", "ReportTable", "finite", "format_cell", "number"]
 
 #: One table cell: a number, a text, or None (nothing printed / not applicable).
 Cell = float | int | str | bool | None
@@ -22,21 +23,20 @@ def number(v: Cell) -> float:
     return float(v)
 
 
+def finite(v: float) -> float | None:
+    """A float cell, or None (an empty cell) where ``v`` is NaN or infinite."""
+    return float(v) if math.isfinite(v) else None
+
+
 def format_cell(v: Cell, digits: int = 5) -> str:
     """Human-readable cell for the HTML page (CSV keeps full precision)."""
     if v is None:
         return "—"
     if isinstance(v, bool):
         return "yes" if v else "no"
-    if isinstance(v, int):
-        return str(v)
     if isinstance(v, float):
-        if math.isnan(v):
-            return "NaN"
-        if abs(v) < 1e-12:
-            return "0"
-        return f"{v:.{digits}g}"
-    return v
+        return "NaN" if math.isnan(v) else "0" if abs(v) < 1e-12 else f"{v:.{digits}g}"
+    return str(v)
 
 
 @dataclass(frozen=True)
@@ -67,6 +67,15 @@ class ReportTable:
         ):
             raise ValueError(f"table {self.id}: needs a 'paper ...' and a 'computed ...' column")
 
+    @classmethod
+    def from_records(cls, id: str, title: str, records: Sequence[Mapping[str, Cell]], notes: str = "") -> ReportTable:
+        """A table of rows given as column name -> cell mappings (the columns in the first row's order)."""
+        columns = tuple(records[0]) if records else ()
+        for r in records:
+            if tuple(r) != columns:
+                raise ValueError(f"table {id}: row with columns {tuple(r)} for {columns}")
+        return cls(id, title, columns, tuple(tuple(r.values()) for r in records), notes)
+
     def column(self, name: str) -> list[Cell]:
         """All cells of one column."""
         i = self.columns.index(name)
@@ -87,17 +96,8 @@ class ReportTable:
 
     def to_record(self) -> dict[str, Any]:
         """JSON-ready dict (NaN written as None)."""
-
-        def clean(v: Cell) -> Cell:
-            return None if isinstance(v, float) and math.isnan(v) else v
-
-        return {
-            "id": self.id,
-            "title": self.title,
-            "notes": self.notes,
-            "columns": list(self.columns),
-            "rows": [[clean(v) for v in r] for r in self.rows],
-        }
+        rows = [[None if isinstance(v, float) and math.isnan(v) else v for v in r] for r in self.rows]
+        return {"id": self.id, "title": self.title, "notes": self.notes, "columns": list(self.columns), "rows": rows}
 
     def to_html(self) -> str:
         """An HTML ``<table>`` with paper columns and computed columns marked by class."""

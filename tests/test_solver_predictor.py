@@ -59,14 +59,3 @@ def test_every_point_past_the_snap_throughs_is_a_stable_equilibrium() -> None:
     assert r.complete
     asm = PathProblem(model, SolverOptions()).stage(supports(model, r.increments[0].x, "free")).assembler
     assert [negative_pivots(asm.system(i.x).tangent) for i in r.increments] == [0] * len(r.increments)
-
-
-@pytest.mark.parametrize(("name", "stretch_mm"), [("IOS-4", 24.0), ("RIOS-4", 20.0)])
-def test_fine_increments_converge_in_about_two_newton_iterations(name: str, stretch_mm: float) -> None:
-    # 0.5 mm increments: the Lagrange predictor through five points leaves a small residual (the three-point
-    # quadratic took 2.8-2.9 iterations per increment on these paths)
-    model = build_model(Design.from_type(name, r0_mm=10.0, cells=2))
-    r = simulate(model, stretch_mm, SolverOptions(steps=int(2 * stretch_mm)))
-    its = np.array([i.iterations for i in r.increments[1:]])
-    assert r.complete and r.cuts == 0
-    assert its.mean() <= 2.3

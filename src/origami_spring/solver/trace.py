@@ -9,11 +9,10 @@ loop :func:`follow`: ``cancel``, the contact refresh, recording, ``on_point``); 
 corrects, adapts its step and lands on its target.
 
 :class:`DisplacementControl` is the predictor/corrector of a prescribed end displacement: the
-predictor extrapolates the last converged points of the leg (a Lagrange polynomial in the end displacement
-through up to five of them, from the path tangent after a hard increment: the panels rotate, so a secant
-strains the stiff bars), the step is halved after a failed increment and grown by 1.5 after an easy one,
-never above the nominal step; the corrector is the energy-minimising Newton of :mod:`.newton` with the top
-centre's axial dof held.
+predictor extrapolates the last converged points of the leg (quadratic in the end displacement, from the
+path tangent after a hard increment: the panels rotate, so a secant strains the stiff bars), the step is
+halved after a failed increment and grown by 1.5 after an easy one, never above the nominal step; the
+corrector is the energy-minimising Newton of :mod:`.newton` with the top centre's axial dof held.
 Increments that fail are cut; the last attempt at the minimum size is a long regularised Newton from the
 last state (a snap-through settles on the next stable branch, as under a testing machine's crosshead).
 The outcome of a path that stops there names the reason the last Newton solve gave (:class:`~.result.Outcome`).
@@ -84,12 +83,8 @@ _STATUS_OUTCOME = {
 }
 
 
-#: Most converged points of a leg the predictor extrapolates through (5: a quartic in the end displacement; on
-#: the fine IOS-4 path of 0.25 mm increments its median residual is ~1e-4 N against ~6e-2 N for a quadratic;
-#: with 6 points the IOS-4 n = 2 path past its snap-throughs lands on saddles).
-PREDICTOR_POINTS: int = 5
-#: Fewest points for the Lagrange predictor (3: quadratic); with fewer the path tangent is used.
-LAGRANGE_MIN_POINTS: int = 3
+#: Converged points of a leg the predictor extrapolates through (3: quadratic in the end displacement).
+PREDICTOR_POINTS: int = 3
 #: After an increment of at most this many Newton iterations the free Lagrange predictor is used; after a
 #: harder one (or with fewer points) the path tangent (one more linear solve, counted as an iteration).
 EASY_ITERATIONS: int = 3
@@ -671,13 +666,12 @@ class DisplacementControl:
 
     def predict(self, run: Run, dw: float) -> FloatArray:
         """The state (N, 3) mm at end displacement ``w + dw`` (prescribed dof set by the caller): after an easy
-        increment, Lagrange through the leg's last (at most :data:`PREDICTOR_POINTS`) points,
-        ``x_k + sum_i c_i (x_i - x_k)``, ``c_i = prod_(j != i) (w - w_j) / (w_i - w_j)``; else from the path
-        tangent t (:meth:`Run.tangent`), ``x_k + t dw + (x_(k-1) - x_k + t h) (dw / h)^2``, h = w_(k-1) - w_k
-        (no last term with one point)."""
+        increment, Lagrange through the leg's last :data:`PREDICTOR_POINTS` points, ``x_k + sum_i c_i (x_i - x_k)``,
+        ``c_i = prod_(j != i) (w - w_j) / (w_i - w_j)``; else from the path tangent t (:meth:`Run.tangent`),
+        ``x_k + t dw + (x_(k-1) - x_k + t h) (dw / h)^2``, h = w_(k-1) - w_k (no last term with one point)."""
         pts = self._points
         x, w_new = pts[-1][1], self._w + dw
-        if self._hard or len(pts) < LAGRANGE_MIN_POINTS:
+        if self._hard or len(pts) < PREDICTOR_POINTS:
             if self._tangent is None:
                 self._tangent = run.tangent(x)
             t = self._tangent

@@ -46,15 +46,10 @@ The run stops at the first converged increment past the target end displacement;
 then landed exactly on the target by a displacement-constrained corrector
 (``dlambda = (target - e.q - e.du_r) / (e.du_p)``), so the last row sits at the target.
 
-Only converged increments are recorded; an increment that fails at the minimum step ratio (with
-``turn_back="trace"``), a jump that finds no stable state, or a path that has not reached the
-target within ``max_increments``, ends the trace with that outcome
-(:class:`~origami_spring.solver.result.Outcome`: min_increment, jump_failed, max_increments) and
-the converged points; nothing inside raises. :class:`MGDCM` is a control method
-(:class:`~origami_spring.solver.trace.Control`) that :func:`~origami_spring.solver.trace.trace`
-drives as it drives displacement control: relaxation, contact refresh, recording, ``cancel`` and
-``on_point`` are the trace's (a point a jump may still drop, past the furthest point reached, is
-streamed once the path is beyond it).
+An increment failing at the minimum step ratio (``turn_back="trace"``), a jump finding no stable
+state, or ``max_increments`` reached ends the trace with that outcome (min_increment, jump_failed,
+max_increments) and the converged points; nothing inside raises. :class:`MGDCM` is a
+:class:`~origami_spring.solver.trace.Control` driven by :func:`~origami_spring.solver.trace.trace`.
 """
 
 from __future__ import annotations
@@ -185,8 +180,7 @@ class Jump:
 
 
 class MGDCM:
-    """The MGDCM arc-length control method (module docstring), driven by :func:`.trace.trace` /
-    :func:`.trace.follow` like displacement control.
+    """The MGDCM arc-length control method (module docstring).
 
     The reference load p is a unit force along +z on the run's end dof (``Run.end_dof``: the top
     centre's axial dof of a spring), so the load factor is the end force, N, and the monitored
@@ -223,9 +217,7 @@ class MGDCM:
     # -- the Control protocol ------------------------------------------------------------------
 
     def begin(self, run: Run) -> tuple[Outcome, str] | None:
-        e = np.zeros(run.sup.column.size)
-        e[run.end_dof] = 1.0
-        self._p: FloatArray = run.sup_free.reduce(e)  # unit axial force; also the end-displacement functional
+        self._p: FloatArray = run.end_load  # unit axial force; also the end-displacement functional
         self.jumps, self.landed = [], False
         self._load: float = run.points[-1].load_N
         self._ratio, self._best, self._since_restart, self._last_move = 1.0, len(run.points) - 1, 0, 0.0
@@ -256,7 +248,7 @@ class MGDCM:
     def increment(self, run: Run, margin_mm: float) -> NewtonResult:
         """GSP predictor along du_p^1 (sign flipped past a limit point), then the corrector orthogonal to
         it; continued from its converged state while a contact refresh adds an energetic pair."""
-        up1 = self._predict(run, run.x, self._load)
+        up1 = run.compliance(run.x)
         nrm = math.nan if up1 is None else float(up1 @ up1)
         if up1 is None or not (nrm > 0.0 and math.isfinite(nrm)):
             return NewtonResult(run.x, 0, math.inf, "linear_solve_failed", ())
@@ -342,15 +334,9 @@ class MGDCM:
         sol = run.linear_solve(k, np.column_stack([self._p, -r]))  # type: ignore[arg-type]
         return None if sol is None else (sol[:, 0], sol[:, 1])
 
-    def _predict(self, run: Run, x: FloatArray, load: float) -> FloatArray | None:
-        """du_p^1 = K^-1 p at (x, load), or None."""
-        s = run.system(x)
-        sol = self._solve2(run, s.tangent, s.residual - load * self._p)
-        return None if sol is None else sol[0]
-
     def _calibrate(self, run: Run, x: FloatArray, load: float) -> bool:
         """(Re)start: the first load step moves the end by one nominal step; GSP normalised here."""
-        up = self._predict(run, x, load)
+        up = run.compliance(x)
         compliance = math.nan if up is None else float(self._p @ up)
         if up is None or not (math.isfinite(compliance) and compliance != 0.0):
             return False

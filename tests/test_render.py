@@ -15,8 +15,9 @@ from PIL import Image
 from origami_spring import Design, InvalidParameterError, fold
 from origami_spring.cli import main
 from origami_spring.export.mesh import ribbon_colors, write_mesh
-from origami_spring.viz.animate import animation_z, write_animation
-from origami_spring.viz.render import render_png
+from origami_spring.viz.animate import animation_z, draw_frames, write_animation
+from origami_spring.viz.backend import pyplot
+from origami_spring.viz.render import caption, draw_spring, render_png, spring_bounds
 
 
 def _rgb(path: Path) -> np.ndarray:
@@ -65,6 +66,29 @@ def test_gif_frames_and_twist(tmp_path: Path) -> None:
         frames.append(np.asarray(im.convert("RGB"), dtype=np.int64))
     assert np.mean(np.abs(frames[0] - frames[1])) > 1.0  # the spring moved (stretched and twisted)
     np.testing.assert_allclose(animation_z(0.7, 4, bounce=False), [0.0, 0.7 / 3, 1.4 / 3, 0.7])
+
+
+def test_animation_frames_equal_a_figure_drawn_afresh_for_each_state() -> None:
+    """The animation keeps one figure and its axes and redraws the spring on them per frame: every
+    frame is pixel for pixel the figure drawn from nothing for that state (same axes box, title)."""
+    d = Design.from_type("RIOS-6", r0_mm=10.0, cells=1)
+    folded = fold(d, animation_z(0.7, 3, bounce=False))
+    views, (w, h) = ("iso", "top"), (240, 160)
+    frames = list(draw_frames(folded, lambda i: caption(folded, i), views=views, size_px=(w, h)))
+    assert len(frames) == folded.z.size == 3
+    plt, bounds = pyplot(), spring_bounds(folded)
+    for i, frame in enumerate(frames):
+        fig = plt.figure(figsize=(w / 100, h / 100), dpi=100)
+        for n, view in enumerate(views):
+            draw_spring(fig.add_subplot(1, 2, n + 1, projection="3d"), folded, i, view=view, bounds=bounds)
+        fig.suptitle(caption(folded, i), fontsize=8)
+        fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
+        fig.canvas.draw()
+        fresh = np.asarray(fig.canvas.buffer_rgba())[:, :, :3]
+        plt.close(fig)
+        assert frame.shape == (h, w, 3)
+        np.testing.assert_array_equal(frame, fresh)
+    assert not np.array_equal(frames[0], frames[2])  # the spring moved
 
 
 @pytest.mark.skipif(shutil.which("ffmpeg") is not None, reason="ffmpeg present: mp4 is written")

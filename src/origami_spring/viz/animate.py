@@ -29,9 +29,10 @@ __all__ = ["ANIMATION_FORMATS", "MAX_FRAMES", "animation_z", "iter_frames", "wri
 ANIMATION_FORMATS: tuple[str, ...] = (".gif", ".mp4")
 
 
-#: Most frames on the way up (the return adds as many): a 960x540 frame of two views is drawn in
-#: ~0.45 s (benchmarks/bench_limits.py), so the limit is about four minutes of drawing, with a
-#: progress display; memory stays one frame (frames are streamed to the encoder).
+#: Most frames on the way up (the return adds as many): a 960x540 frame of two views is drawn and
+#: encoded in ~0.15 s of CPU (benchmarks/bench_animate.py; ~0.45 s wall on a loaded machine,
+#: benchmarks/bench_limits.py), so the limit is one to four minutes of drawing, with a progress
+#: display; memory stays one frame (frames are streamed to the encoder).
 MAX_FRAMES = 300
 
 
@@ -65,7 +66,9 @@ def draw_frames(
 ) -> Iterator[NDArray[np.uint8]]:
     """Frames of every state of ``folded`` (uniform or segmented) as (height, width, 3) uint8 RGB.
 
-    One figure is redrawn per frame (memory of one frame); ``title(i)`` captions frame i.
+    One figure and its 3D axes are made once (memory of one frame): for each frame the spring's
+    artists are removed and drawn again at that state on the same axes (whose limits are the fixed
+    ``bounds``), so the ticks and axes are not rebuilt per frame; ``title(i)`` captions frame i.
     """
     _check_views(views)
     w, h = _check_size(size_px)
@@ -74,13 +77,14 @@ def draw_frames(
     plt = pyplot()
     fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
     try:
+        axes = [fig.add_subplot(1, len(views), n + 1, projection="3d") for n in range(len(views))]
+        fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
         for i in range(folded.z.size):
-            fig.clf()
-            for n, view in enumerate(views):
-                ax = fig.add_subplot(1, len(views), n + 1, projection="3d")
+            for ax, view in zip(axes, views, strict=True):
+                for artist in [*ax.collections, *ax.lines]:
+                    artist.remove()
                 draw_spring(ax, folded, i, view=view, bounds=bounds)
             fig.suptitle(title(i), fontsize=8)
-            fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
             fig.canvas.draw()
             rgba = np.asarray(fig.canvas.buffer_rgba())
             yield np.ascontiguousarray(rgba[:, :, :3])
@@ -113,7 +117,7 @@ def write_animation(
     ----------
     frames : frames on the way up (the way back adds ``frames - 2`` when ``bounce``).
     fps : frames per second (0.5 ... 60).
-    progress : ``progress(done, total)`` after each frame is encoded (a 960x540 frame takes ~0.45 s).
+    progress : ``progress(done, total)`` after each frame is encoded (a 960x540 frame takes ~0.15-0.45 s).
 
     Frames are streamed to the encoder (GIF: written one by one; MP4: piped to ffmpeg), so memory
     does not grow with ``frames``.

@@ -5,7 +5,9 @@ removed, and run in-process through :func:`origami_spring.cli.main`, one test pe
 pytest-xdist spreads them), each block in its own temporary folder (later commands of a block may
 read files that earlier ones wrote, e.g. ``fit ios4.csv``). The one command in :data:`SLOW` is
 ``reproduce`` with the solver: the same command with ``--no-solver`` runs here, and the solver part
-of the report is run by ``tests/test_report_reproduce.py`` (for RIOS-4).
+of the report is run by ``tests/test_report_reproduce.py`` (for RIOS-4). A substitute that is a command
+the block has already run (the README's ``reproduce --no-solver`` line just before it) is not run a
+second time: it would repeat the same ~3 s of CPU into the same folder.
 """
 
 from __future__ import annotations
@@ -84,7 +86,8 @@ def test_every_readme_command_runs(
 ) -> None:
     """The commands of one README block in order in one folder: exit 0 and the files they promise exist."""
     monkeypatch.chdir(tmp_path)
-    for command in (SLOW.get(c, c) for c in block):
+    commands = [SLOW.get(c, c) for c in block]
+    for command in (c for i, c in enumerate(commands) if c not in commands[:i]):
         argv = shlex.split(command)[1:]
         code = main(argv)
         out, err = capsys.readouterr()

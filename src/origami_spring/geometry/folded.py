@@ -60,13 +60,7 @@ class FoldedSpring:
 
 
 def fold(design: Design, z: ArrayLike) -> FoldedSpring:
-    """Fold ``design`` to the extension ratios ``z`` (float or (m,) array in [0, 1)).
-
-    Returns
-    -------
-    FoldedSpring
-        With ``vertices`` of shape (m, V, 3) in mm.
-    """
+    """Fold ``design`` to the extension ratios z~ (float or (m,) in [0, 1)): ``vertices_coords`` (m, V, 3) mm."""
     design = check_design(design)
     zz = check_z(z)
     top = topology(design)
@@ -113,7 +107,7 @@ def folding_angles(design: Design, z: ArrayLike) -> FoldAngles:
 
 
 def folding_angle_derivatives(design: Design, z: ArrayLike) -> FoldAngles:
-    """d(angle)/dz~ of every :class:`FoldAngles` field, rad, exact (forward mode; complex step below 1e-6).
+    """d(angle)/dz~ of every :class:`FoldAngles` field, rad, exact (forward mode, :func:`derivatives`).
 
     Accurate to round-off (the mechanics model needs 1e-8). Valid for z~ in (0, 1); at z~ = 0
     some angles have a square-root singularity (the one-sided limit is returned).

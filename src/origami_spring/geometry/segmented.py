@@ -30,8 +30,7 @@ Runs and joints (:meth:`SpringDesign.runs`):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Any
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,7 +40,7 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.kinematics import check_z, kinematics
 from origami_spring.geometry.segments import SpringDesign
-from origami_spring.geometry.topology import LATTICE, SECONDARY, Topology, topology
+from origami_spring.geometry.topology import LATTICE, SECONDARY, Topology, freeze, topology
 
 __all__ = ["Joint", "SegmentedFold", "fold_segments", "run_topology"]
 
@@ -122,13 +121,6 @@ class SegmentedFold:
         )
 
 
-def _freeze(top: Topology) -> Topology:
-    for value in vars(top).values():
-        if isinstance(value, np.ndarray):
-            value.setflags(write=False)
-    return top
-
-
 def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology, IntArray]:
     """Topology of the run of segments ``first ... stop-1`` and each face's segment, (F,) int.
 
@@ -149,18 +141,9 @@ def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology,
     keep[sec] = rigid_face[base.edges_faces[sec, 0]]
     new_id = np.cumsum(keep) - 1
     faces_secondary = np.where(rigid_face, new_id[np.maximum(base.faces_secondary, 0)], -1)
-    top = Topology(
-        k=k,
-        cells=cells,
+    top = replace(
+        base,
         rigidized=True,
-        n_lattice=base.n_lattice,
-        vertices_kind=base.vertices_kind.copy(),
-        vertices_lattice_index=base.vertices_lattice_index.copy(),
-        vertices_face=base.vertices_face.copy(),
-        vertices_step=base.vertices_step.copy(),
-        faces_vertices=base.faces_vertices.copy(),
-        faces_ribbon=base.faces_ribbon.copy(),
-        faces_index=base.faces_index.copy(),
         faces_edges=new_id[base.faces_edges].astype(np.int64),
         faces_secondary=faces_secondary.astype(np.int64),
         edges_vertices=base.edges_vertices[keep],
@@ -170,7 +153,12 @@ def run_topology(spring: SpringDesign, first: int, stop: int) -> tuple[Topology,
         edges_faces=base.edges_faces[keep],
         edges_index=base.edges_index[keep],
     )
-    return _freeze(top), layer_seg
+    return freeze(top), layer_seg
+
+
+def _shift(ids: IntArray, offset: int | np.integer) -> IntArray:
+    """Ids moved by ``offset``, the -1 of "none" kept."""
+    return np.where(ids >= 0, ids + offset, -1)
 
 
 def _rotate(xyz: FloatArray, angle: FloatArray, rise: FloatArray) -> FloatArray:
@@ -182,12 +170,9 @@ def _rotate(xyz: FloatArray, angle: FloatArray, rise: FloatArray) -> FloatArray:
 
 def _glue_shift(k: int, lower_chirality: str) -> int:
     """Index shift s of a glued joint: the lower end polygon's w_m is glued onto the upper base polygon's
-    vertex m + s (mod 2k), both in the combined topology's order (w_0 first, counter-clockwise from +z).
-
-    s = k - 1 above a right-handed run, k + 1 above a left-handed one: the gluing that makes two
-    equal segments of opposite chirality mirror images of each other through the joint plane (the
-    upper run is then the reflection of the lower one, tested to round-off), as the paper's
-    transformer is; any other shift turns one half by a multiple of pi/k against its mirror image.
+    vertex m + s (mod 2k), both in the combined topology's order (w_0 first, counter-clockwise from +z);
+    the module docstring gives the choice (any other shift turns one half by a multiple of pi/k
+    against its mirror image).
     """
     return k - 1 if lower_chirality == "right" else k + 1
 
@@ -246,13 +231,10 @@ def _fold_run(
 
 
 def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
-    """Fold ``spring`` with every segment at its z~ (module docstring).
+    """Fold ``spring`` with every segment at its z~ in [0, 1) (module docstring).
 
-    Parameters
-    ----------
-    spring : SpringDesign
-    z : (m,) float, one z~ for every segment (a kinematic state), or (m, S) float, one column per
-        segment (e.g. ``SeriesState.z``); z~ in [0, 1).
+    ``z`` is (m,), one z~ for every segment (a kinematic state), or (m, S), one column per segment
+    (e.g. ``SeriesState.z``).
     """
     zz = _check_segment_z(spring, z)
     m, k = zz.shape[0], spring.k
@@ -282,7 +264,7 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
     n_vertices = int(large_off[-1])
     coords = np.empty((m, n_vertices, 3))
     vmaps: list[IntArray] = []
-    parts: dict[str, list[Any]] = {key: [] for key in _CONCAT}
+    placed: list[Topology] = []  # each run's topology in the whole spring's vertex, face and edge ids
     angle, rise = np.zeros(m), np.zeros(m)
     for r, (top, xyz) in enumerate(zip(run_tops, run_coords, strict=True)):
         vid = np.arange(top.n_vertices)
@@ -296,7 +278,7 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
             faces = faces[:, (-mm) % (2 * k)]
             faces_edges = faces_edges[:, (-mm - 1) % (2 * k)]
         if r > 0:
-            lower_ids = parts["faces_vertices"][r - 1][-1]  # the lower end polygon, combined order
+            lower_ids = placed[r - 1].faces_vertices[-1]  # the lower end polygon, combined order
             lower = coords[:, lower_ids]  # (m, 2k, 3)
             mm = np.arange(2 * k)
             paired = faces[0][(mm + _glue_shift(k, spring.segments[runs[r - 1][0]].chirality)) % (2 * k)]
@@ -312,45 +294,28 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
             glued = np.array([face_off[r] - 1, face_off[r]], dtype=np.int64)
             joints.append(Joint(runs[r][0] - 1, "glued", pairs.astype(np.int64), glued, gap))
         coords[:, vmap] = xyz
-        parts["faces_vertices"].append(vmap[faces])
-        parts["faces_edges"].append(faces_edges + edge_off[r])
-        parts["faces_secondary"].append(np.where(top.faces_secondary >= 0, top.faces_secondary + edge_off[r], -1))
-        parts["faces_ribbon"].append(top.faces_ribbon)
-        parts["faces_index"].append(top.faces_index)
-        parts["edges_vertices"].append(vmap[top.edges_vertices])
-        parts["edges_kind"].append(top.edges_kind)
-        parts["edges_assignment"].append(top.edges_assignment)
-        parts["edges_ribbon"].append(top.edges_ribbon)
-        parts["edges_faces"].append(np.where(top.edges_faces >= 0, top.edges_faces + face_off[r], -1))
-        parts["edges_index"].append(top.edges_index)
-        parts["vertices_face"].append(np.where(top.vertices_face >= 0, top.vertices_face + face_off[r], -1))
+        placed.append(
+            replace(
+                top,
+                vertices_lattice_index=_shift(top.vertices_lattice_index, lat_off[r]),
+                vertices_face=_shift(top.vertices_face, face_off[r]),
+                faces_vertices=vmap[faces],
+                faces_edges=faces_edges + edge_off[r],
+                faces_secondary=_shift(top.faces_secondary, edge_off[r]),
+                edges_vertices=vmap[top.edges_vertices],
+                edges_faces=_shift(top.edges_faces, face_off[r]),
+            )
+        )
     joints.sort(key=lambda j: j.below)
-    order = np.argsort(np.concatenate(vmaps))
-    cat = {key: np.concatenate(v) for key, v in parts.items()}
-    kinds = np.concatenate([t.vertices_kind for t in run_tops])[order]
-    lat_index = np.concatenate([np.where(t.vertices_lattice_index >= 0, t.vertices_lattice_index + lat_off[r], -1)
-                                for r, t in enumerate(run_tops)])[order]  # fmt: skip
-    steps = np.concatenate([t.vertices_step for t in run_tops])[order]
+    order = np.argsort(np.concatenate(vmaps))  # vertex rows in global id order
+    names = [f.name for f in fields(Topology) if f.name.startswith(("vertices_", "faces_", "edges_"))]
+    arrays = {name: np.concatenate([getattr(t, name) for t in placed]) for name in names}
     combined = Topology(
         k=k,
         cells=spring.cells,
         rigidized=any(s.rigidized for s in spring.segments),
         n_lattice=int(lat_off[-1]),
-        vertices_kind=kinds.astype(np.int64),
-        vertices_lattice_index=lat_index.astype(np.int64),
-        vertices_face=cat["vertices_face"][order].astype(np.int64),
-        vertices_step=steps.astype(np.int64),
-        faces_vertices=cat["faces_vertices"].astype(np.int64),
-        faces_ribbon=cat["faces_ribbon"].astype(np.int64),
-        faces_index=cat["faces_index"].astype(np.int64),
-        faces_edges=cat["faces_edges"].astype(np.int64),
-        faces_secondary=cat["faces_secondary"].astype(np.int64),
-        edges_vertices=cat["edges_vertices"].astype(np.int64),
-        edges_kind=cat["edges_kind"].astype(np.int64),
-        edges_assignment=cat["edges_assignment"],
-        edges_ribbon=cat["edges_ribbon"].astype(np.int64),
-        edges_faces=cat["edges_faces"].astype(np.int64),
-        edges_index=cat["edges_index"].astype(np.int64),
+        **{name: a[order] if name.startswith("vertices_") else a for name, a in arrays.items()},
     )
     faces_segment = np.concatenate(run_layer_seg).astype(np.int64)
     faces_run = np.repeat(np.arange(len(runs)), [t.n_faces for t in run_tops]).astype(np.int64)
@@ -360,7 +325,7 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
     return SegmentedFold(
         spring=spring,
         z=zz,
-        topology=_freeze(combined),
+        topology=freeze(combined),
         vertices_coords=coords,
         faces_segment=faces_segment,
         faces_run=faces_run,
@@ -368,19 +333,3 @@ def fold_segments(spring: SpringDesign, z: ArrayLike) -> SegmentedFold:
         joints=tuple(joints),
         segments=tuple(folds),
     )
-
-
-_CONCAT = (
-    "faces_vertices",
-    "faces_edges",
-    "faces_secondary",
-    "faces_ribbon",
-    "faces_index",
-    "edges_vertices",
-    "edges_kind",
-    "edges_assignment",
-    "edges_ribbon",
-    "edges_faces",
-    "edges_index",
-    "vertices_face",
-)

@@ -20,28 +20,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.records import shape_record
+from origami_spring.geometry.records import SHAPE_SCALARS, shape_record
 from origami_spring.mechanics.columns import curve_columns
+from origami_spring.mechanics.records import json_number
 from origami_spring.mechanics.series import SeriesState
 
 __all__ = ["SHARED_KEYS", "series_columns", "series_record"]
 
 #: shape_record keys given for the whole spring when all segments agree (else null).
-SHARED_KEYS: tuple[str, ...] = (
-    "phi_rad",
-    "phi_prime_rad",
-    "radius_mm",
-    "alpha_rad",
-    "beta_rad",
-    "omega1_rad",
-    "omega1_dihedral_rad",
-    "omega_b_rad",
-    "omega2_rad",
-)
-
-
-def _num(x: float) -> float | None:
-    return float(x) if math.isfinite(x) else None
+SHARED_KEYS: tuple[str, ...] = SHAPE_SCALARS
 
 
 def _agree(values: list[Any]) -> Any:
@@ -60,20 +47,11 @@ def series_record(state: SeriesState, index: int = 0) -> dict[str, Any]:
     spring = state.spring
     designs = spring.designs()
     recs = [shape_record(d, float(state.z[index, i])) for i, d in enumerate(designs)]
-    if spring.is_uniform:
-        out = dict(recs[0])
-    else:
+    out = dict(recs[0])
+    if not spring.is_uniform:
         scale = np.array([d.length_scale_mm("paper") for d in designs])
         z_whole = float(np.dot(scale, state.z[index]) / scale.sum())
-        out = dict(recs[0])
-        out.update(
-            {
-                "type": spring.name,
-                "rigidized": _agree([r["rigidized"] for r in recs]),
-                "cells": spring.cells,
-                "z": z_whole,
-            }
-        )
+        out.update(type=spring.name, rigidized=_agree([r["rigidized"] for r in recs]), cells=spring.cells, z=z_whole)
         for key in SHARED_KEYS:
             out[key] = _agree([r[key] for r in recs])
         out["l_f_mm"] = float(sum(d.l_f_mm for d in designs))
@@ -88,8 +66,8 @@ def series_record(state: SeriesState, index: int = 0) -> dict[str, Any]:
     out["length_mm"] = {desc: float(state.length_mm(desc)[index]) for desc in ("paper", "geometric")}
     out["state"] = "kinematic" if state.description == "kinematic" else "series equilibrium"
     if state.description != "kinematic":
-        out["force_N"] = _num(float(state.force_N[index]))
-        out["stiffness_N_per_mm"] = _num(float(state.stiffness_N_per_mm[index]))
+        out["force_N"] = json_number(float(state.force_N[index]))
+        out["stiffness_N_per_mm"] = json_number(float(state.stiffness_N_per_mm[index]))
         out["description"] = state.description
     segs = []
     for i, (seg, rec) in enumerate(zip(spring.segments, recs, strict=True)):
@@ -98,18 +76,12 @@ def series_record(state: SeriesState, index: int = 0) -> dict[str, Any]:
             "cells": seg.cells,
             "chirality": seg.chirality,
             "z": float(state.z[index, i]),
-            "twist_rad": {
-                "paper": float(state.twist_rad_paper[index, i]),
-                "geometric": float(state.twist_rad_geometric[index, i]),
-            },
-            "length_mm": {
-                "paper": float(state.length_mm_paper[index, i]),
-                "geometric": float(state.length_mm_geometric[index, i]),
-            },
+            "twist_rad": {desc: float(state.segment_twist_rad(desc)[index, i]) for desc in ("paper", "geometric")},
+            "length_mm": {desc: float(state.segment_length_mm(desc)[index, i]) for desc in ("paper", "geometric")},
             "radius_mm": rec["radius_mm"],
         }
         if state.description != "kinematic":
-            item["stiffness_N_per_mm"] = _num(float(state.segment_stiffness_N_per_mm[index, i]))
+            item["stiffness_N_per_mm"] = json_number(float(state.segment_stiffness_N_per_mm[index, i]))
         segs.append(item)
     out["segments"] = segs
     return out

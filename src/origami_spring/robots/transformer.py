@@ -58,6 +58,10 @@ DEFAULT_BOX_UNTIL_Z: float = 0.242
 DEFAULT_CAR_FROM_Z: float = 0.5
 
 
+def _both(paper: FloatArray, geometric: FloatArray) -> dict[str, list[float]]:
+    return {"paper": paper.tolist(), "geometric": geometric.tolist()}
+
+
 def transformer_design(*, side_mm: float | None = None, r0_mm: float | None = None, cells: int = 4) -> Design:
     """One half (IOS-4) of the transformer muscle.
 
@@ -150,16 +154,10 @@ class TransformerMotion:
             },
             "configurations": self.configuration_ranges(),
             "z": self.z.tolist(),
-            "extension_mm": {
-                "paper": self.extension_mm_paper.tolist(),
-                "geometric": self.extension_mm_geometric.tolist(),
-            },
-            "muscle_length_mm": {
-                "paper": self.muscle_length_mm_paper.tolist(),
-                "geometric": self.muscle_length_mm_geometric.tolist(),
-            },
-            "theta_rad": {"paper": self.theta_rad_paper.tolist(), "geometric": self.theta_rad_geometric.tolist()},
-            "rolling_mm": {"paper": self.rolling_mm_paper.tolist(), "geometric": self.rolling_mm_geometric.tolist()},
+            "extension_mm": _both(self.extension_mm_paper, self.extension_mm_geometric),
+            "muscle_length_mm": _both(self.muscle_length_mm_paper, self.muscle_length_mm_geometric),
+            "theta_rad": _both(self.theta_rad_paper, self.theta_rad_geometric),
+            "rolling_mm": _both(self.rolling_mm_paper, self.rolling_mm_geometric),
             "configuration": self.configuration.tolist(),
         }
 
@@ -174,16 +172,9 @@ def transformer_motion(
 ) -> TransformerMotion:
     """Rotation of the middle, extension and rolling of the transformer at extension ratios ``z``.
 
-    Parameters
-    ----------
-    design : Design
-        One half of the muscle (normally :func:`transformer_design`); any type is accepted.
-    z : float or (m,) float
-        Extension ratio z~ of each half, in [0, 1).
-    wheel_radius_mm : float
-        Wheel radius R, mm (> 0).
-    box_until_z, car_from_z : float
-        Configuration thresholds, 0 <= box_until_z <= car_from_z < 1.
+    ``design`` is one half of the muscle (normally :func:`transformer_design`; any type is
+    accepted), ``z`` the z~ of each half (float or (m,) in [0, 1)), ``wheel_radius_mm`` R (mm,
+    > 0); the configuration thresholds satisfy 0 <= box_until_z <= car_from_z < 1.
     """
     zz = check_z(z)
     check_number("wheel_radius", wheel_radius_mm, LENGTH_RANGE_MM, "a radius in mm")

@@ -1,6 +1,6 @@
 """Animations of the stretch-twist motion: GIF (Pillow), MP4 where ffmpeg is on the PATH.
 
-Frames are drawn by :func:`~origami_spring.viz.render.draw_spring` from one call of
+Frames are drawn by :func:`~origami_spring.viz.render.add_spring_artists` from one call of
 :func:`~origami_spring.geometry.folded.fold` over all frame z~ values (the same geometry as every other
 picture), with fixed axes so that the extension and the twist of the top facet (the black radius
 lines) are seen. By default the spring stretches from z~ = 0 to the chosen z~ and returns.
@@ -11,6 +11,7 @@ from __future__ import annotations
 import shutil
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,7 +22,18 @@ from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.io import atomic_path, check_output_path
 from origami_spring.viz.backend import pyplot
-from origami_spring.viz.render import _check_size, _check_views, caption, draw_spring, spring_bounds
+from origami_spring.viz.render import (
+    _check_size,
+    _check_views,
+    add_spring_artists,
+    caption,
+    set_spring_axes,
+    spring_bounds,
+)
+
+if TYPE_CHECKING:
+    from matplotlib.artist import Artist
+    from mpl_toolkits.mplot3d import Axes3D
 
 __all__ = ["ANIMATION_FORMATS", "MAX_FRAMES", "animation_z", "iter_frames", "write_animation", "write_gif_frames"]
 
@@ -66,26 +78,47 @@ def draw_frames(
 ) -> Iterator[NDArray[np.uint8]]:
     """Frames of every state of ``folded`` (uniform or segmented) as (height, width, 3) uint8 RGB.
 
-    One figure and its 3D axes are made once (memory of one frame): for each frame the spring's
-    artists are removed and drawn again at that state on the same axes (whose limits are the fixed
-    ``bounds``), so the ticks and axes are not rebuilt per frame; ``title(i)`` captions frame i.
+    One figure and its 3D axes are made once (memory of one frame) and drawn once without the spring
+    (their limits are the fixed ``bounds``, so the panes, ticks and labels are the same in every frame);
+    for each frame that picture is restored and only the spring's artists, drawn again at that state,
+    and the caption ``title(i)`` are painted on it, in the order a full draw of the figure paints them.
     """
+    from matplotlib.collections import Collection
+    from matplotlib.lines import Line2D
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+
     _check_views(views)
     w, h = _check_size(size_px)
     bounds = spring_bounds(folded)
     dpi = 100
     plt = pyplot()
     fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+
+    def spring_artists(ax: Axes3D) -> list[Artist]:
+        """The artists add_spring_artists added to ``ax``, in the axes' drawing order (zorder, then insertion)."""
+        return sorted(
+            (a for a in ax.get_children() if isinstance(a, (Collection, Line2D))), key=lambda a: a.get_zorder()
+        )
+
     try:
         axes = [fig.add_subplot(1, len(views), n + 1, projection="3d") for n in range(len(views))]
         fig.subplots_adjust(left=0.01, right=0.99, bottom=0.02, top=0.92, wspace=0.05)
+        for ax, view in zip(axes, views, strict=True):
+            set_spring_axes(ax, bounds, view)
+        fig.canvas.draw()
+        background = fig.canvas.copy_from_bbox(fig.bbox)
+        renderer = fig.canvas.get_renderer()
         for i in range(folded.z.size):
-            for ax, view in zip(axes, views, strict=True):
-                for artist in [*ax.collections, *ax.lines]:
+            fig.canvas.restore_region(background)
+            for ax in axes:
+                for artist in spring_artists(ax):
                     artist.remove()
-                draw_spring(ax, folded, i, view=view, bounds=bounds)
-            fig.suptitle(title(i), fontsize=8)
-            fig.canvas.draw()
+                add_spring_artists(ax, folded, i)
+                for artist in spring_artists(ax):
+                    if isinstance(artist, (Poly3DCollection, Line3DCollection)):
+                        artist.do_3d_projection()  # what Axes3D.draw does before drawing a collection
+                    artist.draw(renderer)
+            fig.suptitle(title(i), fontsize=8).draw(renderer)
             rgba = np.asarray(fig.canvas.buffer_rgba())
             yield np.ascontiguousarray(rgba[:, :, :3])
     finally:

@@ -31,7 +31,17 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
     from mpl_toolkits.mplot3d import Axes3D
 
-__all__ = ["VIEWS", "Bounds", "draw_spring", "panels_figure", "render_png", "save_png", "spring_bounds"]
+__all__ = [
+    "VIEWS",
+    "Bounds",
+    "add_spring_artists",
+    "draw_spring",
+    "panels_figure",
+    "render_png",
+    "save_png",
+    "set_spring_axes",
+    "spring_bounds",
+]
 
 #: View name -> (elevation, azimuth) in degrees (matplotlib's camera angles).
 VIEWS: dict[str, tuple[float, float]] = {
@@ -77,10 +87,15 @@ def draw_spring(
     alpha: float = 0.92,
 ) -> None:
     """Draw the spring at ``folded.z[index]`` on a 3D axes, equal scale on x, y, z (mm)."""
-    from matplotlib.ticker import MaxNLocator
+    _check_views([view])
+    add_spring_artists(ax, folded, index, alpha=alpha)
+    set_spring_axes(ax, bounds if bounds is not None else spring_bounds(folded), view)
+
+
+def add_spring_artists(ax: Axes3D, folded: FoldedSpring, index: int = 0, *, alpha: float = 0.92) -> None:
+    """The spring's facets, creases, free edges and twist markers at ``folded.z[index]`` (mm), added to ``ax``."""
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
-    _check_views([view])
     top = folded.topology
     xyz = folded.vertices_coords[index]
     colors = ribbon_colors(folded.design.k).astype(float) / 255.0
@@ -107,7 +122,12 @@ def draw_spring(
     for vid, z0 in ((0, z_lo), (v_top, z_hi)):
         ax.plot([0.0, xyz[vid, 0]], [0.0, xyz[vid, 1]], [z0, z0], color="black", lw=1.6, zorder=4)
     ax.plot([0.0, 0.0], [0.0, 0.0], [z_lo, z_hi], color="0.4", lw=0.6, ls=":", zorder=4)
-    b = bounds if bounds is not None else spring_bounds(folded)
+
+
+def set_spring_axes(ax: Axes3D, b: Bounds, view: str) -> None:
+    """Limits ``b`` (mm), equal scale on x, y, z, the camera of ``view``, ticks and axis labels of ``ax``."""
+    from matplotlib.ticker import MaxNLocator
+
     ax.set_xlim(b.lower[0], b.upper[0])
     ax.set_ylim(b.lower[1], b.upper[1])
     ax.set_zlim(b.lower[2], max(b.upper[2], b.lower[2] + 1e-6))

@@ -75,6 +75,7 @@ __all__ = [
     "BENDING",
     "C_B",
     "HINGE_KINDS",
+    "LAYER_TILT",
     "PRIMARY_FOLD",
     "SECONDARY_FOLD",
     "TIE_MODELS",
@@ -96,6 +97,8 @@ PRIMARY_FOLD, SECONDARY_FOLD, BENDING = 0, 1, 2
 HINGE_KINDS: tuple[str, str, str] = ("primary", "secondary", "bending")
 #: Filipov et al. 2017 panel-bending coefficient (Eq. 11).
 C_B: float = 0.55
+#: Tilt c of the outward move of a w_1 crease-end copy towards its facet's centre, k >= 4 (:func:`layer_offset`).
+LAYER_TILT: float = 0.5
 
 
 @dataclass(frozen=True)
@@ -257,6 +260,13 @@ def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickne
     order decides the directions: at a lattice vertex H_s the ribbon whose crease ends there wraps the facets
     of the other ribbons in between (layers s-k ... s), so its copy goes outwards and theirs inwards. The
     wedge interiors are then free of the other ribbons' nodes.
+
+    For k >= 4 (IOS-8) the crease-end copy that is w_1 of a facet (at the end of that facet's crease w_0 - w_1,
+    where its polygon edge w_1 - w_2 runs along the next ribbon's crease) moves along ``-(b + c u)`` instead,
+    normalised to t, ``u`` the unit vector towards that facet's centre, ``c`` = :data:`LAYER_TILT`: with ``-b``
+    alone the fan triangle of the wrapped edge w_{k-1} - w_k of the next facet pokes through the wrapping
+    panel next to its crease end (IOS-8 n = 2: 20 crossing triangle pairs at the start, which then does not
+    relax). For k <= 3 the bisector alone leaves no crossing and is kept.
     """
     fv = pat.faces_vertices
     n_flat = pat.vertices_coords.shape[0]
@@ -264,10 +274,13 @@ def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickne
     node_of[fv.ravel()] = facet_nodes.ravel()
     copies = np.bincount(node_of, minlength=x.shape[0])
     centre = x[facet_nodes].mean(axis=1)
+    k = fv.shape[1] // 2
     facets_of: dict[int, list[int]] = {}
+    w1_of: dict[int, int] = {}  # flat vertex -> the facet it is w_1 of
     for f in range(fv.shape[0]):
         for v in fv[f]:
             facets_of.setdefault(int(v), []).append(f)
+        w1_of[int(fv[f, 1])] = f
     disp = np.zeros_like(x)
     for v, fs in facets_of.items():
         node = int(node_of[v])
@@ -280,6 +293,9 @@ def layer_offset(pat: FlatPattern, facet_nodes: IntArray, x: FloatArray, thickne
             e /= np.linalg.norm(e)
             inward = [(w := centre[f] - p) - (w @ e) * e for f in fs]
             b = sum(u / np.linalg.norm(u) for u in inward)
+            if k >= 4 and v in w1_of:
+                u = centre[w1_of[v]] - p
+                b = b / np.linalg.norm(b) + LAYER_TILT * u / np.linalg.norm(u)
             disp[node] = -thickness_mm * b / np.linalg.norm(b)
         else:
             u = centre[fs[0]] - p

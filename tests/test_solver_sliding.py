@@ -133,10 +133,12 @@ def barrier_path(design: Design):
     return m, simulate(m, 10.0, SolverOptions(steps=10, contact=True, contact_law="barrier"))
 
 
-def test_ends_start_is_opened_by_the_sheet_thickness_where_ribbons_cross(design: Design) -> None:
+@pytest.mark.parametrize("name", ["IOS-4", "IOS-6", "IOS-8"])  # k = 2, 3, 4 (IOS-8: the tilted w_1 copies)
+def test_ends_start_is_opened_by_the_sheet_thickness_where_ribbons_cross(name: str) -> None:
     from origami_spring.geometry.pattern import flat_pattern
     from origami_spring.solver.model import layer_offset
 
+    design = Design.from_type(name, cells=2)
     m = build_model(design, tie="ends")
     t = design.material.thickness_mm
     pat = flat_pattern(design)
@@ -189,3 +191,20 @@ def test_friction_with_barrier_contact_dissipates_non_negative_work(design: Desi
     f = np.array([i.force_N for i in inc])
     stored = np.array([i.energy.total_mJ for i in inc]) - other
     assert float(np.trapezoid(f, w)) >= stored[-1] - stored[0] - 1e-9  # work in >= energy stored
+
+
+@pytest.mark.slow
+def test_ios8_ends_relaxes_from_the_offset_start_without_crossings() -> None:
+    """IOS-8 n = 2, tie ends, barrier contact: the start relaxes and the path goes on with no ribbon through
+    another (with the bisector-only offset the start had 20 crossing pairs and the relaxation failed at
+    rest-length ramp 0 after 100 iterations per try, residual 4.8 N)."""
+    from origami_spring.solver.sliding import SLIDING_MAX_ITERATIONS, ribbon_interpenetrations
+
+    m = build_model(Design.from_type("IOS-8", cells=2), tie="ends")
+    assert ribbon_interpenetrations(m, m.x0)[0] == 0
+    opts = SolverOptions(steps=4, contact=True, contact_law="barrier", max_iterations=SLIDING_MAX_ITERATIONS)
+    r = simulate(m, 2.0, opts)
+    assert r.outcome.value == "completed", r.message
+    assert r.increments[-1].stretch_mm == pytest.approx(2.0)
+    assert [ribbon_interpenetrations(m, i.x)[0] for i in r.increments] == [0] * len(r.increments)
+    assert r.increments[-1].energy.contact_mJ > 0.0  # the ribbons are in contact

@@ -13,8 +13,8 @@ Vertex sharing (``weld``, :data:`WELDS`):
   ribbon, duplicated between ribbons. Each ribbon is an orientable two-manifold strip with boundary;
   mesh tools (slicers, repair tools) accept it.
 * ``"none"``: every facet has its own vertices (flat shading; no edge is shared).
-* ``"all"``: one vertex per lattice vertex of the topology, shared by the k+1 facets of different
-  ribbons that meet there. Not two-manifold (an edge where ribbons meet carries more than two
+* ``"all"``: one vertex per lattice vertex of the topology, shared by the k+2 facets (of all k
+  ribbons) that meet there. Not two-manifold (an edge where ribbons meet carries more than two
   faces); for analysis only.
 
 Parts: GLB/glTF hold one mesh and material per ribbon (``ribbon_<i>``); OBJ one ``o ribbon_<i>``

@@ -2,7 +2,7 @@
 
 Assembly (ERRATA, "How the whole spring is assembled"): layer t = 0 ... 2kn-1 (bottom to top)
 is one facet, of ribbon ``t mod k`` and index ``t // k`` along that ribbon. The small-pitch
-lattice vertices ``H_s`` (s = 0 ... 2kn+k) are shared by the k+1 facets s-k ... s that touch
+lattice vertices ``H_s`` (s = 0 ... 2kn+k) are shared by the k+2 facets s-k-1 ... s that touch
 them; each facet also has k-2 large-pitch vertices of its own.
 
 Facet t lists its vertices counter-clockwise seen from +z (the folded spring's axis)::

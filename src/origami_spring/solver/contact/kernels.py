@@ -384,6 +384,16 @@ def _any_flat(va: FloatArray) -> bool:
 
 
 @njit(cache=True)
+def _output_row(b: int, count: int, dense: bool, rows: IntArray) -> int:
+    """The row that pair ``b``'s energy and derivatives go to: ``b`` itself when ``dense``, else the next
+    compact row ``count``, whose pair is recorded in ``rows``."""
+    if dense:
+        return b
+    rows[count] = b
+    return count
+
+
+@njit(cache=True)
 def _zero_pair(b: int, order: int, g: FloatArray, h: FloatArray) -> None:
     if order >= 1:
         for j in range(12):
@@ -457,12 +467,10 @@ def node_triangle_kernel(
         f2[0, 0], f2[0, 1], f2[0, 2] = kappa * w * ph[2], kappa * w_b * ph[1], kappa * w_c * ph[1]
         f2[1, 0], f2[1, 1], f2[1, 2] = kappa * w_b * ph[1], kappa * w_bb * ph[0], kappa * w_bc * ph[0]
         f2[2, 0], f2[2, 1], f2[2, 2] = kappa * w_c * ph[1], kappa * w_bc * ph[0], kappa * w_cc * ph[0]
-        out = b if dense else count
+        out = _output_row(b, count, dense, rows)
         _chain_out(
             out, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
         )
-        if not dense:
-            rows[count] = b
         count += 1
     return count
 
@@ -553,12 +561,10 @@ def node_triangle_barrier_kernel(
         w2[0, 1] = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
         w2[1, 0] = w2[0, 1]
         _barrier_reduced(w, w1, w2, 2, bb, kappa, d0, f1, f2)
-        out = b if dense else count
+        out = _output_row(b, count, dense, rows)
         _chain_out(
             out, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
         )
-        if not dense:
-            rows[count] = b
         count += 1
     return count
 
@@ -630,10 +636,8 @@ def edge_edge_kernel(
         _plane(y, side[b], q, qg, qh)
         _sin2_derivatives(y, qg, qh)
         _product_rule(va, 0, 4, kappa, f1, f2)
-        out = b if dense else count
+        out = _output_row(b, count, dense, rows)
         _chain_out(out, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
-        if not dense:
-            rows[count] = b
         count += 1
     return count
 
@@ -703,9 +707,7 @@ def edge_edge_barrier_kernel(
             continue
         _product_rule(va, 1, 3, 1.0, w1, w2)  # W = F(s) F(t) P(sin^2)
         _barrier_reduced(w, w1, w2, 3, bb, kappa, d0, f1, f2)
-        out = b if dense else count
+        out = _output_row(b, count, dense, rows)
         _chain_out(out, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
-        if not dense:
-            rows[count] = b
         count += 1
     return count

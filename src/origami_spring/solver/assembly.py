@@ -163,8 +163,7 @@ class Assembler:
         sup = self.supports
         # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
         distinct = [_distinct_keys(terms[i].dofs, sup.column, n) for i in extra]
-        uk = np.sort(np.concatenate([d[0] for d in distinct]))  # each term's keys are distinct already
-        uk = uk[np.concatenate([[True], uk[1:] != uk[:-1]])] if uk.size else uk
+        uk = np.unique(np.concatenate([d[0] for d in distinct]))
         held = uk < 0
         pos = np.searchsorted(base.keys, uk)
         present = held.copy()

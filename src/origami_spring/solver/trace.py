@@ -544,9 +544,11 @@ class Run:
         fails or the end does not move."""
         u = self.compliance(x)
         self.effort = self.effort.plus(1)
-        t = None if u is None else self.sup_free.expand(u).reshape(x.shape)
-        c = 0.0 if t is None else float(t.reshape(-1)[self.end_dof])
-        return np.asarray(t / c) if t is not None and c != 0.0 and math.isfinite(c) else None
+        if u is None:
+            return None
+        t = self.sup_free.expand(u).reshape(x.shape)
+        c = float(t.reshape(-1)[self.end_dof])
+        return np.asarray(t / c) if c != 0.0 and math.isfinite(c) else None
 
     def linear_solve(self, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
         """k y = rhs (free-end supports' linear solver, checked), timed as solve; None when it fails."""

@@ -23,10 +23,10 @@ from origami_spring.geometry.kinematics import check_z
 from origami_spring.io import atomic_path, check_output_path
 from origami_spring.viz.backend import pyplot
 from origami_spring.viz.render import (
-    _check_size,
-    _check_views,
     add_spring_artists,
     caption,
+    check_size,
+    check_views,
     set_spring_axes,
     spring_bounds,
 )
@@ -87,8 +87,8 @@ def draw_frames(
     from matplotlib.lines import Line2D
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
-    _check_views(views)
-    w, h = _check_size(size_px)
+    check_views(views)
+    w, h = check_size(size_px)
     bounds = spring_bounds(folded)
     dpi = 100
     plt = pyplot()
@@ -158,8 +158,8 @@ def write_animation(
     design = check_design(design)
     p = check_output_path(path, ANIMATION_FORMATS)
     check_fps(fps)
-    _check_views(views)
-    _check_size(size_px)
+    check_views(views)
+    check_size(size_px)
     ffmpeg = shutil.which("ffmpeg")
     if p.suffix.lower() == ".mp4" and ffmpeg is None:
         raise invalid("output", str(path), "a .gif file (ffmpeg is not on the PATH, so .mp4 cannot be written)")

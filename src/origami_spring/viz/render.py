@@ -35,6 +35,8 @@ __all__ = [
     "VIEWS",
     "Bounds",
     "add_spring_artists",
+    "check_size",
+    "check_views",
     "draw_spring",
     "panels_figure",
     "render_png",
@@ -69,7 +71,8 @@ def spring_bounds(folded: FoldedSpring) -> Bounds:
     return Bounds(lower=np.array([-r, -r, float(v[:, 2].min())]), upper=np.array([r, r, float(v[:, 2].max())]))
 
 
-def _check_views(views: Sequence[str]) -> None:
+def check_views(views: Sequence[str]) -> None:
+    """Refuse an empty ``views`` or a name not in :data:`VIEWS` (the project's error naming ``views``)."""
     if not views:
         raise invalid("views", list(views), "one or more of " + ", ".join(VIEWS))
     for v in views:
@@ -87,7 +90,7 @@ def draw_spring(
     alpha: float = 0.92,
 ) -> None:
     """Draw the spring at ``folded.z[index]`` on a 3D axes, equal scale on x, y, z (mm)."""
-    _check_views([view])
+    check_views([view])
     add_spring_artists(ax, folded, index, alpha=alpha)
     set_spring_axes(ax, bounds if bounds is not None else spring_bounds(folded), view)
 
@@ -168,8 +171,8 @@ def render_figure(
     size_px: tuple[int, int] = (1800, 720),
 ) -> Figure:
     """A figure with one 3D panel per view of ``design`` folded at ``z`` (z~ in [0, 1))."""
-    _check_views(views)
-    size = _check_size(size_px)
+    check_views(views)
+    size = check_size(size_px)
     folded = fold(design, z)
     return panels_figure(folded, caption(folded), views, size)
 
@@ -197,7 +200,8 @@ def save_png(fig: Figure, path: Path) -> Path:
     return path
 
 
-def _check_size(size_px: tuple[int, int]) -> tuple[int, int]:
+def check_size(size_px: tuple[int, int]) -> tuple[int, int]:
+    """``size_px`` (width, height) as two ints in [64, 8000] pixels, else the project's error naming ``size``."""
     if len(size_px) != 2 or any(isinstance(s, bool) or not isinstance(s, (int, np.integer)) for s in size_px):
         raise invalid("size", size_px, "two integers (width, height) in pixels, each in [64, 8000]")
     w, h = int(size_px[0]), int(size_px[1])

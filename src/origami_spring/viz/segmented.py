@@ -12,21 +12,19 @@ from pathlib import Path
 
 import numpy as np
 
-from origami_spring.errors import invalid
 from origami_spring.geometry.segmented import fold_segments
 from origami_spring.geometry.segments import SpringDesign
 from origami_spring.io import check_output_path
 from origami_spring.mechanics.series import SeriesState, kinematic_state
 from origami_spring.viz.animate import animation_z, check_fps, counted, draw_frames, write_gif_frames
-from origami_spring.viz.render import VIEWS, _check_size, panels_figure, save_png
+from origami_spring.viz.render import check_size, check_views, panels_figure, save_png
 
 __all__ = ["render_segments_png", "segments_caption", "write_segments_animation"]
 
 
 def _check(views: Sequence[str], size_px: tuple[int, int]) -> tuple[int, int]:
-    if not views or any(v not in VIEWS for v in views):
-        raise invalid("views", list(views), "one or more of " + ", ".join(VIEWS))
-    return _check_size(size_px)
+    check_views(views)
+    return check_size(size_px)
 
 
 def segments_caption(state: SeriesState, index: int = 0) -> str:

@@ -250,3 +250,30 @@ def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None: 
     # interpenetrations: checked at the relaxed start and the last row, left empty between
     assert rows[0]["interpenetrations"].isdigit() and rows[-1]["interpenetrations"].isdigit()
     assert all(r["interpenetrations"] == "" for r in rows[1:-1])
+
+
+@settings(max_examples=25, deadline=None)
+@given(n=st.integers(1, 40), density=st.floats(0.02, 0.4), shift=st.floats(-3.0, 3.0), seed=st.integers(0, 2**31 - 1))
+def test_banded_ldl_solves_and_counts_the_inertia_of_random_sparse_symmetric_matrices(
+    n: int, density: float, shift: float, seed: int
+) -> None:
+    """The envelope L D L^T (right-looking) against dense LAPACK on random patterns: the RCM envelopes of
+    such patterns have rows whose envelope starts after a later row's (non-monotone ``first``)."""
+    import scipy.sparse as sp
+
+    from origami_spring.solver.linear import BandedLDL
+
+    rng = np.random.default_rng(seed)
+    upper = sp.random(n, n, density=density, random_state=rng, format="csr")
+    a = (upper + upper.T + sp.diags(rng.normal(size=n) + shift)).tocsr()
+    a.sort_indices()
+    dense = a.toarray()
+    eig = np.linalg.eigvalsh(dense)
+    assume(np.abs(eig).min() > 1e-6 * max(1.0, np.abs(eig).max()))
+    solver = BandedLDL()
+    f = solver.factor(a, solver.analyse(a.indptr.astype(np.int64), a.indices.astype(np.int64), n))
+    assume(f is not None)  # an unpivoted L D L^T may meet a zero pivot on an indefinite matrix
+    assert f.negative_pivots == int(np.count_nonzero(eig < 0.0))
+    rhs = rng.normal(size=n)
+    x = f.solve(rhs)
+    assert np.abs(dense @ x - rhs).max() <= 1e-8 * np.abs(dense).max() * max(1.0, np.abs(x).max())

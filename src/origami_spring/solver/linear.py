@@ -83,32 +83,39 @@ _FLAGS = {"reassoc", "contract"}
 
 
 @njit(cache=True, fastmath=_FLAGS)
-def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, n: int) -> int:
+def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, last: IntArray, n: int) -> int:
     """In-place L D L^T of the profile (skyline) matrix ``prof``: row i holds A_ij for first[i] <= j <= i at
-    ``start[i] + j - first[i]`` (the diagonal last). On return the same places hold L_ij (j < i) and D_i.
-    Returns -1 on success or the index of the first zero/non-finite pivot. Every inner loop is a
-    contiguous forward dot product (row i against row j)."""
+    ``start[i] + j - first[i]`` (the diagonal last); column j reaches rows up to ``last[j]``. On return the
+    same places hold L_ij (j < i) and D_i. Returns -1 on success or the index of the first zero/non-finite
+    pivot.
+
+    Right-looking: once column j is final (D_j, L_ij = A_ij / D_j), every row i of its reach is updated,
+    ``A_ik -= L_ij A_kj`` for j < k <= i, a contiguous stretch of row i with no loop-carried sum."""
     w = 0
-    for i in range(n):
-        w = max(w, i - first[i])
-    tmp = np.empty(w + 1)  # tmp[j - lo] = L_ij D_j for j < i
-    for i in range(n):
-        lo = first[i]
-        si = start[i] - lo  # prof[si + j] = row i, column j
-        for j in range(lo, i):
-            k0 = max(lo, first[j])
-            sj = start[j] - first[j]
-            s = prof[si + j]
-            for k in range(k0, j):
-                s -= tmp[k - lo] * prof[sj + k]
-            tmp[j - lo] = s
-            prof[si + j] = s / prof[sj + j]
-        d = prof[si + i]
-        for j in range(lo, i):
-            d -= tmp[j - lo] * prof[si + j]
+    for j in range(n):
+        w = max(w, last[j] - j)
+    col = np.empty(w)  # col[a] = A_(j+1+a) j before the division (0 outside the row's envelope)
+    for j in range(n):
+        d = prof[start[j] + j - first[j]]
         if not (d != 0.0 and math.isfinite(d)):
-            return i
-        prof[si + i] = d
+            return j
+        inv = 1.0 / d
+        reach = last[j] - j
+        for a in range(reach):
+            i = j + 1 + a
+            if first[i] <= j:
+                at = start[i] + j - first[i]
+                col[a] = prof[at]
+                prof[at] = col[a] * inv
+            else:
+                col[a] = 0.0
+        for a in range(reach):
+            i = j + 1 + a
+            if first[i] <= j:
+                at = start[i] + j - first[i]  # row i from column j on
+                lij = prof[at]
+                for c in range(a + 1):
+                    prof[at + 1 + c] -= lij * col[c]
     return -1
 
 
@@ -138,6 +145,7 @@ class _BandAnalysis:
     size: int  # length of the profile storage
     perm: IntArray  # new position -> old index
     first: IntArray  # (n,) first column of each permuted row's envelope
+    last: IntArray  # (n,) last row whose envelope holds each column
     start: IntArray  # (n,) offset of each row in the profile storage
     src: IntArray  # CSR data indices of the lower-triangle entries
     dst: IntArray  # their profile positions
@@ -185,16 +193,19 @@ class BandedLDL:
         if n:
             start[1:] = np.cumsum(span + 1)[:-1]
         size = int((span + 1).sum())
+        last = np.arange(n, dtype=np.int64)
+        np.maximum.at(last, first, np.arange(n, dtype=np.int64))  # row i reaches back to column first[i] ...
+        last = np.maximum.accumulate(last)  # ... and so every column between
         src = np.flatnonzero(lower).astype(np.int64)
         dst = (start[pi[lower]] + pj[lower] - first[pi[lower]]).astype(np.int64)
-        return _BandAnalysis(n, size, perm, first, start, src, dst)
+        return _BandAnalysis(n, size, perm, first, last, start, src, dst)
 
     def factor(self, k: sp.csr_matrix, analysis: object) -> _BandFactor | None:
         a = analysis
         assert isinstance(a, _BandAnalysis)
         prof = np.zeros(a.size)
         prof[a.dst] = k.data[a.src]
-        if _ldl_profile(prof, a.start, a.first, a.n) >= 0:
+        if _ldl_profile(prof, a.start, a.first, a.last, a.n) >= 0:
             return None
         diagonal = prof[a.start + np.arange(a.n) - a.first]  # D of L D L^T
         return _BandFactor(a, prof, int(np.count_nonzero(diagonal < 0.0)))
@@ -280,12 +291,33 @@ def linear_solver(name: str) -> LinearSolver:
     return table[name]
 
 
+@njit(cache=True)
+def _residual_max(
+    data: FloatArray, indices: NDArray[np.integer], indptr: NDArray[np.integer], x: FloatArray, rhs: FloatArray
+) -> float:
+    """max_i |(K x)_i - rhs_i| of the CSR matrix K (data, indices, indptr) and x, rhs (n,); NaN propagates."""
+    worst = 0.0
+    for i in range(rhs.shape[0]):
+        s = -rhs[i]
+        for p in range(indptr[i], indptr[i + 1]):
+            s += data[p] * x[indices[p]]
+        if not abs(s) <= worst:
+            if s != s:
+                return s  # NaN
+            worst = abs(s)
+    return worst
+
+
 def residual_ok(k: sp.csr_matrix, x: FloatArray, rhs: FloatArray) -> bool:
     """Whether x solves k x = rhs to :data:`LINEAR_RESIDUAL_RTOL` relative to max |rhs| (and is finite)."""
-    if not np.all(np.isfinite(x)):
-        return False
-    scale = float(np.abs(rhs).max()) if rhs.size else 0.0
-    return float(np.abs(k @ x - rhs).max()) <= LINEAR_RESIDUAL_RTOL * max(scale, 1e-300) if rhs.size else True
+    if not rhs.size:
+        return True
+    scale = max(float(np.abs(rhs).max()), 1e-300)
+    if rhs.ndim == 1:
+        worst = _residual_max(k.data, k.indices, k.indptr, x, rhs)
+    else:
+        worst = float(np.abs(k @ x - rhs).max())
+    return bool(np.all(np.isfinite(x))) and worst <= LINEAR_RESIDUAL_RTOL * scale
 
 
 def checked_solve(solver: LinearSolver, analysis: object, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:

@@ -44,7 +44,7 @@ from origami_spring.solver.contact import (
 from origami_spring.solver.contact.sweep import relative_move
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
-from origami_spring.solver.options import RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
+from origami_spring.solver.options import RELAX_CELLS, RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
 from origami_spring.solver.result import (
     Increment,
     Outcome,
@@ -221,9 +221,15 @@ def relax(
     return x, effort.iterations
 
 
+def relax_budget(cells: int) -> int:
+    """Newton iterations allowed per step of the rest-length ramp of a spring of ``cells`` cells:
+    :data:`.options.RELAX_MAX_ITERATIONS` per :data:`.options.RELAX_CELLS` cells started."""
+    return RELAX_MAX_ITERATIONS * max(1, -(-cells // RELAX_CELLS))
+
+
 def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Effort, str | None]:
     model, opts = problem.model, problem.options
-    newton = opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS))
+    newton = opts.newton(max(opts.max_iterations, relax_budget(model.design.cells)))
     sup = supports(model, model.x0, "free", axial_free=True)  # the free state carries no torque
     bars0 = problem.structural[0]
     assert isinstance(bars0, BarTerm)
@@ -285,7 +291,8 @@ def _settle_contact(
     opts = problem.options
     sup_free = supports(problem.model, x_free, "free", axial_free=True)
     problem.refresh(x_free, x_free, problem.contact_margin_mm)
-    res = opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS)).solve(problem.stage(sup_free), x_free)
+    newton = opts.newton(max(opts.max_iterations, relax_budget(problem.model.design.cells)))
+    res = newton.solve(problem.stage(sup_free), x_free)
     effort = effort.add(res)
     if not res.converged:
         return (

@@ -54,6 +54,7 @@ if new:
     r = simulate(m, stretch, SolverOptions(steps=args["steps"], contact=args["contact"]))
     wall = time.perf_counter() - t
     done = r.complete
+    outcome = r.outcome.value
 else:
     from origami_spring.solver.newton import SolverOptions, stretch as run, PathConvergenceError
     t = time.perf_counter()
@@ -63,10 +64,12 @@ else:
     except PathConvergenceError as exc:
         r, done = exc.partial, False
     wall = time.perf_counter() - t
+    outcome = "completed" if done else "failed"
 import resource
 print(json.dumps({"wall": wall, "its": r.newton_iterations + r.relax_iterations, "incr": len(r.increments) - 1,
                   "newton": r.newton_iterations, "refresh_s": refresh[0],
-                  "done": done, "dofs": m.n_dofs, "force": r.increments[-1].force_N,
+                  "done": done, "outcome": outcome, "dofs": m.n_dofs,
+                  "force": r.increments[-1].force_N if r.increments else None,
                   "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
 
@@ -104,7 +107,7 @@ def pair(base: str, repeats: int, *spec: object, baseline: bool = True) -> tuple
 
 def line(label: str, new: dict, old: dict | None) -> None:
     ms = 1e3 * new["wall"] / max(new["its"], 1)
-    text = f"{label:34} new {new['wall']:7.2f} s {new['its']:6d} its {ms:6.3f} ms/it done={new['done']}"
+    text = f"{label:34} new {new['wall']:7.2f} s {new['its']:6d} its {ms:6.3f} ms/it {new['outcome']}"
     if new.get("refresh_s"):  # contact: refresh (active set, pattern) apart from the iterations
         per = 1e3 * (new["wall"] - new["refresh_s"]) / max(new["its"], 1)
         text += f" (refresh {new['refresh_s']:.2f} s, {per:.3f} ms/it without)"
@@ -143,12 +146,17 @@ def main() -> None:
             per = new["newton"] / max(new["incr"], 1)
             per_old = f" (v0.1.0 {old['newton'] / max(old['incr'], 1):.2f})" if old is not None else ""
             print(f"{'':34} Newton iterations per increment {per:.2f}{per_old}; peak RSS {new['rss_mb']:.0f} MB")
-            ns.append(n)
-            walls.append(new["wall"])
+            if new["done"]:  # the fit takes the completed paths only
+                ns.append(n)
+                walls.append(new["wall"])
+        if len(ns) < 2:
+            print("fewer than two completed paths: no exponent")
+            return
         xs, ys = [math.log(n) for n in ns], [math.log(w) for w in walls]
         mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
         slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum((x - mx) ** 2 for x in xs)
-        print(f"fitted exponent of total time in n (8..128): {slope:.2f}; n=64 / n=8 = {walls[3] / walls[0]:.1f}")
+        ratio = f"; n=64 / n=8 = {walls[ns.index(64)] / walls[ns.index(8)]:.1f}" if {8, 64} <= set(ns) else ""
+        print(f"fitted exponent of total time in n ({', '.join(map(str, ns))}): {slope:.2f}{ratio}")
     print(f"# bench process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
     os.environ.pop("_", None)
 

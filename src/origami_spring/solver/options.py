@@ -10,19 +10,17 @@ from origami_spring.solver.linear import LINEAR_SOLVERS, linear_solver
 from origami_spring.solver.newton import Backtracking, DiagonalShift, Newton
 from origami_spring.solver.supports import TWIST_MODES
 
-__all__ = ["CONTACT_LAWS", "MAX_STEPS", "RELAX_CELLS", "RELAX_MAX_ITERATIONS", "SNAP_ITERATION_FACTOR", "SolverOptions"]
+__all__ = ["CONTACT_LAWS", "MAX_STEPS", "RELAX_MAX_ITERATIONS", "SNAP_ITERATION_FACTOR", "SolverOptions"]
 
 #: Most nominal increments of a stretch (``SolverOptions.steps``): 100 000 increments of a 201-dof
 #: spring take about a minute.
 MAX_STEPS = 100_000
 #: Most Newton iterations per increment.
 MAX_ITERATIONS = 10_000
-#: Newton iterations per step of the rest-length ramp that relaxes the start (at least), per
-#: :data:`RELAX_CELLS` cells: the relaxation moves every cell (the free state's twist and length grow with
-#: the number of cells), and IOS-8 with 48 or more cells needs more than 30 iterations in a ramp step.
+#: Newton iterations per step of the rest-length ramp that relaxes the start (at least).
 RELAX_MAX_ITERATIONS: int = 30
-RELAX_CELLS: int = 16
-#: Iteration budget multiplier of the last-resort attempt at the minimum increment.
+#: Iteration budget multiplier of the last-resort attempt at the minimum increment (of the path and of the
+#: relaxation ramp).
 SNAP_ITERATION_FACTOR: int = 10
 #: Contact pair laws (``SolverOptions.contact_law``).
 CONTACT_LAWS: tuple[str, str, str] = ("auto", "penalty", "barrier")

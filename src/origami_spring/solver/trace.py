@@ -44,7 +44,7 @@ from origami_spring.solver.contact import (
 from origami_spring.solver.contact.sweep import relative_move
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
-from origami_spring.solver.options import RELAX_CELLS, RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
+from origami_spring.solver.options import RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
 from origami_spring.solver.result import (
     Increment,
     Outcome,
@@ -221,15 +221,10 @@ def relax(
     return x, effort.iterations
 
 
-def relax_budget(cells: int) -> int:
-    """Newton iterations allowed per step of the rest-length ramp of a spring of ``cells`` cells:
-    :data:`.options.RELAX_MAX_ITERATIONS` per :data:`.options.RELAX_CELLS` cells started."""
-    return RELAX_MAX_ITERATIONS * max(1, -(-cells // RELAX_CELLS))
-
-
 def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Effort, str | None]:
     model, opts = problem.model, problem.options
-    newton = opts.newton(max(opts.max_iterations, relax_budget(model.design.cells)))
+    budget = max(opts.max_iterations, RELAX_MAX_ITERATIONS)
+    newton = opts.newton(budget)
     sup = supports(model, model.x0, "free", axial_free=True)  # the free state carries no torque
     bars0 = problem.structural[0]
     assert isinstance(bars0, BarTerm)
@@ -242,7 +237,7 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
         margin = float(np.abs(flat - lat).max()) * ds + problem.contact_margin_mm
         problem.refresh(x, x, margin)
 
-        def once(x_start: FloatArray, bars: BarTerm = bars) -> NewtonResult:
+        def once(x_start: FloatArray, bars: BarTerm = bars, newton: Newton = newton) -> NewtonResult:
             nonlocal effort
             res = newton.solve(problem.stage(sup, bars), x_start, cancel)
             effort = effort.add(res)
@@ -256,7 +251,12 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
             ds = min(2.0 * ds, 1.0)
         else:
             ds = 0.5 * (s_new - s)  # halve the step tried (ds may exceed what was left of the ramp)
-            if ds < ds_min:
+            if ds < ds_min and newton.max_iterations == budget:
+                # last resort, as on the path: the smallest step with SNAP_ITERATION_FACTOR times the budget
+                # (a long spring's ramp step moves every cell: IOS-8 with 48 or 64 cells needs ~100 iterations)
+                newton = opts.newton(SNAP_ITERATION_FACTOR * budget)
+                ds = ds_min
+            elif ds < ds_min:
                 return (
                     x,
                     effort,
@@ -291,7 +291,7 @@ def _settle_contact(
     opts = problem.options
     sup_free = supports(problem.model, x_free, "free", axial_free=True)
     problem.refresh(x_free, x_free, problem.contact_margin_mm)
-    newton = opts.newton(max(opts.max_iterations, relax_budget(problem.model.design.cells)))
+    newton = opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS))
     res = newton.solve(problem.stage(sup_free), x_free)
     effort = effort.add(res)
     if not res.converged:

@@ -277,3 +277,17 @@ def test_banded_ldl_solves_and_counts_the_inertia_of_random_sparse_symmetric_mat
     rhs = rng.normal(size=n)
     x = f.solve(rhs)
     assert np.abs(dense @ x - rhs).max() <= 1e-8 * np.abs(dense).max() * max(1.0, np.abs(x).max())
+
+
+def test_relaxation_ramp_takes_a_last_resort_attempt_with_a_larger_budget() -> None:
+    """One ramp step and no halving (ds_min = the step): IOS-6 n = 4 needs more than the 30 iterations of a
+    ramp step; the last-resort attempt with SNAP_ITERATION_FACTOR times the budget relaxes it (before, the
+    relaxation failed with max_iterations)."""
+    from origami_spring.solver.options import RELAX_MAX_ITERATIONS
+
+    m = build_model(Design.from_type("IOS-6", cells=4))
+    r = simulate(m, 0.1, SolverOptions(steps=1, relax_steps=1, min_increment_ratio=1.0))
+    assert r.outcome == Outcome.COMPLETED, r.message
+    assert r.relax_iterations > RELAX_MAX_ITERATIONS
+    free = r.increments[0]
+    assert free.residual_N <= SolverOptions().residual_tol_N

@@ -122,6 +122,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--sections", default="fine,full,contact,scaling")
+    ap.add_argument("--max-cells", type=int, default=128, help="largest n of the scaling section (8 ... 128)")
     a = ap.parse_args()
     sections = set(a.sections.split(","))
     base = baseline.python()
@@ -140,7 +141,7 @@ def main() -> None:
     if "scaling" in sections:
         print("# 4. scaling: full stretch of IOS-8, 50 nominal increments (v0.1.0 only up to n = 16)")
         ns, walls = [], []
-        for n in (8, 16, 32, 64, 128):
+        for n in (n for n in (8, 16, 32, 64, 128) if n <= a.max_cells):
             new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=n <= 16)
             line(f"IOS-8 n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
             per = new["newton"] / max(new["incr"], 1)

@@ -26,3 +26,11 @@ def test_records_with_other_columns_are_refused() -> None:
 
 def test_finite_cells() -> None:
     assert finite(1.5) == 1.5 and finite(math.nan) is None and finite(-math.inf) is None
+
+
+def test_an_empty_table_keeps_the_columns_it_is_given() -> None:
+    t = ReportTable.from_records("t", "title", [], columns=("type", "paper x", "computed x"))
+    assert t.columns == ("type", "paper x", "computed x") and t.rows == ()
+    assert t.to_csv() == "type,paper x,computed x\n"
+    with pytest.raises(ValueError, match="paper"):  # without them the empty table has no header
+        ReportTable.from_records("t", "title", [])

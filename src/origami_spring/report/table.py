@@ -68,9 +68,17 @@ class ReportTable:
             raise ValueError(f"table {self.id}: needs a 'paper ...' and a 'computed ...' column")
 
     @classmethod
-    def from_records(cls, id: str, title: str, records: Sequence[Mapping[str, Cell]], notes: str = "") -> ReportTable:
-        """A table of rows given as column name -> cell mappings (the columns in the first row's order)."""
-        columns = tuple(records[0]) if records else ()
+    def from_records(
+        cls,
+        id: str,
+        title: str,
+        records: Sequence[Mapping[str, Cell]],
+        notes: str = "",
+        columns: Sequence[str] | None = None,
+    ) -> ReportTable:
+        """A table of rows given as column name -> cell mappings, the columns in the first row's order, or
+        ``columns`` (which an empty table needs to keep its header)."""
+        columns = tuple(columns) if columns is not None else (tuple(records[0]) if records else ())
         for r in records:
             if tuple(r) != columns:
                 raise ValueError(f"table {id}: row with columns {tuple(r)} for {columns}")

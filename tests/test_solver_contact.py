@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from contact_reference import contact_energy
 from fd_pairs import check_pair_derivatives
 from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
@@ -18,7 +19,6 @@ from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.contact import (
     ContactLaw,
     box_pairs,
-    contact_energy,
     facet_triangles,
     interpenetrations,
     point_box_pairs,

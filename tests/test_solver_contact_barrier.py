@@ -8,14 +8,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from contact_reference import contact_energy, edge_contact_energy
 from fd_pairs import check_pair_derivatives
-from origami_spring.solver.contact import (
-    ContactLaw,
-    EdgeEdgeTerm,
-    NodeTriangleTerm,
-    contact_energy,
-    edge_contact_energy,
-)
+from origami_spring.solver.contact import ContactLaw, EdgeEdgeTerm, NodeTriangleTerm
 from origami_spring.solver.contact.laws import barrier_step_cap
 from test_solver_contact_kernels import _assert_equal_rel, _edge_pairs, _node_pairs
 

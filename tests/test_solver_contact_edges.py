@@ -9,10 +9,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from contact_reference import edge_contact_energy
 from fd_pairs import check_pair_derivatives
 from origami_spring import Design
 from origami_spring.solver import SolverOptions, relax
-from origami_spring.solver.contact import ContactGeometry, ContactLaw, box_pairs, edge_contact_energy
+from origami_spring.solver.contact import ContactGeometry, ContactLaw, box_pairs
 from origami_spring.solver.model import build_model
 from origami_spring.solver.trace import PathProblem
 

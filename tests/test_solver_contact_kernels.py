@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from contact_reference import contact_energy, edge_contact_energy
 from origami_spring import Design
 from origami_spring.solver.contact import (
     ActiveSet,
@@ -15,8 +16,6 @@ from origami_spring.solver.contact import (
     EdgeEdgeTerm,
     NodeTriangleTerm,
     PairSet,
-    contact_energy,
-    edge_contact_energy,
     merge_pairs,
     rebuild,
 )

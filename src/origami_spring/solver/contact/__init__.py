@@ -1,5 +1,5 @@
 """Contact between facets, split by idea: broad phase (:mod:`.broad`), exact interpenetration test
-(:mod:`.intersect`), pair laws (:mod:`.laws`, numpy reference; :mod:`.kernels`, compiled), the pairs
+(:mod:`.intersect`), pair laws (:mod:`.laws`, their equations and parameters; :mod:`.kernels`, compiled), the pairs
 as energy terms (:mod:`.terms`) and the active set as a value (:mod:`.active`)."""
 
 from origami_spring.solver.contact.active import (
@@ -26,8 +26,6 @@ from origami_spring.solver.contact.laws import (
     CONTACT_PARALLEL_FADE,
     CONTACT_STIFFNESS_FACTOR,
     ContactLaw,
-    contact_energy,
-    edge_contact_energy,
 )
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
 
@@ -47,8 +45,6 @@ __all__ = [
     "NodeTriangleTerm",
     "PairSet",
     "box_pairs",
-    "contact_energy",
-    "edge_contact_energy",
     "facet_segments",
     "facet_triangles",
     "interpenetrations",

@@ -1,14 +1,15 @@
 """Compiled (numba ``@njit(cache=True)``) contact pair laws, node-triangle and edge-edge.
 
-Each kernel implements, pair by pair with plain float arithmetic, exactly the law of its numpy
-reference in :mod:`.laws` (:func:`.laws.contact_energy`, :func:`.laws.edge_contact_energy`): the
-six invariants ``y = (D, A, B, C, E, F)`` of the edge variables ``v = (r, e1, e2)`` and their
+Each kernel implements, pair by pair with plain float arithmetic, one law of :mod:`.laws` (its module
+docstring has the equations) the way its numpy reference in the tests (``tests/contact_reference.py``)
+does: the six invariants ``y = (D, A, B, C, E, F)`` of the edge variables ``v = (r, e1, e2)`` and their
 Jacobian ``J = dy/dv`` (6, 9), the reduced derivatives ``U_y``, ``U_yy`` by the chain and quotient
 rules over the plane coordinates ``q = (g, lambda_b, lambda_c[, sin^2])``, then
 ``dU/dv = U_y J``, ``d2U/dv2 = J^T U_yy J + sum_k U_y,k d2y_k/dv2`` and the pair dofs through
-``v_b = x[plus_b] - x[minus_b]``. The tests check each kernel equal to its reference to 1e-12
-relative on random and near-degenerate (parallel edges) configurations. A pair without energy
-(gap above d0, or outside the fades) gets exact zeros without evaluating its derivatives.
+``v_b = x[plus_b] - x[minus_b]``. The tests check the reference by central differences and each
+kernel equal to it to 1e-12 relative on random and near-degenerate (parallel edges) configurations. A
+pair without energy (gap above d0, or outside the fades) gets exact zeros without evaluating its
+derivatives.
 
 ``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, 12), 2 also the
 Hessian (P, 12, 12); arrays not asked for may be of size 0 in their first axis. Units: mm, N, mJ.
@@ -181,7 +182,8 @@ def _levi(i: int, j: int, k: int) -> float:
 @njit(cache=True)
 def _plane(y: FloatArray, side: float, q: FloatArray, qg: FloatArray, qh: FloatArray) -> None:
     """Plane coordinates q[0:3] = (g, lambda_b, lambda_c), their gradients qg[0:3] (6,) and Hessians
-    qh[0:3] (6, 6) over y (:func:`.laws._plane_coordinates`)."""
+    qh[0:3] (6, 6) over y: g = s D / |n|, lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 with
+    (|n|^2, N_b, N_c) = y[6:9] (:func:`_conditioned`), by the quotient rule."""
     d, a, b, c, e, f = y[0], y[1], y[2], y[3], y[4], y[5]
     nn, nb, nc = y[6], y[7], y[8]
     g_nn = (0.0, b, a, -2.0 * c, 0.0, 0.0)
@@ -419,7 +421,7 @@ def node_triangle_kernel(
     rows: IntArray,
 ) -> int:
     """Node-triangle penalty ``U = kappa S(la) S(lb) S(lc) phi(g)`` of pairs (P, 4) = (p, a, b, c) with
-    sides (P,) +-1 (:func:`.laws.contact_energy`): energy (P,) mJ, gradient (P, 12) N, Hessian
+    sides (P,) +-1 (:mod:`.laws`, "node-triangle"): energy (P,) mJ, gradient (P, 12) N, Hessian
     (P, 12, 12) N/mm."""
     v = np.empty((3, 3))
     y = np.empty(9)
@@ -488,8 +490,9 @@ def _barrier_reduced(
     f2: FloatArray,
 ) -> None:
     """dU/dq f1 (1 + m,) and d2U/dq2 f2 (1 + m, 1 + m) of ``U = kappa W b(h)``, ``h = g + (1 - W) d0`` from W,
-    its derivatives w1 (m,), w2 (m, m) in the fade parameters and bb = (b, b', b'') at h
-    (:func:`.laws._barrier_reduced`)."""
+    its derivatives w1 (m,), w2 (m, m) in the fade parameters and bb = (b, b', b'') at h, over q = (g, l_1 ...
+    l_m): U_g = kappa W b', U_l = kappa W_l (b - d0 W b'), U_gg = kappa W b'', U_gl = kappa W_l (b' - d0 W b''),
+    U_lm = kappa [W_lm (b - d0 W b') - 2 d0 W_l W_m b' + d0^2 W W_l W_m b'']."""
     b0, b1, b2 = bb[0], bb[1], bb[2]
     f1[0] = kappa * w * b1
     f2[0, 0] = kappa * w * b2
@@ -517,7 +520,7 @@ def node_triangle_barrier_kernel(
     rows: IntArray,
 ) -> int:
     """Node-triangle barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = S(la) S(lb) S(lc)`` of pairs (P, 4) =
-    (p, a, b, c) with sides (P,) +-1 (``ContactLaw.barrier``; reference :func:`.laws.contact_energy`):
+    (p, a, b, c) with sides (P,) +-1 (``ContactLaw.barrier``, :mod:`.laws`):
     energy (P,) mJ (+inf where W > 0 and the shifted gap is <= 0), gradient (P, 12) N, Hessian
     (P, 12, 12) N/mm."""
     v = np.empty((3, 3))
@@ -585,7 +588,7 @@ def edge_edge_kernel(
     rows: IntArray,
 ) -> int:
     """Edge-edge penalty ``U = kappa phi(g) F(s) F(t) P(sin^2)`` of pairs (P, 4) = (p0, p1, q0, q1) with
-    sides (P,) +-1 (:func:`.laws.edge_contact_energy`): energy (P,) mJ, gradient (P, 12) N,
+    sides (P,) +-1 (:mod:`.laws`, "edge-edge"): energy (P,) mJ, gradient (P, 12) N,
     Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact zeros."""
     v = np.empty((3, 3))
     y = np.empty(9)
@@ -657,8 +660,8 @@ def edge_edge_barrier_kernel(
     h: FloatArray,
     rows: IntArray,
 ) -> int:
-    """Edge-edge barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = F(s) F(t) P(sin^2)`` (``ContactLaw.barrier``;
-    reference :func:`.laws.edge_contact_energy`): energy (P,) mJ (+inf where W > 0 and the shifted gap is
+    """Edge-edge barrier ``U = kappa W b(g + (1 - W) d0)``, ``W = F(s) F(t) P(sin^2)`` (``ContactLaw.barrier``,
+    :mod:`.laws`): energy (P,) mJ (+inf where W > 0 and the shifted gap is
     <= 0), gradient (P, 12) N, Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact
     zeros."""
     v = np.empty((3, 3))

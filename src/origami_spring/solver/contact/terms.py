@@ -77,7 +77,7 @@ class _PairTerm:
 
 @dataclass(frozen=True)
 class NodeTriangleTerm(_PairTerm):
-    """Node-triangle penalty pairs (:func:`.laws.contact_energy`, kernel :func:`.kernels.node_triangle_kernel`,
+    """Node-triangle penalty pairs (:mod:`.laws`, kernel :func:`.kernels.node_triangle_kernel`,
     or :func:`.kernels.node_triangle_barrier_kernel` when ``law.barrier``).
 
     ``pairs`` rows are (node, a, b, c); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
@@ -92,7 +92,7 @@ class NodeTriangleTerm(_PairTerm):
 
 @dataclass(frozen=True)
 class EdgeEdgeTerm(_PairTerm):
-    """Edge-edge penalty pairs (:func:`.laws.edge_contact_energy`, kernel :func:`.kernels.edge_edge_kernel`,
+    """Edge-edge penalty pairs (:mod:`.laws`, kernel :func:`.kernels.edge_edge_kernel`,
     or :func:`.kernels.edge_edge_barrier_kernel` when ``law.barrier``).
 
     ``pairs`` rows are (p0, p1, q0, q1); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).

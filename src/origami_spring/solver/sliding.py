@@ -1,11 +1,11 @@
 """The sliding-ribbon model against the tied one, Eq. (8) / Table S2 and both twist descriptions.
 
-:func:`sliding_comparison` stretches each design from its free state z~0 towards a target z~ under
-displacement control with two tie models: ``vertices`` (every shared lattice vertex joined, the
+:func:`sliding_row` stretches a design from its free state z~0 towards a target z~ under
+displacement control with one of two tie models: ``vertices`` (every shared lattice vertex joined, the
 continuum model's assumption) and ``ends`` (ribbons joined only at the glued end polygons, the
 interleave held by contact alone, optional Coulomb friction; from the start opened by the sheet
 thickness where ribbons cross, :func:`origami_spring.solver.model.layer_offset`, with the log-barrier
-contact law by default, so no two ribbons can pass through each other), and reduces each path to one
+contact law by default, so no two ribbons can pass through each other), and reduces the path to one
 :class:`SlidingRow`: how far it got (the lock of the tied model is where its path stops), the
 end force there and Eq. (8)'s (Table S2 constants, :func:`origami_spring.mechanics.force_N`), the
 RMS relative force deviation from Eq. (8) over the tension part of the path, and the RMS twist
@@ -32,7 +32,6 @@ __all__ = [
     "SlidingRow",
     "load_sliding_study",
     "ribbon_interpenetrations",
-    "sliding_comparison",
     "sliding_row",
     "sliding_study_json",
 ]
@@ -49,7 +48,7 @@ SLIDING_TIES: tuple[str, str] = ("vertices", "ends")
 
 @dataclass(frozen=True)
 class SlidingRow:
-    """One path of :func:`sliding_comparison`.
+    """One path of :func:`sliding_row`.
 
     Attributes
     ----------
@@ -174,23 +173,6 @@ def sliding_row(
         max_glued_overlaps=int(crossings[:, 1].max()),
         wall_s=wall,
     )
-
-
-def sliding_comparison(
-    names: tuple[str, ...] = ("IOS-4", "RIOS-4", "IOS-6", "IOS-8"),
-    *,
-    cells: int = 8,
-    z_target: float = 0.8,
-    steps: int = 50,
-    friction_mu: float = 0.0,
-    ties: tuple[str, ...] = SLIDING_TIES,
-) -> tuple[SlidingRow, ...]:
-    """The comparison table (module docstring): one row per design and tie, r0 = 10 mm, ``cells`` cells.
-
-    ``friction_mu`` applies to the ``ends`` rows (the tied model has no contact on).
-    """
-    designs = [Design.from_type(name, cells=cells) for name in names]
-    return tuple(sliding_row(d, t, z_target, steps, friction_mu if t == "ends" else 0.0) for d in designs for t in ties)
 
 
 #: The stored study (package data): rows of ``benchmarks/study_sliding.py --out``, n = 8.

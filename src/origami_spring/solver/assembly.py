@@ -126,8 +126,10 @@ class Assembler:
 
     @classmethod
     def build(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
-        base = _Base.of(tuple(t.dofs for t in terms), supports)
-        return cls(tuple(terms), supports, base.indptr, base.indices, base.slots, base.diagonal, base)
+        inside = tuple(t for t in terms if _in_tangent(t))
+        base = _Base.of(tuple(t.dofs for t in inside), supports)
+        asm = cls(inside, supports, base.indptr, base.indices, base.slots, base.diagonal, base)
+        return asm if len(inside) == len(terms) else asm.with_terms(tuple(terms))
 
     @classmethod
     def for_evaluation(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
@@ -155,9 +157,15 @@ class Assembler:
             base = _Base.of(tuple(t.dofs for t, m in zip(terms, matched, strict=True) if m >= 0), self.supports)
             where = {id(d): i for i, d in enumerate(base.dofs)}
             matched = [where.get(id(t.dofs), -1) for t in terms]
-        extra = [i for i, m in enumerate(matched) if m < 0]
+        # a term out of the tangent (contact pairs far from contact) gets no pattern entries and no slots
+        outside = {
+            i: np.zeros((0, t.dofs.shape[1], t.dofs.shape[1]), dtype=np.int64)
+            for i, t in enumerate(terms)
+            if not _in_tangent(t)
+        }
+        extra = [i for i, m in enumerate(matched) if m < 0 and i not in outside]
         if not extra:
-            slots = tuple(base.slots[m] for m in matched)
+            slots = tuple(outside[i] if i in outside else base.slots[m] for i, m in enumerate(matched))
             return Assembler(tuple(terms), self.supports, base.indptr, base.indices, slots, base.diagonal, base)
         n = self.n_free
         sup = self.supports
@@ -185,7 +193,9 @@ class Assembler:
             i: np.ascontiguousarray(slot_of[np.searchsorted(uk, d_keys)][d_inv])
             for i, (d_keys, d_inv) in zip(extra, distinct, strict=True)
         }
-        slots = tuple(kept[m] if m >= 0 else new_slots[i] for i, m in enumerate(matched))
+        slots = tuple(
+            kept[m] if m >= 0 else outside[i] if i in outside else new_slots[i] for i, m in enumerate(matched)
+        )
         return Assembler(tuple(terms), sup, indptr, indices, slots, diagonal, base)
 
     @property
@@ -282,6 +292,12 @@ def _evaluate(term: EnergyTerm, x: FloatArray, order: int) -> tuple[FloatArray, 
         return live(x, order)
     e, g, h = term.evaluate(x, order)
     return e, _ALL_ROWS, g, h
+
+
+def _in_tangent(term: EnergyTerm) -> bool:
+    """False for a term whose Hessians are left out of the tangent (``in_tangent`` False: contact pairs far
+    from contact, :mod:`.contact.terms`): it takes no pattern entries."""
+    return bool(getattr(term, "in_tangent", True))
 
 
 def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:

@@ -35,6 +35,7 @@ from origami_spring.solver import kernels
 from origami_spring.solver.assembly import Assembler, System
 from origami_spring.solver.contact import (
     CONTACT_REFRESHES,
+    TANGENT_SKIN_RATIO,
     ActiveSet,
     ContactGeometry,
     ContactLaw,
@@ -42,6 +43,7 @@ from origami_spring.solver.contact import (
     rebuild,
 )
 from origami_spring.solver.contact.sweep import relative_move
+from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
 from origami_spring.solver.options import RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
@@ -137,6 +139,12 @@ class PathProblem:
         self._contact_terms: tuple[EnergyTerm, ...] = (
             () if self.contact is None else self.active.terms(self.contact.law)
         )
+        # the pairs of the active set in the tangent pattern (ActiveSet.split), the terms of the others
+        # and their indices in the set; the friction term (friction_mu > 0)
+        empty = np.zeros(0, dtype=bool)
+        self._tangent: tuple[NDArray[np.bool_], NDArray[np.bool_]] = (empty, empty)
+        self._outside: tuple[tuple[NodeTriangleTerm | EdgeEdgeTerm, NDArray[np.int64]], ...] = ()
+        self._friction: tuple[EnergyTerm, ...] = ()
         self._stages: dict[int, Stage] = {}
 
     def terms(self, bars: BarTerm | None = None) -> tuple[EnergyTerm, ...]:
@@ -170,17 +178,81 @@ class PathProblem:
         if self.contact is None:
             return False
         previous = self.active
+        law = self.contact.law
         self.active, moved = rebuild(self.contact, previous, x, x_side, margin_mm)
+        tangent = self.active.split(law, x, TANGENT_SKIN_RATIO * law.d0_mm)
         friction = self.options.friction_mu > 0.0
-        if not friction and self._contact_terms and self.active.same_pairs(previous):
-            return moved  # the same pairs and sides: the same terms, so the stage (pattern, analysis) is kept
-        terms: tuple[EnergyTerm, ...] = self.active.terms(self.contact.law)
+        if not friction and self._outside and self.active.same_pairs(previous):
+            if all(np.all(old | ~new) for old, new in zip(self._tangent, tangent, strict=True)):
+                return moved  # the same pairs, sides and pattern pairs: the stage (pattern, analysis) is kept
         if friction:
             from origami_spring.solver.friction import friction_term
 
-            terms = (*terms, friction_term(self.active.nodes, self.contact.law, x_side, self.options.friction_mu))
-        self._contact_terms = terms
+            self._friction = (friction_term(self.active.nodes, law, x_side, self.options.friction_mu),)
+        self._split(tangent)
         return moved
+
+    def _split(self, tangent: tuple[NDArray[np.bool_], NDArray[np.bool_]]) -> None:
+        """The contact terms of the active set with the pairs ``tangent`` in the pattern (:meth:`.ActiveSet.split`)."""
+        assert self.contact is not None
+        terms, far = self.active.split_terms(self.contact.law, tangent)
+        self._tangent = tangent
+        self._outside = ((terms[2], far[0]), (terms[3], far[1]))
+        self._contact_terms = (*terms, *self._friction)
+
+    def widen(self) -> bool:
+        """Move the pairs out of the tangent that had energy at their last evaluation into it (new terms,
+        so a new pattern at the next :meth:`stage`); True when there were any."""
+        if not any(term.watch is not None and term.watch.rows.size for term, _ in self._outside):
+            return False
+        tangent = tuple(mask.copy() for mask in self._tangent)
+        for mask, (term, far) in zip(tangent, self._outside, strict=True):
+            assert term.watch is not None
+            mask[far[term.watch.rows]] = True
+        self._split((tangent[0], tangent[1]))
+        return True
+
+    def outside_live(self) -> bool:
+        """True when a pair out of the tangent had energy at the last evaluation of its term."""
+        return any(term.watch is not None and term.watch.rows.size > 0 for term, _ in self._outside)
+
+    def stage_at(self, sup: Supports, x: FloatArray, bars: BarTerm | None = None) -> Stage:
+        """:meth:`stage` with every pair that has energy at ``x`` (N, 3) mm in the tangent pattern (the pairs
+        out of it are evaluated there first and moved in when they have energy): its tangent at ``x`` is exact."""
+        for term, _ in self._outside:
+            term.evaluate(x, 0)
+        self.widen()
+        return self.stage(sup, bars)
+
+    def newton_solve(
+        self, newton: Newton, sup: Supports, x: FloatArray, cancel: Cancel | None = None, bars: BarTerm | None = None
+    ) -> NewtonResult:
+        """``newton.solve`` from ``x`` on :meth:`stage_at`, stopped between two iterations when a pair out of
+        the tangent pattern has energy at the new iterate and continued from it, with the rest of the
+        iteration budget, on the pattern with that pair in it: the iterates are those of one solve on the
+        pattern of the whole active set (up to round-off: another pattern orders the factorisation
+        differently). ``cancel`` stops it as in :meth:`.Newton.solve`."""
+        watching = _Watching(self, cancel)
+        parts: list[NewtonResult] = []
+        budget = newton.max_iterations
+        while True:
+            res = replace(newton, max_iterations=budget).solve(self.stage_at(sup, x, bars), x, watching)
+            parts.append(res)
+            if res.status != "cancelled" or (cancel is not None and cancel.is_set()):
+                break
+            budget -= res.iterations
+            x = res.x
+        if len(parts) == 1:
+            return res
+        return NewtonResult(
+            res.x,
+            sum(p.iterations for p in parts),
+            res.residual_N,
+            res.status,
+            tuple(r for p in parts for r in p.residuals),
+            sum(p.assembly_s for p in parts),
+            sum(p.solve_s for p in parts),
+        )
 
     @property
     def contact_margin_mm(self) -> float:
@@ -200,6 +272,18 @@ class PathProblem:
         move = np.ascontiguousarray((x - x_prev) * abs(dw / dw_prev))
         rel = max(relative_move(move, lists.node_pairs, 1), relative_move(move, lists.edge_pairs, 2))
         return min(full, max(2.0 * rel, self.contact.law.d0_mm))
+
+
+@dataclass(frozen=True)
+class _Watching:
+    """The cancel of :meth:`PathProblem.newton_solve`: set when the caller's is, or when a pair out of the
+    tangent pattern had energy at the last evaluation (the line search's accepted point, the new iterate)."""
+
+    problem: PathProblem
+    cancel: Cancel | None
+
+    def is_set(self) -> bool:
+        return (self.cancel is not None and self.cancel.is_set()) or self.problem.outside_live()
 
 
 def relax(
@@ -238,7 +322,7 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
 
         def once(x_start: FloatArray, bars: BarTerm = bars) -> NewtonResult:
             nonlocal effort
-            res = newton.solve(problem.stage(sup, bars), x_start, cancel)
+            res = problem.newton_solve(newton, sup, x_start, cancel, bars)
             effort = effort.add(res)
             return res
 
@@ -260,8 +344,8 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
                     ),
                 )
     # the ramp may end on an unstable (saddle) equilibrium: push along a negative mode and settle
-    stage = problem.stage(sup)
     for _ in range(5):
+        stage = problem.stage_at(sup, x)
         k = stage.assembler.system(x).tangent
         f = stage.factor(k)
         if f is not None and f.negative_pivots == 0:
@@ -270,7 +354,7 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
         if mode_q is None:
             break
         mode = sup.expand(mode_q).reshape(x.shape)
-        res = newton.solve(stage, x + 0.5 * mode / np.abs(mode).max(), cancel)
+        res = problem.newton_solve(newton, sup, x + 0.5 * mode / np.abs(mode).max(), cancel)
         effort = effort.add(res)
         if not res.converged:
             break
@@ -285,7 +369,7 @@ def _settle_contact(
     opts = problem.options
     sup_free = supports(problem.model, x_free, "free", axial_free=True)
     problem.refresh(x_free, x_free, problem.contact_margin_mm)
-    res = opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS)).solve(problem.stage(sup_free), x_free)
+    res = problem.newton_solve(opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS)), sup_free, x_free)
     effort = effort.add(res)
     if not res.converged:
         return (
@@ -520,7 +604,10 @@ class Run:
         """Newton at the prescribed end displacement from ``guess`` (contact refreshed: :func:`refreshed`)."""
 
         def once(x: FloatArray) -> NewtonResult:
-            res = newton.solve(self.problem.stage(self.sup), x, self.cancel)
+            if isinstance(self.problem, PathProblem):
+                res = self.problem.newton_solve(newton, self.sup, x, self.cancel)
+            else:
+                res = newton.solve(self.problem.stage(self.sup), x, self.cancel)
             self.effort = self.effort.add(res)
             return res
 
@@ -530,7 +617,9 @@ class Run:
     def system(self, x: FloatArray) -> System:
         """The reduced system at ``x`` under the free-end supports (timed as assembly)."""
         t0 = time.perf_counter()
-        s = self.problem.stage(self.sup_free).assembler.system(x)
+        problem = self.problem
+        stage = problem.stage_at(self.sup_free, x) if isinstance(problem, PathProblem) else problem.stage(self.sup_free)
+        s = stage.assembler.system(x)
         self.effort = self.effort.plus(assembly_s=time.perf_counter() - t0)
         return s
 

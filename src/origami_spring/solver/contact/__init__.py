@@ -4,6 +4,7 @@ as energy terms (:mod:`.terms`) and the active set as a value (:mod:`.active`)."
 
 from origami_spring.solver.contact.active import (
     CONTACT_REFRESHES,
+    TANGENT_SKIN_RATIO,
     VERLET_SKIN_RATIO,
     ActiveSet,
     CandidateLists,
@@ -29,7 +30,7 @@ from origami_spring.solver.contact.laws import (
     contact_energy,
     edge_contact_energy,
 )
-from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
+from origami_spring.solver.contact.terms import EdgeEdgeTerm, LiveWatch, NodeTriangleTerm
 
 __all__ = [
     "CONTACT_DISTANCE_FRACTION",
@@ -37,6 +38,7 @@ __all__ = [
     "CONTACT_PARALLEL_FADE",
     "CONTACT_REFRESHES",
     "CONTACT_STIFFNESS_FACTOR",
+    "TANGENT_SKIN_RATIO",
     "VERLET_SKIN_RATIO",
     "ActiveSet",
     "CandidateLists",
@@ -44,6 +46,7 @@ __all__ = [
     "ContactLaw",
     "EdgeEdgeTerm",
     "Interpenetration",
+    "LiveWatch",
     "NodeTriangleTerm",
     "PairSet",
     "box_pairs",

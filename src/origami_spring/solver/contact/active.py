@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -29,11 +29,12 @@ from numpy.typing import NDArray
 from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw, invariant_values, segment_values
 from origami_spring.solver.contact.sweep import keyed_overlap, node_box_pairs, segment_box_pairs
-from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
+from origami_spring.solver.contact.terms import EdgeEdgeTerm, LiveWatch, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel
 
 __all__ = [
     "CONTACT_REFRESHES",
+    "TANGENT_SKIN_RATIO",
     "VERLET_SKIN_RATIO",
     "ActiveSet",
     "CandidateLists",
@@ -51,6 +52,9 @@ BoolArray = NDArray[np.bool_]
 CONTACT_REFRESHES: int = 3
 #: Candidate lists are found with a skin of this many times the margin asked for (:func:`rebuild`).
 VERLET_SKIN_RATIO: float = 3.0
+#: The pairs of the tangent pattern are those with energy under the law with its reach d0 grown by this
+#: many times d0 (:meth:`ActiveSet.split`).
+TANGENT_SKIN_RATIO: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -132,6 +136,35 @@ class ActiveSet:
             NodeTriangleTerm(self.nodes.pairs, self.nodes.side, law),
             EdgeEdgeTerm(self.edges.pairs, self.edges.side, law),
         )
+
+    def split(self, law: ContactLaw, x: FloatArray, skin_mm: float) -> tuple[BoolArray, BoolArray]:
+        """Which pairs go into the tangent pattern, (P,) and (Q,) bool for nodes and edges: those with energy
+        at ``x`` (N, 3) mm under ``law`` with its reach d0 grown by ``skin_mm`` (a superset of the pairs
+        with energy under ``law``: the penalty and the barrier only grow with d0 at a given gap). Most of
+        a set found with an increment's margin is far from contact: the pattern of all of it made the
+        tangent of IOS-8 n = 8 nearly dense (123k of 600k entries, from 23k without contact)."""
+        wide = replace(law, d0_mm=law.d0_mm + skin_mm)
+        return (
+            NodeTriangleTerm(self.nodes.pairs, self.nodes.side, wide).evaluate(x, 0)[0] != 0.0,
+            EdgeEdgeTerm(self.edges.pairs, self.edges.side, wide).evaluate(x, 0)[0] != 0.0,
+        )
+
+    def split_terms(
+        self, law: ContactLaw, tangent: tuple[BoolArray, BoolArray]
+    ) -> tuple[tuple[NodeTriangleTerm, EdgeEdgeTerm, NodeTriangleTerm, EdgeEdgeTerm], tuple[IntArray, IntArray]]:
+        """The set as four terms: the pairs of both kinds where ``tangent`` (:meth:`split`) is True, then the
+        others out of the tangent (each with a new :class:`.LiveWatch`); and the indices of those others
+        in ``nodes`` and ``edges``."""
+        nodes, edges = tangent
+        far_nodes, far_edges = np.flatnonzero(~nodes), np.flatnonzero(~edges)
+        n, e = self.nodes, self.edges
+        terms = (
+            NodeTriangleTerm(n.pairs[nodes], n.side[nodes], law),
+            EdgeEdgeTerm(e.pairs[edges], e.side[edges], law),
+            NodeTriangleTerm(n.pairs[far_nodes], n.side[far_nodes], law, watch=LiveWatch()),
+            EdgeEdgeTerm(e.pairs[far_edges], e.side[far_edges], law, watch=LiveWatch()),
+        )
+        return terms, (far_nodes, far_edges)
 
 
 @dataclass(frozen=True)

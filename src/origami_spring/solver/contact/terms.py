@@ -1,7 +1,10 @@
 """The contact pairs as energy terms (:mod:`origami_spring.solver.terms` protocol), compiled kernels.
 
 A term holds the pairs of one kind of the active set (values: a later rebuild makes new terms) and
-evaluates them through :mod:`.kernels`; group ``"contact"``.
+evaluates them through :mod:`.kernels`; group ``"contact"``. A term with a :class:`LiveWatch` holds pairs
+left out of the tangent pattern (far from contact when the set was split, :meth:`.ActiveSet.split`): it
+gives energies and gradients only, and its watch records which of its pairs had energy at its last
+evaluation, so the path follower can move them into the pattern before their Hessian is needed.
 """
 
 from __future__ import annotations
@@ -14,7 +17,7 @@ from numpy.typing import NDArray
 from origami_spring.solver.contact import kernels
 from origami_spring.solver.contact.laws import ContactLaw, barrier_step_cap
 
-__all__ = ["EdgeEdgeTerm", "NodeTriangleTerm"]
+__all__ = ["EdgeEdgeTerm", "LiveWatch", "NodeTriangleTerm"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -32,16 +35,27 @@ def _buffers(p: int, order: int) -> Evaluation:
 
 
 _NO_ROWS = np.zeros(0, dtype=np.int64)
+_NO_HESSIAN = np.zeros((0, 12, 12))
+
+
+@dataclass
+class LiveWatch:
+    """What a term left out of the tangent saw at its last evaluation: ``rows`` (L,) int, its pairs with
+    energy there (module docstring; mutable, owned by the path problem that made the term)."""
+
+    rows: IntArray = field(default_factory=lambda: _NO_ROWS)
 
 
 @dataclass(frozen=True)
 class _PairTerm:
-    """Shared fields of the two pair terms: pairs (P, 4) int, side (P,) float +-1, the law, dofs (P, 12)."""
+    """Shared fields of the two pair terms: pairs (P, 4) int, side (P,) float +-1, the law, dofs (P, 12),
+    and ``watch`` (None: the pairs are in the tangent; else their Hessians are not, module docstring)."""
 
     pairs: IntArray
     side: FloatArray
     law: ContactLaw
     group: str = "contact"
+    watch: LiveWatch | None = field(default=None, repr=False, compare=False)
     dofs: IntArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -49,17 +63,31 @@ class _PairTerm:
         object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
         object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
 
+    @property
+    def in_tangent(self) -> bool:
+        """False for a term whose Hessians are left out of the tangent (``watch`` set): the assembler gives
+        it no pattern entries."""
+        return self.watch is None
+
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
         e, g, h = _buffers(self.pairs.shape[0], order)
         self._kernel(x, order, e, g, h, _NO_ROWS)
+        if self.watch is not None:
+            self.watch.rows = np.flatnonzero(e != 0.0)
         return e, g, h
 
     def evaluate_live(self, x: FloatArray, order: int) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:
         """Energy (P,) mJ and the derivatives of the pairs with energy only: their indices rows (L,), gradient
-        (L, 12) N and Hessian (L, 12, 12) N/mm (order 2; else (0, 12, 12)) — the others' are exact zeros."""
+        (L, 12) N and Hessian (L, 12, 12) N/mm (order 2; else (0, 12, 12)) — the others' are exact zeros.
+        A term out of the tangent (``watch`` set) gives no Hessian rows and records its live pairs."""
+        if self.watch is not None:
+            order = min(order, 1)
         e, g, h = _buffers(self.pairs.shape[0], order)
         rows = np.empty(self.pairs.shape[0] if order >= 1 else 0, dtype=np.int64)
         live = self._kernel(x, order, e, g, h, rows)
+        if self.watch is not None:
+            self.watch.rows = np.union1d(np.flatnonzero(e != 0.0), rows[:live])
+            return e, rows[:live], g[:live], _NO_HESSIAN
         return e, rows[:live], g[:live], h[:live]
 
     def _kernel(self, x: FloatArray, order: int, e: FloatArray, g: FloatArray, h: FloatArray, rows: IntArray) -> int:

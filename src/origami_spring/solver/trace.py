@@ -146,6 +146,9 @@ class PathProblem:
         self._outside: tuple[tuple[NodeTriangleTerm | EdgeEdgeTerm, NDArray[np.int64]], ...] = ()
         self._friction: tuple[EnergyTerm, ...] = ()
         self._stages: dict[int, Stage] = {}
+        #: True: every active pair in the tangent pattern (:func:`trace` sets it False after the start: the
+        #: hard regularised solves of the relaxation amplify the round-off of another pattern's ordering).
+        self.whole_tangent = True
 
     def terms(self, bars: BarTerm | None = None) -> tuple[EnergyTerm, ...]:
         base = self.structural if bars is None else (bars, *self.structural[1:])
@@ -180,9 +183,12 @@ class PathProblem:
         previous = self.active
         law = self.contact.law
         self.active, moved = rebuild(self.contact, previous, x, x_side, margin_mm)
-        tangent = self.active.split(law, x, TANGENT_SKIN_RATIO * law.d0_mm)
+        if self.whole_tangent:
+            tangent = (np.ones(self.active.nodes.size, dtype=bool), np.ones(self.active.edges.size, dtype=bool))
+        else:
+            tangent = self.active.split(law, x, TANGENT_SKIN_RATIO * law.d0_mm)
         friction = self.options.friction_mu > 0.0
-        if not friction and self._outside and self.active.same_pairs(previous):
+        if not friction and self.active.same_pairs(previous):
             if all(np.all(old | ~new) for old, new in zip(self._tangent, tangent, strict=True)):
                 return moved  # the same pairs, sides and pattern pairs: the stage (pattern, analysis) is kept
         if friction:
@@ -197,8 +203,13 @@ class PathProblem:
         assert self.contact is not None
         terms, far = self.active.split_terms(self.contact.law, tangent)
         self._tangent = tangent
-        self._outside = ((terms[2], far[0]), (terms[3], far[1]))
-        self._contact_terms = (*terms, *self._friction)
+        # the terms out of the tangent follow the two kinds' terms when they hold pairs
+        kinds: tuple[tuple[NodeTriangleTerm | EdgeEdgeTerm, NDArray[np.int64]], ...] = (
+            (terms[2], far[0]),
+            (terms[3], far[1]),
+        )
+        self._outside = tuple(kind for kind in kinds if kind[0].pairs.shape[0])
+        self._contact_terms = (terms[0], terms[1], *(t for t, _ in self._outside), *self._friction)
 
     def widen(self) -> bool:
         """Move the pairs out of the tangent that had energy at their last evaluation into it (new terms,
@@ -867,6 +878,7 @@ def trace(
     x_free, effort_relax, failure = _relax(problem, cancel)
     if failure is None and problem.contact is not None:  # settle the free state with the penalty
         x_free, effort_relax, failure = _settle_contact(problem, x_free, effort_relax)
+    problem.whole_tangent = False
     rec = _Recorder(model, x_free, opts.twist, opts.check_contact, on_point)
     run = Run(
         problem,

@@ -27,7 +27,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.solver.contact.broad import facet_segments, facet_triangles
-from origami_spring.solver.contact.laws import ContactLaw, invariant_values, segment_values
+from origami_spring.solver.contact.laws import ContactLaw
+from origami_spring.solver.contact.narrow import edge_near_kernel, edge_sides_kernel, node_near_kernel
 from origami_spring.solver.contact.sweep import keyed_overlap, node_box_pairs, segment_box_pairs
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, LiveWatch, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel
@@ -246,19 +247,13 @@ class ContactGeometry:
     def node_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: the gap on the pair's side is below d0 + margin (a node through the plane is
         always kept) and each barycentric coordinate of its projection is above
-        ``-(delta + margin / h_i)``, h_i the triangle's height over the edge opposite vertex i."""
-        p, a, b, c = (x[pairs[:, i]] for i in range(4))
-        n = np.cross(b - a, c - a)
-        nn = np.einsum("pi,pi->p", n, n)
-        gap = side * np.einsum("pi,pi->p", p - a, n) / np.sqrt(nn)
-        r = p - a
-        lam_b = np.einsum("pi,pi->p", n, np.cross(r, c - a)) / nn
-        lam_c = np.einsum("pi,pi->p", n, np.cross(b - a, r)) / nn
-        lam = np.stack([1.0 - lam_b - lam_c, lam_b, lam_c], axis=1)
-        opposite = np.stack([c - b, a - c, b - a], axis=1)
-        height = np.sqrt(nn)[:, None] / np.linalg.norm(opposite, axis=2)
-        reach = np.all(lam >= -(self.law.fade + margin_mm / height), axis=1)
-        return np.asarray((gap <= self.law.d0_mm + margin_mm) & reach)
+        ``-(delta + margin / h_i)``, h_i the triangle's height over the edge opposite vertex i
+        (compiled, :func:`.narrow.node_near_kernel`)."""
+        out = np.empty(pairs.shape[0], dtype=bool)
+        law = self.law
+        xc, pc, sc = np.ascontiguousarray(x), np.ascontiguousarray(pairs), np.ascontiguousarray(side)
+        node_near_kernel(xc, pc, sc, law.d0_mm, law.fade, margin_mm, out)
+        return out
 
     # ---- edge-edge ---------------------------------------------------------------------------
     def _segment_boxes(self, x: FloatArray, margin_mm: float) -> tuple[FloatArray, FloatArray]:
@@ -299,20 +294,13 @@ class ContactGeometry:
         """Narrow filter: line gap (on the pair's side) below d0 + margin and closest points within
         ``delta + margin / length`` of each edge; near-parallel pairs (sin^2 below twice the parallel
         fade) kept on the broad phase alone, those below half of it dropped (a pair turning into the
-        fade during an increment enters at the rebuild after it and has the increment re-solved)."""
-        p0, p1, q0, q1 = (x[pairs[:, i]] for i in range(4))
-        y = invariant_values(p0 - q0, p0 - p1, q1 - q0)
-        a, b, c = y[:, 1], y[:, 2], y[:, 3]
-        sin2 = (a * b - c * c) / (a * b)
-        par = sin2 <= 2.0 * self.law.parallel
-        safe = np.where(par[:, None], np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), y)
-        g, s, t, _ = segment_values(safe, side)
-        fade = self.law.fade
-        reach = (np.abs(s - 0.5) <= 0.5 + fade + margin_mm / np.sqrt(a)) & (
-            np.abs(t - 0.5) <= 0.5 + fade + margin_mm / np.sqrt(b)
-        )
-        turning = sin2 > 0.5 * self.law.parallel
-        return np.asarray(turning & (par | ((g <= self.law.d0_mm + margin_mm) & reach)))
+        fade during an increment enters at the rebuild after it and has the increment re-solved;
+        compiled, :func:`.narrow.edge_near_kernel`)."""
+        out = np.empty(pairs.shape[0], dtype=bool)
+        law = self.law
+        xc, pc, sc = np.ascontiguousarray(x), np.ascontiguousarray(pairs), np.ascontiguousarray(side)
+        edge_near_kernel(xc, pc, sc, law.d0_mm, law.fade, law.parallel, margin_mm, out)
+        return out
 
 
 def _end_facets(model: SpringModel) -> tuple[IntArray, IntArray]:
@@ -344,13 +332,11 @@ def node_sides(x: FloatArray, pairs: IntArray) -> tuple[FloatArray, BoolArray]:
 
 def edge_sides(x: FloatArray, pairs: IntArray, parallel: float) -> tuple[FloatArray, BoolArray]:
     """Side (P,) +-1 of edge pairs at ``x`` (sign of r.(e1 x e2)) and where it is trustworthy (above the
-    parallel fade; below it an old pair keeps its side)."""
-    p0, p1, q0, q1 = (x[pairs[:, i]] for i in range(4))
-    u, v = p0 - p1, q1 - q0
-    n = np.cross(u, v)
-    side = np.where(np.einsum("pi,pi->p", p0 - q0, n) < 0.0, -1.0, 1.0)
-    sin2 = np.einsum("pi,pi->p", n, n) / (np.einsum("pi,pi->p", u, u) * np.einsum("pi,pi->p", v, v))
-    return side, np.asarray(sin2 > parallel)
+    parallel fade; below it an old pair keeps its side; compiled, :func:`.narrow.edge_sides_kernel`)."""
+    side = np.empty(pairs.shape[0])
+    trusted = np.empty(pairs.shape[0], dtype=bool)
+    edge_sides_kernel(np.ascontiguousarray(x), np.ascontiguousarray(pairs), parallel, side, trusted)
+    return side, trusted
 
 
 def merge_pairs(

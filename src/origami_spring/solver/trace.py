@@ -203,13 +203,10 @@ class PathProblem:
         assert self.contact is not None
         terms, far = self.active.split_terms(self.contact.law, tangent)
         self._tangent = tangent
+        self._outside = ((terms[2], far[0]), (terms[3], far[1]))
         # the terms out of the tangent follow the two kinds' terms when they hold pairs
-        kinds: tuple[tuple[NodeTriangleTerm | EdgeEdgeTerm, NDArray[np.int64]], ...] = (
-            (terms[2], far[0]),
-            (terms[3], far[1]),
-        )
-        self._outside = tuple(kind for kind in kinds if kind[0].pairs.shape[0])
-        self._contact_terms = (terms[0], terms[1], *(t for t, _ in self._outside), *self._friction)
+        outside = (t for t in terms[2:] if t.pairs.shape[0])
+        self._contact_terms = (terms[0], terms[1], *outside, *self._friction)
 
     def widen(self) -> bool:
         """Move the pairs out of the tangent that had energy at their last evaluation into it (new terms,

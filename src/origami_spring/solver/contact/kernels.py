@@ -165,6 +165,26 @@ def _invariant_values(v: FloatArray, y: FloatArray) -> None:
 
 
 @njit(cache=True)
+def _gap_values(v: FloatArray, y: FloatArray) -> None:
+    """y[0], y[1], y[2] and y[6] alone from v (3, 3) (the values of :func:`_invariant_values`, same arithmetic):
+    enough for the gap and the angle of a pair, the tests most pairs of an active set fail."""
+    r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
+    a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
+    b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
+    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    y[0] = r0 * n0 + r1 * n1 + r2 * n2
+    y[1] = a0 * a0 + a1 * a1 + a2 * a2
+    y[2] = b0 * b0 + b1 * b1 + b2 * b2
+    y[6] = n0 * n0 + n1 * n1 + n2 * n2
+
+
+@njit(cache=True)
+def _gap(y: FloatArray, side: float) -> float:
+    """The gap g of :func:`_plane_values` alone (same arithmetic)."""
+    return side * y[0] * math.sqrt(1.0 / y[6])
+
+
+@njit(cache=True)
 def _plane_values(y: FloatArray, side: float, q: FloatArray) -> None:
     """q[0:3] = (g, lambda_b, lambda_c) alone (the values of :func:`_plane`, same arithmetic)."""
     inv = 1.0 / y[6]
@@ -434,14 +454,15 @@ def node_triangle_kernel(
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
-        _invariant_values(v, y)
-        _plane_values(y, side[b], q)
-        _penalty(q[0], d0, ph)
+        _gap_values(v, y)
+        _penalty(_gap(y, side[b]), d0, ph)
         if ph[0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
             e[b] = 0.0
             if dense:
                 _zero_pair(b, order, g, h)
             continue
+        _invariant_values(v, y)
+        _plane_values(y, side[b], q)
         _fade(1.0 - q[1] - q[2], delta, fa)
         _fade(q[1], delta, fb)
         _fade(q[2], delta, fc)
@@ -601,7 +622,7 @@ def edge_edge_kernel(
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
-        _invariant_values(v, y)
+        _gap_values(v, y)
         prod = y[1] * y[2]
         sin2 = y[6] / prod if prod > 0.0 else 0.0
         if not sin2 > parallel:
@@ -609,14 +630,15 @@ def edge_edge_kernel(
             if dense:
                 _zero_pair(b, order, g, h)
             continue
-        _plane_values(y, side[b], q)
-        q[3] = sin2
-        _penalty(q[0], d0, va[0])
+        _penalty(_gap(y, side[b]), d0, va[0])
         if va[0, 0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
             e[b] = 0.0
             if dense:
                 _zero_pair(b, order, g, h)
             continue
+        _invariant_values(v, y)
+        _plane_values(y, side[b], q)
+        q[3] = sin2
         for m in range(2):  # F(l) = S(l) S(1 - l)
             _fade(q[1 + m], delta, s_l)
             _fade(1.0 - q[1 + m], delta, s_r)

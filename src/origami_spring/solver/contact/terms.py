@@ -86,7 +86,8 @@ class _PairTerm:
         rows = np.empty(self.pairs.shape[0] if order >= 1 else 0, dtype=np.int64)
         live = self._kernel(x, order, e, g, h, rows)
         if self.watch is not None:
-            self.watch.rows = np.union1d(np.flatnonzero(e != 0.0), rows[:live])
+            with_energy = np.flatnonzero(e != 0.0)
+            self.watch.rows = np.union1d(with_energy, rows[:live]) if live else with_energy
             return e, rows[:live], g[:live], _NO_HESSIAN
         return e, rows[:live], g[:live], h[:live]
 

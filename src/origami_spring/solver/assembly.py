@@ -7,7 +7,8 @@ once (:meth:`Assembler.build`); each evaluation then runs the terms' kernels and
 scatter per term (:func:`.kernels.scatter_tangent`; a contact term hands over only its pairs with
 energy). Terms whose dof arrays are unchanged (a rest-length ramp) keep their slot map
 (:meth:`Assembler.with_terms`); a contact active set that changes merges its pairs into the kept
-structural pattern (a value, no cache).
+structural pattern (a value, no cache). A term with ``in_tangent`` False (contact pairs far from contact,
+:mod:`.contact.terms`) adds energy and gradient only: it takes no pattern entries.
 """
 
 from __future__ import annotations

@@ -114,7 +114,10 @@ class PathProblem:
     The contact set is the only state that changes along a path: :meth:`refresh` replaces it by the
     value :func:`.contact.rebuild` returns and says whether a new pair already carries energy;
     :meth:`stage` gives the assembler of the current terms under given supports (rebuilt only when
-    the terms' dofs change). Contact is on with ``options.contact`` and always for the ``ends`` tie
+    the terms' dofs change). The tangent pattern holds the pairs near contact only
+    (:meth:`.ActiveSet.split`, within d0 + :data:`.TANGENT_SKIN_RATIO` d0); the others add energy and
+    gradient, and :meth:`newton_solve` moves one into the pattern as soon as it has energy at an iterate.
+    Contact is on with ``options.contact`` and always for the ``ends`` tie
     (the interleave of its ribbons is held by contact alone; by default with the log barrier,
     ``options.contact_law``); with ``options.friction_mu`` > 0 a
     friction term anchored at the last converged state follows the node-triangle pairs

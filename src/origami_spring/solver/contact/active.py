@@ -142,8 +142,8 @@ class ActiveSet:
         """Which pairs go into the tangent pattern, (P,) and (Q,) bool for nodes and edges: those with energy
         at ``x`` (N, 3) mm under ``law`` with its reach d0 grown by ``skin_mm`` (a superset of the pairs
         with energy under ``law``: the penalty and the barrier only grow with d0 at a given gap). Most of
-        a set found with an increment's margin is far from contact: the pattern of all of it made the
-        tangent of IOS-8 n = 8 nearly dense (123k of 600k entries, from 23k without contact)."""
+        a set found with an increment's margin is far from contact: the pattern of all of it took the
+        tangent of IOS-8 n = 8 (777 free dofs) from 23k entries to 111k (median of a path; 267k at most)."""
         wide = replace(law, d0_mm=law.d0_mm + skin_mm)
         return (
             NodeTriangleTerm(self.nodes.pairs, self.nodes.side, wide).evaluate(x, 0)[0] != 0.0,

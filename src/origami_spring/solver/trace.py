@@ -214,7 +214,7 @@ class PathProblem:
     def widen(self) -> bool:
         """Move the pairs out of the tangent that had energy at their last evaluation into it (new terms,
         so a new pattern at the next :meth:`stage`); True when there were any."""
-        if not any(term.watch is not None and term.watch.rows.size for term, _ in self._outside):
+        if not self.outside_live():
             return False
         tangent = tuple(mask.copy() for mask in self._tangent)
         for mask, (term, far) in zip(tangent, self._outside, strict=True):

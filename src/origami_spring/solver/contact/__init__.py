@@ -4,6 +4,7 @@ as energy terms (:mod:`.terms`) and the active set as a value (:mod:`.active`)."
 
 from origami_spring.solver.contact.active import (
     CONTACT_REFRESHES,
+    TANGENT_SKIN_RATIO,
     VERLET_SKIN_RATIO,
     ActiveSet,
     CandidateLists,
@@ -27,7 +28,7 @@ from origami_spring.solver.contact.laws import (
     CONTACT_STIFFNESS_FACTOR,
     ContactLaw,
 )
-from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
+from origami_spring.solver.contact.terms import EdgeEdgeTerm, LiveWatch, NodeTriangleTerm
 
 __all__ = [
     "CONTACT_DISTANCE_FRACTION",
@@ -35,6 +36,7 @@ __all__ = [
     "CONTACT_PARALLEL_FADE",
     "CONTACT_REFRESHES",
     "CONTACT_STIFFNESS_FACTOR",
+    "TANGENT_SKIN_RATIO",
     "VERLET_SKIN_RATIO",
     "ActiveSet",
     "CandidateLists",
@@ -42,6 +44,7 @@ __all__ = [
     "ContactLaw",
     "EdgeEdgeTerm",
     "Interpenetration",
+    "LiveWatch",
     "NodeTriangleTerm",
     "PairSet",
     "box_pairs",

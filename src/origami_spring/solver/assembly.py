@@ -132,13 +132,6 @@ class Assembler:
         asm = cls(inside, supports, base.indptr, base.indices, base.slots, base.diagonal, base)
         return asm if len(inside) == len(terms) else asm.with_terms(tuple(terms))
 
-    @classmethod
-    def for_evaluation(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
-        """Energies and gradients only (no tangent pattern: :meth:`system` is not available), e.g. to
-        record a point with the active set it converged with."""
-        empty = np.zeros(0, dtype=np.int64)
-        return cls(tuple(terms), supports, empty, empty, (), empty)
-
     def with_terms(self, terms: tuple[EnergyTerm, ...]) -> Assembler:
         """Same supports, other terms: slot maps are kept for terms whose ``dofs`` array is the same object
         (e.g. bars with ramped rest lengths). Terms with new ``dofs`` (a contact active set) are merged into

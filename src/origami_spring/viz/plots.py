@@ -38,10 +38,12 @@ _CURVE_NAMES = {"omega1_rad": "φ+φ′, paper", "omega1_dihedral_rad": "dihedra
 
 
 def save_figure(fig: Figure, path: str | Path, dpi: int = 150) -> Path:
-    """Save a figure atomically (format from the suffix) and close it."""
+    """Save a figure atomically (format from the suffix) and close it. The figure is laid out already
+    (``fig.tight_layout()``), so it is saved at its own size: a tight bounding box would lay it out a second
+    time (about a tenth of the saving time) to trim a few pixels of margin."""
     p = check_output_path(path, (".png", ".pdf", ".svg"))
     with atomic_path(p) as tmp:
-        fig.savefig(tmp, dpi=dpi, format=p.suffix.lstrip(".").lower(), bbox_inches="tight")
+        fig.savefig(tmp, dpi=dpi, format=p.suffix.lstrip(".").lower())
     pyplot().close(fig)
     return p
 

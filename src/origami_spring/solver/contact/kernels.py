@@ -120,9 +120,8 @@ def _conditioned(
 
 
 @njit(cache=True)
-def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
-    """y (9,) (the six invariants and :func:`_conditioned`'s values) and J = dy[:6]/dv (6, 9) from v (3, 3) =
-    (r, e1, e2)."""
+def _invariant_values(v: FloatArray, y: FloatArray) -> None:
+    """y (9,) from v (3, 3) = (r, e1, e2): the six invariants and :func:`_conditioned`'s values."""
     r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
     a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
     b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
@@ -134,6 +133,16 @@ def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
     y[4] = r0 * a0 + r1 * a1 + r2 * a2
     y[5] = r0 * b0 + r1 * b1 + r2 * b2
     _conditioned(r0, r1, r2, a0, a1, a2, b0, b1, b2, n0, n1, n2, y)
+
+
+@njit(cache=True)
+def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
+    """y (9,) (:func:`_invariant_values`) and J = dy[:6]/dv (6, 9) from v (3, 3) = (r, e1, e2)."""
+    _invariant_values(v, y)
+    r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
+    a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
+    b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
+    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
     jac[:, :] = 0.0
     jac[0, 0], jac[0, 1], jac[0, 2] = n0, n1, n2
     jac[0, 3], jac[0, 4], jac[0, 5] = b1 * r2 - b2 * r1, b2 * r0 - b0 * r2, b0 * r1 - b1 * r0  # e2 x r
@@ -147,22 +156,6 @@ def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
         jac[4, 3 + c] = v[0, c]
         jac[5, c] = v[2, c]
         jac[5, 6 + c] = v[0, c]
-
-
-@njit(cache=True)
-def _invariant_values(v: FloatArray, y: FloatArray) -> None:
-    """y (9,) from v (3, 3) = (r, e1, e2) (the values of :func:`_invariants`, same arithmetic)."""
-    r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
-    a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
-    b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
-    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-    y[0] = r0 * n0 + r1 * n1 + r2 * n2
-    y[1] = a0 * a0 + a1 * a1 + a2 * a2
-    y[2] = b0 * b0 + b1 * b1 + b2 * b2
-    y[3] = a0 * b0 + a1 * b1 + a2 * b2
-    y[4] = r0 * a0 + r1 * a1 + r2 * a2
-    y[5] = r0 * b0 + r1 * b1 + r2 * b2
-    _conditioned(r0, r1, r2, a0, a1, a2, b0, b1, b2, n0, n1, n2, y)
 
 
 @njit(cache=True)

@@ -4,9 +4,9 @@ Run: ``nice -n 5 .venv/bin/python benchmarks/bench_reproduce.py [--repeats N]``
 
 Both versions run the same command, ``origami-spring reproduce --solver --quiet --out DIR`` (v0.1.0's
 options: --out, --crawl-cycles, --quiet, --solver/--no-solver; the solver is on by default in both),
-each into a fresh folder, alternating new ``--jobs 2`` (the solver runs in two worker processes, see
-``report/pool.py``) / v0.1.0 / new (the default, ``--jobs 1``: all in one process); the figure is the
-min of ``--repeats`` runs of each. The new code is warmed once first (numba writes its compiled kernels
+each into a fresh folder, alternating new (the default ``--jobs 0``: the solver runs in worker processes, one
+per available core, see ``report/pool.py``) / v0.1.0 / new ``--jobs 1`` (all in one process); the figure is
+the min of ``--repeats`` runs of each. The new code is warmed once first (numba writes its compiled kernels
 to its cache on the first run after an install; that first run is printed too). Prints the wall of
 each, the speed-ups, the time of the one-process runs outside their solver runs (wall minus the
 solver table's per-type times), the per-step table of each (``report.json``'s ``step_seconds``; with
@@ -79,9 +79,9 @@ def main() -> None:
     a = ap.parse_args()
     base = baseline.python()
     variants: dict[str, tuple[str, tuple[str, ...]]] = {
-        "new --jobs 2": (sys.executable, ("--jobs", "2")),
-        "v0.1.0": (base, ()),
         "new": (sys.executable, ()),
+        "v0.1.0": (base, ()),
+        "new --jobs 1": (sys.executable, ("--jobs", "1")),
     }
     command = "origami-spring reproduce --solver --quiet --out <fresh folder>"
     print(f"# {command}; new: {sys.executable}; v0.1.0: {base}; min of {a.repeats}, interleaved", flush=True)
@@ -94,28 +94,28 @@ def main() -> None:
             print(f"run {i + 1} {label:14} {wall:6.1f} s", flush=True)
             if label not in best or wall < best[label][0]:
                 best[label] = (wall, record)
-    old, pooled, serial = best["v0.1.0"][0], best["new --jobs 2"][0], best["new"][0]
-    cores = best["new --jobs 2"][1].get("solver_workers")
-    print(f"reproduce v0.1.0 {old:.1f} s | new --jobs 2 {pooled:.1f} s ({cores} solver workers) | new {serial:.1f} s")
-    print(f"speed-up end to end: --jobs 2 {old / pooled:.2f}x, default (one process) {old / serial:.2f}x")
+    old, pooled, serial = best["v0.1.0"][0], best["new"][0], best["new --jobs 1"][0]
+    cores = best["new"][1].get("solver_workers")
+    print(f"reproduce v0.1.0 {old:.1f} s | new {pooled:.1f} s ({cores} solver workers) | new --jobs 1 {serial:.1f} s")
+    print(f"speed-up end to end: default {old / pooled:.2f}x, --jobs 1 (one process) {old / serial:.2f}x")
     rest_old = old - sum(_solver_times(best["v0.1.0"][1]).values())
-    rest_new = serial - sum(_solver_times(best["new"][1]).values())
+    rest_new = serial - sum(_solver_times(best["new --jobs 1"][1]).values())
     print(f"one process, outside the solver runs: v0.1.0 {rest_old:.1f} s | new {rest_new:.1f} s")
-    steps_old, steps_new = best["v0.1.0"][1]["step_seconds"], best["new --jobs 2"][1]["step_seconds"]
-    steps_serial = best["new"][1]["step_seconds"]
-    print(f"{'step (s, of the min run)':28} {'v0.1.0':>8} {'new -j2':>8} {'new':>8}")
+    steps_old, steps_new = best["v0.1.0"][1]["step_seconds"], best["new"][1]["step_seconds"]
+    steps_serial = best["new --jobs 1"][1]["step_seconds"]
+    print(f"{'step (s, of the min run)':28} {'v0.1.0':>8} {'new':>8} {'new -j1':>8}")
     renamed = {"3D render": "optional: 3D render", "structural solver": "optional: solver"}  # v0.1.0's names
     for name in steps_new:
         o = steps_old.get(name, steps_old.get(renamed.get(name, ""), float("nan")))
         print(f"{name:28} {o:8.2f} {steps_new[name]:8.2f} {steps_serial.get(name, float('nan')):8.2f}")
-    times_old, times_new = _solver_times(best["v0.1.0"][1]), _solver_times(best["new --jobs 2"][1])
-    times_serial = _solver_times(best["new"][1])
+    times_old, times_new = _solver_times(best["v0.1.0"][1]), _solver_times(best["new"][1])
+    times_serial = _solver_times(best["new --jobs 1"][1])
     for name in times_new:
         print(
             f"{'solver ' + name:28} {times_old.get(name, float('nan')):8.2f} {times_new[name]:8.2f} "
             f"{times_serial.get(name, float('nan')):8.2f}"
         )
-    same = _tables_without_times(best["new --jobs 2"][1]) == _tables_without_times(best["new"][1])
+    same = _tables_without_times(best["new"][1]) == _tables_without_times(best["new --jobs 1"][1])
     print(f"tables of the pooled and the serial run equal (all but the solver time column): {same}")
 
 

@@ -23,10 +23,10 @@ def reproduce_cmd(
         True, "--solver/--no-solver", help="Include the structural solver's results (six runs, the longest part)."
     ),
     jobs: int = typer.Option(
-        1,
+        0,
         "--jobs",
-        help="Worker processes for the solver runs (1 ... 16; 1, the default, runs them in this process; "
-        "0 = the available cores).",
+        help="Worker processes for the solver runs (1 ... 16; 1 runs them in this process; 0, the default, "
+        "the available cores, at most one per solver run). The results are the same to the last bit.",
     ),
 ) -> None:
     """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""

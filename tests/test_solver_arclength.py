@@ -19,7 +19,7 @@ from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.elements import dihedral_angles
 from origami_spring.solver.linear import linear_solver
 from origami_spring.solver.model import build_model
-from origami_spring.solver.newton import Newton, Stage
+from origami_spring.solver.newton import Newton, NewtonResult, Stage
 from origami_spring.solver.result import Outcome
 from origami_spring.solver.results import CSV_COLUMNS
 from origami_spring.solver.supports import Supports
@@ -75,6 +75,12 @@ def _von_mises(spring_N_per_mm: float | None = None, kappa: float = 0.0, h_mm: f
                 solver = linear_solver("banded" if s.n_free else "dense")  # held end without a spring: no dof
                 self.stages[id(s)] = Stage.of(Assembler.build(terms, s), solver)
             return self.stages[id(s)]
+
+        def stage_at(self, s: Supports, x: np.ndarray) -> Stage:
+            return self.stage(s)  # no terms out of the tangent
+
+        def newton_solve(self, newton: Newton, s: Supports, x: np.ndarray, cancel: object = None) -> NewtonResult:
+            return newton.solve(self.stage(s), x, cancel)  # type: ignore[arg-type]
 
         def refresh(self, x: np.ndarray, x_side: np.ndarray, margin_mm: float) -> bool:
             return False  # no contact

@@ -502,10 +502,17 @@ class _Recorder:
 
 
 class StageProblem(Protocol):
-    """What :func:`follow` needs of a problem: assemblers of its current terms and the contact refresh
-    (:class:`PathProblem`; a small structure in a test implements them)."""
+    """What :func:`follow` needs of a problem: assemblers of its current terms, the Newton solve on them and
+    the contact refresh (:class:`PathProblem`; a small structure in a test implements them: without terms
+    left out of the tangent, ``stage_at`` is ``stage`` and ``newton_solve`` is ``newton.solve`` on it)."""
 
     def stage(self, sup: Supports) -> Stage: ...
+
+    def stage_at(self, sup: Supports, x: FloatArray) -> Stage: ...
+
+    def newton_solve(
+        self, newton: Newton, sup: Supports, x: FloatArray, cancel: Cancel | None = None
+    ) -> NewtonResult: ...
 
     def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool: ...
 
@@ -621,10 +628,7 @@ class Run:
         """Newton at the prescribed end displacement from ``guess`` (contact refreshed: :func:`refreshed`)."""
 
         def once(x: FloatArray) -> NewtonResult:
-            if isinstance(self.problem, PathProblem):
-                res = self.problem.newton_solve(newton, self.sup, x, self.cancel)
-            else:
-                res = newton.solve(self.problem.stage(self.sup), x, self.cancel)
+            res = self.problem.newton_solve(newton, self.sup, x, self.cancel)
             self.effort = self.effort.add(res)
             return res
 
@@ -634,9 +638,7 @@ class Run:
     def system(self, x: FloatArray) -> System:
         """The reduced system at ``x`` under the free-end supports (timed as assembly)."""
         t0 = time.perf_counter()
-        problem = self.problem
-        stage = problem.stage_at(self.sup_free, x) if isinstance(problem, PathProblem) else problem.stage(self.sup_free)
-        s = stage.assembler.system(x)
+        s = self.problem.stage_at(self.sup_free, x).assembler.system(x)
         self.effort = self.effort.plus(assembly_s=time.perf_counter() - t0)
         return s
 

@@ -20,6 +20,7 @@ __all__ = [
     "MASS_RANGE_G",
     "MAX_CYCLES",
     "Z0_RANGE",
+    "check_count",
     "check_number",
 ]
 
@@ -36,6 +37,14 @@ MASS_RANGE_G: tuple[float, float] = (1e-6, 1e6)
 FRICTION_RANGE: tuple[float, float] = (1e-6, 1e6)
 #: Lengths such as a support or a wheel radius, mm (the size range of a design).
 LENGTH_RANGE_MM: tuple[float, float] = (1e-3, 1e6)
+
+
+def check_count(name: str, value: object, lo: int, hi: int, note: str = "") -> int:
+    """``value`` as an int in [lo, hi] (no bools, no floats like 2.5), else :class:`InvalidParameterError`
+    naming ``name``, the value and the range (``note`` appended to it)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= int(value) <= hi:
+        raise invalid(name, value, f"an integer in [{lo}, {hi}]{note}")
+    return int(value)
 
 
 def check_number(name: str, value: object, bounds: tuple[float, float], what: str = "a number") -> float:

@@ -17,7 +17,7 @@ from typing import Any, Literal
 import numpy as np
 
 from origami_spring.errors import invalid
-from origami_spring.ranges import check_number
+from origami_spring.ranges import check_count, check_number
 
 __all__ = [
     "DESCRIPTIONS",
@@ -75,13 +75,6 @@ MODULUS_RANGE_MPA: tuple[float, float] = (1e-3, 1e7)
 THICKNESS_RANGE_MM: tuple[float, float] = (1e-4, 100.0)
 #: Mass density, g/mm^3 (aerogels to osmium).
 DENSITY_RANGE_G_MM3: tuple[float, float] = (1e-7, 0.03)
-
-
-def _count(name: str, value: object, lo: int, hi: int) -> int:
-    """``value`` as an int in [lo, hi] (no bools, no floats like 2.5), else :class:`InvalidParameterError`."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= int(value) <= hi:
-        raise invalid(name, value, f"an integer in [{lo}, {hi}]")
-    return int(value)
 
 
 @dataclass(frozen=True)
@@ -146,13 +139,13 @@ def parse_type(name: str) -> tuple[int, bool]:
 
 def type_name(k: int, rigidized: bool) -> str:
     """Inverse of :func:`parse_type`: ``(2, True)`` -> ``"RIOS-4"``."""
-    k = _count("k", k, 2, MAX_SIDES // 2)
+    k = check_count("k", k, 2, MAX_SIDES // 2)
     return f"{'R' if rigidized else ''}IOS-{2 * k}"
 
 
 def paper_lambda(k: int) -> float | None:
     """Table S1's lambda for k = 2, 3, 4; ``None`` for other k (the paper does not give it)."""
-    k = _count("k", k, 2, MAX_SIDES // 2)
+    k = check_count("k", k, 2, MAX_SIDES // 2)
     return _PAPER_LAMBDA.get(k)
 
 
@@ -162,7 +155,7 @@ def geometric_lambda(k: int) -> float:
     ``lambda_geo = 2k (k-1)/(k+1) a / (2 a cot(pi/2k)) = k (k-1) tan(pi/2k) / (k+1)``:
     2/3, sqrt(3)/2, 0.994 for k = 2, 3, 4.
     """
-    k = _count("k", k, 2, MAX_SIDES // 2)
+    k = check_count("k", k, 2, MAX_SIDES // 2)
     return k * (k - 1) * math.tan(math.pi / (2 * k)) / (k + 1)
 
 
@@ -194,9 +187,9 @@ class Design:
     material: Material = field(default=PAPER)
 
     def __post_init__(self) -> None:
-        _count("k", self.k, 2, MAX_SIDES // 2)
+        check_count("k", self.k, 2, MAX_SIDES // 2)
         check_number("side", self.side_mm, SIZE_RANGE_MM, "a number of mm")
-        _count("cells", self.cells, 1, MAX_CELLS)
+        check_count("cells", self.cells, 1, MAX_CELLS)
         if not isinstance(self.rigidized, bool):
             raise invalid("rigidized", self.rigidized, "True or False")
         if not isinstance(self.material, Material):
@@ -232,15 +225,12 @@ class Design:
         if r0_mm is not None and side_mm is not None:
             raise invalid("r0/side", f"r0 {r0_mm} side {side_mm}", "only one of r0 and side")
         if side_mm is None:
-            r0 = check_number("r0", 10.0 if r0_mm is None else r0_mm, SIZE_RANGE_MM, "a number of mm")
-            side_mm = 2.0 * r0 * math.sin(math.pi / (2 * k))
-            lo, hi = (b / (2.0 * math.sin(math.pi / (2 * k))) for b in SIZE_RANGE_MM)
-            if not SIZE_RANGE_MM[0] <= side_mm <= SIZE_RANGE_MM[1]:  # name what the user typed, not the side
-                raise invalid(
-                    "r0",
-                    r0_mm,
-                    f"a number of mm in [{max(lo, SIZE_RANGE_MM[0]):g}, {min(hi, SIZE_RANGE_MM[1]):g}] for {name}",
-                )
+            lo, hi = SIZE_RANGE_MM
+            per_r0 = 2.0 * math.sin(math.pi / (2 * k))  # side / r0
+            r0_range = (max(lo, lo / per_r0), min(hi, hi / per_r0))  # r0 and the side in SIZE_RANGE_MM
+            side_mm = per_r0 * check_number(
+                "r0", 10.0 if r0_mm is None else r0_mm, r0_range, f"a number of mm for {name}"
+            )
         return cls(k=k, side_mm=float(side_mm), cells=cells, rigidized=rigidized, material=material)
 
     def with_cells(self, cells: int) -> Design:

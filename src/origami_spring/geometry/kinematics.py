@@ -33,6 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import (
     DESCRIPTIONS,
+    MAX_SIDES,
     Description,
     Design,
     LambdaSource,
@@ -40,6 +41,7 @@ from origami_spring.geometry.design import (
     check_design,
 )
 from origami_spring.geometry.kernel import arc_angles, sin_phi_prime
+from origami_spring.ranges import check_count
 
 __all__ = [
     "DESCRIPTIONS",
@@ -81,9 +83,8 @@ def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> 
 
 
 def radius_ratio(k: int, z: ArrayLike) -> FloatArray:
-    """r / r0 from the circumference condition for any k (Fig. S6); k = sides / 2, an integer in [2, 100]."""
-    if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or not 2 <= int(k) <= 100:
-        raise invalid("k", k, "an integer in [2, 100] (half the polygon sides)")
+    """r / r0 from the circumference condition for any k (Fig. S6); k = sides / 2, an integer in [2, MAX_SIDES / 2]."""
+    k = check_count("k", k, 2, MAX_SIDES // 2, " (half the polygon sides)")
     _, _, r_over_a = arc_angles(k, check_z(z))
     return np.asarray(r_over_a * 2.0 * math.sin(math.pi / (2 * k)), dtype=np.float64)
 

@@ -482,11 +482,9 @@ def fit_curve(
     ex = st.ex
     xi_f, xi_b = xi_from_z0(design, z0, model)
     stderr: dict[str, float | None] = {FIT_PARAMETERS[n]: (float(se[n]) if n in se else None) for n in FIT_PARAMETERS}
-    stderr["xi_F"], stderr["xi_B"] = None, None
-    if "z0" in se:  # delta method with the analytic d xi / d z~0
-        stderr["xi_F"] = abs(ex.dxi_F) * float(se["z0"])
-        if xi_b is not None:
-            stderr["xi_B"] = abs(ex.dxi_B) * float(se["z0"])
+    se_z0 = float(se["z0"]) if "z0" in se else None  # delta method with the analytic d xi / d z~0
+    stderr["xi_F"] = None if se_z0 is None else abs(ex.dxi_F) * se_z0
+    stderr["xi_B"] = None if se_z0 is None or xi_b is None else abs(ex.dxi_B) * se_z0
     params = MechanicsParams(
         z0=z0,
         k_c_N_per_mm=float(k[0]),

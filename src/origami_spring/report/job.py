@@ -31,7 +31,7 @@ from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.io import atomic_write_text, prepare_output_folder
 from origami_spring.mechanics import preset_params
-from origami_spring.ranges import MAX_CYCLES
+from origami_spring.ranges import MAX_CYCLES, check_count
 from origami_spring.report import figures as figs
 from origami_spring.report.errata import errata_table
 from origami_spring.report.geometry_tables import fig2_table, fold_angle_table, radius_table, table_s1
@@ -201,8 +201,7 @@ def reproduce(
     t_start = time.perf_counter()
     if not isinstance(out, (str, os.PathLike)):
         raise invalid("out", out, "a folder path")
-    if isinstance(crawl_cycles, bool) or not isinstance(crawl_cycles, int) or not 1 <= crawl_cycles <= MAX_CYCLES:
-        raise invalid("crawl_cycles", crawl_cycles, f"an integer in [1, {MAX_CYCLES}]")  # before any mkdir
+    check_count("crawl_cycles", crawl_cycles, 1, MAX_CYCLES)  # before any mkdir
     n_jobs = check_jobs(jobs)
     out = prepare_output_folder(out, force=force, name="out")
     fig_dir, tab_dir = out / "figures", out / "tables"

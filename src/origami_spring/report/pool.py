@@ -14,7 +14,7 @@ from collections.abc import Callable
 from concurrent.futures import Future, ProcessPoolExecutor
 from typing import TYPE_CHECKING
 
-from origami_spring.errors import invalid
+from origami_spring.ranges import check_count
 
 if TYPE_CHECKING:
     from multiprocessing.context import BaseContext
@@ -43,9 +43,7 @@ def check_jobs(jobs: int | None) -> int:
     """``jobs`` validated: an integer in [1, MAX_JOBS]; None means the available cores (capped)."""
     if jobs is None:
         return min(available_cores(), MAX_JOBS)
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or not 1 <= jobs <= MAX_JOBS:
-        raise invalid("jobs", jobs, f"an integer in [1, {MAX_JOBS}], or 0 / None for the available cores")
-    return jobs
+    return check_count("jobs", jobs, 1, MAX_JOBS, ", or 0 / None for the available cores")
 
 
 def where_run(workers: int) -> str:

@@ -41,7 +41,7 @@ from origami_spring.geometry.design import Design
 from origami_spring.geometry.kinematics import Description, check_description, check_z, kinematics
 from origami_spring.mechanics import MechanicsParams
 from origami_spring.mechanics.model import reduced_energy
-from origami_spring.ranges import LENGTH_RANGE_MM, MAX_CYCLES, check_number
+from origami_spring.ranges import LENGTH_RANGE_MM, MAX_CYCLES, check_count, check_number
 
 __all__ = [
     "MAX_CYCLES",
@@ -68,8 +68,7 @@ def free_extensions(z_free0: float, target_z: float, cycles: int, recovery_ratio
 
     ``f_0 = z_free0``, ``f_{i+1} = target_z - recovery_ratio (target_z - f_i)``.
     """
-    if isinstance(cycles, bool) or not isinstance(cycles, int) or not 1 <= cycles <= MAX_CYCLES:
-        raise invalid("cycles", cycles, f"an integer in [1, {MAX_CYCLES}]")
+    check_count("cycles", cycles, 1, MAX_CYCLES)
     if not (math.isfinite(recovery_ratio) and 0.0 <= recovery_ratio <= 1.0):
         raise invalid("recovery_ratio", recovery_ratio, "a number in [0, 1] (1 = perfect recovery)")
     f0 = float(check_z(z_free0, "z_free")[0])

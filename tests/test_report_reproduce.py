@@ -15,9 +15,7 @@ from PIL import Image
 from origami_spring import Design, radius_ratio
 from origami_spring.cli import main
 from origami_spring.mechanics import force_per_crease_length, preset_params, xi_from_z0
-from origami_spring.report import STEPS, ReportTable, ReproduceResult, job, reproduce
-from origami_spring.report.page import Section
-from origami_spring.report.parts import Part, PartInput, PartOutput
+from origami_spring.report import STEPS, ReportTable, ReproduceResult, reproduce
 from origami_spring.report.solver_part import run_solver, solver_table
 from origami_spring.robots import eject, ejector_spring, paper_pos, transformer_design, transformer_motion
 
@@ -29,38 +27,24 @@ pytestmark = [pytest.mark.xdist_group("report"), pytest.mark.slow]
 _SEEN: list[str] = []
 
 
-#: What the added part of the module's run was given.
-_PART_INPUT: list[PartInput] = []
-
-
-def _added_part(ctx: PartInput) -> PartOutput:
-    """A section added the way a section module adds one (``report.parts.EXTRA_PARTS``)."""
-    _PART_INPUT.append(ctx)
-    t = ReportTable("added_part", "An added part", ("paper x", "computed x"), ((1.0, 1.0 + 1e-9),))
-    return PartOutput(Section("added", "Added part", "intro of the added part", (t,)), ("Added part: one line.",))
-
-
 @pytest.fixture(scope="module")
 def report(tmp_path_factory: pytest.TempPathFactory) -> ReproduceResult:
     """One run for the whole module, with the solver part for RIOS-4 in a worker process (``jobs=2``: it runs
-    while the other steps draw) and one added part (the README test runs ``--no-solver``)."""
-    with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(job, "EXTRA_PARTS", (Part("added part", _added_part),))
-        return reproduce(
-            tmp_path_factory.mktemp("report"),
-            progress=_SEEN.append,
-            crawl_cycles=4,
-            solver=True,
-            solver_types=("RIOS-4",),
-            jobs=2,
-        )
+    while the other steps draw; the README test runs ``--no-solver``)."""
+    return reproduce(
+        tmp_path_factory.mktemp("report"),
+        progress=_SEEN.append,
+        crawl_cycles=4,
+        solver=True,
+        solver_types=("RIOS-4",),
+        jobs=2,
+    )
 
 
 def test_progress_reports_every_step_in_order(report: ReproduceResult) -> None:
     assert [s for s in _SEEN if s in STEPS] == list(STEPS)
     solver_step = _SEEN.index("structural solver")
     assert solver_step < _SEEN.index("solver segmented springs") < _SEEN.index("solver RIOS-4") < solver_step + 3
-    assert _SEEN.index("structural solver") < _SEEN.index("added part") < _SEEN.index("errata")
 
 
 def test_the_solver_table_of_the_worker_run_equals_the_serial_run(report: ReproduceResult) -> None:
@@ -71,14 +55,6 @@ def test_the_solver_table_of_the_worker_run_equals_the_serial_run(report: Reprod
     assert [[r[i] for i in keep] for r in ours.rows] == [[r[i] for i in keep] for r in theirs.rows]
     assert "in 1 worker process" in report.optional["structural solver"]
     assert set(report.solver_seconds) == {"RIOS-4"}
-
-
-def test_an_added_part_is_on_the_page_in_the_csv_and_the_json(report: ReproduceResult) -> None:
-    assert _PART_INPUT == [PartInput(fig_dir=report.out / "figures", solver=True)]
-    text = report.index_html.read_text(encoding="utf-8")
-    assert text.index('id="added"') < text.index('id="errata"') and "intro of the added part" in text
-    assert _csv(report, "added_part") == [{"paper x": "1", "computed x": "1.000000001"}]
-    assert "Added part: one line." in _summary_lines(report)
 
 
 def test_solver_part(report: ReproduceResult) -> None:
@@ -171,7 +147,6 @@ def test_every_table_has_paper_and_computed_columns(report: ReproduceResult) -> 
         "solver_fig2_fig3b",
         "solver_sliding",
         "solver_segments",
-        "added_part",
     }
     assert set(report.tables) == expected
     for tid in expected:
@@ -233,7 +208,7 @@ def test_json_and_timing(report: ReproduceResult) -> None:
     assert set(rec["tables"]) == set(report.tables)
     assert len(rec["summary"]) >= 8
     assert 0 < report.seconds == rec["seconds"]
-    assert set(rec["step_seconds"]) == set(STEPS) | {"added part"}
+    assert set(rec["step_seconds"]) == set(STEPS)
     assert rec["solver_seconds"] == report.solver_seconds and rec["solver_workers"] == 1
     assert set(rec["optional"]) == {"3D render", "structural solver"}
     assert not rec["optional"]["structural solver"].startswith("not run")

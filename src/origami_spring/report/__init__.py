@@ -1,6 +1,6 @@
 """The reproduction report, ``reproduce(out)`` (:mod:`.job`); tables in :mod:`.geometry_tables`,
 :mod:`.mechanics_tables`, :mod:`.robot_tables`, :mod:`.errata`; figures in :mod:`.figures`; the page in
-:mod:`.page`; the solver runs' worker processes in :mod:`.pool`; added sections in :mod:`.parts`.
+:mod:`.page`; the solver runs' worker processes in :mod:`.pool`.
 
 The names below load on first use, so that a worker process importing :mod:`.solver_part` does not
 load the whole report (matplotlib, the robots, the figures).

@@ -37,7 +37,6 @@ from origami_spring.report.errata import errata_table
 from origami_spring.report.geometry_tables import fig2_table, fold_angle_table, radius_table, table_s1
 from origami_spring.report.mechanics_tables import fig3c_table, table_s2, table_s3
 from origami_spring.report.page import FigureEntry, Section, render_page
-from origami_spring.report.parts import EXTRA_PARTS, PartInput
 from origami_spring.report.pool import SolverBatch, check_jobs, where_run
 from origami_spring.report.robot_tables import cliff_table, crawl_table, ejection_table, transformer_table
 from origami_spring.report.solver_part import SolverRun, solver_figures, solver_table
@@ -54,7 +53,8 @@ from origami_spring.robots.figures import plot_crawl, plot_ejection_ranking, plo
 
 __all__ = ["STEPS", "ReproduceResult", "reproduce"]
 
-_OWN_STEPS: tuple[str, ...] = (
+#: Names of the steps, in order (for progress displays).
+STEPS: tuple[str, ...] = (
     "Table S1",
     "Fig. 2c/f/i",
     "Figs S6, S10, S11",
@@ -65,9 +65,9 @@ _OWN_STEPS: tuple[str, ...] = (
     "Fig. 6 transformer",
     "3D render",
     "structural solver",
+    "errata",
+    "write CSV/JSON/HTML",
 )
-#: Names of the steps, in order (for progress displays): the report's own, the added parts', the last two.
-STEPS: tuple[str, ...] = (*_OWN_STEPS, *(p.step for p in EXTRA_PARTS), "errata", "write CSV/JSON/HTML")
 
 
 @dataclass(frozen=True)
@@ -278,22 +278,13 @@ def reproduce(
         from origami_spring.solver.sliding import load_sliding_study
 
         tables["solver_sliding"] = sliding_table(*load_sliding_study())  # stored study rows, not re-solved
-        extra_sections: list[Section] = []
-        extra_summary: list[str] = []
-        for part in EXTRA_PARTS:
-            step(part.step)
-            made = part.build(PartInput(fig_dir=fig_dir, solver=solver))
-            tables.update({t.id: t for t in made.section.tables})
-            extra_sections.append(made.section)
-            extra_summary.extend(made.summary)
         step("errata")
         tables["errata"] = errata_table(ranking)
         step("write CSV/JSON/HTML")
         for t in tables.values():
             atomic_write_text(tab_dir / f"{t.id}.csv", t.to_csv())
-        summary = [*_summary(tables, ranking, crawls, optional), *extra_summary]
+        summary = _summary(tables, ranking, crawls, optional)
         sections = _sections(tables, figures, optional)
-        sections[-1:-1] = extra_sections  # the added parts go before the errata
         from origami_spring import __version__
 
         solver_seconds = {r.design.name: r.seconds for r in runs}

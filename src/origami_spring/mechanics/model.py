@@ -107,6 +107,7 @@ def _energy_jet(
     Compression below z~0, tension from z~0 on (at z~0 itself the energy is 0 by definition, even
     with unknown k_F, and the derivatives are the tension branch's).
     """
+    params = check_params(params)
     zz = check_z(z)
     scale = design.length_scale_mm(description)
     k_f, xi_f, k_b, xi_b = _tension_constants(design, params)
@@ -137,7 +138,6 @@ def reduced_energy(
     Zero at z~0 and positive on both sides. Only the compression branch depends on the
     description (through lambda l_f); the tension energy is intrinsic.
     """
-    params = check_params(params)
     return _energy_jet(as_design(design), params, z, description, 0)[0]
 
 
@@ -149,14 +149,12 @@ def force_per_crease_length(
     The derivative of :func:`reduced_energy` (forward mode) over dz/dz~ = lambda l_f. Positive in
     tension (force needed to hold the spring stretched), negative in compression.
     """
-    params = check_params(params)
     d = as_design(design)
     return _energy_jet(d, params, z, description, 1)[1] / d.length_scale_mm(description)
 
 
 def force_N(design: Design | str, params: MechanicsParams, z: ArrayLike, description: str = "paper") -> FloatArray:
     """Axial force F = 2 a n n_pr F~, (m,), N (Fig. 3c normalisation)."""
-    params = check_params(params)
     d = as_design(design)
     return force_per_crease_length(d, params, z, description) * d.primary_crease_length_mm
 
@@ -169,7 +167,6 @@ def stiffness_N_per_mm(
     ``2 a n n_pr d2E~/dz~2 / (lambda l_f)^2``, exact (second-order forward mode). Compression:
     ``2 a n n_pr k_c / (lambda l_f)`` (ERRATA 13). At z~0 the tension value is returned.
     """
-    params = check_params(params)
     d = as_design(design)
     scale = d.length_scale_mm(description)
     return _energy_jet(d, params, z, description, 2)[2] * (d.primary_crease_length_mm / scale**2)
@@ -183,7 +180,6 @@ def energy_mJ(
     Closed form from the energy: ``2 a n n_pr [E~(z_to) - E~(z_from)]``. Positive when the
     spring is loaded away from its free state.
     """
-    params = check_params(params)
     d = as_design(design)
     e = reduced_energy(d, params, np.array([z_from, z_to], dtype=np.float64), description)
     return float((e[1] - e[0]) * d.primary_crease_length_mm)

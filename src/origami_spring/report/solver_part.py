@@ -206,8 +206,7 @@ def solver_figures(runs: list[SolverRun], twist_path: Path, fig3b_path: Path) ->
             if name in by:
                 r = by[name]
                 ax.plot(r.stretch_mm, r.twist_rad / d.cells, "o", ms=3, color=f"C{j}", label=f"{name} solver")
-        ax.set_xlabel("stretch from the free state (mm)")
-        ax.set_ylabel("Δθ~ from the free state (rad/cell)")
+        ax.set(xlabel="stretch from the free state (mm)", ylabel="Δθ~ from the free state (rad/cell)")
         ax.set_title(f"Fig. 2{'cfi'[k - 2]} with solver points", fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=6)

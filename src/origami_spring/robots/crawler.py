@@ -187,17 +187,14 @@ def crawl(
     lengths = body_length_mm(design, free, desc)
     l_t = float(body_length_mm(design, target_z, desc)[0])
     n = cycles
-    ph_head = np.empty(2 * n + 1)
-    ph_tail = np.empty(2 * n + 1)
-    ph_tail[0], ph_head[0] = 0.0, lengths[0]
-    for i in range(n):
-        # stretch with the tail fixed, then recover with the head fixed
-        ph_tail[2 * i + 1] = ph_tail[2 * i]
-        ph_head[2 * i + 1] = ph_tail[2 * i] + l_t
-        ph_head[2 * i + 2] = ph_head[2 * i + 1]
-        ph_tail[2 * i + 2] = ph_head[2 * i + 1] - lengths[i + 1]
+    head, tail = np.empty(n + 1), np.empty(n + 1)
+    head[0], tail[0] = lengths[0], 0.0
+    for i in range(n):  # stretch with the tail fixed, then recover to the free length with the head fixed
+        head[i + 1] = tail[i] + l_t
+        tail[i + 1] = head[i + 1] - lengths[i + 1]
+    ph_head, ph_tail = np.repeat(head, 2)[1:], np.repeat(tail, 2)[:-1]  # after half cycle i + 1/2 the head has moved
     ph_centre = 0.5 * (ph_head + ph_tail)
-    head, tail, centre = ph_head[::2], ph_tail[::2], ph_centre[::2]
+    centre = ph_centre[::2]
     energy: FloatArray | None = None
     if params is not None:
         # work f_i -> target = 2 a n n_pr [E~(target) - E~(f_i)]: one array operation over the cycles

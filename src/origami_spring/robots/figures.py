@@ -54,8 +54,7 @@ def plot_crawl(results: list[CrawlResult], path: str | Path) -> Path:
         ax.plot(t, (r.phase_centre_mm - r.phase_centre_mm[0]) / z0, "-", color=c, label=f"{lab} centre")
         ax.plot(t, (r.phase_head_mm - r.phase_head_mm[0]) / z0, "--", color=c, lw=1, label="head")
         ax.plot(t, (r.phase_tail_mm - r.phase_tail_mm[0]) / z0, ":", color=c, lw=1.5, label="tail")
-    ax.set_xlabel("crawling cycle")
-    ax.set_ylabel("u / z0")
+    ax.set(xlabel="crawling cycle", ylabel="u / z0")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -84,16 +83,14 @@ def plot_transformer(motion: TransformerMotion, path: str | Path) -> Path:
                 ha="center",
                 fontsize=7,
             )
-    ax.set_xlabel("extension z of one IOS-4 (mm)")
-    ax.set_ylabel("rotation of the middle θ (rad)")
+    ax.set(xlabel="extension z of one IOS-4 (mm)", ylabel="rotation of the middle θ (rad)")
     ax.set_title(f"λ l_f = {motion.lambda_lf_mm:.1f} mm, n = {motion.design.cells}", fontsize=9)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     ax = axes[1]
     ax.plot(motion.z, motion.rolling_mm_paper, "-", label="paper")
     ax.plot(motion.z, motion.rolling_mm_geometric, "--", label="geometric")
-    ax.set_xlabel("extension ratio z~")
-    ax.set_ylabel(f"rolling distance R θ (mm), R = {motion.wheel_radius_mm:g} mm")
+    ax.set(xlabel="extension ratio z~", ylabel=f"rolling distance R θ (mm), R = {motion.wheel_radius_mm:g} mm")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()

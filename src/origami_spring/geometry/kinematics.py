@@ -67,7 +67,7 @@ def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> 
     if isinstance(z, (str, bytes, bool)) or z is None:
         raise invalid(name, z, "a number or a 1-D array of numbers in [0, 1)")
     try:
-        raw = np.asarray(z) if not isinstance(z, np.ndarray) else z
+        raw = np.asarray(z)
     except (TypeError, ValueError):
         raise invalid(name, z, "real numbers in [0, 1)") from None
     if raw.dtype.kind not in "iuf" or raw.dtype == np.bool_:  # complex would be silently truncated

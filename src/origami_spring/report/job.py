@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from origami_spring._version import __version__
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import PAPER_TYPES, Design
 from origami_spring.io import atomic_write_text, prepare_output_folder
@@ -285,8 +286,6 @@ def reproduce(
             atomic_write_text(tab_dir / f"{t.id}.csv", t.to_csv())
         summary = _summary(tables, ranking, crawls, optional)
         sections = _sections(tables, figures, optional)
-        from origami_spring import __version__
-
         solver_seconds = {r.design.name: r.seconds for r in runs}
         workers = None if batch is None else batch.workers
         meta = (

@@ -62,9 +62,7 @@ class ReportTable:
         for r in self.rows:
             if len(r) != len(self.columns):
                 raise ValueError(f"table {self.id}: row of {len(r)} cells for {len(self.columns)} columns")
-        if not any(c.startswith("paper") for c in self.columns) or not any(
-            c.startswith("computed") for c in self.columns
-        ):
+        if not all(any(c.startswith(kind) for c in self.columns) for kind in ("paper", "computed")):
             raise ValueError(f"table {self.id}: needs a 'paper ...' and a 'computed ...' column")
 
     @classmethod

@@ -3,8 +3,7 @@
 Vertex positions: the lattice P(s, j) of :mod:`origami_spring.geometry.kernel` (ERRATA, "How the
 whole spring is assembled"), H_s = P(s, 0) and the large-pitch vertex j steps up from H_t = P(t, j).
 Every edge has length a at every z~ (the continuum model's first assumption); the facets are not
-flat (ERRATA 7). All functions broadcast over an array of z~ values; the formulas are those of the
-one generic kernel :mod:`origami_spring.geometry.kernel`, which also gives the exact derivatives.
+flat (ERRATA 7). All functions broadcast over an array of z~ values; the kernel also gives the exact derivatives.
 """
 
 from __future__ import annotations

@@ -9,9 +9,8 @@ relative to both wheels, ``theta = n theta~`` (Eq. 1), while each half extends b
 ``z = lambda l_f z~`` (Eq. 5). For the paper's transformer (a = 10 mm side, n = 4 cells)
 ``lambda l_f = 1.205 * 2 * 10 * 4 = 96.4 mm`` (ERRATA 12; r0 = 10 mm would give 136.3 mm).
 
-Both twist/length descriptions of :mod:`origami_spring.geometry.kinematics` are reported, never mixed:
-``paper`` (Eq. 4, twist per cell 2k(beta - alpha), Table S1 lambda) and ``geometric`` (the vertex
-lattice, twist per cell (k-1)(beta - alpha), cell rise 2k a sin(phi'); ERRATA 5-6).
+Both twist/length descriptions of :mod:`origami_spring.geometry.kinematics` (``paper``: Eq. 4 and Table S1
+lambda; ``geometric``: the vertex lattice; ERRATA 5-6) are reported, never mixed.
 
 Rolling: with the middle of the muscle as the part that turns against the wheels, a wheel of radius
 R rolls a distance ``s = R theta`` (no slip).

@@ -120,8 +120,10 @@ def _conditioned(
 
 
 @njit(cache=True)
-def _invariant_values(v: FloatArray, y: FloatArray) -> None:
-    """y (9,) from v (3, 3) = (r, e1, e2): the six invariants and :func:`_conditioned`'s values."""
+def _invariant_values(v: FloatArray, y: FloatArray, full: bool) -> None:
+    """y (9,) from v (3, 3) = (r, e1, e2): the six invariants and :func:`_conditioned`'s values; without
+    ``full`` only y[0], y[1], y[2] and y[6] (same arithmetic), enough for the gap and the angle of a pair,
+    the tests most pairs of an active set fail."""
     r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
     a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
     b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
@@ -129,6 +131,9 @@ def _invariant_values(v: FloatArray, y: FloatArray) -> None:
     y[0] = r0 * n0 + r1 * n1 + r2 * n2
     y[1] = a0 * a0 + a1 * a1 + a2 * a2
     y[2] = b0 * b0 + b1 * b1 + b2 * b2
+    if not full:
+        y[6] = n0 * n0 + n1 * n1 + n2 * n2
+        return
     y[3] = a0 * b0 + a1 * b1 + a2 * b2
     y[4] = r0 * a0 + r1 * a1 + r2 * a2
     y[5] = r0 * b0 + r1 * b1 + r2 * b2
@@ -138,7 +143,7 @@ def _invariant_values(v: FloatArray, y: FloatArray) -> None:
 @njit(cache=True)
 def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
     """y (9,) (:func:`_invariant_values`) and J = dy[:6]/dv (6, 9) from v (3, 3) = (r, e1, e2)."""
-    _invariant_values(v, y)
+    _invariant_values(v, y, True)
     r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
     a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
     b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
@@ -156,20 +161,6 @@ def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
         jac[4, 3 + c] = v[0, c]
         jac[5, c] = v[2, c]
         jac[5, 6 + c] = v[0, c]
-
-
-@njit(cache=True)
-def _gap_values(v: FloatArray, y: FloatArray) -> None:
-    """y[0], y[1], y[2] and y[6] alone from v (3, 3) (the values of :func:`_invariant_values`, same arithmetic):
-    enough for the gap and the angle of a pair, the tests most pairs of an active set fail."""
-    r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
-    a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
-    b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
-    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-    y[0] = r0 * n0 + r1 * n1 + r2 * n2
-    y[1] = a0 * a0 + a1 * a1 + a2 * a2
-    y[2] = b0 * b0 + b1 * b1 + b2 * b2
-    y[6] = n0 * n0 + n1 * n1 + n2 * n2
 
 
 @njit(cache=True)
@@ -249,9 +240,18 @@ def _plane(y: FloatArray, side: float, q: FloatArray, qg: FloatArray, qh: FloatA
 
 
 @njit(cache=True)
+def _work(nq: int) -> tuple[FloatArray, ...]:
+    """The work arrays of a kernel with ``nq`` plane coordinates q: v (3, 3), y (9,), J (6, 9), q (nq,), its
+    gradients (nq, 6) and Hessians (nq, 6, 6) over y, dU/dq (nq,), d2U/dq2 (nq, nq), and those of
+    :func:`_chain_out`: U_y (6,), U_yy (6, 6), dU/dv (9,), d2U/dv2 (9, 9) and U_yy J (6, 9)."""
+    chain = (np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9)), np.empty((6, 9)))
+    q, qg, qh = np.empty(nq), np.empty((nq, 6)), np.empty((nq, 6, 6))
+    return np.empty((3, 3)), np.empty(9), np.empty((6, 9)), q, qg, qh, np.empty(nq), np.empty((nq, nq)), chain
+
+
+@njit(cache=True)
 def _chain_out(
     b: int,
-    nq: int,
     v: FloatArray,
     jac: FloatArray,
     f1: FloatArray,
@@ -263,14 +263,12 @@ def _chain_out(
     order: int,
     g: FloatArray,
     h: FloatArray,
-    u_y: FloatArray,
-    u_yy: FloatArray,
-    gv: FloatArray,
-    hv: FloatArray,
-    uj: FloatArray,
+    chain: tuple[FloatArray, ...],
 ) -> None:
     """From dU/dq f1 (nq,), d2U/dq2 f2 (nq, nq) and q's derivatives over y: the pair's gradient g[b] (12,)
-    and (order 2) Hessian h[b] (12, 12); u_y, u_yy, gv, hv, uj are work arrays."""
+    and (order 2) Hessian h[b] (12, 12); ``chain`` holds the work arrays u_y, u_yy, gv, hv, uj (:func:`_work`)."""
+    nq = f1.shape[0]
+    u_y, u_yy, gv, hv, uj = chain
     for i in range(6):
         s = 0.0
         for k in range(nq):
@@ -409,7 +407,10 @@ def _output_row(b: int, count: int, dense: bool, rows: IntArray) -> int:
 
 
 @njit(cache=True)
-def _zero_pair(b: int, order: int, g: FloatArray, h: FloatArray) -> None:
+def _zero_pair(b: int, order: int, dense: bool, g: FloatArray, h: FloatArray) -> None:
+    """Exact zeros in pair ``b``'s gradient and (order 2) Hessian rows when the rows are the pairs' (``dense``)."""
+    if not dense:
+        return
     if order >= 1:
         for j in range(12):
             g[b, j] = 0.0
@@ -417,6 +418,50 @@ def _zero_pair(b: int, order: int, g: FloatArray, h: FloatArray) -> None:
         for r in range(12):
             for c in range(12):
                 h[b, r, c] = 0.0
+
+
+@njit(cache=True)
+def _triangle_weight(
+    q: FloatArray,
+    shift: float,
+    half: float,
+    fa: FloatArray,
+    fb: FloatArray,
+    fc: FloatArray,
+    w1: FloatArray,
+    w2: FloatArray,
+) -> float:
+    """W = S(lambda_a + shift) S(lambda_b + shift) S(lambda_c + shift) of the fades S of half-width ``half``
+    (each fade's (S, S', S'') in fa, fb, fc) at the plane coordinates q, and its derivatives over
+    (lambda_b, lambda_c) into w1 (2,) and w2 (2, 2) (lambda_a = 1 - lambda_b - lambda_c)."""
+    _fade(1.0 - q[1] - q[2] + shift, half, fa)
+    _fade(q[1] + shift, half, fb)
+    _fade(q[2] + shift, half, fc)
+    sa, sa1, sa2 = fa[0], fa[1], fa[2]
+    sb, sb1, sb2 = fb[0], fb[1], fb[2]
+    sc, sc1, sc2 = fc[0], fc[1], fc[2]
+    w1[0] = (sa * sb1 - sa1 * sb) * sc
+    w1[1] = (sa * sc1 - sa1 * sc) * sb
+    w2[0, 0] = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
+    w2[1, 1] = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
+    w2[0, 1] = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
+    w2[1, 0] = w2[0, 1]
+    return sa * sb * sc
+
+
+@njit(cache=True)
+def _edge_weights(
+    q: FloatArray, shift: float, half: float, parallel: float, s_l: FloatArray, s_r: FloatArray, va: FloatArray
+) -> None:
+    """Rows 1-3 of ``va`` (value, derivative, second derivative): F(s), F(t) with F(l) = S(l + shift)
+    S(1 - l + shift) of the fades S of half-width ``half`` (s_l, s_r work arrays), and P(sin^2) (q[3])."""
+    for m in range(2):
+        _fade(q[1 + m] + shift, half, s_l)
+        _fade(1.0 - q[1 + m] + shift, half, s_r)
+        va[1 + m, 0] = s_l[0] * s_r[0]
+        va[1 + m, 1] = s_l[1] * s_r[0] - s_l[0] * s_r[1]
+        va[1 + m, 2] = s_l[2] * s_r[0] - 2.0 * s_l[1] * s_r[1] + s_l[0] * s_r[2]
+    _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
 
 
 @njit(cache=True)
@@ -436,57 +481,38 @@ def node_triangle_kernel(
     """Node-triangle penalty ``U = kappa S(la) S(lb) S(lc) phi(g)`` of pairs (P, 4) = (p, a, b, c) with
     sides (P,) +-1 (:mod:`.laws`, "node-triangle"): energy (P,) mJ, gradient (P, 12) N, Hessian
     (P, 12, 12) N/mm."""
-    v = np.empty((3, 3))
-    y = np.empty(9)
-    jac = np.empty((6, 9))
-    q = np.empty(3)
-    qg = np.empty((3, 6))
-    qh = np.empty((3, 6, 6))
+    v, y, jac, q, qg, qh, f1, f2, chain = _work(3)
     fa, fb, fc, ph = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-    f1, f2 = np.empty(3), np.empty((3, 3))
-    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
-    uj = np.empty((6, 9))
+    w1, w2 = np.empty(2), np.empty((2, 2))
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
-        _gap_values(v, y)
+        _invariant_values(v, y, False)
         _penalty(_gap(y, side[b]), d0, ph)
         if ph[0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
             e[b] = 0.0
-            if dense:
-                _zero_pair(b, order, g, h)
+            _zero_pair(b, order, dense, g, h)
             continue
-        _invariant_values(v, y)
+        _invariant_values(v, y, True)
         _plane_values(y, side[b], q)
-        _fade(1.0 - q[1] - q[2], delta, fa)
-        _fade(q[1], delta, fb)
-        _fade(q[2], delta, fc)
-        sa, sa1, sa2 = fa[0], fa[1], fa[2]
-        sb, sb1, sb2 = fb[0], fb[1], fb[2]
-        sc, sc1, sc2 = fc[0], fc[1], fc[2]
-        w = sa * sb * sc
+        w = _triangle_weight(q, 0.0, delta, fa, fb, fc, w1, w2)
         e[b] = kappa * w * ph[0]
         if order < 1:
             continue
-        if ph[0] == 0.0 or (sa == 0.0 and sa1 == 0.0) or (sb == 0.0 and sb1 == 0.0) or (sc == 0.0 and sc1 == 0.0):
-            if dense:
-                _zero_pair(b, order, g, h)
+        if (fa[0] == 0.0 and fa[1] == 0.0) or (fb[0] == 0.0 and fb[1] == 0.0) or (fc[0] == 0.0 and fc[1] == 0.0):
+            _zero_pair(b, order, dense, g, h)
             continue
         _invariants(v, y, jac)
         _plane(y, side[b], q, qg, qh)
-        w_b = (sa * sb1 - sa1 * sb) * sc
-        w_c = (sa * sc1 - sa1 * sc) * sb
-        w_bb = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
-        w_cc = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
-        w_bc = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
-        f1[0], f1[1], f1[2] = kappa * w * ph[1], kappa * w_b * ph[0], kappa * w_c * ph[0]
-        f2[0, 0], f2[0, 1], f2[0, 2] = kappa * w * ph[2], kappa * w_b * ph[1], kappa * w_c * ph[1]
-        f2[1, 0], f2[1, 1], f2[1, 2] = kappa * w_b * ph[1], kappa * w_bb * ph[0], kappa * w_bc * ph[0]
-        f2[2, 0], f2[2, 1], f2[2, 2] = kappa * w_c * ph[1], kappa * w_bc * ph[0], kappa * w_cc * ph[0]
+        f1[0], f2[0, 0] = kappa * w * ph[1], kappa * w * ph[2]
+        for i in range(2):
+            f1[1 + i] = kappa * w1[i] * ph[0]
+            f2[0, 1 + i] = kappa * w1[i] * ph[1]
+            f2[1 + i, 0] = f2[0, 1 + i]
+            for j in range(2):
+                f2[1 + i, 1 + j] = kappa * w2[i, j] * ph[0]
         out = _output_row(b, count, dense, rows)
-        _chain_out(
-            out, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
-        )
+        _chain_out(out, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, chain)
         count += 1
     return count
 
@@ -537,30 +563,16 @@ def node_triangle_barrier_kernel(
     (p, a, b, c) with sides (P,) +-1 (``ContactLaw.barrier``, :mod:`.laws`):
     energy (P,) mJ (+inf where W > 0 and the shifted gap is <= 0), gradient (P, 12) N, Hessian
     (P, 12, 12) N/mm."""
-    v = np.empty((3, 3))
-    y = np.empty(9)
-    jac = np.empty((6, 9))
-    q = np.empty(3)
-    qg = np.empty((3, 6))
-    qh = np.empty((3, 6, 6))
+    v, y, jac, q, qg, qh, f1, f2, chain = _work(3)
     fa, fb, fc, bb = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
-    f1, f2 = np.empty(3), np.empty((3, 3))
     w1, w2 = np.empty(2), np.empty((2, 2))
-    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
-    uj = np.empty((6, 9))
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
         _invariants(v, y, jac)
         _plane(y, side[b], q, qg, qh)
         hd = 0.5 * delta  # S_out(l) = S(l + delta / 2) of half-width delta / 2
-        _fade(1.0 - q[1] - q[2] + hd, hd, fa)
-        _fade(q[1] + hd, hd, fb)
-        _fade(q[2] + hd, hd, fc)
-        sa, sa1, sa2 = fa[0], fa[1], fa[2]
-        sb, sb1, sb2 = fb[0], fb[1], fb[2]
-        sc, sc1, sc2 = fc[0], fc[1], fc[2]
-        w = sa * sb * sc
+        w = _triangle_weight(q, hd, hd, fa, fb, fc, w1, w2)
         alive = _barrier(q[0] + (1.0 - w) * d0, d0, bb)
         e[b] = kappa * w * bb[0]
         if not alive and w > 0.0:
@@ -568,20 +580,11 @@ def node_triangle_barrier_kernel(
         if order < 1:
             continue
         if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
-            if dense:
-                _zero_pair(b, order, g, h)
+            _zero_pair(b, order, dense, g, h)
             continue
-        w1[0] = (sa * sb1 - sa1 * sb) * sc
-        w1[1] = (sa * sc1 - sa1 * sc) * sb
-        w2[0, 0] = (sa2 * sb - 2.0 * sa1 * sb1 + sa * sb2) * sc
-        w2[1, 1] = (sa2 * sc - 2.0 * sa1 * sc1 + sa * sc2) * sb
-        w2[0, 1] = sa2 * sb * sc - sa1 * sb * sc1 - sa1 * sb1 * sc + sa * sb1 * sc1
-        w2[1, 0] = w2[0, 1]
         _barrier_reduced(w, w1, w2, 2, bb, kappa, d0, f1, f2)
         out = _output_row(b, count, dense, rows)
-        _chain_out(
-            out, 3, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj
-        )
+        _chain_out(out, v, jac, f1, f2, qg, qh, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, order, g, h, chain)
         count += 1
     return count
 
@@ -604,58 +607,41 @@ def edge_edge_kernel(
     """Edge-edge penalty ``U = kappa phi(g) F(s) F(t) P(sin^2)`` of pairs (P, 4) = (p0, p1, q0, q1) with
     sides (P,) +-1 (:mod:`.laws`, "edge-edge"): energy (P,) mJ, gradient (P, 12) N,
     Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact zeros."""
-    v = np.empty((3, 3))
-    y = np.empty(9)
-    jac = np.empty((6, 9))
-    q = np.empty(4)
-    qg = np.empty((4, 6))
-    qh = np.empty((4, 6, 6))
+    v, y, jac, q, qg, qh, f1, f2, chain = _work(4)
     va = np.empty((4, 3))
     s_l, s_r = np.empty(3), np.empty(3)
-    f1, f2 = np.empty(4), np.empty((4, 4))
-    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
-    uj = np.empty((6, 9))
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
-        _gap_values(v, y)
+        _invariant_values(v, y, False)
         prod = y[1] * y[2]
         sin2 = y[6] / prod if prod > 0.0 else 0.0
         if not sin2 > parallel:
             e[b] = 0.0
-            if dense:
-                _zero_pair(b, order, g, h)
+            _zero_pair(b, order, dense, g, h)
             continue
         _penalty(_gap(y, side[b]), d0, va[0])
         if va[0, 0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
             e[b] = 0.0
-            if dense:
-                _zero_pair(b, order, g, h)
+            _zero_pair(b, order, dense, g, h)
             continue
-        _invariant_values(v, y)
+        _invariant_values(v, y, True)
         _plane_values(y, side[b], q)
         q[3] = sin2
-        for m in range(2):  # F(l) = S(l) S(1 - l)
-            _fade(q[1 + m], delta, s_l)
-            _fade(1.0 - q[1 + m], delta, s_r)
-            va[1 + m, 0] = s_l[0] * s_r[0]
-            va[1 + m, 1] = s_l[1] * s_r[0] - s_l[0] * s_r[1]
-            va[1 + m, 2] = s_l[2] * s_r[0] - 2.0 * s_l[1] * s_r[1] + s_l[0] * s_r[2]
-        _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
+        _edge_weights(q, 0.0, delta, parallel, s_l, s_r, va)
         prod_all = va[0, 0] * va[1, 0] * va[2, 0] * va[3, 0]
         e[b] = kappa * prod_all
         if order < 1:
             continue
-        if va[0, 0] == 0.0 or _any_flat(va):
-            if dense:
-                _zero_pair(b, order, g, h)
+        if _any_flat(va):
+            _zero_pair(b, order, dense, g, h)
             continue
         _invariants(v, y, jac)
         _plane(y, side[b], q, qg, qh)
         _sin2_derivatives(y, qg, qh)
         _product_rule(va, 0, 4, kappa, f1, f2)
         out = _output_row(b, count, dense, rows)
-        _chain_out(out, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
+        _chain_out(out, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, chain)
         count += 1
     return count
 
@@ -679,18 +665,10 @@ def edge_edge_barrier_kernel(
     :mod:`.laws`): energy (P,) mJ (+inf where W > 0 and the shifted gap is
     <= 0), gradient (P, 12) N, Hessian (P, 12, 12) N/mm. Pairs at or below the parallel fade are exact
     zeros."""
-    v = np.empty((3, 3))
-    y = np.empty(9)
-    jac = np.empty((6, 9))
-    q = np.empty(4)
-    qg = np.empty((4, 6))
-    qh = np.empty((4, 6, 6))
+    v, y, jac, q, qg, qh, f1, f2, chain = _work(4)
     va = np.empty((4, 3))
     s_l, s_r = np.empty(3), np.empty(3)
-    f1, f2 = np.empty(4), np.empty((4, 4))
     w1, w2, bb = np.empty(3), np.empty((3, 3)), np.empty(3)
-    u_y, u_yy, gv, hv = np.empty(6), np.empty((6, 6)), np.empty(9), np.empty((9, 9))
-    uj = np.empty((6, 9))
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
@@ -699,19 +677,12 @@ def edge_edge_barrier_kernel(
         sin2 = y[6] / prod if prod > 0.0 else 0.0
         if not sin2 > parallel:
             e[b] = 0.0
-            if dense:
-                _zero_pair(b, order, g, h)
+            _zero_pair(b, order, dense, g, h)
             continue
         _plane(y, side[b], q, qg, qh)
         q[3] = sin2
         _sin2_derivatives(y, qg, qh)
-        for m in range(2):  # F(l) = S(l) S(1 - l)
-            _fade(q[1 + m] + 0.5 * delta, 0.5 * delta, s_l)  # F_out(l) = S_out(l) S_out(1 - l)
-            _fade(1.0 - q[1 + m] + 0.5 * delta, 0.5 * delta, s_r)
-            va[1 + m, 0] = s_l[0] * s_r[0]
-            va[1 + m, 1] = s_l[1] * s_r[0] - s_l[0] * s_r[1]
-            va[1 + m, 2] = s_l[2] * s_r[0] - 2.0 * s_l[1] * s_r[1] + s_l[0] * s_r[2]
-        _fade(q[3] - 1.5 * parallel, 0.5 * parallel, va[3])
+        _edge_weights(q, 0.5 * delta, 0.5 * delta, parallel, s_l, s_r, va)  # F_out(l) = S_out(l) S_out(1 - l)
         w = va[1, 0] * va[2, 0] * va[3, 0]
         alive = _barrier(q[0] + (1.0 - w) * d0, d0, bb)
         e[b] = kappa * w * bb[0]
@@ -720,12 +691,11 @@ def edge_edge_barrier_kernel(
         if order < 1:
             continue
         if bb[0] == 0.0 and bb[1] == 0.0 and bb[2] == 0.0:
-            if dense:
-                _zero_pair(b, order, g, h)
+            _zero_pair(b, order, dense, g, h)
             continue
         _product_rule(va, 1, 3, 1.0, w1, w2)  # W = F(s) F(t) P(sin^2)
         _barrier_reduced(w, w1, w2, 3, bb, kappa, d0, f1, f2)
         out = _output_row(b, count, dense, rows)
-        _chain_out(out, 4, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, u_y, u_yy, gv, hv, uj)
+        _chain_out(out, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, chain)
         count += 1
     return count

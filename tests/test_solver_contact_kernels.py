@@ -186,7 +186,7 @@ def test_contact_pattern_merged_into_the_kept_pattern_equals_a_full_build() -> N
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 2**31 - 1), st.integers(0, 50), st.booleans())
 def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: int, n: int, snap: bool) -> None:
-    from origami_spring.solver.contact import box_pairs, point_box_pairs
+    from origami_spring.solver.contact import box_pairs
     from origami_spring.solver.contact.sweep import node_box_pairs, segment_box_pairs
 
     rng = np.random.default_rng(seed)
@@ -201,8 +201,8 @@ def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: i
     assert {(int(i), int(j)) for i, j in got} == ref and got.shape[0] == len(ref)
     facet = rng.integers(0, 4, size=n)
     incidence = np.unique(rng.integers(0, (n + 3) * 4, size=n))
-    point, box = point_box_pairs(pts, lo, hi)
-    ref = {(int(p), int(b)) for p, b in zip(point, box, strict=True) if p * 4 + facet[b] not in set(incidence)}
+    inside = [(p, b) for p in range(n + 3) for b in range(n) if np.all((lo[b] <= pts[p]) & (pts[p] <= hi[b]))]
+    ref = {(p, b) for p, b in inside if p * 4 + facet[b] not in set(incidence)}
     point, box = node_box_pairs(pts, lo, hi, facet, 4, incidence)
     assert {(int(p), int(b)) for p, b in zip(point, box, strict=True)} == ref and point.size == len(ref)
 

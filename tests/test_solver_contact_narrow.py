@@ -12,7 +12,7 @@ from origami_spring import Design
 from origami_spring.solver import SolverOptions, relax
 from origami_spring.solver.contact import ContactGeometry, ContactLaw
 from origami_spring.solver.contact.active import edge_sides
-from origami_spring.solver.contact.laws import invariant_values, segment_values
+from origami_spring.solver.contact.laws import invariant_values
 from origami_spring.solver.model import build_model
 
 
@@ -31,6 +31,13 @@ def _node_near_reference(law: ContactLaw, x: np.ndarray, pairs: np.ndarray, side
     return (gap <= law.d0_mm + margin) & reach
 
 
+def _segment_values(y: np.ndarray, side: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(g, s, t, sin^2) (each (P,)) of edge pairs from the invariants y (P, 6); |n| > 0 assumed."""
+    d, a, b, c, e, f = y.T
+    nn = a * b - c * c
+    return side * d / np.sqrt(nn), (e * b - c * f) / nn, (a * f - e * c) / nn, nn / (a * b)
+
+
 def _edge_near_reference(law: ContactLaw, x: np.ndarray, pairs: np.ndarray, side: np.ndarray, margin: float):
     p0, p1, q0, q1 = (x[pairs[:, i]] for i in range(4))
     y = invariant_values(p0 - q0, p0 - p1, q1 - q0)
@@ -38,7 +45,7 @@ def _edge_near_reference(law: ContactLaw, x: np.ndarray, pairs: np.ndarray, side
     sin2 = (a * b - c * c) / (a * b)
     par = sin2 <= 2.0 * law.parallel
     safe = np.where(par[:, None], np.array([1.0, 1.0, 1.0, 0.0, 0.0, 0.0]), y)
-    g, s, t, _ = segment_values(safe, side)
+    g, s, t, _ = _segment_values(safe, side)
     reach = (np.abs(s - 0.5) <= 0.5 + law.fade + margin / np.sqrt(a)) & (
         np.abs(t - 0.5) <= 0.5 + law.fade + margin / np.sqrt(b)
     )

@@ -214,17 +214,9 @@ class Assembler:
                 cap = min(cap, float(limit(x, dx)))
         return cap
 
-    def energy_parts(self, x: FloatArray) -> EnergyParts:
-        """Energy split by the terms' groups, mJ."""
-        sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
-        for term in self.terms:
-            e, _, _ = term.evaluate(x, 0)
-            key = term.group if term.group in sums else "other"
-            sums[key] += float(kernels.sum_energy(e))
-        return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"])
-
     def energy_parts_and_gradient(self, x: FloatArray) -> tuple[EnergyParts, FloatArray]:
-        """:meth:`energy_parts` and :meth:`full_gradient` from one order-1 evaluation of each term."""
+        """Energy split by the terms' groups, mJ, and :meth:`full_gradient`, from one order-1 evaluation of
+        each term."""
         sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
         out = np.zeros(self.supports.column.size)
         for term in self.terms:
@@ -236,11 +228,7 @@ class Assembler:
 
     def full_gradient(self, x: FloatArray) -> FloatArray:
         """dU/dx (3N,) N, including the held dofs (reactions)."""
-        out = np.zeros(self.supports.column.size)
-        for term in self.terms:
-            _, rows, g, _ = _evaluate(term, x, 1)
-            kernels.scatter_full_gradient(g, rows, term.dofs, out)
-        return out
+        return self.energy_parts_and_gradient(x)[1]
 
     def residual(self, x: FloatArray) -> FloatArray:
         """T^T dU/dx (n,) N."""

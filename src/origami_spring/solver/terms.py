@@ -28,7 +28,7 @@ from origami_spring.solver import kernels
 from origami_spring.solver.elements import BarSet, HingeSet
 from origami_spring.solver.model import BENDING, SpringModel
 
-__all__ = ["BarTerm", "EnergyTerm", "HingeTerm", "model_terms", "node_dofs"]
+__all__ = ["BarTerm", "EnergyTerm", "HingeTerm", "evaluation_buffers", "model_terms", "node_dofs"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -61,7 +61,8 @@ def _store_contiguous(term: object, **dtypes: DTypeLike) -> None:
         object.__setattr__(term, name, np.ascontiguousarray(getattr(term, name), dtype=dtype))
 
 
-def _buffers(p: int, d: int, order: int) -> Evaluation:
+def evaluation_buffers(p: int, d: int, order: int) -> Evaluation:
+    """Uninitialised (e (P,), g (P, d), H (P, d, d)) for ``evaluate`` at ``order`` (g, H of size 0 when not asked)."""
     e = np.empty(p)
     g = np.empty((p if order >= 1 else 0, d))
     h = np.empty((p if order >= 2 else 0, d, d))
@@ -100,7 +101,7 @@ class BarTerm:
         return out
 
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
-        e, g, h = _buffers(self.nodes.shape[0], 6, order)
+        e, g, h = evaluation_buffers(self.nodes.shape[0], 6, order)
         kernels.bar_kernel(np.ascontiguousarray(x), self.nodes, self.rest_length_mm, self.ea_N, order, e, g, h)
         return e, g, h
 
@@ -137,7 +138,7 @@ class HingeTerm:
         )
 
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
-        e, g, h = _buffers(self.nodes.shape[0], 12, order)
+        e, g, h = evaluation_buffers(self.nodes.shape[0], 12, order)
         kernels.hinge_kernel(
             np.ascontiguousarray(x), self.nodes, self.rest_angle, self.stiffness_Nmm_per_rad, order, e, g, h
         )

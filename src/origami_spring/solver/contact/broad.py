@@ -2,8 +2,9 @@
 
 Triangles are the model's fan triangles ``(centre, w_m, w_{m+1})`` of every facet (2k per facet);
 segments are their edges (facet boundary and spokes). :func:`box_pairs` gives all pairs of
-overlapping axis-aligned boxes, :func:`point_box_pairs` all (point, box) containments; both sort
-along the axis of largest spread and sweep with ``searchsorted`` (numpy, no Python loop over pairs).
+overlapping axis-aligned boxes: sort along the axis of largest spread and sweep with ``searchsorted``
+(numpy, no Python loop over pairs); :func:`point_box_pairs` all (point, box) containments (compiled,
+:mod:`.sweep`).
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_spring.solver.contact.sweep import node_box_pairs
 from origami_spring.solver.model import SpringModel
 
 __all__ = [
@@ -61,24 +63,11 @@ def box_pairs(lo: FloatArray, hi: FloatArray) -> IntArray:
 
 
 def point_box_pairs(points: FloatArray, lo: FloatArray, hi: FloatArray) -> tuple[IntArray, IntArray]:
-    """All (point, box) pairs with the point (N, 3) mm inside the closed box (B, 3) ``[lo, hi]``.
-
-    Points sorted along their axis of largest spread; each box takes the points whose coordinate
-    lies in its interval on that axis (``searchsorted``), then the other two axes are tested.
-    Returns point ids (Q,) and box ids (Q,), int, in no particular order.
-    """
-    if points.shape[0] == 0 or lo.shape[0] == 0:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    axis = int(np.argmax(np.ptp(points, axis=0)))
-    order = np.argsort(points[:, axis], kind="stable")
-    coord = points[order, axis]
-    start = np.searchsorted(coord, lo[:, axis], side="left")
-    count = np.maximum(np.searchsorted(coord, hi[:, axis], side="right") - start, 0)
-    box = np.repeat(np.arange(lo.shape[0]), count)
-    first = np.repeat(np.cumsum(count) - count, count)
-    point = order[np.repeat(start, count) + (np.arange(box.size) - first)]
-    keep = np.all((points[point] >= lo[box]) & (points[point] <= hi[box]), axis=1)
-    return point[keep].astype(np.int64), box[keep].astype(np.int64)
+    """All (point, box) pairs with the point (N, 3) mm inside the closed box (B, 3) ``[lo, hi]``: point ids
+    (Q,) and box ids (Q,), int, in no particular order (the compiled sweep :func:`.sweep.node_box_pairs`
+    with nothing excluded)."""
+    pts, lo, hi = (np.asarray(a, dtype=np.float64) for a in (points, lo, hi))
+    return node_box_pairs(pts, lo, hi, np.zeros(lo.shape[0], dtype=np.int64), 1, np.zeros(0, dtype=np.int64))
 
 
 def share_node(tris: IntArray, a: IntArray, b: IntArray) -> BoolArray:

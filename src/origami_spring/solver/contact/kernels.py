@@ -35,6 +35,8 @@ __all__ = ["edge_edge_barrier_kernel", "edge_edge_kernel", "node_triangle_barrie
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+#: The work arrays of :func:`_chain_out`: U_y, U_yy, dU/dv, d2U/dv2, U_yy J (:func:`_work`).
+Chain = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 
 #: Dof blocks of v = (r, e1, e2) = x[plus] - x[minus]: node-triangle (p, a, b, c) -> (p - a, b - a, c - a).
 NODE_TRIANGLE_PLUS = np.array([0, 2, 3], dtype=np.int64)
@@ -240,7 +242,9 @@ def _plane(y: FloatArray, side: float, q: FloatArray, qg: FloatArray, qh: FloatA
 
 
 @njit(cache=True)
-def _work(nq: int) -> tuple[FloatArray, ...]:
+def _work(
+    nq: int,
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, Chain]:
     """The work arrays of a kernel with ``nq`` plane coordinates q: v (3, 3), y (9,), J (6, 9), q (nq,), its
     gradients (nq, 6) and Hessians (nq, 6, 6) over y, dU/dq (nq,), d2U/dq2 (nq, nq), and those of
     :func:`_chain_out`: U_y (6,), U_yy (6, 6), dU/dv (9,), d2U/dv2 (9, 9) and U_yy J (6, 9)."""
@@ -263,7 +267,7 @@ def _chain_out(
     order: int,
     g: FloatArray,
     h: FloatArray,
-    chain: tuple[FloatArray, ...],
+    chain: Chain,
 ) -> None:
     """From dU/dq f1 (nq,), d2U/dq2 f2 (nq, nq) and q's derivatives over y: the pair's gradient g[b] (12,)
     and (order 2) Hessian h[b] (12, 12); ``chain`` holds the work arrays u_y, u_yy, gv, hv, uj (:func:`_work`)."""

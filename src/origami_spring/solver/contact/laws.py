@@ -76,7 +76,6 @@ __all__ = [
     "ContactLaw",
     "barrier_step_cap",
     "invariant_values",
-    "segment_values",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -122,13 +121,6 @@ def invariant_values(r: FloatArray, e1: FloatArray, e2: FloatArray) -> FloatArra
     """y (P, 6) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2) of the edge variables r, e1, e2 (P, 3) mm."""
     dot = _rowdot
     return np.stack([dot(r, np.cross(e1, e2)), dot(e1, e1), dot(e2, e2), dot(e1, e2), dot(r, e1), dot(r, e2)], axis=1)
-
-
-def segment_values(y: FloatArray, side: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """(g, s, t, sin^2) (each (P,)) of edge pairs from the invariants y (P, 6); |n| > 0 assumed."""
-    d, a, b, c, e, f = y.T
-    nn = a * b - c * c
-    return side * d / np.sqrt(nn), (e * b - c * f) / nn, (a * f - e * c) / nn, nn / (a * b)
 
 
 def _rowdot(u: FloatArray, w: FloatArray) -> FloatArray:

@@ -1,8 +1,7 @@
 """Compiled broad phase of the contact active set: sort and sweep over the pair kinds' boxes.
 
-The same searches as :func:`.broad.box_pairs` and :func:`.broad.point_box_pairs` (their numpy
-references, tested equal), with the pair exclusions of the active set done in the loop instead of
-on the full candidate arrays:
+Box searches with the pair exclusions of the active set done in the loop instead of on the full
+candidate arrays (tested equal to :func:`.broad.box_pairs` and to brute force):
 
 * :func:`segment_box_pairs`: pairs (i < j) of segments whose closed boxes overlap and whose node
   node ids (S, 2) have none in common (edges sharing a node);

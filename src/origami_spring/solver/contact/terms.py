@@ -16,22 +16,12 @@ from numpy.typing import NDArray
 
 from origami_spring.solver.contact import kernels
 from origami_spring.solver.contact.laws import ContactLaw, barrier_step_cap
+from origami_spring.solver.terms import Evaluation, evaluation_buffers, node_dofs
 
 __all__ = ["EdgeEdgeTerm", "LiveWatch", "NodeTriangleTerm"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
-Evaluation = tuple[FloatArray, FloatArray, FloatArray]
-
-
-def _pair_dofs(pairs: IntArray) -> IntArray:
-    """(P, 12) dof ids ``3 node + axis`` of pairs (P, 4) (also for P = 0)."""
-    p = np.asarray(pairs, dtype=np.int64).reshape(-1, 4)
-    return np.ascontiguousarray((3 * p[:, :, None] + np.arange(3)[None, None, :]).reshape(p.shape[0], 12))
-
-
-def _buffers(p: int, order: int) -> Evaluation:
-    return np.empty(p), np.empty((p if order >= 1 else 0, 12)), np.empty((p if order >= 2 else 0, 12, 12))
 
 
 _NO_ROWS = np.zeros(0, dtype=np.int64)
@@ -61,7 +51,7 @@ class _PairTerm:
     def __post_init__(self) -> None:
         object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
         object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
-        object.__setattr__(self, "dofs", _pair_dofs(self.pairs))
+        object.__setattr__(self, "dofs", node_dofs(self.pairs))
 
     @property
     def in_tangent(self) -> bool:
@@ -70,7 +60,7 @@ class _PairTerm:
         return self.watch is None
 
     def evaluate(self, x: FloatArray, order: int) -> Evaluation:
-        e, g, h = _buffers(self.pairs.shape[0], order)
+        e, g, h = evaluation_buffers(self.pairs.shape[0], 12, order)
         self._kernel(x, order, e, g, h, _NO_ROWS)
         if self.watch is not None:
             self.watch.rows = np.flatnonzero(e != 0.0)
@@ -82,7 +72,7 @@ class _PairTerm:
         A term out of the tangent (``watch`` set) gives no Hessian rows and records its live pairs."""
         if self.watch is not None:
             order = min(order, 1)
-        e, g, h = _buffers(self.pairs.shape[0], order)
+        e, g, h = evaluation_buffers(self.pairs.shape[0], 12, order)
         rows = np.empty(self.pairs.shape[0] if order >= 1 else 0, dtype=np.int64)
         live = self._kernel(x, order, e, g, h, rows)
         if self.watch is not None:
@@ -106,11 +96,8 @@ class _PairTerm:
 
 @dataclass(frozen=True)
 class NodeTriangleTerm(_PairTerm):
-    """Node-triangle penalty pairs (:mod:`.laws`, kernel :func:`.kernels.node_triangle_kernel`,
-    or :func:`.kernels.node_triangle_barrier_kernel` when ``law.barrier``).
-
-    ``pairs`` rows are (node, a, b, c); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
-    """
+    """Node-triangle pairs, rows (node, a, b, c) (:mod:`.laws`, kernel :func:`.kernels.node_triangle_kernel`,
+    or :func:`.kernels.node_triangle_barrier_kernel` when ``law.barrier``)."""
 
     def _kernel(self, x: FloatArray, order: int, e: FloatArray, g: FloatArray, h: FloatArray, rows: IntArray) -> int:
         law = self.law
@@ -121,11 +108,8 @@ class NodeTriangleTerm(_PairTerm):
 
 @dataclass(frozen=True)
 class EdgeEdgeTerm(_PairTerm):
-    """Edge-edge penalty pairs (:mod:`.laws`, kernel :func:`.kernels.edge_edge_kernel`,
-    or :func:`.kernels.edge_edge_barrier_kernel` when ``law.barrier``).
-
-    ``pairs`` rows are (p0, p1, q0, q1); ``group`` is "contact"; ``dofs`` (P, 12) int (derived).
-    """
+    """Edge-edge pairs, rows (p0, p1, q0, q1) (:mod:`.laws`, kernel :func:`.kernels.edge_edge_kernel`,
+    or :func:`.kernels.edge_edge_barrier_kernel` when ``law.barrier``)."""
 
     def _kernel(self, x: FloatArray, order: int, e: FloatArray, g: FloatArray, h: FloatArray, rows: IntArray) -> int:
         law = self.law

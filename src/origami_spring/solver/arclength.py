@@ -56,7 +56,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 from numpy.typing import NDArray
@@ -106,13 +106,9 @@ class ArcLengthOptions:
     max_increments : int or None, increments allowed before giving up (default 20 * steps).
     twist, linear_solver, contact, contact_distance_mm, contact_edges, check_contact : as in
         :class:`SolverOptions` (contact: the loop rebuilds the active set before every increment).
-    turn_back : "jump" or "trace". When the traced path turns back in end displacement (a
-        snap-back) and has returned by more than one nominal step (target / steps) below the
-        furthest end displacement reached, "jump" drops the returning (unstable) points, jumps at
-        that furthest point to a stable state half a nominal step beyond it (the energy-minimising
-        Newton of displacement control: what a testing machine's crosshead does) and resumes
-        MGDCM there, recording the jump; "trace" keeps following the returning branch (which may
-        never reach the target: then ``max_increments`` ends the run).
+    turn_back : "jump" (a snap-back or a stall is left by a jump to a stable state, module docstring) or
+        "trace" (the returning branch is followed; it may never reach the target: then
+        ``max_increments`` ends the run).
     """
 
     steps: int = 50
@@ -143,19 +139,10 @@ class ArcLengthOptions:
         return 20 * self.steps if self.max_increments is None else self.max_increments
 
     def solver_options(self) -> SolverOptions:
-        """The equivalent :class:`SolverOptions` (relaxation of the start, PathResult records)."""
-        return SolverOptions(
-            steps=self.steps,
-            twist=self.twist,
-            max_iterations=self.max_iterations,
-            residual_tol_N=self.residual_tol_N,
-            min_increment_ratio=self.min_increment_ratio,
-            linear_solver=self.linear_solver,
-            contact=self.contact,
-            contact_distance_mm=self.contact_distance_mm,
-            contact_edges=self.contact_edges,
-            check_contact=self.check_contact,
-        )
+        """The equivalent :class:`SolverOptions`, from the fields of the same name (relaxation of the start,
+        PathResult records)."""
+        shared = {f.name for f in fields(SolverOptions)}
+        return SolverOptions(**{f.name: getattr(self, f.name) for f in fields(self) if f.name in shared})
 
 
 @dataclass(frozen=True)

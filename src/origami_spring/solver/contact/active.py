@@ -222,17 +222,20 @@ class ContactGeometry:
         m + c h when no node moved more than h along any axis (:func:`rebuild`)."""
         return 2.0 + 4.0 * math.sqrt(3.0) * self.law.fade
 
-    # ---- node-triangle -----------------------------------------------------------------------
-    def _triangle_boxes(self, x: FloatArray, margin_mm: float) -> tuple[FloatArray, FloatArray]:
-        v = x[self.triangles]
+    def _boxes(self, x: FloatArray, cells: IntArray, fades: float, margin_mm: float) -> tuple[FloatArray, FloatArray]:
+        """Boxes lo, hi (C, 3) mm at ``x`` of the triangles or segments ``cells`` (C, m), grown by d0 + margin
+        and ``fades`` times delta times the longest spoke (from the first node)."""
+        v = x[cells]
         span = np.linalg.norm(v[:, 1:] - v[:, :1], axis=2).max(axis=1)
-        grow = (self.law.d0_mm + margin_mm + 2.0 * self.law.fade * span)[:, None]
+        grow = (self.law.d0_mm + margin_mm + fades * self.law.fade * span)[:, None]
         return v.min(axis=1) - grow, v.max(axis=1) + grow
+
+    # ---- node-triangle -----------------------------------------------------------------------
 
     def node_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
         """Keys (Q,) and pairs (Q, 4) (node, a, b, c): nodes inside a triangle's box grown by d0 + margin
         and the barycentric fade (2 delta times its longest spoke), the node not on the triangle's facet."""
-        lo, hi = self._triangle_boxes(x, margin_mm)
+        lo, hi = self._boxes(x, self.triangles, 2.0, margin_mm)
         node, tri = node_box_pairs(x, lo, hi, self.triangle_facet, self.n_facets, self.incidence_keys)
         keys = node * self.triangles.shape[0] + tri
         return keys, np.concatenate([node[:, None], self.triangles[tri]], axis=1).astype(np.int64)
@@ -240,7 +243,7 @@ class ContactGeometry:
     def node_in_boxes(self, x: FloatArray, margin_mm: float, keys: IntArray) -> BoolArray:
         """The test of :meth:`node_candidates` on given candidate keys (Q,): True where the node is in the
         triangle's grown box at ``x``."""
-        lo, hi = self._triangle_boxes(x, margin_mm)
+        lo, hi = self._boxes(x, self.triangles, 2.0, margin_mm)
         xc = np.ascontiguousarray(x)
         return keyed_overlap(xc, xc, lo, hi, keys, self.triangles.shape[0])
 
@@ -256,16 +259,11 @@ class ContactGeometry:
         return out
 
     # ---- edge-edge ---------------------------------------------------------------------------
-    def _segment_boxes(self, x: FloatArray, margin_mm: float) -> tuple[FloatArray, FloatArray]:
-        v = x[self.segments]
-        span = np.linalg.norm(v[:, 1] - v[:, 0], axis=1)
-        grow = (self.law.d0_mm + margin_mm + self.law.fade * span)[:, None]
-        return v.min(axis=1) - grow, v.max(axis=1) + grow
 
     def edge_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
         """Keys (Q,) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and the
         parameter fade, overlap; pairs sharing a node or inside one glued end stack dropped."""
-        lo, hi = self._segment_boxes(x, margin_mm)
+        lo, hi = self._boxes(x, self.segments, 1.0, margin_mm)
         ij = segment_box_pairs(lo, hi, self.segments)
         if self.segment_end.size:  # two segments of one glued end stack are never a pair
             ea, eb = self.segment_end[ij[:, 0]], self.segment_end[ij[:, 1]]
@@ -276,7 +274,7 @@ class ContactGeometry:
     def edges_in_boxes(self, x: FloatArray, margin_mm: float, keys: IntArray) -> BoolArray:
         """The test of :meth:`edge_candidates` on given candidate keys (Q,): True where the grown boxes of
         the two edges overlap at ``x``."""
-        lo, hi = self._segment_boxes(x, margin_mm)
+        lo, hi = self._boxes(x, self.segments, 1.0, margin_mm)
         return keyed_overlap(lo, hi, lo, hi, keys, self.segments.shape[0])
 
     def candidate_lists(self, x: FloatArray, skin_mm: float) -> CandidateLists:
@@ -416,20 +414,12 @@ def rebuild(
     if lists is None or not lists.covers(x, margin_mm, geometry.verlet_factor):
         lists = geometry.candidate_lists(x, VERLET_SKIN_RATIO * margin_mm)
     inside = geometry.node_in_boxes(x, margin_mm, lists.node_keys)
-    node_cand = (lists.node_keys[inside], lists.node_pairs[inside])
-
-    def node_energy(s: PairSet) -> FloatArray:
-        return NodeTriangleTerm(s.pairs, s.side, law).evaluate(x, 0)[0]
-
-    def edge_energy(s: PairSet) -> FloatArray:
-        return EdgeEdgeTerm(s.pairs, s.side, law).evaluate(x, 0)[0]
-
     nodes, moved = _rebuild_kind(
         previous.nodes,
-        node_cand,
+        (lists.node_keys[inside], lists.node_pairs[inside]),
         lambda p: node_sides(x_side, p),
         lambda s: geometry.node_near(x, s.pairs, s.side, margin_mm),
-        node_energy,
+        lambda s: NodeTriangleTerm(s.pairs, s.side, law).evaluate(x, 0)[0],
         law.barrier,
     )
     edges = PairSet.empty()
@@ -440,7 +430,7 @@ def rebuild(
             (lists.edge_keys[overlap], lists.edge_pairs[overlap]),
             lambda p: edge_sides(x_side, p, law.parallel),
             lambda s: geometry.edge_near(x, s.pairs, s.side, margin_mm),
-            edge_energy,
+            lambda s: EdgeEdgeTerm(s.pairs, s.side, law).evaluate(x, 0)[0],
             law.barrier,
         )
         moved = moved or moved_edges

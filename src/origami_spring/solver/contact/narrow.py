@@ -52,9 +52,8 @@ def edge_near_kernel(
     margin: float,
     out: BoolArray,
 ) -> None:
-    """The near filter of edge pairs (P, 4) with sides (P,) at ``x`` (N, 3) mm into ``out`` (P,)
-    (:meth:`.active.ContactGeometry.edge_near`: line gap below d0 + margin and closest points within
-    ``fade + margin / length`` of each edge, or near-parallel; never below half the parallel fade)."""
+    """The near filter of edge pairs (P, 4) with sides (P,) at ``x`` (N, 3) mm into ``out`` (P,), the rule of
+    :meth:`.active.ContactGeometry.edge_near`."""
     for q in range(pairs.shape[0]):
         p0, p1, q0, q1 = pairs[q, 0], pairs[q, 1], pairs[q, 2], pairs[q, 3]
         r0, r1, r2 = x[p0, 0] - x[q0, 0], x[p0, 1] - x[q0, 1], x[p0, 2] - x[q0, 2]
@@ -78,19 +77,17 @@ def edge_near_kernel(
         g = side[q] * d / math.sqrt(nn)
         s = (e * b - c * f) / nn
         t = (a * f - e * c) / nn
-        reach = abs(s - 0.5) <= 0.5 + fade + margin / math.sqrt(a) and abs(t - 0.5) <= 0.5 + fade + margin / math.sqrt(
-            b
-        )
-        out[q] = g <= d0 + margin and reach
+        reach_s = abs(s - 0.5) <= 0.5 + fade + margin / math.sqrt(a)
+        reach_t = abs(t - 0.5) <= 0.5 + fade + margin / math.sqrt(b)
+        out[q] = g <= d0 + margin and reach_s and reach_t
 
 
 @njit(cache=True)
 def node_near_kernel(
     x: FloatArray, pairs: IntArray, side: FloatArray, d0: float, fade: float, margin: float, out: BoolArray
 ) -> None:
-    """The near filter of node-triangle pairs (P, 4) with sides (P,) at ``x`` (N, 3) mm into ``out`` (P,)
-    (:meth:`.active.ContactGeometry.node_near`: gap below d0 + margin and every barycentric coordinate above
-    ``-(fade + margin / h_i)``, h_i the triangle's height over the edge opposite vertex i)."""
+    """The near filter of node-triangle pairs (P, 4) with sides (P,) at ``x`` (N, 3) mm into ``out`` (P,), the
+    rule of :meth:`.active.ContactGeometry.node_near`."""
     for q in range(pairs.shape[0]):
         p, ia, ib, ic = pairs[q, 0], pairs[q, 1], pairs[q, 2], pairs[q, 3]
         u0, u1, u2 = x[ib, 0] - x[ia, 0], x[ib, 1] - x[ia, 1], x[ib, 2] - x[ia, 2]  # b - a

@@ -99,33 +99,11 @@ def _edge_variables(x: FloatArray, pair: IntArray, plus: IntArray, minus: IntArr
 
 
 @njit(cache=True)
-def _conditioned(
-    r0: float,
-    r1: float,
-    r2: float,
-    a0: float,
-    a1: float,
-    a2: float,
-    b0: float,
-    b1: float,
-    b2: float,
-    n0: float,
-    n1: float,
-    n2: float,
-    y: FloatArray,
-) -> None:
-    """y[6:9] = (|n|^2, N_b, N_c) = (AB - C^2, EB - CF, AF - EC) by the Binet-Cauchy identity, from cross
-    products: n.n, n.(r x e2), n.(e1 x r) (n = e1 x e2; no cancellation of near-parallel edges)."""
-    y[6] = n0 * n0 + n1 * n1 + n2 * n2
-    y[7] = n0 * (r1 * b2 - r2 * b1) + n1 * (r2 * b0 - r0 * b2) + n2 * (r0 * b1 - r1 * b0)
-    y[8] = n0 * (a1 * r2 - a2 * r1) + n1 * (a2 * r0 - a0 * r2) + n2 * (a0 * r1 - a1 * r0)
-
-
-@njit(cache=True)
 def _invariant_values(v: FloatArray, y: FloatArray, full: bool) -> None:
-    """y (9,) from v (3, 3) = (r, e1, e2): the six invariants and :func:`_conditioned`'s values; without
-    ``full`` only y[0], y[1], y[2] and y[6] (same arithmetic), enough for the gap and the angle of a pair,
-    the tests most pairs of an active set fail."""
+    """y (9,) from v (3, 3) = (r, e1, e2): the six invariants, then (|n|^2, N_b, N_c) = (AB - C^2, EB - CF,
+    AF - EC) by the Binet-Cauchy identity, from cross products: n.n, n.(r x e2), n.(e1 x r) (n = e1 x e2;
+    no cancellation of near-parallel edges). Without ``full`` only y[0], y[1], y[2] and y[6] (the same
+    arithmetic), enough for the gap and the angle of a pair, the tests most pairs of an active set fail."""
     r0, r1, r2 = v[0, 0], v[0, 1], v[0, 2]
     a0, a1, a2 = v[1, 0], v[1, 1], v[1, 2]
     b0, b1, b2 = v[2, 0], v[2, 1], v[2, 2]
@@ -133,13 +111,14 @@ def _invariant_values(v: FloatArray, y: FloatArray, full: bool) -> None:
     y[0] = r0 * n0 + r1 * n1 + r2 * n2
     y[1] = a0 * a0 + a1 * a1 + a2 * a2
     y[2] = b0 * b0 + b1 * b1 + b2 * b2
+    y[6] = n0 * n0 + n1 * n1 + n2 * n2
     if not full:
-        y[6] = n0 * n0 + n1 * n1 + n2 * n2
         return
     y[3] = a0 * b0 + a1 * b1 + a2 * b2
     y[4] = r0 * a0 + r1 * a1 + r2 * a2
     y[5] = r0 * b0 + r1 * b1 + r2 * b2
-    _conditioned(r0, r1, r2, a0, a1, a2, b0, b1, b2, n0, n1, n2, y)
+    y[7] = n0 * (r1 * b2 - r2 * b1) + n1 * (r2 * b0 - r0 * b2) + n2 * (r0 * b1 - r1 * b0)
+    y[8] = n0 * (a1 * r2 - a2 * r1) + n1 * (a2 * r0 - a0 * r2) + n2 * (a0 * r1 - a1 * r0)
 
 
 @njit(cache=True)
@@ -189,7 +168,7 @@ def _levi(i: int, j: int, k: int) -> float:
 def _plane(y: FloatArray, side: float, q: FloatArray, qg: FloatArray, qh: FloatArray) -> None:
     """Plane coordinates q[0:3] = (g, lambda_b, lambda_c), their gradients qg[0:3] (6,) and Hessians
     qh[0:3] (6, 6) over y: g = s D / |n|, lambda_b = N_b / |n|^2, lambda_c = N_c / |n|^2 with
-    (|n|^2, N_b, N_c) = y[6:9] (:func:`_conditioned`), by the quotient rule."""
+    (|n|^2, N_b, N_c) = y[6:9] (:func:`_invariant_values`), by the quotient rule."""
     d, a, b, c, e, f = y[0], y[1], y[2], y[3], y[4], y[5]
     nn, nb, nc = y[6], y[7], y[8]
     g_nn = (0.0, b, a, -2.0 * c, 0.0, 0.0)

@@ -96,7 +96,7 @@ def test_step_cap_keeps_every_gap_open_along_a_closing_step() -> None:
     ok = _positive_gaps(x, pairs, side, LAW, True)
     pairs, side = pairs[ok], side[ok]
     dx = rng.normal(size=x.shape) * 0.2
-    a = barrier_step_cap(x, dx, pairs, side, np.zeros((0, 4), dtype=np.int64), np.zeros(0), LAW)
+    a = barrier_step_cap(x, dx, pairs, side, LAW)
     assert 0.0 < a < 1.0
     e = NodeTriangleTerm(pairs, side, LAW).evaluate(x + a * dx, 0)[0]
     assert np.all(np.isfinite(e))

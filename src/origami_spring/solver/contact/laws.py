@@ -1,10 +1,8 @@
 """Pair laws of the penalty contact, node-triangle and edge-edge: their equations (below) and parameters
 (:class:`ContactLaw`), the pair values the active set reads and the barrier's step cap.
 
-The path followers evaluate the laws with the compiled kernels of :mod:`.kernels` (through :mod:`.terms`).
-Their numpy reference, one formulation for every order (energy, gradient, Hessian), checked by central
-differences, is in the tests (``tests/contact_reference.py``); the kernels are tested equal to it to 1e-12
-relative.
+The path followers evaluate the laws with the compiled kernels of :mod:`.kernels` (through :mod:`.terms`;
+their numpy reference and its tests: :mod:`.kernels`).
 
 **Node-triangle** (in the spirit of SWOMPS, Zhu & Filipov, node-to-panel penalty): for a node
 ``p`` and a triangle ``(a, b, c)`` of another facet, with ``n = (b - a) x (c - a)``, the gap is the
@@ -54,9 +52,8 @@ and the signed line distance ``g = s_side r.n / |n|`` are the node-triangle form
 ill-conditioned; parallel edges are left to the node-triangle term of their end nodes.
 
 Both energies depend on the coordinates only through six invariants
-``y = (D, A, B, C, E, F) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2)`` (:func:`invariant_values`);
-the kernels write their first and second derivatives in y out by the chain and quotient rules and chain
-them to the 12 coordinates of the pair.
+``y = (D, A, B, C, E, F) = (r.(e1 x e2), e1.e1, e2.e2, e1.e2, r.e1, r.e2)`` (:func:`invariant_values`;
+their derivatives: :mod:`.kernels`).
 """
 
 from __future__ import annotations
@@ -132,16 +129,11 @@ BARRIER_STEP_FRACTION: float = 0.8
 
 
 def barrier_step_cap(
-    x: FloatArray,
-    dx: FloatArray,
-    nodes: IntArray,
-    node_side: FloatArray,
-    edges: IntArray,
-    edge_side: FloatArray,
-    law: ContactLaw,
+    x: FloatArray, dx: FloatArray, pairs: IntArray, side: FloatArray, law: ContactLaw, *, edges: bool = False
 ) -> float:
     """Largest step length in (0, 1] along ``dx`` (N, 3) mm from ``x`` that closes at most
-    :data:`BARRIER_STEP_FRACTION` of the gap of any pair in its footprint near contact.
+    :data:`BARRIER_STEP_FRACTION` of the gap of any pair in its footprint near contact; ``pairs`` (P, 4) int
+    with sides (P,): node-triangle (p, a, b, c), or edge-edge (p0, p1, q0, q1) with ``edges``.
 
     The gaps are the node-triangle plane gaps and the edge-edge line gaps g (module docstring) on their
     pairs' sides, linearised along the step: for ``g(x + a dx)
@@ -151,33 +143,29 @@ def barrier_step_cap(
     points on their edges, the edges at more than twice the parallel fade), ``0 < g < d0 + 2 max|dx|``
     (elsewhere ``h = g + (1 - W) d0`` is left to the line search).
     """
-    cap = 1.0
+    if pairs.shape[0] == 0:
+        return 1.0
+    plus, minus = ((0, 0, 3), (2, 1, 2)) if edges else ((0, 2, 3), (1, 1, 1))
     reach = 2.0 * float(np.abs(dx).max()) if dx.size else 0.0
-    for pairs, side, plus, minus in (
-        (nodes, node_side, (0, 2, 3), (1, 1, 1)),
-        (edges, edge_side, (0, 0, 3), (2, 1, 2)),
-    ):
-        if pairs.shape[0] == 0:
-            continue
-        pts, dpts = x[pairs], dx[pairs]
-        r, e1, e2 = (pts[:, i] - pts[:, j] for i, j in zip(plus, minus, strict=True))
-        dr, de1, de2 = (dpts[:, i] - dpts[:, j] for i, j in zip(plus, minus, strict=True))
-        y = invariant_values(r, e1, e2)
-        a, b, c, e, f = y[:, 1], y[:, 2], y[:, 3], y[:, 4], y[:, 5]
-        nn = a * b - c * c
-        ok = nn > (law.parallel if pairs is edges else 1e-12) * a * b
-        nn_safe = np.where(ok, nn, 1.0)
-        lb, lc = (e * b - c * f) / nn_safe, (a * f - e * c) / nn_safe
-        if pairs is edges:
-            inside = (lb >= 0.0) & (lb <= 1.0) & (lc >= 0.0) & (lc <= 1.0) & (nn >= 2.0 * law.parallel * a * b)
-        else:
-            inside = (lb >= 0.0) & (lc >= 0.0) & (1.0 - lb - lc >= 0.0)
-        norm = np.sqrt(nn_safe)
-        n = np.cross(e1, e2)
-        g = side * y[:, 0] / norm
-        dn = np.cross(de1, e2) + np.cross(e1, de2)
-        dg = side * (_rowdot(dr, n) + _rowdot(r, dn)) / norm - g * _rowdot(n, dn) / (norm * norm)
-        close = ok & inside & (g > 0.0) & (g < law.d0_mm + reach) & (dg < 0.0)
-        if np.any(close):
-            cap = min(cap, float(np.min(BARRIER_STEP_FRACTION * g[close] / -dg[close])))
-    return cap
+    pts, dpts = x[pairs], dx[pairs]
+    r, e1, e2 = (pts[:, i] - pts[:, j] for i, j in zip(plus, minus, strict=True))
+    dr, de1, de2 = (dpts[:, i] - dpts[:, j] for i, j in zip(plus, minus, strict=True))
+    y = invariant_values(r, e1, e2)
+    a, b, c, e, f = y[:, 1], y[:, 2], y[:, 3], y[:, 4], y[:, 5]
+    nn = a * b - c * c
+    ok = nn > (law.parallel if edges else 1e-12) * a * b
+    nn_safe = np.where(ok, nn, 1.0)
+    lb, lc = (e * b - c * f) / nn_safe, (a * f - e * c) / nn_safe
+    if edges:
+        inside = (lb >= 0.0) & (lb <= 1.0) & (lc >= 0.0) & (lc <= 1.0) & (nn >= 2.0 * law.parallel * a * b)
+    else:
+        inside = (lb >= 0.0) & (lc >= 0.0) & (1.0 - lb - lc >= 0.0)
+    norm = np.sqrt(nn_safe)
+    n = np.cross(e1, e2)
+    g = side * y[:, 0] / norm
+    dn = np.cross(de1, e2) + np.cross(e1, de2)
+    dg = side * (_rowdot(dr, n) + _rowdot(r, dn)) / norm - g * _rowdot(n, dn) / (norm * norm)
+    close = ok & inside & (g > 0.0) & (g < law.d0_mm + reach) & (dg < 0.0)
+    if not np.any(close):
+        return 1.0
+    return min(1.0, float(np.min(BARRIER_STEP_FRACTION * g[close] / -dg[close])))

@@ -70,11 +70,8 @@ def segment_box_pairs(lo: FloatArray, hi: FloatArray, copy: IntArray) -> IntArra
         return np.zeros((0, 2), dtype=np.int64)
     axis = int(np.argmax(np.ptp(lo + hi, axis=0)))
     order = np.argsort(lo[:, axis], kind="stable").astype(np.int64)
-    return np.asarray(
-        _segment_sweep(
-            np.ascontiguousarray(lo), np.ascontiguousarray(hi), order, axis, np.ascontiguousarray(copy, dtype=np.int64)
-        )
-    )
+    lo, hi, copy = np.ascontiguousarray(lo), np.ascontiguousarray(hi), np.ascontiguousarray(copy, dtype=np.int64)
+    return np.asarray(_segment_sweep(lo, hi, order, axis, copy))
 
 
 @njit(cache=True)
@@ -127,17 +124,9 @@ def node_box_pairs(
     axis = int(np.argmax(np.ptp(points, axis=0)))
     order = np.argsort(points[:, axis], kind="stable").astype(np.int64)
     coord = np.ascontiguousarray(points[order, axis])
-    out = _node_sweep(
-        np.ascontiguousarray(points),
-        order,
-        coord,
-        np.ascontiguousarray(lo),
-        np.ascontiguousarray(hi),
-        axis,
-        np.ascontiguousarray(box_facet, dtype=np.int64),
-        int(n_facets),
-        np.ascontiguousarray(incidence, dtype=np.int64),
-    )
+    points, lo, hi = np.ascontiguousarray(points), np.ascontiguousarray(lo), np.ascontiguousarray(hi)
+    facet, keys = np.ascontiguousarray(box_facet, dtype=np.int64), np.ascontiguousarray(incidence, dtype=np.int64)
+    out = _node_sweep(points, order, coord, lo, hi, axis, facet, int(n_facets), keys)
     return out[:, 0].copy(), out[:, 1].copy()
 
 

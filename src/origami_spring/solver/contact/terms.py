@@ -86,12 +86,9 @@ class _PairTerm:
 
     def step_cap(self, x: FloatArray, dx: FloatArray) -> float:
         """With a barrier law, the step length cap of :func:`.laws.barrier_step_cap` for these pairs; else 1."""
-        if not self.law.barrier or self.pairs.shape[0] == 0:
+        if not self.law.barrier:
             return 1.0
-        none, no_side = np.zeros((0, 4), dtype=np.int64), np.zeros(0)
-        if isinstance(self, EdgeEdgeTerm):
-            return barrier_step_cap(x, dx, none, no_side, self.pairs, self.side, self.law)
-        return barrier_step_cap(x, dx, self.pairs, self.side, none, no_side, self.law)
+        return barrier_step_cap(x, dx, self.pairs, self.side, self.law, edges=isinstance(self, EdgeEdgeTerm))
 
 
 @dataclass(frozen=True)

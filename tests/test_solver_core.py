@@ -140,14 +140,15 @@ def test_outcome_completed_and_displacement_control_equals_arclength_without_lim
     assert np.all(np.diff(f_d) > 0) and np.all(np.diff(w_a) > 0)  # no limit point on this stretch
     assert not np.allclose(w_a[1:5], w_d[1:5])  # arc-length chose its own points
     # displacement control stepped through exactly the arc-length points' end displacements (one
-    # increment per leg) reaches the same equilibria: force, twist and every node, point by point
+    # increment per leg) reaches the same equilibria: force, twist and every node, point by point (to what
+    # the residual tolerance fixes: the free spring's twist, and with it every node, to ~1e-6 rad)
     legs = trace(PathProblem(ios4_n2, SolverOptions(steps=1)), DisplacementControl(tuple(w_a[1:])))
     assert legs.outcome == Outcome.COMPLETED and len(legs.increments) == w_a.size
     for a, d in zip(arc.path.increments, legs.increments, strict=True):
         assert d.stretch_mm == pytest.approx(a.stretch_mm, abs=1e-9)
         assert d.force_N == pytest.approx(a.force_N, rel=1e-6, abs=1e-9)
-        assert d.twist_rad == pytest.approx(a.twist_rad, rel=1e-6, abs=1e-9)
-        assert np.abs(d.x - a.x).max() < 1e-6  # mm
+        assert d.twist_rad == pytest.approx(a.twist_rad, abs=2e-6)
+        assert np.abs(d.x - a.x).max() < 2e-5  # mm
     # and the uniform displacement-control path lies on the same curve
     from scipy.interpolate import CubicSpline
 

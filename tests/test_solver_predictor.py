@@ -5,14 +5,18 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from origami_spring import Design
 from origami_spring.solver import SolverOptions, negative_pivots, simulate, supports
 from origami_spring.solver.model import build_model
-from origami_spring.solver.trace import PathProblem
+from origami_spring.solver.trace import PathProblem, _axial_nodes, extrapolate
 
 #: Force (N) and twist (rad) at end displacements (mm) of the 12-increment paths of the previous (secant)
-#: predictor: the same equilibria to the residual tolerance.
+#: predictor: the same equilibria to the residual tolerance. The free spring's twist is fixed only to
+#: ~1e-5 rad by it: the Cartesian and cylindrical predictors converge to twists 1.5e-6 rad apart at 6 mm
+#: even with a residual tolerance of 1e-10 N, their forces 3e-10 N apart.
 SECANT_PATH = {
     ("IOS-4", 24.0): (
         (6.0, 12.0, 18.0, 24.0),
@@ -47,7 +51,7 @@ def test_the_path_is_the_secant_predictors_path(smooth_path) -> None:  # type: i
     stretches, forces, twists = SECANT_PATH[key]
     at = {round(i.stretch_mm, 9): i for i in r.increments}
     for s, f, tw in zip(stretches, forces, twists, strict=True):
-        assert abs(at[s].force_N - f) <= 1e-6 and abs(at[s].twist_rad - tw) <= 1e-6
+        assert abs(at[s].force_N - f) <= 1e-6 and abs(at[s].twist_rad - tw) <= 5e-5
 
 
 @pytest.mark.slow
@@ -59,3 +63,27 @@ def test_every_point_past_the_snap_throughs_is_a_stable_equilibrium() -> None:
     assert r.complete
     asm = PathProblem(model, SolverOptions()).stage(supports(model, r.increments[0].x, "free")).assembler
     assert [negative_pivots(asm.system(i.x).tangent) for i in r.increments] == [0] * len(r.increments)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    seed=st.integers(0, 2**31 - 1),
+    turn=st.tuples(st.floats(-3.0, 3.0), st.floats(-1.0, 1.0)),
+    radius=st.tuples(st.floats(-0.1, 0.1), st.floats(-0.02, 0.02)),
+    height=st.tuples(st.floats(-5.0, 5.0), st.floats(-1.0, 1.0)),
+)
+def test_the_extrapolation_is_exact_for_turns_quadratic_in_the_end_displacement(seed, turn, radius, height) -> None:  # type: ignore[no-untyped-def]
+    """Nodes whose angle about the axis, radius and height are quadratic in the end displacement w are
+    extrapolated exactly from three states (turns of up to 3 rad a step, across the +-pi cut)."""
+    rng = np.random.default_rng(seed)
+    r0, th0, z0 = rng.uniform(3.0, 10.0, 12), rng.uniform(-np.pi, np.pi, 12), rng.uniform(0.0, 50.0, 12)
+
+    def state(w: float) -> np.ndarray:
+        th = th0 + turn[0] * w + turn[1] * w**2
+        r = r0 * (1.0 + radius[0] * w + radius[1] * w**2)  # > 0.5 r0 for w <= 3
+        return np.stack([r * np.cos(th), r * np.sin(th), z0 + height[0] * w + height[1] * w**2], axis=1)
+
+    points = [(w, state(w)) for w in (0.0, 1.0, 2.0)]
+    axial = _axial_nodes(points[-1][1])
+    assert not axial.any()  # every node is at least a tenth of the largest radius from the axis
+    assert np.abs(extrapolate(points, 3.0, axial) - state(3.0)).max() < 1e-9

@@ -751,6 +751,66 @@ def follow(run: Run, control: Control, sink: Callable[[Point], None]) -> tuple[O
     return stop(*end)
 
 
+#: Nodes within this fraction of the largest node radius of the axis (the base polygons' centres) are
+#: extrapolated in Cartesian coordinates: their angle about the axis is ill-defined.
+AXIAL_RADIUS_RATIO: float = 0.1
+
+
+def _axial_nodes(x: FloatArray) -> NDArray[np.bool_]:
+    """(N,) True for the nodes of ``x`` (N, 3) mm near the axis (:data:`AXIAL_RADIUS_RATIO`)."""
+    r = np.hypot(x[:, 0], x[:, 1])
+    return np.asarray(r < AXIAL_RADIUS_RATIO * r.max())
+
+
+def _cylindrical(x: FloatArray, axial: NDArray[np.bool_], near: FloatArray | None = None) -> FloatArray:
+    """``x`` (N, 3) mm as (r mm, theta rad, z mm) about the z axis, Cartesian where ``axial``; theta is taken
+    within pi of ``near``'s (a state in the same coordinates) so that extrapolation sees no 2 pi jump."""
+    out = np.array(x, dtype=np.float64)
+    turn = ~axial
+    out[turn, 0] = np.hypot(x[turn, 0], x[turn, 1])
+    theta = np.arctan2(x[turn, 1], x[turn, 0])
+    if near is not None:
+        theta = near[turn, 1] + np.remainder(theta - near[turn, 1] + math.pi, 2.0 * math.pi) - math.pi
+    out[turn, 1] = theta
+    return out
+
+
+def _cylindrical_rate(x: FloatArray, t: FloatArray, axial: NDArray[np.bool_]) -> FloatArray:
+    """The rate ``t`` (N, 3) of Cartesian ``x`` (N, 3) in the coordinates of :func:`_cylindrical`:
+    r' = (x x' + y y') / r, theta' = (x y' - y x') / r^2, z' = z'."""
+    out = np.array(t, dtype=np.float64)
+    turn = ~axial
+    px, py, tx, ty = x[turn, 0], x[turn, 1], t[turn, 0], t[turn, 1]
+    r2 = px * px + py * py
+    out[turn, 0] = (px * tx + py * ty) / np.sqrt(r2)
+    out[turn, 1] = (px * ty - py * tx) / r2
+    return out
+
+
+def _cartesian(c: FloatArray, axial: NDArray[np.bool_]) -> FloatArray:
+    """The inverse of :func:`_cylindrical`: (N, 3) mm."""
+    out = np.array(c, dtype=np.float64)
+    turn = ~axial
+    out[turn, 0] = c[turn, 0] * np.cos(c[turn, 1])
+    out[turn, 1] = c[turn, 0] * np.sin(c[turn, 1])
+    return out
+
+
+def extrapolate(points: list[tuple[float, FloatArray]], w: float, axial: NDArray[np.bool_]) -> FloatArray:
+    """The state (N, 3) mm at parameter ``w`` extrapolated through ``points`` (parameter, state (N, 3) mm)
+    in the coordinates of :func:`_cylindrical` (Cartesian where ``axial``): ``c_k + sum_i l_i (c_i - c_k)``,
+    ``l_i = prod_(j != i) (w - w_j) / (w_i - w_j)`` (Lagrange; the last state alone for one point)."""
+    x = points[-1][1]
+    if len(points) < 2:
+        return np.array(x, dtype=np.float64)
+    c = _cylindrical(x, axial)
+    out = c.copy()
+    for i, (wi, xi) in enumerate(points[:-1]):
+        li = math.prod((w - wj) / (wi - wj) for j, (wj, _) in enumerate(points) if j != i)
+        out += li * (_cylindrical(xi, axial, c) - c)
+    return _cartesian(out, axial)
+
+
 @dataclass
 class DisplacementControl:
     """Prescribed end displacement (module docstring): predictor, corrector and step rule of
@@ -773,28 +833,30 @@ class DisplacementControl:
     _failed: int = field(default=0, init=False, repr=False)
 
     def predict(self, run: Run, dw: float) -> FloatArray:
-        """The state (N, 3) mm at end displacement ``w + dw`` (prescribed dof set by the caller): after an easy
-        increment, Lagrange through the leg's last :data:`PREDICTOR_POINTS` points, ``x_k + sum_i c_i (x_i - x_k)``,
-        ``c_i = prod_(j != i) (w - w_j) / (w_i - w_j)``; else from the path tangent t (:meth:`Run.tangent`),
-        ``x_k + t dw + (x_(k-1) - x_k + t h) (dw / h)^2``, h = w_(k-1) - w_k (no last term with one point)."""
+        """The state (N, 3) mm at end displacement ``w + dw`` (prescribed dof set by the caller), extrapolated
+        in cylindrical coordinates (r, theta, z) about the spring's axis (:func:`_cylindrical`), so that a
+        rigid turn of a cell is predicted exactly: after an easy increment, Lagrange through the leg's last
+        :data:`PREDICTOR_POINTS` points, ``c_k + sum_i l_i (c_i - c_k)``,
+        ``l_i = prod_(j != i) (w - w_j) / (w_i - w_j)``; else from the path tangent (:meth:`Run.tangent`, its
+        rates in r, theta, z) ``c_k + c' dw + (c_(k-1) - c_k - c' h) (dw / h)^2``, h = w_(k-1) - w_k (no last
+        term with one point)."""
         pts = self._points
         x, w_new = pts[-1][1], self._w + dw
+        axial = _axial_nodes(x)
         if self._hard or len(pts) < PREDICTOR_POINTS:
+            c = _cylindrical(x, axial)
             if self._tangent is None:
                 self._tangent = run.tangent(x)
             t = self._tangent
             if t is not None:
-                out = x + t * dw
+                rate = _cylindrical_rate(x, t, axial)
+                out = c + rate * dw
                 if len(pts) > 1:
                     w0, x0 = pts[-2]
                     h = w0 - self._w
-                    out += (x0 - x - t * h) * (dw / h) ** 2
-                return np.asarray(out)
-        out = x.copy()
-        for i, (wi, xi) in enumerate(pts[:-1]):
-            c = math.prod((w_new - wj) / (wi - wj) for j, (wj, _) in enumerate(pts) if j != i)
-            out += c * (xi - x)
-        return out
+                    out += (_cylindrical(x0, axial, c) - c - rate * h) * (dw / h) ** 2
+                return _cartesian(out, axial)
+        return extrapolate(pts, w_new, axial)
 
     def next_step(self, dw: float, iterations: int, nominal: float) -> float:
         """The increment after a converged one of ``dw`` mm that took ``iterations`` Newton iterations:
@@ -831,14 +893,19 @@ class DisplacementControl:
 
     def increment(self, run: Run, margin_mm: float) -> NewtonResult:
         """The predicted state, then (at the last chance before the minimum increment) a long regularised
-        Newton from the last state that lets a snap-through settle. An attempt after a failed one at the same
-        point has the shorter budget of ``run.cut_newton``."""
+        Newton from the last state that lets a snap-through settle; where that fails too (the path folds back
+        just beyond the last point), the same at the nominal increment, which lands on the next branch. An
+        attempt after a failed one at the same point has the shorter budget of ``run.cut_newton``."""
         x, w_new, first = run.x, self._w + self._dw, self._failed == 0
         self._guess = guess = run.at_stretch(self.predict(run, self._dw), w_new)
         res = run.solve(run.newton if first else run.cut_newton, guess, margin_mm)
         last_chance = abs(self._dw) * 0.5 < abs(self._nominal) * run.options.min_increment_ratio
         if not res.converged and res.status != "cancelled" and last_chance:
             res = run.solve(run.long_newton, run.at_stretch(x, w_new), margin_mm)
+            if not res.converged and res.status != "cancelled":
+                left = self.targets[self._leg] - self._w
+                self._dw = math.copysign(min(abs(self._nominal), abs(left)), left)
+                res = run.solve(run.long_newton, run.at_stretch(x, self._w + self._dw), margin_mm)
         return res
 
     def advance(self, run: Run, step: NewtonResult) -> Advance:

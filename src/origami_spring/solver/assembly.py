@@ -24,7 +24,7 @@ from origami_spring.solver import kernels
 from origami_spring.solver.supports import Supports
 from origami_spring.solver.terms import EnergyTerm
 
-__all__ = ["ENERGY_GROUPS", "Assembler", "EnergyParts", "System"]
+__all__ = ["ENERGY_GROUPS", "Assembler", "EnergyParts", "Evaluation", "System"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -65,11 +65,31 @@ class System:
     energy_mJ : float, total energy.
     residual : (n,) float, T^T dU/dx, N.
     tangent : (n, n) CSR, T^T K T, N/mm (shares the assembler's pattern arrays).
+    evaluation : the energy split and full gradient at the same configuration.
     """
 
     energy_mJ: float
     residual: FloatArray
     tangent: sp.csr_matrix
+    evaluation: Evaluation
+
+
+@dataclass(frozen=True)
+class Evaluation:
+    """What a converged point records of its energy terms, from the assembler that evaluated them.
+
+    Attributes
+    ----------
+    assembler : the :class:`Assembler` whose terms were evaluated.
+    x : (N, 3) float, the configuration, mm.
+    parts : EnergyParts, the energy split, mJ.
+    full_gradient : (3N,) float, dU/dx including the held dofs (reactions), N.
+    """
+
+    assembler: Assembler
+    x: FloatArray
+    parts: EnergyParts
+    full_gradient: FloatArray
 
 
 @dataclass(frozen=True)
@@ -221,10 +241,11 @@ class Assembler:
             e, _, _ = term.evaluate(x, 0)
             key = term.group if term.group in sums else "other"
             sums[key] += float(kernels.sum_energy(e))
-        return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"])
+        return _parts(sums)
 
-    def energy_parts_and_gradient(self, x: FloatArray) -> tuple[EnergyParts, FloatArray]:
-        """:meth:`energy_parts` and :meth:`full_gradient` from one order-1 evaluation of each term."""
+    def evaluate(self, x: FloatArray) -> Evaluation:
+        """The :class:`Evaluation` at ``x`` (N, 3) mm (:meth:`energy_parts` and :meth:`full_gradient`) from
+        one order-1 evaluation of each term."""
         sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
         out = np.zeros(self.supports.column.size)
         for term in self.terms:
@@ -232,7 +253,7 @@ class Assembler:
             key = term.group if term.group in sums else "other"
             sums[key] += float(kernels.sum_energy(e))
             kernels.scatter_full_gradient(g, rows, term.dofs, out)
-        return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"]), out
+        return Evaluation(self, x, _parts(sums), out)
 
     def full_gradient(self, x: FloatArray) -> FloatArray:
         """dU/dx (3N,) N, including the held dofs (reactions)."""
@@ -251,20 +272,25 @@ class Assembler:
         return out
 
     def system(self, x: FloatArray) -> System:
-        """Energy, reduced residual and reduced tangent at ``x`` (N, 3) mm."""
+        """Energy, reduced residual and reduced tangent at ``x`` (N, 3) mm, with its :class:`Evaluation`."""
         r = np.zeros(self.n_free)
         data = np.zeros(self.indices.size)
+        full = np.zeros(self.supports.column.size)
+        sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
         total = 0.0
         sup = self.supports
         for term, slots in zip(self.terms, self.slots, strict=True):
             e, rows, g, h = _evaluate(term, x, 2)
-            total += kernels.sum_energy(e)
+            energy = kernels.sum_energy(e)
+            total += energy
+            sums[term.group if term.group in sums else "other"] += float(energy)
             kernels.scatter_gradient(g, rows, term.dofs, sup.column, sup.coef, r)
+            kernels.scatter_full_gradient(g, rows, term.dofs, full)
             kernels.scatter_tangent(h, rows, term.dofs, sup.coef, slots, data)
         n = self.n_free
         indices, indptr = self._pattern32
         k = sp.csr_matrix((data, indices, indptr), shape=(n, n))
-        return System(total, r, k)
+        return System(total, r, k, Evaluation(self, x, _parts(sums), full))
 
     @cached_property
     def _pattern32(self) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
@@ -276,6 +302,10 @@ class Assembler:
 
 
 _ALL_ROWS = np.zeros(0, dtype=np.int64)
+
+
+def _parts(sums: dict[str, float]) -> EnergyParts:
+    return EnergyParts(sums["fold"], sums["bend"], sums["stretch"], sums["contact"], sums["other"])
 
 
 def _evaluate(term: EnergyTerm, x: FloatArray, order: int) -> tuple[FloatArray, IntArray, FloatArray, FloatArray]:

@@ -33,7 +33,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.solver.assembly import Assembler
+from origami_spring.solver.assembly import Assembler, Evaluation
 from origami_spring.solver.linear import Factor, LinearSolver, checked_solve
 
 __all__ = [
@@ -176,6 +176,7 @@ class NewtonResult:
     status : one of :data:`NEWTON_STATUSES`.
     residuals : tuple of float, max |r| at each iteration (for convergence-rate checks), N.
     assembly_s, solve_s : float, wall time in assembly (with line-search energies) and linear solves, s.
+    evaluation : the :class:`~.assembly.Evaluation` at ``x`` of the convergence check (None unless converged).
     """
 
     x: FloatArray
@@ -185,6 +186,7 @@ class NewtonResult:
     residuals: tuple[float, ...]
     assembly_s: float = 0.0
     solve_s: float = 0.0
+    evaluation: Evaluation | None = None
 
     @property
     def converged(self) -> bool:
@@ -232,8 +234,8 @@ class Newton:
         res = math.inf
         t_asm = t_solve = 0.0
 
-        def done(its: int, status: str) -> NewtonResult:
-            return NewtonResult(x, its, res, status, tuple(residuals), t_asm, t_solve)
+        def done(its: int, status: str, evaluation: Evaluation | None = None) -> NewtonResult:
+            return NewtonResult(x, its, res, status, tuple(residuals), t_asm, t_solve, evaluation)
 
         for it in range(self.max_iterations + 1):
             if cancel is not None and cancel.is_set():
@@ -241,12 +243,13 @@ class Newton:
             t0 = time.perf_counter()
             if residuals and residuals[-1] <= QUICK_CHECK_RATIO * self.residual_tol_N:
                 # likely converged (quadratic convergence from a small residual): the residual alone first
-                quick = float(np.abs(asm.residual(x)).max()) if asm.n_free else 0.0
+                ev = asm.evaluate(x)
+                quick = float(np.abs(asm.supports.reduce(ev.full_gradient)).max()) if asm.n_free else 0.0
                 if quick <= self.residual_tol_N:
                     t_asm += time.perf_counter() - t0
                     res = quick
                     residuals.append(res)
-                    return done(it, CONVERGED)
+                    return done(it, CONVERGED, ev)
             s = asm.system(x)
             t_asm += time.perf_counter() - t0
             r = s.residual
@@ -255,7 +258,7 @@ class Newton:
             if not math.isfinite(res) or not math.isfinite(s.energy_mJ):
                 return done(it, "not_finite")
             if res <= self.residual_tol_N:
-                return done(it, CONVERGED)
+                return done(it, CONVERGED, s.evaluation)
             if it == self.max_iterations:
                 break
             # the Newton step first; when its line search fails, the steps of the regularisation ladder

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.solver import kernels
-from origami_spring.solver.assembly import Assembler, System
+from origami_spring.solver.assembly import Assembler, Evaluation, System
 from origami_spring.solver.contact import (
     CONTACT_REFRESHES,
     TANGENT_SKIN_RATIO,
@@ -263,6 +263,7 @@ class PathProblem:
             tuple(r for p in parts for r in p.residuals),
             sum(p.assembly_s for p in parts),
             sum(p.solve_s for p in parts),
+            res.evaluation,
         )
 
     @property
@@ -454,12 +455,23 @@ class _Recorder:
         self.unwrapped = self.angles.copy()
         self.increments: list[Increment] = []
 
-    def record(self, asm: Assembler, x: FloatArray, stretch_mm: float, iterations: int, residual: float) -> None:
+    def record(
+        self,
+        asm: Assembler,
+        x: FloatArray,
+        stretch_mm: float,
+        iterations: int,
+        residual: float,
+        evaluation: Evaluation | None = None,
+    ) -> None:
+        """The Increment of a converged point (``evaluation``: ``asm``'s at ``x`` when the solve has it)."""
         model = self.model
         theta = np.empty_like(self.angles)
         kernels.dihedral_kernel(np.ascontiguousarray(x), model.hinges.nodes, theta)
-        self.unwrapped = self.unwrapped + np.angle(np.exp(1j * (theta - np.mod(self.unwrapped, 2 * np.pi))))
-        energy, g_full = asm.energy_parts_and_gradient(x)
+        turn = theta - np.mod(self.unwrapped, 2 * np.pi)
+        self.unwrapped = self.unwrapped + (np.remainder(turn + np.pi, 2 * np.pi) - np.pi)  # turn wrapped to +-pi
+        ev = evaluation if evaluation is not None else asm.evaluate(x)
+        energy, g_full = ev.parts, ev.full_gradient
         g = g_full.reshape(-1, 3)
         force = float(g[model.top_centre, 2])
         torque = 0.0
@@ -531,6 +543,7 @@ class Point:
     residual_N : float, final max |reduced residual|, N.
     assembler : Assembler of the terms (contact active set) the point converged with (for recording).
     load_N : float, the load factor (end force) of an arc-length point, N; nan under displacement control.
+    evaluation : ``assembler``'s :class:`~.assembly.Evaluation` at ``x`` when the solve made it, else None.
     """
 
     x: FloatArray = field(repr=False)
@@ -539,6 +552,7 @@ class Point:
     residual_N: float
     assembler: Assembler = field(repr=False)
     load_N: float = math.nan
+    evaluation: Evaluation | None = field(default=None, repr=False)
 
 
 @dataclass(frozen=True)
@@ -618,9 +632,21 @@ class Run:
         out.reshape(-1)[self.end_dof] = self.points[0].x.reshape(-1)[self.end_dof] + w
         return out
 
-    def point(self, x: FloatArray, w: float, iterations: int, residual_N: float, load_N: float = math.nan) -> Point:
-        """A converged point with the assembler of the current terms."""
-        return Point(x, w, iterations, residual_N, self.problem.stage(self.sup).assembler, load_N)
+    def point(
+        self,
+        x: FloatArray,
+        w: float,
+        iterations: int,
+        residual_N: float,
+        load_N: float = math.nan,
+        evaluation: Evaluation | None = None,
+    ) -> Point:
+        """A converged point with the assembler of the current terms (and ``evaluation``, the solve's at
+        ``x``, when that assembler made it)."""
+        asm = self.problem.stage(self.sup).assembler
+        if evaluation is not None and not (evaluation.assembler is asm and evaluation.x is x):
+            evaluation = None
+        return Point(x, w, iterations, residual_N, asm, load_N, evaluation)
 
     def solve(
         self, newton: Newton, guess: FloatArray, margin_mm: float, x_side: FloatArray | None = None
@@ -765,35 +791,26 @@ def _axial_nodes(x: FloatArray) -> NDArray[np.bool_]:
 def _cylindrical(x: FloatArray, axial: NDArray[np.bool_], near: FloatArray | None = None) -> FloatArray:
     """``x`` (N, 3) mm as (r mm, theta rad, z mm) about the z axis, Cartesian where ``axial``; theta is taken
     within pi of ``near``'s (a state in the same coordinates) so that extrapolation sees no 2 pi jump."""
-    out = np.array(x, dtype=np.float64)
-    turn = ~axial
-    out[turn, 0] = np.hypot(x[turn, 0], x[turn, 1])
-    theta = np.arctan2(x[turn, 1], x[turn, 0])
+    theta = np.arctan2(x[:, 1], x[:, 0])
     if near is not None:
-        theta = near[turn, 1] + np.remainder(theta - near[turn, 1] + math.pi, 2.0 * math.pi) - math.pi
-    out[turn, 1] = theta
-    return out
+        theta = near[:, 1] + np.remainder(theta - near[:, 1] + math.pi, 2.0 * math.pi) - math.pi
+    c = np.stack([np.hypot(x[:, 0], x[:, 1]), theta, x[:, 2]], axis=1)
+    return np.where(axial[:, None], x, c)
 
 
 def _cylindrical_rate(x: FloatArray, t: FloatArray, axial: NDArray[np.bool_]) -> FloatArray:
     """The rate ``t`` (N, 3) of Cartesian ``x`` (N, 3) in the coordinates of :func:`_cylindrical`:
     r' = (x x' + y y') / r, theta' = (x y' - y x') / r^2, z' = z'."""
-    out = np.array(t, dtype=np.float64)
-    turn = ~axial
-    px, py, tx, ty = x[turn, 0], x[turn, 1], t[turn, 0], t[turn, 1]
-    r2 = px * px + py * py
-    out[turn, 0] = (px * tx + py * ty) / np.sqrt(r2)
-    out[turn, 1] = (px * ty - py * tx) / r2
-    return out
+    px, py, tx, ty = x[:, 0], x[:, 1], t[:, 0], t[:, 1]
+    r2 = np.where(axial, 1.0, px * px + py * py)
+    rate = np.stack([(px * tx + py * ty) / np.sqrt(r2), (px * ty - py * tx) / r2, t[:, 2]], axis=1)
+    return np.where(axial[:, None], t, rate)
 
 
 def _cartesian(c: FloatArray, axial: NDArray[np.bool_]) -> FloatArray:
     """The inverse of :func:`_cylindrical`: (N, 3) mm."""
-    out = np.array(c, dtype=np.float64)
-    turn = ~axial
-    out[turn, 0] = c[turn, 0] * np.cos(c[turn, 1])
-    out[turn, 1] = c[turn, 0] * np.sin(c[turn, 1])
-    return out
+    x = np.stack([c[:, 0] * np.cos(c[:, 1]), c[:, 0] * np.sin(c[:, 1]), c[:, 2]], axis=1)
+    return np.where(axial[:, None], c, x)
 
 
 def extrapolate(points: list[tuple[float, FloatArray]], w: float, axial: NDArray[np.bool_]) -> FloatArray:
@@ -912,7 +929,7 @@ class DisplacementControl:
         """Take the point; farther from its prediction than the predicted motion (a jump), the kept points restart."""
         dw, guess, last = self._dw, self._guess, run.x
         self._w += dw
-        point = run.point(step.x, self._w, step.iterations, step.residual_N)
+        point = run.point(step.x, self._w, step.iterations, step.residual_N, evaluation=step.evaluation)
         jumped = (
             len(self._points) > 1
             and guess is not None
@@ -967,7 +984,7 @@ def trace(
     if failure is None:
         run.points.append(Point(x_free, 0.0, effort_relax.iterations, 0.0, problem.stage(run.sup).assembler, 0.0))
         outcome, message = follow(
-            run, control, lambda p: rec.record(p.assembler, p.x, p.stretch_mm, p.iterations, p.residual_N)
+            run, control, lambda p: rec.record(p.assembler, p.x, p.stretch_mm, p.iterations, p.residual_N, p.evaluation)
         )
     else:
         outcome, message = (Outcome.CANCELLED if failure == "cancelled" else Outcome.RELAX_FAILED), failure

@@ -21,6 +21,7 @@ from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.kinematics import check_z
 from origami_spring.io import atomic_path, check_output_path
+from origami_spring.ranges import check_number
 from origami_spring.viz.backend import pyplot
 from origami_spring.viz.render import (
     add_spring_artists,
@@ -127,9 +128,7 @@ def draw_frames(
 
 def check_fps(fps: float) -> float:
     """Frames per second in [0.5, 60], else :class:`InvalidParameterError`."""
-    if isinstance(fps, bool) or not isinstance(fps, (int, float)) or not 0.5 <= fps <= 60:
-        raise invalid("fps", fps, "a number of frames per second in [0.5, 60]")
-    return float(fps)
+    return check_number("fps", fps, (0.5, 60.0), "a number of frames per second")
 
 
 def write_animation(

@@ -7,18 +7,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.geometry.records import geometry_columns
-from origami_spring.io import atomic_path, check_output_path
-from origami_spring.viz.backend import pyplot
-
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
+from origami_spring.viz.backend import pyplot, save_figure
 
 __all__ = ["QUANTITIES", "plot_quantities", "save_figure"]
 
@@ -35,17 +30,6 @@ QUANTITIES: dict[str, tuple[tuple[str, ...], str]] = {
 _STYLE = {"paper": "-", "geometric": "--", "dihedral": ":"}
 #: Legend names of columns whose name does not end in their description.
 _CURVE_NAMES = {"omega1_rad": "φ+φ′, paper", "omega1_dihedral_rad": "dihedral"}
-
-
-def save_figure(fig: Figure, path: str | Path, dpi: int = 150) -> Path:
-    """Save a figure atomically (format from the suffix) and close it. The figure is laid out already
-    (``fig.tight_layout()``), so it is saved at its own size: a tight bounding box would lay it out a second
-    time (about a tenth of the saving time) to trim a few pixels of margin."""
-    p = check_output_path(path, (".png", ".pdf", ".svg"))
-    with atomic_path(p) as tmp:
-        fig.savefig(tmp, dpi=dpi, format=p.suffix.lstrip(".").lower())
-    pyplot().close(fig)
-    return p
 
 
 def plot_quantities(

@@ -24,8 +24,8 @@ from origami_spring.export.mesh import ribbon_colors
 from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.folded import FoldedSpring, fold
 from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
-from origami_spring.io import atomic_path, check_output_path
-from origami_spring.viz.backend import pyplot
+from origami_spring.io import check_output_path
+from origami_spring.viz.backend import pyplot, save_figure
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -40,7 +40,6 @@ __all__ = [
     "draw_spring",
     "panels_figure",
     "render_png",
-    "save_png",
     "set_spring_axes",
     "spring_bounds",
 ]
@@ -190,24 +189,12 @@ def panels_figure(folded: FoldedSpring, title: str, views: Sequence[str], size_p
     return fig
 
 
-def save_png(fig: Figure, path: Path) -> Path:
-    """Write ``fig`` to the (checked) ``path`` as a PNG at 100 dpi, atomically, and close it."""
-    try:
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format="png", dpi=100)
-    finally:
-        pyplot().close(fig)
-    return path
-
-
 def check_size(size_px: tuple[int, int]) -> tuple[int, int]:
     """``size_px`` (width, height) as two ints in [64, 8000] pixels, else the project's error naming ``size``."""
-    if len(size_px) != 2 or any(isinstance(s, bool) or not isinstance(s, (int, np.integer)) for s in size_px):
+    ints = len(size_px) == 2 and all(not isinstance(s, bool) and isinstance(s, (int, np.integer)) for s in size_px)
+    if not (ints and all(64 <= s <= 8000 for s in size_px)):
         raise invalid("size", size_px, "two integers (width, height) in pixels, each in [64, 8000]")
-    w, h = int(size_px[0]), int(size_px[1])
-    if not (64 <= w <= 8000 and 64 <= h <= 8000):
-        raise invalid("size", size_px, "two integers (width, height) in pixels, each in [64, 8000]")
-    return w, h
+    return int(size_px[0]), int(size_px[1])
 
 
 def render_png(
@@ -221,4 +208,4 @@ def render_png(
     """Write a PNG of exactly ``size_px`` pixels (width, height) of the spring at z~ (atomic)."""
     design = check_design(design)
     p = check_output_path(path, (".png",))
-    return save_png(render_figure(design, z, views=views, size_px=size_px), p)
+    return save_figure(render_figure(design, z, views=views, size_px=size_px), p, dpi=100)

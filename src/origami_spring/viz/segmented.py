@@ -17,7 +17,8 @@ from origami_spring.geometry.segments import SpringDesign
 from origami_spring.io import check_output_path
 from origami_spring.mechanics.series import SeriesState, kinematic_state
 from origami_spring.viz.animate import animation_z, check_fps, counted, draw_frames, write_gif_frames
-from origami_spring.viz.render import check_size, check_views, panels_figure, save_png
+from origami_spring.viz.backend import save_figure
+from origami_spring.viz.render import check_size, check_views, panels_figure
 
 __all__ = ["render_segments_png", "segments_caption", "write_segments_animation"]
 
@@ -49,7 +50,7 @@ def render_segments_png(
     p = check_output_path(path, (".png",))
     size = _check(views, size_px)
     folded = fold_segments(state.spring, state.z[:1]).folded()
-    return save_png(panels_figure(folded, segments_caption(state), views, size), p)
+    return save_figure(panels_figure(folded, segments_caption(state), views, size), p, dpi=100)
 
 
 def write_segments_animation(

@@ -90,6 +90,7 @@ TYPE_HELP = f"Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, 4 ...
 R0_HELP = "Facet circumradius r0, mm (default 10 when --side is not given)."
 SIDE_HELP = "Facet side a, mm (instead of --r0)."
 CELLS_HELP = f"Number of unit cells n (integer, 1 ... {MAX_CELLS})."
+KC_HELP = "Compression constant k_c of Eq. (6), N/mm (default Table S2)."
 
 #: Options declared once and shared by the commands (Typer reads them from the annotations).
 TypeName = Annotated[str, typer.Argument(metavar="TYPE", help=TYPE_HELP)]

@@ -26,7 +26,7 @@ from origami_spring.errors import invalid
 from origami_spring.export.patterns import PATTERN_FORMATS, default_glue_tab_mm, write_pattern
 from origami_spring.export.pdf import MAX_PDF_PAGES
 from origami_spring.io import check_output_path
-from origami_spring.viz.animate import ANIMATION_FORMATS, MAX_FRAMES, write_animation
+from origami_spring.viz.animate import MAX_FRAMES, write_animation
 from origami_spring.viz.plots import QUANTITIES, plot_quantities
 from origami_spring.viz.render import VIEWS, render_png
 
@@ -188,7 +188,6 @@ def render(
     else:
         design = design_from_options(type_name, r0, side, cells)
         zz = parse_z(z if z is not None else "")
-        check_output_path(output, (".png",))
         render_png(design, zz, output, views=_views(views), size_px=_size(size))
     typer.echo(f"wrote {output}", err=True)
 
@@ -227,7 +226,6 @@ def animate(
     else:
         design = design_from_options(type_name, r0, side, cells)
         zz = parse_z(to, "--to")
-        check_output_path(output, ANIMATION_FORMATS)
         with progress_bar("animate frames") as update:
             write_animation(
                 design, zz, output, frames=frames, fps=fps, bounce=not no_return, views=_views(views),

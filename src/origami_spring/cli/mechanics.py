@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from origami_spring.cli.app import (
+    KC_HELP,
     MAX_Z_COUNT,
     R0,
     TYPE_HELP,
@@ -25,7 +26,6 @@ from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
 from origami_spring.io import check_output_path, json_text
 
-KC_HELP = "Compression constant k_c of Eq. (6), N/mm (default Table S2)."
 KF_HELP = "Crease-folding constant k_F of Eq. (7), N/rad (default Table S2)."
 KB_HELP = "Facet-buckling constant k_B of Eq. (7), N/rad, IOS only (default Table S2)."
 DESC_HELP = (

@@ -11,6 +11,7 @@ import numpy as np
 import typer
 
 from origami_spring.cli.app import (
+    KC_HELP,
     R0,
     TYPE_HELP,
     Z0,
@@ -66,9 +67,7 @@ def eject_cmd(
         help="Spring mass M, g (default Table S3 for the paper's springs, else the sheet mass).",
     ),
     z0: Z0 = None,
-    kc: float | None = typer.Option(
-        None, "--k-c", "--kc", help="Compression constant k_c of Eq. (6), N/mm (default Table S2)."
-    ),
+    kc: float | None = typer.Option(None, "--k-c", "--kc", help=KC_HELP),
     description: str = typer.Option("paper", "--description", help=DESC_HELP),
     as_json: Json = False,
 ) -> None:

@@ -111,7 +111,7 @@ def simulate(
     from origami_spring.solver import SolverOptions
     from origami_spring.solver import simulate as simulate_path
     from origami_spring.solver.arclength import ArcLengthOptions, arclength, limit_points
-    from origami_spring.solver.model import TIE_MODELS, Stiffness, build_model
+    from origami_spring.solver.model import Stiffness, build_model, check_tie
     from origami_spring.solver.results import (
         MESH_SUFFIXES,
         snap_throughs,
@@ -132,8 +132,7 @@ def simulate(
         design = design_from_options(type_name, r0, side, cells)
     if control not in CONTROL_MODES:
         raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))
-    if tie not in TIE_MODELS:
-        raise invalid("--tie", tie, "one of " + ", ".join(TIE_MODELS))
+    check_tie(tie)
     opts = SolverOptions(  # validates --steps, --twist, --contact-distance and --friction before any work
         steps=steps,
         twist=twist,

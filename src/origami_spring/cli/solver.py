@@ -187,13 +187,8 @@ def simulate(
         raise invalid("--friction", friction, "0 unless contact is on (--contact or --tie ends)")
     jumps_text = ""
     travel = abs(displacement) * (2.0 if back else 1.0)
-    columns = (
-        TextColumn(f"{design.name} {tie}"),
-        BarColumn(),
-        TextColumn("{task.percentage:>5.1f}%"),
-        TimeElapsedColumn(),
-    )
-    with Progress(*columns, disable=quiet, transient=True) as bar:
+    columns = (TextColumn(f"{design.name} {tie}"), BarColumn(), TextColumn("{task.percentage:>5.1f}%"))
+    with Progress(*columns, TimeElapsedColumn(), disable=quiet, transient=True) as bar:
         task = bar.add_task("stretch", total=1.0)
         done = [0.0, 0.0]
 
@@ -203,18 +198,14 @@ def simulate(
             bar.update(task, completed=min(done[0] / travel, 1.0))
 
         if control == "arclength":
-            arc = arclength(
-                model,
-                displacement,
-                ArcLengthOptions(
-                    steps=steps,
-                    twist=twist,
-                    contact=contact,
-                    contact_distance_mm=contact_distance,
-                    check_contact=check_contact,
-                ),
-                on_point=on_point,
+            arc_options = ArcLengthOptions(
+                steps=steps,
+                twist=twist,
+                contact=contact,
+                contact_distance_mm=contact_distance,
+                check_contact=check_contact,
             )
+            arc = arclength(model, displacement, arc_options, on_point=on_point)
             result = arc.path
             turns = limit_points(result) if len(result.increments) > 2 else []
             n_max = sum(1 for lp in turns if lp.kind == "force maximum")

@@ -52,14 +52,7 @@ IntArray = NDArray[np.int64]
 #: Line class codes of :attr:`PatternSheet.crease_class` (CUT is used for the outlines).
 CUT, MOUNTAIN, VALLEY, SECONDARY_MOUNTAIN, SECONDARY_VALLEY, GLUE_FOLD = range(6)
 #: Class code -> name (SVG ``class`` attribute, legend text).
-LINE_CLASSES: tuple[str, ...] = (
-    "cut",
-    "mountain",
-    "valley",
-    "secondary-mountain",
-    "secondary-valley",
-    "glue-fold",
-)
+LINE_CLASSES: tuple[str, ...] = ("cut", "mountain", "valley", "secondary-mountain", "secondary-valley", "glue-fold")
 #: Class code -> stroke colour (crease-pattern convention).
 LINE_COLORS: tuple[str, ...] = ("#000000", "#ff0000", "#0000ff", "#ff0000", "#0000ff", "#ff0000")
 #: Class code -> dash pattern (on, off, ...) in mm; empty = solid.

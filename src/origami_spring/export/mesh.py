@@ -3,9 +3,7 @@
 Winding: every facet is oriented as in the flat pattern (counter-clockwise seen from the printed
 side, :meth:`~origami_spring.geometry.pattern.FlatPattern.faces_ccw`), so within a ribbon the two
 facets at a crease traverse it in opposite directions and every normal points out of the printed
-side. (The topology lists facets counter-clockwise seen from +z; the odd facets of a ribbon are
-mirrored in the sheet, so their order is reversed here, keeping w_0 first so the fan keeps the RIOS
-diagonal w_0 w_k as a triangle edge.)
+side (:func:`oriented_faces`).
 
 Vertex sharing (``weld``, :data:`WELDS`):
 
@@ -89,8 +87,8 @@ def oriented_faces(faces: IntArray, faces_index: IntArray) -> IntArray:
     """(F, p) int: facets in the flat pattern's orientation, w_0 first.
 
     ``faces`` lists each facet counter-clockwise seen from +z (topology order); facets with an odd
-    index along their ribbon are mirrored in the sheet, so their order is reversed
-    (w_0, w_{p-1}, ..., w_1).
+    index along their ribbon are mirrored in the sheet, so their order is reversed (w_0, w_{p-1}, ...,
+    w_1), keeping w_0 first so that the fan from w_0 keeps the RIOS diagonal w_0 w_k as a triangle edge.
     """
     out = np.array(faces, dtype=np.int64, copy=True)
     odd = np.asarray(faces_index) % 2 == 1

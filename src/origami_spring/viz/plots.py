@@ -54,10 +54,10 @@ def plot_quantities(
             cols = geometry_columns(d, z)
             color = f"C{idx}"
             for c in columns:
-                tag = next((t for t in _STYLE if c.endswith(t) or t in c), "paper")
+                tag = next((t for t in _STYLE if t in c), "paper")
                 name = _CURVE_NAMES.get(c, tag if tag != "paper" else c.split("_")[-1])
                 label = d.name if len(columns) == 1 else f"{d.name} ({name})"
-                ax.plot(cols["z"], cols[c], _STYLE.get(tag, "-"), color=color, label=label)
+                ax.plot(cols["z"], cols[c], _STYLE[tag], color=color, label=label)
         ax.set_xlabel("extension ratio z~")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)

@@ -6,7 +6,7 @@ creases also carry ``data-edge``, the topology edge id. Each ribbon's cut outlin
 
 from __future__ import annotations
 
-from html import escape as _html_escape
+from xml.sax.saxutils import escape
 
 import numpy as np
 
@@ -16,11 +16,6 @@ __all__ = ["STROKE_WIDTH_MM", "sheet_to_svg"]
 
 #: Stroke width of every line, mm (hairline for cutters, visible in print).
 STROKE_WIDTH_MM = 0.25
-
-
-def _escape(text: str) -> str:
-    """XML text escaping (&, <, >)."""
-    return _html_escape(text, quote=False)
 
 
 def _style(code: int) -> str:
@@ -45,7 +40,7 @@ def sheet_to_svg(sheet: PatternSheet) -> str:
         '<?xml version="1.0" encoding="UTF-8"?>',
         f'<svg xmlns="http://www.w3.org/2000/svg" version="1.1" width="{w:.6f}mm" height="{h:.6f}mm" '
         f'viewBox="0 0 {w:.6f} {h:.6f}">',
-        f"<title>{_escape(sheet.title())} crease pattern, 1 unit = 1 mm</title>",
+        f"<title>{escape(sheet.title())} crease pattern, 1 unit = 1 mm</title>",
         '<g id="cut">',
     ]
     for i, loop in zip(sheet.ribbons, sheet.outlines_mm, strict=True):
@@ -62,7 +57,7 @@ def sheet_to_svg(sheet: PatternSheet) -> str:
         out.append(f'<line class="legend {LINE_CLASSES[code]}" {ends(seg)} {_style(code)}/>')
     for lab in sheet.labels:
         x, y = xy(np.array([lab.x_mm, lab.y_mm]))
-        out.append(f'<text x="{x:.6f}" y="{y:.6f}" font-size="{lab.height_mm:g}">{_escape(lab.text)}</text>')
+        out.append(f'<text x="{x:.6f}" y="{y:.6f}" font-size="{lab.height_mm:g}">{escape(lab.text)}</text>')
     out.append("</g>")
     out.append("</svg>")
     return "\n".join(out) + "\n"

@@ -126,3 +126,21 @@ def test_shape_record_rejects_several_z_with_the_package_error() -> None:
 
     with pytest.raises(InvalidParameterError, match="single extension ratio"):  # was a bare ValueError
         shape_record(Design.from_type("IOS-4"), [0.1, 0.2])  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("options", "flag"),
+    [
+        (["--weld", "bad", "-o", "m.obj"], "--weld"),
+        (["--thickness", "-1", "-o", "m.stl"], "--thickness"),
+        (["--thickness", "0.5", "--gap", "-1", "-o", "m.stl"], "--gap"),
+    ],
+)
+def test_mesh_errors_name_the_flag(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, options: list[str], flag: str
+) -> None:
+    # the library names these parameters weld, thickness and gap; the CLI prints the flag
+    argv = ["mesh", "IOS-4", "--cells", "2", "--z", "0.5", *options]
+    argv[-1] = str(tmp_path / argv[-1])
+    _one_line_error(capsys, argv, f"invalid {flag}: ")
+    assert not list(tmp_path.iterdir())

@@ -122,8 +122,8 @@ FLAGS: dict[str, str] = {
         name: _flag(name)
         for name in (
             "r0 side cells z to views size frames fps z_max paper ribbon z0 k_c k_F k_B angles description mu "
-            "efficiency cycles target_z recovery_ratio wheel_radius crawl_cycles jobs out steps twist tie poisson "
-            "crease_stiffness sides rigidized cells_max segments_max top youngs_modulus_MPa thickness_mm "
+            "efficiency cycles target_z recovery_ratio wheel_radius crawl_cycles jobs out steps twist tie poisson weld "
+            "crease_stiffness sides rigidized cells_max segments_max top thickness gap youngs_modulus_MPa thickness_mm "
             "crease_length_scale_mm contact_distance_mm twist_rad max_force_N max_diameter_mm min_stroke_mm"
         ).split()
     },

@@ -90,6 +90,7 @@ TYPE_HELP = f"Spring type: IOS-4, RIOS-6, IOS-10, ... (polygon sides even, 4 ...
 R0_HELP = "Facet circumradius r0, mm (default 10 when --side is not given)."
 SIDE_HELP = "Facet side a, mm (instead of --r0)."
 CELLS_HELP = f"Number of unit cells n (integer, 1 ... {MAX_CELLS})."
+KC_HELP = "Compression constant k_c of Eq. (6), N/mm (default Table S2)."
 
 #: Options declared once and shared by the commands (Typer reads them from the annotations).
 TypeName = Annotated[str, typer.Argument(metavar="TYPE", help=TYPE_HELP)]
@@ -121,8 +122,8 @@ FLAGS: dict[str, str] = {
         name: _flag(name)
         for name in (
             "r0 side cells z to views size frames fps z_max paper ribbon z0 k_c k_F k_B angles description mu "
-            "efficiency cycles target_z recovery_ratio wheel_radius crawl_cycles jobs out steps twist tie poisson "
-            "crease_stiffness sides rigidized cells_max segments_max top youngs_modulus_MPa thickness_mm "
+            "efficiency cycles target_z recovery_ratio wheel_radius crawl_cycles jobs out steps twist tie poisson weld "
+            "crease_stiffness sides rigidized cells_max segments_max top thickness gap youngs_modulus_MPa thickness_mm "
             "crease_length_scale_mm contact_distance_mm twist_rad max_force_N max_diameter_mm min_stroke_mm"
         ).split()
     },

@@ -1,5 +1,6 @@
 # origami-spring — fresh machine: `make demo` or `make test` (each creates .venv and installs).
-# The install resolves with uv (measured on a fresh venv: 24 s against pip's 108 s, the same versions).
+# The install resolves with uv (a fresh venv, cold cache: 25 s against pip's 108 s, the same versions), and
+# compiles the bytecode as pip does: with PYTHONDONTWRITEBYTECODE set, every process would compile its imports.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -10,7 +11,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet 'uv>=0.5'
-	$(BIN)/uv pip install --quiet --python $(BIN)/python -e '.[dev]'
+	$(BIN)/uv pip install --quiet --compile-bytecode --python $(BIN)/python -e '.[dev]'
 	touch $(STAMP)
 
 install: $(STAMP)

@@ -919,10 +919,12 @@ class DisplacementControl:
         last_chance = abs(self._dw) * 0.5 < abs(self._nominal) * run.options.min_increment_ratio
         if not res.converged and res.status != "cancelled" and last_chance:
             res = run.solve(run.long_newton, run.at_stretch(x, w_new), margin_mm)
-            if not res.converged and res.status != "cancelled":
-                left = self.targets[self._leg] - self._w
-                self._dw = math.copysign(min(abs(self._nominal), abs(left)), left)
-                res = run.solve(run.long_newton, run.at_stretch(x, self._w + self._dw), margin_mm)
+            left = self.targets[self._leg] - self._w
+            jump = math.copysign(min(abs(self._nominal), abs(left)), left)
+            if not res.converged and res.status != "cancelled" and abs(jump) > abs(self._dw):
+                landed = run.solve(run.long_newton, run.at_stretch(x, self._w + jump), margin_mm)
+                if landed.converged:  # else the small step stays, and the cut that follows ends the path
+                    self._dw, res = jump, landed
         return res
 
     def advance(self, run: Run, step: NewtonResult) -> Advance:

@@ -18,8 +18,9 @@ from origami_spring.cli import main
 from origami_spring.studio.packing import unpack
 from studio_support import studio_server
 
-#: Long (a server or a process pool per module): run first so the xdist workers finish together.
-pytestmark = pytest.mark.slow
+#: Long (a server or a process pool per module): run first so the xdist workers finish together; on one
+#: xdist worker, so that the module's server starts once (``--dist loadgroup``).
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("studio_api")]
 
 CLIENT = "test-client-0001"
 

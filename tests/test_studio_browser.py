@@ -21,7 +21,8 @@ from origami_spring import Design, kinematics
 from studio_support import ARTIFACTS, chromium, studio_server
 
 #: Long (a server, a browser or a cluster per module): run first so the xdist workers finish together.
-pytestmark = pytest.mark.slow
+#: On one xdist worker, so that the module's server and browser start once (``--dist loadgroup``).
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("studio_browser")]
 
 
 @pytest.fixture(scope="module")

@@ -11,7 +11,8 @@ from origami_spring import Design, InvalidParameterError
 from origami_spring.studio.runs import RunManager, RunNotFoundError, RunSpec, ServerBusyError, read_frame
 
 #: Long (a server or a process pool per module): run first so the xdist workers finish together.
-pytestmark = pytest.mark.slow
+#: On one xdist worker, so that the module's process pool starts once (``--dist loadgroup``).
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("studio_runs")]
 
 LONG = RunSpec(Design.from_type("IOS-8", cells=2), z_target=0.9, steps=200)
 

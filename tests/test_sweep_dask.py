@@ -25,7 +25,8 @@ from dask.distributed import Client
 from origami_spring.sweep.cluster import local_cluster
 
 #: Long (a server, a browser or a cluster per module): run first so the xdist workers finish together.
-pytestmark = pytest.mark.slow
+#: On one xdist worker, so that the module's cluster starts once (``--dist loadgroup``).
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("sweep_dask")]
 
 MODEL = """
 [sweep]

@@ -7,7 +7,8 @@ read files that earlier ones wrote, e.g. ``fit ios4.csv``). The one command in :
 ``reproduce`` with the solver: the same command with ``--no-solver`` runs here, and the solver part
 of the report is run by ``tests/test_report_reproduce.py`` (for RIOS-4). A substitute that is a command
 the block has already run (the README's ``reproduce --no-solver`` line just before it) is not run a
-second time: it would repeat the same ~3 s of CPU into the same folder.
+second time: it would repeat the same ~3 s of CPU into the same folder. The commands in
+:data:`ELSEWHERE` run as written in the test named there, beside the tests of their feature.
 """
 
 from __future__ import annotations
@@ -27,6 +28,15 @@ README = Path(__file__).parents[1] / "README.md"
 SLOW: dict[str, str] = {
     # 31-35 s with the structural solver for the six paper types (= make demo)
     "origami-spring reproduce --out demo-output": "origami-spring reproduce --out demo-output --no-solver",
+}
+
+#: Commands run as written by another test (file::test) instead of here.
+ELSEWHERE: dict[str, str] = {
+    # the sweep on an embedded Dask cluster of two worker processes (~10 s of CPU, most of it starting
+    # the workers): run in the module of the sweep's other Dask clusters
+    "origami-spring sweep sweep.toml -o results.parquet --workers 2": (
+        "test_sweep_dask.py::test_the_readme_sweep_runs_as_written_on_its_embedded_cluster"
+    ),
 }
 
 #: Files each command must leave in the folder (the rest only has to exit 0).
@@ -71,6 +81,10 @@ def test_readme_has_the_tour_commands() -> None:
     expected = {"shape", "curve", "mesh", "params", "force", "fit", "pattern", "render", "animate", "plot"}
     assert expected | {"simulate", "eject", "crawl", "transform", "reproduce"} <= verbs
     assert set(SLOW) <= set(COMMANDS) and set(SLOW.values()) <= set(COMMANDS)
+    assert set(ELSEWHERE) <= set(COMMANDS)
+    for where in ELSEWHERE.values():
+        file, test = where.split("::")
+        assert f"def {test}(" in (README.parent / "tests" / file).read_text(encoding="utf-8"), where
     assert README.read_text(encoding="utf-8").startswith("# origami-spring\n\n```\nmake demo ")
 
 
@@ -86,7 +100,7 @@ def test_every_readme_command_runs(
 ) -> None:
     """The commands of one README block in order in one folder: exit 0 and the files they promise exist."""
     monkeypatch.chdir(tmp_path)
-    commands = [SLOW.get(c, c) for c in block]
+    commands = [SLOW.get(c, c) for c in block if c not in ELSEWHERE]
     for command in (c for i, c in enumerate(commands) if c not in commands[:i]):
         argv = shlex.split(command)[1:]
         code = main(argv)

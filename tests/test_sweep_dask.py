@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shlex
 import signal
 import socket
 import subprocess
@@ -23,6 +24,7 @@ pytest.importorskip("dask.distributed")
 from dask.distributed import Client
 
 from origami_spring.sweep.cluster import local_cluster
+from test_readme_commands import BLOCKS, ELSEWHERE
 
 #: Long (a server, a browser or a cluster per module): run first so the xdist workers finish together.
 #: On one xdist worker, so that the module's cluster starts once (``--dist loadgroup``).
@@ -217,3 +219,21 @@ def test_sweep_against_dask_scheduler_and_worker_processes(tmp_path: Path, capsy
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
+
+
+def test_the_readme_sweep_runs_as_written_on_its_embedded_cluster(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The README's ``sweep ... --workers 2`` (an embedded LocalCluster of two worker processes), as
+    written, on the spec the command before it in its block writes; tests/test_readme_commands.py runs the
+    rest of the block and leaves this command to this module (its ``ELSEWHERE``)."""
+    command = "origami-spring sweep sweep.toml -o results.parquet --workers 2"
+    assert ELSEWHERE[command].endswith("::test_the_readme_sweep_runs_as_written_on_its_embedded_cluster")
+    block = next(b for b in BLOCKS if command in b)
+    write_spec = "origami-spring sweep --write-example sweep.toml"
+    assert block.index(write_spec) < block.index(command)
+    monkeypatch.chdir(tmp_path)
+    for line in (write_spec, command):
+        assert main(shlex.split(line)[1:]) == 0, line
+    assert "1824 rows (96 designs)" in capsys.readouterr().out
+    assert (tmp_path / "results.parquet" / "_summary.json").stat().st_size > 0

@@ -271,12 +271,17 @@ def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None
     previous release silently accepted such a step and reported > 30 pairs and a hinge through flat
     at z~0/2; that end state was not an equilibrium, so it is no longer the claim. No hinge passes
     through flat on the converged part.
+
+    Newton budget 15 iterations (default 30): every converged increment takes at most 11, so the path is
+    the one of the default budget to the last bit (measured: every increment's nodes and every column of
+    the table); the budget only bounds the failing attempts at the flat fold, which took 2/3 of this
+    test's CPU time (3.6 s with 30, 1.6 s with 15).
     """
     d = Design.from_type("IOS-4", cells=2)
     m = build_model(d)
     lam, _ = d.lambda_for_paper_description
     target = -0.5 * m.z0 * lam * d.l_f_mm
-    r = simulate(m, target, SolverOptions(steps=20, contact=False, check_contact=True))
+    r = simulate(m, target, SolverOptions(steps=20, contact=False, check_contact=True, max_iterations=15))
     assert r.outcome is Outcome.MIN_INCREMENT and not r.complete
     cols = path_table(r)
     w = np.array([i.stretch_mm for i in r.increments])

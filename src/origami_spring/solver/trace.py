@@ -10,11 +10,13 @@ corrects, adapts its step and lands on its target.
 
 :class:`DisplacementControl` is the predictor/corrector of a prescribed end displacement: the
 predictor extrapolates the last converged points of the leg (quadratic in the end displacement, from the
-path tangent after a hard increment: the panels rotate, so a secant strains the stiff bars), the step is
+path tangent after a hard increment: the panels rotate, so a secant strains the stiff bars) in cylindrical
+coordinates about the axis (a rigid turn of a cell is predicted exactly), the step is
 halved after a failed increment and grown by 1.5 after an easy one, never above the nominal step; the
 corrector is the energy-minimising Newton of :mod:`.newton` with the top centre's axial dof held.
 Increments that fail are cut; the last attempt at the minimum size is a long regularised Newton from the
-last state (a snap-through settles on the next stable branch, as under a testing machine's crosshead).
+last state (a snap-through settles on the next stable branch, as under a testing machine's crosshead),
+and where that fails too, the same at the nominal increment (the path folds back just past the last point).
 The outcome of a path that stops there names the reason the last Newton solve gave (:class:`~.result.Outcome`).
 """
 

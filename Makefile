@@ -1,6 +1,7 @@
 # origami-spring — fresh machine: `make demo` or `make test` (each creates .venv and installs).
-# The install resolves with uv (a fresh venv, cold cache: 25 s against pip's 108 s, the same versions), and
-# compiles the bytecode as pip does: with PYTHONDONTWRITEBYTECODE set, every process would compile its imports.
+# The install resolves with uv (a fresh venv, cold cache: 25 s against pip's 108 s, the same versions). It does
+# not compile bytecode (pip did, for every package): the tests write the caches of what they import, even where
+# PYTHONDONTWRITEBYTECODE is set, since without them each of the suite's ~25 processes compiles its imports.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
@@ -11,7 +12,7 @@ STAMP := $(VENV)/.installed
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet 'uv>=0.5'
-	$(BIN)/uv pip install --quiet --compile-bytecode --python $(BIN)/python -e '.[dev]'
+	$(BIN)/uv pip install --quiet --python $(BIN)/python -e '.[dev]'
 	touch $(STAMP)
 
 install: $(STAMP)
@@ -38,7 +39,7 @@ chromium:
 	fi
 
 test: $(STAMP) lint typecheck chromium
-	$(BIN)/python -m pytest -n 2 tests
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest -n 2 tests
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

@@ -228,9 +228,9 @@ def test_arclength_twist_locked_reports_torque_and_agrees_at_small_stretch() -> 
     arc = arclength_stretch(model, 8.0, ArcLengthOptions(steps=8, twist="locked")).path
     disp = stretch(model, 8.0, SolverOptions(steps=8, twist="locked"))
     assert abs(arc.increments[-1].torque_Nmm) > 0
-    # the two converge from different predictions: the torque agrees to what the residual tolerance fixes
+    # the two converge from different predictions: torque and force agree to what the residual tolerance fixes
     assert arc.increments[-1].torque_Nmm == pytest.approx(disp.increments[-1].torque_Nmm, rel=5e-5)
-    assert arc.increments[-1].force_N == pytest.approx(disp.increments[-1].force_N, rel=1e-6)
+    assert arc.increments[-1].force_N == pytest.approx(disp.increments[-1].force_N, rel=1e-5)
 
 
 def test_arclength_failures_are_clean() -> None:

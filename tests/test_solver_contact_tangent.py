@@ -55,7 +55,7 @@ def test_terms_out_of_the_tangent_keep_energy_and_gradient_and_take_no_pattern()
     full = Assembler.build((*structural, *whole), sup)
     reduced = full.with_terms((*structural, *split))
     assert reduced.indices.size < full.indices.size
-    np.testing.assert_allclose(reduced.residual(y), full.residual(y), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(reduced.system(y).residual, full.system(y).residual, rtol=0, atol=1e-9)
 
 
 def _pushed(problem: PathProblem, x: np.ndarray) -> np.ndarray:

@@ -60,7 +60,7 @@ def test_assembled_tangent_matches_finite_differences(name: str) -> None:
         dq = np.zeros(sup.n_free)
         dq[c] = eps
         dx = sup.expand(dq).reshape(x.shape)
-        fd = (asm.residual(x + dx) - asm.residual(x - dx)) / (2 * eps)
+        fd = (asm.system(x + dx).residual - asm.system(x - dx).residual) / (2 * eps)
         assert np.abs(fd - kd[:, c]).max() <= 1e-5 * np.abs(kd).max()
     # gradient against the energy, full and reduced
     d = rng.normal(size=x.shape)

@@ -250,14 +250,6 @@ class Assembler:
         """dU/dx (3N,) N, including the held dofs (reactions)."""
         return self.evaluate(x).full_gradient
 
-    def residual(self, x: FloatArray) -> FloatArray:
-        """T^T dU/dx (n,) N."""
-        out = np.zeros(self.n_free)
-        for term in self.terms:
-            _, rows, g, _ = _evaluate(term, x, 1)
-            kernels.scatter_gradient(g, rows, term.dofs, self.supports.column, self.supports.coef, out)
-        return out
-
     def system(self, x: FloatArray) -> System:
         """Energy, reduced residual and reduced tangent at ``x`` (N, 3) mm, with its :class:`Evaluation`."""
         r = np.zeros(self.n_free)

@@ -4,7 +4,7 @@ The reduced system of supports ``x = x_ref + T q`` (:mod:`.supports`) is ``r = T
 ``K = T^T (d2U/dx2) T``. The CSR pattern of K (every element's dof pairs, plus the diagonal) and,
 for each term, a slot map (P, d, d) -> CSR data index (-1 where a held dof is involved) are built
 once (:meth:`Assembler.build`); each evaluation then runs the terms' kernels and one compiled
-scatter per term (:func:`.kernels.scatter_tangent`; a contact term hands over only its pairs with
+scatter per term (:func:`.kernels.scatter_system`; a contact term hands over only its pairs with
 energy). Terms whose dof arrays are unchanged (a rest-length ramp) keep their slot map
 (:meth:`Assembler.with_terms`); a contact active set that changes merges its pairs into the kept
 structural pattern (a value, no cache). A term with ``in_tangent`` False (contact pairs far from contact,
@@ -84,12 +84,14 @@ class Evaluation:
     x : (N, 3) float, the configuration, mm.
     parts : EnergyParts, the energy split, mJ.
     full_gradient : (3N,) float, dU/dx including the held dofs (reactions), N.
+    energy_mJ : float, the total energy summed term by term (exactly :meth:`Assembler.energy` at ``x``).
     """
 
     assembler: Assembler
     x: FloatArray
     parts: EnergyParts
     full_gradient: FloatArray
+    energy_mJ: float
 
 
 @dataclass(frozen=True)
@@ -237,14 +239,7 @@ class Assembler:
     def evaluate(self, x: FloatArray) -> Evaluation:
         """The :class:`Evaluation` at ``x`` (N, 3) mm (energy split by the terms' groups, mJ, and
         :meth:`full_gradient`) from one order-1 evaluation of each term."""
-        sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
-        out = np.zeros(self.supports.column.size)
-        for term in self.terms:
-            e, rows, g, _ = _evaluate(term, x, 1)
-            key = term.group if term.group in sums else "other"
-            sums[key] += float(kernels.sum_energy(e))
-            kernels.scatter_full_gradient(g, rows, term.dofs, out)
-        return Evaluation(self, x, _parts(sums), out)
+        return self._assemble(x, 1)[2]
 
     def full_gradient(self, x: FloatArray) -> FloatArray:
         """dU/dx (3N,) N, including the held dofs (reactions)."""
@@ -252,24 +247,27 @@ class Assembler:
 
     def system(self, x: FloatArray) -> System:
         """Energy, reduced residual and reduced tangent at ``x`` (N, 3) mm, with its :class:`Evaluation`."""
-        r = np.zeros(self.n_free)
-        data = np.zeros(self.indices.size)
-        full = np.zeros(self.supports.column.size)
-        sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
-        total = 0.0
-        sup = self.supports
-        for term, slots in zip(self.terms, self.slots, strict=True):
-            e, rows, g, h = _evaluate(term, x, 2)
-            energy = kernels.sum_energy(e)
-            total += energy
-            sums[term.group if term.group in sums else "other"] += float(energy)
-            kernels.scatter_gradient(g, rows, term.dofs, sup.column, sup.coef, r)
-            kernels.scatter_full_gradient(g, rows, term.dofs, full)
-            kernels.scatter_tangent(h, rows, term.dofs, sup.coef, slots, data)
+        r, data, ev = self._assemble(x, 2)
         n = self.n_free
         indices, indptr = self._pattern32
-        k = sp.csr_matrix((data, indices, indptr), shape=(n, n))
-        return System(total, r, k, Evaluation(self, x, _parts(sums), full))
+        return System(ev.energy_mJ, r, sp.csr_matrix((data, indices, indptr), shape=(n, n)), ev)
+
+    def _assemble(self, x: FloatArray, order: int) -> tuple[FloatArray, FloatArray, Evaluation]:
+        """Reduced residual (n,) N, tangent CSR data (nnz,) N/mm (zeros at order 1) and the Evaluation at
+        ``x``: each term evaluated at ``order`` and scattered in one compiled pass
+        (:func:`.kernels.scatter_system`)."""
+        sup = self.supports
+        r = np.zeros(self.n_free)
+        data = np.zeros(self.indices.size if order >= 2 else 0)
+        full = np.zeros(sup.column.size)
+        sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
+        total = 0.0
+        for term, slots in zip(self.terms, self.slots, strict=True):
+            e, rows, g, h = _evaluate(term, x, order)
+            energy = kernels.scatter_system(e, g, h, rows, term.dofs, sup.column, sup.coef, slots, r, full, data)
+            total += energy
+            sums[term.group if term.group in sums else "other"] += energy
+        return r, data, Evaluation(self, x, _parts(sums), full, total)
 
     @cached_property
     def _pattern32(self) -> tuple[NDArray[np.int32], NDArray[np.int32]]:

@@ -23,8 +23,7 @@ __all__ = [
     "block_inverse",
     "block_keys",
     "hinge_kernel",
-    "scatter_gradient",
-    "scatter_tangent",
+    "scatter_system",
     "sum_energy",
 ]
 
@@ -249,46 +248,49 @@ def sum_energy(e: FloatArray) -> float:
 
 
 @njit(cache=True)
-def scatter_gradient(
-    g: FloatArray, rows: IntArray, dofs: IntArray, column: IntArray, coef: FloatArray, out: FloatArray
-) -> None:
-    """Reduced residual ``out[c] += T[i, c] g_e[i]``: full dof i -> reduced column ``column[i]`` (-1: held)
-    with coefficient ``coef[i]`` (each full dof has at most one free direction component). Row l of ``g``
-    is element ``rows[l]`` (``rows`` of size 0: element l)."""
-    for p in range(g.shape[0]):
-        el = rows[p] if rows.shape[0] else p
-        for a in range(dofs.shape[1]):
-            ia = dofs[el, a]
-            ca = column[ia]
-            if ca >= 0:
-                out[ca] += coef[ia] * g[p, a]
+def scatter_system(
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+    rows: IntArray,
+    dofs: IntArray,
+    column: IntArray,
+    coef: FloatArray,
+    slots: IntArray,
+    r: FloatArray,
+    full: FloatArray,
+    data: FloatArray,
+) -> float:
+    """One term's share of the reduced system, in one pass; returns its energy sum, mJ.
 
+    * reduced residual ``r[c] += T[i, c] g_e[i]``: full dof i -> reduced column ``column[i]`` (-1: held) with
+      coefficient ``coef[i]`` (each full dof has at most one free direction component), N;
+    * full gradient ``full[dofs[e, a]] += g_e[a]`` (3N,), N (the reactions at held dofs included);
+    * reduced tangent ``T^T K T`` straight into CSR ``data``: entry (a, b) of element e goes to
+      ``slots[e, a, b]`` (-1 when a held dof is involved) times ``coef[i_a] coef[i_b]``, N/mm.
 
-@njit(cache=True)
-def scatter_full_gradient(g: FloatArray, rows: IntArray, dofs: IntArray, out: FloatArray) -> None:
-    """Full gradient ``out[dofs[e, a]] += g[l, a]`` (3N,), N, e = ``rows[l]`` (size 0: e = l)."""
-    for p in range(g.shape[0]):
-        el = rows[p] if rows.shape[0] else p
-        for a in range(dofs.shape[1]):
-            out[dofs[el, a]] += g[p, a]
-
-
-@njit(cache=True)
-def scatter_tangent(
-    h: FloatArray, rows: IntArray, dofs: IntArray, coef: FloatArray, slots: IntArray, data: FloatArray
-) -> None:
-    """Reduced tangent ``T^T K T`` straight into CSR ``data``: entry (l, a, b) of element e = ``rows[l]``
-    (size 0: e = l) goes to ``slots[e, a, b]`` (-1 when a held dof is involved) times
-    ``coef[i_a] coef[i_b]``."""
+    Row l of ``g`` and ``h`` is element e = ``rows[l]`` (``rows`` of size 0: e = l); ``h`` of size 0 in its
+    first axis leaves ``data`` alone (an order-1 evaluation)."""
+    total = 0.0
+    for v in e:
+        total += v
     d = dofs.shape[1]
-    for p in range(h.shape[0]):
+    tangent = h.shape[0] > 0
+    for p in range(g.shape[0]):
         el = rows[p] if rows.shape[0] else p
         for a in range(d):
-            ca = coef[dofs[el, a]]
-            for b in range(d):
-                s = slots[el, a, b]
-                if s >= 0:
-                    data[s] += ca * coef[dofs[el, b]] * h[p, a, b]
+            ia = dofs[el, a]
+            full[ia] += g[p, a]
+            ca = column[ia]
+            if ca >= 0:
+                r[ca] += coef[ia] * g[p, a]
+            if tangent:
+                cia = coef[ia]
+                for b in range(d):
+                    s = slots[el, a, b]
+                    if s >= 0:
+                        data[s] += cia * coef[dofs[el, b]] * h[p, a, b]
+    return total
 
 
 _EMPTY = np.iinfo(np.int64).min  # a hash-table slot without a key (keys are >= -1)

@@ -120,6 +120,32 @@ def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, last: IntAr
 
 
 @njit(cache=True, fastmath=_FLAGS)
+def _ldl_factor(
+    data: FloatArray,
+    src: IntArray,
+    dst: IntArray,
+    prof: FloatArray,
+    start: IntArray,
+    first: IntArray,
+    last: IntArray,
+    n: int,
+) -> int:
+    """Fill the profile ``prof`` with the lower-triangle CSR entries ``data[src]`` at ``dst`` (zeros elsewhere),
+    factor it in place (:func:`_ldl_profile`) and return the number of negative pivots of D, or -1 when a pivot
+    is zero or not finite."""
+    prof[:] = 0.0
+    for p in range(src.shape[0]):
+        prof[dst[p]] = data[src[p]]
+    if _ldl_profile(prof, start, first, last, n) >= 0:
+        return -1
+    negative = 0
+    for i in range(n):
+        if prof[start[i] + i - first[i]] < 0.0:
+            negative += 1
+    return negative
+
+
+@njit(cache=True, fastmath=_FLAGS)
 def _ldl_solve(prof: FloatArray, start: IntArray, first: IntArray, n: int, b: FloatArray) -> None:
     """Solve L D L^T y = b in place for each row of b (m, n), in the permuted order."""
     for c in range(b.shape[0]):
@@ -203,12 +229,9 @@ class BandedLDL:
     def factor(self, k: sp.csr_matrix, analysis: object) -> _BandFactor | None:
         a = analysis
         assert isinstance(a, _BandAnalysis)
-        prof = np.zeros(a.size)
-        prof[a.dst] = k.data[a.src]
-        if _ldl_profile(prof, a.start, a.first, a.last, a.n) >= 0:
-            return None
-        diagonal = prof[a.start + np.arange(a.n) - a.first]  # D of L D L^T
-        return _BandFactor(a, prof, int(np.count_nonzero(diagonal < 0.0)))
+        prof = np.empty(a.size)
+        negative = _ldl_factor(k.data, a.src, a.dst, prof, a.start, a.first, a.last, a.n)
+        return None if negative < 0 else _BandFactor(a, prof, negative)
 
 
 # ------------------------------------------------------------------------------------------

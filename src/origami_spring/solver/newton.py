@@ -33,7 +33,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.solver.assembly import Assembler, Evaluation
+from origami_spring.solver.assembly import Assembler, Evaluation, System
 from origami_spring.solver.linear import Factor, LinearSolver, checked_solve
 
 __all__ = [
@@ -137,6 +137,41 @@ class DiagonalShift:
             raise invalid("regularisation.max_shifts", self.max_shifts, "an integer >= 0")
 
 
+class _Probe:
+    """The line search's energy ``U(y)`` (mJ): its first call assembles the whole point (the system at
+    ``order`` 2, the :class:`Evaluation` at 1), which the next iteration takes instead of assembling
+    ``y`` again when ``y`` is the point accepted; later trials (halved steps) evaluate the energy alone.
+    The energies are the same sums in the same order (:attr:`.Evaluation.energy_mJ`)."""
+
+    def __init__(self, assembler: Assembler, order: int) -> None:
+        self.assembler = assembler
+        self.order = order
+        self.point: System | Evaluation | None = None
+
+    def energy(self, y: FloatArray) -> float:
+        if self.point is not None:
+            return self.assembler.energy(y)
+        if self.order >= 2:
+            self.point = self.assembler.system(y)
+            return self.point.energy_mJ
+        self.point = self.assembler.evaluate(y)
+        return self.point.energy_mJ
+
+    def system_at(self, x: FloatArray) -> System:
+        p = self.point
+        if isinstance(p, System) and p.evaluation.x is x:
+            return p
+        return self.assembler.system(x)
+
+    def evaluation_at(self, x: FloatArray) -> Evaluation:
+        p = self.point
+        if isinstance(p, System) and p.evaluation.x is x:
+            return p.evaluation
+        if isinstance(p, Evaluation) and p.x is x:
+            return p
+        return self.assembler.evaluate(x)
+
+
 @dataclass(frozen=True)
 class Stage:
     """An assembler with its linear solver's symbolic analysis (built once per CSR pattern)."""
@@ -237,20 +272,21 @@ class Newton:
         def done(its: int, status: str, evaluation: Evaluation | None = None) -> NewtonResult:
             return NewtonResult(x, its, res, status, tuple(residuals), t_asm, t_solve, evaluation)
 
+        probe = _Probe(asm, 2)  # what the line search assembled at its accepted point, reused there
         for it in range(self.max_iterations + 1):
             if cancel is not None and cancel.is_set():
                 return done(it, "cancelled")
             t0 = time.perf_counter()
             if residuals and residuals[-1] <= QUICK_CHECK_RATIO * self.residual_tol_N:
                 # likely converged (quadratic convergence from a small residual): the residual alone first
-                ev = asm.evaluate(x)
+                ev = probe.evaluation_at(x)
                 quick = float(np.abs(asm.supports.reduce(ev.full_gradient)).max()) if asm.n_free else 0.0
                 if quick <= self.residual_tol_N:
                     t_asm += time.perf_counter() - t0
                     res = quick
                     residuals.append(res)
                     return done(it, CONVERGED, ev)
-            s = asm.system(x)
+            s = probe.system_at(x)
             t_asm += time.perf_counter() - t0
             r = s.residual
             res = float(np.abs(r).max()) if r.size else 0.0
@@ -269,7 +305,10 @@ class Newton:
                 dx = asm.supports.expand(dq).reshape(x.shape)
                 t1 = time.perf_counter()
                 t_solve += t1 - t0
-                trial = self.line_search.search(asm.energy, x, dx, s.energy_mJ, float(r @ dq), asm.step_cap(x, dx))
+                # the first trial point is assembled as the next iteration needs it (its residual alone
+                # when this residual is small enough for the quick check)
+                probe = _Probe(asm, 1 if res <= QUICK_CHECK_RATIO * self.residual_tol_N else 2)
+                trial = self.line_search.search(probe.energy, x, dx, s.energy_mJ, float(r @ dq), asm.step_cap(x, dx))
                 t0 = time.perf_counter()
                 t_asm += t0 - t1
                 if trial is not None:

@@ -16,9 +16,9 @@ import math
 from dataclasses import asdict, dataclass
 from operator import attrgetter
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 from numpy.typing import NDArray
 
 from origami_spring.export.mesh import triangulate
@@ -26,6 +26,9 @@ from origami_spring.io import atomic_write_bytes, atomic_write_text, check_outpu
 from origami_spring.solver.elements import bar_energy, bar_lengths, hinge_energy
 from origami_spring.solver.model import HINGE_KINDS, PRIMARY_FOLD, SpringModel
 from origami_spring.solver.result import PathResult
+
+if TYPE_CHECKING:
+    import trimesh
 
 __all__ = [
     "CSV_COLUMNS",
@@ -199,6 +202,8 @@ def deformed_trimesh(model: SpringModel, x: FloatArray, field: str = "energy") -
     strain, density = facet_fields(model, x)
     values = density if field == "energy" else strain
     tris, owner = triangulate(model.facet_nodes)
+    import trimesh  # loaded on first use: a heavy import
+
     return trimesh.Trimesh(vertices=x, faces=tris, face_colors=_colormap(values)[owner], process=False)
 
 
@@ -207,6 +212,8 @@ def write_deformed_mesh(result: PathResult, path: str | Path, *, field: str = "e
     p = check_output_path(path, MESH_SUFFIXES)
     mesh = deformed_trimesh(result.model, result.increments[index].x, field)
     if p.suffix.lower() == ".glb":
+        import trimesh
+
         data = bytes(trimesh.Scene(mesh).export(file_type="glb"))
     else:
         buf = io.BytesIO()

@@ -221,9 +221,10 @@ def hinge_kernel(
                 ht[3 + r, q] = gi * da[q] + (a - 1.0) * dgi - gl * db[q] - b * dgl
                 ht[6 + r, q] = gl * db[q] + (b - 1.0) * dgl - gi * da[q] - a * dgi
         for r in range(12):
-            for q in range(12):
-                sym = 0.5 * (ht[r, q] + ht[q, r])
-                h[p, r, q] = kp * (gt[r] * gt[q] + dtheta * sym)
+            for q in range(r, 12):  # symmetric: each pair once (the sums commute, so bit for bit the same)
+                v = kp * (gt[r] * gt[q] + dtheta * (0.5 * (ht[r, q] + ht[q, r])))
+                h[p, r, q] = v
+                h[p, q, r] = v
 
 
 @njit(cache=True)

@@ -50,8 +50,11 @@ FloatArray = NDArray[np.float64]
 
 CONVERGED = "converged"
 #: When the last residual is below this times the tolerance, an iteration first evaluates the residual
-#: alone (order 1, no tangent) and stops there when it is converged.
-QUICK_CHECK_RATIO: float = 1e4
+#: alone (order 1, no tangent) and stops there when it is converged. Chosen from counts: on the fine path
+#: (IOS-4, 520 increments) 1e4 left 208 of 525 converged checks to a whole assembly (a tangent thrown away)
+#: against 24 at 1e5, which evaluates the residual alone in vain 57 times instead of 39 (a residual costs
+#: about a fifth of an assembly); the full stretches of IOS-4 and IOS-8 lose about 1 % of their assemblies.
+QUICK_CHECK_RATIO: float = 1e5
 #: Why a Newton solve stopped.
 NEWTON_STATUSES: tuple[str, ...] = (
     CONVERGED,

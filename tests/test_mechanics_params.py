@@ -19,6 +19,7 @@ from origami_spring.mechanics import (
     shape_terms,
     xi_from_z0,
 )
+from origami_spring.mechanics.params import xi_from_z0_array
 
 PAPER = tuple(TABLE_S2)
 #: (type, exponent) pairs whose printed value reproduces from the printed z~0 (ERRATA 10).
@@ -104,6 +105,19 @@ def test_xi_equals_minus_ratio_of_coefficients_at_z0(name: str) -> None:
     assert p.xi_F == pytest.approx(float(-(c.A1 + c.C1)[0] / (c.A2 + c.C2)[0]), rel=1e-14)
     if not d.rigidized:
         assert p.xi_B == pytest.approx(float(-c.B1[0] / c.B2[0]), rel=1e-14)
+
+
+@pytest.mark.parametrize("name", ["IOS-4", "RIOS-6", "IOS-10"])
+def test_xi_of_many_free_states_at_once_equals_xi_of_each(name: str) -> None:
+    d = Design.from_type(name)
+    z0 = np.linspace(0.05, 0.9, 7)
+    xi_f, xi_b = xi_from_z0_array(d, z0)
+    for i, z in enumerate(z0):
+        one_f, one_b = xi_from_z0(d, float(z))
+        assert xi_f[i] == pytest.approx(one_f, rel=1e-14)
+        assert (xi_b is None) == (one_b is None) == d.rigidized
+        if xi_b is not None:
+            assert xi_b[i] == pytest.approx(one_b, rel=1e-14)
 
 
 @pytest.mark.parametrize("name", ["IOS-4", "RIOS-4", "IOS-6", "RIOS-6", "IOS-8", "RIOS-8", "IOS-10", "RIOS-12"])

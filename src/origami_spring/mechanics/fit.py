@@ -43,7 +43,7 @@ from origami_spring.geometry.kinematics import check_description, check_z
 from origami_spring.geometry.numerics import Dual, derivatives
 from origami_spring.mechanics.geometry import check_angle_model, shape_parts, shape_terms
 from origami_spring.mechanics.model import compression_energy_part, energy_parts
-from origami_spring.mechanics.params import MechanicsParams, xi_from_z0
+from origami_spring.mechanics.params import MechanicsParams, xi_from_z0_array
 from origami_spring.ranges import CONSTANT_RANGE, Z0_RANGE, check_number
 
 __all__ = ["FIT_PARAMETERS", "MAX_FIT_POINTS", "FitResult", "fit_curve", "read_curve_csv"]
@@ -158,29 +158,41 @@ def read_curve_csv(path: str | Path, design: Design, description: str = "paper")
 class _Exponents:
     """xi_F, xi_B (0 for RIOS) at one z~0 (ERRATA 10) and their derivatives d xi / d z~0."""
 
+    z0: float
     xi_F: float
     xi_B: float
     dxi_F: float
     dxi_B: float
 
 
-def _exponents(design: Design, z0: float, angles: str) -> _Exponents:
-    """xi from :func:`xi_from_z0`; d xi / d z~0 by forward mode of ``xi = -z~0 g'(z~0) / g(z~0)``.
+def _exponents(design: Design, z0: FloatArray, angles: str) -> list[_Exponents]:
+    """:class:`_Exponents` at each z~0 of ``z0`` (m,), from one evaluation of the kernel for all of them.
 
-    That is the root of ``d/dz~ (z~^xi g) = z~^(xi-1) (xi g + z~ g') = 0`` at z~0 (Eq. 8 at the
-    free state), with g, g', g'' of :func:`~origami_spring.mechanics.geometry.shape_parts`.
+    xi from :func:`~origami_spring.mechanics.params.xi_from_z0_array`; d xi / d z~0 by forward
+    mode of ``xi = -z~0 g'(z~0) / g(z~0)``, the root of ``d/dz~ (z~^xi g) = z~^(xi-1) (xi g + z~ g') = 0``
+    at z~0 (Eq. 8 at the free state), with g, g', g'' of
+    :func:`~origami_spring.mechanics.geometry.shape_parts`.
     """
-    xi_f, xi_b = xi_from_z0(design, z0, angles)
     model = check_angle_model(angles)
-    g_f, g_b = derivatives(lambda x: shape_parts(design, x, model), np.array([z0]), 2)
-    x = Dual(np.array([z0]), np.ones(1))
+    xi_f, xi_b = xi_from_z0_array(design, z0, model)
+    g_f, g_b = derivatives(lambda x: shape_parts(design, x, model), z0, 2)
+    x = Dual(z0, np.ones_like(z0))
 
-    def slope(g: list[FloatArray]) -> float:
-        return float((-(x * Dual(g[1], g[2])) / Dual(g[0], g[1])).d[0])
+    def slope(g: list[FloatArray]) -> FloatArray:
+        return np.asarray((-(x * Dual(g[1], g[2])) / Dual(g[0], g[1])).d)
 
     if xi_b is None:
-        return _Exponents(xi_f, 0.0, slope(g_f), 0.0)
-    return _Exponents(xi_f, xi_b, slope(g_f), slope(g_b))
+        rows = zip(z0, xi_f, np.zeros_like(z0), slope(g_f), np.zeros_like(z0), strict=True)
+    else:
+        rows = zip(z0, xi_f, xi_b, slope(g_f), slope(g_b), strict=True)
+    return [_Exponents(*(float(v) for v in row)) for row in rows]
+
+
+def _exponents_at(design: Design, z0: float, angles: str, known: _Exponents | None = None) -> _Exponents:
+    """:class:`_Exponents` at one z~0: ``known`` when it is at that z~0, else :func:`_exponents`."""
+    if known is not None and known.z0 == z0:
+        return known
+    return _exponents(design, np.array([z0]), angles)[0]
 
 
 class _Curve:
@@ -335,18 +347,20 @@ def _pinv(m: FloatArray) -> FloatArray:
     return np.asarray(np.linalg.pinv(m / np.outer(d, d)) / np.outer(d, d))
 
 
-def _scan(curve: _Curve, k_fixed: FloatArray, lin: NDArray[np.bool_]) -> tuple[float, FloatArray]:
-    """Start of the refinement: the z~0 of :data:`_Z0_SCAN` evenly spaced values with the least SSR, and its k's."""
+def _scan(curve: _Curve, k_fixed: FloatArray, lin: NDArray[np.bool_]) -> _State:
+    """Start of the refinement: of :data:`_Z0_SCAN` evenly spaced z~0, the projected state with the least SSR.
+
+    The exponents of the whole grid come from one vectorised evaluation of the kernel.
+    """
     lo, hi = _Z0_BOUNDS
     grid = np.linspace(max(lo, float(curve.z.min())), min(hi, float(curve.z.max())), _Z0_SCAN)
     best: _State | None = None
-    for z0 in grid:
-        ex = _exponents(curve.design, float(z0), curve.angles)
-        st = _project(float(z0), ex, k_fixed, curve.gram(float(z0), ex, k_fixed, None), lin, False)
+    for ex in _exponents(curve.design, grid, curve.angles):
+        st = _project(ex.z0, ex, k_fixed, curve.gram(ex.z0, ex, k_fixed, None), lin, False)
         if best is None or st.ssr < best.ssr:
             best = st
     assert best is not None
-    return best.z0, best.k
+    return best
 
 
 def _refine(
@@ -356,14 +370,16 @@ def _refine(
     lin: NDArray[np.bool_],
     z0_free: bool,
     keep: tuple[FloatArray, FloatArray] | None,
+    known: _Exponents | None = None,
 ) -> _State:
     """Levenberg-Marquardt on z~0 with the k's projected in every pass; returns the final state.
 
-    With ``keep`` the last pass is at the returned z~0 (its columns are in ``keep``).
+    With ``keep`` the last pass is at the returned z~0 (its columns are in ``keep``). ``known``:
+    exponents already computed (used when they are at the starting z~0).
     """
     lo, hi = _Z0_BOUNDS
     z0 = min(max(z0, lo), hi)
-    ex = _exponents(curve.design, z0, curve.angles)
+    ex = _exponents_at(curve.design, z0, curve.angles, known)
     st = _project(z0, ex, k, curve.gram(z0, ex, k, keep), lin, z0_free)
     passes, kept_z0, mu, stalled = 1, z0, 0.0, 0
     while True:
@@ -377,7 +393,7 @@ def _refine(
             break  # steps below tolerance, or two passes gaining nothing (an ill-conditioned problem's rounding)
         new_k = st.k.copy()
         new_k[lin] += step[1:] if z0_free else step
-        new_ex = _exponents(curve.design, new_z0, curve.angles) if new_z0 != st.z0 else st.ex
+        new_ex = _exponents_at(curve.design, new_z0, curve.angles, st.ex)
         trial = _project(new_z0, new_ex, new_k, curve.gram(new_z0, new_ex, new_k, keep), lin, z0_free)
         passes += 1
         kept_z0 = new_z0
@@ -453,6 +469,7 @@ def fit_curve(
     z0_free = "z0" in free
     k = np.array([float(fix.get(n, 0.0)) for n in _LINEAR])
     z0 = float(fix.get("z0", 0.0))
+    ex: _Exponents | None = None
     fitted = np.empty_like(zz)
     residuals = np.empty_like(zz)
     strides = [math.ceil(zz.size / size) for size in (BLOCK_POINTS, CACHE_POINTS) if zz.size > size] + [1]
@@ -461,9 +478,10 @@ def fit_curve(
         last = stride == 1
         curve = _Curve(design, sub_z, sub_f, scale, model, sub_z.size <= CACHE_POINTS, progress if last else None)
         if level == 0 and z0_free:
-            z0, k = _scan(curve, k, lin)
-        st = _refine(curve, z0, k, lin, z0_free, (fitted, residuals) if last else None)
-        z0, k = st.z0, st.k
+            start = _scan(curve, k, lin)
+            z0, k, ex = start.z0, start.k, start.ex
+        st = _refine(curve, z0, k, lin, z0_free, (fitted, residuals) if last else None, ex)
+        z0, k, ex = st.z0, st.k, st.ex
     # the fitted force from the last pass's columns (fitted = A_c + A_F, residuals = A_B there)
     for block in curve.blocks:
         ten = zz[block] >= z0
@@ -480,7 +498,7 @@ def fit_curve(
         cov = np.linalg.inv(st.jtj) * s2
     se = dict(zip(free, np.sqrt(np.abs(np.diag(cov))), strict=True))
     ex = st.ex
-    xi_f, xi_b = xi_from_z0(design, z0, model)
+    xi_f, xi_b = ex.xi_F, (None if design.rigidized else ex.xi_B)  # xi_from_z0 at the fitted z~0
     stderr: dict[str, float | None] = {FIT_PARAMETERS[n]: (float(se[n]) if n in se else None) for n in FIT_PARAMETERS}
     se_z0 = float(se["z0"]) if "z0" in se else None  # delta method with the analytic d xi / d z~0
     stderr["xi_F"] = None if se_z0 is None else abs(ex.dxi_F) * se_z0

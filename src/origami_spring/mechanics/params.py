@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design
@@ -32,6 +33,7 @@ __all__ = [
     "params_for",
     "preset_params",
     "xi_from_z0",
+    "xi_from_z0_array",
 ]
 
 
@@ -115,10 +117,18 @@ def xi_from_z0(design: Design | str, z0: float, angles: str = "paper") -> tuple[
     """Exponents ``(xi_F, xi_B)`` from F~(z~0) = 0 (Eq. 8, ERRATA 10); xi_B None for RIOS."""
     d = as_design(design)
     check_number("z0", z0, Z0_RANGE, "a free extension ratio z~0")
-    c = coefficients(d, np.array([z0]), angles)
-    if d.rigidized:
-        return float(-(c.A1[0] + c.C1[0]) / (c.A2[0] + c.C2[0])), None
-    return float(-c.A1[0] / c.A2[0]), float(-c.B1[0] / c.B2[0])
+    xi_f, xi_b = xi_from_z0_array(d, np.array([float(z0)]), angles)
+    return float(xi_f[0]), None if xi_b is None else float(xi_b[0])
+
+
+def xi_from_z0_array(
+    design: Design, z0: NDArray[np.float64], angles: str = "paper"
+) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """:func:`xi_from_z0` at m free states: ``z0`` (m,) in (0, 1) -> ``(xi_F, xi_B)`` (m,) each, xi_B None for RIOS."""
+    c = coefficients(design, z0, angles)
+    if design.rigidized:
+        return -(c.A1 + c.C1) / (c.A2 + c.C2), None
+    return -c.A1 / c.A2, -c.B1 / c.B2
 
 
 def _check_constant(name: str, value: float | None) -> None:

@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 from origami_spring.errors import invalid
 from origami_spring.geometry.design import Design, check_design
 from origami_spring.geometry.kernel import ANGLE_NAMES, Lattice, cell_angles, lattice_point
-from origami_spring.geometry.kinematics import Kinematics, check_z, kinematics
+from origami_spring.geometry.kinematics import Kinematics, check_z, lattice_kinematics
 from origami_spring.geometry.numerics import derivatives
 from origami_spring.geometry.topology import Topology, topology
 
@@ -63,10 +63,10 @@ def fold(design: Design, z: ArrayLike) -> FoldedSpring:
     design = check_design(design)
     zz = check_z(z)
     top = topology(design)
-    lat = Lattice(design.k, design.side_mm, zz[:, None])
+    lat = Lattice(design.k, design.side_mm, zz)
     s = np.where(top.vertices_kind == 0, top.vertices_lattice_index, top.vertices_face)
-    verts = np.stack(lattice_point(lat, s, top.vertices_step), axis=-1)
-    return FoldedSpring(design=design, topology=top, kinematics=kinematics(design, zz), vertices_coords=verts)
+    verts = np.stack(lattice_point(lat.column(), s, top.vertices_step), axis=-1)
+    return FoldedSpring(design=design, topology=top, kinematics=lattice_kinematics(design, lat), vertices_coords=verts)
 
 
 @dataclass(frozen=True)

@@ -25,7 +25,7 @@ import numpy as np
 
 from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
 from origami_spring.errors import ConvergenceError
-from origami_spring.geometry.numerics import Dual, derivative_order, real_part
+from origami_spring.geometry.numerics import Dual, derivative_order, in_chunks, real_part
 
 __all__ = ["ANGLE_NAMES", "Lattice", "arc_angles", "cell_angles", "lattice_point", "sin_phi_prime"]
 
@@ -66,9 +66,14 @@ def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
     derivatives, Newton steps in that number type follow, one per derivative order (each step
     doubles the order to which the root is right: the first gives the implicit function theorem's
     ``dx = -h_rho drho / h_x`` at the real root, the second the exact second derivative). The
-    residual is checked in every case.
+    residual is checked in every case. Long float arrays are solved in cache-resident slices
+    (:func:`~origami_spring.geometry.numerics.in_chunks`).
     """
-    z = _num(z)
+    return in_chunks(lambda x: _arc_angles(k, x), _num(z))
+
+
+def _arc_angles(k: int, z: Num) -> tuple[Num, Num, Num]:
+    """:func:`arc_angles` for z~ of one number type, solved whole."""
     zz = z * z
     cp2 = 1.0 - ((k - 1) / (k + 1)) ** 2 * zz  # cos^2(phi')
     rho = np.sqrt((1.0 - zz) / cp2)  # cos(phi) / cos(phi')
@@ -80,7 +85,7 @@ def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
         x = _newton_step(k, x, rho)
     half_alpha, half_beta = np.arcsin(rho * x), np.arcsin(x)
     res = (k - 1) * real_part(half_alpha) + (k + 1) * real_part(half_beta) - math.pi
-    if not np.all(np.abs(res) <= RADIUS_RESIDUAL_TOL):  # NaN fails too
+    if not (np.abs(res) <= RADIUS_RESIDUAL_TOL).all():  # NaN fails too
         raise ConvergenceError(f"circumference condition not solved: max residual {np.max(np.abs(res)):.3e} rad")
     return 2.0 * half_alpha, 2.0 * half_beta, np.sqrt(cp2) / (2.0 * x)
 
@@ -98,6 +103,14 @@ class Lattice:
         self.alpha, self.beta, r_over_a = arc_angles(k, self.z)
         self.r = a * r_over_a
         self.sp = sin_phi_prime(k, self.z)
+
+    def column(self) -> Lattice:
+        """This lattice with every (m,) array (float or complex) as a column (m, 1), to broadcast with (V,) indices."""
+        out = Lattice.__new__(Lattice)
+        out.k, out.a = self.k, self.a
+        out.z, out.alpha, out.beta = self.z[:, None], self.alpha[:, None], self.beta[:, None]
+        out.r, out.sp = self.r[:, None], self.sp[:, None]
+        return out
 
 
 def _cos_sin(t: Num) -> tuple[Num, Num]:

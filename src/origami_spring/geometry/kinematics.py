@@ -40,7 +40,8 @@ from origami_spring.geometry.design import (
     check_description,
     check_design,
 )
-from origami_spring.geometry.kernel import arc_angles, sin_phi_prime
+from origami_spring.geometry.kernel import Lattice, arc_angles, sin_phi_prime
+from origami_spring.geometry.numerics import in_chunks
 from origami_spring.ranges import check_count
 
 __all__ = [
@@ -51,6 +52,7 @@ __all__ = [
     "check_description",
     "check_z",
     "kinematics",
+    "lattice_kinematics",
     "paper_PQ",
     "paper_PQ_printed",
     "radius_ratio",
@@ -75,9 +77,9 @@ def check_z(z: ArrayLike, name: str = "z", *, upper_inclusive: bool = False) -> 
     arr = np.atleast_1d(raw.astype(np.float64, copy=False))
     if arr.ndim != 1:
         raise invalid(name, z, "a number or a 1-D array of numbers in [0, 1)")
-    bad = ~np.isfinite(arr) | (arr < 0) | ((arr > 1) if upper_inclusive else (arr >= 1))
-    if bad.any():
-        first = arr[np.flatnonzero(bad)[0]]
+    ok = (arr >= 0) & ((arr <= 1) if upper_inclusive else (arr < 1))  # NaN and +-inf fail too
+    if not ok.all():
+        first = arr[np.flatnonzero(~ok)[0]]
         raise invalid(name, float(first), "finite numbers in [0, 1]" if upper_inclusive else "finite numbers in [0, 1)")
     return arr
 
@@ -91,7 +93,10 @@ def radius_ratio(k: int, z: ArrayLike) -> FloatArray:
 
 def radius_ratio_closed_form(k: int, z: ArrayLike) -> FloatArray:
     """The printed closed forms of r / r0: Eq. (3)/(S6) k=2, (S10) k=3, (S14) k=4."""
-    z = check_z(z)
+    return np.asarray(in_chunks(lambda x: (_radius_ratio_closed_form(k, x),), check_z(z))[0])
+
+
+def _radius_ratio_closed_form(k: int, z: FloatArray) -> FloatArray:
     if k == 2:
         m, n = np.sqrt(1 - z**2), np.sqrt(9 - z**2)
         return np.asarray(n / 6 * np.sqrt(n * (m + n) / 3))
@@ -112,7 +117,11 @@ def paper_PQ(k: int, z: ArrayLike) -> tuple[FloatArray, FloatArray]:
     k = 2: main-text Q4 = 1 - 12/[N4 (M4 + N4)]; k = 3: P6 = 1 - 4 M6^2/(3X), Q6 = 1 - (N6^2+1)/X
     with X = N6 (M6 + 2 N6) - 1; k = 4 as printed.
     """
-    z = check_z(z)
+    p, q = in_chunks(lambda x: _paper_PQ(k, x), check_z(z))
+    return p, q
+
+
+def _paper_PQ(k: int, z: FloatArray) -> tuple[FloatArray, FloatArray]:
     if k == 2:
         m, n = np.sqrt(1 - z**2), np.sqrt(9 - z**2)
         return 1 - 108 * m**2 / (n**3 * (m + n)), 1 - 12 / (n * (m + n))
@@ -201,19 +210,23 @@ class Kinematics:
 def kinematics(design: Design, z: ArrayLike) -> Kinematics:
     """The continuum kinematics of ``design`` at extension ratios z~ (float or (m,) in [0, 1)); arrays (m,)."""
     design = check_design(design)
-    zz = check_z(z)
+    return lattice_kinematics(design, Lattice(design.k, design.side_mm, check_z(z)))
+
+
+def lattice_kinematics(design: Design, lattice: Lattice) -> Kinematics:
+    """:func:`kinematics` from the design's vertex lattice at validated z~ (float, (m,)), already solved."""
     k, a, n = design.k, design.side_mm, design.cells
-    alpha, beta, r_over_a = arc_angles(k, zz)
-    alpha, beta = np.asarray(alpha, float), np.asarray(beta, float)
+    zz = lattice.z
+    alpha, beta = np.asarray(lattice.alpha, float), np.asarray(lattice.beta, float)
     lam, source = design.lambda_for_paper_description
     tpc_paper = 2 * k * (beta - alpha)
     tpc_geo = 2 * k * beta - 2 * math.pi
-    sp = sin_phi_prime(k, zz)
+    sp = lattice.sp
     return Kinematics(
         z=zz,
         phi=np.arcsin(zz),
         phi_prime=np.asarray(np.arcsin(sp), float),
-        radius_mm=np.asarray(a * r_over_a, float),
+        radius_mm=np.asarray(lattice.r, float),
         alpha=alpha,
         beta=beta,
         twist_per_cell_paper=tpc_paper,

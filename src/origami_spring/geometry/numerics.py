@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.constants import DERIVATIVE_CHUNK, DERIVATIVE_Z_FLOOR
 
-__all__ = ["Dual", "derivative_order", "derivatives", "real_part"]
+__all__ = ["Dual", "derivative_order", "derivatives", "in_chunks", "real_part"]
 
 FloatArray = NDArray[np.float64]
 
@@ -169,3 +169,16 @@ def derivatives(
         return _evaluate(fn, zz, order, floor)
     parts = [_evaluate(fn, zz[i : i + DERIVATIVE_CHUNK], order, floor) for i in range(0, zz.size, DERIVATIVE_CHUNK)]
     return [[np.concatenate([p[o][j] for p in parts]) for j in range(order + 1)] for o in range(len(parts[0]))]
+
+
+def in_chunks(fn: Callable[[Any], tuple[Any, ...]], z: Any) -> tuple[Any, ...]:
+    """``fn(z)`` for a function of z~ that works elementwise and returns a tuple of arrays shaped like ``z``.
+
+    A 1-D float or complex ``z`` longer than :data:`~origami_spring.constants.DERIVATIVE_CHUNK`
+    is evaluated in slices of that many points and the outputs joined: the same values, with the
+    temporaries cache-resident. Anything else (a :class:`Dual`, another shape) goes to ``fn`` whole.
+    """
+    if not isinstance(z, np.ndarray) or z.ndim != 1 or z.size <= DERIVATIVE_CHUNK:
+        return fn(z)
+    parts = [fn(z[i : i + DERIVATIVE_CHUNK]) for i in range(0, z.size, DERIVATIVE_CHUNK)]
+    return tuple(np.concatenate([p[j] for p in parts]) for j in range(len(parts[0])))

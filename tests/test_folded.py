@@ -165,6 +165,23 @@ def test_forward_mode_and_complex_step_of_the_one_kernel_agree(name: str) -> Non
         np.testing.assert_allclose(np.real(cs[f]), getattr(val, f), rtol=1e-13, atol=1e-15, err_msg=f)
 
 
+@pytest.mark.parametrize("name", KERNEL_TYPES)
+def test_second_order_jet_and_a_dual_of_duals_of_the_one_kernel_agree(name: str) -> None:
+    """Jet2 (z~, 1, 0) and Dual((z~, 1), (1, 0)) give the same value, d/dz~ and d2/dz~2 of every angle."""
+    from origami_spring.geometry.kernel import ANGLE_NAMES, cell_angles
+    from origami_spring.geometry.numerics import Dual, Jet2
+
+    d = Design.from_type(name)
+    z = np.linspace(1e-3, 0.99, 101)
+    one, zero = np.ones_like(z), np.zeros_like(z)
+    jet = cell_angles(d.k, d.side_mm, Jet2(z, one, zero))
+    nested = cell_angles(d.k, d.side_mm, Dual(Dual(z, one), Dual(one, zero)))
+    for f in ANGLE_NAMES:
+        np.testing.assert_allclose(jet[f].v, nested[f].v.v, rtol=1e-14, atol=1e-15, err_msg=f)
+        np.testing.assert_allclose(jet[f].d, nested[f].v.d, rtol=1e-12, atol=1e-14, err_msg=f)
+        np.testing.assert_allclose(jet[f].dd, nested[f].d.d, rtol=1e-10, atol=1e-12, err_msg=f)
+
+
 @pytest.mark.parametrize("name", ["IOS-4", "IOS-8", "IOS-12"])
 def test_angle_derivative_at_zero_is_the_one_sided_limit(name: str) -> None:
     d = Design.from_type(name)
@@ -176,7 +193,7 @@ def test_angle_derivative_at_zero_is_the_one_sided_limit(name: str) -> None:
 
 
 @pytest.mark.parametrize("name", ["IOS-6", "RIOS-8"])
-def test_second_derivative_dual_of_duals_is_the_slope_of_the_first(name: str) -> None:
+def test_second_derivative_of_the_jet_is_the_slope_of_the_first(name: str) -> None:
     from origami_spring.mechanics import shape_terms
 
     d = Design.from_type(name)
@@ -192,12 +209,13 @@ def test_radius_solve_checks_its_residual_for_every_number_type(monkeypatch: pyt
     """With a tolerance no residual can meet, the float, complex-step and dual paths all raise."""
     from origami_spring.errors import ConvergenceError
     from origami_spring.geometry import kernel
-    from origami_spring.geometry.numerics import Dual
+    from origami_spring.geometry.numerics import Dual, Jet2
 
     z = np.array([0.5])
-    for x in (z, z + 1e-30j, Dual(z, np.ones(1))):
+    jet = Jet2(z, np.ones(1), np.zeros(1))
+    for x in (z, z + 1e-30j, Dual(z, np.ones(1)), jet):
         kernel.arc_angles(3, x)  # converges with the default count
     monkeypatch.setattr(kernel, "RADIUS_RESIDUAL_TOL", -1.0)
-    for x in (z, z + 1e-30j, Dual(z, np.ones(1)), Dual(z + 1e-30j, np.ones(1, complex))):
+    for x in (z, z + 1e-30j, Dual(z, np.ones(1)), Dual(z + 1e-30j, np.ones(1, complex)), jet):
         with pytest.raises(ConvergenceError, match="circumference"):
             kernel.arc_angles(3, x)

@@ -25,7 +25,7 @@ import numpy as np
 
 from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
 from origami_spring.errors import ConvergenceError
-from origami_spring.geometry.numerics import Dual, derivative_order, in_chunks, real_part
+from origami_spring.geometry.numerics import Dual, Jet2, derivative_order, in_chunks, real_part
 
 __all__ = ["ANGLE_NAMES", "Lattice", "arc_angles", "cell_angles", "lattice_point", "sin_phi_prime"]
 
@@ -37,7 +37,7 @@ ANGLE_NAMES: tuple[str, ...] = ("omega1", "omega1_dihedral", "omega_b", "omega2"
 
 
 def _num(z: Any) -> Num:
-    return z if isinstance(z, Dual) else np.asarray(z)
+    return z if isinstance(z, (Dual, Jet2)) else np.asarray(z)
 
 
 def sin_phi_prime(k: int, z: Any) -> Num:
@@ -114,10 +114,7 @@ class Lattice:
 
 
 def _cos_sin(t: Num) -> tuple[Num, Num]:
-    if isinstance(t, Dual):
-        c, s = np.cos(t.v), np.sin(t.v)
-        return Dual(c, -s * t.d), Dual(s, c * t.d)
-    return np.cos(t), np.sin(t)
+    return t.cos_sin() if isinstance(t, (Dual, Jet2)) else (np.cos(t), np.sin(t))
 
 
 def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:

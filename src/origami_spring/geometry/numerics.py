@@ -7,8 +7,9 @@ once with arithmetic and the few functions of :data:`_UNARY`; evaluated at
 * a :class:`Dual` ``(z~, 1)``: values and exact first derivatives (forward mode, real arithmetic);
 * a complex array ``z~ + i h``: values and exact first derivatives by the complex step
   ``f'(z) = Im f(z + i h) / h`` (no cancellation for h = 1e-30);
-* a :class:`Dual` of :class:`Dual` s ``((z~, 1), (1, 0))``: values, first and exact second
-  derivatives (second-order forward mode; measured 2.7x faster than the complex step over a dual).
+* a :class:`Jet2` ``(z~, 1, 0)``: values, first and exact second derivatives (second-order
+  forward mode; a :class:`Dual` of :class:`Dual` s ``((z~, 1), (1, 0))`` gives the same with about
+  half again as many array operations, and was measured 2.7x faster than the complex step over a dual).
 
 :func:`derivatives` evaluates forward mode and is the entry point the rest of the package uses;
 the complex step is the independent check of the same code (tests).
@@ -24,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from origami_spring.constants import DERIVATIVE_CHUNK, DERIVATIVE_Z_FLOOR
 
-__all__ = ["Dual", "derivative_order", "derivatives", "in_chunks", "real_part"]
+__all__ = ["Dual", "Jet2", "derivative_order", "derivatives", "in_chunks", "real_part"]
 
 FloatArray = NDArray[np.float64]
 
@@ -84,6 +85,11 @@ class Dual:
         vp = self.v**p
         return Dual(vp, p * vp / self.v * self.d)
 
+    def cos_sin(self) -> tuple[Dual, Dual]:
+        """``(cos(self), sin(self))`` from one cosine and one sine of the value."""
+        c, s = np.cos(self.v), np.sin(self.v)
+        return Dual(c, -s * self.d), Dual(s, c * self.d)
+
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
         if method != "__call__" or kwargs:
             return NotImplemented
@@ -115,13 +121,131 @@ _REFLECTED = {np.add: Dual.__radd__, np.subtract: Dual.__rsub__, np.multiply: Du
 _REFLECTED[np.true_divide] = Dual.__rtruediv__
 
 
+class Jet2:
+    """A value and its first and second d/dz~, arrays of one shape: the second-order forward mode.
+
+    The same operations and ufuncs as :class:`Dual` (product rule ``(ab)'' = a''b + 2a'b' + ab''``,
+    chain rule ``f(x)'' = f''(x) x'^2 + f'(x) x''``); one object and about two thirds of the array
+    operations of a dual of duals, which carries the first derivative twice.
+    """
+
+    __slots__ = ("d", "dd", "v")
+
+    def __init__(self, v: Any, d: Any, dd: Any) -> None:
+        self.v = v
+        self.d = d
+        self.dd = dd
+
+    def __add__(self, o: Any) -> Jet2:
+        if isinstance(o, Jet2):
+            return Jet2(self.v + o.v, self.d + o.d, self.dd + o.dd)
+        return Jet2(self.v + o, self.d, self.dd)
+
+    __radd__ = __add__
+
+    def __sub__(self, o: Any) -> Jet2:
+        if isinstance(o, Jet2):
+            return Jet2(self.v - o.v, self.d - o.d, self.dd - o.dd)
+        return Jet2(self.v - o, self.d, self.dd)
+
+    def __rsub__(self, o: Any) -> Jet2:
+        return Jet2(o - self.v, -self.d, -self.dd)
+
+    def __neg__(self) -> Jet2:
+        return Jet2(-self.v, -self.d, -self.dd)
+
+    def __mul__(self, o: Any) -> Jet2:
+        if isinstance(o, Jet2):
+            return Jet2(
+                self.v * o.v,
+                self.d * o.v + self.v * o.d,
+                self.dd * o.v + 2.0 * (self.d * o.d) + self.v * o.dd,
+            )
+        return Jet2(self.v * o, self.d * o, self.dd * o)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o: Any) -> Jet2:
+        if isinstance(o, Jet2):
+            q = self.v / o.v
+            dq = (self.d - q * o.d) / o.v
+            return Jet2(q, dq, (self.dd - 2.0 * (dq * o.d) - q * o.dd) / o.v)
+        return Jet2(self.v / o, self.d / o, self.dd / o)
+
+    def __rtruediv__(self, o: Any) -> Jet2:
+        q = o / self.v
+        dq = -q * self.d / self.v
+        return Jet2(q, dq, (-2.0 * (dq * self.d) - q * self.dd) / self.v)
+
+    def __pow__(self, p: Any) -> Jet2:
+        """``self ** p`` for a constant (float or complex) exponent p."""
+        vp = self.v**p
+        f1 = p * vp / self.v
+        return _chain(self, vp, f1, (p - 1.0) * f1 / self.v)
+
+    def cos_sin(self) -> tuple[Jet2, Jet2]:
+        """``(cos(self), sin(self))`` from one cosine and one sine of the value."""
+        c, s = np.cos(self.v), np.sin(self.v)
+        d2 = self.d * self.d
+        return Jet2(c, -s * self.d, -c * d2 - s * self.dd), Jet2(s, c * self.d, c * self.dd - s * d2)
+
+    def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
+        if method != "__call__" or kwargs:
+            return NotImplemented
+        if ufunc in _JET_UNARY:
+            (x,) = inputs
+            return _JET_UNARY[ufunc](x)
+        if ufunc in _BINARY:
+            a, b = inputs
+            return _JET_BINARY[ufunc](a, b) if isinstance(a, Jet2) else _JET_REFLECTED[ufunc](b, a)
+        return NotImplemented
+
+
+def _chain(x: Jet2, f0: Any, f1: Any, f2: Any) -> Jet2:
+    """f(x) for a :class:`Jet2` x from f, f', f'' at its value (chain rule to second order)."""
+    return Jet2(f0, f1 * x.d, f2 * (x.d * x.d) + f1 * x.dd)
+
+
+def _jet_sqrt(x: Jet2) -> Jet2:
+    s = np.sqrt(x.v)
+    f1 = 0.5 / s
+    return _chain(x, s, f1, -0.5 * f1 / x.v)
+
+
+def _jet_arcsin(x: Jet2) -> Jet2:
+    f1 = 1.0 / np.sqrt(1.0 - x.v * x.v)
+    return _chain(x, np.arcsin(x.v), f1, x.v * (f1 * f1 * f1))
+
+
+def _jet_arctan(x: Jet2) -> Jet2:
+    f1 = 1.0 / (1.0 + x.v * x.v)
+    return _chain(x, np.arctan(x.v), f1, -2.0 * x.v * (f1 * f1))
+
+
+#: The unary ufuncs of a :class:`Jet2`: ufunc -> its value and two derivatives, chain rule applied.
+_JET_UNARY: dict[Any, Callable[[Jet2], Jet2]] = {
+    np.sqrt: _jet_sqrt,
+    np.sin: lambda x: x.cos_sin()[1],
+    np.cos: lambda x: x.cos_sin()[0],
+    np.arcsin: _jet_arcsin,
+    np.arctan: _jet_arctan,
+    np.negative: Jet2.__neg__,
+}
+_JET_BINARY = {np.add: Jet2.__add__, np.subtract: Jet2.__sub__, np.multiply: Jet2.__mul__}
+_JET_BINARY[np.true_divide] = Jet2.__truediv__
+_JET_REFLECTED = {np.add: Jet2.__radd__, np.subtract: Jet2.__rsub__, np.multiply: Jet2.__rmul__}
+_JET_REFLECTED[np.true_divide] = Jet2.__rtruediv__
+
+
 def real_part(x: Any) -> Any:
-    """The real value carried by a float, complex or :class:`Dual` number (array)."""
-    return real_part(x.v) if isinstance(x, Dual) else np.real(x)
+    """The real value carried by a float, complex, :class:`Dual` or :class:`Jet2` number (array)."""
+    return real_part(x.v) if isinstance(x, (Dual, Jet2)) else np.real(x)
 
 
 def derivative_order(x: Any) -> int:
-    """Highest derivative a number carries: 0 real, 1 complex or :class:`Dual`, 2 a dual of duals."""
+    """Highest derivative a number carries: 0 real, 1 complex or :class:`Dual`, 2 a :class:`Jet2` or a dual of duals."""
+    if isinstance(x, Jet2):
+        return 2
     return 1 + derivative_order(x.v) if isinstance(x, Dual) else int(np.iscomplexobj(x))
 
 
@@ -136,8 +260,7 @@ def _evaluate(fn: Callable[[Any], tuple[Any, ...]], z: FloatArray, order: int, f
             for x in fn(Dual(zd, np.ones_like(z)))
         ]
     else:
-        one, zero = np.ones_like(z), np.zeros_like(z)
-        res = [[x.v.v, x.v.d, x.d.d] for x in fn(Dual(Dual(zd, one), Dual(one, zero)))]
+        res = [[x.v, x.d, x.dd] for x in fn(Jet2(zd, np.ones_like(z), np.zeros_like(z)))]
     low = z < floor
     if low.any():
         for r, v in zip(res, fn(z[low]), strict=True):
@@ -150,11 +273,11 @@ def derivatives(
 ) -> list[list[FloatArray]]:
     """Values and derivatives up to ``order`` (0, 1 or 2) of a function of z~ written generically.
 
-    ``fn`` maps z~ (float array, complex array or :class:`Dual`, shape (m,)) to a tuple of results
-    of that type and shape, with only arithmetic and the functions :class:`Dual` supports (no
-    ``abs``, comparisons or ``np.linalg``); ``z`` (m,) float, z~ >= 0. Returns, per output of
-    ``fn``, ``[f, f', f'']`` up to ``order``, (m,) float each, exact to round-off (forward mode, a
-    dual of duals for d2/dz~2), evaluated in chunks of
+    ``fn`` maps z~ (float array, complex array, :class:`Dual` or :class:`Jet2`, shape (m,)) to a
+    tuple of results of that type and shape, with only arithmetic and the functions :class:`Dual`
+    supports (no ``abs``, comparisons or ``np.linalg``); ``z`` (m,) float, z~ >= 0. Returns, per
+    output of ``fn``, ``[f, f', f'']`` up to ``order``, (m,) float each, exact to round-off
+    (forward mode, a :class:`Jet2` for d2/dz~2), evaluated in chunks of
     :data:`~origami_spring.constants.DERIVATIVE_CHUNK` points (cache-resident).
 
     Derivatives at z~ below ``floor`` are taken at it (values are not): several folding angles have

@@ -3,7 +3,7 @@
 Everything here is built from the folding angles of the one geometry kernel
 (:func:`origami_spring.geometry.kernel.cell_angles`), written once for any number type; the angle
 terms of the energy are formed in that number type and differentiated by
-:func:`origami_spring.geometry.numerics.derivatives` (forward mode, a dual of duals for d2/dz~2),
+:func:`origami_spring.geometry.numerics.derivatives` (forward mode, a second-order jet for d2/dz~2),
 so no derivative is written by hand.
 
 Crease lengths for the 2k-gon (ERRATA 9, derived from Eq. 7 for general k):

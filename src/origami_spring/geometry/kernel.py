@@ -119,8 +119,21 @@ def _cos_sin(t: Num) -> tuple[Num, Num]:
 
 def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
     """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~."""
-    c, si = _cos_sin(s * lat.beta - j * lat.alpha)
-    return lat.r * c, lat.r * si, lat.a * (s * lat.sp + j * lat.z)
+    c, si = _cos_sin(_combination(s, lat.beta, -j, lat.alpha))
+    return lat.r * c, lat.r * si, lat.a * _combination(s, lat.sp, j, lat.z)
+
+
+def _combination(s: Any, u: Num, j: Any, w: Num) -> Num:
+    """``s u + j w`` for integer factors s, j (ints or arrays); a term whose factor is the int 0 is left out.
+
+    Exactly the same values (``x + 0 w = x``), without the array operations on zeros that most
+    vertices of a facet (``P(i, 0)``, ``P(0, j)``) would cost.
+    """
+    if isinstance(j, int) and j == 0:
+        return s * u
+    if isinstance(s, int) and s == 0:
+        return j * w
+    return s * u + j * w
 
 
 def _sub(u: Vec, w: Vec) -> Vec:

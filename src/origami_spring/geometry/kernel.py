@@ -25,7 +25,7 @@ import numpy as np
 
 from origami_spring.constants import RADIUS_NEWTON_ITERATIONS, RADIUS_RESIDUAL_TOL
 from origami_spring.errors import ConvergenceError
-from origami_spring.geometry.numerics import Dual, derivative_order, real_part
+from origami_spring.geometry.numerics import Dual, Jet2, derivative_order, in_chunks, real_part
 
 __all__ = ["ANGLE_NAMES", "Lattice", "arc_angles", "cell_angles", "lattice_point", "sin_phi_prime"]
 
@@ -37,7 +37,7 @@ ANGLE_NAMES: tuple[str, ...] = ("omega1", "omega1_dihedral", "omega_b", "omega2"
 
 
 def _num(z: Any) -> Num:
-    return z if isinstance(z, Dual) else np.asarray(z)
+    return z if isinstance(z, (Dual, Jet2)) else np.asarray(z)
 
 
 def sin_phi_prime(k: int, z: Any) -> Num:
@@ -66,9 +66,14 @@ def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
     derivatives, Newton steps in that number type follow, one per derivative order (each step
     doubles the order to which the root is right: the first gives the implicit function theorem's
     ``dx = -h_rho drho / h_x`` at the real root, the second the exact second derivative). The
-    residual is checked in every case.
+    residual is checked in every case. Long float arrays are solved in cache-resident slices
+    (:func:`~origami_spring.geometry.numerics.in_chunks`).
     """
-    z = _num(z)
+    return in_chunks(lambda x: _arc_angles(k, x), _num(z))
+
+
+def _arc_angles(k: int, z: Num) -> tuple[Num, Num, Num]:
+    """:func:`arc_angles` for z~ of one number type, solved whole."""
     zz = z * z
     cp2 = 1.0 - ((k - 1) / (k + 1)) ** 2 * zz  # cos^2(phi')
     rho = np.sqrt((1.0 - zz) / cp2)  # cos(phi) / cos(phi')
@@ -80,7 +85,7 @@ def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
         x = _newton_step(k, x, rho)
     half_alpha, half_beta = np.arcsin(rho * x), np.arcsin(x)
     res = (k - 1) * real_part(half_alpha) + (k + 1) * real_part(half_beta) - math.pi
-    if not np.all(np.abs(res) <= RADIUS_RESIDUAL_TOL):  # NaN fails too
+    if not (np.abs(res) <= RADIUS_RESIDUAL_TOL).all():  # NaN fails too
         raise ConvergenceError(f"circumference condition not solved: max residual {np.max(np.abs(res)):.3e} rad")
     return 2.0 * half_alpha, 2.0 * half_beta, np.sqrt(cp2) / (2.0 * x)
 
@@ -99,18 +104,36 @@ class Lattice:
         self.r = a * r_over_a
         self.sp = sin_phi_prime(k, self.z)
 
+    def column(self) -> Lattice:
+        """This lattice with every (m,) array (float or complex) as a column (m, 1), to broadcast with (V,) indices."""
+        out = Lattice.__new__(Lattice)
+        out.k, out.a = self.k, self.a
+        out.z, out.alpha, out.beta = self.z[:, None], self.alpha[:, None], self.beta[:, None]
+        out.r, out.sp = self.r[:, None], self.sp[:, None]
+        return out
+
 
 def _cos_sin(t: Num) -> tuple[Num, Num]:
-    if isinstance(t, Dual):
-        c, s = np.cos(t.v), np.sin(t.v)
-        return Dual(c, -s * t.d), Dual(s, c * t.d)
-    return np.cos(t), np.sin(t)
+    return t.cos_sin() if isinstance(t, (Dual, Jet2)) else (np.cos(t), np.sin(t))
 
 
 def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
     """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~."""
-    c, si = _cos_sin(s * lat.beta - j * lat.alpha)
-    return lat.r * c, lat.r * si, lat.a * (s * lat.sp + j * lat.z)
+    c, si = _cos_sin(_combination(s, lat.beta, -j, lat.alpha))
+    return lat.r * c, lat.r * si, lat.a * _combination(s, lat.sp, j, lat.z)
+
+
+def _combination(s: Any, u: Num, j: Any, w: Num) -> Num:
+    """``s u + j w`` for integer factors s, j (ints or arrays); a term whose factor is the int 0 is left out.
+
+    Exactly the same values (``x + 0 w = x``), without the array operations on zeros that most
+    vertices of a facet (``P(i, 0)``, ``P(0, j)``) would cost.
+    """
+    if isinstance(j, int) and j == 0:
+        return s * u
+    if isinstance(s, int) and s == 0:
+        return j * w
+    return s * u + j * w
 
 
 def _sub(u: Vec, w: Vec) -> Vec:

@@ -38,8 +38,14 @@ chromium:
 	  fi; \
 	fi
 
-test: $(STAMP) lint typecheck chromium
-	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest -n 2 tests
+# mypy (one process, ~65 s of CPU on a fresh clone, no cache) runs beside pytest rather than before it: run
+# before, it left the second core idle for a minute. Its report prints after pytest's; either failing fails.
+test: $(STAMP) lint chromium
+	@$(BIN)/mypy src > $(VENV)/mypy.log 2>&1 & mypy_pid=$$!; \
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest -n 2 tests; pytest_status=$$?; \
+	wait $$mypy_pid; mypy_status=$$?; \
+	echo "$(BIN)/mypy src"; cat $(VENV)/mypy.log; \
+	if [ $$pytest_status -ne 0 ]; then exit $$pytest_status; fi; exit $$mypy_status
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

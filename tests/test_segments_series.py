@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from origami_spring import Design, force_N, kinematics, preset_params, shape_record, stiffness_N_per_mm
@@ -22,6 +22,10 @@ segment = st.builds(
 )
 springs = st.lists(segment, min_size=1, max_size=4).map(lambda s: SpringDesign(tuple(s), 14.142135623730951))
 
+#: Examples of the two series-equilibrium properties (the profile's 40 took 12-16 s of CPU each: every
+#: example solves the series equilibrium of up to four segments through the mechanics' energy jets).
+_EXAMPLES = 15
+
 
 def _force_range(spring: SpringDesign) -> tuple[float, float]:
     lo = max(float(force_N(d, preset_params(d), 0.0)[0]) for d in spring.designs())
@@ -29,6 +33,7 @@ def _force_range(spring: SpringDesign) -> tuple[float, float]:
 
 
 @pytest.mark.slow
+@settings(max_examples=_EXAMPLES)
 @given(springs, st.floats(0.0, 1.0))
 def test_series_laws_same_force_extensions_and_signed_twists_add(spring: SpringDesign, u: float) -> None:
     lo, hi = _force_range(spring)
@@ -51,6 +56,7 @@ def test_series_laws_same_force_extensions_and_signed_twists_add(spring: SpringD
 
 
 @pytest.mark.slow
+@settings(max_examples=_EXAMPLES)
 @given(st.integers(1, 5), st.booleans(), st.floats(-0.3, 40.0))
 def test_twist_free_spring_has_zero_total_twist_at_every_force(cells: int, rigid: bool, f: float) -> None:
     right, left = SegmentSpec(2, cells, rigid, "right"), SegmentSpec(2, cells, rigid, "left")

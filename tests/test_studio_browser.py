@@ -103,7 +103,9 @@ def test_hover_on_flat_pattern_highlights_the_same_facet_id(page: Any) -> None:
 
 
 def _download(page: Any, fmt: str, tmp_path: Path) -> Path:
-    with page.expect_download() as info:
+    # 120 s, not Playwright's 30 s: the PDF took 29 s to serve (first matplotlib use in the server) on the
+    # shared 2-core machine under load, and 30 s timed out once in a fresh-clone make test
+    with page.expect_download(timeout=120_000) as info:
         page.click(f"#download-{fmt}")
     path = tmp_path / info.value.suggested_filename
     info.value.save_as(path)

@@ -103,7 +103,7 @@ def test_hover_on_flat_pattern_highlights_the_same_facet_id(page: Any) -> None:
 
 
 def _download(page: Any, fmt: str, tmp_path: Path) -> Path:
-    # 120 s, not Playwright's 30 s: the PDF took 29 s to serve (first matplotlib use in the server) on the
+    # 120 s, not Playwright's 30 s: the PDF download took 29 s in the studio API test on the
     # shared 2-core machine under load, and 30 s timed out once in a fresh-clone make test
     with page.expect_download(timeout=120_000) as info:
         page.click(f"#download-{fmt}")

@@ -237,8 +237,9 @@ def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(se
 
 
 def test_increment_margin_follows_the_relative_move_of_candidate_pairs() -> None:
-    """A rigid translation moves no pair's sides relative to each other: the margin is d0; a move of one
-    node relative to the rest gives twice that move (scaled to the step), capped by 2 |dw|."""
+    """A rigid translation or turn about the axis moves no pair's sides relative to each other: the margin is
+    d0; a move of one node of a pair near contact relative to the rest gives twice that move (scaled to the
+    step), capped by 2 |dw|."""
     from origami_spring.solver.options import SolverOptions
     from origami_spring.solver.trace import PathProblem
 
@@ -249,12 +250,20 @@ def test_increment_margin_follows_the_relative_move_of_candidate_pairs() -> None
     problem.refresh(x, x, 0.5)
     d0 = problem.contact_margin_mm
     assert problem.increment_margin_mm(x, x - np.array([0.0, 0.0, 0.7]), 0.7, 1.0) == d0
-    node = int(problem.active.candidates.node_pairs[0, 0])  # type: ignore[union-attr]
+    turn = 0.02  # without the turn taken out, pairs spanning a facet (~10 mm) move 0.2 mm relative
+    c, s = np.cos(turn), np.sin(turn)
+    turned_back = x @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])  # x turned by -turn about z
+    assert problem.increment_margin_mm(x, turned_back, 1.0, 1.0) == d0
+    geo, lists = problem.contact, problem.active.candidates
+    assert geo is not None and lists is not None
+    near = lists.node_pairs[geo.node_in_boxes(x, d0, lists.node_keys)]
+    assert near.shape[0] > 0
+    node = int(near[0, 0])
     x_prev = x.copy()
-    x_prev[node, 1] -= 0.1
+    x_prev[node, 2] -= 0.1  # an axial move: no turn takes it out
     assert problem.increment_margin_mm(x, x_prev, 0.5, 1.0) == pytest.approx(2.0 * 0.1 * 2.0)
     assert problem.increment_margin_mm(x, x_prev, 0.5, 0.1) == pytest.approx(max(2.0 * 0.1 * 0.2, d0))
-    x_prev[node, 1] -= 10.0
+    x_prev[node, 2] -= 10.0
     assert problem.increment_margin_mm(x, x_prev, 0.5, 1.0) == 2.0
 
 

@@ -44,7 +44,6 @@ from origami_spring.solver.contact import (
     interpenetrations,
     rebuild,
 )
-from origami_spring.solver.contact.sweep import relative_move
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
@@ -274,18 +273,17 @@ class PathProblem:
 
     def increment_margin_mm(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> float:
         """Margin (mm) of the active set for an increment ``dw`` from ``x``: twice the largest relative
-        move of the two sides of a candidate pair expected in it (the last increment's move ``x - x_prev``
-        scaled by ``|dw / dw_prev|``, along any axis; :func:`.contact.sweep.relative_move`), at least d0 and
-        at most ``2 |dw|`` (the bound for any motion with the end displacement). A pair the increment brings
-        into contact all the same is found by the rebuild after it, which re-solves the increment
-        (:func:`follow`)."""
+        move of the two sides of a candidate pair within that margin expected in it (the last increment's
+        move ``x - x_prev`` scaled by ``|dw / dw_prev|``, along any axis;
+        :meth:`.contact.ContactGeometry.increment_margin`), at least d0 and at most ``2 |dw|`` (the bound for
+        any motion with the end displacement). A pair the increment brings into contact all the same is
+        found by the rebuild after it, which re-solves the increment (:func:`follow`)."""
         full = 2.0 * abs(dw)
         lists = self.active.candidates
         if self.contact is None or lists is None or x_prev is None or dw_prev == 0.0:
             return full
-        move = np.ascontiguousarray((x - x_prev) * abs(dw / dw_prev))
-        rel = max(relative_move(move, lists.node_pairs, 1), relative_move(move, lists.edge_pairs, 2))
-        return min(full, max(2.0 * rel, self.contact.law.d0_mm))
+        move = (x - x_prev) * abs(dw / dw_prev)
+        return self.contact.increment_margin(lists, x, move, self.contact.law.d0_mm, full)
 
 
 @dataclass(frozen=True)

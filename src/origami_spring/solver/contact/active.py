@@ -29,7 +29,13 @@ from numpy.typing import NDArray
 from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw
 from origami_spring.solver.contact.narrow import edge_near_kernel, edge_sides_kernel, node_near_kernel
-from origami_spring.solver.contact.sweep import keyed_overlap, node_box_pairs, segment_box_pairs
+from origami_spring.solver.contact.sweep import (
+    keyed_overlap,
+    keyed_separation,
+    least_margin,
+    node_box_pairs,
+    segment_box_pairs,
+)
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, LiveWatch, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel
 
@@ -276,6 +282,34 @@ class ContactGeometry:
         the two edges overlap at ``x``."""
         lo, hi = self._boxes(x, self.segments, 1.0, margin_mm)
         return keyed_overlap(lo, hi, lo, hi, keys, self.segments.shape[0])
+
+    def increment_margin(
+        self, lists: CandidateLists, x: FloatArray, move: FloatArray, floor_mm: float, full_mm: float
+    ) -> float:
+        """Margin (mm) for an increment expected to move the nodes by ``move`` (N, 3) mm from ``x``: the least
+        m >= ``floor_mm`` that is at least twice the largest relative move of the two sides of a candidate pair
+        in the boxes grown by m at ``x`` (:meth:`node_in_boxes`, :meth:`edges_in_boxes`), less the pair's common
+        turn about the axis (which moves no gap; :func:`.sweep.least_margin`), at most ``full_mm``. A pair
+        outside those boxes comes into contact in the increment only when its sides move by more than the gap
+        between them, so pairs far apart do not set the margin of the pairs near contact. ``full_mm`` where
+        ``lists`` do not cover ``x`` with m."""
+        xc, move = np.ascontiguousarray(x), np.ascontiguousarray(move)
+        lo, hi = self._boxes(xc, self.triangles, 2.0, 0.0)
+        entry = [keyed_separation(xc, xc, lo, hi, lists.node_keys, self.triangles.shape[0])]  # in the boxes from m
+        first = [np.ones(lists.node_keys.size, dtype=np.int64)]
+        if lists.edge_keys.size:
+            lo, hi = self._boxes(xc, self.segments, 1.0, 0.0)
+            entry.append(0.5 * keyed_separation(lo, hi, lo, hi, lists.edge_keys, self.segments.shape[0]))
+            first.append(np.full(lists.edge_keys.size, 2, dtype=np.int64))
+        entry_mm = np.concatenate(entry)
+        pairs = np.concatenate([lists.node_pairs, lists.edge_pairs])
+        moved = xc + move
+        turn = np.arctan2(
+            xc[:, 0] * moved[:, 1] - xc[:, 1] * moved[:, 0], xc[:, 0] * moved[:, 0] + xc[:, 1] * moved[:, 1]
+        )
+        order = np.argsort(entry_mm)
+        margin = least_margin(xc, move, turn, pairs, np.concatenate(first), entry_mm, order, floor_mm, full_mm)
+        return margin if lists.covers(xc, margin, self.verlet_factor) else full_mm
 
     def candidate_lists(self, x: FloatArray, skin_mm: float) -> CandidateLists:
         """Both kinds' broad-phase candidates at ``x`` with margin ``skin_mm`` (edge-edge only when on), sorted

@@ -8,8 +8,9 @@ candidate arrays (tested equal to :func:`.broad.box_pairs` and to brute force):
 * :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
   and not on the triangle's facet (sorted incidence keys ``node * F + facet``);
 * :func:`keyed_overlap`: the box test of given candidate pairs (a Verlet list's filter at a new state);
-* :func:`relative_move`: the largest relative move of the two sides of a candidate pair (the contact
-  margin of an increment).
+* :func:`keyed_separation`: how far given candidate pairs' boxes are apart, and :func:`least_margin`: the
+  contact margin of an increment from how far the two sides of the pairs near contact move relative to
+  each other, less their common turn about the axis.
 
 Boxes are sorted on one axis by numpy (``argsort``, stable); the loops run in numba
 (``@njit(cache=True)``). Output buffers grow by doubling. Units: mm.
@@ -17,11 +18,13 @@ Boxes are sorted on one axis by numpy (``argsort``, stable); the loops run in nu
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["keyed_overlap", "node_box_pairs", "relative_move", "segment_box_pairs"]
+__all__ = ["keyed_overlap", "keyed_separation", "least_margin", "node_box_pairs", "segment_box_pairs"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -131,16 +134,70 @@ def node_box_pairs(
 
 
 @njit(cache=True)
-def relative_move(move: FloatArray, pairs: IntArray, first: int) -> float:
-    """Largest relative move (along any axis, mm) of a node of a pair's first side (its ``first`` nodes of
-    the rows of ``pairs`` (Q, 4)) against a node of the other side, ``move`` (N, 3) mm; 0 for Q = 0."""
+def _turned_move(x: FloatArray, move: FloatArray, pair: IntArray, first: int, cos_t: float, sin_t: float) -> float:
+    """Largest relative move (along any axis, mm) of a node of the pair's first side against one of the other
+    side once the turn (cos_t, sin_t) about the z axis of both sides is taken out."""
     rel = 0.0
-    for q in range(pairs.shape[0]):
-        for i in range(first):
-            for j in range(first, 4):
-                for c in range(3):
-                    rel = max(rel, abs(move[pairs[q, i], c] - move[pairs[q, j], c]))
+    for i in range(first):
+        for j in range(first, 4):
+            a, b = pair[i], pair[j]
+            dx, dy = x[a, 0] - x[b, 0], x[a, 1] - x[b, 1]
+            rel = max(rel, abs(move[a, 0] - move[b, 0] - ((cos_t - 1.0) * dx - sin_t * dy)))
+            rel = max(rel, abs(move[a, 1] - move[b, 1] - (sin_t * dx + (cos_t - 1.0) * dy)))
+            rel = max(rel, abs(move[a, 2] - move[b, 2]))
     return rel
+
+
+@njit(cache=True)
+def least_margin(
+    x: FloatArray,
+    move: FloatArray,
+    turn: FloatArray,
+    pairs: IntArray,
+    first: IntArray,
+    entry: FloatArray,
+    order: IntArray,
+    floor: float,
+    full: float,
+) -> float:
+    """The least margin m in [floor, full] (mm) with twice the relative move of every pair whose ``entry``
+    (Q,) mm is at most m below m. A pair's relative move is the largest (along any axis, mm) of a node of its
+    first side (its ``first`` (Q,) nodes of the rows of ``pairs`` (Q, 4)) against a node of the other side when
+    the nodes at ``x`` (N, 3) mm move by ``move`` (N, 3) mm, less a common turn of the pair about the z axis
+    (which moves no gap): the least over no turn and the turn (N,) rad of each of its nodes. ``order`` (Q,)
+    sorts ``entry``; only the pairs up to m are visited."""
+    margin = min(floor, full)
+    for a in range(order.shape[0]):
+        q = order[a]
+        if entry[q] > margin or margin >= full:
+            break
+        pair = pairs[q]
+        least = _turned_move(x, move, pair, first[q], 1.0, 0.0)
+        for k in range(4):
+            if 2.0 * least <= margin:  # this pair does not grow the margin
+                break
+            t = turn[pair[k]]
+            least = min(least, _turned_move(x, move, pair, first[q], math.cos(t), math.sin(t)))
+        if 2.0 * least > margin:
+            margin = min(full, 2.0 * least)
+    return margin
+
+
+@njit(cache=True)
+def keyed_separation(
+    alo: FloatArray, ahi: FloatArray, blo: FloatArray, bhi: FloatArray, keys: IntArray, base: int
+) -> FloatArray:
+    """(Q,) the largest separation (mm) along an axis of closed box ``a = key // base`` of (A, 3) ``[alo, ahi]``
+    and box ``b = key % base`` of (B, 3) ``[blo, bhi]`` for each candidate key (Q,), negative where they overlap:
+    the boxes overlap once grown by that much in all (one of them grown by all of it, or each by half)."""
+    out = np.empty(keys.shape[0])
+    for q in range(keys.shape[0]):
+        i, j = keys[q] // base, keys[q] % base
+        gap = -math.inf
+        for c in range(3):
+            gap = max(gap, alo[i, c] - bhi[j, c], blo[j, c] - ahi[i, c])
+        out[q] = gap
+    return out
 
 
 @njit(cache=True)

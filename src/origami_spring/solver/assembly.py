@@ -118,7 +118,7 @@ class _Base:
         term_keys = [_term_keys(d, supports.column, n) for d in dofs]
         keys.extend(k.ravel() for k in term_keys)
         allk = np.concatenate(keys)
-        uniq = np.unique(allk[allk >= 0])
+        uniq = _sorted_unique(allk[allk >= 0])
         indptr, indices, diagonal = _pattern(uniq, n)
         return cls(dofs, uniq, indptr, indices, diagonal, tuple(_slots(k, uniq) for k in term_keys))
 
@@ -156,7 +156,9 @@ class Assembler:
         """Same supports, other terms: slot maps are kept for terms whose ``dofs`` array is the same object
         (e.g. bars with ramped rest lengths). Terms with new ``dofs`` (a contact active set) are merged into
         the kept structural pattern (the terms whose ``dofs`` are unchanged since the last full build), so the
-        pattern is exactly that of :meth:`build` without sorting every structural entry again."""
+        pattern is exactly that of :meth:`build` without sorting every structural entry again. When the terms in
+        the tangent have the dof arrays of this assembler's (only terms out of it changed) its pattern and slot
+        maps are kept."""
         if len(terms) == len(self.terms) and all(a.dofs is b.dofs for a, b in zip(terms, self.terms, strict=True)):
             return Assembler(
                 tuple(terms), self.supports, self.indptr, self.indices, self.slots, self.diagonal, self.base
@@ -164,6 +166,12 @@ class Assembler:
         base = self.base
         if base is None:
             return Assembler.build(tuple(terms), self.supports)
+        kept = {id(t.dofs): slots for t, slots in zip(self.terms, self.slots, strict=True) if _in_tangent(t)}
+        in_tangent = [t for t in terms if _in_tangent(t)]
+        if len(in_tangent) == len(kept) and all(id(t.dofs) in kept for t in in_tangent):
+            # the same dof arrays in the tangent (contact pairs far from contact changed only): the same pattern
+            slots = tuple(kept[id(t.dofs)] if _in_tangent(t) else _no_slots(t) for t in terms)
+            return Assembler(tuple(terms), self.supports, self.indptr, self.indices, slots, self.diagonal, base)
         where = {id(d): i for i, d in enumerate(base.dofs)}
         matched = [where.get(id(t.dofs), -1) for t in terms]
         if set(matched) - {-1} != set(range(len(base.dofs))):
@@ -172,11 +180,7 @@ class Assembler:
             where = {id(d): i for i, d in enumerate(base.dofs)}
             matched = [where.get(id(t.dofs), -1) for t in terms]
         # a term out of the tangent (contact pairs far from contact) gets no pattern entries and no slots
-        outside = {
-            i: np.zeros((0, t.dofs.shape[1], t.dofs.shape[1]), dtype=np.int64)
-            for i, t in enumerate(terms)
-            if not _in_tangent(t)
-        }
+        outside = {i: _no_slots(t) for i, t in enumerate(terms) if not _in_tangent(t)}
         extra = [i for i, m in enumerate(matched) if m < 0 and i not in outside]
         if not extra:
             slots = tuple(outside[i] if i in outside else base.slots[m] for i, m in enumerate(matched))
@@ -185,7 +189,7 @@ class Assembler:
         sup = self.supports
         # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
         distinct = [_distinct_keys(terms[i].dofs, sup.column, n) for i in extra]
-        uk = np.unique(np.concatenate([d[0] for d in distinct]))
+        uk = _sorted_unique(np.concatenate([d[0] for d in distinct]))  # sorted runs: a merge
         held = uk < 0
         pos = np.searchsorted(base.keys, uk)
         present = held.copy()
@@ -301,6 +305,24 @@ def _in_tangent(term: EnergyTerm) -> bool:
     """False for a term whose Hessians are left out of the tangent (``in_tangent`` False: contact pairs far
     from contact, :mod:`.contact.terms`): it takes no pattern entries."""
     return bool(getattr(term, "in_tangent", True))
+
+
+def _sorted_unique(keys: IntArray) -> IntArray:
+    """The distinct values of ``keys`` (K,) int, sorted: ``np.unique`` by a stable sort (a merge of sorted runs, such
+    as the terms' distinct keys concatenated) and a mask: far faster than its hashing at these sizes."""
+    if keys.size == 0:
+        return keys.astype(np.int64)
+    ordered = np.sort(keys, kind="stable")
+    first = np.empty(ordered.size, dtype=bool)
+    first[0] = True
+    np.not_equal(ordered[1:], ordered[:-1], out=first[1:])
+    return np.asarray(ordered[first], dtype=np.int64)
+
+
+def _no_slots(term: EnergyTerm) -> IntArray:
+    """The empty slot map (0, d, d) of a term out of the tangent."""
+    d = term.dofs.shape[1]
+    return np.zeros((0, d, d), dtype=np.int64)
 
 
 def _term_keys(dofs: IntArray, column: IntArray, n: int) -> IntArray:

@@ -208,9 +208,13 @@ class PathProblem:
         terms, far = self.active.split_terms(self.contact.law, tangent)
         self._tangent = tangent
         self._outside = ((terms[2], far[0]), (terms[3], far[1]))
-        # the terms out of the tangent follow the two kinds' terms when they hold pairs
+        # the terms in the tangent are kept when they hold the same pairs and sides (so are the assembler's
+        # pattern and analysis, :meth:`.Assembler.with_terms`); those out of it follow when they hold pairs
+        near: tuple[EnergyTerm, ...] = (terms[0], terms[1])
+        if len(self._contact_terms) >= 2 and all(map(_same_pairs, self._contact_terms[:2], near)):
+            near = self._contact_terms[:2]
         outside = (t for t in terms[2:] if t.pairs.shape[0])
-        self._contact_terms = (terms[0], terms[1], *outside, *self._friction)
+        self._contact_terms = (*near, *outside, *self._friction)
 
     def widen(self) -> bool:
         """Move the pairs out of the tangent that had energy at their last evaluation into it (new terms,
@@ -284,6 +288,21 @@ class PathProblem:
             return full
         move = (x - x_prev) * abs(dw / dw_prev)
         return self.contact.increment_margin(lists, x, move, self.contact.law.d0_mm, full)
+
+
+def _same_pairs(a: EnergyTerm, b: EnergyTerm) -> bool:
+    """True when contact terms ``a`` and ``b``, both in the tangent, are of one kind and hold the same pairs with
+    the same sides and law."""
+    return (
+        type(a) is type(b)
+        and isinstance(a, NodeTriangleTerm | EdgeEdgeTerm)
+        and isinstance(b, NodeTriangleTerm | EdgeEdgeTerm)
+        and a.law == b.law
+        and a.watch is None
+        and b.watch is None
+        and np.array_equal(a.pairs, b.pairs)
+        and np.array_equal(a.side, b.side)
+    )
 
 
 @dataclass(frozen=True)

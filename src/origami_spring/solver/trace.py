@@ -44,7 +44,6 @@ from origami_spring.solver.contact import (
     interpenetrations,
     rebuild,
 )
-from origami_spring.solver.contact.sweep import relative_move
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
@@ -209,9 +208,13 @@ class PathProblem:
         terms, far = self.active.split_terms(self.contact.law, tangent)
         self._tangent = tangent
         self._outside = ((terms[2], far[0]), (terms[3], far[1]))
-        # the terms out of the tangent follow the two kinds' terms when they hold pairs
+        # the terms in the tangent are kept when they hold the same pairs and sides (so are the assembler's
+        # pattern and analysis, :meth:`.Assembler.with_terms`); those out of it follow when they hold pairs
+        near: tuple[EnergyTerm, ...] = (terms[0], terms[1])
+        if len(self._contact_terms) >= 2 and all(map(_same_pairs, self._contact_terms[:2], near)):
+            near = self._contact_terms[:2]
         outside = (t for t in terms[2:] if t.pairs.shape[0])
-        self._contact_terms = (terms[0], terms[1], *outside, *self._friction)
+        self._contact_terms = (*near, *outside, *self._friction)
 
     def widen(self) -> bool:
         """Move the pairs out of the tangent that had energy at their last evaluation into it (new terms,
@@ -274,18 +277,32 @@ class PathProblem:
 
     def increment_margin_mm(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> float:
         """Margin (mm) of the active set for an increment ``dw`` from ``x``: twice the largest relative
-        move of the two sides of a candidate pair expected in it (the last increment's move ``x - x_prev``
-        scaled by ``|dw / dw_prev|``, along any axis; :func:`.contact.sweep.relative_move`), at least d0 and
-        at most ``2 |dw|`` (the bound for any motion with the end displacement). A pair the increment brings
-        into contact all the same is found by the rebuild after it, which re-solves the increment
-        (:func:`follow`)."""
+        move of the two sides of a candidate pair within that margin expected in it (the last increment's
+        move ``x - x_prev`` scaled by ``|dw / dw_prev|``, along any axis;
+        :meth:`.contact.ContactGeometry.increment_margin`), at least d0 and at most ``2 |dw|`` (the bound for
+        any motion with the end displacement). A pair the increment brings into contact all the same is
+        found by the rebuild after it, which re-solves the increment (:func:`follow`)."""
         full = 2.0 * abs(dw)
         lists = self.active.candidates
         if self.contact is None or lists is None or x_prev is None or dw_prev == 0.0:
             return full
-        move = np.ascontiguousarray((x - x_prev) * abs(dw / dw_prev))
-        rel = max(relative_move(move, lists.node_pairs, 1), relative_move(move, lists.edge_pairs, 2))
-        return min(full, max(2.0 * rel, self.contact.law.d0_mm))
+        move = (x - x_prev) * abs(dw / dw_prev)
+        return self.contact.increment_margin(lists, x, move, self.contact.law.d0_mm, full)
+
+
+def _same_pairs(a: EnergyTerm, b: EnergyTerm) -> bool:
+    """True when contact terms ``a`` and ``b``, both in the tangent, are of one kind and hold the same pairs with
+    the same sides and law."""
+    return (
+        type(a) is type(b)
+        and isinstance(a, NodeTriangleTerm | EdgeEdgeTerm)
+        and isinstance(b, NodeTriangleTerm | EdgeEdgeTerm)
+        and a.law == b.law
+        and a.watch is None
+        and b.watch is None
+        and np.array_equal(a.pairs, b.pairs)
+        and np.array_equal(a.side, b.side)
+    )
 
 
 @dataclass(frozen=True)

@@ -346,7 +346,8 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
             return x, effort, "cancelled"
         if res.converged:
             s, x = s_new, res.x
-            ds = min(2.0 * ds, 1.0)
+            if res.iterations <= newton.max_iterations // CUT_BUDGET_DIVISOR:  # grown after an easy step only
+                ds = min(2.0 * ds, 1.0)
         else:
             ds = 0.5 * (s_new - s)  # halve the step tried (ds may exceed what was left of the ramp)
             if ds < ds_min and newton.max_iterations == budget:
@@ -877,10 +878,11 @@ class DisplacementControl:
                 return _cartesian(out, axial)
         return extrapolate(pts, w_new, axial)
 
-    def next_step(self, dw: float, iterations: int, nominal: float) -> float:
+    def next_step(self, dw: float, iterations: int, nominal: float, easy: int = 4) -> float:
         """The increment after a converged one of ``dw`` mm that took ``iterations`` Newton iterations:
-        grown by 1.5 after an easy one (at most 4 iterations), never above |``nominal``|."""
-        if iterations <= 4:
+        grown by 1.5 after an easy one (at most ``easy`` iterations; the path passes the budget of an
+        attempt after a cut, :attr:`Run.cut_newton`), never above |``nominal``|."""
+        if iterations <= easy:
             return math.copysign(min(abs(dw) * 1.5, abs(nominal)), dw)
         return dw
 
@@ -942,7 +944,7 @@ class DisplacementControl:
         kept = [] if jumped else self._points[1 - PREDICTOR_POINTS :]
         self._points, self._tangent = [*kept, (self._w, step.x)], None
         self._hard, self._failed = step.iterations > EASY_ITERATIONS, 0
-        self._dw = self.next_step(dw, step.iterations, self._nominal)
+        self._dw = self.next_step(dw, step.iterations, self._nominal, run.cut_newton.max_iterations)
         return Advance((point,))
 
     def cut(self, run: Run, step: NewtonResult) -> Advance:

@@ -230,3 +230,26 @@ def test_stretch_to_returns_the_converged_part_instead_of_raising() -> None:
         m2, m2.z0 + 30.0 / (lam2 * m2.design.l_f_mm), SolverOptions(steps=2, max_iterations=2, min_increment_ratio=0.25)
     )
     assert not cut.complete and cut.outcome.value == "min_increment"
+
+
+@pytest.mark.parametrize("shifted", [True, False])
+def test_lowest_mode_above_the_dense_limit_is_the_most_negative_eigenvector(shifted: bool) -> None:
+    """The shift-invert Lanczos of the saddle check (more dofs than STABILITY_CHECK_MAX_DOFS) on a stiff
+    chain, 1e3 tridiag(-1, 2, -1) minus a small shift: eigenvalues 1e3 (2 - 2 cos(j pi / (n + 1))) - c with
+    the sine modes; c = 2e-3 makes the first one negative (-1e-3) beside a largest one of ~4e3, as for a
+    spring's soft saddle beside its stiff bars. Without c the lowest one is positive and still found."""
+    import scipy.sparse as sp
+
+    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS, _lowest_mode
+
+    n = STABILITY_CHECK_MAX_DOFS + 500
+    c = 2e-3 if shifted else 0.0
+    k = sp.diags([-1e3 * np.ones(n - 1), 2e3 * np.ones(n) - c, -1e3 * np.ones(n - 1)], [-1, 0, 1], format="csr")
+    mode = _lowest_mode(k)
+    assert mode is not None
+    exact = np.sin(np.pi * np.arange(1, n + 1) / (n + 1))
+    exact /= np.linalg.norm(exact)
+    assert abs(abs(float(mode @ exact)) - 1.0) < 1e-8
+    assert mode[np.argmax(np.abs(mode))] > 0.0  # the sign fixed by the largest component
+    value = float(mode @ (k @ mode))
+    assert (value < 0.0) == shifted

@@ -87,18 +87,3 @@ def test_the_extrapolation_is_exact_for_turns_quadratic_in_the_end_displacement(
     axial = _axial_nodes(points[-1][1])
     assert not axial.any()  # every node is at least a tenth of the largest radius from the axis
     assert np.abs(extrapolate(points, 3.0, axial) - state(3.0)).max() < 1e-9
-
-
-def test_the_step_grows_after_an_increment_within_the_budget_of_an_attempt_after_a_cut() -> None:
-    """After a cut the increment grows back by 1.5 (up to the nominal one) when the last one took at most the
-    iterations of a retry's budget (max_iterations // 3 = 10 by default), not only after 4 or fewer: a long
-    spring's increments take 6-20 iterations whatever their size, so its steps stayed cut to the end."""
-    from origami_spring.solver.trace import CUT_BUDGET_DIVISOR, DisplacementControl
-
-    control = DisplacementControl((100.0,))
-    easy = SolverOptions().max_iterations // CUT_BUDGET_DIVISOR
-    assert control.next_step(1.0, easy, 2.0, easy) == 1.5
-    assert control.next_step(-1.0, easy, -2.0, easy) == -1.5
-    assert control.next_step(1.0, easy + 1, 2.0, easy) == 1.0
-    assert control.next_step(1.6, 1, 2.0, easy) == 2.0  # never above the nominal increment
-    assert control.next_step(1.0, 5, 2.0) == 1.0  # the default rule: at most 4 iterations

@@ -401,15 +401,23 @@ def _settle_contact(
     return res.x, effort, None
 
 
-#: Largest reduced system whose lowest mode is found densely after relaxing (Lanczos above).
+#: Largest reduced system whose lowest mode is found densely after relaxing (shift-invert Lanczos above).
 STABILITY_CHECK_MAX_DOFS: int = 2500
+#: First shift of :func:`_lowest_mode`: minus this times the largest |diagonal| of the tangent (N/mm).
+LOWEST_MODE_SHIFT_RATIO: float = 1e-8
 
 
 def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
     """The eigenvector (n,) of the smallest eigenvalue of the reduced tangent (dense below
-    :data:`STABILITY_CHECK_MAX_DOFS`, Lanczos above), or None when Lanczos does not converge. The dense
-    solve runs on one BLAS thread: its last bits (and so which way a saddle is left) otherwise depend on
-    the machine's thread count, and spinning threads on a shared machine made it up to 8x slower."""
+    :data:`STABILITY_CHECK_MAX_DOFS`, shift-invert Lanczos above), or None when Lanczos does not converge.
+    The dense solve runs on one BLAS thread: its last bits (and so which way a saddle is left) otherwise
+    depend on the machine's thread count, and spinning threads on a shared machine made it up to 8x slower.
+
+    Above the dense limit: a shift s below every eigenvalue (from -:data:`LOWEST_MODE_SHIFT_RATIO` max |diag|,
+    times 10 while K - s I has a negative pivot, :func:`negative_pivots`), then the eigenpair nearest s by
+    shift-invert Lanczos from a fixed start vector: with s below the spectrum that is the smallest one.
+    (Lanczos for the smallest algebraic eigenvalue without a shift took 23 s at 3081 dofs and grows faster
+    than the dofs: the stiff bars spread the spectrum.) The sign is fixed by the largest component (positive)."""
     import scipy.sparse.linalg as spla
     from threadpoolctl import threadpool_limits
 
@@ -418,11 +426,19 @@ def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
         with threadpool_limits(limits=1, user_api="blas"):
             _, vecs = np.linalg.eigh(k.toarray())
         return np.asarray(vecs[:, 0])
+    scale = float(np.abs(k.diagonal()).max())
+    shift = -LOWEST_MODE_SHIFT_RATIO * scale
+    identity = sp.identity(n, format="csr")
+    while negative_pivots(k - shift * identity) > 0:
+        if shift < -scale:
+            return None
+        shift *= 10.0
     try:
-        _, vecs = spla.eigsh(k, k=1, which="SA", tol=1e-6, maxiter=5000)
-    except spla.ArpackNoConvergence:
+        _, vecs = spla.eigsh(k.tocsc(), k=1, sigma=shift, which="LM", v0=np.ones(n), maxiter=5000)
+    except (spla.ArpackNoConvergence, RuntimeError):
         return None
-    return np.asarray(vecs[:, 0])
+    mode = np.asarray(vecs[:, 0])
+    return mode if mode[np.argmax(np.abs(mode))] > 0.0 else -mode
 
 
 def negative_pivots(k: sp.csr_matrix) -> int:
@@ -878,11 +894,10 @@ class DisplacementControl:
                 return _cartesian(out, axial)
         return extrapolate(pts, w_new, axial)
 
-    def next_step(self, dw: float, iterations: int, nominal: float, easy: int = 4) -> float:
+    def next_step(self, dw: float, iterations: int, nominal: float) -> float:
         """The increment after a converged one of ``dw`` mm that took ``iterations`` Newton iterations:
-        grown by 1.5 after an easy one (at most ``easy`` iterations; the path passes the budget of an
-        attempt after a cut, :attr:`Run.cut_newton`), never above |``nominal``|."""
-        if iterations <= easy:
+        grown by 1.5 after an easy one (at most 4 iterations), never above |``nominal``|."""
+        if iterations <= 4:
             return math.copysign(min(abs(dw) * 1.5, abs(nominal)), dw)
         return dw
 
@@ -944,7 +959,7 @@ class DisplacementControl:
         kept = [] if jumped else self._points[1 - PREDICTOR_POINTS :]
         self._points, self._tangent = [*kept, (self._w, step.x)], None
         self._hard, self._failed = step.iterations > EASY_ITERATIONS, 0
-        self._dw = self.next_step(dw, step.iterations, self._nominal, run.cut_newton.max_iterations)
+        self._dw = self.next_step(dw, step.iterations, self._nominal)
         return Advance((point,))
 
     def cut(self, run: Run, step: NewtonResult) -> Advance:

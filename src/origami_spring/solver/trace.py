@@ -346,8 +346,7 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
             return x, effort, "cancelled"
         if res.converged:
             s, x = s_new, res.x
-            if res.iterations <= newton.max_iterations // CUT_BUDGET_DIVISOR:  # grown after an easy step only
-                ds = min(2.0 * ds, 1.0)
+            ds = min(2.0 * ds, 1.0)
         else:
             ds = 0.5 * (s_new - s)  # halve the step tried (ds may exceed what was left of the ramp)
             if ds < ds_min and newton.max_iterations == budget:

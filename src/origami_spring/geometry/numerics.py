@@ -91,15 +91,29 @@ class Dual:
         return Dual(c, -s * self.d), Dual(s, c * self.d)
 
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
-        if method != "__call__" or kwargs:
-            return NotImplemented
-        if ufunc in _UNARY:
-            (x,) = inputs
-            return _UNARY[ufunc](x)
-        if ufunc in _BINARY:
-            a, b = inputs
-            return _BINARY[ufunc](a, b) if isinstance(a, Dual) else _REFLECTED[ufunc](b, a)
+        return _apply_ufunc(Dual, (_UNARY, _BINARY, _REFLECTED), ufunc, method, inputs, kwargs)
+
+
+def _apply_ufunc(
+    kind: type,
+    tables: tuple[dict[Any, Any], dict[Any, Any], dict[Any, Any]],
+    ufunc: Any,
+    method: str,
+    inputs: tuple[Any, ...],
+    kwargs: dict[str, Any],
+) -> Any:
+    """A numpy ufunc called on a number of type ``kind`` (:class:`Dual`, :class:`Jet2`): its own version from
+    the (unary, binary, reflected binary) ``tables``, or NotImplemented for anything else."""
+    unary, binary, reflected = tables
+    if method != "__call__" or kwargs:
         return NotImplemented
+    if ufunc in unary:
+        (x,) = inputs
+        return unary[ufunc](x)
+    if ufunc in binary:
+        a, b = inputs
+        return binary[ufunc](a, b) if isinstance(a, kind) else reflected[ufunc](b, a)
+    return NotImplemented
 
 
 def _sqrt(x: Dual) -> Dual:
@@ -190,15 +204,7 @@ class Jet2:
         return Jet2(c, -s * self.d, -c * d2 - s * self.dd), Jet2(s, c * self.d, c * self.dd - s * d2)
 
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
-        if method != "__call__" or kwargs:
-            return NotImplemented
-        if ufunc in _JET_UNARY:
-            (x,) = inputs
-            return _JET_UNARY[ufunc](x)
-        if ufunc in _BINARY:
-            a, b = inputs
-            return _JET_BINARY[ufunc](a, b) if isinstance(a, Jet2) else _JET_REFLECTED[ufunc](b, a)
-        return NotImplemented
+        return _apply_ufunc(Jet2, (_JET_UNARY, _JET_BINARY, _JET_REFLECTED), ufunc, method, inputs, kwargs)
 
 
 def _chain(x: Jet2, f0: Any, f1: Any, f2: Any) -> Jet2:

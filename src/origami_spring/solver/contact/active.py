@@ -30,7 +30,6 @@ from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw
 from origami_spring.solver.contact.narrow import edge_near_kernel, edge_sides_kernel, node_near_kernel
 from origami_spring.solver.contact.sweep import (
-    keyed_overlap,
     keyed_separation,
     least_margin,
     node_box_pairs,
@@ -251,7 +250,7 @@ class ContactGeometry:
         triangle's grown box at ``x``."""
         lo, hi = self._boxes(x, self.triangles, 2.0, margin_mm)
         xc = np.ascontiguousarray(x)
-        return keyed_overlap(xc, xc, lo, hi, keys, self.triangles.shape[0])
+        return keyed_separation(xc, xc, lo, hi, keys, self.triangles.shape[0]) <= 0.0
 
     def node_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: the gap on the pair's side is below d0 + margin (a node through the plane is
@@ -281,7 +280,7 @@ class ContactGeometry:
         """The test of :meth:`edge_candidates` on given candidate keys (Q,): True where the grown boxes of
         the two edges overlap at ``x``."""
         lo, hi = self._boxes(x, self.segments, 1.0, margin_mm)
-        return keyed_overlap(lo, hi, lo, hi, keys, self.segments.shape[0])
+        return keyed_separation(lo, hi, lo, hi, keys, self.segments.shape[0]) <= 0.0
 
     def increment_margin(
         self, lists: CandidateLists, x: FloatArray, move: FloatArray, floor_mm: float, full_mm: float

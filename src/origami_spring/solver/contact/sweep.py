@@ -7,8 +7,8 @@ candidate arrays (tested equal to :func:`.broad.box_pairs` and to brute force):
   node ids (S, 2) have none in common (edges sharing a node);
 * :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
   and not on the triangle's facet (sorted incidence keys ``node * F + facet``);
-* :func:`keyed_overlap`: the box test of given candidate pairs (a Verlet list's filter at a new state);
-* :func:`keyed_separation`: how far given candidate pairs' boxes are apart, and :func:`least_margin`: the
+* :func:`keyed_separation`: how far given candidate pairs' boxes are apart (``<= 0``: they overlap, the box
+  test of a Verlet list's filter at a new state), and :func:`least_margin`: the
   contact margin of an increment from how far the two sides of the pairs near contact move relative to
   each other, less their common turn about the axis.
 
@@ -24,7 +24,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["keyed_overlap", "keyed_separation", "least_margin", "node_box_pairs", "segment_box_pairs"]
+__all__ = ["keyed_separation", "least_margin", "node_box_pairs", "segment_box_pairs"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -160,12 +160,14 @@ def least_margin(
     floor: float,
     full: float,
 ) -> float:
-    """The least margin m in [floor, full] (mm) with twice the relative move of every pair whose ``entry``
-    (Q,) mm is at most m below m. A pair's relative move is the largest (along any axis, mm) of a node of its
-    first side (its ``first`` (Q,) nodes of the rows of ``pairs`` (Q, 4)) against a node of the other side when
-    the nodes at ``x`` (N, 3) mm move by ``move`` (N, 3) mm, less a common turn of the pair about the z axis
-    (which moves no gap): the least over no turn and the turn (N,) rad of each of its nodes. ``order`` (Q,)
-    sorts ``entry``; only the pairs up to m are visited."""
+    """The contact margin of an increment, mm: the least m in [floor, full] that is at least twice the
+    relative move of every pair whose boxes are at most m apart (``entry`` (Q,) mm, :func:`keyed_separation`).
+
+    A pair's relative move is the largest (along any axis, mm) of a node of its first side (the ``first`` (Q,)
+    leading nodes of its row of ``pairs`` (Q, 4)) against a node of its other side when the nodes at ``x``
+    (N, 3) mm move by ``move`` (N, 3) mm, less a turn common to both sides about the z axis (which closes no
+    gap): the least over no turn and the turn ``turn`` (N,) rad of each of its four nodes. ``order`` (Q,) sorts
+    ``entry``, so only the pairs within the margin found so far are visited."""
     margin = min(floor, full)
     for a in range(order.shape[0]):
         q = order[a]
@@ -197,22 +199,4 @@ def keyed_separation(
         for c in range(3):
             gap = max(gap, alo[i, c] - bhi[j, c], blo[j, c] - ahi[i, c])
         out[q] = gap
-    return out
-
-
-@njit(cache=True)
-def keyed_overlap(
-    alo: FloatArray, ahi: FloatArray, blo: FloatArray, bhi: FloatArray, keys: IntArray, base: int
-) -> NDArray[np.bool_]:
-    """(Q,) bool: whether closed box ``a = key // base`` of (A, 3) ``[alo, ahi]`` and box ``b = key % base`` of
-    (B, 3) ``[blo, bhi]`` overlap, mm, for each candidate key (Q,) (a point is a box with alo = ahi)."""
-    out = np.empty(keys.shape[0], dtype=np.bool_)
-    for q in range(keys.shape[0]):
-        i, j = keys[q] // base, keys[q] % base
-        ok = True
-        for c in range(3):
-            if alo[i, c] > bhi[j, c] or blo[j, c] > ahi[i, c]:
-                ok = False
-                break
-        out[q] = ok
     return out

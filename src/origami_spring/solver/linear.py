@@ -147,22 +147,26 @@ def _ldl_factor(
 
 @njit(cache=True, fastmath=_FLAGS)
 def _ldl_solve(prof: FloatArray, start: IntArray, first: IntArray, n: int, b: FloatArray) -> None:
-    """Solve L D L^T y = b in place for each row of b (m, n), in the permuted order."""
+    """Solve L D L^T y = b in place for each row of b (m, n), in the permuted order. The loops run over
+    slices of a row (``seg``) and of ``y`` (``ys``): indexed through the whole arrays instead, the compiled
+    loops were 2-4 times slower (same operations, same order)."""
     for c in range(b.shape[0]):
         y = b[c]
         for i in range(n):  # L y = b
-            si = start[i] - first[i]
+            seg = prof[start[i] : start[i] + i - first[i]]  # L_ij, j = first[i] ... i - 1
+            ys = y[first[i] : i]
             s = y[i]
-            for j in range(first[i], i):
-                s -= prof[si + j] * y[j]
+            for j in range(i - first[i]):
+                s -= seg[j] * ys[j]
             y[i] = s
         for i in range(n):
             y[i] /= prof[start[i] + i - first[i]]
         for i in range(n - 1, -1, -1):  # L^T x = y
-            si = start[i] - first[i]
+            seg = prof[start[i] : start[i] + i - first[i]]
+            ys = y[first[i] : i]
             yi = y[i]
-            for j in range(first[i], i):
-                y[j] -= prof[si + j] * yi
+            for j in range(i - first[i]):
+                ys[j] -= seg[j] * yi
 
 
 @dataclass(frozen=True)
@@ -186,12 +190,17 @@ class _BandFactor:
     def solve(self, rhs: FloatArray) -> FloatArray:
         a = self.analysis
         b = np.asarray(rhs, dtype=np.float64)
-        col = b.ndim == 1
-        work = np.ascontiguousarray((b[None, :] if col else b.T)[:, a.perm])
+        if b.ndim == 1:
+            work = b[a.perm]
+            _ldl_solve(self.prof, a.start, a.first, a.n, work[None, :])
+            out = np.empty_like(work)
+            out[a.perm] = work
+            return out
+        work = np.ascontiguousarray(b.T[:, a.perm])
         _ldl_solve(self.prof, a.start, a.first, a.n, work)
         out = np.empty_like(work)
         out[:, a.perm] = work
-        return out[0] if col else np.ascontiguousarray(out.T)
+        return np.ascontiguousarray(out.T)
 
 
 @dataclass(frozen=True)

@@ -262,7 +262,7 @@ def test_banded_ldl_solves_and_counts_the_inertia_of_random_sparse_symmetric_mat
     such patterns have rows whose envelope starts after a later row's (non-monotone ``first``)."""
     import scipy.sparse as sp
 
-    from origami_spring.solver.linear import BandedLDL
+    from origami_spring.solver.linear import BandedLDL, Pattern
 
     rng = np.random.default_rng(seed)
     upper = sp.random(n, n, density=density, random_state=rng, format="csr")
@@ -272,7 +272,7 @@ def test_banded_ldl_solves_and_counts_the_inertia_of_random_sparse_symmetric_mat
     eig = np.linalg.eigvalsh(dense)
     assume(np.abs(eig).min() > 1e-6 * max(1.0, np.abs(eig).max()))
     solver = BandedLDL()
-    f = solver.factor(a, solver.analyse(a.indptr.astype(np.int64), a.indices.astype(np.int64), n))
+    f = solver.factor(a.data, solver.analyse(Pattern(a.indptr.astype(np.int64), a.indices.astype(np.int64), n)))
     assume(f is not None)  # an unpivoted L D L^T may meet a zero pivot on an indefinite matrix
     assert f.negative_pivots == int(np.count_nonzero(eig < 0.0))
     rhs = rng.normal(size=n)

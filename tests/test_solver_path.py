@@ -174,7 +174,7 @@ def test_negative_pivots_count_negative_eigenvalues() -> None:
     import scipy.sparse as sp
 
     from origami_spring.solver import negative_pivots
-    from origami_spring.solver.linear import LINEAR_SOLVERS, linear_solver
+    from origami_spring.solver.linear import LINEAR_SOLVERS, Pattern, linear_solver
 
     m = build_model(Design.from_type("IOS-4", cells=2))
     sup = supports(m, m.x0, "free")
@@ -187,7 +187,7 @@ def test_negative_pivots_count_negative_eigenvalues() -> None:
         assert negative_pivots(a) == expected
         for name in LINEAR_SOLVERS:  # every linear solver answers the inertia
             solver = linear_solver(name)
-            f = solver.factor(a, solver.analyse(a.indptr, a.indices, a.shape[0]))
+            f = solver.factor(a.data, solver.analyse(Pattern.of(a)))
             assert f is not None and f.negative_pivots == expected
 
 

@@ -316,9 +316,10 @@ class MGDCM:
         n = len(run.points) if kept is None else kept
         return outcome, f"{run.name}: {message}; {n} converged points kept"
 
-    def _solve2(self, run: Run, k: object, r: FloatArray) -> tuple[FloatArray, FloatArray] | None:
-        """(du_p, du_r) = (K^-1 p, -K^-1 r) with one factorisation, or None when the solve fails."""
-        sol = run.linear_solve(k, np.column_stack([self._p, -r]))  # type: ignore[arg-type]
+    def _solve2(self, run: Run, k_data: FloatArray, r: FloatArray) -> tuple[FloatArray, FloatArray] | None:
+        """(du_p, du_r) = (K^-1 p, -K^-1 r) with one factorisation (K: CSR values ``k_data``), or None when the
+        solve fails."""
+        sol = run.linear_solve(k_data, np.column_stack([self._p, -r]))
         return None if sol is None else (sol[:, 0], sol[:, 1])
 
     def _calibrate(self, run: Run, x: FloatArray, load: float) -> bool:
@@ -361,7 +362,7 @@ class MGDCM:
                 return NewtonResult(x, its, res, "converged", ()), load
             if j == max_its:
                 break
-            sol = self._solve2(run, s.tangent, r)
+            sol = self._solve2(run, s.tangent_data, r)
             denom = math.nan if sol is None else float(up1 @ sol[0])
             if sol is None or denom == 0.0 or not math.isfinite(denom):
                 return failed(j, "linear_solve_failed")
@@ -387,7 +388,7 @@ class MGDCM:
             if res <= self.tolerance(load) and abs(w - target) <= LANDING_TOL * max(1.0, abs(target)):
                 run.effort = run.effort.plus(j - 1)
                 return run.point(x, w, j - 1, res, load)
-            sol = self._solve2(run, s.tangent, r)
+            sol = self._solve2(run, s.tangent_data, r)
             eu = math.nan if sol is None else float(p @ sol[0])
             if sol is None or eu == 0.0 or not math.isfinite(eu):
                 run.effort = run.effort.plus(j)

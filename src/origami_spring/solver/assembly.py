@@ -21,6 +21,7 @@ import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.solver import kernels
+from origami_spring.solver.linear import Pattern
 from origami_spring.solver.supports import Supports
 from origami_spring.solver.terms import EnergyTerm
 
@@ -64,14 +65,19 @@ class System:
     ----------
     energy_mJ : float, total energy.
     residual : (n,) float, T^T dU/dx, N.
-    tangent : (n, n) CSR, T^T K T, N/mm (shares the assembler's pattern arrays).
+    tangent_data : (nnz,) float, the CSR values of T^T K T on the assembler's :attr:`Assembler.pattern`, N/mm.
     evaluation : the energy split and full gradient at the same configuration.
     """
 
     energy_mJ: float
     residual: FloatArray
-    tangent: sp.csr_matrix
+    tangent_data: FloatArray
     evaluation: Evaluation
+
+    @cached_property
+    def tangent(self) -> sp.csr_matrix:
+        """(n, n) CSR T^T K T, N/mm (built on first use; the solvers take :attr:`tangent_data`)."""
+        return self.evaluation.assembler.pattern.matrix(self.tangent_data)
 
 
 @dataclass(frozen=True)
@@ -252,9 +258,7 @@ class Assembler:
     def system(self, x: FloatArray) -> System:
         """Energy, reduced residual and reduced tangent at ``x`` (N, 3) mm, with its :class:`Evaluation`."""
         r, data, ev = self._assemble(x, 2)
-        n = self.n_free
-        indices, indptr = self._pattern32
-        return System(ev.energy_mJ, r, sp.csr_matrix((data, indices, indptr), shape=(n, n)), ev)
+        return System(ev.energy_mJ, r, data, ev)
 
     def _assemble(self, x: FloatArray, order: int) -> tuple[FloatArray, FloatArray, Evaluation]:
         """Reduced residual (n,) N, tangent CSR data (nnz,) N/mm (zeros at order 1) and the Evaluation at
@@ -274,12 +278,12 @@ class Assembler:
         return r, data, Evaluation(self, x, _parts(sums), full, total)
 
     @cached_property
-    def _pattern32(self) -> tuple[NDArray[np.int32], NDArray[np.int32]]:
-        """indices, indptr as int32 (scipy's own index type below 2^31 entries: the matrix of every
-        :meth:`system` is then built without converting them), or int64 when too large."""
+    def pattern(self) -> Pattern:
+        """The reduced tangent's CSR :class:`.linear.Pattern`, its arrays int32 below 2^31 entries (scipy's own
+        index type: a matrix on it is built without converting them), else int64."""
         if self.indices.size < np.iinfo(np.int32).max:
-            return self.indices.astype(np.int32), self.indptr.astype(np.int32)
-        return self.indices, self.indptr  # type: ignore[return-value]
+            return Pattern(self.indptr.astype(np.int32), self.indices.astype(np.int32), self.n_free)
+        return Pattern(self.indptr, self.indices, self.n_free)
 
 
 _ALL_ROWS = np.zeros(0, dtype=np.int64)

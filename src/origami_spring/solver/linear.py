@@ -1,10 +1,11 @@
 """Linear solvers of the reduced tangent behind one protocol, each also answering the inertia.
 
-``analyse(indptr, indices, n)`` does the symbolic work once per CSR pattern (an ordering, a band
-map) and returns an analysis; ``factor(k, analysis)`` factors the numeric matrix (n, n) N/mm and
-returns a :class:`Factor` (``solve(rhs)`` for (n,) or (n, m) right-hand sides, ``negative_pivots``:
-the number of negative eigenvalues by Sylvester's law of inertia) or None when the factorisation
-breaks down (a zero or non-finite pivot).
+``analyse(pattern)`` does the symbolic work once per CSR :class:`Pattern` (an ordering, a band
+map) and returns an analysis; ``factor(data, analysis)`` factors the numeric matrix (n, n) N/mm
+given by its CSR values ``data`` (nnz,) on that pattern (no matrix object is built per
+factorisation) and returns a :class:`Factor` (``solve(rhs)`` for (n,) or (n, m) right-hand sides,
+``negative_pivots``: the number of negative eigenvalues by Sylvester's law of inertia) or None
+when the factorisation breaks down (a zero or non-finite pivot).
 
 * :class:`BandedLDL` (``"banded"``, the default): reverse Cuthill-McKee ordering computed once per
   pattern (``scipy.sparse.csgraph.reverse_cuthill_mckee``), then an unpivoted L D L^T within the
@@ -40,6 +41,7 @@ __all__ = [
     "DenseLU",
     "Factor",
     "LinearSolver",
+    "Pattern",
     "SparseLU",
     "checked_solve",
     "linear_solver",
@@ -51,6 +53,24 @@ IntArray = NDArray[np.int64]
 LINEAR_SOLVERS: tuple[str, ...] = ("banded", "splu", "dense")
 #: Relative residual |K x - b| / |b| accepted from an unpivoted factorisation before falling back.
 LINEAR_RESIDUAL_RTOL: float = 1e-8
+
+
+@dataclass(frozen=True)
+class Pattern:
+    """A CSR pattern of an (n, n) matrix: ``indptr`` (n + 1,) and ``indices`` (nnz,) int, sorted columns."""
+
+    indptr: NDArray[np.integer]
+    indices: NDArray[np.integer]
+    n: int
+
+    @classmethod
+    def of(cls, k: sp.csr_matrix) -> Pattern:
+        """The pattern of the CSR matrix ``k``."""
+        return cls(k.indptr, k.indices, int(k.shape[0]))
+
+    def matrix(self, data: FloatArray) -> sp.csr_matrix:
+        """The CSR matrix with values ``data`` (nnz,) on this pattern."""
+        return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
 
 
 class Factor(Protocol):
@@ -68,9 +88,9 @@ class LinearSolver(Protocol):
     @property
     def name(self) -> str: ...
 
-    def analyse(self, indptr: IntArray, indices: IntArray, n: int) -> object: ...
+    def analyse(self, pattern: Pattern) -> object: ...
 
-    def factor(self, k: sp.csr_matrix, analysis: object) -> Factor | None: ...
+    def factor(self, data: FloatArray, analysis: object) -> Factor | None: ...
 
 
 # ------------------------------------------------------------------------------------------
@@ -210,11 +230,12 @@ class BandedLDL:
 
     name: str = "banded"
 
-    def analyse(self, indptr: IntArray, indices: IntArray, n: int) -> _BandAnalysis:
+    def analyse(self, pattern: Pattern) -> _BandAnalysis:
         from scipy.sparse.csgraph import reverse_cuthill_mckee
 
-        pattern = sp.csr_matrix((np.ones(indices.size), indices, indptr), shape=(n, n))
-        perm = np.asarray(reverse_cuthill_mckee(pattern, symmetric_mode=True), dtype=np.int64)
+        indptr, indices, n = pattern.indptr, pattern.indices, pattern.n
+        graph = pattern.matrix(np.ones(indices.size))
+        perm = np.asarray(reverse_cuthill_mckee(graph, symmetric_mode=True), dtype=np.int64)
         inv = np.empty(n, dtype=np.int64)
         inv[perm] = np.arange(n)
         rows = np.repeat(np.arange(n), np.diff(indptr))
@@ -235,11 +256,11 @@ class BandedLDL:
         dst = (start[pi[lower]] + pj[lower] - first[pi[lower]]).astype(np.int64)
         return _BandAnalysis(n, size, perm, first, last, start, src, dst)
 
-    def factor(self, k: sp.csr_matrix, analysis: object) -> _BandFactor | None:
+    def factor(self, data: FloatArray, analysis: object) -> _BandFactor | None:
         a = analysis
         assert isinstance(a, _BandAnalysis)
         prof = np.empty(a.size)
-        negative = _ldl_factor(k.data, a.src, a.dst, prof, a.start, a.first, a.last, a.n)
+        negative = _ldl_factor(data, a.src, a.dst, prof, a.start, a.first, a.last, a.n)
         return None if negative < 0 else _BandFactor(a, prof, negative)
 
 
@@ -264,10 +285,12 @@ class SparseLU:
 
     name: str = "splu"
 
-    def analyse(self, indptr: IntArray, indices: IntArray, n: int) -> None:
-        return None
+    def analyse(self, pattern: Pattern) -> Pattern:
+        return pattern
 
-    def factor(self, k: sp.csr_matrix, analysis: object) -> _LUFactor | None:
+    def factor(self, data: FloatArray, analysis: object) -> _LUFactor | None:
+        assert isinstance(analysis, Pattern)
+        k = analysis.matrix(data)
         kc = k.tocsc()
         try:
             lu = spla.splu(kc, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
@@ -299,11 +322,12 @@ class DenseLU:
 
     name: str = "dense"
 
-    def analyse(self, indptr: IntArray, indices: IntArray, n: int) -> None:
-        return None
+    def analyse(self, pattern: Pattern) -> Pattern:
+        return pattern
 
-    def factor(self, k: sp.csr_matrix, analysis: object) -> _DenseFactor | None:
-        a = k.toarray()
+    def factor(self, data: FloatArray, analysis: object) -> _DenseFactor | None:
+        assert isinstance(analysis, Pattern)
+        a = analysis.matrix(data).toarray()
         if not np.all(np.isfinite(a)):
             return None
         try:
@@ -340,28 +364,31 @@ def _residual_max(
     return worst
 
 
-def residual_ok(k: sp.csr_matrix, x: FloatArray, rhs: FloatArray) -> bool:
-    """Whether x solves k x = rhs to :data:`LINEAR_RESIDUAL_RTOL` relative to max |rhs| (and is finite)."""
+def residual_ok(pattern: Pattern, data: FloatArray, x: FloatArray, rhs: FloatArray) -> bool:
+    """Whether x solves k x = rhs (k: ``data`` on ``pattern``) to :data:`LINEAR_RESIDUAL_RTOL` relative to
+    max |rhs| (and is finite)."""
     if not rhs.size:
         return True
     scale = max(float(np.abs(rhs).max()), 1e-300)
     if rhs.ndim == 1:
-        worst = _residual_max(k.data, k.indices, k.indptr, x, rhs)
+        worst = _residual_max(data, pattern.indices, pattern.indptr, x, rhs)
     else:
-        worst = float(np.abs(k @ x - rhs).max())
+        worst = float(np.abs(pattern.matrix(data) @ x - rhs).max())
     return bool(np.all(np.isfinite(x))) and worst <= LINEAR_RESIDUAL_RTOL * scale
 
 
-def checked_solve(solver: LinearSolver, analysis: object, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
-    """k x = rhs (rhs (n,) or (n, m)) with ``solver`` and its ``analysis`` of k's pattern, checked by the
-    residual (:func:`residual_ok`); an inaccurate unpivoted solve falls back to pivoted SuperLU. None
-    when no factorisation gives a finite solution."""
-    f = solver.factor(k, analysis)
+def checked_solve(
+    solver: LinearSolver, analysis: object, pattern: Pattern, data: FloatArray, rhs: FloatArray
+) -> FloatArray | None:
+    """k x = rhs (k: CSR values ``data`` on ``pattern``, rhs (n,) or (n, m)) with ``solver`` and its
+    ``analysis`` of the pattern, checked by the residual (:func:`residual_ok`); an inaccurate unpivoted solve
+    falls back to pivoted SuperLU. None when no factorisation gives a finite solution."""
+    f = solver.factor(data, analysis)
     if f is not None:
         x = f.solve(rhs)
-        if residual_ok(k, x, rhs):
+        if residual_ok(pattern, data, x, rhs):
             return x
-    f = SparseLU().factor(k, None)
+    f = SparseLU().factor(data, pattern)
     if f is None:
         return None
     x = f.solve(rhs)

@@ -29,7 +29,6 @@ from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
-import scipy.sparse as sp
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
@@ -185,8 +184,7 @@ class Stage:
 
     @classmethod
     def of(cls, assembler: Assembler, linear_solver: LinearSolver) -> Stage:
-        a = assembler
-        return cls(a, linear_solver, linear_solver.analyse(a.indptr, a.indices, a.n_free))
+        return cls(assembler, linear_solver, linear_solver.analyse(assembler.pattern))
 
     def with_assembler(self, assembler: Assembler) -> Stage:
         """Same solver; the analysis is kept when the pattern arrays are the same objects."""
@@ -194,12 +192,19 @@ class Stage:
             return Stage(assembler, self.linear_solver, self.analysis)
         return Stage.of(assembler, self.linear_solver)
 
-    def factor(self, k: sp.csr_matrix) -> Factor | None:
-        return self.linear_solver.factor(k, self.analysis)
+    def factor(self, data: FloatArray) -> Factor | None:
+        """The factorisation of the matrix with CSR values ``data`` (nnz,) on the assembler's pattern."""
+        return self.linear_solver.factor(self._on_pattern(data), self.analysis)
 
-    def solve(self, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
-        """k x = rhs, checked (:func:`.linear.checked_solve`)."""
-        return checked_solve(self.linear_solver, self.analysis, k, rhs)
+    def solve(self, data: FloatArray, rhs: FloatArray) -> FloatArray | None:
+        """k x = rhs for k with CSR values ``data`` (nnz,) on the assembler's pattern, checked
+        (:func:`.linear.checked_solve`)."""
+        return checked_solve(self.linear_solver, self.analysis, self.assembler.pattern, self._on_pattern(data), rhs)
+
+    def _on_pattern(self, data: FloatArray) -> FloatArray:
+        if data.shape != self.assembler.indices.shape:
+            raise ValueError(f"{data.shape[0]} tangent values for a pattern of {self.assembler.indices.size} entries")
+        return data
 
 
 @dataclass(frozen=True)
@@ -241,25 +246,24 @@ class Newton:
     line_search: Backtracking = Backtracking()
     regularisation: DiagonalShift = DiagonalShift()
 
-    def directions(self, stage: Stage, k: sp.csr_matrix, r: FloatArray) -> Iterator[FloatArray]:
-        """Descent directions dq (n,) of the energy, in the order they are tried: the Newton step -K^-1 r,
-        then the steps of the regularisation ladder ``(K + shift I) dq = -r`` (growing shifts turn the
-        step towards steepest descent, shorter and shorter); directions that are not descent are skipped."""
-        dq = stage.solve(k, -r)
+    def directions(self, stage: Stage, k_data: FloatArray, r: FloatArray) -> Iterator[FloatArray]:
+        """Descent directions dq (n,) of the energy for the tangent K (CSR values ``k_data`` on the stage's
+        pattern), in the order they are tried: the Newton step -K^-1 r, then the steps of the regularisation
+        ladder ``(K + shift I) dq = -r`` (growing shifts turn the step towards steepest descent, shorter and
+        shorter); directions that are not descent are skipped."""
+        dq = stage.solve(k_data, -r)
         if dq is not None and float(r @ dq) < 0.0:
             yield dq
         reg = self.regularisation
-        diag = k.diagonal()
+        at_diagonal = stage.assembler.diagonal
+        diag = k_data[at_diagonal]
         shift = reg.initial_ratio * float(np.abs(diag).max()) if diag.size else 0.0
         if not (shift > 0.0 and math.isfinite(shift)):
             return
-        # shift on the assembler's own pattern (a sparse sum would drop its explicit zeros and no longer
-        # match the symbolic analysis)
-        at_diagonal = stage.assembler.diagonal
         for _ in range(reg.max_shifts):
-            data = k.data.copy()
+            data = k_data.copy()
             data[at_diagonal] += shift
-            dq = stage.solve(sp.csr_matrix((data, k.indices, k.indptr), shape=k.shape), -r)
+            dq = stage.solve(data, -r)
             if dq is not None and float(r @ dq) < 0.0:
                 yield dq
             shift *= reg.growth
@@ -303,7 +307,7 @@ class Newton:
             # the Newton step first; when its line search fails, the steps of the regularisation ladder
             t0 = time.perf_counter()
             trial, tried = None, 0
-            for dq in self.directions(stage, s.tangent, r):
+            for dq in self.directions(stage, s.tangent_data, r):
                 tried += 1
                 dx = asm.supports.expand(dq).reshape(x.shape)
                 t1 = time.perf_counter()

@@ -383,11 +383,11 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
     # the ramp may end on an unstable (saddle) equilibrium: push along a negative mode and settle
     for _ in range(5):
         stage = problem.stage_at(sup, x)
-        k = stage.assembler.system(x).tangent
-        f = stage.factor(k)
+        system = stage.assembler.system(x)
+        f = stage.factor(system.tangent_data)
         if f is not None and f.negative_pivots == 0:
             break
-        mode_q = _lowest_mode(k)
+        mode_q = _lowest_mode(system.tangent)
         if mode_q is None:
             break
         mode = sup.expand(mode_q).reshape(x.shape)
@@ -459,10 +459,10 @@ def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
 
 def negative_pivots(k: sp.csr_matrix) -> int:
     """Negative eigenvalues of a symmetric matrix (Sylvester's law of inertia, via :mod:`.linear`)."""
-    from origami_spring.solver.linear import SparseLU
+    from origami_spring.solver.linear import Pattern, SparseLU
 
     m = sp.csr_matrix(k)
-    f = SparseLU().factor(m, None)
+    f = SparseLU().factor(m.data, Pattern.of(m))
     if f is not None:
         return f.negative_pivots
     vals = np.linalg.eigvalsh(m.toarray())
@@ -705,7 +705,7 @@ class Run:
 
     def compliance(self, x: FloatArray) -> FloatArray | None:
         """u = K^-1 p (n_free,) at ``x`` under the free-end supports (p = :attr:`end_load`), or None."""
-        return self.linear_solve(self.system(x).tangent, self.end_load)
+        return self.linear_solve(self.system(x).tangent_data, self.end_load)
 
     def tangent(self, x: FloatArray) -> FloatArray | None:
         """The path tangent dx/dw (N, 3) at the equilibrium ``x`` (per mm of end displacement): the
@@ -719,10 +719,11 @@ class Run:
         c = float(t.reshape(-1)[self.end_dof])
         return np.asarray(t / c) if c != 0.0 and math.isfinite(c) else None
 
-    def linear_solve(self, k: sp.csr_matrix, rhs: FloatArray) -> FloatArray | None:
-        """k y = rhs (free-end supports' linear solver, checked), timed as solve; None when it fails."""
+    def linear_solve(self, k_data: FloatArray, rhs: FloatArray) -> FloatArray | None:
+        """k y = rhs (k: the CSR values ``k_data`` of a free-end tangent, :attr:`.System.tangent_data`; the
+        free-end supports' linear solver, checked), timed as solve; None when it fails."""
         t0 = time.perf_counter()
-        y = self.problem.stage(self.sup_free).solve(k, rhs)
+        y = self.problem.stage(self.sup_free).solve(k_data, rhs)
         self.effort = self.effort.plus(solve_s=time.perf_counter() - t0)
         return None if y is None or not np.all(np.isfinite(y)) else y
 

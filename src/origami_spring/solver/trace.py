@@ -481,13 +481,14 @@ def _twist(model: SpringModel, x: FloatArray, x_ref: FloatArray) -> float:
 
 
 class _Recorder:
-    """Builds the Increment records and calls ``on_point`` (one per converged point)."""
+    """Builds the Increment records and calls ``on_point`` (one per converged point). What ``on_point`` needs
+    (force, twist, energy) is computed per point; the bar strains and the hinge pass-through are computed
+    over all points at :meth:`finish` (array operations on the stacked states)."""
 
     def __init__(self, model: SpringModel, x_free: FloatArray, twist: str, check: bool, on_point: OnPoint | None):
         self.model, self.x_free, self.twist, self.check, self.on_point = model, x_free, twist, check, on_point
         self.angles = np.empty(model.hinges.nodes.shape[0])
         kernels.dihedral_kernel(np.ascontiguousarray(x_free), model.hinges.nodes, self.angles)
-        self.unwrapped = self.angles.copy()
         self.increments: list[Increment] = []
 
     def record(
@@ -499,12 +500,9 @@ class _Recorder:
         residual: float,
         evaluation: Evaluation | None = None,
     ) -> None:
-        """The Increment of a converged point (``evaluation``: ``asm``'s at ``x`` when the solve has it)."""
+        """The Increment of a converged point (``evaluation``: ``asm``'s at ``x`` when the solve has it); its
+        ``max_strain`` and ``hinge_pass_through`` are filled in by :meth:`finish`."""
         model = self.model
-        theta = np.empty_like(self.angles)
-        kernels.dihedral_kernel(np.ascontiguousarray(x), model.hinges.nodes, theta)
-        turn = theta - np.mod(self.unwrapped, 2 * np.pi)
-        self.unwrapped = self.unwrapped + (np.remainder(turn + np.pi, 2 * np.pi) - np.pi)  # turn wrapped to +-pi
         ev = evaluation if evaluation is not None else asm.evaluate(x)
         energy, g_full = ev.parts, ev.full_gradient
         g = g_full.reshape(-1, 3)
@@ -512,9 +510,8 @@ class _Recorder:
         torque = 0.0
         if self.twist == "locked":
             p = model.top_anchor
-            torque = float(np.cross(x[p] - x[model.top_centre], g[p])[2])
-        lengths = np.linalg.norm(x[model.bars.nodes[:, 1]] - x[model.bars.nodes[:, 0]], axis=1)
-        strain = float(np.abs(lengths / model.bars.rest_length_mm - 1.0).max())
+            arm = x[p] - x[model.top_centre]
+            torque = float(arm[0] * g[p, 1] - arm[1] * g[p, 0])  # (arm x g)_z
         prev = self.increments[-1].twist_rad if self.increments else 0.0
         tw = _twist(model, x, self.x_free)
         tw = prev + float(np.angle(np.exp(1j * (tw - prev))))  # unwrap
@@ -531,21 +528,59 @@ class _Recorder:
             residual_N=residual,
             converged=True,
             interpenetrations=interpenetrations(model, x).count if (self.check or first) else -1,
-            max_strain=strain,
+            max_strain=math.nan,
             x=x,
-            hinge_pass_through=int(np.count_nonzero((self.unwrapped <= 0.0) | (self.unwrapped >= 2.0 * np.pi))),
         )
         self.increments.append(inc)
         if self.on_point is not None:
             self.on_point(PathPoint(inc.step, stretch_mm, force, tw, energy.total_mJ, x))
 
     def finish(self) -> tuple[Increment, ...]:
-        """The records, the last one checked for interpenetration (when not every row was)."""
-        incs = list(self.increments)
+        """The records with their strains and hinge pass-through (:func:`_strains`, :func:`_pass_through`), the
+        last one checked for interpenetration (when not every row was)."""
+        model = self.model
+        xs = [inc.x for inc in self.increments]
+        strains = _strains(model, xs)
+        passed = _pass_through(model, self.angles, xs)
+        incs = [
+            replace(inc, max_strain=float(e), hinge_pass_through=int(h))
+            for inc, e, h in zip(self.increments, strains, passed, strict=True)
+        ]
         last = incs[-1]
         if last.interpenetrations < 0:
-            incs[-1] = replace(last, interpenetrations=interpenetrations(self.model, last.x).count)
+            incs[-1] = replace(last, interpenetrations=interpenetrations(model, last.x).count)
         return tuple(incs)
+
+
+#: States stacked at once by :func:`_strains` (bounds its working memory: 256 x 3 x 8 bytes per bar).
+RECORD_CHUNK: int = 256
+
+
+def _strains(model: SpringModel, xs: list[FloatArray]) -> FloatArray:
+    """Largest |bar strain| (L - L0) / L0 of each state (N, 3) mm in ``xs``: (I,)."""
+    i, j = model.bars.nodes[:, 0], model.bars.nodes[:, 1]
+    out = np.empty(len(xs))
+    for c in range(0, len(xs), RECORD_CHUNK):
+        x = np.stack(xs[c : c + RECORD_CHUNK])
+        d = x[:, j] - x[:, i]
+        lengths = np.sqrt(np.add.reduce(d * d, axis=2))
+        out[c : c + RECORD_CHUNK] = np.abs(lengths / model.bars.rest_length_mm - 1.0).max(axis=1)
+    return out
+
+
+def _pass_through(model: SpringModel, angles_free: FloatArray, xs: list[FloatArray]) -> NDArray[np.int64]:
+    """Hinges whose panels have passed through each other at each state of ``xs`` (I,): the dihedral angle
+    (in [0, 2 pi), :func:`.kernels.dihedral_kernel`) followed continuously from ``angles_free`` (its turn
+    between consecutive states taken within +-pi) has left (0, 2 pi)."""
+    unwrapped = angles_free.copy()
+    theta = np.empty_like(angles_free)
+    out = np.empty(len(xs), dtype=np.int64)
+    for k, x in enumerate(xs):
+        kernels.dihedral_kernel(np.ascontiguousarray(x), model.hinges.nodes, theta)
+        turn = theta - np.mod(unwrapped, 2 * np.pi)
+        unwrapped += np.remainder(turn + np.pi, 2 * np.pi) - np.pi  # turn wrapped to +-pi
+        out[k] = np.count_nonzero((unwrapped <= 0.0) | (unwrapped >= 2.0 * np.pi))
+    return out
 
 
 class StageProblem(Protocol):
@@ -1026,9 +1061,9 @@ def trace(
         )
     else:
         outcome, message = (Outcome.CANCELLED if failure == "cancelled" else Outcome.RELAX_FAILED), failure
+    incs = rec.finish() if rec.increments else ()
     e = run.effort.plus(effort_relax.iterations, effort_relax.assembly_s, effort_relax.solve_s)
     timing = Timing(e.assembly_s, e.solve_s, time.perf_counter() - t_begin)
-    incs = rec.finish() if rec.increments else ()
     return PathResult(
         model, opts, incs, x_free, effort_relax.iterations, run.cuts, run.effort.iterations, timing, outcome, message
     )

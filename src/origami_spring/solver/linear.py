@@ -112,7 +112,7 @@ def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, n: int) -> 
     ``u_j = A_ij - sum_(k = max(first[i], first[j]))^(j - 1) u_k L_jk`` for first[i] <= j < i, then
     ``L_ij = u_j / D_j`` and ``D_i = A_ii - sum_j L_ij u_j``: each sum a dot product of two contiguous
     slices (row i's u and row j of L). About 2-3 times faster compiled than the right-looking update of
-    every later row per column, for the same envelope (IOS-8, 776 dofs: ~0.6 ms against ~1.4 ms)."""
+    every later row per column, for the same envelope (IOS-8 n = 8, 776 dofs: ~0.4 ms against 1.0-1.4 ms)."""
     w = 0
     for i in range(n):
         w = max(w, i - first[i])

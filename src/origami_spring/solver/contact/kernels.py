@@ -62,12 +62,17 @@ def _fade(lam: float, delta: float, out: FloatArray) -> None:
 
 
 @njit(cache=True)
+def _penalty_value(g: float, d0: float) -> float:
+    """phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0 (mm^2)."""
+    r = max(d0 - g, 0.0)
+    return r**3 / (3.0 * d0)
+
+
+@njit(cache=True)
 def _penalty(g: float, d0: float, out: FloatArray) -> None:
     """out = (phi, phi', phi'') of phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0."""
-    r = d0 - g
-    if r < 0.0:
-        r = 0.0
-    out[0] = r**3 / (3.0 * d0)
+    r = max(d0 - g, 0.0)
+    out[0] = _penalty_value(g, d0)
     out[1] = -(r**2) / d0
     out[2] = 2.0 * r / d0
 
@@ -148,6 +153,32 @@ def _invariants(v: FloatArray, y: FloatArray, jac: FloatArray) -> None:
 def _gap(y: FloatArray, side: float) -> float:
     """The gap g of :func:`_plane_values` alone (same arithmetic)."""
     return side * y[0] * math.sqrt(1.0 / y[6])
+
+
+@njit(cache=True)
+def _may_touch(
+    x: FloatArray, pairs: IntArray, b: int, plus: IntArray, minus: IntArray, side: float, d0: float, parallel: float
+) -> bool:
+    """False when pair ``b`` of ``pairs`` (P, 4) has no penalty energy at ``x`` (N, 3) mm whatever its fades:
+    phi(g) = 0 (the gap at or beyond d0), or for an edge pair (``parallel`` >= 0) sin^2 of its angle at or below
+    ``parallel`` (a node-triangle pair passes -1). These are the first exits of the penalty kernels, with the
+    arithmetic of :func:`_edge_variables`, :func:`_invariant_values`, :func:`_gap` and :func:`_penalty_value` on
+    scalars (so the same decisions) and no work arrays: several times faster for the many pairs of an active set
+    far from contact."""
+    p0, p1, p2 = pairs[b, plus[0]], pairs[b, plus[1]], pairs[b, plus[2]]
+    m0, m1, m2 = pairs[b, minus[0]], pairs[b, minus[1]], pairs[b, minus[2]]
+    r0, r1, r2 = x[p0, 0] - x[m0, 0], x[p0, 1] - x[m0, 1], x[p0, 2] - x[m0, 2]
+    a0, a1, a2 = x[p1, 0] - x[m1, 0], x[p1, 1] - x[m1, 1], x[p1, 2] - x[m1, 2]
+    b0, b1, b2 = x[p2, 0] - x[m2, 0], x[p2, 1] - x[m2, 1], x[p2, 2] - x[m2, 2]
+    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    nn = n0 * n0 + n1 * n1 + n2 * n2
+    if parallel >= 0.0:
+        prod = (a0 * a0 + a1 * a1 + a2 * a2) * (b0 * b0 + b1 * b1 + b2 * b2)
+        sin2 = nn / prod if prod > 0.0 else 0.0
+        if not sin2 > parallel:
+            return False
+    g = side * (r0 * n0 + r1 * n1 + r2 * n2) * math.sqrt(1.0 / nn)
+    return _penalty_value(g, d0) != 0.0
 
 
 @njit(cache=True)
@@ -469,14 +500,13 @@ def node_triangle_kernel(
     w1, w2 = np.empty(2), np.empty((2, 2))
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
-        _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
-        _invariant_values(v, y, False)
-        _penalty(_gap(y, side[b]), d0, ph)
-        if ph[0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
-            e[b] = 0.0
+        if not _may_touch(x, pairs, b, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, side[b], d0, -1.0):
+            e[b] = 0.0  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
             _zero_pair(b, order, dense, g, h)
             continue
+        _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
         _invariant_values(v, y, True)
+        _penalty(_gap(y, side[b]), d0, ph)
         _plane_values(y, side[b], q)
         w = _triangle_weight(q, 0.0, delta, fa, fb, fc, w1, w2)
         e[b] = kappa * w * ph[0]
@@ -595,20 +625,15 @@ def edge_edge_kernel(
     s_l, s_r = np.empty(3), np.empty(3)
     dense, count = rows.shape[0] == 0, 0
     for b in range(pairs.shape[0]):
+        if not _may_touch(x, pairs, b, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, side[b], d0, parallel):
+            e[b] = 0.0  # parallel, or the gap at or beyond d0: no energy whatever the fades (the zeros below)
+            _zero_pair(b, order, dense, g, h)
+            continue
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
-        _invariant_values(v, y, False)
+        _invariant_values(v, y, True)
         prod = y[1] * y[2]
         sin2 = y[6] / prod if prod > 0.0 else 0.0
-        if not sin2 > parallel:
-            e[b] = 0.0
-            _zero_pair(b, order, dense, g, h)
-            continue
         _penalty(_gap(y, side[b]), d0, va[0])
-        if va[0, 0] == 0.0:  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
-            e[b] = 0.0
-            _zero_pair(b, order, dense, g, h)
-            continue
-        _invariant_values(v, y, True)
         _plane_values(y, side[b], q)
         q[3] = sin2
         _edge_weights(q, 0.0, delta, parallel, s_l, s_r, va)

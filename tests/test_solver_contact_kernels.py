@@ -16,6 +16,7 @@ from origami_spring.solver.contact import (
     EdgeEdgeTerm,
     NodeTriangleTerm,
     PairSet,
+    kernels,
     merge_pairs,
     rebuild,
 )
@@ -119,6 +120,31 @@ def test_edge_edge_kernel_equals_reference_on_exactly_parallel_and_fading_pairs(
     x, pairs, side = _edge_pairs(rng, 20, 0.0)  # exactly parallel: zero energy, no NaN
     e, g, h = EdgeEdgeTerm(pairs, side, LAW).evaluate(x, 2)
     assert np.all(e == 0.0) and np.all(g == 0.0) and np.all(h == 0.0)
+
+
+@pytest.mark.parametrize("kind", ["node", "edge"])
+def test_the_kernels_first_exit_skips_only_pairs_without_energy_or_derivatives(kind: str) -> None:
+    """``_may_touch`` (the kernels' exit before their work arrays) is False only where the numpy reference has
+    zero energy, gradient and Hessian, and skips a good share of random pairs (gap, fades, angle)."""
+    rng = np.random.default_rng(11)
+    if kind == "node":
+        x, pairs, side = _node_pairs(rng, 400)
+        e0, g0, h0 = contact_energy(x, pairs, side, LAW, order=2)
+        plus, minus, parallel = kernels.NODE_TRIANGLE_PLUS, kernels.NODE_TRIANGLE_MINUS, -1.0
+    else:
+        x, pairs, side = _edge_pairs(rng, 400, 0.3)
+        e0, g0, h0 = edge_contact_energy(x, pairs, side, LAW, order=2)
+        plus, minus, parallel = kernels.EDGE_EDGE_PLUS, kernels.EDGE_EDGE_MINUS, LAW.parallel
+    gate = np.array(
+        [
+            kernels._may_touch(x, pairs, b, plus, minus, side[b], LAW.d0_mm, LAW.fade, parallel)
+            for b in range(pairs.shape[0])
+        ]
+    )
+    skipped = ~gate
+    assert 50 < np.count_nonzero(skipped) < pairs.shape[0] - 50
+    assert np.all(e0[skipped] == 0.0) and np.all(g0[skipped] == 0.0) and np.all(h0[skipped] == 0.0)
+    assert np.all(gate[e0 > 0.0])
 
 
 def test_empty_terms_evaluate_to_empty_arrays() -> None:

@@ -47,9 +47,21 @@ EDGE_EDGE_MINUS = np.array([2, 1, 2], dtype=np.int64)
 
 
 @njit(cache=True)
+def _fade_argument(lam: float, delta: float) -> float:
+    """(l + delta) / (2 delta): the smootherstep's argument of S(l); S and its derivatives are 0 at or below 0."""
+    return (lam + delta) / (2.0 * delta)
+
+
+@njit(cache=True)
+def _flat(lam: float, delta: float) -> bool:
+    """True where S(l) and its derivatives are 0 (at or below l = -delta)."""
+    return _fade_argument(lam, delta) <= 0.0
+
+
+@njit(cache=True)
 def _fade(lam: float, delta: float, out: FloatArray) -> None:
     """out = (S, S', S'') of S(l) = smootherstep((l + delta) / (2 delta)) clamped to [0, 1]."""
-    u = (lam + delta) / (2.0 * delta)
+    u = _fade_argument(lam, delta)
     if u <= 0.0:
         out[0], out[1], out[2] = 0.0, 0.0, 0.0
     elif u >= 1.0:
@@ -64,14 +76,18 @@ def _fade(lam: float, delta: float, out: FloatArray) -> None:
 @njit(cache=True)
 def _penalty_value(g: float, d0: float) -> float:
     """phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0 (mm^2)."""
-    r = max(d0 - g, 0.0)
+    r = d0 - g
+    if r < 0.0:
+        r = 0.0
     return r**3 / (3.0 * d0)
 
 
 @njit(cache=True)
 def _penalty(g: float, d0: float, out: FloatArray) -> None:
     """out = (phi, phi', phi'') of phi(g) = (d0 - g)^3 / (3 d0) below d0, else 0."""
-    r = max(d0 - g, 0.0)
+    r = d0 - g
+    if r < 0.0:
+        r = 0.0
     out[0] = _penalty_value(g, d0)
     out[1] = -(r**2) / d0
     out[2] = 2.0 * r / d0
@@ -157,14 +173,24 @@ def _gap(y: FloatArray, side: float) -> float:
 
 @njit(cache=True)
 def _may_touch(
-    x: FloatArray, pairs: IntArray, b: int, plus: IntArray, minus: IntArray, side: float, d0: float, parallel: float
+    x: FloatArray,
+    pairs: IntArray,
+    b: int,
+    plus: IntArray,
+    minus: IntArray,
+    side: float,
+    d0: float,
+    delta: float,
+    parallel: float,
 ) -> bool:
-    """False when pair ``b`` of ``pairs`` (P, 4) has no penalty energy at ``x`` (N, 3) mm whatever its fades:
-    phi(g) = 0 (the gap at or beyond d0), or for an edge pair (``parallel`` >= 0) sin^2 of its angle at or below
-    ``parallel`` (a node-triangle pair passes -1). These are the first exits of the penalty kernels, with the
-    arithmetic of :func:`_edge_variables`, :func:`_invariant_values`, :func:`_gap` and :func:`_penalty_value` on
-    scalars (so the same decisions) and no work arrays: several times faster for the many pairs of an active set
-    far from contact."""
+    """False when pair ``b`` of ``pairs`` (P, 4) has no penalty energy at ``x`` (N, 3) mm and zero derivatives:
+    phi(g) = 0 (the gap at or beyond d0), a fade factor flat at zero (lambda_a, lambda_b, lambda_c at or below
+    -delta for a node-triangle pair; s, 1 - s, t or 1 - t for an edge pair), or for an edge pair (``parallel``
+    >= 0; a node-triangle pair passes -1) sin^2 of its angle at or below ``parallel``. These are the exits of
+    the penalty kernels, with the arithmetic of :func:`_edge_variables`, :func:`_invariant_values`,
+    :func:`_gap`, :func:`_penalty_value`, :func:`_plane_values` and :func:`_fade_argument` on scalars (so the
+    same decisions) and no work arrays: several times faster for the many pairs of an active set far from
+    contact."""
     p0, p1, p2 = pairs[b, plus[0]], pairs[b, plus[1]], pairs[b, plus[2]]
     m0, m1, m2 = pairs[b, minus[0]], pairs[b, minus[1]], pairs[b, minus[2]]
     r0, r1, r2 = x[p0, 0] - x[m0, 0], x[p0, 1] - x[m0, 1], x[p0, 2] - x[m0, 2]
@@ -172,13 +198,23 @@ def _may_touch(
     b0, b1, b2 = x[p2, 0] - x[m2, 0], x[p2, 1] - x[m2, 1], x[p2, 2] - x[m2, 2]
     n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
     nn = n0 * n0 + n1 * n1 + n2 * n2
-    if parallel >= 0.0:
+    edge = parallel >= 0.0
+    if edge:
         prod = (a0 * a0 + a1 * a1 + a2 * a2) * (b0 * b0 + b1 * b1 + b2 * b2)
         sin2 = nn / prod if prod > 0.0 else 0.0
         if not sin2 > parallel:
             return False
     g = side * (r0 * n0 + r1 * n1 + r2 * n2) * math.sqrt(1.0 / nn)
-    return _penalty_value(g, d0) != 0.0
+    if _penalty_value(g, d0) == 0.0:
+        return False
+    inv = 1.0 / nn
+    lam_b = (n0 * (r1 * b2 - r2 * b1) + n1 * (r2 * b0 - r0 * b2) + n2 * (r0 * b1 - r1 * b0)) * inv
+    lam_c = (n0 * (a1 * r2 - a2 * r1) + n1 * (a2 * r0 - a0 * r2) + n2 * (a0 * r1 - a1 * r0)) * inv
+    if edge:  # F(s) = S(s) S(1 - s), F(t) likewise
+        return not (
+            _flat(lam_b, delta) or _flat(1.0 - lam_b, delta) or _flat(lam_c, delta) or _flat(1.0 - lam_c, delta)
+        )
+    return not (_flat(1.0 - lam_b - lam_c, delta) or _flat(lam_b, delta) or _flat(lam_c, delta))
 
 
 @njit(cache=True)
@@ -464,6 +500,36 @@ def _triangle_weight(
 
 
 @njit(cache=True)
+def _touching(
+    x: FloatArray,
+    pairs: IntArray,
+    side: FloatArray,
+    plus: IntArray,
+    minus: IntArray,
+    d0: float,
+    delta: float,
+    parallel: float,
+    order: int,
+    dense: bool,
+    e: FloatArray,
+    g: FloatArray,
+    h: FloatArray,
+) -> IntArray:
+    """The pairs (sorted indices) that pass :func:`_may_touch`; the others get zero energy (and exact zeros in
+    their derivative rows when ``dense``). One tight loop before the kernels' work on the pairs left."""
+    out = np.empty(pairs.shape[0], dtype=np.int64)
+    count = 0
+    for b in range(pairs.shape[0]):
+        if _may_touch(x, pairs, b, plus, minus, side[b], d0, delta, parallel):
+            out[count] = b
+            count += 1
+        else:
+            e[b] = 0.0
+            _zero_pair(b, order, dense, g, h)
+    return out[:count]
+
+
+@njit(cache=True)
 def _edge_weights(
     q: FloatArray, shift: float, half: float, parallel: float, s_l: FloatArray, s_r: FloatArray, va: FloatArray
 ) -> None:
@@ -499,11 +565,11 @@ def node_triangle_kernel(
     fa, fb, fc, ph = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     w1, w2 = np.empty(2), np.empty((2, 2))
     dense, count = rows.shape[0] == 0, 0
-    for b in range(pairs.shape[0]):
-        if not _may_touch(x, pairs, b, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, side[b], d0, -1.0):
-            e[b] = 0.0  # gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
-            _zero_pair(b, order, dense, g, h)
-            continue
+    # a gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
+    touching = _touching(
+        x, pairs, side, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, d0, delta, -1.0, order, dense, e, g, h
+    )
+    for b in touching:
         _edge_variables(x, pairs[b], NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, v)
         _invariant_values(v, y, True)
         _penalty(_gap(y, side[b]), d0, ph)
@@ -624,11 +690,9 @@ def edge_edge_kernel(
     va = np.empty((4, 3))
     s_l, s_r = np.empty(3), np.empty(3)
     dense, count = rows.shape[0] == 0, 0
-    for b in range(pairs.shape[0]):
-        if not _may_touch(x, pairs, b, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, side[b], d0, parallel):
-            e[b] = 0.0  # parallel, or the gap at or beyond d0: no energy whatever the fades (the zeros below)
-            _zero_pair(b, order, dense, g, h)
-            continue
+    # parallel, or a gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
+    touching = _touching(x, pairs, side, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, d0, delta, parallel, order, dense, e, g, h)
+    for b in touching:
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)
         _invariant_values(v, y, True)
         prod = y[1] * y[2]

@@ -237,8 +237,8 @@ def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: i
 @given(st.integers(0, 2**31 - 1), st.floats(0.0, 1.0))
 def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(seed: int, fraction: float) -> None:
     """Lists found at x_r with skin s hold every broad-phase candidate at x with margin m when each node
-    moved at most (s - m) / c along each axis (rebuild's proof); a rebuild on them gives the set a
-    fresh broad phase gives."""
+    moved at most (s - m) / c along each axis after a translation common to all nodes is taken out (rebuild's
+    proof); a rebuild on them gives the set a fresh broad phase gives."""
     rng = np.random.default_rng(seed)
     m = build_model(Design.from_type("IOS-4", cells=2), tie="ends")
     geo = ContactGeometry.of(m, ContactLaw.for_model(m))
@@ -246,7 +246,7 @@ def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(se
     skin, margin = 1.2, 0.3
     lists = geo.candidate_lists(x_r, skin)
     h = fraction * (skin - margin) / geo.verlet_factor
-    x = x_r + rng.uniform(-h, h, size=x_r.shape)
+    x = x_r + rng.uniform(-h, h, size=x_r.shape) + rng.normal(scale=3.0, size=3)  # and a common translation
     assert lists.covers(x, margin, geo.verlet_factor)
     node_keys, _ = geo.node_candidates(x, margin)
     edge_keys, _ = geo.edge_candidates(x, margin)
@@ -257,8 +257,9 @@ def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(se
     fresh, _ = rebuild(geo, ActiveSet(), x, x_r, margin)
     assert reused.candidates is lists and fresh.candidates is not lists
     assert reused.same_pairs(fresh) and reused.size > 0
-    far = x_r.copy()
-    far[0] += 1.01 * (skin - margin) / geo.verlet_factor
+    far = x_r + 10.0  # a translation alone moves no node relative to another
+    assert lists.covers(far, margin, geo.verlet_factor)
+    far[0] += 2.02 * (skin - margin) / geo.verlet_factor  # node 0 against the rest: half of it counts
     assert not lists.covers(far, margin, geo.verlet_factor)
 
 

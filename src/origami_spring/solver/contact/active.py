@@ -109,10 +109,20 @@ class CandidateLists:
 
     def covers(self, x: FloatArray, margin_mm: float, factor: float) -> bool:
         """True when every broad-phase candidate at ``x`` with ``margin_mm`` is in the lists: no node moved
-        more than ``(skin - margin) / factor`` along any axis since ``reference`` (:func:`rebuild`)."""
+        more than ``(skin - margin) / factor`` along any axis since ``reference`` once the moves' common
+        translation is taken out (:func:`rebuild`)."""
         if margin_mm > self.skin_mm or x.shape != self.reference.shape:
             return False
-        return bool(factor * float(np.abs(x - self.reference).max(initial=0.0)) + margin_mm <= self.skin_mm)
+        return bool(factor * self.spread_mm(x) + margin_mm <= self.skin_mm)
+
+    def spread_mm(self, x: FloatArray) -> float:
+        """h, mm: the largest move of a node along an axis from ``reference`` to ``x`` less the translation that
+        makes it least (half the range of the moves on the axis). The box tests are the same for all nodes
+        translated together, so the lists hold the candidates at ``x`` as they hold those at ``x - t``."""
+        if x.shape[0] == 0:
+            return 0.0
+        move = x - self.reference
+        return 0.5 * float(np.ptp(move, axis=0).max())
 
 
 @dataclass(frozen=True)
@@ -430,7 +440,9 @@ def rebuild(
 
     The broad phase runs on the candidate lists of ``previous`` while they cover ``x`` (a Verlet list):
     lists found at x_r with margin s hold every candidate at x with margin m when
-    ``m + c h <= s``, h the largest displacement of a node along an axis since x_r and
+    ``m + c h <= s``, h the largest displacement of a node along an axis since x_r less a translation
+    common to all nodes (:meth:`CandidateLists.spread_mm`; the boxes and the node-in-box tests are the same
+    for all nodes translated together) and
     ``c = 2 + 4 sqrt(3) delta`` (:attr:`ContactGeometry.verlet_factor`). Proof: box bounds and node
     coordinates move by at most h; a spoke or edge length by at most 2 sqrt(3) h, so a triangle's
     box (grown by 2 delta times its longest spoke) grows by at most 4 sqrt(3) delta h and an edge's

@@ -10,6 +10,7 @@ evaluation, so the path follower can move them into the pattern before their Hes
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -38,20 +39,24 @@ class LiveWatch:
 
 @dataclass(frozen=True)
 class _PairTerm:
-    """Shared fields of the two pair terms: pairs (P, 4) int, side (P,) float +-1, the law, dofs (P, 12),
-    and ``watch`` (None: the pairs are in the tangent; else their Hessians are not, module docstring)."""
+    """Shared fields of the two pair terms: pairs (P, 4) int, side (P,) float +-1, the law, and ``watch`` (None:
+    the pairs are in the tangent; else their Hessians are not, module docstring); :attr:`dofs` (P, 12)."""
 
     pairs: IntArray
     side: FloatArray
     law: ContactLaw
     group: str = "contact"
     watch: LiveWatch | None = field(default=None, repr=False, compare=False)
-    dofs: IntArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "pairs", np.ascontiguousarray(np.reshape(self.pairs, (-1, 4)), dtype=np.int64))
         object.__setattr__(self, "side", np.ascontiguousarray(self.side, dtype=np.float64))
-        object.__setattr__(self, "dofs", node_dofs(self.pairs))
+
+    @cached_property
+    def dofs(self) -> IntArray:
+        """(P, 12) int, the dof ids of the pairs' nodes; made on first use (one array per term: the assembler
+        keys its slot maps on it), never for a term that is only evaluated (the active set's filters)."""
+        return node_dofs(self.pairs)
 
     @property
     def in_tangent(self) -> bool:

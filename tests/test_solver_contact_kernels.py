@@ -234,6 +234,26 @@ def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: i
 
 
 @settings(max_examples=15, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_keyed_rows_sorts_the_pairs_by_key_with_their_rows(seed: int) -> None:
+    """keyed_rows gives the keys first * base + second sorted (a counting sort on first, then second within
+    its runs) and each pair's two rows in that order, as numpy's argsort and indexing do."""
+    from origami_spring.solver.contact.sweep import keyed_rows
+
+    rng = np.random.default_rng(seed)
+    n_first, base = int(rng.integers(1, 30)), int(rng.integers(1, 40))
+    keys = rng.choice(n_first * base, size=int(rng.integers(0, n_first * base)), replace=False)
+    first, second = keys // base, keys % base
+    first_rows = rng.integers(0, 100, size=(n_first, 1))
+    second_rows = rng.integers(0, 100, size=(base, 3))
+    got_keys, got_rows = keyed_rows(first, second, base, first_rows, second_rows)
+    order = np.argsort(keys)
+    np.testing.assert_array_equal(got_keys, keys[order])
+    want = np.concatenate([first_rows[first[order]], second_rows[second[order]]], axis=1)
+    np.testing.assert_array_equal(got_rows, want.reshape(-1, 4))
+
+
+@settings(max_examples=15, deadline=None)
 @given(st.integers(0, 2**31 - 1), st.floats(0.0, 1.0))
 def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(seed: int, fraction: float) -> None:
     """Lists found at x_r with skin s hold every broad-phase candidate at x with margin m when each node

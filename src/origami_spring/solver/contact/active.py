@@ -30,6 +30,7 @@ from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw
 from origami_spring.solver.contact.narrow import edge_near_kernel, edge_sides_kernel, node_near_kernel
 from origami_spring.solver.contact.sweep import (
+    keyed_rows,
     keyed_separation,
     least_margin,
     node_box_pairs,
@@ -248,12 +249,12 @@ class ContactGeometry:
     # ---- node-triangle -----------------------------------------------------------------------
 
     def node_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
-        """Keys (Q,) and pairs (Q, 4) (node, a, b, c): nodes inside a triangle's box grown by d0 + margin
-        and the barycentric fade (2 delta times its longest spoke), the node not on the triangle's facet."""
+        """Keys (Q,) (sorted) and pairs (Q, 4) (node, a, b, c): nodes inside a triangle's box grown by d0 +
+        margin and the barycentric fade (2 delta times its longest spoke), the node not on the triangle's facet."""
         lo, hi = self._boxes(x, self.triangles, 2.0, margin_mm)
         node, tri = node_box_pairs(x, lo, hi, self.triangle_facet, self.n_facets, self.incidence_keys)
-        keys = node * self.triangles.shape[0] + tri
-        return keys, np.concatenate([node[:, None], self.triangles[tri]], axis=1).astype(np.int64)
+        nodes = np.arange(x.shape[0], dtype=np.int64)[:, None]
+        return keyed_rows(node, tri, self.triangles.shape[0], nodes, self.triangles)
 
     def node_in_boxes(self, x: FloatArray, margin_mm: float, keys: IntArray) -> BoolArray:
         """The test of :meth:`node_candidates` on given candidate keys (Q,): True where the node is in the
@@ -276,15 +277,15 @@ class ContactGeometry:
     # ---- edge-edge ---------------------------------------------------------------------------
 
     def edge_candidates(self, x: FloatArray, margin_mm: float) -> tuple[IntArray, IntArray]:
-        """Keys (Q,) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and the
-        parameter fade, overlap; pairs sharing a node or inside one glued end stack dropped."""
+        """Keys (Q,) (sorted) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and
+        the parameter fade, overlap; pairs sharing a node or inside one glued end stack dropped."""
         lo, hi = self._boxes(x, self.segments, 1.0, margin_mm)
         ij = segment_box_pairs(lo, hi, self.segments)
         if self.segment_end.size:  # two segments of one glued end stack are never a pair
             ea, eb = self.segment_end[ij[:, 0]], self.segment_end[ij[:, 1]]
             ij = ij[~((ea == eb) & (ea >= 0))]
-        keys = ij[:, 0] * self.segments.shape[0] + ij[:, 1]
-        return keys, np.concatenate([self.segments[ij[:, 0]], self.segments[ij[:, 1]]], axis=1).astype(np.int64)
+        first, second = np.ascontiguousarray(ij[:, 0]), np.ascontiguousarray(ij[:, 1])
+        return keyed_rows(first, second, self.segments.shape[0], self.segments, self.segments)
 
     def edges_in_boxes(self, x: FloatArray, margin_mm: float, keys: IntArray) -> BoolArray:
         """The test of :meth:`edge_candidates` on given candidate keys (Q,): True where the grown boxes of
@@ -328,8 +329,7 @@ class ContactGeometry:
             ek, epairs = self.edge_candidates(x, skin_mm)
         else:
             ek, epairs = np.zeros(0, dtype=np.int64), np.zeros((0, 4), dtype=np.int64)
-        on, oe = np.argsort(nk, kind="stable"), np.argsort(ek, kind="stable")
-        return CandidateLists(x.copy(), float(skin_mm), nk[on], npairs[on], ek[oe], epairs[oe])
+        return CandidateLists(x.copy(), float(skin_mm), nk, npairs, ek, epairs)
 
     def edge_near(self, x: FloatArray, pairs: IntArray, side: FloatArray, margin_mm: float) -> BoolArray:
         """Narrow filter: line gap (on the pair's side) below d0 + margin and closest points within

@@ -7,6 +7,7 @@ candidate arrays (tested equal to :func:`.broad.box_pairs` and to brute force):
   node ids (S, 2) have none in common (edges sharing a node);
 * :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
   and not on the triangle's facet (sorted incidence keys ``node * F + facet``);
+* :func:`keyed_rows`: the keys of the pairs found, sorted, with the node ids of each pair's row;
 * :func:`keyed_separation`: how far given candidate pairs' boxes are apart (``<= 0``: they overlap, the box
   test of a Verlet list's filter at a new state), and :func:`least_margin`: the
   contact margin of an increment from how far the two sides of the pairs near contact move relative to
@@ -24,7 +25,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["keyed_separation", "least_margin", "node_box_pairs", "segment_box_pairs"]
+__all__ = ["keyed_rows", "keyed_separation", "least_margin", "node_box_pairs", "segment_box_pairs"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -200,3 +201,39 @@ def keyed_separation(
             gap = max(gap, alo[i, c] - bhi[j, c], blo[j, c] - ahi[i, c])
         out[q] = gap
     return out
+
+
+@njit(cache=True)
+def keyed_rows(
+    first: IntArray, second: IntArray, base: int, first_rows: IntArray, second_rows: IntArray
+) -> tuple[IntArray, IntArray]:
+    """Keys ``first * base + second`` (Q,) int of distinct pairs (first (Q,) in [0, F), second (Q,) in [0, base)),
+    sorted, and each pair's row in that order: ``first_rows[first]`` (F, a) then ``second_rows[second]`` (G, b),
+    (Q, a + b) int (the candidate lists of :meth:`.active.ContactGeometry.candidate_lists`). Sorted by a counting
+    sort on ``first``, then on ``second`` within each of its runs (short: the pairs of one node or segment)."""
+    n_first = first_rows.shape[0]
+    start = np.zeros(n_first + 1, dtype=np.int64)
+    for q in range(first.shape[0]):
+        start[first[q] + 1] += 1
+    for i in range(n_first):
+        start[i + 1] += start[i]
+    fill = start[:-1].copy()
+    order = np.empty(first.shape[0], dtype=np.int64)
+    for q in range(first.shape[0]):
+        order[fill[first[q]]] = q
+        fill[first[q]] += 1
+    for i in range(n_first):
+        run = order[start[i] : start[i + 1]]
+        if run.shape[0] > 1:
+            order[start[i] : start[i + 1]] = run[np.argsort(second[run])]
+    a, b = first_rows.shape[1], second_rows.shape[1]
+    keys = np.empty(first.shape[0], dtype=np.int64)
+    rows = np.empty((first.shape[0], a + b), dtype=np.int64)
+    for k in range(order.shape[0]):
+        q = order[k]
+        keys[k] = first[q] * base + second[q]
+        for c in range(a):
+            rows[k, c] = first_rows[first[q], c]
+        for c in range(b):
+            rows[k, a + c] = second_rows[second[q], c]
+    return keys, rows

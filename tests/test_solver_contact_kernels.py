@@ -16,6 +16,7 @@ from origami_spring.solver.contact import (
     EdgeEdgeTerm,
     NodeTriangleTerm,
     PairSet,
+    kernels,
     merge_pairs,
     rebuild,
 )
@@ -121,6 +122,31 @@ def test_edge_edge_kernel_equals_reference_on_exactly_parallel_and_fading_pairs(
     assert np.all(e == 0.0) and np.all(g == 0.0) and np.all(h == 0.0)
 
 
+@pytest.mark.parametrize("kind", ["node", "edge"])
+def test_the_kernels_first_exit_skips_only_pairs_without_energy_or_derivatives(kind: str) -> None:
+    """``_may_touch`` (the kernels' exit before their work arrays) is False only where the numpy reference has
+    zero energy, gradient and Hessian, and skips a good share of random pairs (gap, fades, angle)."""
+    rng = np.random.default_rng(11)
+    if kind == "node":
+        x, pairs, side = _node_pairs(rng, 400)
+        e0, g0, h0 = contact_energy(x, pairs, side, LAW, order=2)
+        plus, minus, parallel = kernels.NODE_TRIANGLE_PLUS, kernels.NODE_TRIANGLE_MINUS, -1.0
+    else:
+        x, pairs, side = _edge_pairs(rng, 400, 0.3)
+        e0, g0, h0 = edge_contact_energy(x, pairs, side, LAW, order=2)
+        plus, minus, parallel = kernels.EDGE_EDGE_PLUS, kernels.EDGE_EDGE_MINUS, LAW.parallel
+    gate = np.array(
+        [
+            kernels._may_touch(x, pairs, b, plus, minus, side[b], LAW.d0_mm, LAW.fade, parallel)
+            for b in range(pairs.shape[0])
+        ]
+    )
+    skipped = ~gate
+    assert 50 < np.count_nonzero(skipped) < pairs.shape[0] - 50
+    assert np.all(e0[skipped] == 0.0) and np.all(g0[skipped] == 0.0) and np.all(h0[skipped] == 0.0)
+    assert np.all(gate[e0 > 0.0])
+
+
 def test_empty_terms_evaluate_to_empty_arrays() -> None:
     x = np.zeros((4, 3))
     for cls in (NodeTriangleTerm, EdgeEdgeTerm):
@@ -208,11 +234,31 @@ def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: i
 
 
 @settings(max_examples=15, deadline=None)
+@given(st.integers(0, 2**31 - 1))
+def test_keyed_rows_sorts_the_pairs_by_key_with_their_rows(seed: int) -> None:
+    """keyed_rows gives the keys first * base + second sorted (a counting sort on first, then second within
+    its runs) and each pair's two rows in that order, as numpy's argsort and indexing do."""
+    from origami_spring.solver.contact.sweep import keyed_rows
+
+    rng = np.random.default_rng(seed)
+    n_first, base = int(rng.integers(1, 30)), int(rng.integers(1, 40))
+    keys = rng.choice(n_first * base, size=int(rng.integers(0, n_first * base)), replace=False)
+    first, second = keys // base, keys % base
+    first_rows = rng.integers(0, 100, size=(n_first, 1))
+    second_rows = rng.integers(0, 100, size=(base, 3))
+    got_keys, got_rows = keyed_rows(first, second, base, first_rows, second_rows)
+    order = np.argsort(keys)
+    np.testing.assert_array_equal(got_keys, keys[order])
+    want = np.concatenate([first_rows[first[order]], second_rows[second[order]]], axis=1)
+    np.testing.assert_array_equal(got_rows, want.reshape(-1, 4))
+
+
+@settings(max_examples=15, deadline=None)
 @given(st.integers(0, 2**31 - 1), st.floats(0.0, 1.0))
 def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(seed: int, fraction: float) -> None:
     """Lists found at x_r with skin s hold every broad-phase candidate at x with margin m when each node
-    moved at most (s - m) / c along each axis (rebuild's proof); a rebuild on them gives the set a
-    fresh broad phase gives."""
+    moved at most (s - m) / c along each axis after a translation common to all nodes is taken out (rebuild's
+    proof); a rebuild on them gives the set a fresh broad phase gives."""
     rng = np.random.default_rng(seed)
     m = build_model(Design.from_type("IOS-4", cells=2), tie="ends")
     geo = ContactGeometry.of(m, ContactLaw.for_model(m))
@@ -220,7 +266,7 @@ def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(se
     skin, margin = 1.2, 0.3
     lists = geo.candidate_lists(x_r, skin)
     h = fraction * (skin - margin) / geo.verlet_factor
-    x = x_r + rng.uniform(-h, h, size=x_r.shape)
+    x = x_r + rng.uniform(-h, h, size=x_r.shape) + rng.normal(scale=3.0, size=3)  # and a common translation
     assert lists.covers(x, margin, geo.verlet_factor)
     node_keys, _ = geo.node_candidates(x, margin)
     edge_keys, _ = geo.edge_candidates(x, margin)
@@ -231,8 +277,9 @@ def test_verlet_lists_hold_every_candidate_while_no_node_moved_past_the_bound(se
     fresh, _ = rebuild(geo, ActiveSet(), x, x_r, margin)
     assert reused.candidates is lists and fresh.candidates is not lists
     assert reused.same_pairs(fresh) and reused.size > 0
-    far = x_r.copy()
-    far[0] += 1.01 * (skin - margin) / geo.verlet_factor
+    far = x_r + 10.0  # a translation alone moves no node relative to another
+    assert lists.covers(far, margin, geo.verlet_factor)
+    far[0] += 2.02 * (skin - margin) / geo.verlet_factor  # node 0 against the rest: half of it counts
     assert not lists.covers(far, margin, geo.verlet_factor)
 
 

@@ -45,11 +45,18 @@ def sin_phi_prime(k: int, z: Any) -> Num:
     return (k - 1) / (k + 1) * _num(z)
 
 
-def _newton_step(k: int, x: Num, rho: Num) -> Num:
-    """One Newton step on ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi``."""
+def _newton_step(k: int, x: Num, rho: Num, rho_v: Any) -> Num:
+    """One Newton step on ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi``; ``rho_v`` the real part of rho.
+
+    The slope dh/dx is taken in real arithmetic, at the real parts of x and rho: the value is that of
+    a full Newton step, and for a number carrying derivatives the step (a chord step) makes the root
+    right to one more derivative order, since the slope's own derivatives would enter only
+    multiplied by h, which is of the order being corrected.
+    """
     y = rho * x
     h = (k - 1) * np.arcsin(y) + (k + 1) * np.arcsin(x) - math.pi
-    dh = (k - 1) * rho / np.sqrt(1.0 - y * y) + (k + 1) / np.sqrt(1.0 - x * x)
+    x_v, y_v = real_part(x), real_part(y)
+    dh = (k - 1) * rho_v / np.sqrt(1.0 - y_v * y_v) + (k + 1) / np.sqrt(1.0 - x_v * x_v)
     return x - h / dh
 
 
@@ -63,11 +70,11 @@ def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
     ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi = 0``, increasing and smooth for x <= sin(pi/3).
     Newton in real arithmetic from ``x0 = sin(pi / ((k-1) rho + k + 1))`` (exact at z~ = 0 and 1)
     converges to round-off in three steps for every z~ in [0, 1] and k >= 2. For a number carrying
-    derivatives, Newton steps in that number type follow, one per derivative order (each step
-    doubles the order to which the root is right: the first gives the implicit function theorem's
-    ``dx = -h_rho drho / h_x`` at the real root, the second the exact second derivative). The
-    residual is checked in every case. Long float arrays are solved in cache-resident slices
-    (:func:`~origami_spring.geometry.numerics.in_chunks`).
+    derivatives, Newton steps in that number type follow, one per derivative order, each with the
+    real slope dh/dx (each step adds one order to which the root is right: the first gives the
+    implicit function theorem's ``dx = -h_rho drho / h_x`` at the real root, the second the exact
+    second derivative). The residual is checked in every case. Long float arrays are solved in
+    cache-resident slices (:func:`~origami_spring.geometry.numerics.in_chunks`).
     """
     return in_chunks(lambda x: _arc_angles(k, x), _num(z))
 
@@ -80,9 +87,9 @@ def _arc_angles(k: int, z: Num) -> tuple[Num, Num, Num]:
     rho_v = real_part(rho)
     x = np.sin(math.pi / ((k - 1) * rho_v + (k + 1)))
     for _ in range(RADIUS_NEWTON_ITERATIONS):
-        x = _newton_step(k, x, rho_v)
+        x = _newton_step(k, x, rho_v, rho_v)
     for _ in range(derivative_order(z)):
-        x = _newton_step(k, x, rho)
+        x = _newton_step(k, x, rho, rho_v)
     half_alpha, half_beta = np.arcsin(rho * x), np.arcsin(x)
     res = (k - 1) * real_part(half_alpha) + (k + 1) * real_part(half_beta) - math.pi
     if not (np.abs(res) <= RADIUS_RESIDUAL_TOL).all():  # NaN fails too
@@ -118,7 +125,13 @@ def _cos_sin(t: Num) -> tuple[Num, Num]:
 
 
 def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
-    """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~."""
+    """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~.
+
+    P(0, 0) = (r, 0, 0) is formed without the cosine and sine of the angle 0 (the same values).
+    """
+    if _is_zero(s) and _is_zero(j):
+        zero = 0.0 * lat.r
+        return lat.r, zero, zero
     c, si = _cos_sin(_combination(s, lat.beta, -j, lat.alpha))
     return lat.r * c, lat.r * si, lat.a * _combination(s, lat.sp, j, lat.z)
 
@@ -129,11 +142,16 @@ def _combination(s: Any, u: Num, j: Any, w: Num) -> Num:
     Exactly the same values (``x + 0 w = x``), without the array operations on zeros that most
     vertices of a facet (``P(i, 0)``, ``P(0, j)``) would cost.
     """
-    if isinstance(j, int) and j == 0:
+    if _is_zero(j):
         return s * u
-    if isinstance(s, int) and s == 0:
+    if _is_zero(s):
         return j * w
     return s * u + j * w
+
+
+def _is_zero(factor: Any) -> bool:
+    """Whether an integer factor of :func:`_combination` is the int 0 (not an array)."""
+    return isinstance(factor, int) and factor == 0
 
 
 def _sub(u: Vec, w: Vec) -> Vec:

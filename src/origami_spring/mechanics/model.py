@@ -91,7 +91,12 @@ def energy_parts(z: Any, g_F: Any, g_B: Any, xi_F: float, xi_B: float) -> tuple[
     :mod:`~origami_spring.geometry.numerics` (so F~ and the fit's Jacobian columns are its
     derivatives, never written out). N mm/mm per N/rad.
     """
-    return z**xi_F * g_F, z**xi_B * g_B
+    return _power_part(z, xi_F, g_F), _power_part(z, xi_B, g_B)
+
+
+def _power_part(z: Any, xi: float, g: Any) -> Any:
+    """``z~^xi g``, one term of :func:`energy_parts` (Eq. 7 with f_k = k z~^xi, ERRATA 9)."""
+    return z**xi * g
 
 
 def compression_energy_part(z: Any, z0: float, length_scale_mm: float) -> Any:
@@ -116,8 +121,11 @@ def _energy_jet(
         return (params.k_c_N_per_mm * compression_energy_part(x, params.z0, scale),)
 
     def tension(x: Any) -> tuple[Any]:
-        e_f, e_b = energy_parts(x, *shape_parts(design, x, params.angles), xi_f, xi_b)
-        return (k_f * e_f + k_b * e_b,)
+        g_f, g_b = shape_parts(design, x, params.angles)
+        energy = k_f * _power_part(x, xi_f, g_f)
+        if k_b != 0.0:  # k_B = 0 (a RIOS: g_B = 0 too, Eq. 7): the term is 0 and left out
+            energy = energy + k_b * _power_part(x, xi_b, g_b)
+        return (energy,)
 
     ten = zz > params.z0 if order == 0 else zz >= params.z0
     out = [np.empty_like(zz) for _ in range(order + 1)]

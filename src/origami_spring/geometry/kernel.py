@@ -19,6 +19,7 @@ Vectors are tuples of three coordinate arrays so that only elementwise operation
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -100,39 +101,59 @@ def _arc_angles(k: int, z: Num) -> tuple[Num, Num, Num]:
 class Lattice:
     """Vertex lattice of a 2k-gon spring of side ``a`` (mm) at z~ (any number type).
 
-    Holds alpha, beta (rad), the radius r (mm) and sin(phi') in that number type.
+    Holds alpha, beta, beta/2 (rad), the radius r (mm) and sin(phi') in that number type.
     """
 
-    __slots__ = ("a", "alpha", "beta", "k", "r", "sp", "z")
+    __slots__ = ("_turns", "a", "alpha", "beta", "half_beta", "k", "r", "sp", "z")
 
     def __init__(self, k: int, a: float, z: Any) -> None:
         self.k, self.a, self.z = k, a, _num(z)
         self.alpha, self.beta, r_over_a = arc_angles(k, self.z)
+        self.half_beta = 0.5 * self.beta
         self.r = a * r_over_a
         self.sp = sin_phi_prime(k, self.z)
+        self._turns: dict[tuple[int, int], tuple[Num, Num]] = {}
 
     def column(self) -> Lattice:
         """This lattice with every (m,) array (float or complex) as a column (m, 1), to broadcast with (V,) indices."""
         out = Lattice.__new__(Lattice)
-        out.k, out.a = self.k, self.a
+        out.k, out.a, out._turns = self.k, self.a, {}
         out.z, out.alpha, out.beta = self.z[:, None], self.alpha[:, None], self.beta[:, None]
-        out.r, out.sp = self.r[:, None], self.sp[:, None]
+        out.half_beta, out.r, out.sp = self.half_beta[:, None], self.r[:, None], self.sp[:, None]
         return out
+
+    def cos_sin(self, m: int, j: int) -> tuple[Num, Num]:
+        """cos and sin of the lattice angle ``m beta/2 - j alpha`` (ints m, j), each pair formed once.
+
+        The angle 0 needs none, and the negative of a formed angle reuses it (cos even, sin odd): the
+        same values as forming them.
+        """
+        if (m, j) not in self._turns:
+            if (-m, -j) in self._turns:
+                c, s = self._turns[-m, -j]
+                self._turns[m, j] = (c, -s)
+            elif m == 0 and j == 0:
+                self._turns[m, j] = (1.0, 0.0)
+            else:
+                self._turns[m, j] = _cos_sin(_combination(m, self.half_beta, -j, self.alpha))
+        return self._turns[m, j]
 
 
 def _cos_sin(t: Num) -> tuple[Num, Num]:
     return t.cos_sin() if isinstance(t, (Dual, Jet2)) else (np.cos(t), np.sin(t))
 
 
-def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
+def lattice_point(lat: Lattice, s: Any, j: Any, turn: int = 0) -> Vec:
     """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~.
 
-    P(0, 0) = (r, 0, 0) is formed without the cosine and sine of the angle 0 (the same values).
+    With ``turn`` the frame is turned about the axis by ``turn`` beta/2 (the angle of P becomes
+    ``(2s - turn) beta/2 - j alpha``, the same as ``s beta - j alpha`` for turn 0). For int s, j the
+    cosines and sines come from :meth:`Lattice.cos_sin` (formed once per angle).
     """
-    if _is_zero(s) and _is_zero(j):
-        zero = 0.0 * lat.r
-        return lat.r, zero, zero
-    c, si = _cos_sin(_combination(s, lat.beta, -j, lat.alpha))
+    if isinstance(s, int) and isinstance(j, int):
+        c, si = lat.cos_sin(2 * s - turn, j)
+    else:
+        c, si = _cos_sin(_combination(2 * s - turn, lat.half_beta, -j, lat.alpha))
     return lat.r * c, lat.r * si, lat.a * _combination(s, lat.sp, j, lat.z)
 
 
@@ -142,16 +163,11 @@ def _combination(s: Any, u: Num, j: Any, w: Num) -> Num:
     Exactly the same values (``x + 0 w = x``), without the array operations on zeros that most
     vertices of a facet (``P(i, 0)``, ``P(0, j)``) would cost.
     """
-    if _is_zero(j):
+    if isinstance(j, int) and j == 0:
         return s * u
-    if _is_zero(s):
+    if isinstance(s, int) and s == 0:
         return j * w
     return s * u + j * w
-
-
-def _is_zero(factor: Any) -> bool:
-    """Whether an integer factor of :func:`_combination` is the int 0 (not an array)."""
-    return isinstance(factor, int) and factor == 0
 
 
 def _sub(u: Vec, w: Vec) -> Vec:
@@ -210,17 +226,26 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
     :class:`~origami_spring.geometry.folded.FoldAngles` (S16-S23 generalised, Fig. S3, ERRATA 8).
     """
     lat = Lattice(k, a, z)
-    cache: dict[int, Vec] = {}
+    cache: dict[tuple[int, int], Vec] = {}
 
-    def w(i: int) -> Vec:
-        i %= 2 * k
-        if i not in cache:
-            cache[i] = lattice_point(lat, i, 0) if i <= k + 1 else lattice_point(lat, 0, 2 * k - i)
-        return cache[i]
+    def facet_0(turn: int) -> Callable[[int], Vec]:
+        """``w(i)``, vertex i of facet 0, in the frame turned by ``turn`` beta/2 (each formed once)."""
 
-    def point(s2: int) -> Vec:
-        return w(s2 // 2) if s2 % 2 == 0 else _scale(_add(w(s2 // 2), w(s2 // 2 + 1)), 0.5)
+        def w(i: int) -> Vec:
+            i %= 2 * k
+            if (i, turn) not in cache:
+                at = (i, 0) if i <= k + 1 else (0, 2 * k - i)
+                cache[i, turn] = lattice_point(lat, *at, turn)
+            return cache[i, turn]
 
+        return w
+
+    # The angles do not depend on the frame. With the dihedral angles (all vertices of facet 0) all
+    # are formed in the lattice frame, sharing vertices; otherwise omega_b and omega2 each in the
+    # frame turned to centre its vertices (on the run w_0 ... w_(k+1), on the crease w_0 w_k), where
+    # they lie in mirror pairs w_i, w_(turn-i) that share a cosine and sine (Lattice.cos_sin).
+    w = facet_0(0)
+    lattice_frame = "omega1_dihedral" in names or "omega2_dihedral" in names
     out: dict[str, Num] = {}
     if "omega1" in names:
         out["omega1"] = np.arcsin(lat.z) + np.arcsin(lat.sp)
@@ -230,10 +255,16 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
         facet_k += [lattice_point(lat, k, 2 * k - i) for i in range(k + 2, 2 * k)]
         out["omega1_dihedral"] = _half_plane_angle(w(k), w(k + 1), m0, _mean(facet_k))
     if "omega_b" in names:
-        o = _mean([w(0), w(1), w(k), w(k + 1)])
-        out["omega_b"] = math.pi - _angle(_sub(w(0), o), _sub(w(k), o))
+        wb = w if lattice_frame else facet_0(k + 1)
+        o = _mean([wb(0), wb(1), wb(k), wb(k + 1)])
+        out["omega_b"] = math.pi - _angle(_sub(wb(0), o), _sub(wb(k), o))
     if "omega2" in names:
-        od = _scale(_add(w(0), w(k)), 0.5)
+        wd = w if lattice_frame else facet_0(k)
+
+        def point(s2: int) -> Vec:
+            return wd(s2 // 2) if s2 % 2 == 0 else _scale(_add(wd(s2 // 2), wd(s2 // 2 + 1)), 0.5)
+
+        od = _scale(_add(wd(0), wd(k)), 0.5)
         out["omega2"] = math.pi - _angle(_sub(point(k), od), _sub(point(3 * k), od))
     if "omega2_dihedral" in names:
         half_small = _mean([w(i) for i in range(k + 1)])

@@ -64,6 +64,8 @@ class Dual:
         return Dual(-self.v, -self.d)
 
     def __mul__(self, o: Any) -> Dual:
+        if o is self:  # a square: d v + v d = 2 (v d) exactly, one product fewer
+            return Dual(self.v * self.v, 2.0 * (self.v * self.d))
         if isinstance(o, Dual):
             return Dual(self.v * o.v, self.d * o.v + self.v * o.d)
         return Dual(self.v * o, self.d * o)
@@ -169,6 +171,9 @@ class Jet2:
         return Jet2(-self.v, -self.d, -self.dd)
 
     def __mul__(self, o: Any) -> Jet2:
+        if o is self:  # a square, with the same values as the general product (v dd = dd v)
+            v_dd = self.v * self.dd
+            return Jet2(self.v * self.v, 2.0 * (self.v * self.d), v_dd + 2.0 * (self.d * self.d) + v_dd)
         if isinstance(o, Jet2):
             return Jet2(
                 self.v * o.v,

@@ -104,7 +104,7 @@ class Lattice:
     Holds alpha, beta, beta/2 (rad), the radius r (mm) and sin(phi') in that number type.
     """
 
-    __slots__ = ("_turns", "a", "alpha", "beta", "half_beta", "k", "r", "sp", "z")
+    __slots__ = ("_xy", "a", "alpha", "beta", "half_beta", "k", "r", "sp", "z")
 
     def __init__(self, k: int, a: float, z: Any) -> None:
         self.k, self.a, self.z = k, a, _num(z)
@@ -112,35 +112,38 @@ class Lattice:
         self.half_beta = 0.5 * self.beta
         self.r = a * r_over_a
         self.sp = sin_phi_prime(k, self.z)
-        self._turns: dict[tuple[int, int], tuple[Num, Num]] = {}
+        self._xy: dict[tuple[int, int], tuple[Num, Num]] = {}
 
     def column(self) -> Lattice:
         """This lattice with every (m,) array (float or complex) as a column (m, 1), to broadcast with (V,) indices."""
         out = Lattice.__new__(Lattice)
-        out.k, out.a, out._turns = self.k, self.a, {}
+        out.k, out.a, out._xy = self.k, self.a, {}
         out.z, out.alpha, out.beta = self.z[:, None], self.alpha[:, None], self.beta[:, None]
         out.half_beta, out.r, out.sp = self.half_beta[:, None], self.r[:, None], self.sp[:, None]
         return out
 
-    def cos_sin(self, m: int, j: int) -> tuple[Num, Num]:
-        """cos and sin of the lattice angle ``m beta/2 - j alpha`` (ints m, j), each pair formed once.
+    def xy(self, m: int, j: int) -> tuple[Num, Num]:
+        """``(r cos t, r sin t)``, mm, at the lattice angle ``t = m beta/2 - j alpha`` (ints m, j), each formed once.
 
-        The angle 0 needs none, and the negative of a formed angle reuses it (cos even, sin odd): the
-        same values as forming them.
+        The angle 0 needs no cosine and sine, and the negative of a formed angle reuses it (cos even,
+        sin odd): the same values as forming them.
         """
-        if (m, j) not in self._turns:
-            if (-m, -j) in self._turns:
-                c, s = self._turns[-m, -j]
-                self._turns[m, j] = (c, -s)
+        if (m, j) not in self._xy:
+            if (-m, -j) in self._xy:
+                x, y = self._xy[-m, -j]
+                self._xy[m, j] = (x, -y)
             elif m == 0 and j == 0:
-                self._turns[m, j] = (1.0, 0.0)
+                self._xy[m, j] = (self.r, 0.0 * self.r)
             else:
-                self._turns[m, j] = _cos_sin(_combination(m, self.half_beta, -j, self.alpha))
-        return self._turns[m, j]
+                self._xy[m, j] = _polar(self, m, j)
+        return self._xy[m, j]
 
 
-def _cos_sin(t: Num) -> tuple[Num, Num]:
-    return t.cos_sin() if isinstance(t, (Dual, Jet2)) else (np.cos(t), np.sin(t))
+def _polar(lat: Lattice, m: Any, j: Any) -> tuple[Num, Num]:
+    """``(r cos t, r sin t)``, mm, at ``t = m beta/2 - j alpha`` (ints or integer arrays)."""
+    t = _combination(m, lat.half_beta, -j, lat.alpha)
+    c, si = t.cos_sin() if isinstance(t, (Dual, Jet2)) else (np.cos(t), np.sin(t))
+    return lat.r * c, lat.r * si
 
 
 def lattice_point(lat: Lattice, s: Any, j: Any, turn: int = 0) -> Vec:
@@ -148,13 +151,10 @@ def lattice_point(lat: Lattice, s: Any, j: Any, turn: int = 0) -> Vec:
 
     With ``turn`` the frame is turned about the axis by ``turn`` beta/2 (the angle of P becomes
     ``(2s - turn) beta/2 - j alpha``, the same as ``s beta - j alpha`` for turn 0). For int s, j the
-    cosines and sines come from :meth:`Lattice.cos_sin` (formed once per angle).
+    x and y come from :meth:`Lattice.xy` (formed once per angle).
     """
-    if isinstance(s, int) and isinstance(j, int):
-        c, si = lat.cos_sin(2 * s - turn, j)
-    else:
-        c, si = _cos_sin(_combination(2 * s - turn, lat.half_beta, -j, lat.alpha))
-    return lat.r * c, lat.r * si, lat.a * _combination(s, lat.sp, j, lat.z)
+    x, y = lat.xy(2 * s - turn, j) if isinstance(s, int) and isinstance(j, int) else _polar(lat, 2 * s - turn, j)
+    return x, y, lat.a * _combination(s, lat.sp, j, lat.z)
 
 
 def _combination(s: Any, u: Num, j: Any, w: Num) -> Num:
@@ -215,6 +215,22 @@ def _half_plane_angle(p: Vec, q: Vec, x: Vec, y: Vec) -> Num:
     return _angle(_sub(u, _scale(e, _dot(u, e))), _sub(w, _scale(e, _dot(w, e))))
 
 
+def _facet_0_vertex(k: int, i: int) -> tuple[int, int]:
+    """Lattice indices (s, j) of vertex w_i of facet 0 (see :func:`cell_angles`), 0 <= i < 2k."""
+    return (i, 0) if i <= k + 1 else (0, 2 * k - i)
+
+
+def _centring_turn(k: int, vertices: list[int]) -> int:
+    """The turn, k or k + 1, of the frame in which the facet-0 vertices w_i (i in ``vertices``) need the
+    fewest cosine-sine pairs (:meth:`Lattice.xy`: one per angle up to sign, none for the angle 0)."""
+
+    def pairs(turn: int) -> int:
+        angles = {(2 * s - turn, j) for s, j in (_facet_0_vertex(k, i) for i in vertices)}
+        return len({max(t, (-t[0], -t[1])) for t in angles} - {(0, 0)})
+
+    return min((k, k + 1), key=pairs)
+
+
 def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) -> dict[str, Num]:
     """The requested folding angles (rad) at z~ (any number type), from the lattice vertices.
 
@@ -234,16 +250,15 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
         def w(i: int) -> Vec:
             i %= 2 * k
             if (i, turn) not in cache:
-                at = (i, 0) if i <= k + 1 else (0, 2 * k - i)
-                cache[i, turn] = lattice_point(lat, *at, turn)
+                cache[i, turn] = lattice_point(lat, *_facet_0_vertex(k, i), turn)
             return cache[i, turn]
 
         return w
 
     # The angles do not depend on the frame. With the dihedral angles (all vertices of facet 0) all
     # are formed in the lattice frame, sharing vertices; otherwise omega_b and omega2 each in the
-    # frame turned to centre its vertices (on the run w_0 ... w_(k+1), on the crease w_0 w_k), where
-    # they lie in mirror pairs w_i, w_(turn-i) that share a cosine and sine (Lattice.cos_sin).
+    # frame turned to centre its vertices, where they lie in mirror pairs w_i, w_(turn-i) that share
+    # a cosine and sine (Lattice.xy).
     w = facet_0(0)
     lattice_frame = "omega1_dihedral" in names or "omega2_dihedral" in names
     out: dict[str, Num] = {}
@@ -255,11 +270,12 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
         facet_k += [lattice_point(lat, k, 2 * k - i) for i in range(k + 2, 2 * k)]
         out["omega1_dihedral"] = _half_plane_angle(w(k), w(k + 1), m0, _mean(facet_k))
     if "omega_b" in names:
-        wb = w if lattice_frame else facet_0(k + 1)
+        wb = w if lattice_frame else facet_0(_centring_turn(k, [0, 1, k, k + 1]))
         o = _mean([wb(0), wb(1), wb(k), wb(k + 1)])
         out["omega_b"] = math.pi - _angle(_sub(wb(0), o), _sub(wb(k), o))
     if "omega2" in names:
-        wd = w if lattice_frame else facet_0(k)
+        ends = [s2 // 2 + i for s2 in (k, 3 * k) for i in range(1 + s2 % 2)]  # of point(k), point(3k)
+        wd = w if lattice_frame else facet_0(_centring_turn(k, [0, k, *ends]))
 
         def point(s2: int) -> Vec:
             return wd(s2 // 2) if s2 % 2 == 0 else _scale(_add(wd(s2 // 2), wd(s2 // 2 + 1)), 0.5)

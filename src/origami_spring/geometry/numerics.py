@@ -67,7 +67,8 @@ class Dual:
         if o is self:  # a square: d v + v d = 2 (v d) exactly, one product fewer
             return Dual(self.v * self.v, 2.0 * (self.v * self.d))
         if isinstance(o, Dual):
-            return Dual(self.v * o.v, self.d * o.v + self.v * o.d)
+            t = self.d * o.v
+            return Dual(self.v * o.v, _into(np.add, t, self.v * o.d, t))
         return Dual(self.v * o, self.d * o)
 
     __rmul__ = __mul__
@@ -75,7 +76,8 @@ class Dual:
     def __truediv__(self, o: Any) -> Dual:
         if isinstance(o, Dual):
             q = self.v / o.v
-            return Dual(q, (self.d - q * o.d) / o.v)
+            t = q * o.d
+            return Dual(q, _into(np.divide, _into(np.subtract, self.d, t, t), o.v, t))
         return Dual(self.v / o, self.d / o)
 
     def __rtruediv__(self, o: Any) -> Dual:
@@ -94,6 +96,23 @@ class Dual:
 
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
         return _apply_ufunc(Dual, (_UNARY, _BINARY, _REFLECTED), ufunc, method, inputs, kwargs)
+
+
+def _into(ufunc: Any, a: Any, b: Any, temp: Any) -> Any:
+    """``ufunc(a, b)``, written into ``temp`` (a or b, a temporary of the caller) when that can hold it.
+
+    That is when temp is an array and a, b are floats or arrays of temp's shape and type: the same
+    values, one array fewer to allocate (the operations on Dual parts make mostly temporaries).
+    """
+    if isinstance(temp, np.ndarray) and _fits(a, temp) and _fits(b, temp):
+        return ufunc(a, b, out=temp)
+    return ufunc(a, b)
+
+
+def _fits(x: Any, temp: NDArray[Any]) -> bool:
+    if isinstance(x, np.ndarray):
+        return x.shape == temp.shape and x.dtype == temp.dtype
+    return isinstance(x, float)
 
 
 def _apply_ufunc(
@@ -118,6 +137,12 @@ def _apply_ufunc(
     return NotImplemented
 
 
+def _one_minus_square(v: Any) -> Any:
+    """``1 - v v``, in the memory of the product."""
+    t = v * v
+    return _into(np.subtract, 1.0, t, t)
+
+
 def _sqrt(x: Dual) -> Dual:
     s = np.sqrt(x.v)
     return Dual(s, 0.5 * x.d / s)
@@ -128,7 +153,7 @@ _UNARY: dict[Any, Callable[[Dual], Dual]] = {
     np.sqrt: _sqrt,
     np.sin: lambda x: Dual(np.sin(x.v), np.cos(x.v) * x.d),
     np.cos: lambda x: Dual(np.cos(x.v), -np.sin(x.v) * x.d),
-    np.arcsin: lambda x: Dual(np.arcsin(x.v), x.d / np.sqrt(1.0 - x.v * x.v)),
+    np.arcsin: lambda x: Dual(np.arcsin(x.v), x.d / np.sqrt(_one_minus_square(x.v))),
     np.arctan: lambda x: Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v)),
     np.negative: Dual.__neg__,
 }

@@ -165,6 +165,55 @@ def test_forward_mode_and_complex_step_of_the_one_kernel_agree(name: str) -> Non
         np.testing.assert_allclose(np.real(cs[f]), getattr(val, f), rtol=1e-13, atol=1e-15, err_msg=f)
 
 
+@pytest.mark.parametrize("name", [*KERNEL_TYPES, "RIOS-10", "IOS-14"])
+def test_angles_formed_alone_in_their_turned_frames_are_those_of_the_lattice_frame(name: str) -> None:
+    """omega_b or omega2 asked for without a dihedral angle (the energy's case) is formed in a frame
+    turned about the axis, with mirror vertices sharing cosines; values and d/dz~ are the lattice frame's."""
+    from origami_spring.constants import COMPLEX_STEP
+    from origami_spring.geometry.kernel import cell_angles
+    from origami_spring.geometry.numerics import Dual
+
+    d = Design.from_type(name)
+    z = np.r_[0.0, 1e-9, np.linspace(1e-4, 0.999, 201)]
+    val, der = folding_angles(d, z), folding_angle_derivatives(d, z)
+    for f in ("omega_b", "omega2"):
+        dual = cell_angles(d.k, d.side_mm, Dual(z, np.ones_like(z)), ("omega1", f))[f]
+        cs = cell_angles(d.k, d.side_mm, z + 1j * COMPLEX_STEP, (f,))[f]
+        np.testing.assert_allclose(dual.v, getattr(val, f), rtol=1e-13, atol=1e-14, err_msg=f)
+        np.testing.assert_allclose(np.real(cs), getattr(val, f), rtol=1e-13, atol=1e-14, err_msg=f)
+        np.testing.assert_allclose(dual.d[1:], getattr(der, f)[1:], rtol=1e-11, atol=1e-13, err_msg=f)
+        np.testing.assert_allclose(np.imag(cs[2:]) / COMPLEX_STEP, getattr(der, f)[2:], rtol=1e-11, err_msg=f)
+
+
+@given(
+    a=st.lists(st.floats(-3.0, 3.0), min_size=4, max_size=4),
+    b=st.lists(st.floats(0.5, 3.0), min_size=4, max_size=4),
+)
+def test_dual_operations_leave_their_operands_unchanged(a: list[float], b: list[float]) -> None:
+    """The Dual methods write temporaries in place: operands (arrays, a scalar part, a complex part)
+    keep their values and each result is the product, quotient ... rule written out."""
+    from origami_spring.geometry.numerics import Dual
+
+    x = Dual(np.array(a[:2]), np.array(a[2:]))
+    y = Dual(np.array(b[:2]), np.array(b[2:]))
+    scalar_d = Dual(np.array(b[:2]), 1.0)
+    complex_d = Dual(np.array(b[:2]), np.array(b[2:]) * (1 + 1j))
+    before = [(u.v.copy(), np.copy(u.d)) for u in (x, y, scalar_d, complex_d)]
+    np.testing.assert_array_equal((x * y).d, x.d * y.v + x.v * y.d)
+    np.testing.assert_array_equal((x / y).d, (x.d - x.v / y.v * y.d) / y.v)
+    np.testing.assert_array_equal((2.0 / y).d, -(2.0 / y.v) * y.d / y.v)
+    np.testing.assert_array_equal((y**-2.5).d, -2.5 * y.v**-2.5 / y.v * y.d)
+    np.testing.assert_array_equal(np.sqrt(y).d, 0.5 * y.d / np.sqrt(y.v))
+    np.testing.assert_array_equal(np.arctan(x).d, x.d / (1.0 + x.v * x.v))
+    np.testing.assert_array_equal(x.cos_sin()[0].d, -np.sin(x.v) * x.d)
+    np.testing.assert_array_equal((x * scalar_d).d, x.d * scalar_d.v + x.v)
+    np.testing.assert_array_equal((x * complex_d).d, x.d * complex_d.v + x.v * complex_d.d)
+    np.testing.assert_array_equal((x / complex_d).d, (x.d - x.v / complex_d.v * complex_d.d) / complex_d.v)
+    for u, (v, dv) in zip((x, y, scalar_d, complex_d), before, strict=True):
+        np.testing.assert_array_equal(u.v, v)
+        np.testing.assert_array_equal(u.d, dv)
+
+
 @pytest.mark.parametrize("name", KERNEL_TYPES)
 def test_second_order_jet_and_a_dual_of_duals_of_the_one_kernel_agree(name: str) -> None:
     """Jet2 (z~, 1, 0) and Dual((z~, 1), (1, 0)) give the same value, d/dz~ and d2/dz~2 of every angle."""

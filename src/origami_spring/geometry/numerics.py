@@ -82,17 +82,20 @@ class Dual:
 
     def __rtruediv__(self, o: Any) -> Dual:
         q = o / self.v
-        return Dual(q, -q * self.d / self.v)
+        t = -q
+        return Dual(q, _into(np.divide, _into(np.multiply, t, self.d, t), self.v, t))
 
     def __pow__(self, p: Any) -> Dual:
         """``self ** p`` for a constant (float or complex) exponent p."""
         vp = self.v**p
-        return Dual(vp, p * vp / self.v * self.d)
+        t = p * vp
+        return Dual(vp, _into(np.multiply, _into(np.divide, t, self.v, t), self.d, t))
 
     def cos_sin(self) -> tuple[Dual, Dual]:
         """``(cos(self), sin(self))`` from one cosine and one sine of the value."""
         c, s = np.cos(self.v), np.sin(self.v)
-        return Dual(c, -s * self.d), Dual(s, c * self.d)
+        t = -s
+        return Dual(c, _into(np.multiply, t, self.d, t)), Dual(s, c * self.d)
 
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
         return _apply_ufunc(Dual, (_UNARY, _BINARY, _REFLECTED), ufunc, method, inputs, kwargs)
@@ -145,7 +148,13 @@ def _one_minus_square(v: Any) -> Any:
 
 def _sqrt(x: Dual) -> Dual:
     s = np.sqrt(x.v)
-    return Dual(s, 0.5 * x.d / s)
+    t = 0.5 * x.d
+    return Dual(s, _into(np.divide, t, s, t))
+
+
+def _arctan(x: Dual) -> Dual:
+    t = x.v * x.v
+    return Dual(np.arctan(x.v), _into(np.divide, x.d, _into(np.add, 1.0, t, t), t))
 
 
 #: The unary ufuncs of a :class:`Dual` x = (v, d): ufunc -> its value and derivative, chain rule applied.
@@ -154,7 +163,7 @@ _UNARY: dict[Any, Callable[[Dual], Dual]] = {
     np.sin: lambda x: Dual(np.sin(x.v), np.cos(x.v) * x.d),
     np.cos: lambda x: Dual(np.cos(x.v), -np.sin(x.v) * x.d),
     np.arcsin: lambda x: Dual(np.arcsin(x.v), x.d / np.sqrt(_one_minus_square(x.v))),
-    np.arctan: lambda x: Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v)),
+    np.arctan: _arctan,
     np.negative: Dual.__neg__,
 }
 _BINARY = {np.add: Dual.__add__, np.subtract: Dual.__sub__, np.multiply: Dual.__mul__, np.true_divide: Dual.__truediv__}

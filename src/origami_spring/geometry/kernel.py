@@ -19,6 +19,7 @@ Vectors are tuples of three coordinate arrays so that only elementwise operation
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -45,11 +46,18 @@ def sin_phi_prime(k: int, z: Any) -> Num:
     return (k - 1) / (k + 1) * _num(z)
 
 
-def _newton_step(k: int, x: Num, rho: Num) -> Num:
-    """One Newton step on ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi``."""
+def _newton_step(k: int, x: Num, rho: Num, rho_v: Any) -> Num:
+    """One Newton step on ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi``; ``rho_v`` the real part of rho.
+
+    The slope dh/dx is taken in real arithmetic, at the real parts of x and rho: the value is that of
+    a full Newton step, and for a number carrying derivatives the step (a chord step) makes the root
+    right to one more derivative order, since the slope's own derivatives would enter only
+    multiplied by h, which is of the order being corrected.
+    """
     y = rho * x
     h = (k - 1) * np.arcsin(y) + (k + 1) * np.arcsin(x) - math.pi
-    dh = (k - 1) * rho / np.sqrt(1.0 - y * y) + (k + 1) / np.sqrt(1.0 - x * x)
+    x_v, y_v = real_part(x), real_part(y)
+    dh = (k - 1) * rho_v / np.sqrt(1.0 - y_v * y_v) + (k + 1) / np.sqrt(1.0 - x_v * x_v)
     return x - h / dh
 
 
@@ -63,11 +71,11 @@ def arc_angles(k: int, z: Any) -> tuple[Num, Num, Num]:
     ``h(x) = (k-1) asin(rho x) + (k+1) asin(x) - pi = 0``, increasing and smooth for x <= sin(pi/3).
     Newton in real arithmetic from ``x0 = sin(pi / ((k-1) rho + k + 1))`` (exact at z~ = 0 and 1)
     converges to round-off in three steps for every z~ in [0, 1] and k >= 2. For a number carrying
-    derivatives, Newton steps in that number type follow, one per derivative order (each step
-    doubles the order to which the root is right: the first gives the implicit function theorem's
-    ``dx = -h_rho drho / h_x`` at the real root, the second the exact second derivative). The
-    residual is checked in every case. Long float arrays are solved in cache-resident slices
-    (:func:`~origami_spring.geometry.numerics.in_chunks`).
+    derivatives, Newton steps in that number type follow, one per derivative order, each with the
+    real slope dh/dx (each step adds one order to which the root is right: the first gives the
+    implicit function theorem's ``dx = -h_rho drho / h_x`` at the real root, the second the exact
+    second derivative). The residual is checked in every case. Long float arrays are solved in
+    cache-resident slices (:func:`~origami_spring.geometry.numerics.in_chunks`).
     """
     return in_chunks(lambda x: _arc_angles(k, x), _num(z))
 
@@ -80,9 +88,9 @@ def _arc_angles(k: int, z: Num) -> tuple[Num, Num, Num]:
     rho_v = real_part(rho)
     x = np.sin(math.pi / ((k - 1) * rho_v + (k + 1)))
     for _ in range(RADIUS_NEWTON_ITERATIONS):
-        x = _newton_step(k, x, rho_v)
+        x = _newton_step(k, x, rho_v, rho_v)
     for _ in range(derivative_order(z)):
-        x = _newton_step(k, x, rho)
+        x = _newton_step(k, x, rho, rho_v)
     half_alpha, half_beta = np.arcsin(rho * x), np.arcsin(x)
     res = (k - 1) * real_part(half_alpha) + (k + 1) * real_part(half_beta) - math.pi
     if not (np.abs(res) <= RADIUS_RESIDUAL_TOL).all():  # NaN fails too
@@ -93,34 +101,60 @@ def _arc_angles(k: int, z: Num) -> tuple[Num, Num, Num]:
 class Lattice:
     """Vertex lattice of a 2k-gon spring of side ``a`` (mm) at z~ (any number type).
 
-    Holds alpha, beta (rad), the radius r (mm) and sin(phi') in that number type.
+    Holds alpha, beta, beta/2 (rad), the radius r (mm) and sin(phi') in that number type.
     """
 
-    __slots__ = ("a", "alpha", "beta", "k", "r", "sp", "z")
+    __slots__ = ("_xy", "a", "alpha", "beta", "half_beta", "k", "r", "sp", "z")
 
     def __init__(self, k: int, a: float, z: Any) -> None:
         self.k, self.a, self.z = k, a, _num(z)
         self.alpha, self.beta, r_over_a = arc_angles(k, self.z)
+        self.half_beta = 0.5 * self.beta
         self.r = a * r_over_a
         self.sp = sin_phi_prime(k, self.z)
+        self._xy: dict[tuple[int, int], tuple[Num, Num]] = {}
 
     def column(self) -> Lattice:
         """This lattice with every (m,) array (float or complex) as a column (m, 1), to broadcast with (V,) indices."""
         out = Lattice.__new__(Lattice)
-        out.k, out.a = self.k, self.a
+        out.k, out.a, out._xy = self.k, self.a, {}
         out.z, out.alpha, out.beta = self.z[:, None], self.alpha[:, None], self.beta[:, None]
-        out.r, out.sp = self.r[:, None], self.sp[:, None]
+        out.half_beta, out.r, out.sp = self.half_beta[:, None], self.r[:, None], self.sp[:, None]
         return out
 
+    def xy(self, m: int, j: int) -> tuple[Num, Num]:
+        """``(r cos t, r sin t)``, mm, at the lattice angle ``t = m beta/2 - j alpha`` (ints m, j), each formed once.
 
-def _cos_sin(t: Num) -> tuple[Num, Num]:
-    return t.cos_sin() if isinstance(t, (Dual, Jet2)) else (np.cos(t), np.sin(t))
+        The angle 0 needs no cosine and sine, and the negative of a formed angle reuses it (cos even,
+        sin odd): the same values as forming them.
+        """
+        if (m, j) not in self._xy:
+            if (-m, -j) in self._xy:
+                x, y = self._xy[-m, -j]
+                self._xy[m, j] = (x, -y)
+            elif m == 0 and j == 0:
+                self._xy[m, j] = (self.r, 0.0 * self.r)
+            else:
+                self._xy[m, j] = _polar(self, m, j)
+        return self._xy[m, j]
 
 
-def lattice_point(lat: Lattice, s: Any, j: Any) -> Vec:
-    """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~."""
-    c, si = _cos_sin(_combination(s, lat.beta, -j, lat.alpha))
-    return lat.r * c, lat.r * si, lat.a * _combination(s, lat.sp, j, lat.z)
+def _polar(lat: Lattice, m: Any, j: Any) -> tuple[Num, Num]:
+    """``(r cos t, r sin t)``, mm, at ``t = m beta/2 - j alpha`` (ints or integer arrays)."""
+    t = _combination(m, lat.half_beta, -j, lat.alpha)
+    c, si = t.cos_sin() if isinstance(t, (Dual, Jet2)) else (np.cos(t), np.sin(t))
+    return lat.r * c, lat.r * si
+
+
+def lattice_point(lat: Lattice, s: Any, j: Any, turn: int = 0) -> Vec:
+    """Vertex P(s, j) (module docstring), mm; ``s``, ``j`` ints or integer arrays broadcasting with z~.
+
+    With ``turn`` the frame is turned about the axis by ``turn`` beta/2 (the angle of P becomes
+    ``(2s - turn) beta/2 - j alpha``, the same as ``s beta - j alpha`` for turn 0). For int s, j the
+    x and y come from :meth:`Lattice.xy` (formed once per angle).
+    """
+    x, y = lat.xy(2 * s - turn, j) if isinstance(s, int) and isinstance(j, int) else _polar(lat, 2 * s - turn, j)
+    return x, y, lat.a * _combination(s, lat.sp, j, lat.z)
 
 
 def _combination(s: Any, u: Num, j: Any, w: Num) -> Num:
@@ -181,6 +215,22 @@ def _half_plane_angle(p: Vec, q: Vec, x: Vec, y: Vec) -> Num:
     return _angle(_sub(u, _scale(e, _dot(u, e))), _sub(w, _scale(e, _dot(w, e))))
 
 
+def _facet_0_vertex(k: int, i: int) -> tuple[int, int]:
+    """Lattice indices (s, j) of vertex w_i of facet 0 (see :func:`cell_angles`), 0 <= i < 2k."""
+    return (i, 0) if i <= k + 1 else (0, 2 * k - i)
+
+
+def _centring_turn(k: int, vertices: list[int]) -> int:
+    """The turn, k or k + 1, of the frame in which the facet-0 vertices w_i (i in ``vertices``) need the
+    fewest cosine-sine pairs (:meth:`Lattice.xy`: one per angle up to sign, none for the angle 0)."""
+
+    def pairs(turn: int) -> int:
+        angles = {(2 * s - turn, j) for s, j in (_facet_0_vertex(k, i) for i in vertices)}
+        return len({max(t, (-t[0], -t[1])) for t in angles} - {(0, 0)})
+
+    return min((k, k + 1), key=pairs)
+
+
 def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) -> dict[str, Num]:
     """The requested folding angles (rad) at z~ (any number type), from the lattice vertices.
 
@@ -192,17 +242,25 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
     :class:`~origami_spring.geometry.folded.FoldAngles` (S16-S23 generalised, Fig. S3, ERRATA 8).
     """
     lat = Lattice(k, a, z)
-    cache: dict[int, Vec] = {}
+    cache: dict[tuple[int, int], Vec] = {}
 
-    def w(i: int) -> Vec:
-        i %= 2 * k
-        if i not in cache:
-            cache[i] = lattice_point(lat, i, 0) if i <= k + 1 else lattice_point(lat, 0, 2 * k - i)
-        return cache[i]
+    def facet_0(turn: int) -> Callable[[int], Vec]:
+        """``w(i)``, vertex i of facet 0, in the frame turned by ``turn`` beta/2 (each formed once)."""
 
-    def point(s2: int) -> Vec:
-        return w(s2 // 2) if s2 % 2 == 0 else _scale(_add(w(s2 // 2), w(s2 // 2 + 1)), 0.5)
+        def w(i: int) -> Vec:
+            i %= 2 * k
+            if (i, turn) not in cache:
+                cache[i, turn] = lattice_point(lat, *_facet_0_vertex(k, i), turn)
+            return cache[i, turn]
 
+        return w
+
+    # The angles do not depend on the frame. With the dihedral angles (all vertices of facet 0) all
+    # are formed in the lattice frame, sharing vertices; otherwise omega_b and omega2 each in the
+    # frame turned to centre its vertices, where they lie in mirror pairs w_i, w_(turn-i) that share
+    # a cosine and sine (Lattice.xy).
+    w = facet_0(0)
+    lattice_frame = "omega1_dihedral" in names or "omega2_dihedral" in names
     out: dict[str, Num] = {}
     if "omega1" in names:
         out["omega1"] = np.arcsin(lat.z) + np.arcsin(lat.sp)
@@ -212,10 +270,17 @@ def cell_angles(k: int, a: float, z: Any, names: tuple[str, ...] = ANGLE_NAMES) 
         facet_k += [lattice_point(lat, k, 2 * k - i) for i in range(k + 2, 2 * k)]
         out["omega1_dihedral"] = _half_plane_angle(w(k), w(k + 1), m0, _mean(facet_k))
     if "omega_b" in names:
-        o = _mean([w(0), w(1), w(k), w(k + 1)])
-        out["omega_b"] = math.pi - _angle(_sub(w(0), o), _sub(w(k), o))
+        wb = w if lattice_frame else facet_0(_centring_turn(k, [0, 1, k, k + 1]))
+        o = _mean([wb(0), wb(1), wb(k), wb(k + 1)])
+        out["omega_b"] = math.pi - _angle(_sub(wb(0), o), _sub(wb(k), o))
     if "omega2" in names:
-        od = _scale(_add(w(0), w(k)), 0.5)
+        ends = [s2 // 2 + i for s2 in (k, 3 * k) for i in range(1 + s2 % 2)]  # of point(k), point(3k)
+        wd = w if lattice_frame else facet_0(_centring_turn(k, [0, k, *ends]))
+
+        def point(s2: int) -> Vec:
+            return wd(s2 // 2) if s2 % 2 == 0 else _scale(_add(wd(s2 // 2), wd(s2 // 2 + 1)), 0.5)
+
+        od = _scale(_add(wd(0), wd(k)), 0.5)
         out["omega2"] = math.pi - _angle(_sub(point(k), od), _sub(point(3 * k), od))
     if "omega2_dihedral" in names:
         half_small = _mean([w(i) for i in range(k + 1)])

@@ -64,8 +64,11 @@ class Dual:
         return Dual(-self.v, -self.d)
 
     def __mul__(self, o: Any) -> Dual:
+        if o is self:  # a square: d v + v d = 2 (v d) exactly, one product fewer
+            return Dual(self.v * self.v, 2.0 * (self.v * self.d))
         if isinstance(o, Dual):
-            return Dual(self.v * o.v, self.d * o.v + self.v * o.d)
+            t = self.d * o.v
+            return Dual(self.v * o.v, _into(np.add, t, self.v * o.d, t))
         return Dual(self.v * o, self.d * o)
 
     __rmul__ = __mul__
@@ -73,25 +76,46 @@ class Dual:
     def __truediv__(self, o: Any) -> Dual:
         if isinstance(o, Dual):
             q = self.v / o.v
-            return Dual(q, (self.d - q * o.d) / o.v)
+            t = q * o.d
+            return Dual(q, _into(np.divide, _into(np.subtract, self.d, t, t), o.v, t))
         return Dual(self.v / o, self.d / o)
 
     def __rtruediv__(self, o: Any) -> Dual:
         q = o / self.v
-        return Dual(q, -q * self.d / self.v)
+        t = -q
+        return Dual(q, _into(np.divide, _into(np.multiply, t, self.d, t), self.v, t))
 
     def __pow__(self, p: Any) -> Dual:
         """``self ** p`` for a constant (float or complex) exponent p."""
         vp = self.v**p
-        return Dual(vp, p * vp / self.v * self.d)
+        t = p * vp
+        return Dual(vp, _into(np.multiply, _into(np.divide, t, self.v, t), self.d, t))
 
     def cos_sin(self) -> tuple[Dual, Dual]:
         """``(cos(self), sin(self))`` from one cosine and one sine of the value."""
         c, s = np.cos(self.v), np.sin(self.v)
-        return Dual(c, -s * self.d), Dual(s, c * self.d)
+        t = -s
+        return Dual(c, _into(np.multiply, t, self.d, t)), Dual(s, c * self.d)
 
     def __array_ufunc__(self, ufunc: Any, method: str, *inputs: Any, **kwargs: Any) -> Any:
         return _apply_ufunc(Dual, (_UNARY, _BINARY, _REFLECTED), ufunc, method, inputs, kwargs)
+
+
+def _into(ufunc: Any, a: Any, b: Any, temp: Any) -> Any:
+    """``ufunc(a, b)``, written into ``temp`` (a or b, a temporary of the caller) when that can hold it.
+
+    That is when temp is an array and a, b are floats or arrays of temp's shape and type: the same
+    values, one array fewer to allocate (the operations on Dual parts make mostly temporaries).
+    """
+    if isinstance(temp, np.ndarray) and _fits(a, temp) and _fits(b, temp):
+        return ufunc(a, b, out=temp)
+    return ufunc(a, b)
+
+
+def _fits(x: Any, temp: NDArray[Any]) -> bool:
+    if isinstance(x, np.ndarray):
+        return x.shape == temp.shape and x.dtype == temp.dtype
+    return isinstance(x, float)
 
 
 def _apply_ufunc(
@@ -116,9 +140,21 @@ def _apply_ufunc(
     return NotImplemented
 
 
+def _one_minus_square(v: Any) -> Any:
+    """``1 - v v``, in the memory of the product."""
+    t = v * v
+    return _into(np.subtract, 1.0, t, t)
+
+
 def _sqrt(x: Dual) -> Dual:
     s = np.sqrt(x.v)
-    return Dual(s, 0.5 * x.d / s)
+    t = 0.5 * x.d
+    return Dual(s, _into(np.divide, t, s, t))
+
+
+def _arctan(x: Dual) -> Dual:
+    t = x.v * x.v
+    return Dual(np.arctan(x.v), _into(np.divide, x.d, _into(np.add, 1.0, t, t), t))
 
 
 #: The unary ufuncs of a :class:`Dual` x = (v, d): ufunc -> its value and derivative, chain rule applied.
@@ -126,8 +162,8 @@ _UNARY: dict[Any, Callable[[Dual], Dual]] = {
     np.sqrt: _sqrt,
     np.sin: lambda x: Dual(np.sin(x.v), np.cos(x.v) * x.d),
     np.cos: lambda x: Dual(np.cos(x.v), -np.sin(x.v) * x.d),
-    np.arcsin: lambda x: Dual(np.arcsin(x.v), x.d / np.sqrt(1.0 - x.v * x.v)),
-    np.arctan: lambda x: Dual(np.arctan(x.v), x.d / (1.0 + x.v * x.v)),
+    np.arcsin: lambda x: Dual(np.arcsin(x.v), x.d / np.sqrt(_one_minus_square(x.v))),
+    np.arctan: _arctan,
     np.negative: Dual.__neg__,
 }
 _BINARY = {np.add: Dual.__add__, np.subtract: Dual.__sub__, np.multiply: Dual.__mul__, np.true_divide: Dual.__truediv__}
@@ -169,6 +205,9 @@ class Jet2:
         return Jet2(-self.v, -self.d, -self.dd)
 
     def __mul__(self, o: Any) -> Jet2:
+        if o is self:  # a square, with the same values as the general product (v dd = dd v)
+            v_dd = self.v * self.dd
+            return Jet2(self.v * self.v, 2.0 * (self.v * self.d), v_dd + 2.0 * (self.d * self.d) + v_dd)
         if isinstance(o, Jet2):
             return Jet2(
                 self.v * o.v,

@@ -103,42 +103,39 @@ _FLAGS = {"reassoc", "contract"}
 
 
 @njit(cache=True, fastmath=_FLAGS)
-def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, n: int) -> int:
+def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, last: IntArray, n: int) -> int:
     """In-place L D L^T of the profile (skyline) matrix ``prof``: row i holds A_ij for first[i] <= j <= i at
-    ``start[i] + j - first[i]`` (the diagonal last). On return the same places hold L_ij (j < i) and D_i.
-    Returns -1 on success or the index of the first zero/non-finite pivot.
+    ``start[i] + j - first[i]`` (the diagonal last); column j reaches rows up to ``last[j]``. On return the
+    same places hold L_ij (j < i) and D_i. Returns -1 on success or the index of the first zero/non-finite
+    pivot.
 
-    Row by row (Crout): with u_j = L_ij D_j,
-    ``u_j = A_ij - sum_(k = max(first[i], first[j]))^(j - 1) u_k L_jk`` for first[i] <= j < i, then
-    ``L_ij = u_j / D_j`` and ``D_i = A_ii - sum_j L_ij u_j``: each sum a dot product of two contiguous
-    slices (row i's u and row j of L). About 2-3 times faster compiled than the right-looking update of
-    every later row per column, for the same envelope (IOS-8 n = 8, 776 dofs: ~0.4 ms against 1.0-1.4 ms)."""
+    Right-looking: once column j is final (D_j, L_ij = A_ij / D_j), every row i of its reach is updated,
+    ``A_ik -= L_ij A_kj`` for j < k <= i, a contiguous stretch of row i with no loop-carried sum."""
     w = 0
-    for i in range(n):
-        w = max(w, i - first[i])
-    u = np.empty(w)  # u[j - first[i]] = L_ij D_j of the row being factored
-    for i in range(n):
-        fi = first[i]
-        m = i - fi
-        row = prof[start[i] : start[i] + m + 1]  # A_ij, j = first[i] ... i
-        for jj in range(m):
-            j = fi + jj
-            lo = max(fi, first[j])
-            lj = prof[start[j] + lo - first[j] : start[j] + j - first[j]]  # L_jk, k = lo ... j - 1
-            ui = u[lo - fi : jj]
-            s = row[jj]
-            for c in range(jj - (lo - fi)):
-                s -= ui[c] * lj[c]
-            u[jj] = s
-        d = row[m]
-        for jj in range(m):
-            j = fi + jj
-            lij = u[jj] / prof[start[j] + j - first[j]]
-            row[jj] = lij
-            d -= lij * u[jj]
+    for j in range(n):
+        w = max(w, last[j] - j)
+    col = np.empty(w)  # col[a] = A_(j+1+a) j before the division (0 outside the row's envelope)
+    for j in range(n):
+        d = prof[start[j] + j - first[j]]
         if not (d != 0.0 and math.isfinite(d)):
-            return i
-        row[m] = d
+            return j
+        inv = 1.0 / d
+        reach = last[j] - j
+        for a in range(reach):
+            i = j + 1 + a
+            if first[i] <= j:
+                at = start[i] + j - first[i]
+                col[a] = prof[at]
+                prof[at] = col[a] * inv
+            else:
+                col[a] = 0.0
+        for a in range(reach):
+            i = j + 1 + a
+            if first[i] <= j:
+                at = start[i] + j - first[i]  # row i from column j on
+                lij = prof[at]
+                for c in range(a + 1):
+                    prof[at + 1 + c] -= lij * col[c]
     return -1
 
 
@@ -150,6 +147,7 @@ def _ldl_factor(
     prof: FloatArray,
     start: IntArray,
     first: IntArray,
+    last: IntArray,
     n: int,
 ) -> int:
     """Fill the profile ``prof`` with the lower-triangle CSR entries ``data[src]`` at ``dst`` (zeros elsewhere),
@@ -158,7 +156,7 @@ def _ldl_factor(
     prof[:] = 0.0
     for p in range(src.shape[0]):
         prof[dst[p]] = data[src[p]]
-    if _ldl_profile(prof, start, first, n) >= 0:
+    if _ldl_profile(prof, start, first, last, n) >= 0:
         return -1
     negative = 0
     for i in range(n):
@@ -197,6 +195,7 @@ class _BandAnalysis:
     size: int  # length of the profile storage
     perm: IntArray  # new position -> old index
     first: IntArray  # (n,) first column of each permuted row's envelope
+    last: IntArray  # (n,) last row whose envelope holds each column
     start: IntArray  # (n,) offset of each row in the profile storage
     src: IntArray  # CSR data indices of the lower-triangle entries
     dst: IntArray  # their profile positions
@@ -250,15 +249,18 @@ class BandedLDL:
         if n:
             start[1:] = np.cumsum(span + 1)[:-1]
         size = int((span + 1).sum())
+        last = np.arange(n, dtype=np.int64)
+        np.maximum.at(last, first, np.arange(n, dtype=np.int64))  # row i reaches back to column first[i] ...
+        last = np.maximum.accumulate(last)  # ... and so every column between
         src = np.flatnonzero(lower).astype(np.int64)
         dst = (start[pi[lower]] + pj[lower] - first[pi[lower]]).astype(np.int64)
-        return _BandAnalysis(n, size, perm, first, start, src, dst)
+        return _BandAnalysis(n, size, perm, first, last, start, src, dst)
 
     def factor(self, data: FloatArray, analysis: object) -> _BandFactor | None:
         a = analysis
         assert isinstance(a, _BandAnalysis)
         prof = np.empty(a.size)
-        negative = _ldl_factor(data, a.src, a.dst, prof, a.start, a.first, a.n)
+        negative = _ldl_factor(data, a.src, a.dst, prof, a.start, a.first, a.last, a.n)
         return None if negative < 0 else _BandFactor(a, prof, negative)
 
 

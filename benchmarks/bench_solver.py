@@ -11,6 +11,9 @@ absent this script creates it (``git worktree add`` into a temporary folder and 
    refreshes, active set and pattern, printed apart from the per-iteration time);
 4. scaling of the full stretch of IOS-8 with n = 8 ... 128 (new code only above n = 16, where v0.1.0
    takes minutes): total time, iterations per increment, fitted exponent, peak RSS of n = 128;
+Sections 1-3 also print the second run of the same path in the same process (numba's one-time set-up, about
+0.5-0.8 s, and first-call costs paid by the first run; what the studio, a sweep worker or a notebook sees from
+their second path on).
 ``origami-spring reproduce --solver`` end to end, both versions: ``benchmarks/bench_reproduce.py``.
 """
 
@@ -35,7 +38,7 @@ d = Design.from_type(args["type"], r0_mm=10.0, cells=args["cells"])
 m = build_model(d)
 stretch = args["stretch"]
 new = args["new"]
-refresh = [0.0]
+refresh, refresh_s = [0.0], 0.0
 if new:
     from origami_spring.solver import SolverOptions, simulate
     from origami_spring.solver.trace import PathProblem
@@ -50,9 +53,14 @@ if new:
         return g
 
     PathProblem.refresh, PathProblem.stage = timed(PathProblem.refresh), timed(PathProblem.stage)
+
+    def path():
+        return simulate(m, stretch, SolverOptions(steps=args["steps"], contact=args["contact"]))
+
     t = time.perf_counter()
-    r = simulate(m, stretch, SolverOptions(steps=args["steps"], contact=args["contact"]))
+    r = path()
     wall = time.perf_counter() - t
+    refresh_s = refresh[0]  # of this first run
     done = r.complete
     outcome = r.outcome.value
 else:
@@ -65,9 +73,21 @@ else:
         r, done = exc.partial, False
     wall = time.perf_counter() - t
     outcome = "completed" if done else "failed"
+
+    def path():
+        try:
+            return run(m, stretch, SolverOptions(steps=args["steps"], contact=args["contact"]))
+        except PathConvergenceError as exc:
+            return exc.partial
+warm = None
+if args["warm"]:  # the same path again in the same process (as in the studio, a sweep worker, a notebook)
+    t = time.perf_counter()
+    path()
+    warm = time.perf_counter() - t
 import resource
-print(json.dumps({"wall": wall, "its": r.newton_iterations + r.relax_iterations, "incr": len(r.increments) - 1,
-                  "newton": r.newton_iterations, "refresh_s": refresh[0],
+print(json.dumps({"wall": wall, "warm": warm, "its": r.newton_iterations + r.relax_iterations,
+                  "incr": len(r.increments) - 1,
+                  "newton": r.newton_iterations, "refresh_s": refresh_s,
                   "done": done, "outcome": outcome, "dofs": m.n_dofs,
                   "force": r.increments[-1].force_N if r.increments else None,
                   "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
@@ -83,26 +103,34 @@ def full_stretch_mm(type_name: str, cells: int) -> float:
     return d.stretch_mm(0.8, build_model(d).z0, "paper")
 
 
-def run(python: str, new: bool, type_name: str, cells: int, steps: int, stretch: float | None, contact: bool) -> dict:
+def run(
+    python: str, new: bool, type_name: str, cells: int, steps: int, stretch: float | None, contact: bool, warm: bool
+) -> dict:
     if stretch is None:
         stretch = full_stretch_mm(type_name, cells)
     args = {"type": type_name, "cells": cells, "steps": steps, "stretch": stretch, "contact": contact, "new": new}
+    args["warm"] = warm
     # the baseline imports its own checkout: a PYTHONPATH pointing at the new code is not passed on to it
     env = dict(os.environ) if new else {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     out = subprocess.run([python, "-c", _RUN, json.dumps(args)], capture_output=True, text=True, check=True, env=env)
     return dict(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
-def pair(base: str, repeats: int, *spec: object, baseline: bool = True) -> tuple[dict, dict | None]:
-    """min-of-``repeats`` wall of the new code and of v0.1.0, interleaved."""
+def pair(base: str, repeats: int, *spec: object, baseline: bool = True, warm: bool = True) -> tuple[dict, dict | None]:
+    """min-of-``repeats`` wall of the new code and of v0.1.0, interleaved; with ``warm``, each process runs the path
+    a second time and ``warm`` holds the min of those second runs."""
     new_runs, old_runs = [], []
     for _ in range(repeats):
-        new_runs.append(run(sys.executable, True, *spec))  # type: ignore[arg-type]
+        new_runs.append(run(sys.executable, True, *spec, warm))  # type: ignore[arg-type]
         if baseline:
-            old_runs.append(run(base, False, *spec))  # type: ignore[arg-type]
-    best_new = min(new_runs, key=lambda r: r["wall"])
-    best_old = min(old_runs, key=lambda r: r["wall"]) if old_runs else None
-    return best_new, best_old
+            old_runs.append(run(base, False, *spec, warm))  # type: ignore[arg-type]
+
+    def best(runs: list[dict]) -> dict:
+        out = dict(min(runs, key=lambda r: r["wall"]))
+        out["warm"] = min(r["warm"] for r in runs) if warm else None
+        return out
+
+    return best(new_runs), (best(old_runs) if old_runs else None)
 
 
 def line(label: str, new: dict, old: dict | None) -> None:
@@ -116,6 +144,11 @@ def line(label: str, new: dict, old: dict | None) -> None:
         text += f" | v0.1.0 {old['wall']:7.2f} s {old['its']:6d} its {oms:6.3f} ms/it"
         text += f" | speed-up {old['wall'] / new['wall']:5.1f}x"
     print(text, flush=True)
+    if new.get("warm") is not None:
+        text = f"{'':34} second run in the same process: new {new['warm']:7.2f} s"
+        if old is not None and old.get("warm") is not None:
+            text += f" | v0.1.0 {old['warm']:7.2f} s | speed-up {old['warm'] / new['warm']:5.1f}x"
+        print(text, flush=True)
 
 
 def main() -> None:
@@ -142,7 +175,7 @@ def main() -> None:
         print("# 4. scaling: full stretch of IOS-8, 50 nominal increments (v0.1.0 only up to n = 16)")
         ns, walls = [], []
         for n in (n for n in (8, 16, 32, 64, 128) if n <= a.max_cells):
-            new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=n <= 16)
+            new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=n <= 16, warm=False)
             line(f"IOS-8 n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
             per = new["newton"] / max(new["incr"], 1)
             per_old = f" (v0.1.0 {old['newton'] / max(old['incr'], 1):.2f})" if old is not None else ""

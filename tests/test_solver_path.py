@@ -232,6 +232,53 @@ def test_stretch_to_returns_the_converged_part_instead_of_raising() -> None:
     assert not cut.complete and cut.outcome.value == "min_increment"
 
 
+def test_a_saddle_is_left_on_the_same_side_whatever_the_eigenvector_sign(monkeypatch: pytest.MonkeyPatch) -> None:
+    """IOS-4 n = 2 ends its rest-length ramp on a saddle (one negative pivot); the relaxation pushes along the
+    lowest mode to the side of lower energy, so the relaxed state is the same when the eigensolver returns
+    the mode with the other sign."""
+    from origami_spring.solver import trace
+
+    model = build_model(Design.from_type("IOS-4", r0_mm=10.0, cells=2))
+    modes: list[np.ndarray] = []
+    lowest = trace._lowest_mode
+
+    def recorded(k: object, flip: bool) -> np.ndarray | None:
+        mode = lowest(k)  # type: ignore[arg-type]
+        assert mode is not None
+        modes.append(mode)
+        return -mode if flip else mode
+
+    states = []
+    for flip in (False, True):
+        monkeypatch.setattr(trace, "_lowest_mode", lambda k, flip=flip: recorded(k, flip))
+        states.append(trace.relax(model, SolverOptions())[0])
+    assert len(modes) == 2  # the saddle was met in both runs
+    np.testing.assert_array_equal(states[0], states[1])
+
+
+def test_lowest_mode_by_lanczos_equals_the_dense_eigenvector() -> None:
+    """Above STABILITY_CHECK_MAX_DOFS the saddle check's shift-invert Lanczos (on the envelope L D L^T) finds
+    the eigenvector LAPACK finds, to round-off: a banded random symmetric matrix with a spread spectrum
+    (diagonal 1 ... 1e4), shifted to one negative eigenvalue."""
+    import scipy.sparse as sp
+
+    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS, _lowest_mode
+
+    rng = np.random.default_rng(3)
+    n = STABILITY_CHECK_MAX_DOFS + 100
+    bands = [rng.uniform(-1.0, 1.0, n - d) for d in (1, 2, 5)]
+    k = sp.diags([10.0 ** rng.uniform(0, 4, n), *bands, *bands], [0, 1, 2, 5, -1, -2, -5], format="csr")
+    dense = k.toarray()
+    first, second = np.linalg.eigvalsh(dense)[:2]
+    k = sp.csr_matrix(k - 0.5 * (first + second) * sp.identity(n))  # the lowest eigenvalue alone below 0
+    vals, vecs = np.linalg.eigh(k.toarray())
+    assert vals[0] < 0.0 < vals[1]
+    expected = vecs[:, 0] if vecs[np.argmax(np.abs(vecs[:, 0])), 0] > 0.0 else -vecs[:, 0]
+    mode = _lowest_mode(k)
+    assert mode is not None
+    assert np.abs(mode - expected).max() < 1e-9
+
+
 @pytest.mark.parametrize("shifted", [True, False])
 def test_lowest_mode_above_the_dense_limit_is_the_most_negative_eigenvector(shifted: bool) -> None:
     """The shift-invert Lanczos of the saddle check (more dofs than STABILITY_CHECK_MAX_DOFS) on a stiff
@@ -242,7 +289,7 @@ def test_lowest_mode_above_the_dense_limit_is_the_most_negative_eigenvector(shif
 
     from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS, _lowest_mode
 
-    n = STABILITY_CHECK_MAX_DOFS + 500
+    n = max(3000, STABILITY_CHECK_MAX_DOFS + 500)  # c below makes the first mode negative from n ~ 2300 on
     c = 2e-3 if shifted else 0.0
     k = sp.diags([-1e3 * np.ones(n - 1), 2e3 * np.ones(n) - c, -1e3 * np.ones(n - 1)], [-1, 0, 1], format="csr")
     mode = _lowest_mode(k)

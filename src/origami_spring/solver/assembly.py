@@ -108,14 +108,13 @@ class _Base:
     ----------
     dofs : tuple of (P, d) int, the terms' dof arrays.
     keys : (nnz,) int, sorted keys row * n + col of the pattern's entries.
-    indptr, indices, diagonal : the pattern as in :class:`Assembler`.
+    pattern, diagonal : the pattern as in :class:`Assembler`.
     slots : tuple of (P, d, d) int per dof array, CSR data index (-1 held).
     """
 
     dofs: tuple[IntArray, ...]
     keys: IntArray
-    indptr: IntArray
-    indices: IntArray
+    pattern: Pattern
     diagonal: IntArray
     slots: tuple[IntArray, ...]
 
@@ -127,8 +126,8 @@ class _Base:
         keys.extend(k.ravel() for k in term_keys)
         allk = np.concatenate(keys)
         uniq = _sorted_unique(allk[allk >= 0])
-        indptr, indices, diagonal = _pattern(uniq, n)
-        return cls(dofs, uniq, indptr, indices, diagonal, tuple(_slots(k, uniq) for k in term_keys))
+        pattern, diagonal = _pattern(uniq, n)
+        return cls(dofs, uniq, pattern, diagonal, tuple(_slots(k, uniq) for k in term_keys))
 
 
 @dataclass(frozen=True)
@@ -139,7 +138,8 @@ class Assembler:
     ----------
     terms : tuple of EnergyTerm.
     supports : Supports.
-    indptr, indices : (n + 1,), (nnz,) int, CSR pattern of the reduced tangent (sorted columns).
+    pattern : the reduced tangent's CSR :class:`.linear.Pattern` (sorted columns; int32 arrays below 2^31
+        entries, scipy's own index type, so a matrix on it is built without converting them).
     slots : tuple of (P, d, d) int per term, CSR data index of each element-Hessian entry (-1 held).
     diagonal : (n,) int, CSR data index of each diagonal entry.
     base : the structural pattern :meth:`with_terms` merges new terms into (None: evaluation only).
@@ -147,8 +147,7 @@ class Assembler:
 
     terms: tuple[EnergyTerm, ...]
     supports: Supports
-    indptr: IntArray
-    indices: IntArray
+    pattern: Pattern
     slots: tuple[IntArray, ...]
     diagonal: IntArray
     base: _Base | None = None
@@ -157,7 +156,7 @@ class Assembler:
     def build(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
         inside = tuple(t for t in terms if _in_tangent(t))
         base = _Base.of(tuple(t.dofs for t in inside), supports)
-        asm = cls(inside, supports, base.indptr, base.indices, base.slots, base.diagonal, base)
+        asm = cls(inside, supports, base.pattern, base.slots, base.diagonal, base)
         return asm if len(inside) == len(terms) else asm.with_terms(tuple(terms))
 
     def with_terms(self, terms: tuple[EnergyTerm, ...]) -> Assembler:
@@ -168,9 +167,7 @@ class Assembler:
         the tangent have the dof arrays of this assembler's (only terms out of it changed) its pattern and slot
         maps are kept."""
         if len(terms) == len(self.terms) and all(a.dofs is b.dofs for a, b in zip(terms, self.terms, strict=True)):
-            return Assembler(
-                tuple(terms), self.supports, self.indptr, self.indices, self.slots, self.diagonal, self.base
-            )
+            return Assembler(tuple(terms), self.supports, self.pattern, self.slots, self.diagonal, self.base)
         base = self.base
         if base is None:
             return Assembler.build(tuple(terms), self.supports)
@@ -179,7 +176,7 @@ class Assembler:
         if len(in_tangent) == len(kept) and all(id(t.dofs) in kept for t in in_tangent):
             # the same dof arrays in the tangent (contact pairs far from contact changed only): the same pattern
             slots = tuple(kept[id(t.dofs)] if _in_tangent(t) else _no_slots(t) for t in terms)
-            return Assembler(tuple(terms), self.supports, self.indptr, self.indices, slots, self.diagonal, base)
+            return Assembler(tuple(terms), self.supports, self.pattern, slots, self.diagonal, base)
         where = {id(d): i for i, d in enumerate(base.dofs)}
         matched = [where.get(id(t.dofs), -1) for t in terms]
         if set(matched) - {-1} != set(range(len(base.dofs))):
@@ -192,7 +189,7 @@ class Assembler:
         extra = [i for i, m in enumerate(matched) if m < 0 and i not in outside]
         if not extra:
             slots = tuple(outside[i] if i in outside else base.slots[m] for i, m in enumerate(matched))
-            return Assembler(tuple(terms), self.supports, base.indptr, base.indices, slots, base.diagonal, base)
+            return Assembler(tuple(terms), self.supports, base.pattern, slots, base.diagonal, base)
         n = self.n_free
         sup = self.supports
         # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
@@ -205,12 +202,12 @@ class Assembler:
         present[inside] = base.keys[pos[inside]] == uk[inside]
         new = uk[~present]
         if new.size == 0:
-            keys, indptr, indices, diagonal = base.keys, base.indptr, base.indices, base.diagonal
+            keys, pattern, diagonal = base.keys, base.pattern, base.diagonal
             kept = {m: base.slots[m] for m in set(matched) - {-1}}
             upos = pos
         else:
             keys = np.insert(base.keys, np.searchsorted(base.keys, new), new)
-            indptr, indices, diagonal = _pattern(keys, n)
+            pattern, diagonal = _pattern(keys, n)
             remap = np.arange(base.keys.size, dtype=np.int64) + np.searchsorted(new, base.keys)
             kept = {m: _remap(base.slots[m], remap) for m in set(matched) - {-1}}
             upos = np.searchsorted(keys, uk)
@@ -222,7 +219,7 @@ class Assembler:
         slots = tuple(
             kept[m] if m >= 0 else outside[i] if i in outside else new_slots[i] for i, m in enumerate(matched)
         )
-        return Assembler(tuple(terms), sup, indptr, indices, slots, diagonal, base)
+        return Assembler(tuple(terms), sup, pattern, slots, diagonal, base)
 
     @property
     def n_free(self) -> int:
@@ -266,7 +263,7 @@ class Assembler:
         (:func:`.kernels.scatter_system`)."""
         sup = self.supports
         r = np.zeros(self.n_free)
-        data = np.zeros(self.indices.size if order >= 2 else 0)
+        data = np.zeros(self.pattern.indices.size if order >= 2 else 0)
         full = np.zeros(sup.column.size)
         sums = dict.fromkeys((*ENERGY_GROUPS, "other"), 0.0)
         total = 0.0
@@ -277,13 +274,15 @@ class Assembler:
             sums[term.group if term.group in sums else "other"] += energy
         return r, data, Evaluation(self, x, _parts(sums), full, total)
 
-    @cached_property
-    def pattern(self) -> Pattern:
-        """The reduced tangent's CSR :class:`.linear.Pattern`, its arrays int32 below 2^31 entries (scipy's own
-        index type: a matrix on it is built without converting them), else int64."""
-        if self.indices.size < np.iinfo(np.int32).max:
-            return Pattern(self.indptr.astype(np.int32), self.indices.astype(np.int32), self.n_free)
-        return Pattern(self.indptr, self.indices, self.n_free)
+    @property
+    def indptr(self) -> NDArray[np.integer]:
+        """(n + 1,) int, the pattern's row pointers."""
+        return self.pattern.indptr
+
+    @property
+    def indices(self) -> NDArray[np.integer]:
+        """(nnz,) int, the pattern's column indices."""
+        return self.pattern.indices
 
 
 _ALL_ROWS = np.zeros(0, dtype=np.int64)
@@ -357,12 +356,14 @@ def _slots(keys: IntArray, uniq: IntArray) -> IntArray:
     return np.ascontiguousarray(np.where(keys >= 0, pos, -1).astype(np.int64))
 
 
-def _pattern(keys: IntArray, n: int) -> tuple[IntArray, IntArray, IntArray]:
-    """indptr (n + 1,), indices (nnz,) and diagonal slots (n,) of the CSR pattern of sorted ``keys``."""
+def _pattern(keys: IntArray, n: int) -> tuple[Pattern, IntArray]:
+    """The CSR pattern of sorted ``keys`` (int32 arrays below 2^31 entries, else int64) and its diagonal slots
+    (n,)."""
     rows, cols = keys // n, keys % n
-    indptr = np.searchsorted(rows, np.arange(n + 1)).astype(np.int64)
+    index = np.dtype(np.int32 if keys.size < np.iinfo(np.int32).max else np.int64)
+    indptr = np.searchsorted(rows, np.arange(n + 1)).astype(index)
     diagonal = np.searchsorted(keys, np.arange(n, dtype=np.int64) * (n + 1)).astype(np.int64)
-    return indptr, cols.astype(np.int64), diagonal
+    return Pattern(indptr, cols.astype(index), n), diagonal
 
 
 def _remap(slots: IntArray, remap: IntArray) -> IntArray:

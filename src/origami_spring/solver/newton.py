@@ -187,8 +187,8 @@ class Stage:
         return cls(assembler, linear_solver, linear_solver.analyse(assembler.pattern))
 
     def with_assembler(self, assembler: Assembler) -> Stage:
-        """Same solver; the analysis is kept when the pattern arrays are the same objects."""
-        if assembler.indptr is self.assembler.indptr and assembler.indices is self.assembler.indices:
+        """Same solver; the analysis is kept when the pattern is the same object."""
+        if assembler.pattern is self.assembler.pattern:
             return Stage(assembler, self.linear_solver, self.analysis)
         return Stage.of(assembler, self.linear_solver)
 
@@ -202,8 +202,9 @@ class Stage:
         return checked_solve(self.linear_solver, self.analysis, self.assembler.pattern, self._on_pattern(data), rhs)
 
     def _on_pattern(self, data: FloatArray) -> FloatArray:
-        if data.shape != self.assembler.indices.shape:
-            raise ValueError(f"{data.shape[0]} tangent values for a pattern of {self.assembler.indices.size} entries")
+        entries = self.assembler.pattern.indices.size
+        if data.shape != (entries,):
+            raise ValueError(f"{data.shape[0]} tangent values for a pattern of {entries} entries")
         return data
 
 

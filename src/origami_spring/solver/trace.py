@@ -391,7 +391,11 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
         if mode_q is None:
             break
         mode = sup.expand(mode_q).reshape(x.shape)
-        res = problem.newton_solve(newton, sup, x + 0.5 * mode / np.abs(mode).max(), cancel)
+        push = 0.5 * mode / np.abs(mode).max()
+        # leave on the side where the pushed state has the lower energy (an eigenvector's sign is arbitrary)
+        if stage.assembler.energy(x - push) < stage.assembler.energy(x + push):
+            push = -push
+        res = problem.newton_solve(newton, sup, x + push, cancel)
         effort = effort.add(res)
         if not res.converged:
             break
@@ -417,44 +421,72 @@ def _settle_contact(
     return res.x, effort, None
 
 
-#: Largest reduced system whose lowest mode is found densely after relaxing (shift-invert Lanczos above).
-STABILITY_CHECK_MAX_DOFS: int = 2500
+#: Largest reduced system whose lowest mode is found densely (LAPACK); shift-invert Lanczos above. At 777
+#: dofs (IOS-8, n = 8) the dense solve took 0.16-0.29 s, Lanczos on the envelope factor a few milliseconds.
+STABILITY_CHECK_MAX_DOFS: int = 300
 #: First shift of :func:`_lowest_mode`: minus this times the largest |diagonal| of the tangent (N/mm).
 LOWEST_MODE_SHIFT_RATIO: float = 1e-8
 
 
 def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
-    """The eigenvector (n,) of the smallest eigenvalue of the reduced tangent (dense below
-    :data:`STABILITY_CHECK_MAX_DOFS`, shift-invert Lanczos above), or None when Lanczos does not converge.
-    The dense solve runs on one BLAS thread: its last bits (and so which way a saddle is left) otherwise
-    depend on the machine's thread count, and spinning threads on a shared machine made it up to 8x slower.
+    """The unit eigenvector (n,) of the smallest eigenvalue of the reduced tangent ``k`` (n, n) N/mm, or None
+    when it is not found. The sign is fixed by the largest component (positive).
 
-    Above the dense limit: a shift s below every eigenvalue (from -:data:`LOWEST_MODE_SHIFT_RATIO` max |diag|,
-    times 10 while K - s I has a negative pivot, :func:`negative_pivots`), then the eigenpair nearest s by
-    shift-invert Lanczos from a fixed start vector: with s below the spectrum that is the smallest one.
-    (Lanczos for the smallest algebraic eigenvalue without a shift took 23 s at 3081 dofs and grows faster
-    than the dofs: the stiff bars spread the spectrum.) The sign is fixed by the largest component (positive)."""
-    import scipy.sparse.linalg as spla
+    Up to :data:`STABILITY_CHECK_MAX_DOFS` dofs: dense (LAPACK). Above: a shift s below every eigenvalue
+    (from -:data:`LOWEST_MODE_SHIFT_RATIO` max |diag|, times 10 while the envelope L D L^T of K - s I has a
+    negative pivot), then the eigenpair nearest s by shift-invert Lanczos (ARPACK) with that factorisation
+    and a fixed start vector: with s below the spectrum that is the smallest one. (Lanczos for the smallest
+    algebraic eigenvalue without a shift took 23 s at 3081 dofs: the stiff bars spread the spectrum.)
+    Both run on one BLAS thread: the last bits otherwise depend on the machine's thread count, and spinning
+    threads on a shared machine made the dense solve up to 8x slower."""
     from threadpoolctl import threadpool_limits
 
-    n = k.shape[0]
-    if n <= STABILITY_CHECK_MAX_DOFS:
-        with threadpool_limits(limits=1, user_api="blas"):
+    with threadpool_limits(limits=1, user_api="blas"):
+        if k.shape[0] <= STABILITY_CHECK_MAX_DOFS:
             _, vecs = np.linalg.eigh(k.toarray())
-        return np.asarray(vecs[:, 0])
-    scale = float(np.abs(k.diagonal()).max())
+            mode = np.asarray(vecs[:, 0])
+        else:
+            found = _lanczos_lowest_mode(k)
+            if found is None:
+                return None
+            mode = found
+    return mode if mode[np.argmax(np.abs(mode))] > 0.0 else -mode
+
+
+def _lanczos_lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
+    import scipy.sparse.linalg as spla
+
+    from origami_spring.solver.linear import BandedLDL, Pattern
+
+    n = k.shape[0]
+    coo = sp.coo_matrix(k)
+    every = np.arange(n)
+    m = sp.csr_matrix(  # K with every diagonal entry in its pattern (explicit zeros are kept)
+        (np.concatenate([coo.data, np.zeros(n)]), (np.concatenate([coo.row, every]), np.concatenate([coo.col, every]))),
+        shape=(n, n),
+    )
+    m.sum_duplicates()
+    diagonal = np.flatnonzero(m.indices == np.repeat(every, np.diff(m.indptr)))  # (n,): one per row
+    data = m.data
+    solver = BandedLDL()
+    analysis = solver.analyse(Pattern.of(m))
+    scale = float(np.abs(data[diagonal]).max())
     shift = -LOWEST_MODE_SHIFT_RATIO * scale
-    identity = sp.identity(n, format="csr")
-    while negative_pivots(k - shift * identity) > 0:
+    while True:
+        shifted = data.copy()
+        shifted[diagonal] -= shift
+        factor = solver.factor(shifted, analysis)
+        if factor is not None and factor.negative_pivots == 0:
+            break
         if shift < -scale:
             return None
         shift *= 10.0
+    inverse = spla.LinearOperator((n, n), matvec=factor.solve, dtype=np.float64)
     try:
-        _, vecs = spla.eigsh(k.tocsc(), k=1, sigma=shift, which="LM", v0=np.ones(n), maxiter=5000)
+        _, vecs = spla.eigsh(m, k=1, sigma=shift, which="LM", v0=np.ones(n), maxiter=5000, OPinv=inverse)
     except (spla.ArpackNoConvergence, RuntimeError):
         return None
-    mode = np.asarray(vecs[:, 0])
-    return mode if mode[np.argmax(np.abs(mode))] > 0.0 else -mode
+    return np.asarray(vecs[:, 0])
 
 
 def negative_pivots(k: sp.csr_matrix) -> int:

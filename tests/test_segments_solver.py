@@ -231,3 +231,18 @@ def test_mixed_spring_force_equals_the_series_force_with_solver_stiffness(
         )
     np.testing.assert_allclose(p.extension_mm.sum(axis=1), mixed.solver.stretch_mm, atol=1e-9)
     assert mixed.force_error().max() <= 0.05
+
+
+def test_a_left_handed_spring_that_starts_on_a_saddle_is_the_mirror_of_the_right_handed_one() -> None:
+    """IOS-4 n = 2 relaxes onto a saddle; the relaxation leaves it on the side of lower energy, which the
+    mirror image shares, so the left-handed spring follows the mirror path: the same force, the opposite
+    twist (with the eigenvector's own sign the left-handed one had landed on another branch: 0.23 N and
+    -0.172 rad at 6 mm against 0.40 N and 0.158 rad)."""
+    right, left = (SpringDesign.from_spec(s) for s in ("IOS-4:2", "IOS-4:2:left"))
+    runs = [stretch(build_segments_model(s), STRETCH_MM, SolverOptions(steps=6)) for s in (right, left)]
+    assert all(r.complete for r in runs)
+    force = [np.array([i.force_N for i in r.increments]) for r in runs]
+    twist = [np.array([i.twist_rad for i in r.increments]) for r in runs]
+    np.testing.assert_allclose(force[1], force[0], rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(twist[1], -twist[0], rtol=1e-6, atol=1e-9)
+    assert twist[0][-1] > 0.1  # right-handed: a real twist, not a symmetric zero

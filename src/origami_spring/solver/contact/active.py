@@ -317,7 +317,8 @@ class ContactGeometry:
         turn = np.arctan2(
             xc[:, 0] * moved[:, 1] - xc[:, 1] * moved[:, 0], xc[:, 0] * moved[:, 0] + xc[:, 1] * moved[:, 1]
         )
-        order = np.argsort(entry_mm)
+        near = np.flatnonzero(entry_mm <= full_mm)  # the loop never reaches a pair beyond the full margin
+        order = near[np.argsort(entry_mm[near])]
         margin = least_margin(xc, move, turn, pairs, np.concatenate(first), entry_mm, order, floor_mm, full_mm)
         return margin if lists.covers(xc, margin, self.verlet_factor) else full_mm
 

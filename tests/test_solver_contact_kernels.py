@@ -339,3 +339,32 @@ def test_live_rows_are_the_dense_rows_with_derivatives_and_the_others_are_zero(b
             if order == 2:
                 np.testing.assert_array_equal(h_live, h[rows])
                 assert np.all(h[dead] == 0.0)
+
+
+@settings(max_examples=60)
+@given(
+    n=st.integers(1, 30),
+    base_extra=st.sets(st.integers(0, 899), max_size=200),
+    new=st.sets(st.integers(-1, 899), max_size=120),
+)
+def test_pattern_merge_kernels_equal_their_numpy_formulation(n: int, base_extra: set[int], new: set[int]) -> None:
+    """The compiled merge of a pattern's keys with a new term's (``merge_keys``), the slot remap and the CSR fill
+    (``fill_pattern``) equal searchsorted/insert/where on the same keys (keys row * n + col, -1 held)."""
+    from origami_spring.solver.kernels import fill_pattern, merge_keys, remap_slots
+
+    diag = np.arange(n, dtype=np.int64) * (n + 1)
+    base = np.unique(np.concatenate([diag, np.array(sorted(base_extra), dtype=np.int64) % (n * n)]))
+    extra = np.unique(np.array(sorted(new), dtype=np.int64) % (n * n + 1) - 1)  # -1 (held) possible
+    keys, at_extra, at_base, added = merge_keys(base, extra)
+    expected = np.union1d(base, extra[extra >= 0])
+    np.testing.assert_array_equal(keys, expected)
+    assert added == np.setdiff1d(extra[extra >= 0], base).size
+    np.testing.assert_array_equal(at_base, np.searchsorted(expected, base))
+    np.testing.assert_array_equal(at_extra, np.where(extra >= 0, np.searchsorted(expected, extra), -1))
+    slots = np.array([[-1, 0], [base.size - 1, -1]], dtype=np.int64)
+    np.testing.assert_array_equal(remap_slots(slots, at_base), np.where(slots >= 0, at_base[slots], -1))
+    indptr, indices, diagonal = np.empty(n + 1, np.int32), np.empty(keys.size, np.int32), np.empty(n, np.int64)
+    fill_pattern(keys, n, indptr, indices, diagonal)
+    np.testing.assert_array_equal(indptr, np.searchsorted(keys // n, np.arange(n + 1)))
+    np.testing.assert_array_equal(indices, keys % n)
+    np.testing.assert_array_equal(diagonal, np.searchsorted(keys, diag))

@@ -195,23 +195,13 @@ class Assembler:
         # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
         distinct = [_distinct_keys(terms[i].dofs, sup.column, n) for i in extra]
         uk = _sorted_unique(np.concatenate([d[0] for d in distinct]))  # sorted runs: a merge
-        held = uk < 0
-        pos = np.searchsorted(base.keys, uk)
-        present = held.copy()
-        inside = ~held & (pos < base.keys.size)
-        present[inside] = base.keys[pos[inside]] == uk[inside]
-        new = uk[~present]
-        if new.size == 0:
+        keys, slot_of, remap, added = kernels.merge_keys(base.keys, uk)
+        if added == 0:
             keys, pattern, diagonal = base.keys, base.pattern, base.diagonal
             kept = {m: base.slots[m] for m in set(matched) - {-1}}
-            upos = pos
         else:
-            keys = np.insert(base.keys, np.searchsorted(base.keys, new), new)
             pattern, diagonal = _pattern(keys, n)
-            remap = np.arange(base.keys.size, dtype=np.int64) + np.searchsorted(new, base.keys)
-            kept = {m: _remap(base.slots[m], remap) for m in set(matched) - {-1}}
-            upos = np.searchsorted(keys, uk)
-        slot_of = np.where(held, -1, upos).astype(np.int64)
+            kept = {m: kernels.remap_slots(base.slots[m], remap) for m in set(matched) - {-1}}
         new_slots = {
             i: np.ascontiguousarray(slot_of[np.searchsorted(uk, d_keys)][d_inv])
             for i, (d_keys, d_inv) in zip(extra, distinct, strict=True)
@@ -358,14 +348,9 @@ def _slots(keys: IntArray, uniq: IntArray) -> IntArray:
 
 def _pattern(keys: IntArray, n: int) -> tuple[Pattern, IntArray]:
     """The CSR pattern of sorted ``keys`` (int32 arrays below 2^31 entries, else int64) and its diagonal slots
-    (n,)."""
-    rows, cols = keys // n, keys % n
+    (n,) (every diagonal key is among ``keys``)."""
     index = np.dtype(np.int32 if keys.size < np.iinfo(np.int32).max else np.int64)
-    indptr = np.searchsorted(rows, np.arange(n + 1)).astype(index)
-    diagonal = np.searchsorted(keys, np.arange(n, dtype=np.int64) * (n + 1)).astype(np.int64)
-    return Pattern(indptr, cols.astype(index), n), diagonal
-
-
-def _remap(slots: IntArray, remap: IntArray) -> IntArray:
-    """Slot map ``slots`` moved to a pattern where entry i became entry ``remap[i]`` (-1 stays -1)."""
-    return np.ascontiguousarray(np.where(slots >= 0, remap[np.maximum(slots, 0)], -1).astype(np.int64))
+    indptr, indices = np.empty(n + 1, dtype=index), np.empty(keys.size, dtype=index)
+    diagonal = np.empty(n, dtype=np.int64)
+    kernels.fill_pattern(keys, n, indptr, indices, diagonal)
+    return Pattern(indptr, indices, n), diagonal

@@ -22,7 +22,10 @@ __all__ = [
     "bar_kernel",
     "block_inverse",
     "block_keys",
+    "fill_pattern",
     "hinge_kernel",
+    "merge_keys",
+    "remap_slots",
     "scatter_system",
     "sum_energy",
 ]
@@ -373,3 +376,69 @@ def block_inverse(pair_id: IntArray, block_id: IntArray, rank: IntArray) -> IntA
                     for jj in range(3):
                         out[q, 3 * i + ii, 3 * j + jj] = rank[block_id[blk, ii, jj]]
     return out
+
+
+@njit(cache=True)
+def merge_keys(base: IntArray, extra: IntArray) -> tuple[IntArray, IntArray, IntArray, int]:
+    """Merge the sorted distinct pattern keys ``base`` (K,) (all >= 0) with the sorted distinct keys ``extra``
+    (U,) (-1 first where a held dof is involved) in one pass: the merged keys (M,), the merged position
+    of each ``extra`` key (U,) (-1 for -1), the merged position of each ``base`` key (K,) and the number
+    of ``extra`` keys that were not in ``base`` (0: the merged keys are ``base`` itself)."""
+    k, u = base.shape[0], extra.shape[0]
+    merged = np.empty(k + u, dtype=np.int64)
+    at_extra = np.full(u, -1, dtype=np.int64)
+    at_base = np.empty(k, dtype=np.int64)
+    i = 0
+    j = 0
+    while j < u and extra[j] < 0:
+        j += 1
+    m = 0
+    added = 0
+    while i < k or j < u:
+        if j >= u or (i < k and base[i] < extra[j]):
+            merged[m] = base[i]
+            at_base[i] = m
+            i += 1
+        elif i >= k or extra[j] < base[i]:
+            merged[m] = extra[j]
+            at_extra[j] = m
+            j += 1
+            added += 1
+        else:
+            merged[m] = base[i]
+            at_base[i] = m
+            at_extra[j] = m
+            i += 1
+            j += 1
+        m += 1
+    return merged[:m].copy(), at_extra, at_base, added
+
+
+@njit(cache=True)
+def remap_slots(slots: IntArray, remap: IntArray) -> IntArray:
+    """A slot map (any shape, int, -1 held) moved to a pattern where entry s became entry ``remap[s]``."""
+    flat = slots.ravel()
+    out = np.empty(flat.shape[0], dtype=np.int64)
+    for q in range(flat.shape[0]):
+        s = flat[q]
+        out[q] = remap[s] if s >= 0 else -1
+    return out.reshape(slots.shape)
+
+
+@njit(cache=True)
+def fill_pattern(keys: IntArray, n: int, indptr: IntArray, indices: IntArray, diagonal: IntArray) -> None:
+    """Fill the CSR ``indptr`` (n + 1,), ``indices`` (K,) and the diagonal's data index ``diagonal`` (n,) of the
+    (n, n) pattern of sorted distinct keys ``row * n + col`` (K,) that holds every diagonal entry."""
+    row = 0
+    indptr[0] = 0
+    for q in range(keys.shape[0]):
+        r, c = keys[q] // n, keys[q] % n
+        while row < r:
+            row += 1
+            indptr[row] = q
+        indices[q] = c
+        if c == r:
+            diagonal[r] = q
+    while row < n:
+        row += 1
+        indptr[row] = keys.shape[0]

@@ -163,6 +163,8 @@ def hinge_kernel(
     dpkl = np.empty(12)
     da = np.empty(12)
     db = np.empty(12)
+    dci = np.empty(12)
+    dcl = np.empty(12)
     ht = np.empty((12, 12))
     for p in range(nodes.shape[0]):
         theta = _dihedral(x, nodes[p], rij, rkj, rkl, m, n)
@@ -213,12 +215,16 @@ def hinge_kernel(
             dnn[q] = 2.0 * (n[0] * dn[0, q] + n[1] * dn[1, q] + n[2] * dn[2, q])
             da[q] = dpij[q] / c2 - pij / (c2 * c2) * dc2[q]
             db[q] = dpkl[q] / c2 - pkl / (c2 * c2) * dc2[q]
+        cm, cn = cl / mm, cl / nn
+        for q in range(12):  # the parts of d(g_i)/dq and d(g_l)/dq that do not depend on the row r
+            dci[q] = dc[q] / mm - cl / (mm * mm) * dmm[q]
+            dcl[q] = dc[q] / nn - cl / (nn * nn) * dnn[q]
         for r in range(3):
             gi = gt[r]
             gl = gt[9 + r]
             for q in range(12):
-                dgi = m[r] * (dc[q] / mm - cl / (mm * mm) * dmm[q]) + cl / mm * dm[r, q]
-                dgl = -(n[r] * (dc[q] / nn - cl / (nn * nn) * dnn[q]) + cl / nn * dn[r, q])
+                dgi = m[r] * dci[q] + cm * dm[r, q]
+                dgl = -(n[r] * dcl[q] + cn * dn[r, q])
                 ht[r, q] = dgi
                 ht[9 + r, q] = dgl
                 ht[3 + r, q] = gi * da[q] + (a - 1.0) * dgi - gl * db[q] - b * dgl
@@ -280,8 +286,12 @@ def scatter_system(
         total += v
     d = dofs.shape[1]
     tangent = h.shape[0] > 0
+    cb = np.empty(d)  # the element's dof coefficients
     for p in range(g.shape[0]):
         el = rows[p] if rows.shape[0] else p
+        if tangent:
+            for b in range(d):
+                cb[b] = coef[dofs[el, b]]
         for a in range(d):
             ia = dofs[el, a]
             full[ia] += g[p, a]
@@ -293,7 +303,7 @@ def scatter_system(
                 for b in range(d):
                     s = slots[el, a, b]
                     if s >= 0:
-                        data[s] += cia * coef[dofs[el, b]] * h[p, a, b]
+                        data[s] += cia * cb[b] * h[p, a, b]
     return total
 
 

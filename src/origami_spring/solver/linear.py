@@ -189,6 +189,47 @@ def _ldl_solve(prof: FloatArray, start: IntArray, first: IntArray, n: int, b: Fl
                 ys[j] -= seg[j] * yi
 
 
+@njit(cache=True)
+def _envelope(
+    indptr: NDArray[np.integer], indices: NDArray[np.integer], inv: IntArray, n: int
+) -> tuple[IntArray, IntArray, IntArray, IntArray, IntArray]:
+    """The envelope of L D L^T of the symmetric CSR pattern (``indptr``, ``indices``) in the order ``inv`` (old
+    index -> new): ``first`` (n,), the first column of each new row (no fill outside it); ``last`` (n,), the last
+    row whose envelope holds each column; ``start`` (n,), each row's offset in the profile storage; and for the
+    lower-triangle entries (new row >= new column), their CSR data indices ``src`` and profile positions ``dst``
+    in CSR order."""
+    first = np.arange(n)
+    lower = 0
+    for r in range(n):
+        for p in range(indptr[r], indptr[r + 1]):
+            i, j = inv[r], inv[indices[p]]
+            if i >= j:
+                lower += 1
+                if j < first[i]:
+                    first[i] = j
+    start = np.zeros(n, dtype=np.int64)
+    for i in range(1, n):
+        start[i] = start[i - 1] + i - first[i - 1]  # row i - 1 holds columns first[i - 1] ... i - 1
+    last = np.arange(n)
+    for i in range(n):  # row i reaches back to column first[i] ...
+        if i > last[first[i]]:
+            last[first[i]] = i
+    for j in range(1, n):  # ... and so every column between
+        if last[j - 1] > last[j]:
+            last[j] = last[j - 1]
+    src = np.empty(lower, dtype=np.int64)
+    dst = np.empty(lower, dtype=np.int64)
+    q = 0
+    for r in range(n):
+        for p in range(indptr[r], indptr[r + 1]):
+            i, j = inv[r], inv[indices[p]]
+            if i >= j:
+                src[q] = p
+                dst[q] = start[i] + j - first[i]
+                q += 1
+    return first, last, start, src, dst
+
+
 @dataclass(frozen=True)
 class _BandAnalysis:
     n: int
@@ -238,22 +279,8 @@ class BandedLDL:
         perm = np.asarray(reverse_cuthill_mckee(graph, symmetric_mode=True), dtype=np.int64)
         inv = np.empty(n, dtype=np.int64)
         inv[perm] = np.arange(n)
-        rows = np.repeat(np.arange(n), np.diff(indptr))
-        pi, pj = inv[rows], inv[indices]
-        lower = pi >= pj
-        first = np.arange(n, dtype=np.int64)
-        np.minimum.at(first, pi[lower], pj[lower])
-        # the envelope of L D L^T: row i fills from first[i] on (no fill outside it)
-        span = np.arange(n, dtype=np.int64) - first
-        start = np.zeros(n, dtype=np.int64)
-        if n:
-            start[1:] = np.cumsum(span + 1)[:-1]
-        size = int((span + 1).sum())
-        last = np.arange(n, dtype=np.int64)
-        np.maximum.at(last, first, np.arange(n, dtype=np.int64))  # row i reaches back to column first[i] ...
-        last = np.maximum.accumulate(last)  # ... and so every column between
-        src = np.flatnonzero(lower).astype(np.int64)
-        dst = (start[pi[lower]] + pj[lower] - first[pi[lower]]).astype(np.int64)
+        first, last, start, src, dst = _envelope(indptr, indices, inv, n)
+        size = int(start[-1] + n - first[-1]) if n else 0
         return _BandAnalysis(n, size, perm, first, last, start, src, dst)
 
     def factor(self, data: FloatArray, analysis: object) -> _BandFactor | None:

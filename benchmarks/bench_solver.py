@@ -1,6 +1,7 @@
 """Benchmark of the solver core against v0.1.0 in the same run (interleaved, min of several). Prints figures.
 
-Run: ``.venv/bin/python benchmarks/bench_solver.py [--repeats N] [--sections fine,full,contact,scaling]``
+Run: ``.venv/bin/python benchmarks/bench_solver.py [--repeats N] [--sections fine,full,contact,scaling]
+[--max-cells N] [--no-baseline]``
 
 The previous release (v0.1.0, commit 441ed73) runs in its own venv at /tmp/v010/.venv; when that is
 absent this script creates it (``git worktree add`` into a temporary folder and ``pip install -e``).
@@ -57,21 +58,21 @@ if new:
     def path():
         return simulate(m, stretch, SolverOptions(steps=args["steps"], contact=args["contact"]))
 
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     r = path()
-    wall = time.perf_counter() - t
+    wall, cpu = time.perf_counter() - t, time.process_time() - c
     refresh_s = refresh[0]  # of this first run
     done = r.complete
     outcome = r.outcome.value
 else:
     from origami_spring.solver.newton import SolverOptions, stretch as run, PathConvergenceError
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     try:
         r = run(m, stretch, SolverOptions(steps=args["steps"], contact=args["contact"]))
         done = True
     except PathConvergenceError as exc:
         r, done = exc.partial, False
-    wall = time.perf_counter() - t
+    wall, cpu = time.perf_counter() - t, time.process_time() - c
     outcome = "completed" if done else "failed"
 
     def path():
@@ -85,7 +86,7 @@ if args["warm"]:  # the same path again in the same process (as in the studio, a
     path()
     warm = time.perf_counter() - t
 import resource
-print(json.dumps({"wall": wall, "warm": warm, "its": r.newton_iterations + r.relax_iterations,
+print(json.dumps({"wall": wall, "cpu": cpu, "warm": warm, "its": r.newton_iterations + r.relax_iterations,
                   "incr": len(r.increments) - 1,
                   "newton": r.newton_iterations, "refresh_s": refresh_s,
                   "done": done, "outcome": outcome, "dofs": m.n_dofs,
@@ -156,6 +157,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--sections", default="fine,full,contact,scaling")
     ap.add_argument("--max-cells", type=int, default=128, help="largest n of the scaling section (8 ... 128)")
+    ap.add_argument("--no-baseline", action="store_true", help="scaling section: the new code only")
     a = ap.parse_args()
     sections = set(a.sections.split(","))
     base = baseline.python()
@@ -173,24 +175,30 @@ def main() -> None:
             line(f"contact {name}", *pair(base, a.repeats, name, 8, 50, None, True))
     if "scaling" in sections:
         print("# 4. scaling: full stretch of IOS-8, 50 nominal increments (v0.1.0 only up to n = 16)")
-        ns, walls = [], []
+        ns, times = [], {"wall": [], "cpu": []}
         for n in (n for n in (8, 16, 32, 64, 128) if n <= a.max_cells):
-            new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=n <= 16, warm=False)
+            with_old = n <= 16 and not a.no_baseline
+            new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=with_old, warm=False)
             line(f"IOS-8 n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
             per = new["newton"] / max(new["incr"], 1)
             per_old = f" (v0.1.0 {old['newton'] / max(old['incr'], 1):.2f})" if old is not None else ""
-            print(f"{'':34} Newton iterations per increment {per:.2f}{per_old}; peak RSS {new['rss_mb']:.0f} MB")
+            print(
+                f"{'':34} CPU {new['cpu']:.2f} s; Newton iterations per increment {per:.2f}{per_old}; "
+                f"relaxation {new['its'] - new['newton']}; peak RSS {new['rss_mb']:.0f} MB"
+            )
             if new["done"]:  # the fit takes the completed paths only
                 ns.append(n)
-                walls.append(new["wall"])
+                for key in times:
+                    times[key].append(new[key])
         if len(ns) < 2:
             print("fewer than two completed paths: no exponent")
             return
-        xs, ys = [math.log(n) for n in ns], [math.log(w) for w in walls]
-        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-        slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum((x - mx) ** 2 for x in xs)
-        ratio = f"; n=64 / n=8 = {walls[ns.index(64)] / walls[ns.index(8)]:.1f}" if {8, 64} <= set(ns) else ""
-        print(f"fitted exponent of total time in n ({', '.join(map(str, ns))}): {slope:.2f}{ratio}")
+        for key, values in times.items():
+            xs, ys = [math.log(n) for n in ns], [math.log(v) for v in values]
+            mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+            slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum((x - mx) ** 2 for x in xs)
+            ratio = f"; n=64 / n=8 = {values[ns.index(64)] / values[ns.index(8)]:.1f}" if {8, 64} <= set(ns) else ""
+            print(f"fitted exponent of total {key} time in n ({', '.join(map(str, ns))}): {slope:.2f}{ratio}")
     print(f"# bench process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
     os.environ.pop("_", None)
 

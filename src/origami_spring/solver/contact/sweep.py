@@ -32,9 +32,25 @@ IntArray = NDArray[np.int64]
 
 
 @njit(cache=True)
+def _bisect(a: NDArray[np.generic], v: float, right: bool) -> int:
+    """``np.searchsorted(a, v, side="right" if right else "left")`` for a sorted 1-D ``a`` (written out:
+    numba's own searchsorted, with its side literal, took several seconds to compile)."""
+    lo, hi = 0, a.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if a[mid] < v or (right and a[mid] == v):
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
 def _grow(buf: IntArray) -> IntArray:
     out = np.empty((2 * buf.shape[0] + 16, buf.shape[1]), dtype=np.int64)
-    out[: buf.shape[0]] = buf
+    for i in range(buf.shape[0]):  # element loops: the slice assignment took numba 8 s to compile
+        for j in range(buf.shape[1]):
+            out[i, j] = buf[i, j]
     return out
 
 
@@ -95,8 +111,8 @@ def _node_sweep(
     count = 0
     n_inc = incidence.shape[0]
     for t in range(nb):
-        start = np.searchsorted(coord, lo[t, axis], side="left")
-        end = np.searchsorted(coord, hi[t, axis], side="right")
+        start = _bisect(coord, lo[t, axis], False)
+        end = _bisect(coord, hi[t, axis], True)
         for a in range(start, end):
             p = order[a]
             inside = True
@@ -107,7 +123,7 @@ def _node_sweep(
             if not inside:
                 continue
             key = p * n_facets + box_facet[t]
-            k = np.searchsorted(incidence, key)
+            k = _bisect(incidence, key, False)
             if k < n_inc and incidence[k] == key:
                 continue
             if count == out.shape[0]:
@@ -210,7 +226,8 @@ def keyed_rows(
     """Keys ``first * base + second`` (Q,) int of distinct pairs (first (Q,) in [0, F), second (Q,) in [0, base)),
     sorted, and each pair's row in that order: ``first_rows[first]`` (F, a) then ``second_rows[second]`` (G, b),
     (Q, a + b) int (the candidate lists of :meth:`.active.ContactGeometry.candidate_lists`). Sorted by a counting
-    sort on ``first``, then on ``second`` within each of its runs (short: the pairs of one node or segment)."""
+    sort on ``first``, then an insertion sort on ``second`` within each of its runs (short: the pairs of one node
+    or segment)."""
     n_first = first_rows.shape[0]
     start = np.zeros(n_first + 1, dtype=np.int64)
     for q in range(first.shape[0]):
@@ -222,10 +239,14 @@ def keyed_rows(
     for q in range(first.shape[0]):
         order[fill[first[q]]] = q
         fill[first[q]] += 1
-    for i in range(n_first):
-        run = order[start[i] : start[i + 1]]
-        if run.shape[0] > 1:
-            order[start[i] : start[i + 1]] = run[np.argsort(second[run])]
+    for i in range(n_first):  # insertion sort of each run by ``second`` (distinct within a run: one order)
+        for k in range(start[i] + 1, start[i + 1]):
+            q = order[k]
+            m = k
+            while m > start[i] and second[order[m - 1]] > second[q]:
+                order[m] = order[m - 1]
+                m -= 1
+            order[m] = q
     a, b = first_rows.shape[1], second_rows.shape[1]
     keys = np.empty(first.shape[0], dtype=np.int64)
     rows = np.empty((first.shape[0], a + b), dtype=np.int64)

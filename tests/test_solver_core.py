@@ -236,9 +236,14 @@ def test_outcomes_max_increments_and_jump_failed_of_arclength(ios4_n2) -> None: 
 
 @pytest.mark.slow
 def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """Compressed without contact the facets run into each other and a crease folds flat: the path stops
+    at the minimum increment, exit 3, with the converged rows written.
+
+    25 increments of 0.8 mm: the path stops at the flat fold after 12 converged increments, 6.28 mm
+    shorter. With 50 of 0.4 mm it stopped at the same fold (6.28 mm) after 20, through the same step cuts
+    down to the minimum increment, in 6.4-6.8 s of CPU against 3.8 s (in-process, warm)."""
     out, js = tmp_path / "cut.csv", tmp_path / "cut.json"
-    # compressed without contact the facets run into each other: the path stops at the minimum increment
-    args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "-20", "--steps", "50"]
+    args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "-20", "--steps", "25"]
     code = main([*args, "-o", str(out), "--summary", str(js), "-q"])
     assert code == EXIT_NOT_CONVERGED
     err = capsys.readouterr().err

@@ -38,10 +38,12 @@ chromium:
 	  fi; \
 	fi
 
-# mypy (one process, ~65 s of CPU on a fresh clone, no cache) runs beside pytest rather than before it: run
-# before, it left the second core idle for a minute. Its report prints after pytest's; either failing fails.
+# mypy (one process, ~55-65 s of CPU on a fresh clone, no cache) runs beside pytest rather than before it (run
+# before, it left the second core idle for a minute), at the lowest priority: at equal priority it slowed the two
+# pytest workers by more than its own CPU time (pytest 215 s alone, 285 s beside it, on a fresh clone); niced,
+# it takes the cycles the workers leave. Its report prints after pytest's; either failing fails.
 test: $(STAMP) lint chromium
-	@$(BIN)/mypy src > $(VENV)/mypy.log 2>&1 & mypy_pid=$$!; \
+	@nice -n 19 $(BIN)/mypy src > $(VENV)/mypy.log 2>&1 & mypy_pid=$$!; \
 	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest -n 2 tests; pytest_status=$$?; \
 	wait $$mypy_pid; mypy_status=$$?; \
 	echo "$(BIN)/mypy src"; cat $(VENV)/mypy.log; \

@@ -471,6 +471,8 @@ def _lanczos_lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
     solver = BandedLDL()
     analysis = solver.analyse(Pattern.of(m))
     scale = float(np.abs(data[diagonal]).max())
+    if not (scale > 0.0 and math.isfinite(scale)):  # no shift scale: nothing to search
+        return None
     shift = -LOWEST_MODE_SHIFT_RATIO * scale
     while True:
         shifted = data.copy()

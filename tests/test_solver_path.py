@@ -300,3 +300,14 @@ def test_lowest_mode_above_the_dense_limit_is_the_most_negative_eigenvector(shif
     assert mode[np.argmax(np.abs(mode))] > 0.0  # the sign fixed by the largest component
     value = float(mode @ (k @ mode))
     assert (value < 0.0) == shifted
+
+
+def test_lowest_mode_of_a_tangent_without_a_diagonal_scale_is_not_searched() -> None:
+    """Above the dense limit, an all-zero (or non-finite) diagonal gives no shift to start from: None, at once."""
+    import scipy.sparse as sp
+
+    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS, _lowest_mode
+
+    n = STABILITY_CHECK_MAX_DOFS + 10
+    assert _lowest_mode(sp.csr_matrix((n, n))) is None
+    assert _lowest_mode(sp.diags([np.full(n, np.nan)], [0], format="csr")) is None

@@ -232,6 +232,26 @@ def test_stretch_to_returns_the_converged_part_instead_of_raising() -> None:
     assert not cut.complete and cut.outcome.value == "min_increment"
 
 
+def _lowest_mode_of(k: object) -> np.ndarray | None:
+    """The saddle check's lowest mode of a scipy matrix ``k``, on its pattern with every diagonal entry (explicit
+    zeros kept) and the envelope factorisation, as a stage passes them."""
+    import scipy.sparse as sp
+
+    from origami_spring.solver.linear import BandedLDL, Pattern
+    from origami_spring.solver.trace import _lowest_mode
+
+    coo = sp.coo_matrix(k)
+    n, every = coo.shape[0], np.arange(coo.shape[0])
+    rows, cols = np.concatenate([coo.row, every]), np.concatenate([coo.col, every])
+    m = sp.csr_matrix((np.concatenate([coo.data, np.zeros(n)]), (rows, cols)), shape=(n, n))
+    m.sum_duplicates()
+    pattern = Pattern.of(m)
+    diagonal = np.flatnonzero(m.indices == np.repeat(every, np.diff(m.indptr)))
+    solver = BandedLDL()
+    analysis = solver.analyse(pattern)
+    return _lowest_mode(m.data, pattern, diagonal, lambda data: solver.factor(data, analysis))
+
+
 def test_a_saddle_is_left_on_the_same_side_whatever_the_eigenvector_sign(monkeypatch: pytest.MonkeyPatch) -> None:
     """IOS-4 n = 2 ends its rest-length ramp on a saddle (one negative pivot); the relaxation pushes along the
     lowest mode to the side of lower energy, so the relaxed state is the same when the eigensolver returns
@@ -242,15 +262,15 @@ def test_a_saddle_is_left_on_the_same_side_whatever_the_eigenvector_sign(monkeyp
     modes: list[np.ndarray] = []
     lowest = trace._lowest_mode
 
-    def recorded(k: object, flip: bool) -> np.ndarray | None:
-        mode = lowest(k)  # type: ignore[arg-type]
+    def recorded(flip: bool, *args: object) -> np.ndarray | None:
+        mode = lowest(*args)  # type: ignore[arg-type]
         assert mode is not None
         modes.append(mode)
         return -mode if flip else mode
 
     states = []
     for flip in (False, True):
-        monkeypatch.setattr(trace, "_lowest_mode", lambda k, flip=flip: recorded(k, flip))
+        monkeypatch.setattr(trace, "_lowest_mode", lambda *args, flip=flip: recorded(flip, *args))
         states.append(trace.relax(model, SolverOptions())[0])
     assert len(modes) == 2  # the saddle was met in both runs
     np.testing.assert_array_equal(states[0], states[1])
@@ -262,7 +282,7 @@ def test_lowest_mode_by_lanczos_equals_the_dense_eigenvector() -> None:
     (diagonal 1 ... 1e4), shifted to one negative eigenvalue."""
     import scipy.sparse as sp
 
-    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS, _lowest_mode
+    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS
 
     rng = np.random.default_rng(3)
     n = STABILITY_CHECK_MAX_DOFS + 100
@@ -274,7 +294,7 @@ def test_lowest_mode_by_lanczos_equals_the_dense_eigenvector() -> None:
     vals, vecs = np.linalg.eigh(k.toarray())
     assert vals[0] < 0.0 < vals[1]
     expected = vecs[:, 0] if vecs[np.argmax(np.abs(vecs[:, 0])), 0] > 0.0 else -vecs[:, 0]
-    mode = _lowest_mode(k)
+    mode = _lowest_mode_of(k)
     assert mode is not None
     assert np.abs(mode - expected).max() < 1e-9
 
@@ -287,12 +307,12 @@ def test_lowest_mode_above_the_dense_limit_is_the_most_negative_eigenvector(shif
     spring's soft saddle beside its stiff bars. Without c the lowest one is positive and still found."""
     import scipy.sparse as sp
 
-    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS, _lowest_mode
+    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS
 
     n = max(3000, STABILITY_CHECK_MAX_DOFS + 500)  # c below makes the first mode negative from n ~ 2300 on
     c = 2e-3 if shifted else 0.0
     k = sp.diags([-1e3 * np.ones(n - 1), 2e3 * np.ones(n) - c, -1e3 * np.ones(n - 1)], [-1, 0, 1], format="csr")
-    mode = _lowest_mode(k)
+    mode = _lowest_mode_of(k)
     assert mode is not None
     exact = np.sin(np.pi * np.arange(1, n + 1) / (n + 1))
     exact /= np.linalg.norm(exact)
@@ -306,8 +326,8 @@ def test_lowest_mode_of_a_tangent_without_a_diagonal_scale_is_not_searched() -> 
     """Above the dense limit, an all-zero (or non-finite) diagonal gives no shift to start from: None, at once."""
     import scipy.sparse as sp
 
-    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS, _lowest_mode
+    from origami_spring.solver.trace import STABILITY_CHECK_MAX_DOFS
 
     n = STABILITY_CHECK_MAX_DOFS + 10
-    assert _lowest_mode(sp.csr_matrix((n, n))) is None
-    assert _lowest_mode(sp.diags([np.full(n, np.nan)], [0], format="csr")) is None
+    assert _lowest_mode_of(sp.csr_matrix((n, n))) is None
+    assert _lowest_mode_of(sp.diags([np.full(n, np.nan)], [0], format="csr")) is None

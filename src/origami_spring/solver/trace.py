@@ -45,6 +45,7 @@ from origami_spring.solver.contact import (
     rebuild,
 )
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, NodeTriangleTerm
+from origami_spring.solver.linear import Factor, Pattern
 from origami_spring.solver.model import SpringModel, check_model
 from origami_spring.solver.newton import Cancel, Newton, NewtonResult, Stage
 from origami_spring.solver.options import RELAX_MAX_ITERATIONS, SNAP_ITERATION_FACTOR, SolverOptions
@@ -387,7 +388,7 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
         f = stage.factor(system.tangent_data)
         if f is not None and f.negative_pivots == 0:
             break
-        mode_q = _lowest_mode(system.tangent)
+        mode_q = _lowest_mode(system.tangent_data, stage.assembler.pattern, stage.assembler.diagonal, stage.factor)
         if mode_q is None:
             break
         mode = sup.expand(mode_q).reshape(x.shape)
@@ -428,12 +429,16 @@ STABILITY_CHECK_MAX_DOFS: int = 300
 LOWEST_MODE_SHIFT_RATIO: float = 1e-8
 
 
-def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
-    """The unit eigenvector (n,) of the smallest eigenvalue of the reduced tangent ``k`` (n, n) N/mm, or None
-    when it is not found. The sign is fixed by the largest component (positive).
+def _lowest_mode(
+    k_data: FloatArray, pattern: Pattern, diagonal: NDArray[np.int64], factor: Callable[[FloatArray], Factor | None]
+) -> FloatArray | None:
+    """The unit eigenvector (n,) of the smallest eigenvalue of the reduced tangent K (n, n) N/mm, given by its
+    CSR values ``k_data`` on ``pattern`` (``diagonal`` (n,): the data index of each diagonal entry; ``factor``:
+    the stage's factorisation of values on that pattern), or None when it is not found. The sign is fixed by
+    the largest component (positive).
 
     Up to :data:`STABILITY_CHECK_MAX_DOFS` dofs: dense (LAPACK). Above: a shift s below every eigenvalue
-    (from -:data:`LOWEST_MODE_SHIFT_RATIO` max |diag|, times 10 while the envelope L D L^T of K - s I has a
+    (from -:data:`LOWEST_MODE_SHIFT_RATIO` max |diag|, times 10 while the factorisation of K - s I has a
     negative pivot), then the eigenpair nearest s by shift-invert Lanczos (ARPACK) with that factorisation
     and a fixed start vector: with s below the spectrum that is the smallest one. (Lanczos for the smallest
     algebraic eigenvalue without a shift took 23 s at 3081 dofs: the stiff bars spread the spectrum.)
@@ -442,50 +447,41 @@ def _lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(limits=1, user_api="blas"):
-        if k.shape[0] <= STABILITY_CHECK_MAX_DOFS:
-            _, vecs = np.linalg.eigh(k.toarray())
+        if pattern.n <= STABILITY_CHECK_MAX_DOFS:
+            _, vecs = np.linalg.eigh(pattern.matrix(k_data).toarray())
             mode = np.asarray(vecs[:, 0])
         else:
-            found = _lanczos_lowest_mode(k)
+            found = _lanczos_lowest_mode(k_data, pattern, diagonal, factor)
             if found is None:
                 return None
             mode = found
     return mode if mode[np.argmax(np.abs(mode))] > 0.0 else -mode
 
 
-def _lanczos_lowest_mode(k: sp.csr_matrix) -> FloatArray | None:
+def _lanczos_lowest_mode(
+    k_data: FloatArray, pattern: Pattern, diagonal: NDArray[np.int64], factor: Callable[[FloatArray], Factor | None]
+) -> FloatArray | None:
     import scipy.sparse.linalg as spla
 
-    from origami_spring.solver.linear import BandedLDL, Pattern
-
-    n = k.shape[0]
-    coo = sp.coo_matrix(k)
-    every = np.arange(n)
-    m = sp.csr_matrix(  # K with every diagonal entry in its pattern (explicit zeros are kept)
-        (np.concatenate([coo.data, np.zeros(n)]), (np.concatenate([coo.row, every]), np.concatenate([coo.col, every]))),
-        shape=(n, n),
-    )
-    m.sum_duplicates()
-    diagonal = np.flatnonzero(m.indices == np.repeat(every, np.diff(m.indptr)))  # (n,): one per row
-    data = m.data
-    solver = BandedLDL()
-    analysis = solver.analyse(Pattern.of(m))
-    scale = float(np.abs(data[diagonal]).max())
+    n = pattern.n
+    scale = float(np.abs(k_data[diagonal]).max())
     if not (scale > 0.0 and math.isfinite(scale)):  # no shift scale: nothing to search
         return None
     shift = -LOWEST_MODE_SHIFT_RATIO * scale
     while True:
-        shifted = data.copy()
+        shifted = k_data.copy()
         shifted[diagonal] -= shift
-        factor = solver.factor(shifted, analysis)
-        if factor is not None and factor.negative_pivots == 0:
+        f = factor(shifted)
+        if f is not None and f.negative_pivots == 0:
             break
         if shift < -scale:
             return None
         shift *= 10.0
-    inverse = spla.LinearOperator((n, n), matvec=factor.solve, dtype=np.float64)
+    inverse = spla.LinearOperator((n, n), matvec=f.solve, dtype=np.float64)
     try:
-        _, vecs = spla.eigsh(m, k=1, sigma=shift, which="LM", v0=np.ones(n), maxiter=5000, OPinv=inverse)
+        _, vecs = spla.eigsh(
+            pattern.matrix(k_data), k=1, sigma=shift, which="LM", v0=np.ones(n), maxiter=5000, OPinv=inverse
+        )
     except (spla.ArpackNoConvergence, RuntimeError):
         return None
     return np.asarray(vecs[:, 0])

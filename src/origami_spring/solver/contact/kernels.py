@@ -565,7 +565,7 @@ def node_triangle_kernel(
     fa, fb, fc, ph = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     w1, w2 = np.empty(2), np.empty((2, 2))
     dense, count = rows.shape[0] == 0, 0
-    # a gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
+    # the pairs without energy (gap at or beyond d0, a fade flat at zero) get their zeros first (_touching)
     touching = _touching(
         x, pairs, side, NODE_TRIANGLE_PLUS, NODE_TRIANGLE_MINUS, d0, delta, -1.0, order, dense, e, g, h
     )
@@ -690,7 +690,7 @@ def edge_edge_kernel(
     va = np.empty((4, 3))
     s_l, s_r = np.empty(3), np.empty(3)
     dense, count = rows.shape[0] == 0, 0
-    # parallel, or a gap at or beyond d0: no energy whatever the fades (the zeros of the path below)
+    # the pairs without energy (parallel, gap at or beyond d0, a fade flat at zero) get their zeros first
     touching = _touching(x, pairs, side, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, d0, delta, parallel, order, dense, e, g, h)
     for b in touching:
         _edge_variables(x, pairs[b], EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, v)

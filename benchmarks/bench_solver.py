@@ -61,7 +61,7 @@ if new:
     t, c = time.perf_counter(), time.process_time()
     r = path()
     wall, cpu = time.perf_counter() - t, time.process_time() - c
-    refresh_s = refresh[0]  # of this first run
+    refresh_s = refresh[0] if args["contact"] else 0.0  # of this first run (without contact: the one stage build)
     done = r.complete
     outcome = r.outcome.value
 else:

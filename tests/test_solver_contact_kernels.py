@@ -236,8 +236,8 @@ def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: i
 @settings(max_examples=15, deadline=None)
 @given(st.integers(0, 2**31 - 1))
 def test_keyed_rows_sorts_the_pairs_by_key_with_their_rows(seed: int) -> None:
-    """keyed_rows gives the keys first * base + second sorted (a counting sort on first, then second within
-    its runs) and each pair's two rows in that order, as numpy's argsort and indexing do."""
+    """keyed_rows gives the keys first * base + second sorted (stable counting sorts by second, then by first)
+    and each pair's two rows in that order, as numpy's argsort and indexing do."""
     from origami_spring.solver.contact.sweep import keyed_rows
 
     rng = np.random.default_rng(seed)

@@ -220,33 +220,30 @@ def keyed_separation(
 
 
 @njit(cache=True)
+def _counting_order(digit: IntArray, order: IntArray, size: int) -> IntArray:
+    """``order`` (Q,) stably re-sorted by ``digit[order]`` (values in [0, size)): a counting sort."""
+    start = np.zeros(size + 1, dtype=np.int64)
+    for q in range(digit.shape[0]):
+        start[digit[q] + 1] += 1
+    for i in range(size):
+        start[i + 1] += start[i]
+    out = np.empty(order.shape[0], dtype=np.int64)
+    for q in order:
+        out[start[digit[q]]] = q
+        start[digit[q]] += 1
+    return out
+
+
+@njit(cache=True)
 def keyed_rows(
     first: IntArray, second: IntArray, base: int, first_rows: IntArray, second_rows: IntArray
 ) -> tuple[IntArray, IntArray]:
     """Keys ``first * base + second`` (Q,) int of distinct pairs (first (Q,) in [0, F), second (Q,) in [0, base)),
     sorted, and each pair's row in that order: ``first_rows[first]`` (F, a) then ``second_rows[second]`` (G, b),
-    (Q, a + b) int (the candidate lists of :meth:`.active.ContactGeometry.candidate_lists`). Sorted by a counting
-    sort on ``first``, then an insertion sort on ``second`` within each of its runs (short: the pairs of one node
-    or segment)."""
-    n_first = first_rows.shape[0]
-    start = np.zeros(n_first + 1, dtype=np.int64)
-    for q in range(first.shape[0]):
-        start[first[q] + 1] += 1
-    for i in range(n_first):
-        start[i + 1] += start[i]
-    fill = start[:-1].copy()
-    order = np.empty(first.shape[0], dtype=np.int64)
-    for q in range(first.shape[0]):
-        order[fill[first[q]]] = q
-        fill[first[q]] += 1
-    for i in range(n_first):  # insertion sort of each run by ``second`` (distinct within a run: one order)
-        for k in range(start[i] + 1, start[i + 1]):
-            q = order[k]
-            m = k
-            while m > start[i] and second[order[m - 1]] > second[q]:
-                order[m] = order[m - 1]
-                m -= 1
-            order[m] = q
+    (Q, a + b) int (the candidate lists of :meth:`.active.ContactGeometry.candidate_lists`). Sorted by two stable
+    counting sorts (least significant digit first: by ``second``, then by ``first``), O(Q + F + base)."""
+    by_second = _counting_order(second, np.arange(second.shape[0]), base)
+    order = _counting_order(first, by_second, first_rows.shape[0])
     a, b = first_rows.shape[1], second_rows.shape[1]
     keys = np.empty(first.shape[0], dtype=np.int64)
     rows = np.empty((first.shape[0], a + b), dtype=np.int64)

@@ -386,7 +386,7 @@ def _residual_max(
     for i in range(rhs.shape[0]):
         s = -rhs[i]
         for p in range(indptr[i], indptr[i + 1]):
-            s += data[p] * x[indices[p]]
+            s += data[p] * x[uint64(indices[p])]  # unsigned: no negative-index wraparound (about 2x faster)
         if not abs(s) <= worst:
             if s != s:
                 return s  # NaN

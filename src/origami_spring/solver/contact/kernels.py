@@ -36,6 +36,7 @@ __all__ = ["edge_edge_barrier_kernel", "edge_edge_kernel", "node_triangle_barrie
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 BoolArray = NDArray[np.bool_]
+Vec3 = tuple[float, float, float]
 #: The work arrays of :func:`_chain_out`: U_y, U_yy, dU/dv, d2U/dv2, U_yy J (:func:`_work`).
 Chain = tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]
 
@@ -173,6 +174,26 @@ def _gap(y: FloatArray, side: float) -> float:
 
 
 @njit(cache=True)
+def _pair_vectors(
+    x: FloatArray, pairs: IntArray, b: int, plus: IntArray, minus: IntArray
+) -> tuple[Vec3, Vec3, Vec3, Vec3, float]:
+    """r, e1, e2 of pair ``b`` (the rows of :func:`_edge_variables`) as scalars, n = e1 x e2 and |n|^2."""
+    p0, p1, p2 = pairs[b, plus[0]], pairs[b, plus[1]], pairs[b, plus[2]]
+    m0, m1, m2 = pairs[b, minus[0]], pairs[b, minus[1]], pairs[b, minus[2]]
+    r0, r1, r2 = x[p0, 0] - x[m0, 0], x[p0, 1] - x[m0, 1], x[p0, 2] - x[m0, 2]
+    a0, a1, a2 = x[p1, 0] - x[m1, 0], x[p1, 1] - x[m1, 1], x[p1, 2] - x[m1, 2]
+    b0, b1, b2 = x[p2, 0] - x[m2, 0], x[p2, 1] - x[m2, 1], x[p2, 2] - x[m2, 2]
+    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    return (r0, r1, r2), (a0, a1, a2), (b0, b1, b2), (n0, n1, n2), n0 * n0 + n1 * n1 + n2 * n2
+
+
+@njit(cache=True)
+def _scalar_gap(side: float, r0: float, r1: float, r2: float, n0: float, n1: float, n2: float, nn: float) -> float:
+    """The signed gap side (r . n) / |n| (mm) of :func:`_gap`, on scalars (``nn`` = |n|^2 > 0)."""
+    return float(side * (r0 * n0 + r1 * n1 + r2 * n2) * math.sqrt(1.0 / nn))
+
+
+@njit(cache=True)
 def _may_touch(
     x: FloatArray,
     pairs: IntArray,
@@ -192,21 +213,14 @@ def _may_touch(
     :func:`_gap`, :func:`_penalty_value`, :func:`_plane_values` and :func:`_fade_argument` on scalars (so the
     same decisions) and no work arrays: several times faster for the many pairs of an active set far from
     contact."""
-    p0, p1, p2 = pairs[b, plus[0]], pairs[b, plus[1]], pairs[b, plus[2]]
-    m0, m1, m2 = pairs[b, minus[0]], pairs[b, minus[1]], pairs[b, minus[2]]
-    r0, r1, r2 = x[p0, 0] - x[m0, 0], x[p0, 1] - x[m0, 1], x[p0, 2] - x[m0, 2]
-    a0, a1, a2 = x[p1, 0] - x[m1, 0], x[p1, 1] - x[m1, 1], x[p1, 2] - x[m1, 2]
-    b0, b1, b2 = x[p2, 0] - x[m2, 0], x[p2, 1] - x[m2, 1], x[p2, 2] - x[m2, 2]
-    n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-    nn = n0 * n0 + n1 * n1 + n2 * n2
+    (r0, r1, r2), (a0, a1, a2), (b0, b1, b2), (n0, n1, n2), nn = _pair_vectors(x, pairs, b, plus, minus)
     edge = parallel >= 0.0
     if edge:
         prod = (a0 * a0 + a1 * a1 + a2 * a2) * (b0 * b0 + b1 * b1 + b2 * b2)
         sin2 = nn / prod if prod > 0.0 else 0.0
         if not sin2 > parallel:
             return False
-    g = side * (r0 * n0 + r1 * n1 + r2 * n2) * math.sqrt(1.0 / nn)
-    if _penalty_value(g, d0) == 0.0:
+    if _penalty_value(_scalar_gap(side, r0, r1, r2, n0, n1, n2, nn), d0) == 0.0:
         return False
     inv = 1.0 / nn
     lam_b = (n0 * (r1 * b2 - r2 * b1) + n1 * (r2 * b0 - r0 * b2) + n2 * (r0 * b1 - r1 * b0)) * inv
@@ -508,18 +522,10 @@ def _inside_gap(
     its arithmetic, in a loop with one predictable branch. Most pairs of an active set fail it (98 % of IOS-8's
     edge pairs at n = 8), and this loop takes a fifth of the time of :func:`_may_touch` per pair."""
     keep = np.empty(pairs.shape[0], dtype=np.bool_)
-    i0, i1, i2, j0, j1, j2 = plus[0], plus[1], plus[2], minus[0], minus[1], minus[2]
     for b in range(pairs.shape[0]):
-        p0, p1, p2 = pairs[b, i0], pairs[b, i1], pairs[b, i2]
-        m0, m1, m2 = pairs[b, j0], pairs[b, j1], pairs[b, j2]
-        r0, r1, r2 = x[p0, 0] - x[m0, 0], x[p0, 1] - x[m0, 1], x[p0, 2] - x[m0, 2]
-        a0, a1, a2 = x[p1, 0] - x[m1, 0], x[p1, 1] - x[m1, 1], x[p1, 2] - x[m1, 2]
-        b0, b1, b2 = x[p2, 0] - x[m2, 0], x[p2, 1] - x[m2, 1], x[p2, 2] - x[m2, 2]
-        n0, n1, n2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
-        nn = n0 * n0 + n1 * n1 + n2 * n2
+        (r0, r1, r2), _, _, (n0, n1, n2), nn = _pair_vectors(x, pairs, b, plus, minus)
         if nn > 0.0:
-            g = side[b] * (r0 * n0 + r1 * n1 + r2 * n2) * math.sqrt(1.0 / nn)
-            keep[b] = _penalty_value(g, d0) != 0.0
+            keep[b] = _penalty_value(_scalar_gap(side[b], r0, r1, r2, n0, n1, n2, nn), d0) != 0.0
         else:  # parallel edges, a degenerate triangle or not finite: _may_touch decides
             keep[b] = True
     return keep

@@ -38,16 +38,11 @@ chromium:
 	  fi; \
 	fi
 
-# mypy (one process, ~55-65 s of CPU on a fresh clone, no cache) runs beside pytest rather than before it (run
-# before, it left the second core idle for a minute), at the lowest priority: at equal priority it slowed the two
-# pytest workers by more than its own CPU time (pytest 215 s alone, 285 s beside it, on a fresh clone); niced,
-# it takes the cycles the workers leave. Its report prints after pytest's; either failing fails.
+# The type check (mypy on src/) is one test of the suite (tests/test_typecheck.py, marked slow, so it starts
+# first): the two pytest workers share its minute of CPU (fresh clone, no cache). Run beside pytest at the lowest
+# priority it got few cycles while both workers were busy, then ran alone on one core for ~50 s after them.
 test: $(STAMP) lint chromium
-	@nice -n 19 $(BIN)/mypy src > $(VENV)/mypy.log 2>&1 & mypy_pid=$$!; \
-	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest -n 2 tests; pytest_status=$$?; \
-	wait $$mypy_pid; mypy_status=$$?; \
-	echo "$(BIN)/mypy src"; cat $(VENV)/mypy.log; \
-	if [ $$pytest_status -ne 0 ]; then exit $$pytest_status; fi; exit $$mypy_status
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest -n 2 tests
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

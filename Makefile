@@ -38,7 +38,7 @@ chromium:
 	  fi; \
 	fi
 
-# The type check (mypy on src/) is one test of the suite (tests/test_typecheck.py, marked slow, so it starts
+# The type check (mypy on src/) is one test of the suite (tests/test_typecheck.py, which conftest.py puts
 # first): the two pytest workers share its minute of CPU (fresh clone, no cache). Run beside pytest at the lowest
 # priority it got few cycles while both workers were busy, then ran alone on one core for ~50 s after them.
 test: $(STAMP) lint chromium

@@ -34,10 +34,11 @@ if missing := sorted(name for name in CONTACT_MODULES if not Path(__file__).with
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Tests marked ``slow`` run first (each part keeps its order), so that the two xdist workers end
-    together instead of one running a long test alone at the end; ``make test`` still runs them all.
-    The tests of :data:`CONTACT_MODULES` join the xdist group ``contact``."""
-    items.sort(key=lambda item: item.get_closest_marker("slow") is None)
+    """The type check first (``test_typecheck.py``: a minute of CPU on a fresh clone), then the tests marked
+    ``slow`` (each part keeps its order), so that the two xdist workers end together instead of one running a
+    long test alone at the end; ``make test`` still runs them all. The tests of :data:`CONTACT_MODULES` join
+    the xdist group ``contact``."""
+    items.sort(key=lambda item: (item.path.name != "test_typecheck.py", item.get_closest_marker("slow") is None))
     for item in items:
         if item.path.name in CONTACT_MODULES:
             item.add_marker(pytest.mark.xdist_group("contact"))

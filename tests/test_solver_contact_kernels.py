@@ -348,9 +348,11 @@ def test_live_rows_are_the_dense_rows_with_derivatives_and_the_others_are_zero(b
     new=st.sets(st.integers(-1, 899), max_size=120),
 )
 def test_pattern_merge_kernels_equal_their_numpy_formulation(n: int, base_extra: set[int], new: set[int]) -> None:
-    """The compiled merge of a pattern's keys with a new term's (``merge_keys``), the slot remap and the CSR fill
-    (``fill_pattern``) equal searchsorted/insert/where on the same keys (keys row * n + col, -1 held)."""
+    """The compiled merge of a pattern's keys with a new term's (``merge_keys``), the slot remap, the CSR fill
+    (``fill_pattern``) and the pattern's diagonal slots equal searchsorted/insert/where on the same keys (keys
+    row * n + col, -1 held)."""
     from origami_spring.solver.kernels import fill_pattern, merge_keys, remap_slots
+    from origami_spring.solver.linear import Pattern
 
     diag = np.arange(n, dtype=np.int64) * (n + 1)
     base = np.unique(np.concatenate([diag, np.array(sorted(base_extra), dtype=np.int64) % (n * n)]))
@@ -363,8 +365,8 @@ def test_pattern_merge_kernels_equal_their_numpy_formulation(n: int, base_extra:
     np.testing.assert_array_equal(at_extra, np.where(extra >= 0, np.searchsorted(expected, extra), -1))
     slots = np.array([[-1, 0], [base.size - 1, -1]], dtype=np.int64)
     np.testing.assert_array_equal(remap_slots(slots, at_base), np.where(slots >= 0, at_base[slots], -1))
-    indptr, indices, diagonal = np.empty(n + 1, np.int32), np.empty(keys.size, np.int32), np.empty(n, np.int64)
-    fill_pattern(keys, n, indptr, indices, diagonal)
+    indptr, indices = np.empty(n + 1, np.int32), np.empty(keys.size, np.int32)
+    fill_pattern(keys, n, indptr, indices)
     np.testing.assert_array_equal(indptr, np.searchsorted(keys // n, np.arange(n + 1)))
     np.testing.assert_array_equal(indices, keys % n)
-    np.testing.assert_array_equal(diagonal, np.searchsorted(keys, diag))
+    np.testing.assert_array_equal(Pattern(indptr, indices, n).diagonal, np.searchsorted(keys, diag))

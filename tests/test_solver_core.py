@@ -285,6 +285,23 @@ def test_banded_ldl_solves_and_counts_the_inertia_of_random_sparse_symmetric_mat
     assert np.abs(dense @ x - rhs).max() <= 1e-8 * np.abs(dense).max() * max(1.0, np.abs(x).max())
 
 
+def test_pattern_shifts_its_diagonal_and_refuses_a_row_without_one() -> None:
+    """Pattern.shifted(data, s) holds the values of K + s I (a copy), found through Pattern.diagonal; a row
+    without its diagonal entry is an error naming the row, not a silent shift of another entry."""
+    import scipy.sparse as sp
+
+    from origami_spring.solver.linear import Pattern
+
+    k = sp.csr_matrix(np.array([[2.0, 1.0, 0.0], [1.0, 3.0, 4.0], [0.0, 4.0, 5.0]]))
+    pattern = Pattern.of(k)
+    before = k.data.copy()
+    np.testing.assert_array_equal(pattern.matrix(pattern.shifted(k.data, 0.5)).toarray(), k.toarray() + 0.5 * np.eye(3))
+    np.testing.assert_array_equal(k.data, before)
+    holed = sp.csr_matrix(np.array([[2.0, 1.0, 0.0], [1.0, 0.0, 4.0], [0.0, 4.0, 5.0]]))  # (1, 1) not stored
+    with pytest.raises(ValueError, match="row 1 of a 3 x 3 pattern holds no diagonal entry"):
+        _ = Pattern.of(holed).diagonal
+
+
 def test_relaxation_ramp_takes_a_last_resort_attempt_with_a_larger_budget() -> None:
     """One ramp step and no halving (ds_min = the step): IOS-6 n = 4 needs more than the 30 iterations of a
     ramp step; the last-resort attempt with SNAP_ITERATION_FACTOR times the budget relaxes it (before, the

@@ -246,10 +246,9 @@ def _lowest_mode_of(k: object) -> np.ndarray | None:
     m = sp.csr_matrix((np.concatenate([coo.data, np.zeros(n)]), (rows, cols)), shape=(n, n))
     m.sum_duplicates()
     pattern = Pattern.of(m)
-    diagonal = np.flatnonzero(m.indices == np.repeat(every, np.diff(m.indptr)))
     solver = BandedLDL()
     analysis = solver.analyse(pattern)
-    return _lowest_mode(m.data, pattern, diagonal, lambda data: solver.factor(data, analysis))
+    return _lowest_mode(m.data, pattern, lambda data: solver.factor(data, analysis))
 
 
 def test_a_saddle_is_left_on_the_same_side_whatever_the_eigenvector_sign(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -108,14 +108,13 @@ class _Base:
     ----------
     dofs : tuple of (P, d) int, the terms' dof arrays.
     keys : (nnz,) int, sorted keys row * n + col of the pattern's entries.
-    pattern, diagonal : the pattern as in :class:`Assembler`.
+    pattern : the pattern as in :class:`Assembler`.
     slots : tuple of (P, d, d) int per dof array, CSR data index (-1 held).
     """
 
     dofs: tuple[IntArray, ...]
     keys: IntArray
     pattern: Pattern
-    diagonal: IntArray
     slots: tuple[IntArray, ...]
 
     @classmethod
@@ -126,8 +125,7 @@ class _Base:
         keys.extend(k.ravel() for k in term_keys)
         allk = np.concatenate(keys)
         uniq = _sorted_unique(allk[allk >= 0])
-        pattern, diagonal = _pattern(uniq, n)
-        return cls(dofs, uniq, pattern, diagonal, tuple(_slots(k, uniq) for k in term_keys))
+        return cls(dofs, uniq, _pattern(uniq, n), tuple(_slots(k, uniq) for k in term_keys))
 
 
 @dataclass(frozen=True)
@@ -141,7 +139,6 @@ class Assembler:
     pattern : the reduced tangent's CSR :class:`.linear.Pattern` (sorted columns; int32 arrays below 2^31
         entries, scipy's own index type, so a matrix on it is built without converting them).
     slots : tuple of (P, d, d) int per term, CSR data index of each element-Hessian entry (-1 held).
-    diagonal : (n,) int, CSR data index of each diagonal entry.
     base : the structural pattern :meth:`with_terms` merges new terms into (None: evaluation only).
     """
 
@@ -149,14 +146,13 @@ class Assembler:
     supports: Supports
     pattern: Pattern
     slots: tuple[IntArray, ...]
-    diagonal: IntArray
     base: _Base | None = None
 
     @classmethod
     def build(cls, terms: tuple[EnergyTerm, ...], supports: Supports) -> Assembler:
         inside = tuple(t for t in terms if _in_tangent(t))
         base = _Base.of(tuple(t.dofs for t in inside), supports)
-        asm = cls(inside, supports, base.pattern, base.slots, base.diagonal, base)
+        asm = cls(inside, supports, base.pattern, base.slots, base)
         return asm if len(inside) == len(terms) else asm.with_terms(tuple(terms))
 
     def with_terms(self, terms: tuple[EnergyTerm, ...]) -> Assembler:
@@ -167,7 +163,7 @@ class Assembler:
         the tangent have the dof arrays of this assembler's (only terms out of it changed) its pattern and slot
         maps are kept."""
         if len(terms) == len(self.terms) and all(a.dofs is b.dofs for a, b in zip(terms, self.terms, strict=True)):
-            return Assembler(tuple(terms), self.supports, self.pattern, self.slots, self.diagonal, self.base)
+            return Assembler(tuple(terms), self.supports, self.pattern, self.slots, self.base)
         base = self.base
         if base is None:
             return Assembler.build(tuple(terms), self.supports)
@@ -176,7 +172,7 @@ class Assembler:
         if len(in_tangent) == len(kept) and all(id(t.dofs) in kept for t in in_tangent):
             # the same dof arrays in the tangent (contact pairs far from contact changed only): the same pattern
             slots = tuple(kept[id(t.dofs)] if _in_tangent(t) else _no_slots(t) for t in terms)
-            return Assembler(tuple(terms), self.supports, self.pattern, slots, self.diagonal, base)
+            return Assembler(tuple(terms), self.supports, self.pattern, slots, base)
         where = {id(d): i for i, d in enumerate(base.dofs)}
         matched = [where.get(id(t.dofs), -1) for t in terms]
         if set(matched) - {-1} != set(range(len(base.dofs))):
@@ -189,7 +185,7 @@ class Assembler:
         extra = [i for i, m in enumerate(matched) if m < 0 and i not in outside]
         if not extra:
             slots = tuple(outside[i] if i in outside else base.slots[m] for i, m in enumerate(matched))
-            return Assembler(tuple(terms), self.supports, base.pattern, slots, base.diagonal, base)
+            return Assembler(tuple(terms), self.supports, base.pattern, slots, base)
         n = self.n_free
         sup = self.supports
         # each new term's distinct keys (deduplicated per node pair first) and where its entries take them
@@ -197,10 +193,10 @@ class Assembler:
         uk = _sorted_unique(np.concatenate([d[0] for d in distinct]))  # sorted runs: a merge
         keys, slot_of, remap, added = kernels.merge_keys(base.keys, uk)
         if added == 0:
-            keys, pattern, diagonal = base.keys, base.pattern, base.diagonal
+            keys, pattern = base.keys, base.pattern
             kept = {m: base.slots[m] for m in set(matched) - {-1}}
         else:
-            pattern, diagonal = _pattern(keys, n)
+            pattern = _pattern(keys, n)
             kept = {m: kernels.remap_slots(base.slots[m], remap) for m in set(matched) - {-1}}
         new_slots = {
             i: np.ascontiguousarray(slot_of[np.searchsorted(uk, d_keys)][d_inv])
@@ -209,7 +205,7 @@ class Assembler:
         slots = tuple(
             kept[m] if m >= 0 else outside[i] if i in outside else new_slots[i] for i, m in enumerate(matched)
         )
-        return Assembler(tuple(terms), sup, pattern, slots, diagonal, base)
+        return Assembler(tuple(terms), sup, pattern, slots, base)
 
     @property
     def n_free(self) -> int:
@@ -263,6 +259,11 @@ class Assembler:
             total += energy
             sums[term.group if term.group in sums else "other"] += energy
         return r, data, Evaluation(self, x, _parts(sums), full, total)
+
+    @property
+    def diagonal(self) -> IntArray:
+        """(n,) int, CSR data index of each diagonal entry (:attr:`.linear.Pattern.diagonal`)."""
+        return self.pattern.diagonal
 
     @property
     def indptr(self) -> NDArray[np.integer]:
@@ -346,11 +347,9 @@ def _slots(keys: IntArray, uniq: IntArray) -> IntArray:
     return np.ascontiguousarray(np.where(keys >= 0, pos, -1).astype(np.int64))
 
 
-def _pattern(keys: IntArray, n: int) -> tuple[Pattern, IntArray]:
-    """The CSR pattern of sorted ``keys`` (int32 arrays below 2^31 entries, else int64) and its diagonal slots
-    (n,) (every diagonal key is among ``keys``)."""
+def _pattern(keys: IntArray, n: int) -> Pattern:
+    """The CSR pattern of sorted ``keys`` (int32 arrays below 2^31 entries, else int64)."""
     index = np.dtype(np.int32 if keys.size < np.iinfo(np.int32).max else np.int64)
     indptr, indices = np.empty(n + 1, dtype=index), np.empty(keys.size, dtype=index)
-    diagonal = np.empty(n, dtype=np.int64)
-    kernels.fill_pattern(keys, n, indptr, indices, diagonal)
-    return Pattern(indptr, indices, n), diagonal
+    kernels.fill_pattern(keys, n, indptr, indices)
+    return Pattern(indptr, indices, n)

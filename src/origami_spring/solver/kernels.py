@@ -436,9 +436,9 @@ def remap_slots(slots: IntArray, remap: IntArray) -> IntArray:
 
 
 @njit(cache=True)
-def fill_pattern(keys: IntArray, n: int, indptr: IntArray, indices: IntArray, diagonal: IntArray) -> None:
-    """Fill the CSR ``indptr`` (n + 1,), ``indices`` (K,) and the diagonal's data index ``diagonal`` (n,) of the
-    (n, n) pattern of sorted distinct keys ``row * n + col`` (K,) that holds every diagonal entry."""
+def fill_pattern(keys: IntArray, n: int, indptr: IntArray, indices: IntArray) -> None:
+    """Fill the CSR ``indptr`` (n + 1,) and ``indices`` (K,) of the (n, n) pattern of sorted distinct keys
+    ``row * n + col`` (K,)."""
     row = 0
     indptr[0] = 0
     for q in range(keys.shape[0]):
@@ -447,8 +447,6 @@ def fill_pattern(keys: IntArray, n: int, indptr: IntArray, indices: IntArray, di
             row += 1
             indptr[row] = q
         indices[q] = c
-        if c == r:
-            diagonal[r] = q
     while row < n:
         row += 1
         indptr[row] = keys.shape[0]

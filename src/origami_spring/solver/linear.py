@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Protocol
 
 import numpy as np
@@ -57,7 +58,8 @@ LINEAR_RESIDUAL_RTOL: float = 1e-8
 
 @dataclass(frozen=True)
 class Pattern:
-    """A CSR pattern of an (n, n) matrix: ``indptr`` (n + 1,) and ``indices`` (nnz,) int, sorted columns."""
+    """A CSR pattern of an (n, n) matrix: ``indptr`` (n + 1,) and ``indices`` (nnz,) int, sorted columns; its
+    :attr:`diagonal` is found on first use."""
 
     indptr: NDArray[np.integer]
     indices: NDArray[np.integer]
@@ -71,6 +73,23 @@ class Pattern:
     def matrix(self, data: FloatArray) -> sp.csr_matrix:
         """The CSR matrix with values ``data`` (nnz,) on this pattern."""
         return sp.csr_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+
+    @cached_property
+    def diagonal(self) -> IntArray:
+        """(n,) int, the data index of entry (i, i) of each row i; ValueError when a row does not hold it (the
+        solver's patterns always do: the regularisation shifts the diagonal)."""
+        rows = np.repeat(np.arange(self.n), np.diff(self.indptr))
+        found = np.flatnonzero(self.indices == rows)  # at most one per row (distinct columns), in row order
+        if found.size != self.n:
+            missing = np.setdiff1d(np.arange(self.n), rows[found])
+            raise ValueError(f"row {int(missing[0])} of a {self.n} x {self.n} pattern holds no diagonal entry")
+        return found.astype(np.int64)
+
+    def shifted(self, data: FloatArray, shift: float) -> FloatArray:
+        """The CSR values (nnz,) of the matrix with values ``data`` plus ``shift`` I (a copy)."""
+        out = data.copy()
+        out[self.diagonal] += shift
+        return out
 
 
 class Factor(Protocol):

@@ -256,15 +256,13 @@ class Newton:
         if dq is not None and float(r @ dq) < 0.0:
             yield dq
         reg = self.regularisation
-        at_diagonal = stage.assembler.diagonal
-        diag = k_data[at_diagonal]
+        pattern = stage.assembler.pattern
+        diag = k_data[pattern.diagonal]
         shift = reg.initial_ratio * float(np.abs(diag).max()) if diag.size else 0.0
         if not (shift > 0.0 and math.isfinite(shift)):
             return
         for _ in range(reg.max_shifts):
-            data = k_data.copy()
-            data[at_diagonal] += shift
-            dq = stage.solve(data, -r)
+            dq = stage.solve(pattern.shifted(k_data, shift), -r)
             if dq is not None and float(r @ dq) < 0.0:
                 yield dq
             shift *= reg.growth

@@ -388,7 +388,7 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
         f = stage.factor(system.tangent_data)
         if f is not None and f.negative_pivots == 0:
             break
-        mode_q = _lowest_mode(system.tangent_data, stage.assembler.pattern, stage.assembler.diagonal, stage.factor)
+        mode_q = _lowest_mode(system.tangent_data, stage.assembler.pattern, stage.factor)
         if mode_q is None:
             break
         mode = sup.expand(mode_q).reshape(x.shape)
@@ -430,11 +430,11 @@ LOWEST_MODE_SHIFT_RATIO: float = 1e-8
 
 
 def _lowest_mode(
-    k_data: FloatArray, pattern: Pattern, diagonal: NDArray[np.int64], factor: Callable[[FloatArray], Factor | None]
+    k_data: FloatArray, pattern: Pattern, factor: Callable[[FloatArray], Factor | None]
 ) -> FloatArray | None:
     """The unit eigenvector (n,) of the smallest eigenvalue of the reduced tangent K (n, n) N/mm, given by its
-    CSR values ``k_data`` on ``pattern`` (``diagonal`` (n,): the data index of each diagonal entry; ``factor``:
-    the stage's factorisation of values on that pattern), or None when it is not found. The sign is fixed by
+    CSR values ``k_data`` on ``pattern`` (``factor``: the stage's factorisation of values on that pattern), or
+    None when it is not found. The sign is fixed by
     the largest component (positive).
 
     Up to :data:`STABILITY_CHECK_MAX_DOFS` dofs: dense (LAPACK). Above: a shift s below every eigenvalue
@@ -451,7 +451,7 @@ def _lowest_mode(
             _, vecs = np.linalg.eigh(pattern.matrix(k_data).toarray())
             mode = np.asarray(vecs[:, 0])
         else:
-            found = _lanczos_lowest_mode(k_data, pattern, diagonal, factor)
+            found = _lanczos_lowest_mode(k_data, pattern, factor)
             if found is None:
                 return None
             mode = found
@@ -459,19 +459,17 @@ def _lowest_mode(
 
 
 def _lanczos_lowest_mode(
-    k_data: FloatArray, pattern: Pattern, diagonal: NDArray[np.int64], factor: Callable[[FloatArray], Factor | None]
+    k_data: FloatArray, pattern: Pattern, factor: Callable[[FloatArray], Factor | None]
 ) -> FloatArray | None:
     import scipy.sparse.linalg as spla
 
     n = pattern.n
-    scale = float(np.abs(k_data[diagonal]).max())
+    scale = float(np.abs(k_data[pattern.diagonal]).max())
     if not (scale > 0.0 and math.isfinite(scale)):  # no shift scale: nothing to search
         return None
     shift = -LOWEST_MODE_SHIFT_RATIO * scale
     while True:
-        shifted = k_data.copy()
-        shifted[diagonal] -= shift
-        f = factor(shifted)
+        f = factor(pattern.shifted(k_data, -shift))
         if f is not None and f.negative_pivots == 0:
             break
         if shift < -scale:

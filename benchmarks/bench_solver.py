@@ -1,7 +1,7 @@
 """Benchmark of the solver core against v0.1.0 in the same run (interleaved, min of several). Prints figures.
 
 Run: ``.venv/bin/python benchmarks/bench_solver.py [--repeats N] [--sections fine,full,contact,scaling]
-[--max-cells N] [--no-baseline]``
+[--max-cells N] [--no-baseline] [--scaling-types IOS-8,IOS-4]``
 
 The previous release (v0.1.0, commit 441ed73) runs in its own venv at /tmp/v010/.venv; when that is
 absent this script creates it (``git worktree add`` into a temporary folder and ``pip install -e``).
@@ -10,8 +10,9 @@ absent this script creates it (``git worktree add`` into a temporary folder and 
 2. full stretch z~0 -> 0.8 (50 nominal increments), IOS-4 and IOS-8 at n = 8;
 3. the same with contact (node-triangle + edge-edge), IOS-4 and IOS-8 n = 8 (new code: the time of the contact
    refreshes, active set and pattern, printed apart from the per-iteration time);
-4. scaling of the full stretch of IOS-8 with n = 8 ... 128 (new code only above n = 16, where v0.1.0
-   takes minutes): total time, iterations per increment, fitted exponent, peak RSS of n = 128;
+4. scaling of the full stretch of IOS-8 and IOS-4 with n = 8 ... 128 (new code only above n = 16, where v0.1.0
+   takes minutes): total time, iterations per increment, where the iterations went (full-length increments,
+   cut ones, failed attempts) and the force drops, fitted exponents, peak RSS of n = 128;
 Sections 1-3 also print the second run of the same path in the same process (numba's one-time set-up, about
 0.5-0.8 s, and first-call costs paid by the first run; what the studio, a sweep worker or a notebook sees from
 their second path on).
@@ -85,8 +86,18 @@ if args["warm"]:  # the same path again in the same process (as in the studio, a
     t = time.perf_counter()
     path()
     warm = time.perf_counter() - t
+snaps = None
+if new and r.increments:  # where the iterations went: full-length increments, short ones, failed attempts
+    inc = r.increments[1:]
+    nominal = abs(stretch) / args["steps"]
+    short = [i for a, i in zip(r.increments, inc) if abs(i.stretch_mm - a.stretch_mm) < 0.5 * nominal]
+    drops = sum(1 for a, i in zip(inc, inc[1:]) if i.force_N < a.force_N)
+    recorded = sum(i.iterations for i in inc)
+    snaps = {"force_drops": drops, "short": len(short), "short_its": sum(i.iterations for i in short),
+             "regular_its": recorded - sum(i.iterations for i in short), "failed_its": r.newton_iterations - recorded}
 import resource
 print(json.dumps({"wall": wall, "cpu": cpu, "warm": warm, "its": r.newton_iterations + r.relax_iterations,
+                  "snaps": snaps,
                   "incr": len(r.increments) - 1,
                   "newton": r.newton_iterations, "refresh_s": refresh_s,
                   "done": done, "outcome": outcome, "dofs": m.n_dofs,
@@ -152,12 +163,56 @@ def line(label: str, new: dict, old: dict | None) -> None:
         print(text, flush=True)
 
 
+def fitted_exponent(ns: list[int], values: list[float]) -> float:
+    """Least-squares slope of log(value) over log(n)."""
+    xs, ys = [math.log(n) for n in ns], [math.log(v) for v in values]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum((x - mx) ** 2 for x in xs)
+
+
+def scaling(base: str, name: str, max_cells: int, with_baseline: bool) -> None:
+    """Section 4 for one type: the full stretch for n = 8 ... max_cells, v0.1.0 up to n = 16; where the Newton
+    iterations went (full-length increments, increments cut below half the nominal, failed attempts) and the
+    force drops between recorded points (snap-throughs); the fitted exponents of the total time and of the
+    iterations of the full-length increments."""
+    print(f"# 4. scaling: full stretch of {name}, 50 nominal increments (v0.1.0 only up to n = 16)")
+    ns: list[int] = []
+    series: dict[str, list[float]] = {"wall": [], "cpu": [], "regular_its": []}
+    for n in (n for n in (8, 16, 32, 64, 128) if n <= max_cells):
+        new, old = pair(base, 1, name, n, 50, None, False, baseline=with_baseline and n <= 16, warm=False)
+        line(f"{name} n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
+        per = new["newton"] / max(new["incr"], 1)
+        per_old = f" (v0.1.0 {old['newton'] / max(old['incr'], 1):.2f})" if old is not None else ""
+        print(
+            f"{'':34} CPU {new['cpu']:.2f} s; Newton iterations per increment {per:.2f}{per_old}; "
+            f"relaxation {new['its'] - new['newton']}; peak RSS {new['rss_mb']:.0f} MB"
+        )
+        snaps = new["snaps"]
+        print(
+            f"{'':34} Newton iterations: {snaps['regular_its']} in full-length increments, {snaps['short_its']} in "
+            f"{snaps['short']} increments cut below half the nominal, {snaps['failed_its']} in failed attempts; "
+            f"force drops between points {snaps['force_drops']}"
+        )
+        if new["done"]:  # the fit takes the completed paths only
+            ns.append(n)
+            for key, values in series.items():
+                values.append(new[key] if key in new else snaps[key])
+    if len(ns) < 2:
+        print("fewer than two completed paths: no exponent")
+        return
+    for key, values in series.items():
+        ratio = f"; n=64 / n=8 = {values[ns.index(64)] / values[ns.index(8)]:.1f}" if {8, 64} <= set(ns) else ""
+        what = "Newton iterations of the full-length increments" if key == "regular_its" else f"total {key} time"
+        print(f"fitted exponent of {what} in n ({', '.join(map(str, ns))}): {fitted_exponent(ns, values):.2f}{ratio}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--sections", default="fine,full,contact,scaling")
     ap.add_argument("--max-cells", type=int, default=128, help="largest n of the scaling section (8 ... 128)")
     ap.add_argument("--no-baseline", action="store_true", help="scaling section: the new code only")
+    ap.add_argument("--scaling-types", default="IOS-8,IOS-4", help="scaling section: the types, comma-separated")
     a = ap.parse_args()
     sections = set(a.sections.split(","))
     base = baseline.python()
@@ -174,31 +229,8 @@ def main() -> None:
         for name in ("IOS-4", "IOS-8"):
             line(f"contact {name}", *pair(base, a.repeats, name, 8, 50, None, True))
     if "scaling" in sections:
-        print("# 4. scaling: full stretch of IOS-8, 50 nominal increments (v0.1.0 only up to n = 16)")
-        ns, times = [], {"wall": [], "cpu": []}
-        for n in (n for n in (8, 16, 32, 64, 128) if n <= a.max_cells):
-            with_old = n <= 16 and not a.no_baseline
-            new, old = pair(base, 1, "IOS-8", n, 50, None, False, baseline=with_old, warm=False)
-            line(f"IOS-8 n={n} ({new['dofs']} dofs, {new['incr']} incr)", new, old)
-            per = new["newton"] / max(new["incr"], 1)
-            per_old = f" (v0.1.0 {old['newton'] / max(old['incr'], 1):.2f})" if old is not None else ""
-            print(
-                f"{'':34} CPU {new['cpu']:.2f} s; Newton iterations per increment {per:.2f}{per_old}; "
-                f"relaxation {new['its'] - new['newton']}; peak RSS {new['rss_mb']:.0f} MB"
-            )
-            if new["done"]:  # the fit takes the completed paths only
-                ns.append(n)
-                for key in times:
-                    times[key].append(new[key])
-        if len(ns) < 2:
-            print("fewer than two completed paths: no exponent")
-            return
-        for key, values in times.items():
-            xs, ys = [math.log(n) for n in ns], [math.log(v) for v in values]
-            mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-            slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sum((x - mx) ** 2 for x in xs)
-            ratio = f"; n=64 / n=8 = {values[ns.index(64)] / values[ns.index(8)]:.1f}" if {8, 64} <= set(ns) else ""
-            print(f"fitted exponent of total {key} time in n ({', '.join(map(str, ns))}): {slope:.2f}{ratio}")
+        for name in a.scaling_types.split(","):
+            scaling(base, name, a.max_cells, not a.no_baseline)
     print(f"# bench process peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
     os.environ.pop("_", None)
 

@@ -39,11 +39,6 @@ MAX_RUN_LAYERS = 32
 MAX_RUN_STEPS = 200
 
 
-def _finite_in(name: str, value: float, low: float, high: float, what: str) -> None:
-    if not (math.isfinite(value) and low < value <= high):
-        raise invalid(name, value, what)
-
-
 @dataclass(frozen=True)
 class DesignQuery:
     """What the page sends: type, size, cells, material, description and z~.
@@ -77,8 +72,8 @@ class DesignQuery:
         if 2 * k > MAX_SIDES:
             raise invalid("type", self.type, f"polygon sides at most {MAX_SIDES} in the studio")
         for name, value in (("r0", self.r0), ("side", self.side)):
-            if value is not None:
-                _finite_in(name, value, 0.0, MAX_SIZE_MM, f"a positive finite number of mm, at most {MAX_SIZE_MM:g}")
+            if value is not None and not (math.isfinite(value) and 0.0 < value <= MAX_SIZE_MM):
+                raise invalid(name, value, f"a positive finite number of mm, at most {MAX_SIZE_MM:g}")
         max_cells = MAX_LAYERS // (2 * k)
         if not 1 <= self.cells <= max_cells:
             raise invalid("cells", self.cells, f"an integer in [1, {max_cells}] ({MAX_LAYERS} facets at most)")

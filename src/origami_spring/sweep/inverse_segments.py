@@ -151,7 +151,7 @@ def segmented_candidates(req: Any, counter: Any) -> tuple[list[dict[str, Any]], 
         order = np.argsort(inv, kind="stable")
         starts = np.searchsorted(inv[order], np.arange(uniq.shape[0]))
         ends = np.searchsorted(inv[order], np.arange(uniq.shape[0]), side="right")
-        spring_idx = np.concatenate([order[starts[u] : ends[u]] for u in ui]) if ui.size else np.array([], int)
+        spring_idx = np.concatenate([order[starts[u] : ends[u]] for u in ui])
         root_idx = np.repeat(np.arange(ui.size), ends[ui] - starts[ui])
         tt = tot[spring_idx]
         length_per_a = sum(tt[:, i] * per_root[i][2][root_idx] for i in range(len(kinds)))

@@ -201,8 +201,11 @@ def scaling(base: str, name: str, max_cells: int, with_baseline: bool) -> None:
         print("fewer than two completed paths: no exponent")
         return
     for key, values in series.items():
-        ratio = f"; n=64 / n=8 = {values[ns.index(64)] / values[ns.index(8)]:.1f}" if {8, 64} <= set(ns) else ""
         what = "Newton iterations of the full-length increments" if key == "regular_its" else f"total {key} time"
+        if min(values) <= 0:  # no logarithm (a path without full-length increments)
+            print(f"no fitted exponent of {what}: a value is 0")
+            continue
+        ratio = f"; n=64 / n=8 = {values[ns.index(64)] / values[ns.index(8)]:.1f}" if {8, 64} <= set(ns) else ""
         print(f"fitted exponent of {what} in n ({', '.join(map(str, ns))}): {fitted_exponent(ns, values):.2f}{ratio}")
 
 

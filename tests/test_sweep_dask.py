@@ -10,6 +10,7 @@ import subprocess
 import sys
 import time
 import tomllib
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -70,6 +71,17 @@ def client() -> Iterator[Client]:
 
 def _spec(text: str) -> Any:
     return parse_spec(tomllib.loads(text))
+
+
+def test_a_second_embedded_cluster_starts_beside_the_first_without_a_port_warning(client: Client) -> None:
+    """Two sweeps at once: with the module's cluster running, another embedded cluster starts without
+    Dask's warning that its HTTP port (8787 by default) is in use: no port of the cluster is fixed."""
+    assert client.status == "running"
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        cluster = local_cluster(1)
+        cluster.close()
+    assert [str(w.message) for w in caught if "already in use" in str(w.message)] == []
 
 
 def test_cluster_sweep_equals_serial_model(client: Client, tmp_path: Path) -> None:

@@ -7,6 +7,9 @@ evaluator's 50 000-row columns were page-faulted anew in every task: the cluster
 2.4x slower (all outputs, 10^6 rows: 7.7 s against 3.2 s; benchmarks/bench_sweep.py). Workers of a
 remote cluster (``--scheduler``) should be started with ``MALLOC_TRIM_THRESHOLD_`` unset or large
 (``dask worker --no-nanny`` does not set it).
+
+No dashboard; the scheduler's health and metrics routes take a free port (Dask puts them on 8787
+otherwise, and warns when another cluster holds it, as when two sweeps run at once).
 """
 
 from __future__ import annotations
@@ -23,5 +26,10 @@ def local_cluster(n_workers: int) -> Any:
 
     with dask.config.set({"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}):
         return LocalCluster(
-            n_workers=n_workers, processes=True, threads_per_worker=1, dashboard_address=None, silence_logs=40
+            n_workers=n_workers,
+            processes=True,
+            threads_per_worker=1,
+            dashboard_address=None,
+            scheduler_kwargs={"dashboard_address": ":0"},  # the HTTP routes on a free port, not 8787
+            silence_logs=40,
         )

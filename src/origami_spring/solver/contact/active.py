@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
+from typing import Any, TypeVar, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -86,6 +87,19 @@ class PairSet:
     @property
     def size(self) -> int:
         return int(self.keys.size)
+
+    def select(self, mask: BoolArray) -> PairSet:
+        """The pairs where ``mask`` (P,) is True, in order."""
+        return PairSet(_rows(mask, self.keys), _rows(mask, self.pairs), _rows(mask, self.side))
+
+
+_Rows = TypeVar("_Rows", bound=NDArray[Any])
+
+
+def _rows(mask: BoolArray, a: _Rows) -> _Rows:
+    """The rows of ``a`` (P, ...) where ``mask`` (P,) is True, in order: ``a[mask]`` by ``np.compress``, several
+    times faster than boolean indexing on the candidate lists' (Q, 4) pairs (50k rows: 0.23 ms against 1.4)."""
+    return cast(_Rows, np.compress(mask, a, axis=0))
 
 
 @dataclass(frozen=True)
@@ -176,10 +190,10 @@ class ActiveSet:
         far_nodes, far_edges = np.flatnonzero(~nodes), np.flatnonzero(~edges)
         n, e = self.nodes, self.edges
         terms = (
-            NodeTriangleTerm(n.pairs[nodes], n.side[nodes], law),
-            EdgeEdgeTerm(e.pairs[edges], e.side[edges], law),
-            NodeTriangleTerm(n.pairs[far_nodes], n.side[far_nodes], law, watch=LiveWatch()),
-            EdgeEdgeTerm(e.pairs[far_edges], e.side[far_edges], law, watch=LiveWatch()),
+            NodeTriangleTerm(_rows(nodes, n.pairs), _rows(nodes, n.side), law),
+            EdgeEdgeTerm(_rows(edges, e.pairs), _rows(edges, e.side), law),
+            NodeTriangleTerm(_rows(~nodes, n.pairs), _rows(~nodes, n.side), law, watch=LiveWatch()),
+            EdgeEdgeTerm(_rows(~edges, e.pairs), _rows(~edges, e.side), law, watch=LiveWatch()),
         )
         return terms, (far_nodes, far_edges)
 
@@ -426,11 +440,11 @@ def _rebuild_kind(
     side, trusted = sides(pairs)
     merged, old = merge_pairs(previous, keys, pairs, side, trusted, same_side=same_side)
     keep = near(merged)
-    kept = PairSet(merged.keys[keep], merged.pairs[keep], merged.side[keep])
-    new = ~old[keep]
+    kept = merged.select(keep)
+    new = ~np.compress(keep, old)
     if not np.any(new):
         return kept, False
-    e = energy(PairSet(kept.keys[new], kept.pairs[new], kept.side[new]))
+    e = energy(kept.select(new))
     return kept, bool(np.any(e > 0.0))
 
 
@@ -462,7 +476,7 @@ def rebuild(
     inside = geometry.node_in_boxes(x, margin_mm, lists.node_keys)
     nodes, moved = _rebuild_kind(
         previous.nodes,
-        (lists.node_keys[inside], lists.node_pairs[inside]),
+        (_rows(inside, lists.node_keys), _rows(inside, lists.node_pairs)),
         lambda p: node_sides(x_side, p),
         lambda s: geometry.node_near(x, s.pairs, s.side, margin_mm),
         lambda s: NodeTriangleTerm(s.pairs, s.side, law).evaluate(x, 0)[0],
@@ -473,7 +487,7 @@ def rebuild(
         overlap = geometry.edges_in_boxes(x, margin_mm, lists.edge_keys)
         edges, moved_edges = _rebuild_kind(
             previous.edges,
-            (lists.edge_keys[overlap], lists.edge_pairs[overlap]),
+            (_rows(overlap, lists.edge_keys), _rows(overlap, lists.edge_pairs)),
             lambda p: edge_sides(x_side, p, law.parallel),
             lambda s: geometry.edge_near(x, s.pairs, s.side, margin_mm),
             lambda s: EdgeEdgeTerm(s.pairs, s.side, law).evaluate(x, 0)[0],

@@ -308,7 +308,7 @@ def _sorted_unique(keys: IntArray) -> IntArray:
     first = np.empty(ordered.size, dtype=bool)
     first[0] = True
     np.not_equal(ordered[1:], ordered[:-1], out=first[1:])
-    return np.asarray(ordered[first], dtype=np.int64)
+    return np.asarray(np.compress(first, ordered), dtype=np.int64)  # = ordered[first], about twice as fast
 
 
 def _no_slots(term: EnergyTerm) -> IntArray:

@@ -63,9 +63,13 @@ def test_jobs_default_is_the_available_cores() -> None:
     assert check_jobs(None) == min(len(os.sched_getaffinity(0)), MAX_JOBS)
 
 
-def test_cli_bad_jobs_is_one_line_before_any_folder(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+@pytest.mark.parametrize("quiet", [["--quiet"], []])
+def test_cli_bad_jobs_is_one_line_before_any_folder(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], quiet: list[str]
+) -> None:
+    """With or without the progress display (which starts with the first step, after the options' checks)."""
     out = tmp_path / "report"
-    assert main(["reproduce", "--out", str(out), "--jobs", "17", "--no-solver", "--quiet"]) == 2
+    assert main(["reproduce", "--out", str(out), "--jobs", "17", "--no-solver", *quiet]) == 2
     err = capsys.readouterr().err
     assert err.startswith("origami-spring: error: invalid --jobs: got 17") and err.count("\n") == 1
     assert not out.exists()

@@ -144,3 +144,30 @@ def test_mesh_errors_name_the_flag(
     argv[-1] = str(tmp_path / argv[-1])
     _one_line_error(capsys, argv, f"invalid {flag}: ")
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("outputs", "needle"),
+    [
+        (["-o", "r.csv", "--summary", "r.txt"], "invalid --summary: got"),  # the flag typed, not -o/--output
+        (["-o", "r.csv", "--summary", "r.csv"], "invalid --summary: got"),  # one file for both: refused, by suffix
+        (["-o", "r.csv", "--mesh", "r.txt"], "invalid --mesh: got"),
+        (["-o", "r.json"], "invalid -o/--output: got"),
+    ],
+)
+def test_simulate_names_the_output_flag_that_is_wrong(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch, outputs: list[str], needle: str
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    _one_line_error(capsys, ["simulate", "IOS-4", "-n", "1", "--to", "0.3", "--steps", "1", *outputs], needle)
+    assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+def test_simulate_into_a_file_leaves_stdout_empty(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """Its one-line report goes to stderr and its progress bar is off on a pipe: stdout stays empty (the bar,
+    on stdout, left an empty line there)."""
+    out = tmp_path / "r.csv"
+    assert main(["simulate", "IOS-4", "-n", "1", "--to", "0.3", "--steps", "2", "-o", str(out)]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert captured.err.startswith(f"wrote {out}: 2 increments, outcome completed")

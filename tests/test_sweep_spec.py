@@ -82,3 +82,16 @@ def test_example_spec_is_the_packaged_one_and_written_by_write_example(tmp_path:
     assert main(["sweep", "--write-example", str(out)]) == 0
     assert out.read_text(encoding="utf-8") == (ROOT / "examples" / "sweep_small.toml").read_text(encoding="utf-8")
     assert main(["sweep", "--write-example", str(out)]) == 2  # never overwritten
+
+
+def test_a_sweep_into_a_pipe_prints_its_result_lines_and_nothing_on_stderr(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Not on a terminal (a log, a pipe, this test) the progress bar is off: stderr stays empty (a transient bar
+    left an empty line there), and an error would be its one line alone."""
+    spec = tmp_path / "s.toml"
+    spec.write_text(_spec(), encoding="utf-8")
+    assert main(["sweep", str(spec), "-o", str(tmp_path / "out"), "--workers", "0", "--no-plot"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == ""
+    assert captured.out.splitlines()[0].startswith("16 rows (8 designs)")  # 2 types x 2 r0 x 2 cells, 2 states

@@ -124,7 +124,8 @@ FLAGS: dict[str, str] = {
             "r0 side cells z to views size frames fps z_max paper ribbon z0 k_c k_F k_B angles description mu "
             "efficiency cycles target_z recovery_ratio wheel_radius crawl_cycles jobs out steps twist tie poisson weld "
             "crease_stiffness sides rigidized cells_max segments_max top thickness gap youngs_modulus_MPa thickness_mm "
-            "crease_length_scale_mm contact_distance_mm twist_rad max_force_N max_diameter_mm min_stroke_mm"
+            "crease_length_scale_mm contact_distance_mm twist_rad max_force_N max_diameter_mm min_stroke_mm "
+            "summary mesh"
         ).split()
     },
     "type": "TYPE",

@@ -41,21 +41,27 @@ def reproduce_cmd(
         result = reproduce(out, crawl_cycles=cycles, solver=solver, force=force, jobs=n_jobs)
     else:
         columns = (TextColumn("[bold]reproduce[/bold]"), BarColumn(), TextColumn("{task.completed}/{task.total}"))
-        with Progress(*columns, TextColumn("{task.description}"), TimeElapsedColumn(), console=console) as bar:
-            task = bar.add_task("start", total=len(STEPS))
-            seen: list[str] = []
+        bar = Progress(*columns, TextColumn("{task.description}"), TimeElapsedColumn(), console=console)
+        task = bar.add_task("start", total=len(STEPS))
+        seen: list[str] = []
 
-            def progress(name: str) -> None:
-                if name not in STEPS:  # detail inside a long step
-                    bar.update(task, description=f"{seen[-1] if seen else ''}: {name}")
-                    return
-                if seen:
-                    bar.advance(task)
-                seen.append(name)
-                bar.update(task, description=name)
+        def progress(name: str) -> None:
+            if not bar.live.is_started:  # the display starts with the first step: bad options print one line
+                bar.start()
+            if name not in STEPS:  # detail inside a long step
+                bar.update(task, description=f"{seen[-1] if seen else ''}: {name}")
+                return
+            if seen:
+                bar.advance(task)
+            seen.append(name)
+            bar.update(task, description=name)
 
+        try:
             result = reproduce(out, progress=progress, crawl_cycles=cycles, solver=solver, force=force, jobs=n_jobs)
             bar.update(task, completed=len(STEPS), description="done")
+        finally:
+            if bar.live.is_started:  # stopping a display that never started would print an empty line
+                bar.stop()
         for name, status in result.optional.items():
             console.print(f"{name}: {status}")
         console.print(

@@ -30,7 +30,7 @@ Segments = Annotated[str | None, typer.Option("--segments", help=SEGMENTS_HELP)]
 Spec = Annotated[
     Path | None,
     typer.Option(
-        "--spec", help="A TOML spec file with [[segment]] tables (type, cells, chirality) and r0_mm or side_mm."
+        "--spec", help="A TOML spec file with \\[\\[segment]] tables (type, cells, chirality) and r0_mm or side_mm."
     ),
 ]
 Force = Annotated[str | None, typer.Option("--force", help=FORCE_HELP)]

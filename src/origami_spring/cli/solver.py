@@ -106,6 +106,7 @@ def simulate(
     Exits 3 when an increment does not converge at the minimum step; the files then hold the
     converged increments only.
     """
+    from rich.console import Console
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from origami_spring.solver import SolverOptions
@@ -146,9 +147,13 @@ def simulate(
     given = {"youngs_modulus_MPa": youngs, "poisson": poisson, "thickness_mm": thickness}
     if changes := {name: value for name, value in given.items() if value is not None}:
         design = replace(design, material=replace(design.material, name="command line", **changes))
-    for path, suffixes in ((output, (".csv",)), (summary_path, (".json",)), (mesh_path, MESH_SUFFIXES)):
-        if path is not None:
-            check_output_path(path, suffixes)
+    for name, path, suffixes in (
+        ("output", output, (".csv",)),
+        ("summary", summary_path, (".json",)),
+        ("mesh", mesh_path, MESH_SUFFIXES),
+    ):
+        if path is not None:  # the suffixes differ, so no two of these outputs can be one file
+            check_output_path(path, suffixes, name=name)
     stiff = Stiffness.from_material(design, crease_length_scale_mm=crease_scale)  # validates --crease-length-scale
     if crease_stiffness is not None:  # validated there
         stiff = stiff.with_crease(crease_stiffness, "--crease-stiffness (command line)")
@@ -188,7 +193,9 @@ def simulate(
     jumps_text = ""
     travel = abs(displacement) * (2.0 if back else 1.0)
     columns = (TextColumn(f"{design.name} {tie}"), BarColumn(), TextColumn("{task.percentage:>5.1f}%"))
-    with Progress(*columns, TimeElapsedColumn(), disable=quiet, transient=True) as bar:
+    console = Console(stderr=True)  # off on a log or a pipe (a transient bar leaves an empty line there)
+    off = quiet or not console.is_terminal
+    with Progress(*columns, TimeElapsedColumn(), console=console, disable=off, transient=True) as bar:
         task = bar.add_task("stretch", total=1.0)
         done = [0.0, 0.0]
 

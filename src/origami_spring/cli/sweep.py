@@ -109,7 +109,10 @@ def _run_with_progress(run_sweep, spec, output, client):  # type: ignore[no-unty
 
     from rich.console import Console
 
-    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+    console = Console(stderr=True)
+    if not console.is_terminal:  # a log or a pipe gets the result lines alone (a bar would leave an empty line)
+        return run_sweep(spec, output, client=client)
+    with Progress(*columns, console=console, transient=True) as bar:
         task = bar.add_task("sweep", total=None, rate="")
         t0, first = time.perf_counter(), [-1]
 

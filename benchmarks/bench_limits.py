@@ -2,7 +2,7 @@
 
 Each command runs in-process (``origami_spring.cli.main``), min of ``--repeat`` runs, printed beside
 the stated figure: ``force --z 0:0.9:100000`` (stated ~2 s), ``crawl --cycles 100000`` (~2 s),
-``pattern`` IOS-4 n = 200 as an 8-page PDF (~1.5 s a page), ``animate`` (~0.45 s a frame at 960x540),
+``pattern`` IOS-4 n = 200 as an 8-page PDF (~3 s a page), ``animate`` (~0.45 s a frame at 960x540),
 ``curve`` 10^5 rows. Output goes to a temporary folder.
 
 Run: ``python benchmarks/bench_limits.py [--repeat N]``.

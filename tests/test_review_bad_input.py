@@ -171,3 +171,16 @@ def test_simulate_into_a_file_leaves_stdout_empty(capsys: pytest.CaptureFixture[
     captured = capsys.readouterr()
     assert captured.out == ""
     assert captured.err.startswith(f"wrote {out}: 2 increments, outcome completed")
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["force", "IOS-10", "--z", "0.5"], "missing --z0; allowed:"),  # not in Table S2: z~0 must be given
+        (["shape", "IOS-4"], "missing --z; allowed:"),
+    ],
+)
+def test_an_option_not_given_is_called_missing(
+    capsys: pytest.CaptureFixture[str], argv: list[str], needle: str
+) -> None:
+    _one_line_error(capsys, argv, needle)  # it said "invalid --z0: got None"

@@ -151,8 +151,11 @@ FLAGS: dict[str, str] = {
 
 
 def cli_message(exc: InvalidParameterError) -> str:
-    """The error line with the library's parameter name replaced by its flag (:data:`FLAGS`)."""
+    """The error line with the library's parameter name replaced by its flag (:data:`FLAGS`); "missing" for a
+    value of None (an option not given that this input needs, e.g. ``--z0`` for a type not in Table S2)."""
     flag = FLAGS.get(exc.parameter, exc.parameter)
+    if exc.value is None:  # an option the command needs here and the user did not give
+        return f"missing {flag}; allowed: {exc.allowed}"
     return f"invalid {flag}: got {exc.value!r}; allowed: {exc.allowed}"
 
 

@@ -12,7 +12,7 @@ import contextlib
 import importlib
 import re
 from collections.abc import Callable, Iterator
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 import typer.core
@@ -21,6 +21,9 @@ import typer.main
 from origami_spring.errors import InvalidParameterError, invalid
 from origami_spring.geometry.design import MAX_CELLS, MAX_SIDES, Design
 from origami_spring.geometry.kinematics import check_z
+
+if TYPE_CHECKING:
+    from rich.progress import Progress, ProgressColumn
 
 EXIT_BAD_INPUT = 2
 EXIT_NOT_CONVERGED = 3
@@ -159,20 +162,24 @@ def cli_message(exc: InvalidParameterError) -> str:
     return f"invalid {flag}: got {exc.value!r}; allowed: {exc.allowed}"
 
 
-@contextlib.contextmanager
-def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
-    """A rich progress bar on stderr for work that takes more than a few seconds; yields
-    ``update(done, total)`` (the bar disappears when the work ends). Off when stderr is not a
-    terminal (a log or a pipe gets only the one-line result or error, not an empty line)."""
+def progress_display(*columns: str | ProgressColumn, off: bool = False, transient: bool = True) -> Progress:
+    """The commands' one kind of rich progress display: on stderr, and off (``disable``: it prints nothing) when
+    stderr is not a terminal or ``off`` is set (``--quiet``), so a log or a pipe gets only the result lines or the
+    one-line error; a transient display (the default) disappears when the work ends."""
     from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+    from rich.progress import Progress
 
     console = Console(stderr=True)
-    if not console.is_terminal:
-        yield lambda done, total: None
-        return
+    return Progress(*columns, console=console, transient=transient, disable=off or not console.is_terminal)
+
+
+@contextlib.contextmanager
+def progress_bar(label: str) -> Iterator[Callable[[int, int], None]]:
+    """A :func:`progress_display` bar for work that takes more than a few seconds; yields ``update(done, total)``."""
+    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeRemainingColumn
+
     columns = (TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
-    with Progress(*columns, console=console, transient=True) as bar:
+    with progress_display(*columns) as bar:
         task = bar.add_task(label, total=None)
 
         def update(done: int, total: int) -> None:

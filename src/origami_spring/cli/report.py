@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from origami_spring.cli.app import app
+from origami_spring.cli.app import app, progress_display
 
 
 @app.command("reproduce")
@@ -31,7 +31,7 @@ def reproduce_cmd(
 ) -> None:
     """Every table and figure of the paper that the models produce, paper vs computed, into DIR/index.html."""
     from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 
     from origami_spring.report import STEPS, reproduce
 
@@ -41,7 +41,7 @@ def reproduce_cmd(
         result = reproduce(out, crawl_cycles=cycles, solver=solver, force=force, jobs=n_jobs)
     else:
         columns = (TextColumn("[bold]reproduce[/bold]"), BarColumn(), TextColumn("{task.completed}/{task.total}"))
-        bar = Progress(*columns, TextColumn("{task.description}"), TimeElapsedColumn(), console=console)
+        bar = progress_display(*columns, TextColumn("{task.description}"), TimeElapsedColumn(), transient=False)
         task = bar.add_task("start", total=len(STEPS))
         seen: list[str] = []
 

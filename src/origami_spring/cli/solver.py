@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 import typer
 
-from origami_spring.cli.app import R0, Cells, Side, TypeOrSegments, app, design_from_options, parse_z
+from origami_spring.cli.app import R0, Cells, Side, TypeOrSegments, app, design_from_options, parse_z, progress_display
 from origami_spring.cli.segments import SEGMENTS_HELP, Spec, spring_from_options
 from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.io import check_output_path
@@ -106,8 +106,7 @@ def simulate(
     Exits 3 when an increment does not converge at the minimum step; the files then hold the
     converged increments only.
     """
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+    from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 
     from origami_spring.solver import SolverOptions
     from origami_spring.solver import simulate as simulate_path
@@ -193,9 +192,7 @@ def simulate(
     jumps_text = ""
     travel = abs(displacement) * (2.0 if back else 1.0)
     columns = (TextColumn(f"{design.name} {tie}"), BarColumn(), TextColumn("{task.percentage:>5.1f}%"))
-    console = Console(stderr=True)  # off on a log or a pipe (a transient bar leaves an empty line there)
-    off = quiet or not console.is_terminal
-    with Progress(*columns, TimeElapsedColumn(), console=console, disable=off, transient=True) as bar:
+    with progress_display(*columns, TimeElapsedColumn(), off=quiet) as bar:
         task = bar.add_task("stretch", total=1.0)
         done = [0.0, 0.0]
 

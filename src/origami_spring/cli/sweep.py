@@ -13,7 +13,7 @@ from pathlib import Path
 
 import typer
 
-from origami_spring.cli.app import app
+from origami_spring.cli.app import app, progress_display
 from origami_spring.errors import invalid
 from origami_spring.io import atomic_write_text, json_text
 
@@ -95,7 +95,7 @@ def sweep(
 
 
 def _run_with_progress(run_sweep, spec, output, client):  # type: ignore[no-untyped-def]
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+    from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeRemainingColumn
 
     columns = (
         TextColumn("sweep"),
@@ -107,12 +107,7 @@ def _run_with_progress(run_sweep, spec, output, client):  # type: ignore[no-unty
     )
     import time
 
-    from rich.console import Console
-
-    console = Console(stderr=True)
-    if not console.is_terminal:  # a log or a pipe gets the result lines alone (a bar would leave an empty line)
-        return run_sweep(spec, output, client=client)
-    with Progress(*columns, console=console, transient=True) as bar:
+    with progress_display(*columns) as bar:
         task = bar.add_task("sweep", total=None, rate="")
         t0, first = time.perf_counter(), [-1]
 

@@ -261,11 +261,6 @@ class Assembler:
         return r, data, Evaluation(self, x, _parts(sums), full, total)
 
     @property
-    def diagonal(self) -> IntArray:
-        """(n,) int, CSR data index of each diagonal entry (:attr:`.linear.Pattern.diagonal`)."""
-        return self.pattern.diagonal
-
-    @property
     def indptr(self) -> NDArray[np.integer]:
         """(n + 1,) int, the pattern's row pointers."""
         return self.pattern.indptr

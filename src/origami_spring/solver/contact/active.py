@@ -187,14 +187,15 @@ class ActiveSet:
         others out of the tangent (each with a new :class:`.LiveWatch`); and the indices of those others
         in ``nodes`` and ``edges``."""
         nodes, edges = tangent
-        far_nodes, far_edges = np.flatnonzero(~nodes), np.flatnonzero(~edges)
+        far_n, far_e = ~nodes, ~edges
         n, e = self.nodes, self.edges
         terms = (
             NodeTriangleTerm(_rows(nodes, n.pairs), _rows(nodes, n.side), law),
             EdgeEdgeTerm(_rows(edges, e.pairs), _rows(edges, e.side), law),
-            NodeTriangleTerm(_rows(~nodes, n.pairs), _rows(~nodes, n.side), law, watch=LiveWatch()),
-            EdgeEdgeTerm(_rows(~edges, e.pairs), _rows(~edges, e.side), law, watch=LiveWatch()),
+            NodeTriangleTerm(_rows(far_n, n.pairs), _rows(far_n, n.side), law, watch=LiveWatch()),
+            EdgeEdgeTerm(_rows(far_e, e.pairs), _rows(far_e, e.side), law, watch=LiveWatch()),
         )
+        far_nodes, far_edges = np.flatnonzero(far_n), np.flatnonzero(far_e)
         return terms, (far_nodes, far_edges)
 
 

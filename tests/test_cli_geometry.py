@@ -209,3 +209,49 @@ def test_every_flag_an_error_can_name_is_an_option_of_some_command() -> None:
 def test_a_mistyped_command_exits_2_naming_the_close_one(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(["shap", "IOS-4"], capsys)
     assert code == 2 and "No such command 'shap'" in err and "'shape'" in err
+
+
+def test_the_solver_package_loads_its_compiled_kernels_only_on_use() -> None:
+    """A solver submodule that needs no kernel (the model, the stored sliding study that ``reproduce --no-solver``
+    tabulates) loads no numba; a public name of the package loads its module on first use (the previous
+    release's ``simulate_stretch`` is ``stretch``)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; import origami_spring.solver as s; "
+        "from origami_spring.report.sliding_part import sliding_table; "
+        "from origami_spring.solver.sliding import load_sliding_study; "
+        "rows = len(sliding_table(*load_sliding_study()).rows); before = 'numba' in sys.modules; f = s.simulate; "
+        "print('LOADED', before, 'numba' in sys.modules, rows > 0, s.simulate_stretch is s.stretch)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "LOADED False True True True"
+
+
+def test_dir_of_the_public_packages_lists_their_public_names_only() -> None:
+    """``dir(origami_spring)`` and ``dir(origami_spring.solver)`` hold ``__all__`` and the module dunders, not the
+    helpers the ``__init__`` imports (``TYPE_CHECKING``, ``annotations``, the lazy table)."""
+    import origami_spring
+    import origami_spring.solver
+
+    for package in (origami_spring, origami_spring.solver):
+        names = dir(package)
+        assert [n for n in names if not (n.startswith("__") and n.endswith("__"))] == sorted(
+            n for n in package.__all__ if n != "__version__"
+        )
+        assert "__doc__" in names and "TYPE_CHECKING" not in names
+        try:
+            package.no_such_name  # noqa: B018
+        except AttributeError as exc:
+            assert "no_such_name" in str(exc)
+        else:
+            raise AssertionError("no AttributeError")
+
+
+def test_version_prints_the_package_version_and_exits_0(capsys: pytest.CaptureFixture[str]) -> None:
+    from origami_spring import __version__
+    from origami_spring.cli import main
+
+    assert main(["--version"]) == 0
+    assert capsys.readouterr().out == f"origami-spring {__version__}\n"

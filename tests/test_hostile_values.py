@@ -247,3 +247,23 @@ def test_solver_options_refuse_hostile_numbers_naming_them(name: str, value: obj
     assume(not (name == "friction_mu" and isinstance(value, float) and value == 0.0))  # 0 = frictionless
     with pytest.raises(InvalidParameterError, match=name):
         SolverOptions(**{name: value})  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("index", [2, -3, 1.0, True, None, "0"])
+def test_a_state_index_out_of_the_folded_states_is_the_projects_error(tmp_path, index) -> None:
+    """``index`` of a two-state fold: the mesh, solid and caption writers name ``index`` and the range instead of
+    numpy's IndexError/TypeError; -1 (the last state) and 1 are the same state."""
+    from origami_spring.export.solid import write_solid
+    from origami_spring.viz.render import caption
+
+    folded = osp.fold(osp.Design.from_type("IOS-4", cells=1), [0.2, 0.5])
+    calls = (
+        lambda: osp.write_mesh(folded, tmp_path / "a.obj", index=index),
+        lambda: write_solid(folded, tmp_path / "a.stl", thickness_mm=0.3, index=index),
+        lambda: caption(folded, index),
+    )
+    for call in calls:
+        with pytest.raises(InvalidParameterError, match=r"invalid index: .*\[-2, 1\] \(one of the 2 folded states"):
+            call()
+    assert not list(tmp_path.iterdir())
+    assert caption(folded, -1) == caption(folded, 1) != caption(folded, 0)

@@ -4,14 +4,14 @@ Public API. The pipeline is design -> kinematics -> folded geometry; everything 
 
 Every public name is importable from here, but its module loads on first use (PEP 562): ``import
 origami_spring`` loads no numerical or plotting library, so ``origami-spring shape ...`` starts fast.
-The table :data:`_LAZY` maps each name to the module that defines it.
+The table :data:`_MODULES` lists the names each module defines (:mod:`origami_spring._lazy`).
 """
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from origami_spring._lazy import lazy_exports
 from origami_spring._version import __version__
 
 if TYPE_CHECKING:  # the names for type checkers, as explicit re-exports (PEP 484)
@@ -103,21 +103,5 @@ _MODULES: dict[str, str] = {
     "origami_spring.viz.animate": "write_animation",
     "origami_spring.viz.render": "render_png",
 }
-#: Public name -> module that defines it.
-_LAZY: dict[str, str] = {name: module for module, names in _MODULES.items() for name in names.split()}
-
-__all__: list[str] = ["__version__", *sorted(_LAZY)]
-
-
-def __getattr__(name: str) -> Any:
-    """Load the module of a public name on first use and cache the name here (PEP 562)."""
-    module = _LAZY.get(name)
-    if module is None:
-        raise AttributeError(f"module 'origami_spring' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_LAZY))
+_names, __getattr__, __dir__ = lazy_exports(__name__, globals(), _MODULES)
+__all__: list[str] = ["__version__", *_names]

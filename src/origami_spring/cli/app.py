@@ -84,8 +84,21 @@ app = typer.Typer(
 )
 
 
+def _print_version(value: bool) -> None:
+    if value:
+        from origami_spring._version import __version__
+
+        print(f"origami-spring {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
-def _group() -> None:  # a callback makes Typer build the group even before any command is registered
+def _group(
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=_print_version, is_eager=True, help="Print the version and exit."),
+    ] = False,
+) -> None:  # the callback also makes Typer build the group before any command is registered
     pass
 
 

@@ -34,7 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
-from origami_spring.geometry.folded import FoldedSpring, check_folded
+from origami_spring.geometry.folded import FoldedSpring, check_folded, check_state_index
 from origami_spring.geometry.pattern import flat_pattern
 from origami_spring.io import atomic_write_bytes, check_output_path
 
@@ -129,7 +129,7 @@ def ribbon_meshes(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") ->
     """One :class:`RibbonMesh` per ribbon at ``folded.z[index]``; ``weld`` from :data:`WELDS`."""
     check_weld(weld)
     top = folded.topology
-    xyz = folded.vertices_coords[index]
+    xyz = folded.vertices_coords[check_state_index(folded, index)]
     faces = oriented_faces(top.faces_vertices, top.faces_index)  # topology vertex ids
     out: list[RibbonMesh] = []
     if weld == "ribbon":
@@ -184,11 +184,11 @@ def to_trimesh(folded: FoldedSpring, index: int = 0, weld: str = "ribbon") -> tr
 
 def _obj(folded: FoldedSpring, index: int, weld: str) -> bytes:
     d = folded.design
+    parts = ribbon_meshes(folded, index, weld)
     lines = [
         f"# origami-spring {d.name} r0={d.r0_mm:.6g} mm side={d.side_mm:.6g} mm cells={d.cells} "
         f"z={folded.z[index]:.6g}; units mm; one polygon face per facet, one object per ribbon; weld={weld}",
     ]
-    parts = ribbon_meshes(folded, index, weld)
     offset = 0
     if weld == "all":
         lines += [f"v {x:.9g} {y:.9g} {z:.9g}" for x, y, z in parts[0].vertices_coords]

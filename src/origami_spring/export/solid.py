@@ -42,7 +42,7 @@ from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.export.mesh import ribbon_colors
-from origami_spring.geometry.folded import FoldedSpring
+from origami_spring.geometry.folded import FoldedSpring, check_state_index
 from origami_spring.io import atomic_write_bytes, check_output_path
 
 if TYPE_CHECKING:
@@ -166,6 +166,7 @@ def thicken(
         would turn a plate inside out at this z~.
     """
     _check_parameters(folded, thickness_mm, gap_mm)
+    index = check_state_index(folded, index)
     z = float(folded.z[index])
     top = folded.topology
     xyz = folded.vertices_coords[index]

@@ -248,7 +248,8 @@ class RunManager:
     def _context() -> BaseContext:
         if "forkserver" in mp.get_all_start_methods():
             ctx = mp.get_context("forkserver")
-            ctx.set_forkserver_preload(["__main__", __name__, "origami_spring.solver", "origami_spring.solver.results"])
+            preload = ["__main__", __name__, "origami_spring.solver.trace", "origami_spring.solver.results"]
+            ctx.set_forkserver_preload(preload)
             return ctx
         return mp.get_context("spawn")
 

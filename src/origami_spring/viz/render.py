@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.export.mesh import ribbon_colors
 from origami_spring.geometry.design import Design, check_design
-from origami_spring.geometry.folded import FoldedSpring, fold
+from origami_spring.geometry.folded import FoldedSpring, check_state_index, fold
 from origami_spring.geometry.topology import FREE, PRIMARY, SECONDARY
 from origami_spring.io import check_output_path
 from origami_spring.viz.backend import pyplot, save_figure
@@ -99,7 +99,7 @@ def add_spring_artists(ax: Axes3D, folded: FoldedSpring, index: int = 0, *, alph
     from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
     top = folded.topology
-    xyz = folded.vertices_coords[index]
+    xyz = folded.vertices_coords[check_state_index(folded, index)]
     colors = ribbon_colors(folded.design.k).astype(float) / 255.0
     polys = xyz[top.faces_vertices]
     # mplot3d sorts collections as wholes; faces first, then every line on top (all creases shown)
@@ -155,6 +155,7 @@ def set_spring_axes(ax: Axes3D, b: Bounds, view: str) -> None:
 def caption(folded: FoldedSpring, index: int = 0) -> str:
     """One line: type, size, z~, r/r0, total twist and height (geometric description, the 3D model's)."""
     d, kin = folded.design, folded.kinematics
+    index = check_state_index(folded, index)
     return (
         f"{d.name}  r0 = {d.r0_mm:.4g} mm  n = {d.cells}  z~ = {kin.z[index]:.3g}  "
         f"r/r0 = {kin.radius_mm[index] / d.r0_mm:.3f}  twist = {np.degrees(kin.twist_geometric[index]):.1f} deg  "

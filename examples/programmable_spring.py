@@ -5,13 +5,12 @@ segment unfolds first and the spring twists one way; the stiffer, longer left-ha
 catches up and the total twist passes through zero and reverses. A uniform spring's twist has one
 sign over the whole stroke. Series model (Table S2 presets, paper description).
 
-Run: ``python examples/programmable_spring.py [OUTPUT_FOLDER]`` (default: a temporary folder).
+Run: ``python examples/programmable_spring.py [OUTPUT_FOLDER]`` (default: ``example-output``, as the other examples).
 """
 
 from __future__ import annotations
 
 import sys
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -59,4 +58,4 @@ def main(out: Path) -> dict[str, Any]:
 
 
 if __name__ == "__main__":
-    main(Path(sys.argv[1]) if len(sys.argv) > 1 else Path(tempfile.mkdtemp()))
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else Path("example-output"))

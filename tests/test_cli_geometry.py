@@ -255,3 +255,20 @@ def test_version_prints_the_package_version_and_exits_0(capsys: pytest.CaptureFi
 
     assert main(["--version"]) == 0
     assert capsys.readouterr().out == f"origami-spring {__version__}\n"
+
+
+def test_a_public_name_that_is_also_a_submodule_name_stays_the_public_object() -> None:
+    """``origami_spring.solver.supports`` is a module and the function it defines: with every submodule imported
+    first (as the path follower imports ``supports``), each public name of the lazy packages is still the object
+    it names, never a module."""
+    import subprocess
+    import sys
+
+    code = (
+        "import importlib, pkgutil, types, origami_spring, origami_spring.solver as s; "
+        "[importlib.import_module(m.name) for m in pkgutil.walk_packages(s.__path__, 'origami_spring.solver.')]; "
+        "bad = [n for p in (origami_spring, s) for n in p.__all__ if isinstance(getattr(p, n), types.ModuleType)]; "
+        "print('MODULES', bad, callable(s.supports), callable(s.arclength))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip().splitlines()[-1] == "MODULES [] True True"

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from origami_spring import Design
 from origami_spring.solver import SolverOptions, negative_pivots, simulate, supports
 from origami_spring.solver.model import build_model
-from origami_spring.solver.trace import PathProblem, _axial_nodes, extrapolate
+from origami_spring.solver.trace import AXIAL_RADIUS_RATIO, PathProblem, cylindrical_combination, extrapolate
 
 #: Force (N) and twist (rad) at end displacements (mm) of the 12-increment paths of the previous (secant)
 #: predictor: the same equilibria to the residual tolerance. The free spring's twist is fixed only to
@@ -84,6 +84,65 @@ def test_the_extrapolation_is_exact_for_turns_quadratic_in_the_end_displacement(
         return np.stack([r * np.cos(th), r * np.sin(th), z0 + height[0] * w + height[1] * w**2], axis=1)
 
     points = [(w, state(w)) for w in (0.0, 1.0, 2.0)]
-    axial = _axial_nodes(points[-1][1])
-    assert not axial.any()  # every node is at least a tenth of the largest radius from the axis
-    assert np.abs(extrapolate(points, 3.0, axial) - state(3.0)).max() < 1e-9
+    assert not _axial_nodes(points[-1][1]).any()  # every node is at least a tenth of the largest radius from the axis
+    assert np.abs(extrapolate(points, 3.0) - state(3.0)).max() < 1e-9
+
+
+# The numpy formulation of the compiled predictor (:func:`.kernels.cylindrical_predict`), its reference.
+
+
+def _axial_nodes(x: np.ndarray) -> np.ndarray:
+    r = np.hypot(x[:, 0], x[:, 1])
+    return np.asarray(r < AXIAL_RADIUS_RATIO * r.max())
+
+
+def _cylindrical(x: np.ndarray, axial: np.ndarray, near: np.ndarray | None = None) -> np.ndarray:
+    theta = np.arctan2(x[:, 1], x[:, 0])
+    if near is not None:
+        theta = near[:, 1] + np.remainder(theta - near[:, 1] + np.pi, 2.0 * np.pi) - np.pi
+    c = np.stack([np.hypot(x[:, 0], x[:, 1]), theta, x[:, 2]], axis=1)
+    return np.where(axial[:, None], x, c)
+
+
+def _cylindrical_rate(x: np.ndarray, t: np.ndarray, axial: np.ndarray) -> np.ndarray:
+    px, py, tx, ty = x[:, 0], x[:, 1], t[:, 0], t[:, 1]
+    r2 = np.where(axial, 1.0, px * px + py * py)
+    rate = np.stack([(px * tx + py * ty) / np.sqrt(r2), (px * ty - py * tx) / r2, t[:, 2]], axis=1)
+    return np.where(axial[:, None], t, rate)
+
+
+def _cartesian(c: np.ndarray, axial: np.ndarray) -> np.ndarray:
+    x = np.stack([c[:, 0] * np.cos(c[:, 1]), c[:, 0] * np.sin(c[:, 1]), c[:, 2]], axis=1)
+    return np.where(axial[:, None], c, x)
+
+
+def _reference(x, earlier, coef, rate, rate_coef):  # type: ignore[no-untyped-def]
+    axial = _axial_nodes(x)
+    c = _cylindrical(x, axial)
+    out = c.copy()
+    for a, xi in zip(coef, earlier, strict=True):
+        out += a * (_cylindrical(xi, axial, c) - c)
+    if rate is not None:
+        out += rate_coef * _cylindrical_rate(x, rate, axial)
+    return _cartesian(out, axial)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31 - 1), earlier=st.integers(0, 2), with_rate=st.booleans(), axis_nodes=st.integers(0, 3))
+def test_the_compiled_predictor_equals_its_numpy_formulation(seed, earlier, with_rate, axis_nodes) -> None:  # type: ignore[no-untyped-def]
+    """:func:`.kernels.cylindrical_predict` (through :func:`cylindrical_combination`) equals the numpy
+    formulation above to 1e-12 relative: random states with nodes on and near the axis (Cartesian there),
+    turns across the +-pi cut, with and without the rate term."""
+    rng = np.random.default_rng(seed)
+    n = 20
+    x = rng.normal(size=(n, 3)) * [10.0, 10.0, 30.0]
+    x[:axis_nodes, :2] *= 1e-3  # within a tenth of the largest radius: combined in Cartesian coordinates
+    states = [x + rng.normal(size=(n, 3)) * [4.0, 4.0, 2.0] for _ in range(earlier)]
+    states = [s * [-1.0, -1.0, 1.0] if i % 2 else s for i, s in enumerate(states)]  # a half turn: across the cut
+    coef = list(rng.uniform(-2.0, 2.0, earlier))
+    rate = rng.normal(size=(n, 3)) if with_rate else None
+    rate_coef = float(rng.uniform(-3.0, 3.0))
+    got = cylindrical_combination(x, states, coef, rate, rate_coef)
+    want = _reference(x, states, coef, rate, rate_coef)
+    assert _axial_nodes(x)[:axis_nodes].all()
+    assert np.abs(got - want).max() <= 1e-12 * max(1.0, np.abs(want).max())

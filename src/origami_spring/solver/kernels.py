@@ -22,6 +22,7 @@ __all__ = [
     "bar_kernel",
     "block_inverse",
     "block_keys",
+    "cylindrical_predict",
     "fill_pattern",
     "hinge_kernel",
     "merge_keys",
@@ -246,6 +247,51 @@ def dihedral_kernel(x: FloatArray, nodes: IntArray, out: FloatArray) -> None:
     n = np.empty(3)
     for p in range(nodes.shape[0]):
         out[p] = _dihedral(x, nodes[p], rij, rkj, rkl, m, n)
+
+
+@njit(cache=True)
+def cylindrical_predict(
+    x: FloatArray, others: FloatArray, coef: FloatArray, rate: FloatArray, rate_coef: float, axial_ratio: float
+) -> FloatArray:
+    """The predicted state (N, 3) mm ``c + sum_i coef_i (c_i - c) + rate_coef c'`` in cylindrical coordinates
+    (r, theta, z) about the z axis, back in Cartesian: c of the last state ``x`` (N, 3), c_i of the earlier states
+    ``others`` (P, N, 3) with theta_i taken within pi of theta (no 2 pi jump), c' the rate of the Cartesian rate
+    ``rate`` (N, 3) at ``x``, r' = (x x' + y y') / r, theta' = (x y' - y x') / r^2, z' = z' (``rate`` of size 0:
+    none). Nodes within ``axial_ratio`` of the largest radius of the axis combine in Cartesian coordinates
+    (their angle is ill-defined). A rigid turn of a node is so extrapolated exactly (the predictor of
+    :class:`.trace.DisplacementControl`)."""
+    n, p = x.shape[0], others.shape[0]
+    with_rate = rate.shape[0] > 0
+    r_max = 0.0
+    for a in range(n):
+        r_max = max(r_max, math.hypot(x[a, 0], x[a, 1]))
+    out = np.empty((n, 3))
+    for a in range(n):
+        r = math.hypot(x[a, 0], x[a, 1])
+        if r < axial_ratio * r_max:
+            for c in range(3):
+                v = x[a, c]
+                for i in range(p):
+                    v += coef[i] * (others[i, a, c] - x[a, c])
+                if with_rate:
+                    v += rate_coef * rate[a, c]
+                out[a, c] = v
+            continue
+        theta = math.atan2(x[a, 1], x[a, 0])
+        cr, ct, cz = r, theta, x[a, 2]
+        for i in range(p):
+            d = np.remainder(math.atan2(others[i, a, 1], others[i, a, 0]) - theta + math.pi, _TWO_PI)
+            cr += coef[i] * (math.hypot(others[i, a, 0], others[i, a, 1]) - r)
+            ct += coef[i] * (d - math.pi)
+            cz += coef[i] * (others[i, a, 2] - x[a, 2])
+        if with_rate:
+            cr += rate_coef * (x[a, 0] * rate[a, 0] + x[a, 1] * rate[a, 1]) / r
+            ct += rate_coef * (x[a, 0] * rate[a, 1] - x[a, 1] * rate[a, 0]) / (r * r)
+            cz += rate_coef * rate[a, 2]
+        out[a, 0] = cr * math.cos(ct)
+        out[a, 1] = cr * math.sin(ct)
+        out[a, 2] = cz
+    return out
 
 
 @njit(cache=True)

@@ -881,50 +881,31 @@ def follow(run: Run, control: Control, sink: Callable[[Point], None]) -> tuple[O
 AXIAL_RADIUS_RATIO: float = 0.1
 
 
-def _axial_nodes(x: FloatArray) -> NDArray[np.bool_]:
-    """(N,) True for the nodes of ``x`` (N, 3) mm near the axis (:data:`AXIAL_RADIUS_RATIO`)."""
-    r = np.hypot(x[:, 0], x[:, 1])
-    return np.asarray(r < AXIAL_RADIUS_RATIO * r.max())
+def cylindrical_combination(
+    x: FloatArray, earlier: list[FloatArray], coef: list[float], rate: FloatArray | None = None, rate_coef: float = 0.0
+) -> FloatArray:
+    """``c + sum_i coef_i (c_i - c) + rate_coef c'`` (N, 3) mm in cylindrical coordinates about the axis, c of
+    ``x`` (N, 3) mm, c_i of the ``earlier`` states, c' of the Cartesian ``rate`` (N, 3) at ``x``; Cartesian for the
+    nodes within :data:`AXIAL_RADIUS_RATIO` of the axis (:func:`.kernels.cylindrical_predict`)."""
+    others = np.stack(earlier) if earlier else np.zeros((0, *x.shape))
+    t = _NO_RATE if rate is None else np.ascontiguousarray(rate, dtype=np.float64)
+    c = np.asarray(coef, dtype=np.float64)
+    return kernels.cylindrical_predict(np.ascontiguousarray(x), others, c, t, rate_coef, AXIAL_RADIUS_RATIO)
 
 
-def _cylindrical(x: FloatArray, axial: NDArray[np.bool_], near: FloatArray | None = None) -> FloatArray:
-    """``x`` (N, 3) mm as (r mm, theta rad, z mm) about the z axis, Cartesian where ``axial``; theta is taken
-    within pi of ``near``'s (a state in the same coordinates) so that extrapolation sees no 2 pi jump."""
-    theta = np.arctan2(x[:, 1], x[:, 0])
-    if near is not None:
-        theta = near[:, 1] + np.remainder(theta - near[:, 1] + math.pi, 2.0 * math.pi) - math.pi
-    c = np.stack([np.hypot(x[:, 0], x[:, 1]), theta, x[:, 2]], axis=1)
-    return np.where(axial[:, None], x, c)
-
-
-def _cylindrical_rate(x: FloatArray, t: FloatArray, axial: NDArray[np.bool_]) -> FloatArray:
-    """The rate ``t`` (N, 3) of Cartesian ``x`` (N, 3) in the coordinates of :func:`_cylindrical`:
-    r' = (x x' + y y') / r, theta' = (x y' - y x') / r^2, z' = z'."""
-    px, py, tx, ty = x[:, 0], x[:, 1], t[:, 0], t[:, 1]
-    r2 = np.where(axial, 1.0, px * px + py * py)
-    rate = np.stack([(px * tx + py * ty) / np.sqrt(r2), (px * ty - py * tx) / r2, t[:, 2]], axis=1)
-    return np.where(axial[:, None], t, rate)
-
-
-def _cartesian(c: FloatArray, axial: NDArray[np.bool_]) -> FloatArray:
-    """The inverse of :func:`_cylindrical`: (N, 3) mm."""
-    x = np.stack([c[:, 0] * np.cos(c[:, 1]), c[:, 0] * np.sin(c[:, 1]), c[:, 2]], axis=1)
-    return np.where(axial[:, None], c, x)
-
-
-def extrapolate(points: list[tuple[float, FloatArray]], w: float, axial: NDArray[np.bool_]) -> FloatArray:
-    """The state (N, 3) mm at parameter ``w`` extrapolated through ``points`` (parameter, state (N, 3) mm)
-    in the coordinates of :func:`_cylindrical` (Cartesian where ``axial``): ``c_k + sum_i l_i (c_i - c_k)``,
+def extrapolate(points: list[tuple[float, FloatArray]], w: float) -> FloatArray:
+    """The state (N, 3) mm at parameter ``w`` extrapolated through ``points`` (parameter, state (N, 3) mm) in
+    the coordinates of :func:`cylindrical_combination`: ``c_k + sum_i l_i (c_i - c_k)``,
     ``l_i = prod_(j != i) (w - w_j) / (w_i - w_j)`` (Lagrange; the last state alone for one point)."""
-    x = points[-1][1]
-    if len(points) < 2:
-        return np.array(x, dtype=np.float64)
-    c = _cylindrical(x, axial)
-    out = c.copy()
-    for i, (wi, xi) in enumerate(points[:-1]):
-        li = math.prod((w - wj) / (wi - wj) for j, (wj, _) in enumerate(points) if j != i)
-        out += li * (_cylindrical(xi, axial, c) - c)
-    return _cartesian(out, axial)
+    earlier = points[:-1]
+    coef = [
+        math.prod((w - wj) / (wi - wj) for j, (wj, _) in enumerate(points) if j != i)
+        for i, (wi, _) in enumerate(earlier)
+    ]
+    return cylindrical_combination(points[-1][1], [xi for _, xi in earlier], coef)
+
+
+_NO_RATE = np.zeros((0, 3))
 
 
 @dataclass
@@ -950,7 +931,7 @@ class DisplacementControl:
 
     def predict(self, run: Run, dw: float) -> FloatArray:
         """The state (N, 3) mm at end displacement ``w + dw`` (prescribed dof set by the caller), extrapolated
-        in cylindrical coordinates (r, theta, z) about the spring's axis (:func:`_cylindrical`), so that a
+        in cylindrical coordinates (r, theta, z) about the spring's axis (:func:`cylindrical_combination`), so that a
         rigid turn of a cell is predicted exactly: after an easy increment, Lagrange through the leg's last
         :data:`PREDICTOR_POINTS` points, ``c_k + sum_i l_i (c_i - c_k)``,
         ``l_i = prod_(j != i) (w - w_j) / (w_i - w_j)``; else from the path tangent (:meth:`Run.tangent`, its
@@ -958,21 +939,17 @@ class DisplacementControl:
         term with one point)."""
         pts = self._points
         x, w_new = pts[-1][1], self._w + dw
-        axial = _axial_nodes(x)
         if self._hard or len(pts) < PREDICTOR_POINTS:
-            c = _cylindrical(x, axial)
             if self._tangent is None:
                 self._tangent = run.tangent(x)
             t = self._tangent
             if t is not None:
-                rate = _cylindrical_rate(x, t, axial)
-                out = c + rate * dw
-                if len(pts) > 1:
-                    w0, x0 = pts[-2]
-                    h = w0 - self._w
-                    out += (_cylindrical(x0, axial, c) - c - rate * h) * (dw / h) ** 2
-                return _cartesian(out, axial)
-        return extrapolate(pts, w_new, axial)
+                if len(pts) > 1:  # c_k + c' dw + (c_(k-1) - c_k - c' h) (dw / h)^2
+                    h = pts[-2][0] - self._w
+                    a = (dw / h) ** 2
+                    return cylindrical_combination(x, [pts[-2][1]], [a], t, dw - a * h)
+                return cylindrical_combination(x, [], [], t, dw)
+        return extrapolate(pts, w_new)
 
     def next_step(self, dw: float, iterations: int, nominal: float) -> float:
         """The increment after a converged one of ``dw`` mm that took ``iterations`` Newton iterations:

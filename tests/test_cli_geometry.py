@@ -215,9 +215,6 @@ def test_the_solver_package_loads_its_compiled_kernels_only_on_use() -> None:
     """A solver submodule that needs no kernel (the model, the stored sliding study that ``reproduce --no-solver``
     tabulates) loads no numba; a public name of the package loads its module on first use (the previous
     release's ``simulate_stretch`` is ``stretch``)."""
-    import subprocess
-    import sys
-
     code = (
         "import sys; import origami_spring.solver as s; "
         "from origami_spring.report.sliding_part import sliding_table; "
@@ -225,8 +222,7 @@ def test_the_solver_package_loads_its_compiled_kernels_only_on_use() -> None:
         "rows = len(sliding_table(*load_sliding_study()).rows); before = 'numba' in sys.modules; f = s.simulate; "
         "print('LOADED', before, 'numba' in sys.modules, rows > 0, s.simulate_stretch is s.stretch)"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip().splitlines()[-1] == "LOADED False True True True"
+    assert _last_line_printed_by(code) == "LOADED False True True True"
 
 
 def test_dir_of_the_public_packages_lists_their_public_names_only() -> None:
@@ -261,14 +257,16 @@ def test_a_public_name_that_is_also_a_submodule_name_stays_the_public_object() -
     """``origami_spring.solver.supports`` is a module and the function it defines: with every submodule imported
     first (as the path follower imports ``supports``), each public name of the lazy packages is still the object
     it names, never a module."""
-    import subprocess
-    import sys
-
     code = (
         "import importlib, pkgutil, types, origami_spring, origami_spring.solver as s; "
         "[importlib.import_module(m.name) for m in pkgutil.walk_packages(s.__path__, 'origami_spring.solver.')]; "
         "bad = [n for p in (origami_spring, s) for n in p.__all__ if isinstance(getattr(p, n), types.ModuleType)]; "
         "print('MODULES', bad, callable(s.supports), callable(s.arclength))"
     )
+    assert _last_line_printed_by(code) == "MODULES [] True True"
+
+
+def _last_line_printed_by(code: str) -> str:
+    """The last line a fresh interpreter running ``code`` prints (a clean ``sys.modules``)."""
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
-    assert out.strip().splitlines()[-1] == "MODULES [] True True"
+    return out.strip().splitlines()[-1]

@@ -15,11 +15,13 @@ from hypothesis import strategies as st
 from origami_spring import Design
 from origami_spring.cli import main
 from origami_spring.cli.app import EXIT_NOT_CONVERGED
+from origami_spring.errors import InvalidParameterError
 from origami_spring.solver import Backtracking, DiagonalShift, PathPoint, SolverOptions, simulate, supports
 from origami_spring.solver.arclength import ArcLengthOptions, arclength
 from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
 from origami_spring.solver.model import build_model
 from origami_spring.solver.result import Outcome
+from origami_spring.solver.results import write_deformed_mesh
 from origami_spring.solver.terms import BarTerm, HingeTerm
 from origami_spring.solver.trace import DisplacementControl, PathProblem, trace
 
@@ -172,7 +174,7 @@ def test_outcome_linear_solve_failed_without_regularisation(ios4_n2) -> None:  #
     assert 10.0 < r.increments[-1].stretch_mm < 38.0
 
 
-def test_outcome_relax_failed_and_newton_reports_a_failed_line_search(ios4_n2) -> None:  # type: ignore[no-untyped-def]
+def test_outcome_relax_failed_and_newton_reports_a_failed_line_search(ios4_n2, tmp_path) -> None:  # type: ignore[no-untyped-def]
     # an Armijo constant above 1/2 refuses every full Newton step on a near-quadratic energy; no halving, no shift
     strict = SolverOptions(
         relax_steps=1,
@@ -183,6 +185,8 @@ def test_outcome_relax_failed_and_newton_reports_a_failed_line_search(ios4_n2) -
     r = simulate(ios4_n2, 5.0, strict)
     assert r.outcome == Outcome.RELAX_FAILED and r.increments == ()
     assert "line_search_failed" in r.message
+    with pytest.raises(InvalidParameterError, match=r"invalid result: got 'a path with no recorded point \(relax"):
+        write_deformed_mesh(r, tmp_path / "none.glb")  # the project's error, not an IndexError
     problem = PathProblem(ios4_n2, strict)
     stage = problem.stage(supports(ios4_n2, ios4_n2.x0, "free", axial_free=True))
     res = strict.newton().solve(stage, ios4_n2.x0)

@@ -152,6 +152,11 @@ def test_outputs_mesh_and_energy_map_are_written(tmp_path) -> None:
     mesh = trimesh.load(ply, process=False)
     assert mesh.faces.shape[0] == rs[1].model.facet_nodes.shape[0] * 2  # squares in two fan triangles
     assert glb.stat().st_size > 0
+    points = len(rs[0].increments)
+    allowed = rf"invalid index: got {points}; allowed: an integer in \[-{points}, {points - 1}\]"
+    with pytest.raises(InvalidParameterError, match=allowed):
+        write_deformed_mesh(rs[0], tmp_path / "late.glb", index=points)
+    assert not (tmp_path / "late.glb").exists()
     png = write_energy_map_png(rs, tmp_path / "map.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

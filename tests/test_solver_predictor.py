@@ -86,6 +86,7 @@ def test_the_extrapolation_is_exact_for_turns_quadratic_in_the_end_displacement(
     points = [(w, state(w)) for w in (0.0, 1.0, 2.0)]
     assert not _axial_nodes(points[-1][1]).any()  # every node is at least a tenth of the largest radius from the axis
     assert np.abs(extrapolate(points, 3.0) - state(3.0)).max() < 1e-9
+    assert np.array_equal(extrapolate(points[-1:], 3.0), points[-1][1])  # one point: that state, unchanged
 
 
 # The numpy formulation of the compiled predictor (:func:`.kernels.cylindrical_predict`), its reference.

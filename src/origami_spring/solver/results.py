@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from origami_spring.errors import invalid
 from origami_spring.export.mesh import triangulate
 from origami_spring.io import atomic_write_bytes, atomic_write_text, check_output_path
 from origami_spring.ranges import check_count
@@ -212,6 +213,9 @@ def write_deformed_mesh(result: PathResult, path: str | Path, *, field: str = "e
     """Write the deformed mesh of increment ``index`` (GLB or PLY, per-facet colours; negative counts from the end)."""
     p = check_output_path(path, MESH_SUFFIXES)
     m = len(result.increments)
+    if m == 0:
+        got = f"a path with no recorded point ({result.outcome.value})"
+        raise invalid("result", got, "a path with at least one recorded point")
     index = check_count("index", index, -m, m - 1, f" (one of the {m} recorded points; negative counts from the end)")
     mesh = deformed_trimesh(result.model, result.increments[index].x, field)
     if p.suffix.lower() == ".glb":

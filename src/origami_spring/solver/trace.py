@@ -886,7 +886,10 @@ def cylindrical_combination(
 ) -> FloatArray:
     """``c + sum_i coef_i (c_i - c) + rate_coef c'`` (N, 3) mm in cylindrical coordinates about the axis, c of
     ``x`` (N, 3) mm, c_i of the ``earlier`` states, c' of the Cartesian ``rate`` (N, 3) at ``x``; Cartesian for the
-    nodes within :data:`AXIAL_RADIUS_RATIO` of the axis (:func:`.kernels.cylindrical_predict`)."""
+    nodes within :data:`AXIAL_RADIUS_RATIO` of the axis (:func:`.kernels.cylindrical_predict`). Without earlier
+    states and rate, a copy of ``x`` (no round trip through the angles)."""
+    if not earlier and rate is None:
+        return np.array(x, dtype=np.float64)
     others = np.stack(earlier) if earlier else np.zeros((0, *x.shape))
     t = _NO_RATE if rate is None else np.ascontiguousarray(rate, dtype=np.float64)
     c = np.asarray(coef, dtype=np.float64)

@@ -12,13 +12,14 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from element_reference import bar_energy, hinge_energy
 from origami_spring import Design
 from origami_spring.cli import main
 from origami_spring.cli.app import EXIT_NOT_CONVERGED
 from origami_spring.errors import InvalidParameterError
-from origami_spring.solver import Backtracking, DiagonalShift, PathPoint, SolverOptions, simulate, supports
+from origami_spring.solver import Backtracking, DiagonalShift, PathPoint, SolverOptions, elements, simulate, supports
 from origami_spring.solver.arclength import ArcLengthOptions, arclength
-from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
+from origami_spring.solver.elements import BarSet, HingeSet, dihedral_angles
 from origami_spring.solver.model import build_model
 from origami_spring.solver.result import Outcome
 from origami_spring.solver.results import write_deformed_mesh
@@ -106,6 +107,14 @@ def test_model_kernels_equal_references_on_a_perturbed_spring(ios4_n2) -> None: 
     _close(e, ref.energy_mJ)
     _close(g, ref.gradient)
     _close(h, ref.hessian)
+    # the library's public laws (the previous release's names) are the same kernels
+    pairs = ((elements.bar_energy(x, m.bars), ref), (elements.hinge_energy(x, m.hinges), hinge_energy(x, m.hinges)))
+    for public, reference in pairs:
+        assert public.hessian is not None and reference.hessian is not None
+        _close(public.energy_mJ, reference.energy_mJ)
+        _close(public.gradient, reference.gradient)
+        _close(public.hessian, reference.hessian)
+    assert elements.hinge_energy(x, m.hinges, hessian=False).hessian is None
 
 
 def test_newton_converges_quadratically_near_a_solution(ios4_n2) -> None:  # type: ignore[no-untyped-def]

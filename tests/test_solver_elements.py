@@ -1,4 +1,5 @@
-"""Bar and hinge element laws: finite-difference derivatives and patch tests."""
+"""Bar and hinge element laws: finite-difference derivatives (of the library's compiled laws and of their numpy
+reference, ``element_reference``) and patch tests."""
 
 from __future__ import annotations
 
@@ -7,14 +8,12 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from origami_spring.solver.elements import (
-    BarSet,
-    HingeSet,
-    bar_energy,
-    dihedral_angles,
-    dihedral_gradient_hessian,
-    hinge_energy,
-)
+import element_reference
+from origami_spring.solver import elements
+from origami_spring.solver.elements import BarSet, HingeSet, bar_energy, dihedral_angles, hinge_energy
+
+#: The two formulations of each law the finite-difference tests check: the library's and the numpy reference.
+IMPLEMENTATIONS = {"library": elements, "reference": element_reference}
 
 EPS = 1e-6
 
@@ -54,33 +53,37 @@ def _nondegenerate(x: np.ndarray) -> bool:
     )
 
 
-@given(coords)
-def test_hinge_gradient_and_hessian_match_finite_differences_random(values: list[float]) -> None:
+@pytest.mark.parametrize("impl", IMPLEMENTATIONS)
+@given(values=coords)
+def test_hinge_gradient_and_hessian_match_finite_differences_random(impl: str, values: list[float]) -> None:
+    law = IMPLEMENTATIONS[impl].hinge_energy
     x = np.asarray(values).reshape(4, 3)
     assume(_nondegenerate(x))
     hs = _hinge_set()
     theta = dihedral_angles(x, hs.nodes)[0]
     assume(min(theta, 2 * np.pi - theta) >= 0.05)  # away from the (0, 2 pi) branch cut: fully folded
-    ev = hinge_energy(x, hs)
+    ev = law(x, hs)
 
     def fn(y: np.ndarray) -> tuple[float, np.ndarray]:
-        e = hinge_energy(y, hs, hessian=False)
+        e = law(y, hs, hessian=False)
         return float(e.energy_mJ[0]), e.gradient[0]
 
     _fd_check(fn, x, ev.gradient[0], ev.hessian[0], 1e-6, 1e-5)  # type: ignore[index]
 
 
+@pytest.mark.parametrize("impl", IMPLEMENTATIONS)
 @pytest.mark.parametrize("offset", [0.0, 1e-7, -1e-7, 1e-3, -1e-3])
-def test_hinge_derivatives_near_and_through_flat(offset: float) -> None:
+def test_hinge_derivatives_near_and_through_flat(impl: str, offset: float) -> None:
     """theta passes through pi (flat) smoothly; derivatives stay exact there."""
+    law = IMPLEMENTATIONS[impl].hinge_energy
     x = np.array([[0.3, 1.0, 0.0], [0.0, 0.0, 0.0], [1.2, 0.1, 0.0], [0.7, -1.1, offset]])
     hs = _hinge_set(theta0=np.pi - 0.2)
-    theta, _, _ = dihedral_gradient_hessian(x, hs.nodes)
+    theta = dihedral_angles(x, hs.nodes)
     assert abs(theta[0] - np.pi) < 2e-3
-    ev = hinge_energy(x, hs)
+    ev = law(x, hs)
 
     def fn(y: np.ndarray) -> tuple[float, np.ndarray]:
-        e = hinge_energy(y, hs, hessian=False)
+        e = law(y, hs, hessian=False)
         return float(e.energy_mJ[0]), e.gradient[0]
 
     _fd_check(fn, x, ev.gradient[0], ev.hessian[0], 1e-6, 1e-5)  # type: ignore[index]
@@ -99,15 +102,17 @@ def test_dihedral_sign_past_flat() -> None:
     assert abs(thetas[0] - np.pi) == pytest.approx(abs(thetas[2] - np.pi))
 
 
-@given(st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6))
-def test_bar_gradient_and_hessian_match_finite_differences(values: list[float]) -> None:
+@pytest.mark.parametrize("impl", IMPLEMENTATIONS)
+@given(values=st.lists(st.floats(-3.0, 3.0), min_size=6, max_size=6))
+def test_bar_gradient_and_hessian_match_finite_differences(impl: str, values: list[float]) -> None:
+    law = IMPLEMENTATIONS[impl].bar_energy
     x = np.asarray(values).reshape(2, 3)
     assume(np.linalg.norm(x[1] - x[0]) >= 0.2)
     bars = BarSet(np.array([[0, 1]]), np.array([1.3]), np.array([50.0]))
-    ev = bar_energy(x, bars)
+    ev = law(x, bars)
 
     def fn(y: np.ndarray) -> tuple[float, np.ndarray]:
-        e = bar_energy(y, bars, hessian=False)
+        e = law(y, bars, hessian=False)
         return float(e.energy_mJ[0]), e.gradient[0]
 
     _fd_check(fn, x, ev.gradient[0], ev.hessian[0], 1e-6, 1e-5)  # type: ignore[index]

@@ -1,10 +1,10 @@
 """Compiled (numba ``@njit(cache=True)``) element laws and the scatter into the reduced CSR pattern.
 
 Every kernel loops over elements with plain float arithmetic (no Python objects in the loop) and
-implements exactly the law of its numpy reference (:mod:`.elements` for bars and hinges; the contact
-pairs' kernels, :mod:`.contact.kernels`, have theirs in the tests); the tests check each kernel equal to
-its reference to 1e-12 relative on random and near-degenerate configurations and the references against
-finite differences. Units: mm, N, mJ = N mm.
+implements exactly the law of its numpy reference (in the tests: ``element_reference.py`` for bars and
+hinges, whose laws :mod:`.elements` states; ``contact_reference.py`` for the pairs of :mod:`.contact.kernels`);
+the tests check each kernel equal to its reference to 1e-12 relative on random and near-degenerate
+configurations and the references against finite differences. Units: mm, N, mJ = N mm.
 
 ``order`` selects what is filled: 0 the energy (P,), 1 also the gradient (P, d), 2 also the
 Hessian (P, d, d); arrays not asked for may be of size 0 in their first axis.
@@ -146,7 +146,7 @@ def hinge_kernel(
 
     ``theta = atan2((m . r_kl)|r_kj|, m . n) mod 2 pi`` and its gradient by Liu & Paulino 2017
     (Eqs. 3, 9); the Hessian is the product-rule derivative of that gradient (the formulas of
-    :func:`.elements.dihedral_gradient_hessian`, written per hinge), symmetrised.
+    numpy reference's ``dihedral_gradient_hessian``, written per hinge), symmetrised.
     """
     rij = np.empty(3)
     rkj = np.empty(3)

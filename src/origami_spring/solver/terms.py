@@ -12,7 +12,7 @@ supports added later) has
 
 The assembler (:mod:`.assembly`) sums any tuple of terms; nothing downstream dispatches on the
 kind of a term. Bars and hinges evaluate through the compiled kernels of :mod:`.kernels`
-(their numpy references are :func:`.elements.bar_energy` and :func:`.elements.hinge_energy`).
+(their numpy references, finite-difference checked, are in ``tests/element_reference.py``).
 A new term is a frozen dataclass with these three members (see docs/solver.md, "adding a term").
 """
 

@@ -270,3 +270,20 @@ def _last_line_printed_by(code: str) -> str:
     """The last line a fresh interpreter running ``code`` prints (a clean ``sys.modules``)."""
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     return out.strip().splitlines()[-1]
+
+
+def test_curve_json_holds_the_csv_rows_with_null_where_the_csv_is_empty(tmp_path: Path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """``curve --json`` prints the rows of the CSV (same columns, full precision; ``--csv`` still writes the file),
+    a value the CSV leaves empty (IOS-10 has no Table S2 force) as null; strict JSON."""
+    from origami_spring.cli import main
+
+    out = tmp_path / "c.csv"
+    assert main(["curve", "IOS-10", "--cells", "2", "--z", "0.1:0.7:4", "--json", "--csv", str(out)]) == 0
+    rows = json.loads(capsys.readouterr().out)
+    with out.open(newline="") as f:
+        table = list(csv.DictReader(f))
+    assert len(rows) == len(table) == 4 and list(rows[0]) == list(table[0])
+    for got, want in zip(rows, table, strict=True):
+        for name, cell in want.items():
+            assert (got[name] is None) if cell == "" else got[name] == pytest.approx(float(cell), rel=1e-11, abs=1e-12)
+    assert rows[0]["force_N"] is None and rows[0]["radius_mm"] > 0.0

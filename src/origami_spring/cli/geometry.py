@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import sys
 from pathlib import Path
 
@@ -93,8 +94,11 @@ def curve(
     segments: Segments = None,
     spec: Spec = None,
     force: str | None = typer.Option(None, "--force", help=FORCE_HELP + " START:STOP:COUNT for a range."),
+    as_json: bool = typer.Option(
+        False, "--json", help="Print the rows as a JSON list of objects (column -> value, null where undefined)."
+    ),
 ) -> None:
-    """Every quantity over a range of z~ as CSV (twist and length in both descriptions)."""
+    """Every quantity over a range of z~ as CSV (twist and length in both descriptions), or as JSON."""
     if csv_path is not None:
         check_output_path(csv_path, (".csv",), name="--csv", inputs=(spec,))
     if segments is None and spec is None and force is None:
@@ -106,9 +110,16 @@ def curve(
 
         spring = spring_from_options(type_name, r0, side, cells, segments, spec)
         cols = series_columns(state_for_options(spring, None if force is not None else z, force, ranges=True))
+    if as_json:  # the CSV's rows at full precision; long lists print compact (as force --json)
+        names = list(cols)
+        rows = [
+            {n: None if math.isnan(v) else v for n, v in zip(names, map(float, row), strict=True)}
+            for row in zip(*(cols[n] for n in names), strict=True)
+        ]
+        typer.echo(json_text(rows, indent=2 if len(rows) <= 1000 else None))
     text = _columns_to_csv(cols)
-    if csv_path is None:
-        sys.stdout.write(text)
-    else:
+    if csv_path is not None:
         atomic_write_text(csv_path, text)
         typer.echo(f"wrote {csv_path} ({len(cols['z'])} rows)", err=True)
+    elif not as_json:
+        sys.stdout.write(text)

@@ -287,3 +287,10 @@ def test_curve_json_holds_the_csv_rows_with_null_where_the_csv_is_empty(tmp_path
         for name, cell in want.items():
             assert (got[name] is None) if cell == "" else got[name] == pytest.approx(float(cell), rel=1e-11, abs=1e-12)
     assert rows[0]["force_N"] is None and rows[0]["radius_mm"] > 0.0
+
+
+def test_csv_text_formats_columns_with_12_digits_and_an_empty_cell_for_nan() -> None:
+    from origami_spring.io import csv_text
+
+    text = csv_text({"z": np.array([0.1, 1.0 / 3.0]), "force_N": np.array([np.nan, 2.0]), "k": [1, 2]})
+    assert text == "z,force_N,k\n0.1,,1\n0.333333333333,2,2\n"

@@ -11,7 +11,7 @@ import contextlib
 import json
 import os
 import secrets
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +22,7 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_text",
     "check_output_path",
+    "csv_text",
     "json_text",
     "prepare_output_folder",
     "same_file",
@@ -110,6 +111,26 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write UTF-8 text atomically; returns the final path."""
     return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def csv_text(columns: Mapping[str, Iterable[float]]) -> str:
+    """CSV text of equal-length numeric columns (name -> values, e.g. (m,) arrays): a header row, then one row per
+    index, 12 significant digits, an empty cell for NaN."""
+    import csv
+    import io
+    import math
+
+    names = list(columns)
+    cells = []
+    for name in names:  # a column at a time from Python floats (numpy scalars one by one took ~5 us a value)
+        col = columns[name]
+        values = col.tolist() if hasattr(col, "tolist") else list(col)
+        cells.append(["" if math.isnan(v) else f"{float(v):.12g}" for v in values])
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(names)
+    writer.writerows(zip(*cells, strict=True))
+    return buf.getvalue()
 
 
 def json_text(obj: Any, *, indent: int | None = 2, name: str = "result") -> str:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import sys
 from pathlib import Path
@@ -26,17 +24,7 @@ from origami_spring.cli.app import (
 )
 from origami_spring.cli.segments import FORCE_HELP, Force, Segments, Spec, spring_from_options, state_for_options
 from origami_spring.errors import invalid
-from origami_spring.io import atomic_write_text, check_output_path, json_text
-
-
-def _columns_to_csv(cols: dict[str, np.ndarray]) -> str:
-    buf = io.StringIO()
-    writer = csv.writer(buf, lineterminator="\n")
-    names = list(cols)
-    writer.writerow(names)
-    for row in zip(*(cols[n] for n in names), strict=True):
-        writer.writerow(["" if (isinstance(v, float) and np.isnan(v)) else f"{float(v):.12g}" for v in row])
-    return buf.getvalue()
+from origami_spring.io import atomic_write_text, check_output_path, csv_text, json_text
 
 
 @app.command()
@@ -112,14 +100,11 @@ def curve(
         cols = series_columns(state_for_options(spring, None if force is not None else z, force, ranges=True))
     if as_json:  # the CSV's rows at full precision; long lists print compact (as force --json)
         names = list(cols)
-        rows = [
-            {n: None if math.isnan(v) else v for n, v in zip(names, map(float, row), strict=True)}
-            for row in zip(*(cols[n] for n in names), strict=True)
-        ]
+        values = [[None if math.isnan(v) else v for v in np.asarray(cols[n], dtype=float).tolist()] for n in names]
+        rows = [dict(zip(names, row, strict=True)) for row in zip(*values, strict=True)]
         typer.echo(json_text(rows, indent=2 if len(rows) <= 1000 else None))
-    text = _columns_to_csv(cols)
     if csv_path is not None:
-        atomic_write_text(csv_path, text)
+        atomic_write_text(csv_path, csv_text(cols))
         typer.echo(f"wrote {csv_path} ({len(cols['z'])} rows)", err=True)
     elif not as_json:
-        sys.stdout.write(text)
+        sys.stdout.write(csv_text(cols))

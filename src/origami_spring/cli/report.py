@@ -80,9 +80,8 @@ def demo(
     """Shape curves of IOS-4/6/8 (CSV + plot) into a folder (`make demo` runs `reproduce`)."""
     import numpy as np
 
-    from origami_spring.cli.geometry import _columns_to_csv as columns_to_csv
     from origami_spring.geometry.design import Design
-    from origami_spring.io import atomic_write_text, prepare_output_folder
+    from origami_spring.io import atomic_write_text, csv_text, prepare_output_folder
     from origami_spring.mechanics.columns import curve_columns
     from origami_spring.viz.plots import plot_quantities
 
@@ -90,6 +89,6 @@ def demo(
     designs = [Design.from_type(n, r0_mm=10.0, cells=8) for n in ("IOS-4", "IOS-6", "IOS-8")]
     zs = np.linspace(0.0, 0.95, 96)
     for d in designs:
-        atomic_write_text(out / f"{d.name}_curve.csv", columns_to_csv(curve_columns(d, zs)))
+        atomic_write_text(out / f"{d.name}_curve.csv", csv_text(curve_columns(d, zs)))
     png = plot_quantities(designs, ["radius", "twist", "omega_b"], out / "shape_curves.png")
     typer.echo(f"demo output: {out.resolve()} (plot: {png.resolve()})")

@@ -41,10 +41,9 @@ def _mesh(design: Design, z: float, path: Path) -> None:
 
 
 def _csv(design: Design, z: float, path: Path) -> None:
-    from origami_spring.cli.geometry import _columns_to_csv
-    from origami_spring.io import atomic_write_text
+    from origami_spring.io import atomic_write_text, csv_text
 
-    atomic_write_text(path, _columns_to_csv(curve_columns(design, CSV_Z)))
+    atomic_write_text(path, csv_text(curve_columns(design, CSV_Z)))
 
 
 def _guide(design: Design, z: float, path: Path) -> None:

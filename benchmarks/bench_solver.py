@@ -92,9 +92,9 @@ if new and r.increments:  # where the iterations went: full-length increments, s
     nominal = abs(stretch) / args["steps"]
     short = [i for a, i in zip(r.increments, inc) if abs(i.stretch_mm - a.stretch_mm) < 0.5 * nominal]
     drops = sum(1 for a, i in zip(inc, inc[1:]) if i.force_N < a.force_N)
-    recorded = sum(i.iterations for i in inc)
-    snaps = {"force_drops": drops, "short": len(short), "short_its": sum(i.iterations for i in short),
-             "regular_its": recorded - sum(i.iterations for i in short), "failed_its": r.newton_iterations - recorded}
+    recorded, short_its = sum(i.iterations for i in inc), sum(i.iterations for i in short)
+    snaps = {"force_drops": drops, "short": len(short), "short_its": short_its,
+             "regular_its": recorded - short_its, "failed_its": r.newton_iterations - recorded}
 import resource
 print(json.dumps({"wall": wall, "cpu": cpu, "warm": warm, "its": r.newton_iterations + r.relax_iterations,
                   "snaps": snaps,

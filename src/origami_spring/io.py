@@ -22,6 +22,7 @@ __all__ = [
     "atomic_write_bytes",
     "atomic_write_text",
     "check_output_path",
+    "column_records",
     "csv_text",
     "json_text",
     "prepare_output_folder",
@@ -113,24 +114,37 @@ def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     return atomic_write_bytes(path, text.encode("utf-8"))
 
 
+def _column_values(columns: Mapping[str, Iterable[float]]) -> list[list[float | None]]:
+    """Each column (name -> values, e.g. (m,) arrays) as a list of Python floats, None for NaN: a column at a time
+    (numpy scalars one by one took ~5 us a value)."""
+    import math
+
+    out: list[list[float | None]] = []
+    for col in columns.values():
+        values = col.tolist() if hasattr(col, "tolist") else list(col)
+        out.append([None if math.isnan(v) else float(v) for v in values])
+    return out
+
+
 def csv_text(columns: Mapping[str, Iterable[float]]) -> str:
     """CSV text of equal-length numeric columns (name -> values, e.g. (m,) arrays): a header row, then one row per
     index, 12 significant digits, an empty cell for NaN."""
     import csv
     import io
-    import math
 
-    names = list(columns)
-    cells = []
-    for name in names:  # a column at a time from Python floats (numpy scalars one by one took ~5 us a value)
-        col = columns[name]
-        values = col.tolist() if hasattr(col, "tolist") else list(col)
-        cells.append(["" if math.isnan(v) else f"{float(v):.12g}" for v in values])
+    cells = [["" if v is None else f"{v:.12g}" for v in col] for col in _column_values(columns)]
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(names)
+    writer.writerow(list(columns))
     writer.writerows(zip(*cells, strict=True))
     return buf.getvalue()
+
+
+def column_records(columns: Mapping[str, Iterable[float]]) -> list[dict[str, float | None]]:
+    """The rows of equal-length numeric columns as JSON-ready records (column -> value at full precision, None
+    for NaN): the rows of :func:`csv_text`."""
+    names = list(columns)
+    return [dict(zip(names, row, strict=True)) for row in zip(*_column_values(columns), strict=True)]
 
 
 def json_text(obj: Any, *, indent: int | None = 2, name: str = "result") -> str:

@@ -21,6 +21,7 @@ __all__ = [
     "MAX_CYCLES",
     "Z0_RANGE",
     "check_count",
+    "check_index",
     "check_number",
 ]
 
@@ -45,6 +46,13 @@ def check_count(name: str, value: object, lo: int, hi: int, note: str = "") -> i
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not lo <= int(value) <= hi:
         raise invalid(name, value, f"an integer in [{lo}, {hi}]{note}")
     return int(value)
+
+
+def check_index(name: str, value: object, count: int, what: str) -> int:
+    """``value`` as an int naming one of ``count`` items (``what``: "folded states", "recorded points"), negative
+    counting from the end as in Python, else :class:`InvalidParameterError` naming ``name``, the value and the
+    range. ``count`` >= 1 (the caller says what an empty sequence means)."""
+    return check_count(name, value, -count, count - 1, f" (one of the {count} {what}; negative counts from the end)")
 
 
 def check_number(name: str, value: object, bounds: tuple[float, float], what: str = "a number") -> float:

@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from pathlib import Path
 
-import numpy as np
 import typer
 
 from origami_spring.cli.app import (
@@ -24,7 +22,7 @@ from origami_spring.cli.app import (
 )
 from origami_spring.cli.segments import FORCE_HELP, Force, Segments, Spec, spring_from_options, state_for_options
 from origami_spring.errors import invalid
-from origami_spring.io import atomic_write_text, check_output_path, csv_text, json_text
+from origami_spring.io import atomic_write_text, check_output_path, column_records, csv_text, json_text
 
 
 @app.command()
@@ -99,9 +97,7 @@ def curve(
         spring = spring_from_options(type_name, r0, side, cells, segments, spec)
         cols = series_columns(state_for_options(spring, None if force is not None else z, force, ranges=True))
     if as_json:  # the CSV's rows at full precision; long lists print compact (as force --json)
-        names = list(cols)
-        values = [[None if math.isnan(v) else v for v in np.asarray(cols[n], dtype=float).tolist()] for n in names]
-        rows = [dict(zip(names, row, strict=True)) for row in zip(*values, strict=True)]
+        rows = column_records(cols)
         typer.echo(json_text(rows, indent=2 if len(rows) <= 1000 else None))
     if csv_path is not None:
         atomic_write_text(csv_path, csv_text(cols))

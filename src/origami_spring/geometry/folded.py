@@ -20,7 +20,7 @@ from origami_spring.geometry.kernel import ANGLE_NAMES, Lattice, cell_angles, la
 from origami_spring.geometry.kinematics import Kinematics, check_z, lattice_kinematics
 from origami_spring.geometry.numerics import derivatives
 from origami_spring.geometry.topology import Topology, topology
-from origami_spring.ranges import check_count
+from origami_spring.ranges import check_index
 
 __all__ = ["FoldAngles", "FoldedSpring", "fold", "folding_angle_derivatives", "folding_angles"]
 
@@ -135,5 +135,4 @@ def check_folded(value: object, name: str = "folded") -> FoldedSpring:
 def check_state_index(folded: FoldedSpring, index: object) -> int:
     """``index`` as an int naming one of the m states (z~ values) of ``folded`` (negative counts from the end, as
     in Python), else the project's error naming ``index``, the value and the range."""
-    m = len(folded.z)
-    return check_count("index", index, -m, m - 1, f" (one of the {m} folded states; negative counts from the end)")
+    return check_index("index", index, len(folded.z), "folded states")

@@ -145,8 +145,8 @@ def hinge_kernel(
     (H, 12), Hessian (H, 12, 12) over (x_i, x_j, x_k, x_l).
 
     ``theta = atan2((m . r_kl)|r_kj|, m . n) mod 2 pi`` and its gradient by Liu & Paulino 2017
-    (Eqs. 3, 9); the Hessian is the product-rule derivative of that gradient (the formulas of
-    numpy reference's ``dihedral_gradient_hessian``, written per hinge), symmetrised.
+    (Eqs. 3, 9); the Hessian is the product-rule derivative of that gradient (the formulas of the
+    tests' numpy reference ``dihedral_gradient_hessian``, written per hinge), symmetrised.
     """
     rij = np.empty(3)
     rkj = np.empty(3)

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from origami_spring.errors import invalid
 from origami_spring.export.mesh import triangulate
 from origami_spring.io import atomic_write_bytes, atomic_write_text, check_output_path
-from origami_spring.ranges import check_count
+from origami_spring.ranges import check_index
 from origami_spring.solver.elements import bar_energy, bar_lengths, hinge_energy
 from origami_spring.solver.model import HINGE_KINDS, PRIMARY_FOLD, SpringModel
 from origami_spring.solver.result import PathResult
@@ -212,11 +212,10 @@ def deformed_trimesh(model: SpringModel, x: FloatArray, field: str = "energy") -
 def write_deformed_mesh(result: PathResult, path: str | Path, *, field: str = "energy", index: int = -1) -> Path:
     """Write the deformed mesh of increment ``index`` (GLB or PLY, per-facet colours; negative counts from the end)."""
     p = check_output_path(path, MESH_SUFFIXES)
-    m = len(result.increments)
-    if m == 0:
+    if not result.increments:
         got = f"a path with no recorded point ({result.outcome.value})"
         raise invalid("result", got, "a path with at least one recorded point")
-    index = check_count("index", index, -m, m - 1, f" (one of the {m} recorded points; negative counts from the end)")
+    index = check_index("index", index, len(result.increments), "recorded points")
     mesh = deformed_trimesh(result.model, result.increments[index].x, field)
     if p.suffix.lower() == ".glb":
         import trimesh

@@ -199,7 +199,7 @@ class Assembler:
             pattern = _pattern(keys, n)
             kept = {m: kernels.remap_slots(base.slots[m], remap) for m in set(matched) - {-1}}
         new_slots = {
-            i: np.ascontiguousarray(slot_of[np.searchsorted(uk, d_keys)][d_inv])
+            i: np.ascontiguousarray(slot_of[kernels.subset_positions(d_keys, uk)][d_inv])
             for i, (d_keys, d_inv) in zip(extra, distinct, strict=True)
         }
         slots = tuple(

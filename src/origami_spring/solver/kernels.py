@@ -28,6 +28,7 @@ __all__ = [
     "merge_keys",
     "remap_slots",
     "scatter_system",
+    "subset_positions",
     "sum_energy",
 ]
 
@@ -431,6 +432,19 @@ def block_inverse(pair_id: IntArray, block_id: IntArray, rank: IntArray) -> IntA
                 for ii in range(3):
                     for jj in range(3):
                         out[q, 3 * i + ii, 3 * j + jj] = rank[block_id[blk, ii, jj]]
+    return out
+
+
+@njit(cache=True)
+def subset_positions(sub: IntArray, keys: IntArray) -> IntArray:
+    """Positions (S,) in the sorted distinct ``keys`` (K,) of the sorted distinct ``sub`` (S,), all of them in
+    ``keys``: ``np.searchsorted(keys, sub)`` in one pass over both."""
+    out = np.empty(sub.shape[0], dtype=np.int64)
+    j = 0
+    for q in range(sub.shape[0]):
+        while keys[j] < sub[q]:
+            j += 1
+        out[q] = j
     return out
 
 

@@ -29,7 +29,13 @@ from numpy.typing import NDArray
 
 from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw
-from origami_spring.solver.contact.narrow import edge_near_kernel, edge_sides_kernel, node_near_kernel
+from origami_spring.solver.contact.narrow import (
+    edge_near_kernel,
+    edge_sides_kernel,
+    merge_kernel,
+    node_near_kernel,
+    node_sides_kernel,
+)
 from origami_spring.solver.contact.sweep import (
     keyed_rows,
     keyed_separation,
@@ -319,22 +325,19 @@ class ContactGeometry:
         between them, so pairs far apart do not set the margin of the pairs near contact. ``full_mm`` where
         ``lists`` do not cover ``x`` with m."""
         xc, move = np.ascontiguousarray(x), np.ascontiguousarray(move)
-        lo, hi = self._boxes(xc, self.triangles, 2.0, 0.0)
-        entry = [keyed_separation(xc, xc, lo, hi, lists.node_keys, self.triangles.shape[0])]  # in the boxes from m
-        first = [np.ones(lists.node_keys.size, dtype=np.int64)]
+        lo, hi = self._boxes(xc, self.triangles, 2.0, 0.0)  # in the boxes grown by m: entry <= m
+        node_entry = keyed_separation(xc, xc, lo, hi, lists.node_keys, self.triangles.shape[0])
+        edge_entry = np.zeros(0)
         if lists.edge_keys.size:
             lo, hi = self._boxes(xc, self.segments, 1.0, 0.0)
-            entry.append(0.5 * keyed_separation(lo, hi, lo, hi, lists.edge_keys, self.segments.shape[0]))
-            first.append(np.full(lists.edge_keys.size, 2, dtype=np.int64))
-        entry_mm = np.concatenate(entry)
-        pairs = np.concatenate([lists.node_pairs, lists.edge_pairs])
+            edge_entry = 0.5 * keyed_separation(lo, hi, lo, hi, lists.edge_keys, self.segments.shape[0])
         moved = xc + move
         turn = np.arctan2(
             xc[:, 0] * moved[:, 1] - xc[:, 1] * moved[:, 0], xc[:, 0] * moved[:, 0] + xc[:, 1] * moved[:, 1]
         )
-        near = np.flatnonzero(entry_mm <= full_mm)  # the loop never reaches a pair beyond the full margin
-        order = near[np.argsort(entry_mm[near])]
-        margin = least_margin(xc, move, turn, pairs, np.concatenate(first), entry_mm, order, floor_mm, full_mm)
+        margin = least_margin(
+            xc, move, turn, lists.node_pairs, node_entry, lists.edge_pairs, edge_entry, floor_mm, full_mm
+        )
         return margin if lists.covers(xc, margin, self.verlet_factor) else full_mm
 
     def candidate_lists(self, x: FloatArray, skin_mm: float) -> CandidateLists:
@@ -381,10 +384,11 @@ def _glued_incidence(model: SpringModel) -> IntArray:
 
 def node_sides(x: FloatArray, pairs: IntArray) -> tuple[FloatArray, BoolArray]:
     """Side (P,) +-1 of node-triangle pairs at ``x`` and where a continuing pair keeps its previous side
-    (always: a node's side of a plane is never ambiguous in the way parallel edges are)."""
-    p, a, b, c = (x[pairs[:, i]] for i in range(4))
-    d = np.einsum("pi,pi->p", p - a, np.cross(b - a, c - a))
-    return np.where(d < 0.0, -1.0, 1.0), np.ones(pairs.shape[0], dtype=bool)
+    (always: a node's side of a plane is never ambiguous in the way parallel edges are; compiled,
+    :func:`.narrow.node_sides_kernel`)."""
+    side = np.empty(pairs.shape[0])
+    node_sides_kernel(np.ascontiguousarray(x), np.ascontiguousarray(pairs), side)
+    return side, np.ones(pairs.shape[0], dtype=bool)
 
 
 def edge_sides(x: FloatArray, pairs: IntArray, parallel: float) -> tuple[FloatArray, BoolArray]:
@@ -419,13 +423,9 @@ def merge_pairs(
     if keys.size > 1 and not bool(np.all(keys[1:] > keys[:-1])):  # candidate lists come sorted
         order = np.argsort(keys, kind="stable")
         keys, pairs, side, retake = keys[order], pairs[order], side[order], retake[order]
-    old = np.zeros(keys.size, dtype=bool)
-    if previous.size:
-        pos = np.minimum(np.searchsorted(previous.keys, keys), previous.size - 1)
-        old = (previous.keys[pos] == keys) & retake
-        if same_side:  # a barrier's pairs: continuing only on the side they are on now
-            old &= previous.side[pos] == side
-        side = np.where(old, previous.side[pos], side)
+    old = np.array(retake, dtype=bool)  # continuing: retaken and in previous (one pass, :func:`.narrow.merge_kernel`)
+    side = np.array(side, dtype=np.float64)
+    merge_kernel(previous.keys, previous.side, np.ascontiguousarray(keys), side, old, same_side)
     return PairSet(keys, pairs, side), old
 
 

@@ -1,9 +1,10 @@
 """Compiled narrow phase of the contact active set: the sides and the near filter of candidate pairs.
 
-The loops of :meth:`.active.ContactGeometry.node_near`, :meth:`.active.ContactGeometry.edge_near` and
-:func:`.active.edge_sides`, one pair at a time (``@njit(cache=True)``, no fast-math), with the
-arithmetic of their numpy formulation in the same order (dot products summed x, y, z; cross products
-as ``a1 b2 - a2 b1``), so every decision is the same (tested equal on paths' states). Units: mm.
+The loops of :meth:`.active.ContactGeometry.node_near`, :meth:`.active.ContactGeometry.edge_near`,
+:func:`.active.node_sides` and :func:`.active.edge_sides`, one pair at a time (``@njit(cache=True)``, no
+fast-math), with the arithmetic of their numpy formulation in the same order (dot products summed x, y, z;
+cross products as ``a1 b2 - a2 b1``), so every decision is the same (tested equal on paths' states); and the
+one-pass merge of sorted pair keys of :func:`.active.merge_pairs`. Units: mm.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["edge_near_kernel", "edge_sides_kernel", "node_near_kernel"]
+__all__ = ["edge_near_kernel", "edge_sides_kernel", "merge_kernel", "node_near_kernel", "node_sides_kernel"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -24,6 +25,38 @@ BoolArray = NDArray[np.bool_]
 @njit(cache=True)
 def _dot(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> float:
     return a0 * b0 + a1 * b1 + a2 * b2
+
+
+@njit(cache=True)
+def node_sides_kernel(x: FloatArray, pairs: IntArray, side: FloatArray) -> None:
+    """Side (P,) +-1 (sign of (p - a).((b - a) x (c - a))) of node-triangle pairs (P, 4) = (p, a, b, c) at ``x``
+    (N, 3) mm."""
+    for q in range(pairs.shape[0]):
+        p, ia, ib, ic = pairs[q, 0], pairs[q, 1], pairs[q, 2], pairs[q, 3]
+        u0, u1, u2 = x[ib, 0] - x[ia, 0], x[ib, 1] - x[ia, 1], x[ib, 2] - x[ia, 2]  # b - a
+        v0, v1, v2 = x[ic, 0] - x[ia, 0], x[ic, 1] - x[ia, 1], x[ic, 2] - x[ia, 2]  # c - a
+        r0, r1, r2 = x[p, 0] - x[ia, 0], x[p, 1] - x[ia, 1], x[p, 2] - x[ia, 2]  # p - a
+        n0, n1, n2 = u1 * v2 - u2 * v1, u2 * v0 - u0 * v2, u0 * v1 - u1 * v0
+        side[q] = -1.0 if _dot(r0, r1, r2, n0, n1, n2) < 0.0 else 1.0
+
+
+@njit(cache=True)
+def merge_kernel(
+    previous: IntArray, previous_side: FloatArray, keys: IntArray, side: FloatArray, old: BoolArray, same_side: bool
+) -> None:
+    """The merge of :func:`.active.merge_pairs` for sorted distinct ``keys`` (Q,) into the sorted distinct
+    ``previous`` keys (P,) with their sides (P,): ``old`` (Q,) (True where retaken on entry) stays True where the
+    key is in ``previous`` (and, with ``same_side``, its previous side equals ``side``), and there ``side`` (Q,)
+    takes the previous side; one pass over both (they are sorted)."""
+    j = 0
+    for q in range(keys.shape[0]):
+        while j < previous.shape[0] and previous[j] < keys[q]:
+            j += 1
+        found = j < previous.shape[0] and previous[j] == keys[q]
+        keep = old[q] and found and (not same_side or previous_side[j] == side[q])
+        old[q] = keep
+        if keep:
+            side[q] = previous_side[j]
 
 
 @njit(cache=True)

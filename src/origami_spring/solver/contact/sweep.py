@@ -166,39 +166,71 @@ def _turned_move(x: FloatArray, move: FloatArray, pair: IntArray, first: int, co
 
 
 @njit(cache=True)
+def _widen_margin(
+    x: FloatArray,
+    move: FloatArray,
+    cos_t: FloatArray,
+    sin_t: FloatArray,
+    pairs: IntArray,
+    first: int,
+    entry: FloatArray,
+    above: float,
+    upto: float,
+    margin: float,
+    full: float,
+) -> float:
+    """``margin`` raised to twice the relative move (at most ``full``) of each pair with ``above < entry <= upto``
+    (:func:`least_margin`)."""
+    for q in range(pairs.shape[0]):
+        if margin >= full:
+            break
+        if not (above < entry[q] <= upto):
+            continue
+        pair = pairs[q]
+        least = _turned_move(x, move, pair, first, 1.0, 0.0)
+        for k in range(4):
+            if 2.0 * least <= margin:  # this pair does not grow the margin
+                break
+            least = min(least, _turned_move(x, move, pair, first, cos_t[pair[k]], sin_t[pair[k]]))
+        if 2.0 * least > margin:
+            margin = min(full, 2.0 * least)
+    return margin
+
+
+@njit(cache=True)
 def least_margin(
     x: FloatArray,
     move: FloatArray,
     turn: FloatArray,
-    pairs: IntArray,
-    first: IntArray,
-    entry: FloatArray,
-    order: IntArray,
+    node_pairs: IntArray,
+    node_entry: FloatArray,
+    edge_pairs: IntArray,
+    edge_entry: FloatArray,
     floor: float,
     full: float,
 ) -> float:
     """The contact margin of an increment, mm: the least m in [floor, full] that is at least twice the
-    relative move of every pair whose boxes are at most m apart (``entry`` (Q,) mm, :func:`keyed_separation`).
+    relative move of every pair whose boxes are at most m apart (``node_entry`` (Q,), ``edge_entry`` (R,) mm,
+    :func:`keyed_separation`), or ``full``.
 
-    A pair's relative move is the largest (along any axis, mm) of a node of its first side (the ``first`` (Q,)
-    leading nodes of its row of ``pairs`` (Q, 4)) against a node of its other side when the nodes at ``x``
-    (N, 3) mm move by ``move`` (N, 3) mm, less a turn common to both sides about the z axis (which closes no
-    gap): the least over no turn and the turn ``turn`` (N,) rad of each of its four nodes. ``order`` (Q,) sorts
-    ``entry``, so only the pairs within the margin found so far are visited."""
-    margin = min(floor, full)
-    for a in range(order.shape[0]):
-        q = order[a]
-        if entry[q] > margin or margin >= full:
+    A pair's relative move is the largest (along any axis, mm) of a node of its first side (the node of a
+    node-triangle row of ``node_pairs`` (Q, 4), the first edge of an edge row of ``edge_pairs`` (R, 4)) against a
+    node of its other side when the nodes at ``x`` (N, 3) mm move by ``move`` (N, 3) mm, less a turn common to
+    both sides about the z axis (which closes no gap): the least over no turn and the turn ``turn`` (N,) rad of
+    each of its four nodes. The margin is found from below by passes over the pairs: each takes up the pairs
+    the last one brought within the margin (the first: those within ``floor``) and stops when no pair grows it,
+    so every pair is measured at most once (the paths' margins took at most five passes)."""
+    cos_t, sin_t = np.empty(turn.shape[0]), np.empty(turn.shape[0])
+    for i in range(turn.shape[0]):
+        cos_t[i], sin_t[i] = math.cos(turn[i]), math.sin(turn[i])
+    margin, above = min(floor, full), -math.inf
+    while margin < full:
+        upto = margin
+        margin = _widen_margin(x, move, cos_t, sin_t, node_pairs, 1, node_entry, above, upto, margin, full)
+        margin = _widen_margin(x, move, cos_t, sin_t, edge_pairs, 2, edge_entry, above, upto, margin, full)
+        if margin == upto:
             break
-        pair = pairs[q]
-        least = _turned_move(x, move, pair, first[q], 1.0, 0.0)
-        for k in range(4):
-            if 2.0 * least <= margin:  # this pair does not grow the margin
-                break
-            t = turn[pair[k]]
-            least = min(least, _turned_move(x, move, pair, first[q], math.cos(t), math.sin(t)))
-        if 2.0 * least > margin:
-            margin = min(full, 2.0 * least)
+        above = upto
     return margin
 
 

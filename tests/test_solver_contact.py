@@ -18,7 +18,6 @@ from origami_spring.constants import TRIANGLE_INTERSECTION_TOL_MM
 from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.contact import (
     ContactLaw,
-    box_pairs,
     facet_triangles,
     interpenetrations,
     point_box_pairs,
@@ -105,22 +104,26 @@ def test_intersection_matches_edge_piercing_reference_on_random_pairs(seed: int)
     np.testing.assert_array_equal(hit, ref)
 
 
-def _brute_box_pairs(lo: np.ndarray, hi: np.ndarray) -> set[tuple[int, int]]:
-    n = lo.shape[0]
-    return {(i, j) for i in range(n) for j in range(i + 1, n) if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i])}
-
-
 @settings(max_examples=40, deadline=None)
-@given(st.integers(0, 2**31 - 1), st.integers(0, 60), st.booleans())
-def test_sweep_broad_phase_equals_brute_force(seed: int, n: int, snap: bool) -> None:
+@given(st.integers(0, 2**31 - 1), st.integers(0, 40), st.booleans(), st.sampled_from([0.0, 0.3]))
+def test_triangle_broad_phase_equals_brute_force_in_sorted_rows(seed: int, n: int, snap: bool, margin: float) -> None:
+    """Triangle pairs whose boxes grown by the margin overlap and that share no node, every pair tested
+    directly; rows sorted, i < j (the order of ``Interpenetration.triangles``)."""
     rng = np.random.default_rng(seed)
-    lo = rng.uniform(0, 10, size=(n, 3))
-    hi = lo + rng.uniform(0, 3, size=(n, 3))
-    if snap:  # integer boxes: many exactly touching faces and duplicates
-        lo, hi = np.round(lo), np.round(hi)
-    pairs = box_pairs(lo, hi)
-    assert {(int(i), int(j)) for i, j in pairs} == _brute_box_pairs(lo, hi)
-    assert len({(int(i), int(j)) for i, j in pairs}) == pairs.shape[0]
+    x = rng.uniform(0, 10, size=(30, 3))
+    if snap:  # integer vertices: touching boxes, zero-size extents, identical triangles
+        x = np.round(x / 3.0)
+    tris = rng.integers(0, 30, size=(n, 3))
+    tris[rng.random(n) < 0.1] = tris[0] if n else 0  # repeated triangles
+    cand = triangle_candidate_pairs(x, tris, margin_mm=margin)
+    lo, hi = x[tris].min(axis=1) - margin, x[tris].max(axis=1) + margin
+    brute = [
+        [i, j]
+        for i in range(n)
+        for j in range(i + 1, n)
+        if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i]) and not set(tris[i]) & set(tris[j])
+    ]
+    assert cand.tolist() == brute
 
 
 @settings(max_examples=40, deadline=None)

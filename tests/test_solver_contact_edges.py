@@ -13,7 +13,7 @@ from contact_reference import edge_contact_energy
 from fd_pairs import check_pair_derivatives
 from origami_spring import Design
 from origami_spring.solver import SolverOptions, relax
-from origami_spring.solver.contact import ContactGeometry, ContactLaw, box_pairs
+from origami_spring.solver.contact import ContactGeometry, ContactLaw
 from origami_spring.solver.model import build_model
 from origami_spring.solver.trace import PathProblem
 
@@ -133,7 +133,6 @@ def test_edge_broad_phase_equals_brute_force_and_excludes_shared_nodes() -> None
             if np.all(lo[i] <= hi[j]) and np.all(lo[j] <= hi[i]) and not set(geo.segments[i]) & set(geo.segments[j]):
                 brute.add((i, j))
     assert cand == brute and len(cand) > 0
-    assert {(int(i), int(j)) for i, j in box_pairs(lo, hi)} >= cand
     np.testing.assert_array_equal(pairs[:, :2], geo.segments[keys // n_seg])
     # every fan-triangle edge is a segment, once
     edges = {tuple(sorted((int(t[a]), int(t[b])))) for t in geo.triangles for a, b in ((0, 1), (1, 2), (2, 0))}

@@ -209,11 +209,48 @@ def test_contact_pattern_merged_into_the_kept_pattern_equals_a_full_build() -> N
             np.testing.assert_array_equal(a, b)
 
 
+def _degenerate_boxes(rng: np.random.Generator, lo: np.ndarray, hi: np.ndarray) -> None:
+    """In place: some boxes of zero size, some identical to another, some bounds NaN."""
+    n = lo.shape[0]
+    flat = rng.random(n) < 0.2
+    hi[flat] = lo[flat]
+    twin, copied = rng.integers(0, n, size=n), rng.random(n) < 0.2
+    lo[copied], hi[copied] = lo[twin[copied]], hi[twin[copied]]
+    lo[rng.random(lo.shape) < 0.03] = np.nan
+    hi[rng.random(hi.shape) < 0.03] = np.nan
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 50), st.integers(0, 3), st.booleans(), st.booleans())
+def test_disjoint_box_sweep_equals_brute_force(seed: int, n: int, width: int, snap: bool, degenerate: bool) -> None:
+    """The compiled sweep = every pair tested in numpy: closed boxes overlap and their id rows (n, width) share
+    no value (width 0: nothing excluded); touching faces, duplicates, zero-size boxes, NaN bounds (no overlap)."""
+    from origami_spring.solver.contact.sweep import disjoint_box_pairs
+
+    rng = np.random.default_rng(seed)
+    lo = rng.uniform(0, 10, size=(n, 3))
+    hi = lo + rng.uniform(0, 3, size=(n, 3))
+    if snap:  # touching faces, duplicates
+        lo, hi = np.round(lo), np.round(hi)
+    if degenerate:
+        _degenerate_boxes(rng, lo, hi)
+    ids = rng.integers(0, n + 2, size=(n, width))
+    i, j = np.triu_indices(n, 1)
+    overlap = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    share = np.any(ids[i][:, :, None] == ids[j][:, None, :], axis=(1, 2))
+    keep = overlap & ~share
+    got = disjoint_box_pairs(lo, hi, ids)
+    assert got.shape == (got.shape[0], 2) and np.all(got[:, 0] < got[:, 1])
+    found = {(int(a), int(b)) for a, b in got}
+    assert found == set(zip(i[keep].tolist(), j[keep].tolist(), strict=True)) and len(found) == got.shape[0]
+
+
 @settings(max_examples=25, deadline=None)
-@given(st.integers(0, 2**31 - 1), st.integers(0, 50), st.booleans())
-def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: int, n: int, snap: bool) -> None:
-    from origami_spring.solver.contact import box_pairs
-    from origami_spring.solver.contact.sweep import node_box_pairs, segment_box_pairs
+@given(st.integers(0, 2**31 - 1), st.integers(0, 50), st.booleans(), st.booleans())
+def test_node_sweep_equals_brute_force_with_the_exclusions(seed: int, n: int, snap: bool, degenerate: bool) -> None:
+    """(node, box) pairs with the point in the closed box and its incidence key not excluded, as tested
+    directly; NaN coordinates are in no box."""
+    from origami_spring.solver.contact.sweep import node_box_pairs
 
     rng = np.random.default_rng(seed)
     lo = rng.uniform(0, 10, size=(n, 3))
@@ -221,16 +258,30 @@ def test_compiled_sweeps_equal_the_numpy_broad_phase_with_the_exclusions(seed: i
     pts = rng.uniform(0, 10, size=(n + 3, 3))
     if snap:  # touching faces, points on faces, duplicates
         lo, hi, pts = np.round(lo), np.round(hi), np.round(pts)
-    copy = rng.integers(0, 2 * n + 2, size=(n, 2))
-    ref = {(int(i), int(j)) for i, j in box_pairs(lo, hi) if not set(copy[i]) & set(copy[j])}
-    got = segment_box_pairs(lo, hi, copy)
-    assert {(int(i), int(j)) for i, j in got} == ref and got.shape[0] == len(ref)
+    if degenerate:
+        _degenerate_boxes(rng, lo, hi)
+        pts[rng.random(pts.shape) < 0.03] = np.nan
     facet = rng.integers(0, 4, size=n)
     incidence = np.unique(rng.integers(0, (n + 3) * 4, size=n))
     inside = [(p, b) for p in range(n + 3) for b in range(n) if np.all((lo[b] <= pts[p]) & (pts[p] <= hi[b]))]
     ref = {(p, b) for p, b in inside if p * 4 + facet[b] not in set(incidence)}
     point, box = node_box_pairs(pts, lo, hi, facet, 4, incidence)
     assert {(int(p), int(b)) for p, b in zip(point, box, strict=True)} == ref and point.size == len(ref)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(0, 30), st.booleans())
+def test_compiled_bisect_agrees_with_searchsorted_also_on_nan(seed: int, n: int, right: bool) -> None:
+    """The sweeps' bisection = ``np.searchsorted`` on sorted arrays with duplicates and NaN (sorted last)."""
+    from origami_spring.solver.contact.sweep import _bisect
+
+    rng = np.random.default_rng(seed)
+    a = np.round(rng.uniform(0, 5, size=n))
+    a[rng.random(n) < 0.2] = np.nan
+    a = np.sort(a)
+    side = "right" if right else "left"
+    for v in [*np.round(rng.uniform(-1, 6, size=5)), np.nan, -np.inf, np.inf, *a[:3]]:
+        assert _bisect(a, float(v), right) == np.searchsorted(a, v, side=side)
 
 
 @settings(max_examples=15, deadline=None)

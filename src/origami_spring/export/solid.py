@@ -262,12 +262,12 @@ def plate_intersections(solid: PlateSolid) -> IntArray:
     Box broad phase, then the solver's exact triangle-triangle test (touching within
     ``constants.TRIANGLE_INTERSECTION_TOL_MM`` does not count).
     """
-    from origami_spring.solver.contact import box_pairs, triangles_intersect
+    from origami_spring.solver.contact import triangles_intersect
+    from origami_spring.solver.contact.sweep import disjoint_box_pairs
 
     v = solid.vertices_coords[solid.faces_vertices]
     owner = solid.faces_plate
-    pairs = box_pairs(v.min(axis=1), v.max(axis=1))
-    pairs = pairs[owner[pairs[:, 0]] != owner[pairs[:, 1]]]
+    pairs = disjoint_box_pairs(v.min(axis=1), v.max(axis=1), owner[:, None])  # triangles of two plates
     hit = np.zeros(pairs.shape[0], dtype=bool)
     chunk = 200_000
     for s in range(0, pairs.shape[0], chunk):

@@ -14,7 +14,6 @@ from origami_spring.solver.contact.active import (
     rebuild,
 )
 from origami_spring.solver.contact.broad import (
-    box_pairs,
     facet_segments,
     facet_triangles,
     point_box_pairs,
@@ -47,7 +46,6 @@ __all__ = [
     "LiveWatch",
     "NodeTriangleTerm",
     "PairSet",
-    "box_pairs",
     "facet_segments",
     "facet_triangles",
     "interpenetrations",

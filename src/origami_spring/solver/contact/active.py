@@ -31,11 +31,11 @@ from origami_spring.solver.contact.broad import facet_segments, facet_triangles
 from origami_spring.solver.contact.laws import ContactLaw
 from origami_spring.solver.contact.narrow import edge_near_kernel, edge_sides_kernel, node_near_kernel
 from origami_spring.solver.contact.sweep import (
+    disjoint_box_pairs,
     keyed_rows,
     keyed_separation,
     least_margin,
     node_box_pairs,
-    segment_box_pairs,
 )
 from origami_spring.solver.contact.terms import EdgeEdgeTerm, LiveWatch, NodeTriangleTerm
 from origami_spring.solver.model import SpringModel
@@ -295,7 +295,7 @@ class ContactGeometry:
         """Keys (Q,) (sorted) and pairs (Q, 4) (p0, p1, q0, q1) of edges whose boxes, grown by d0 + margin and
         the parameter fade, overlap; pairs sharing a node or inside one glued end stack dropped."""
         lo, hi = self._boxes(x, self.segments, 1.0, margin_mm)
-        ij = segment_box_pairs(lo, hi, self.segments)
+        ij = disjoint_box_pairs(lo, hi, self.segments)
         if self.segment_end.size:  # two segments of one glued end stack are never a pair
             ea, eb = self.segment_end[ij[:, 0]], self.segment_end[ij[:, 1]]
             ij = ij[~((ea == eb) & (ea >= 0))]

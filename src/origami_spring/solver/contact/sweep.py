@@ -1,10 +1,11 @@
 """Compiled broad phase of the contact active set: sort and sweep over the pair kinds' boxes.
 
-Box searches with the pair exclusions of the active set done in the loop instead of on the full
-candidate arrays (tested equal to :func:`.broad.box_pairs` and to brute force):
+Box searches with the pair exclusions done in the loop instead of on the full candidate arrays
+(tested equal to brute force):
 
-* :func:`segment_box_pairs`: pairs (i < j) of segments whose closed boxes overlap and whose node
-  node ids (S, 2) have none in common (edges sharing a node);
+* :func:`disjoint_box_pairs`: pairs (i < j) of closed boxes that overlap and whose rows of ids (B, m)
+  have none in common (segments or triangles sharing a node, the faces of one plate; m = 0: none
+  excluded);
 * :func:`node_box_pairs`: (node, triangle) pairs with the node inside the triangle's closed box
   and not on the triangle's facet (sorted incidence keys ``node * F + facet``);
 * :func:`keyed_rows`: the keys of the pairs found, sorted, with the node ids of each pair's row;
@@ -14,7 +15,8 @@ candidate arrays (tested equal to :func:`.broad.box_pairs` and to brute force):
   each other, less their common turn about the axis.
 
 Boxes are sorted on one axis by numpy (``argsort``, stable); the loops run in numba
-(``@njit(cache=True)``). Output buffers grow by doubling. Units: mm.
+(``@njit(cache=True)``). Output buffers grow by doubling. Units: mm. NaN sorts last (as in numpy) and
+overlaps nothing.
 """
 
 from __future__ import annotations
@@ -25,20 +27,26 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
-__all__ = ["keyed_rows", "keyed_separation", "least_margin", "node_box_pairs", "segment_box_pairs"]
+__all__ = ["disjoint_box_pairs", "keyed_rows", "keyed_separation", "least_margin", "node_box_pairs"]
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
 @njit(cache=True)
+def _sorts_before(p: float, q: float) -> bool:
+    """``p < q`` in numpy's sort order (NaN last)."""
+    return p < q or (q != q and p == p)
+
+
+@njit(cache=True)
 def _bisect(a: NDArray[np.generic], v: float, right: bool) -> int:
-    """``np.searchsorted(a, v, side="right" if right else "left")`` for a sorted 1-D ``a`` (written out:
-    numba's own searchsorted, with its side literal, took several seconds to compile)."""
+    """``np.searchsorted(a, v, side="right" if right else "left")`` for a sorted 1-D ``a``, NaN last (written
+    out: numba's own searchsorted, with its side literal, took several seconds to compile)."""
     lo, hi = 0, a.shape[0]
     while lo < hi:
         mid = (lo + hi) // 2
-        if a[mid] < v or (right and a[mid] == v):
+        if (not _sorts_before(v, a[mid])) if right else _sorts_before(a[mid], v):
             lo = mid + 1
         else:
             hi = mid
@@ -55,7 +63,26 @@ def _grow(buf: IntArray) -> IntArray:
 
 
 @njit(cache=True)
-def _segment_sweep(lo: FloatArray, hi: FloatArray, order: IntArray, axis: int, copy: IntArray) -> IntArray:
+def _boxes_overlap(lo: FloatArray, hi: FloatArray, i: int, j: int) -> bool:
+    """Closed boxes i and j of (B, 3) ``[lo, hi]`` overlap (never with a NaN bound)."""
+    for c in range(3):
+        if not (lo[i, c] <= hi[j, c] and lo[j, c] <= hi[i, c]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _rows_share(ids: IntArray, i: int, j: int) -> bool:
+    """Rows i and j of ``ids`` (B, m) have a value in common."""
+    for u in range(ids.shape[1]):
+        for w in range(ids.shape[1]):
+            if ids[i, u] == ids[j, w]:
+                return True
+    return False
+
+
+@njit(cache=True)
+def _disjoint_sweep(lo: FloatArray, hi: FloatArray, order: IntArray, axis: int, ids: IntArray) -> IntArray:
     n = lo.shape[0]
     out = np.empty((4 * n + 16, 2), dtype=np.int64)
     count = 0
@@ -66,32 +93,23 @@ def _segment_sweep(lo: FloatArray, hi: FloatArray, order: IntArray, axis: int, c
             j = order[b]
             if lo[j, axis] > top:
                 break
-            overlap = True
-            for c in range(3):
-                if lo[i, c] > hi[j, c] or lo[j, c] > hi[i, c]:
-                    overlap = False
-                    break
-            if not overlap:
-                continue
-            ci0, ci1, cj0, cj1 = copy[i, 0], copy[i, 1], copy[j, 0], copy[j, 1]
-            if ci0 == cj0 or ci0 == cj1 or ci1 == cj0 or ci1 == cj1:
-                continue
-            if count == out.shape[0]:
-                out = _grow(out)
-            out[count, 0], out[count, 1] = min(i, j), max(i, j)
-            count += 1
+            if _boxes_overlap(lo, hi, i, j) and not _rows_share(ids, i, j):
+                if count == out.shape[0]:
+                    out = _grow(out)
+                out[count, 0], out[count, 1] = min(i, j), max(i, j)
+                count += 1
     return out[:count]
 
 
-def segment_box_pairs(lo: FloatArray, hi: FloatArray, copy: IntArray) -> IntArray:
-    """Pairs (P, 2) int (i < j, no order) of overlapping closed boxes (S, 3) ``[lo, hi]`` mm whose rows
-    of ``copy`` (S, 2) int share no value."""
+def disjoint_box_pairs(lo: FloatArray, hi: FloatArray, ids: IntArray) -> IntArray:
+    """Pairs (P, 2) int (i < j, no order) of overlapping closed boxes (B, 3) ``[lo, hi]`` mm whose rows of
+    ``ids`` (B, m) int share no value (node ids of segments or triangles; (B, 0): no pair excluded)."""
     if lo.shape[0] < 2:
         return np.zeros((0, 2), dtype=np.int64)
     axis = int(np.argmax(np.ptp(lo + hi, axis=0)))
     order = np.argsort(lo[:, axis], kind="stable").astype(np.int64)
-    lo, hi, copy = np.ascontiguousarray(lo), np.ascontiguousarray(hi), np.ascontiguousarray(copy, dtype=np.int64)
-    return np.asarray(_segment_sweep(lo, hi, order, axis, copy))
+    lo, hi = np.ascontiguousarray(lo, dtype=np.float64), np.ascontiguousarray(hi, dtype=np.float64)
+    return np.asarray(_disjoint_sweep(lo, hi, order, axis, np.ascontiguousarray(ids, dtype=np.int64)))
 
 
 @njit(cache=True)
@@ -117,7 +135,7 @@ def _node_sweep(
             p = order[a]
             inside = True
             for c in range(3):
-                if points[p, c] < lo[t, c] or points[p, c] > hi[t, c]:
+                if not (lo[t, c] <= points[p, c] <= hi[t, c]):  # NaN: not inside
                     inside = False
                     break
             if not inside:

@@ -28,15 +28,22 @@ def _dot(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> fl
 
 
 @njit(cache=True)
+def _node_plane(x: FloatArray, pair: IntArray) -> tuple[float, ...]:
+    """b - a, c - a, p - a and n = (b - a) x (c - a), twelve floats, of a node-triangle pair (p, a, b, c) (4,)."""
+    p, ia, ib, ic = pair[0], pair[1], pair[2], pair[3]
+    u0, u1, u2 = x[ib, 0] - x[ia, 0], x[ib, 1] - x[ia, 1], x[ib, 2] - x[ia, 2]  # b - a
+    v0, v1, v2 = x[ic, 0] - x[ia, 0], x[ic, 1] - x[ia, 1], x[ic, 2] - x[ia, 2]  # c - a
+    r0, r1, r2 = x[p, 0] - x[ia, 0], x[p, 1] - x[ia, 1], x[p, 2] - x[ia, 2]  # p - a
+    n0, n1, n2 = u1 * v2 - u2 * v1, u2 * v0 - u0 * v2, u0 * v1 - u1 * v0
+    return u0, u1, u2, v0, v1, v2, r0, r1, r2, n0, n1, n2
+
+
+@njit(cache=True)
 def node_sides_kernel(x: FloatArray, pairs: IntArray, side: FloatArray) -> None:
     """Side (P,) +-1 (sign of (p - a).((b - a) x (c - a))) of node-triangle pairs (P, 4) = (p, a, b, c) at ``x``
     (N, 3) mm."""
     for q in range(pairs.shape[0]):
-        p, ia, ib, ic = pairs[q, 0], pairs[q, 1], pairs[q, 2], pairs[q, 3]
-        u0, u1, u2 = x[ib, 0] - x[ia, 0], x[ib, 1] - x[ia, 1], x[ib, 2] - x[ia, 2]  # b - a
-        v0, v1, v2 = x[ic, 0] - x[ia, 0], x[ic, 1] - x[ia, 1], x[ic, 2] - x[ia, 2]  # c - a
-        r0, r1, r2 = x[p, 0] - x[ia, 0], x[p, 1] - x[ia, 1], x[p, 2] - x[ia, 2]  # p - a
-        n0, n1, n2 = u1 * v2 - u2 * v1, u2 * v0 - u0 * v2, u0 * v1 - u1 * v0
+        r0, r1, r2, n0, n1, n2 = _node_plane(x, pairs[q])[6:]
         side[q] = -1.0 if _dot(r0, r1, r2, n0, n1, n2) < 0.0 else 1.0
 
 
@@ -122,11 +129,8 @@ def node_near_kernel(
     """The near filter of node-triangle pairs (P, 4) with sides (P,) at ``x`` (N, 3) mm into ``out`` (P,), the
     rule of :meth:`.active.ContactGeometry.node_near`."""
     for q in range(pairs.shape[0]):
-        p, ia, ib, ic = pairs[q, 0], pairs[q, 1], pairs[q, 2], pairs[q, 3]
-        u0, u1, u2 = x[ib, 0] - x[ia, 0], x[ib, 1] - x[ia, 1], x[ib, 2] - x[ia, 2]  # b - a
-        v0, v1, v2 = x[ic, 0] - x[ia, 0], x[ic, 1] - x[ia, 1], x[ic, 2] - x[ia, 2]  # c - a
-        r0, r1, r2 = x[p, 0] - x[ia, 0], x[p, 1] - x[ia, 1], x[p, 2] - x[ia, 2]  # p - a
-        n0, n1, n2 = u1 * v2 - u2 * v1, u2 * v0 - u0 * v2, u0 * v1 - u1 * v0
+        ia, ib, ic = pairs[q, 1], pairs[q, 2], pairs[q, 3]
+        u0, u1, u2, v0, v1, v2, r0, r1, r2, n0, n1, n2 = _node_plane(x, pairs[q])
         nn = _dot(n0, n1, n2, n0, n1, n2)
         gap = side[q] * _dot(r0, r1, r2, n0, n1, n2) / math.sqrt(nn)
         if not gap <= d0 + margin:

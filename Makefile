@@ -7,7 +7,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint typecheck bench clean install chromium
+.PHONY: demo test lint typecheck bench clean install chromium aot
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -17,7 +17,13 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-demo: $(STAMP)
+# The solver's kernels compiled ahead of time for this machine (about 20 s on 2 cores; nothing to do when
+# current): a process then runs a path without numba's ~0.4 s start-up. Out of date after an edit of a kernel
+# module, they are simply not used (the numba dispatchers run) until this runs again.
+aot: $(STAMP)
+	$(BIN)/python -m origami_spring.solver.aot
+
+demo: aot
 	$(BIN)/origami-spring reproduce --out demo-output
 
 lint: $(STAMP)
@@ -41,11 +47,12 @@ chromium:
 # The type check (mypy on src/) is one test of the suite (tests/test_typecheck.py, which conftest.py puts
 # first): the two pytest workers share its minute of CPU (fresh clone, no cache). Run beside pytest at the lowest
 # priority it got few cycles while both workers were busy, then ran alone on one core for ~50 s after them.
-test: $(STAMP) lint chromium
+test: aot lint chromium
 	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest -n 2 tests
 
-bench: $(STAMP)
+bench: aot
 	$(BIN)/python benchmarks/run_all.py
 
 clean:
 	rm -rf $(VENV) demo-output example-output .pytest_cache .mypy_cache .ruff_cache
+	find src -name '_aot_*' -path '*__pycache__*' -delete

@@ -18,6 +18,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from origami_spring.solver import aot
+
 __all__ = [
     "bar_kernel",
     "block_inverse",
@@ -510,3 +512,6 @@ def fill_pattern(keys: IntArray, n: int, indptr: IntArray, indices: IntArray) ->
     while row < n:
         row += 1
         indptr[row] = keys.shape[0]
+
+
+aot.install(globals(), "kernels")  # the ahead-of-time module's entries, when built from these sources

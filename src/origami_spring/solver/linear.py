@@ -34,6 +34,7 @@ from numba import njit, uint64
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
+from origami_spring.solver import aot
 
 __all__ = [
     "LINEAR_RESIDUAL_RTOL",
@@ -442,3 +443,6 @@ def checked_solve(
         return None
     x = f.solve(rhs)
     return x if bool(np.all(np.isfinite(x))) else None
+
+
+aot.install(globals(), "linear")  # the ahead-of-time module's entries, when built from these sources

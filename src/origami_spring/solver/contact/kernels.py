@@ -31,6 +31,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from origami_spring.solver import aot
+
 __all__ = ["edge_edge_barrier_kernel", "edge_edge_kernel", "node_triangle_barrier_kernel", "node_triangle_kernel"]
 
 FloatArray = NDArray[np.float64]
@@ -804,3 +806,6 @@ def edge_edge_barrier_kernel(
         _chain_out(out, v, jac, f1, f2, qg, qh, EDGE_EDGE_PLUS, EDGE_EDGE_MINUS, order, g, h, chain)
         count += 1
     return count
+
+
+aot.install(globals(), "contact.kernels")  # the ahead-of-time module's entries, when built from these sources

@@ -15,6 +15,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from origami_spring.solver import aot
+
 __all__ = ["edge_near_kernel", "edge_sides_kernel", "merge_kernel", "node_near_kernel", "node_sides_kernel"]
 
 FloatArray = NDArray[np.float64]
@@ -157,3 +159,6 @@ def node_near_kernel(
                 ok = False
                 break
         out[q] = ok
+
+
+aot.install(globals(), "contact.narrow")  # the ahead-of-time module's entries, when built from these sources

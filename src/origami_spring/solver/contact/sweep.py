@@ -27,6 +27,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from origami_spring.solver import aot
+
 __all__ = ["disjoint_box_pairs", "keyed_rows", "keyed_separation", "least_margin", "node_box_pairs"]
 
 FloatArray = NDArray[np.float64]
@@ -302,3 +304,6 @@ def keyed_rows(
         for c in range(b):
             rows[k, a + c] = second_rows[second[q], c]
     return keys, rows
+
+
+aot.install(globals(), "contact.sweep")  # the ahead-of-time module's entries, when built from these sources

@@ -1,4 +1,4 @@
-"""MGDCM arc-length mode of the structural solver (issue 5, item 4)."""
+"""MGDCM arc-length mode of the structural solver."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from origami_spring import Design
 from origami_spring.cli import EXIT_BAD_INPUT, main
 from origami_spring.errors import InvalidParameterError
 from origami_spring.solver import PathConvergenceError, SolverOptions, simulate, stretch
-from origami_spring.solver.arclength import MGDCM, ArcLengthOptions, arclength_stretch, limit_points
+from origami_spring.solver.arclength import MGDCM, ArcLengthOptions, arclength, arclength_stretch, limit_points
 from origami_spring.solver.assembly import Assembler
 from origami_spring.solver.elements import dihedral_angles
 from origami_spring.solver.linear import linear_solver
@@ -221,6 +221,22 @@ def test_ios4_n2_arclength_agrees_with_displacement_control_and_reports_snaps() 
     # the snap-back at the first limit point is jumped (displacement control drops there too)
     assert arc.jumps and arc.jumps[0].load_after < arc.jumps[0].load_before
     assert abs(arc.jumps[0].monitor_before_mm - first) < 1.0
+
+
+def test_points_past_the_furthest_stay_droppable_through_cut_increments() -> None:
+    """IOS-4 n = 4 to z~ = 0.8: the path turns back from its furthest point, increments are cut there, then a
+    snap-back jump from that point drops the points past it. Those points must not have been handed out as
+    final in between (a cut used to make every point final, and the jump then failed an internal check):
+    the streamed points are exactly the retained ones, in order."""
+    d = Design.from_type("IOS-4", r0_mm=10.0, cells=4)
+    model = build_model(d)
+    streamed: list = []
+    arc = arclength(model, d.stretch_mm(0.8, model.z0, "paper"), on_point=streamed.append)
+    path = arc.path
+    assert path.complete and len(arc.jumps) >= 2
+    assert [p.index for p in streamed] == list(range(len(path.increments)))
+    assert [p.stretch_mm for p in streamed] == [i.stretch_mm for i in path.increments]
+    assert np.all(np.diff([i.stretch_mm for i in path.increments]) > 0)
 
 
 def test_arclength_twist_locked_reports_torque_and_agrees_at_small_stretch() -> None:

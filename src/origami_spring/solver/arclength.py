@@ -296,7 +296,8 @@ class MGDCM:
     def cut(self, run: Run, step: NewtonResult) -> Advance:
         self._ratio *= 0.5
         if self._ratio >= self.options.min_increment_ratio:
-            return Advance()
+            # the points past the furthest one stay droppable: a later snap-back jump discards them
+            return Advance(final=self._best + 1 if self.options.turn_back == "jump" else None)
         here = f"end displacement {run.points[-1].stretch_mm:.4f} mm (load factor {self._load:.4g})"
         if self.options.turn_back != "jump":
             return Advance(

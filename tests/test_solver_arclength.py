@@ -85,6 +85,9 @@ def _von_mises(spring_N_per_mm: float | None = None, kappa: float = 0.0, h_mm: f
         def refresh(self, x: np.ndarray, x_side: np.ndarray, margin_mm: float) -> bool:
             return False  # no contact
 
+        def passed_through(self, x_ref: np.ndarray, x: np.ndarray, margin_mm: float) -> bool:
+            return False
+
         def increment_margin_mm(self, x: np.ndarray, x_prev: np.ndarray | None, dw_prev: float, dw: float) -> float:
             return 2.0 * abs(dw)
 

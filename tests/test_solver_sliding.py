@@ -208,3 +208,24 @@ def test_ios8_ends_relaxes_from_the_offset_start_without_crossings() -> None:
     assert r.increments[-1].stretch_mm == pytest.approx(2.0)
     assert [ribbon_interpenetrations(m, i.x)[0] for i in r.increments] == [0] * len(r.increments)
     assert r.increments[-1].energy.contact_mJ > 0.0  # the ribbons are in contact
+
+
+def test_a_solve_that_passed_through_a_pair_outside_the_active_set_is_recognised() -> None:
+    """The barrier's converged states are checked for ribbons passed through pairs the active set did not
+    hold (the refresh then covers the solve's motion and solves again): a middle facet strip of one ribbon
+    moved axially through its neighbours is recognised when it moved more than half the set's margin, not
+    when the margin covered the move (no outside pair could be reached), and never with the penalty law."""
+    from origami_spring.solver.sliding import ribbon_interpenetrations
+
+    d = Design.from_type("IOS-8", cells=2)
+    m = build_model(d, tie="ends")
+    top = topology(d)
+    middle = (top.faces_ribbon == 0) & (top.faces_index > 0) & (top.faces_index < top.faces_index.max())
+    x = m.x0.copy()
+    x[np.unique(m.facet_nodes[middle]), 2] += 1.0  # mm
+    assert ribbon_interpenetrations(m, x)[0] > ribbon_interpenetrations(m, m.x0)[0] == 0
+    barrier = PathProblem(m, SolverOptions(contact=True, contact_law="barrier"))
+    assert barrier.passed_through(m.x0, x, 0.5)
+    assert not barrier.passed_through(m.x0, x, 2.5)  # 2 x 1 mm <= 2.5 mm: every reachable pair was held
+    assert not barrier.passed_through(x, x, 0.5)  # no more crossings than at the reference
+    assert not PathProblem(m, SolverOptions(contact=True, contact_law="penalty")).passed_through(m.x0, x, 0.5)

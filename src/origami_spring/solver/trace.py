@@ -178,6 +178,20 @@ class PathProblem:
         self._stages[key] = stage
         return stage
 
+    def passed_through(self, x_ref: FloatArray, x: FloatArray, margin_mm: float) -> bool:
+        """With the barrier law: whether a solve on the active set built at ``x_ref`` with ``margin_mm`` (mm)
+        reached ``x`` through a pair the set did not hold: a node moved more than half the margin (no pair
+        outside the set can be reached otherwise) and ribbons cross at ``x`` where they did not at ``x_ref``
+        (:func:`.sliding.ribbon_interpenetrations`). False without contact or with the penalty law, whose
+        pairs may be pressed in."""
+        if self.contact is None or not self.contact.law.barrier:
+            return False
+        if 2.0 * float(np.abs(x - x_ref).max()) <= margin_mm:
+            return False
+        from origami_spring.solver.sliding import ribbon_interpenetrations
+
+        return ribbon_interpenetrations(self.model, x)[0] > ribbon_interpenetrations(self.model, x_ref)[0]
+
     def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool:
         """Rebuild the contact active set at ``x`` (sides of new pairs, friction anchors from ``x_side``,
         the last converged state); True when a new pair already carries energy. False without contact.
@@ -407,12 +421,20 @@ def _relax(problem: PathProblem, cancel: Cancel | None) -> tuple[FloatArray, _Ef
 def _settle_contact(
     problem: PathProblem, x_free: FloatArray, effort: _Effort
 ) -> tuple[FloatArray, _Effort, str | None]:
-    """Re-settle the relaxed free state with the penalty contact on (top axially free)."""
+    """Re-settle the relaxed free state with contact on (top axially free; refreshed as an increment is)."""
     opts = problem.options
     sup_free = supports(problem.model, x_free, "free", axial_free=True)
-    problem.refresh(x_free, x_free, problem.contact_margin_mm)
-    res = problem.newton_solve(opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS)), sup_free, x_free)
-    effort = effort.add(res)
+    newton = opts.newton(max(opts.max_iterations, RELAX_MAX_ITERATIONS))
+    margin = problem.contact_margin_mm
+    problem.refresh(x_free, x_free, margin)
+
+    def once(x_start: FloatArray) -> NewtonResult:
+        nonlocal effort
+        res = problem.newton_solve(newton, sup_free, x_start)
+        effort = effort.add(res)
+        return res
+
+    res = refreshed(problem, once, x_free, x_free, margin)
     if not res.converged:
         return (
             x_free,
@@ -626,6 +648,8 @@ class StageProblem(Protocol):
 
     def refresh(self, x: FloatArray, x_side: FloatArray, margin_mm: float) -> bool: ...
 
+    def passed_through(self, x_ref: FloatArray, x: FloatArray, margin_mm: float) -> bool: ...
+
     def increment_margin_mm(self, x: FloatArray, x_prev: FloatArray | None, dw_prev: float, dw: float) -> float: ...
 
 
@@ -799,13 +823,38 @@ def refreshed(
     margin_mm: float,
 ) -> NewtonResult:
     """``solve(start)``, then solved again from its converged state (at most CONTACT_REFRESHES times)
-    while the contact set rebuilt there has a new pair that already carries energy."""
+    while the contact set rebuilt there has a new pair that already carries energy.
+
+    ``x_side`` is the state the set was built at (with ``margin_mm``, mm). A solve can move nodes further than
+    the margin, past pairs the set did not hold. With the barrier law such a state is no solution: a pair
+    passed through is either near the new state, where it has no finite energy, or beyond it, where ribbons
+    now cross (:meth:`PathProblem.passed_through`). Then the set is rebuilt at ``x_side`` with a margin that
+    covers the solve's whole motion (twice the largest node move, plus ``margin_mm``) and the solve starts
+    over from ``start``, where the barrier now holds those pairs."""
     res = solve(start)
     for _ in range(CONTACT_REFRESHES):
-        if not (res.converged and problem.refresh(res.x, x_side, margin_mm)):
+        if not res.converged:
             break
-        res = solve(res.x)
+        if problem.passed_through(x_side, res.x, margin_mm):
+            margin_mm = _cover(problem, x_side, res.x, margin_mm)
+            res = solve(start)
+            continue
+        if not problem.refresh(res.x, x_side, margin_mm):
+            break
+        again = solve(res.x)
+        if again.status == "not_finite" and again.iterations == 0:
+            margin_mm = _cover(problem, x_side, res.x, margin_mm)
+            again = solve(start)
+        res = again
     return res
+
+
+def _cover(problem: StageProblem, x_side: FloatArray, x: FloatArray, margin_mm: float) -> float:
+    """Rebuild the active set at ``x_side`` with a margin that covers the motion to ``x`` (both (N, 3) mm);
+    returns that margin, mm."""
+    cover = margin_mm + 2.0 * float(np.abs(x - x_side).max())
+    problem.refresh(x_side, x_side, cover)
+    return cover
 
 
 class Control(Protocol):

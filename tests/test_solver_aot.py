@@ -96,6 +96,7 @@ def test_compiled_entry_equals_the_dispatcher_bitwise() -> None:
         "float order",
         "array subclass",
         "unaligned x",
+        "read-only x",
     ],
 )
 def test_guard_hands_other_types_to_numba(spoil: str) -> None:
@@ -122,7 +123,16 @@ def test_guard_hands_other_types_to_numba(spoil: str) -> None:
         buf = np.zeros(x.size * 8 + 1, dtype=np.uint8)[1:].view(np.float64).reshape(x.shape)
         buf[:] = x
         x = buf
+    elif spoil == "read-only x":
+        x = x.copy()
+        x.setflags(write=False)
     before = aot.fallbacks["kernels.bar_kernel"]
+    if spoil in ("unaligned x", "read-only x"):  # read as they are (an input; unaligned reads are exact)
+        got = _evaluate(kernels.bar_kernel, x, nodes, rest, ea, order)
+        for a, b in zip(got, expected, strict=True):
+            assert np.array_equal(a, b)
+        assert aot.fallbacks["kernels.bar_kernel"] == before
+        return
     if spoil in ("x of another ndim", "big-endian x"):
         with pytest.raises(TypingError):  # numba's own error: no law for a 3-D x, no big-endian arrays
             _evaluate(kernels.bar_kernel, x, nodes, rest, ea, order)

@@ -1,22 +1,27 @@
-"""The solver's kernels compiled ahead of time: one extension module, so that a process calls them without
-numba's start-up.
+"""The solver's kernels compiled ahead of time: an extension module per kernel module, so that a process
+calls them without numba's start-up.
 
 Every kernel is a numba ``@njit(cache=True)`` function. Numba loads a cached kernel quickly, but the first
 load in a process builds numba's typing and target registries: about 0.4 s, paid by every one-shot
 ``simulate``, every first path of a notebook or a sweep worker (a short stretch takes 0.5-1 s in all).
 :func:`build` compiles the kernels that Python calls (:data:`ENTRIES`, one signature each, the types the
-solver passes) into one extension module with numba's ahead-of-time compiler (``numba.pycc``) for this
-machine's CPU; ``make`` runs it (``python -m origami_spring.solver.aot``). When the module is there and
-was built from the same kernel sources, numba, Python, numpy and CPU (:func:`digest`), each kernel module
-binds its entries to it (:func:`install`); otherwise, or with ``ORIGAMI_SPRING_AOT=0``, the numba
-dispatchers stay, with the same results.
+solver passes) into an extension module per kernel module with numba's ahead-of-time compiler
+(``numba.pycc``) for this machine's CPU, in ``solver/__pycache__/``; ``make`` runs it (``python -m
+origami_spring.solver.aot``, about 20 s on 2 cores). When a kernel module's compiled module is there and was
+built from the same source, numba, Python, numpy and CPU (:func:`digest`), the kernel module binds its
+entries to it (:func:`install`); otherwise, or with ``ORIGAMI_SPRING_AOT=0``, the numba dispatchers stay,
+with the same results (bit for bit: the entries call the same kernels, compiled by the same LLVM for the
+same CPU).
 
 A compiled entry reads its arguments' memory as the declared types without checking them, so each call
-goes through a guard that checks every argument (an ndarray of the declared dtype and number of dimensions,
-C-contiguous, aligned and writeable; a scalar of the declared kind) and hands any other call to the numba
-dispatcher, which compiles for what it got (counted in :data:`fallbacks`). The guard costs about 2-3 us a
-call. The tests check the bound entries equal to the dispatchers and that a whole path with contact runs
-with no kernel left to numba.
+goes through a guard that checks every argument (an ndarray, not a subclass, of the declared dtype, byte
+order included, and number of dimensions, C-contiguous as numpy flags it; a scalar of the declared kind) and
+hands any other call to the numba dispatcher, which compiles for what it got (counted in :data:`fallbacks`).
+Read-only and unaligned arrays pass: the kernels write only into the output buffers the solver allocates,
+and an unaligned float64 reads the same on the CPUs numba targets. The guard costs about 1 us a call of
+eight arguments, about what numba's dispatcher costs; the flags check that also tested alignment and
+writeability took twice that. The tests check the bound entries equal to the dispatchers and that a whole
+path with contact runs with no kernel left to numba.
 """
 
 from __future__ import annotations
@@ -102,8 +107,6 @@ fallbacks: Counter[str] = Counter()
 _DISABLE = "ORIGAMI_SPRING_AOT"  # "0": keep the numba dispatchers
 _SCALARS = {"f8": (float, np.float64), "i8": (int, np.int64), "b1": (bool, np.bool_)}
 _DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64), "i4": np.dtype(np.int32), "b1": np.dtype(np.bool_)}
-#: C_CONTIGUOUS | ALIGNED | WRITEABLE of ``ndarray.flags.num``.
-_FLAGS = 0x0001 | 0x0100 | 0x0400
 
 
 def digest(module: str, source: bytes | None = None) -> str:
@@ -168,7 +171,7 @@ def _arguments(signature: str) -> list[str]:
 
 def _guard(compiled: Callable[..., Any], jit: Any, key: str, signature: str) -> Callable[..., Any]:
     """``compiled`` behind a check of each argument against ``signature``; other calls go to ``jit``."""
-    names, tests, scope = [], [], {"nd": np.ndarray, "M": _FLAGS, "aot": compiled, "jit": jit}
+    names, tests, scope = [], [], {"nd": np.ndarray, "aot": compiled, "jit": jit}
     for k, arg in enumerate(_arguments(signature)):
         a = f"a{k}"
         names.append(a)
@@ -176,7 +179,10 @@ def _guard(compiled: Callable[..., Any], jit: Any, key: str, signature: str) -> 
         if "[" in arg:
             scope[f"d{k}"] = _DTYPES[kind]
             ndim = arg.count(",") + 1
-            tests.append(f"{a}.__class__ is nd and {a}.dtype == d{k} and {a}.ndim == {ndim} and {a}.flags.num & M == M")
+            tests.append(
+                f"{a}.__class__ is nd and ({a}.dtype is d{k} or {a}.dtype == d{k}) and {a}.ndim == {ndim} "
+                f"and {a}.flags.c_contiguous"
+            )
         else:
             scope[f"s{k}"] = _SCALARS[kind]
             tests.append(f"{a}.__class__ in s{k}")
@@ -278,7 +284,11 @@ def main(argv: list[str] | None = None) -> int:
         print(f"not compiled ahead of time ({exc}): the solver runs numba's dispatchers, with the same results")
         return 0
     t0 = time.perf_counter()
-    paths = build(report=print)
+    try:
+        paths = build(report=print)
+    except OSError as exc:  # e.g. a package folder that is not writable
+        print(f"could not compile the solver kernels ahead of time: {exc}", file=sys.stderr)
+        return 1
     print(f"solver kernels compiled ahead of time: {len(paths)} modules current ({time.perf_counter() - t0:.0f} s)")
     return 0
 

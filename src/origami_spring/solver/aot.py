@@ -208,8 +208,12 @@ def install(namespace: dict[str, Any], module: str) -> None:
     compiled = load(module)
     if compiled is None:
         return
+    try:
+        found = {name: getattr(compiled, name.lstrip("_")) for name in ENTRIES[module]}
+    except AttributeError:  # built by another version of this file: keep the dispatchers
+        return
     for name, signature in ENTRIES[module].items():
-        namespace[name] = _guard(getattr(compiled, name.lstrip("_")), namespace[name], f"{module}.{name}", signature)
+        namespace[name] = _guard(found[name], namespace[name], f"{module}.{name}", signature)
 
 
 def _compile(module: str) -> tuple[str, float]:

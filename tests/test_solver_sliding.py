@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 
@@ -14,6 +16,7 @@ from origami_spring.solver.contact import PairSet
 from origami_spring.solver.friction import FrictionTerm, dissipated_work_mJ, friction_term
 from origami_spring.solver.model import build_model
 from origami_spring.solver.options import SolverOptions
+from origami_spring.solver.sliding import SLIDING_MAX_ITERATIONS
 from origami_spring.solver.trace import PathProblem, simulate
 
 
@@ -117,8 +120,13 @@ def test_friction_dissipates_non_negative_work_that_closes_the_balance(design: D
 def test_cli_tie_ends_with_friction_runs_and_bad_friction_is_refused(tmp_path, capsys) -> None:
     out = tmp_path / "path.csv"
     args = ["simulate", "IOS-4", "--cells", "2", "--stretch", "4", "--steps", "4", "--quiet"]
-    assert main([*args, "--tie", "ends", "--friction", "0.3", "-o", str(out)]) == 0
+    summary = tmp_path / "path.json"
+    assert main([*args, "--tie", "ends", "--friction", "0.3", "-o", str(out), "--summary", str(summary)]) == 0
     assert out.exists()
+    # the sliding ribbons take the sliding study's Newton budget (IOS-8 did not relax with the default 30)
+    assert json.loads(summary.read_text())["max_iterations"] == SLIDING_MAX_ITERATIONS
+    assert main([*args, "-o", str(out), "--summary", str(summary)]) == 0
+    assert json.loads(summary.read_text())["max_iterations"] == SolverOptions.max_iterations
     capsys.readouterr()
     for bad in (["--tie", "ends", "--friction", "-1"], ["--friction", "0.3"]):
         assert main([*args, *bad, "-o", str(tmp_path / "bad.csv")]) == EXIT_BAD_INPUT

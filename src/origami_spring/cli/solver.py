@@ -133,6 +133,8 @@ def simulate(
     if control not in CONTROL_MODES:
         raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))
     check_tie(tie)
+    from origami_spring.solver.sliding import SLIDING_MAX_ITERATIONS
+
     opts = SolverOptions(  # validates --steps, --twist, --contact-distance and --friction before any work
         steps=steps,
         twist=twist,
@@ -140,6 +142,8 @@ def simulate(
         contact_distance_mm=contact_distance,
         check_contact=check_contact,
         friction_mu=friction,
+        # the sliding ribbons' offset start and barrier need more Newton iterations, as in the sliding study
+        max_iterations=SLIDING_MAX_ITERATIONS if tie == "ends" else SolverOptions.max_iterations,
     )
     if to is not None and stretch_mm is not None:
         raise invalid("--to/--stretch", f"--to {to} --stretch {stretch_mm}", "only one of --to and --stretch")

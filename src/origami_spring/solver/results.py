@@ -261,6 +261,8 @@ def summary(result: PathResult) -> dict[str, object]:
         "cuts": result.cuts,
         "newton_iterations": result.newton_iterations,
         "relax_iterations": result.relax_iterations,
+        # the Newton iterations allowed per increment (the sliding ribbons' tie takes more)
+        "max_iterations": int(getattr(result.options, "max_iterations", 0)),
         "wall_time_s": t.total_s,
         "assembly_s": t.assembly_s,
         "solve_s": t.solve_s,

@@ -17,11 +17,12 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-# The solver's kernels compiled ahead of time for this machine (about 20 s on 2 cores; nothing to do when
-# current): a process then runs a path without numba's ~0.4 s start-up. Out of date after an edit of a kernel
+# The solver's kernels compiled ahead of time for this machine (about 20-40 s on 2 cores; nothing to do when
+# current; bytecode written, as for the tests: its five worker processes import numba): a process then runs
+# a path without numba's ~0.4 s start-up. Out of date after an edit of a kernel
 # module, they are simply not used (the numba dispatchers run) until this runs again.
 aot: $(STAMP)
-	$(BIN)/python -m origami_spring.solver.aot
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m origami_spring.solver.aot
 
 demo: aot
 	$(BIN)/origami-spring reproduce --out demo-output

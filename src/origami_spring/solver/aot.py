@@ -7,7 +7,7 @@ load in a process builds numba's typing and target registries: about 0.4 s, paid
 :func:`build` compiles the kernels that Python calls (:data:`ENTRIES`, one signature each, the types the
 solver passes) into an extension module per kernel module with numba's ahead-of-time compiler
 (``numba.pycc``) for this machine's CPU, in ``solver/__pycache__/``; ``make`` runs it (``python -m
-origami_spring.solver.aot``, about 20 s on 2 cores). When a kernel module's compiled module is there and was
+origami_spring.solver.aot``, 20-40 s on 2 cores). When a kernel module's compiled module is there and was
 built from the same source, numba, Python, numpy and CPU (:func:`digest`), the kernel module binds its
 entries to it (:func:`install`); otherwise, or with ``ORIGAMI_SPRING_AOT=0``, the numba dispatchers stay,
 with the same results (bit for bit: the entries call the same kernels, compiled by the same LLVM for the

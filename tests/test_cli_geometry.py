@@ -213,14 +213,15 @@ def test_a_mistyped_command_exits_2_naming_the_close_one(capsys: pytest.CaptureF
 
 def test_the_solver_package_loads_its_compiled_kernels_only_on_use() -> None:
     """A solver submodule that needs no kernel (the model, the stored sliding study that ``reproduce --no-solver``
-    tabulates) loads no numba; a public name of the package loads its module on first use (the previous
-    release's ``simulate_stretch`` is ``stretch``)."""
+    tabulates) loads no numba and no kernel module; a public name of the package loads its module on first use
+    (the previous release's ``simulate_stretch`` is ``stretch``)."""
     code = (
         "import sys; import origami_spring.solver as s; "
         "from origami_spring.report.sliding_part import sliding_table; "
         "from origami_spring.solver.sliding import load_sliding_study; "
-        "rows = len(sliding_table(*load_sliding_study()).rows); before = 'numba' in sys.modules; f = s.simulate; "
-        "print('LOADED', before, 'numba' in sys.modules, rows > 0, s.simulate_stretch is s.stretch)"
+        "k = 'origami_spring.solver.kernels'; "
+        "rows = len(sliding_table(*load_sliding_study()).rows); before = 'numba' in sys.modules or k in sys.modules; "
+        "f = s.simulate; print('LOADED', before, k in sys.modules, rows > 0, s.simulate_stretch is s.stretch)"
     )
     assert _last_line_printed_by(code) == "LOADED False True True True"
 

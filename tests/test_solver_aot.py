@@ -146,7 +146,6 @@ def test_guard_hands_other_types_to_numba(spoil: str) -> None:
 _PATHS = r"""
 import hashlib, json, sys
 import numpy as np
-from numba.core.registry import CPUDispatcher
 from origami_spring import Design
 from origami_spring.solver import SolverOptions, aot, simulate
 from origami_spring.solver.model import build_model
@@ -163,13 +162,15 @@ for name, tie, opts in [("IOS-4", "vertices", {"contact": True, "check_contact":
         h.update(np.float64([inc.stretch_mm, inc.force_N, inc.twist_rad, inc.torque_Nmm]).tobytes())
         h.update(np.ascontiguousarray(inc.x).tobytes())
     out[f"{name} {tie}"] = [r.outcome.value, len(r.increments), h.hexdigest()]
+numba_imported = "numba" in sys.modules
+from numba.core.registry import CPUDispatcher
 jitted = sorted(
     f"{mod.__name__}.{k}"
     for mod in [sys.modules[n] for n in list(sys.modules) if n.startswith("origami_spring.solver")]
     for k, v in vars(mod).items()
     if isinstance(v, CPUDispatcher) and v.signatures
 )
-print(json.dumps({"paths": out, "fallbacks": dict(aot.fallbacks), "jitted": jitted}))
+print(json.dumps({"paths": out, "fallbacks": dict(aot.fallbacks), "jitted": jitted, "numba": numba_imported}))
 """
 
 
@@ -185,14 +186,14 @@ def _run_paths(compiled: bool) -> dict:
 def test_paths_on_compiled_kernels_equal_numba_and_compile_nothing() -> None:
     """Contact (with the interpenetration check), the sliding ends with friction, locked twist with the
     dense solver: the same increments and final state bit for bit, and with the compiled modules no kernel
-    is left to numba (no fallback, no dispatcher compiled or loaded from its cache)."""
+    is left to numba (no fallback, no dispatcher made, numba not imported)."""
     _require_built()
     compiled, reference = _run_paths(True), _run_paths(False)
     assert compiled["paths"] == reference["paths"]
     assert {v[0] for v in compiled["paths"].values()} == {"completed"}
     assert compiled["fallbacks"] == {}
-    assert compiled["jitted"] == []
-    assert reference["jitted"]  # without them numba serves the same calls
+    assert compiled["jitted"] == [] and not compiled["numba"]  # numba not even imported
+    assert reference["jitted"] and reference["numba"]  # without them numba serves the same calls
 
 
 def test_status_and_bad_arguments(capsys: pytest.CaptureFixture[str]) -> None:
@@ -202,3 +203,26 @@ def test_status_and_bad_arguments(capsys: pytest.CaptureFixture[str]) -> None:
     text = capsys.readouterr().out
     assert len(text.strip().splitlines()) == len(aot.ENTRIES)
     assert status == (0 if all(aot.artifact_path(m).is_file() for m in aot.ENTRIES) else 1)
+
+
+def test_a_kernel_makes_its_modules_dispatchers_on_first_need() -> None:
+    """Without the compiled modules every kernel module binds numba dispatchers at import; a deferred kernel
+    (the ``jit`` of a bound entry) makes them all on its first call, helpers included, and answers the
+    dispatcher's attributes."""
+    code = (
+        "import sys, numpy as np; from origami_spring.solver import aot, kernels; "
+        "k = kernels.sum_energy; deferred = isinstance(getattr(k, 'jit', k), aot.Kernel); "
+        "before = 'numba' in sys.modules; v = getattr(k, 'jit', k)(np.arange(4.0)); "
+        "from numba.core.registry import CPUDispatcher; "
+        "made = all(not isinstance(f, aot.Kernel) for f in vars(kernels).values()); "
+        "print('RESULT', deferred, before, v, made, len(getattr(k, 'jit', k).signatures))"
+    )
+    env = dict(os.environ)
+    env.pop("ORIGAMI_SPRING_AOT", None)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+    built = all(aot.artifact_path(m).is_file() for m in aot.ENTRIES)
+    # compiled modules: the entry is deferred and numba is imported by the call; without: numba at import
+    assert out.stdout.strip().splitlines()[-1] == f"RESULT {built} {not built} 6.0 True 1"
+    env["ORIGAMI_SPRING_AOT"] = "0"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+    assert out.stdout.strip().splitlines()[-1] == "RESULT False True 6.0 True 1"

@@ -44,7 +44,19 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["ENTRIES", "artifact_path", "build", "digest", "fallbacks", "install", "load", "main"]
+__all__ = [
+    "ENTRIES",
+    "Kernel",
+    "artifact_path",
+    "build",
+    "digest",
+    "fallbacks",
+    "install",
+    "load",
+    "main",
+    "materialize",
+    "njit",
+]
 
 _HERE = Path(__file__).resolve().parent
 _F1, _F2, _F3 = "f8[::1]", "f8[:, ::1]", "f8[:, :, ::1]"
@@ -109,19 +121,75 @@ _SCALARS = {"f8": (float, np.float64), "i8": (int, np.int64), "b1": (bool, np.bo
 _DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64), "i4": np.dtype(np.int32), "b1": np.dtype(np.bool_)}
 
 
-def digest(module: str, source: bytes | None = None) -> str:
-    """16 hex digits naming a build of kernel module ``module`` (a key of :data:`ENTRIES`): its source
-    (``source``, default the file), its entries, Python, numpy, numba and the CPU (name and features) the
-    module is compiled for."""
-    import llvmlite.binding as llvm  # loaded with numba, which every kernel module imports
+class Kernel:
+    """A kernel as written (``py_func``) with its numba options; the numba dispatcher is made when first needed
+    (:func:`materialize`), so that a process served by the compiled modules never imports numba. Calling it,
+    or asking it for a dispatcher attribute (``signatures``, ...), makes the dispatchers of its whole module."""
+
+    def __init__(self, py_func: Callable[..., Any], options: dict[str, Any]) -> None:
+        self.py_func, self.options = py_func, options
+        self.dispatcher: Any = None
+        self.__doc__, self.__name__ = py_func.__doc__, py_func.__name__
+
+    def _jit(self) -> Any:
+        if self.dispatcher is None:
+            materialize(self.py_func.__globals__)
+        return self.dispatcher
+
+    def __call__(self, *args: Any) -> Any:
+        return self._jit()(*args)
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("__") or name in ("py_func", "options", "dispatcher"):
+            raise AttributeError(name)  # not a dispatcher's (copying, pickling, a half-made object)
+        return getattr(self._jit(), name)
+
+
+def njit(**options: Any) -> Callable[[Callable[..., Any]], Any]:
+    """``numba.njit(**options)``, deferred (:class:`Kernel`); the kernel modules' decorator."""
+    return lambda py_func: Kernel(py_func, options)
+
+
+def materialize(namespace: dict[str, Any]) -> None:
+    """Make the numba dispatcher of every :class:`Kernel` of a kernel module's ``namespace`` (its globals),
+    binding it in place of the kernel (an entry bound to the compiled module keeps its guard, whose ``jit``
+    is the kernel). All at once: the compiled code of one kernel calls others by their global names."""
     import numba
 
+    for name, value in list(namespace.items()):
+        kernel = value if isinstance(value, Kernel) else getattr(value, "jit", None) if callable(value) else None
+        if isinstance(kernel, Kernel) and kernel.dispatcher is None:
+            kernel.dispatcher = numba.njit(**kernel.options)(kernel.py_func)
+        if isinstance(value, Kernel):
+            namespace[name] = kernel.dispatcher  # type: ignore[union-attr]
+
+
+def digest(module: str, source: bytes | None = None) -> str:
+    """16 hex digits naming a build of kernel module ``module`` (a key of :data:`ENTRIES`): its source
+    (``source``, default the file), its entries, Python, numpy, numba and the CPU (:func:`_cpu`) the module
+    is compiled for. Imports no numba."""
+    import importlib.metadata
+
     text = _source_path(module).read_bytes() if source is None else source
-    cpu = f"{llvm.get_host_cpu_name()} {llvm.get_host_cpu_features().flatten()}"
     h = hashlib.sha256(text)
-    for part in (repr(ENTRIES[module]), sys.version, np.__version__, numba.__version__, platform.machine(), cpu):
+    versions = (sys.version, np.__version__, importlib.metadata.version("numba"), platform.machine())
+    for part in (repr(ENTRIES[module]), *versions, _cpu()):
         h.update(part.encode())
     return h.hexdigest()[:16]
+
+
+def _cpu() -> str:
+    """This CPU's model and features: the first processor's lines of ``/proc/cpuinfo`` where there is one,
+    else LLVM's host CPU name and features (llvmlite, without numba)."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        import llvmlite.binding as llvm
+
+        return f"{llvm.get_host_cpu_name()} {llvm.get_host_cpu_features().flatten()}"
+    first = text.split("\n\n", 1)[0].splitlines()
+    keep = ("vendor_id", "cpu family", "model", "model name", "flags", "Features", "CPU part", "CPU implementer")
+    return "\n".join(line for line in first if line.split(":", 1)[0].strip() in keep)
 
 
 def _source_path(module: str) -> Path:
@@ -206,11 +274,12 @@ def install(namespace: dict[str, Any], module: str) -> None:
     compiled module, each behind its guard (``.jit``: the numba dispatcher); nothing when :func:`load`
     finds none."""
     compiled = load(module)
-    if compiled is None:
-        return
     try:
-        found = {name: getattr(compiled, name.lstrip("_")) for name in ENTRIES[module]}
+        found = {name: getattr(compiled, name.lstrip("_")) for name in ENTRIES[module]} if compiled else None
     except AttributeError:  # built by another version of this file: keep the dispatchers
+        found = None
+    if found is None:
+        materialize(namespace)
         return
     for name, signature in ENTRIES[module].items():
         namespace[name] = _guard(found[name], namespace[name], f"{module}.{name}", signature)

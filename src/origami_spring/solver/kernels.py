@@ -15,10 +15,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from origami_spring.solver import aot
+from origami_spring.solver.aot import njit
 
 __all__ = [
     "bar_kernel",

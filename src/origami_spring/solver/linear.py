@@ -30,11 +30,11 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from numba import njit, uint64
 from numpy.typing import NDArray
 
 from origami_spring.errors import invalid
 from origami_spring.solver import aot
+from origami_spring.solver.aot import njit
 
 __all__ = [
     "LINEAR_RESIDUAL_RTOL",
@@ -156,8 +156,8 @@ def _ldl_profile(prof: FloatArray, start: IntArray, first: IntArray, last: IntAr
                 lij = prof[at]
                 # unsigned indices: numba then emits no negative-index wraparound, and LLVM vectorises the
                 # loop (1.6-1.8x faster factorisation on IOS-8's tangent; elementwise, so the same results)
-                row = uint64(at + 1)
-                for c in range(uint64(a + 1)):
+                row = np.uint64(at + 1)
+                for c in range(np.uint64(a + 1)):
                     prof[row + c] -= lij * col[c]
     return -1
 
@@ -406,7 +406,7 @@ def _residual_max(
     for i in range(rhs.shape[0]):
         s = -rhs[i]
         for p in range(indptr[i], indptr[i + 1]):
-            s += data[p] * x[uint64(indices[p])]  # unsigned: no negative-index wraparound (about 2x faster)
+            s += data[p] * x[np.uint64(indices[p])]  # unsigned: no negative-index wraparound (about 2x faster)
         if not abs(s) <= worst:
             if s != s:
                 return s  # NaN

@@ -28,10 +28,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from origami_spring.solver import aot
+from origami_spring.solver.aot import njit
 
 __all__ = ["edge_edge_barrier_kernel", "edge_edge_kernel", "node_triangle_barrier_kernel", "node_triangle_kernel"]
 

@@ -1,27 +1,27 @@
 """The solver's kernels compiled ahead of time: an extension module per kernel module, so that a process
-calls them without numba's start-up.
+calls them without numba.
 
-Every kernel is a numba ``@njit(cache=True)`` function. Numba loads a cached kernel quickly, but the first
-load in a process builds numba's typing and target registries: about 0.4 s, paid by every one-shot
-``simulate``, every first path of a notebook or a sweep worker (a short stretch takes 0.5-1 s in all).
-:func:`build` compiles the kernels that Python calls (:data:`ENTRIES`, one signature each, the types the
-solver passes) into an extension module per kernel module with numba's ahead-of-time compiler
-(``numba.pycc``) for this machine's CPU, in ``solver/__pycache__/``; ``make`` runs it (``python -m
-origami_spring.solver.aot``, 20-40 s on 2 cores). When a kernel module's compiled module is there and was
-built from the same source, numba, Python, numpy and CPU (:func:`digest`), the kernel module binds its
-entries to it (:func:`install`); otherwise, or with ``ORIGAMI_SPRING_AOT=0``, the numba dispatchers stay,
-with the same results (bit for bit: the entries call the same kernels, compiled by the same LLVM for the
-same CPU).
+Every kernel is written for numba (``@njit(cache=True)``, through this module's deferred :func:`njit`).
+Numba loads a cached kernel quickly, but importing it takes 0.3-0.4 s and the first load in a process
+builds its typing and target registries, about 0.4 s more, paid by every one-shot ``simulate`` and every
+first path of a notebook or a sweep worker (a short stretch takes 0.5-1 s in all). :func:`build` compiles
+the kernels that Python calls (:data:`ENTRIES`, one signature each, the types the solver passes) into an
+extension module per kernel module with numba's ahead-of-time compiler (``numba.pycc``) for this machine's
+CPU, in ``solver/__pycache__/``; ``make`` runs it (``python -m origami_spring.solver.aot``, 20-40 s on 2
+cores). When a kernel module's compiled module is there and was built from the same source, numba, Python,
+numpy and CPU (:func:`digest`), the kernel module binds its entries to it (:func:`install`) and numba is
+not imported; otherwise, or with ``ORIGAMI_SPRING_AOT=0``, it binds the numba dispatchers, with the same
+results (bit for bit: the entries call the same kernels, compiled by the same LLVM for the same CPU).
 
 A compiled entry reads its arguments' memory as the declared types without checking them, so each call
 goes through a guard that checks every argument (an ndarray, not a subclass, of the declared dtype, byte
 order included, and number of dimensions, C-contiguous as numpy flags it; a scalar of the declared kind) and
-hands any other call to the numba dispatcher, which compiles for what it got (counted in :data:`fallbacks`).
-Read-only and unaligned arrays pass: the kernels write only into the output buffers the solver allocates,
-and an unaligned float64 reads the same on the CPUs numba targets. The guard costs about 1 us a call of
-eight arguments, about what numba's dispatcher costs; the flags check that also tested alignment and
-writeability took twice that. The tests check the bound entries equal to the dispatchers and that a whole
-path with contact runs with no kernel left to numba.
+hands any other call to the numba dispatcher (made then, :func:`materialize`), which compiles for what it
+got (counted in :data:`fallbacks`). Read-only and unaligned arrays pass: the kernels write only into the
+output buffers the solver allocates, and an unaligned float64 reads the same on the CPUs numba targets. The
+guard costs about 1 us a call of eight arguments, about what numba's dispatcher costs; the flags check that
+also tested alignment and writeability took twice that. The tests check the bound entries equal to the
+dispatchers and that a whole path with contact runs without importing numba.
 """
 
 from __future__ import annotations

@@ -198,7 +198,9 @@ def test_paths_on_compiled_kernels_equal_numba_and_compile_nothing() -> None:
 
 def test_status_and_bad_arguments(capsys: pytest.CaptureFixture[str]) -> None:
     assert aot.main(["--bogus"]) == 2
-    assert "invalid arguments: got '--bogus'; allowed: none or --status" in capsys.readouterr().err
+    assert "invalid arguments: got '--bogus'; allowed: none, --status or --help" in capsys.readouterr().err
+    assert aot.main(["--help"]) == 0
+    assert "python -m origami_spring.solver.aot" in capsys.readouterr().out
     status = aot.main(["--status"])
     text = capsys.readouterr().out
     assert len(text.strip().splitlines()) == len(aot.ENTRIES)

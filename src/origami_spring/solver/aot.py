@@ -29,6 +29,7 @@ from __future__ import annotations
 import hashlib
 import importlib.machinery
 import importlib.util
+import inspect
 import os
 import platform
 import sys
@@ -291,13 +292,16 @@ def _compile(module: str) -> tuple[str, float]:
     os.environ[_DISABLE] = "0"  # compile the dispatchers themselves
     t0 = time.perf_counter()
     target = artifact_path(module)
-    with warnings.catch_warnings():
+    target.parent.mkdir(parents=True, exist_ok=True)
+    with warnings.catch_warnings(), tempfile.TemporaryDirectory(dir=target.parent) as tmp:
         warnings.simplefilter("ignore")  # numba.pycc is pending deprecation in numba
+        tempfile.tempdir = tmp  # the compiler's probe and build folders go here, removed with it
         from numba.pycc import CC
 
         cc = CC(target.name.split(".")[0])
         cc.target_cpu = "host"
         cc.verbose = False
+        cc.output_dir = tmp
         kernels = importlib.import_module(f"origami_spring.solver.{module}")
         for name, signature in ENTRIES[module].items():
             # a one-line function calling the dispatcher: the kernel compiles with its own options (fastmath)
@@ -305,11 +309,9 @@ def _compile(module: str) -> tuple[str, float]:
             scope = {"kernel": getattr(kernels, name)}
             exec(f"def call({params}):\n    return kernel({params})\n", scope)
             cc.export(name.lstrip("_"), signature)(scope["call"])
-        target.parent.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=target.parent) as tmp:
-            cc.output_dir = tmp
-            cc.compile()
-            os.replace(Path(tmp) / target.name, target)  # atomic: no process loads a half-written module
+        cc.compile()
+        os.replace(Path(tmp) / target.name, target)  # atomic: no process loads a half-written module
+        tempfile.tempdir = None
     for old in target.parent.glob(_stem(module) + "_*"):
         if old != target:
             old.unlink(missing_ok=True)
@@ -337,17 +339,25 @@ def build(*, jobs: int | None = None, report: Callable[[str], None] | None = Non
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m origami_spring.solver.aot [--status]``: compile what is missing or out of date (exit 0), or
-    with ``--status`` say for each kernel module whether its compiled module is current (exit 0 when all are,
-    else 1)."""
+    """``python -m origami_spring.solver.aot [--status | --help]``: compile the solver's kernels ahead of time
+    where missing or out of date (exit 0), or with ``--status`` say for each kernel module whether its compiled
+    module is current (exit 0 when all are, else 1); ``ORIGAMI_SPRING_AOT=0`` in the environment keeps the
+    numba dispatchers.
+
+    Used by ``make aot`` (and ``make demo``, ``make test``, ``make bench``)."""
     args = sys.argv[1:] if argv is None else argv
+    if args in (["--help"], ["-h"]):
+        print(inspect.cleandoc(main.__doc__ or "").split("\n\n")[0].replace("``", ""))
+        return 0
     if args == ["--status"]:
         current = {m: artifact_path(m).is_file() for m in ENTRIES}
         for module, ok in current.items():
             print(f"solver.{module}: {'current' if ok else 'not built'} ({artifact_path(module).name})")
+        if os.environ.get(_DISABLE) == "0":
+            print(f"{_DISABLE}=0 is set: the numba dispatchers run, not these modules")
         return 0 if all(current.values()) else 1
     if args:
-        print(f"invalid arguments: got {' '.join(args)!r}; allowed: none or --status", file=sys.stderr)
+        print(f"invalid arguments: got {' '.join(args)!r}; allowed: none, --status or --help", file=sys.stderr)
         return 2
     try:
         with warnings.catch_warnings():

@@ -42,6 +42,16 @@ def _run(spec: str, stretch_mm: float = STRETCH_MM) -> SeriesComparison:
     return compare_with_series(spring, model, r)
 
 
+def test_cli_says_out_of_range_where_the_series_model_ends(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """At the default target the segments pass the lattice's full extension: the comparison says so instead of
+    printing nan, and gives no series total (a sum over nan read "twist 0 rad")."""
+    out = tmp_path / "x.csv"
+    assert main(["simulate", "--segments", "RIOS-4:2,IOS-4:4,RIOS-4:2", "-q", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "out of range" in err and "nan" not in err.lower() and "twist 0 rad" not in err
+    assert "solver per segment" in err
+
+
 @pytest.fixture(scope="module")
 def uniform_tolerance() -> float:
     """The uniform solver's largest relative twist error against the lattice along the path."""

@@ -35,6 +35,7 @@ built-in fold; the start is not in equilibrium there and the solver's relaxation
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields, replace
 from operator import attrgetter
 from typing import TYPE_CHECKING, Any
@@ -317,7 +318,7 @@ class SeriesComparison:
     twist_rad : (m, S) float, each segment's twist in the solver (:func:`segment_twists`), rad.
     extension_mm : (m, S) float, each segment's extension in the solver (:func:`segment_extensions`), mm.
     lattice_twist_rad : (m, S) float, the lattice's twist of each segment at its solver extension
-        (:func:`kinematic_twists`), rad; NaN where an extension is negative.
+        (:func:`kinematic_twists`), rad; NaN where an extension is negative or past the full extension.
     series_twist_rad : (m, S) float, the series model's segment twists at the end extension, rad.
     series_force_N : (m,) float, the series model's force at the end extension, N.
     """
@@ -361,16 +362,31 @@ def compare_with_series(spring: SpringDesign, model: SpringModel, result: PathRe
 
 
 def segments_comparison(spring: SpringDesign, model: SpringModel, result: PathResult) -> str:
-    """Two lines for ``simulate --segments``: the series model at the end extension, and the solver per segment."""
+    """Two lines for ``simulate --segments``: the series model at the end extension, and the solver per segment.
+    A value the models do not give (a segment past the lattice's full extension, or the series model's force
+    past its grid) reads "out of range", and the series total is given only when every segment has one."""
     c = compare_with_series(spring, model, result)
 
-    def vals(a: FloatArray) -> str:
-        return ", ".join(f"{v:.4g}" for v in a)
+    def vals(a: FloatArray, unit: str) -> str:
+        return ", ".join(f"{v:.4g} {unit}" if math.isfinite(v) else "out of range" for v in a)
 
+    series, force = c.series_twist_rad[-1], float(c.series_force_N[-1])
+    if np.all(np.isfinite(series)) and math.isfinite(force):
+        model_line = f"twist {float(np.sum(series)):.4g} rad (segments {vals(series, 'rad')}), force {force:.4g} N"
+    else:
+        model_line = (
+            f"out of range (segments {vals(series, 'rad')}; force {vals(np.array([force]), 'N')}: the model's "
+            "lattice or its force grid ends before this extension)"
+        )
     return (
         f"series model ({spring.spec}) at the end extension {c.stretch_mm[-1]:.4g} mm (geometric, Table S2 "
-        f"presets): twist {np.nansum(c.series_twist_rad[-1]):.4g} rad (segments {vals(c.series_twist_rad[-1])}), "
-        f"force {c.series_force_N[-1]:.4g} N\n"
+        f"presets): {model_line}\n"
+        f"solver per segment (end facets measured alike): twist {vals(c.twist_rad[-1], 'rad')} at extensions "
+        f"{vals(c.extension_mm[-1], 'mm')}; the lattice at those extensions: {vals(c.lattice_twist_rad[-1], 'rad')}"
+    )
+    return (
+        f"series model ({spring.spec}) at the end extension {c.stretch_mm[-1]:.4g} mm (geometric, Table S2 "
+        f"presets): {model_line}\n"
         f"solver per segment (end facets measured alike): twist {vals(c.twist_rad[-1])} rad at extensions "
         f"{vals(c.extension_mm[-1])} mm; the lattice at those extensions: {vals(c.lattice_twist_rad[-1])} rad"
     )

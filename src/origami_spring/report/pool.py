@@ -43,7 +43,7 @@ def check_jobs(jobs: int | None) -> int:
     """``jobs`` validated: an integer in [1, MAX_JOBS]; None means the available cores (capped)."""
     if jobs is None:
         return min(available_cores(), MAX_JOBS)
-    return check_count("jobs", jobs, 1, MAX_JOBS, ", or None (0 on the command line) for the available cores")
+    return check_count("jobs", jobs, 1, MAX_JOBS, ", or 0 on the command line (None in Python) for the available cores")
 
 
 def where_run(workers: int) -> str:

@@ -95,7 +95,11 @@ class SolverOptions:
         if self.contact_distance_mm is not None and not (
             _is_real(self.contact_distance_mm) and self.contact_distance_mm > 0
         ):
-            raise invalid("contact_distance_mm", self.contact_distance_mm, "a positive length, mm, or None (0.5 t)")
+            raise invalid(
+                "contact_distance_mm",
+                self.contact_distance_mm,
+                "a positive length, mm (not given: 0.5 t, half the sheet thickness)",
+            )
         if self.contact_law not in CONTACT_LAWS:
             raise invalid("contact_law", self.contact_law, "one of " + ", ".join(CONTACT_LAWS))
         mu = self.friction_mu

@@ -173,7 +173,8 @@ def test_outcome_min_increment_keeps_the_converged_part() -> None:
     r = simulate(m, 30.0, SolverOptions(steps=2, max_iterations=2, min_increment_ratio=0.25))
     assert r.outcome == Outcome.MIN_INCREMENT and not r.complete
     assert 1 <= len(r.increments) - 1 and r.increments[-1].stretch_mm < 30.0
-    assert "did not converge" in r.message and "converged increments kept" in r.message
+    assert "did not converge" in r.message
+    assert f"the free state and {len(r.increments) - 1} converged increments kept" in r.message
 
 
 def test_outcome_linear_solve_failed_without_regularisation(ios4_n2) -> None:  # type: ignore[no-untyped-def]

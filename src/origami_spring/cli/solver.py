@@ -231,7 +231,11 @@ def simulate(
             write_deformed_mesh(result, mesh_path)
     if not result.complete:
         head = f"outcome {result.outcome.value}: {result.message}"
-        kept = f"; wrote the {len(result.increments)} converged rows to {output}" if result.increments else ""
+        kept = (
+            f"; wrote the {len(result.increments)} converged rows (the free state first) to {output}"
+            if result.increments
+            else ""
+        )
         raise ConvergenceError(head + kept)
     snaps = snap_throughs(result)
     last = result.increments[-1]

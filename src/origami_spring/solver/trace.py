@@ -1079,7 +1079,7 @@ class DisplacementControl:
         message = (
             f"{run.name}: increment at {self._w:.4f} mm of {self.targets[self._leg]:.4f} mm did not converge "
             f"({step.status}, residual {step.residual_N:.3g} N) even at the minimum increment "
-            f"{abs(self._dw) * 2:.3g} mm; {len(run.points)} converged increments kept"
+            f"{abs(self._dw) * 2:.3g} mm; the free state and {len(run.points) - 1} converged increments kept"
         )
         return Advance(stop=(_STATUS_OUTCOME.get(step.status, Outcome.MIN_INCREMENT), message))
 

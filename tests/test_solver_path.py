@@ -335,3 +335,16 @@ def test_lowest_mode_of_a_tangent_without_a_diagonal_scale_is_not_searched() -> 
     n = STABILITY_CHECK_MAX_DOFS + 10
     assert _lowest_mode_of(sp.csr_matrix((n, n))) is None
     assert _lowest_mode_of(sp.diags([np.full(n, np.nan)], [0], format="csr")) is None
+
+
+def test_cli_calibration_that_cannot_reach_the_curve_is_not_converged(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """IOS-4 n = 2: the crease-stiffness fit to Table S2's curve leaves the positive stiffnesses. That is a
+    fit that did not converge (exit 3, nothing written), not a bad input naming a parameter the user never
+    gave (it said "invalid reference")."""
+    from origami_spring.cli import EXIT_NOT_CONVERGED
+
+    out = tmp_path / "cal.csv"
+    assert main(["simulate", "IOS-4", "--cells", "2", "--calibrate", "-q", "-o", str(out)]) == EXIT_NOT_CONVERGED
+    err = capsys.readouterr().err
+    assert "not converged: calibrating the crease stiffness of IOS-4 (n = 2" in err and "reference" not in err
+    assert not out.exists()

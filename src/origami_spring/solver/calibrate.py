@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from origami_spring.errors import invalid
+from origami_spring.errors import ConvergenceError, invalid
 from origami_spring.geometry.design import Design
 from origami_spring.solver import SolverOptions, stretch
 from origami_spring.solver.model import Stiffness, build_model
@@ -96,7 +96,12 @@ def calibrate_crease_stiffness(
         step = float(slope @ (f_ref - forces[-1]) / (slope @ slope))
         k_new = kb + step
         if not (math.isfinite(k_new) and k_new > 0):
-            raise invalid("reference", "force curve", "a force curve reachable with a positive crease stiffness")
+            raise ConvergenceError(
+                f"calibrating the crease stiffness of {design.name} (n = {design.cells}, tie {tie!r}) to its force "
+                f"curve: the fit left the positive stiffnesses (next kappa_F {k_new:.3g} N/rad after "
+                f"{', '.join(f'{k:.3g}' for k in kappas)}); this spring's curve is not reached by the crease "
+                "stiffness alone"
+            )
         kappas.append(k_new)
         forces.append(simulate(k_new))
         if abs(step) < 1e-3 * kb:

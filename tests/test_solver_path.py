@@ -348,3 +348,18 @@ def test_cli_calibration_that_cannot_reach_the_curve_is_not_converged(tmp_path, 
     err = capsys.readouterr().err
     assert "not converged: calibrating the crease stiffness of IOS-4 (n = 2" in err and "reference" not in err
     assert not out.exists()
+
+
+def test_cli_locked_twist_reports_its_torque(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """With --twist locked the end torque is the result: on the closing line and in the summary's final block
+    (with the CSV's last row), as the free run gives its twist."""
+    out, js = tmp_path / "lk.csv", tmp_path / "lk.json"
+    args = ["simulate", "IOS-4", "--cells", "2", "--twist", "locked", "--to", "0.5", "-o", str(out)]
+    assert main([*args, "--summary", str(js)]) == 0
+    line = capsys.readouterr().err
+    final = json.loads(js.read_text())["final"]
+    last = list(csv.DictReader(out.open()))[-1]
+    assert final["torque_Nmm"] == pytest.approx(float(last["torque_Nmm"]), rel=1e-12) and final["torque_Nmm"] != 0.0
+    assert f"torque {final['torque_Nmm']:.4g} N mm" in line
+    assert main(["simulate", "IOS-4", "--cells", "2", "--to", "0.5", "-o", str(out)]) == 0
+    assert "torque" not in capsys.readouterr().err

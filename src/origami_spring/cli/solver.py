@@ -239,9 +239,11 @@ def simulate(
         raise ConvergenceError(head + kept)
     snaps = snap_throughs(result)
     last = result.increments[-1]
+    torque = f", torque {last.torque_Nmm:.4g} N mm" if twist == "locked" else ""
     typer.echo(
         f"wrote {output}: {len(result.increments) - 1} increments, outcome {result.outcome.value}; final force "
-        f"{last.force_N:.4g} N, twist {last.twist_rad:.4g} rad, {len(snaps)} snap-throughs{jumps_text}, "
+        f"{last.force_N:.4g} N, twist {last.twist_rad:.4g} rad"
+        f"{torque}, {len(snaps)} snap-throughs{jumps_text}, "
         f"{result.timing.total_s:.2f} s ({result.ms_per_iteration:.3f} ms per Newton iteration)",
         err=True,
     )

@@ -274,6 +274,7 @@ def summary(result: PathResult) -> dict[str, object]:
             "z": float(cols["z"][-1]),
             "force_N": last.force_N,
             "twist_rad": last.twist_rad,
+            "torque_Nmm": last.torque_Nmm,
         },
         "max_bar_strain": {
             "value": float(strain[b]),

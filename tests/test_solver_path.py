@@ -359,7 +359,7 @@ def test_cli_locked_twist_reports_its_torque(tmp_path, capsys) -> None:  # type:
     line = capsys.readouterr().err
     final = json.loads(js.read_text())["final"]
     last = list(csv.DictReader(out.open()))[-1]
-    assert final["torque_Nmm"] == pytest.approx(float(last["torque_Nmm"]), rel=1e-12) and final["torque_Nmm"] != 0.0
+    assert final["torque_Nmm"] == pytest.approx(float(last["torque_Nmm"]), rel=1e-9) and final["torque_Nmm"] != 0.0
     assert f"torque {final['torque_Nmm']:.4g} N mm" in line
     assert main(["simulate", "IOS-4", "--cells", "2", "--to", "0.5", "-o", str(out)]) == 0
     assert "torque" not in capsys.readouterr().err

@@ -285,3 +285,22 @@ def test_cli_simulate_control_arclength(tmp_path) -> None:  # type: ignore[no-un
     bad = tmp_path / "bad.csv"
     assert main(["simulate", "IOS-4", "--control", "arc", "-o", str(bad), "-q"]) == EXIT_BAD_INPUT
     assert not bad.exists()
+
+
+def test_cli_arclength_summary_lists_its_jumps_and_limit_points(tmp_path, capsys) -> None:  # type: ignore[no-untyped-def]
+    """The --summary of an arc-length run holds what its closing line counts: the jumps (with their end
+    displacements and loads before and after), the limit points and whether the end landed on the target."""
+    import json
+
+    out, js = tmp_path / "arc.csv", tmp_path / "arc.json"
+    args = ["simulate", "IOS-4", "--cells", "4", "--control", "arclength", "-o", str(out), "--summary", str(js)]
+    assert main(args) == 0
+    line = capsys.readouterr().err
+    s = json.loads(js.read_text())
+    assert s["landed"] is True and len(s["jumps"]) >= 2
+    assert f"{len(s['jumps'])} jumps" in line
+    maxima = sum(1 for lp in s["limit_points"] if lp["kind"] == "force maximum")
+    assert f"{maxima} force limit points" in line
+    first = s["jumps"][0]
+    assert {"index", "monitor_before_mm", "monitor_after_mm", "load_before", "load_after", "reason"} <= set(first)
+    assert first["monitor_after_mm"] > first["monitor_before_mm"]

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -221,12 +221,18 @@ def simulate(
                 f" ({j.reason} at {j.monitor_before_mm:.2f} mm: {j.load_before:.4g} -> {j.load_after:.4g} N)"
                 for j in arc.jumps
             )
+            extra = {
+                "landed": arc.landed,
+                "jumps": [asdict(j) for j in arc.jumps],
+                "limit_points": [asdict(lp) for lp in turns],
+            }
         else:
             result = simulate_path(model, displacement, opts, back=back, on_point=on_point)
+            extra = {}
     if result.increments:
         write_path_csv(result, output)
         if summary_path is not None:
-            write_summary(result, summary_path)
+            write_summary(result, summary_path, extra)
         if mesh_path is not None:
             write_deformed_mesh(result, mesh_path)
     if not result.complete:

@@ -321,10 +321,11 @@ def _interpenetration_summary(result: PathResult, cols: dict[str, FloatArray]) -
     }
 
 
-def write_summary(result: PathResult, path: str | Path) -> Path:
-    """Write :func:`summary` as JSON atomically."""
+def write_summary(result: PathResult, path: str | Path, extra: dict[str, object] | None = None) -> Path:
+    """Write :func:`summary` (with the keys of ``extra`` added, e.g. an arc-length run's jumps) as JSON
+    atomically."""
     p = check_output_path(path, (".json",))
-    return atomic_write_text(p, json.dumps(summary(result), indent=2) + "\n")
+    return atomic_write_text(p, json.dumps({**summary(result), **(extra or {})}, indent=2, allow_nan=False) + "\n")
 
 
 def write_energy_map_png(results: list[PathResult], path: str | Path, *, field: str = "energy") -> Path:

@@ -16,8 +16,9 @@ from origami_spring.solver.model import build_model
 
 
 @pytest.mark.slow
-def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_control() -> None:
-    """IOS-4 n = 2 from z~0 = 0.242 (Table S2) towards z~0/2 under arc-length with contact: no
+def test_arclength_with_contact_compresses_ios4_n2_like_displacement_control() -> None:
+    """IOS-4 n = 2 from z~0 = 0.242 (Table S2) by -4.2 mm (to z~ = 0.18; its free length is 6.8 mm) under
+    arc-length with contact: no
     intersecting fan triangles and no hinge through flat at any increment, the end lands on the target,
     the force agrees with displacement control + contact at the same end displacement, and the
     work of the end force equals the stored energy gained (contact included) within 1 %.
@@ -29,8 +30,7 @@ def test_arclength_with_contact_compresses_ios4_n2_to_half_z0_like_displacement_
     """
     d = Design.from_type("IOS-4", cells=2)
     m = build_model(d)
-    lam, _ = d.lambda_for_paper_description
-    target = -0.5 * m.z0 * lam * d.l_f_mm
+    target = d.stretch_mm(0.18, m.z0, "paper")
     arc = arclength_stretch(m, target, ArcLengthOptions(steps=20, contact=True, check_contact=True))
     disp = stretch(m, target, SolverOptions(steps=20, contact=True))
     assert arc.landed and arc.path.complete

@@ -237,16 +237,19 @@ def test_free_state_and_stretch_counts_are_recorded_per_increment() -> None:
 
 
 @pytest.mark.slow
-def test_cli_ios4_n2_compressed_to_half_z0_with_contact_never_interpenetrates(tmp_path) -> None:
-    """IOS-4 n = 2 from z~0 = 0.242 (Table S2) to z~0/2 with --contact: every increment converged, no
-    intersecting fan triangles and no hinge through flat; the penalty did work. (--check-contact: the
-    intersection test runs at every row only when asked; otherwise at the first and last.)"""
+def test_cli_ios4_n2_compressed_with_contact_never_interpenetrates(tmp_path) -> None:
+    """IOS-4 n = 2 from z~0 = 0.242 (Table S2) to z~ = 0.18 (-4.2 mm of its 6.8 mm free length) with --contact:
+    every increment converged, no intersecting fan triangles and no hinge through flat; the penalty did work.
+    (--check-contact: the intersection test runs at every row only when asked; otherwise at the first and
+    last.) z~0/2, -8.2 mm on the paper's map, is refused: it would take the top through the base."""
     out, js = tmp_path / "c.csv", tmp_path / "c.json"
-    args = ["simulate", "IOS-4", "--cells", "2", "--to", "0.121", "--steps", "20", "--contact", "--check-contact", "-q"]
-    assert main([*args, "-o", str(out), "--summary", str(js)]) == 0
+    args = ["simulate", "IOS-4", "--cells", "2", "--steps", "20", "--contact", "--check-contact", "-q"]
+    assert main([*args, "--to", "0.121", "-o", str(out)]) == EXIT_BAD_INPUT and not out.exists()
+    assert main([*args, "--to", "0.18", "-o", str(out), "--summary", str(js)]) == 0
     rows = list(csv.DictReader(out.open()))
     assert tuple(rows[0]) == CSV_COLUMNS and all(r["converged"] == "true" for r in rows)
-    assert float(rows[-1]["z"]) == pytest.approx(0.121, abs=1e-9)
+    assert float(rows[-1]["z"]) == pytest.approx(0.18, abs=1e-9)
+    assert min(float(r["length_mm"]) for r in rows) > 2.0
     assert all(r["interpenetrations"] == "0" and r["hinge_pass_through"] == "0" for r in rows)
     assert max(float(r["energy_contact_mJ"]) for r in rows) > 0
     s = json.loads(js.read_text())
@@ -262,13 +265,14 @@ def test_cli_contact_options_are_validated(tmp_path, capsys) -> None:
 
 
 @pytest.mark.slow
-def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None:
-    """Without contact the facets pass through each other when IOS-4 n = 2 is compressed towards z~0/2.
+def test_ios4_n2_compressed_without_contact_interpenetrates() -> None:
+    """Without contact the facets pass through each other when IOS-4 n = 2 is compressed towards its base.
 
-    Measured on the converged part of the path (interpenetrations counted at every increment): the
-    count is > 0 from the second increment and reaches 20 fan-triangle pairs by -6.2 mm (the contact
-    run of the test above keeps it at 0 all the way to z~0/2). The path does not reach z~0/2: near
-    -6.28 mm (of -8.25 mm) a fold crease reaches theta = 0 (folds flat), and going on would take the
+    Target -6.5 mm, short of the 6.8 mm free length (z~0/2 on the paper's map, -8.2 mm, is past it). Measured
+    on the converged part of the path (interpenetrations counted at every increment): the count is > 0 from
+    the third increment (0.98 mm) and reaches 20 fan-triangle pairs (the contact run of the test above keeps
+    it at 0). The path does not reach the target: near -6.28 mm a fold crease reaches theta = 0 (folds flat),
+    and going on would take the
     hinge across theta = 0, where its energy jumps; the Newton never accepts an energy-raising step,
     so the path stops there with outcome ``min_increment`` and keeps its converged increments. The
     previous release silently accepted such a step and reported > 30 pairs and a hinge through flat
@@ -282,15 +286,14 @@ def test_ios4_n2_compressed_to_half_z0_without_contact_interpenetrates() -> None
     """
     d = Design.from_type("IOS-4", cells=2)
     m = build_model(d)
-    lam, _ = d.lambda_for_paper_description
-    target = -0.5 * m.z0 * lam * d.l_f_mm
+    target = -6.5
     r = simulate(m, target, SolverOptions(steps=20, contact=False, check_contact=True, max_iterations=15))
     assert r.outcome is Outcome.MIN_INCREMENT and not r.complete
     cols = path_table(r)
     w = np.array([i.stretch_mm for i in r.increments])
-    assert w[-1] < 0.7 * target  # most of the way (measured -6.28 of -8.25 mm)
+    assert w[-1] < 0.9 * target  # most of the way (measured -6.28 of -6.5 mm)
     assert np.all(cols["interpenetrations"] >= 0)  # every increment was checked
-    assert np.all(cols["interpenetrations"][2:] > 0) and cols["interpenetrations"].max() >= 15
+    assert np.all(cols["interpenetrations"][3:] > 0) and cols["interpenetrations"].max() >= 15
     assert cols["hinge_pass_through"].max() == 0
 
 

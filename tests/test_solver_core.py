@@ -253,11 +253,10 @@ def test_cli_exits_3_with_the_converged_part_written(tmp_path, capsys) -> None: 
     """Compressed without contact the facets run into each other and a crease folds flat: the path stops
     at the minimum increment, exit 3, with the converged rows written.
 
-    25 increments of 0.8 mm: the path stops at the flat fold after 12 converged increments, 6.28 mm
-    shorter. With 50 of 0.4 mm it stopped at the same fold (6.28 mm) after 20, through the same step cuts
-    down to the minimum increment, in 6.4-6.8 s of CPU against 3.8 s (in-process, warm)."""
+    Towards -6.5 mm (short of the 6.8 mm free length) in 8 increments of 0.81 mm: the path stops at the flat
+    fold, 6.28 mm shorter, as it did on the way to -20 mm (now refused: past the free length)."""
     out, js = tmp_path / "cut.csv", tmp_path / "cut.json"
-    args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "-20", "--steps", "25"]
+    args = ["simulate", "IOS-4", "--r0", "10", "--cells", "2", "--stretch", "-6.5", "--steps", "8"]
     code = main([*args, "-o", str(out), "--summary", str(js), "-q"])
     assert code == EXIT_NOT_CONVERGED
     err = capsys.readouterr().err

@@ -203,6 +203,11 @@ class MGDCM:
 
     # -- the Control protocol ------------------------------------------------------------------
 
+    @property
+    def lowest_mm(self) -> float:
+        """The lowest end displacement the control goes to (0 or the target), mm."""
+        return min(0.0, self.target_mm)
+
     def begin(self, run: Run) -> tuple[Outcome, str] | None:
         self._p: FloatArray = run.end_load  # unit axial force; also the end-displacement functional
         self.jumps, self.landed = [], False

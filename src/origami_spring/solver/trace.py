@@ -68,6 +68,7 @@ __all__ = [
     "Point",
     "Run",
     "StageProblem",
+    "check_compression",
     "check_stretch",
     "follow",
     "refreshed",
@@ -869,6 +870,9 @@ class Control(Protocol):
     step, a jump, or a stop at the minimum increment).
     """
 
+    @property
+    def lowest_mm(self) -> float: ...
+
     def begin(self, run: Run) -> tuple[Outcome, str] | None: ...
 
     def done(self, run: Run) -> tuple[Outcome, str] | None: ...
@@ -980,6 +984,11 @@ class DisplacementControl:
     _guess: FloatArray | None = field(default=None, init=False, repr=False)
     _hard: bool = field(default=True, init=False, repr=False)
     _failed: int = field(default=0, init=False, repr=False)
+
+    @property
+    def lowest_mm(self) -> float:
+        """The lowest end displacement the control goes to, mm."""
+        return min(self.targets)
 
     def predict(self, run: Run, dw: float) -> FloatArray:
         """The state (N, 3) mm at end displacement ``w + dw`` (prescribed dof set by the caller), extrapolated
@@ -1094,12 +1103,15 @@ def trace(
     """Follow ``control`` (:class:`DisplacementControl`, :class:`~.arclength.MGDCM`) from the relaxed
     free state (module docstring): relaxation, the contact settle, the loop (:func:`follow`), recording
     and ``on_point``. Never raises for a path that stops: the result's ``outcome`` says why and its
-    increments are the converged part."""
+    increments are the converged part. Raises :class:`~origami_spring.errors.InvalidParameterError` when
+    the control would compress the relaxed spring by its whole length (:func:`check_compression`)."""
     model, opts = problem.model, problem.options
     t_begin = time.perf_counter()
     x_free, effort_relax, failure = _relax(problem, cancel)
     if failure is None and problem.contact is not None:  # settle the free state with the penalty
         x_free, effort_relax, failure = _settle_contact(problem, x_free, effort_relax)
+    if failure is None:
+        check_compression(model, x_free, control.lowest_mm)
     problem.whole_tangent = False
     rec = _Recorder(model, x_free, opts.twist, opts.check_contact, on_point)
     run = Run(
@@ -1134,6 +1146,21 @@ def check_stretch(model: SpringModel, stretch_mm: float) -> None:
     if abs(stretch_mm) > limit:
         raise invalid(
             "stretch", stretch_mm, f"|stretch| at most the unfolded ribbon length l_f = {limit:.1f} mm (full extension)"
+        )
+
+
+def check_compression(model: SpringModel, x_free: FloatArray, lowest_mm: float) -> None:
+    """Validate the lowest end displacement of a path (mm) against the relaxed free state ``x_free`` (N, 3)
+    mm: a compression must stay short of the free length between the end facets' centres, beyond which the
+    top passes through the base (the paper's z~ <-> mm map, lambda l_f, is no bound here: for IOS-4 n = 2 it
+    puts z~0 / 2 8.2 mm below a free length of 6.8 mm)."""
+    length = float(x_free[model.top_centre, 2] - x_free[model.bottom_centre, 2])
+    if lowest_mm <= -length:
+        raise invalid(
+            "stretch",
+            f"{lowest_mm:.4g} mm",
+            f"more than -{length:.3f} mm in compression (the relaxed free length between the end facets' "
+            "centres: compressed further, the top passes through the base)",
         )
 
 

@@ -208,23 +208,16 @@ def test_status_and_bad_arguments(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_a_kernel_makes_its_modules_dispatchers_on_first_need() -> None:
-    """Without the compiled modules every kernel module binds numba dispatchers at import; a deferred kernel
-    (the ``jit`` of a bound entry) makes them all on its first call, helpers included, and answers the
-    dispatcher's attributes."""
-    code = (
-        "import sys, numpy as np; from origami_spring.solver import aot, kernels; "
-        "k = kernels.sum_energy; deferred = isinstance(getattr(k, 'jit', k), aot.Kernel); "
-        "before = 'numba' in sys.modules; v = getattr(k, 'jit', k)(np.arange(4.0)); "
-        "from numba.core.registry import CPUDispatcher; "
-        "made = all(not isinstance(f, aot.Kernel) for f in vars(kernels).values()); "
-        "print('RESULT', deferred, before, v, made, len(getattr(k, 'jit', k).signatures))"
-    )
-    env = dict(os.environ)
-    env.pop("ORIGAMI_SPRING_AOT", None)
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-    built = all(aot.artifact_path(m).is_file() for m in aot.ENTRIES)
-    # compiled modules: the entry is deferred and numba is imported by the call; without: numba at import
-    assert out.stdout.strip().splitlines()[-1] == f"RESULT {built} {not built} 6.0 True 1"
-    env["ORIGAMI_SPRING_AOT"] = "0"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
-    assert out.stdout.strip().splitlines()[-1] == "RESULT False True 6.0 True 1"
+    """A deferred kernel (the ``jit`` of a bound entry, or a helper) makes the numba dispatchers of its whole
+    module on its first call, helpers included, and answers the dispatcher's attributes. (Without the
+    compiled modules every kernel module binds the dispatchers at import: the reference run of the path test
+    above has them.)"""
+    _require_built()
+    deferred = kernels.sum_energy.jit
+    assert isinstance(deferred, aot.Kernel)
+    assert deferred(np.arange(4.0)) == 6.0
+    from numba.core.registry import CPUDispatcher
+
+    assert isinstance(deferred.dispatcher, CPUDispatcher) and len(deferred.signatures) >= 1
+    assert not any(isinstance(f, aot.Kernel) for f in vars(kernels).values())  # helpers made too
+    assert kernels.sum_energy(np.arange(4.0)) == 6.0  # the entry itself still runs compiled

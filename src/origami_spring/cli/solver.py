@@ -119,6 +119,7 @@ def simulate(
         write_path_csv,
         write_summary,
     )
+    from origami_spring.solver.trace import check_stretch
 
     spring = None
     if segments is not None or spec is not None:
@@ -133,7 +134,7 @@ def simulate(
     if control not in CONTROL_MODES:
         raise invalid("--control", control, "one of " + ", ".join(CONTROL_MODES))
     check_tie(tie)
-    from origami_spring.solver.sliding import SLIDING_MAX_ITERATIONS
+    from origami_spring.solver.sliding import max_iterations_for
 
     opts = SolverOptions(  # validates --steps, --twist, --contact-distance and --friction before any work
         steps=steps,
@@ -142,8 +143,7 @@ def simulate(
         contact_distance_mm=contact_distance,
         check_contact=check_contact,
         friction_mu=friction,
-        # the sliding ribbons' offset start and barrier need more Newton iterations, as in the sliding study
-        max_iterations=SLIDING_MAX_ITERATIONS if tie == "ends" else SolverOptions.max_iterations,
+        max_iterations=max_iterations_for(tie, SolverOptions.max_iterations),  # as the sliding study
     )
     if to is not None and stretch_mm is not None:
         raise invalid("--to/--stretch", f"--to {to} --stretch {stretch_mm}", "only one of --to and --stretch")
@@ -181,12 +181,7 @@ def simulate(
         displacement = stretch_mm
         if not math.isfinite(displacement) or displacement == 0.0:
             raise invalid("--stretch", stretch_mm, "a finite non-zero displacement, mm")
-    if abs(displacement) > design.l_f_mm:
-        raise invalid(
-            "--to/--stretch",
-            f"{displacement:.1f} mm",
-            f"at most the unfolded ribbon length l_f = {design.l_f_mm:.1f} mm either way (full extension)",
-        )
+    check_stretch(model, displacement)  # the library's check, before any work (--to/--stretch in its message)
     if back and control == "arclength":
         raise invalid("--back", "--control arclength", "--back with --control displacement only")
     if friction != 0.0 and control == "arclength":

@@ -199,6 +199,10 @@ class SpringModel:
     def n_dofs(self) -> int:
         return 3 * self.n_nodes
 
+    def end_length_mm(self, x: FloatArray) -> float:
+        """Axial distance between the end facets' centres at ``x`` (N, 3) mm: the spring's length, mm."""
+        return float(x[self.top_centre, 2] - x[self.bottom_centre, 2])
+
 
 def free_state_z(design: Design, z0: float | None = None) -> tuple[float, str]:
     """The free state z~0: ``z0`` if given, else Table S2 through the mechanics module."""

@@ -31,6 +31,7 @@ __all__ = [
     "SLIDING_TIES",
     "SlidingRow",
     "load_sliding_study",
+    "max_iterations_for",
     "ribbon_interpenetrations",
     "sliding_row",
     "sliding_study_json",
@@ -42,6 +43,14 @@ FORCE_LIMIT_N: float = 10.0
 #: Newton iterations per increment (and per step of the relaxed start) of the ``ends`` rows: the barrier's
 #: start from the thickness-offset lattice needs more than the default 30 (IOS-6 n = 8: 163 in all).
 SLIDING_MAX_ITERATIONS: int = 100
+
+
+def max_iterations_for(tie: str, default: int) -> int:
+    """Newton iterations per increment for a path of ``tie``: :data:`SLIDING_MAX_ITERATIONS` for the sliding
+    ribbons (``"ends"``), else ``default`` (the options' own)."""
+    return SLIDING_MAX_ITERATIONS if tie == "ends" else default
+
+
 #: The tie models compared.
 SLIDING_TIES: tuple[str, str] = ("vertices", "ends")
 
@@ -133,7 +142,7 @@ def sliding_row(
         contact=sliding,
         contact_law=law,
         friction_mu=friction_mu,
-        max_iterations=SLIDING_MAX_ITERATIONS if sliding else 30,
+        max_iterations=max_iterations_for(tie, SolverOptions.max_iterations),
     )
     r = simulate(model, design.stretch_mm(z_target, model.z0, "paper"), opts)
     wall = time.perf_counter() - t0

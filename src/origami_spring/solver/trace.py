@@ -570,7 +570,7 @@ class _Recorder:
         inc = Increment(
             step=len(self.increments),
             stretch_mm=stretch_mm,
-            length_mm=float(x[model.top_centre, 2] - x[model.bottom_centre, 2]),
+            length_mm=model.end_length_mm(x),
             twist_rad=tw,
             force_N=force,
             torque_Nmm=torque,
@@ -1154,7 +1154,7 @@ def check_compression(model: SpringModel, x_free: FloatArray, lowest_mm: float) 
     mm: a compression must stay short of the free length between the end facets' centres, beyond which the
     top passes through the base (the paper's z~ <-> mm map, lambda l_f, is no bound here: for IOS-4 n = 2 it
     puts z~0 / 2 8.2 mm below a free length of 6.8 mm)."""
-    length = float(x_free[model.top_centre, 2] - x_free[model.bottom_centre, 2])
+    length = model.end_length_mm(x_free)
     if lowest_mm <= -length:
         raise invalid(
             "stretch",

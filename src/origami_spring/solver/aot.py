@@ -26,6 +26,7 @@ dispatchers and that a whole path with contact runs without importing numba.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.machinery
 import importlib.util
@@ -179,6 +180,7 @@ def digest(module: str, source: bytes | None = None) -> str:
     return h.hexdigest()[:16]
 
 
+@functools.cache
 def _cpu() -> str:
     """This CPU's model and features: the first processor's lines of ``/proc/cpuinfo`` where there is one,
     else LLVM's host CPU name and features (llvmlite, without numba)."""
